@@ -1,0 +1,32 @@
+//! # VFleet core engine
+//!
+//! The synchronous, deterministic heart of VFleet: everything a volume renderer needs,
+//! with no actors, no Tcl and no global state.
+//!
+//! The vocabulary is the original's:
+//!
+//! * [`volume::DataVolume`] — a 3-D grid of bytes read from HDF4, HDF5 or raw files;
+//! * [`tfun::TransferFunction`] — the hierarchical map from data to colour and opacity,
+//!   read from and written to `.tfn` files;
+//! * [`sample::SampleVolume`] — the transfer function applied to the data, with its
+//!   oct-pyramid of averaged cells;
+//! * [`camera::Camera`] — the viewer, and the rays it implies;
+//! * [`render`] — the ray caster that walks the oct-pyramid;
+//! * [`composite`] — the over operator that joins sub-images;
+//! * [`image::Image`] — premultiplied RGBA pixels and their file formats.
+//!
+//! Coordinates: world space is right-handed; a data volume occupies an axis-aligned box
+//! ([`grid::BBox`]) centred on the origin. Voxel `(i, j, k)` lies along `(x, y, z)`, and
+//! storage is x slowest, z fastest: linear index `(i*ny + j)*nz + k`.
+
+pub mod camera;
+pub mod color;
+pub mod composite;
+pub mod demo;
+pub mod grid;
+pub mod image;
+pub mod render;
+pub mod sample;
+pub mod shared;
+pub mod tfun;
+pub mod volume;

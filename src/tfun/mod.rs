@@ -1,0 +1,185 @@
+//! Transfer functions: the hierarchical map from data values to colour and opacity
+//! (semantics §1 and §2).
+//!
+//! A [`TransferFunction`] is a tree. Leaves read data (Table, GradTable) or geometry
+//! (BoundBox, Block); inner nodes combine children (Sum, SSum, Mask). Each node consumes a
+//! contiguous slice of the bound data-volume list ([`TransferFunction::ndata`]).
+//!
+//! * `tfn` — the `.tfn` file reader (strict, with file/line/column errors) and the
+//!   byte-exact writer.
+//! * `eval` — evaluation over whole z-rows of voxels (what the sample volume uses) and per
+//!   voxel (slice views).
+
+use crate::color::Rgba8;
+use serde::{Deserialize, Serialize};
+
+/// The integer type codes of the `.tfn` format and the wire (semantics §0.3).
+pub mod code {
+    /// BoundBox.
+    pub const BOUND_BOX: i32 = 1;
+    /// Sum.
+    pub const SUM: i32 = 2;
+    /// Table.
+    pub const TABLE: i32 = 3;
+    /// GradTable.
+    pub const GRAD_TABLE: i32 = 7;
+    /// SSum ("smart sum").
+    pub const SSUM: i32 = 8;
+    /// Mask.
+    pub const MASK: i32 = 9;
+    /// Block.
+    pub const BLOCK: i32 = 10;
+}
+
+/// A 256-entry colour table indexed by a data byte, bound to one data volume.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Table {
+    /// 0-based position in the session's data-volume list, as written in the file. An
+    /// out-of-range value means "the first volume" when bound; it is kept and written back
+    /// unchanged.
+    pub dvol: i32,
+    /// Straight (not premultiplied) colours, one per byte value.
+    pub entries: Vec<Rgba8>,
+}
+
+impl Table {
+    /// A table of 256 transparent-black entries bound to volume `dvol`.
+    pub fn new(dvol: i32) -> Self {
+        Table { dvol, entries: vec![Rgba8::CLEAR; 256] }
+    }
+}
+
+/// A weighted child of a Sum or SSum.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Weighted {
+    /// The weight (a 32-bit float, as in the original).
+    pub weight: f32,
+    /// The child function.
+    pub tfun: TransferFunction,
+}
+
+/// A Mask: the input child's opacity scaled by the mask child's opacity (semantics §2.6).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Mask {
+    /// Multiplies the mask child's alpha.
+    pub mask_weight: f32,
+    /// Multiplies the mask factor (not the input colour).
+    pub input_weight: f32,
+    /// The mask child (consumes the first volumes); absent children make the Mask output
+    /// transparent black (quirk C-15 fixed).
+    pub mask: Option<Box<TransferFunction>>,
+    /// The input child.
+    pub input: Option<Box<TransferFunction>>,
+}
+
+/// A Block: a constant colour inside (or outside) a box given as fractions of the full
+/// volume's extent along each axis (0 = min face, 1 = max face) (semantics §2.7).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Block {
+    /// Minimum fractions `(fx, fy, fz)`.
+    pub min: [f32; 3],
+    /// Maximum fractions.
+    pub max: [f32; 3],
+    /// The colour given to covered voxels.
+    pub color: Rgba8,
+    /// True: colour the inside of the block; false: the outside.
+    pub inside: bool,
+}
+
+/// One node of a transfer-function tree.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum TransferFunction {
+    /// Type 1: the coloured edges of the volume's bounding box.
+    BoundBox,
+    /// Type 2: saturating sum of weighted children.
+    Sum(Vec<Weighted>),
+    /// Type 3: colour table lookup.
+    Table(Table),
+    /// Type 7: colour table whose alpha is scaled by the relative gradient magnitude.
+    GradTable(Table),
+    /// Type 8: "smart sum", an opacity-weighted average with probabilistic union of
+    /// opacities.
+    SSum(Vec<Weighted>),
+    /// Type 9: opacity of the input scaled by the mask.
+    Mask(Mask),
+    /// Type 10: a constant-colour block.
+    Block(Block),
+}
+
+impl TransferFunction {
+    /// The type code written in `.tfn` files.
+    pub fn type_code(&self) -> i32 {
+        match self {
+            TransferFunction::BoundBox => code::BOUND_BOX,
+            TransferFunction::Sum(_) => code::SUM,
+            TransferFunction::Table(_) => code::TABLE,
+            TransferFunction::GradTable(_) => code::GRAD_TABLE,
+            TransferFunction::SSum(_) => code::SSUM,
+            TransferFunction::Mask(_) => code::MASK,
+            TransferFunction::Block(_) => code::BLOCK,
+        }
+    }
+
+    /// The number of data volumes this subtree consumes: 1 per Table/GradTable, 0 for
+    /// BoundBox/Block, the sum over children otherwise.
+    pub fn ndata(&self) -> usize {
+        match self {
+            TransferFunction::BoundBox | TransferFunction::Block(_) => 0,
+            TransferFunction::Table(_) | TransferFunction::GradTable(_) => 1,
+            TransferFunction::Sum(c) | TransferFunction::SSum(c) => c.iter().map(|w| w.tfun.ndata()).sum(),
+            TransferFunction::Mask(m) => {
+                m.mask.as_ref().map_or(0, |t| t.ndata()) + m.input.as_ref().map_or(0, |t| t.ndata())
+            }
+        }
+    }
+
+    /// The data-volume list this tree reads, as positions in the session's list of
+    /// `nvolumes` loaded volumes: depth first (Sum children in order; Mask: mask subtree
+    /// first), one entry per Table/GradTable, out-of-range `dvol` → 0 (semantics §2.1).
+    pub fn bind(&self, nvolumes: usize) -> Vec<usize> {
+        let mut out = Vec::new();
+        self.bind_into(nvolumes, &mut out);
+        out
+    }
+
+    fn bind_into(&self, n: usize, out: &mut Vec<usize>) {
+        match self {
+            TransferFunction::Table(t) | TransferFunction::GradTable(t) => {
+                out.push(if t.dvol >= 0 && (t.dvol as usize) < n { t.dvol as usize } else { 0 })
+            }
+            TransferFunction::Sum(c) | TransferFunction::SSum(c) => {
+                c.iter().for_each(|w| w.tfun.bind_into(n, out))
+            }
+            TransferFunction::Mask(m) => {
+                if let Some(t) = &m.mask {
+                    t.bind_into(n, out)
+                }
+                if let Some(t) = &m.input {
+                    t.bind_into(n, out)
+                }
+            }
+            TransferFunction::BoundBox | TransferFunction::Block(_) => {}
+        }
+    }
+
+    /// After the data-volume list changed to `nvolumes` entries, resets every Table or
+    /// GradTable index beyond the end to 0 (semantics §3.6).
+    pub fn reset_stale_indices(&mut self, nvolumes: usize) {
+        match self {
+            TransferFunction::Table(t) | TransferFunction::GradTable(t) => {
+                if t.dvol >= 0 && t.dvol as usize >= nvolumes {
+                    t.dvol = 0;
+                }
+            }
+            TransferFunction::Sum(c) | TransferFunction::SSum(c) => {
+                c.iter_mut().for_each(|w| w.tfun.reset_stale_indices(nvolumes))
+            }
+            TransferFunction::Mask(m) => {
+                for t in [&mut m.mask, &mut m.input].into_iter().flatten() {
+                    t.reset_stale_indices(nvolumes)
+                }
+            }
+            TransferFunction::BoundBox | TransferFunction::Block(_) => {}
+        }
+    }
+}
