@@ -13,6 +13,9 @@
 use crate::color::Rgba8;
 use serde::{Deserialize, Serialize};
 
+mod eval;
+pub use eval::{bound_box_color, EvalRegion};
+
 /// The integer type codes of the `.tfn` format and the wire (semantics §0.3).
 pub mod code {
     /// BoundBox.
