@@ -1,2 +1,110 @@
 //! The sample volume: the transfer function applied to every voxel, with the oct-pyramid
 //! of averaged cells the ray caster walks (semantics §4).
+//!
+//! Levels are numbered as in the original: level `L = ⌈log₂ max(nx, ny, nz)⌉` holds the
+//! leaves (one cell per voxel), level `ℓ < L` has `⌈w_{ℓ+1}/2⌉` cells per axis, level 0
+//! is the single root cell. Cell `(i, j, k)` of level ℓ covers voxels
+//! `[i·2^{L−ℓ}, (i+1)·2^{L−ℓ})` per axis; its children are `(2i+a, 2j+b, 2k+c)` where
+//! those exist.
+
+use crate::color::Rgba8;
+use crate::grid::Grid;
+
+/// One cell of the oct-pyramid: 8 bytes.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+#[repr(C, align(8))]
+pub struct Cell {
+    /// Straight (not premultiplied) colour and opacity.
+    pub rgba: Rgba8,
+    /// Opacity gradient `(x, y, z)` in integer units (points into denser material).
+    pub grad: [i8; 3],
+    /// Colour-accuracy measure: how far (per channel, in byte levels) voxels under this
+    /// cell may differ from its colour (semantics §4.5).
+    pub err: u8,
+}
+
+/// One level of the pyramid: a dense grid of cells, x slowest, z fastest.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Level {
+    /// Cells per axis.
+    pub dims: [usize; 3],
+    /// `dims[0]·dims[1]·dims[2]` cells, index `(i*dims[1] + j)*dims[2] + k`.
+    pub cells: Vec<Cell>,
+}
+
+impl Level {
+    /// A level of `dims` default cells.
+    pub fn new(dims: [usize; 3]) -> Self {
+        Level { dims, cells: vec![Cell::default(); dims[0] * dims[1] * dims[2]] }
+    }
+    /// Linear index of cell `(i, j, k)`.
+    #[inline]
+    pub fn index(&self, i: usize, j: usize, k: usize) -> usize {
+        (i * self.dims[1] + j) * self.dims[2] + k
+    }
+    /// The cell `(i, j, k)`, or `None` outside the level (in the padding).
+    #[inline]
+    pub fn get(&self, i: usize, j: usize, k: usize) -> Option<&Cell> {
+        if i < self.dims[0] && j < self.dims[1] && k < self.dims[2] {
+            Some(&self.cells[self.index(i, j, k)])
+        } else {
+            None
+        }
+    }
+}
+
+/// The transfer function's colours on a grid, with the full oct-pyramid above them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SampleVolume {
+    /// The voxel grid of the leaves (dims and world box).
+    pub grid: Grid,
+    /// `L`: the number of levels below the root.
+    pub depth: usize,
+    /// `levels[ℓ]` for `ℓ = 0 (root) ..= L (leaves)`.
+    pub levels: Vec<Level>,
+}
+
+impl SampleVolume {
+    /// Level widths for a grid of `dims` voxels: `(L, [w_0, …, w_L])`.
+    pub fn level_dims(dims: [usize; 3]) -> (usize, Vec<[usize; 3]>) {
+        let n = dims.iter().copied().max().unwrap_or(1).max(1);
+        let depth = n.next_power_of_two().trailing_zeros() as usize;
+        let mut out = vec![dims; depth + 1];
+        for l in (0..depth).rev() {
+            out[l] = out[l + 1].map(|w| w.div_ceil(2));
+        }
+        (depth, out)
+    }
+
+    /// The leaf level.
+    #[inline]
+    pub fn leaves(&self) -> &Level {
+        &self.levels[self.depth]
+    }
+
+    /// Bytes held by the pyramid's cells (all levels).
+    pub fn cell_bytes(&self) -> usize {
+        self.levels.iter().map(|l| l.cells.len() * std::mem::size_of::<Cell>()).sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn level_widths_round_up() {
+        let (l, d) = SampleVolume::level_dims([48, 48, 48]);
+        assert_eq!(l, 6);
+        assert_eq!(d[6], [48, 48, 48]);
+        assert_eq!(d[5], [24, 24, 24]);
+        assert_eq!(d[3], [6, 6, 6]);
+        assert_eq!(d[2], [3, 3, 3]);
+        assert_eq!(d[1], [2, 2, 2]);
+        assert_eq!(d[0], [1, 1, 1]);
+        let (l, d) = SampleVolume::level_dims([5, 3, 9]);
+        assert_eq!(l, 4);
+        assert_eq!(d[3], [3, 2, 5]);
+        assert_eq!(std::mem::size_of::<Cell>(), 8);
+    }
+}
