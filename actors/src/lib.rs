@@ -2,4 +2,20 @@
 //!
 //! Every renderer is an actix actor whose messages mirror the original's renderer
 //! interface (baseVRen: set volume, set transfer function, set view and settings, render,
-//! abort) and transport (baseNet: the same messages in-process or across machines).
+//! abort; rendered, error) and whose addresses are the transport (baseNet: the same
+//! messages in this process, or — later — on another MPI rank).
+//!
+//! * [`messages`] — the serde message types.
+//! * [`raycaster`] — the leaf renderer: owns its volumes and sample volume and renders on
+//!   a thread of its own, so its mailbox stays free for `Abort`.
+//! * [`logger`] — collects log lines from every renderer, tagged with who sent them.
+//! * [`local`] — [`local::LocalRenderer`], the synchronous handle the Tcl thread uses to
+//!   talk to the root renderer through crossbeam channels.
+
+pub mod local;
+pub mod logger;
+pub mod messages;
+pub mod raycaster;
+
+pub use local::{LocalRenderer, RendererConfig};
+pub use messages::RendererId;

@@ -1,5 +1,22 @@
 //! # VFleet Tcl host
 //!
-//! The molt interpreter with the VFleet session as its context: the VFleet commands, the
-//! standard Tcl commands legacy scripts need that molt lacks, the script runner and the
-//! REPL.
+//! The molt interpreter with the VFleet [`session::Session`] as its context: the VFleet
+//! commands ([`commands`]), the script runner ([`script`]) and the REPL ([`repl`]). The
+//! commands only translate Tcl words into Session operations; the Session talks to the
+//! renderer actors through messages.
+
+pub mod args;
+pub mod commands;
+pub mod interrupt;
+pub mod repl;
+pub mod script;
+pub mod session;
+
+pub use session::Session;
+
+/// A molt interpreter with the VFleet commands installed around `session`.
+pub fn interpreter(session: Session) -> molt::Interp {
+    let mut interp = molt::Interp::new();
+    commands::install(&mut interp, session);
+    interp
+}

@@ -1,6 +1,81 @@
-//! The `vfleet` binary: runs a Tcl script or an interactive session.
+//! The `vfleet` binary: runs a Tcl animation script, or an interactive prompt.
+
+use anyhow::Context;
+use clap::Parser;
+use std::io::{IsTerminal, Read};
+use vfleet_actors::RendererConfig;
+use vfleet_tcl::{interrupt, repl, script, Session};
+
+/// VFleet: a volume renderer driven by Tcl scripts.
+#[derive(Parser, Debug)]
+#[command(name = "vfleet", version, about)]
+struct Cli {
+    /// Number of render workers (the actor tree; 0 or absent: local mode). Accepted, and
+    /// ignored until the actor-tree renderer lands.
+    #[arg(short = 'n', value_name = "N", default_value_t = 0)]
+    workers: usize,
+    /// Threads per ray caster (0: all cores).
+    #[arg(short = 'T', value_name = "THREADS", default_value_t = 0)]
+    threads: usize,
+    /// Start-up script.
+    #[arg(short = 's', value_name = "SCRIPT")]
+    startup: Option<String>,
+    /// Quiet: no log lines on stderr.
+    #[arg(short = 'q')]
+    quiet: bool,
+    /// Start the interactive prompt after the script.
+    #[arg(short = 'i')]
+    interactive: bool,
+    /// Script to run, followed by its arguments (`argv`).
+    #[arg(value_name = "SCRIPT")]
+    script: Option<String>,
+    /// Arguments for the script.
+    #[arg(value_name = "ARG", trailing_var_arg = true, allow_hyphen_values = true)]
+    args: Vec<String>,
+}
 
 fn main() {
-    eprintln!("vfleet: the Tcl host is not built yet");
-    std::process::exit(2);
+    let cli = Cli::parse();
+    std::process::exit(match run(cli) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("vfleet: {e:#}");
+            1
+        }
+    });
+}
+
+fn run(cli: Cli) -> anyhow::Result<i32> {
+    let session = Session::new(RendererConfig { threads: cli.threads, quiet: cli.quiet, log_tap: None })
+        .context("cannot start the renderer")?;
+    let mut interp = vfleet_tcl::interpreter(session);
+    interrupt::install();
+
+    let script_path = cli.startup.clone().or(cli.script.clone());
+    let argv0 = script_path.clone().unwrap_or_else(|| "vfleet".into());
+    let _ = interp.set_scalar("argv0", molt::types::Value::from(argv0.as_str()));
+    let argv: Vec<molt::types::Value> = cli.args.iter().map(|a| molt::types::Value::from(a.as_str())).collect();
+    let _ = interp.set_scalar("argc", molt::types::Value::from(argv.len() as i64));
+    let _ = interp.set_scalar("argv", molt::types::Value::from(argv));
+
+    let mut status = 0;
+    if let Some(path) = &script_path {
+        let text = std::fs::read_to_string(path).with_context(|| format!("cannot read script {path}"))?;
+        if let Err(e) = script::run(&mut interp, &text, path) {
+            eprintln!("Tcl error: {}\n    (file \"{}\" line {})", e.message, e.file, e.line);
+            status = 1;
+        }
+    }
+    let tty = std::io::stdin().is_terminal();
+    if (script_path.is_none() && tty) || cli.interactive {
+        repl::run(&mut interp).context("the interactive prompt failed")?;
+    } else if script_path.is_none() {
+        let mut text = String::new();
+        std::io::stdin().read_to_string(&mut text).context("cannot read the script from stdin")?;
+        if let Err(e) = script::run(&mut interp, &text, "stdin") {
+            eprintln!("Tcl error: {}\n    (file \"{}\" line {})", e.message, e.file, e.line);
+            status = 1;
+        }
+    }
+    Ok(status)
 }

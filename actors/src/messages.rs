@@ -1,0 +1,165 @@
+//! The messages between renderers, mirroring the original's renderer interface.
+//!
+//! Every message is a plain serde type, so that the same value can travel through an actix
+//! mailbox or, serialised, to another process. Data volumes travel behind an `Arc` in
+//! process (serde serialises the contents).
+
+use actix::Message;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::sync::Arc;
+use vfleet::image::Image;
+use vfleet::render::{RenderSettings, View};
+use vfleet::tfun::TransferFunction;
+use vfleet::volume::DataVolume;
+
+/// Who sent a message: the renderer's kind and its position in the renderer tree
+/// (`index` of `count` leaves, 1-based), printed as `raycaster 3/8`.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct RendererId {
+    /// `raycaster`, `compositor`, ...
+    pub kind: String,
+    /// 1-based position among the renderers of this kind.
+    pub index: usize,
+    /// How many renderers of this kind the tree has.
+    pub count: usize,
+}
+
+impl RendererId {
+    /// The single ray caster of local mode: `raycaster 1/1`.
+    pub fn local() -> Self {
+        RendererId { kind: "raycaster".into(), index: 1, count: 1 }
+    }
+}
+
+impl fmt::Display for RendererId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} {}/{}", self.kind, self.index, self.count)
+    }
+}
+
+/// Put a data volume at position `slot` (0-based) of the renderer's list, replacing the one
+/// there; a slot at or past the end appends.
+#[derive(Clone, Debug, Serialize, Deserialize, Message)]
+#[rtype(result = "()")]
+pub struct SetVolume {
+    /// 0-based position in the data-volume list.
+    pub slot: usize,
+    /// The renderer's own part of the volume.
+    pub volume: Arc<DataVolume>,
+}
+
+/// Remove the data volume at `slot` (0-based).
+#[derive(Clone, Debug, Serialize, Deserialize, Message)]
+#[rtype(result = "()")]
+pub struct FreeVolume {
+    /// 0-based position in the data-volume list.
+    pub slot: usize,
+}
+
+/// Register a transfer function (the whole tree); the next render rebuilds the sample
+/// volume.
+#[derive(Clone, Debug, Serialize, Deserialize, Message)]
+#[rtype(result = "()")]
+pub struct SetTransferFunction {
+    /// The function.
+    pub tfun: TransferFunction,
+}
+
+/// Set camera, model rotation and image size for the following renders.
+#[derive(Clone, Debug, Serialize, Deserialize, Message)]
+#[rtype(result = "()")]
+pub struct SetView {
+    /// The view.
+    pub view: View,
+}
+
+/// Set the rendering options, quality and opacity scale.
+#[derive(Clone, Debug, Serialize, Deserialize, Message)]
+#[rtype(result = "()")]
+pub struct SetSettings {
+    /// The settings.
+    pub settings: RenderSettings,
+}
+
+/// Render frame `frame` with the current state; the answer is pushed back as
+/// [`Rendered`] or [`RenderFailed`].
+#[derive(Clone, Debug, Serialize, Deserialize, Message)]
+#[rtype(result = "()")]
+pub struct Render {
+    /// Frame number, increasing.
+    pub frame: u64,
+}
+
+/// Stop rendering frame `frame` (and any earlier one) as soon as possible; the partial
+/// image is still delivered.
+#[derive(Clone, Debug, Serialize, Deserialize, Message)]
+#[rtype(result = "()")]
+pub struct Abort {
+    /// The frame to abort.
+    pub frame: u64,
+}
+
+/// A screen rectangle in pixels, row 0 at the top: columns `x0..x1`, rows `y0..y1`.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ScreenRect {
+    /// First column.
+    pub x0: usize,
+    /// First row.
+    pub y0: usize,
+    /// One past the last column.
+    pub x1: usize,
+    /// One past the last row.
+    pub y1: usize,
+}
+
+/// A finished (or aborted) frame, pushed from child to parent.
+#[derive(Clone, Debug, Serialize, Deserialize, Message)]
+#[rtype(result = "()")]
+pub struct Rendered {
+    /// The frame this image answers.
+    pub frame: u64,
+    /// Who rendered it.
+    pub from: RendererId,
+    /// The full-view image (premultiplied RGBA).
+    pub image: Image,
+    /// The rectangle the renderer touched, if any.
+    pub rect: Option<ScreenRect>,
+    /// Whether the render was aborted (the image is then partial).
+    pub aborted: bool,
+}
+
+/// A render that could not be done, pushed from child to parent.
+#[derive(Clone, Debug, Serialize, Deserialize, Message)]
+#[rtype(result = "()")]
+pub struct RenderFailed {
+    /// The frame it answers.
+    pub frame: u64,
+    /// Who failed.
+    pub from: RendererId,
+    /// What went wrong, for the user.
+    pub text: String,
+    /// Whether the renderer is unusable from now on.
+    pub fatal: bool,
+}
+
+/// Severity of a log line.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum LogLevel {
+    /// Progress and timing lines.
+    Info,
+    /// Something went wrong.
+    Error,
+}
+
+/// One log line, from anyone to the Logger.
+#[derive(Clone, Debug, Serialize, Deserialize, Message)]
+#[rtype(result = "()")]
+pub struct Log {
+    /// Who wrote it (`None`: the user interface).
+    pub from: Option<RendererId>,
+    /// Severity.
+    pub level: LogLevel,
+    /// The text, e.g. `render complete: 0.012000u   0.000000s`.
+    pub text: String,
+}

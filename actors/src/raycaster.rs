@@ -1,0 +1,265 @@
+//! The RayCaster actor: the leaf renderer.
+//!
+//! It owns its data volumes, transfer function, sample volume, view and settings, and
+//! renders on a dedicated engine thread of its own. The actor's mailbox only forwards
+//! state messages to that thread, in order, so that an [`Abort`] is handled at once even
+//! while a frame is being traced: it raises a flag the ray caster checks between tiles.
+
+use crate::logger::Logger;
+use crate::messages::*;
+use actix::{Actor, Addr, Context, Handler, Recipient};
+use crossbeam_channel::{unbounded, Sender};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::Arc;
+use std::time::Instant;
+use vfleet::render::{RenderSettings, View};
+use vfleet::sample::SampleVolume;
+use vfleet::tfun::{EvalRegion, TransferFunction};
+use vfleet::volume::DataVolume;
+
+/// Work for the engine thread, in mailbox order.
+enum Job {
+    Volume(SetVolume),
+    Free(FreeVolume),
+    Tfun(TransferFunction),
+    View(View),
+    Settings(RenderSettings),
+    Render(u64),
+}
+
+/// Abort bookkeeping shared by the actor and its engine thread.
+#[derive(Default)]
+struct AbortState {
+    /// Raised to stop the frame being traced.
+    flag: AtomicBool,
+    /// The frame being traced (0: none yet).
+    current: AtomicU64,
+    /// The highest frame an `Abort` named.
+    abort_upto: AtomicU64,
+}
+
+/// The leaf renderer actor.
+pub struct RayCaster {
+    jobs: Sender<Job>,
+    abort: Arc<AbortState>,
+}
+
+/// Where a RayCaster sends its results and log lines.
+#[derive(Clone)]
+pub struct Outputs {
+    /// Receives finished frames.
+    pub rendered: Recipient<Rendered>,
+    /// Receives failures.
+    pub failed: Recipient<RenderFailed>,
+    /// The logger.
+    pub logger: Addr<Logger>,
+}
+
+impl RayCaster {
+    /// A ray caster named `id` that renders with `threads` threads (0: all cores) and
+    /// pushes its results to `outputs`.
+    pub fn new(id: RendererId, threads: usize, outputs: Outputs) -> Self {
+        let (jobs, rx) = unbounded::<Job>();
+        let abort = Arc::new(AbortState::default());
+        let engine_abort = abort.clone();
+        std::thread::Builder::new()
+            .name(format!("{id}"))
+            .spawn(move || {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .thread_name(move |i| format!("raytile-{i}"))
+                    .build();
+                let mut engine = Engine::new(id, outputs, engine_abort);
+                let run = |engine: &mut Engine| {
+                    for job in rx.iter() {
+                        engine.handle(job);
+                    }
+                };
+                match pool {
+                    Ok(pool) => pool.install(|| run(&mut engine)),
+                    Err(_) => run(&mut engine),
+                }
+            })
+            .expect("cannot start a ray-caster thread");
+        RayCaster { jobs, abort }
+    }
+
+    fn send(&self, job: Job) {
+        let _ = self.jobs.send(job);
+    }
+}
+
+impl Actor for RayCaster {
+    type Context = Context<Self>;
+}
+
+macro_rules! forward {
+    ($msg:ty, |$m:ident| $job:expr) => {
+        impl Handler<$msg> for RayCaster {
+            type Result = ();
+            fn handle(&mut self, $m: $msg, _: &mut Context<Self>) {
+                self.send($job);
+            }
+        }
+    };
+}
+
+forward!(SetVolume, |m| Job::Volume(m));
+forward!(FreeVolume, |m| Job::Free(m));
+forward!(SetTransferFunction, |m| Job::Tfun(m.tfun));
+forward!(SetView, |m| Job::View(m.view));
+forward!(SetSettings, |m| Job::Settings(m.settings));
+forward!(Render, |m| Job::Render(m.frame));
+
+impl Handler<Abort> for RayCaster {
+    type Result = ();
+    fn handle(&mut self, msg: Abort, _: &mut Context<Self>) {
+        self.abort.abort_upto.fetch_max(msg.frame, Ordering::SeqCst);
+        if self.abort.current.load(Ordering::SeqCst) <= msg.frame {
+            self.abort.flag.store(true, Ordering::SeqCst);
+        }
+    }
+}
+
+/// The state a ray caster owns, on its engine thread.
+struct Engine {
+    id: RendererId,
+    out: Outputs,
+    abort: Arc<AbortState>,
+    volumes: Vec<Arc<DataVolume>>,
+    tfun: Option<TransferFunction>,
+    sample: Option<SampleVolume>,
+    sample_stale: bool,
+    view: Option<View>,
+    settings: RenderSettings,
+}
+
+impl Engine {
+    fn new(id: RendererId, out: Outputs, abort: Arc<AbortState>) -> Self {
+        Engine {
+            id,
+            out,
+            abort,
+            volumes: Vec::new(),
+            tfun: None,
+            sample: None,
+            sample_stale: true,
+            view: None,
+            settings: RenderSettings::default(),
+        }
+    }
+
+    fn log(&self, text: impl Into<String>) {
+        self.out.logger.do_send(Log { from: Some(self.id.clone()), level: LogLevel::Info, text: text.into() });
+    }
+
+    fn handle(&mut self, job: Job) {
+        match job {
+            Job::Volume(SetVolume { slot, volume }) => {
+                if slot < self.volumes.len() {
+                    self.volumes[slot] = volume;
+                } else {
+                    self.volumes.push(volume);
+                }
+                self.sample_stale = true;
+            }
+            Job::Free(FreeVolume { slot }) => {
+                if slot < self.volumes.len() {
+                    self.volumes.remove(slot);
+                }
+                self.sample_stale = true;
+                if self.volumes.is_empty() {
+                    self.sample = None;
+                }
+            }
+            Job::Tfun(tf) => {
+                self.tfun = Some(tf);
+                self.sample_stale = true;
+            }
+            Job::View(v) => self.view = Some(v),
+            Job::Settings(s) => self.settings = s,
+            Job::Render(frame) => match self.render(frame) {
+                Ok(r) => self.out.rendered.do_send(r),
+                Err(text) => {
+                    self.log(format!("render failed: {text}"));
+                    self.out.failed.do_send(RenderFailed { frame, from: self.id.clone(), text, fatal: false })
+                }
+            },
+        }
+    }
+
+    /// Rebuilds the sample volume if the data or the transfer function changed.
+    fn prepare(&mut self) -> Result<(), String> {
+        if !self.sample_stale && self.sample.is_some() {
+            return Ok(());
+        }
+        let tf = self.tfun.as_ref().ok_or("no transfer function loaded")?;
+        let first = self.volumes.first().ok_or("no data volume loaded")?;
+        let bound: Vec<&DataVolume> = tf.bind(self.volumes.len()).into_iter().map(|i| &*self.volumes[i]).collect();
+        let region = EvalRegion::whole(first.dims());
+        self.log("Precalculations begin");
+        let result = match self.sample.as_mut() {
+            Some(sv) => sv.regenerate(tf, &bound, &region),
+            None => SampleVolume::build(tf, &bound, &region).map(|sv| {
+                self.sample = Some(sv);
+            }),
+        };
+        result.map_err(|e| e.to_string())?;
+        self.sample_stale = false;
+        self.log("Precalculations complete");
+        Ok(())
+    }
+
+    fn render(&mut self, frame: u64) -> Result<Rendered, String> {
+        self.abort.flag.store(false, Ordering::SeqCst);
+        self.abort.current.store(frame, Ordering::SeqCst);
+        if self.abort.abort_upto.load(Ordering::SeqCst) >= frame {
+            self.abort.flag.store(true, Ordering::SeqCst);
+        }
+        if self.volumes.is_empty() {
+            return Err("no data volume loaded".into());
+        }
+        self.prepare()?;
+        let view = self.view.clone().ok_or("no view set")?;
+        let sv = self.sample.as_ref().ok_or("no sample volume")?;
+        self.log(format!("render started: {:4} {:4}", view.width, view.height));
+        let t0 = cpu_times();
+        let wall = Instant::now();
+        let out = vfleet::render::render(sv, &view, &self.settings, &self.abort.flag);
+        let t1 = cpu_times();
+        let aborted = self.abort.flag.load(Ordering::SeqCst);
+        let _ = wall;
+        self.log(format!(
+            "render complete: {}u   {}s",
+            seconds_text(t1.0 - t0.0),
+            seconds_text(t1.1 - t0.1)
+        ));
+        Ok(Rendered {
+            frame,
+            from: self.id.clone(),
+            rect: out.rect.map(|r| ScreenRect { x0: r.x0, y0: r.y0, x1: r.x1, y1: r.y1 }),
+            image: out.image,
+            aborted,
+        })
+    }
+}
+
+/// User and system CPU seconds used by this process so far.
+fn cpu_times() -> (f64, f64) {
+    // SAFETY: getrusage writes into the struct we pass and nothing else.
+    let mut ru: libc::rusage = unsafe { std::mem::zeroed() };
+    let rc = unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut ru) };
+    if rc != 0 {
+        return (0.0, 0.0);
+    }
+    let t = |tv: libc::timeval| tv.tv_sec as f64 + tv.tv_usec as f64 * 1e-6;
+    (t(ru.ru_utime), t(ru.ru_stime))
+}
+
+/// Seconds as the original printed them: `%d.%06d`.
+pub fn seconds_text(s: f64) -> String {
+    let s = s.max(0.0);
+    let whole = s.trunc() as u64;
+    let micros = ((s - whole as f64) * 1e6).round().min(999_999.0) as u64;
+    format!("{whole}.{micros:06}")
+}

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# The main job: builds VFleet, generates the built-in demo data and renders the
+# guide's 360-degree rotation of it. Frames land in out/demo/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/setup.sh
+cargo build --release --workspace --bins
+bin=target/release
+out=out/demo
+mkdir -p "$out/data"
+"$bin/vfleet-demo-data" --size 96 --kind mixed "$out/data/vortex.hdf"
+cp examples/data/vortex.tfn "$out/data/vortex.tfn"
+"$bin/hdftobytes" "$out/data/vortex.hdf" 2>"$out/data/vortex.info" >/dev/null
+echo "demo data: $out/data/vortex.hdf ($(grep -i dims "$out/data/vortex.info" | head -1))"
+(cd "$out" && "../../$bin/vfleet" -q ../../examples/rotate.tcl)
+n=$(ls "$out"/rotate*.tiff | wc -l)
+echo "rendered $n frames of a 360-degree rotation: $out/rotate000.tiff ... $(ls "$out"/rotate*.tiff | tail -1)"

@@ -1,0 +1,61 @@
+//! The VFleet Tcl commands (semantics §8.1), one function per command, grouped by topic.
+//! Each checks its arguments with Tcl's own messages and translates the command into
+//! Session operations; the Session holds the state and talks to the renderer.
+
+use crate::session::Session;
+use molt::types::{ContextID, Exception};
+use molt::Interp;
+
+pub mod camera;
+pub mod control;
+pub mod data;
+pub mod image;
+pub mod render;
+pub mod tfun;
+
+/// The VFleet commands with their usage lines (used for `wrong # args` and `help`).
+pub const USAGE: &[(&str, &str)] = &[
+    ("load_data", "load_data filename"),
+    ("replace_data", "replace_data index filename"),
+    ("load_tfun", "load_tfun filename"),
+    ("render", "render"),
+    ("save_image", "save_image filename"),
+    ("rotate", "rotate angle axis_x axis_y axis_z"),
+    ("orient", "orient angle axis_x axis_y axis_z"),
+    ("resize_image", "resize_image width height"),
+    ("set_control", "set_control key value"),
+    ("camera", "camera subcommand ?arg ...?"),
+    ("quit_vfleet", "quit_vfleet"),
+];
+
+/// The usage line of a VFleet command.
+pub fn usage(name: &str) -> &'static str {
+    USAGE.iter().find(|(n, _)| *n == name).map_or("", |(_, u)| u)
+}
+
+/// Registers every VFleet command on `interp` with the session as their context.
+pub fn install(interp: &mut Interp, session: Session) -> ContextID {
+    let ctx = interp.save_context(session);
+    interp.add_context_command("load_data", data::cmd_load_data, ctx);
+    interp.add_context_command("replace_data", data::cmd_replace_data, ctx);
+    interp.add_context_command("load_tfun", tfun::cmd_load_tfun, ctx);
+    interp.add_context_command("render", render::cmd_render, ctx);
+    interp.add_context_command("save_image", image::cmd_save_image, ctx);
+    interp.add_context_command("resize_image", image::cmd_resize_image, ctx);
+    interp.add_context_command("rotate", render::cmd_rotate, ctx);
+    interp.add_context_command("orient", render::cmd_orient, ctx);
+    interp.add_context_command("set_control", control::cmd_set_control, ctx);
+    interp.add_context_command("camera", camera::cmd_camera, ctx);
+    interp.add_context_command("quit_vfleet", control::cmd_quit_vfleet, ctx);
+    ctx
+}
+
+/// The session behind a command's context.
+pub(crate) fn session(interp: &mut Interp, ctx: ContextID) -> &mut Session {
+    interp.context::<Session>(ctx)
+}
+
+/// A session error as a Tcl error.
+pub(crate) fn to_tcl(e: impl std::fmt::Display) -> Exception {
+    crate::args::tcl_error(e.to_string())
+}

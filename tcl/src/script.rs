@@ -1,0 +1,84 @@
+//! Running Tcl scripts one top-level command at a time, so that an error can name the
+//! line it happened on.
+
+use molt::types::Value;
+use molt::Interp;
+
+/// A script that stopped with an error.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{file}:{line}: {message}")]
+pub struct ScriptError {
+    /// The script's name as given.
+    pub file: String,
+    /// 1-based line where the failing top-level command starts.
+    pub line: usize,
+    /// The Tcl error message.
+    pub message: String,
+}
+
+/// Splits `text` into top-level commands, each with its 1-based starting line, using the
+/// interpreter's completeness rule (braces, quotes, brackets, backslash-newline).
+pub fn commands(interp: &mut Interp, text: &str) -> Vec<(usize, String)> {
+    let mut out = Vec::new();
+    let mut chunk = String::new();
+    let mut start = 1;
+    for (n, line) in text.split_inclusive('\n').enumerate() {
+        if chunk.is_empty() {
+            start = n + 1;
+        }
+        chunk.push_str(line);
+        let body = chunk.trim_end_matches(['\n', '\r']);
+        let trailing_backslashes = body.len() - body.trim_end_matches('\\').len();
+        if trailing_backslashes % 2 == 0 && interp.complete(&chunk) {
+            out.push((start, std::mem::take(&mut chunk)));
+        }
+    }
+    if !chunk.trim().is_empty() {
+        out.push((start, chunk));
+    }
+    out
+}
+
+/// Evaluates `text` (named `file` in errors) command by command; stops at the first error.
+pub fn run(interp: &mut Interp, text: &str, file: &str) -> Result<Value, ScriptError> {
+    let mut last = Value::empty();
+    for (line, cmd) in commands(interp, text) {
+        match interp.eval(&cmd) {
+            Ok(v) => last = v,
+            Err(e) if e.is_error() => {
+                return Err(ScriptError { file: file.to_string(), line, message: e.value().to_string() })
+            }
+            Err(e) => {
+                // `return`, `break` or `continue` at top level end the script quietly.
+                last = e.value();
+                break;
+            }
+        }
+    }
+    Ok(last)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn splits_multi_line_commands_and_reports_lines() {
+        let mut interp = Interp::new();
+        let text = "set a 1\nproc p {} {\n  return 2\n}\n\nset b [p]\nerror boom\n";
+        let cmds = commands(&mut interp, text);
+        assert_eq!(cmds.iter().map(|c| c.0).collect::<Vec<_>>(), vec![1, 2, 5, 6, 7]);
+        let err = run(&mut interp, text, "t.tcl").unwrap_err();
+        assert_eq!(err.line, 7);
+        assert_eq!(err.message, "boom");
+        assert_eq!(interp.eval("set b").unwrap().as_str(), "2");
+    }
+
+    #[test]
+    fn backslash_newline_continues_a_command() {
+        let mut interp = Interp::new();
+        let cmds = commands(&mut interp, "set a \\\n 5\nset c 1\n");
+        assert_eq!(cmds.len(), 2);
+        assert_eq!(cmds[1].0, 3);
+    }
+}

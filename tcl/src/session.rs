@@ -1,0 +1,258 @@
+//! The Session: the "user interface" state of a VFleet run, held by the interpreter as
+//! its context (the original's main window and dialogs).
+//!
+//! It owns the list of data volumes (1-based in Tcl, as `replace_data` counts), the
+//! transfer function, the camera and camera list, the model orientation, the render
+//! settings, the image size and the last image, and it talks to the root renderer only
+//! through messages ([`LocalRenderer`]).
+
+use glam::{Mat3, Vec3};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Duration;
+use vfleet::camera::Camera;
+use vfleet::grid::BBox;
+use vfleet::image::{Image, ImageFormat};
+use vfleet::render::{RenderSettings, View};
+use vfleet::tfun::TransferFunction;
+use vfleet::volume::DataVolume;
+use vfleet_actors::local::RenderError;
+use vfleet_actors::{LocalRenderer, RendererConfig};
+
+/// How long `render` waits for the renderer before giving up.
+pub const RENDER_TIMEOUT: Duration = Duration::from_secs(600);
+
+/// Why a session operation failed; the Display text is the Tcl error message.
+#[derive(Debug, thiserror::Error)]
+pub enum SessionError {
+    /// `load_data` / `replace_data` failed.
+    #[error("Data load failed on {name}: {reason}")]
+    DataLoad {
+        /// The file as the user named it.
+        name: String,
+        /// What went wrong.
+        reason: String,
+    },
+    /// `load_tfun` failed.
+    #[error("tfun load failed on {name}: {reason}")]
+    TfunLoad {
+        /// The file as the user named it.
+        name: String,
+        /// What went wrong.
+        reason: String,
+    },
+    /// A render was asked for with nothing to render.
+    #[error("cannot render: {0}")]
+    NotReady(&'static str),
+    /// The renderer failed.
+    #[error("render failed: {0}")]
+    Render(#[from] RenderError),
+    /// `save_image` with no image yet.
+    #[error("No image to save!")]
+    NoImage,
+    /// Writing an image failed.
+    #[error("{0}")]
+    Save(String),
+}
+
+/// The state of one VFleet session.
+pub struct Session {
+    renderer: LocalRenderer,
+    volumes: Vec<Arc<DataVolume>>,
+    tfun: Option<TransferFunction>,
+    tfun_dirty: bool,
+    /// The current camera (already quantised as the Camera Controls dialog would).
+    pub camera: Camera,
+    camera_from_data: bool,
+    /// Cameras appended with `camera add_cam_to_list`.
+    pub camera_list: Vec<Camera>,
+    /// The model rotation `M` (object → world).
+    pub model: Mat3,
+    /// Options, quality and opacity scale.
+    pub settings: RenderSettings,
+    /// Image size in pixels (width, height).
+    pub size: (usize, usize),
+    last_image: Option<Image>,
+    /// The format `save_image` uses when the file name's extension names none.
+    pub save_format: ImageFormat,
+}
+
+impl Session {
+    /// A session with the start-up defaults (semantics Appendix B) and its renderer.
+    pub fn new(config: RendererConfig) -> std::io::Result<Self> {
+        Ok(Session {
+            renderer: LocalRenderer::start(config)?,
+            volumes: Vec::new(),
+            tfun: None,
+            tfun_dirty: true,
+            camera: Camera::default(),
+            camera_from_data: false,
+            camera_list: Vec::new(),
+            model: Mat3::IDENTITY,
+            settings: RenderSettings::default(),
+            size: (300, 300),
+            last_image: None,
+            save_format: ImageFormat::Tiff,
+        })
+    }
+
+    /// Stops the renderer tree (its threads end); the session renders no more.
+    pub fn shutdown(&mut self) {
+        self.renderer.shutdown();
+    }
+
+    /// Logs a line from the user interface.
+    pub fn log(&self, text: impl Into<String>) {
+        self.renderer.log(text);
+    }
+
+    /// The loaded data volumes, in list order.
+    pub fn volumes(&self) -> &[Arc<DataVolume>] {
+        &self.volumes
+    }
+
+    /// The current transfer function, if any.
+    pub fn tfun(&self) -> Option<&TransferFunction> {
+        self.tfun.as_ref()
+    }
+
+    /// The most recent image.
+    pub fn last_image(&self) -> Option<&Image> {
+        self.last_image.as_ref()
+    }
+
+    /// Loads `file` as a data volume at 0-based position `which` (`None`, or a position at
+    /// or past the end, appends — `replace_data 0 f` appends too, quirk C-20 kept), with
+    /// the box rule of semantics §3.4: the first volume gets the unit cube, every later one
+    /// the first one's box, and all must share dims.
+    pub fn load_data(&mut self, file: &str, which: Option<usize>) -> Result<(), SessionError> {
+        let fail = |reason: String| SessionError::DataLoad { name: file.to_string(), reason };
+        if file.ends_with('/') {
+            return Err(fail(format!("{file} not a valid datafile!")));
+        }
+        let name = Path::new(file).file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        self.log(format!("Loading {name}..."));
+        let bbox = self.volumes.first().map_or(BBox::UNIT, |v| v.grid.bbox);
+        let (vol, _info) = vfleet::volume::load_with_bbox(Path::new(file), bbox).map_err(|e| fail(e.to_string()))?;
+        let replacing = which.filter(|&w| w < self.volumes.len());
+        let reference = match replacing {
+            Some(0) if self.volumes.len() == 1 => None,
+            _ => self.volumes.first(),
+        };
+        if let Some(first) = reference {
+            if first.grid != vol.grid {
+                return Err(fail(format!(
+                    "incommensurate with the loaded data: {:?} voxels, first volume has {:?}",
+                    vol.dims(),
+                    first.dims()
+                )));
+            }
+        }
+        let vol = Arc::new(vol);
+        let slot = match replacing {
+            Some(w) => {
+                self.volumes[w] = vol.clone();
+                w
+            }
+            None => {
+                self.volumes.push(vol.clone());
+                self.volumes.len() - 1
+            }
+        };
+        self.renderer.set_volume(slot, vol.clone());
+        if !self.camera_from_data {
+            self.camera = Camera::for_bbox(&vol.grid.bbox);
+            self.camera_from_data = true;
+        }
+        if let Some(tf) = self.tfun.as_mut() {
+            tf.reset_stale_indices(self.volumes.len());
+        }
+        self.tfun_dirty = true;
+        self.log(format!("Dataset {name} loaded"));
+        Ok(())
+    }
+
+    /// Loads a `.tfn` file as the transfer function (a data volume must be loaded).
+    pub fn load_tfun(&mut self, file: &str) -> Result<(), SessionError> {
+        let fail = |reason: String| SessionError::TfunLoad { name: file.to_string(), reason };
+        if self.volumes.is_empty() {
+            self.log(format!("Datavol not loaded; Tfun load of {file} failed!"));
+            return Err(fail("no data volume loaded".into()));
+        }
+        match vfleet::tfun::read_tfn(Path::new(file)) {
+            Ok(tf) => {
+                self.tfun = Some(tf);
+                self.tfun_dirty = true;
+                self.log(format!("Tfun {file} loaded"));
+                Ok(())
+            }
+            Err(e) => {
+                self.log(format!("Tfun load of {file} failed!"));
+                Err(fail(e.to_string()))
+            }
+        }
+    }
+
+    /// The view the next render uses.
+    pub fn view(&self) -> View {
+        View { camera: self.camera.clone(), model: self.model, width: self.size.0, height: self.size.1 }
+    }
+
+    /// Renders the current state and waits for the image. `poll` is called while waiting;
+    /// returning true aborts the render.
+    pub fn render(&mut self, poll: impl FnMut() -> bool) -> Result<&Image, SessionError> {
+        if self.volumes.is_empty() {
+            return Err(SessionError::NotReady("no data volume loaded"));
+        }
+        let Some(tf) = self.tfun.as_ref() else {
+            return Err(SessionError::NotReady("no transfer function loaded"));
+        };
+        if self.tfun_dirty {
+            self.renderer.set_transfer_function(tf.clone());
+            self.tfun_dirty = false;
+        }
+        self.renderer.set_settings(self.settings.clone());
+        self.renderer.set_view(self.view());
+        let r = self.renderer.render(RENDER_TIMEOUT, poll)?;
+        self.last_image = Some(r.image);
+        Ok(self.last_image.as_ref().expect("just set"))
+    }
+
+    /// Writes the last image to `file`, in the format its extension names or else the
+    /// session's save format.
+    pub fn save_image(&self, file: &str) -> Result<(), SessionError> {
+        let Some(img) = &self.last_image else {
+            self.log("No image to save!");
+            return Err(SessionError::NoImage);
+        };
+        let path = PathBuf::from(file);
+        let format = ImageFormat::from_path(&path).unwrap_or(self.save_format);
+        img.save(&path, format).map_err(|e| SessionError::Save(e.to_string()))?;
+        self.log(format!("Saved image to {file}"));
+        Ok(())
+    }
+
+    /// `M ← R(axis, angle)·M` (cumulative, about a world axis).
+    pub fn rotate(&mut self, angle_deg: f32, axis: Vec3) {
+        self.model = rotation(angle_deg, axis) * self.model;
+    }
+
+    /// `M ← R(axis, angle)` (absolute).
+    pub fn orient(&mut self, angle_deg: f32, axis: Vec3) {
+        self.model = rotation(angle_deg, axis);
+    }
+
+    /// Sets the camera as the Camera Controls dialog would (quantised, semantics §6.5).
+    pub fn set_camera(&mut self, cam: Camera) -> Result<(), String> {
+        let q = cam.quantised();
+        q.validate().map_err(|e| e.to_string())?;
+        self.camera = q;
+        Ok(())
+    }
+}
+
+/// The right-handed rotation by `angle_deg` degrees about `axis` (a zero axis means +z).
+pub fn rotation(angle_deg: f32, axis: Vec3) -> Mat3 {
+    let axis = if axis.length_squared() > 0.0 { axis.normalize() } else { Vec3::Z };
+    Mat3::from_axis_angle(axis, angle_deg.to_radians())
+}
