@@ -1,14 +1,87 @@
-//! The interactive prompt: line editing and history (rustyline), multi-line input
-//! completed by Tcl's completeness rule, results and errors shown as tclsh shows them.
+//! The interactive prompt: line editing and history (rustyline; the history is kept in
+//! `$XDG_DATA_HOME/vfleet/history`, else `~/.local/share/vfleet/history`), multi-line input
+//! completed by Tcl's completeness rule, tab completion of command names and of VFleet
+//! subcommands and keys, results and errors shown as tclsh shows them.
 
+use crate::commands::{camera::SUBCOMMANDS, control::CONTROL_KEYS};
 use molt::Interp;
+use rustyline::completion::{Completer, Pair};
 use rustyline::error::ReadlineError;
+use rustyline::highlight::Highlighter;
+use rustyline::hint::Hinter;
+use rustyline::validate::Validator;
+use rustyline::{Context, Editor, Helper};
+use std::path::PathBuf;
 
-/// Runs the prompt until end of input or `quit_vfleet`.
+/// Completes the word under the cursor: command names in command position, subcommands
+/// after `camera`, keys after `set_control`, command names after `help`.
+pub struct TclHelper {
+    /// Command names known to the interpreter (refreshed before every prompt).
+    pub commands: Vec<String>,
+}
+
+/// The candidates for the word before `pos` in `line`: `(start of word, matches)`.
+pub fn candidates(commands: &[String], line: &str, pos: usize) -> (usize, Vec<String>) {
+    let head = &line[..pos];
+    let start = head.rfind(|c: char| c.is_whitespace() || c == '[' || c == ';' || c == '{').map_or(0, |i| i + 1);
+    let word = &head[start..];
+    let before: Vec<&str> = head[..start].split_whitespace().collect();
+    let command_position = before.is_empty()
+        || head[..start].trim_end().ends_with(['[', ';', '{'])
+        || before.last().is_some_and(|w| w.ends_with(['[', ';', '{']));
+    let pool: Vec<String> = match before.last().copied() {
+        _ if command_position => commands.to_vec(),
+        Some("camera") if before.len() == 1 => SUBCOMMANDS.iter().map(|(n, _)| n.to_string()).collect(),
+        Some("set_control") if before.len() == 1 => CONTROL_KEYS.iter().map(|k| k.to_string()).collect(),
+        Some("help") if before.len() == 1 => commands.to_vec(),
+        _ => Vec::new(),
+    };
+    let mut out: Vec<String> = pool.into_iter().filter(|c| c.starts_with(word)).collect();
+    out.sort();
+    out.dedup();
+    (start, out)
+}
+
+impl Completer for TclHelper {
+    type Candidate = Pair;
+    fn complete(&self, line: &str, pos: usize, _: &Context<'_>) -> rustyline::Result<(usize, Vec<Pair>)> {
+        let (start, c) = candidates(&self.commands, line, pos);
+        Ok((start, c.into_iter().map(|s| Pair { display: s.clone(), replacement: s }).collect()))
+    }
+}
+
+impl Hinter for TclHelper {
+    type Hint = String;
+}
+impl Highlighter for TclHelper {}
+impl Validator for TclHelper {}
+impl Helper for TclHelper {}
+
+/// Where the history is kept.
+pub fn history_path() -> Option<PathBuf> {
+    let base = std::env::var_os("XDG_DATA_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".local").join("share")))?;
+    Some(base.join("vfleet").join("history"))
+}
+
+fn command_names(interp: &Interp) -> Vec<String> {
+    interp.command_names().iter().map(|v| v.as_str().to_string()).collect()
+}
+
+/// Runs the prompt until end of input, `quit_vfleet` or Ctrl-C at an empty prompt.
 pub fn run(interp: &mut Interp) -> rustyline::Result<()> {
-    let mut rl = rustyline::DefaultEditor::new()?;
+    let mut rl: Editor<TclHelper, rustyline::history::DefaultHistory> = Editor::new()?;
+    rl.set_helper(Some(TclHelper { commands: command_names(interp) }));
+    let history = history_path();
+    if let Some(h) = &history {
+        let _ = rl.load_history(h);
+    }
     let mut pending = String::new();
-    loop {
+    let result = loop {
+        if let Some(h) = rl.helper_mut() {
+            h.commands = command_names(interp);
+        }
         let prompt = if pending.is_empty() { "vfleet> " } else { "> " };
         match rl.readline(prompt) {
             Ok(line) => {
@@ -22,6 +95,7 @@ pub fn run(interp: &mut Interp) -> rustyline::Result<()> {
                     continue;
                 }
                 let _ = rl.add_history_entry(cmd.trim_end());
+                crate::interrupt::take();
                 match interp.eval(&cmd) {
                     Ok(v) if !v.as_str().is_empty() => println!("{}", v.as_str()),
                     Ok(_) => {}
@@ -30,12 +104,38 @@ pub fn run(interp: &mut Interp) -> rustyline::Result<()> {
             }
             Err(ReadlineError::Interrupted) => {
                 if pending.is_empty() {
-                    return Ok(());
+                    break Ok(());
                 }
                 pending.clear();
             }
-            Err(ReadlineError::Eof) => return Ok(()),
-            Err(e) => return Err(e),
+            Err(ReadlineError::Eof) => break Ok(()),
+            Err(e) => break Err(e),
         }
+    };
+    if let Some(h) = &history {
+        if let Some(dir) = h.parent() {
+            let _ = std::fs::create_dir_all(dir);
+        }
+        let _ = rl.save_history(h);
+    }
+    result
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn completes_commands_subcommands_and_keys() {
+        let cmds: Vec<String> = ["render", "rotate", "replace_data", "camera", "set_control", "set"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        assert_eq!(candidates(&cmds, "ro", 2), (0, vec!["rotate".to_string()]));
+        assert_eq!(candidates(&cmds, "r", 1).1.len(), 3);
+        assert_eq!(candidates(&cmds, "camera set_f", 12), (7, vec!["set_from".to_string()]));
+        assert_eq!(candidates(&cmds, "set_control spec", 16).1, vec!["specular".to_string()]);
+        assert_eq!(candidates(&cmds, "puts [ren", 9), (6, vec!["render".to_string()]));
+        assert!(candidates(&cmds, "rotate 3", 8).1.is_empty());
     }
 }

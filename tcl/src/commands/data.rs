@@ -1,7 +1,7 @@
 //! `load_data` and `replace_data`.
 
 use super::{session, to_tcl, usage};
-use crate::args::{expect_args, int};
+use crate::args::{expect_args, int, tcl_error};
 use molt::types::{ContextID, MoltResult, Value};
 use molt::Interp;
 
@@ -12,12 +12,23 @@ pub fn cmd_load_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> Mol
     Ok(Value::empty())
 }
 
-/// `replace_data index filename`: replaces volume `index` (1-based); an index ≤ 0 or past
-/// the end appends, as in the original (quirk C-20 kept).
+/// `replace_data index filename`: replaces volume `index` (1-based). An index ≤ 0 appends,
+/// as in the original (quirk C-20, kept and documented); an index past the end is an
+/// error (the original appended silently, hiding typos in scripts).
 pub fn cmd_replace_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 3, usage("replace_data"))?;
     let index = int(&argv[1])?;
-    let which = if index >= 1 { Some(index as usize - 1) } else { None };
-    session(interp, ctx).load_data(argv[2].as_str(), which).map_err(to_tcl)?;
+    let s = session(interp, ctx);
+    let loaded = s.volumes().len();
+    let which = if index <= 0 {
+        None
+    } else if index as usize <= loaded {
+        Some(index as usize - 1)
+    } else {
+        return Err(tcl_error(format!(
+            "replace_data: no data volume {index} to replace ({loaded} loaded)"
+        )));
+    };
+    s.load_data(argv[2].as_str(), which).map_err(to_tcl)?;
     Ok(Value::empty())
 }

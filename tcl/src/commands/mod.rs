@@ -47,6 +47,7 @@ pub fn install(interp: &mut Interp, session: Session) -> ContextID {
     interp.add_context_command("set_control", control::cmd_set_control, ctx);
     interp.add_context_command("camera", camera::cmd_camera, ctx);
     interp.add_context_command("quit_vfleet", control::cmd_quit_vfleet, ctx);
+    interp.add_context_command("help", cmd_help, ctx);
     ctx
 }
 
@@ -58,4 +59,37 @@ pub(crate) fn session(interp: &mut Interp, ctx: ContextID) -> &mut Session {
 /// A session error as a Tcl error.
 pub(crate) fn to_tcl(e: impl std::fmt::Display) -> Exception {
     crate::args::tcl_error(e.to_string())
+}
+
+/// `help ?command?`: lists the VFleet commands, or shows one command's usage.
+pub fn cmd_help(_: &mut Interp, _: ContextID, argv: &[molt::types::Value]) -> molt::types::MoltResult {
+    use molt::types::Value;
+    match argv.len() {
+        1 => {
+            let mut text = String::from("VFleet commands (help COMMAND for one):\n");
+            for (_, u) in USAGE {
+                text.push_str("  ");
+                text.push_str(u);
+                text.push('\n');
+            }
+            text.push_str("camera subcommands:\n");
+            for (n, a) in camera::SUBCOMMANDS {
+                text.push_str(&format!("  camera {n} {a}\n"));
+            }
+            text.push_str(&format!("set_control keys: {}", control::CONTROL_KEYS.join(" ")));
+            Ok(Value::from(text))
+        }
+        2 => {
+            let name = argv[1].as_str();
+            if name == "camera" {
+                let subs: Vec<String> = camera::SUBCOMMANDS.iter().map(|(n, a)| format!("camera {n} {a}")).collect();
+                return Ok(Value::from(subs.join("\n")));
+            }
+            match USAGE.iter().find(|(n, _)| *n == name) {
+                Some((_, u)) => Ok(Value::from(*u)),
+                None => Err(crate::args::tcl_error(format!("no help for \"{name}\": not a VFleet command"))),
+            }
+        }
+        _ => Err(crate::args::wrong_args("help ?command?")),
+    }
 }
