@@ -4,10 +4,109 @@
 //! by the rule of semantics §3.2 when it is read. Loaders live beside it: `hdf4` (the SD
 //! interface of the reference HDF4 library), `hdf5` (libhdf5 through `hdf5-metno`) and
 //! `raw`.
+//!
+//! The entry point is [`load`]: it detects the format by content (HDF4 magic
+//! `0E 03 13 01`, or netCDF classic; HDF5 signature `\x89HDF\r\n\x1a\n`), accepts a
+//! `file.h5:/group/dataset` suffix naming the dataset, and returns the volume with its
+//! [`VolumeInfo`].
+
+pub mod convert;
+pub mod error;
+pub mod hdf4;
+pub mod hdf5;
+pub mod info;
+mod planes;
+pub mod raw;
+pub mod write;
+
+pub use convert::{SourceType, ValueRange};
+pub use error::LoadError;
+pub use info::{FileFormat, VolumeInfo};
 
 use crate::grid::{BBox, Grid};
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Splits `file.h5:/group/dataset` into the file and the dataset path. The whole string is
+/// the file when it exists as given, or when it holds no `:/` whose prefix exists.
+pub fn split_dataset(spec: &Path) -> (PathBuf, Option<String>) {
+    if spec.exists() {
+        return (spec.to_path_buf(), None);
+    }
+    let s = spec.to_string_lossy();
+    let mut from = s.len();
+    while let Some(pos) = s[..from].rfind(":/") {
+        let file = Path::new(&s[..pos]);
+        if file.is_file() {
+            return (file.to_path_buf(), Some(s[pos + 1..].to_string()));
+        }
+        from = pos;
+    }
+    (spec.to_path_buf(), None)
+}
+
+/// Reads a volume file's bytes (x slowest, z fastest, one byte per voxel by the §3.2 rule)
+/// and metadata, detecting HDF4 / HDF5 by content. `spec` may carry a `:/dataset` suffix.
+/// Does not compute `G_max` (see [`load`]).
+pub fn read_bytes(spec: &Path) -> Result<(Vec<u8>, VolumeInfo), LoadError> {
+    let text = spec.to_string_lossy();
+    if text.ends_with('/') || text.is_empty() {
+        return Err(LoadError::NotADataFile { name: text.into_owned() });
+    }
+    let (path, dataset) = split_dataset(spec);
+    let meta = std::fs::metadata(&path).map_err(|e| LoadError::io(&path, e))?;
+    if meta.is_dir() {
+        return Err(LoadError::NotADataFile { name: path.to_string_lossy().into_owned() });
+    }
+    let mut head = [0u8; 8];
+    {
+        use std::io::Read;
+        let mut f = std::fs::File::open(&path).map_err(|e| LoadError::io(&path, e))?;
+        let mut got = 0;
+        while got < head.len() {
+            match f.read(&mut head[got..]) {
+                Ok(0) => break,
+                Ok(n) => got += n,
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+                Err(e) => return Err(LoadError::io(&path, e)),
+            }
+        }
+    }
+    if hdf4::is_hdf4_signature(&head) {
+        hdf4::read(&path, dataset.as_deref())
+    } else if hdf5::has_signature(&path)? {
+        hdf5::read(&path, dataset.as_deref())
+    } else {
+        Err(LoadError::NotHdf { path })
+    }
+}
+
+/// Loads a volume file into a [`DataVolume`] over the box [`BBox::UNIT`] (what every
+/// scripted load uses first, semantics §3.4). The volume's name is the file's basename.
+pub fn load(spec: &Path) -> Result<(DataVolume, VolumeInfo), LoadError> {
+    load_with_bbox(spec, BBox::UNIT)
+}
+
+/// Loads a volume file into a [`DataVolume`] over `bbox` (world units).
+pub fn load_with_bbox(spec: &Path, bbox: BBox) -> Result<(DataVolume, VolumeInfo), LoadError> {
+    let (bytes, info) = read_bytes(spec)?;
+    let vol = volume_from(&info, bytes, bbox)?;
+    Ok((vol, info))
+}
+
+/// Loads a raw file (see [`raw`]) into a [`DataVolume`] over `bbox`.
+pub fn load_raw(path: &Path, spec: &raw::RawSpec, bbox: BBox) -> Result<(DataVolume, VolumeInfo), LoadError> {
+    let (bytes, info) = raw::read(path, spec)?;
+    let vol = volume_from(&info, bytes, bbox)?;
+    Ok((vol, info))
+}
+
+fn volume_from(info: &VolumeInfo, bytes: Vec<u8>, bbox: BBox) -> Result<DataVolume, LoadError> {
+    let name = info.path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    DataVolume::from_bytes(name, info.dims, bbox, bytes)
+        .map_err(|source| LoadError::Shape { path: info.path.clone(), source })
+}
 
 /// A volume of bytes on a grid, x slowest and z fastest.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -1,0 +1,142 @@
+//! Why a volume file could not be loaded or written. Every variant names the file.
+
+use super::convert::SourceType;
+use super::VolumeShapeError;
+use std::path::PathBuf;
+
+/// A failure to load (or write) a volume file. The `Display` text always starts with the
+/// file's path, then the reason.
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    /// The file does not exist.
+    #[error("{}: no such file", path.display())]
+    Missing {
+        /// The file asked for.
+        path: PathBuf,
+    },
+    /// A name ending in `/` or naming a directory (semantics §3.5).
+    #[error("{name} not a valid datafile!")]
+    NotADataFile {
+        /// The name as given.
+        name: String,
+    },
+    /// An operating-system error while opening or reading.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The content is neither HDF4 (nor netCDF) nor HDF5.
+    #[error("{}: not an HDF file (neither HDF4 nor HDF5 signature)", path.display())]
+    NotHdf {
+        /// The file.
+        path: PathBuf,
+    },
+    /// The file has a valid signature but its content ends early or is damaged.
+    #[error("{}: truncated or corrupt file: {detail}", path.display())]
+    Truncated {
+        /// The file.
+        path: PathBuf,
+        /// What failed.
+        detail: String,
+    },
+    /// The file holds no usable 3-D dataset (HDF4: the first non-coordinate dataset is
+    /// not rank 3, or there is none; HDF5: no 3-D numeric dataset, or the named one is
+    /// missing or not 3-D).
+    #[error("{}: no 3-D dataset: {detail}", path.display())]
+    NoVolume {
+        /// The file.
+        path: PathBuf,
+        /// What was found instead.
+        detail: String,
+    },
+    /// The dataset's number type is not one VFleet converts.
+    #[error("{}: dataset {dataset:?}: unsupported number type {ty}", path.display())]
+    UnsupportedType {
+        /// The file.
+        path: PathBuf,
+        /// The dataset's name.
+        dataset: String,
+        /// The type, as the library names it.
+        ty: String,
+    },
+    /// The HDF library refused an operation on a readable file.
+    #[error("{}: unreadable: {op} failed{}", path.display(), fmt_detail(detail))]
+    Unreadable {
+        /// The file.
+        path: PathBuf,
+        /// The library call or step that failed.
+        op: String,
+        /// The library's message, if any.
+        detail: String,
+    },
+    /// A raw file or input stream is shorter than the dimensions need.
+    #[error("{}: short input: expected {want} {unit}, got {got}", path.display())]
+    Short {
+        /// The file (or `<stdin>`).
+        path: PathBuf,
+        /// How many were needed.
+        want: u64,
+        /// How many were there.
+        got: u64,
+        /// `bytes` or `values`.
+        unit: &'static str,
+    },
+    /// The dimensions are unusable (a zero, or too large for the library).
+    #[error("{}: {source}", path.display())]
+    Shape {
+        /// The file.
+        path: PathBuf,
+        /// The shape error.
+        #[source]
+        source: VolumeShapeError,
+    },
+    /// A writer was asked for a type it cannot store.
+    #[error("{}: cannot write number type {ty}", path.display())]
+    CannotWrite {
+        /// The file.
+        path: PathBuf,
+        /// The type.
+        ty: SourceType,
+    },
+}
+
+fn fmt_detail(d: &str) -> String {
+    if d.is_empty() {
+        String::new()
+    } else {
+        format!(": {d}")
+    }
+}
+
+impl LoadError {
+    /// The file the error is about (for `NotADataFile`, the name as given).
+    pub fn path(&self) -> PathBuf {
+        match self {
+            LoadError::NotADataFile { name } => PathBuf::from(name),
+            LoadError::Missing { path }
+            | LoadError::Io { path, .. }
+            | LoadError::NotHdf { path }
+            | LoadError::Truncated { path, .. }
+            | LoadError::NoVolume { path, .. }
+            | LoadError::UnsupportedType { path, .. }
+            | LoadError::Unreadable { path, .. }
+            | LoadError::Short { path, .. }
+            | LoadError::Shape { path, .. }
+            | LoadError::CannotWrite { path, .. } => path.clone(),
+        }
+    }
+
+    /// An `Io` error, or `Missing` when the file does not exist.
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        let path = path.into();
+        if source.kind() == std::io::ErrorKind::NotFound {
+            LoadError::Missing { path }
+        } else {
+            LoadError::Io { path, source }
+        }
+    }
+}
