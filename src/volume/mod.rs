@@ -10,6 +10,7 @@
 //! `file.h5:/group/dataset` suffix naming the dataset, and returns the volume with its
 //! [`VolumeInfo`].
 
+pub mod cli;
 pub mod convert;
 pub mod error;
 pub mod hdf4;

@@ -1,0 +1,7 @@
+//! `floatstohdf`: converts ASCII or binary float32 values into an HDF4 (or HDF5) float32 dataset (semantics §3.7). Reads standard input in C order (x
+//! slowest, z fastest); see [`vfleet::volume::cli`] for the command line and the
+//! deviations from the original.
+
+fn main() {
+    vfleet::volume::cli::main_for(vfleet::volume::cli::Tool::Floats)
+}

@@ -1,0 +1,47 @@
+//! `vfleet-demo-data`: writes deterministic synthetic vortex data (see [`vfleet::demo`]) as
+//! float32 with `valid_range` 0 … 1: HDF4 by default, HDF5 for `.h5`/`.hdf5` names. With
+//! `--frames K > 1` it writes a time series `OUT_000.ext`, `OUT_001.ext`, ….
+
+use anyhow::Context;
+use clap::Parser;
+use std::path::PathBuf;
+use vfleet::demo::{frame_path, write, DemoSpec, Kind};
+
+/// Writes synthetic vortex-tube / vortex-ring volumes.
+#[derive(Parser, Debug)]
+#[command(name = "vfleet-demo-data", version)]
+struct Args {
+    /// Edge length in voxels of the cubic volume (1 … 1024).
+    #[arg(long, default_value_t = 64)]
+    size: usize,
+    /// Explicit dimensions `NX,NY,NZ` (overrides --size).
+    #[arg(long, value_delimiter = ',', num_args = 3)]
+    dims: Option<Vec<usize>>,
+    /// Number of frames of a time series.
+    #[arg(long, default_value_t = 1)]
+    frames: usize,
+    /// First frame number.
+    #[arg(long, default_value_t = 0)]
+    first: usize,
+    /// Structures: tubes, rings or mixed.
+    #[arg(long, default_value = "mixed")]
+    kind: Kind,
+    /// Output file (`.hdf` → HDF4, `.h5`/`.hdf5` → HDF5).
+    out: PathBuf,
+}
+
+fn main() -> anyhow::Result<()> {
+    let a = Args::parse();
+    let dims = match &a.dims {
+        Some(d) => [d[0], d[1], d[2]],
+        None => [a.size; 3],
+    };
+    anyhow::ensure!(a.frames >= 1, "--frames must be at least 1");
+    for t in 0..a.frames {
+        let spec = DemoSpec { dims, kind: a.kind, frame: a.first + t };
+        let path = frame_path(&a.out, t, a.frames);
+        write(&spec, &path).with_context(|| format!("writing frame {}", spec.frame))?;
+        eprintln!("wrote {} ({}x{}x{}, frame {})", path.display(), dims[0], dims[1], dims[2], spec.frame);
+    }
+    Ok(())
+}
