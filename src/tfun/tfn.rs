@@ -1,0 +1,770 @@
+//! The `.tfn` transfer-function file format (semantics §1): a strict reader and the
+//! original's byte-exact writer.
+//!
+//! # Reading
+//!
+//! The original read `.tfn` files with C `fscanf`, so the format is a *token stream*:
+//! line breaks mean nothing, integers are `%d` (optional sign, decimal digits), reals are
+//! `%f` (C floating-point syntax, including exponents, hexadecimal floats and the
+//! `inf`/`infinity`/`nan`/`nan(...)` spellings glibc accepts; stored as `f32`), and the
+//! type-name word after the two leading integers is any run of non-whitespace characters,
+//! which is skipped unchecked. Table rows are `IDX:R G B A` with the colon immediately
+//! after the index digits. Text after the last token of the top-level function is never
+//! read.
+//!
+//! Where the original silently misbehaved (semantics §1.4: an unknown type, a missing
+//! field, a bad table row, a failing child, a negative child count, a truncated file, …)
+//! this reader rejects the whole file with a [`TfnError`] giving the line and column
+//! (1-based, in characters) of the offending token and what was expected there.
+//!
+//! Decisions where the original is loose:
+//!
+//! * `NDATA` is never trusted: it is read (it must be an integer) and then ignored; the
+//!   tree's [`TransferFunction::ndata`] is what the writer emits.
+//! * Table and Block colour components go through [`sat8`]: values above 255 saturate to
+//!   255, negative values wrap modulo 256 (`-1` → 255), exactly as the original did.
+//! * Integers must fit a C `int` (32 bits); larger ones are an error (overflow was
+//!   undefined in the original).
+//! * An exponent marker without digits (`1e`, `2.5e+`) is an error, as in glibc's `scanf`
+//!   (it consumes the marker and then fails to match).
+//! * A NaN payload (`nan(123)`) is accepted and discarded.
+//! * Nesting deeper than [`MAX_DEPTH`] levels is rejected (the original had no limit; a
+//!   hostile file could exhaust the stack).
+//! * The Mask follows the GUI loader: a presence flag of 0 leaves that child absent.
+//!
+//! # Writing
+//!
+//! [`write_tfn`] reproduces the original's `save` output byte for byte (semantics §1.5),
+//! so every file the GUI wrote (`sample.tfn`, `default_tfun.tfn`, `test.tfn`, `tmp.tfn`)
+//! is reproduced exactly. A Mask that lacks a child cannot be written: the original left a
+//! truncated file behind (quirk C-14); this writer returns an error instead. [`save_tfn`]
+//! writes through a temporary file in the target directory and renames it into place, so
+//! a failed save never leaves a half-written file.
+
+use super::{code, Block, Mask, Table, TransferFunction, Weighted};
+use crate::color::{sat8, Rgba8};
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The deepest nesting of transfer functions the reader accepts (the top level is depth 1).
+pub const MAX_DEPTH: usize = 64;
+
+/// Why a `.tfn` file could not be read or a transfer function could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum TfnError {
+    /// The text does not follow the `.tfn` grammar (every failure situation of semantics
+    /// §1.4, and non-UTF-8 bytes).
+    #[error("{prefix}{line}:{column}: expected {expected}, found {found}", prefix = file_prefix(.file))]
+    Syntax {
+        /// The file being parsed, when reading a file ([`read_tfn`]); `None` for
+        /// [`parse_tfn`] on a string.
+        file: Option<PathBuf>,
+        /// 1-based line of the offending token (or of the end of the file).
+        line: usize,
+        /// 1-based column, counted in characters, of the offending token.
+        column: usize,
+        /// What the grammar required at that point.
+        expected: String,
+        /// What the file holds there: the offending text quoted, or `end of file`.
+        found: String,
+    },
+    /// The file could not be read or written.
+    #[error("{}: {source}", .file.display())]
+    Io {
+        /// The file concerned.
+        file: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The tree cannot be represented in a `.tfn` file (a Mask lacking a child — the
+    /// original wrote a truncated file, quirk C-14 — or a table without 256 entries).
+    #[error("cannot write transfer function: {node}: {reason}")]
+    Unwritable {
+        /// Where in the tree: e.g. `top-level Sum > child 2 (Mask)`.
+        node: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+}
+
+fn file_prefix(file: &Option<PathBuf>) -> String {
+    match file {
+        Some(f) => format!("{}:", f.display()),
+        None => String::new(),
+    }
+}
+
+impl TfnError {
+    /// `(line, column)` of a syntax error, 1-based; `None` for other errors.
+    pub fn location(&self) -> Option<(usize, usize)> {
+        match self {
+            TfnError::Syntax { line, column, .. } => Some((*line, *column)),
+            _ => None,
+        }
+    }
+
+    /// The "expected" part of a syntax error.
+    pub fn expected(&self) -> Option<&str> {
+        match self {
+            TfnError::Syntax { expected, .. } => Some(expected),
+            _ => None,
+        }
+    }
+
+    fn with_file(self, path: &Path) -> Self {
+        match self {
+            TfnError::Syntax {
+                file: None,
+                line,
+                column,
+                expected,
+                found,
+            } => TfnError::Syntax {
+                file: Some(path.to_path_buf()),
+                line,
+                column,
+                expected,
+                found,
+            },
+            e => e,
+        }
+    }
+}
+
+/// C `isspace` in the "C" locale.
+fn is_space(b: u8) -> bool {
+    matches!(b, b' ' | b'\t' | b'\n' | 0x0b | 0x0c | b'\r')
+}
+
+struct Parser<'a> {
+    src: &'a str,
+    b: &'a [u8],
+    pos: usize,
+}
+
+type PResult<T> = Result<T, TfnError>;
+
+impl<'a> Parser<'a> {
+    fn new(src: &'a str) -> Self {
+        Parser {
+            src,
+            b: src.as_bytes(),
+            pos: 0,
+        }
+    }
+
+    fn skip_ws(&mut self) {
+        while self.pos < self.b.len() && is_space(self.b[self.pos]) {
+            self.pos += 1;
+        }
+    }
+
+    fn peek(&self, at: usize) -> Option<u8> {
+        self.b.get(at).copied()
+    }
+
+    /// 1-based (line, column in characters) of byte offset `pos`.
+    fn loc(&self, pos: usize) -> (usize, usize) {
+        let pos = pos.min(self.b.len());
+        let before = &self.b[..pos];
+        let line = before.iter().filter(|&&c| c == b'\n').count() + 1;
+        let start = before
+            .iter()
+            .rposition(|&c| c == b'\n')
+            .map_or(0, |p| p + 1);
+        // `pos` is always at a char boundary: every position the parser stops at follows
+        // an ASCII byte or is the start of a token.
+        let column = self
+            .src
+            .get(start..pos)
+            .map_or(pos - start, |s| s.chars().count())
+            + 1;
+        (line, column)
+    }
+
+    /// The token at `pos` (a maximal non-whitespace run, shortened), quoted; or
+    /// `end of file`.
+    fn found_at(&self, pos: usize) -> String {
+        if pos >= self.b.len() {
+            return "end of file".to_string();
+        }
+        let end = (pos..self.b.len())
+            .find(|&p| is_space(self.b[p]))
+            .unwrap_or(self.b.len());
+        let tok = &self.src[pos..end];
+        let mut short: String = tok.chars().take(24).collect();
+        if short.len() < tok.len() {
+            short.push('…');
+        }
+        format!("{short:?}")
+    }
+
+    fn err_found(&self, pos: usize, expected: impl Into<String>, found: String) -> TfnError {
+        let (line, column) = self.loc(pos);
+        TfnError::Syntax {
+            file: None,
+            line,
+            column,
+            expected: expected.into(),
+            found,
+        }
+    }
+
+    fn err(&self, pos: usize, expected: impl Into<String>) -> TfnError {
+        self.err_found(pos, expected, self.found_at(pos))
+    }
+
+    /// `%d`: returns the value and the byte offset where the number starts.
+    fn int(&mut self, what: &str) -> PResult<(i32, usize)> {
+        self.skip_ws();
+        let start = self.pos;
+        let mut p = start;
+        if matches!(self.peek(p), Some(b'+' | b'-')) {
+            p += 1;
+        }
+        let digits = p;
+        while self.peek(p).is_some_and(|c| c.is_ascii_digit()) {
+            p += 1;
+        }
+        if p == digits {
+            return Err(self.err(start, what));
+        }
+        match self.src[start..p].parse::<i32>() {
+            Ok(v) => {
+                self.pos = p;
+                Ok((v, start))
+            }
+            Err(_) => Err(self.err_found(
+                start,
+                format!("{what} (a 32-bit integer)"),
+                format!("{:?}", &self.src[start..p]),
+            )),
+        }
+    }
+
+    /// `%f`: a C floating-point number as glibc's `scanf` accepts it, stored as `f32`.
+    fn real(&mut self, what: &str) -> PResult<f32> {
+        self.skip_ws();
+        let start = self.pos;
+        match self.scan_real(start) {
+            Some((v, end)) => {
+                self.pos = end;
+                Ok(v)
+            }
+            None => Err(self.err(start, what)),
+        }
+    }
+
+    fn starts_with_ci(&self, at: usize, word: &str) -> bool {
+        self.b
+            .get(at..at + word.len())
+            .is_some_and(|s| s.eq_ignore_ascii_case(word.as_bytes()))
+    }
+
+    fn scan_real(&self, start: usize) -> Option<(f32, usize)> {
+        let mut p = start;
+        let neg = match self.peek(p) {
+            Some(b'-') => {
+                p += 1;
+                true
+            }
+            Some(b'+') => {
+                p += 1;
+                false
+            }
+            _ => false,
+        };
+        let sign = |v: f32| if neg { -v } else { v };
+        if self.starts_with_ci(p, "inf") {
+            p += 3;
+            // "infinity" may follow; a partial "infin" is a matching failure in glibc.
+            let rest = b"inity";
+            let n = (0..rest.len())
+                .take_while(|&i| {
+                    self.peek(p + i)
+                        .is_some_and(|c| c.eq_ignore_ascii_case(&rest[i]))
+                })
+                .count();
+            return match n {
+                0 => Some((sign(f32::INFINITY), p)),
+                5 => Some((sign(f32::INFINITY), p + 5)),
+                _ => None,
+            };
+        }
+        if self.starts_with_ci(p, "nan") {
+            p += 3;
+            if self.peek(p) == Some(b'(') {
+                let mut q = p + 1;
+                while self
+                    .peek(q)
+                    .is_some_and(|c| c.is_ascii_alphanumeric() || c == b'_')
+                {
+                    q += 1;
+                }
+                if self.peek(q) != Some(b')') {
+                    return None;
+                }
+                p = q + 1;
+            }
+            return Some((sign(f32::NAN), p));
+        }
+        if self.peek(p) == Some(b'0') && matches!(self.peek(p + 1), Some(b'x' | b'X')) {
+            return self.scan_hex(p + 2).map(|(v, e)| (sign(v), e));
+        }
+        let mant = p;
+        let mut ndig = 0;
+        while self.peek(p).is_some_and(|c| c.is_ascii_digit()) {
+            p += 1;
+            ndig += 1;
+        }
+        if self.peek(p) == Some(b'.') {
+            p += 1;
+            while self.peek(p).is_some_and(|c| c.is_ascii_digit()) {
+                p += 1;
+                ndig += 1;
+            }
+        }
+        if ndig == 0 {
+            return None;
+        }
+        if matches!(self.peek(p), Some(b'e' | b'E')) {
+            p += 1;
+            if matches!(self.peek(p), Some(b'+' | b'-')) {
+                p += 1;
+            }
+            let d = p;
+            while self.peek(p).is_some_and(|c| c.is_ascii_digit()) {
+                p += 1;
+            }
+            if p == d {
+                return None;
+            }
+        }
+        // Rust's parser rounds correctly to f32, as glibc's strtof does. It rejects a
+        // mantissa like "5." only in older versions; normalise to be safe.
+        let text = &self.src[mant..p];
+        let v = text
+            .parse::<f32>()
+            .ok()
+            .or_else(|| text.replace(".e", ".0e").parse::<f32>().ok())?;
+        Some((sign(v), p))
+    }
+
+    /// Hexadecimal float after the `0x`: hex digits, optional `.` and hex digits, optional
+    /// binary exponent `p[+-]digits`.
+    fn scan_hex(&self, mut p: usize) -> Option<(f32, usize)> {
+        let mut mant: u64 = 0;
+        let mut exp: i64 = 0;
+        let mut sticky = false;
+        let mut ndig = 0;
+        let mut frac = false;
+        loop {
+            match self.peek(p) {
+                Some(c) if c.is_ascii_hexdigit() => {
+                    let d = (c as char).to_digit(16).unwrap_or(0) as u64;
+                    if mant >> 56 == 0 {
+                        mant = (mant << 4) | d;
+                        if frac {
+                            exp -= 4;
+                        }
+                    } else {
+                        sticky |= d != 0;
+                        if !frac {
+                            exp += 4;
+                        }
+                    }
+                    ndig += 1;
+                }
+                Some(b'.') if !frac => frac = true,
+                _ => break,
+            }
+            p += 1;
+        }
+        if ndig == 0 {
+            return None;
+        }
+        if matches!(self.peek(p), Some(b'p' | b'P')) {
+            let mut q = p + 1;
+            let eneg = match self.peek(q) {
+                Some(b'-') => {
+                    q += 1;
+                    true
+                }
+                Some(b'+') => {
+                    q += 1;
+                    false
+                }
+                _ => false,
+            };
+            let d = q;
+            let mut e: i64 = 0;
+            while let Some(c) = self.peek(q).filter(u8::is_ascii_digit) {
+                e = (e * 10 + (c - b'0') as i64).min(1 << 20);
+                q += 1;
+            }
+            if q == d {
+                return None;
+            }
+            exp += if eneg { -e } else { e };
+            p = q;
+        }
+        // The sticky bit only matters for exact ties; fold it into the lowest bit.
+        let m = if sticky { mant | 1 } else { mant };
+        let v = (m as f64) * 2f64.powi(exp.clamp(-2000, 2000) as i32);
+        Some((v as f32, p))
+    }
+
+    /// `%*s`: one run of non-whitespace characters, discarded.
+    fn name(&mut self) -> PResult<()> {
+        self.skip_ws();
+        if self.pos >= self.b.len() {
+            return Err(self.err(
+                self.pos,
+                "the type name (any word, e.g. TableTransferFunction)",
+            ));
+        }
+        while self.pos < self.b.len() && !is_space(self.b[self.pos]) {
+            self.pos += 1;
+        }
+        Ok(())
+    }
+
+    fn tfun(&mut self, depth: usize) -> PResult<TransferFunction> {
+        let (ty, tpos) = self.int("a transfer-function type code")?;
+        if depth > MAX_DEPTH {
+            return Err(self.err_found(
+                tpos,
+                format!("at most {MAX_DEPTH} levels of nested transfer functions"),
+                "a deeper one".to_string(),
+            ));
+        }
+        if !matches!(ty, 1 | 2 | 3 | 7 | 8 | 9 | 10) {
+            return Err(self.err_found(
+                tpos,
+                "a loadable transfer-function type code (1, 2, 3, 7, 8, 9 or 10)",
+                format!("{:?}", ty.to_string()),
+            ));
+        }
+        self.int("NDATA (the data-volume count) after the type code")?;
+        self.name()?;
+        Ok(match ty {
+            code::BOUND_BOX => TransferFunction::BoundBox,
+            code::SUM => TransferFunction::Sum(self.weighted("Sum", depth)?),
+            code::SSUM => TransferFunction::SSum(self.weighted("SSum", depth)?),
+            code::TABLE => TransferFunction::Table(self.table("Table")?),
+            code::GRAD_TABLE => TransferFunction::GradTable(self.table("GradTable")?),
+            code::BLOCK => TransferFunction::Block(self.block()?),
+            _ => TransferFunction::Mask(self.mask(depth)?),
+        })
+    }
+
+    fn weighted(&mut self, kind: &str, depth: usize) -> PResult<Vec<Weighted>> {
+        let (n, npos) = self.int(&format!("the {kind} child count N"))?;
+        if n < 0 {
+            return Err(self.err(npos, format!("a non-negative {kind} child count")));
+        }
+        let n = n as usize;
+        let mut weights = Vec::new();
+        for i in 0..n {
+            weights.push(self.real(&format!("{kind} weight {} of {n} (a real number)", i + 1))?);
+        }
+        let mut out = Vec::with_capacity(n);
+        for weight in weights {
+            out.push(Weighted {
+                weight,
+                tfun: self.tfun(depth + 1)?,
+            });
+        }
+        Ok(out)
+    }
+
+    fn table(&mut self, kind: &str) -> PResult<Table> {
+        let (dvol, _) = self.int(&format!("the {kind} data-volume index DVOL"))?;
+        let mut t = Table::new(dvol);
+        for row in 1..=256 {
+            let what = format!("{kind} row {row} of 256: an index 0..=255");
+            let (idx, ipos) = self.int(&what)?;
+            if self.peek(self.pos) != Some(b':') {
+                let found = if self.pos >= self.b.len() {
+                    format!("{:?} then end of file", &self.src[ipos..self.pos])
+                } else {
+                    let mut q = self.pos;
+                    while q < self.b.len() && is_space(self.b[q]) {
+                        q += 1;
+                    }
+                    let end = self.src[q..].chars().next().map_or(q, |c| q + c.len_utf8());
+                    format!("{:?}", &self.src[ipos..end])
+                };
+                return Err(self.err_found(ipos, "':' after table index", found));
+            }
+            if !(0..=255).contains(&idx) {
+                return Err(self.err_found(
+                    ipos,
+                    format!("{kind} row {row} of 256: an index 0..=255"),
+                    format!("{:?}", idx.to_string()),
+                ));
+            }
+            self.pos += 1;
+            let mut c = [0u8; 4];
+            for (ch, name) in c.iter_mut().zip(["red", "green", "blue", "alpha"]) {
+                *ch = sat8(
+                    self.int(&format!("the {name} value of {kind} row {idx}"))?
+                        .0 as i64,
+                );
+            }
+            t.entries[idx as usize] = Rgba8(c);
+        }
+        Ok(t)
+    }
+
+    fn block(&mut self) -> PResult<Block> {
+        let mut f = [0f32; 6];
+        for (v, name) in f
+            .iter_mut()
+            .zip(["FXMIN", "FYMIN", "FZMIN", "FXMAX", "FYMAX", "FZMAX"])
+        {
+            *v = self.real(&format!("the Block fraction {name} (a real number)"))?;
+        }
+        let mut c = [0u8; 4];
+        for (ch, name) in c.iter_mut().zip(["red", "green", "blue", "alpha"]) {
+            *ch = sat8(self.int(&format!("the Block {name} value"))?.0 as i64);
+        }
+        let (inside, _) = self.int("the Block INSIDE flag")?;
+        Ok(Block {
+            min: [f[0], f[1], f[2]],
+            max: [f[3], f[4], f[5]],
+            color: Rgba8(c),
+            inside: inside != 0,
+        })
+    }
+
+    fn mask(&mut self, depth: usize) -> PResult<Mask> {
+        let (maskp, _) = self.int("the Mask presence flag MASKP")?;
+        let mask_weight = self.real("the Mask weight MASKW (a real number)")?;
+        let (inputp, _) = self.int("the Mask presence flag INPUTP")?;
+        let input_weight = self.real("the Mask input weight INPUTW (a real number)")?;
+        let mask = if maskp != 0 {
+            Some(Box::new(self.tfun(depth + 1)?))
+        } else {
+            None
+        };
+        let input = if inputp != 0 {
+            Some(Box::new(self.tfun(depth + 1)?))
+        } else {
+            None
+        };
+        Ok(Mask {
+            mask_weight,
+            input_weight,
+            mask,
+            input,
+        })
+    }
+}
+
+/// Parses the text of a `.tfn` file (semantics §1.2–1.3). Text after the top-level
+/// function is ignored. Errors carry the line and column but no file name (see
+/// [`read_tfn`]).
+pub fn parse_tfn(text: &str) -> Result<TransferFunction, TfnError> {
+    Parser::new(text).tfun(1)
+}
+
+/// Reads and parses a `.tfn` file. I/O failures and non-UTF-8 bytes are errors naming the
+/// file, as are all syntax errors.
+pub fn read_tfn(path: &Path) -> Result<TransferFunction, TfnError> {
+    let bytes = std::fs::read(path).map_err(|source| TfnError::Io {
+        file: path.to_path_buf(),
+        source,
+    })?;
+    let text = match std::str::from_utf8(&bytes) {
+        Ok(t) => t,
+        Err(e) => {
+            let good = e.valid_up_to();
+            // The valid prefix is a str, so the location is computed on it.
+            let prefix = std::str::from_utf8(&bytes[..good]).unwrap_or("");
+            let p = Parser::new(prefix);
+            let (line, column) = p.loc(good);
+            return Err(TfnError::Syntax {
+                file: Some(path.to_path_buf()),
+                line,
+                column,
+                expected: "UTF-8 text".to_string(),
+                found: format!("the byte 0x{:02x}", bytes[good]),
+            });
+        }
+    };
+    parse_tfn(text).map_err(|e| e.with_file(path))
+}
+
+/// C `printf("%f")` of a float: six decimals of the exact binary value; `inf`, `-inf`,
+/// `nan` and `-nan` spelled as glibc does.
+pub fn c_fmt_f(x: f32) -> String {
+    if x.is_nan() {
+        if x.is_sign_negative() { "-nan" } else { "nan" }.to_string()
+    } else if x.is_infinite() {
+        if x < 0.0 { "-inf" } else { "inf" }.to_string()
+    } else {
+        format!("{:.6}", x as f64)
+    }
+}
+
+fn kind_name(tf: &TransferFunction) -> &'static str {
+    match tf {
+        TransferFunction::BoundBox => "BoundBox",
+        TransferFunction::Sum(_) => "Sum",
+        TransferFunction::Table(_) => "Table",
+        TransferFunction::GradTable(_) => "GradTable",
+        TransferFunction::SSum(_) => "SSum",
+        TransferFunction::Mask(_) => "Mask",
+        TransferFunction::Block(_) => "Block",
+    }
+}
+
+fn write_node(tf: &TransferFunction, path: &str, out: &mut String) -> Result<(), TfnError> {
+    // Writing to a String cannot fail.
+    let _ = write!(out, "{} {} ", tf.type_code(), tf.ndata());
+    let unwritable = |reason: &str| TfnError::Unwritable {
+        node: path.to_string(),
+        reason: reason.to_string(),
+    };
+    match tf {
+        TransferFunction::BoundBox => out.push_str("BoundBoxTransferFunction\n"),
+        TransferFunction::Sum(c) | TransferFunction::SSum(c) => {
+            out.push_str(if matches!(tf, TransferFunction::Sum(_)) {
+                "SumTransferFunction\n"
+            } else {
+                "SSumTransferFunction\n"
+            });
+            let _ = writeln!(out, "{} ", c.len());
+            for w in c {
+                let _ = write!(out, "{} ", c_fmt_f(w.weight));
+            }
+            out.push('\n');
+            for (i, w) in c.iter().enumerate() {
+                let p = format!("{path} > child {} ({})", i + 1, kind_name(&w.tfun));
+                write_node(&w.tfun, &p, out)?;
+            }
+        }
+        TransferFunction::Table(t) | TransferFunction::GradTable(t) => {
+            if t.entries.len() != 256 {
+                return Err(unwritable(&format!(
+                    "the table has {} entries, not 256",
+                    t.entries.len()
+                )));
+            }
+            out.push_str(if matches!(tf, TransferFunction::Table(_)) {
+                "TableTransferFunction\n"
+            } else {
+                "GradTableTransferFunction\n"
+            });
+            let _ = writeln!(out, "{} ", t.dvol);
+            for (i, e) in t.entries.iter().enumerate() {
+                let _ = writeln!(out, "{i}: {} {} {} {} ", e.r(), e.g(), e.b(), e.a());
+            }
+        }
+        TransferFunction::Block(b) => {
+            out.push_str("BlockTransferFunction\n");
+            let f: Vec<String> = b.min.iter().chain(&b.max).map(|&x| c_fmt_f(x)).collect();
+            let _ = writeln!(out, "{}", f.join(" "));
+            let c = b.color;
+            let _ = writeln!(
+                out,
+                "{} {} {} {} {}",
+                c.r(),
+                c.g(),
+                c.b(),
+                c.a(),
+                b.inside as i32
+            );
+        }
+        TransferFunction::Mask(m) => {
+            let (Some(mask), Some(input)) = (&m.mask, &m.input) else {
+                let which = match (&m.mask, &m.input) {
+                    (None, None) => "mask and input children",
+                    (None, _) => "mask child",
+                    _ => "input child",
+                };
+                return Err(unwritable(&format!(
+                    "the Mask has no {which}; a .tfn file cannot express that (the original wrote a truncated file, quirk C-14)"
+                )));
+            };
+            out.push_str("MaskTransferFunction\n");
+            let _ = writeln!(
+                out,
+                "1 {} 1 {}",
+                c_fmt_f(m.mask_weight),
+                c_fmt_f(m.input_weight)
+            );
+            write_node(mask, &format!("{path} > mask ({})", kind_name(mask)), out)?;
+            write_node(
+                input,
+                &format!("{path} > input ({})", kind_name(input)),
+                out,
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// The `.tfn` text of `tf`, byte for byte as the original's writer produced it
+/// (semantics §1.5). Fails, writing nothing, for a Mask lacking a child (quirk C-14
+/// fixed) or a table without 256 entries.
+pub fn write_tfn(tf: &TransferFunction) -> Result<String, TfnError> {
+    let mut out = String::new();
+    write_node(tf, &format!("top-level {}", kind_name(tf)), &mut out)?;
+    Ok(out)
+}
+
+/// Writes `tf` to `path` atomically: the text goes to a temporary file in the same
+/// directory, which is then renamed over `path`. On any failure (including an unwritable
+/// tree) `path` is left untouched and the temporary file removed.
+pub fn save_tfn(path: &Path, tf: &TransferFunction) -> Result<(), TfnError> {
+    let text = write_tfn(tf)?;
+    let io = |source| TfnError::Io {
+        file: path.to_path_buf(),
+        source,
+    };
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let base = path
+        .file_name()
+        .map_or_else(|| "tfun".into(), |n| n.to_string_lossy().into_owned());
+    let mut tmp = None;
+    for attempt in 0..100u32 {
+        let cand = dir.join(format!(".{base}.{}.{attempt}.tmp", std::process::id()));
+        match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&cand)
+        {
+            Ok(f) => {
+                tmp = Some((cand, f));
+                break;
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+            Err(e) => return Err(io(e)),
+        }
+    }
+    let Some((tmp_path, mut f)) = tmp else {
+        return Err(io(std::io::Error::new(
+            std::io::ErrorKind::AlreadyExists,
+            "no free temporary file name",
+        )));
+    };
+    let result = f
+        .write_all(text.as_bytes())
+        .and_then(|_| f.sync_all())
+        .and_then(|_| {
+            drop(f);
+            std::fs::rename(&tmp_path, path)
+        });
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp_path);
+        return Err(io(e));
+    }
+    Ok(())
+}
