@@ -50,10 +50,7 @@ pub struct Table {
 impl Table {
     /// A table of 256 transparent-black entries bound to volume `dvol`.
     pub fn new(dvol: i32) -> Self {
-        Table {
-            dvol,
-            entries: vec![Rgba8::CLEAR; 256],
-        }
+        Table { dvol, entries: vec![Rgba8::CLEAR; 256] }
     }
 }
 
@@ -134,9 +131,7 @@ impl TransferFunction {
         match self {
             TransferFunction::BoundBox | TransferFunction::Block(_) => 0,
             TransferFunction::Table(_) | TransferFunction::GradTable(_) => 1,
-            TransferFunction::Sum(c) | TransferFunction::SSum(c) => {
-                c.iter().map(|w| w.tfun.ndata()).sum()
-            }
+            TransferFunction::Sum(c) | TransferFunction::SSum(c) => c.iter().map(|w| w.tfun.ndata()).sum(),
             TransferFunction::Mask(m) => {
                 m.mask.as_ref().map_or(0, |t| t.ndata()) + m.input.as_ref().map_or(0, |t| t.ndata())
             }
@@ -155,11 +150,7 @@ impl TransferFunction {
     fn bind_into(&self, n: usize, out: &mut Vec<usize>) {
         match self {
             TransferFunction::Table(t) | TransferFunction::GradTable(t) => {
-                out.push(if t.dvol >= 0 && (t.dvol as usize) < n {
-                    t.dvol as usize
-                } else {
-                    0
-                })
+                out.push(if t.dvol >= 0 && (t.dvol as usize) < n { t.dvol as usize } else { 0 })
             }
             TransferFunction::Sum(c) | TransferFunction::SSum(c) => {
                 c.iter().for_each(|w| w.tfun.bind_into(n, out))
@@ -185,9 +176,9 @@ impl TransferFunction {
                     t.dvol = 0;
                 }
             }
-            TransferFunction::Sum(c) | TransferFunction::SSum(c) => c
-                .iter_mut()
-                .for_each(|w| w.tfun.reset_stale_indices(nvolumes)),
+            TransferFunction::Sum(c) | TransferFunction::SSum(c) => {
+                c.iter_mut().for_each(|w| w.tfun.reset_stale_indices(nvolumes))
+            }
             TransferFunction::Mask(m) => {
                 for t in [&mut m.mask, &mut m.input].into_iter().flatten() {
                     t.reset_stale_indices(nvolumes)
