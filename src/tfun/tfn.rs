@@ -6,7 +6,7 @@
 //! The original read `.tfn` files with C `fscanf`, so the format is a *token stream*:
 //! line breaks mean nothing, integers are `%d` (optional sign, decimal digits), reals are
 //! `%f` (C floating-point syntax, including exponents, hexadecimal floats and the
-//! `inf`/`infinity`/`nan`/`nan(...)` spellings glibc accepts; stored as `f32`), and the
+//! `inf`/`infinity`/`nan` spellings glibc accepts (any case); stored as `f32`), and the
 //! type-name word after the two leading integers is any run of non-whitespace characters,
 //! which is skipped unchecked. Table rows are `IDX:R G B A` with the colon immediately
 //! after the index digits. Text after the last token of the top-level function is never
@@ -27,7 +27,8 @@
 //!   undefined in the original).
 //! * An exponent marker without digits (`1e`, `2.5e+`) is an error, as in glibc's `scanf`
 //!   (it consumes the marker and then fails to match).
-//! * A NaN payload (`nan(123)`) is accepted and discarded.
+//! * `nan` is read as glibc's `scanf` reads it: the three letters only, so a C99 payload
+//!   `nan(123)` leaves `(123)` behind, which then fails to parse.
 //! * Nesting deeper than [`MAX_DEPTH`] levels is rejected (the original had no limit; a
 //!   hostile file could exhaust the stack).
 //! * The Mask follows the GUI loader: a presence flag of 0 leaves that child absent.
@@ -217,7 +218,7 @@ impl<'a> Parser<'a> {
     }
 
     /// `%d`: returns the value and the byte offset where the number starts.
-    fn int(&mut self, what: &str) -> PResult<(i32, usize)> {
+    fn int(&mut self, what: &dyn Fn() -> String) -> PResult<(i32, usize)> {
         self.skip_ws();
         let start = self.pos;
         let mut p = start;
@@ -229,7 +230,7 @@ impl<'a> Parser<'a> {
             p += 1;
         }
         if p == digits {
-            return Err(self.err(start, what));
+            return Err(self.err(start, what()));
         }
         match self.src[start..p].parse::<i32>() {
             Ok(v) => {
@@ -238,14 +239,14 @@ impl<'a> Parser<'a> {
             }
             Err(_) => Err(self.err_found(
                 start,
-                format!("{what} (a 32-bit integer)"),
+                format!("{} (a 32-bit integer)", what()),
                 format!("{:?}", &self.src[start..p]),
             )),
         }
     }
 
     /// `%f`: a C floating-point number as glibc's `scanf` accepts it, stored as `f32`.
-    fn real(&mut self, what: &str) -> PResult<f32> {
+    fn real(&mut self, what: &dyn Fn() -> String) -> PResult<f32> {
         self.skip_ws();
         let start = self.pos;
         match self.scan_real(start) {
@@ -253,7 +254,7 @@ impl<'a> Parser<'a> {
                 self.pos = end;
                 Ok(v)
             }
-            None => Err(self.err(start, what)),
+            None => Err(self.err(start, what())),
         }
     }
 
@@ -294,21 +295,9 @@ impl<'a> Parser<'a> {
             };
         }
         if self.starts_with_ci(p, "nan") {
-            p += 3;
-            if self.peek(p) == Some(b'(') {
-                let mut q = p + 1;
-                while self
-                    .peek(q)
-                    .is_some_and(|c| c.is_ascii_alphanumeric() || c == b'_')
-                {
-                    q += 1;
-                }
-                if self.peek(q) != Some(b')') {
-                    return None;
-                }
-                p = q + 1;
-            }
-            return Some((sign(f32::NAN), p));
+            // glibc's scanf collects only the three letters; a "(payload)" is left for
+            // the next directive (and so fails wherever a number or row follows).
+            return Some((sign(f32::NAN), p + 3));
         }
         if self.peek(p) == Some(b'0') && matches!(self.peek(p + 1), Some(b'x' | b'X')) {
             return self.scan_hex(p + 2).map(|(v, e)| (sign(v), e));
@@ -432,7 +421,7 @@ impl<'a> Parser<'a> {
     }
 
     fn tfun(&mut self, depth: usize) -> PResult<TransferFunction> {
-        let (ty, tpos) = self.int("a transfer-function type code")?;
+        let (ty, tpos) = self.int(&|| "a transfer-function type code".into())?;
         if depth > MAX_DEPTH {
             return Err(self.err_found(
                 tpos,
@@ -447,7 +436,7 @@ impl<'a> Parser<'a> {
                 format!("{:?}", ty.to_string()),
             ));
         }
-        self.int("NDATA (the data-volume count) after the type code")?;
+        self.int(&|| "NDATA (the data-volume count) after the type code".into())?;
         self.name()?;
         Ok(match ty {
             code::BOUND_BOX => TransferFunction::BoundBox,
@@ -461,14 +450,14 @@ impl<'a> Parser<'a> {
     }
 
     fn weighted(&mut self, kind: &str, depth: usize) -> PResult<Vec<Weighted>> {
-        let (n, npos) = self.int(&format!("the {kind} child count N"))?;
+        let (n, npos) = self.int(&|| format!("the {kind} child count N"))?;
         if n < 0 {
             return Err(self.err(npos, format!("a non-negative {kind} child count")));
         }
         let n = n as usize;
         let mut weights = Vec::new();
         for i in 0..n {
-            weights.push(self.real(&format!("{kind} weight {} of {n} (a real number)", i + 1))?);
+            weights.push(self.real(&|| format!("{kind} weight {} of {n} (a real number)", i + 1))?);
         }
         let mut out = Vec::with_capacity(n);
         for weight in weights {
@@ -481,11 +470,10 @@ impl<'a> Parser<'a> {
     }
 
     fn table(&mut self, kind: &str) -> PResult<Table> {
-        let (dvol, _) = self.int(&format!("the {kind} data-volume index DVOL"))?;
+        let (dvol, _) = self.int(&|| format!("the {kind} data-volume index DVOL"))?;
         let mut t = Table::new(dvol);
         for row in 1..=256 {
-            let what = format!("{kind} row {row} of 256: an index 0..=255");
-            let (idx, ipos) = self.int(&what)?;
+            let (idx, ipos) = self.int(&|| format!("{kind} row {row} of 256: an index 0..=255"))?;
             if self.peek(self.pos) != Some(b':') {
                 let found = if self.pos >= self.b.len() {
                     format!("{:?} then end of file", &self.src[ipos..self.pos])
@@ -510,7 +498,7 @@ impl<'a> Parser<'a> {
             let mut c = [0u8; 4];
             for (ch, name) in c.iter_mut().zip(["red", "green", "blue", "alpha"]) {
                 *ch = sat8(
-                    self.int(&format!("the {name} value of {kind} row {idx}"))?
+                    self.int(&|| format!("the {name} value of {kind} row {idx}"))?
                         .0 as i64,
                 );
             }
@@ -525,13 +513,13 @@ impl<'a> Parser<'a> {
             .iter_mut()
             .zip(["FXMIN", "FYMIN", "FZMIN", "FXMAX", "FYMAX", "FZMAX"])
         {
-            *v = self.real(&format!("the Block fraction {name} (a real number)"))?;
+            *v = self.real(&|| format!("the Block fraction {name} (a real number)"))?;
         }
         let mut c = [0u8; 4];
         for (ch, name) in c.iter_mut().zip(["red", "green", "blue", "alpha"]) {
-            *ch = sat8(self.int(&format!("the Block {name} value"))?.0 as i64);
+            *ch = sat8(self.int(&|| format!("the Block {name} value"))?.0 as i64);
         }
-        let (inside, _) = self.int("the Block INSIDE flag")?;
+        let (inside, _) = self.int(&|| "the Block INSIDE flag".into())?;
         Ok(Block {
             min: [f[0], f[1], f[2]],
             max: [f[3], f[4], f[5]],
@@ -541,10 +529,10 @@ impl<'a> Parser<'a> {
     }
 
     fn mask(&mut self, depth: usize) -> PResult<Mask> {
-        let (maskp, _) = self.int("the Mask presence flag MASKP")?;
-        let mask_weight = self.real("the Mask weight MASKW (a real number)")?;
-        let (inputp, _) = self.int("the Mask presence flag INPUTP")?;
-        let input_weight = self.real("the Mask input weight INPUTW (a real number)")?;
+        let (maskp, _) = self.int(&|| "the Mask presence flag MASKP".into())?;
+        let mask_weight = self.real(&|| "the Mask weight MASKW (a real number)".into())?;
+        let (inputp, _) = self.int(&|| "the Mask presence flag INPUTP".into())?;
+        let input_weight = self.real(&|| "the Mask input weight INPUTW (a real number)".into())?;
         let mask = if maskp != 0 {
             Some(Box::new(self.tfun(depth + 1)?))
         } else {
@@ -767,4 +755,57 @@ pub fn save_tfn(path: &Path, tf: &TransferFunction) -> Result<(), TfnError> {
         return Err(io(e));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn real(s: &str) -> Option<(f32, usize)> {
+        Parser::new(s).scan_real(0)
+    }
+
+    #[test]
+    fn c_real_syntax() {
+        assert_eq!(real("1.5e3 "), Some((1500.0, 5)));
+        assert_eq!(real("-.25"), Some((-0.25, 4)));
+        assert_eq!(real("7."), Some((7.0, 2)));
+        assert_eq!(real("+3x"), Some((3.0, 2)));
+        assert_eq!(real("0x1.8p1"), Some((3.0, 7)));
+        assert_eq!(real("0X.8"), Some((0.5, 4)));
+        assert_eq!(real("-0x10"), Some((-16.0, 5)));
+        assert_eq!(real("0x1p-149"), Some((f32::from_bits(1), 8)));
+        assert_eq!(real("INF"), Some((f32::INFINITY, 3)));
+        assert_eq!(real("-infinity,"), Some((f32::NEG_INFINITY, 9)));
+        assert!(real("NaN(1)").is_some_and(|(v, e)| v.is_nan() && e == 3));
+        assert!(real("-nan").is_some_and(|(v, _)| v.is_nan() && v.is_sign_negative()));
+        assert_eq!(real("1e999"), Some((f32::INFINITY, 5)));
+        for bad in ["", ".", "-", "e5", "1e", "1e+", "infi", "infinit", "0x", "0xg", "0x1p", "x1", "\u{e9}"] {
+            assert_eq!(real(bad), None, "{bad:?}");
+        }
+    }
+
+    #[test]
+    fn c_printf_f() {
+        assert_eq!(c_fmt_f(1.0), "1.000000");
+        assert_eq!(c_fmt_f(24.0 / 47.0), "0.510638");
+        assert_eq!(c_fmt_f(-0.0), "-0.000000");
+        assert_eq!(c_fmt_f(0.1), "0.100000");
+        assert_eq!(c_fmt_f(1e-7), "0.000000");
+        // The f32 nearest 2.5e-6 lies just below the tie: exact expansion, then rounding.
+        assert_eq!(c_fmt_f(2.5e-6), "0.000002");
+        assert_eq!(c_fmt_f(16777217.0), "16777216.000000");
+        assert_eq!(c_fmt_f(f32::NEG_INFINITY), "-inf");
+        assert_eq!(c_fmt_f(-f32::NAN), "-nan");
+    }
+
+    #[test]
+    fn locations_are_one_based_characters() {
+        let p = Parser::new("ab\n\u{e7}d x");
+        assert_eq!(p.loc(0), (1, 1));
+        assert_eq!(p.loc(3), (2, 1));
+        assert_eq!(p.loc(7), (2, 4));
+        assert_eq!(p.found_at(7), "\"x\"");
+        assert_eq!(p.found_at(8), "end of file");
+    }
 }

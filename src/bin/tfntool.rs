@@ -1,0 +1,185 @@
+//! `tfntool` — check, inspect and reformat VFleet `.tfn` transfer-function files.
+//!
+//! ```text
+//! tfntool check FILE...   parse strictly; "FILE: ok (Sum of 2, ndata 1)" or the error (exit 1)
+//! tfntool tree FILE       an indented outline of the tree
+//! tfntool fmt FILE        the canonical text, byte for byte as VFleet writes it, on stdout
+//! ```
+//!
+//! Errors name the file, line and column, e.g.
+//! `sample.tfn:12:5: expected ':' after table index, found "5 :"`.
+
+use clap::{Parser, Subcommand};
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use vfleet::tfun::tfn::c_fmt_f;
+use vfleet::tfun::{read_tfn, write_tfn, Table, TransferFunction};
+
+/// Check, inspect and reformat VFleet `.tfn` transfer-function files.
+#[derive(Parser)]
+#[command(name = "tfntool", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Parse each file strictly and report "ok" or the first error (exit status 1 if any
+    /// file fails).
+    Check {
+        /// The `.tfn` files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
+    /// Print an indented outline: types, data-volume counts, weights, tables, blocks.
+    Tree {
+        /// The `.tfn` file.
+        file: PathBuf,
+    },
+    /// Print the canonical text (what VFleet's Save writes) to standard output.
+    Fmt {
+        /// The `.tfn` file.
+        file: PathBuf,
+    },
+}
+
+fn kind(tf: &TransferFunction) -> &'static str {
+    match tf {
+        TransferFunction::BoundBox => "BoundBox",
+        TransferFunction::Sum(_) => "Sum",
+        TransferFunction::Table(_) => "Table",
+        TransferFunction::GradTable(_) => "GradTable",
+        TransferFunction::SSum(_) => "SSum",
+        TransferFunction::Mask(_) => "Mask",
+        TransferFunction::Block(_) => "Block",
+    }
+}
+
+/// "Sum of 2", "Table", "Mask (mask, input)".
+fn short(tf: &TransferFunction) -> String {
+    match tf {
+        TransferFunction::Sum(c) | TransferFunction::SSum(c) => format!("{} of {}", kind(tf), c.len()),
+        TransferFunction::Mask(m) => {
+            let parts: Vec<&str> =
+                [m.mask.as_ref().map(|_| "mask"), m.input.as_ref().map(|_| "input")].into_iter().flatten().collect();
+            if parts.len() == 2 {
+                "Mask".into()
+            } else {
+                format!("Mask lacking {}", if m.mask.is_none() { "mask child" } else { "input child" })
+            }
+        }
+        _ => kind(tf).into(),
+    }
+}
+
+fn table_summary(t: &Table) -> String {
+    let nz: Vec<usize> = (0..t.entries.len()).filter(|&i| t.entries[i].a() != 0).collect();
+    let alpha = match (nz.first(), nz.last()) {
+        (Some(lo), Some(hi)) => format!("alpha > 0 in slots {lo}..={hi} ({} slots)", nz.len()),
+        _ => "alpha 0 everywhere".into(),
+    };
+    let max_a = t.entries.iter().map(|e| e.a()).max().unwrap_or(0);
+    let e = |i: usize| {
+        let c = t.entries[i];
+        format!("({},{},{},{})", c.r(), c.g(), c.b(), c.a())
+    };
+    format!("dvol {}, {alpha}, max alpha {max_a}, slot 0 {}, slot 128 {}, slot 255 {}", t.dvol, e(0), e(128), e(255))
+}
+
+fn tree(tf: &TransferFunction, depth: usize, label: &str, out: &mut String) {
+    let pad = "  ".repeat(depth);
+    let head = format!("{pad}{label}{} (type {}, ndata {})", kind(tf), tf.type_code(), tf.ndata());
+    match tf {
+        TransferFunction::BoundBox => out.push_str(&format!("{head}\n")),
+        TransferFunction::Table(t) | TransferFunction::GradTable(t) => {
+            out.push_str(&format!("{head}: {}\n", table_summary(t)))
+        }
+        TransferFunction::Block(b) => {
+            let f = |v: &[f32; 3]| v.map(c_fmt_f).join(", ");
+            let c = b.color;
+            out.push_str(&format!(
+                "{head}: box ({}) - ({}), colour ({},{},{},{}), {}\n",
+                f(&b.min),
+                f(&b.max),
+                c.r(),
+                c.g(),
+                c.b(),
+                c.a(),
+                if b.inside { "inside" } else { "outside" }
+            ));
+        }
+        TransferFunction::Sum(c) | TransferFunction::SSum(c) => {
+            out.push_str(&format!("{head}: {} children\n", c.len()));
+            for (i, w) in c.iter().enumerate() {
+                tree(&w.tfun, depth + 1, &format!("[{}] weight {} ", i + 1, c_fmt_f(w.weight)), out);
+            }
+        }
+        TransferFunction::Mask(m) => {
+            out.push_str(&format!(
+                "{head}: mask weight {}, input weight {}\n",
+                c_fmt_f(m.mask_weight),
+                c_fmt_f(m.input_weight)
+            ));
+            for (name, child) in [("mask", &m.mask), ("input", &m.input)] {
+                match child {
+                    Some(t) => tree(t, depth + 1, &format!("{name}: "), out),
+                    None => out.push_str(&format!("{pad}  {name}: (absent: renders transparent, cannot be saved)\n")),
+                }
+            }
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.cmd {
+        Cmd::Check { files } => {
+            let mut failed = false;
+            for f in files {
+                match read_tfn(&f) {
+                    Ok(tf) => println!("{}: ok ({}, ndata {})", f.display(), short(&tf), tf.ndata()),
+                    Err(e) => {
+                        eprintln!("{e}");
+                        failed = true;
+                    }
+                }
+            }
+            if failed {
+                ExitCode::FAILURE
+            } else {
+                ExitCode::SUCCESS
+            }
+        }
+        Cmd::Tree { file } => match read_tfn(&file) {
+            Ok(tf) => {
+                let mut out = String::new();
+                tree(&tf, 0, "", &mut out);
+                print!("{out}");
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("tfntool: {e}");
+                ExitCode::FAILURE
+            }
+        },
+        Cmd::Fmt { file } => match read_tfn(&file).and_then(|tf| write_tfn(&tf)) {
+            Ok(text) => {
+                let mut so = std::io::stdout().lock();
+                if so.write_all(text.as_bytes()).and_then(|_| so.flush()).is_err() {
+                    return ExitCode::FAILURE;
+                }
+                ExitCode::SUCCESS
+            }
+            Err(e @ vfleet::tfun::TfnError::Unwritable { .. }) => {
+                eprintln!("tfntool: {}: {e}", file.display());
+                ExitCode::FAILURE
+            }
+            Err(e) => {
+                eprintln!("tfntool: {e}");
+                ExitCode::FAILURE
+            }
+        },
+    }
+}
