@@ -286,7 +286,7 @@ fn c_float_syntax() {
 #[test]
 fn sum_with_no_children_and_mask_with_absent_children() {
     assert_eq!(parse_tfn("2 7 SumTransferFunction 0").unwrap(), TransferFunction::Sum(vec![]));
-    let tf = parse_tfn("9 3 M 0 0.5 1 2.0 3 1 T 0 ".to_string() + &rows(|i| format!("{i}: 1 2 3 4"))).unwrap();
+    let tf = parse_tfn(&("9 3 M 0 0.5 1 2.0 3 1 T 0 ".to_string() + &rows(|i| format!("{i}: 1 2 3 4")))).unwrap();
     let TransferFunction::Mask(m) = &tf else { panic!() };
     assert!(m.mask.is_none());
     assert_eq!((m.mask_weight, m.input_weight), (0.5, 2.0));
@@ -381,7 +381,8 @@ fn unreadable_weights_and_negative_count() {
     fails("2 1 SumTransferFunction\n2 \n1.000000 abc\n", 3, 10, "Sum weight 2 of 2");
     fails("8 1 SSumTransferFunction\n2 \n1.0 1e+\n", 3, 5, "SSum weight 2 of 2");
     fails("2 1 SumTransferFunction\n2 \n1.0 infin\n", 3, 5, "Sum weight 2 of 2");
-    fails("2 1 SumTransferFunction\n2 \n1.0 nan(x\n", 3, 5, "Sum weight 2 of 2");
+    // "nan" is a whole weight for glibc; the "(x" left behind then fails as the first child.
+    fails("2 1 SumTransferFunction\n2 \n1.0 nan(x\n", 3, 8, "type code");
     fails("2 1 SumTransferFunction\n2 \n1.0", 3, 4, "Sum weight 2 of 2");
     let e = fails("2 0 Sum -1", 1, 9, "non-negative Sum child count");
     assert!(e.to_string().ends_with("found \"-1\""));

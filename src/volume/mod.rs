@@ -92,9 +92,12 @@ impl DataVolume {
             if n < 3 {
                 0.0
             } else if p == 0 {
-                (-1.5 * at(0) + 2.0 * at(1) - 0.5 * at(2)) / h
+                // −1.5·f0 + 2·f1 − 0.5·f2, written as differences so that constant data
+                // gives exactly 0 (in f32 the direct form leaves rounding noise, which
+                // G_max then normalises into spurious GradTable opacity on the faces).
+                (2.0 * (at(1) - at(0)) - 0.5 * (at(2) - at(0))) / h
             } else if p == n - 1 {
-                (-1.5 * at(n - 1) + 2.0 * at(n - 2) - 0.5 * at(n - 3)) / -h
+                (2.0 * (at(n - 2) - at(n - 1)) - 0.5 * (at(n - 3) - at(n - 1))) / -h
             } else {
                 (at(p + 1) - at(p - 1)) / (2.0 * h)
             }
