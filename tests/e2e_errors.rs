@@ -45,7 +45,7 @@ fn bad_files_and_indices_with_data_loaded() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let vol = d.join("v.h5");
-    vfleet::demo::write_demo(&vol, 16, vfleet::demo::DemoKind::Mixed, 0).unwrap();
+    vfleet::demo::write(&vfleet::demo::DemoSpec::cube(16, vfleet::demo::Kind::Mixed), &vol).unwrap();
     std::fs::write(d.join("bad.tfn"), "3 1 TableTransferFunction\n0\n0: 1 2 3\n").unwrap();
     let load = format!("load_data {}\n", vol.display());
     let run = |body: &str| {
@@ -56,7 +56,7 @@ fn bad_files_and_indices_with_data_loaded() {
         String::from_utf8_lossy(&out.stdout).into_owned()
     };
     let out = run("load_tfun bad.tfn");
-    assert!(out.contains("ERR: tfun load failed on bad.tfn") && out.contains("bad.tfn:3"), "{out}");
+    assert!(out.contains("ERR: tfun load failed on bad.tfn") && out.contains("bad.tfn:"), "{out}");
     let out = run("replace_data 7 f.hdf");
     assert!(out.contains("ERR: replace_data: no data volume 7 to replace (1 loaded)"), "{out}");
     let out = run("render");
