@@ -4,7 +4,10 @@
 
 use vfleet::color::Rgba8;
 use vfleet::shared_or_skip;
-use vfleet::tfun::{parse_tfn, read_tfn, save_tfn, write_tfn, Block, Mask, Table, TfnError, TransferFunction, Weighted};
+use vfleet::tfun::{
+    parse_tfn, read_tfn, save_tfn, write_tfn, Block, Mask, Table, TfnError, TransferFunction,
+    Weighted,
+};
 
 fn legacy(name: &str) -> Option<(String, TransferFunction)> {
     let p = vfleet::shared::shared_file(&format!("legacy/{name}"))?;
@@ -52,7 +55,10 @@ fn check_sample_ramp(t: &Table) {
         assert_eq!((e.r(), e.g(), e.b()), (0, 253, 0), "slot {i}");
     }
     for i in 197..=255 {
-        assert!(t.entries[i].r() >= 253 && t.entries[i].b() == 0, "slot {i} red");
+        assert!(
+            t.entries[i].r() >= 253 && t.entries[i].b() == 0,
+            "slot {i} red"
+        );
     }
     assert!(t.entries[..253].iter().all(|e| e.a() < 255));
     assert_eq!(t.entries[253].a(), 255);
@@ -64,14 +70,20 @@ fn check_sample_ramp(t: &Table) {
 fn check_default_white_table(t: &Table) {
     assert_eq!(t.dvol, 0);
     for (i, e) in t.entries.iter().enumerate() {
-        let want = if i < 20 { Rgba8::CLEAR } else { Rgba8::new(255, 255, 255, i as u8) };
+        let want = if i < 20 {
+            Rgba8::CLEAR
+        } else {
+            Rgba8::new(255, 255, 255, i as u8)
+        };
         assert_eq!(*e, want, "slot {i}");
     }
 }
 
 #[test]
 fn sample_tfn() {
-    let Some((text, tf)) = legacy("sample.tfn") else { return };
+    let Some((text, tf)) = legacy("sample.tfn") else {
+        return;
+    };
     assert_eq!(tf.ndata(), 1);
     assert_eq!(weights(&tf), [1.0, 1.0]);
     let c = children(&tf);
@@ -83,7 +95,9 @@ fn sample_tfn() {
 
 #[test]
 fn tmp_tfn() {
-    let Some((text, tf)) = legacy("tmp.tfn") else { return };
+    let Some((text, tf)) = legacy("tmp.tfn") else {
+        return;
+    };
     assert!(matches!(tf, TransferFunction::Table(_)));
     assert_eq!(tf.ndata(), 1);
     check_sample_ramp(table(&tf));
@@ -95,7 +109,9 @@ fn tmp_tfn() {
 
 #[test]
 fn default_tfun_tfn() {
-    let Some((text, tf)) = legacy("default_tfun.tfn") else { return };
+    let Some((text, tf)) = legacy("default_tfun.tfn") else {
+        return;
+    };
     assert_eq!(tf.ndata(), 1);
     assert_eq!(weights(&tf), [1.0, 1.0]);
     let c = children(&tf);
@@ -119,7 +135,9 @@ fn default_tfun_tfn() {
 
 #[test]
 fn test_tfn() {
-    let Some((text, tf)) = legacy("test.tfn") else { return };
+    let Some((text, tf)) = legacy("test.tfn") else {
+        return;
+    };
     assert_eq!(tf.ndata(), 1);
     assert_eq!(weights(&tf), [1.0, 1.0, 1.0]);
     let c = children(&tf);
@@ -148,14 +166,20 @@ fn test_tfn() {
 /// The hand-written defaults parse as §1.6 says, and rewrite to the canonical form, which
 /// re-parses to the same tree.
 fn canonical(name: &str, want: TransferFunction, canonical_text: Option<&str>) {
-    let Some((text, tf)) = legacy(name) else { return };
+    let Some((text, tf)) = legacy(name) else {
+        return;
+    };
     assert_eq!(tf, want, "{name}");
     let out = write_tfn(&tf).unwrap();
     assert_ne!(out, text, "{name} is not in canonical form");
     if let Some(c) = canonical_text {
         assert_eq!(out, c, "{name}");
     }
-    assert_eq!(parse_tfn(&out).unwrap(), tf, "{name} canonical form re-parses");
+    assert_eq!(
+        parse_tfn(&out).unwrap(),
+        tf,
+        "{name} canonical form re-parses"
+    );
 }
 
 #[test]
@@ -164,8 +188,16 @@ fn default_table_and_grad_tfun() {
     for i in 20..256 {
         t.entries[i] = Rgba8::new(255, 255, 255, i as u8);
     }
-    canonical("default_table_tfun.tfn", TransferFunction::Table(t.clone()), None);
-    canonical("default_grad_tfun.tfn", TransferFunction::GradTable(t), None);
+    canonical(
+        "default_table_tfun.tfn",
+        TransferFunction::Table(t.clone()),
+        None,
+    );
+    canonical(
+        "default_grad_tfun.tfn",
+        TransferFunction::GradTable(t),
+        None,
+    );
     if let Some((text, tf)) = legacy("default_table_tfun.tfn") {
         check_default_white_table(table(&tf));
         assert_eq!(tf.ndata(), 1);
@@ -181,9 +213,21 @@ fn default_table_and_grad_tfun() {
 
 #[test]
 fn default_small_tfuns() {
-    canonical("default_sum_tfun.tfn", TransferFunction::Sum(vec![]), Some("2 0 SumTransferFunction\n0 \n\n"));
-    canonical("default_ssum_tfun.tfn", TransferFunction::SSum(vec![]), Some("8 0 SSumTransferFunction\n0 \n\n"));
-    canonical("default_bbox_tfun.tfn", TransferFunction::BoundBox, Some("1 0 BoundBoxTransferFunction\n"));
+    canonical(
+        "default_sum_tfun.tfn",
+        TransferFunction::Sum(vec![]),
+        Some("2 0 SumTransferFunction\n0 \n\n"),
+    );
+    canonical(
+        "default_ssum_tfun.tfn",
+        TransferFunction::SSum(vec![]),
+        Some("8 0 SSumTransferFunction\n0 \n\n"),
+    );
+    canonical(
+        "default_bbox_tfun.tfn",
+        TransferFunction::BoundBox,
+        Some("1 0 BoundBoxTransferFunction\n"),
+    );
     canonical(
         "default_block_tfun.tfn",
         TransferFunction::Block(Block { min: [0.0; 3], max: [0.5; 3], color: Rgba8::new(255, 255, 255, 255), inside: true }),
@@ -193,12 +237,26 @@ fn default_small_tfuns() {
 
 #[test]
 fn default_mask_tfun_parses_but_cannot_be_written() {
-    let Some((_, tf)) = legacy("default_mask_tfun.tfn") else { return };
-    assert_eq!(tf, TransferFunction::Mask(Mask { mask_weight: 1.0, input_weight: 1.0, mask: None, input: None }));
+    let Some((_, tf)) = legacy("default_mask_tfun.tfn") else {
+        return;
+    };
+    assert_eq!(
+        tf,
+        TransferFunction::Mask(Mask {
+            mask_weight: 1.0,
+            input_weight: 1.0,
+            mask: None,
+            input: None
+        })
+    );
     assert_eq!(tf.ndata(), 0);
     let e = write_tfn(&tf).unwrap_err();
     assert!(matches!(e, TfnError::Unwritable { .. }), "{e}");
-    assert!(e.to_string().contains("Mask has no mask and input children"), "{e}");
+    assert!(
+        e.to_string()
+            .contains("Mask has no mask and input children"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -230,19 +288,32 @@ fn rows(f: impl Fn(usize) -> String) -> String {
 fn free_whitespace_names_and_row_order() {
     // Reverse order, tabs, no space after the colon, arbitrary names, several rows on one
     // line, name glued to NDATA.
-    let body = (0..256).rev().map(|i| format!("{i}:{}\t{} {} {}", i, 0, 0, 255 - i)).collect::<Vec<_>>().join("  ");
+    let body = (0..256)
+        .rev()
+        .map(|i| format!("{i}:{}\t{} {} {}", i, 0, 0, 255 - i))
+        .collect::<Vec<_>>()
+        .join("  ");
     let text = format!("\n\n  3\t5Foo\r\n\n7 {body}   trailing garbage that is never read 9 9 9");
     let tf = parse_tfn(&text).unwrap();
     let t = table(&tf);
     assert_eq!(t.dvol, 7, "DVOL kept raw");
     assert_eq!(t.entries[10], Rgba8::new(10, 0, 0, 245));
     assert_eq!(tf.ndata(), 1, "NDATA 5 is not trusted");
-    assert!(write_tfn(&tf).unwrap().starts_with("3 1 TableTransferFunction\n7 \n0: 0 0 0 255 \n"));
+    assert!(write_tfn(&tf)
+        .unwrap()
+        .starts_with("3 1 TableTransferFunction\n7 \n0: 0 0 0 255 \n"));
 }
 
 #[test]
 fn duplicate_rows_last_wins_and_missing_slots_stay_clear() {
-    let text = format!("3 1 T 0 {}", rows(|i| if i < 128 { format!("5: {i} 1 1 1") } else { format!("{i}: 9 9 9 9") }));
+    let text = format!(
+        "3 1 T 0 {}",
+        rows(|i| if i < 128 {
+            format!("5: {i} 1 1 1")
+        } else {
+            format!("{i}: 9 9 9 9")
+        })
+    );
     let t = parse_tfn(&text).unwrap();
     let t = table(&t);
     assert_eq!(t.entries[5], Rgba8::new(127, 1, 1, 1));
@@ -258,7 +329,9 @@ fn component_values_saturate_high_and_wrap_low() {
     assert!(matches!(tf, TransferFunction::GradTable(_)));
     assert_eq!(table(&tf).entries[3], Rgba8::new(255, 255, 0, 17));
     let b = parse_tfn("10 0 B 0 0 0 1 1 1 256 -2 3 4 0").unwrap();
-    let TransferFunction::Block(b) = b else { panic!() };
+    let TransferFunction::Block(b) = b else {
+        panic!()
+    };
     assert_eq!(b.color, Rgba8::new(255, 254, 3, 4));
     assert!(!b.inside);
 }
@@ -268,7 +341,10 @@ fn c_float_syntax() {
     let text = "2 0 S 9 1e0 -2.5E-1 .5 5. +0x1.8p1 inf -Infinity NaN 1 \
                 1 0 B 1 0 B 1 0 B 1 0 B 1 0 B 1 0 B 1 0 B 1 0 B 1 0 B";
     let w = weights(&parse_tfn(text).unwrap());
-    assert_eq!(w[..7], [1.0, -0.25, 0.5, 5.0, 3.0, f32::INFINITY, f32::NEG_INFINITY]);
+    assert_eq!(
+        w[..7],
+        [1.0, -0.25, 0.5, 5.0, 3.0, f32::INFINITY, f32::NEG_INFINITY]
+    );
     assert!(w[7].is_nan());
     assert_eq!(w[8], 1.0);
     let tf = parse_tfn(text).unwrap();
@@ -285,18 +361,33 @@ fn c_float_syntax() {
 
 #[test]
 fn sum_with_no_children_and_mask_with_absent_children() {
-    assert_eq!(parse_tfn("2 7 SumTransferFunction 0").unwrap(), TransferFunction::Sum(vec![]));
-    let tf = parse_tfn(&("9 3 M 0 0.5 1 2.0 3 1 T 0 ".to_string() + &rows(|i| format!("{i}: 1 2 3 4")))).unwrap();
-    let TransferFunction::Mask(m) = &tf else { panic!() };
+    assert_eq!(
+        parse_tfn("2 7 SumTransferFunction 0").unwrap(),
+        TransferFunction::Sum(vec![])
+    );
+    let tf =
+        parse_tfn(&("9 3 M 0 0.5 1 2.0 3 1 T 0 ".to_string() + &rows(|i| format!("{i}: 1 2 3 4"))))
+            .unwrap();
+    let TransferFunction::Mask(m) = &tf else {
+        panic!()
+    };
     assert!(m.mask.is_none());
     assert_eq!((m.mask_weight, m.input_weight), (0.5, 2.0));
-    assert_eq!(table(m.input.as_ref().unwrap()).entries[9], Rgba8::new(1, 2, 3, 4));
+    assert_eq!(
+        table(m.input.as_ref().unwrap()).entries[9],
+        Rgba8::new(1, 2, 3, 4)
+    );
     assert_eq!(tf.ndata(), 1);
     // Mask child first, then input.
     let tf = parse_tfn("9 0 M 1 1 1 1 1 0 B 10 0 B 0 0 0 1 1 1 1 2 3 4 1").unwrap();
-    let TransferFunction::Mask(m) = &tf else { panic!() };
+    let TransferFunction::Mask(m) = &tf else {
+        panic!()
+    };
     assert_eq!(**m.mask.as_ref().unwrap(), TransferFunction::BoundBox);
-    assert!(matches!(**m.input.as_ref().unwrap(), TransferFunction::Block(_)));
+    assert!(matches!(
+        **m.input.as_ref().unwrap(),
+        TransferFunction::Block(_)
+    ));
     assert_eq!(
         write_tfn(&tf).unwrap(),
         "9 0 MaskTransferFunction\n1 1.000000 1 1.000000\n1 0 BoundBoxTransferFunction\n\
@@ -317,13 +408,23 @@ fn fails(text: &str, line: usize, column: usize, expected_contains: &str) -> Tfn
 
 /// A Table whose row `n` (0-based) is replaced by `row`; row `n` is on line `n + 3`.
 fn table_with_row(n: usize, row: &str) -> String {
-    format!("3 1 TableTransferFunction\n0 \n{}\n", rows(|i| if i == n { row.to_string() } else { format!("{i}: 0 0 0 0 ") }))
+    format!(
+        "3 1 TableTransferFunction\n0 \n{}\n",
+        rows(|i| if i == n {
+            row.to_string()
+        } else {
+            format!("{i}: 0 0 0 0 ")
+        })
+    )
 }
 
 #[test]
 fn bad_first_integer() {
     let e = fails("Foo 0 X", 1, 1, "type code");
-    assert_eq!(e.to_string(), "1:1: expected a transfer-function type code, found \"Foo\"");
+    assert_eq!(
+        e.to_string(),
+        "1:1: expected a transfer-function type code, found \"Foo\""
+    );
     let e = fails("", 1, 1, "type code");
     assert!(e.to_string().ends_with("found end of file"), "{e}");
     fails("  \n\t\n", 3, 1, "type code");
@@ -333,8 +434,17 @@ fn bad_first_integer() {
 #[test]
 fn unknown_types() {
     for t in ["0", "4", "5", "6", "11", "-1", "+12"] {
-        let e = fails(&format!("\n  {t} 0 SomethingTransferFunction\n"), 2, 3, "loadable transfer-function type code");
-        assert!(e.to_string().contains(&format!("found \"{}\"", t.trim_start_matches('+'))), "{e}");
+        let e = fails(
+            &format!("\n  {t} 0 SomethingTransferFunction\n"),
+            2,
+            3,
+            "loadable transfer-function type code",
+        );
+        assert!(
+            e.to_string()
+                .contains(&format!("found \"{}\"", t.trim_start_matches('+'))),
+            "{e}"
+        );
     }
     fails("99999999999 0 X", 1, 1, "32-bit integer");
 }
@@ -349,17 +459,48 @@ fn missing_ndata_or_name() {
 #[test]
 fn bad_table_rows() {
     let e = parse_tfn(&table_with_row(9, "    9 : 0 0 0 0")).unwrap_err();
-    assert_eq!(e.to_string(), "12:5: expected ':' after table index, found \"9 :\"");
-    fails(&table_with_row(0, "0 0 0 0 0"), 3, 1, "':' after table index");
-    fails(&table_with_row(200, "200: 1 2 x 4"), 203, 10, "blue value of Table row 200");
-    fails(&table_with_row(255, "255: 1 2 3"), 259, 1, "alpha value of Table row 255");
-    fails(&table_with_row(17, ":5 1 2 3 4"), 20, 1, "Table row 18 of 256");
+    assert_eq!(
+        e.to_string(),
+        "12:5: expected ':' after table index, found \"9 :\""
+    );
+    fails(
+        &table_with_row(0, "0 0 0 0 0"),
+        3,
+        1,
+        "':' after table index",
+    );
+    fails(
+        &table_with_row(200, "200: 1 2 x 4"),
+        203,
+        10,
+        "blue value of Table row 200",
+    );
+    fails(
+        &table_with_row(255, "255: 1 2 3"),
+        259,
+        1,
+        "alpha value of Table row 255",
+    );
+    fails(
+        &table_with_row(17, ":5 1 2 3 4"),
+        20,
+        1,
+        "Table row 18 of 256",
+    );
     // Only 255 rows.
-    let short = format!("7 1 GradTableTransferFunction\n0 \n{}\n", (0..255).map(|i| format!("{i}: 0 0 0 0 \n")).collect::<String>());
+    let short = format!(
+        "7 1 GradTableTransferFunction\n0 \n{}\n",
+        (0..255)
+            .map(|i| format!("{i}: 0 0 0 0 \n"))
+            .collect::<String>()
+    );
     let e = fails(&short, 259, 1, "GradTable row 256 of 256");
     assert!(e.to_string().ends_with("found end of file"));
     let e = fails("3 1 T\n0\n7", 3, 1, "':' after table index");
-    assert!(e.to_string().ends_with("found \"7\" then end of file"), "{e}");
+    assert!(
+        e.to_string().ends_with("found \"7\" then end of file"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -371,19 +512,54 @@ fn table_index_out_of_range() {
 
 #[test]
 fn missing_dvol() {
-    fails("3 1 TableTransferFunction\n", 2, 1, "data-volume index DVOL");
-    fails("7 1 GradTableTransferFunction\n0: 0 0 0 0", 2, 2, "Table row 1 of 256");
+    fails(
+        "3 1 TableTransferFunction\n",
+        2,
+        1,
+        "data-volume index DVOL",
+    );
+    fails(
+        "7 1 GradTableTransferFunction\n0: 0 0 0 0",
+        2,
+        2,
+        "Table row 1 of 256",
+    );
     fails("3 1 TableTransferFunction x", 1, 27, "DVOL");
 }
 
 #[test]
 fn unreadable_weights_and_negative_count() {
-    fails("2 1 SumTransferFunction\n2 \n1.000000 abc\n", 3, 10, "Sum weight 2 of 2");
-    fails("8 1 SSumTransferFunction\n2 \n1.0 1e+\n", 3, 5, "SSum weight 2 of 2");
-    fails("2 1 SumTransferFunction\n2 \n1.0 infin\n", 3, 5, "Sum weight 2 of 2");
+    fails(
+        "2 1 SumTransferFunction\n2 \n1.000000 abc\n",
+        3,
+        10,
+        "Sum weight 2 of 2",
+    );
+    fails(
+        "8 1 SSumTransferFunction\n2 \n1.0 1e+\n",
+        3,
+        5,
+        "SSum weight 2 of 2",
+    );
+    fails(
+        "2 1 SumTransferFunction\n2 \n1.0 infin\n",
+        3,
+        5,
+        "Sum weight 2 of 2",
+    );
     // "nan" is a whole weight for glibc; the "(x" left behind then fails as the first child.
-    fails("2 1 SumTransferFunction\n2 \n1.0 nan(x\n", 3, 8, "type code");
-    fails("2 1 SumTransferFunction\n2 \n1.0", 3, 4, "Sum weight 2 of 2");
+    fails(
+        "2 1 SumTransferFunction\n2 \n1.0 nan(x\n",
+        3,
+        8,
+        "type code",
+    );
+    fails(
+        "2 1 SumTransferFunction\n2 \n1.0",
+        3,
+        4,
+        "Sum weight 2 of 2",
+    );
     let e = fails("2 0 Sum -1", 1, 9, "non-negative Sum child count");
     assert!(e.to_string().ends_with("found \"-1\""));
     fails("8 0 SSum\n-3 1 1 1", 2, 1, "non-negative SSum child count");
@@ -392,9 +568,19 @@ fn unreadable_weights_and_negative_count() {
 
 #[test]
 fn failing_child_rejects_the_file() {
-    fails("2 1 Sum\n2\n1 1\n1 0 BoundBox\n4 0 Method\n", 5, 1, "loadable");
+    fails(
+        "2 1 Sum\n2\n1 1\n1 0 BoundBox\n4 0 Method\n",
+        5,
+        1,
+        "loadable",
+    );
     fails("2 1 Sum\n2\n1 1\n1 0 BoundBox\n", 5, 1, "type code");
-    fails(&format!("2 1 S 1 1.0 {}", table_with_row(3, "3 : 0 0 0 0")), 6, 1, "':'");
+    fails(
+        &format!("2 1 S 1 1.0 {}", table_with_row(3, "3 : 0 0 0 0")),
+        6,
+        1,
+        "':'",
+    );
     fails("9 0 M 1 1 1 1 1 0 B 6 0 C", 1, 21, "loadable");
     fails("9 0 M 1 1 1 1 1 0 B", 1, 20, "type code");
 }
@@ -402,27 +588,46 @@ fn failing_child_rejects_the_file() {
 #[test]
 fn too_few_block_numbers() {
     // Five reals: the first colour value is taken as the sixth real, so INSIDE is missing.
-    fails("10 0 BlockTransferFunction\n0.0 0.0 0.0 0.5 0.5\n255 255 255 255 1", 3, 18, "Block INSIDE flag");
-    fails("10 0 BlockTransferFunction\n0.0 0.0 0.0 0.5 0.5 0.5\n255 255 255 255\n", 4, 1, "Block INSIDE flag");
+    fails(
+        "10 0 BlockTransferFunction\n0.0 0.0 0.0 0.5 0.5\n255 255 255 255 1",
+        3,
+        18,
+        "Block INSIDE flag",
+    );
+    fails(
+        "10 0 BlockTransferFunction\n0.0 0.0 0.0 0.5 0.5 0.5\n255 255 255 255\n",
+        4,
+        1,
+        "Block INSIDE flag",
+    );
     fails("10 0 BlockTransferFunction\n0.0 0.0 x", 2, 9, "FZMIN");
 }
 
 #[test]
 fn mask_header_unreadable() {
-    fails("9 0 MaskTransferFunction\n1 x 0 1.0", 2, 3, "Mask weight MASKW");
+    fails(
+        "9 0 MaskTransferFunction\n1 x 0 1.0",
+        2,
+        3,
+        "Mask weight MASKW",
+    );
     fails("9 0 MaskTransferFunction\n0 1.0 0", 2, 8, "INPUTW");
     fails("9 0 MaskTransferFunction\nyes", 2, 1, "MASKP");
 }
 
 #[test]
 fn truncated_sample_file_is_rejected_everywhere() {
-    let Some((text, _)) = legacy("sample.tfn") else { return };
+    let Some((text, _)) = legacy("sample.tfn") else {
+        return;
+    };
     // Every prefix that ends before the final name token is rejected (one that ends inside
     // it is a complete file with a shorter name). Stride 3 keeps the test fast.
     let last = text.rfind("BoundBoxTransferFunction").unwrap();
     for cut in (0..=last).step_by(3).chain([last]) {
         let e = parse_tfn(&text[..cut]);
-        let Err(e) = e else { panic!("prefix of {cut} bytes accepted") };
+        let Err(e) = e else {
+            panic!("prefix of {cut} bytes accepted")
+        };
         assert!(e.location().is_some());
     }
 }
@@ -444,13 +649,23 @@ fn file_errors_name_the_file() {
     let p = dir.path().join("bad.tfn");
     std::fs::write(&p, table_with_row(9, "    9 : 0 0 0 0")).unwrap();
     let e = read_tfn(&p).unwrap_err();
-    assert_eq!(e.to_string(), format!("{}:12:5: expected ':' after table index, found \"9 :\"", p.display()));
+    assert_eq!(
+        e.to_string(),
+        format!(
+            "{}:12:5: expected ':' after table index, found \"9 :\"",
+            p.display()
+        )
+    );
 
     let p2 = dir.path().join("latin1.tfn");
     std::fs::write(&p2, b"1 0 Bound\n  Box\xe9\n").unwrap();
     let e = read_tfn(&p2).unwrap_err();
     assert_eq!(e.location(), Some((2, 6)));
-    assert!(e.to_string().starts_with(&format!("{}:2:6: expected UTF-8 text", p2.display())), "{e}");
+    assert!(
+        e.to_string()
+            .starts_with(&format!("{}:2:6: expected UTF-8 text", p2.display())),
+        "{e}"
+    );
 
     let missing = dir.path().join("missing.tfn");
     let e = read_tfn(&missing).unwrap_err();
@@ -468,9 +683,15 @@ fn columns_count_characters() {
 fn save_is_atomic_and_refuses_incomplete_masks() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("out.tfn");
-    let tf = TransferFunction::Sum(vec![Weighted { weight: 0.5, tfun: TransferFunction::BoundBox }]);
+    let tf = TransferFunction::Sum(vec![Weighted {
+        weight: 0.5,
+        tfun: TransferFunction::BoundBox,
+    }]);
     save_tfn(&p, &tf).unwrap();
-    assert_eq!(std::fs::read_to_string(&p).unwrap(), "2 0 SumTransferFunction\n1 \n0.500000 \n1 0 BoundBoxTransferFunction\n");
+    assert_eq!(
+        std::fs::read_to_string(&p).unwrap(),
+        "2 0 SumTransferFunction\n1 \n0.500000 \n1 0 BoundBoxTransferFunction\n"
+    );
     assert_eq!(read_tfn(&p).unwrap(), tf);
 
     let bad = TransferFunction::Sum(vec![Weighted {
@@ -490,7 +711,10 @@ fn save_is_atomic_and_refuses_incomplete_masks() {
     );
     // The earlier file is untouched and no temporary file is left behind.
     assert_eq!(read_tfn(&p).unwrap(), tf);
-    let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     assert_eq!(names.len(), 1, "{names:?}");
 
     let e = save_tfn(&dir.path().join("no/such/dir/x.tfn"), &tf).unwrap_err();

@@ -8,7 +8,9 @@
 //! case number and the offending input.
 
 use vfleet::color::Rgba8;
-use vfleet::tfun::{parse_tfn, write_tfn, Block, Mask, Table, TfnError, TransferFunction, Weighted};
+use vfleet::tfun::{
+    parse_tfn, write_tfn, Block, Mask, Table, TfnError, TransferFunction, Weighted,
+};
 
 /// SplitMix64: small, fast, deterministic.
 struct Rng(u64);
@@ -45,7 +47,12 @@ fn table(r: &mut Rng) -> Table {
     let n = r.below(6);
     for _ in 0..n {
         let i = r.below(256);
-        t.entries[i] = Rgba8::new(r.below(256) as u8, r.below(256) as u8, r.below(256) as u8, r.below(256) as u8);
+        t.entries[i] = Rgba8::new(
+            r.below(256) as u8,
+            r.below(256) as u8,
+            r.below(256) as u8,
+            r.below(256) as u8,
+        );
     }
     t
 }
@@ -62,12 +69,22 @@ fn tree(r: &mut Rng, depth: usize) -> TransferFunction {
         2 | 3 => TransferFunction::Block(Block {
             min: [weight(r), weight(r), weight(r)],
             max: [weight(r), weight(r), weight(r)],
-            color: Rgba8::new(r.below(256) as u8, r.below(256) as u8, r.below(256) as u8, r.below(256) as u8),
+            color: Rgba8::new(
+                r.below(256) as u8,
+                r.below(256) as u8,
+                r.below(256) as u8,
+                r.below(256) as u8,
+            ),
             inside: r.chance(50),
         }),
         4 | 5 => {
             let n = r.below(4);
-            let c = (0..n).map(|_| Weighted { weight: weight(r), tfun: tree(r, depth + 1) }).collect();
+            let c = (0..n)
+                .map(|_| Weighted {
+                    weight: weight(r),
+                    tfun: tree(r, depth + 1),
+                })
+                .collect();
             if kind == 4 {
                 TransferFunction::Sum(c)
             } else {
@@ -102,8 +119,28 @@ fn tokens(s: &[u8]) -> Vec<(usize, usize)> {
     out
 }
 
-const INSERTS: &[&str] =
-    &[" ", "\n", ":", "-", "+", ".", "e", "0", "9", "-1", "256", "nan", "inf", "0x1p3", "1e", "(", "é", "\u{0}", "99999999999", " 2 0 S 1 1 "];
+const INSERTS: &[&str] = &[
+    " ",
+    "\n",
+    ":",
+    "-",
+    "+",
+    ".",
+    "e",
+    "0",
+    "9",
+    "-1",
+    "256",
+    "nan",
+    "inf",
+    "0x1p3",
+    "1e",
+    "(",
+    "é",
+    "\u{0}",
+    "99999999999",
+    " 2 0 S 1 1 ",
+];
 
 fn mutate(r: &mut Rng, text: &str) -> Vec<u8> {
     let mut b = text.as_bytes().to_vec();
@@ -178,9 +215,14 @@ fn check_mutant(case: usize, bytes: &[u8]) -> bool {
     match parsed {
         Ok(tf) => match write_tfn(&tf) {
             Ok(out) => {
-                let again = parse_tfn(&out).unwrap_or_else(|e| panic!("case {case}: canonical rewrite rejected: {e}\n{out}"));
+                let again = parse_tfn(&out).unwrap_or_else(|e| {
+                    panic!("case {case}: canonical rewrite rejected: {e}\n{out}")
+                });
                 let out2 = write_tfn(&again).unwrap();
-                assert_eq!(out2, out, "case {case}: rewrite not stable for input {text:?}");
+                assert_eq!(
+                    out2, out,
+                    "case {case}: rewrite not stable for input {text:?}"
+                );
             }
             // A mutated presence flag can leave a Mask without a child.
             Err(TfnError::Unwritable { .. }) => {}
@@ -190,7 +232,10 @@ fn check_mutant(case: usize, bytes: &[u8]) -> bool {
             // Errors render and point inside (or just past) the text.
             let (line, col) = e.location().expect("syntax errors carry a location");
             assert!(line >= 1 && col >= 1);
-            assert!(line <= text.lines().count() + 1, "case {case}: line {line} past the end");
+            assert!(
+                line <= text.lines().count() + 1,
+                "case {case}: line {line} past the end"
+            );
             let _ = e.to_string();
         }
     }
@@ -199,7 +244,7 @@ fn check_mutant(case: usize, bytes: &[u8]) -> bool {
 
 #[test]
 fn generated_trees_round_trip_and_mutants_never_panic() {
-    let mut r = Rng(0x5eed_1997_7f1e_e7);
+    let mut r = Rng(0x005e_ed19_977f_1ee7);
     let trees = 20_000;
     let mutants_per_tree = 5;
     let mut accepted = 0usize;
@@ -223,14 +268,18 @@ fn generated_trees_round_trip_and_mutants_never_panic() {
     assert_eq!(accepted + rejected, trees * mutants_per_tree);
     assert!(accepted + rejected >= 100_000);
     // Both outcomes must be well represented, or the mutator is not doing its job.
-    assert!(accepted > 5_000 && rejected > 20_000, "accepted {accepted}, rejected {rejected}");
+    assert!(
+        accepted > 5_000 && rejected > 20_000,
+        "accepted {accepted}, rejected {rejected}"
+    );
 }
 
 #[test]
 fn random_token_soup_never_panics() {
     let mut r = Rng(42);
     const WORDS: &[&str] = &[
-        "0", "1", "2", "3", "7", "8", "9", "10", "-1", "4", "1.0", "0.5", "nan", ":", "5:", "0:", "255:", "S", "\n", "1e3", "x",
+        "0", "1", "2", "3", "7", "8", "9", "10", "-1", "4", "1.0", "0.5", "nan", ":", "5:", "0:",
+        "255:", "S", "\n", "1e3", "x",
     ];
     for case in 0..20_000 {
         let n = r.below(40);

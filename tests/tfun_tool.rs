@@ -3,13 +3,22 @@
 use std::process::Command;
 
 fn tool(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_tfntool")).args(args).output().unwrap();
-    (out.status.code().unwrap_or(-1), String::from_utf8(out.stdout).unwrap(), String::from_utf8(out.stderr).unwrap())
+    let out = Command::new(env!("CARGO_BIN_EXE_tfntool"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
 }
 
 #[test]
 fn check_tree_and_fmt_on_the_legacy_files() {
-    let Some(sample) = vfleet::shared::shared_file("legacy/sample.tfn") else { return };
+    let Some(sample) = vfleet::shared::shared_file("legacy/sample.tfn") else {
+        return;
+    };
     let s = sample.to_str().unwrap();
     let (rc, out, _) = tool(&["check", s]);
     assert_eq!(rc, 0);
@@ -17,13 +26,22 @@ fn check_tree_and_fmt_on_the_legacy_files() {
 
     let (rc, out, _) = tool(&["fmt", s]);
     assert_eq!(rc, 0);
-    assert_eq!(out.as_bytes(), std::fs::read(&sample).unwrap(), "fmt reproduces sample.tfn byte for byte");
+    assert_eq!(
+        out.as_bytes(),
+        std::fs::read(&sample).unwrap(),
+        "fmt reproduces sample.tfn byte for byte"
+    );
 
     let (rc, out, _) = tool(&["tree", s]);
     assert_eq!(rc, 0);
     let lines: Vec<&str> = out.lines().collect();
     assert_eq!(lines[0], "Sum (type 2, ndata 1): 2 children");
-    assert!(lines[1].starts_with("  [1] weight 1.000000 Table (type 3, ndata 1): dvol 0, alpha > 0 in slots 74..=255"), "{out}");
+    assert!(
+        lines[1].starts_with(
+            "  [1] weight 1.000000 Table (type 3, ndata 1): dvol 0, alpha > 0 in slots 74..=255"
+        ),
+        "{out}"
+    );
     assert_eq!(lines[2], "  [2] weight 1.000000 BoundBox (type 1, ndata 0)");
 
     if let Some(test) = vfleet::shared::shared_file("legacy/test.tfn") {
@@ -38,11 +56,17 @@ fn check_tree_and_fmt_on_the_legacy_files() {
         let m = mask.to_str().unwrap();
         let (rc, out, _) = tool(&["check", m]);
         assert_eq!(rc, 0);
-        assert!(out.contains("ok (Mask lacking mask child, ndata 0)"), "{out}");
+        assert!(
+            out.contains("ok (Mask lacking mask and input children, ndata 0)"),
+            "{out}"
+        );
         let (rc, out, err) = tool(&["fmt", m]);
         assert_eq!(rc, 1);
         assert!(out.is_empty());
-        assert!(err.contains("cannot write transfer function") && err.contains("C-14"), "{err}");
+        assert!(
+            err.contains("cannot write transfer function") && err.contains("C-14"),
+            "{err}"
+        );
     }
 }
 
@@ -59,7 +83,10 @@ fn errors_and_usage() {
     let (rc, out, err) = tool(&["check", g, b]);
     assert_eq!(rc, 1);
     assert_eq!(out, format!("{g}: ok (BoundBox, ndata 0)\n"));
-    assert_eq!(err, format!("{b}:3:5: expected Sum weight 2 of 2 (a real number), found \"x\"\n"));
+    assert_eq!(
+        err,
+        format!("{b}:3:5: expected Sum weight 2 of 2 (a real number), found \"x\"\n")
+    );
 
     let (rc, _, err) = tool(&["fmt", b]);
     assert_eq!(rc, 1);

@@ -18,7 +18,11 @@ use vfleet::tfun::{read_tfn, write_tfn, Table, TransferFunction};
 
 /// Check, inspect and reformat VFleet `.tfn` transfer-function files.
 #[derive(Parser)]
-#[command(name = "tfntool", version, about)]
+#[command(
+    name = "tfntool",
+    version,
+    about = "Check, inspect and reformat VFleet .tfn transfer-function files"
+)]
 struct Cli {
     #[command(subcommand)]
     cmd: Cmd,
@@ -60,22 +64,23 @@ fn kind(tf: &TransferFunction) -> &'static str {
 /// "Sum of 2", "Table", "Mask (mask, input)".
 fn short(tf: &TransferFunction) -> String {
     match tf {
-        TransferFunction::Sum(c) | TransferFunction::SSum(c) => format!("{} of {}", kind(tf), c.len()),
-        TransferFunction::Mask(m) => {
-            let parts: Vec<&str> =
-                [m.mask.as_ref().map(|_| "mask"), m.input.as_ref().map(|_| "input")].into_iter().flatten().collect();
-            if parts.len() == 2 {
-                "Mask".into()
-            } else {
-                format!("Mask lacking {}", if m.mask.is_none() { "mask child" } else { "input child" })
-            }
+        TransferFunction::Sum(c) | TransferFunction::SSum(c) => {
+            format!("{} of {}", kind(tf), c.len())
         }
+        TransferFunction::Mask(m) => match (&m.mask, &m.input) {
+            (Some(_), Some(_)) => "Mask".into(),
+            (None, None) => "Mask lacking mask and input children".into(),
+            (None, _) => "Mask lacking mask child".into(),
+            _ => "Mask lacking input child".into(),
+        },
         _ => kind(tf).into(),
     }
 }
 
 fn table_summary(t: &Table) -> String {
-    let nz: Vec<usize> = (0..t.entries.len()).filter(|&i| t.entries[i].a() != 0).collect();
+    let nz: Vec<usize> = (0..t.entries.len())
+        .filter(|&i| t.entries[i].a() != 0)
+        .collect();
     let alpha = match (nz.first(), nz.last()) {
         (Some(lo), Some(hi)) => format!("alpha > 0 in slots {lo}..={hi} ({} slots)", nz.len()),
         _ => "alpha 0 everywhere".into(),
@@ -85,12 +90,23 @@ fn table_summary(t: &Table) -> String {
         let c = t.entries[i];
         format!("({},{},{},{})", c.r(), c.g(), c.b(), c.a())
     };
-    format!("dvol {}, {alpha}, max alpha {max_a}, slot 0 {}, slot 128 {}, slot 255 {}", t.dvol, e(0), e(128), e(255))
+    format!(
+        "dvol {}, {alpha}, max alpha {max_a}, slot 0 {}, slot 128 {}, slot 255 {}",
+        t.dvol,
+        e(0),
+        e(128),
+        e(255)
+    )
 }
 
 fn tree(tf: &TransferFunction, depth: usize, label: &str, out: &mut String) {
     let pad = "  ".repeat(depth);
-    let head = format!("{pad}{label}{} (type {}, ndata {})", kind(tf), tf.type_code(), tf.ndata());
+    let head = format!(
+        "{pad}{label}{} (type {}, ndata {})",
+        kind(tf),
+        tf.type_code(),
+        tf.ndata()
+    );
     match tf {
         TransferFunction::BoundBox => out.push_str(&format!("{head}\n")),
         TransferFunction::Table(t) | TransferFunction::GradTable(t) => {
@@ -113,7 +129,12 @@ fn tree(tf: &TransferFunction, depth: usize, label: &str, out: &mut String) {
         TransferFunction::Sum(c) | TransferFunction::SSum(c) => {
             out.push_str(&format!("{head}: {} children\n", c.len()));
             for (i, w) in c.iter().enumerate() {
-                tree(&w.tfun, depth + 1, &format!("[{}] weight {} ", i + 1, c_fmt_f(w.weight)), out);
+                tree(
+                    &w.tfun,
+                    depth + 1,
+                    &format!("[{}] weight {} ", i + 1, c_fmt_f(w.weight)),
+                    out,
+                );
             }
         }
         TransferFunction::Mask(m) => {
@@ -125,7 +146,9 @@ fn tree(tf: &TransferFunction, depth: usize, label: &str, out: &mut String) {
             for (name, child) in [("mask", &m.mask), ("input", &m.input)] {
                 match child {
                     Some(t) => tree(t, depth + 1, &format!("{name}: "), out),
-                    None => out.push_str(&format!("{pad}  {name}: (absent: renders transparent, cannot be saved)\n")),
+                    None => out.push_str(&format!(
+                        "{pad}  {name}: (absent: renders transparent, cannot be saved)\n"
+                    )),
                 }
             }
         }
@@ -139,7 +162,9 @@ fn main() -> ExitCode {
             let mut failed = false;
             for f in files {
                 match read_tfn(&f) {
-                    Ok(tf) => println!("{}: ok ({}, ndata {})", f.display(), short(&tf), tf.ndata()),
+                    Ok(tf) => {
+                        println!("{}: ok ({}, ndata {})", f.display(), short(&tf), tf.ndata())
+                    }
                     Err(e) => {
                         eprintln!("{e}");
                         failed = true;
@@ -167,7 +192,11 @@ fn main() -> ExitCode {
         Cmd::Fmt { file } => match read_tfn(&file).and_then(|tf| write_tfn(&tf)) {
             Ok(text) => {
                 let mut so = std::io::stdout().lock();
-                if so.write_all(text.as_bytes()).and_then(|_| so.flush()).is_err() {
+                if so
+                    .write_all(text.as_bytes())
+                    .and_then(|_| so.flush())
+                    .is_err()
+                {
                     return ExitCode::FAILURE;
                 }
                 ExitCode::SUCCESS

@@ -58,6 +58,8 @@ impl Block {
 /// The BoundBox colour of full-volume voxel `p` in a volume of `dims` voxels
 /// (semantics §2.8): 2-voxel-thick red/green/blue axis edges at the minimum corner, the
 /// other nine edges one voxel thick and white.
+// The white-edge condition is written as the spec's table of nine edge cases.
+#[allow(clippy::nonminimal_bool)]
 pub fn bound_box_color(p: [i64; 3], dims: [usize; 3]) -> Rgba8 {
     let [i, j, k] = p;
     let (xm, ym, zm) = (dims[0] as i64 - 1, dims[1] as i64 - 1, dims[2] as i64 - 1);

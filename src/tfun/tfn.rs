@@ -780,7 +780,9 @@ mod tests {
         assert!(real("NaN(1)").is_some_and(|(v, e)| v.is_nan() && e == 3));
         assert!(real("-nan").is_some_and(|(v, _)| v.is_nan() && v.is_sign_negative()));
         assert_eq!(real("1e999"), Some((f32::INFINITY, 5)));
-        for bad in ["", ".", "-", "e5", "1e", "1e+", "infi", "infinit", "0x", "0xg", "0x1p", "x1", "\u{e9}"] {
+        for bad in [
+            "", ".", "-", "e5", "1e", "1e+", "infi", "infinit", "0x", "0xg", "0x1p", "x1", "\u{e9}",
+        ] {
             assert_eq!(real(bad), None, "{bad:?}");
         }
     }
