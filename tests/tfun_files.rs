@@ -5,8 +5,8 @@
 use vfleet::color::Rgba8;
 use vfleet::shared_or_skip;
 use vfleet::tfun::{
-    parse_tfn, read_tfn, save_tfn, write_tfn, Block, Mask, Table, TfnError, TransferFunction,
-    Weighted,
+    parse_tfn, parse_tfn_with_warnings, read_tfn, save_tfn, write_tfn, Block, Mask, Table,
+    TfnError, TfnWarning, TransferFunction, Weighted,
 };
 
 fn legacy(name: &str) -> Option<(String, TransferFunction)> {
@@ -719,4 +719,48 @@ fn save_is_atomic_and_refuses_incomplete_masks() {
 
     let e = save_tfn(&dir.path().join("no/such/dir/x.tfn"), &tf).unwrap_err();
     assert!(matches!(e, TfnError::Io { .. }), "{e}");
+}
+
+#[test]
+fn wrong_ndata_is_recomputed_with_a_warning() {
+    let text = "2 5 Sum 2 1 1\n  3 0 T 0 ".to_string()
+        + &rows(|i| format!("{i}: 0 0 0 0"))
+        + "\n1 0 BoundBox";
+    let (tf, w) = parse_tfn_with_warnings(&text).unwrap();
+    assert_eq!(tf.ndata(), 1);
+    assert_eq!(
+        w,
+        vec![
+            TfnWarning {
+                line: 2,
+                column: 5,
+                message: "NDATA says 0 but this Table consumes 1 data volume; using 1".into()
+            },
+            TfnWarning {
+                line: 1,
+                column: 3,
+                message: "NDATA says 5 but this Sum consumes 1 data volume; using 1".into()
+            },
+        ]
+    );
+    assert_eq!(
+        w[1].to_string(),
+        "1:3: warning: NDATA says 5 but this Sum consumes 1 data volume; using 1"
+    );
+    assert!(write_tfn(&tf)
+        .unwrap()
+        .starts_with("2 1 SumTransferFunction\n"));
+    // The legacy files are all consistent.
+    for name in [
+        "sample.tfn",
+        "test.tfn",
+        "default_tfun.tfn",
+        "default_mask_tfun.tfn",
+    ] {
+        let Some(p) = vfleet::shared::shared_file(&format!("legacy/{name}")) else {
+            return;
+        };
+        let (_, w) = vfleet::tfun::read_tfn_with_warnings(&p).unwrap();
+        assert!(w.is_empty(), "{name}: {w:?}");
+    }
 }

@@ -88,6 +88,19 @@ fn errors_and_usage() {
         format!("{b}:3:5: expected Sum weight 2 of 2 (a real number), found \"x\"\n")
     );
 
+    let odd = dir.path().join("odd.tfn");
+    std::fs::write(&odd, "1 3 BoundBox").unwrap();
+    let o = odd.to_str().unwrap();
+    let (rc, out, err) = tool(&["check", o]);
+    assert_eq!(rc, 0);
+    assert_eq!(out, format!("{o}: ok (BoundBox, ndata 0)\n"));
+    assert_eq!(
+        err,
+        format!(
+            "{o}:1:3: warning: NDATA says 3 but this BoundBox consumes 0 data volumes; using 0\n"
+        )
+    );
+
     let (rc, _, err) = tool(&["fmt", b]);
     assert_eq!(rc, 1);
     assert!(err.starts_with(&format!("tfntool: {b}:3:5:")), "{err}");

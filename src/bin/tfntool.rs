@@ -1,7 +1,8 @@
 //! `tfntool` — check, inspect and reformat VFleet `.tfn` transfer-function files.
 //!
 //! ```text
-//! tfntool check FILE...   parse strictly; "FILE: ok (Sum of 2, ndata 1)" or the error (exit 1)
+//! tfntool check FILE...   parse strictly; "FILE: ok (Sum of 2, ndata 1)" or the error (exit 1);
+//!                         a wrong NDATA (accepted and recomputed) is warned about on stderr
 //! tfntool tree FILE       an indented outline of the tree
 //! tfntool fmt FILE        the canonical text, byte for byte as VFleet writes it, on stdout
 //! ```
@@ -14,7 +15,7 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use vfleet::tfun::tfn::c_fmt_f;
-use vfleet::tfun::{read_tfn, write_tfn, Table, TransferFunction};
+use vfleet::tfun::{read_tfn, read_tfn_with_warnings, write_tfn, Table, TransferFunction};
 
 /// Check, inspect and reformat VFleet `.tfn` transfer-function files.
 #[derive(Parser)]
@@ -161,8 +162,11 @@ fn main() -> ExitCode {
         Cmd::Check { files } => {
             let mut failed = false;
             for f in files {
-                match read_tfn(&f) {
-                    Ok(tf) => {
+                match read_tfn_with_warnings(&f) {
+                    Ok((tf, warnings)) => {
+                        for w in warnings {
+                            eprintln!("{}:{w}", f.display());
+                        }
                         println!("{}: ok ({}, ndata {})", f.display(), short(&tf), tf.ndata())
                     }
                     Err(e) => {

@@ -16,7 +16,9 @@ use serde::{Deserialize, Serialize};
 mod eval;
 pub mod tfn;
 pub use eval::{bound_box_color, EvalRegion};
-pub use tfn::{parse_tfn, read_tfn, save_tfn, write_tfn, TfnError};
+pub use tfn::{
+    parse_tfn, parse_tfn_with_warnings, read_tfn, read_tfn_with_warnings, save_tfn, write_tfn, TfnError, TfnWarning,
+};
 
 /// The integer type codes of the `.tfn` format and the wire (semantics §0.3).
 pub mod code {

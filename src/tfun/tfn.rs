@@ -139,10 +139,34 @@ fn is_space(b: u8) -> bool {
     matches!(b, b' ' | b'\t' | b'\n' | 0x0b | 0x0c | b'\r')
 }
 
+/// A harmless irregularity the reader accepted and corrected (the original printed a
+/// warning or silently ignored it): at present, an `NDATA` that differs from the number
+/// of data volumes the subtree really consumes.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TfnWarning {
+    /// 1-based line of the offending token.
+    pub line: usize,
+    /// 1-based column (in characters) of the offending token.
+    pub column: usize,
+    /// What was found and what was done about it.
+    pub message: String,
+}
+
+impl std::fmt::Display for TfnWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}:{}: warning: {}",
+            self.line, self.column, self.message
+        )
+    }
+}
+
 struct Parser<'a> {
     src: &'a str,
     b: &'a [u8],
     pos: usize,
+    warnings: Vec<TfnWarning>,
 }
 
 type PResult<T> = Result<T, TfnError>;
@@ -153,6 +177,7 @@ impl<'a> Parser<'a> {
             src,
             b: src.as_bytes(),
             pos: 0,
+            warnings: Vec::new(),
         }
     }
 
@@ -436,9 +461,10 @@ impl<'a> Parser<'a> {
                 format!("{:?}", ty.to_string()),
             ));
         }
-        self.int(&|| "NDATA (the data-volume count) after the type code".into())?;
+        let (ndata, npos) =
+            self.int(&|| "NDATA (the data-volume count) after the type code".into())?;
         self.name()?;
-        Ok(match ty {
+        let tf = match ty {
             code::BOUND_BOX => TransferFunction::BoundBox,
             code::SUM => TransferFunction::Sum(self.weighted("Sum", depth)?),
             code::SSUM => TransferFunction::SSum(self.weighted("SSum", depth)?),
@@ -446,7 +472,21 @@ impl<'a> Parser<'a> {
             code::GRAD_TABLE => TransferFunction::GradTable(self.table("GradTable")?),
             code::BLOCK => TransferFunction::Block(self.block()?),
             _ => TransferFunction::Mask(self.mask(depth)?),
-        })
+        };
+        let real = tf.ndata();
+        if i64::from(ndata) != real as i64 {
+            let (line, column) = self.loc(npos);
+            self.warnings.push(TfnWarning {
+                line,
+                column,
+                message: format!(
+                    "NDATA says {ndata} but this {} consumes {real} data volume{}; using {real}",
+                    kind_name(&tf),
+                    if real == 1 { "" } else { "s" }
+                ),
+            });
+        }
+        Ok(tf)
     }
 
     fn weighted(&mut self, kind: &str, depth: usize) -> PResult<Vec<Weighted>> {
@@ -556,12 +596,29 @@ impl<'a> Parser<'a> {
 /// function is ignored. Errors carry the line and column but no file name (see
 /// [`read_tfn`]).
 pub fn parse_tfn(text: &str) -> Result<TransferFunction, TfnError> {
-    Parser::new(text).tfun(1)
+    parse_tfn_with_warnings(text).map(|(tf, _)| tf)
+}
+
+/// [`parse_tfn`], also returning the irregularities that were accepted and corrected
+/// (see [`TfnWarning`]), in file order of the nodes' completion.
+pub fn parse_tfn_with_warnings(
+    text: &str,
+) -> Result<(TransferFunction, Vec<TfnWarning>), TfnError> {
+    let mut p = Parser::new(text);
+    let tf = p.tfun(1)?;
+    Ok((tf, p.warnings))
 }
 
 /// Reads and parses a `.tfn` file. I/O failures and non-UTF-8 bytes are errors naming the
 /// file, as are all syntax errors.
 pub fn read_tfn(path: &Path) -> Result<TransferFunction, TfnError> {
+    read_tfn_with_warnings(path).map(|(tf, _)| tf)
+}
+
+/// [`read_tfn`], also returning the accepted irregularities (see [`TfnWarning`]).
+pub fn read_tfn_with_warnings(
+    path: &Path,
+) -> Result<(TransferFunction, Vec<TfnWarning>), TfnError> {
     let bytes = std::fs::read(path).map_err(|source| TfnError::Io {
         file: path.to_path_buf(),
         source,
@@ -583,7 +640,7 @@ pub fn read_tfn(path: &Path) -> Result<TransferFunction, TfnError> {
             });
         }
     };
-    parse_tfn(text).map_err(|e| e.with_file(path))
+    parse_tfn_with_warnings(text).map_err(|e| e.with_file(path))
 }
 
 /// C `printf("%f")` of a float: six decimals of the exact binary value; `inf`, `-inf`,
