@@ -767,9 +767,14 @@ fn wrong_ndata_is_recomputed_with_a_warning() {
 
 #[test]
 fn crlf_and_tab_separated_files_parse_the_same() {
-    let Some((text, tf)) = legacy("sample.tfn") else { return };
+    let Some((text, tf)) = legacy("sample.tfn") else {
+        return;
+    };
     assert_eq!(parse_tfn(&text.replace('\n', "\r\n")).unwrap(), tf);
-    assert_eq!(parse_tfn(&text.replace(' ', "\t").replace('\n', " ")).unwrap(), tf);
+    assert_eq!(
+        parse_tfn(&text.replace(' ', "\t").replace('\n', " ")).unwrap(),
+        tf
+    );
     // A table row may put the colon's values on the next line.
     assert_eq!(parse_tfn(&text.replace(": ", ":\n")).unwrap(), tf);
 }
