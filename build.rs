@@ -5,7 +5,12 @@
 
 fn main() {
     println!("cargo:rerun-if-env-changed=VFLEET_HDF4_LIB_DIR");
-    let dirs = ["/usr/lib", "/usr/lib/x86_64-linux-gnu", "/usr/lib/aarch64-linux-gnu", "/usr/local/lib"];
+    let dirs = [
+        "/usr/lib",
+        "/usr/lib/x86_64-linux-gnu",
+        "/usr/lib/aarch64-linux-gnu",
+        "/usr/local/lib",
+    ];
     let mut search: Vec<String> = Vec::new();
     if let Ok(d) = std::env::var("VFLEET_HDF4_LIB_DIR") {
         search.push(d);

@@ -151,7 +151,10 @@ mod tests {
         assert_eq!(bmul(c, 0.5), Rgba8::new(127, 1, 50, 3));
         assert_eq!(bmul(c, 1.0), c);
         assert_eq!(bmul(c, -1.0), Rgba8::CLEAR);
-        assert_eq!(badd(c, Rgba8::new(1, 1, 200, 1)), Rgba8::new(255, 4, 255, 8));
+        assert_eq!(
+            badd(c, Rgba8::new(1, 1, 200, 1)),
+            Rgba8::new(255, 4, 255, 8)
+        );
     }
 
     #[test]

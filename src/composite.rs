@@ -22,7 +22,12 @@ pub fn over(front: Rgba8, back: Rgba8) -> Rgba8 {
     }
     let k = 255 - fa;
     let ch = |f: u8, b: u8| -> u8 { (f as u32 + (k * b as u32 + 127) / 255).min(255) as u8 };
-    Rgba8::new(ch(front.r(), back.r()), ch(front.g(), back.g()), ch(front.b(), back.b()), ch(front.a(), back.a()))
+    Rgba8::new(
+        ch(front.r(), back.r()),
+        ch(front.g(), back.g()),
+        ch(front.b(), back.b()),
+        ch(front.a(), back.a()),
+    )
 }
 
 /// A rectangle of pixels: columns `x0..x1`, rows `y0..y1` (row 0 at the top).
@@ -41,7 +46,12 @@ pub struct PixelRect {
 impl PixelRect {
     /// The smallest rectangle holding both.
     pub fn union(self, o: PixelRect) -> PixelRect {
-        PixelRect { x0: self.x0.min(o.x0), y0: self.y0.min(o.y0), x1: self.x1.max(o.x1), y1: self.y1.max(o.y1) }
+        PixelRect {
+            x0: self.x0.min(o.x0),
+            y0: self.y0.min(o.y0),
+            x1: self.x1.max(o.x1),
+            y1: self.y1.max(o.y1),
+        }
     }
     /// Union of two optional rectangles.
     pub fn union_opt(a: Option<PixelRect>, b: Option<PixelRect>) -> Option<PixelRect> {
@@ -57,7 +67,11 @@ impl PixelRect {
 /// the pixels of `rect` (the union of what the two renderers drew; everything outside it is
 /// transparent in both). The images must have the same size.
 pub fn over_in_place(front: &Image, back: &mut Image, rect: Option<PixelRect>) {
-    assert_eq!((front.width, front.height), (back.width, back.height), "image sizes differ");
+    assert_eq!(
+        (front.width, front.height),
+        (back.width, back.height),
+        "image sizes differ"
+    );
     let Some(r) = rect else { return };
     let w = back.width;
     for y in r.y0..r.y1.min(back.height) {
@@ -90,14 +104,25 @@ mod tests {
         assert_eq!(over(b, f), b);
         assert_eq!(over(f, Rgba8::CLEAR), f);
         // Never wraps: saturates.
-        assert_eq!(over(Rgba8::new(250, 0, 0, 10), Rgba8::new(255, 0, 0, 255)).r(), 255);
+        assert_eq!(
+            over(Rgba8::new(250, 0, 0, 10), Rgba8::new(255, 0, 0, 255)).r(),
+            255
+        );
     }
 
     #[test]
     fn order_by_distance() {
         let eye = Vec3::new(0.0, 0.0, 5.0);
-        assert!(high_half_in_front(eye, Vec3::new(0.0, 0.0, -0.25), Vec3::new(0.0, 0.0, 0.25)));
-        assert!(!high_half_in_front(eye, Vec3::new(0.0, -0.25, 0.0), Vec3::new(0.0, 0.25, 0.0)));
+        assert!(high_half_in_front(
+            eye,
+            Vec3::new(0.0, 0.0, -0.25),
+            Vec3::new(0.0, 0.0, 0.25)
+        ));
+        assert!(!high_half_in_front(
+            eye,
+            Vec3::new(0.0, -0.25, 0.0),
+            Vec3::new(0.0, 0.25, 0.0)
+        ));
     }
 
     #[test]
@@ -105,7 +130,16 @@ mod tests {
         let mut back = Image::new(4, 4);
         let mut front = Image::new(4, 4);
         front.pixels.fill(Rgba8::new(10, 10, 10, 255));
-        over_in_place(&front, &mut back, Some(PixelRect { x0: 1, y0: 1, x1: 3, y1: 2 }));
+        over_in_place(
+            &front,
+            &mut back,
+            Some(PixelRect {
+                x0: 1,
+                y0: 1,
+                x1: 3,
+                y1: 2,
+            }),
+        );
         assert_eq!(back.get(1, 1), Rgba8::new(10, 10, 10, 255));
         assert_eq!(back.get(0, 0), Rgba8::CLEAR);
         assert_eq!(back.get(1, 2), Rgba8::CLEAR);

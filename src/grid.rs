@@ -15,7 +15,10 @@ pub struct BBox {
 
 impl BBox {
     /// The unit cube `[-0.5, 0.5]³` every scripted load uses (semantics §3.4).
-    pub const UNIT: BBox = BBox { min: Vec3::splat(-0.5), max: Vec3::splat(0.5) };
+    pub const UNIT: BBox = BBox {
+        min: Vec3::splat(-0.5),
+        max: Vec3::splat(0.5),
+    };
 
     /// A box from its two corners.
     pub fn new(min: Vec3, max: Vec3) -> Self {
@@ -63,7 +66,11 @@ impl Grid {
     pub fn spacing(&self) -> Vec3 {
         let e = self.bbox.extent();
         let s = |len: f32, n: usize| if n <= 1 { 1.0 } else { len / n as f32 };
-        Vec3::new(s(e.x, self.dims[0]), s(e.y, self.dims[1]), s(e.z, self.dims[2]))
+        Vec3::new(
+            s(e.x, self.dims[0]),
+            s(e.y, self.dims[1]),
+            s(e.z, self.dims[2]),
+        )
     }
     /// Linear index of voxel `(i, j, k)`: `(i*ny + j)*nz + k`.
     #[inline]

@@ -17,7 +17,11 @@ pub struct Image {
 impl Image {
     /// A `width × height` image cleared to transparent black.
     pub fn new(width: usize, height: usize) -> Self {
-        Image { width, height, pixels: vec![Rgba8::CLEAR; width * height] }
+        Image {
+            width,
+            height,
+            pixels: vec![Rgba8::CLEAR; width * height],
+        }
     }
     /// The pixel in column `x` of row `y` (row 0 = top).
     #[inline]
@@ -162,11 +166,15 @@ impl Image {
     pub fn save(&self, path: &std::path::Path, format: ImageFormat) -> Result<(), ImageError> {
         let bytes = match format {
             ImageFormat::Tiff => self.to_tiff_bytes(),
-            ImageFormat::Png => self
-                .to_png_bytes()
-                .map_err(|reason| ImageError::Encode { path: path.to_path_buf(), reason })?,
+            ImageFormat::Png => self.to_png_bytes().map_err(|reason| ImageError::Encode {
+                path: path.to_path_buf(),
+                reason,
+            })?,
         };
-        write_atomically(path, &bytes).map_err(|source| ImageError::Io { path: path.to_path_buf(), source })
+        write_atomically(path, &bytes).map_err(|source| ImageError::Io {
+            path: path.to_path_buf(),
+            source,
+        })
     }
 }
 
@@ -177,8 +185,14 @@ pub fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> std::io::Result
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => std::path::PathBuf::from("."),
     };
-    let name = path.file_name().ok_or_else(|| std::io::Error::other("not a file name"))?;
-    let tmp = dir.join(format!(".{}.tmp{}", name.to_string_lossy(), std::process::id()));
+    let name = path
+        .file_name()
+        .ok_or_else(|| std::io::Error::other("not a file name"))?;
+    let tmp = dir.join(format!(
+        ".{}.tmp{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
@@ -215,7 +229,9 @@ mod tests {
     #[test]
     fn tiff_decodes_with_an_independent_reader() {
         let im = sample();
-        let dec = ::image::load_from_memory(&im.to_tiff_bytes()).unwrap().to_rgba8();
+        let dec = ::image::load_from_memory(&im.to_tiff_bytes())
+            .unwrap()
+            .to_rgba8();
         assert_eq!(dec.dimensions(), (3, 2));
         assert_eq!(dec.get_pixel(0, 0).0, [10, 20, 30, 40]);
         assert_eq!(dec.get_pixel(2, 1).0, [100, 50, 0, 200]);
@@ -223,7 +239,9 @@ mod tests {
 
     #[test]
     fn png_holds_straight_colour() {
-        let dec = ::image::load_from_memory(&sample().to_png_bytes().unwrap()).unwrap().to_rgba8();
+        let dec = ::image::load_from_memory(&sample().to_png_bytes().unwrap())
+            .unwrap()
+            .to_rgba8();
         assert_eq!(dec.get_pixel(2, 1).0, [128, 64, 0, 200]);
         assert_eq!(dec.get_pixel(1, 0).0, [0, 0, 0, 0]);
     }
@@ -235,7 +253,10 @@ mod tests {
         assert!(sample().save(&bad, ImageFormat::Tiff).is_err());
         let ok = dir.path().join("x.tiff");
         sample().save(&ok, ImageFormat::Tiff).unwrap();
-        let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
         assert_eq!(names.len(), 1, "{names:?}");
     }
 }

@@ -13,7 +13,9 @@ pub fn shared_dir() -> PathBuf {
     if let Some(d) = std::env::var_os("VFLEET_SHARED") {
         return PathBuf::from(d);
     }
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join("shared")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join("shared")
 }
 
 /// Whether a missing shared file must fail the test (`VFLEET_REQUIRE_SHARED=1`).
@@ -29,9 +31,15 @@ pub fn shared_file(rel: &str) -> Option<PathBuf> {
     if p.exists() {
         Some(p)
     } else if shared_required() {
-        panic!("VFLEET_REQUIRE_SHARED=1 but the shared file {} is missing", p.display());
+        panic!(
+            "VFLEET_REQUIRE_SHARED=1 but the shared file {} is missing",
+            p.display()
+        );
     } else {
-        eprintln!("note: skipping: shared file {} not found (set VFLEET_SHARED)", p.display());
+        eprintln!(
+            "note: skipping: shared file {} not found (set VFLEET_SHARED)",
+            p.display()
+        );
         None
     }
 }

@@ -8,7 +8,9 @@ use std::path::{Path, PathBuf};
 use vfleet::demo::{frame_path, write, DemoSpec, Kind};
 
 fn examples_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join("examples")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join("examples")
 }
 
 /// A working directory laid out as `scripts/demo.sh` lays it out.
@@ -18,10 +20,18 @@ fn demo_dir(size: usize) -> tempfile::TempDir {
     std::fs::create_dir(&data).unwrap();
     write(&DemoSpec::cube(size, Kind::Mixed), &data.join("vortex.hdf")).unwrap();
     for t in 0..4 {
-        let spec = DemoSpec { dims: [size; 3], kind: Kind::Mixed, frame: t };
+        let spec = DemoSpec {
+            dims: [size; 3],
+            kind: Kind::Mixed,
+            frame: t,
+        };
         write(&spec, &frame_path(&data.join("series.hdf"), t, 4)).unwrap();
     }
-    std::fs::copy(examples_dir().join("data/vortex.tfn"), data.join("vortex.tfn")).unwrap();
+    std::fs::copy(
+        examples_dir().join("data/vortex.tfn"),
+        data.join("vortex.tfn"),
+    )
+    .unwrap();
     dir
 }
 
@@ -57,7 +67,10 @@ fn assert_frames(dir: &Path, prefix: &str, n: usize) {
         assert!(px.chunks(4).any(|c| c[3] > 0), "{} is empty", p.display());
         distinct.insert(px);
     }
-    assert!(distinct.len() > 1, "{prefix}: every frame is the same picture");
+    assert!(
+        distinct.len() > 1,
+        "{prefix}: every frame is the same picture"
+    );
 }
 
 #[test]

@@ -23,11 +23,23 @@ fn quickstart(tfn: &str, extra: &str, reference: &str) {
     );
     std::fs::write(dir.path().join("s.tcl"), script).unwrap();
     let out = run_vfleet(dir.path(), &["-q", "-s", "s.tcl"]);
-    assert!(out.status.success(), "vfleet failed: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "vfleet failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let (px, w, h) = read_rgba(&dir.path().join("out.tiff"));
     let m = compare_with_reference(&px, w, h, &rgb, &alpha, 2);
-    eprintln!("{reference}: {:.3}% of pixels within 2 levels, max diff {}", 100.0 * m.fraction(), m.max_diff);
-    assert!(m.fraction() >= 0.99, "{reference}: only {:.3}% within 2 levels", 100.0 * m.fraction());
+    eprintln!(
+        "{reference}: {:.3}% of pixels within 2 levels, max diff {}",
+        100.0 * m.fraction(),
+        m.max_diff
+    );
+    assert!(
+        m.fraction() >= 0.99,
+        "{reference}: only {:.3}% within 2 levels",
+        100.0 * m.fraction()
+    );
 }
 
 #[test]

@@ -29,7 +29,11 @@ pub struct RendererConfig {
 
 impl Default for RendererConfig {
     fn default() -> Self {
-        RendererConfig { threads: 0, quiet: false, log_tap: None }
+        RendererConfig {
+            threads: 0,
+            quiet: false,
+            log_tap: None,
+        }
     }
 }
 
@@ -96,30 +100,48 @@ impl LocalRenderer {
     pub fn start(config: RendererConfig) -> std::io::Result<Self> {
         let (reply_tx, replies) = unbounded();
         let (ready_tx, ready_rx) = bounded(1);
-        let thread = std::thread::Builder::new().name("vfleet-actors".into()).spawn(move || {
-            let sys = System::new();
-            sys.block_on(async move {
-                let logger = Logger::new(config.quiet, config.log_tap).start();
-                let sink = ReplySink { tx: reply_tx }.start();
-                let outputs = Outputs {
-                    rendered: sink.clone().recipient(),
-                    failed: sink.recipient(),
-                    logger: logger.clone(),
-                };
-                let root = RayCaster::new(RendererId::local(), config.threads, outputs).start();
-                let _ = ready_tx.send((root, logger, System::current()));
-            });
-            let _ = sys.run();
-        })?;
-        let (root, logger, system) =
-            ready_rx.recv().map_err(|_| std::io::Error::other("the actor system did not start"))?;
-        logger.do_send(Log { from: Some(RendererId::local()), level: LogLevel::Info, text: "Renderer ready".into() });
-        Ok(LocalRenderer { root, logger, replies, system, thread: Some(thread), frame: 0 })
+        let thread = std::thread::Builder::new()
+            .name("vfleet-actors".into())
+            .spawn(move || {
+                let sys = System::new();
+                sys.block_on(async move {
+                    let logger = Logger::new(config.quiet, config.log_tap).start();
+                    let sink = ReplySink { tx: reply_tx }.start();
+                    let outputs = Outputs {
+                        rendered: sink.clone().recipient(),
+                        failed: sink.recipient(),
+                        logger: logger.clone(),
+                    };
+                    let root = RayCaster::new(RendererId::local(), config.threads, outputs).start();
+                    let _ = ready_tx.send((root, logger, System::current()));
+                });
+                let _ = sys.run();
+            })?;
+        let (root, logger, system) = ready_rx
+            .recv()
+            .map_err(|_| std::io::Error::other("the actor system did not start"))?;
+        logger.do_send(Log {
+            from: Some(RendererId::local()),
+            level: LogLevel::Info,
+            text: "Renderer ready".into(),
+        });
+        Ok(LocalRenderer {
+            root,
+            logger,
+            replies,
+            system,
+            thread: Some(thread),
+            frame: 0,
+        })
     }
 
     /// Sends a log line from the user interface.
     pub fn log(&self, text: impl Into<String>) {
-        self.logger.do_send(Log { from: None, level: LogLevel::Info, text: text.into() });
+        self.logger.do_send(Log {
+            from: None,
+            level: LogLevel::Info,
+            text: text.into(),
+        });
     }
 
     /// Puts `volume` at `slot` (0-based; at or past the end appends).
@@ -159,7 +181,11 @@ impl LocalRenderer {
 
     /// Renders a frame and waits up to `timeout` for it. `poll` is called every 50 ms
     /// while waiting; returning true aborts the frame (its partial image still comes back).
-    pub fn render(&mut self, timeout: Duration, mut poll: impl FnMut() -> bool) -> Result<Rendered, RenderError> {
+    pub fn render(
+        &mut self,
+        timeout: Duration,
+        mut poll: impl FnMut() -> bool,
+    ) -> Result<Rendered, RenderError> {
         self.frame += 1;
         let frame = self.frame;
         self.root.do_send(Render { frame });
@@ -170,10 +196,16 @@ impl LocalRenderer {
             if left.is_zero() {
                 return Err(RenderError::Timeout(timeout));
             }
-            match self.replies.recv_timeout(left.min(Duration::from_millis(50))) {
+            match self
+                .replies
+                .recv_timeout(left.min(Duration::from_millis(50)))
+            {
                 Ok(Reply::Done(r)) if r.frame == frame => return Ok(r),
                 Ok(Reply::Failed(f)) if f.frame == frame => {
-                    return Err(RenderError::Failed { from: f.from, text: f.text })
+                    return Err(RenderError::Failed {
+                        from: f.from,
+                        text: f.text,
+                    })
                 }
                 Ok(_) => {} // a late answer to an earlier frame
                 Err(RecvTimeoutError::Timeout) => {

@@ -28,7 +28,11 @@ pub struct RendererId {
 impl RendererId {
     /// The single ray caster of local mode: `raycaster 1/1`.
     pub fn local() -> Self {
-        RendererId { kind: "raycaster".into(), index: 1, count: 1 }
+        RendererId {
+            kind: "raycaster".into(),
+            index: 1,
+            count: 1,
+        }
     }
 }
 

@@ -150,7 +150,11 @@ impl Engine {
     }
 
     fn log(&self, text: impl Into<String>) {
-        self.out.logger.do_send(Log { from: Some(self.id.clone()), level: LogLevel::Info, text: text.into() });
+        self.out.logger.do_send(Log {
+            from: Some(self.id.clone()),
+            level: LogLevel::Info,
+            text: text.into(),
+        });
     }
 
     fn handle(&mut self, job: Job) {
@@ -182,7 +186,12 @@ impl Engine {
                 Ok(r) => self.out.rendered.do_send(r),
                 Err(text) => {
                     self.log(format!("render failed: {text}"));
-                    self.out.failed.do_send(RenderFailed { frame, from: self.id.clone(), text, fatal: false })
+                    self.out.failed.do_send(RenderFailed {
+                        frame,
+                        from: self.id.clone(),
+                        text,
+                        fatal: false,
+                    })
                 }
             },
         }
@@ -195,7 +204,11 @@ impl Engine {
         }
         let tf = self.tfun.as_ref().ok_or("no transfer function loaded")?;
         let first = self.volumes.first().ok_or("no data volume loaded")?;
-        let bound: Vec<&DataVolume> = tf.bind(self.volumes.len()).into_iter().map(|i| &*self.volumes[i]).collect();
+        let bound: Vec<&DataVolume> = tf
+            .bind(self.volumes.len())
+            .into_iter()
+            .map(|i| &*self.volumes[i])
+            .collect();
         let region = EvalRegion::whole(first.dims());
         self.log("Precalculations begin");
         let result = match self.sample.as_mut() {
@@ -222,7 +235,10 @@ impl Engine {
         self.prepare()?;
         let view = self.view.clone().ok_or("no view set")?;
         let sv = self.sample.as_ref().ok_or("no sample volume")?;
-        self.log(format!("render started: {:4} {:4}", view.width, view.height));
+        self.log(format!(
+            "render started: {:4} {:4}",
+            view.width, view.height
+        ));
         let t0 = cpu_times();
         let wall = Instant::now();
         let out = vfleet::render::render(sv, &view, &self.settings, &self.abort.flag);
@@ -237,7 +253,12 @@ impl Engine {
         Ok(Rendered {
             frame,
             from: self.id.clone(),
-            rect: out.rect.map(|r| ScreenRect { x0: r.x0, y0: r.y0, x1: r.x1, y1: r.y1 }),
+            rect: out.rect.map(|r| ScreenRect {
+                x0: r.x0,
+                y0: r.y0,
+                x1: r.x1,
+                y1: r.y1,
+            }),
             image: out.image,
             aborted,
         })

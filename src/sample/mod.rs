@@ -35,7 +35,10 @@ pub struct Level {
 impl Level {
     /// A level of `dims` default cells.
     pub fn new(dims: [usize; 3]) -> Self {
-        Level { dims, cells: vec![Cell::default(); dims[0] * dims[1] * dims[2]] }
+        Level {
+            dims,
+            cells: vec![Cell::default(); dims[0] * dims[1] * dims[2]],
+        }
     }
     /// Linear index of cell `(i, j, k)`.
     #[inline]
@@ -84,7 +87,10 @@ impl SampleVolume {
 
     /// Bytes held by the pyramid's cells (all levels).
     pub fn cell_bytes(&self) -> usize {
-        self.levels.iter().map(|l| l.cells.len() * std::mem::size_of::<Cell>()).sum()
+        self.levels
+            .iter()
+            .map(|l| l.cells.len() * std::mem::size_of::<Cell>())
+            .sum()
     }
 }
 

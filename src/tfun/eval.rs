@@ -27,7 +27,10 @@ pub struct EvalRegion {
 impl EvalRegion {
     /// The region covering a whole volume of `dims` voxels.
     pub fn whole(dims: [usize; 3]) -> Self {
-        EvalRegion { full_dims: dims, origin: [0, 0, 0] }
+        EvalRegion {
+            full_dims: dims,
+            origin: [0, 0, 0],
+        }
     }
 }
 
@@ -109,7 +112,12 @@ fn ssum_combine(children: &[Weighted], colors: impl Iterator<Item = Rgba8>) -> R
     }
     let a = 1.0 - pa;
     let s = if a > 0.0 { 1.0 / a } else { 1.0 };
-    Rgba8::new(rnd8(s * (1.0 - pr)), rnd8(s * (1.0 - pg)), rnd8(s * (1.0 - pb)), rnd8(a))
+    Rgba8::new(
+        rnd8(s * (1.0 - pr)),
+        rnd8(s * (1.0 - pg)),
+        rnd8(s * (1.0 - pb)),
+        rnd8(a),
+    )
 }
 
 fn mask_factor(m: &Mask, mask_color: Rgba8) -> f32 {
@@ -118,7 +126,14 @@ fn mask_factor(m: &Mask, mask_color: Rgba8) -> f32 {
 
 impl TransferFunction {
     /// The colour of local voxel `(i, j, k)` (straight, not premultiplied).
-    pub fn eval_voxel(&self, region: &EvalRegion, vols: &[&DataVolume], i: usize, j: usize, k: usize) -> Rgba8 {
+    pub fn eval_voxel(
+        &self,
+        region: &EvalRegion,
+        vols: &[&DataVolume],
+        i: usize,
+        j: usize,
+        k: usize,
+    ) -> Rgba8 {
         let full = [
             (region.origin[0] + i) as i64,
             (region.origin[1] + j) as i64,
@@ -167,7 +182,14 @@ impl TransferFunction {
 
     /// Fills `out[k]` with the colour of local voxel `(i, j, k)` for `k = 0..out.len()`
     /// (a whole z-row; `out.len()` is the local `nz`).
-    pub fn eval_row(&self, region: &EvalRegion, vols: &[&DataVolume], i: usize, j: usize, out: &mut [Rgba8]) {
+    pub fn eval_row(
+        &self,
+        region: &EvalRegion,
+        vols: &[&DataVolume],
+        i: usize,
+        j: usize,
+        out: &mut [Rgba8],
+    ) {
         let nz = out.len();
         match self {
             TransferFunction::Table(t) => {
@@ -192,7 +214,8 @@ impl TransferFunction {
                 let mut off = 0;
                 for w in children {
                     let n = w.tfun.ndata();
-                    w.tfun.eval_row(region, &vols[off..off + n], i, j, &mut scratch);
+                    w.tfun
+                        .eval_row(region, &vols[off..off + n], i, j, &mut scratch);
                     for (o, &c) in out.iter_mut().zip(&scratch) {
                         *o = badd(*o, bmul(c, w.weight));
                     }
@@ -256,8 +279,14 @@ mod tests {
     fn row_and_voxel_agree_outside_masks() {
         let vol = ramp([5, 6, 7]);
         let tf = TransferFunction::Sum(vec![
-            Weighted { weight: 0.5, tfun: TransferFunction::Table(identity_table()) },
-            Weighted { weight: 1.0, tfun: TransferFunction::BoundBox },
+            Weighted {
+                weight: 0.5,
+                tfun: TransferFunction::Table(identity_table()),
+            },
+            Weighted {
+                weight: 1.0,
+                tfun: TransferFunction::BoundBox,
+            },
             Weighted {
                 weight: 1.0,
                 tfun: TransferFunction::Block(Block {
@@ -282,9 +311,19 @@ mod tests {
 
     #[test]
     fn block_bounds_round_half_up() {
-        let b = Block { min: [0.0; 3], max: [0.5; 3], color: Rgba8::CLEAR, inside: true };
+        let b = Block {
+            min: [0.0; 3],
+            max: [0.5; 3],
+            color: Rgba8::CLEAR,
+            inside: true,
+        };
         assert_eq!(b.bounds(0, 48), (0, 24));
-        let b = Block { min: [0.0; 3], max: [24.0 / 47.0; 3], color: Rgba8::CLEAR, inside: true };
+        let b = Block {
+            min: [0.0; 3],
+            max: [24.0 / 47.0; 3],
+            color: Rgba8::CLEAR,
+            inside: true,
+        };
         assert_eq!(b.bounds(0, 48).1, 25);
     }
 
@@ -294,7 +333,10 @@ mod tests {
         assert_eq!(bound_box_color([10, 1, 0], d), Rgba8::new(255, 0, 0, 255));
         assert_eq!(bound_box_color([0, 10, 1], d), Rgba8::new(0, 255, 0, 255));
         assert_eq!(bound_box_color([1, 1, 10], d), Rgba8::new(0, 0, 255, 255));
-        assert_eq!(bound_box_color([47, 47, 10], d), Rgba8::new(255, 255, 255, 255));
+        assert_eq!(
+            bound_box_color([47, 47, 10], d),
+            Rgba8::new(255, 255, 255, 255)
+        );
         assert_eq!(bound_box_color([10, 10, 10], d), Rgba8::CLEAR);
         assert_eq!(bound_box_color([2, 47, 2], d), Rgba8::CLEAR);
     }
@@ -334,6 +376,9 @@ mod tests {
         assert_eq!(row[2], Rgba8::new(2, 253, 7, 2));
         assert_eq!(row[3], Rgba8::new(3, 252, 7, 0)); // inside the span: colour kept, alpha 0
         assert_eq!(row[5], Rgba8::CLEAR);
-        assert_eq!(tf.eval_voxel(&region, &[&vol, &vol], 0, 0, 5), Rgba8::new(5, 250, 7, 0));
+        assert_eq!(
+            tf.eval_voxel(&region, &[&vol, &vol], 0, 0, 5),
+            Rgba8::new(5, 250, 7, 0)
+        );
     }
 }

@@ -17,7 +17,8 @@ mod eval;
 pub mod tfn;
 pub use eval::{bound_box_color, EvalRegion};
 pub use tfn::{
-    parse_tfn, parse_tfn_with_warnings, read_tfn, read_tfn_with_warnings, save_tfn, write_tfn, TfnError, TfnWarning,
+    parse_tfn, parse_tfn_with_warnings, read_tfn, read_tfn_with_warnings, save_tfn, write_tfn,
+    TfnError, TfnWarning,
 };
 
 /// The integer type codes of the `.tfn` format and the wire (semantics §0.3).
@@ -52,7 +53,10 @@ pub struct Table {
 impl Table {
     /// A table of 256 transparent-black entries bound to volume `dvol`.
     pub fn new(dvol: i32) -> Self {
-        Table { dvol, entries: vec![Rgba8::CLEAR; 256] }
+        Table {
+            dvol,
+            entries: vec![Rgba8::CLEAR; 256],
+        }
     }
 }
 
@@ -133,7 +137,9 @@ impl TransferFunction {
         match self {
             TransferFunction::BoundBox | TransferFunction::Block(_) => 0,
             TransferFunction::Table(_) | TransferFunction::GradTable(_) => 1,
-            TransferFunction::Sum(c) | TransferFunction::SSum(c) => c.iter().map(|w| w.tfun.ndata()).sum(),
+            TransferFunction::Sum(c) | TransferFunction::SSum(c) => {
+                c.iter().map(|w| w.tfun.ndata()).sum()
+            }
             TransferFunction::Mask(m) => {
                 m.mask.as_ref().map_or(0, |t| t.ndata()) + m.input.as_ref().map_or(0, |t| t.ndata())
             }
@@ -152,7 +158,11 @@ impl TransferFunction {
     fn bind_into(&self, n: usize, out: &mut Vec<usize>) {
         match self {
             TransferFunction::Table(t) | TransferFunction::GradTable(t) => {
-                out.push(if t.dvol >= 0 && (t.dvol as usize) < n { t.dvol as usize } else { 0 })
+                out.push(if t.dvol >= 0 && (t.dvol as usize) < n {
+                    t.dvol as usize
+                } else {
+                    0
+                })
             }
             TransferFunction::Sum(c) | TransferFunction::SSum(c) => {
                 c.iter().for_each(|w| w.tfun.bind_into(n, out))
@@ -178,9 +188,9 @@ impl TransferFunction {
                     t.dvol = 0;
                 }
             }
-            TransferFunction::Sum(c) | TransferFunction::SSum(c) => {
-                c.iter_mut().for_each(|w| w.tfun.reset_stale_indices(nvolumes))
-            }
+            TransferFunction::Sum(c) | TransferFunction::SSum(c) => c
+                .iter_mut()
+                .for_each(|w| w.tfun.reset_stale_indices(nvolumes)),
             TransferFunction::Mask(m) => {
                 for t in [&mut m.mask, &mut m.input].into_iter().flatten() {
                     t.reset_stale_indices(nvolumes)

@@ -24,10 +24,16 @@ pub fn tcl_error(msg: impl Into<String>) -> Exception {
 /// A real number, or `expected floating-point number but got "x"`.
 pub fn float(v: &Value) -> Result<f32, Exception> {
     let s = v.as_str().trim();
-    let parsed = s.parse::<f64>().ok().or_else(|| parse_tcl_int(s).map(|i| i as f64));
+    let parsed = s
+        .parse::<f64>()
+        .ok()
+        .or_else(|| parse_tcl_int(s).map(|i| i as f64));
     match parsed {
         Some(f) if !s.is_empty() => Ok(f as f32),
-        _ => Err(tcl_error(format!("expected floating-point number but got \"{}\"", v.as_str()))),
+        _ => Err(tcl_error(format!(
+            "expected floating-point number but got \"{}\"",
+            v.as_str()
+        ))),
     }
 }
 
@@ -67,14 +73,23 @@ pub fn boolean(v: &Value) -> Result<bool, Exception> {
     if let Some(i) = parse_tcl_int(&s) {
         return Ok(i != 0);
     }
-    let words: [(&str, bool, usize); 6] =
-        [("true", true, 1), ("false", false, 1), ("yes", true, 1), ("no", false, 1), ("on", true, 2), ("off", false, 2)];
+    let words: [(&str, bool, usize); 6] = [
+        ("true", true, 1),
+        ("false", false, 1),
+        ("yes", true, 1),
+        ("no", false, 1),
+        ("on", true, 2),
+        ("off", false, 2),
+    ];
     for (word, val, min) in words {
         if s.len() >= min && word.starts_with(s.as_str()) {
             return Ok(val);
         }
     }
-    Err(tcl_error(format!("expected boolean value but got \"{}\"", v.as_str())))
+    Err(tcl_error(format!(
+        "expected boolean value but got \"{}\"",
+        v.as_str()
+    )))
 }
 
 #[cfg(test)]
@@ -86,9 +101,15 @@ mod tests {
         assert_eq!(float(&Value::from("2.5")).unwrap(), 2.5);
         assert_eq!(float(&Value::from("3")).unwrap(), 3.0);
         let e = float(&Value::from("x")).unwrap_err();
-        assert_eq!(e.value().as_str(), "expected floating-point number but got \"x\"");
+        assert_eq!(
+            e.value().as_str(),
+            "expected floating-point number but got \"x\""
+        );
         assert_eq!(int(&Value::from("0x10")).unwrap(), 16);
-        assert_eq!(int(&Value::from("1.5")).unwrap_err().value().as_str(), "expected integer but got \"1.5\"");
+        assert_eq!(
+            int(&Value::from("1.5")).unwrap_err().value().as_str(),
+            "expected integer but got \"1.5\""
+        );
         assert!(boolean(&Value::from("yes")).unwrap());
         assert!(!boolean(&Value::from("of")).unwrap());
         assert!(boolean(&Value::from("on")).unwrap());

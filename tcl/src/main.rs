@@ -30,7 +30,11 @@ struct Cli {
     #[arg(value_name = "SCRIPT")]
     script: Option<String>,
     /// Arguments for the script.
-    #[arg(value_name = "ARG", trailing_var_arg = true, allow_hyphen_values = true)]
+    #[arg(
+        value_name = "ARG",
+        trailing_var_arg = true,
+        allow_hyphen_values = true
+    )]
     args: Vec<String>,
 }
 
@@ -46,23 +50,35 @@ fn main() {
 }
 
 fn run(cli: Cli) -> anyhow::Result<i32> {
-    let session = Session::new(RendererConfig { threads: cli.threads, quiet: cli.quiet, log_tap: None })
-        .context("cannot start the renderer")?;
+    let session = Session::new(RendererConfig {
+        threads: cli.threads,
+        quiet: cli.quiet,
+        log_tap: None,
+    })
+    .context("cannot start the renderer")?;
     let mut interp = vfleet_tcl::interpreter(session);
     interrupt::install();
 
     let script_path = cli.startup.clone().or(cli.script.clone());
     let argv0 = script_path.clone().unwrap_or_else(|| "vfleet".into());
     let _ = interp.set_scalar("argv0", molt::types::Value::from(argv0.as_str()));
-    let argv: Vec<molt::types::Value> = cli.args.iter().map(|a| molt::types::Value::from(a.as_str())).collect();
+    let argv: Vec<molt::types::Value> = cli
+        .args
+        .iter()
+        .map(|a| molt::types::Value::from(a.as_str()))
+        .collect();
     let _ = interp.set_scalar("argc", molt::types::Value::from(argv.len() as i64));
     let _ = interp.set_scalar("argv", molt::types::Value::from(argv));
 
     let mut status = 0;
     if let Some(path) = &script_path {
-        let text = std::fs::read_to_string(path).with_context(|| format!("cannot read script {path}"))?;
+        let text =
+            std::fs::read_to_string(path).with_context(|| format!("cannot read script {path}"))?;
         if let Err(e) = script::run(&mut interp, &text, path) {
-            eprintln!("Tcl error: {}\n    (file \"{}\" line {})", e.message, e.file, e.line);
+            eprintln!(
+                "Tcl error: {}\n    (file \"{}\" line {})",
+                e.message, e.file, e.line
+            );
             status = 1;
         }
     }
@@ -71,9 +87,14 @@ fn run(cli: Cli) -> anyhow::Result<i32> {
         repl::run(&mut interp).context("the interactive prompt failed")?;
     } else if script_path.is_none() {
         let mut text = String::new();
-        std::io::stdin().read_to_string(&mut text).context("cannot read the script from stdin")?;
+        std::io::stdin()
+            .read_to_string(&mut text)
+            .context("cannot read the script from stdin")?;
         if let Err(e) = script::run(&mut interp, &text, "stdin") {
-            eprintln!("Tcl error: {}\n    (file \"{}\" line {})", e.message, e.file, e.line);
+            eprintln!(
+                "Tcl error: {}\n    (file \"{}\" line {})",
+                e.message, e.file, e.line
+            );
             status = 1;
         }
     }

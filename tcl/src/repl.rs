@@ -23,7 +23,9 @@ pub struct TclHelper {
 /// The candidates for the word before `pos` in `line`: `(start of word, matches)`.
 pub fn candidates(commands: &[String], line: &str, pos: usize) -> (usize, Vec<String>) {
     let head = &line[..pos];
-    let start = head.rfind(|c: char| c.is_whitespace() || c == '[' || c == ';' || c == '{').map_or(0, |i| i + 1);
+    let start = head
+        .rfind(|c: char| c.is_whitespace() || c == '[' || c == ';' || c == '{')
+        .map_or(0, |i| i + 1);
     let word = &head[start..];
     let before: Vec<&str> = head[..start].split_whitespace().collect();
     let command_position = before.is_empty()
@@ -31,8 +33,12 @@ pub fn candidates(commands: &[String], line: &str, pos: usize) -> (usize, Vec<St
         || before.last().is_some_and(|w| w.ends_with(['[', ';', '{']));
     let pool: Vec<String> = match before.last().copied() {
         _ if command_position => commands.to_vec(),
-        Some("camera") if before.len() == 1 => SUBCOMMANDS.iter().map(|(n, _)| n.to_string()).collect(),
-        Some("set_control") if before.len() == 1 => CONTROL_KEYS.iter().map(|k| k.to_string()).collect(),
+        Some("camera") if before.len() == 1 => {
+            SUBCOMMANDS.iter().map(|(n, _)| n.to_string()).collect()
+        }
+        Some("set_control") if before.len() == 1 => {
+            CONTROL_KEYS.iter().map(|k| k.to_string()).collect()
+        }
         Some("help") if before.len() == 1 => commands.to_vec(),
         _ => Vec::new(),
     };
@@ -44,9 +50,22 @@ pub fn candidates(commands: &[String], line: &str, pos: usize) -> (usize, Vec<St
 
 impl Completer for TclHelper {
     type Candidate = Pair;
-    fn complete(&self, line: &str, pos: usize, _: &Context<'_>) -> rustyline::Result<(usize, Vec<Pair>)> {
+    fn complete(
+        &self,
+        line: &str,
+        pos: usize,
+        _: &Context<'_>,
+    ) -> rustyline::Result<(usize, Vec<Pair>)> {
         let (start, c) = candidates(&self.commands, line, pos);
-        Ok((start, c.into_iter().map(|s| Pair { display: s.clone(), replacement: s }).collect()))
+        Ok((
+            start,
+            c.into_iter()
+                .map(|s| Pair {
+                    display: s.clone(),
+                    replacement: s,
+                })
+                .collect(),
+        ))
     }
 }
 
@@ -61,18 +80,26 @@ impl Helper for TclHelper {}
 pub fn history_path() -> Option<PathBuf> {
     let base = std::env::var_os("XDG_DATA_HOME")
         .map(PathBuf::from)
-        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".local").join("share")))?;
+        .or_else(|| {
+            std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".local").join("share"))
+        })?;
     Some(base.join("vfleet").join("history"))
 }
 
 fn command_names(interp: &Interp) -> Vec<String> {
-    interp.command_names().iter().map(|v| v.as_str().to_string()).collect()
+    interp
+        .command_names()
+        .iter()
+        .map(|v| v.as_str().to_string())
+        .collect()
 }
 
 /// Runs the prompt until end of input, `quit_vfleet` or Ctrl-C at an empty prompt.
 pub fn run(interp: &mut Interp) -> rustyline::Result<()> {
     let mut rl: Editor<TclHelper, rustyline::history::DefaultHistory> = Editor::new()?;
-    rl.set_helper(Some(TclHelper { commands: command_names(interp) }));
+    rl.set_helper(Some(TclHelper {
+        commands: command_names(interp),
+    }));
     let history = history_path();
     if let Some(h) = &history {
         let _ = rl.load_history(h);
@@ -127,15 +154,31 @@ mod tests {
 
     #[test]
     fn completes_commands_subcommands_and_keys() {
-        let cmds: Vec<String> = ["render", "rotate", "replace_data", "camera", "set_control", "set"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
+        let cmds: Vec<String> = [
+            "render",
+            "rotate",
+            "replace_data",
+            "camera",
+            "set_control",
+            "set",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
         assert_eq!(candidates(&cmds, "ro", 2), (0, vec!["rotate".to_string()]));
         assert_eq!(candidates(&cmds, "r", 1).1.len(), 3);
-        assert_eq!(candidates(&cmds, "camera set_f", 12), (7, vec!["set_from".to_string()]));
-        assert_eq!(candidates(&cmds, "set_control spec", 16).1, vec!["specular".to_string()]);
-        assert_eq!(candidates(&cmds, "puts [ren", 9), (6, vec!["render".to_string()]));
+        assert_eq!(
+            candidates(&cmds, "camera set_f", 12),
+            (7, vec!["set_from".to_string()])
+        );
+        assert_eq!(
+            candidates(&cmds, "set_control spec", 16).1,
+            vec!["specular".to_string()]
+        );
+        assert_eq!(
+            candidates(&cmds, "puts [ren", 9),
+            (6, vec!["render".to_string()])
+        );
         assert!(candidates(&cmds, "rotate 3", 8).1.is_empty());
     }
 }

@@ -46,7 +46,11 @@ pub fn run(interp: &mut Interp, text: &str, file: &str) -> Result<Value, ScriptE
         match interp.eval(&cmd) {
             Ok(v) => last = v,
             Err(e) if e.is_error() => {
-                return Err(ScriptError { file: file.to_string(), line, message: e.value().to_string() })
+                return Err(ScriptError {
+                    file: file.to_string(),
+                    line,
+                    message: e.value().to_string(),
+                })
             }
             Err(e) => {
                 // `return`, `break` or `continue` at top level end the script quietly.
@@ -67,7 +71,10 @@ mod tests {
         let mut interp = Interp::new();
         let text = "set a 1\nproc p {} {\n  return 2\n}\n\nset b [p]\nerror boom\n";
         let cmds = commands(&mut interp, text);
-        assert_eq!(cmds.iter().map(|c| c.0).collect::<Vec<_>>(), vec![1, 2, 5, 6, 7]);
+        assert_eq!(
+            cmds.iter().map(|c| c.0).collect::<Vec<_>>(),
+            vec![1, 2, 5, 6, 7]
+        );
         let err = run(&mut interp, text, "t.tcl").unwrap_err();
         assert_eq!(err.line, 7);
         assert_eq!(err.message, "boom");

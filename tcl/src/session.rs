@@ -126,14 +126,21 @@ impl Session {
     /// the box rule of semantics §3.4: the first volume gets the unit cube, every later one
     /// the first one's box, and all must share dims.
     pub fn load_data(&mut self, file: &str, which: Option<usize>) -> Result<(), SessionError> {
-        let fail = |reason: String| SessionError::DataLoad { name: file.to_string(), reason };
+        let fail = |reason: String| SessionError::DataLoad {
+            name: file.to_string(),
+            reason,
+        };
         if file.ends_with('/') {
             return Err(fail(format!("{file} not a valid datafile!")));
         }
-        let name = Path::new(file).file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let name = Path::new(file)
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
         self.log(format!("Loading {name}..."));
         let bbox = self.volumes.first().map_or(BBox::UNIT, |v| v.grid.bbox);
-        let (vol, _info) = vfleet::volume::load_with_bbox(Path::new(file), bbox).map_err(|e| fail(e.to_string()))?;
+        let (vol, _info) = vfleet::volume::load_with_bbox(Path::new(file), bbox)
+            .map_err(|e| fail(e.to_string()))?;
         let replacing = which.filter(|&w| w < self.volumes.len());
         let reference = match replacing {
             Some(0) if self.volumes.len() == 1 => None,
@@ -174,7 +181,10 @@ impl Session {
 
     /// Loads a `.tfn` file as the transfer function (a data volume must be loaded).
     pub fn load_tfun(&mut self, file: &str) -> Result<(), SessionError> {
-        let fail = |reason: String| SessionError::TfunLoad { name: file.to_string(), reason };
+        let fail = |reason: String| SessionError::TfunLoad {
+            name: file.to_string(),
+            reason,
+        };
         if self.volumes.is_empty() {
             self.log(format!("Datavol not loaded; Tfun load of {file} failed!"));
             return Err(fail("no data volume loaded".into()));
@@ -195,7 +205,12 @@ impl Session {
 
     /// The view the next render uses.
     pub fn view(&self) -> View {
-        View { camera: self.camera.clone(), model: self.model, width: self.size.0, height: self.size.1 }
+        View {
+            camera: self.camera.clone(),
+            model: self.model,
+            width: self.size.0,
+            height: self.size.1,
+        }
     }
 
     /// Renders the current state and waits for the image. `poll` is called while waiting;
@@ -227,7 +242,8 @@ impl Session {
         };
         let path = PathBuf::from(file);
         let format = ImageFormat::from_path(&path).unwrap_or(self.save_format);
-        img.save(&path, format).map_err(|e| SessionError::Save(e.to_string()))?;
+        img.save(&path, format)
+            .map_err(|e| SessionError::Save(e.to_string()))?;
         self.log(format!("Saved image to {file}"));
         Ok(())
     }
@@ -253,6 +269,10 @@ impl Session {
 
 /// The right-handed rotation by `angle_deg` degrees about `axis` (a zero axis means +z).
 pub fn rotation(angle_deg: f32, axis: Vec3) -> Mat3 {
-    let axis = if axis.length_squared() > 0.0 { axis.normalize() } else { Vec3::Z };
+    let axis = if axis.length_squared() > 0.0 {
+        axis.normalize()
+    } else {
+        Vec3::Z
+    };
     Mat3::from_axis_angle(axis, angle_deg.to_radians())
 }

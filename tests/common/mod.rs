@@ -12,7 +12,11 @@ pub fn vfleet_bin() -> PathBuf {
 
 /// Runs `vfleet ARGS` in `dir` and returns its output.
 pub fn run_vfleet(dir: &Path, args: &[&str]) -> Output {
-    Command::new(vfleet_bin()).args(args).current_dir(dir).output().expect("cannot run vfleet")
+    Command::new(vfleet_bin())
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("cannot run vfleet")
 }
 
 /// Writes `script` to `dir/name` and runs it with `vfleet -q`.
@@ -41,7 +45,14 @@ impl Match {
 
 /// Compares RGBA bytes `got` (premultiplied, row 0 top) with a reference pair of PNGs
 /// (`<name>.png` RGB, `<name>_alpha.png` alpha) within `tol` levels per channel.
-pub fn compare_with_reference(got: &[u8], width: u32, height: u32, rgb: &Path, alpha: &Path, tol: u8) -> Match {
+pub fn compare_with_reference(
+    got: &[u8],
+    width: u32,
+    height: u32,
+    rgb: &Path,
+    alpha: &Path,
+    tol: u8,
+) -> Match {
     let rgb = image::open(rgb).expect("reference rgb").to_rgb8();
     let alpha = image::open(alpha).expect("reference alpha").to_luma8();
     assert_eq!(rgb.dimensions(), (width, height));
@@ -51,7 +62,12 @@ pub fn compare_with_reference(got: &[u8], width: u32, height: u32, rgb: &Path, a
     for y in 0..height {
         for x in 0..width {
             let i = ((y * width + x) * 4) as usize;
-            let want = [rgb.get_pixel(x, y).0[0], rgb.get_pixel(x, y).0[1], rgb.get_pixel(x, y).0[2], alpha.get_pixel(x, y).0[0]];
+            let want = [
+                rgb.get_pixel(x, y).0[0],
+                rgb.get_pixel(x, y).0[1],
+                rgb.get_pixel(x, y).0[2],
+                alpha.get_pixel(x, y).0[0],
+            ];
             let d = (0..4).map(|c| got[i + c].abs_diff(want[c])).max().unwrap();
             max_diff = max_diff.max(d);
             if d <= tol {
@@ -59,12 +75,18 @@ pub fn compare_with_reference(got: &[u8], width: u32, height: u32, rgb: &Path, a
             }
         }
     }
-    Match { total: (width * height) as usize, within, max_diff }
+    Match {
+        total: (width * height) as usize,
+        within,
+        max_diff,
+    }
 }
 
 /// Decodes an image file into RGBA bytes (TIFF keeps the premultiplied bytes as stored).
 pub fn read_rgba(path: &Path) -> (Vec<u8>, u32, u32) {
-    let img = image::open(path).unwrap_or_else(|e| panic!("cannot decode {}: {e}", path.display())).to_rgba8();
+    let img = image::open(path)
+        .unwrap_or_else(|e| panic!("cannot decode {}: {e}", path.display()))
+        .to_rgba8();
     let (w, h) = img.dimensions();
     (img.into_raw(), w, h)
 }

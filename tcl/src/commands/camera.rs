@@ -21,7 +21,10 @@ pub const SUBCOMMANDS: &[(&str, &str)] = &[
 ];
 
 fn sub_usage(sub: &str) -> String {
-    let args = SUBCOMMANDS.iter().find(|(n, _)| *n == sub).map_or("", |(_, a)| a);
+    let args = SUBCOMMANDS
+        .iter()
+        .find(|(n, _)| *n == sub)
+        .map_or("", |(_, a)| a);
     if args.is_empty() {
         format!("camera {sub}")
     } else {
@@ -30,7 +33,11 @@ fn sub_usage(sub: &str) -> String {
 }
 
 fn vec3(argv: &[Value]) -> Result<Vec3, molt::types::Exception> {
-    Ok(Vec3::new(float(&argv[0])?, float(&argv[1])?, float(&argv[2])?))
+    Ok(Vec3::new(
+        float(&argv[0])?,
+        float(&argv[1])?,
+        float(&argv[2])?,
+    ))
 }
 
 /// `camera subcommand ?arg ...?`.
@@ -42,7 +49,10 @@ pub fn cmd_camera(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltRe
     let Some((_, sig)) = SUBCOMMANDS.iter().find(|(n, _)| *n == sub) else {
         let names: Vec<&str> = SUBCOMMANDS.iter().map(|(n, _)| *n).collect();
         let (last, rest) = names.split_last().expect("non-empty");
-        return Err(tcl_error(format!("bad subcommand \"{sub}\": must be {}, or {last}", rest.join(", "))));
+        return Err(tcl_error(format!(
+            "bad subcommand \"{sub}\": must be {}, or {last}",
+            rest.join(", ")
+        )));
     };
     let want = 2 + sig.split_whitespace().count();
     if argv.len() != want {
@@ -69,6 +79,7 @@ pub fn cmd_camera(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltRe
             return Ok(Value::empty());
         }
     }
-    s.set_camera(cam).map_err(|e| tcl_error(format!("camera {sub}: {e}")))?;
+    s.set_camera(cam)
+        .map_err(|e| tcl_error(format!("camera {sub}: {e}")))?;
     Ok(Value::empty())
 }

@@ -7,7 +7,14 @@ use molt::Interp;
 
 /// The `set_control` keys in the order the original tests them; a key matches when the
 /// word *starts with* one of these (so `use_lighting` is `use_light`).
-pub const CONTROL_KEYS: &[&str] = &["use_light", "fast_light", "trilin", "specular", "mipmap", "opacity"];
+pub const CONTROL_KEYS: &[&str] = &[
+    "use_light",
+    "fast_light",
+    "trilin",
+    "specular",
+    "mipmap",
+    "opacity",
+];
 
 /// `set_control key value`: a rendering option (Tcl boolean) or the opacity scale (real).
 /// The opacity scale is remembered for sample volumes built later (quirk C-16 fixed).
@@ -30,7 +37,10 @@ pub fn cmd_set_control(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> M
         _ => {
             let v = float(&argv[2])?;
             if !v.is_finite() || v < 0.0 {
-                return Err(tcl_error(format!("bad opacity scale \"{}\": must be a non-negative number", argv[2].as_str())));
+                return Err(tcl_error(format!(
+                    "bad opacity scale \"{}\": must be a non-negative number",
+                    argv[2].as_str()
+                )));
             }
             s.settings.opacity_scale = v;
         }

@@ -8,7 +8,9 @@ use molt::Interp;
 /// `load_data filename`: appends a data volume read from an HDF4 or HDF5 file.
 pub fn cmd_load_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 2, usage("load_data"))?;
-    session(interp, ctx).load_data(argv[1].as_str(), None).map_err(to_tcl)?;
+    session(interp, ctx)
+        .load_data(argv[1].as_str(), None)
+        .map_err(to_tcl)?;
     Ok(Value::empty())
 }
 

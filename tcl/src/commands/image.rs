@@ -9,7 +9,9 @@ use molt::Interp;
 /// PNG for `.png`).
 pub fn cmd_save_image(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 2, usage("save_image"))?;
-    session(interp, ctx).save_image(argv[1].as_str()).map_err(to_tcl)?;
+    session(interp, ctx)
+        .save_image(argv[1].as_str())
+        .map_err(to_tcl)?;
     Ok(Value::empty())
 }
 
@@ -22,7 +24,9 @@ pub fn cmd_resize_image(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> 
     let (w, h) = (int(&argv[1])?, int(&argv[2])?);
     for (v, what) in [(w, "width"), (h, "height")] {
         if !(1..=MAX_IMAGE_SIDE).contains(&v) {
-            return Err(tcl_error(format!("bad image {what} \"{v}\": must be 1 to {MAX_IMAGE_SIDE}")));
+            return Err(tcl_error(format!(
+                "bad image {what} \"{v}\": must be 1 to {MAX_IMAGE_SIDE}"
+            )));
         }
     }
     session(interp, ctx).size = (w as usize, h as usize);

@@ -30,7 +30,10 @@ pub const USAGE: &[(&str, &str)] = &[
 
 /// The usage line of a VFleet command.
 pub fn usage(name: &str) -> &'static str {
-    USAGE.iter().find(|(n, _)| *n == name).map_or("", |(_, u)| u)
+    USAGE
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map_or("", |(_, u)| u)
 }
 
 /// Registers every VFleet command on `interp` with the session as their context.
@@ -62,7 +65,11 @@ pub(crate) fn to_tcl(e: impl std::fmt::Display) -> Exception {
 }
 
 /// `help ?command?`: lists the VFleet commands, or shows one command's usage.
-pub fn cmd_help(_: &mut Interp, _: ContextID, argv: &[molt::types::Value]) -> molt::types::MoltResult {
+pub fn cmd_help(
+    _: &mut Interp,
+    _: ContextID,
+    argv: &[molt::types::Value],
+) -> molt::types::MoltResult {
     use molt::types::Value;
     match argv.len() {
         1 => {
@@ -76,18 +83,26 @@ pub fn cmd_help(_: &mut Interp, _: ContextID, argv: &[molt::types::Value]) -> mo
             for (n, a) in camera::SUBCOMMANDS {
                 text.push_str(&format!("  camera {n} {a}\n"));
             }
-            text.push_str(&format!("set_control keys: {}", control::CONTROL_KEYS.join(" ")));
+            text.push_str(&format!(
+                "set_control keys: {}",
+                control::CONTROL_KEYS.join(" ")
+            ));
             Ok(Value::from(text))
         }
         2 => {
             let name = argv[1].as_str();
             if name == "camera" {
-                let subs: Vec<String> = camera::SUBCOMMANDS.iter().map(|(n, a)| format!("camera {n} {a}")).collect();
+                let subs: Vec<String> = camera::SUBCOMMANDS
+                    .iter()
+                    .map(|(n, a)| format!("camera {n} {a}"))
+                    .collect();
                 return Ok(Value::from(subs.join("\n")));
             }
             match USAGE.iter().find(|(n, _)| *n == name) {
                 Some((_, u)) => Ok(Value::from(*u)),
-                None => Err(crate::args::tcl_error(format!("no help for \"{name}\": not a VFleet command"))),
+                None => Err(crate::args::tcl_error(format!(
+                    "no help for \"{name}\": not a VFleet command"
+                ))),
             }
         }
         _ => Err(crate::args::wrong_args("help ?command?")),

@@ -11,7 +11,9 @@ use molt::Interp;
 /// quirk C-36; a script is better told).
 pub fn cmd_render(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 1, usage("render"))?;
-    session(interp, ctx).render(crate::interrupt::take).map_err(to_tcl)?;
+    session(interp, ctx)
+        .render(crate::interrupt::take)
+        .map_err(to_tcl)?;
     Ok(Value::empty())
 }
 
