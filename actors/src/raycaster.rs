@@ -204,20 +204,24 @@ impl Engine {
         }
         let tf = self.tfun.as_ref().ok_or("no transfer function loaded")?;
         let first = self.volumes.first().ok_or("no data volume loaded")?;
-        let bound: Vec<&DataVolume> = tf
+        // The bound list of semantics §2.1; a function that reads no data (BoundBox,
+        // Block) still takes its grid from the first volume.
+        let mut bound: Vec<&DataVolume> = tf
             .bind(self.volumes.len())
             .into_iter()
             .map(|i| &*self.volumes[i])
             .collect();
+        if bound.is_empty() {
+            bound.push(first);
+        }
         let region = EvalRegion::whole(first.dims());
         self.log("Precalculations begin");
-        let result = match self.sample.as_mut() {
-            Some(sv) => sv.regenerate(tf, &bound, &region),
-            None => SampleVolume::build(tf, &bound, &region).map(|sv| {
-                self.sample = Some(sv);
-            }),
-        };
-        result.map_err(|e| e.to_string())?;
+        match self.sample.as_mut() {
+            Some(sv) => sv.regenerate(tf, &bound, &region).map_err(|e| e.to_string())?,
+            None => {
+                self.sample = Some(SampleVolume::build(tf, &bound, &region).map_err(|e| e.to_string())?)
+            }
+        }
         self.sample_stale = false;
         self.log("Precalculations complete");
         Ok(())
