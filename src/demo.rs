@@ -67,7 +67,11 @@ pub struct DemoSpec {
 impl DemoSpec {
     /// A cube of `n³` voxels, frame 0.
     pub fn cube(n: usize, kind: Kind) -> Self {
-        DemoSpec { dims: [n; 3], kind, frame: 0 }
+        DemoSpec {
+            dims: [n; 3],
+            kind,
+            frame: 0,
+        }
     }
 }
 
@@ -76,23 +80,53 @@ impl DemoSpec {
 enum Structure {
     /// A tube along unit `dir` through `centre`, its axis displaced along unit `wobble`
     /// by `amp·sin(wave·s + phase)` at arc length `s`.
-    Tube { centre: Vec3, dir: Vec3, wobble: Vec3, amp: f32, wave: f32, phase: f32, core: f32, strength: f32 },
+    Tube {
+        centre: Vec3,
+        dir: Vec3,
+        wobble: Vec3,
+        amp: f32,
+        wave: f32,
+        phase: f32,
+        core: f32,
+        strength: f32,
+    },
     /// A ring of `radius` around unit `normal` through `centre`.
-    Ring { centre: Vec3, normal: Vec3, radius: f32, core: f32, strength: f32 },
+    Ring {
+        centre: Vec3,
+        normal: Vec3,
+        radius: f32,
+        core: f32,
+        strength: f32,
+    },
 }
 
 impl Structure {
     #[inline]
     fn value(&self, p: Vec3) -> f32 {
         let (r2, core, strength) = match *self {
-            Structure::Tube { centre, dir, wobble, amp, wave, phase, core, strength } => {
+            Structure::Tube {
+                centre,
+                dir,
+                wobble,
+                amp,
+                wave,
+                phase,
+                core,
+                strength,
+            } => {
                 let q = p - centre;
                 let s = q.dot(dir);
                 let axis = wobble * (amp * (wave * s + phase).sin());
                 let perp = q - dir * s - axis;
                 (perp.length_squared(), core, strength)
             }
-            Structure::Ring { centre, normal, radius, core, strength } => {
+            Structure::Ring {
+                centre,
+                normal,
+                radius,
+                core,
+                strength,
+            } => {
                 let q = p - centre;
                 let h = q.dot(normal);
                 let rho = (q - normal * h).length();
@@ -116,36 +150,84 @@ fn rotate(v: Vec3, axis: Vec3, angle: f32) -> Vec3 {
 
 fn structures(kind: Kind, frame: usize) -> Vec<Structure> {
     let t = frame as f32;
-    let tube = |centre: Vec3, dir: Vec3, wobble: Vec3, phase0: f32, core: f32, strength: f32| Structure::Tube {
-        centre,
-        dir: dir.normalize(),
-        wobble: wobble.normalize(),
-        amp: 0.12,
-        wave: 4.0,
-        phase: phase0 + 0.35 * t,
-        core,
-        strength,
+    let tube = |centre: Vec3, dir: Vec3, wobble: Vec3, phase0: f32, core: f32, strength: f32| {
+        Structure::Tube {
+            centre,
+            dir: dir.normalize(),
+            wobble: wobble.normalize(),
+            amp: 0.12,
+            wave: 4.0,
+            phase: phase0 + 0.35 * t,
+            core,
+            strength,
+        }
     };
-    let ring = |centre: Vec3, normal: Vec3, tilt_axis: Vec3, radius: f32, core: f32, strength: f32| {
-        let normal = rotate(normal.normalize(), tilt_axis.normalize(), t * std::f32::consts::PI / 24.0);
-        Structure::Ring { centre: centre + normal * (0.04 * t), normal, radius, core, strength }
-    };
+    let ring =
+        |centre: Vec3, normal: Vec3, tilt_axis: Vec3, radius: f32, core: f32, strength: f32| {
+            let normal = rotate(
+                normal.normalize(),
+                tilt_axis.normalize(),
+                t * std::f32::consts::PI / 24.0,
+            );
+            Structure::Ring {
+                centre: centre + normal * (0.04 * t),
+                normal,
+                radius,
+                core,
+                strength,
+            }
+        };
     match kind {
         Kind::Tubes => vec![
             tube(Vec3::new(0.0, -0.35, 0.2), Vec3::X, Vec3::Y, 0.0, 0.13, 1.0),
             tube(Vec3::new(0.3, 0.0, -0.3), Vec3::Y, Vec3::Z, 1.0, 0.10, 0.8),
-            tube(Vec3::new(-0.2, 0.3, 0.0), Vec3::new(1.0, 0.0, 1.0), Vec3::new(-1.0, 0.0, 1.0), 2.0, 0.08, 0.6),
+            tube(
+                Vec3::new(-0.2, 0.3, 0.0),
+                Vec3::new(1.0, 0.0, 1.0),
+                Vec3::new(-1.0, 0.0, 1.0),
+                2.0,
+                0.08,
+                0.6,
+            ),
         ],
         Kind::Rings => vec![
             ring(Vec3::new(0.0, -0.3, 0.0), Vec3::Y, Vec3::X, 0.45, 0.10, 1.0),
-            ring(Vec3::new(0.35, 0.35, 0.2), Vec3::new(1.0, 1.0, 0.0), Vec3::Z, 0.25, 0.07, 0.75),
-            ring(Vec3::new(-0.4, 0.3, -0.35), Vec3::Z, Vec3::Y, 0.2, 0.06, 0.6),
+            ring(
+                Vec3::new(0.35, 0.35, 0.2),
+                Vec3::new(1.0, 1.0, 0.0),
+                Vec3::Z,
+                0.25,
+                0.07,
+                0.75,
+            ),
+            ring(
+                Vec3::new(-0.4, 0.3, -0.35),
+                Vec3::Z,
+                Vec3::Y,
+                0.2,
+                0.06,
+                0.6,
+            ),
         ],
         Kind::Mixed => vec![
             tube(Vec3::new(0.0, -0.5, -0.4), Vec3::X, Vec3::Z, 0.5, 0.10, 0.9),
             tube(Vec3::new(0.5, 0.0, 0.5), Vec3::Y, Vec3::X, 1.5, 0.08, 0.7),
-            ring(Vec3::new(0.0, 0.1, 0.0), Vec3::new(0.0, 1.0, 0.3), Vec3::X, 0.4, 0.09, 1.0),
-            ring(Vec3::new(-0.45, 0.45, 0.3), Vec3::X, Vec3::Y, 0.22, 0.06, 0.65),
+            ring(
+                Vec3::new(0.0, 0.1, 0.0),
+                Vec3::new(0.0, 1.0, 0.3),
+                Vec3::X,
+                0.4,
+                0.09,
+                1.0,
+            ),
+            ring(
+                Vec3::new(-0.45, 0.45, 0.3),
+                Vec3::X,
+                Vec3::Y,
+                0.22,
+                0.06,
+                0.65,
+            ),
         ],
     }
 }
@@ -153,7 +235,10 @@ fn structures(kind: Kind, frame: usize) -> Vec<Structure> {
 /// Checks the spec's dimensions.
 fn check(spec: &DemoSpec) -> Result<(), String> {
     if spec.dims.iter().any(|&d| d == 0 || d > MAX_SIZE) {
-        return Err(format!("demo dimensions {:?} must each be 1 … {MAX_SIZE}", spec.dims));
+        return Err(format!(
+            "demo dimensions {:?} must each be 1 … {MAX_SIZE}",
+            spec.dims
+        ));
     }
     Ok(())
 }
@@ -167,7 +252,9 @@ pub fn fill_planes(spec: &DemoSpec, i0: usize, n: usize, buf: &mut [f32]) {
     let [_, ny, nz] = spec.dims;
     let plane = ny * nz;
     assert_eq!(buf.len(), n * plane, "fill_planes: buffer length");
-    buf.par_chunks_mut(plane).enumerate().for_each(|(di, out)| fill_plane_serial(spec, i0 + di, out));
+    buf.par_chunks_mut(plane)
+        .enumerate()
+        .for_each(|(di, out)| fill_plane_serial(spec, i0 + di, out));
 }
 
 /// The whole float32 field (`nx·ny·nz` values, x slowest). Needs 4 bytes per voxel; for
@@ -221,7 +308,10 @@ fn name(spec: &DemoSpec) -> String {
         Kind::Rings => "rings",
         Kind::Mixed => "mixed",
     };
-    format!("demo-{kind}-{}x{}x{}-{}", spec.dims[0], spec.dims[1], spec.dims[2], spec.frame)
+    format!(
+        "demo-{kind}-{}x{}x{}-{}",
+        spec.dims[0], spec.dims[1], spec.dims[2], spec.frame
+    )
 }
 
 /// The strings stored with demo files.
@@ -242,10 +332,16 @@ pub fn write(spec: &DemoSpec, path: &Path) -> Result<(), LoadError> {
         op: "generating demo data".into(),
         detail,
     })?;
-    write_volume::<f32>(path, spec.dims, &strings(), Some(VALID_RANGE), &mut |i0, n, buf| {
-        fill_planes(spec, i0, n, buf);
-        Ok(())
-    })
+    write_volume::<f32>(
+        path,
+        spec.dims,
+        &strings(),
+        Some(VALID_RANGE),
+        &mut |i0, n, buf| {
+            fill_planes(spec, i0, n, buf);
+            Ok(())
+        },
+    )
 }
 
 /// The file name of frame `frame` of a series written to `out`: `out` itself for a single
@@ -255,7 +351,10 @@ pub fn frame_path(out: &Path, frame: usize, frames: usize) -> PathBuf {
         return out.to_path_buf();
     }
     let digits = (frames - 1).to_string().len().max(3);
-    let stem = out.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let stem = out
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let name = match out.extension() {
         Some(e) => format!("{stem}_{frame:0digits$}.{}", e.to_string_lossy()),
         None => format!("{stem}_{frame:0digits$}"),
@@ -275,13 +374,20 @@ mod tests {
             assert!(f.iter().all(|&v| v >= 0.0 && v.is_finite()));
             assert!(max > 0.5 && max < 2.0, "{kind:?}: max {max}");
             let nonzero = f.iter().filter(|&&v| v > 0.01).count();
-            assert!(nonzero > f.len() / 50 && nonzero < f.len() / 2, "{kind:?}: {nonzero}");
+            assert!(
+                nonzero > f.len() / 50 && nonzero < f.len() / 2,
+                "{kind:?}: {nonzero}"
+            );
         }
     }
 
     #[test]
     fn volume_bytes_follow_the_float_rule() {
-        let spec = DemoSpec { dims: [9, 7, 5], kind: Kind::Mixed, frame: 2 };
+        let spec = DemoSpec {
+            dims: [9, 7, 5],
+            kind: Kind::Mixed,
+            frame: 2,
+        };
         let f = field(&spec).unwrap();
         let v = volume(&spec, BBox::UNIT).unwrap();
         let want: Vec<u8> = f.iter().map(|&x| f32_to_byte(x, 0.0, 1.0)).collect();
@@ -290,10 +396,23 @@ mod tests {
 
     #[test]
     fn frames_differ_and_paths_are_numbered() {
-        let a = field(&DemoSpec { dims: [16; 3], kind: Kind::Rings, frame: 0 }).unwrap();
-        let b = field(&DemoSpec { dims: [16; 3], kind: Kind::Rings, frame: 1 }).unwrap();
+        let a = field(&DemoSpec {
+            dims: [16; 3],
+            kind: Kind::Rings,
+            frame: 0,
+        })
+        .unwrap();
+        let b = field(&DemoSpec {
+            dims: [16; 3],
+            kind: Kind::Rings,
+            frame: 1,
+        })
+        .unwrap();
         assert_ne!(a, b);
-        assert_eq!(frame_path(Path::new("d/v.hdf"), 3, 10), PathBuf::from("d/v_003.hdf"));
+        assert_eq!(
+            frame_path(Path::new("d/v.hdf"), 3, 10),
+            PathBuf::from("d/v_003.hdf")
+        );
         assert_eq!(frame_path(Path::new("v.h5"), 0, 1), PathBuf::from("v.h5"));
         assert!(field(&DemoSpec::cube(0, Kind::Tubes)).is_err());
         assert!(field(&DemoSpec::cube(MAX_SIZE + 1, Kind::Tubes)).is_err());

@@ -17,7 +17,10 @@ fn run(bin: &str, dir: &Path, args: &[&str], input: &[u8]) -> (i32, String) {
     // A failing tool may exit before reading everything.
     let _ = c.stdin.take().unwrap().write_all(input);
     let o = c.wait_with_output().unwrap();
-    (o.status.code().unwrap_or(-1), String::from_utf8_lossy(&o.stderr).into_owned())
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
 }
 
 const BYTES: &str = env!("CARGO_BIN_EXE_bytestohdf");
@@ -25,7 +28,10 @@ const SHORTS: &str = env!("CARGO_BIN_EXE_shortstohdf");
 const FLOATS: &str = env!("CARGO_BIN_EXE_floatstohdf");
 
 fn entries(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
     v.sort();
     v
 }
@@ -36,7 +42,23 @@ fn bytestohdf_round_trip_with_skip_and_strings() {
     let mut input = vec![0xaa; 5];
     let data: Vec<u8> = (0..60).map(|v| (v * 4 + 10) as u8).collect();
     input.extend_from_slice(&data);
-    let (rc, err) = run(BYTES, dir.path(), &["-lMy label", "-u", "kg", "-fi3", "-c", "cartesian", "-s5", "3", "4", "5"], &input);
+    let (rc, err) = run(
+        BYTES,
+        dir.path(),
+        &[
+            "-lMy label",
+            "-u",
+            "kg",
+            "-fi3",
+            "-c",
+            "cartesian",
+            "-s5",
+            "3",
+            "4",
+            "5",
+        ],
+        &input,
+    );
     assert_eq!(rc, 0, "{err}");
     let (v, info) = volume::load(&dir.path().join("bytes.hdf")).unwrap();
     assert_eq!(info.format, FileFormat::Hdf4);
@@ -53,10 +75,20 @@ fn bytestohdf_round_trip_with_skip_and_strings() {
 #[test]
 fn short_input_fails_and_leaves_no_file() {
     let dir = tempfile::tempdir().unwrap();
-    let (rc, err) = run(BYTES, dir.path(), &["-o", "b.hdf", "4", "4", "4"], &[1u8; 63]);
+    let (rc, err) = run(
+        BYTES,
+        dir.path(),
+        &["-o", "b.hdf", "4", "4", "4"],
+        &[1u8; 63],
+    );
     assert_eq!(rc, 1);
     assert!(err.contains("expected 64 bytes, got 63"), "{err}");
-    let (rc, err) = run(SHORTS, dir.path(), &["-o", "s.h5", "2", "2", "2"], &[1u8; 15]);
+    let (rc, err) = run(
+        SHORTS,
+        dir.path(),
+        &["-o", "s.h5", "2", "2", "2"],
+        &[1u8; 15],
+    );
     assert_eq!(rc, 1);
     assert!(err.contains("expected 16 bytes, got 15"), "{err}");
     let (rc, err) = run(FLOATS, dir.path(), &["2", "2", "2"], b"1 2 3 4 5 6 7");
@@ -71,7 +103,12 @@ fn short_input_fails_and_leaves_no_file() {
 #[test]
 fn usage_errors_exit_255() {
     let dir = tempfile::tempdir().unwrap();
-    for (bin, args) in [(BYTES, &["1", "2"][..]), (SHORTS, &["-s3", "1", "1", "1"]), (FLOATS, &["-z", "1", "1", "1"]), (FLOATS, &["a", "b", "c"])] {
+    for (bin, args) in [
+        (BYTES, &["1", "2"][..]),
+        (SHORTS, &["-s3", "1", "1", "1"]),
+        (FLOATS, &["-z", "1", "1", "1"]),
+        (FLOATS, &["a", "b", "c"]),
+    ] {
         let (rc, err) = run(bin, dir.path(), args, b"");
         assert_eq!(rc, 255, "{bin} {args:?}");
         assert!(err.contains("usage:"), "{err}");
@@ -82,14 +119,24 @@ fn usage_errors_exit_255() {
 fn floatstohdf_ascii_binary_fortran_and_hdf5() {
     let dir = tempfile::tempdir().unwrap();
     // ASCII, range from the data.
-    let (rc, err) = run(FLOATS, dir.path(), &["1", "2", "2"], b"0.0 1.0\n2.0\t\t4.0\n");
+    let (rc, err) = run(
+        FLOATS,
+        dir.path(),
+        &["1", "2", "2"],
+        b"0.0 1.0\n2.0\t\t4.0\n",
+    );
     assert_eq!(rc, 0, "{err}");
     let (v, info) = volume::load(&dir.path().join("floats.hdf")).unwrap();
     assert_eq!(info.source_type, SourceType::F32);
     assert_eq!(info.stored_range, Some(ValueRange::new(0.0, 4.0)));
     assert_eq!(v.data, vec![0, 63, 127, 255]);
     // -M alone works (C-22 fixed): min from the data.
-    let (rc, err) = run(FLOATS, dir.path(), &["-M2", "-o", "m.hdf", "1", "2", "2"], b"1 1.5 2 4");
+    let (rc, err) = run(
+        FLOATS,
+        dir.path(),
+        &["-M2", "-o", "m.hdf", "1", "2", "2"],
+        b"1 1.5 2 4",
+    );
     assert_eq!(rc, 0, "{err}");
     let (v, info) = volume::load(&dir.path().join("m.hdf")).unwrap();
     assert_eq!(info.stored_range, Some(ValueRange::new(1.0, 2.0)));
@@ -100,7 +147,12 @@ fn floatstohdf_ascii_binary_fortran_and_hdf5() {
     for f in vals {
         input.extend_from_slice(&f.to_ne_bytes());
     }
-    let (rc, err) = run(FLOATS, dir.path(), &["-b", "-s", "3", "-m0", "-M1", "-o", "bin.h5", "1", "2", "3"], &input);
+    let (rc, err) = run(
+        FLOATS,
+        dir.path(),
+        &["-b", "-s", "3", "-m0", "-M1", "-o", "bin.h5", "1", "2", "3"],
+        &input,
+    );
     assert_eq!(rc, 0, "{err}");
     let (v, info) = volume::load(&dir.path().join("bin.h5")).unwrap();
     assert_eq!(info.format, FileFormat::Hdf5);
@@ -112,7 +164,12 @@ fn floatstohdf_ascii_binary_fortran_and_hdf5() {
     for f in vals {
         input.extend_from_slice(&f.to_ne_bytes());
     }
-    let (rc, err) = run(FLOATS, dir.path(), &["-bF", "-o", "f.hdf", "3", "2", "1"], &input);
+    let (rc, err) = run(
+        FLOATS,
+        dir.path(),
+        &["-bF", "-o", "f.hdf", "3", "2", "1"],
+        &input,
+    );
     assert_eq!(rc, 0, "{err}");
     let (v, info) = volume::load(&dir.path().join("f.hdf")).unwrap();
     assert_eq!(info.dims, [1, 2, 3]);

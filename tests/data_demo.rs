@@ -9,11 +9,18 @@ use vfleet::volume::{self, ValueRange};
 fn deterministic_and_round_trips() {
     let dir = tempfile::tempdir().unwrap();
     for kind in [Kind::Tubes, Kind::Rings, Kind::Mixed] {
-        let spec = DemoSpec { dims: [20, 18, 16], kind, frame: 3 };
+        let spec = DemoSpec {
+            dims: [20, 18, 16],
+            kind,
+            frame: 3,
+        };
         let a = demo::volume(&spec, BBox::UNIT).unwrap();
         let b = demo::volume(&spec, BBox::UNIT).unwrap();
         assert_eq!(a.data, b.data);
-        assert!(a.data.iter().any(|&x| x > 100), "{kind:?} has no strong cores");
+        assert!(
+            a.data.iter().any(|&x| x > 100),
+            "{kind:?} has no strong cores"
+        );
         for ext in ["hdf", "h5"] {
             let p = dir.path().join(format!("d.{ext}"));
             demo::write(&spec, &p).unwrap();
@@ -24,7 +31,11 @@ fn deterministic_and_round_trips() {
             let first = std::fs::read(&p).unwrap();
             demo::write(&spec, &p).unwrap();
             if ext == "hdf" {
-                assert_eq!(std::fs::read(&p).unwrap(), first, "HDF4 file bytes differ between runs");
+                assert_eq!(
+                    std::fs::read(&p).unwrap(),
+                    first,
+                    "HDF4 file bytes differ between runs"
+                );
             }
         }
     }
@@ -42,11 +53,23 @@ fn cli_writes_a_series() {
     let mut frames = Vec::new();
     for t in 0..3 {
         let (v, _) = volume::load(&dir.path().join(format!("s_{t:03}.hdf"))).unwrap();
-        let want = demo::volume(&DemoSpec { dims: [12; 3], kind: Kind::Rings, frame: t }, BBox::UNIT).unwrap();
+        let want = demo::volume(
+            &DemoSpec {
+                dims: [12; 3],
+                kind: Kind::Rings,
+                frame: t,
+            },
+            BBox::UNIT,
+        )
+        .unwrap();
         assert_eq!(v.data, want.data);
         frames.push(v.data);
     }
     assert_ne!(frames[0], frames[1]);
-    let bad = Command::new(env!("CARGO_BIN_EXE_vfleet-demo-data")).args(["--size", "2000", "x.hdf"]).current_dir(dir.path()).output().unwrap();
+    let bad = Command::new(env!("CARGO_BIN_EXE_vfleet-demo-data"))
+        .args(["--size", "2000", "x.hdf"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
     assert!(!bad.status.success());
 }

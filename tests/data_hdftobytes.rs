@@ -7,8 +7,15 @@ use std::path::Path;
 use std::process::Command;
 
 fn hdftobytes(path: &Path) -> (i32, Vec<u8>, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_hdftobytes")).arg(path).output().expect("run hdftobytes");
-    (o.status.code().unwrap_or(-1), o.stdout, String::from_utf8_lossy(&o.stderr).into_owned())
+    let o = Command::new(env!("CARGO_BIN_EXE_hdftobytes"))
+        .arg(path)
+        .output()
+        .expect("run hdftobytes");
+    (
+        o.status.code().unwrap_or(-1),
+        o.stdout,
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
 }
 
 fn facts(rel: &str) -> Value {
@@ -18,7 +25,11 @@ fn facts(rel: &str) -> Value {
 
 /// Parses "[i,j,k]".
 fn idx(key: &str) -> [usize; 3] {
-    let v: Vec<usize> = key.trim_matches(['[', ']']).split(',').map(|s| s.trim().parse().unwrap()).collect();
+    let v: Vec<usize> = key
+        .trim_matches(['[', ']'])
+        .split(',')
+        .map(|s| s.trim().parse().unwrap())
+        .collect();
     [v[0], v[1], v[2]]
 }
 
@@ -76,9 +87,20 @@ fn vortices_matches_appendix_a() {
     let min = f["attributes"]["valid_min"].as_f64().unwrap();
     let max = f["attributes"]["valid_max"].as_f64().unwrap();
     for (k, v) in f["samples"].as_object().unwrap() {
-        assert_eq!(bytes[lin(d, idx(k))], expected_byte("float32", v.as_f64().unwrap(), min, max), "{k}");
+        assert_eq!(
+            bytes[lin(d, idx(k))],
+            expected_byte("float32", v.as_f64().unwrap(), min, max),
+            "{k}"
+        );
     }
-    for s in ["label: <vorticity>", "format: <e16.7>", "coordsys: <cartesian>", "dims: 48 48 48", "type: float32", "valid: 1"] {
+    for s in [
+        "label: <vorticity>",
+        "format: <e16.7>",
+        "coordsys: <cartesian>",
+        "dims: 48 48 48",
+        "type: float32",
+        "valid: 1",
+    ] {
         assert!(err.contains(s), "stderr lacks {s:?}:\n{err}");
     }
     assert!(err.contains("max 22.77"), "{err}");
@@ -98,11 +120,19 @@ fn good_fixtures_follow_the_rule() {
         assert_eq!(rc, 0, "{file}: {err}");
         // The first dataset is the one used.
         let ds = &fx["datasets"][0];
-        let dims: Vec<usize> = ds["shape_file_order"].as_array().unwrap().iter().map(|v| v.as_u64().unwrap() as usize).collect();
+        let dims: Vec<usize> = ds["shape_file_order"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_u64().unwrap() as usize)
+            .collect();
         let d = [dims[0], dims[1], dims[2]];
         assert_eq!(bytes.len(), d.iter().product::<usize>(), "{file}");
         let dtype = ds["dtype"].as_str().unwrap();
-        assert!(err.contains(&format!("dims: {} {} {}", d[0], d[1], d[2])), "{file}: {err}");
+        assert!(
+            err.contains(&format!("dims: {} {} {}", d[0], d[1], d[2])),
+            "{file}: {err}"
+        );
         assert!(err.contains(&format!("type: {dtype}")), "{file}: {err}");
         // Stored valid_range wins over the data's range.
         let (min, max) = match fx["attrs"].get("valid_range") {
@@ -148,7 +178,10 @@ fn int16_sane_rescale_spans_the_bytes() {
     // → 0, maximum → 255.
     assert_eq!(bytes[0], 0);
     assert_eq!(*bytes.iter().max().unwrap(), 255);
-    assert!(err.contains("range: min -8088 max 7077 (computed from data)"), "{err}");
+    assert!(
+        err.contains("range: min -8088 max 7077 (computed from data)"),
+        "{err}"
+    );
     assert!(err.contains("label: <signed ramp>"), "{err}");
 }
 
@@ -174,7 +207,9 @@ fn missing_file_and_bad_usage() {
     let (rc, _, err) = hdftobytes(Path::new("/definitely/not/here.hdf"));
     assert_eq!(rc, 1);
     assert!(err.contains("/definitely/not/here.hdf"), "{err}");
-    let o = Command::new(env!("CARGO_BIN_EXE_hdftobytes")).output().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_hdftobytes"))
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(255));
     assert!(String::from_utf8_lossy(&o.stderr).contains("usage"));
 }

@@ -43,18 +43,27 @@ fn bad_fixtures_give_typed_errors() {
     let e = volume::load(&p).unwrap_err();
     assert!(matches!(e, LoadError::NotHdf { .. }), "{e:?}");
     // The HDF4 reader itself checks too.
-    assert!(matches!(volume::hdf4::read(&p, None), Err(LoadError::NotHdf { .. })));
+    assert!(matches!(
+        volume::hdf4::read(&p, None),
+        Err(LoadError::NotHdf { .. })
+    ));
 
     let p = vfleet::shared_or_skip!("legacy/hdf4-fixtures/truncated.hdf");
     let e = volume::load(&p).unwrap_err();
     assert!(matches!(e, LoadError::Truncated { .. }), "{e:?}");
     assert!(e.to_string().contains("truncated.hdf"));
 
-    assert!(matches!(volume::load(Path::new("/no/such/file.hdf")), Err(LoadError::Missing { .. })));
+    assert!(matches!(
+        volume::load(Path::new("/no/such/file.hdf")),
+        Err(LoadError::Missing { .. })
+    ));
     let e = volume::load(Path::new("some/dir/")).unwrap_err();
     assert_eq!(e.to_string(), "some/dir/ not a valid datafile!");
     let dir = tempfile::tempdir().unwrap();
-    assert!(matches!(volume::load(dir.path()), Err(LoadError::NotADataFile { .. })));
+    assert!(matches!(
+        volume::load(dir.path()),
+        Err(LoadError::NotADataFile { .. })
+    ));
 }
 
 #[test]
@@ -62,7 +71,9 @@ fn loads_are_thread_safe() {
     let path = vfleet::shared_or_skip!("legacy/vortices.hdf");
     let want = volume::read_bytes(&path).unwrap().0;
     std::thread::scope(|s| {
-        let hs: Vec<_> = (0..4).map(|_| s.spawn(|| volume::read_bytes(&path).unwrap().0)).collect();
+        let hs: Vec<_> = (0..4)
+            .map(|_| s.spawn(|| volume::read_bytes(&path).unwrap().0))
+            .collect();
         for h in hs {
             assert_eq!(h.join().unwrap(), want);
         }
@@ -76,14 +87,33 @@ fn hdf5_search_order_named_dataset_and_range() {
     {
         let f = hdf5::File::create(&p).unwrap();
         // A 2-D dataset is skipped; groups are searched depth-first in name order.
-        f.new_dataset::<f32>().shape([4, 4]).create("a_plane").unwrap();
+        f.new_dataset::<f32>()
+            .shape([4, 4])
+            .create("a_plane")
+            .unwrap();
         let g = f.create_group("b").unwrap();
-        let inner = g.new_dataset::<i16>().shape([2, 3, 4]).create("vol").unwrap();
+        let inner = g
+            .new_dataset::<i16>()
+            .shape([2, 3, 4])
+            .create("vol")
+            .unwrap();
         let vals: Vec<i16> = (0..24).map(|v| v * 100 - 1000).collect();
         inner.write_raw(&vals).unwrap();
-        let later = f.new_dataset::<f64>().shape([2, 2, 2]).create("c_vol").unwrap();
-        later.write_raw(&[0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0]).unwrap();
-        later.new_attr::<f64>().shape([2]).create("valid_range").unwrap().write_raw(&[0.0, 2.0]).unwrap();
+        let later = f
+            .new_dataset::<f64>()
+            .shape([2, 2, 2])
+            .create("c_vol")
+            .unwrap();
+        later
+            .write_raw(&[0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0])
+            .unwrap();
+        later
+            .new_attr::<f64>()
+            .shape([2])
+            .create("valid_range")
+            .unwrap()
+            .write_raw(&[0.0, 2.0])
+            .unwrap();
     }
     let (v, info) = volume::load(&p).unwrap();
     assert_eq!(info.format, FileFormat::Hdf5);
@@ -109,15 +139,28 @@ fn hdf5_search_order_named_dataset_and_range() {
     assert!(matches!(e, LoadError::NoVolume { .. }), "{e}");
 
     let only2d = dir.path().join("flat.h5");
-    hdf5::File::create(&only2d).unwrap().new_dataset::<u8>().shape([3, 3]).create("x").unwrap();
-    assert!(matches!(volume::load(&only2d), Err(LoadError::NoVolume { .. })));
+    hdf5::File::create(&only2d)
+        .unwrap()
+        .new_dataset::<u8>()
+        .shape([3, 3])
+        .create("x")
+        .unwrap();
+    assert!(matches!(
+        volume::load(&only2d),
+        Err(LoadError::NoVolume { .. })
+    ));
 }
 
 #[test]
 fn hdf5_valid_min_max_and_strings_from_the_writer() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("w.hdf5");
-    let s = DataStrings { label: "lab".into(), units: "m".into(), format: "f8.2".into(), coordsys: "cartesian".into() };
+    let s = DataStrings {
+        label: "lab".into(),
+        units: "m".into(),
+        format: "f8.2".into(),
+        coordsys: "cartesian".into(),
+    };
     let vals: Vec<f32> = (0..27).map(|v| v as f32 / 10.0).collect();
     write_array(&p, [3, 3, 3], &s, Some(ValueRange::new(0.5, 2.0)), &vals).unwrap();
     let (v, info) = volume::load(&p).unwrap();
@@ -141,14 +184,39 @@ fn raw_reader() {
         bytes.extend_from_slice(&v.to_be_bytes());
     }
     std::fs::write(&p, &bytes).unwrap();
-    let spec = RawSpec { dims: [2, 2, 2], ty: RawType::F32, order: ByteOrder::Big, header: 2, range: None };
+    let spec = RawSpec {
+        dims: [2, 2, 2],
+        ty: RawType::F32,
+        order: ByteOrder::Big,
+        header: 2,
+        range: None,
+    };
     let (v, info) = volume::load_raw(&p, &spec, BBox::UNIT).unwrap();
     assert_eq!(info.range, ValueRange::new(0.0, 7.0));
     assert_eq!(v.data, vec![0, 36, 72, 109, 145, 182, 218, 255]);
-    let big = RawSpec { dims: [3, 2, 2], ..spec };
+    let big = RawSpec {
+        dims: [3, 2, 2],
+        ..spec
+    };
     let e = volume::load_raw(&p, &big, BBox::UNIT).unwrap_err();
-    assert!(matches!(e, LoadError::Short { want: 50, got: 34, .. }), "{e}");
-    let u16s = RawSpec { dims: [1, 1, 2], ty: RawType::U16, order: ByteOrder::Little, header: 0, range: None };
+    assert!(
+        matches!(
+            e,
+            LoadError::Short {
+                want: 50,
+                got: 34,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let u16s = RawSpec {
+        dims: [1, 1, 2],
+        ty: RawType::U16,
+        order: ByteOrder::Little,
+        header: 0,
+        range: None,
+    };
     std::fs::write(&p, [0x34, 0x12, 0xff, 0xab]).unwrap();
     let (v, _) = volume::load_raw(&p, &u16s, BBox::UNIT).unwrap();
     assert_eq!(v.data, vec![0x12, 0xab]);

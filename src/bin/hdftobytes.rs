@@ -24,7 +24,11 @@ fn main() {
 fn run(path: &Path) -> anyhow::Result<()> {
     let (bytes, info) = vfleet::volume::read_bytes(path)?;
     let s = |o: &Option<String>| o.clone().unwrap_or_default();
-    let range_src = if info.range_is_stored() { "stored" } else { "computed from data" };
+    let range_src = if info.range_is_stored() {
+        "stored"
+    } else {
+        "computed from data"
+    };
     eprintln!("valid: 1");
     eprintln!("label: <{}>", s(&info.label));
     eprintln!("units: <{}>", s(&info.units));
@@ -33,9 +37,14 @@ fn run(path: &Path) -> anyhow::Result<()> {
     eprintln!("dataset: <{}>", info.dataset);
     eprintln!("dims: {} {} {}", info.dims[0], info.dims[1], info.dims[2]);
     eprintln!("type: {}", info.source_type);
-    eprintln!("range: min {} max {} ({range_src})", info.range.min, info.range.max);
+    eprintln!(
+        "range: min {} max {} ({range_src})",
+        info.range.min, info.range.max
+    );
     let mut out = std::io::stdout().lock();
-    out.write_all(&bytes).map_err(|e| anyhow::anyhow!("writing standard output: {e}"))?;
-    out.flush().map_err(|e| anyhow::anyhow!("writing standard output: {e}"))?;
+    out.write_all(&bytes)
+        .map_err(|e| anyhow::anyhow!("writing standard output: {e}"))?;
+    out.flush()
+        .map_err(|e| anyhow::anyhow!("writing standard output: {e}"))?;
     Ok(())
 }

@@ -38,10 +38,21 @@ fn main() -> anyhow::Result<()> {
     };
     anyhow::ensure!(a.frames >= 1, "--frames must be at least 1");
     for t in 0..a.frames {
-        let spec = DemoSpec { dims, kind: a.kind, frame: a.first + t };
+        let spec = DemoSpec {
+            dims,
+            kind: a.kind,
+            frame: a.first + t,
+        };
         let path = frame_path(&a.out, t, a.frames);
         write(&spec, &path).with_context(|| format!("writing frame {}", spec.frame))?;
-        eprintln!("wrote {} ({}x{}x{}, frame {})", path.display(), dims[0], dims[1], dims[2], spec.frame);
+        eprintln!(
+            "wrote {} ({}x{}x{}, frame {})",
+            path.display(),
+            dims[0],
+            dims[1],
+            dims[2],
+            spec.frame
+        );
     }
     Ok(())
 }

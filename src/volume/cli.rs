@@ -48,7 +48,9 @@ impl Tool {
         match self {
             Tool::Bytes => format!("usage: bytestohdf {common} [-sSKIP] nx ny nz"),
             Tool::Shorts => format!("usage: shortstohdf {common} nx ny nz"),
-            Tool::Floats => format!("usage: floatstohdf {common} [-b[F]] [-sSKIP] [-Mmax] [-mmin] nx ny nz"),
+            Tool::Floats => {
+                format!("usage: floatstohdf {common} [-b[F]] [-sSKIP] [-Mmax] [-mmin] nx ny nz")
+            }
         }
     }
 
@@ -118,9 +120,10 @@ pub fn getopt(args: &[String], optstring: &str) -> Result<Parsed, String> {
             p.operands.push(a.clone());
             continue;
         }
-        let mut chars = a[1..].char_indices();
-        while let Some((pos, c)) = chars.next() {
-            let kind = spec(c).filter(|_| c != ':').ok_or_else(|| format!("invalid option -- '{c}'"))?;
+        for (pos, c) in a[1..].char_indices() {
+            let kind = spec(c)
+                .filter(|_| c != ':')
+                .ok_or_else(|| format!("invalid option -- '{c}'"))?;
             let glued = &a[1 + pos + c.len_utf8()..];
             match kind {
                 0 => p.opts.push((c, String::new())),
@@ -128,7 +131,9 @@ pub fn getopt(args: &[String], optstring: &str) -> Result<Parsed, String> {
                     let v = if !glued.is_empty() {
                         glued.to_string()
                     } else {
-                        it.next().cloned().ok_or_else(|| format!("option requires an argument -- '{c}'"))?
+                        it.next()
+                            .cloned()
+                            .ok_or_else(|| format!("option requires an argument -- '{c}'"))?
                     };
                     p.opts.push((c, v));
                     break;
@@ -157,7 +162,12 @@ fn stdin_path() -> PathBuf {
 fn read_exact_or_short(r: &mut dyn Read, want: usize, what: &str) -> anyhow::Result<Vec<u8>> {
     let b = read_up_to(r, want).map_err(|e| anyhow::anyhow!("reading standard input: {e}"))?;
     if b.len() < want {
-        let e = LoadError::Short { path: stdin_path(), want: want as u64, got: b.len() as u64, unit: "bytes" };
+        let e = LoadError::Short {
+            path: stdin_path(),
+            want: want as u64,
+            got: b.len() as u64,
+            unit: "bytes",
+        };
         return Err(anyhow::Error::new(e).context(format!("reading {what}")));
     }
     Ok(b)
@@ -169,7 +179,10 @@ fn parse_dims(ops: &[String]) -> Option<[usize; 3]> {
     }
     let mut d = [0usize; 3];
     for (o, s) in d.iter_mut().zip(ops) {
-        *o = s.parse().ok().filter(|&v: &usize| v > 0 && v <= i32::MAX as usize)?;
+        *o = s
+            .parse()
+            .ok()
+            .filter(|&v: &usize| v > 0 && v <= i32::MAX as usize)?;
     }
     Some(d)
 }
@@ -178,7 +191,8 @@ fn parse_dims(ops: &[String]) -> Option<[usize; 3]> {
 /// written.
 pub fn run(tool: Tool, args: &[String], input: &mut dyn Read) -> Result<PathBuf, ToolError> {
     let usage = || ToolError::Usage(tool.usage());
-    let p = getopt(args, tool.optstring()).map_err(|e| ToolError::Usage(format!("{}: {e}\n{}", tool.name(), tool.usage())))?;
+    let p = getopt(args, tool.optstring())
+        .map_err(|e| ToolError::Usage(format!("{}: {e}\n{}", tool.name(), tool.usage())))?;
     let dims = parse_dims(&p.operands).ok_or_else(usage)?;
     let mut strings = DataStrings::default();
     let mut out = PathBuf::from(tool.default_output());
@@ -206,12 +220,32 @@ pub fn run(tool: Tool, args: &[String], input: &mut dyn Read) -> Result<PathBuf,
     let result = match tool {
         Tool::Bytes => bytes(&out, dims, &strings, skip, n, input),
         Tool::Shorts => shorts(&out, dims, &strings, n, input),
-        Tool::Floats => floats(&out, dims, &strings, FloatMode { binary, fortran, skip, max, min }, n, input),
+        Tool::Floats => floats(
+            &out,
+            dims,
+            &strings,
+            FloatMode {
+                binary,
+                fortran,
+                skip,
+                max,
+                min,
+            },
+            n,
+            input,
+        ),
     };
     result.map(|()| out).map_err(ToolError::Failed)
 }
 
-fn bytes(out: &Path, dims: [usize; 3], s: &DataStrings, skip: usize, n: usize, input: &mut dyn Read) -> anyhow::Result<()> {
+fn bytes(
+    out: &Path,
+    dims: [usize; 3],
+    s: &DataStrings,
+    skip: usize,
+    n: usize,
+    input: &mut dyn Read,
+) -> anyhow::Result<()> {
     read_exact_or_short(input, skip, "the header (-s)")?;
     let data = read_exact_or_short(input, n, &format!("{n} data bytes"))?;
     let range = data_range(&data).unwrap_or(ValueRange::new(0.0, 0.0));
@@ -228,9 +262,18 @@ pub fn rescale_u16(v: u16, min: u16, max: u16) -> u16 {
     (65535u64 * (v - min) as u64 / (max - min) as u64) as u16
 }
 
-fn shorts(out: &Path, dims: [usize; 3], s: &DataStrings, n: usize, input: &mut dyn Read) -> anyhow::Result<()> {
+fn shorts(
+    out: &Path,
+    dims: [usize; 3],
+    s: &DataStrings,
+    n: usize,
+    input: &mut dyn Read,
+) -> anyhow::Result<()> {
     let raw = read_exact_or_short(input, 2 * n, &format!("{n} native-endian uint16 values"))?;
-    let vals: Vec<u16> = raw.chunks_exact(2).map(|c| u16::from_ne_bytes([c[0], c[1]])).collect();
+    let vals: Vec<u16> = raw
+        .chunks_exact(2)
+        .map(|c| u16::from_ne_bytes([c[0], c[1]]))
+        .collect();
     let range = data_range(&vals).unwrap_or(ValueRange::new(0.0, 0.0));
     let (lo, hi) = (range.min as u16, range.max as u16);
     let scaled: Vec<u16> = vals.iter().map(|&v| rescale_u16(v, lo, hi)).collect();
@@ -257,14 +300,17 @@ pub fn read_ascii_floats(r: &mut dyn Read, n: usize) -> anyhow::Result<Vec<f32>>
             return Ok(());
         }
         let s = String::from_utf8_lossy(tok);
-        let v: f32 =
-            s.parse().map_err(|_| anyhow::anyhow!("<stdin>: value {} is not a number: {s:?}", out.len() + 1))?;
+        let v: f32 = s.parse().map_err(|_| {
+            anyhow::anyhow!("<stdin>: value {} is not a number: {s:?}", out.len() + 1)
+        })?;
         out.push(v);
         tok.clear();
         Ok(())
     };
     'outer: loop {
-        let k = br.read(&mut buf).map_err(|e| anyhow::anyhow!("reading standard input: {e}"))?;
+        let k = br
+            .read(&mut buf)
+            .map_err(|e| anyhow::anyhow!("reading standard input: {e}"))?;
         if k == 0 {
             push(&mut tok, &mut out)?;
             break;
@@ -281,13 +327,26 @@ pub fn read_ascii_floats(r: &mut dyn Read, n: usize) -> anyhow::Result<Vec<f32>>
         }
     }
     if out.len() < n {
-        return Err(LoadError::Short { path: stdin_path(), want: n as u64, got: out.len() as u64, unit: "values" }.into());
+        return Err(LoadError::Short {
+            path: stdin_path(),
+            want: n as u64,
+            got: out.len() as u64,
+            unit: "values",
+        }
+        .into());
     }
     out.truncate(n);
     Ok(out)
 }
 
-fn floats(out: &Path, dims: [usize; 3], s: &DataStrings, m: FloatMode, n: usize, input: &mut dyn Read) -> anyhow::Result<()> {
+fn floats(
+    out: &Path,
+    dims: [usize; 3],
+    s: &DataStrings,
+    m: FloatMode,
+    n: usize,
+    input: &mut dyn Read,
+) -> anyhow::Result<()> {
     let (vals, dims) = if m.binary {
         if m.fortran {
             read_exact_or_short(input, 4, "the Fortran record marker")?;
@@ -295,9 +354,19 @@ fn floats(out: &Path, dims: [usize; 3], s: &DataStrings, m: FloatMode, n: usize,
             read_exact_or_short(input, m.skip, "the header (-s)")?;
         }
         let raw = read_exact_or_short(input, 4 * n, &format!("{n} native-endian float32 values"))?;
-        let v: Vec<f32> = raw.chunks_exact(4).map(|c| f32::from_ne_bytes([c[0], c[1], c[2], c[3]])).collect();
+        let v: Vec<f32> = raw
+            .chunks_exact(4)
+            .map(|c| f32::from_ne_bytes([c[0], c[1], c[2], c[3]]))
+            .collect();
         // Fortran order (x fastest): store the dimensions reversed, as the original did.
-        (v, if m.fortran { [dims[2], dims[1], dims[0]] } else { dims })
+        (
+            v,
+            if m.fortran {
+                [dims[2], dims[1], dims[0]]
+            } else {
+                dims
+            },
+        )
     } else {
         (read_ascii_floats(input, n)?, dims)
     };
@@ -337,10 +406,19 @@ mod tests {
 
     #[test]
     fn getopt_glued_and_separate_values() {
-        let p = getopt(&a(&["-lvort", "-u", "1/s", "-bF", "4", "5", "-o", "x.hdf", "6"]), "l:u:o:b::").unwrap();
+        let p = getopt(
+            &a(&["-lvort", "-u", "1/s", "-bF", "4", "5", "-o", "x.hdf", "6"]),
+            "l:u:o:b::",
+        )
+        .unwrap();
         assert_eq!(
             p.opts,
-            vec![('l', "vort".into()), ('u', "1/s".into()), ('b', "F".into()), ('o', "x.hdf".into())]
+            vec![
+                ('l', "vort".into()),
+                ('u', "1/s".into()),
+                ('b', "F".into()),
+                ('o', "x.hdf".into())
+            ]
         );
         assert_eq!(p.operands, a(&["4", "5", "6"]));
         let p = getopt(&a(&["-b", "1", "--", "-2"]), "b::").unwrap();
@@ -352,7 +430,13 @@ mod tests {
 
     #[test]
     fn bad_command_lines_are_usage_errors() {
-        for args in [&["1", "2"][..], &["1", "2", "3", "4"], &["1", "x", "3"], &["0", "1", "1"], &["-q", "1", "1", "1"]] {
+        for args in [
+            &["1", "2"][..],
+            &["1", "2", "3", "4"],
+            &["1", "x", "3"],
+            &["0", "1", "1"],
+            &["-q", "1", "1", "1"],
+        ] {
             let r = run(Tool::Bytes, &a(args), &mut &[][..]);
             assert!(matches!(r, Err(ToolError::Usage(_))), "{args:?}");
         }
@@ -369,7 +453,9 @@ mod tests {
     fn ascii_floats_stream_and_short_input() {
         let v = read_ascii_floats(&mut &b" 1.5\n-2e1\t3 4 5"[..], 4).unwrap();
         assert_eq!(v, vec![1.5, -20.0, 3.0, 4.0]);
-        let e = read_ascii_floats(&mut &b"1 2"[..], 3).unwrap_err().to_string();
+        let e = read_ascii_floats(&mut &b"1 2"[..], 3)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("expected 3 values, got 2"), "{e}");
         assert!(read_ascii_floats(&mut &b"1 zz 3"[..], 3).is_err());
     }

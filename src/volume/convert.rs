@@ -102,7 +102,10 @@ impl ValueRange {
     /// The same range with `min <= max` (ends swapped if needed).
     pub fn ordered(self) -> Self {
         if self.max < self.min {
-            ValueRange { min: self.max, max: self.min }
+            ValueRange {
+                min: self.max,
+                max: self.min,
+            }
         } else {
             self
         }
@@ -267,7 +270,10 @@ pub fn data_range<T: Sample>(values: &[T]) -> Option<ValueRange> {
             }
             (lo, hi)
         })
-        .reduce(|| (f64::INFINITY, f64::NEG_INFINITY), |a, b| (a.0.min(b.0), a.1.max(b.1)));
+        .reduce(
+            || (f64::INFINITY, f64::NEG_INFINITY),
+            |a, b| (a.0.min(b.0), a.1.max(b.1)),
+        );
     (lo <= hi).then(|| ValueRange::new(lo, hi))
 }
 
@@ -286,11 +292,13 @@ pub fn union_range(a: Option<ValueRange>, b: Option<ValueRange>) -> Option<Value
 pub fn convert_into<T: Sample>(src: &[T], range: ValueRange, dst: &mut [u8]) {
     assert_eq!(src.len(), dst.len(), "convert_into: length mismatch");
     let range = range.ordered();
-    dst.par_chunks_mut(1 << 16).zip(src.par_chunks(1 << 16)).for_each(|(d, s)| {
-        for (o, &v) in d.iter_mut().zip(s) {
-            *o = v.to_byte(range);
-        }
-    });
+    dst.par_chunks_mut(1 << 16)
+        .zip(src.par_chunks(1 << 16))
+        .for_each(|(d, s)| {
+            for (o, &v) in d.iter_mut().zip(s) {
+                *o = v.to_byte(range);
+            }
+        });
 }
 
 /// Converts `src` to a new byte vector by the §3.2 rule.
@@ -368,6 +376,9 @@ mod tests {
         let r = data_range(&[1.0f32, f32::NAN, -2.0, f32::INFINITY]).unwrap();
         assert_eq!((r.min, r.max), (-2.0, 1.0));
         assert!(data_range::<f32>(&[f32::NAN]).is_none());
-        assert_eq!(convert(&[3.0f32, 3.0], ValueRange::new(3.0, 3.0)), vec![0, 0]);
+        assert_eq!(
+            convert(&[3.0f32, 3.0], ValueRange::new(3.0, 3.0)),
+            vec![0, 0]
+        );
     }
 }

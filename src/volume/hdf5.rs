@@ -11,7 +11,7 @@ use super::convert::{Sample, SourceType, ValueRange};
 use super::error::LoadError;
 use super::info::{nonempty, FileFormat, VolumeInfo};
 use super::planes::read_converted;
-use super::write::{DataStrings, WriteSample};
+use super::write::{DataStrings, Filler, WriteSample};
 use hdf5::types::{FloatSize, IntSize, TypeDescriptor, VarLenAscii, VarLenUnicode};
 use hdf5::{Dataset, Group};
 use ndarray::{s, ArrayView3, Ix3};
@@ -32,7 +32,8 @@ pub fn has_signature(path: &Path) -> Result<bool, LoadError> {
     let mut off = 0u64;
     while off + 8 <= len {
         let mut b = [0u8; 8];
-        f.seek(SeekFrom::Start(off)).map_err(|e| LoadError::io(path, e))?;
+        f.seek(SeekFrom::Start(off))
+            .map_err(|e| LoadError::io(path, e))?;
         f.read_exact(&mut b).map_err(|e| LoadError::io(path, e))?;
         if &b == SIGNATURE {
             return Ok(true);
@@ -59,7 +60,12 @@ fn source_type(d: &TypeDescriptor) -> Option<SourceType> {
 }
 
 fn dataset_type(ds: &Dataset) -> Option<SourceType> {
-    ds.dtype().ok()?.to_descriptor().ok().as_ref().and_then(source_type)
+    ds.dtype()
+        .ok()?
+        .to_descriptor()
+        .ok()
+        .as_ref()
+        .and_then(source_type)
 }
 
 /// Depth-first, name-ordered search for the first 3-D numeric dataset.
@@ -120,10 +126,14 @@ fn stored_range(ds: &Dataset) -> Option<ValueRange> {
 /// `/group/data`), or the first 3-D numeric one. Returns the bytes and the metadata.
 pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo), LoadError> {
     if !has_signature(path)? {
-        return Err(LoadError::NotHdf { path: path.to_path_buf() });
+        return Err(LoadError::NotHdf {
+            path: path.to_path_buf(),
+        });
     }
-    let file = hdf5::File::open(path)
-        .map_err(|e| LoadError::Truncated { path: path.to_path_buf(), detail: format!("libhdf5 cannot open it ({e})") })?;
+    let file = hdf5::File::open(path).map_err(|e| LoadError::Truncated {
+        path: path.to_path_buf(),
+        detail: format!("libhdf5 cannot open it ({e})"),
+    })?;
     let ds = match dataset {
         Some(name) => {
             let ds = file.dataset(name).map_err(|_| LoadError::NoVolume {
@@ -133,7 +143,11 @@ pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo),
             if ds.ndim() != 3 {
                 return Err(LoadError::NoVolume {
                     path: path.to_path_buf(),
-                    detail: format!("dataset {name:?} has rank {} (shape {:?})", ds.ndim(), ds.shape()),
+                    detail: format!(
+                        "dataset {name:?} has rank {} (shape {:?})",
+                        ds.ndim(),
+                        ds.shape()
+                    ),
                 });
             }
             ds
@@ -147,12 +161,19 @@ pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo),
     let ty = dataset_type(&ds).ok_or_else(|| LoadError::UnsupportedType {
         path: path.to_path_buf(),
         dataset: name.clone(),
-        ty: ds.dtype().and_then(|t| t.to_descriptor()).map(|d| d.to_string()).unwrap_or_else(|e| e.to_string()),
+        ty: ds
+            .dtype()
+            .and_then(|t| t.to_descriptor())
+            .map(|d| d.to_string())
+            .unwrap_or_else(|e| e.to_string()),
     })?;
     let sh = ds.shape();
     let dims = [sh[0], sh[1], sh[2]];
     if dims.contains(&0) {
-        return Err(LoadError::Shape { path: path.to_path_buf(), source: super::VolumeShapeError::Empty(dims) });
+        return Err(LoadError::Shape {
+            path: path.to_path_buf(),
+            source: super::VolumeShapeError::Empty(dims),
+        });
     }
     let stored = stored_range(&ds);
     let (bytes, range) = match ty {
@@ -192,10 +213,16 @@ fn read_typed<T: Sample + hdf5::H5Type>(
     stored: Option<ValueRange>,
 ) -> Result<(Vec<u8>, ValueRange), LoadError> {
     read_converted::<T, LoadError>(dims, stored, |i0, n, buf| {
-        let a = ds.read_slice::<T, _, Ix3>(s![i0..i0 + n, .., ..]).map_err(|e| LoadError::Truncated {
-            path: path.to_path_buf(),
-            detail: format!("reading x-planes {i0}..{} of {} failed ({e})", i0 + n, ds.name()),
-        })?;
+        let a = ds
+            .read_slice::<T, _, Ix3>(s![i0..i0 + n, .., ..])
+            .map_err(|e| LoadError::Truncated {
+                path: path.to_path_buf(),
+                detail: format!(
+                    "reading x-planes {i0}..{} of {} failed ({e})",
+                    i0 + n,
+                    ds.name()
+                ),
+            })?;
         match a.as_slice() {
             Some(v) => buf.copy_from_slice(v),
             None => buf.iter_mut().zip(a.iter()).for_each(|(o, v)| *o = *v),
@@ -213,16 +240,27 @@ pub fn write_dataset<T: WriteSample>(
     dims: [usize; 3],
     strings: &DataStrings,
     range: Option<ValueRange>,
-    fill: &mut dyn FnMut(usize, usize, &mut [T]) -> Result<(), LoadError>,
+    fill: &mut Filler<'_, T>,
 ) -> Result<(), LoadError> {
     if dims.contains(&0) {
-        return Err(LoadError::Shape { path: path.to_path_buf(), source: super::VolumeShapeError::Empty(dims) });
+        return Err(LoadError::Shape {
+            path: path.to_path_buf(),
+            source: super::VolumeShapeError::Empty(dims),
+        });
     }
     let h5 = |op: &'static str| {
-        move |e: hdf5::Error| LoadError::Unreadable { path: path.to_path_buf(), op: op.into(), detail: e.to_string() }
+        move |e: hdf5::Error| LoadError::Unreadable {
+            path: path.to_path_buf(),
+            op: op.into(),
+            detail: e.to_string(),
+        }
     };
     let file = hdf5::File::create(path).map_err(h5("creating the file"))?;
-    let ds = file.new_dataset::<T>().shape(dims).create(DATASET_NAME).map_err(h5("creating the dataset"))?;
+    let ds = file
+        .new_dataset::<T>()
+        .shape(dims)
+        .create(DATASET_NAME)
+        .map_err(h5("creating the dataset"))?;
     if let Some(r) = range {
         for (n, v) in [("valid_min", r.min), ("valid_max", r.max)] {
             ds.new_attr::<T>()
@@ -260,7 +298,8 @@ pub fn write_dataset<T: WriteSample>(
         let b = &mut buf[..n * plane];
         fill(i0, n, b)?;
         let view = ArrayView3::from_shape((n, ny, nz), &*b).expect("slab shape matches its buffer");
-        ds.write_slice(view, s![i0..i0 + n, .., ..]).map_err(h5("writing the data"))?;
+        ds.write_slice(view, s![i0..i0 + n, .., ..])
+            .map_err(h5("writing the data"))?;
         i0 += n;
     }
     file.close().map_err(h5("closing the file"))?;

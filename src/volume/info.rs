@@ -55,5 +55,6 @@ impl VolumeInfo {
 
 /// Turns an empty or missing string into `None`.
 pub(crate) fn nonempty(s: Option<String>) -> Option<String> {
-    s.map(|s| s.trim_end_matches('\0').to_string()).filter(|s| !s.is_empty())
+    s.map(|s| s.trim_end_matches('\0').to_string())
+        .filter(|s| !s.is_empty())
 }

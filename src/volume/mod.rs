@@ -53,12 +53,16 @@ pub fn split_dataset(spec: &Path) -> (PathBuf, Option<String>) {
 pub fn read_bytes(spec: &Path) -> Result<(Vec<u8>, VolumeInfo), LoadError> {
     let text = spec.to_string_lossy();
     if text.ends_with('/') || text.is_empty() {
-        return Err(LoadError::NotADataFile { name: text.into_owned() });
+        return Err(LoadError::NotADataFile {
+            name: text.into_owned(),
+        });
     }
     let (path, dataset) = split_dataset(spec);
     let meta = std::fs::metadata(&path).map_err(|e| LoadError::io(&path, e))?;
     if meta.is_dir() {
-        return Err(LoadError::NotADataFile { name: path.to_string_lossy().into_owned() });
+        return Err(LoadError::NotADataFile {
+            name: path.to_string_lossy().into_owned(),
+        });
     }
     let mut head = [0u8; 8];
     {
@@ -97,16 +101,26 @@ pub fn load_with_bbox(spec: &Path, bbox: BBox) -> Result<(DataVolume, VolumeInfo
 }
 
 /// Loads a raw file (see [`raw`]) into a [`DataVolume`] over `bbox`.
-pub fn load_raw(path: &Path, spec: &raw::RawSpec, bbox: BBox) -> Result<(DataVolume, VolumeInfo), LoadError> {
+pub fn load_raw(
+    path: &Path,
+    spec: &raw::RawSpec,
+    bbox: BBox,
+) -> Result<(DataVolume, VolumeInfo), LoadError> {
     let (bytes, info) = raw::read(path, spec)?;
     let vol = volume_from(&info, bytes, bbox)?;
     Ok((vol, info))
 }
 
 fn volume_from(info: &VolumeInfo, bytes: Vec<u8>, bbox: BBox) -> Result<DataVolume, LoadError> {
-    let name = info.path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    DataVolume::from_bytes(name, info.dims, bbox, bytes)
-        .map_err(|source| LoadError::Shape { path: info.path.clone(), source })
+    let name = info
+        .path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    DataVolume::from_bytes(name, info.dims, bbox, bytes).map_err(|source| LoadError::Shape {
+        path: info.path.clone(),
+        source,
+    })
 }
 
 /// A volume of bytes on a grid, x slowest and z fastest.
@@ -154,9 +168,18 @@ impl DataVolume {
         }
         let want = dims[0] * dims[1] * dims[2];
         if data.len() != want {
-            return Err(VolumeShapeError::WrongLength { dims, want, got: data.len() });
+            return Err(VolumeShapeError::WrongLength {
+                dims,
+                want,
+                got: data.len(),
+            });
         }
-        let mut v = DataVolume { name: name.into(), grid: Grid::new(dims, bbox), data, max_gradient: 0.0 };
+        let mut v = DataVolume {
+            name: name.into(),
+            grid: Grid::new(dims, bbox),
+            data,
+            max_gradient: 0.0,
+        };
         v.max_gradient = v.compute_max_gradient();
         Ok(v)
     }

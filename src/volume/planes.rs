@@ -85,7 +85,11 @@ fn read_converted_slab<T: Sample, E>(
     Ok((out, r))
 }
 
-fn each_slab<E>(nx: usize, per: usize, mut f: impl FnMut(usize, usize) -> Result<(), E>) -> Result<(), E> {
+fn each_slab<E>(
+    nx: usize,
+    per: usize,
+    mut f: impl FnMut(usize, usize) -> Result<(), E>,
+) -> Result<(), E> {
     let mut i0 = 0;
     while i0 < nx {
         let n = per.min(nx - i0);
@@ -100,7 +104,9 @@ mod tests {
     use super::*;
 
     fn source(dims: [usize; 3]) -> Vec<f32> {
-        (0..dims.iter().product::<usize>()).map(|i| (i % 1000) as f32 * 0.5 - 3.0).collect()
+        (0..dims.iter().product::<usize>())
+            .map(|i| (i % 1000) as f32 * 0.5 - 3.0)
+            .collect()
     }
 
     #[test]
@@ -125,12 +131,16 @@ mod tests {
         assert_eq!(r2, want);
         assert_eq!(b2, crate::volume::convert::convert(&src, want));
         let u: Vec<u16> = (0..60u16).map(|v| v * 1000).collect();
-        let (b3, r3) =
-            read_converted_slab(plane * 2, dims, None, |i0, n, b: &mut [u16]| -> Result<(), ()> {
+        let (b3, r3) = read_converted_slab(
+            plane * 2,
+            dims,
+            None,
+            |i0, n, b: &mut [u16]| -> Result<(), ()> {
                 b.copy_from_slice(&u[i0 * plane..(i0 + n) * plane]);
                 Ok(())
-            })
-            .unwrap();
+            },
+        )
+        .unwrap();
         assert_eq!(r3, ValueRange::new(0.0, 59000.0));
         assert_eq!(b3, u.iter().map(|v| (v >> 8) as u8).collect::<Vec<_>>());
     }

@@ -54,11 +54,22 @@ pub struct RawSpec {
 impl RawSpec {
     /// A spec with native byte order, no header and a computed range.
     pub fn new(dims: [usize; 3], ty: RawType) -> Self {
-        RawSpec { dims, ty, order: ByteOrder::Native, header: 0, range: None }
+        RawSpec {
+            dims,
+            ty,
+            order: ByteOrder::Native,
+            header: 0,
+            range: None,
+        }
     }
 }
 
-fn decode<const N: usize, T>(bytes: &[u8], out: &mut [T], order: ByteOrder, f: [fn([u8; N]) -> T; 3]) {
+fn decode<const N: usize, T>(
+    bytes: &[u8],
+    out: &mut [T],
+    order: ByteOrder,
+    f: [fn([u8; N]) -> T; 3],
+) {
     let g = match order {
         ByteOrder::Native => f[0],
         ByteOrder::Little => f[1],
@@ -73,7 +84,10 @@ fn decode<const N: usize, T>(bytes: &[u8], out: &mut [T], order: ByteOrder, f: [
 pub fn read(path: &Path, spec: &RawSpec) -> Result<(Vec<u8>, VolumeInfo), LoadError> {
     let dims = spec.dims;
     if dims.contains(&0) {
-        return Err(LoadError::Shape { path: path.to_path_buf(), source: super::VolumeShapeError::Empty(dims) });
+        return Err(LoadError::Shape {
+            path: path.to_path_buf(),
+            source: super::VolumeShapeError::Empty(dims),
+        });
     }
     let (ty, size) = match spec.ty {
         RawType::U8 => (SourceType::U8, 1),
@@ -85,7 +99,12 @@ pub fn read(path: &Path, spec: &RawSpec) -> Result<(Vec<u8>, VolumeInfo), LoadEr
     let len = f.metadata().map_err(|e| LoadError::io(path, e))?.len();
     let want = spec.header + n * size as u64;
     if len < want {
-        return Err(LoadError::Short { path: path.to_path_buf(), want, got: len, unit: "bytes" });
+        return Err(LoadError::Short {
+            path: path.to_path_buf(),
+            want,
+            got: len,
+            unit: "bytes",
+        });
     }
     let plane = dims[1] * dims[2];
     let order = spec.order;
@@ -93,7 +112,8 @@ pub fn read(path: &Path, spec: &RawSpec) -> Result<(Vec<u8>, VolumeInfo), LoadEr
     // Reads planes i0..i0+k by position, so a two-pass conversion can start over.
     let mut slab = |i0: usize, k: usize, out: &mut dyn FnMut(&[u8])| -> Result<(), LoadError> {
         raw.resize(k * plane * size, 0);
-        f.seek(SeekFrom::Start(spec.header + (i0 * plane * size) as u64)).map_err(|e| LoadError::io(path, e))?;
+        f.seek(SeekFrom::Start(spec.header + (i0 * plane * size) as u64))
+            .map_err(|e| LoadError::io(path, e))?;
         f.read_exact(&mut raw).map_err(|e| LoadError::io(path, e))?;
         out(&raw);
         Ok(())
@@ -103,10 +123,24 @@ pub fn read(path: &Path, spec: &RawSpec) -> Result<(Vec<u8>, VolumeInfo), LoadEr
             slab(i0, k, &mut |r| b.copy_from_slice(r))
         })?,
         RawType::U16 => read_converted::<u16, LoadError>(dims, spec.range, |i0, k, b| {
-            slab(i0, k, &mut |r| decode(r, b, order, [u16::from_ne_bytes, u16::from_le_bytes, u16::from_be_bytes]))
+            slab(i0, k, &mut |r| {
+                decode(
+                    r,
+                    b,
+                    order,
+                    [u16::from_ne_bytes, u16::from_le_bytes, u16::from_be_bytes],
+                )
+            })
         })?,
         RawType::F32 => read_converted::<f32, LoadError>(dims, spec.range, |i0, k, b| {
-            slab(i0, k, &mut |r| decode(r, b, order, [f32::from_ne_bytes, f32::from_le_bytes, f32::from_be_bytes]))
+            slab(i0, k, &mut |r| {
+                decode(
+                    r,
+                    b,
+                    order,
+                    [f32::from_ne_bytes, f32::from_le_bytes, f32::from_be_bytes],
+                )
+            })
         })?,
     };
     Ok((bytes, info(path, ty, spec, range)))
@@ -127,4 +161,3 @@ fn info(path: &Path, ty: SourceType, spec: &RawSpec, range: ValueRange) -> Volum
         coordsys: None,
     }
 }
-

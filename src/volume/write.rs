@@ -19,6 +19,10 @@ pub struct DataStrings {
     pub coordsys: String,
 }
 
+/// Fills a buffer with x-planes `first .. first + count` (z fastest):
+/// `fill(first, count, buffer)`.
+pub type Filler<'a, T> = dyn FnMut(usize, usize, &mut [T]) -> Result<(), LoadError> + 'a;
+
 /// A number type both writers can store.
 pub trait WriteSample: Sample + ::hdf5::H5Type {}
 impl WriteSample for u8 {}
@@ -46,7 +50,7 @@ pub fn write_volume<T: WriteSample>(
     dims: [usize; 3],
     strings: &DataStrings,
     range: Option<ValueRange>,
-    fill: &mut dyn FnMut(usize, usize, &mut [T]) -> Result<(), LoadError>,
+    fill: &mut Filler<'_, T>,
 ) -> Result<(), LoadError> {
     let tmp = temp_name(path);
     let _ = std::fs::remove_file(&tmp);
@@ -77,7 +81,12 @@ pub fn write_array<T: WriteSample>(
 ) -> Result<(), LoadError> {
     let want = dims.iter().product::<usize>();
     if values.len() != want {
-        return Err(LoadError::Short { path: path.to_path_buf(), want: want as u64, got: values.len() as u64, unit: "values" });
+        return Err(LoadError::Short {
+            path: path.to_path_buf(),
+            want: want as u64,
+            got: values.len() as u64,
+            unit: "values",
+        });
     }
     let plane = dims[1] * dims[2];
     write_volume(path, dims, strings, range, &mut |i0, n, buf| {
@@ -88,7 +97,10 @@ pub fn write_array<T: WriteSample>(
 
 /// `dir/.name.PID.tmp` beside `path`.
 fn temp_name(path: &Path) -> PathBuf {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "volume".into());
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "volume".into());
     let tmp = format!(".{name}.{}.tmp", std::process::id());
     match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.join(tmp),
@@ -100,9 +112,23 @@ fn temp_name(path: &Path) -> PathBuf {
 fn rename_path(e: LoadError, tmp: &Path, path: &Path) -> LoadError {
     let fix = |p: PathBuf| if p == tmp { path.to_path_buf() } else { p };
     match e {
-        LoadError::Unreadable { path: p, op, detail } => LoadError::Unreadable { path: fix(p), op, detail },
-        LoadError::Io { path: p, source } => LoadError::Io { path: fix(p), source },
-        LoadError::Shape { path: p, source } => LoadError::Shape { path: fix(p), source },
+        LoadError::Unreadable {
+            path: p,
+            op,
+            detail,
+        } => LoadError::Unreadable {
+            path: fix(p),
+            op,
+            detail,
+        },
+        LoadError::Io { path: p, source } => LoadError::Io {
+            path: fix(p),
+            source,
+        },
+        LoadError::Shape { path: p, source } => LoadError::Shape {
+            path: fix(p),
+            source,
+        },
         LoadError::CannotWrite { path: p, ty } => LoadError::CannotWrite { path: fix(p), ty },
         other => other,
     }

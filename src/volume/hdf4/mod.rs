@@ -26,7 +26,9 @@ use std::path::Path;
 /// Whether `head` starts with the HDF4 signature `0E 03 13 01` or the netCDF classic
 /// signature `CDF\x01` / `CDF\x02` (which the SD interface also reads).
 pub fn is_hdf4_signature(head: &[u8]) -> bool {
-    head.starts_with(&[0x0e, 0x03, 0x13, 0x01]) || head.starts_with(b"CDF\x01") || head.starts_with(b"CDF\x02")
+    head.starts_with(&[0x0e, 0x03, 0x13, 0x01])
+        || head.starts_with(b"CDF\x01")
+        || head.starts_with(b"CDF\x02")
 }
 
 /// The HDF4 number type `nt` (flags ignored) as a [`SourceType`], if VFleet reads it.
@@ -77,7 +79,10 @@ impl Drop for SdsGuard {
 pub(crate) fn c_path(path: &Path) -> Result<CString, LoadError> {
     use std::os::unix::ffi::OsStrExt;
     CString::new(path.as_os_str().as_bytes()).map_err(|_| {
-        LoadError::io(path, std::io::Error::new(std::io::ErrorKind::InvalidInput, "path contains a NUL byte"))
+        LoadError::io(
+            path,
+            std::io::Error::new(std::io::ErrorKind::InvalidInput, "path contains a NUL byte"),
+        )
     })
 }
 
@@ -95,7 +100,9 @@ pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo),
         let mut f = std::fs::File::open(path).map_err(|e| LoadError::io(path, e))?;
         let n = f.read(&mut head).map_err(|e| LoadError::io(path, e))?;
         if n < 4 || !is_hdf4_signature(&head) {
-            return Err(LoadError::NotHdf { path: path.to_path_buf() });
+            return Err(LoadError::NotHdf {
+                path: path.to_path_buf(),
+            });
         }
     }
     let cpath = c_path(path)?;
@@ -158,7 +165,9 @@ pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo),
         let Some(sds) = chosen else {
             return Err(LoadError::NoVolume {
                 path: path.to_path_buf(),
-                detail: format!("the file holds no scientific dataset ({ndatasets} coordinate variables only)"),
+                detail: format!(
+                    "the file holds no scientific dataset ({ndatasets} coordinate variables only)"
+                ),
             });
         };
         let sds_id = sds.0;
@@ -205,12 +214,18 @@ pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo),
         // Stored range (in the dataset's own number type).
         let mut pmax = [0u8; 8];
         let mut pmin = [0u8; 8];
-        let stored = if ffi::SDgetrange(sds_id, pmax.as_mut_ptr() as *mut c_void, pmin.as_mut_ptr() as *mut c_void)
-            == ffi::FAIL
+        let stored = if ffi::SDgetrange(
+            sds_id,
+            pmax.as_mut_ptr() as *mut c_void,
+            pmin.as_mut_ptr() as *mut c_void,
+        ) == ffi::FAIL
         {
             None
         } else {
-            Some(ValueRange::new(native_value(ty, &pmin), native_value(ty, &pmax)))
+            Some(ValueRange::new(
+                native_value(ty, &pmin),
+                native_value(ty, &pmax),
+            ))
         };
 
         // Informational strings.
@@ -235,7 +250,10 @@ pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo),
 
         let read_err = |what: String| LoadError::Truncated {
             path: path.to_path_buf(),
-            detail: format!("reading dataset {name:?} failed at {what} ({})", ffi::last_error()),
+            detail: format!(
+                "reading dataset {name:?} failed at {what} ({})",
+                ffi::last_error()
+            ),
         };
         let (bytes, range) = match ty {
             SourceType::F32 => read_typed::<f32>(sds_id, dims, stored, &read_err)?,
@@ -246,7 +264,9 @@ pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo),
             SourceType::U16 => read_typed::<u16>(sds_id, dims, stored, &read_err)?,
             SourceType::I32 => read_typed::<i32>(sds_id, dims, stored, &read_err)?,
             SourceType::U32 => read_typed::<u32>(sds_id, dims, stored, &read_err)?,
-            SourceType::I64 | SourceType::U64 => unreachable!("HDF4 has no 64-bit integer SDS types here"),
+            SourceType::I64 | SourceType::U64 => {
+                unreachable!("HDF4 has no 64-bit integer SDS types here")
+            }
         };
         let [label, units, format_string, coordsys] = strs;
         Ok((
@@ -299,7 +319,13 @@ unsafe fn read_typed<T: Sample>(
         let mut edge = [n as Int32, dims[1], dims[2]];
         // SAFETY: `buf` holds exactly n·ny·nz values of the dataset's type.
         let rc = unsafe {
-            ffi::SDreaddata(sds, start.as_mut_ptr(), std::ptr::null_mut(), edge.as_mut_ptr(), buf.as_mut_ptr() as *mut c_void)
+            ffi::SDreaddata(
+                sds,
+                start.as_mut_ptr(),
+                std::ptr::null_mut(),
+                edge.as_mut_ptr(),
+                buf.as_mut_ptr() as *mut c_void,
+            )
         };
         if rc == ffi::FAIL {
             Err(err(format!("x-planes {i0}..{}", i0 + n)))

@@ -5,7 +5,7 @@
 use super::ffi::{self, Int32};
 use crate::volume::convert::{Sample, ValueRange};
 use crate::volume::error::LoadError;
-use crate::volume::write::DataStrings;
+use crate::volume::write::{DataStrings, Filler};
 use std::ffi::CString;
 use std::os::raw::c_void;
 use std::path::Path;
@@ -21,11 +21,17 @@ pub fn write_sds<T: Sample>(
     dims: [usize; 3],
     strings: &DataStrings,
     range: Option<ValueRange>,
-    fill: &mut dyn FnMut(usize, usize, &mut [T]) -> Result<(), LoadError>,
+    fill: &mut Filler<'_, T>,
 ) -> Result<(), LoadError> {
-    let nt = super::dfnt(T::TYPE).ok_or(LoadError::CannotWrite { path: path.to_path_buf(), ty: T::TYPE })?;
+    let nt = super::dfnt(T::TYPE).ok_or(LoadError::CannotWrite {
+        path: path.to_path_buf(),
+        ty: T::TYPE,
+    })?;
     if dims.contains(&0) || dims.iter().any(|&d| d > i32::MAX as usize) {
-        return Err(LoadError::Shape { path: path.to_path_buf(), source: crate::volume::VolumeShapeError::Empty(dims) });
+        return Err(LoadError::Shape {
+            path: path.to_path_buf(),
+            source: crate::volume::VolumeShapeError::Empty(dims),
+        });
     }
     let cpath = super::c_path(path)?;
     let cstr = |s: &str| {
@@ -35,13 +41,23 @@ pub fn write_sds<T: Sample>(
             detail: "string contains a NUL byte".into(),
         })
     };
-    let (l, u, f, c) = (cstr(&strings.label)?, cstr(&strings.units)?, cstr(&strings.format)?, cstr(&strings.coordsys)?);
+    let (l, u, f, c) = (
+        cstr(&strings.label)?,
+        cstr(&strings.units)?,
+        cstr(&strings.format)?,
+        cstr(&strings.coordsys)?,
+    );
     let [nx, ny, nz] = dims;
     let plane = ny * nz;
-    let per = (crate::volume::planes::SLAB_BYTES / (plane * std::mem::size_of::<T>()).max(1)).clamp(1, nx);
+    let per = (crate::volume::planes::SLAB_BYTES / (plane * std::mem::size_of::<T>()).max(1))
+        .clamp(1, nx);
     let mut buf = vec![T::from_f64(0.0); per * plane];
 
-    let fail = |op: &str| LoadError::Unreadable { path: path.to_path_buf(), op: op.into(), detail: ffi::last_error() };
+    let fail = |op: &str| LoadError::Unreadable {
+        path: path.to_path_buf(),
+        op: op.into(),
+        detail: ffi::last_error(),
+    };
     let _lock = ffi::lock();
     // SAFETY: the DFSD calls get pointers to live local buffers of the documented sizes;
     // the lock serialises the library's global DFSD state.
@@ -61,7 +77,11 @@ pub fn write_sds<T: Sample>(
             if let Some(r) = range {
                 let mut max = T::from_f64(r.max);
                 let mut min = T::from_f64(r.min);
-                if ffi::DFSDsetrange(&mut max as *mut T as *mut c_void, &mut min as *mut T as *mut c_void) == ffi::FAIL {
+                if ffi::DFSDsetrange(
+                    &mut max as *mut T as *mut c_void,
+                    &mut min as *mut T as *mut c_void,
+                ) == ffi::FAIL
+                {
                     return Err(fail("DFSDsetrange"));
                 }
             }
@@ -78,7 +98,12 @@ pub fn write_sds<T: Sample>(
                 }
                 let mut win: [Int32; 3] = [n as Int32, ny as Int32, nz as Int32];
                 let mut bd = win;
-                if ffi::DFSDputslice(win.as_mut_ptr(), b.as_mut_ptr() as *mut c_void, bd.as_mut_ptr()) == ffi::FAIL {
+                if ffi::DFSDputslice(
+                    win.as_mut_ptr(),
+                    b.as_mut_ptr() as *mut c_void,
+                    bd.as_mut_ptr(),
+                ) == ffi::FAIL
+                {
                     let e = fail("DFSDputslice");
                     ffi::DFSDendslice();
                     return Err(e);
