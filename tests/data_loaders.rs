@@ -221,3 +221,27 @@ fn raw_reader() {
     let (v, _) = volume::load_raw(&p, &u16s, BBox::UNIT).unwrap();
     assert_eq!(v.data, vec![0x12, 0xab]);
 }
+
+#[test]
+fn hdf4_named_dataset_and_size_limit() {
+    let p = vfleet::shared_or_skip!("legacy/hdf4-fixtures/two_volumes_12cubed.hdf");
+    let spec = format!("{}:/second", p.display());
+    let (v, info) = volume::load(Path::new(&spec)).unwrap();
+    assert_eq!(info.dataset, "second");
+    assert_eq!(info.range, ValueRange::new(0.0, 1727.0));
+    // Sample [6,4,3] = 915 → trunc(255·915/1727) = 135.
+    assert_eq!(v.get(6, 4, 3), 135);
+    assert_eq!(v.get(11, 11, 11), 255);
+    let e = volume::load(Path::new(&format!("{}:/third", p.display()))).unwrap_err();
+    assert!(matches!(e, LoadError::NoVolume { .. }), "{e}");
+
+    // 1024³ float32 does not fit an HDF4 file: a clear error before any data is generated.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("big.hdf");
+    let spec = vfleet::demo::DemoSpec::cube(1024, vfleet::demo::Kind::Mixed);
+    let e = vfleet::demo::write(&spec, &out).unwrap_err();
+    assert!(matches!(e, LoadError::TooLarge { .. }), "{e}");
+    assert!(e.to_string().contains("big.hdf"), "{e}");
+    assert!(!out.exists());
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}

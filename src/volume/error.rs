@@ -94,6 +94,18 @@ pub enum LoadError {
         #[source]
         source: VolumeShapeError,
     },
+    /// The output would exceed what the format can hold (HDF4 files use 32-bit offsets).
+    #[error("{}: {bytes} bytes of data exceed the {format} limit of {limit} bytes{}", path.display(), if *format == "HDF4" { "; write HDF5 (.h5) instead" } else { "" })]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// The format's name.
+        format: &'static str,
+        /// The data size asked for.
+        bytes: u64,
+        /// The most the format holds.
+        limit: u64,
+    },
     /// A writer was asked for a type it cannot store.
     #[error("{}: cannot write number type {ty}", path.display())]
     CannotWrite {
@@ -126,6 +138,7 @@ impl LoadError {
             | LoadError::Unreadable { path, .. }
             | LoadError::Short { path, .. }
             | LoadError::Shape { path, .. }
+            | LoadError::TooLarge { path, .. }
             | LoadError::CannotWrite { path, .. } => path.clone(),
         }
     }

@@ -79,7 +79,7 @@ pub fn read_bytes(spec: &Path) -> Result<(Vec<u8>, VolumeInfo), LoadError> {
         }
     }
     if hdf4::is_hdf4_signature(&head) {
-        hdf4::read(&path, dataset.as_deref())
+        hdf4::read(&path, dataset.as_deref().map(|d| d.trim_start_matches('/')))
     } else if hdf5::has_signature(&path)? {
         hdf5::read(&path, dataset.as_deref())
     } else {

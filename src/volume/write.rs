@@ -130,6 +130,17 @@ fn rename_path(e: LoadError, tmp: &Path, path: &Path) -> LoadError {
             source,
         },
         LoadError::CannotWrite { path: p, ty } => LoadError::CannotWrite { path: fix(p), ty },
+        LoadError::TooLarge {
+            path: p,
+            format,
+            bytes,
+            limit,
+        } => LoadError::TooLarge {
+            path: fix(p),
+            format,
+            bytes,
+            limit,
+        },
         other => other,
     }
 }

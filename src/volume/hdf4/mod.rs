@@ -12,7 +12,7 @@
 pub mod ffi;
 mod write;
 
-pub use write::write_sds;
+pub use write::{write_sds, HDF4_DATA_LIMIT};
 
 use super::convert::{Sample, SourceType, ValueRange};
 use super::error::LoadError;

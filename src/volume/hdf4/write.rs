@@ -10,6 +10,10 @@ use std::ffi::CString;
 use std::os::raw::c_void;
 use std::path::Path;
 
+/// The most data bytes one HDF4 file can hold: offsets are signed 32-bit, less a margin
+/// for the descriptor blocks and tags.
+pub const HDF4_DATA_LIMIT: u64 = (i32::MAX as u64) - (1 << 20);
+
 /// Writes a new HDF4 file at `path` (replacing it) holding one dataset of `dims` values of
 /// type `T`, filled by slabs of x-planes: `fill(first_plane, plane_count, buffer)`.
 ///
@@ -31,6 +35,15 @@ pub fn write_sds<T: Sample>(
         return Err(LoadError::Shape {
             path: path.to_path_buf(),
             source: crate::volume::VolumeShapeError::Empty(dims),
+        });
+    }
+    let bytes = dims.iter().product::<usize>() as u64 * std::mem::size_of::<T>() as u64;
+    if bytes > HDF4_DATA_LIMIT {
+        return Err(LoadError::TooLarge {
+            path: path.to_path_buf(),
+            format: "HDF4",
+            bytes,
+            limit: HDF4_DATA_LIMIT,
         });
     }
     let cpath = super::c_path(path)?;
