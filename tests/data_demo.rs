@@ -73,3 +73,20 @@ fn cli_writes_a_series() {
         .unwrap();
     assert!(!bad.status.success());
 }
+
+/// Volumes larger than one 64 MiB slab are written and read in several slabs; the bytes
+/// must not change (HDF4 DFSD slices, HDF5 hyperslabs, SDreaddata by x-plane ranges).
+#[test]
+fn multi_slab_round_trip() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = DemoSpec { dims: [1024, 160, 128], kind: Kind::Tubes, frame: 1 };
+    let want = demo::volume(&spec, BBox::UNIT).unwrap();
+    for ext in ["hdf", "h5"] {
+        let p = dir.path().join(format!("big.{ext}"));
+        demo::write(&spec, &p).unwrap();
+        let (bytes, info) = volume::read_bytes(&p).unwrap();
+        assert_eq!(info.dims, spec.dims);
+        assert!(bytes == want.data, "{ext}: bytes differ");
+        std::fs::remove_file(&p).unwrap();
+    }
+}

@@ -6,6 +6,12 @@
 //! range is the `valid_range` attribute, or `valid_min` and `valid_max`; else computed from
 //! the data. Strings come from the attributes `long_name`, `units`, `format`, `coordsys`.
 //! Dimension 0 → x (slowest), 2 → z (fastest). Conversion by [`super::convert`].
+//!
+//! HDF5 file locking is disabled for our opens: libhdf5 opens files without `O_CLOEXEC`,
+//! so a child process spawned meanwhile inherits the descriptor and its `flock`, and a
+//! later open of the same file in this process then fails with `EAGAIN`. Writers already
+//! write to a private temporary file renamed into place when complete, so no reader
+//! sees a partial file.
 
 use super::convert::{Sample, SourceType, ValueRange};
 use super::error::LoadError;
@@ -130,10 +136,13 @@ pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo),
             path: path.to_path_buf(),
         });
     }
-    let file = hdf5::File::open(path).map_err(|e| LoadError::Truncated {
-        path: path.to_path_buf(),
-        detail: format!("libhdf5 cannot open it ({e})"),
-    })?;
+    let file = hdf5::File::with_options()
+        .with_fapl(|p| p.file_locking(false))
+        .open(path)
+        .map_err(|e| LoadError::Truncated {
+            path: path.to_path_buf(),
+            detail: format!("libhdf5 cannot open it ({e})"),
+        })?;
     let ds = match dataset {
         Some(name) => {
             let ds = file.dataset(name).map_err(|_| LoadError::NoVolume {
@@ -255,7 +264,10 @@ pub fn write_dataset<T: WriteSample>(
             detail: e.to_string(),
         }
     };
-    let file = hdf5::File::create(path).map_err(h5("creating the file"))?;
+    let file = hdf5::File::with_options()
+        .with_fapl(|p| p.file_locking(false))
+        .create(path)
+        .map_err(h5("creating the file"))?;
     let ds = file
         .new_dataset::<T>()
         .shape(dims)
