@@ -327,7 +327,7 @@ pub fn strings() -> DataStrings {
 /// Writes the field as float32 to `path` (HDF4 via DFSD; HDF5 for `.h5`/`.hdf5`) with the
 /// range [`VALID_RANGE`], in slabs of x-planes (bounded memory), atomically.
 pub fn write(spec: &DemoSpec, path: &Path) -> Result<(), LoadError> {
-    check(spec).map_err(|detail| LoadError::Unreadable {
+    check(spec).map_err(|detail| LoadError::WriteFailed {
         path: path.to_path_buf(),
         op: "generating demo data".into(),
         detail,

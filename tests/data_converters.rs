@@ -198,3 +198,15 @@ fn shortstohdf_rescales_in_64_bits() {
     assert_eq!(info.stored_range, Some(ValueRange::new(5.0, 5.0)));
     assert_eq!(v.data, vec![0; 8]);
 }
+
+#[test]
+fn unwritable_output_names_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    for out in ["no/such/dir/x.hdf", "no/such/dir/x.h5"] {
+        let (rc, err) = run(BYTES, dir.path(), &["-o", out, "1", "1", "2"], &[1, 2]);
+        assert_eq!(rc, 1, "{err}");
+        assert!(err.contains(out), "{err}");
+        assert!(err.contains("cannot write"), "{err}");
+    }
+    assert!(entries(dir.path()).is_empty());
+}

@@ -79,7 +79,11 @@ fn cli_writes_a_series() {
 #[test]
 fn multi_slab_round_trip() {
     let dir = tempfile::tempdir().unwrap();
-    let spec = DemoSpec { dims: [1024, 160, 128], kind: Kind::Tubes, frame: 1 };
+    let spec = DemoSpec {
+        dims: [1024, 160, 128],
+        kind: Kind::Tubes,
+        frame: 1,
+    };
     let want = demo::volume(&spec, BBox::UNIT).unwrap();
     for ext in ["hdf", "h5"] {
         let p = dir.path().join(format!("big.{ext}"));

@@ -73,6 +73,16 @@ pub enum LoadError {
         /// The library's message, if any.
         detail: String,
     },
+    /// Writing a volume file failed.
+    #[error("{}: cannot write: {op} failed{}", path.display(), fmt_detail(detail))]
+    WriteFailed {
+        /// The file.
+        path: PathBuf,
+        /// The library call or step that failed.
+        op: String,
+        /// The library's message, if any.
+        detail: String,
+    },
     /// A raw file or input stream is shorter than the dimensions need.
     #[error("{}: short input: expected {want} {unit}, got {got}", path.display())]
     Short {
@@ -136,11 +146,32 @@ impl LoadError {
             | LoadError::NoVolume { path, .. }
             | LoadError::UnsupportedType { path, .. }
             | LoadError::Unreadable { path, .. }
+            | LoadError::WriteFailed { path, .. }
             | LoadError::Short { path, .. }
             | LoadError::Shape { path, .. }
             | LoadError::TooLarge { path, .. }
             | LoadError::CannotWrite { path, .. } => path.clone(),
         }
+    }
+
+    /// The same error about another file (for `NotADataFile`, another name).
+    pub fn with_path(mut self, new: PathBuf) -> Self {
+        match &mut self {
+            LoadError::NotADataFile { name } => *name = new.to_string_lossy().into_owned(),
+            LoadError::Missing { path }
+            | LoadError::Io { path, .. }
+            | LoadError::NotHdf { path }
+            | LoadError::Truncated { path, .. }
+            | LoadError::NoVolume { path, .. }
+            | LoadError::UnsupportedType { path, .. }
+            | LoadError::Unreadable { path, .. }
+            | LoadError::WriteFailed { path, .. }
+            | LoadError::Short { path, .. }
+            | LoadError::Shape { path, .. }
+            | LoadError::TooLarge { path, .. }
+            | LoadError::CannotWrite { path, .. } => *path = new,
+        }
+        self
     }
 
     /// An `Io` error, or `Missing` when the file does not exist.

@@ -258,7 +258,7 @@ pub fn write_dataset<T: WriteSample>(
         });
     }
     let h5 = |op: &'static str| {
-        move |e: hdf5::Error| LoadError::Unreadable {
+        move |e: hdf5::Error| LoadError::WriteFailed {
             path: path.to_path_buf(),
             op: op.into(),
             detail: e.to_string(),
@@ -290,7 +290,7 @@ pub fn write_dataset<T: WriteSample>(
         if v.is_empty() {
             continue;
         }
-        let s: VarLenUnicode = v.parse().map_err(|e| LoadError::Unreadable {
+        let s: VarLenUnicode = v.parse().map_err(|e| LoadError::WriteFailed {
             path: path.to_path_buf(),
             op: "writing a string attribute".into(),
             detail: format!("{e}"),

@@ -110,37 +110,9 @@ fn temp_name(path: &Path) -> PathBuf {
 
 /// Makes an error about the temporary file name the real output instead.
 fn rename_path(e: LoadError, tmp: &Path, path: &Path) -> LoadError {
-    let fix = |p: PathBuf| if p == tmp { path.to_path_buf() } else { p };
-    match e {
-        LoadError::Unreadable {
-            path: p,
-            op,
-            detail,
-        } => LoadError::Unreadable {
-            path: fix(p),
-            op,
-            detail,
-        },
-        LoadError::Io { path: p, source } => LoadError::Io {
-            path: fix(p),
-            source,
-        },
-        LoadError::Shape { path: p, source } => LoadError::Shape {
-            path: fix(p),
-            source,
-        },
-        LoadError::CannotWrite { path: p, ty } => LoadError::CannotWrite { path: fix(p), ty },
-        LoadError::TooLarge {
-            path: p,
-            format,
-            bytes,
-            limit,
-        } => LoadError::TooLarge {
-            path: fix(p),
-            format,
-            bytes,
-            limit,
-        },
-        other => other,
+    if e.path() == tmp {
+        e.with_path(path.to_path_buf())
+    } else {
+        e
     }
 }

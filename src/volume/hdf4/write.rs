@@ -48,7 +48,7 @@ pub fn write_sds<T: Sample>(
     }
     let cpath = super::c_path(path)?;
     let cstr = |s: &str| {
-        CString::new(s).map_err(|_| LoadError::Unreadable {
+        CString::new(s).map_err(|_| LoadError::WriteFailed {
             path: path.to_path_buf(),
             op: "DFSDsetdatastrs".into(),
             detail: "string contains a NUL byte".into(),
@@ -66,7 +66,7 @@ pub fn write_sds<T: Sample>(
         .clamp(1, nx);
     let mut buf = vec![T::from_f64(0.0); per * plane];
 
-    let fail = |op: &str| LoadError::Unreadable {
+    let fail = |op: &str| LoadError::WriteFailed {
         path: path.to_path_buf(),
         op: op.into(),
         detail: ffi::last_error(),
