@@ -245,3 +245,115 @@ fn hdf4_named_dataset_and_size_limit() {
     assert!(!out.exists());
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
 }
+
+/// Every number type of §3.1 through both writers and readers, with the range computed
+/// from the data and with a stored one.
+#[test]
+fn every_type_round_trips_through_hdf4_and_hdf5() {
+    use vfleet::volume::write::WriteSample;
+    fn check<T: WriteSample + std::fmt::Debug>(
+        vals: &[T],
+        want_computed: &[u8],
+        stored: ValueRange,
+        want_stored: &[u8],
+    ) {
+        let dir = tempfile::tempdir().unwrap();
+        for ext in ["hdf", "h5"] {
+            let p = dir.path().join(format!("t.{ext}"));
+            write_array(&p, [1, 1, vals.len()], &DataStrings::default(), None, vals).unwrap();
+            let (v, info) = volume::load(&p).unwrap();
+            assert_eq!(info.source_type, T::TYPE, "{ext}");
+            assert_eq!(info.stored_range, None, "{ext} {:?}", T::TYPE);
+            assert_eq!(v.data, want_computed, "{ext} {:?} computed", T::TYPE);
+            write_array(
+                &p,
+                [1, 1, vals.len()],
+                &DataStrings::default(),
+                Some(stored),
+                vals,
+            )
+            .unwrap();
+            let (v, info) = volume::load(&p).unwrap();
+            assert_eq!(info.stored_range, Some(stored), "{ext} {:?}", T::TYPE);
+            assert_eq!(v.data, want_stored, "{ext} {:?} stored", T::TYPE);
+        }
+    }
+    // Stored ranges clamp for every rescaled type; uint8 is copied, uint16 takes the
+    // high byte whatever the range.
+    check::<i8>(
+        &[-128, -1, 0, 127],
+        &[0, 127, 128, 255],
+        ValueRange::new(-1.0, 0.0),
+        &[0, 0, 255, 255],
+    );
+    check::<u8>(
+        &[0, 7, 200, 255],
+        &[0, 7, 200, 255],
+        ValueRange::new(10.0, 20.0),
+        &[0, 7, 200, 255],
+    );
+    check::<i16>(
+        &[-300, 0, 300, 600],
+        &[0, 85, 170, 255],
+        ValueRange::new(0.0, 300.0),
+        &[0, 0, 255, 255],
+    );
+    check::<u16>(
+        &[0, 0x1234, 0x8000, 0xffff],
+        &[0, 0x12, 0x80, 0xff],
+        ValueRange::new(0.0, 1.0),
+        &[0, 0x12, 0x80, 0xff],
+    );
+    check::<i32>(
+        &[-2_000_000_000, 0, 2_000_000_000, 1],
+        &[0, 127, 255, 127],
+        ValueRange::new(0.0, 2.0),
+        &[0, 0, 255, 127],
+    );
+    check::<u32>(
+        &[0, 1 << 31, u32::MAX, 3],
+        &[0, 127, 255, 0],
+        ValueRange::new(0.0, 6.0),
+        &[0, 255, 255, 127],
+    );
+    check::<f32>(
+        &[0.0, 0.5, 1.0, 2.0],
+        &[0, 63, 127, 255],
+        ValueRange::new(0.0, 1.0),
+        &[0, 127, 255, 255],
+    );
+    check::<f64>(
+        &[-1.0, 0.0, 1.0, 3.0],
+        &[0, 63, 127, 255],
+        ValueRange::new(0.0, 2.0),
+        &[0, 0, 127, 255],
+    );
+}
+
+/// Files cut anywhere give an error (or, where the cut spares everything needed, the
+/// right bytes), never a crash — for files of our own writers.
+#[test]
+fn cut_files_never_crash() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = vfleet::demo::DemoSpec::cube(16, vfleet::demo::Kind::Rings);
+    let want = vfleet::demo::volume(&spec, BBox::UNIT).unwrap().data;
+    for ext in ["hdf", "h5"] {
+        let whole = dir.path().join(format!("whole.{ext}"));
+        vfleet::demo::write(&spec, &whole).unwrap();
+        let bytes = std::fs::read(&whole).unwrap();
+        let cut = dir.path().join(format!("cut.{ext}"));
+        let mut errors = 0;
+        for k in 1..32 {
+            let n = bytes.len() * k / 32;
+            std::fs::write(&cut, &bytes[..n]).unwrap();
+            match volume::load(&cut) {
+                Ok((v, _)) => assert_eq!(v.data, want, "{ext} cut at {n}"),
+                Err(e) => {
+                    assert!(e.to_string().contains("cut."), "{e}");
+                    errors += 1;
+                }
+            }
+        }
+        assert!(errors > 0, "{ext}: no cut was detected");
+    }
+}
