@@ -120,8 +120,7 @@ pub fn getopt(args: &[String], optstring: &str) -> Result<Parsed, String> {
             p.operands.push(a.clone());
             continue;
         }
-        let mut chars = a[1..].char_indices();
-        while let Some((pos, c)) = chars.next() {
+        for (pos, c) in a[1..].char_indices() {
             let kind = spec(c)
                 .filter(|_| c != ':')
                 .ok_or_else(|| format!("invalid option -- '{c}'"))?;

@@ -6,12 +6,18 @@
 //! range is the `valid_range` attribute, or `valid_min` and `valid_max`; else computed from
 //! the data. Strings come from the attributes `long_name`, `units`, `format`, `coordsys`.
 //! Dimension 0 → x (slowest), 2 → z (fastest). Conversion by [`super::convert`].
+//!
+//! HDF5 file locking is disabled for our opens: libhdf5 opens files without `O_CLOEXEC`,
+//! so a child process spawned meanwhile inherits the descriptor and its `flock`, and a
+//! later open of the same file in this process then fails with `EAGAIN`. Writers already
+//! write to a private temporary file renamed into place when complete, so no reader
+//! sees a partial file.
 
 use super::convert::{Sample, SourceType, ValueRange};
 use super::error::LoadError;
 use super::info::{nonempty, FileFormat, VolumeInfo};
 use super::planes::read_converted;
-use super::write::{DataStrings, WriteSample};
+use super::write::{DataStrings, Filler, WriteSample};
 use hdf5::types::{FloatSize, IntSize, TypeDescriptor, VarLenAscii, VarLenUnicode};
 use hdf5::{Dataset, Group};
 use ndarray::{s, ArrayView3, Ix3};
@@ -130,10 +136,13 @@ pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo),
             path: path.to_path_buf(),
         });
     }
-    let file = hdf5::File::open(path).map_err(|e| LoadError::Truncated {
-        path: path.to_path_buf(),
-        detail: format!("libhdf5 cannot open it ({e})"),
-    })?;
+    let file = hdf5::File::with_options()
+        .with_fapl(|p| p.file_locking(false))
+        .open(path)
+        .map_err(|e| LoadError::Truncated {
+            path: path.to_path_buf(),
+            detail: format!("libhdf5 cannot open it ({e})"),
+        })?;
     let ds = match dataset {
         Some(name) => {
             let ds = file.dataset(name).map_err(|_| LoadError::NoVolume {
@@ -240,7 +249,7 @@ pub fn write_dataset<T: WriteSample>(
     dims: [usize; 3],
     strings: &DataStrings,
     range: Option<ValueRange>,
-    fill: &mut dyn FnMut(usize, usize, &mut [T]) -> Result<(), LoadError>,
+    fill: &mut Filler<'_, T>,
 ) -> Result<(), LoadError> {
     if dims.contains(&0) {
         return Err(LoadError::Shape {
@@ -249,13 +258,16 @@ pub fn write_dataset<T: WriteSample>(
         });
     }
     let h5 = |op: &'static str| {
-        move |e: hdf5::Error| LoadError::Unreadable {
+        move |e: hdf5::Error| LoadError::WriteFailed {
             path: path.to_path_buf(),
             op: op.into(),
             detail: e.to_string(),
         }
     };
-    let file = hdf5::File::create(path).map_err(h5("creating the file"))?;
+    let file = hdf5::File::with_options()
+        .with_fapl(|p| p.file_locking(false))
+        .create(path)
+        .map_err(h5("creating the file"))?;
     let ds = file
         .new_dataset::<T>()
         .shape(dims)
@@ -278,7 +290,7 @@ pub fn write_dataset<T: WriteSample>(
         if v.is_empty() {
             continue;
         }
-        let s: VarLenUnicode = v.parse().map_err(|e| LoadError::Unreadable {
+        let s: VarLenUnicode = v.parse().map_err(|e| LoadError::WriteFailed {
             path: path.to_path_buf(),
             op: "writing a string attribute".into(),
             detail: format!("{e}"),

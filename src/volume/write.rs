@@ -19,6 +19,10 @@ pub struct DataStrings {
     pub coordsys: String,
 }
 
+/// Fills a buffer with x-planes `first .. first + count` (z fastest):
+/// `fill(first, count, buffer)`.
+pub type Filler<'a, T> = dyn FnMut(usize, usize, &mut [T]) -> Result<(), LoadError> + 'a;
+
 /// A number type both writers can store.
 pub trait WriteSample: Sample + ::hdf5::H5Type {}
 impl WriteSample for u8 {}
@@ -46,7 +50,7 @@ pub fn write_volume<T: WriteSample>(
     dims: [usize; 3],
     strings: &DataStrings,
     range: Option<ValueRange>,
-    fill: &mut dyn FnMut(usize, usize, &mut [T]) -> Result<(), LoadError>,
+    fill: &mut Filler<'_, T>,
 ) -> Result<(), LoadError> {
     let tmp = temp_name(path);
     let _ = std::fs::remove_file(&tmp);
@@ -106,26 +110,9 @@ fn temp_name(path: &Path) -> PathBuf {
 
 /// Makes an error about the temporary file name the real output instead.
 fn rename_path(e: LoadError, tmp: &Path, path: &Path) -> LoadError {
-    let fix = |p: PathBuf| if p == tmp { path.to_path_buf() } else { p };
-    match e {
-        LoadError::Unreadable {
-            path: p,
-            op,
-            detail,
-        } => LoadError::Unreadable {
-            path: fix(p),
-            op,
-            detail,
-        },
-        LoadError::Io { path: p, source } => LoadError::Io {
-            path: fix(p),
-            source,
-        },
-        LoadError::Shape { path: p, source } => LoadError::Shape {
-            path: fix(p),
-            source,
-        },
-        LoadError::CannotWrite { path: p, ty } => LoadError::CannotWrite { path: fix(p), ty },
-        other => other,
+    if e.path() == tmp {
+        e.with_path(path.to_path_buf())
+    } else {
+        e
     }
 }

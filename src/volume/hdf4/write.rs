@@ -5,10 +5,14 @@
 use super::ffi::{self, Int32};
 use crate::volume::convert::{Sample, ValueRange};
 use crate::volume::error::LoadError;
-use crate::volume::write::DataStrings;
+use crate::volume::write::{DataStrings, Filler};
 use std::ffi::CString;
 use std::os::raw::c_void;
 use std::path::Path;
+
+/// The most data bytes one HDF4 file can hold: offsets are signed 32-bit, less a margin
+/// for the descriptor blocks and tags.
+pub const HDF4_DATA_LIMIT: u64 = (i32::MAX as u64) - (1 << 20);
 
 /// Writes a new HDF4 file at `path` (replacing it) holding one dataset of `dims` values of
 /// type `T`, filled by slabs of x-planes: `fill(first_plane, plane_count, buffer)`.
@@ -21,7 +25,7 @@ pub fn write_sds<T: Sample>(
     dims: [usize; 3],
     strings: &DataStrings,
     range: Option<ValueRange>,
-    fill: &mut dyn FnMut(usize, usize, &mut [T]) -> Result<(), LoadError>,
+    fill: &mut Filler<'_, T>,
 ) -> Result<(), LoadError> {
     let nt = super::dfnt(T::TYPE).ok_or(LoadError::CannotWrite {
         path: path.to_path_buf(),
@@ -33,9 +37,18 @@ pub fn write_sds<T: Sample>(
             source: crate::volume::VolumeShapeError::Empty(dims),
         });
     }
+    let bytes = dims.iter().product::<usize>() as u64 * std::mem::size_of::<T>() as u64;
+    if bytes > HDF4_DATA_LIMIT {
+        return Err(LoadError::TooLarge {
+            path: path.to_path_buf(),
+            format: "HDF4",
+            bytes,
+            limit: HDF4_DATA_LIMIT,
+        });
+    }
     let cpath = super::c_path(path)?;
     let cstr = |s: &str| {
-        CString::new(s).map_err(|_| LoadError::Unreadable {
+        CString::new(s).map_err(|_| LoadError::WriteFailed {
             path: path.to_path_buf(),
             op: "DFSDsetdatastrs".into(),
             detail: "string contains a NUL byte".into(),
@@ -53,7 +66,7 @@ pub fn write_sds<T: Sample>(
         .clamp(1, nx);
     let mut buf = vec![T::from_f64(0.0); per * plane];
 
-    let fail = |op: &str| LoadError::Unreadable {
+    let fail = |op: &str| LoadError::WriteFailed {
         path: path.to_path_buf(),
         op: op.into(),
         detail: ffi::last_error(),
