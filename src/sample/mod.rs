@@ -10,6 +10,10 @@
 use crate::color::Rgba8;
 use crate::grid::Grid;
 
+mod build;
+mod leaf;
+pub use build::{gradient_scale, SampleError};
+
 /// One cell of the oct-pyramid: 8 bytes.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
 #[repr(C, align(8))]
@@ -35,7 +39,10 @@ pub struct Level {
 impl Level {
     /// A level of `dims` default cells.
     pub fn new(dims: [usize; 3]) -> Self {
-        Level { dims, cells: vec![Cell::default(); dims[0] * dims[1] * dims[2]] }
+        Level {
+            dims,
+            cells: vec![Cell::default(); dims[0] * dims[1] * dims[2]],
+        }
     }
     /// Linear index of cell `(i, j, k)`.
     #[inline]
@@ -84,7 +91,10 @@ impl SampleVolume {
 
     /// Bytes held by the pyramid's cells (all levels).
     pub fn cell_bytes(&self) -> usize {
-        self.levels.iter().map(|l| l.cells.len() * std::mem::size_of::<Cell>()).sum()
+        self.levels
+            .iter()
+            .map(|l| l.cells.len() * std::mem::size_of::<Cell>())
+            .sum()
     }
 }
 
