@@ -211,23 +211,28 @@ fn coarsen(child: &Level, parent: &mut Level) {
         .par_chunks_mut(py * pz)
         .enumerate()
         .for_each(|(i, plane)| {
-            let xs = (2 * i..(2 * i + 2).min(cx)).collect::<Vec<_>>();
-            for j in 0..py {
-                let ys = 2 * j..(2 * j + 2).min(cy);
-                for k in 0..pz {
-                    let zs = 2 * k..(2 * k + 2).min(cz);
+            for (j, out) in plane.chunks_exact_mut(pz).enumerate() {
+                // The up-to-four child rows (2i + a, 2j + b).
+                let mut rows: [&[Cell]; 4] = [&[]; 4];
+                let mut nr = 0;
+                for a in 2 * i..(2 * i + 2).min(cx) {
+                    for b in 2 * j..(2 * j + 2).min(cy) {
+                        rows[nr] = &child.cells[(a * cy + b) * cz..][..cz];
+                        nr += 1;
+                    }
+                }
+                let rows = &rows[..nr];
+                for (k, o) in out.iter_mut().enumerate() {
                     let mut kids = [Cell::default(); 8];
                     let mut n = 0;
-                    for &a in &xs {
-                        for b in ys.clone() {
-                            let row = &child.cells[(a * cy + b) * cz..][..cz];
-                            for &c in &row[zs.clone()] {
-                                kids[n] = c;
-                                n += 1;
-                            }
+                    let zs = 2 * k..(2 * k + 2).min(cz);
+                    for r in rows {
+                        for c in &r[zs.clone()] {
+                            kids[n] = *c;
+                            n += 1;
                         }
                     }
-                    plane[j * pz + k] = combine(&kids[..n]);
+                    *o = combine(&kids[..n]);
                 }
             }
         });

@@ -29,7 +29,9 @@ fn stencil(n: usize, q: usize) -> ([usize; 3], [i32; 3]) {
 /// fixed: the original wrapped modulo 256).
 #[inline]
 pub fn quantize(d: i32, rho: f32) -> i8 {
-    (rho * d as f32 + 0.5).trunc().clamp(-128.0, 127.0) as i8
+    // `as i32` truncates toward zero (and saturates), exactly `trunc`, without the libm
+    // call `f32::trunc` compiles to on baseline x86-64.
+    ((rho * d as f32 + 0.5) as i32).clamp(-128, 127) as i8
 }
 
 /// One smoothing step at an interior position, from the unsmoothed neighbours:
@@ -222,41 +224,38 @@ fn process_chunk(
             // z component, smoothed along z.
             for j in 0..ny {
                 let row = &cur[j * nz..][..nz];
-                for k in 0..nz {
-                    let (ls, cs) = stencil(nz, k);
-                    let d = cs[0] * alpha(&row[ls[0]])
-                        + cs[1] * alpha(&row[ls[1]])
-                        + cs[2] * alpha(&row[ls[2]]);
-                    s.zg[k] = quantize(d / 2, rho[2]);
-                }
+                z_gradient(row, rho[2], &mut s.zg);
                 let out = &mut s.out_grad[j * nz..][..nz];
                 out[0][2] = s.zg[0];
                 out[nz - 1][2] = s.zg[nz - 1];
-                for k in 1..nz - 1 {
-                    out[k][2] = if nz > 3 {
-                        smooth(s.zg[k - 1], s.zg[k], s.zg[k + 1])
-                    } else {
-                        s.zg[k]
-                    };
+                if nz > 3 {
+                    let (l, c, r) = (&s.zg[..nz - 2], &s.zg[1..nz - 1], &s.zg[2..]);
+                    for (((o, &l), &c), &r) in out[1..nz - 1].iter_mut().zip(l).zip(c).zip(r) {
+                        o[2] = smooth(l, c, r);
+                    }
+                } else {
+                    out[1][2] = s.zg[1];
                 }
             }
             // Error: per channel, max(|box max − c|, |c − box min|) over the clipped 3×3×3
             // box equals the largest |Δ| to a neighbour; then the largest channel.
-            let planes: Vec<usize> = (lo..=hi).map(|q| q % 3).collect();
             let c = &s.packed[i % 3];
-            for (v, e) in s.out_err.iter_mut().enumerate() {
-                let mut worst = 0u8;
-                for ch in 0..4 {
-                    let x = 4 * v + ch;
-                    let mut mx = 0u8;
-                    let mut mn = 255u8;
-                    for &sl in &planes {
-                        mx = mx.max(s.bmax[sl][x]);
-                        mn = mn.min(s.bmin[sl][x]);
-                    }
-                    worst = worst.max(mx - c[x]).max(c[x] - mn);
+            let (mx, mn) = (&mut s.kmax, &mut s.kmin);
+            mx.copy_from_slice(&s.bmax[lo % 3]);
+            mn.copy_from_slice(&s.bmin[lo % 3]);
+            for q in lo + 1..=hi {
+                for (o, &v) in mx.iter_mut().zip(&s.bmax[q % 3]) {
+                    *o = (*o).max(v);
                 }
-                *e = worst;
+                for (o, &v) in mn.iter_mut().zip(&s.bmin[q % 3]) {
+                    *o = (*o).min(v);
+                }
+            }
+            for ((o, &c), &m) in mx.iter_mut().zip(c.iter()).zip(mn.iter()) {
+                *o = (*o - c).max(c - m);
+            }
+            for (e, d) in s.out_err.iter_mut().zip(mx.chunks_exact(4)) {
+                *e = d[0].max(d[1]).max(d[2]).max(d[3]);
             }
         }
         let dst = &mut own[(i - a) * p..][..p];
@@ -269,10 +268,9 @@ fn process_chunk(
 
 /// Unsmoothed x-gradient of one plane from the three planes of its stencil.
 fn x_gradient(planes: [&[Cell]; 3], cs: [i32; 3], rho: f32, out: &mut [i8]) {
-    for (v, o) in out.iter_mut().enumerate() {
-        let d = cs[0] * alpha(&planes[0][v])
-            + cs[1] * alpha(&planes[1][v])
-            + cs[2] * alpha(&planes[2][v]);
+    let [p0, p1, p2] = planes;
+    for (((o, c0), c1), c2) in out.iter_mut().zip(p0).zip(p1).zip(p2) {
+        let d = cs[0] * alpha(c0) + cs[1] * alpha(c1) + cs[2] * alpha(c2);
         *o = quantize(d / 2, rho);
     }
 }
@@ -281,14 +279,22 @@ fn x_gradient(planes: [&[Cell]; 3], cs: [i32; 3], rho: f32, out: &mut [i8]) {
 fn y_gradient(cur: &[Cell], ny: usize, nz: usize, rho: f32, out: &mut [i8]) {
     for j in 0..ny {
         let (ls, cs) = stencil(ny, j);
-        let rows = ls.map(|l| &cur[l * nz..][..nz]);
-        let o = &mut out[j * nz..][..nz];
-        for k in 0..nz {
-            let d = cs[0] * alpha(&rows[0][k])
-                + cs[1] * alpha(&rows[1][k])
-                + cs[2] * alpha(&rows[2][k]);
-            o[k] = quantize(d / 2, rho);
+        let [r0, r1, r2] = ls.map(|l| &cur[l * nz..][..nz]);
+        for (((o, c0), c1), c2) in out[j * nz..][..nz].iter_mut().zip(r0).zip(r1).zip(r2) {
+            let d = cs[0] * alpha(c0) + cs[1] * alpha(c1) + cs[2] * alpha(c2);
+            *o = quantize(d / 2, rho);
         }
+    }
+}
+
+/// Unsmoothed z-gradient of one row.
+fn z_gradient(row: &[Cell], rho: f32, out: &mut [i8]) {
+    let n = row.len();
+    let a = |k: usize| alpha(&row[k]);
+    out[0] = quantize((-3 * a(0) + 4 * a(1) - a(2)) / 2, rho);
+    out[n - 1] = quantize((3 * a(n - 1) - 4 * a(n - 2) + a(n - 3)) / 2, rho);
+    for ((o, l), r) in out[1..n - 1].iter_mut().zip(&row[..n - 2]).zip(&row[2..]) {
+        *o = quantize((alpha(r) - alpha(l)) / 2, rho);
     }
 }
 

@@ -37,11 +37,14 @@ pub struct Level {
 }
 
 impl Level {
-    /// A level of `dims` default cells.
+    /// A level of `dims` default (all-zero) cells.
+    ///
+    /// The memory comes zeroed from the allocator (`calloc`-style), so a large level costs
+    /// no up-front pass over its pages; they are first touched by whoever fills them.
     pub fn new(dims: [usize; 3]) -> Self {
         Level {
             dims,
-            cells: vec![Cell::default(); dims[0] * dims[1] * dims[2]],
+            cells: zeroed_cells(dims[0] * dims[1] * dims[2]),
         }
     }
     /// Linear index of cell `(i, j, k)`.
@@ -58,6 +61,22 @@ impl Level {
             None
         }
     }
+}
+
+/// `n` default cells from zeroed memory.
+fn zeroed_cells(n: usize) -> Vec<Cell> {
+    // `vec![0u64; n]` is allocated zeroed; `u64` and `Cell` have the same size (8) and
+    // alignment (8), checked below at compile time.
+    const _: () = assert!(
+        std::mem::size_of::<Cell>() == std::mem::size_of::<u64>()
+            && std::mem::align_of::<Cell>() == std::mem::align_of::<u64>()
+    );
+    let mut raw = std::mem::ManuallyDrop::new(vec![0u64; n]);
+    let (ptr, len, cap) = (raw.as_mut_ptr(), raw.len(), raw.capacity());
+    // SAFETY: the allocation came from a `Vec<u64>` with an identical layout per element,
+    // so `Vec<Cell>` may own and free it; every field of `Cell` is a byte or byte array,
+    // for which all-zero bits are a valid value (the same as `Cell::default()`).
+    unsafe { Vec::from_raw_parts(ptr.cast::<Cell>(), len, cap) }
 }
 
 /// The transfer function's colours on a grid, with the full oct-pyramid above them.
