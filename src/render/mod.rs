@@ -1,2 +1,22 @@
 //! The ray caster: rays from the camera walk the sample volume's oct-pyramid front to back
 //! (semantics §5).
+//!
+//! * [`settings`] — [`RenderOptions`], [`Quality`], [`RenderSettings`], [`View`];
+//! * [`light`] — the fixed directional light, diffuse/specular shading, fast lighting;
+//! * `traverse` — the hierarchical walk through the pyramid;
+//! * [`raycaster`] — [`RayCaster`] and [`render`]: rays, clipping, the walk's acceptance
+//!   rules, ray splatting and the final pixel, multithreaded over image tiles.
+//!
+//! Spaces: the camera lives in world space; rays are mapped into the volume's object space
+//! with `Mᵀ` (the model rotation's transpose), where the sample volume's grid box is.
+//! Images are premultiplied RGBA, row 0 at the top.
+
+pub mod light;
+pub mod raycaster;
+pub mod settings;
+mod traverse;
+
+pub use raycaster::{
+    render, RayCaster, RenderError, RenderOutput, RenderStats, ScreenRect, TILE_ROWS,
+};
+pub use settings::{AccuracyRule, Quality, RenderOptions, RenderSettings, View};

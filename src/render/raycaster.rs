@@ -1,0 +1,438 @@
+//! The RayCaster: one ray per pixel through the sample volume's oct-pyramid, front to back
+//! (semantics §5.1–5.6, §5.8), multithreaded over bands of image rows with rayon.
+//!
+//! Every pixel is independent and the lighting cache is filled before tracing starts, so
+//! the image is bit-identical for any number of threads.
+
+use super::light::{fast_bin, FastLight, Light};
+use super::settings::{AccuracyRule, RenderSettings, View};
+use super::traverse::{Pyramid, Walker};
+use crate::camera::{CameraError, PixelRays};
+use crate::color::{b2f, trn8, Rgba8};
+use crate::image::Image;
+use crate::sample::{Cell, SampleVolume};
+use glam::{Mat3, Vec3};
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+/// Image rows per unit of parallel work (a "tile"); the abort flag is checked before each.
+pub const TILE_ROWS: usize = 4;
+
+/// Why a render could not start.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RenderError {
+    /// The camera cannot produce rays.
+    #[error("invalid camera: {0}")]
+    Camera(#[from] CameraError),
+    /// The sample volume has no cells, or its levels do not match its depth.
+    #[error("the sample volume is empty or malformed")]
+    EmptyVolume,
+    /// The opacity scale is negative or not finite.
+    #[error("opacity scale {0} must be a finite number ≥ 0")]
+    BadOpacityScale(f32),
+}
+
+/// A rectangle of image pixels: columns `x0..x1`, rows `y0..y1` (half-open, row 0 = top).
+#[derive(Copy, Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct ScreenRect {
+    /// First column.
+    pub x0: usize,
+    /// First row (from the top).
+    pub y0: usize,
+    /// One past the last column.
+    pub x1: usize,
+    /// One past the last row.
+    pub y1: usize,
+}
+
+impl ScreenRect {
+    fn union(a: Option<ScreenRect>, b: Option<ScreenRect>) -> Option<ScreenRect> {
+        match (a, b) {
+            (Some(a), Some(b)) => Some(ScreenRect {
+                x0: a.x0.min(b.x0),
+                y0: a.y0.min(b.y0),
+                x1: a.x1.max(b.x1),
+                y1: a.y1.max(b.y1),
+            }),
+            (a, None) => a,
+            (None, b) => b,
+        }
+    }
+}
+
+/// Counters of one render (sums over all threads; deterministic).
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct RenderStats {
+    /// Rays that met the volume box within `[hither, yon]` and were walked.
+    pub rays_traced: u64,
+    /// Rays stopped by the Opacity Limit (and rescaled to full opacity).
+    pub rays_terminated: u64,
+    /// Cells yielded by the walker (accepted or descended).
+    pub cells_visited: u64,
+    /// Accepted cells integrated into a ray (the Opacity-Minimum skips excluded).
+    pub cells_integrated: u64,
+}
+
+impl RenderStats {
+    fn add(&mut self, o: &RenderStats) {
+        self.rays_traced += o.rays_traced;
+        self.rays_terminated += o.rays_terminated;
+        self.cells_visited += o.cells_visited;
+        self.cells_integrated += o.cells_integrated;
+    }
+}
+
+/// The result of a render.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderOutput {
+    /// The full-view image (premultiplied, row 0 at the top); untouched pixels are
+    /// transparent black.
+    pub image: Image,
+    /// The pixels whose rays met the volume box, or `None` if none did.
+    pub rect: Option<ScreenRect>,
+    /// Counters.
+    pub stats: RenderStats,
+    /// Whether the abort flag stopped the render; the image then holds what was finished
+    /// (quirk C-37: partial images are still delivered).
+    pub aborted: bool,
+}
+
+/// The ray caster. It keeps the fast-lighting tables between renders while the light and
+/// view direction in object space stay the same.
+#[derive(Default)]
+pub struct RayCaster {
+    cache: Option<(FastKey, Arc<FastLight>)>,
+}
+
+#[derive(Copy, Clone, Debug, PartialEq)]
+struct FastKey {
+    dir: Vec3,
+    view: Vec3,
+    specular: bool,
+}
+
+/// Everything a ray needs, prepared once per render (all object space).
+struct Tracer<'a> {
+    pyr: Pyramid<'a>,
+    rays: PixelRays,
+    /// `Mᵀ`: world → object.
+    to_object: Mat3,
+    bmin: Vec3,
+    bmax: Vec3,
+    /// `1/spacing` per axis: object units → leaf-voxel units.
+    inv_spacing: Vec3,
+    size_scale: f32,
+    opacity_limit: i32,
+    tolerance: f32,
+    loosen: bool,
+    opacity_min: u8,
+    light: Option<Light>,
+    fast: Option<Arc<FastLight>>,
+    specular: bool,
+    hither: f32,
+    yon: f32,
+}
+
+/// The outcome of one ray.
+struct RayResult {
+    pixel: Rgba8,
+    hit: bool,
+    terminated: bool,
+    visited: u32,
+    integrated: u32,
+}
+
+impl RayCaster {
+    /// A ray caster with an empty lighting cache.
+    pub fn new() -> Self {
+        RayCaster { cache: None }
+    }
+
+    /// Renders `sv` (whose grid box is in object space) as seen by `view` into a
+    /// full-view `view.width × view.height` image, using the current rayon thread pool.
+    /// `abort` is checked before each tile of [`TILE_ROWS`] rows.
+    pub fn render(
+        &mut self,
+        sv: &SampleVolume,
+        view: &View,
+        settings: &RenderSettings,
+        abort: &AtomicBool,
+    ) -> Result<RenderOutput, RenderError> {
+        let rays = view.camera.rays(view.width, view.height)?;
+        if sv.levels.len() != sv.depth + 1 || sv.levels.iter().any(|l| l.cells.is_empty()) {
+            return Err(RenderError::EmptyVolume);
+        }
+        if !(settings.opacity_scale.is_finite() && settings.opacity_scale >= 0.0) {
+            return Err(RenderError::BadOpacityScale(settings.opacity_scale));
+        }
+        let to_object = view.model.transpose();
+        let opts = settings.options;
+        let light = opts.use_light.then(|| Light::for_model(&view.model));
+        let fast = match (&light, opts.fast_light) {
+            (Some(l), true) => {
+                let key = FastKey {
+                    dir: l.dir,
+                    view: (to_object * rays.basis.look).normalize(),
+                    specular: opts.specular,
+                };
+                match &self.cache {
+                    Some((k, f)) if *k == key => Some(f.clone()),
+                    _ => {
+                        let f = Arc::new(FastLight::new(l, key.view, key.specular));
+                        self.cache = Some((key, f.clone()));
+                        Some(f)
+                    }
+                }
+            }
+            _ => None,
+        };
+        let spacing = sv.grid.spacing();
+        let inv_spacing = Vec3::ONE / spacing;
+        let tracer = Tracer {
+            pyr: Pyramid::new(sv),
+            rays,
+            to_object,
+            bmin: sv.grid.bbox.min,
+            bmax: sv.grid.bbox.max,
+            inv_spacing,
+            size_scale: settings.opacity_scale * inv_spacing.max_element(),
+            opacity_limit: settings.quality.opacity_limit as i32,
+            tolerance: settings.quality.color_comp_error as f32,
+            loosen: settings.accuracy == AccuracyRule::Loosen,
+            opacity_min: settings.quality.opacity_min.max(1),
+            light,
+            fast,
+            specular: opts.specular,
+            hither: view.camera.hither,
+            yon: view.camera.yon,
+        };
+        Ok(tracer.render_all(abort))
+    }
+}
+
+/// Renders with a fresh [`RayCaster`] (no lighting cache kept); see [`RayCaster::render`].
+pub fn render(
+    sv: &SampleVolume,
+    view: &View,
+    settings: &RenderSettings,
+    abort: &AtomicBool,
+) -> Result<RenderOutput, RenderError> {
+    RayCaster::new().render(sv, view, settings, abort)
+}
+
+impl Tracer<'_> {
+    fn render_all(&self, abort: &AtomicBool) -> RenderOutput {
+        let (w, h) = (self.rays.width, self.rays.height);
+        let mut image = Image::new(w, h);
+        if w == 0 || h == 0 {
+            return RenderOutput {
+                image,
+                rect: None,
+                stats: RenderStats::default(),
+                aborted: false,
+            };
+        }
+        let results: Vec<(RenderStats, Option<ScreenRect>, bool)> = image
+            .pixels
+            .par_chunks_mut(w * TILE_ROWS)
+            .enumerate()
+            .map(|(tile, px)| {
+                if abort.load(Ordering::Relaxed) {
+                    return (RenderStats::default(), None, true);
+                }
+                let mut stats = RenderStats::default();
+                let mut rect: Option<ScreenRect> = None;
+                for (r, row) in px.chunks_mut(w).enumerate() {
+                    let y = tile * TILE_ROWS + r;
+                    let j = h - 1 - y;
+                    let mut xs: Option<(usize, usize)> = None;
+                    for (i, p) in row.iter_mut().enumerate() {
+                        let res = self.trace(i, j);
+                        *p = res.pixel;
+                        if res.hit {
+                            stats.rays_traced += 1;
+                            stats.rays_terminated += res.terminated as u64;
+                            stats.cells_visited += res.visited as u64;
+                            stats.cells_integrated += res.integrated as u64;
+                            xs = Some(match xs {
+                                Some((a, _)) => (a, i + 1),
+                                None => (i, i + 1),
+                            });
+                        }
+                    }
+                    if let Some((x0, x1)) = xs {
+                        rect = ScreenRect::union(
+                            rect,
+                            Some(ScreenRect {
+                                x0,
+                                x1,
+                                y0: y,
+                                y1: y + 1,
+                            }),
+                        );
+                    }
+                }
+                (stats, rect, false)
+            })
+            .collect();
+        let mut stats = RenderStats::default();
+        let mut rect = None;
+        let mut aborted = false;
+        for (s, r, a) in &results {
+            stats.add(s);
+            rect = ScreenRect::union(rect, *r);
+            aborted |= *a;
+        }
+        RenderOutput {
+            image,
+            rect,
+            stats,
+            aborted,
+        }
+    }
+
+    /// Traces the ray of pixel column `i`, row-from-bottom `j`.
+    #[inline]
+    fn trace(&self, i: usize, j: usize) -> RayResult {
+        let miss = RayResult {
+            pixel: Rgba8::CLEAR,
+            hit: false,
+            terminated: false,
+            visited: 0,
+            integrated: 0,
+        };
+        let (ow, dw) = self.rays.ray(i, j);
+        let o = self.to_object * ow;
+        let d = self.to_object * dw;
+        // Clip to the box within [hither, yon] (semantics §5.3).
+        let (h, yon) = (self.hither, self.yon);
+        let ph = o + d * h;
+        let t0 = if ph.cmpge(self.bmin).all() && ph.cmple(self.bmax).all() {
+            h
+        } else {
+            let mut tn = h;
+            let mut tf = yon;
+            for a in 0..3 {
+                if d[a] != 0.0 {
+                    let inv = 1.0 / d[a];
+                    let (mut t1, mut t2) =
+                        ((self.bmin[a] - o[a]) * inv, (self.bmax[a] - o[a]) * inv);
+                    if t1 > t2 {
+                        std::mem::swap(&mut t1, &mut t2);
+                    }
+                    tn = tn.max(t1);
+                    tf = tf.min(t2);
+                } else if o[a] < self.bmin[a] || o[a] > self.bmax[a] {
+                    return miss;
+                }
+            }
+            if tn > tf || tn.is_nan() {
+                return miss;
+            }
+            tn
+        };
+        let start = (o + d * t0 - self.bmin) * self.inv_spacing;
+        let dv = d * self.inv_spacing;
+        let mut walker = Walker::new(&self.pyr, start.to_array(), dv.to_array());
+
+        let mut t = t0;
+        let (mut cr, mut cg, mut cb, mut ca) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+        let mut terminated = false;
+        let mut visited = 0u32;
+        let mut integrated = 0u32;
+        while let Some((cell, len, leaf)) = walker.current() {
+            visited += 1;
+            // 1. Opacity Limit, before each cell.
+            if (255.0 * ca + 0.5) as i32 >= self.opacity_limit {
+                terminated = true;
+                break;
+            }
+            // 2. Yon, checked per cell (quirk C-34 kept).
+            if t >= yon {
+                break;
+            }
+            // 3. Accuracy test; leaves are always accepted.
+            if !leaf {
+                let err = cell.err as f32;
+                let ok = if self.loosen {
+                    err * (1.0 - ca) <= self.tolerance
+                } else {
+                    err <= (1.0 - ca) * self.tolerance
+                };
+                if !ok {
+                    walker.descend();
+                    continue;
+                }
+            }
+            // 4. Integrate unless below the Opacity Minimum.
+            if cell.rgba.a() >= self.opacity_min {
+                let (c, alpha) = self.shade(cell, d);
+                let tau = self.size_scale * len;
+                let seg = 1.0 - (-alpha * tau).exp();
+                let seg = seg.clamp(0.0, 1.0);
+                let wgt = 1.0 - ca;
+                cr += wgt * (c[0] * seg).min(1.0);
+                cg += wgt * (c[1] * seg).min(1.0);
+                cb += wgt * (c[2] * seg).min(1.0);
+                ca = ca + seg - ca * seg;
+                integrated += 1;
+            }
+            t += len;
+            walker.advance();
+        }
+        if terminated {
+            let inv = 1.0 / ca;
+            cr = (cr * inv).clamp(0.0, 1.0);
+            cg = (cg * inv).clamp(0.0, 1.0);
+            cb = (cb * inv).clamp(0.0, 1.0);
+            ca = 1.0;
+        }
+        RayResult {
+            pixel: Rgba8([trn8(cr), trn8(cg), trn8(cb), trn8(ca)]),
+            hit: true,
+            terminated,
+            visited,
+            integrated,
+        }
+    }
+
+    /// The lit straight colour `(rgb clamped to [0, 1], alpha extinction)` of a cell seen
+    /// along object-space direction `v`.
+    #[inline(always)]
+    fn shade(&self, cell: &Cell, v: Vec3) -> ([f32; 3], f32) {
+        let [r, g, b, a] = cell.rgba.0;
+        let grad = cell.grad;
+        let (fr, fg, fb, fa) = (b2f(r), b2f(g), b2f(b), b2f(a));
+        let Some(light) = &self.light else {
+            return ([fr, fg, fb], fa);
+        };
+        if let Some(fast) = &self.fast {
+            let bin = fast_bin(grad);
+            let f = fast.diffuse[bin];
+            let (mut c, mut al) = (
+                [(fr * f).min(1.0), (fg * f).min(1.0), (fb * f).min(1.0)],
+                fa,
+            );
+            if self.specular {
+                let s = fast.specular[bin];
+                c = c.map(|x| (x + s).min(1.0));
+                al = (al + s).min(1.0);
+            }
+            (c, al)
+        } else {
+            let n = Vec3::new(grad[0] as f32, grad[1] as f32, grad[2] as f32);
+            let f = light.diffuse(n);
+            let (mut c, mut al) = (
+                [(fr * f).min(1.0), (fg * f).min(1.0), (fb * f).min(1.0)],
+                fa,
+            );
+            if self.specular {
+                let s = light.specular(n, v);
+                c = c.map(|x| (x + s).min(1.0));
+                al = (al + s).min(1.0);
+            }
+            (c, al)
+        }
+    }
+}

@@ -1,0 +1,165 @@
+//! The renderer's settings (semantics §5.10): option flags, quality bytes, opacity scale,
+//! and the view (camera, model rotation, image size) a render is made for.
+
+use crate::camera::Camera;
+use glam::Mat3;
+
+/// The option flags of the original's Renderer dialog (`set_control`). The defaults are the
+/// GUI's: lighting and fast lighting on, everything else off (option word 6).
+#[derive(Copy, Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct RenderOptions {
+    /// Shade cells with the fixed directional light (option bit 2).
+    pub use_light: bool,
+    /// Use the per-gradient-bin lighting cache instead of exact lighting (bit 4).
+    pub fast_light: bool,
+    /// Add specular highlights (bit 32); they add opacity too (quirk C-6).
+    pub specular: bool,
+    /// 3D mipmapping (bit 64). Not implemented yet by this ray caster: ignored.
+    pub mipmap: bool,
+    /// Trilinear interpolation of failing leaves (bit 16). Not implemented yet by this ray
+    /// caster: ignored.
+    pub trilinear: bool,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        RenderOptions {
+            use_light: true,
+            fast_light: true,
+            specular: false,
+            mipmap: false,
+            trilinear: false,
+        }
+    }
+}
+
+impl RenderOptions {
+    /// All options off (option word 0).
+    pub const NONE: RenderOptions = RenderOptions {
+        use_light: false,
+        fast_light: false,
+        specular: false,
+        mipmap: false,
+        trilinear: false,
+    };
+
+    /// The original's option word: 2 lighting, 4 fast lighting, 16 trilinear, 32 specular,
+    /// 64 mipmap.
+    pub fn bits(&self) -> u32 {
+        (self.use_light as u32) << 1
+            | (self.fast_light as u32) << 2
+            | (self.trilinear as u32) << 4
+            | (self.specular as u32) << 5
+            | (self.mipmap as u32) << 6
+    }
+
+    /// Options from the original's option word (unknown bits ignored).
+    pub fn from_bits(bits: u32) -> Self {
+        RenderOptions {
+            use_light: bits & 2 != 0,
+            fast_light: bits & 4 != 0,
+            trilinear: bits & 16 != 0,
+            specular: bits & 32 != 0,
+            mipmap: bits & 64 != 0,
+        }
+    }
+}
+
+/// The quality bytes (Quality dialog; not scriptable in the original).
+#[derive(Copy, Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct Quality {
+    /// Opacity Limit: a ray stops before a cell once `round(255·A) ≥` this (0.90 → 230).
+    pub opacity_limit: u8,
+    /// Color Comp Error `E` in byte levels (0.05 → 13): a cell is accepted when its error
+    /// byte is `≤ (1 − A)·E` (see [`AccuracyRule`]).
+    pub color_comp_error: u8,
+    /// Opacity Minimum: accepted cells whose alpha byte is below this are skipped.
+    pub opacity_min: u8,
+}
+
+impl Default for Quality {
+    fn default() -> Self {
+        Quality {
+            opacity_limit: 230,
+            color_comp_error: 13,
+            opacity_min: 3,
+        }
+    }
+}
+
+/// How the colour-error tolerance depends on the ray's accumulated opacity `A` (quirk C-1).
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum AccuracyRule {
+    /// The original's behaviour: accept when `error ≤ (1 − A)·E` (tightens as the ray
+    /// becomes opaque).
+    #[default]
+    Tighten,
+    /// The user's guide's intent (Danskin & Hanrahan): accept when `error·(1 − A) ≤ E`,
+    /// i.e. `error ≤ E/(1 − A)` (loosens as the ray becomes opaque).
+    Loosen,
+}
+
+/// Everything that controls a render except the view and the volume.
+#[derive(Copy, Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RenderSettings {
+    /// Option flags.
+    pub options: RenderOptions,
+    /// Quality bytes.
+    pub quality: Quality,
+    /// Opacity Scale (0.1 ..= 10.0 in the GUI): multiplies `size_scale`.
+    pub opacity_scale: f32,
+    /// Colour-error tolerance rule (quirk C-1); the original's by default.
+    pub accuracy: AccuracyRule,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        RenderSettings {
+            options: RenderOptions::default(),
+            quality: Quality::default(),
+            opacity_scale: 1.0,
+            accuracy: AccuracyRule::Tighten,
+        }
+    }
+}
+
+/// What a render looks at: the camera (world space), the model rotation `M` (object →
+/// world, `world = M · p`) and the image size in pixels.
+#[derive(Copy, Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct View {
+    /// The camera (world space).
+    pub camera: Camera,
+    /// The model rotation (object → world).
+    pub model: Mat3,
+    /// Image width in pixels.
+    pub width: usize,
+    /// Image height in pixels.
+    pub height: usize,
+}
+
+impl View {
+    /// A view with the identity model rotation.
+    pub fn new(camera: Camera, width: usize, height: usize) -> Self {
+        View {
+            camera,
+            model: Mat3::IDENTITY,
+            width,
+            height,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn option_word_round_trips() {
+        assert_eq!(RenderOptions::default().bits(), 6);
+        assert_eq!(RenderOptions::from_bits(6), RenderOptions::default());
+        assert_eq!(RenderOptions::from_bits(0), RenderOptions::NONE);
+        for b in [0u32, 2, 4, 16, 32, 64, 118] {
+            assert_eq!(RenderOptions::from_bits(b).bits(), b);
+        }
+    }
+}

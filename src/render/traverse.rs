@@ -1,0 +1,325 @@
+//! The front-to-back walk through the oct-pyramid (semantics §4.1, §5.4): an exact
+//! floating-point hierarchical traversal standing in for the original's fixed-point
+//! Spackman–Willis "SMART" walker.
+//!
+//! Coordinates are **leaf-voxel units of object space**: voxel `(i, j, k)` is the unit cube
+//! at `(i, j, k)`, so the pyramid's extended box is `[0, N]³` with `N = 2^L`, and a cell of
+//! level ℓ is a cube of edge `2^{L−ℓ}`. The ray parameter `t` stays in world units (the
+//! object-space direction is a unit vector; only its components are rescaled by the voxel
+//! spacing), measured from the walk's starting point.
+//!
+//! Every cell boundary crossing is computed as `(plane − o)·(1/d)` from the integer index
+//! of the plane, so a parent and its children agree exactly on shared faces.
+
+use crate::sample::{Cell, SampleVolume};
+
+/// One level of the pyramid as the walker sees it.
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct LevelView<'a> {
+    /// Cells per axis.
+    dims: [i32; 3],
+    /// Dense cells, x slowest.
+    cells: &'a [Cell],
+    /// Cell edge in leaf-voxel units.
+    size: f32,
+}
+
+/// The levels of a sample volume, prepared once per render.
+pub(crate) struct Pyramid<'a> {
+    levels: Vec<LevelView<'a>>,
+    /// `L`, the leaf level.
+    depth: usize,
+}
+
+impl<'a> Pyramid<'a> {
+    pub(crate) fn new(sv: &'a SampleVolume) -> Self {
+        let depth = sv.depth.min(sv.levels.len().saturating_sub(1));
+        let levels = sv
+            .levels
+            .iter()
+            .take(depth + 1)
+            .enumerate()
+            .map(|(l, lv)| LevelView {
+                dims: lv.dims.map(|d| d as i32),
+                cells: &lv.cells,
+                size: (1u64 << (depth - l)) as f32,
+            })
+            .collect();
+        Pyramid { levels, depth }
+    }
+
+    /// The level a walk starts at: 1 (the root is never visited), or 0 for a one-voxel
+    /// pyramid.
+    #[inline]
+    pub(crate) fn start_level(&self) -> usize {
+        self.depth.min(1)
+    }
+
+    /// Whether the pyramid has any cell at all.
+    pub(crate) fn is_empty(&self) -> bool {
+        self.levels.is_empty() || self.levels.iter().any(|l| l.cells.is_empty())
+    }
+}
+
+/// The state of one ray's walk. Protocol: call [`Walker::current`] to get the current
+/// existing cell and the length of the ray inside it from the current position; then
+/// either [`Walker::descend`] into its children or [`Walker::advance`] past it.
+pub(crate) struct Walker<'p, 'a> {
+    pyr: &'p Pyramid<'a>,
+    /// Starting point (leaf-voxel units).
+    o: [f32; 3],
+    /// `1/d` per axis (leaf-voxel units per world unit), for non-zero components.
+    inv: [f32; 3],
+    /// Sign of each direction component: +1, −1, or 0.
+    step: [i32; 3],
+    /// Current level.
+    level: usize,
+    /// Current cell index at `level`.
+    idx: [i32; 3],
+    /// Current position along the ray (world units from the start).
+    t: f32,
+    /// Exit parameter and axis of the current cell (set by `current`).
+    exit: f32,
+    exit_axis: usize,
+    done: bool,
+    start: usize,
+}
+
+impl<'p, 'a> Walker<'p, 'a> {
+    /// A walk from `o` (leaf-voxel units, inside or on the extended box) along the
+    /// object-space direction whose components in leaf-voxel units are `d`.
+    #[inline]
+    pub(crate) fn new(pyr: &'p Pyramid<'a>, o: [f32; 3], d: [f32; 3]) -> Self {
+        let mut inv = [0.0f32; 3];
+        let mut step = [0i32; 3];
+        for a in 0..3 {
+            if d[a] > 0.0 {
+                step[a] = 1;
+                inv[a] = 1.0 / d[a];
+            } else if d[a] < 0.0 {
+                step[a] = -1;
+                inv[a] = 1.0 / d[a];
+            }
+        }
+        let start = pyr.start_level();
+        let mut w = Walker {
+            pyr,
+            o,
+            inv,
+            step,
+            level: 0,
+            idx: [0; 3],
+            t: 0.0,
+            exit: 0.0,
+            exit_axis: 0,
+            done: pyr.is_empty(),
+            start,
+        };
+        // Enter level 1 exactly as a descent from the (never visited) root would.
+        if start == 1 {
+            w.descend();
+        }
+        w
+    }
+
+    /// The parameter at which the ray crosses plane `p` of axis `a` (world units from the
+    /// start), or +∞ for a ray parallel to that axis.
+    #[inline(always)]
+    fn plane_t(&self, a: usize, p: f32) -> f32 {
+        if self.step[a] == 0 {
+            f32::INFINITY
+        } else {
+            (p - self.o[a]) * self.inv[a]
+        }
+    }
+
+    /// The current existing cell, its length from the current position to its exit
+    /// (world units), and whether it is a leaf; `None` once the ray has left the extended
+    /// box. Cells in the padding beyond the +faces are skipped (they contribute no length).
+    #[inline]
+    pub(crate) fn current(&mut self) -> Option<(&'a Cell, f32, bool)> {
+        loop {
+            if self.done {
+                return None;
+            }
+            let lv = &self.pyr.levels[self.level];
+            let s = lv.size;
+            let mut exit = f32::INFINITY;
+            let mut axis = 0;
+            for a in 0..3 {
+                let plane = (self.idx[a] + (self.step[a] > 0) as i32) as f32 * s;
+                let ta = self.plane_t(a, plane);
+                if ta < exit {
+                    exit = ta;
+                    axis = a;
+                }
+            }
+            self.exit = exit;
+            self.exit_axis = axis;
+            let [i, j, k] = self.idx;
+            if i < lv.dims[0] && j < lv.dims[1] && k < lv.dims[2] {
+                let cell = &lv.cells[((i * lv.dims[1] + j) * lv.dims[2] + k) as usize];
+                return Some((cell, (exit - self.t).max(0.0), self.level == self.pyr.depth));
+            }
+            // Padding: skip without length.
+            self.advance();
+        }
+    }
+
+    /// Moves past the current cell to the next one along the ray, returning to coarser
+    /// levels when the children of a parent are exhausted.
+    #[inline]
+    pub(crate) fn advance(&mut self) {
+        if self.exit == f32::INFINITY {
+            self.done = true;
+            return;
+        }
+        self.t = self.t.max(self.exit);
+        let a = self.exit_axis;
+        loop {
+            let old = self.idx[a];
+            let new = old + self.step[a];
+            if self.level <= self.start {
+                if new < 0 || new >= (1 << self.level) {
+                    self.done = true;
+                    return;
+                }
+                self.idx[a] = new;
+                return;
+            }
+            if (new >> 1) != (old >> 1) {
+                // Leaving the parent: continue with the parent's next cell.
+                self.level -= 1;
+                self.idx = self.idx.map(|x| x >> 1);
+                continue;
+            }
+            self.idx[a] = new;
+            return;
+        }
+    }
+
+    /// Continues with the children of the current cell, starting with the child that
+    /// contains the current position (on a shared face: the one the ray is heading into).
+    #[inline]
+    pub(crate) fn descend(&mut self) {
+        if self.level >= self.pyr.depth {
+            return;
+        }
+        let half = self.pyr.levels[self.level].size * 0.5;
+        for a in 0..3 {
+            let mid = (2 * self.idx[a] + 1) as f32 * half;
+            let upper = match self.step[a] {
+                1 => self.plane_t(a, mid) <= self.t,
+                -1 => self.plane_t(a, mid) > self.t,
+                _ => self.o[a] >= mid,
+            };
+            self.idx[a] = 2 * self.idx[a] + upper as i32;
+        }
+        self.level += 1;
+    }
+
+    /// The current level (0 = root).
+    #[cfg(test)]
+    pub(crate) fn level(&self) -> usize {
+        self.level
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::color::Rgba8;
+    use crate::grid::{BBox, Grid};
+    use crate::sample::Level;
+
+    fn pyramid_of(dims: [usize; 3]) -> SampleVolume {
+        let (depth, widths) = SampleVolume::level_dims(dims);
+        let levels = widths.iter().map(|&w| Level::new(w)).collect();
+        SampleVolume {
+            grid: Grid::new(dims, BBox::UNIT),
+            depth,
+            levels,
+        }
+    }
+
+    /// Walks always descending to the leaves; returns (leaf index, length) pairs.
+    fn leaves_along(sv: &SampleVolume, o: [f32; 3], d: [f32; 3]) -> Vec<([i32; 3], f32)> {
+        let pyr = Pyramid::new(sv);
+        let mut w = Walker::new(&pyr, o, d);
+        let mut out = Vec::new();
+        while let Some((_, len, leaf)) = w.current() {
+            if leaf {
+                out.push((w.idx, len));
+                w.advance();
+            } else {
+                w.descend();
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn axis_ray_visits_every_leaf_in_order() {
+        let sv = pyramid_of([8, 8, 8]);
+        let v = leaves_along(&sv, [2.5, 3.5, 0.0], [0.0, 0.0, 1.0]);
+        assert_eq!(v.len(), 8);
+        for (k, (idx, len)) in v.iter().enumerate() {
+            assert_eq!(*idx, [2, 3, k as i32]);
+            assert!((len - 1.0).abs() < 1e-6);
+        }
+        let back = leaves_along(&sv, [2.5, 3.5, 8.0], [0.0, 0.0, -1.0]);
+        assert_eq!(
+            back.iter().map(|(i, _)| i[2]).collect::<Vec<_>>(),
+            (0..8).rev().collect::<Vec<_>>()
+        );
+    }
+
+    #[test]
+    fn diagonal_ray_lengths_sum_to_the_chord() {
+        let sv = pyramid_of([16, 16, 16]);
+        let d = [0.3f32, 0.5, 0.8];
+        let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        let d = d.map(|x| x / n);
+        let v = leaves_along(&sv, [0.2, 0.1, 0.0], d);
+        let total: f32 = v.iter().map(|x| x.1).sum();
+        // Leaves z at 16: t = 16/dz; or y at 16, x at 16, whichever first.
+        let t_exit = [(16.0 - 0.2) / d[0], (16.0 - 0.1) / d[1], 16.0 / d[2]]
+            .into_iter()
+            .fold(f32::INFINITY, f32::min);
+        assert!((total - t_exit).abs() < 1e-3, "{total} {t_exit}");
+        // Consecutive leaves are face neighbours.
+        for w in v.windows(2) {
+            let diff: i32 = (0..3).map(|a| (w[1].0[a] - w[0].0[a]).abs()).sum();
+            assert!(diff <= 1, "{w:?}");
+        }
+    }
+
+    #[test]
+    fn padding_is_skipped_and_coarse_cells_straddle() {
+        // 6 voxels: L = 3, N = 8; level 1 has 1 cell of 4... widths [1,1,2,3]→ per axis.
+        let sv = pyramid_of([6, 6, 6]);
+        let v = leaves_along(&sv, [0.5, 0.5, 0.0], [0.0, 0.0, 1.0]);
+        assert_eq!(v.len(), 6);
+        // Accepting at level 1: the cell spanning [4, 8) exists (width 2 at level 2 is
+        // ceil(3/2)) and is integrated over its whole length, padding included.
+        let pyr = Pyramid::new(&sv);
+        let mut w = Walker::new(&pyr, [0.5, 0.5, 0.0], [0.0, 0.0, 1.0]);
+        let mut lens = Vec::new();
+        while let Some((_, len, _)) = w.current() {
+            assert_eq!(w.level(), 1);
+            lens.push(len);
+            w.advance();
+        }
+        assert_eq!(lens, vec![4.0, 4.0]);
+        let _ = Rgba8::CLEAR;
+    }
+
+    #[test]
+    fn mid_cell_start_gives_partial_length() {
+        let sv = pyramid_of([4, 4, 4]);
+        let v = leaves_along(&sv, [1.5, 1.5, 2.25], [0.0, 0.0, 1.0]);
+        assert_eq!(v.len(), 2);
+        assert_eq!(v[0].0, [1, 1, 2]);
+        assert!((v[0].1 - 0.75).abs() < 1e-6);
+    }
+}
