@@ -5,7 +5,7 @@
 //! the image is bit-identical for any number of threads.
 
 use super::light::{fast_bin, FastLight, Light};
-use super::settings::{AccuracyRule, RenderSettings, View};
+use super::settings::{AccuracyRule, FastLightCache, RenderSettings, View};
 use super::traverse::{Pyramid, Walker};
 use crate::camera::{CameraError, PixelRays};
 use crate::color::{b2f, trn8, Rgba8};
@@ -127,11 +127,25 @@ struct Tracer<'a> {
     tolerance: f32,
     loosen: bool,
     opacity_min: u8,
-    light: Option<Light>,
-    fast: Option<Arc<FastLight>>,
+    lighting: Lighting,
     specular: bool,
+    /// Fixed-point grid of the start position: cells of `N/32768` leaf voxels.
+    fixed_scale: f32,
     hither: f32,
     yon: f32,
+}
+
+/// How cells are shaded in one render.
+enum Lighting {
+    /// Cell colours used unchanged.
+    Off,
+    /// Exact diffuse (and specular with each ray's direction).
+    Exact(Light),
+    /// Fast lighting, [`FastLightCache::PerGradient`]: exact factors stored as bytes;
+    /// specular with one object-space view direction.
+    FastPerGradient(Light, Vec3),
+    /// Fast lighting, [`FastLightCache::BinCentre`].
+    FastBins(Arc<FastLight>),
 }
 
 /// The outcome of one ray.
@@ -168,24 +182,30 @@ impl RayCaster {
         }
         let to_object = view.model.transpose();
         let opts = settings.options;
-        let light = opts.use_light.then(|| Light::for_model(&view.model));
-        let fast = match (&light, opts.fast_light) {
-            (Some(l), true) => {
-                let key = FastKey {
-                    dir: l.dir,
-                    view: (to_object * rays.basis.look).normalize(),
-                    specular: opts.specular,
-                };
-                match &self.cache {
-                    Some((k, f)) if *k == key => Some(f.clone()),
-                    _ => {
-                        let f = Arc::new(FastLight::new(l, key.view, key.specular));
-                        self.cache = Some((key, f.clone()));
-                        Some(f)
+        let view_dir = (to_object * rays.basis.look).normalize();
+        let lighting = if !opts.use_light {
+            Lighting::Off
+        } else {
+            let light = Light::for_model(&view.model);
+            match (opts.fast_light, settings.fast_light_cache) {
+                (false, _) => Lighting::Exact(light),
+                (true, FastLightCache::PerGradient) => Lighting::FastPerGradient(light, view_dir),
+                (true, FastLightCache::BinCentre) => {
+                    let key = FastKey {
+                        dir: light.dir,
+                        view: view_dir,
+                        specular: opts.specular,
+                    };
+                    match &self.cache {
+                        Some((k, f)) if *k == key => Lighting::FastBins(f.clone()),
+                        _ => {
+                            let f = Arc::new(FastLight::new(&light, view_dir, opts.specular));
+                            self.cache = Some((key, f.clone()));
+                            Lighting::FastBins(f)
+                        }
                     }
                 }
             }
-            _ => None,
         };
         let spacing = sv.grid.spacing();
         let inv_spacing = Vec3::ONE / spacing;
@@ -201,9 +221,9 @@ impl RayCaster {
             tolerance: settings.quality.color_comp_error as f32,
             loosen: settings.accuracy == AccuracyRule::Loosen,
             opacity_min: settings.quality.opacity_min.max(1),
-            light,
-            fast,
+            lighting,
             specular: opts.specular,
+            fixed_scale: 32768.0 / (1u64 << sv.depth.min(62)) as f32,
             hither: view.camera.hither,
             yon: view.camera.yon,
         };
@@ -332,7 +352,11 @@ impl Tracer<'_> {
             }
             tn
         };
-        let start = (o + d * t0 - self.bmin) * self.inv_spacing;
+        // The original's walker holds positions in 15-bit fixed point over the extended
+        // box (truncated); flooring the start point to that grid reproduces its pictures
+        // measurably better (see the module docs).
+        let start = ((o + d * t0 - self.bmin) * self.inv_spacing * self.fixed_scale).floor()
+            / self.fixed_scale;
         let dv = d * self.inv_spacing;
         let mut walker = Walker::new(&self.pyr, start.to_array(), dv.to_array());
 
@@ -404,35 +428,40 @@ impl Tracer<'_> {
         let [r, g, b, a] = cell.rgba.0;
         let grad = cell.grad;
         let (fr, fg, fb, fa) = (b2f(r), b2f(g), b2f(b), b2f(a));
-        let Some(light) = &self.light else {
-            return ([fr, fg, fb], fa);
+        let n = || Vec3::new(grad[0] as f32, grad[1] as f32, grad[2] as f32);
+        let (f, s) = match &self.lighting {
+            Lighting::Off => return ([fr, fg, fb], fa),
+            Lighting::Exact(light) => {
+                let s = if self.specular {
+                    light.specular(n(), v)
+                } else {
+                    0.0
+                };
+                (light.diffuse(n()), s)
+            }
+            Lighting::FastPerGradient(light, view) => {
+                let s = if self.specular {
+                    b2f(trn8(light.specular(n(), *view)))
+                } else {
+                    0.0
+                };
+                (b2f(trn8(light.diffuse(n()))), s)
+            }
+            Lighting::FastBins(fast) => {
+                let bin = fast_bin(grad);
+                let s = if self.specular {
+                    fast.specular[bin]
+                } else {
+                    0.0
+                };
+                (fast.diffuse[bin], s)
+            }
         };
-        if let Some(fast) = &self.fast {
-            let bin = fast_bin(grad);
-            let f = fast.diffuse[bin];
-            let (mut c, mut al) = (
-                [(fr * f).min(1.0), (fg * f).min(1.0), (fb * f).min(1.0)],
-                fa,
-            );
-            if self.specular {
-                let s = fast.specular[bin];
-                c = c.map(|x| (x + s).min(1.0));
-                al = (al + s).min(1.0);
-            }
-            (c, al)
+        let c = [(fr * f).min(1.0), (fg * f).min(1.0), (fb * f).min(1.0)];
+        if self.specular {
+            (c.map(|x| (x + s).min(1.0)), (fa + s).min(1.0))
         } else {
-            let n = Vec3::new(grad[0] as f32, grad[1] as f32, grad[2] as f32);
-            let f = light.diffuse(n);
-            let (mut c, mut al) = (
-                [(fr * f).min(1.0), (fg * f).min(1.0), (fb * f).min(1.0)],
-                fa,
-            );
-            if self.specular {
-                let s = light.specular(n, v);
-                c = c.map(|x| (x + s).min(1.0));
-                al = (al + s).min(1.0);
-            }
-            (c, al)
+            (c, fa)
         }
     }
 }

@@ -99,6 +99,25 @@ pub enum AccuracyRule {
     Loosen,
 }
 
+/// How fast lighting (`fast_light`) caches its light factors (quirk C-12 fixed: the
+/// original filled each of 32768 gradient bins with the first gradient traced into it,
+/// which depends on trace order and thread timing). Both choices are deterministic.
+///
+/// Measured against `vortices_sample_default_300` (the original's default picture), share
+/// of pixels within 2 levels in every channel: `PerGradient` 96.6 %, `BinCentre` 93.4 %.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum FastLightCache {
+    /// A perfect cache: every gradient's own exact light factor, stored as the original's
+    /// table stored its entries (a byte, `trn8`). The specular term uses one view
+    /// direction per image (the camera's viewing direction in object space), as the
+    /// original's fast specular table did. The default (best match).
+    #[default]
+    PerGradient,
+    /// The original's 32768-bin table, each bin evaluated once per render at its centre
+    /// gradient.
+    BinCentre,
+}
+
 /// Everything that controls a render except the view and the volume.
 #[derive(Copy, Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RenderSettings {
@@ -110,6 +129,8 @@ pub struct RenderSettings {
     pub opacity_scale: f32,
     /// Colour-error tolerance rule (quirk C-1); the original's by default.
     pub accuracy: AccuracyRule,
+    /// How fast lighting caches light factors.
+    pub fast_light_cache: FastLightCache,
 }
 
 impl Default for RenderSettings {
@@ -119,6 +140,7 @@ impl Default for RenderSettings {
             quality: Quality::default(),
             opacity_scale: 1.0,
             accuracy: AccuracyRule::Tighten,
+            fast_light_cache: FastLightCache::PerGradient,
         }
     }
 }
