@@ -14,7 +14,9 @@ use crate::color::Rgba8;
 use serde::{Deserialize, Serialize};
 
 mod eval;
+pub mod tfn;
 pub use eval::{bound_box_color, EvalRegion};
+pub use tfn::{parse_tfn, read_tfn, save_tfn, write_tfn, TfnError};
 
 /// The integer type codes of the `.tfn` format and the wire (semantics §0.3).
 pub mod code {
