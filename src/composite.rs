@@ -6,6 +6,7 @@
 
 use crate::color::Rgba8;
 use crate::image::Image;
+use crate::render::ScreenRect;
 use glam::Vec3;
 
 /// `front` over `back`, both premultiplied: `F + (1 − F.a/255)·B` per channel, rounded to
@@ -30,43 +31,24 @@ pub fn over(front: Rgba8, back: Rgba8) -> Rgba8 {
     )
 }
 
-/// A rectangle of pixels: columns `x0..x1`, rows `y0..y1` (row 0 at the top).
-#[derive(Copy, Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub struct PixelRect {
-    /// First column.
-    pub x0: usize,
-    /// First row.
-    pub y0: usize,
-    /// One past the last column.
-    pub x1: usize,
-    /// One past the last row.
-    pub y1: usize,
-}
-
-impl PixelRect {
-    /// The smallest rectangle holding both.
-    pub fn union(self, o: PixelRect) -> PixelRect {
-        PixelRect {
-            x0: self.x0.min(o.x0),
-            y0: self.y0.min(o.y0),
-            x1: self.x1.max(o.x1),
-            y1: self.y1.max(o.y1),
-        }
-    }
-    /// Union of two optional rectangles.
-    pub fn union_opt(a: Option<PixelRect>, b: Option<PixelRect>) -> Option<PixelRect> {
-        match (a, b) {
-            (Some(a), Some(b)) => Some(a.union(b)),
-            (a, None) => a,
-            (None, b) => b,
-        }
+/// The smallest rectangle holding both (either may be absent).
+pub fn union(a: Option<ScreenRect>, b: Option<ScreenRect>) -> Option<ScreenRect> {
+    match (a, b) {
+        (Some(a), Some(b)) => Some(ScreenRect {
+            x0: a.x0.min(b.x0),
+            y0: a.y0.min(b.y0),
+            x1: a.x1.max(b.x1),
+            y1: a.y1.max(b.y1),
+        }),
+        (a, None) => a,
+        (None, b) => b,
     }
 }
 
 /// Composites `front` over `back` in place (the result is left in `back`), touching only
 /// the pixels of `rect` (the union of what the two renderers drew; everything outside it is
 /// transparent in both). The images must have the same size.
-pub fn over_in_place(front: &Image, back: &mut Image, rect: Option<PixelRect>) {
+pub fn over_in_place(front: &Image, back: &mut Image, rect: Option<ScreenRect>) {
     assert_eq!(
         (front.width, front.height),
         (back.width, back.height),
@@ -133,7 +115,7 @@ mod tests {
         over_in_place(
             &front,
             &mut back,
-            Some(PixelRect {
+            Some(ScreenRect {
                 x0: 1,
                 y0: 1,
                 x1: 3,

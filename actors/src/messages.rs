@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::sync::Arc;
 use vfleet::image::Image;
-use vfleet::render::{RenderSettings, View};
+use vfleet::render::{RenderSettings, ScreenRect, View};
 use vfleet::tfun::TransferFunction;
 use vfleet::volume::DataVolume;
 
@@ -102,19 +102,6 @@ pub struct Render {
 pub struct Abort {
     /// The frame to abort.
     pub frame: u64,
-}
-
-/// A screen rectangle in pixels, row 0 at the top: columns `x0..x1`, rows `y0..y1`.
-#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct ScreenRect {
-    /// First column.
-    pub x0: usize,
-    /// First row.
-    pub y0: usize,
-    /// One past the last column.
-    pub x1: usize,
-    /// One past the last row.
-    pub y1: usize,
 }
 
 /// A finished (or aborted) frame, pushed from child to parent.

@@ -11,7 +11,6 @@ use actix::{Actor, Addr, Context, Handler, Recipient};
 use crossbeam_channel::{unbounded, Sender};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Arc;
-use std::time::Instant;
 use vfleet::render::{RenderSettings, View};
 use vfleet::sample::SampleVolume;
 use vfleet::tfun::{EvalRegion, TransferFunction};
@@ -132,6 +131,7 @@ struct Engine {
     sample_stale: bool,
     view: Option<View>,
     settings: RenderSettings,
+    caster: vfleet::render::RayCaster,
 }
 
 impl Engine {
@@ -146,6 +146,7 @@ impl Engine {
             sample_stale: true,
             view: None,
             settings: RenderSettings::default(),
+            caster: vfleet::render::RayCaster::new(),
         }
     }
 
@@ -244,11 +245,12 @@ impl Engine {
             view.width, view.height
         ));
         let t0 = cpu_times();
-        let wall = Instant::now();
-        let out = vfleet::render::render(sv, &view, &self.settings, &self.abort.flag);
+        let out = self
+            .caster
+            .render(sv, &view, &self.settings, &self.abort.flag)
+            .map_err(|e| e.to_string())?;
         let t1 = cpu_times();
-        let aborted = self.abort.flag.load(Ordering::SeqCst);
-        let _ = wall;
+        let aborted = out.aborted;
         self.log(format!(
             "render complete: {}u   {}s",
             seconds_text(t1.0 - t0.0),
@@ -257,12 +259,7 @@ impl Engine {
         Ok(Rendered {
             frame,
             from: self.id.clone(),
-            rect: out.rect.map(|r| ScreenRect {
-                x0: r.x0,
-                y0: r.y0,
-                x1: r.x1,
-                y1: r.y1,
-            }),
+            rect: out.rect,
             image: out.image,
             aborted,
         })

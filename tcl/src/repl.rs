@@ -168,7 +168,7 @@ mod tests {
         assert_eq!(candidates(&cmds, "ro", 2), (0, vec!["rotate".to_string()]));
         assert_eq!(candidates(&cmds, "r", 1).1.len(), 3);
         assert_eq!(
-            candidates(&cmds, "camera set_f", 12),
+            candidates(&cmds, "camera set_fr", 13),
             (7, vec!["set_from".to_string()])
         );
         assert_eq!(

@@ -6,11 +6,11 @@
 //! settings, the image size and the last image, and it talks to the root renderer only
 //! through messages ([`LocalRenderer`]).
 
-use glam::{Mat3, Vec3};
+use glam::Vec3;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Duration;
-use vfleet::camera::Camera;
+use vfleet::camera::{Camera, Orientation};
 use vfleet::grid::BBox;
 use vfleet::image::{Image, ImageFormat};
 use vfleet::render::{RenderSettings, View};
@@ -67,7 +67,7 @@ pub struct Session {
     /// Cameras appended with `camera add_cam_to_list`.
     pub camera_list: Vec<Camera>,
     /// The model rotation `M` (object → world).
-    pub model: Mat3,
+    pub orientation: Orientation,
     /// Options, quality and opacity scale.
     pub settings: RenderSettings,
     /// Image size in pixels (width, height).
@@ -88,7 +88,7 @@ impl Session {
             camera: Camera::default(),
             camera_from_data: false,
             camera_list: Vec::new(),
-            model: Mat3::IDENTITY,
+            orientation: Orientation::default(),
             settings: RenderSettings::default(),
             size: (300, 300),
             last_image: None,
@@ -207,7 +207,7 @@ impl Session {
     pub fn view(&self) -> View {
         View {
             camera: self.camera.clone(),
-            model: self.model,
+            model: self.orientation.matrix,
             width: self.size.0,
             height: self.size.1,
         }
@@ -248,14 +248,19 @@ impl Session {
         Ok(())
     }
 
-    /// `M ← R(axis, angle)·M` (cumulative, about a world axis).
+    /// `M ← R(axis, angle)·M` (cumulative, about a world axis). A zero axis means +z,
+    /// with a warning in the log.
     pub fn rotate(&mut self, angle_deg: f32, axis: Vec3) {
-        self.model = rotation(angle_deg, axis) * self.model;
+        if self.orientation.rotate(angle_deg, axis) {
+            self.log("rotate: zero axis replaced by (0,0,1)");
+        }
     }
 
     /// `M ← R(axis, angle)` (absolute).
     pub fn orient(&mut self, angle_deg: f32, axis: Vec3) {
-        self.model = rotation(angle_deg, axis);
+        if self.orientation.orient(angle_deg, axis) {
+            self.log("orient: zero axis replaced by (0,0,1)");
+        }
     }
 
     /// Sets the camera as the Camera Controls dialog would (quantised, semantics §6.5).
@@ -265,14 +270,4 @@ impl Session {
         self.camera = q;
         Ok(())
     }
-}
-
-/// The right-handed rotation by `angle_deg` degrees about `axis` (a zero axis means +z).
-pub fn rotation(angle_deg: f32, axis: Vec3) -> Mat3 {
-    let axis = if axis.length_squared() > 0.0 {
-        axis.normalize()
-    } else {
-        Vec3::Z
-    };
-    Mat3::from_axis_angle(axis, angle_deg.to_radians())
 }
