@@ -1,0 +1,40 @@
+//! `vfleet-tclsh`: a minimal `tclsh` look-alike for testing the Tcl 8.6 stdlib layer.
+//! Usage: `vfleet-tclsh script.tcl ?arg ...?`.
+
+use molt::{Interp, ResultCode, Value};
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let mut interp = Interp::new();
+    vfleet_tcl::stdlib::install(&mut interp);
+    let Some(script) = args.get(1) else {
+        eprintln!("usage: vfleet-tclsh script.tcl ?arg ...?");
+        std::process::exit(2);
+    };
+    let rest: Vec<Value> = args[2..].iter().map(|s| Value::from(s.as_str())).collect();
+    let _ = interp.set_scalar("argv0", Value::from(script.as_str()));
+    let _ = interp.set_scalar("argc", Value::from(rest.len() as i64));
+    let _ = interp.set_scalar("argv", Value::from(rest));
+    let text = match std::fs::read_to_string(script) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("couldn't read file \"{}\": {}", script, vfleet_tcl::stdlib::io::posix_msg(&e));
+            std::process::exit(1);
+        }
+    };
+    vfleet_tcl::stdlib::control::push_script(script);
+    let result = interp.eval(&text);
+    vfleet_tcl::stdlib::io::flush_all();
+    if let Err(e) = result {
+        if e.code() == ResultCode::Error {
+            let info = e.error_info();
+            let info = info.as_str();
+            if info.is_empty() {
+                eprintln!("{}", e.value().as_str());
+            } else {
+                eprintln!("{}", info);
+            }
+            std::process::exit(1);
+        }
+    }
+}

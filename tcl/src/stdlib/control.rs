@@ -1,0 +1,942 @@
+//! Control-flow, procedure and variable-scope commands: `proc`, `return`, `catch`, `error`,
+//! `upvar`, `uplevel`, `global`, `eval`, `foreach`, `switch`, `info`, `source`, `exit`,
+//! `rename`, `subst`.
+
+use super::expr::loop_body;
+use super::num::parse_int;
+use super::strings::glob_match;
+use super::{err, subst_opts, wrong_args};
+use molt::{ContextID, Exception, Interp, MoltResult, ResultCode, Value};
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::rc::Rc;
+
+/// A procedure defined with our `proc`.
+struct ProcDef {
+    /// Parameter specs: name and optional default.
+    params: Vec<(String, Option<Value>)>,
+    /// The original argument list text.
+    arglist: Value,
+    /// The body script.
+    body: Value,
+}
+
+/// One entry of the call stack.
+struct Frame {
+    /// The molt scope level of this frame.
+    real: usize,
+    /// The Tcl level (`info level`) of this frame.
+    logical: usize,
+    /// The words of the call (empty for `uplevel` frames).
+    call: Vec<Value>,
+    /// `upvar` links with differing names: (local name, target real level, target name).
+    links: Vec<(String, usize, String)>,
+    /// Names of the caller's variables when this frame was entered (for `uplevel`).
+    caller_vars: Vec<String>,
+}
+
+#[derive(Default)]
+struct State {
+    procs: HashMap<String, Rc<ProcDef>>,
+    frames: Vec<Frame>,
+    scripts: Vec<String>,
+}
+
+thread_local! {
+    static STATE: RefCell<State> = RefCell::new(State::default());
+}
+
+/// The script currently being `source`d (for `info script`).
+pub fn current_script() -> String {
+    STATE.with(|s| s.borrow().scripts.last().cloned().unwrap_or_default())
+}
+
+/// Sets the script name reported by `info script` (used by runners before evaluating a file).
+pub fn push_script(name: &str) {
+    STATE.with(|s| s.borrow_mut().scripts.push(name.to_string()));
+}
+
+fn logical_level() -> usize {
+    STATE.with(|s| s.borrow().frames.last().map(|f| f.logical).unwrap_or(0))
+}
+
+/// Maps a Tcl level to the molt scope level of the most recent frame at that level.
+fn real_of_logical(l: usize) -> usize {
+    if l == 0 {
+        return 0;
+    }
+    STATE.with(|s| {
+        s.borrow()
+            .frames
+            .iter()
+            .rev()
+            .find(|f| f.logical == l)
+            .map(|f| f.real)
+            .unwrap_or(0)
+    })
+}
+
+/// Parses an `upvar`/`uplevel` level argument; returns the target Tcl level.
+fn parse_level(s: &str) -> Option<usize> {
+    let cur = logical_level() as i128;
+    let t = if let Some(abs) = s.strip_prefix('#') {
+        abs.parse::<i128>().ok()?
+    } else {
+        if !s.chars().all(|c| c.is_ascii_digit()) || s.is_empty() {
+            return None;
+        }
+        cur - s.parse::<i128>().ok()?
+    };
+    if t < 0 || t > cur {
+        None
+    } else {
+        Some(t as usize)
+    }
+}
+
+/// Runs `f` with the variable `name` of molt scope level `level` visible under the same
+/// name in a temporary scope.
+fn with_var_at<T>(interp: &mut Interp, level: usize, name: &str, f: impl FnOnce(&mut Interp) -> T) -> T {
+    if level == interp.scope_level() {
+        return f(interp);
+    }
+    interp.push_scope();
+    interp.upvar(level, name);
+    let r = f(interp);
+    interp.pop_scope();
+    r
+}
+
+/// A snapshot of a variable: scalar value or array contents.
+enum Snap {
+    Scalar(Value),
+    Array(Vec<Value>),
+    Missing,
+}
+
+fn snap(interp: &mut Interp, name: &str) -> Snap {
+    if interp.array_exists(name) {
+        Snap::Array(interp.array_get(name))
+    } else {
+        match interp.scalar(name) {
+            Ok(v) => Snap::Scalar(v),
+            Err(_) => Snap::Missing,
+        }
+    }
+}
+
+fn restore(interp: &mut Interp, name: &str, s: Snap) {
+    match s {
+        Snap::Scalar(v) => {
+            let _ = interp.set_scalar(name, v);
+        }
+        Snap::Array(kv) => {
+            interp.unset(name);
+            let _ = interp.array_set(name, &kv);
+        }
+        Snap::Missing => interp.unset(name),
+    }
+}
+
+/// Implements Tcl's `proc name args body`.
+pub fn cmd_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() != 4 {
+        return wrong_args("proc name args body");
+    }
+    let name = argv[1].as_str().trim_start_matches("::").to_string();
+    let mut params = Vec::new();
+    for spec in argv[2].as_list()?.iter() {
+        let v = spec.as_list()?;
+        match v.len() {
+            1 => params.push((v[0].as_str().to_string(), None)),
+            2 => params.push((v[0].as_str().to_string(), Some(v[1].clone()))),
+            0 => return err(&format!("argument with no name")),
+            _ => {
+                return err(&format!(
+                    "too many fields in argument specifier \"{}\"",
+                    spec.as_str()
+                ))
+            }
+        }
+    }
+    let def = ProcDef {
+        params,
+        arglist: argv[2].clone(),
+        body: argv[3].clone(),
+    };
+    STATE.with(|s| s.borrow_mut().procs.insert(name.clone(), Rc::new(def)));
+    interp.add_command(&name, call_proc);
+    Ok(Value::empty())
+}
+
+fn proc_usage(name: &str, def: &ProcDef) -> String {
+    let mut msg = format!("wrong # args: should be \"{}", name);
+    let n = def.params.len();
+    for (i, (p, d)) in def.params.iter().enumerate() {
+        msg.push(' ');
+        if p == "args" && i == n - 1 {
+            msg.push_str("?arg ...?");
+        } else if d.is_some() {
+            msg.push_str(&format!("?{}?", p));
+        } else {
+            msg.push_str(p);
+        }
+    }
+    msg.push('"');
+    msg
+}
+
+/// Invokes a procedure defined by our `proc` (the command function of every proc).
+pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    let name = argv[0].as_str().trim_start_matches("::").to_string();
+    let def = match STATE.with(|s| s.borrow().procs.get(&name).cloned()) {
+        Some(d) => d,
+        None => return err(&format!("invalid command name \"{}\"", name)),
+    };
+    // Bind the arguments before pushing anything.
+    let mut bindings: Vec<(String, Value)> = Vec::new();
+    let mut argi = 1;
+    let n = def.params.len();
+    for (i, (p, d)) in def.params.iter().enumerate() {
+        if p == "args" && i == n - 1 {
+            let rest = if argi < argv.len() { &argv[argi..] } else { &[] };
+            bindings.push((p.clone(), Value::from(rest)));
+            argi = argv.len();
+            break;
+        }
+        if argi < argv.len() {
+            bindings.push((p.clone(), argv[argi].clone()));
+            argi += 1;
+        } else if let Some(d) = d {
+            bindings.push((p.clone(), d.clone()));
+        } else {
+            return err(&proc_usage(argv[0].as_str(), &def));
+        }
+    }
+    if argi < argv.len() {
+        return err(&proc_usage(argv[0].as_str(), &def));
+    }
+    let caller_vars: Vec<String> = interp.vars_in_scope().iter().map(|v| v.as_str().to_string()).collect();
+    let logical = logical_level() + 1;
+    interp.push_scope();
+    let real = interp.scope_level();
+    STATE.with(|s| {
+        s.borrow_mut().frames.push(Frame {
+            real,
+            logical,
+            call: argv.to_vec(),
+            links: Vec::new(),
+            caller_vars,
+        })
+    });
+    for (p, v) in bindings {
+        let _ = interp.set_scalar(&p, v);
+    }
+    let result = interp.eval_value(&def.body);
+    let frame = STATE.with(|s| s.borrow_mut().frames.pop());
+    if let Some(frame) = frame {
+        copy_out_links(interp, &frame.links);
+    }
+    interp.pop_scope();
+    match result {
+        Ok(v) => Ok(v),
+        Err(e) => match e.code() {
+            ResultCode::Return => finish_return(e),
+            ResultCode::Break => err("invoked \"break\" outside of a loop"),
+            ResultCode::Continue => err("invoked \"continue\" outside of a loop"),
+            ResultCode::Error => {
+                let mut e = e;
+                e.add_error_info(&format!("    (procedure \"{}\" line 1)", name));
+                e.add_error_info("    invoked from within");
+                e.add_error_info(&format!("\"{}\"", Value::from(argv).as_str()));
+                Err(e)
+            }
+            _ => Err(e),
+        },
+    }
+}
+
+/// Writes `upvar` aliases with differing names back to their targets.
+fn copy_out_links(interp: &mut Interp, links: &[(String, usize, String)]) {
+    for (local, level, target) in links {
+        let s = snap(interp, local);
+        with_var_at(interp, *level, target, |interp| restore(interp, target, s));
+    }
+}
+
+/// Completes a `return` exception at a procedure boundary.
+fn finish_return(e: Exception) -> MoltResult {
+    if e.level() > 1 {
+        return Err(Exception::molt_return_ext(e.value(), e.level() - 1, e.next_code()));
+    }
+    match e.next_code() {
+        ResultCode::Okay => Ok(e.value()),
+        ResultCode::Error => {
+            let (code, info) = match e.error_data() {
+                Some(d) => (Some(d.error_code()), Some(d.error_info())),
+                None => (None, None),
+            };
+            Err(Exception::molt_return_err(e.value(), 0, code, info))
+        }
+        ResultCode::Return => Err(Exception::molt_return(e.value())),
+        c => Err(Exception::molt_return_ext(e.value(), 0, c)),
+    }
+}
+
+fn code_of(s: &str) -> Option<ResultCode> {
+    Some(match s {
+        "ok" | "0" => ResultCode::Okay,
+        "error" | "1" => ResultCode::Error,
+        "return" | "2" => ResultCode::Return,
+        "break" | "3" => ResultCode::Break,
+        "continue" | "4" => ResultCode::Continue,
+        _ => ResultCode::Other(parse_int(s)? as i64),
+    })
+}
+
+/// Implements Tcl's `return ?-code code? ?-level level? ?-errorinfo i? ?-errorcode c? ?value?`.
+pub fn cmd_return(_interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    let mut code = ResultCode::Okay;
+    let mut level: usize = 1;
+    let mut einfo = None;
+    let mut ecode = None;
+    let mut i = 1;
+    let mut opts: Vec<(String, Value)> = Vec::new();
+    while i + 1 < argv.len() {
+        opts.push((argv[i].as_str().to_string(), argv[i + 1].clone()));
+        i += 2;
+    }
+    let value = if i < argv.len() { argv[i].clone() } else { Value::empty() };
+    let mut expanded = Vec::new();
+    for (k, v) in opts {
+        if k == "-options" {
+            let l = v.as_list()?;
+            for pair in l.chunks(2) {
+                if pair.len() == 2 {
+                    expanded.push((pair[0].as_str().to_string(), pair[1].clone()));
+                }
+            }
+        } else {
+            expanded.push((k, v));
+        }
+    }
+    for (k, v) in expanded {
+        match k.as_str() {
+            "-code" => {
+                code = match code_of(v.as_str()) {
+                    Some(c) => c,
+                    None => {
+                        return err(&format!(
+                            "bad completion code \"{}\": must be ok, error, return, break, continue, or an integer",
+                            v.as_str()
+                        ))
+                    }
+                }
+            }
+            "-level" => {
+                level = match parse_int(v.as_str()) {
+                    Some(l) if l >= 0 => l as usize,
+                    _ => {
+                        return err(&format!(
+                            "bad -level value: expected non-negative integer but got \"{}\"",
+                            v.as_str()
+                        ))
+                    }
+                }
+            }
+            "-errorinfo" => einfo = Some(v),
+            "-errorcode" => ecode = Some(v),
+            _ => {}
+        }
+    }
+    if code == ResultCode::Return {
+        code = ResultCode::Okay;
+        level += 1;
+    }
+    if code == ResultCode::Error {
+        return Err(Exception::molt_return_err(value, level, ecode, einfo));
+    }
+    if level == 0 {
+        return match code {
+            ResultCode::Okay => Ok(value),
+            c => Err(Exception::molt_return_ext(value, 0, c)),
+        };
+    }
+    Err(Exception::molt_return_ext(value, level, code))
+}
+
+/// Implements Tcl's `error message ?info? ?code?`.
+pub fn cmd_error(_interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 || argv.len() > 4 {
+        return wrong_args("error message ?errorInfo? ?errorCode?");
+    }
+    let code = argv.get(3).cloned().unwrap_or_else(|| Value::from("NONE"));
+    match argv.get(2) {
+        Some(info) if !info.as_str().is_empty() => Err(Exception::molt_return_err(
+            argv[1].clone(),
+            0,
+            Some(code),
+            Some(info.clone()),
+        )),
+        _ => Err(Exception::molt_err2(code, argv[1].clone())),
+    }
+}
+
+/// Implements Tcl's `catch script ?resultVarName? ?optionsVarName?`.
+pub fn cmd_catch(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 || argv.len() > 4 {
+        return wrong_args("catch script ?resultVarName? ?optionsVarName?");
+    }
+    let depth = STATE.with(|s| s.borrow().frames.len());
+    let result = interp.eval_value(&argv[1]);
+    // Defensive: drop frames a failed command left behind.
+    STATE.with(|s| s.borrow_mut().frames.truncate(depth));
+    let (code, value, level, edata): (i64, Value, usize, Option<(Value, Value)>) = match &result {
+        Ok(v) => (0, v.clone(), 0, None),
+        Err(e) => {
+            let ed = e.error_data().map(|d| (d.error_code(), d.error_info()));
+            let c = match e.code() {
+                ResultCode::Okay => 0,
+                ResultCode::Error => 1,
+                ResultCode::Return => 2,
+                ResultCode::Break => 3,
+                ResultCode::Continue => 4,
+                ResultCode::Other(n) => n,
+            };
+            (c, e.value(), e.level(), ed)
+        }
+    };
+    if code == 1 {
+        if let Some((c, i)) = &edata {
+            set_global(interp, "errorCode", c.clone());
+            set_global(interp, "errorInfo", i.clone());
+        }
+    }
+    if argv.len() >= 3 {
+        interp.set_var(&argv[2], value)?;
+    }
+    if argv.len() == 4 {
+        let mut opts = vec![Value::from("-code"), Value::from(code.to_string())];
+        if code == 2 {
+            let nc = match &result {
+                Err(e) => match e.next_code() {
+                    ResultCode::Okay => 0,
+                    ResultCode::Error => 1,
+                    ResultCode::Return => 2,
+                    ResultCode::Break => 3,
+                    ResultCode::Continue => 4,
+                    ResultCode::Other(n) => n,
+                },
+                _ => 0,
+            };
+            opts[1] = Value::from(nc.to_string());
+        }
+        opts.push(Value::from("-level"));
+        opts.push(Value::from(level.to_string()));
+        if let Some((c, i)) = edata {
+            opts.push(Value::from("-errorcode"));
+            opts.push(c);
+            opts.push(Value::from("-errorinfo"));
+            opts.push(i);
+        }
+        interp.set_var(&argv[3], Value::from(opts))?;
+    }
+    Ok(Value::from(code.to_string()))
+}
+
+/// Sets a global variable from any level.
+pub fn set_global(interp: &mut Interp, name: &str, v: Value) {
+    with_var_at(interp, 0, name, |interp| {
+        let _ = interp.set_scalar(name, v);
+    });
+}
+
+/// Implements Tcl's `eval arg ?arg ...?`.
+pub fn cmd_eval(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 {
+        return wrong_args("eval arg ?arg ...?");
+    }
+    let script = if argv.len() == 2 {
+        argv[1].clone()
+    } else {
+        super::lists::concat_values(&argv[1..])
+    };
+    interp.eval_value(&script)
+}
+
+/// Implements Tcl's `global ?varName ...?`.
+pub fn cmd_global(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if interp.scope_level() == 0 {
+        return Ok(Value::empty());
+    }
+    for name in &argv[1..] {
+        let n = name.as_str().trim_start_matches("::");
+        interp.upvar(0, n);
+    }
+    Ok(Value::empty())
+}
+
+/// Implements Tcl's `upvar ?level? otherVar myVar ?otherVar myVar ...?`.
+pub fn cmd_upvar(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    let usage = "upvar ?level? otherVar localVar ?otherVar localVar ...?";
+    if argv.len() < 3 {
+        return wrong_args(usage);
+    }
+    let (target, mut i) = match parse_level(argv[1].as_str()) {
+        Some(t) if argv.len() % 2 == 0 => (t, 2),
+        _ if argv[1].as_str().starts_with('#') => {
+            return err(&format!("bad level \"{}\"", argv[1].as_str()))
+        }
+        _ => (logical_level().saturating_sub(1), 1),
+    };
+    if (argv.len() - i) % 2 != 0 {
+        return wrong_args(usage);
+    }
+    let cur = logical_level();
+    if cur == 0 && target == 0 && argv.len() - i == 2 && argv[i].as_str() == argv[i + 1].as_str() {
+        return Ok(Value::empty());
+    }
+    let real = real_of_logical(target);
+    while i + 1 < argv.len() {
+        let other = argv[i].as_str().trim_start_matches("::").to_string();
+        let local = argv[i + 1].as_str().to_string();
+        i += 2;
+        if other == local && real < interp.scope_level() && !other.contains('(') {
+            interp.upvar(real, &local);
+            continue;
+        }
+        // Differing names: molt can only alias same-named variables, so copy the value in
+        // now and write it back when this frame ends.
+        let (oname, oidx) = match other.find('(') {
+            Some(p) if other.ends_with(')') => (other[..p].to_string(), Some(other[p + 1..other.len() - 1].to_string())),
+            _ => (other.clone(), None),
+        };
+        let s = with_var_at(interp, real, &oname, |interp| match &oidx {
+            None => snap(interp, &oname),
+            Some(idx) => match interp.element(&oname, idx) {
+                Ok(v) => Snap::Scalar(v),
+                Err(_) => Snap::Missing,
+            },
+        });
+        restore(interp, &local, s);
+        if oidx.is_some() {
+            // Element aliases are copied in only.
+            continue;
+        }
+        STATE.with(|st| {
+            if let Some(f) = st.borrow_mut().frames.last_mut() {
+                f.links.push((local.clone(), real, oname.clone()));
+            }
+        });
+    }
+    Ok(Value::empty())
+}
+
+/// Implements Tcl's `uplevel ?level? arg ?arg ...?`.
+pub fn cmd_uplevel(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 {
+        return wrong_args("uplevel ?level? command ?arg ...?");
+    }
+    let (target, first) = match parse_level(argv[1].as_str()) {
+        Some(t) if argv.len() > 2 => (t, 2),
+        _ if argv[1].as_str().starts_with('#') && argv.len() > 2 => {
+            return err(&format!("bad level \"{}\"", argv[1].as_str()))
+        }
+        _ => (logical_level().saturating_sub(1), 1),
+    };
+    let script = if argv.len() - first == 1 {
+        argv[first].clone()
+    } else {
+        super::lists::concat_values(&argv[first..])
+    };
+    let cur = logical_level();
+    if target == cur {
+        return interp.eval_value(&script);
+    }
+    let real = real_of_logical(target);
+    let names: Vec<String> = if real == 0 {
+        interp.vars_in_global_scope().iter().map(|v| v.as_str().to_string()).collect()
+    } else {
+        STATE.with(|s| {
+            s.borrow()
+                .frames
+                .iter()
+                .find(|f| f.real == real + 1 || f.real > real)
+                .map(|f| f.caller_vars.clone())
+                .unwrap_or_default()
+        })
+    };
+    interp.push_scope();
+    for n in &names {
+        interp.upvar(real, n);
+    }
+    let rl = interp.scope_level();
+    STATE.with(|s| {
+        s.borrow_mut().frames.push(Frame {
+            real: rl,
+            logical: target,
+            call: Vec::new(),
+            links: Vec::new(),
+            caller_vars: Vec::new(),
+        })
+    });
+    let result = interp.eval_value(&script);
+    let frame = STATE.with(|s| s.borrow_mut().frames.pop());
+    if let Some(frame) = frame {
+        copy_out_links(interp, &frame.links);
+    }
+    // Variables the script created belong to the target level.
+    let created: Vec<String> = interp.vars_in_local_scope().iter().map(|v| v.as_str().to_string()).collect();
+    for n in &created {
+        let s = snap(interp, n);
+        interp.unset(n);
+        interp.upvar(real, n);
+        restore(interp, n, s);
+    }
+    if real > 0 {
+        STATE.with(|s| {
+            if let Some(f) = s.borrow_mut().frames.iter_mut().find(|f| f.real == real + 1) {
+                f.caller_vars.extend(created.iter().cloned());
+            }
+        });
+    }
+    interp.pop_scope();
+    result
+}
+
+/// Implements Tcl's `foreach varList list ?varList list ...? command`.
+pub fn cmd_foreach(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 4 || argv.len() % 2 != 0 {
+        return wrong_args("foreach varList list ?varList list ...? command");
+    }
+    let body = &argv[argv.len() - 1];
+    let mut groups = Vec::new();
+    let mut iters = 0;
+    for pair in argv[1..argv.len() - 1].chunks(2) {
+        let vars = pair[0].to_list()?;
+        if vars.is_empty() {
+            return err("foreach varlist is empty");
+        }
+        let vals = pair[1].to_list()?;
+        let n = vals.len().div_ceil(vars.len());
+        iters = iters.max(n);
+        groups.push((vars, vals));
+    }
+    for k in 0..iters {
+        for (vars, vals) in &groups {
+            for (j, v) in vars.iter().enumerate() {
+                let val = vals.get(k * vars.len() + j).cloned().unwrap_or_else(Value::empty);
+                interp.set_var(v, val)?;
+            }
+        }
+        if loop_body(interp, body)? {
+            break;
+        }
+    }
+    Ok(Value::empty())
+}
+
+/// Implements Tcl's `switch ?options? string pattern body ?pattern body ...?`.
+pub fn cmd_switch(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    let usage = "switch ?-option ...? string ?pattern body ...? ?default body?";
+    let mut mode = "exact";
+    let mut nocase = false;
+    let mut i = 1;
+    while i < argv.len() {
+        let a = argv[i].as_str();
+        if !a.starts_with('-') || i == argv.len() - 1 {
+            break;
+        }
+        match a {
+            "-exact" => mode = "exact",
+            "-glob" => mode = "glob",
+            "-regexp" => mode = "regexp",
+            "-nocase" => nocase = true,
+            "--" => {
+                i += 1;
+                break;
+            }
+            _ => {
+                if argv.len() - i > 2 || (argv.len() - i == 2 && argv[i + 1].as_list().map(|l| l.len() > 1).unwrap_or(false)) {
+                    return err(&format!(
+                        "bad option \"{}\": must be -exact, -glob, -indexvar, -matchvar, -nocase, -regexp, or --",
+                        a
+                    ));
+                }
+                break;
+            }
+        }
+        i += 1;
+    }
+    if i >= argv.len() {
+        return wrong_args(usage);
+    }
+    let subject = argv[i].as_str().to_string();
+    i += 1;
+    let pairs: Vec<Value> = if argv.len() - i == 1 {
+        argv[i].to_list()?
+    } else {
+        argv[i..].to_vec()
+    };
+    if pairs.is_empty() {
+        return wrong_args(usage);
+    }
+    if pairs.len() % 2 != 0 {
+        return err("extra switch pattern with no body");
+    }
+    let n = pairs.len() / 2;
+    for k in 0..n {
+        let pat = pairs[2 * k].as_str();
+        let matched = if k == n - 1 && pat == "default" {
+            true
+        } else {
+            match mode {
+                "glob" => glob_match(pat, &subject, nocase),
+                "regexp" => {
+                    let re = super::strings::build_regex(pat, nocase)?;
+                    re.is_match(&subject)
+                }
+                _ => {
+                    if nocase {
+                        pat.to_lowercase() == subject.to_lowercase()
+                    } else {
+                        pat == subject
+                    }
+                }
+            }
+        };
+        if matched {
+            let mut b = 2 * k + 1;
+            while b < pairs.len() && pairs[b].as_str() == "-" {
+                b += 2;
+            }
+            if b >= pairs.len() {
+                return err(&format!(
+                    "no body specified for pattern \"{}\"",
+                    pairs[2 * k].as_str()
+                ));
+            }
+            return interp.eval_value(&pairs[b]);
+        }
+    }
+    Ok(Value::empty())
+}
+
+/// Implements Tcl's `source fileName`.
+pub fn cmd_source(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() != 2 {
+        return wrong_args("source ?-encoding name? fileName");
+    }
+    let path = argv[1].as_str();
+    let text = match std::fs::read_to_string(path) {
+        Ok(t) => t,
+        Err(e) => {
+            return err(&format!(
+                "couldn't read file \"{}\": {}",
+                path,
+                super::io::posix_msg(&e)
+            ))
+        }
+    };
+    push_script(path);
+    let r = interp.eval(&text);
+    STATE.with(|s| s.borrow_mut().scripts.pop());
+    match r {
+        Err(e) if e.code() == ResultCode::Return => finish_return(e),
+        r => r,
+    }
+}
+
+/// Implements Tcl's `exit ?returnCode?`.
+pub fn cmd_exit(_interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() > 2 {
+        return wrong_args("exit ?returnCode?");
+    }
+    let code = match argv.get(1) {
+        Some(v) => match parse_int(v.as_str()) {
+            Some(i) => i as i32,
+            None => return err(&format!("expected integer but got \"{}\"", v.as_str())),
+        },
+        None => 0,
+    };
+    super::io::flush_all();
+    std::process::exit(code);
+}
+
+/// Implements Tcl's `rename oldName newName`.
+pub fn cmd_rename(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() != 3 {
+        return wrong_args("rename oldName newName");
+    }
+    let old = argv[1].as_str().trim_start_matches("::");
+    let new = argv[2].as_str().trim_start_matches("::");
+    if !interp.has_command(old) {
+        let what = if new.is_empty() { "delete" } else { "rename" };
+        return err(&format!("can't {} \"{}\": command doesn't exist", what, old));
+    }
+    if !new.is_empty() && interp.has_command(new) {
+        return err(&format!("can't rename to \"{}\": command already exists", new));
+    }
+    let def = STATE.with(|s| s.borrow_mut().procs.remove(old));
+    if new.is_empty() {
+        interp.remove_command(old);
+    } else {
+        interp.rename_command(old, new);
+        if let Some(d) = def {
+            STATE.with(|s| s.borrow_mut().procs.insert(new.to_string(), d));
+        }
+    }
+    Ok(Value::empty())
+}
+
+/// Implements Tcl's `subst ?-nobackslashes? ?-nocommands? ?-novariables? string`.
+pub fn cmd_subst(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 {
+        return wrong_args("subst ?-nobackslashes? ?-nocommands? ?-novariables? string");
+    }
+    let (mut bs, mut vars, mut cmds) = (true, true, true);
+    for a in &argv[1..argv.len() - 1] {
+        match a.as_str() {
+            "-nobackslashes" => bs = false,
+            "-novariables" => vars = false,
+            "-nocommands" => cmds = false,
+            o => {
+                return err(&format!(
+                    "bad option \"{}\": must be -nobackslashes, -nocommands, or -novariables",
+                    o
+                ))
+            }
+        }
+    }
+    Ok(Value::from(subst_opts(interp, argv[argv.len() - 1].as_str(), bs, vars, cmds)?))
+}
+
+fn filter(names: impl Iterator<Item = String>, pat: Option<&Value>) -> Value {
+    let mut v: Vec<Value> = names
+        .filter(|n| pat.map(|p| glob_match(p.as_str(), n, false)).unwrap_or(true))
+        .map(Value::from)
+        .collect();
+    v.dedup();
+    Value::from(v)
+}
+
+/// Implements Tcl's `info` subcommands (exists, level, script, commands, procs, vars,
+/// locals, globals, body, args, default, tclversion, patchlevel, complete).
+pub fn cmd_info(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 {
+        return wrong_args("info subcommand ?arg ...?");
+    }
+    let sub = argv[1].as_str();
+    let proc_def = |name: &Value| -> Result<Rc<ProcDef>, Exception> {
+        let n = name.as_str().trim_start_matches("::");
+        match STATE.with(|s| s.borrow().procs.get(n).cloned()) {
+            Some(d) => Ok(d),
+            None => err(&format!("\"{}\" isn't a procedure", name.as_str())),
+        }
+    };
+    match sub {
+        "exists" => {
+            if argv.len() != 3 {
+                return wrong_args("info exists varName");
+            }
+            Ok(Value::from(if interp.var_exists(&argv[2]) { "1" } else { "0" }))
+        }
+        "level" => {
+            if argv.len() == 2 {
+                return Ok(Value::from(logical_level().to_string()));
+            }
+            let cur = logical_level() as i128;
+            let n = match parse_int(argv[2].as_str()) {
+                Some(n) => n,
+                None => return err(&format!("expected integer but got \"{}\"", argv[2].as_str())),
+            };
+            let l = if n <= 0 { cur + n } else { n };
+            if l <= 0 || l > cur {
+                return err(&format!("bad level \"{}\"", argv[2].as_str()));
+            }
+            STATE.with(|s| {
+                s.borrow()
+                    .frames
+                    .iter()
+                    .rev()
+                    .find(|f| f.logical == l as usize && !f.call.is_empty())
+                    .map(|f| Ok(Value::from(&f.call[..])))
+                    .unwrap_or_else(|| err(&format!("bad level \"{}\"", argv[2].as_str())))
+            })
+        }
+        "script" => Ok(Value::from(current_script())),
+        "commands" => {
+            let names = interp.command_names();
+            Ok(filter(names.iter().map(|v| v.as_str().to_string()), argv.get(2)))
+        }
+        "procs" => {
+            let names: Vec<String> = STATE.with(|s| s.borrow().procs.keys().cloned().collect());
+            Ok(filter(names.into_iter(), argv.get(2)))
+        }
+        "vars" | "locals" => {
+            let names = if sub == "vars" { interp.vars_in_scope() } else { interp.vars_in_local_scope() };
+            Ok(filter(names.iter().map(|v| v.as_str().to_string()), argv.get(2)))
+        }
+        "globals" => {
+            let names = interp.vars_in_global_scope();
+            Ok(filter(names.iter().map(|v| v.as_str().to_string()), argv.get(2)))
+        }
+        "body" => {
+            if argv.len() != 3 {
+                return wrong_args("info body procname");
+            }
+            Ok(proc_def(&argv[2])?.body.clone())
+        }
+        "args" => {
+            if argv.len() != 3 {
+                return wrong_args("info args procname");
+            }
+            let d = proc_def(&argv[2])?;
+            let names: Vec<Value> = d.params.iter().map(|(n, _)| Value::from(n.as_str())).collect();
+            Ok(Value::from(names))
+        }
+        "default" => {
+            if argv.len() != 5 {
+                return wrong_args("info default procname arg varname");
+            }
+            let d = proc_def(&argv[2])?;
+            match d.params.iter().find(|(n, _)| n == argv[3].as_str()) {
+                Some((_, Some(v))) => {
+                    interp.set_var(&argv[4], v.clone())?;
+                    Ok(Value::from("1"))
+                }
+                Some((_, None)) => {
+                    interp.set_var(&argv[4], Value::empty())?;
+                    Ok(Value::from("0"))
+                }
+                None => err(&format!(
+                    "procedure \"{}\" doesn't have an argument \"{}\"",
+                    argv[2].as_str(),
+                    argv[3].as_str()
+                )),
+            }
+        }
+        "tclversion" => Ok(Value::from("8.6")),
+        "patchlevel" => Ok(Value::from("8.6.13")),
+        "complete" => {
+            if argv.len() != 3 {
+                return wrong_args("info complete command");
+            }
+            Ok(Value::from(if interp.complete(argv[2].as_str()) { "1" } else { "0" }))
+        }
+        "nameofexecutable" => Ok(Value::from(
+            std::env::current_exe().map(|p| p.display().to_string()).unwrap_or_default(),
+        )),
+        "hostname" => Ok(Value::from(std::env::var("HOSTNAME").unwrap_or_default())),
+        "cmdcount" => Ok(Value::from("0")),
+        _ => err(&format!(
+            "unknown or ambiguous subcommand \"{}\": must be args, body, class, cmdcount, commands, complete, coroutine, default, errorstack, exists, frame, functions, globals, hostname, level, library, loaded, locals, nameofexecutable, object, patchlevel, procs, script, sharedlibextension, tclversion, or vars",
+            sub
+        )),
+    }
+}
+
+/// The original argument list of a procedure (for introspection by other modules).
+pub fn proc_arglist(name: &str) -> Option<Value> {
+    STATE.with(|s| s.borrow().procs.get(name).map(|d| d.arglist.clone()))
+}

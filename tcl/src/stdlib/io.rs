@@ -1,0 +1,707 @@
+//! I/O and OS commands: `puts open close gets read eof flush file glob clock after pwd cd`.
+
+use super::{err, wrong_args};
+use molt::{ContextID, Interp, MoltResult, Value};
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::io::{BufRead, BufReader, Read, Write};
+use std::path::Path;
+
+enum Chan {
+    Reader { r: BufReader<std::fs::File>, eof: bool },
+    Writer(std::io::BufWriter<std::fs::File>),
+}
+
+#[derive(Default)]
+struct Chans {
+    map: HashMap<String, Chan>,
+    next: usize,
+}
+
+thread_local! {
+    static CHANS: RefCell<Chans> = RefCell::new(Chans { map: HashMap::new(), next: 3 });
+}
+
+/// The POSIX-style message Tcl uses for an I/O error.
+pub fn posix_msg(e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::NotFound => "no such file or directory".into(),
+        std::io::ErrorKind::PermissionDenied => "permission denied".into(),
+        std::io::ErrorKind::AlreadyExists => "file already exists".into(),
+        _ => {
+            let s = e.to_string();
+            let s = s.split(" (os error").next().unwrap_or("").to_string();
+            s.to_lowercase()
+        }
+    }
+}
+
+/// Flushes stdout, stderr and every open file channel.
+pub fn flush_all() {
+    let _ = std::io::stdout().flush();
+    let _ = std::io::stderr().flush();
+    CHANS.with(|c| {
+        for ch in c.borrow_mut().map.values_mut() {
+            if let Chan::Writer(w) = ch {
+                let _ = w.flush();
+            }
+        }
+    });
+}
+
+fn no_channel(name: &str) -> MoltResult {
+    err(&format!("can not find channel named \"{}\"", name))
+}
+
+/// Implements Tcl's `puts ?-nonewline? ?channelId? string`.
+pub fn cmd_puts(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    let mut args = &argv[1..];
+    let mut newline = true;
+    if !args.is_empty() && args[0].as_str() == "-nonewline" && args.len() > 1 {
+        newline = false;
+        args = &args[1..];
+    }
+    let (chan, text) = match args.len() {
+        1 => ("stdout", args[0].as_str()),
+        2 => (args[0].as_str(), args[1].as_str()),
+        _ => return wrong_args("puts ?-nonewline? ?channelId? string"),
+    };
+    let mut s = text.to_string();
+    if newline {
+        s.push('\n');
+    }
+    match chan {
+        "stdout" => {
+            let mut o = std::io::stdout().lock();
+            let _ = o.write_all(s.as_bytes());
+        }
+        "stderr" => {
+            let _ = std::io::stdout().flush();
+            let _ = std::io::stderr().write_all(s.as_bytes());
+        }
+        name => {
+            let r = CHANS.with(|c| match c.borrow_mut().map.get_mut(name) {
+                Some(Chan::Writer(w)) => Some(w.write_all(s.as_bytes()).is_ok()),
+                Some(Chan::Reader { .. }) => Some(false),
+                None => None,
+            });
+            match r {
+                None => return no_channel(name),
+                Some(false) => return err(&format!("channel \"{}\" wasn't opened for writing", name)),
+                Some(true) => {}
+            }
+        }
+    }
+    Ok(Value::empty())
+}
+
+/// Implements Tcl's `open fileName ?access? ?permissions?` (modes r r+ w w+ a a+).
+pub fn cmd_open(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 || argv.len() > 4 {
+        return wrong_args("open fileName ?access? ?permissions?");
+    }
+    let path = argv[1].as_str();
+    let mode = argv.get(2).map(|v| v.as_str()).unwrap_or("r");
+    let mut o = std::fs::OpenOptions::new();
+    let reading = match mode {
+        "r" | "RDONLY" => {
+            o.read(true);
+            true
+        }
+        "r+" => {
+            o.read(true).write(true);
+            true
+        }
+        "w" | "w+" => {
+            o.write(true).create(true).truncate(true);
+            false
+        }
+        "a" | "a+" => {
+            o.append(true).create(true);
+            false
+        }
+        _ => return err(&format!("illegal access mode \"{}\"", mode)),
+    };
+    let f = match o.open(path) {
+        Ok(f) => f,
+        Err(e) => return err(&format!("couldn't open \"{}\": {}", path, posix_msg(&e))),
+    };
+    let name = CHANS.with(|c| {
+        let mut c = c.borrow_mut();
+        let name = format!("file{}", c.next);
+        c.next += 1;
+        let ch = if reading {
+            Chan::Reader { r: BufReader::new(f), eof: false }
+        } else {
+            Chan::Writer(std::io::BufWriter::new(f))
+        };
+        c.map.insert(name.clone(), ch);
+        name
+    });
+    Ok(Value::from(name))
+}
+
+/// Implements Tcl's `close channelId`.
+pub fn cmd_close(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() != 2 {
+        return wrong_args("close channelId ?direction?");
+    }
+    let name = argv[1].as_str();
+    match CHANS.with(|c| c.borrow_mut().map.remove(name)) {
+        Some(Chan::Writer(mut w)) => {
+            let _ = w.flush();
+            Ok(Value::empty())
+        }
+        Some(_) => Ok(Value::empty()),
+        None if name == "stdout" || name == "stderr" || name == "stdin" => Ok(Value::empty()),
+        None => no_channel(name),
+    }
+}
+
+fn read_line(name: &str) -> Result<Option<String>, molt::Exception> {
+    if name == "stdin" {
+        let mut s = String::new();
+        let n = std::io::stdin().lock().read_line(&mut s).unwrap_or(0);
+        if n == 0 {
+            STDIN_EOF.with(|e| e.set(true));
+            return Ok(None);
+        }
+        if s.ends_with('\n') {
+            s.pop();
+        }
+        return Ok(Some(s));
+    }
+    let r = CHANS.with(|c| match c.borrow_mut().map.get_mut(name) {
+        Some(Chan::Reader { r, eof }) => {
+            let mut s = String::new();
+            let n = r.read_line(&mut s).unwrap_or(0);
+            if n == 0 {
+                *eof = true;
+                Some(None)
+            } else {
+                if s.ends_with('\n') {
+                    s.pop();
+                } else {
+                    *eof = true;
+                }
+                Some(Some(s))
+            }
+        }
+        _ => None,
+    });
+    match r {
+        Some(v) => Ok(v),
+        None => err(&format!("can not find channel named \"{}\"", name)),
+    }
+}
+
+thread_local! {
+    static STDIN_EOF: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Implements Tcl's `gets channelId ?varName?`.
+pub fn cmd_gets(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 || argv.len() > 3 {
+        return wrong_args("gets channelId ?varName?");
+    }
+    let line = read_line(argv[1].as_str())?;
+    if argv.len() == 3 {
+        let n = line.as_ref().map(|l| l.chars().count() as i64).unwrap_or(-1);
+        interp.set_var(&argv[2], Value::from(line.unwrap_or_default()))?;
+        Ok(Value::from(n))
+    } else {
+        Ok(Value::from(line.unwrap_or_default()))
+    }
+}
+
+/// Implements Tcl's `read ?-nonewline? channelId ?numChars?`.
+pub fn cmd_read(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    let mut args = &argv[1..];
+    let mut nonl = false;
+    if !args.is_empty() && args[0].as_str() == "-nonewline" {
+        nonl = true;
+        args = &args[1..];
+    }
+    if args.is_empty() || args.len() > 2 {
+        return wrong_args("read channelId ?numChars? | read ?-nonewline? channelId");
+    }
+    let name = args[0].as_str();
+    let limit = args.get(1).and_then(|v| super::num::parse_int(v.as_str())).map(|n| n as usize);
+    let mut s = String::new();
+    if name == "stdin" {
+        let _ = std::io::stdin().lock().read_to_string(&mut s);
+        STDIN_EOF.with(|e| e.set(true));
+    } else {
+        let ok = CHANS.with(|c| match c.borrow_mut().map.get_mut(name) {
+            Some(Chan::Reader { r, eof }) => {
+                match limit {
+                    Some(n) => {
+                        let mut buf = String::new();
+                        let _ = r.read_to_string(&mut buf);
+                        let head: String = buf.chars().take(n).collect();
+                        if head.len() < buf.len() {
+                            // Put back is not possible with BufReader; keep remainder.
+                            let rest = buf[head.len()..].to_string();
+                            let cur = std::io::Cursor::new(rest.into_bytes());
+                            let _ = cur;
+                        } else {
+                            *eof = true;
+                        }
+                        s = head;
+                    }
+                    None => {
+                        let _ = r.read_to_string(&mut s);
+                        *eof = true;
+                    }
+                }
+                true
+            }
+            _ => false,
+        });
+        if !ok {
+            return no_channel(name);
+        }
+    }
+    if nonl && s.ends_with('\n') {
+        s.pop();
+    }
+    Ok(Value::from(s))
+}
+
+/// Implements Tcl's `eof channelId`.
+pub fn cmd_eof(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() != 2 {
+        return wrong_args("eof channelId");
+    }
+    let name = argv[1].as_str();
+    if name == "stdin" {
+        return Ok(Value::from(if STDIN_EOF.with(|e| e.get()) { "1" } else { "0" }));
+    }
+    let r = CHANS.with(|c| match c.borrow().map.get(name) {
+        Some(Chan::Reader { eof, .. }) => Some(*eof),
+        Some(_) => Some(false),
+        None => None,
+    });
+    match r {
+        Some(e) => Ok(Value::from(if e { "1" } else { "0" })),
+        None => no_channel(name),
+    }
+}
+
+/// Implements Tcl's `flush channelId`.
+pub fn cmd_flush(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() != 2 {
+        return wrong_args("flush channelId");
+    }
+    match argv[1].as_str() {
+        "stdout" => {
+            let _ = std::io::stdout().flush();
+        }
+        "stderr" => {}
+        name => {
+            let found = CHANS.with(|c| match c.borrow_mut().map.get_mut(name) {
+                Some(Chan::Writer(w)) => {
+                    let _ = w.flush();
+                    true
+                }
+                Some(_) => true,
+                None => false,
+            });
+            if !found {
+                return no_channel(name);
+            }
+        }
+    }
+    Ok(Value::empty())
+}
+
+/// Splits a path into Tcl `file split` components.
+pub fn split_path(p: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    if p.starts_with('/') {
+        out.push("/".to_string());
+    }
+    for part in p.split('/') {
+        if !part.is_empty() {
+            out.push(part.to_string());
+        }
+    }
+    out
+}
+
+/// Joins path components as `file join` does.
+pub fn join_paths(parts: &[&str]) -> String {
+    let mut out = String::new();
+    for p in parts {
+        for comp in split_path(p) {
+            if comp == "/" {
+                out = "/".into();
+            } else {
+                if !out.is_empty() && !out.ends_with('/') {
+                    out.push('/');
+                }
+                out.push_str(&comp);
+            }
+        }
+    }
+    out
+}
+
+fn dirname(p: &str) -> String {
+    let parts = split_path(p);
+    if parts.len() <= 1 {
+        return if p.starts_with('/') { "/".into() } else { ".".into() };
+    }
+    let refs: Vec<&str> = parts[..parts.len() - 1].iter().map(|s| s.as_str()).collect();
+    join_paths(&refs)
+}
+
+fn tail(p: &str) -> String {
+    let parts = split_path(p);
+    match parts.last() {
+        Some(l) if l != "/" => l.clone(),
+        _ => String::new(),
+    }
+}
+
+fn extension(p: &str) -> String {
+    let t = tail(p);
+    match t.rfind('.') {
+        Some(i) if i > 0 || t.len() > 1 => {
+            if i == 0 {
+                return String::new();
+            }
+            t[i..].to_string()
+        }
+        _ => String::new(),
+    }
+}
+
+fn rootname(p: &str) -> String {
+    let e = extension(p);
+    p[..p.len() - e.len()].to_string()
+}
+
+fn normalize(p: &str) -> String {
+    let abs = if p.starts_with('/') {
+        p.to_string()
+    } else {
+        let cwd = std::env::current_dir().map(|d| d.display().to_string()).unwrap_or_default();
+        format!("{}/{}", cwd, p)
+    };
+    let mut stack: Vec<String> = Vec::new();
+    for c in abs.split('/') {
+        match c {
+            "" | "." => {}
+            ".." => {
+                stack.pop();
+            }
+            x => stack.push(x.to_string()),
+        }
+    }
+    format!("/{}", stack.join("/"))
+}
+
+/// Implements Tcl's `file` (join tail dirname rootname extension exists isfile isdirectory
+/// split normalize size delete mkdir readable writable executable mtime type).
+pub fn cmd_file(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 3 {
+        return wrong_args("file subcommand ?arg ...?");
+    }
+    let sub = argv[1].as_str();
+    let a = argv[2].as_str();
+    let b = |x: bool| Ok(Value::from(if x { "1" } else { "0" }));
+    let one = |name: &str| -> Result<(), molt::Exception> {
+        if argv.len() != 3 {
+            return wrong_args(&format!("file {} name", name));
+        }
+        Ok(())
+    };
+    match sub {
+        "join" => {
+            let parts: Vec<&str> = argv[2..].iter().map(|v| v.as_str()).collect();
+            Ok(Value::from(join_paths(&parts)))
+        }
+        "tail" => {
+            one(sub)?;
+            Ok(Value::from(tail(a)))
+        }
+        "dirname" => {
+            one(sub)?;
+            Ok(Value::from(dirname(a)))
+        }
+        "rootname" => {
+            one(sub)?;
+            Ok(Value::from(rootname(a)))
+        }
+        "extension" => {
+            one(sub)?;
+            Ok(Value::from(extension(a)))
+        }
+        "split" => {
+            one(sub)?;
+            Ok(Value::from(split_path(a).into_iter().map(Value::from).collect::<Vec<_>>()))
+        }
+        "normalize" => {
+            one(sub)?;
+            Ok(Value::from(normalize(a)))
+        }
+        "exists" => b(Path::new(a).exists()),
+        "isfile" => b(Path::new(a).is_file()),
+        "isdirectory" => b(Path::new(a).is_dir()),
+        "readable" => b(std::fs::File::open(a).is_ok()),
+        "writable" => b(std::fs::metadata(a).map(|m| !m.permissions().readonly()).unwrap_or(false)),
+        "executable" => {
+            use std::os::unix::fs::PermissionsExt;
+            b(std::fs::metadata(a).map(|m| m.permissions().mode() & 0o111 != 0).unwrap_or(false))
+        }
+        "size" => match std::fs::metadata(a) {
+            Ok(m) => Ok(Value::from(m.len() as i64)),
+            Err(e) => err(&format!("could not read \"{}\": {}", a, posix_msg(&e))),
+        },
+        "mtime" => match std::fs::metadata(a).and_then(|m| m.modified()) {
+            Ok(t) => Ok(Value::from(
+                t.duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs() as i64).unwrap_or(0),
+            )),
+            Err(e) => err(&format!("could not read \"{}\": {}", a, posix_msg(&e))),
+        },
+        "type" => match std::fs::symlink_metadata(a) {
+            Ok(m) => Ok(Value::from(if m.is_dir() {
+                "directory"
+            } else if m.file_type().is_symlink() {
+                "link"
+            } else {
+                "file"
+            })),
+            Err(e) => err(&format!("could not read \"{}\": {}", a, posix_msg(&e))),
+        },
+        "mkdir" => {
+            for d in &argv[2..] {
+                if let Err(e) = std::fs::create_dir_all(d.as_str()) {
+                    return err(&format!("can't create directory \"{}\": {}", d.as_str(), posix_msg(&e)));
+                }
+            }
+            Ok(Value::empty())
+        }
+        "delete" => {
+            for d in argv[2..].iter().filter(|v| !v.as_str().starts_with('-')) {
+                let p = Path::new(d.as_str());
+                let _ = if p.is_dir() { std::fs::remove_dir_all(p) } else { std::fs::remove_file(p) };
+            }
+            Ok(Value::empty())
+        }
+        _ => err(&format!(
+            "unknown or ambiguous subcommand \"{}\": must be atime, attributes, channels, copy, delete, dirname, executable, exists, extension, isdirectory, isfile, join, link, lstat, mkdir, mtime, nativename, normalize, owned, pathtype, readable, readlink, rename, rootname, separator, size, split, stat, system, tail, tempdir, tempfile, type, volumes, or writable",
+            sub
+        )),
+    }
+}
+
+/// Implements Tcl's `glob ?-nocomplain? ?-directory dir? ?--? pattern ?pattern ...?` for
+/// patterns whose wildcards are in the last path component(s).
+pub fn cmd_glob(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    let mut i = 1;
+    let mut nocomplain = false;
+    let mut dir: Option<String> = None;
+    let mut types_d = false;
+    let mut types_f = false;
+    while i < argv.len() && argv[i].as_str().starts_with('-') {
+        match argv[i].as_str() {
+            "-nocomplain" => nocomplain = true,
+            "-directory" => {
+                i += 1;
+                dir = argv.get(i).map(|v| v.as_str().to_string());
+            }
+            "-types" => {
+                i += 1;
+                let t = argv.get(i).map(|v| v.as_str()).unwrap_or("");
+                types_d = t.contains('d');
+                types_f = t.contains('f');
+            }
+            "--" => {
+                i += 1;
+                break;
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    let mut out = Vec::new();
+    for pat in &argv[i..] {
+        let full = match &dir {
+            Some(d) => join_paths(&[d, pat.as_str()]),
+            None => pat.as_str().to_string(),
+        };
+        let comps = split_path(&full);
+        let mut cur: Vec<String> = vec![String::new()];
+        for comp in comps {
+            let mut next = Vec::new();
+            for base in &cur {
+                if comp == "/" {
+                    next.push("/".to_string());
+                    continue;
+                }
+                if !comp.contains(['*', '?', '[']) {
+                    next.push(if base.is_empty() { comp.clone() } else { join_paths(&[base, &comp]) });
+                    continue;
+                }
+                let d = if base.is_empty() { ".".to_string() } else { base.clone() };
+                if let Ok(rd) = std::fs::read_dir(&d) {
+                    let mut names: Vec<String> = rd.filter_map(|e| e.ok()).map(|e| e.file_name().to_string_lossy().to_string()).collect();
+                    names.sort();
+                    for n in names {
+                        if n.starts_with('.') && !comp.starts_with('.') {
+                            continue;
+                        }
+                        if super::strings::glob_match(&comp, &n, false) {
+                            next.push(if base.is_empty() { n } else { join_paths(&[base, &n]) });
+                        }
+                    }
+                }
+            }
+            cur = next;
+        }
+        for p in cur {
+            let path = Path::new(&p);
+            if !path.exists() {
+                continue;
+            }
+            if (types_d && !path.is_dir()) || (types_f && !path.is_file()) {
+                continue;
+            }
+            out.push(Value::from(p));
+        }
+    }
+    if out.is_empty() && !nocomplain {
+        let pats: Vec<&str> = argv[i..].iter().map(|v| v.as_str()).collect();
+        return err(&format!("no files matched glob pattern{} \"{}\"", if pats.len() > 1 { "s" } else { "" }, pats.join(" ")));
+    }
+    Ok(Value::from(out))
+}
+
+fn civil(days: i64) -> (i64, u32, u32) {
+    let z = days + 719468;
+    let era = z.div_euclid(146097);
+    let doe = z.rem_euclid(146097);
+    let yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+    let y = yoe + era * 400;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = (doy - (153 * mp + 2) / 5 + 1) as u32;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 } as u32;
+    (if m <= 2 { y + 1 } else { y }, m, d)
+}
+
+/// Formats epoch seconds with a strftime-like format (UTC; `%Y %m %d %H %M %S %y %j %e %a %b %A %B %%`).
+pub fn clock_format(secs: i64, fmt: &str) -> String {
+    let days = secs.div_euclid(86400);
+    let rem = secs.rem_euclid(86400);
+    let (y, m, d) = civil(days);
+    let (hh, mm, ss) = (rem / 3600, (rem % 3600) / 60, rem % 60);
+    let wd = (days + 4).rem_euclid(7) as usize;
+    let wdays = ["Sunday", "Monday", "Tuesday", "Wednesday", "Thursday", "Friday", "Saturday"];
+    let months = ["January", "February", "March", "April", "May", "June", "July", "August", "September", "October", "November", "December"];
+    let jan1 = {
+        let mut dd = days;
+        while civil(dd).0 == y {
+            dd -= 1;
+        }
+        dd + 1
+    };
+    let mut out = String::new();
+    let mut it = fmt.chars();
+    while let Some(c) = it.next() {
+        if c != '%' {
+            out.push(c);
+            continue;
+        }
+        match it.next() {
+            Some('Y') => out.push_str(&format!("{:04}", y)),
+            Some('y') => out.push_str(&format!("{:02}", y.rem_euclid(100))),
+            Some('m') => out.push_str(&format!("{:02}", m)),
+            Some('d') => out.push_str(&format!("{:02}", d)),
+            Some('e') => out.push_str(&format!("{:2}", d)),
+            Some('H') => out.push_str(&format!("{:02}", hh)),
+            Some('M') => out.push_str(&format!("{:02}", mm)),
+            Some('S') => out.push_str(&format!("{:02}", ss)),
+            Some('j') => out.push_str(&format!("{:03}", days - jan1 + 1)),
+            Some('a') => out.push_str(&wdays[wd][..3]),
+            Some('A') => out.push_str(wdays[wd]),
+            Some('b') | Some('h') => out.push_str(&months[m as usize - 1][..3]),
+            Some('B') => out.push_str(months[m as usize - 1]),
+            Some('s') => out.push_str(&secs.to_string()),
+            Some('%') => out.push('%'),
+            Some(o) => {
+                out.push('%');
+                out.push(o);
+            }
+            None => out.push('%'),
+        }
+    }
+    out
+}
+
+/// Implements Tcl's `clock seconds|milliseconds|microseconds|clicks|format`.
+pub fn cmd_clock(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 {
+        return wrong_args("clock subcommand ?arg ...?");
+    }
+    let now = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap_or_default();
+    match argv[1].as_str() {
+        "seconds" => Ok(Value::from(now.as_secs() as i64)),
+        "milliseconds" => Ok(Value::from(now.as_millis() as i64)),
+        "microseconds" | "clicks" => Ok(Value::from(now.as_micros() as i64)),
+        "format" => {
+            if argv.len() < 3 {
+                return wrong_args("clock format clockval ?-format string? ?-gmt boolean?");
+            }
+            let secs = match super::num::parse_int(argv[2].as_str()) {
+                Some(s) => s as i64,
+                None => return err(&format!("expected integer but got \"{}\"", argv[2].as_str())),
+            };
+            let mut fmt = "%a %b %d %H:%M:%S UTC %Y".to_string();
+            let mut k = 3;
+            while k + 1 < argv.len() {
+                if argv[k].as_str() == "-format" {
+                    fmt = argv[k + 1].as_str().to_string();
+                }
+                k += 2;
+            }
+            Ok(Value::from(clock_format(secs, &fmt)))
+        }
+        o => err(&format!(
+            "unknown or ambiguous subcommand \"{}\": must be add, clicks, format, microseconds, milliseconds, scan, or seconds",
+            o
+        )),
+    }
+}
+
+/// Implements Tcl's `after ms` (sleep; scripts are not scheduled).
+pub fn cmd_after(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 {
+        return wrong_args("after option ?arg ...?");
+    }
+    match super::num::parse_int(argv[1].as_str()) {
+        Some(ms) => {
+            if argv.len() == 2 {
+                std::thread::sleep(std::time::Duration::from_millis(ms.max(0) as u64));
+            }
+            Ok(Value::empty())
+        }
+        None => Ok(Value::empty()),
+    }
+}
+
+/// Implements Tcl's `pwd`.
+pub fn cmd_pwd(_: &mut Interp, _: ContextID, _argv: &[Value]) -> MoltResult {
+    Ok(Value::from(std::env::current_dir().map(|d| d.display().to_string()).unwrap_or_default()))
+}
+
+/// Implements Tcl's `cd ?dirName?`.
+pub fn cmd_cd(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    let d = argv.get(1).map(|v| v.as_str().to_string()).unwrap_or_else(|| std::env::var("HOME").unwrap_or_default());
+    match std::env::set_current_dir(&d) {
+        Ok(_) => Ok(Value::empty()),
+        Err(e) => err(&format!("couldn't change working directory to \"{}\": {}", d, posix_msg(&e))),
+    }
+}

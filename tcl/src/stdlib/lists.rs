@@ -1,0 +1,499 @@
+//! List commands: `list llength lindex lrange lappend linsert lreplace lsort lsearch lassign
+//! lrepeat lreverse lset concat join split`.
+
+use super::num::{parse_double, parse_index, parse_int};
+use super::strings::{build_regex, glob_match};
+use super::{err, wrong_args};
+use molt::{ContextID, Exception, Interp, MoltResult, Value};
+use std::cmp::Ordering;
+
+fn bad_index(s: &str) -> Exception {
+    Exception::molt_err(Value::from(format!(
+        "bad index \"{}\": must be integer?[+-]integer? or end?[+-]integer?",
+        s
+    )))
+}
+
+/// Resolves a list index against a length (may be out of range).
+pub fn index_of(s: &str, len: usize) -> Result<i64, Exception> {
+    parse_index(s, len).ok_or_else(|| bad_index(s))
+}
+
+/// Concatenates values as `concat` does.
+pub fn concat_values(args: &[Value]) -> Value {
+    let parts: Vec<&str> = args
+        .iter()
+        .map(|v| v.as_str().trim_matches(|c: char| c.is_ascii_whitespace()))
+        .filter(|s| !s.is_empty())
+        .collect();
+    Value::from(parts.join(" "))
+}
+
+/// Implements Tcl's `list ?arg ...?`.
+pub fn cmd_list(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    Ok(Value::from(&argv[1..]))
+}
+
+/// Implements Tcl's `llength list`.
+pub fn cmd_llength(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() != 2 {
+        return wrong_args("llength list");
+    }
+    Ok(Value::from(argv[1].as_list()?.len() as i64))
+}
+
+fn lindex_path(list: &Value, indices: &[Value]) -> MoltResult {
+    let mut cur = list.clone();
+    for idx in indices {
+        let l = cur.as_list()?;
+        let i = index_of(idx.as_str(), l.len())?;
+        if i < 0 || i as usize >= l.len() {
+            return Ok(Value::empty());
+        }
+        cur = l[i as usize].clone();
+    }
+    Ok(cur)
+}
+
+/// Implements Tcl's `lindex list ?index ...?`.
+pub fn cmd_lindex(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 {
+        return wrong_args("lindex list ?index ...?");
+    }
+    if argv.len() == 2 {
+        return Ok(argv[1].clone());
+    }
+    if argv.len() == 3 {
+        // A single argument may be a list of indices.
+        if parse_index(argv[2].as_str(), 0).is_none() {
+            let path = argv[2].to_list()?;
+            return lindex_path(&argv[1], &path);
+        }
+    }
+    lindex_path(&argv[1], &argv[2..])
+}
+
+/// Implements Tcl's `lrange list first last`.
+pub fn cmd_lrange(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() != 4 {
+        return wrong_args("lrange list first last");
+    }
+    let l = argv[1].as_list()?;
+    let first = index_of(argv[2].as_str(), l.len())?.max(0);
+    let last = index_of(argv[3].as_str(), l.len())?.min(l.len() as i64 - 1);
+    if first > last {
+        return Ok(Value::empty());
+    }
+    Ok(Value::from(&l[first as usize..=last as usize]))
+}
+
+/// Implements Tcl's `lappend varName ?value ...?`.
+pub fn cmd_lappend(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 {
+        return wrong_args("lappend varName ?value ...?");
+    }
+    let mut l = if interp.var_exists(&argv[1]) {
+        interp.var(&argv[1])?.to_list()?
+    } else {
+        Vec::new()
+    };
+    l.extend_from_slice(&argv[2..]);
+    interp.set_var_return(&argv[1], Value::from(l))
+}
+
+/// Implements Tcl's `linsert list index ?element ...?`.
+pub fn cmd_linsert(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 3 {
+        return wrong_args("linsert list index ?element ...?");
+    }
+    let mut l = argv[1].to_list()?;
+    let i = index_of(argv[2].as_str(), l.len() + 1)?.clamp(0, l.len() as i64) as usize;
+    for (k, v) in argv[3..].iter().enumerate() {
+        l.insert(i + k, v.clone());
+    }
+    Ok(Value::from(l))
+}
+
+/// Implements Tcl's `lreplace list first last ?element ...?`.
+pub fn cmd_lreplace(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 4 {
+        return wrong_args("lreplace list first last ?element ...?");
+    }
+    let mut l = argv[1].to_list()?;
+    let len = l.len() as i64;
+    let first = index_of(argv[2].as_str(), l.len())?.max(0);
+    let last = index_of(argv[3].as_str(), l.len())?;
+    let first = first.min(len);
+    let last = last.min(len - 1);
+    let count = if last >= first { (last - first + 1) as usize } else { 0 };
+    let f = first as usize;
+    l.splice(f..f + count, argv[4..].iter().cloned());
+    Ok(Value::from(l))
+}
+
+/// Tcl's `-dictionary` comparison.
+pub fn dict_cmp(a: &str, b: &str) -> Ordering {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    let (mut i, mut j) = (0, 0);
+    let mut tie = Ordering::Equal;
+    while i < a.len() && j < b.len() {
+        if a[i].is_ascii_digit() && b[j].is_ascii_digit() {
+            let si = i;
+            while i < a.len() && a[i].is_ascii_digit() {
+                i += 1;
+            }
+            let sj = j;
+            while j < b.len() && b[j].is_ascii_digit() {
+                j += 1;
+            }
+            let na: String = a[si..i].iter().collect::<String>();
+            let nb: String = b[sj..j].iter().collect::<String>();
+            let ta = na.trim_start_matches('0');
+            let tb = nb.trim_start_matches('0');
+            let o = ta.len().cmp(&tb.len()).then_with(|| ta.cmp(tb));
+            if o != Ordering::Equal {
+                return o;
+            }
+            if tie == Ordering::Equal {
+                tie = nb.len().cmp(&na.len());
+            }
+            continue;
+        }
+        let (ca, cb) = (a[i], b[j]);
+        let (la, lb) = (ca.to_lowercase().next().unwrap(), cb.to_lowercase().next().unwrap());
+        if la != lb {
+            return la.cmp(&lb);
+        }
+        if tie == Ordering::Equal && ca != cb {
+            tie = if ca.is_uppercase() { Ordering::Less } else { Ordering::Greater };
+        }
+        i += 1;
+        j += 1;
+    }
+    (a.len() - i).cmp(&(b.len() - j)).then(tie)
+}
+
+/// Implements Tcl's `lsort ?options? list`.
+pub fn cmd_lsort(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 {
+        return wrong_args("lsort ?-option value ...? list");
+    }
+    let mut mode = "ascii";
+    let mut decreasing = false;
+    let mut unique = false;
+    let mut nocase = false;
+    let mut index: Option<Value> = None;
+    let mut command: Option<Value> = None;
+    let mut i = 1;
+    while i < argv.len() - 1 {
+        match argv[i].as_str() {
+            "-ascii" => mode = "ascii",
+            "-dictionary" => mode = "dictionary",
+            "-integer" => mode = "integer",
+            "-real" => mode = "real",
+            "-increasing" => decreasing = false,
+            "-decreasing" => decreasing = true,
+            "-unique" => unique = true,
+            "-nocase" => nocase = true,
+            "-index" => {
+                i += 1;
+                if i >= argv.len() - 1 {
+                    return err("\"-index\" option must be followed by list index");
+                }
+                index = Some(argv[i].clone());
+            }
+            "-command" => {
+                i += 1;
+                if i >= argv.len() - 1 {
+                    return err("\"-command\" option must be followed by comparison command");
+                }
+                command = Some(argv[i].clone());
+                mode = "command";
+            }
+            o => {
+                return err(&format!(
+                    "bad option \"{}\": must be -ascii, -command, -decreasing, -dictionary, -increasing, -index, -indices, -integer, -nocase, -real, -stride, or -unique",
+                    o
+                ))
+            }
+        }
+        i += 1;
+    }
+    let items = argv[argv.len() - 1].to_list()?;
+    let mut keyed: Vec<(Value, Value)> = Vec::new();
+    for it in items {
+        let key = match &index {
+            Some(ix) => {
+                let sub = it.as_list()?;
+                let k = index_of(ix.as_str(), sub.len())?;
+                if k < 0 || k as usize >= sub.len() {
+                    return err(&format!(
+                        "element {} missing from sublist \"{}\"",
+                        k,
+                        it.as_str()
+                    ));
+                }
+                sub[k as usize].clone()
+            }
+            None => it.clone(),
+        };
+        keyed.push((key, it));
+    }
+    // Validate numeric keys up front.
+    for (k, _) in &keyed {
+        match mode {
+            "integer" if parse_int(k.as_str()).is_none() => {
+                return err(&format!("expected integer but got \"{}\"", k.as_str()))
+            }
+            "real" if parse_double(k.as_str()).is_none() && parse_int(k.as_str()).is_none() => {
+                return err(&format!("expected floating-point number but got \"{}\"", k.as_str()))
+            }
+            _ => {}
+        }
+    }
+    let real = |s: &str| parse_int(s).map(|i| i as f64).or_else(|| parse_double(s)).unwrap_or(0.0);
+    let mut error: Option<Exception> = None;
+    let mut cmp = |a: &Value, b: &Value| -> Ordering {
+        match mode {
+            "integer" => parse_int(a.as_str()).cmp(&parse_int(b.as_str())),
+            "real" => real(a.as_str()).partial_cmp(&real(b.as_str())).unwrap_or(Ordering::Equal),
+            "dictionary" => dict_cmp(a.as_str(), b.as_str()),
+            "command" => {
+                if error.is_some() {
+                    return Ordering::Equal;
+                }
+                let mut words = command.as_ref().unwrap().to_list().unwrap_or_default();
+                words.push(a.clone());
+                words.push(b.clone());
+                match interp.eval_value(&Value::from(words)) {
+                    Ok(v) => match parse_int(v.as_str()) {
+                        Some(n) => n.cmp(&0),
+                        None => {
+                            error = Some(Exception::molt_err(Value::from(
+                                "-compare command returned non-integer result",
+                            )));
+                            Ordering::Equal
+                        }
+                    },
+                    Err(e) => {
+                        error = Some(e);
+                        Ordering::Equal
+                    }
+                }
+            }
+            _ => {
+                if nocase {
+                    a.as_str().to_lowercase().cmp(&b.as_str().to_lowercase())
+                } else {
+                    a.as_str().cmp(b.as_str())
+                }
+            }
+        }
+    };
+    keyed.sort_by(|x, y| {
+        let o = cmp(&x.0, &y.0);
+        if decreasing {
+            o.reverse()
+        } else {
+            o
+        }
+    });
+    if unique {
+        let mut out: Vec<(Value, Value)> = Vec::new();
+        for kv in keyed {
+            if let Some(last) = out.last() {
+                if cmp(&last.0, &kv.0) == Ordering::Equal {
+                    // Tcl keeps the last of a run of equal elements.
+                    *out.last_mut().unwrap() = kv;
+                    continue;
+                }
+            }
+            out.push(kv);
+        }
+        keyed = out;
+    }
+    if let Some(e) = error {
+        return Err(e);
+    }
+    Ok(Value::from(keyed.into_iter().map(|(_, v)| v).collect::<Vec<_>>()))
+}
+
+/// Implements Tcl's `lsearch ?options? list pattern`.
+pub fn cmd_lsearch(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 3 {
+        return wrong_args("lsearch ?-option value ...? list pattern");
+    }
+    let mut mode = "glob";
+    let (mut all, mut inline, mut not, mut nocase) = (false, false, false, false);
+    let mut start = 0i64;
+    let mut numeric = "";
+    let mut i = 1;
+    while i < argv.len() - 2 {
+        match argv[i].as_str() {
+            "-exact" => mode = "exact",
+            "-glob" => mode = "glob",
+            "-regexp" => mode = "regexp",
+            "-all" => all = true,
+            "-inline" => inline = true,
+            "-not" => not = true,
+            "-nocase" => nocase = true,
+            "-integer" => numeric = "integer",
+            "-real" => numeric = "real",
+            "-ascii" | "-dictionary" | "-sorted" | "-increasing" | "-decreasing" => {}
+            "-start" => {
+                i += 1;
+                start = index_of(argv[i].as_str(), argv[argv.len() - 2].as_list()?.len())?.max(0);
+            }
+            o => {
+                return err(&format!(
+                    "bad option \"{}\": must be -all, -ascii, -bisect, -decreasing, -dictionary, -exact, -glob, -increasing, -index, -inline, -integer, -nocase, -not, -real, -regexp, -sorted, -start, or -subindices",
+                    o
+                ))
+            }
+        }
+        i += 1;
+    }
+    let list = argv[argv.len() - 2].as_list()?;
+    let pat = argv[argv.len() - 1].as_str();
+    let re = if mode == "regexp" { Some(build_regex(pat, nocase)?) } else { None };
+    let mut hits = Vec::new();
+    for (k, item) in list.iter().enumerate().skip(start as usize) {
+        let s = item.as_str();
+        let m = match mode {
+            "exact" => {
+                if numeric == "integer" {
+                    parse_int(s).is_some() && parse_int(s) == parse_int(pat)
+                } else if numeric == "real" {
+                    parse_double(s).is_some() && parse_double(s) == parse_double(pat)
+                } else if nocase {
+                    s.to_lowercase() == pat.to_lowercase()
+                } else {
+                    s == pat
+                }
+            }
+            "regexp" => re.as_ref().unwrap().is_match(s),
+            _ => glob_match(pat, s, nocase),
+        };
+        if m != not {
+            hits.push(if inline { item.clone() } else { Value::from(k as i64) });
+            if !all {
+                break;
+            }
+        }
+    }
+    if all {
+        Ok(Value::from(hits))
+    } else if let Some(h) = hits.pop() {
+        Ok(h)
+    } else if inline {
+        Ok(Value::empty())
+    } else {
+        Ok(Value::from(-1i64))
+    }
+}
+
+/// Implements Tcl's `lassign list ?varName ...?`.
+pub fn cmd_lassign(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 {
+        return wrong_args("lassign list ?varName ...?");
+    }
+    let l = argv[1].to_list()?;
+    for (k, name) in argv[2..].iter().enumerate() {
+        interp.set_var(name, l.get(k).cloned().unwrap_or_else(Value::empty))?;
+    }
+    let n = argv.len() - 2;
+    Ok(Value::from(if n < l.len() { &l[n..] } else { &[] }))
+}
+
+/// Implements Tcl's `lrepeat count ?element ...?`.
+pub fn cmd_lrepeat(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 {
+        return wrong_args("lrepeat count ?value ...?");
+    }
+    let n = match parse_int(argv[1].as_str()) {
+        Some(n) if n >= 0 => n as usize,
+        Some(_) => return err(&format!("bad count \"{}\": must be integer >= 0", argv[1].as_str())),
+        None => return err(&format!("expected integer but got \"{}\"", argv[1].as_str())),
+    };
+    let mut out = Vec::new();
+    for _ in 0..n {
+        out.extend_from_slice(&argv[2..]);
+    }
+    Ok(Value::from(out))
+}
+
+/// Implements Tcl's `lreverse list`.
+pub fn cmd_lreverse(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() != 2 {
+        return wrong_args("lreverse list");
+    }
+    let mut l = argv[1].to_list()?;
+    l.reverse();
+    Ok(Value::from(l))
+}
+
+fn lset_in(list: &Value, path: &[Value], val: &Value) -> MoltResult {
+    if path.is_empty() {
+        return Ok(val.clone());
+    }
+    let mut l = list.to_list()?;
+    let i = index_of(path[0].as_str(), l.len())?;
+    if i < 0 || i as usize > l.len() {
+        return err("list index out of range");
+    }
+    let i = i as usize;
+    if i == l.len() {
+        l.push(lset_in(&Value::empty(), &path[1..], val)?);
+    } else {
+        l[i] = lset_in(&l[i], &path[1..], val)?;
+    }
+    Ok(Value::from(l))
+}
+
+/// Implements Tcl's `lset varName ?index ...? newValue`.
+pub fn cmd_lset(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 3 {
+        return wrong_args("lset listVar ?index? ?index ...? value");
+    }
+    let cur = interp.var(&argv[1])?;
+    let mut path: Vec<Value> = argv[2..argv.len() - 1].to_vec();
+    if path.len() == 1 && parse_index(path[0].as_str(), 0).is_none() {
+        path = path[0].to_list()?;
+    }
+    let new = lset_in(&cur, &path, &argv[argv.len() - 1])?;
+    interp.set_var_return(&argv[1], new)
+}
+
+/// Implements Tcl's `concat ?arg ...?`.
+pub fn cmd_concat(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    Ok(concat_values(&argv[1..]))
+}
+
+/// Implements Tcl's `join list ?joinString?`.
+pub fn cmd_join(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 || argv.len() > 3 {
+        return wrong_args("join list ?joinString?");
+    }
+    let sep = argv.get(2).map(|v| v.as_str()).unwrap_or(" ");
+    let l = argv[1].as_list()?;
+    Ok(Value::from(l.iter().map(|v| v.as_str()).collect::<Vec<_>>().join(sep)))
+}
+
+/// Implements Tcl's `split string ?splitChars?`.
+pub fn cmd_split(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 || argv.len() > 3 {
+        return wrong_args("split string ?splitChars?");
+    }
+    let s = argv[1].as_str();
+    let chars: Vec<char> = argv.get(2).map(|v| v.as_str()).unwrap_or(" \t\n\r").chars().collect();
+    if s.is_empty() {
+        return Ok(Value::empty());
+    }
+    let out: Vec<Value> = if chars.is_empty() {
+        s.chars().map(|c| Value::from(c.to_string())).collect()
+    } else {
+        s.split(|c| chars.contains(&c)).map(Value::from).collect()
+    };
+    Ok(Value::from(out))
+}

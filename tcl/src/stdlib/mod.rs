@@ -1,0 +1,351 @@
+//! # Tcl 8.6 standard library for molt
+//!
+//! molt 0.3.1 implements a subset of Tcl with several differences from Tcl 8.6 (number
+//! formatting, `expr` rules, missing commands).  [`install`] registers replacement and
+//! additional commands so that legacy scripts written for `tclsh` 8.6 run unchanged.
+//! Nothing here is VFleet-specific.
+
+pub mod control;
+pub mod expr;
+pub mod format;
+pub mod io;
+pub mod lists;
+pub mod num;
+pub mod strings;
+
+use molt::{Exception, Interp, Value};
+
+/// Registers the Tcl 8.6 compatibility commands in `interp`, replacing molt's own versions
+/// where they differ from Tcl, and sets `tcl_version`, `tcl_patchLevel`, `tcl_platform` and
+/// `errorCode`/`errorInfo`.
+pub fn install(interp: &mut Interp) {
+    let cmds: &[(&str, molt::CommandFunc)] = &[
+        ("expr", expr::cmd_expr),
+        ("if", expr::cmd_if),
+        ("while", expr::cmd_while),
+        ("for", expr::cmd_for),
+        ("incr", expr::cmd_incr),
+        ("format", format::cmd_format),
+        ("proc", control::cmd_proc),
+        ("upvar", control::cmd_upvar),
+        ("uplevel", control::cmd_uplevel),
+        ("global", control::cmd_global),
+        ("catch", control::cmd_catch),
+        ("error", control::cmd_error),
+        ("return", control::cmd_return),
+        ("eval", control::cmd_eval),
+        ("info", control::cmd_info),
+        ("switch", control::cmd_switch),
+        ("foreach", control::cmd_foreach),
+        ("source", control::cmd_source),
+        ("exit", control::cmd_exit),
+        ("rename", control::cmd_rename),
+        ("subst", control::cmd_subst),
+        ("after", io::cmd_after),
+        ("puts", io::cmd_puts),
+        ("open", io::cmd_open),
+        ("close", io::cmd_close),
+        ("gets", io::cmd_gets),
+        ("read", io::cmd_read),
+        ("eof", io::cmd_eof),
+        ("flush", io::cmd_flush),
+        ("file", io::cmd_file),
+        ("glob", io::cmd_glob),
+        ("clock", io::cmd_clock),
+        ("pwd", io::cmd_pwd),
+        ("cd", io::cmd_cd),
+        ("list", lists::cmd_list),
+        ("llength", lists::cmd_llength),
+        ("lindex", lists::cmd_lindex),
+        ("lrange", lists::cmd_lrange),
+        ("lappend", lists::cmd_lappend),
+        ("linsert", lists::cmd_linsert),
+        ("lreplace", lists::cmd_lreplace),
+        ("lsort", lists::cmd_lsort),
+        ("lsearch", lists::cmd_lsearch),
+        ("lassign", lists::cmd_lassign),
+        ("lrepeat", lists::cmd_lrepeat),
+        ("lreverse", lists::cmd_lreverse),
+        ("lset", lists::cmd_lset),
+        ("concat", lists::cmd_concat),
+        ("join", lists::cmd_join),
+        ("split", lists::cmd_split),
+        ("string", strings::cmd_string),
+        ("append", strings::cmd_append),
+        ("regexp", strings::cmd_regexp),
+        ("regsub", strings::cmd_regsub),
+        ("scan", strings::cmd_scan),
+    ];
+    for (name, f) in cmds {
+        interp.add_command(name, *f);
+    }
+    let _ = interp.set_scalar("tcl_version", Value::from("8.6"));
+    let _ = interp.set_scalar("tcl_patchLevel", Value::from("8.6.13"));
+    let _ = interp.set_scalar("errorCode", Value::from("NONE"));
+    let _ = interp.set_element("tcl_platform", "platform", Value::from("unix"));
+    let _ = interp.set_element("tcl_platform", "os", Value::from(std::env::consts::OS));
+}
+
+/// Returns a Tcl error with the given message.
+pub fn err<T>(msg: &str) -> Result<T, Exception> {
+    Err(Exception::molt_err(Value::from(msg)))
+}
+
+/// Returns Tcl's `wrong # args: should be "USAGE"` error.
+pub fn wrong_args<T>(usage: &str) -> Result<T, Exception> {
+    err(&format!("wrong # args: should be \"{}\"", usage))
+}
+
+/// Reads a global variable from any scope level.
+pub fn get_global(interp: &mut Interp, name: &str) -> Option<Value> {
+    if interp.scope_level() == 0 {
+        return interp.scalar(name).ok();
+    }
+    interp.push_scope();
+    interp.upvar(0, name);
+    let v = interp.scalar(name).ok();
+    interp.pop_scope();
+    v
+}
+
+/// Given `s[open] == '['`, returns the index of the matching `]`, honouring nested
+/// brackets, braces, quotes and backslashes as the Tcl parser does.
+pub fn find_close_bracket(s: &[char], open: usize) -> Option<usize> {
+    let mut i = open + 1;
+    let mut depth = 1;
+    let mut at_word_start = true;
+    while i < s.len() {
+        match s[i] {
+            '\\' => i += 1,
+            '[' => depth += 1,
+            ']' => {
+                depth -= 1;
+                if depth == 0 {
+                    return Some(i);
+                }
+            }
+            '{' if at_word_start => {
+                i = find_close_brace(s, i)?;
+            }
+            '"' if at_word_start => {
+                i += 1;
+                while i < s.len() && s[i] != '"' {
+                    if s[i] == '\\' {
+                        i += 1;
+                    } else if s[i] == '[' {
+                        i = find_close_bracket(s, i)?;
+                    }
+                    i += 1;
+                }
+            }
+            _ => {}
+        }
+        at_word_start = i < s.len() && (s[i].is_whitespace() || s[i] == ';' || s[i] == '[');
+        i += 1;
+    }
+    None
+}
+
+/// Given `s[open] == '{'`, returns the index of the matching `}`.
+pub fn find_close_brace(s: &[char], open: usize) -> Option<usize> {
+    let mut i = open + 1;
+    let mut depth = 1;
+    while i < s.len() {
+        match s[i] {
+            '\\' => i += 1,
+            '{' => depth += 1,
+            '}' => {
+                depth -= 1;
+                if depth == 0 {
+                    return Some(i);
+                }
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    None
+}
+
+/// A parsed `$` reference: a scalar name, or an array name and its (unsubstituted) index.
+pub enum VarRef {
+    /// `$name` or `${name}`.
+    Scalar(String),
+    /// `$name(index)`.
+    Elem(String, String),
+}
+
+/// Scans a variable reference starting at `s[start] == '$'`; returns the reference and the
+/// index just past it, or `None` if the `$` does not start a reference.
+pub fn scan_var_ref(s: &[char], start: usize) -> Option<(VarRef, usize)> {
+    let mut i = start + 1;
+    if i < s.len() && s[i] == '{' {
+        let end = (i + 1..s.len()).find(|&k| s[k] == '}')?;
+        return Some((VarRef::Scalar(s[i + 1..end].iter().collect()), end + 1));
+    }
+    let nstart = i;
+    while i < s.len() {
+        if s[i].is_alphanumeric() || s[i] == '_' {
+            i += 1;
+        } else if s[i] == ':' && i + 1 < s.len() && s[i + 1] == ':' {
+            i += 2;
+        } else {
+            break;
+        }
+    }
+    let name: String = s[nstart..i].iter().collect();
+    if i < s.len() && s[i] == '(' {
+        let mut depth = 0;
+        let mut k = i + 1;
+        while k < s.len() {
+            match s[k] {
+                '\\' => k += 1,
+                '[' => k = find_close_bracket(s, k).unwrap_or(s.len()),
+                '(' => depth += 1,
+                ')' => {
+                    if depth == 0 {
+                        break;
+                    }
+                    depth -= 1;
+                }
+                _ => {}
+            }
+            k += 1;
+        }
+        if k >= s.len() {
+            return None;
+        }
+        let idx: String = s[i + 1..k].iter().collect();
+        return Some((VarRef::Elem(name, idx), k + 1));
+    }
+    if name.is_empty() {
+        return None;
+    }
+    Some((VarRef::Scalar(name), i))
+}
+
+/// Reads the variable a [`VarRef`] names, substituting the array index.
+pub fn read_var_ref(interp: &mut Interp, r: &VarRef) -> Result<String, Exception> {
+    match r {
+        VarRef::Scalar(n) => Ok(interp.scalar(n)?.as_str().to_string()),
+        VarRef::Elem(n, idx) => {
+            let idx = subst_str(interp, idx)?;
+            Ok(interp.element(n, &idx)?.as_str().to_string())
+        }
+    }
+}
+
+/// Decodes one backslash sequence starting at `s[i] == '\\'`; returns the text and the
+/// index just past the sequence.
+pub fn backslash(s: &[char], i: usize) -> (String, usize) {
+    let mut j = i + 1;
+    if j >= s.len() {
+        return ("\\".into(), j);
+    }
+    let c = s[j];
+    j += 1;
+    let hex = |j: &mut usize, max: usize| -> Option<u32> {
+        let st = *j;
+        while *j < s.len() && *j - st < max && s[*j].is_ascii_hexdigit() {
+            *j += 1;
+        }
+        if *j == st {
+            None
+        } else {
+            u32::from_str_radix(&s[st..*j].iter().collect::<String>(), 16).ok()
+        }
+    };
+    let out = match c {
+        'n' => "\n".into(),
+        't' => "\t".into(),
+        'r' => "\r".into(),
+        'a' => "\x07".into(),
+        'b' => "\x08".into(),
+        'f' => "\x0c".into(),
+        'v' => "\x0b".into(),
+        'x' => match hex(&mut j, 2) {
+            Some(v) => char::from_u32(v).map(String::from).unwrap_or_default(),
+            None => "x".into(),
+        },
+        'u' => match hex(&mut j, 4) {
+            Some(v) => char::from_u32(v).map(String::from).unwrap_or_default(),
+            None => "u".into(),
+        },
+        'U' => match hex(&mut j, 8) {
+            Some(v) => char::from_u32(v).map(String::from).unwrap_or_default(),
+            None => "U".into(),
+        },
+        '0'..='7' => {
+            let st = j - 1;
+            while j < s.len() && j - st < 3 && ('0'..='7').contains(&s[j]) {
+                j += 1;
+            }
+            let v = u32::from_str_radix(&s[st..j].iter().collect::<String>(), 8).unwrap_or(0);
+            char::from_u32(v & 0xff).map(String::from).unwrap_or_default()
+        }
+        '\n' => {
+            while j < s.len() && (s[j] == ' ' || s[j] == '\t') {
+                j += 1;
+            }
+            " ".into()
+        }
+        other => other.to_string(),
+    };
+    (out, j)
+}
+
+/// Performs Tcl backslash, variable and command substitution on `text`.
+pub fn subst_str(interp: &mut Interp, text: &str) -> Result<String, Exception> {
+    subst_opts(interp, text, true, true, true)
+}
+
+/// Substitution with each kind selectable (for `subst -nobackslashes` etc.).
+pub fn subst_opts(
+    interp: &mut Interp,
+    text: &str,
+    bs: bool,
+    vars: bool,
+    cmds: bool,
+) -> Result<String, Exception> {
+    let s: Vec<char> = text.chars().collect();
+    let mut out = String::new();
+    let mut i = 0;
+    while i < s.len() {
+        match s[i] {
+            '\\' if bs => {
+                let (t, j) = backslash(&s, i);
+                out.push_str(&t);
+                i = j;
+            }
+            '$' if vars => match scan_var_ref(&s, i) {
+                Some((r, j)) => {
+                    out.push_str(&read_var_ref(interp, &r)?);
+                    i = j;
+                }
+                None => {
+                    out.push('$');
+                    i += 1;
+                }
+            },
+            '[' if cmds => {
+                let end = match find_close_bracket(&s, i) {
+                    Some(e) => e,
+                    None => return err("missing close-bracket"),
+                };
+                let script: String = s[i + 1..end].iter().collect();
+                out.push_str(interp.eval(&script)?.as_str());
+                i = end + 1;
+            }
+            c => {
+                out.push(c);
+                i += 1;
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Makes a list value from string items.
+pub fn list_of(items: &[Value]) -> Value {
+    Value::from(items)
+}

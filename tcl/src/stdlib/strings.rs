@@ -1,0 +1,685 @@
+//! String commands: `string` (common subcommands), `append`, `regexp`, `regsub`, `scan`,
+//! plus the glob matcher and regex translation they share.
+
+use super::lists::index_of;
+use super::num::{parse_bool, parse_double, parse_int};
+use super::{err, wrong_args};
+use molt::{ContextID, Exception, Interp, MoltResult, Value};
+
+/// Tcl `string match` glob matching (`*`, `?`, `[chars]`, `\x`).
+pub fn glob_match(pat: &str, s: &str, nocase: bool) -> bool {
+    let (p, t): (Vec<char>, Vec<char>) = if nocase {
+        (pat.to_lowercase().chars().collect(), s.to_lowercase().chars().collect())
+    } else {
+        (pat.chars().collect(), s.chars().collect())
+    };
+    glob_at(&p, &t)
+}
+
+fn glob_at(p: &[char], t: &[char]) -> bool {
+    let (mut pi, mut ti) = (0, 0);
+    while pi < p.len() {
+        match p[pi] {
+            '*' => {
+                while pi < p.len() && p[pi] == '*' {
+                    pi += 1;
+                }
+                if pi == p.len() {
+                    return true;
+                }
+                for k in ti..=t.len() {
+                    if glob_at(&p[pi..], &t[k..]) {
+                        return true;
+                    }
+                }
+                return false;
+            }
+            '?' => {
+                if ti >= t.len() {
+                    return false;
+                }
+                pi += 1;
+                ti += 1;
+            }
+            '[' => {
+                if ti >= t.len() {
+                    return false;
+                }
+                let c = t[ti];
+                pi += 1;
+                let mut ok = false;
+                while pi < p.len() && p[pi] != ']' {
+                    let lo = p[pi];
+                    if pi + 2 < p.len() && p[pi + 1] == '-' && p[pi + 2] != ']' {
+                        let hi = p[pi + 2];
+                        if (lo <= c && c <= hi) || (hi <= c && c <= lo) {
+                            ok = true;
+                        }
+                        pi += 3;
+                    } else {
+                        if lo == c {
+                            ok = true;
+                        }
+                        pi += 1;
+                    }
+                }
+                if !ok {
+                    return false;
+                }
+                pi += 1;
+                ti += 1;
+            }
+            '\\' if pi + 1 < p.len() => {
+                if ti >= t.len() || t[ti] != p[pi + 1] {
+                    return false;
+                }
+                pi += 2;
+                ti += 1;
+            }
+            c => {
+                if ti >= t.len() || t[ti] != c {
+                    return false;
+                }
+                pi += 1;
+                ti += 1;
+            }
+        }
+    }
+    ti == t.len()
+}
+
+/// Compiles a Tcl ARE into a Rust regex (the syntaxes mostly agree).
+pub fn build_regex(pat: &str, nocase: bool) -> Result<regex::Regex, Exception> {
+    let p = pat.replace("\\m", "\\b").replace("\\M", "\\b").replace("\\y", "\\b");
+    regex::RegexBuilder::new(&p)
+        .case_insensitive(nocase)
+        .build()
+        .map_err(|e| {
+            Exception::molt_err(Value::from(format!(
+                "couldn't compile regular expression pattern: {}",
+                e.to_string().lines().last().unwrap_or("")
+            )))
+        })
+}
+
+fn chars_of(s: &str) -> Vec<char> {
+    s.chars().collect()
+}
+
+fn is_class(class: &str, s: &str, strict: bool) -> Result<bool, Exception> {
+    if s.is_empty() {
+        return Ok(!strict);
+    }
+    let all = |f: fn(char) -> bool| s.chars().all(f);
+    Ok(match class {
+        "integer" | "entier" | "wide" => parse_int(s).is_some(),
+        "double" => parse_int(s).is_some() || parse_double(s).is_some(),
+        "boolean" => parse_bool(s).is_some() && parse_int(s).is_none() && parse_double(s).is_none() || matches!(s, "0" | "1"),
+        "true" => parse_bool(s) == Some(true),
+        "false" => parse_bool(s) == Some(false),
+        "digit" => all(|c| c.is_ascii_digit()),
+        "alpha" => all(|c| c.is_alphabetic()),
+        "alnum" => all(|c| c.is_alphanumeric()),
+        "space" => all(|c| c.is_whitespace()),
+        "upper" => all(|c| c.is_uppercase()),
+        "lower" => all(|c| c.is_lowercase()),
+        "xdigit" => all(|c| c.is_ascii_hexdigit()),
+        "punct" => all(|c| c.is_ascii_punctuation()),
+        "wordchar" => all(|c| c.is_alphanumeric() || c == '_'),
+        "ascii" => all(|c| c.is_ascii()),
+        "control" => all(|c| c.is_control()),
+        "print" => all(|c| !c.is_control()),
+        "graph" => all(|c| !c.is_control() && !c.is_whitespace()),
+        "list" => Value::from(s).as_list().is_ok(),
+        _ => {
+            return err(&format!(
+                "bad class \"{}\": must be alnum, alpha, ascii, control, boolean, dict, digit, double, entier, false, graph, integer, list, lower, print, punct, space, true, upper, wideinteger, wordchar, or xdigit",
+                class
+            ))
+        }
+    })
+}
+
+fn trim_set(argv: &[Value]) -> Vec<char> {
+    argv.get(3).map(|v| chars_of(v.as_str())).unwrap_or_else(|| vec![' ', '\t', '\n', '\r', '\x0b', '\x0c', '\0'])
+}
+
+/// Implements Tcl's `string subcommand ?arg ...?`.
+pub fn cmd_string(_interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 {
+        return wrong_args("string subcommand ?arg ...?");
+    }
+    let sub = argv[1].as_str();
+    let a = |i: usize| argv.get(i).map(|v| v.as_str()).unwrap_or("");
+    let n = argv.len();
+    let ok_s = |s: String| Ok(Value::from(s));
+    match sub {
+        "length" => {
+            if n != 3 {
+                return wrong_args("string length string");
+            }
+            Ok(Value::from(a(2).chars().count() as i64))
+        }
+        "index" => {
+            if n != 4 {
+                return wrong_args("string index string charIndex");
+            }
+            let c = chars_of(a(2));
+            let i = index_of(a(3), c.len())?;
+            ok_s(if i >= 0 && (i as usize) < c.len() { c[i as usize].to_string() } else { String::new() })
+        }
+        "range" => {
+            if n != 5 {
+                return wrong_args("string range string first last");
+            }
+            let c = chars_of(a(2));
+            let f = index_of(a(3), c.len())?.max(0);
+            let l = index_of(a(4), c.len())?.min(c.len() as i64 - 1);
+            ok_s(if f > l { String::new() } else { c[f as usize..=l as usize].iter().collect() })
+        }
+        "first" | "last" => {
+            if !(4..=5).contains(&n) {
+                return wrong_args(&format!("string {} needleString haystackString ?startIndex?", sub));
+            }
+            let needle = chars_of(a(2));
+            let hay = chars_of(a(3));
+            if needle.is_empty() || needle.len() > hay.len() {
+                return Ok(Value::from(-1i64));
+            }
+            let positions: Vec<usize> = (0..=hay.len() - needle.len()).filter(|&k| hay[k..k + needle.len()] == needle[..]).collect();
+            let r = if sub == "first" {
+                let st = if n == 5 { index_of(a(4), hay.len())?.max(0) as usize } else { 0 };
+                positions.into_iter().find(|&p| p >= st)
+            } else {
+                let st = if n == 5 { index_of(a(4), hay.len())? } else { hay.len() as i64 };
+                positions.into_iter().rev().find(|&p| (p as i64) + needle.len() as i64 - 1 <= st)
+            };
+            Ok(Value::from(r.map(|p| p as i64).unwrap_or(-1)))
+        }
+        "compare" | "equal" => {
+            let mut nocase = false;
+            let mut len: Option<usize> = None;
+            let mut i = 2;
+            while i + 2 < n {
+                match a(i) {
+                    "-nocase" => nocase = true,
+                    "-length" => {
+                        i += 1;
+                        len = parse_int(a(i)).map(|l| l.max(0) as usize);
+                    }
+                    o => return err(&format!("bad option \"{}\": must be -nocase or -length", o)),
+                }
+                i += 1;
+            }
+            if n - i != 2 {
+                return wrong_args(&format!("string {} ?-nocase? ?-length int? string1 string2", sub));
+            }
+            let (mut x, mut y) = (a(i).to_string(), a(i + 1).to_string());
+            if nocase {
+                x = x.to_lowercase();
+                y = y.to_lowercase();
+            }
+            if let Some(l) = len {
+                x = x.chars().take(l).collect();
+                y = y.chars().take(l).collect();
+            }
+            let o = x.cmp(&y);
+            if sub == "equal" {
+                Ok(Value::from(if o.is_eq() { "1" } else { "0" }))
+            } else {
+                Ok(Value::from(o as i64))
+            }
+        }
+        "match" => {
+            let (nocase, i) = if a(2) == "-nocase" { (true, 3) } else { (false, 2) };
+            if n - i != 2 {
+                return wrong_args("string match ?-nocase? pattern string");
+            }
+            Ok(Value::from(if glob_match(a(i), a(i + 1), nocase) { "1" } else { "0" }))
+        }
+        "map" => {
+            let (nocase, i) = if a(2) == "-nocase" { (true, 3) } else { (false, 2) };
+            if n - i != 2 {
+                return wrong_args("string map ?-nocase? charMap string");
+            }
+            let map = argv[i].to_list()?;
+            if map.len() % 2 != 0 {
+                return err("char map list unbalanced");
+            }
+            let s = chars_of(a(i + 1));
+            let pairs: Vec<(Vec<char>, String)> = map
+                .chunks(2)
+                .map(|p| {
+                    let k = if nocase { p[0].as_str().to_lowercase() } else { p[0].as_str().to_string() };
+                    (chars_of(&k), p[1].as_str().to_string())
+                })
+                .collect();
+            let cmp: Vec<char> = if nocase { chars_of(&a(i + 1).to_lowercase()) } else { s.clone() };
+            let mut out = String::new();
+            let mut k = 0;
+            'outer: while k < s.len() {
+                for (key, val) in &pairs {
+                    if !key.is_empty() && k + key.len() <= cmp.len() && cmp[k..k + key.len()] == key[..] {
+                        out.push_str(val);
+                        k += key.len();
+                        continue 'outer;
+                    }
+                }
+                out.push(s[k]);
+                k += 1;
+            }
+            ok_s(out)
+        }
+        "toupper" | "tolower" | "totitle" => {
+            if !(3..=5).contains(&n) {
+                return wrong_args(&format!("string {} string ?first? ?last?", sub));
+            }
+            let s = a(2);
+            ok_s(match sub {
+                "toupper" => s.to_uppercase(),
+                "tolower" => s.to_lowercase(),
+                _ => {
+                    let mut c = s.chars();
+                    match c.next() {
+                        Some(f) => f.to_uppercase().collect::<String>() + &c.as_str().to_lowercase(),
+                        None => String::new(),
+                    }
+                }
+            })
+        }
+        "trim" | "trimleft" | "trimright" => {
+            if !(3..=4).contains(&n) {
+                return wrong_args(&format!("string {} string ?chars?", sub));
+            }
+            let set = trim_set(argv);
+            let s = a(2);
+            ok_s(match sub {
+                "trim" => s.trim_matches(|c| set.contains(&c)).to_string(),
+                "trimleft" => s.trim_start_matches(|c| set.contains(&c)).to_string(),
+                _ => s.trim_end_matches(|c| set.contains(&c)).to_string(),
+            })
+        }
+        "repeat" => {
+            if n != 4 {
+                return wrong_args("string repeat string count");
+            }
+            let c = parse_int(a(3)).ok_or_else(|| Exception::molt_err(Value::from(format!("expected integer but got \"{}\"", a(3)))))?;
+            ok_s(a(2).repeat(c.max(0) as usize))
+        }
+        "reverse" => {
+            if n != 3 {
+                return wrong_args("string reverse string");
+            }
+            ok_s(a(2).chars().rev().collect())
+        }
+        "replace" => {
+            if !(5..=6).contains(&n) {
+                return wrong_args("string replace string first last ?string?");
+            }
+            let c = chars_of(a(2));
+            let f = index_of(a(3), c.len())?;
+            let l = index_of(a(4), c.len())?;
+            if l < f || l < 0 || f >= c.len() as i64 {
+                return Ok(argv[2].clone());
+            }
+            let f = f.max(0) as usize;
+            let l = (l as usize).min(c.len() - 1);
+            let mut out: String = c[..f].iter().collect();
+            out.push_str(a(5));
+            out.extend(c[l + 1..].iter());
+            ok_s(out)
+        }
+        "cat" => ok_s(argv[2..].iter().map(|v| v.as_str()).collect()),
+        "is" => {
+            if n < 4 {
+                return wrong_args("string is class ?-strict? ?-failindex var? str");
+            }
+            let strict = argv[3..n - 1].iter().any(|v| v.as_str() == "-strict");
+            Ok(Value::from(if is_class(a(2), a(n - 1), strict)? { "1" } else { "0" }))
+        }
+        "wordend" | "wordstart" => {
+            let c = chars_of(a(2));
+            let i = index_of(a(3), c.len())?.clamp(0, c.len() as i64) as usize;
+            let w = |ch: char| ch.is_alphanumeric() || ch == '_';
+            if sub == "wordend" {
+                let mut k = i;
+                if k < c.len() && w(c[k]) {
+                    while k < c.len() && w(c[k]) {
+                        k += 1;
+                    }
+                } else {
+                    k += 1;
+                }
+                Ok(Value::from(k.min(c.len()) as i64))
+            } else {
+                let mut k = i.min(c.len().saturating_sub(1));
+                if k < c.len() && w(c[k]) {
+                    while k > 0 && w(c[k - 1]) {
+                        k -= 1;
+                    }
+                }
+                Ok(Value::from(k as i64))
+            }
+        }
+        _ => err(&format!(
+            "unknown or ambiguous subcommand \"{}\": must be bytelength, cat, compare, equal, first, index, is, last, length, map, match, range, repeat, replace, reverse, tolower, totitle, toupper, trim, trimleft, trimright, wordend, or wordstart",
+            sub
+        )),
+    }
+}
+
+/// Implements Tcl's `append varName ?value ...?`.
+pub fn cmd_append(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 {
+        return wrong_args("append varName ?value ...?");
+    }
+    let mut s = if interp.var_exists(&argv[1]) { interp.var(&argv[1])?.as_str().to_string() } else { String::new() };
+    for v in &argv[2..] {
+        s.push_str(v.as_str());
+    }
+    interp.set_var_return(&argv[1], Value::from(s))
+}
+
+/// Implements Tcl's `regexp ?-nocase? ?-all? ?-inline? ?-indices? ?--? exp string ?matchVar? ?subMatchVar ...?`.
+pub fn cmd_regexp(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    let usage = "regexp ?-option ...? exp string ?matchVar? ?subMatchVar ...?";
+    let (mut nocase, mut all, mut inline, mut indices) = (false, false, false, false);
+    let mut i = 1;
+    while i < argv.len() && argv[i].as_str().starts_with('-') {
+        match argv[i].as_str() {
+            "-nocase" => nocase = true,
+            "-all" => all = true,
+            "-inline" => inline = true,
+            "-indices" => indices = true,
+            "-expanded" | "-line" | "-linestop" | "-lineanchor" | "-about" => {}
+            "--" => {
+                i += 1;
+                break;
+            }
+            o => return err(&format!("bad option \"{}\": must be -all, -about, -indices, -inline, -expanded, -line, -linestop, -lineanchor, -nocase, -start, or --", o)),
+        }
+        i += 1;
+    }
+    if argv.len() - i < 2 {
+        return wrong_args(usage);
+    }
+    let re = build_regex(argv[i].as_str(), nocase)?;
+    let s = argv[i + 1].as_str();
+    let vars = &argv[i + 2..];
+    let cvt = |m: Option<regex::Match>| -> Value {
+        match m {
+            Some(m) => {
+                if indices {
+                    let st = s[..m.start()].chars().count() as i64;
+                    let en = st + m.as_str().chars().count() as i64 - 1;
+                    Value::from(vec![Value::from(st), Value::from(en)])
+                } else {
+                    Value::from(m.as_str())
+                }
+            }
+            None => {
+                if indices {
+                    Value::from("-1 -1")
+                } else {
+                    Value::empty()
+                }
+            }
+        }
+    };
+    if inline {
+        let mut out = Vec::new();
+        for caps in re.captures_iter(s) {
+            for k in 0..caps.len() {
+                out.push(cvt(caps.get(k)));
+            }
+            if !all {
+                break;
+            }
+        }
+        return Ok(Value::from(out));
+    }
+    let mut count = 0i64;
+    let mut last = None;
+    for caps in re.captures_iter(s) {
+        count += 1;
+        last = Some(caps);
+        if !all {
+            break;
+        }
+    }
+    if let Some(caps) = last {
+        for (k, v) in vars.iter().enumerate() {
+            interp.set_var(v, cvt(caps.get(k)))?;
+        }
+    } else if !vars.is_empty() && false {
+        unreachable!();
+    }
+    Ok(Value::from(count))
+}
+
+/// Implements Tcl's `regsub ?-all? ?-nocase? ?--? exp string subSpec ?varName?`.
+pub fn cmd_regsub(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    let (mut nocase, mut all) = (false, false);
+    let mut i = 1;
+    while i < argv.len() && argv[i].as_str().starts_with('-') {
+        match argv[i].as_str() {
+            "-nocase" => nocase = true,
+            "-all" => all = true,
+            "-expanded" | "-line" | "-linestop" | "-lineanchor" => {}
+            "--" => {
+                i += 1;
+                break;
+            }
+            o => return err(&format!("bad option \"{}\": must be -all, -command, -expanded, -line, -linestop, -lineanchor, -nocase, -start, or --", o)),
+        }
+        i += 1;
+    }
+    if argv.len() - i < 3 || argv.len() - i > 4 {
+        return wrong_args("regsub ?-option ...? exp string subSpec ?varName?");
+    }
+    let re = build_regex(argv[i].as_str(), nocase)?;
+    let s = argv[i + 1].as_str();
+    let spec: Vec<char> = argv[i + 2].as_str().chars().collect();
+    let mut out = String::new();
+    let mut last = 0;
+    let mut count = 0i64;
+    for caps in re.captures_iter(s) {
+        let m = caps.get(0).unwrap();
+        out.push_str(&s[last..m.start()]);
+        let mut k = 0;
+        while k < spec.len() {
+            let c = spec[k];
+            if c == '&' {
+                out.push_str(m.as_str());
+            } else if c == '\\' && k + 1 < spec.len() {
+                let d = spec[k + 1];
+                if let Some(n) = d.to_digit(10) {
+                    out.push_str(caps.get(n as usize).map(|x| x.as_str()).unwrap_or(""));
+                    k += 1;
+                } else if d == '&' || d == '\\' {
+                    out.push(d);
+                    k += 1;
+                } else {
+                    out.push('\\');
+                }
+            } else {
+                out.push(c);
+            }
+            k += 1;
+        }
+        last = m.end();
+        count += 1;
+        if !all {
+            break;
+        }
+    }
+    out.push_str(&s[last..]);
+    if argv.len() - i == 4 {
+        interp.set_var(&argv[i + 3], Value::from(out))?;
+        Ok(Value::from(count))
+    } else {
+        Ok(Value::from(out))
+    }
+}
+
+/// Implements Tcl's `scan string format ?varName ...?`.
+pub fn cmd_scan(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 3 {
+        return wrong_args("scan string format ?varName ...?");
+    }
+    let s: Vec<char> = argv[1].as_str().chars().collect();
+    let f: Vec<char> = argv[2].as_str().chars().collect();
+    let mut results: Vec<Option<Value>> = Vec::new();
+    let (mut si, mut fi) = (0, 0);
+    let mut failed_input = false;
+    while fi < f.len() {
+        let c = f[fi];
+        if c.is_whitespace() {
+            while si < s.len() && s[si].is_whitespace() {
+                si += 1;
+            }
+            fi += 1;
+            continue;
+        }
+        if c != '%' {
+            if si < s.len() && s[si] == c {
+                si += 1;
+                fi += 1;
+                continue;
+            }
+            break;
+        }
+        fi += 1;
+        if fi < f.len() && f[fi] == '%' {
+            if si < s.len() && s[si] == '%' {
+                si += 1;
+                fi += 1;
+                continue;
+            }
+            break;
+        }
+        let suppress = fi < f.len() && f[fi] == '*';
+        if suppress {
+            fi += 1;
+        }
+        let mut width = 0usize;
+        while fi < f.len() && f[fi].is_ascii_digit() {
+            width = width * 10 + f[fi].to_digit(10).unwrap() as usize;
+            fi += 1;
+        }
+        while fi < f.len() && matches!(f[fi], 'l' | 'h' | 'L') {
+            fi += 1;
+        }
+        if fi >= f.len() {
+            return err("unmatched [ in format string");
+        }
+        let conv = f[fi];
+        fi += 1;
+        if conv != 'c' {
+            while si < s.len() && s[si].is_whitespace() {
+                si += 1;
+            }
+        }
+        if si >= s.len() {
+            failed_input = results.is_empty();
+            break;
+        }
+        let maxw = if width == 0 { usize::MAX } else { width };
+        let start = si;
+        let take = |si: &mut usize, pred: &dyn Fn(char, usize) -> bool| {
+            while *si < s.len() && *si - start < maxw && pred(s[*si], *si - start) {
+                *si += 1;
+            }
+        };
+        let val: Option<Value> = match conv {
+            'd' | 'i' | 'u' => {
+                take(&mut si, &|ch, k| ch.is_ascii_digit() || (k == 0 && (ch == '-' || ch == '+')));
+                let t: String = s[start..si].iter().collect();
+                t.parse::<i64>().ok().map(Value::from)
+            }
+            'x' | 'X' => {
+                take(&mut si, &|ch, _| ch.is_ascii_hexdigit());
+                let t: String = s[start..si].iter().collect();
+                i64::from_str_radix(&t, 16).ok().map(Value::from)
+            }
+            'o' => {
+                take(&mut si, &|ch, _| ('0'..='7').contains(&ch));
+                let t: String = s[start..si].iter().collect();
+                i64::from_str_radix(&t, 8).ok().map(Value::from)
+            }
+            'f' | 'e' | 'g' | 'E' | 'G' => {
+                let mut best = start;
+                let mut k = start;
+                while k < s.len() && k - start < maxw {
+                    k += 1;
+                    let t: String = s[start..k].iter().collect();
+                    if t.parse::<f64>().is_ok() && !t.ends_with(['e', 'E', '+', '-']) && !t.to_lowercase().contains("inf") && !t.to_lowercase().contains("nan") {
+                        best = k;
+                    } else if !s[k - 1].is_ascii_digit() && !matches!(s[k - 1], '.' | 'e' | 'E' | '+' | '-') {
+                        break;
+                    }
+                }
+                si = best;
+                let t: String = s[start..si].iter().collect();
+                t.parse::<f64>().ok().map(|d| Value::from(super::format::tcl_double(d)))
+            }
+            's' => {
+                take(&mut si, &|ch, _| !ch.is_whitespace());
+                Some(Value::from(s[start..si].iter().collect::<String>()))
+            }
+            'c' => {
+                si += 1;
+                Some(Value::from(s[start] as u32 as i64))
+            }
+            '[' => {
+                let mut set = Vec::new();
+                let neg = fi < f.len() && f[fi] == '^';
+                if neg {
+                    fi += 1;
+                }
+                if fi < f.len() && f[fi] == ']' {
+                    set.push(']');
+                    fi += 1;
+                }
+                while fi < f.len() && f[fi] != ']' {
+                    set.push(f[fi]);
+                    fi += 1;
+                }
+                fi += 1;
+                take(&mut si, &|ch, _| set.contains(&ch) != neg);
+                Some(Value::from(s[start..si].iter().collect::<String>()))
+            }
+            other => return err(&format!("bad scan conversion character \"{}\"", other)),
+        };
+        match val {
+            Some(v) if si > start || conv == 's' => {
+                if !suppress {
+                    results.push(Some(v));
+                }
+            }
+            _ => break,
+        }
+    }
+    if argv.len() == 3 {
+        let mut out: Vec<Value> = results.into_iter().map(|v| v.unwrap_or_else(Value::empty)).collect();
+        // Missing conversions are empty strings in inline mode.
+        let total = f.windows(2).filter(|w| w[0] == '%' && w[1] != '%' && w[1] != '*').count();
+        while out.len() < total {
+            out.push(Value::empty());
+        }
+        if failed_input && out.iter().all(|v| v.as_str().is_empty()) {
+            return Ok(Value::from(-1i64));
+        }
+        return Ok(Value::from(out));
+    }
+    if failed_input {
+        return Ok(Value::from(-1i64));
+    }
+    let n = results.len();
+    for (k, v) in results.into_iter().enumerate() {
+        if let (Some(name), Some(v)) = (argv.get(3 + k), v) {
+            interp.set_var(name, v)?;
+        }
+    }
+    Ok(Value::from(n as i64))
+}
