@@ -20,7 +20,13 @@ fn run_suite(script: &Path, case_dir: Option<&Path>) -> (usize, usize, String) {
         .filter(|s| !s.is_empty())
         .map(|s| s.parse().unwrap())
         .collect();
-    assert_eq!(nums.len(), 2, "unexpected summary line {:?}\n{}", last, text);
+    assert_eq!(
+        nums.len(),
+        2,
+        "unexpected summary line {:?}\n{}",
+        last,
+        text
+    );
     (nums[0], nums[1], text)
 }
 

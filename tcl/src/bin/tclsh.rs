@@ -18,7 +18,11 @@ fn main() {
     let text = match std::fs::read_to_string(script) {
         Ok(t) => t,
         Err(e) => {
-            eprintln!("couldn't read file \"{}\": {}", script, vfleet_tcl::stdlib::io::posix_msg(&e));
+            eprintln!(
+                "couldn't read file \"{}\": {}",
+                script,
+                vfleet_tcl::stdlib::io::posix_msg(&e)
+            );
             std::process::exit(1);
         }
     };

@@ -96,7 +96,12 @@ fn parse_level(s: &str) -> Option<usize> {
 
 /// Runs `f` with the variable `name` of molt scope level `level` visible under the same
 /// name in a temporary scope.
-fn with_var_at<T>(interp: &mut Interp, level: usize, name: &str, f: impl FnOnce(&mut Interp) -> T) -> T {
+fn with_var_at<T>(
+    interp: &mut Interp,
+    level: usize,
+    name: &str,
+    f: impl FnOnce(&mut Interp) -> T,
+) -> T {
     if level == interp.scope_level() {
         return f(interp);
     }
@@ -125,16 +130,33 @@ fn snap(interp: &mut Interp, name: &str) -> Snap {
     }
 }
 
-fn restore(interp: &mut Interp, name: &str, s: Snap) {
+/// Writes a snapshot into `name`; `relink` re-creates an `upvar` link to that molt level
+/// after unsetting (molt's unset removes the link along with the target).
+fn restore(interp: &mut Interp, name: &str, s: Snap, relink: Option<usize>) {
+    let relink = |interp: &mut Interp| {
+        if let Some(l) = relink {
+            if l < interp.scope_level() {
+                interp.upvar(l, name);
+            }
+        }
+    };
     match s {
         Snap::Scalar(v) => {
+            if interp.array_exists(name) {
+                interp.unset(name);
+                relink(interp);
+            }
             let _ = interp.set_scalar(name, v);
         }
         Snap::Array(kv) => {
             interp.unset(name);
+            relink(interp);
             let _ = interp.array_set(name, &kv);
         }
-        Snap::Missing => interp.unset(name),
+        Snap::Missing => {
+            interp.unset(name);
+            relink(interp);
+        }
     }
 }
 
@@ -199,7 +221,11 @@ pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     let n = def.params.len();
     for (i, (p, d)) in def.params.iter().enumerate() {
         if p == "args" && i == n - 1 {
-            let rest = if argi < argv.len() { &argv[argi..] } else { &[] };
+            let rest = if argi < argv.len() {
+                &argv[argi..]
+            } else {
+                &[]
+            };
             bindings.push((p.clone(), Value::from(rest)));
             argi = argv.len();
             break;
@@ -216,7 +242,11 @@ pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     if argi < argv.len() {
         return err(&proc_usage(argv[0].as_str(), &def));
     }
-    let caller_vars: Vec<String> = interp.vars_in_scope().iter().map(|v| v.as_str().to_string()).collect();
+    let caller_vars: Vec<String> = interp
+        .vars_in_scope()
+        .iter()
+        .map(|v| v.as_str().to_string())
+        .collect();
     let logical = logical_level() + 1;
     interp.push_scope();
     let real = interp.scope_level();
@@ -260,14 +290,20 @@ pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
 fn copy_out_links(interp: &mut Interp, links: &[(String, usize, String)]) {
     for (local, level, target) in links {
         let s = snap(interp, local);
-        with_var_at(interp, *level, target, |interp| restore(interp, target, s));
+        with_var_at(interp, *level, target, |interp| {
+            restore(interp, target, s, Some(*level))
+        });
     }
 }
 
 /// Completes a `return` exception at a procedure boundary.
 fn finish_return(e: Exception) -> MoltResult {
     if e.level() > 1 {
-        return Err(Exception::molt_return_ext(e.value(), e.level() - 1, e.next_code()));
+        return Err(Exception::molt_return_ext(
+            e.value(),
+            e.level() - 1,
+            e.next_code(),
+        ));
     }
     match e.next_code() {
         ResultCode::Okay => Ok(e.value()),
@@ -306,7 +342,11 @@ pub fn cmd_return(_interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
         opts.push((argv[i].as_str().to_string(), argv[i + 1].clone()));
         i += 2;
     }
-    let value = if i < argv.len() { argv[i].clone() } else { Value::empty() };
+    let value = if i < argv.len() {
+        argv[i].clone()
+    } else {
+        Value::empty()
+    };
     let mut expanded = Vec::new();
     for (k, v) in opts {
         if k == "-options" {
@@ -508,7 +548,10 @@ pub fn cmd_upvar(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         // Differing names: molt can only alias same-named variables, so copy the value in
         // now and write it back when this frame ends.
         let (oname, oidx) = match other.find('(') {
-            Some(p) if other.ends_with(')') => (other[..p].to_string(), Some(other[p + 1..other.len() - 1].to_string())),
+            Some(p) if other.ends_with(')') => (
+                other[..p].to_string(),
+                Some(other[p + 1..other.len() - 1].to_string()),
+            ),
             _ => (other.clone(), None),
         };
         let s = with_var_at(interp, real, &oname, |interp| match &oidx {
@@ -518,7 +561,7 @@ pub fn cmd_upvar(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
                 Err(_) => Snap::Missing,
             },
         });
-        restore(interp, &local, s);
+        restore(interp, &local, s, None);
         if oidx.is_some() {
             // Element aliases are copied in only.
             continue;
@@ -555,7 +598,11 @@ pub fn cmd_uplevel(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
     }
     let real = real_of_logical(target);
     let names: Vec<String> = if real == 0 {
-        interp.vars_in_global_scope().iter().map(|v| v.as_str().to_string()).collect()
+        interp
+            .vars_in_global_scope()
+            .iter()
+            .map(|v| v.as_str().to_string())
+            .collect()
     } else {
         STATE.with(|s| {
             s.borrow()
@@ -586,16 +633,25 @@ pub fn cmd_uplevel(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
         copy_out_links(interp, &frame.links);
     }
     // Variables the script created belong to the target level.
-    let created: Vec<String> = interp.vars_in_local_scope().iter().map(|v| v.as_str().to_string()).collect();
+    let created: Vec<String> = interp
+        .vars_in_local_scope()
+        .iter()
+        .map(|v| v.as_str().to_string())
+        .collect();
     for n in &created {
         let s = snap(interp, n);
         interp.unset(n);
         interp.upvar(real, n);
-        restore(interp, n, s);
+        restore(interp, n, s, Some(real));
     }
     if real > 0 {
         STATE.with(|s| {
-            if let Some(f) = s.borrow_mut().frames.iter_mut().find(|f| f.real == real + 1) {
+            if let Some(f) = s
+                .borrow_mut()
+                .frames
+                .iter_mut()
+                .find(|f| f.real == real + 1)
+            {
                 f.caller_vars.extend(created.iter().cloned());
             }
         });
@@ -625,7 +681,10 @@ pub fn cmd_foreach(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
     for k in 0..iters {
         for (vars, vals) in &groups {
             for (j, v) in vars.iter().enumerate() {
-                let val = vals.get(k * vars.len() + j).cloned().unwrap_or_else(Value::empty);
+                let val = vals
+                    .get(k * vars.len() + j)
+                    .cloned()
+                    .unwrap_or_else(Value::empty);
                 interp.set_var(v, val)?;
             }
         }
@@ -657,7 +716,10 @@ pub fn cmd_switch(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
                 break;
             }
             _ => {
-                if argv.len() - i > 2 || (argv.len() - i == 2 && argv[i + 1].as_list().map(|l| l.len() > 1).unwrap_or(false)) {
+                if argv.len() - i > 2
+                    || (argv.len() - i == 2
+                        && argv[i + 1].as_list().map(|l| l.len() > 1).unwrap_or(false))
+                {
                     return err(&format!(
                         "bad option \"{}\": must be -exact, -glob, -indexvar, -matchvar, -nocase, -regexp, or --",
                         a
@@ -772,10 +834,16 @@ pub fn cmd_rename(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
     let new = argv[2].as_str().trim_start_matches("::");
     if !interp.has_command(old) {
         let what = if new.is_empty() { "delete" } else { "rename" };
-        return err(&format!("can't {} \"{}\": command doesn't exist", what, old));
+        return err(&format!(
+            "can't {} \"{}\": command doesn't exist",
+            what, old
+        ));
     }
     if !new.is_empty() && interp.has_command(new) {
-        return err(&format!("can't rename to \"{}\": command already exists", new));
+        return err(&format!(
+            "can't rename to \"{}\": command already exists",
+            new
+        ));
     }
     let def = STATE.with(|s| s.borrow_mut().procs.remove(old));
     if new.is_empty() {
@@ -808,12 +876,21 @@ pub fn cmd_subst(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
             }
         }
     }
-    Ok(Value::from(subst_opts(interp, argv[argv.len() - 1].as_str(), bs, vars, cmds)?))
+    Ok(Value::from(subst_opts(
+        interp,
+        argv[argv.len() - 1].as_str(),
+        bs,
+        vars,
+        cmds,
+    )?))
 }
 
 fn filter(names: impl Iterator<Item = String>, pat: Option<&Value>) -> Value {
     let mut v: Vec<Value> = names
-        .filter(|n| pat.map(|p| glob_match(p.as_str(), n, false)).unwrap_or(true))
+        .filter(|n| {
+            pat.map(|p| glob_match(p.as_str(), n, false))
+                .unwrap_or(true)
+        })
         .map(Value::from)
         .collect();
     v.dedup();
@@ -939,4 +1016,106 @@ pub fn cmd_info(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
 /// The original argument list of a procedure (for introspection by other modules).
 pub fn proc_arglist(name: &str) -> Option<Value> {
     STATE.with(|s| s.borrow().procs.get(name).map(|d| d.arglist.clone()))
+}
+
+/// Implements Tcl's `array exists|get|names|size|set|unset arrayName ?arg ...?`.
+pub fn cmd_array(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 3 {
+        return wrong_args("array subcommand ?arg ...?");
+    }
+    let sub = argv[1].as_str();
+    let name = argv[2].as_str();
+    let pat = argv.get(3).map(|v| v.as_str());
+    let matches = |k: &str| pat.map(|p| glob_match(p, k, false)).unwrap_or(true);
+    match sub {
+        "exists" => Ok(Value::from(if interp.array_exists(name) { "1" } else { "0" })),
+        "size" => Ok(Value::from(interp.array_size(name) as i64)),
+        "names" => {
+            let names: Vec<Value> = interp
+                .array_names(name)
+                .into_iter()
+                .filter(|k| matches(k.as_str()))
+                .collect();
+            Ok(Value::from(names))
+        }
+        "get" => {
+            let kv = interp.array_get(name);
+            let mut out = Vec::new();
+            for pair in kv.chunks(2) {
+                if pair.len() == 2 && matches(pair[0].as_str()) {
+                    out.extend_from_slice(pair);
+                }
+            }
+            Ok(Value::from(out))
+        }
+        "set" => {
+            if argv.len() != 4 {
+                return wrong_args("array set arrayName list");
+            }
+            let kv = argv[3].to_list()?;
+            if kv.len() % 2 != 0 {
+                return err("list must have an even number of elements");
+            }
+            if !interp.array_exists(name) && interp.var_exists(&argv[2]) {
+                return err(&format!("can't array set \"{}\": variable isn't array", name));
+            }
+            interp.array_set(name, &kv)?;
+            Ok(Value::empty())
+        }
+        "unset" => {
+            match pat {
+                None => {
+                    if interp.array_exists(name) {
+                        interp.unset(name);
+                    }
+                }
+                Some(_) => {
+                    for k in interp.array_names(name) {
+                        if matches(k.as_str()) {
+                            interp.unset_element(name, k.as_str());
+                        }
+                    }
+                }
+            }
+            Ok(Value::empty())
+        }
+        _ => err(&format!(
+            "unknown or ambiguous subcommand \"{}\": must be anymore, donesearch, exists, get, names, nextelement, set, size, startsearch, statistics, or unset",
+            sub
+        )),
+    }
+}
+
+/// Implements Tcl's `unset ?-nocomplain? ?--? ?varName ...?`.
+pub fn cmd_unset(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    let mut i = 1;
+    let mut complain = true;
+    while i < argv.len() {
+        match argv[i].as_str() {
+            "-nocomplain" => complain = false,
+            "--" => {
+                i += 1;
+                break;
+            }
+            _ => break,
+        }
+        i += 1;
+    }
+    for name in &argv[i..] {
+        if !interp.var_exists(name) {
+            if complain {
+                let n = name.as_str();
+                let what = match n.find('(') {
+                    Some(p) if n.ends_with(')') && interp.array_exists(&n[..p]) => {
+                        "no such element in array"
+                    }
+                    _ => "no such variable",
+                };
+                return err(&format!("can't unset \"{}\": {}", n, what));
+            }
+            continue;
+        }
+        interp.unset_var(name);
+    }
+    Ok(Value::empty())
 }

@@ -3,7 +3,7 @@
 
 use super::format::tcl_double_interp;
 use super::num::{parse_bool, parse_int, parse_num, Num};
-use super::{err, find_close_bracket, find_close_brace, subst_str, wrong_args};
+use super::{err, find_close_brace, find_close_bracket, subst_str, wrong_args};
 use molt::{ContextID, Exception, Interp, MoltResult, ResultCode, Value};
 
 /// An expression value: a number, or a string that is read as a number on demand.
@@ -135,7 +135,10 @@ impl Parser<'_> {
         if self.pos + n > self.s.len() {
             return false;
         }
-        let ok = self.s[self.pos..self.pos + n].iter().copied().eq(op.chars());
+        let ok = self.s[self.pos..self.pos + n]
+            .iter()
+            .copied()
+            .eq(op.chars());
         if !ok {
             return false;
         }
@@ -157,11 +160,17 @@ impl Parser<'_> {
             false
         }
     }
+    fn full(&self, msg: &str) -> Exception {
+        Exception::molt_err(Value::from(format!(
+            "{}\nin expression \"{}\"",
+            msg, self.text
+        )))
+    }
     fn syntax(&self, msg: &str) -> Exception {
         let before: String = self.s[..self.pos.min(self.s.len())].iter().collect();
         let after: String = self.s[self.pos.min(self.s.len())..].iter().collect();
         Exception::molt_err(Value::from(format!(
-            "{}\nin expression \"{}_@_{}\"",
+            "{} _@_\nin expression \"{}_@_{}\"",
             msg, before, after
         )))
     }
@@ -172,7 +181,7 @@ impl Parser<'_> {
             let b = if live { bool_of(&c)? } else { false };
             let t = self.ternary(live && b)?;
             if !self.eat(":") {
-                return Err(self.syntax("missing operator \":\""));
+                return Err(self.syntax("missing operator \":\" at"));
             }
             let f = self.ternary(live && !b)?;
             return Ok(if b { t } else { f });
@@ -216,14 +225,22 @@ impl Parser<'_> {
                 return Ok(l);
             }
             let r = self.bitxor(live)?;
-            l = if live { V::Int(int_or_err(&l, "|")? | int_or_err(&r, "|")?) } else { V::Int(0) };
+            l = if live {
+                V::Int(int_or_err(&l, "|")? | int_or_err(&r, "|")?)
+            } else {
+                V::Int(0)
+            };
         }
     }
     fn bitxor(&mut self, live: bool) -> R {
         let mut l = self.bitand(live)?;
         while self.eat("^") {
             let r = self.bitand(live)?;
-            l = if live { V::Int(int_or_err(&l, "^")? ^ int_or_err(&r, "^")?) } else { V::Int(0) };
+            l = if live {
+                V::Int(int_or_err(&l, "^")? ^ int_or_err(&r, "^")?)
+            } else {
+                V::Int(0)
+            };
         }
         Ok(l)
     }
@@ -234,7 +251,11 @@ impl Parser<'_> {
                 return Ok(l);
             }
             let r = self.inni(live)?;
-            l = if live { V::Int(int_or_err(&l, "&")? & int_or_err(&r, "&")?) } else { V::Int(0) };
+            l = if live {
+                V::Int(int_or_err(&l, "&")? & int_or_err(&r, "&")?)
+            } else {
+                V::Int(0)
+            };
         }
     }
     fn inni(&mut self, live: bool) -> R {
@@ -339,7 +360,11 @@ impl Parser<'_> {
                 }
                 l = if op == "<<" {
                     if b >= 127 {
-                        if a == 0 { V::Int(0) } else { V::Dbl(a as f64 * 2f64.powi(b.min(2000) as i32)) }
+                        if a == 0 {
+                            V::Int(0)
+                        } else {
+                            V::Dbl(a as f64 * 2f64.powi(b.min(2000) as i32))
+                        }
                     } else {
                         match a.checked_mul(1i128 << b) {
                             Some(v) => V::Int(v),
@@ -476,7 +501,7 @@ impl Parser<'_> {
             }
             '$' => {
                 let (name, end) = super::scan_var_ref(&self.s, self.pos)
-                    .ok_or_else(|| self.syntax("invalid character \"$\""))?;
+                    .ok_or_else(|| self.full("invalid character \"$\""))?;
                 self.pos = end;
                 if !live {
                     return Ok(V::Int(0));
@@ -486,7 +511,7 @@ impl Parser<'_> {
             }
             '[' => {
                 let end = find_close_bracket(&self.s, self.pos)
-                    .ok_or_else(|| self.syntax("missing close-bracket"))?;
+                    .ok_or_else(|| self.full("missing close-bracket"))?;
                 let script: String = self.s[self.pos + 1..end].iter().collect();
                 self.pos = end + 1;
                 if !live {
@@ -507,7 +532,7 @@ impl Parser<'_> {
                     i += 1;
                 }
                 if i >= self.s.len() {
-                    return Err(self.syntax("missing \""));
+                    return Err(self.full("missing \""));
                 }
                 let raw: String = self.s[start..i].iter().collect();
                 self.pos = i + 1;
@@ -518,7 +543,7 @@ impl Parser<'_> {
             }
             '{' => {
                 let end = find_close_brace(&self.s, self.pos)
-                    .ok_or_else(|| self.syntax("missing close-brace"))?;
+                    .ok_or_else(|| self.full("missing close-brace"))?;
                 let raw: String = self.s[self.pos + 1..end].iter().collect();
                 self.pos = end + 1;
                 Ok(V::Str(raw))
@@ -527,7 +552,9 @@ impl Parser<'_> {
             c if c.is_alphabetic() || c == '_' => {
                 let start = self.pos;
                 while self.pos < self.s.len()
-                    && (self.s[self.pos].is_alphanumeric() || self.s[self.pos] == '_' || self.s[self.pos] == ':')
+                    && (self.s[self.pos].is_alphanumeric()
+                        || self.s[self.pos] == '_'
+                        || self.s[self.pos] == ':')
                 {
                     self.pos += 1;
                 }
@@ -546,7 +573,7 @@ impl Parser<'_> {
                             if self.eat(")") {
                                 break;
                             }
-                            return Err(self.syntax("missing close parenthesis"));
+                            return Err(self.full("unbalanced open paren"));
                         }
                     }
                     if !live {
@@ -569,7 +596,10 @@ impl Parser<'_> {
                     word, self.text, word, word, word
                 ))))
             }
-            _ => Err(self.syntax(&format!("invalid character \"{}\"", c))),
+            '*' | '/' | '%' | '<' | '>' | '=' | '&' | '|' | '^' | ')' | '?' | ':' | ',' => {
+                Err(self.syntax("missing operand at"))
+            }
+            _ => Err(self.full(&format!("invalid character \"{}\"", c))),
         }
     }
 
@@ -641,14 +671,22 @@ fn arith(op: char, l: &V, r: &V) -> R {
                         return err("divide by zero");
                     }
                     let q = x / y;
-                    Some(if x % y != 0 && ((x < 0) != (y < 0)) { q - 1 } else { q })
+                    Some(if x % y != 0 && ((x < 0) != (y < 0)) {
+                        q - 1
+                    } else {
+                        q
+                    })
                 }
                 _ => {
                     if y == 0 {
                         return err("divide by zero");
                     }
                     let m = x % y;
-                    Some(if m != 0 && ((m < 0) != (y < 0)) { m + y } else { m })
+                    Some(if m != 0 && ((m < 0) != (y < 0)) {
+                        m + y
+                    } else {
+                        m
+                    })
                 }
             };
             match res {
@@ -659,10 +697,13 @@ fn arith(op: char, l: &V, r: &V) -> R {
         _ => {
             if op == '%' {
                 let bad = if matches!(a, Num::Dbl(_)) { l } else { r };
-                return Err(operand_err(&match bad {
-                    V::Str(_) => V::Dbl(0.0),
-                    v => v.clone(),
-                }, "%"));
+                return Err(operand_err(
+                    &match bad {
+                        V::Str(_) => V::Dbl(0.0),
+                        v => v.clone(),
+                    },
+                    "%",
+                ));
             }
             check_dbl(float_op(op, dbl(a), dbl(b)))
         }
@@ -731,7 +772,10 @@ fn call_func(interp: &mut Interp, name: &str, args: &[V]) -> R {
         if args.len() < n {
             err(&format!("too few arguments for math function \"{}\"", name))
         } else if args.len() > n {
-            err(&format!("too many arguments for math function \"{}\"", name))
+            err(&format!(
+                "too many arguments for math function \"{}\"",
+                name
+            ))
         } else {
             Ok(())
         }
@@ -788,7 +832,11 @@ fn call_func(interp: &mut Interp, name: &str, args: &[V]) -> R {
                     if !d.is_finite() {
                         return err("integer value too large to represent");
                     }
-                    if name == "round" { d.round() as i128 } else { d.trunc() as i128 }
+                    if name == "round" {
+                        d.round() as i128
+                    } else {
+                        d.trunc() as i128
+                    }
                 }
             };
             Ok(V::Int(if name == "wide" { i as i64 as i128 } else { i }))
@@ -818,7 +866,10 @@ fn call_func(interp: &mut Interp, name: &str, args: &[V]) -> R {
         }
         "min" | "max" => {
             if args.is_empty() {
-                return err(&format!("too few arguments to math function \"{}\"", name));
+                return err(&format!(
+                    "not enough arguments to math function \"{}\"",
+                    name
+                ));
             }
             let mut best = args[0].clone();
             num_or_err(&best, name)?;
@@ -863,7 +914,7 @@ pub fn eval_expr(interp: &mut Interp, text: &str) -> R {
     if p.pos < p.s.len() {
         let c = p.s[p.pos];
         if c == ')' {
-            return Err(p.syntax("unbalanced close paren"));
+            return Err(p.full("unbalanced close paren"));
         }
         return Err(p.syntax("missing operator at"));
     }
@@ -887,7 +938,11 @@ pub fn cmd_expr(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
     if argv.len() < 2 {
         return wrong_args("expr arg ?arg ...?");
     }
-    let text = argv[1..].iter().map(|v| v.as_str()).collect::<Vec<_>>().join(" ");
+    let text = argv[1..]
+        .iter()
+        .map(|v| v.as_str())
+        .collect::<Vec<_>>()
+        .join(" ");
     expr_value(interp, &text)
 }
 
@@ -935,10 +990,7 @@ pub fn cmd_if(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
                 if i + 1 == argv.len() {
                     return interp.eval_value(&argv[i]);
                 }
-                return err(&format!(
-                    "invalid command name \"{}\"",
-                    argv[i].as_str()
-                ));
+                return err(&format!("invalid command name \"{}\"", argv[i].as_str()));
             }
         }
     }
@@ -992,7 +1044,12 @@ pub fn cmd_incr(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
     let by = if argv.len() == 3 {
         match parse_int(argv[2].as_str()) {
             Some(i) => i,
-            None => return err(&format!("expected integer but got \"{}\"", argv[2].as_str())),
+            None => {
+                return err(&format!(
+                    "expected integer but got \"{}\"",
+                    argv[2].as_str()
+                ))
+            }
         }
     } else {
         1
@@ -1051,9 +1108,18 @@ mod tests {
         assert_eq!(e("-8>>1"), "-4");
         assert_eq!(e("1 in {1 2}"), "1");
         assert_eq!(e("\"a3\" < \"a10\""), "0");
-        assert_eq!(e("\"abc\" + 1"), "ERR can't use non-numeric string as operand of \"+\"");
-        assert_eq!(e("1.5 % 2"), "ERR can't use floating-point value as operand of \"%\"");
-        assert_eq!(e("sqrt(-1)"), "ERR domain error: argument not in valid range");
+        assert_eq!(
+            e("\"abc\" + 1"),
+            "ERR can't use non-numeric string as operand of \"+\""
+        );
+        assert_eq!(
+            e("1.5 % 2"),
+            "ERR can't use floating-point value as operand of \"%\""
+        );
+        assert_eq!(
+            e("sqrt(-1)"),
+            "ERR domain error: argument not in valid range"
+        );
         assert_eq!(e("5 > 3 ? \"yes\" : \"no\""), "yes");
         assert_eq!(e("0 ? 2 : 3.0"), "3.0");
         assert_eq!(e("1e3"), "1000.0");

@@ -80,11 +80,19 @@ pub fn tcl_double_interp(interp: &mut Interp, x: f64) -> String {
 pub fn c_float(x: f64, conv: char, prec: Option<usize>, alt: bool) -> String {
     if x.is_nan() {
         let s = if x.is_sign_negative() { "-nan" } else { "nan" };
-        return if conv.is_ascii_uppercase() { s.to_uppercase() } else { s.into() };
+        return if conv.is_ascii_uppercase() {
+            s.to_uppercase()
+        } else {
+            s.into()
+        };
     }
     if x.is_infinite() {
         let s = if x < 0.0 { "-inf" } else { "inf" };
-        return if conv.is_ascii_uppercase() { s.to_uppercase() } else { s.into() };
+        return if conv.is_ascii_uppercase() {
+            s.to_uppercase()
+        } else {
+            s.into()
+        };
     }
     let p = prec.unwrap_or(6);
     match conv {
@@ -229,7 +237,8 @@ pub fn tcl_format(fmt: &str, args: &[Value]) -> Result<String, molt::Exception> 
             *next_arg += 1;
             Ok(v)
         };
-        let (mut left, mut plus, mut space, mut zero, mut alt) = (false, false, false, false, false);
+        let (mut left, mut plus, mut space, mut zero, mut alt) =
+            (false, false, false, false, false);
         while i < chars.len() {
             match chars[i] {
                 '-' => left = true,
@@ -276,7 +285,7 @@ pub fn tcl_format(fmt: &str, args: &[Value]) -> Result<String, molt::Exception> 
         if i < chars.len() && chars[i] == 'h' {
             size = 1;
             i += 1;
-        } else if i < chars.len() && (chars[i] == 'l' || chars[i] == 'L' || chars[i] == 'j' || chars[i] == 'q') {
+        } else if i < chars.len() && (chars[i] == 'l' || chars[i] == 'L' || chars[i] == 'j') {
             i += 1;
             if i < chars.len() && chars[i] == 'l' {
                 size = 2;
@@ -305,7 +314,9 @@ pub fn tcl_format(fmt: &str, args: &[Value]) -> Result<String, molt::Exception> 
             }
             'c' => {
                 let v = int_arg(&take(&mut next_arg)?)?;
-                body = char::from_u32(v as u32).map(String::from).unwrap_or_default();
+                body = char::from_u32(v as u32)
+                    .map(String::from)
+                    .unwrap_or_default();
                 numeric = false;
             }
             'd' | 'i' | 'u' | 'x' | 'X' | 'o' | 'b' => {
@@ -365,7 +376,11 @@ pub fn tcl_format(fmt: &str, args: &[Value]) -> Result<String, molt::Exception> 
             }
             'f' | 'F' | 'e' | 'E' | 'g' | 'G' | 'a' | 'A' => {
                 let x = float_arg(&take(&mut next_arg)?)?;
-                let conv = if conv == 'a' || conv == 'A' { 'e' } else { conv };
+                let conv = if conv == 'a' || conv == 'A' {
+                    'e'
+                } else {
+                    conv
+                };
                 let s = c_float(x, conv, prec, alt);
                 let s = match s.strip_prefix('-') {
                     Some(r) => {
@@ -472,7 +487,10 @@ mod tests {
         assert_eq!(f("%d", &["99999999999999999999"]), "7766279631452241919");
         assert_eq!(f("%d", &["x"]), "ERR expected integer but got \"x\"");
         assert_eq!(f("%d", &["3.0"]), "ERR expected integer but got \"3.0\"");
-        assert_eq!(f("%d", &[]), "ERR not enough arguments for all format specifiers");
+        assert_eq!(
+            f("%d", &[]),
+            "ERR not enough arguments for all format specifiers"
+        );
         assert_eq!(f("%q", &["1"]), "ERR bad field specifier \"q\"");
         assert_eq!(f("%5.2f%%", &["12.345"]), "12.35%");
     }

@@ -8,7 +8,10 @@ use std::io::{BufRead, BufReader, Read, Write};
 use std::path::Path;
 
 enum Chan {
-    Reader { r: BufReader<std::fs::File>, eof: bool },
+    Reader {
+        r: BufReader<std::fs::File>,
+        eof: bool,
+    },
     Writer(std::io::BufWriter<std::fs::File>),
 }
 
@@ -87,7 +90,9 @@ pub fn cmd_puts(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
             });
             match r {
                 None => return no_channel(name),
-                Some(false) => return err(&format!("channel \"{}\" wasn't opened for writing", name)),
+                Some(false) => {
+                    return err(&format!("channel \"{}\" wasn't opened for writing", name))
+                }
                 Some(true) => {}
             }
         }
@@ -131,7 +136,10 @@ pub fn cmd_open(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
         let name = format!("file{}", c.next);
         c.next += 1;
         let ch = if reading {
-            Chan::Reader { r: BufReader::new(f), eof: false }
+            Chan::Reader {
+                r: BufReader::new(f),
+                eof: false,
+            }
         } else {
             Chan::Writer(std::io::BufWriter::new(f))
         };
@@ -206,7 +214,10 @@ pub fn cmd_gets(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
     }
     let line = read_line(argv[1].as_str())?;
     if argv.len() == 3 {
-        let n = line.as_ref().map(|l| l.chars().count() as i64).unwrap_or(-1);
+        let n = line
+            .as_ref()
+            .map(|l| l.chars().count() as i64)
+            .unwrap_or(-1);
         interp.set_var(&argv[2], Value::from(line.unwrap_or_default()))?;
         Ok(Value::from(n))
     } else {
@@ -226,7 +237,10 @@ pub fn cmd_read(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
         return wrong_args("read channelId ?numChars? | read ?-nonewline? channelId");
     }
     let name = args[0].as_str();
-    let limit = args.get(1).and_then(|v| super::num::parse_int(v.as_str())).map(|n| n as usize);
+    let limit = args
+        .get(1)
+        .and_then(|v| super::num::parse_int(v.as_str()))
+        .map(|n| n as usize);
     let mut s = String::new();
     if name == "stdin" {
         let _ = std::io::stdin().lock().read_to_string(&mut s);
@@ -275,7 +289,11 @@ pub fn cmd_eof(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     }
     let name = argv[1].as_str();
     if name == "stdin" {
-        return Ok(Value::from(if STDIN_EOF.with(|e| e.get()) { "1" } else { "0" }));
+        return Ok(Value::from(if STDIN_EOF.with(|e| e.get()) {
+            "1"
+        } else {
+            "0"
+        }));
     }
     let r = CHANS.with(|c| match c.borrow().map.get(name) {
         Some(Chan::Reader { eof, .. }) => Some(*eof),
@@ -350,9 +368,16 @@ pub fn join_paths(parts: &[&str]) -> String {
 fn dirname(p: &str) -> String {
     let parts = split_path(p);
     if parts.len() <= 1 {
-        return if p.starts_with('/') { "/".into() } else { ".".into() };
+        return if p.starts_with('/') {
+            "/".into()
+        } else {
+            ".".into()
+        };
     }
-    let refs: Vec<&str> = parts[..parts.len() - 1].iter().map(|s| s.as_str()).collect();
+    let refs: Vec<&str> = parts[..parts.len() - 1]
+        .iter()
+        .map(|s| s.as_str())
+        .collect();
     join_paths(&refs)
 }
 
@@ -386,7 +411,9 @@ fn normalize(p: &str) -> String {
     let abs = if p.starts_with('/') {
         p.to_string()
     } else {
-        let cwd = std::env::current_dir().map(|d| d.display().to_string()).unwrap_or_default();
+        let cwd = std::env::current_dir()
+            .map(|d| d.display().to_string())
+            .unwrap_or_default();
         format!("{}/{}", cwd, p)
     };
     let mut stack: Vec<String> = Vec::new();
@@ -542,19 +569,34 @@ pub fn cmd_glob(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
                     continue;
                 }
                 if !comp.contains(['*', '?', '[']) {
-                    next.push(if base.is_empty() { comp.clone() } else { join_paths(&[base, &comp]) });
+                    next.push(if base.is_empty() {
+                        comp.clone()
+                    } else {
+                        join_paths(&[base, &comp])
+                    });
                     continue;
                 }
-                let d = if base.is_empty() { ".".to_string() } else { base.clone() };
+                let d = if base.is_empty() {
+                    ".".to_string()
+                } else {
+                    base.clone()
+                };
                 if let Ok(rd) = std::fs::read_dir(&d) {
-                    let mut names: Vec<String> = rd.filter_map(|e| e.ok()).map(|e| e.file_name().to_string_lossy().to_string()).collect();
+                    let mut names: Vec<String> = rd
+                        .filter_map(|e| e.ok())
+                        .map(|e| e.file_name().to_string_lossy().to_string())
+                        .collect();
                     names.sort();
                     for n in names {
                         if n.starts_with('.') && !comp.starts_with('.') {
                             continue;
                         }
                         if super::strings::glob_match(&comp, &n, false) {
-                            next.push(if base.is_empty() { n } else { join_paths(&[base, &n]) });
+                            next.push(if base.is_empty() {
+                                n
+                            } else {
+                                join_paths(&[base, &n])
+                            });
                         }
                     }
                 }
@@ -574,7 +616,11 @@ pub fn cmd_glob(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     }
     if out.is_empty() && !nocomplain {
         let pats: Vec<&str> = argv[i..].iter().map(|v| v.as_str()).collect();
-        return err(&format!("no files matched glob pattern{} \"{}\"", if pats.len() > 1 { "s" } else { "" }, pats.join(" ")));
+        return err(&format!(
+            "no files matched glob pattern{} \"{}\"",
+            if pats.len() > 1 { "s" } else { "" },
+            pats.join(" ")
+        ));
     }
     Ok(Value::from(out))
 }
@@ -599,8 +645,29 @@ pub fn clock_format(secs: i64, fmt: &str) -> String {
     let (y, m, d) = civil(days);
     let (hh, mm, ss) = (rem / 3600, (rem % 3600) / 60, rem % 60);
     let wd = (days + 4).rem_euclid(7) as usize;
-    let wdays = ["Sunday", "Monday", "Tuesday", "Wednesday", "Thursday", "Friday", "Saturday"];
-    let months = ["January", "February", "March", "April", "May", "June", "July", "August", "September", "October", "November", "December"];
+    let wdays = [
+        "Sunday",
+        "Monday",
+        "Tuesday",
+        "Wednesday",
+        "Thursday",
+        "Friday",
+        "Saturday",
+    ];
+    let months = [
+        "January",
+        "February",
+        "March",
+        "April",
+        "May",
+        "June",
+        "July",
+        "August",
+        "September",
+        "October",
+        "November",
+        "December",
+    ];
     let jan1 = {
         let mut dd = days;
         while civil(dd).0 == y {
@@ -646,7 +713,9 @@ pub fn cmd_clock(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     if argv.len() < 2 {
         return wrong_args("clock subcommand ?arg ...?");
     }
-    let now = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap_or_default();
+    let now = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap_or_default();
     match argv[1].as_str() {
         "seconds" => Ok(Value::from(now.as_secs() as i64)),
         "milliseconds" => Ok(Value::from(now.as_millis() as i64)),
@@ -694,14 +763,25 @@ pub fn cmd_after(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
 
 /// Implements Tcl's `pwd`.
 pub fn cmd_pwd(_: &mut Interp, _: ContextID, _argv: &[Value]) -> MoltResult {
-    Ok(Value::from(std::env::current_dir().map(|d| d.display().to_string()).unwrap_or_default()))
+    Ok(Value::from(
+        std::env::current_dir()
+            .map(|d| d.display().to_string())
+            .unwrap_or_default(),
+    ))
 }
 
 /// Implements Tcl's `cd ?dirName?`.
 pub fn cmd_cd(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
-    let d = argv.get(1).map(|v| v.as_str().to_string()).unwrap_or_else(|| std::env::var("HOME").unwrap_or_default());
+    let d = argv
+        .get(1)
+        .map(|v| v.as_str().to_string())
+        .unwrap_or_else(|| std::env::var("HOME").unwrap_or_default());
     match std::env::set_current_dir(&d) {
         Ok(_) => Ok(Value::empty()),
-        Err(e) => err(&format!("couldn't change working directory to \"{}\": {}", d, posix_msg(&e))),
+        Err(e) => err(&format!(
+            "couldn't change working directory to \"{}\": {}",
+            d,
+            posix_msg(&e)
+        )),
     }
 }

@@ -125,7 +125,11 @@ pub fn cmd_lreplace(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult 
     let last = index_of(argv[3].as_str(), l.len())?;
     let first = first.min(len);
     let last = last.min(len - 1);
-    let count = if last >= first { (last - first + 1) as usize } else { 0 };
+    let count = if last >= first {
+        (last - first + 1) as usize
+    } else {
+        0
+    };
     let f = first as usize;
     l.splice(f..f + count, argv[4..].iter().cloned());
     Ok(Value::from(l))
@@ -161,12 +165,19 @@ pub fn dict_cmp(a: &str, b: &str) -> Ordering {
             continue;
         }
         let (ca, cb) = (a[i], b[j]);
-        let (la, lb) = (ca.to_lowercase().next().unwrap(), cb.to_lowercase().next().unwrap());
+        let (la, lb) = (
+            ca.to_lowercase().next().unwrap(),
+            cb.to_lowercase().next().unwrap(),
+        );
         if la != lb {
             return la.cmp(&lb);
         }
         if tie == Ordering::Equal && ca != cb {
-            tie = if ca.is_uppercase() { Ordering::Less } else { Ordering::Greater };
+            tie = if ca.is_uppercase() {
+                Ordering::Less
+            } else {
+                Ordering::Greater
+            };
         }
         i += 1;
         j += 1;
@@ -247,17 +258,27 @@ pub fn cmd_lsort(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
                 return err(&format!("expected integer but got \"{}\"", k.as_str()))
             }
             "real" if parse_double(k.as_str()).is_none() && parse_int(k.as_str()).is_none() => {
-                return err(&format!("expected floating-point number but got \"{}\"", k.as_str()))
+                return err(&format!(
+                    "expected floating-point number but got \"{}\"",
+                    k.as_str()
+                ))
             }
             _ => {}
         }
     }
-    let real = |s: &str| parse_int(s).map(|i| i as f64).or_else(|| parse_double(s)).unwrap_or(0.0);
+    let real = |s: &str| {
+        parse_int(s)
+            .map(|i| i as f64)
+            .or_else(|| parse_double(s))
+            .unwrap_or(0.0)
+    };
     let mut error: Option<Exception> = None;
     let mut cmp = |a: &Value, b: &Value| -> Ordering {
         match mode {
             "integer" => parse_int(a.as_str()).cmp(&parse_int(b.as_str())),
-            "real" => real(a.as_str()).partial_cmp(&real(b.as_str())).unwrap_or(Ordering::Equal),
+            "real" => real(a.as_str())
+                .partial_cmp(&real(b.as_str()))
+                .unwrap_or(Ordering::Equal),
             "dictionary" => dict_cmp(a.as_str(), b.as_str()),
             "command" => {
                 if error.is_some() {
@@ -316,7 +337,9 @@ pub fn cmd_lsort(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     if let Some(e) = error {
         return Err(e);
     }
-    Ok(Value::from(keyed.into_iter().map(|(_, v)| v).collect::<Vec<_>>()))
+    Ok(Value::from(
+        keyed.into_iter().map(|(_, v)| v).collect::<Vec<_>>(),
+    ))
 }
 
 /// Implements Tcl's `lsearch ?options? list pattern`.
@@ -356,7 +379,11 @@ pub fn cmd_lsearch(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     }
     let list = argv[argv.len() - 2].as_list()?;
     let pat = argv[argv.len() - 1].as_str();
-    let re = if mode == "regexp" { Some(build_regex(pat, nocase)?) } else { None };
+    let re = if mode == "regexp" {
+        Some(build_regex(pat, nocase)?)
+    } else {
+        None
+    };
     let mut hits = Vec::new();
     for (k, item) in list.iter().enumerate().skip(start as usize) {
         let s = item.as_str();
@@ -376,7 +403,11 @@ pub fn cmd_lsearch(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
             _ => glob_match(pat, s, nocase),
         };
         if m != not {
-            hits.push(if inline { item.clone() } else { Value::from(k as i64) });
+            hits.push(if inline {
+                item.clone()
+            } else {
+                Value::from(k as i64)
+            });
             if !all {
                 break;
             }
@@ -413,8 +444,18 @@ pub fn cmd_lrepeat(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     }
     let n = match parse_int(argv[1].as_str()) {
         Some(n) if n >= 0 => n as usize,
-        Some(_) => return err(&format!("bad count \"{}\": must be integer >= 0", argv[1].as_str())),
-        None => return err(&format!("expected integer but got \"{}\"", argv[1].as_str())),
+        Some(_) => {
+            return err(&format!(
+                "bad count \"{}\": must be integer >= 0",
+                argv[1].as_str()
+            ))
+        }
+        None => {
+            return err(&format!(
+                "expected integer but got \"{}\"",
+                argv[1].as_str()
+            ))
+        }
     };
     let mut out = Vec::new();
     for _ in 0..n {
@@ -477,7 +518,9 @@ pub fn cmd_join(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     }
     let sep = argv.get(2).map(|v| v.as_str()).unwrap_or(" ");
     let l = argv[1].as_list()?;
-    Ok(Value::from(l.iter().map(|v| v.as_str()).collect::<Vec<_>>().join(sep)))
+    Ok(Value::from(
+        l.iter().map(|v| v.as_str()).collect::<Vec<_>>().join(sep),
+    ))
 }
 
 /// Implements Tcl's `split string ?splitChars?`.
@@ -486,7 +529,12 @@ pub fn cmd_split(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
         return wrong_args("split string ?splitChars?");
     }
     let s = argv[1].as_str();
-    let chars: Vec<char> = argv.get(2).map(|v| v.as_str()).unwrap_or(" \t\n\r").chars().collect();
+    let chars: Vec<char> = argv
+        .get(2)
+        .map(|v| v.as_str())
+        .unwrap_or(" \t\n\r")
+        .chars()
+        .collect();
     if s.is_empty() {
         return Ok(Value::empty());
     }

@@ -41,6 +41,8 @@ pub fn install(interp: &mut Interp) {
         ("exit", control::cmd_exit),
         ("rename", control::cmd_rename),
         ("subst", control::cmd_subst),
+        ("unset", control::cmd_unset),
+        ("array", control::cmd_array),
         ("after", io::cmd_after),
         ("puts", io::cmd_puts),
         ("open", io::cmd_open),
@@ -281,7 +283,9 @@ pub fn backslash(s: &[char], i: usize) -> (String, usize) {
                 j += 1;
             }
             let v = u32::from_str_radix(&s[st..j].iter().collect::<String>(), 8).unwrap_or(0);
-            char::from_u32(v & 0xff).map(String::from).unwrap_or_default()
+            char::from_u32(v & 0xff)
+                .map(String::from)
+                .unwrap_or_default()
         }
         '\n' => {
             while j < s.len() && (s[j] == ' ' || s[j] == '\t') {

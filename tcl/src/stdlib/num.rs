@@ -62,7 +62,11 @@ pub fn parse_double(s: &str) -> Option<f64> {
     {
         return None;
     }
-    if !body.chars().next().is_some_and(|c| c.is_ascii_digit() || c == '.') {
+    if !body
+        .chars()
+        .next()
+        .is_some_and(|c| c.is_ascii_digit() || c == '.')
+    {
         return None;
     }
     t.parse::<f64>().ok()
@@ -88,7 +92,12 @@ pub fn parse_bool(s: &str) -> Option<bool> {
     if l.is_empty() {
         return None;
     }
-    for (word, val) in [("true", true), ("false", false), ("yes", true), ("no", false)] {
+    for (word, val) in [
+        ("true", true),
+        ("false", false),
+        ("yes", true),
+        ("no", false),
+    ] {
         if word.starts_with(&l) {
             return Some(val);
         }

@@ -9,7 +9,10 @@ use molt::{ContextID, Exception, Interp, MoltResult, Value};
 /// Tcl `string match` glob matching (`*`, `?`, `[chars]`, `\x`).
 pub fn glob_match(pat: &str, s: &str, nocase: bool) -> bool {
     let (p, t): (Vec<char>, Vec<char>) = if nocase {
-        (pat.to_lowercase().chars().collect(), s.to_lowercase().chars().collect())
+        (
+            pat.to_lowercase().chars().collect(),
+            s.to_lowercase().chars().collect(),
+        )
     } else {
         (pat.chars().collect(), s.chars().collect())
     };
@@ -90,7 +93,10 @@ fn glob_at(p: &[char], t: &[char]) -> bool {
 
 /// Compiles a Tcl ARE into a Rust regex (the syntaxes mostly agree).
 pub fn build_regex(pat: &str, nocase: bool) -> Result<regex::Regex, Exception> {
-    let p = pat.replace("\\m", "\\b").replace("\\M", "\\b").replace("\\y", "\\b");
+    let p = pat
+        .replace("\\m", "\\b")
+        .replace("\\M", "\\b")
+        .replace("\\y", "\\b");
     regex::RegexBuilder::new(&p)
         .case_insensitive(nocase)
         .build()
@@ -141,7 +147,9 @@ fn is_class(class: &str, s: &str, strict: bool) -> Result<bool, Exception> {
 }
 
 fn trim_set(argv: &[Value]) -> Vec<char> {
-    argv.get(3).map(|v| chars_of(v.as_str())).unwrap_or_else(|| vec![' ', '\t', '\n', '\r', '\x0b', '\x0c', '\0'])
+    argv.get(3)
+        .map(|v| chars_of(v.as_str()))
+        .unwrap_or_else(|| vec![' ', '\t', '\n', '\r', '\x0b', '\x0c', '\0'])
 }
 
 /// Implements Tcl's `string subcommand ?arg ...?`.
@@ -373,7 +381,11 @@ pub fn cmd_append(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
     if argv.len() < 2 {
         return wrong_args("append varName ?value ...?");
     }
-    let mut s = if interp.var_exists(&argv[1]) { interp.var(&argv[1])?.as_str().to_string() } else { String::new() };
+    let mut s = if interp.var_exists(&argv[1]) {
+        interp.var(&argv[1])?.as_str().to_string()
+    } else {
+        String::new()
+    };
     for v in &argv[2..] {
         s.push_str(v.as_str());
     }
@@ -593,7 +605,9 @@ pub fn cmd_scan(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
         };
         let val: Option<Value> = match conv {
             'd' | 'i' | 'u' => {
-                take(&mut si, &|ch, k| ch.is_ascii_digit() || (k == 0 && (ch == '-' || ch == '+')));
+                take(&mut si, &|ch, k| {
+                    ch.is_ascii_digit() || (k == 0 && (ch == '-' || ch == '+'))
+                });
                 let t: String = s[start..si].iter().collect();
                 t.parse::<i64>().ok().map(Value::from)
             }
@@ -613,15 +627,23 @@ pub fn cmd_scan(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
                 while k < s.len() && k - start < maxw {
                     k += 1;
                     let t: String = s[start..k].iter().collect();
-                    if t.parse::<f64>().is_ok() && !t.ends_with(['e', 'E', '+', '-']) && !t.to_lowercase().contains("inf") && !t.to_lowercase().contains("nan") {
+                    if t.parse::<f64>().is_ok()
+                        && !t.ends_with(['e', 'E', '+', '-'])
+                        && !t.to_lowercase().contains("inf")
+                        && !t.to_lowercase().contains("nan")
+                    {
                         best = k;
-                    } else if !s[k - 1].is_ascii_digit() && !matches!(s[k - 1], '.' | 'e' | 'E' | '+' | '-') {
+                    } else if !s[k - 1].is_ascii_digit()
+                        && !matches!(s[k - 1], '.' | 'e' | 'E' | '+' | '-')
+                    {
                         break;
                     }
                 }
                 si = best;
                 let t: String = s[start..si].iter().collect();
-                t.parse::<f64>().ok().map(|d| Value::from(super::format::tcl_double(d)))
+                t.parse::<f64>()
+                    .ok()
+                    .map(|d| Value::from(super::format::tcl_double(d)))
             }
             's' => {
                 take(&mut si, &|ch, _| !ch.is_whitespace());
@@ -661,9 +683,15 @@ pub fn cmd_scan(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
         }
     }
     if argv.len() == 3 {
-        let mut out: Vec<Value> = results.into_iter().map(|v| v.unwrap_or_else(Value::empty)).collect();
+        let mut out: Vec<Value> = results
+            .into_iter()
+            .map(|v| v.unwrap_or_else(Value::empty))
+            .collect();
         // Missing conversions are empty strings in inline mode.
-        let total = f.windows(2).filter(|w| w[0] == '%' && w[1] != '%' && w[1] != '*').count();
+        let total = f
+            .windows(2)
+            .filter(|w| w[0] == '%' && w[1] != '%' && w[1] != '*')
+            .count();
         while out.len() < total {
             out.push(Value::empty());
         }
