@@ -226,7 +226,7 @@ pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
             } else {
                 &[]
             };
-            bindings.push((p.clone(), Value::from(rest)));
+            bindings.push((p.clone(), super::tcl_list(rest)));
             argi = argv.len();
             break;
         }
@@ -278,7 +278,7 @@ pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
                 let mut e = e;
                 e.add_error_info(&format!("    (procedure \"{}\" line 1)", name));
                 e.add_error_info("    invoked from within");
-                e.add_error_info(&format!("\"{}\"", Value::from(argv).as_str()));
+                e.add_error_info(&format!("\"{}\"", super::tcl_list(argv).as_str()));
                 Err(e)
             }
             _ => Err(e),
@@ -479,7 +479,7 @@ pub fn cmd_catch(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
             opts.push(Value::from("-errorinfo"));
             opts.push(i);
         }
-        interp.set_var(&argv[3], Value::from(opts))?;
+        interp.set_var(&argv[3], super::tcl_list(opts))?;
     }
     Ok(Value::from(code.to_string()))
 }
@@ -894,7 +894,7 @@ fn filter(names: impl Iterator<Item = String>, pat: Option<&Value>) -> Value {
         .map(Value::from)
         .collect();
     v.dedup();
-    Value::from(v)
+    super::tcl_list(v)
 }
 
 /// Implements Tcl's `info` subcommands (exists, level, script, commands, procs, vars,
@@ -937,7 +937,7 @@ pub fn cmd_info(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
                     .iter()
                     .rev()
                     .find(|f| f.logical == l as usize && !f.call.is_empty())
-                    .map(|f| Ok(Value::from(&f.call[..])))
+                    .map(|f| Ok(super::tcl_list(&f.call[..])))
                     .unwrap_or_else(|| err(&format!("bad level \"{}\"", argv[2].as_str())))
             })
         }
@@ -970,7 +970,7 @@ pub fn cmd_info(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
             }
             let d = proc_def(&argv[2])?;
             let names: Vec<Value> = d.params.iter().map(|(n, _)| Value::from(n.as_str())).collect();
-            Ok(Value::from(names))
+            Ok(super::tcl_list(names))
         }
         "default" => {
             if argv.len() != 5 {
@@ -1036,7 +1036,7 @@ pub fn cmd_array(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
                 .into_iter()
                 .filter(|k| matches(k.as_str()))
                 .collect();
-            Ok(Value::from(names))
+            Ok(super::tcl_list(names))
         }
         "get" => {
             let kv = interp.array_get(name);
@@ -1046,7 +1046,7 @@ pub fn cmd_array(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
                     out.extend_from_slice(pair);
                 }
             }
-            Ok(Value::from(out))
+            Ok(super::tcl_list(out))
         }
         "set" => {
             if argv.len() != 4 {

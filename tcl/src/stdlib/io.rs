@@ -467,7 +467,7 @@ pub fn cmd_file(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
         }
         "split" => {
             one(sub)?;
-            Ok(Value::from(split_path(a).into_iter().map(Value::from).collect::<Vec<_>>()))
+            Ok(super::tcl_list(split_path(a).into_iter().map(Value::from).collect::<Vec<_>>()))
         }
         "normalize" => {
             one(sub)?;
@@ -622,7 +622,7 @@ pub fn cmd_glob(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
             pats.join(" ")
         ));
     }
-    Ok(Value::from(out))
+    Ok(super::tcl_list(out))
 }
 
 fn civil(days: i64) -> (i64, u32, u32) {

@@ -31,7 +31,7 @@ pub fn concat_values(args: &[Value]) -> Value {
 
 /// Implements Tcl's `list ?arg ...?`.
 pub fn cmd_list(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
-    Ok(Value::from(&argv[1..]))
+    Ok(super::tcl_list(&argv[1..]))
 }
 
 /// Implements Tcl's `llength list`.
@@ -84,7 +84,7 @@ pub fn cmd_lrange(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     if first > last {
         return Ok(Value::empty());
     }
-    Ok(Value::from(&l[first as usize..=last as usize]))
+    Ok(super::tcl_list(&l[first as usize..=last as usize]))
 }
 
 /// Implements Tcl's `lappend varName ?value ...?`.
@@ -98,7 +98,7 @@ pub fn cmd_lappend(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
         Vec::new()
     };
     l.extend_from_slice(&argv[2..]);
-    interp.set_var_return(&argv[1], Value::from(l))
+    interp.set_var_return(&argv[1], super::tcl_list(l))
 }
 
 /// Implements Tcl's `linsert list index ?element ...?`.
@@ -111,7 +111,7 @@ pub fn cmd_linsert(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     for (k, v) in argv[3..].iter().enumerate() {
         l.insert(i + k, v.clone());
     }
-    Ok(Value::from(l))
+    Ok(super::tcl_list(l))
 }
 
 /// Implements Tcl's `lreplace list first last ?element ...?`.
@@ -132,7 +132,7 @@ pub fn cmd_lreplace(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult 
     };
     let f = first as usize;
     l.splice(f..f + count, argv[4..].iter().cloned());
-    Ok(Value::from(l))
+    Ok(super::tcl_list(l))
 }
 
 /// Tcl's `-dictionary` comparison.
@@ -287,7 +287,7 @@ pub fn cmd_lsort(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
                 let mut words = command.as_ref().unwrap().to_list().unwrap_or_default();
                 words.push(a.clone());
                 words.push(b.clone());
-                match interp.eval_value(&Value::from(words)) {
+                match interp.eval_value(&super::tcl_list(words)) {
                     Ok(v) => match parse_int(v.as_str()) {
                         Some(n) => n.cmp(&0),
                         None => {
@@ -414,7 +414,7 @@ pub fn cmd_lsearch(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
         }
     }
     if all {
-        Ok(Value::from(hits))
+        Ok(super::tcl_list(hits))
     } else if let Some(h) = hits.pop() {
         Ok(h)
     } else if inline {
@@ -461,7 +461,7 @@ pub fn cmd_lrepeat(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     for _ in 0..n {
         out.extend_from_slice(&argv[2..]);
     }
-    Ok(Value::from(out))
+    Ok(super::tcl_list(out))
 }
 
 /// Implements Tcl's `lreverse list`.
@@ -471,7 +471,7 @@ pub fn cmd_lreverse(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult 
     }
     let mut l = argv[1].to_list()?;
     l.reverse();
-    Ok(Value::from(l))
+    Ok(super::tcl_list(l))
 }
 
 fn lset_in(list: &Value, path: &[Value], val: &Value) -> MoltResult {
@@ -489,7 +489,7 @@ fn lset_in(list: &Value, path: &[Value], val: &Value) -> MoltResult {
     } else {
         l[i] = lset_in(&l[i], &path[1..], val)?;
     }
-    Ok(Value::from(l))
+    Ok(super::tcl_list(l))
 }
 
 /// Implements Tcl's `lset varName ?index ...? newValue`.
@@ -543,5 +543,5 @@ pub fn cmd_split(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     } else {
         s.split(|c| chars.contains(&c)).map(Value::from).collect()
     };
-    Ok(Value::from(out))
+    Ok(super::tcl_list(out))
 }

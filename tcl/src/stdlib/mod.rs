@@ -353,3 +353,78 @@ pub fn subst_opts(
 pub fn list_of(items: &[Value]) -> Value {
     Value::from(items)
 }
+
+/// Formats one list element with Tcl 8.6's quoting rules (`first`: it is the first element,
+/// where a leading `#` must be quoted).
+pub fn list_element(s: &str, first: bool) -> String {
+    if s.is_empty() {
+        return "{}".into();
+    }
+    let chars: Vec<char> = s.chars().collect();
+    let mut brace = matches!(chars[0], '{' | '"') || (first && chars[0] == '#');
+    let mut escape = false;
+    let mut quote_only = false;
+    let mut depth = 0i32;
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        match c {
+            '{' => depth += 1,
+            '}' => {
+                depth -= 1;
+                if depth < 0 {
+                    escape = true;
+                }
+            }
+            '\\' => {
+                brace = true;
+                if i + 1 == chars.len() || chars[i + 1] == '\n' {
+                    escape = true;
+                }
+                i += 1;
+            }
+            '"' => quote_only = true,
+            '[' | ']' | '$' | ';' => brace = true,
+            c if c.is_whitespace() => brace = true,
+            _ => {}
+        }
+        i += 1;
+    }
+    if depth != 0 {
+        escape = true;
+    }
+    if !escape && brace {
+        return format!("{{{}}}", s);
+    }
+    if !escape && !quote_only {
+        return s.to_string();
+    }
+    let mut out = String::new();
+    for (k, c) in chars.iter().enumerate() {
+        match c {
+            '{' | '}' | '[' | ']' | '$' | ';' | '"' | '\\' | ' ' => {
+                out.push('\\');
+                out.push(*c);
+            }
+            '#' if k == 0 && first => out.push_str("\\#"),
+            '\n' => out.push_str("\\n"),
+            '\t' => out.push_str("\\t"),
+            '\r' => out.push_str("\\r"),
+            '\x0b' => out.push_str("\\v"),
+            '\x0c' => out.push_str("\\f"),
+            c => out.push(*c),
+        }
+    }
+    out
+}
+
+/// Builds a list value whose string form follows Tcl 8.6's quoting rules.
+pub fn tcl_list<T: AsRef<[Value]>>(items: T) -> Value {
+    let items = items.as_ref();
+    let parts: Vec<String> = items
+        .iter()
+        .enumerate()
+        .map(|(k, v)| list_element(v.as_str(), k == 0))
+        .collect();
+    Value::from(parts.join(" "))
+}

@@ -424,7 +424,7 @@ pub fn cmd_regexp(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
                 if indices {
                     let st = s[..m.start()].chars().count() as i64;
                     let en = st + m.as_str().chars().count() as i64 - 1;
-                    Value::from(vec![Value::from(st), Value::from(en)])
+                    super::tcl_list(vec![Value::from(st), Value::from(en)])
                 } else {
                     Value::from(m.as_str())
                 }
@@ -448,7 +448,7 @@ pub fn cmd_regexp(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
                 break;
             }
         }
-        return Ok(Value::from(out));
+        return Ok(super::tcl_list(out));
     }
     let mut count = 0i64;
     let mut last = None;
@@ -698,7 +698,7 @@ pub fn cmd_scan(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
         if failed_input && out.iter().all(|v| v.as_str().is_empty()) {
             return Ok(Value::from(-1i64));
         }
-        return Ok(Value::from(out));
+        return Ok(super::tcl_list(out));
     }
     if failed_input {
         return Ok(Value::from(-1i64));
