@@ -172,7 +172,7 @@ pub fn cmd_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
         match v.len() {
             1 => params.push((v[0].as_str().to_string(), None)),
             2 => params.push((v[0].as_str().to_string(), Some(v[1].clone()))),
-            0 => return err(&format!("argument with no name")),
+            0 => return err("argument with no name"),
             _ => {
                 return err(&format!(
                     "too many fields in argument specifier \"{}\"",

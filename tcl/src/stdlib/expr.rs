@@ -208,9 +208,7 @@ impl Parser<'_> {
         while self.eat("&&") {
             let lb = if live { bool_of(&l)? } else { false };
             let r = self.bitor(live && lb)?;
-            l = if !live {
-                V::Int(0)
-            } else if !lb {
+            l = if !live || !lb {
                 V::Int(0)
             } else {
                 V::Int(bool_of(&r)? as i128)

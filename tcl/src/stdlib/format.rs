@@ -26,7 +26,7 @@ pub fn tcl_double(x: f64) -> String {
     if neg {
         out.push('-');
     }
-    if !(-5..=16).contains(&exp) {
+    if !(-4..=16).contains(&exp) {
         out.push_str(&digits[..1]);
         if digits.len() > 1 {
             out.push('.');

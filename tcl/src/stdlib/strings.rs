@@ -463,8 +463,6 @@ pub fn cmd_regexp(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
         for (k, v) in vars.iter().enumerate() {
             interp.set_var(v, cvt(caps.get(k)))?;
         }
-    } else if !vars.is_empty() && false {
-        unreachable!();
     }
     Ok(Value::from(count))
 }
