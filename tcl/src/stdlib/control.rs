@@ -17,8 +17,10 @@ struct ProcDef {
     params: Vec<(String, Option<Value>)>,
     /// The original argument list text.
     arglist: Value,
-    /// The body script.
+    /// The body script, as evaluated.
     body: Value,
+    /// The body as written (for `info body`).
+    text: Value,
 }
 
 /// One entry of the call stack.
@@ -184,7 +186,8 @@ pub fn cmd_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
     let def = ProcDef {
         params,
         arglist: argv[2].clone(),
-        body: argv[3].clone(),
+        body: Value::from(super::rewrite_globals(argv[3].as_str())),
+        text: argv[3].clone(),
     };
     STATE.with(|s| s.borrow_mut().procs.insert(name.clone(), Rc::new(def)));
     interp.add_command(&name, call_proc);
@@ -801,7 +804,7 @@ pub fn cmd_source(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
         }
     };
     push_script(path);
-    let r = interp.eval(&text);
+    let r = interp.eval(&super::rewrite_globals(&text));
     STATE.with(|s| s.borrow_mut().scripts.pop());
     match r {
         Err(e) if e.code() == ResultCode::Return => finish_return(e),
@@ -962,7 +965,7 @@ pub fn cmd_info(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
             if argv.len() != 3 {
                 return wrong_args("info body procname");
             }
-            Ok(proc_def(&argv[2])?.body.clone())
+            Ok(proc_def(&argv[2])?.text.clone())
         }
         "args" => {
             if argv.len() != 3 {
@@ -1118,4 +1121,16 @@ pub fn cmd_unset(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         interp.unset_var(name);
     }
     Ok(Value::empty())
+}
+
+/// Implements Tcl's `set varName ?newValue?` (accepting `::name` for globals).
+pub fn cmd_set(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    match argv.len() {
+        2 => super::with_qualified(interp, &argv[1], |i, n| i.var(n)),
+        3 => {
+            let v = argv[2].clone();
+            super::with_qualified(interp, &argv[1], |i, n| i.set_var_return(n, v))
+        }
+        _ => wrong_args("set varName ?newValue?"),
+    }
 }

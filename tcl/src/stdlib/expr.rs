@@ -1052,19 +1052,24 @@ pub fn cmd_incr(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
     } else {
         1
     };
-    let cur = match interp.var(&argv[1]) {
+    let name = argv[1].clone();
+    super::with_qualified(interp, &name, |interp, name| incr_var(interp, name, by))
+}
+
+fn incr_var(interp: &mut Interp, name: &Value, by: i128) -> MoltResult {
+    let cur = match interp.var(name) {
         Ok(v) => match parse_int(v.as_str()) {
             Some(i) => i,
             None => return err(&format!("expected integer but got \"{}\"", v.as_str())),
         },
         Err(e) => {
-            if interp.var_exists(&argv[1]) {
+            if interp.var_exists(name) {
                 return Err(e);
             }
             0
         }
     };
-    interp.set_var_return(&argv[1], Value::from((cur + by).to_string()))
+    interp.set_var_return(name, Value::from((cur + by).to_string()))
 }
 
 #[cfg(test)]

@@ -41,6 +41,7 @@ pub fn install(interp: &mut Interp) {
         ("exit", control::cmd_exit),
         ("rename", control::cmd_rename),
         ("subst", control::cmd_subst),
+        ("set", control::cmd_set),
         ("unset", control::cmd_unset),
         ("array", control::cmd_array),
         ("after", io::cmd_after),
@@ -229,10 +230,12 @@ pub fn scan_var_ref(s: &[char], start: usize) -> Option<(VarRef, usize)> {
 /// Reads the variable a [`VarRef`] names, substituting the array index.
 pub fn read_var_ref(interp: &mut Interp, r: &VarRef) -> Result<String, Exception> {
     match r {
-        VarRef::Scalar(n) => Ok(interp.scalar(n)?.as_str().to_string()),
+        VarRef::Scalar(n) => with_qualified(interp, &Value::from(n.as_str()), |i, n| i.var(n))
+            .map(|v| v.as_str().to_string()),
         VarRef::Elem(n, idx) => {
             let idx = subst_str(interp, idx)?;
-            Ok(interp.element(n, &idx)?.as_str().to_string())
+            let full = Value::from(format!("{}({})", n, idx));
+            with_qualified(interp, &full, |i, n| i.var(n)).map(|v| v.as_str().to_string())
         }
     }
 }
@@ -427,4 +430,77 @@ pub fn tcl_list<T: AsRef<[Value]>>(items: T) -> Value {
         .map(|(k, v)| list_element(v.as_str(), k == 0))
         .collect();
     Value::from(parts.join(" "))
+}
+
+/// Runs `f` on the variable `name`, resolving a leading `::` (global namespace) by
+/// temporarily linking the global variable; `f` gets the unqualified name.
+pub fn with_qualified<T>(
+    interp: &mut Interp,
+    name: &Value,
+    f: impl FnOnce(&mut Interp, &Value) -> T,
+) -> T {
+    let s = name.as_str();
+    match s.strip_prefix("::") {
+        Some(rest) if !rest.is_empty() => {
+            let plain = Value::from(rest);
+            let base = rest.split('(').next().unwrap_or(rest).to_string();
+            if interp.scope_level() == 0 {
+                return f(interp, &plain);
+            }
+            interp.push_scope();
+            interp.upvar(0, &base);
+            let r = f(interp, &plain);
+            interp.pop_scope();
+            r
+        }
+        _ => f(interp, name),
+    }
+}
+
+/// Rewrites `$::name` and `$::name(index)` references into `[set ::name]` so that they
+/// reach the global variable: molt's own parser (private to molt) treats `$::name` as the
+/// literal text.  Applied to procedure bodies and to sourced scripts; runners should apply
+/// it to the top-level script too.  (A `$::name` inside a braced literal that is never
+/// evaluated is rewritten as well, a known limitation.)
+pub fn rewrite_globals(script: &str) -> String {
+    if !script.contains("$::") {
+        return script.to_string();
+    }
+    let s: Vec<char> = script.chars().collect();
+    let mut out = String::with_capacity(script.len() + 16);
+    let mut i = 0;
+    while i < s.len() {
+        if s[i] == '\\' && i + 1 < s.len() {
+            out.push(s[i]);
+            out.push(s[i + 1]);
+            i += 2;
+            continue;
+        }
+        if s[i] == '$' && i + 2 < s.len() && s[i + 1] == ':' && s[i + 2] == ':' {
+            let mut j = i + 3;
+            while j < s.len() && (s[j].is_alphanumeric() || s[j] == '_') {
+                j += 1;
+            }
+            if j > i + 3 {
+                let mut end = j;
+                if j < s.len() && s[j] == '(' {
+                    if let Some(k) = (j + 1..s.len()).find(|&k| s[k] == ')' || s[k].is_whitespace())
+                    {
+                        if s[k] == ')' {
+                            end = k + 1;
+                        }
+                    }
+                }
+                let name: String = s[i + 1..end].iter().collect();
+                out.push_str("[set ");
+                out.push_str(&name);
+                out.push(']');
+                i = end;
+                continue;
+            }
+        }
+        out.push(s[i]);
+        i += 1;
+    }
+    out
 }
