@@ -9,7 +9,8 @@ use std::path::Path;
 
 enum Chan {
     Reader {
-        r: BufReader<std::fs::File>,
+        data: Vec<char>,
+        pos: usize,
         eof: bool,
     },
     Writer(std::io::BufWriter<std::fs::File>),
@@ -136,8 +137,12 @@ pub fn cmd_open(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
         let name = format!("file{}", c.next);
         c.next += 1;
         let ch = if reading {
+            let mut bytes = Vec::new();
+            let _ = BufReader::new(f).read_to_end(&mut bytes);
+            let text = String::from_utf8_lossy(&bytes);
             Chan::Reader {
-                r: BufReader::new(f),
+                data: text.chars().collect(),
+                pos: 0,
                 eof: false,
             }
         } else {
@@ -180,19 +185,24 @@ fn read_line(name: &str) -> Result<Option<String>, molt::Exception> {
         return Ok(Some(s));
     }
     let r = CHANS.with(|c| match c.borrow_mut().map.get_mut(name) {
-        Some(Chan::Reader { r, eof }) => {
-            let mut s = String::new();
-            let n = r.read_line(&mut s).unwrap_or(0);
-            if n == 0 {
+        Some(Chan::Reader { data, pos, eof }) => {
+            if *pos >= data.len() {
                 *eof = true;
-                Some(None)
-            } else {
-                if s.ends_with('\n') {
-                    s.pop();
-                } else {
-                    *eof = true;
+                return Some(None);
+            }
+            let rest = &data[*pos..];
+            match rest.iter().position(|&ch| ch == '\n') {
+                Some(k) => {
+                    let line: String = rest[..k].iter().collect();
+                    *pos += k + 1;
+                    Some(Some(line))
                 }
-                Some(Some(s))
+                None => {
+                    let line: String = rest.iter().collect();
+                    *pos = data.len();
+                    *eof = true;
+                    Some(Some(line))
+                }
             }
         }
         _ => None,
@@ -247,26 +257,13 @@ pub fn cmd_read(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
         STDIN_EOF.with(|e| e.set(true));
     } else {
         let ok = CHANS.with(|c| match c.borrow_mut().map.get_mut(name) {
-            Some(Chan::Reader { r, eof }) => {
-                match limit {
-                    Some(n) => {
-                        let mut buf = String::new();
-                        let _ = r.read_to_string(&mut buf);
-                        let head: String = buf.chars().take(n).collect();
-                        if head.len() < buf.len() {
-                            // Put back is not possible with BufReader; keep remainder.
-                            let rest = buf[head.len()..].to_string();
-                            let cur = std::io::Cursor::new(rest.into_bytes());
-                            let _ = cur;
-                        } else {
-                            *eof = true;
-                        }
-                        s = head;
-                    }
-                    None => {
-                        let _ = r.read_to_string(&mut s);
-                        *eof = true;
-                    }
+            Some(Chan::Reader { data, pos, eof }) => {
+                let avail = data.len() - *pos;
+                let n = limit.unwrap_or(avail).min(avail);
+                s = data[*pos..*pos + n].iter().collect();
+                *pos += n;
+                if limit.is_none() || n < limit.unwrap_or(0) || *pos >= data.len() && limit.is_none() {
+                    *eof = true;
                 }
                 true
             }
