@@ -921,7 +921,13 @@ pub fn eval_expr(interp: &mut Interp, text: &str) -> R {
 
 /// Evaluates an expression to its Tcl string value.
 pub fn expr_value(interp: &mut Interp, text: &str) -> MoltResult {
-    let v = eval_expr(interp, text)?;
+    let v = match eval_expr(interp, text)? {
+        V::Str(s) => match parse_num(&s) {
+            Some(n) => from_num(n),
+            None => V::Str(s),
+        },
+        v => v,
+    };
     Ok(Value::from(v.string(interp)))
 }
 
