@@ -279,7 +279,8 @@ pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
             ResultCode::Continue => err("invoked \"continue\" outside of a loop"),
             ResultCode::Error => {
                 let mut e = e;
-                e.add_error_info(&format!("    (procedure \"{}\" line 1)", name));
+                let line = error_line(e.error_info().as_str(), def.text.as_str());
+                e.add_error_info(&format!("    (procedure \"{}\" line {})", name, line));
                 e.add_error_info("    invoked from within");
                 e.add_error_info(&format!("\"{}\"", super::tcl_list(argv).as_str()));
                 Err(e)
@@ -1132,5 +1133,23 @@ pub fn cmd_set(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult 
             super::with_qualified(interp, &argv[1], |i, n| i.set_var_return(n, v))
         }
         _ => wrong_args("set varName ?newValue?"),
+    }
+}
+
+/// Guesses the body line of the failing command from the error trace so far: the last
+/// quoted command in `info`, located in `body`.
+fn error_line(info: &str, body: &str) -> usize {
+    let tail = match info.rfind("\n\"") {
+        Some(p) => &info[p + 2..],
+        None => return 1,
+    };
+    let cmd = tail.strip_suffix('"').unwrap_or(tail);
+    let first = cmd.lines().next().unwrap_or("");
+    if first.is_empty() {
+        return 1;
+    }
+    match body.find(first) {
+        Some(p) => 1 + body[..p].matches('\n').count(),
+        None => 1,
     }
 }
