@@ -262,7 +262,10 @@ pub fn cmd_read(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
                 let n = limit.unwrap_or(avail).min(avail);
                 s = data[*pos..*pos + n].iter().collect();
                 *pos += n;
-                if limit.is_none() || n < limit.unwrap_or(0) || *pos >= data.len() && limit.is_none() {
+                if limit.is_none()
+                    || n < limit.unwrap_or(0)
+                    || *pos >= data.len() && limit.is_none()
+                {
                     *eof = true;
                 }
                 true

@@ -79,6 +79,10 @@ pub fn install(interp: &mut Interp) {
         ("regsub", strings::cmd_regsub),
         ("scan", strings::cmd_scan),
     ];
+    if interp.has_command("dict") && !interp.has_command("::molt_dict") {
+        interp.rename_command("dict", "::molt_dict");
+        interp.add_command("dict", control::cmd_dict);
+    }
     for (name, f) in cmds {
         interp.add_command(name, *f);
     }
