@@ -196,6 +196,7 @@ pub fn cmd_lsort(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     let mut nocase = false;
     let mut index: Option<Value> = None;
     let mut command: Option<Value> = None;
+    let mut stride = 1usize;
     let mut i = 1;
     while i < argv.len() - 1 {
         match argv[i].as_str() {
@@ -214,6 +215,10 @@ pub fn cmd_lsort(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
                 }
                 index = Some(argv[i].clone());
             }
+            "-stride" => {
+                i += 1;
+                stride = parse_int(argv[i].as_str()).unwrap_or(1).max(1) as usize;
+            }
             "-command" => {
                 i += 1;
                 if i >= argv.len() - 1 {
@@ -231,7 +236,18 @@ pub fn cmd_lsort(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         }
         i += 1;
     }
-    let items = argv[argv.len() - 1].to_list()?;
+    let flat = argv[argv.len() - 1].to_list()?;
+    let items: Vec<Value> = if stride > 1 {
+        if flat.len() % stride != 0 {
+            return err("list size must be a multiple of the stride length");
+        }
+        flat.chunks(stride).map(super::tcl_list).collect()
+    } else {
+        flat
+    };
+    if stride > 1 && index.is_none() {
+        index = Some(Value::from("0"));
+    }
     let mut keyed: Vec<(Value, Value)> = Vec::new();
     for it in items {
         let key = match &index {
@@ -337,9 +353,15 @@ pub fn cmd_lsort(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     if let Some(e) = error {
         return Err(e);
     }
-    Ok(Value::from(
-        keyed.into_iter().map(|(_, v)| v).collect::<Vec<_>>(),
-    ))
+    let sorted: Vec<Value> = keyed.into_iter().map(|(_, v)| v).collect();
+    if stride > 1 {
+        let mut flat = Vec::new();
+        for group in sorted {
+            flat.extend(group.to_list()?);
+        }
+        return Ok(super::tcl_list(flat));
+    }
+    Ok(super::tcl_list(sorted))
 }
 
 /// Implements Tcl's `lsearch ?options? list pattern`.
@@ -351,6 +373,7 @@ pub fn cmd_lsearch(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     let (mut all, mut inline, mut not, mut nocase) = (false, false, false, false);
     let mut start = 0i64;
     let mut numeric = "";
+    let mut index: Option<Value> = None;
     let mut i = 1;
     while i < argv.len() - 2 {
         match argv[i].as_str() {
@@ -364,6 +387,10 @@ pub fn cmd_lsearch(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
             "-integer" => numeric = "integer",
             "-real" => numeric = "real",
             "-ascii" | "-dictionary" | "-sorted" | "-increasing" | "-decreasing" => {}
+            "-index" => {
+                i += 1;
+                index = argv.get(i).cloned();
+            }
             "-start" => {
                 i += 1;
                 start = index_of(argv[i].as_str(), argv[argv.len() - 2].as_list()?.len())?.max(0);
@@ -386,7 +413,11 @@ pub fn cmd_lsearch(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     };
     let mut hits = Vec::new();
     for (k, item) in list.iter().enumerate().skip(start as usize) {
-        let s = item.as_str();
+        let keyv = match &index {
+            Some(ix) => lindex_path(item, &[ix.clone()])?,
+            None => item.clone(),
+        };
+        let s = keyv.as_str();
         let m = match mode {
             "exact" => {
                 if numeric == "integer" {

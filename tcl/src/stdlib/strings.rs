@@ -121,8 +121,8 @@ fn is_class(class: &str, s: &str, strict: bool) -> Result<bool, Exception> {
         "integer" | "entier" | "wide" => parse_int(s).is_some(),
         "double" => parse_int(s).is_some() || parse_double(s).is_some(),
         "boolean" => parse_bool(s).is_some() && parse_int(s).is_none() && parse_double(s).is_none() || matches!(s, "0" | "1"),
-        "true" => parse_bool(s) == Some(true),
-        "false" => parse_bool(s) == Some(false),
+        "true" => (parse_int(s).is_none() && parse_double(s).is_none() && parse_bool(s) == Some(true)) || s == "1",
+        "false" => (parse_int(s).is_none() && parse_double(s).is_none() && parse_bool(s) == Some(false)) || s == "0",
         "digit" => all(|c| c.is_ascii_digit()),
         "alpha" => all(|c| c.is_alphabetic()),
         "alnum" => all(|c| c.is_alphanumeric()),
@@ -282,18 +282,29 @@ pub fn cmd_string(_interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
             if !(3..=5).contains(&n) {
                 return wrong_args(&format!("string {} string ?first? ?last?", sub));
             }
-            let s = a(2);
-            ok_s(match sub {
-                "toupper" => s.to_uppercase(),
-                "tolower" => s.to_lowercase(),
+            let c = chars_of(a(2));
+            let f = if n > 3 { index_of(a(3), c.len())?.max(0) as usize } else { 0 };
+            let l = if n > 4 { index_of(a(4), c.len())? } else if n > 3 { f as i64 } else { c.len() as i64 - 1 };
+            if c.is_empty() || f >= c.len() || l < f as i64 {
+                return Ok(argv[2].clone());
+            }
+            let l = (l as usize).min(c.len() - 1);
+            let mid: String = c[f..=l].iter().collect();
+            let conv = match sub {
+                "toupper" => mid.to_uppercase(),
+                "tolower" => mid.to_lowercase(),
                 _ => {
-                    let mut c = s.chars();
-                    match c.next() {
-                        Some(f) => f.to_uppercase().collect::<String>() + &c.as_str().to_lowercase(),
+                    let mut it = mid.chars();
+                    match it.next() {
+                        Some(x) => x.to_uppercase().collect::<String>() + &it.as_str().to_lowercase(),
                         None => String::new(),
                     }
                 }
-            })
+            };
+            let mut out: String = c[..f].iter().collect();
+            out.push_str(&conv);
+            out.extend(c[l + 1..].iter());
+            ok_s(out)
         }
         "trim" | "trimleft" | "trimright" => {
             if !(3..=4).contains(&n) {
