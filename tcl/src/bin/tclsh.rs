@@ -27,7 +27,7 @@ fn main() {
         }
     };
     vfleet_tcl::stdlib::control::push_script(script);
-    let result = interp.eval(&vfleet_tcl::stdlib::rewrite_globals(&text));
+    let result = interp.eval(&vfleet_tcl::stdlib::prepare_script(&text));
     vfleet_tcl::stdlib::io::flush_all();
     if let Err(e) = result {
         if e.code() == ResultCode::Error {

@@ -121,6 +121,28 @@ enum Snap {
     Missing,
 }
 
+/// A comparable text form of a snapshot.
+fn snap_repr(s: &Snap) -> String {
+    match s {
+        Snap::Scalar(v) => format!("s{}", v.as_str()),
+        Snap::Array(kv) => {
+            let mut pairs: Vec<String> = kv
+                .chunks(2)
+                .map(|c| {
+                    format!(
+                        "{}\u{0}{}",
+                        c[0].as_str(),
+                        c.get(1).map(|v| v.as_str()).unwrap_or("")
+                    )
+                })
+                .collect();
+            pairs.sort();
+            format!("a{}", pairs.join("\u{1}"))
+        }
+        Snap::Missing => "m".into(),
+    }
+}
+
 fn snap(interp: &mut Interp, name: &str) -> Snap {
     if interp.array_exists(name) {
         Snap::Array(interp.array_get(name))
@@ -245,6 +267,19 @@ pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     if argi < argv.len() {
         return err(&proc_usage(argv[0].as_str(), &def));
     }
+    // Make the caller's renamed `upvar` aliases visible to the callee.
+    let caller_links = STATE.with(|s| {
+        s.borrow()
+            .frames
+            .last()
+            .map(|f| f.links.clone())
+            .unwrap_or_default()
+    });
+    copy_out_links(interp, &caller_links);
+    let written: Vec<String> = caller_links
+        .iter()
+        .map(|(local, _, _)| snap_repr(&snap(interp, local)))
+        .collect();
     let caller_vars: Vec<String> = interp
         .vars_in_scope()
         .iter()
@@ -271,6 +306,13 @@ pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         copy_out_links(interp, &frame.links);
     }
     interp.pop_scope();
+    // And pick up whatever the callee changed through them.
+    for ((local, level, target), w) in caller_links.iter().zip(&written) {
+        let sn = with_var_at(interp, *level, target, |interp| snap(interp, target));
+        if snap_repr(&sn) != *w {
+            restore(interp, local, sn, None);
+        }
+    }
     match result {
         Ok(v) => Ok(v),
         Err(e) => match e.code() {

@@ -461,12 +461,26 @@ pub fn with_qualified<T>(
     }
 }
 
-/// Rewrites `$::name` and `$::name(index)` references into `[set ::name]` so that they
+/// Prepares script text for molt: joins backslash-newline continuations and rewrites
+/// `$::name` global references (see [`rewrite_globals`]).  Runners should pass top-level
+/// scripts through this before `Interp::eval`.
+pub fn prepare_script(script: &str) -> String {
+    rewrite_globals(script)
+}
+
+/// Joins continuations (see [`join_continuations`]) and rewrites `$::name` and `$::name(index)` references into `[set ::name]` so that they
 /// reach the global variable: molt's own parser (private to molt) treats `$::name` as the
 /// literal text.  Applied to procedure bodies and to sourced scripts; runners should apply
 /// it to the top-level script too.  (A `$::name` inside a braced literal that is never
 /// evaluated is rewritten as well, a known limitation.)
 pub fn rewrite_globals(script: &str) -> String {
+    let joined;
+    let script = if script.contains("\\\n") {
+        joined = join_continuations(script);
+        joined.as_str()
+    } else {
+        script
+    };
     if !script.contains("$::") {
         return script.to_string();
     }
@@ -502,6 +516,33 @@ pub fn rewrite_globals(script: &str) -> String {
                 i = end;
                 continue;
             }
+        }
+        out.push(s[i]);
+        i += 1;
+    }
+    out
+}
+
+/// Replaces each backslash-newline (and the white space after it) by one space, as the Tcl
+/// parser does before anything else; molt's parser turns it into a newline word instead.
+pub fn join_continuations(script: &str) -> String {
+    let s: Vec<char> = script.chars().collect();
+    let mut out = String::with_capacity(script.len());
+    let mut i = 0;
+    while i < s.len() {
+        if s[i] == '\\' && i + 1 < s.len() {
+            if s[i + 1] == '\n' {
+                out.push(' ');
+                i += 2;
+                while i < s.len() && (s[i] == ' ' || s[i] == '\t') {
+                    i += 1;
+                }
+                continue;
+            }
+            out.push(s[i]);
+            out.push(s[i + 1]);
+            i += 2;
+            continue;
         }
         out.push(s[i]);
         i += 1;
