@@ -785,3 +785,21 @@ pub fn cmd_cd(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
         )),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paths_and_clock() {
+        // Verified with tclsh 8.6.13.
+        assert_eq!(join_paths(&["a", "/b", "c"]), "/b/c");
+        assert_eq!(dirname("vol.hdf"), ".");
+        assert_eq!(rootname("archive.tar.gz"), "archive.tar");
+        assert_eq!(extension("noext"), "");
+        assert_eq!(
+            clock_format(1_700_000_000, "%Y/%m/%d %H:%M"),
+            "2023/11/14 22:13"
+        );
+    }
+}

@@ -414,7 +414,7 @@ pub fn cmd_lsearch(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     let mut hits = Vec::new();
     for (k, item) in list.iter().enumerate().skip(start as usize) {
         let keyv = match &index {
-            Some(ix) => lindex_path(item, &[ix.clone()])?,
+            Some(ix) => lindex_path(item, std::slice::from_ref(ix))?,
             None => item.clone(),
         };
         let s = keyv.as_str();
@@ -575,4 +575,55 @@ pub fn cmd_split(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
         s.split(|c| chars.contains(&c)).map(Value::from).collect()
     };
     Ok(super::tcl_list(out))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(script: &str) -> String {
+        let mut interp = Interp::new();
+        super::super::install(&mut interp);
+        match interp.eval(script) {
+            Ok(v) => v.as_str().to_string(),
+            Err(e) => format!("ERR {}", e.value()),
+        }
+    }
+
+    #[test]
+    fn dictionary_order() {
+        // Verified with tclsh 8.6.13.
+        assert_eq!(
+            run("lsort -dictionary {frame10 frame9 Frame2 frame1}"),
+            "frame1 Frame2 frame9 frame10"
+        );
+        assert_eq!(
+            run("lsort -dictionary {a10 a9 A1 b2 a01}"),
+            "A1 a01 a9 a10 b2"
+        );
+    }
+
+    #[test]
+    fn list_commands_match_tclsh() {
+        // Verified with tclsh 8.6.13.
+        assert_eq!(run("lrange {a b c d e} end-1 end"), "d e");
+        assert_eq!(run("lreplace {a b c d e} 1 2 X Y Z"), "a X Y Z d e");
+        assert_eq!(run("linsert {a b c} end last"), "a b c last");
+        assert_eq!(run("lsearch -all {a b a c a} a"), "0 2 4");
+        assert_eq!(run("lindex {{a b} {c d}} {1 1}"), "d");
+        assert_eq!(
+            run("lsort -index 1 -integer -decreasing {{a 3} {b 10} {c 2}}"),
+            "{b 10} {a 3} {c 2}"
+        );
+        assert_eq!(run("lsort -unique {b a b c a}"), "a b c");
+        assert_eq!(run("split a,b,,c ,"), "a b {} c");
+        assert_eq!(
+            run("list {d\\}} a\\{ {{a}} a\\\"b {}"),
+            "{d\\}} a\\{ {{a}} a\\\"b {}"
+        );
+        assert_eq!(
+            run("lrange"),
+            "ERR wrong # args: should be \"lrange list first last\""
+        );
+    }
 }

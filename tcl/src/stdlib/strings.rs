@@ -720,3 +720,40 @@ pub fn cmd_scan(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
     }
     Ok(Value::from(n as i64))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(script: &str) -> String {
+        let mut interp = Interp::new();
+        super::super::install(&mut interp);
+        match interp.eval(script) {
+            Ok(v) => v.as_str().to_string(),
+            Err(e) => format!("ERR {}", e.value()),
+        }
+    }
+
+    #[test]
+    fn globbing() {
+        assert!(glob_match("*.tif*", "a.tiff", false));
+        assert!(glob_match("[a-c]?", "b1", false));
+        assert!(!glob_match("[a-c]*", "dog", false));
+        assert!(glob_match("A*", "abc", true));
+    }
+
+    #[test]
+    fn string_commands_match_tclsh() {
+        // Verified with tclsh 8.6.13.
+        assert_eq!(run("string map {a 1 b 2} abcab"), "12c12");
+        assert_eq!(run("string toupper abc 1 1"), "aBc");
+        assert_eq!(run("string is true 12"), "0");
+        assert_eq!(run("string first o {Hello, World} 5"), "8");
+        assert_eq!(
+            run("regsub {(\\w+) (\\w+)} {hello world} {\\2 \\1}"),
+            "world hello"
+        );
+        assert_eq!(run("scan {12 3.5 abc} {%d %f %s}"), "12 3.5 abc");
+        assert_eq!(run("expr {\"10\" eq \"10.0\"}"), "0");
+    }
+}
