@@ -11,12 +11,14 @@ pub mod interrupt;
 pub mod repl;
 pub mod script;
 pub mod session;
+pub mod stdlib;
 
 pub use session::Session;
 
 /// A molt interpreter with the VFleet commands installed around `session`.
 pub fn interpreter(session: Session) -> molt::Interp {
     let mut interp = molt::Interp::new();
+    stdlib::install(&mut interp);
     commands::install(&mut interp, session);
     interp
 }

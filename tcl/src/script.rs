@@ -39,11 +39,19 @@ pub fn commands(interp: &mut Interp, text: &str) -> Vec<(usize, String)> {
     out
 }
 
-/// Evaluates `text` (named `file` in errors) command by command; stops at the first error.
+/// Evaluates `text` (named `file` in errors and in `info script`) command by command;
+/// stops at the first error.
 pub fn run(interp: &mut Interp, text: &str, file: &str) -> Result<Value, ScriptError> {
+    crate::stdlib::control::push_script(file);
+    let result = run_commands(interp, text, file);
+    crate::stdlib::io::flush_all();
+    result
+}
+
+fn run_commands(interp: &mut Interp, text: &str, file: &str) -> Result<Value, ScriptError> {
     let mut last = Value::empty();
     for (line, cmd) in commands(interp, text) {
-        match interp.eval(&cmd) {
+        match interp.eval(&crate::stdlib::prepare_script(&cmd)) {
             Ok(v) => last = v,
             Err(e) if e.is_error() => {
                 return Err(ScriptError {

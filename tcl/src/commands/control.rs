@@ -52,7 +52,6 @@ pub fn cmd_set_control(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> M
 pub fn cmd_quit_vfleet(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 1, usage("quit_vfleet"))?;
     session(interp, ctx).shutdown();
-    use std::io::Write;
-    let _ = std::io::stdout().flush();
+    crate::stdlib::io::flush_all();
     std::process::exit(0)
 }

@@ -1,0 +1,551 @@
+//! # Tcl 8.6 standard library for molt
+//!
+//! molt 0.3.1 implements a subset of Tcl with several differences from Tcl 8.6 (number
+//! formatting, `expr` rules, missing commands).  [`install`] registers replacement and
+//! additional commands so that legacy scripts written for `tclsh` 8.6 run unchanged.
+//! Nothing here is VFleet-specific.
+
+pub mod control;
+pub mod expr;
+pub mod format;
+pub mod io;
+pub mod lists;
+pub mod num;
+pub mod strings;
+
+use molt::{Exception, Interp, Value};
+
+/// Registers the Tcl 8.6 compatibility commands in `interp`, replacing molt's own versions
+/// where they differ from Tcl, and sets `tcl_version`, `tcl_patchLevel`, `tcl_platform` and
+/// `errorCode`/`errorInfo`.
+pub fn install(interp: &mut Interp) {
+    let cmds: &[(&str, molt::CommandFunc)] = &[
+        ("expr", expr::cmd_expr),
+        ("if", expr::cmd_if),
+        ("while", expr::cmd_while),
+        ("for", expr::cmd_for),
+        ("incr", expr::cmd_incr),
+        ("format", format::cmd_format),
+        ("proc", control::cmd_proc),
+        ("upvar", control::cmd_upvar),
+        ("uplevel", control::cmd_uplevel),
+        ("global", control::cmd_global),
+        ("catch", control::cmd_catch),
+        ("error", control::cmd_error),
+        ("return", control::cmd_return),
+        ("eval", control::cmd_eval),
+        ("info", control::cmd_info),
+        ("switch", control::cmd_switch),
+        ("foreach", control::cmd_foreach),
+        ("source", control::cmd_source),
+        ("exit", control::cmd_exit),
+        ("rename", control::cmd_rename),
+        ("subst", control::cmd_subst),
+        ("set", control::cmd_set),
+        ("unset", control::cmd_unset),
+        ("array", control::cmd_array),
+        ("after", io::cmd_after),
+        ("puts", io::cmd_puts),
+        ("open", io::cmd_open),
+        ("close", io::cmd_close),
+        ("gets", io::cmd_gets),
+        ("read", io::cmd_read),
+        ("eof", io::cmd_eof),
+        ("flush", io::cmd_flush),
+        ("file", io::cmd_file),
+        ("glob", io::cmd_glob),
+        ("clock", io::cmd_clock),
+        ("pwd", io::cmd_pwd),
+        ("cd", io::cmd_cd),
+        ("list", lists::cmd_list),
+        ("llength", lists::cmd_llength),
+        ("lindex", lists::cmd_lindex),
+        ("lrange", lists::cmd_lrange),
+        ("lappend", lists::cmd_lappend),
+        ("linsert", lists::cmd_linsert),
+        ("lreplace", lists::cmd_lreplace),
+        ("lsort", lists::cmd_lsort),
+        ("lsearch", lists::cmd_lsearch),
+        ("lassign", lists::cmd_lassign),
+        ("lrepeat", lists::cmd_lrepeat),
+        ("lreverse", lists::cmd_lreverse),
+        ("lset", lists::cmd_lset),
+        ("concat", lists::cmd_concat),
+        ("join", lists::cmd_join),
+        ("split", lists::cmd_split),
+        ("string", strings::cmd_string),
+        ("append", strings::cmd_append),
+        ("regexp", strings::cmd_regexp),
+        ("regsub", strings::cmd_regsub),
+        ("scan", strings::cmd_scan),
+    ];
+    if interp.has_command("dict") && !interp.has_command("::molt_dict") {
+        interp.rename_command("dict", "::molt_dict");
+        interp.add_command("dict", control::cmd_dict);
+    }
+    for (name, f) in cmds {
+        interp.add_command(name, *f);
+    }
+    let _ = interp.set_scalar("tcl_version", Value::from("8.6"));
+    let _ = interp.set_scalar("tcl_patchLevel", Value::from("8.6.13"));
+    let _ = interp.set_scalar("errorCode", Value::from("NONE"));
+    let _ = interp.set_element("tcl_platform", "platform", Value::from("unix"));
+    let _ = interp.set_element("tcl_platform", "os", Value::from(std::env::consts::OS));
+}
+
+/// Returns a Tcl error with the given message.
+pub fn err<T>(msg: &str) -> Result<T, Exception> {
+    Err(Exception::molt_err(Value::from(msg)))
+}
+
+/// Returns Tcl's `wrong # args: should be "USAGE"` error.
+pub fn wrong_args<T>(usage: &str) -> Result<T, Exception> {
+    err(&format!("wrong # args: should be \"{}\"", usage))
+}
+
+/// Reads a global variable from any scope level.
+pub fn get_global(interp: &mut Interp, name: &str) -> Option<Value> {
+    if interp.scope_level() == 0 {
+        return interp.scalar(name).ok();
+    }
+    interp.push_scope();
+    interp.upvar(0, name);
+    let v = interp.scalar(name).ok();
+    interp.pop_scope();
+    v
+}
+
+/// Given `s[open] == '['`, returns the index of the matching `]`, honouring nested
+/// brackets, braces, quotes and backslashes as the Tcl parser does.
+pub fn find_close_bracket(s: &[char], open: usize) -> Option<usize> {
+    let mut i = open + 1;
+    let mut depth = 1;
+    let mut at_word_start = true;
+    while i < s.len() {
+        match s[i] {
+            '\\' => i += 1,
+            '[' => depth += 1,
+            ']' => {
+                depth -= 1;
+                if depth == 0 {
+                    return Some(i);
+                }
+            }
+            '{' if at_word_start => {
+                i = find_close_brace(s, i)?;
+            }
+            '"' if at_word_start => {
+                i += 1;
+                while i < s.len() && s[i] != '"' {
+                    if s[i] == '\\' {
+                        i += 1;
+                    } else if s[i] == '[' {
+                        i = find_close_bracket(s, i)?;
+                    }
+                    i += 1;
+                }
+            }
+            _ => {}
+        }
+        at_word_start = i < s.len() && (s[i].is_whitespace() || s[i] == ';' || s[i] == '[');
+        i += 1;
+    }
+    None
+}
+
+/// Given `s[open] == '{'`, returns the index of the matching `}`.
+pub fn find_close_brace(s: &[char], open: usize) -> Option<usize> {
+    let mut i = open + 1;
+    let mut depth = 1;
+    while i < s.len() {
+        match s[i] {
+            '\\' => i += 1,
+            '{' => depth += 1,
+            '}' => {
+                depth -= 1;
+                if depth == 0 {
+                    return Some(i);
+                }
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    None
+}
+
+/// A parsed `$` reference: a scalar name, or an array name and its (unsubstituted) index.
+pub enum VarRef {
+    /// `$name` or `${name}`.
+    Scalar(String),
+    /// `$name(index)`.
+    Elem(String, String),
+}
+
+/// Scans a variable reference starting at `s[start] == '$'`; returns the reference and the
+/// index just past it, or `None` if the `$` does not start a reference.
+pub fn scan_var_ref(s: &[char], start: usize) -> Option<(VarRef, usize)> {
+    let mut i = start + 1;
+    if i < s.len() && s[i] == '{' {
+        let end = (i + 1..s.len()).find(|&k| s[k] == '}')?;
+        return Some((VarRef::Scalar(s[i + 1..end].iter().collect()), end + 1));
+    }
+    let nstart = i;
+    while i < s.len() {
+        if s[i].is_alphanumeric() || s[i] == '_' {
+            i += 1;
+        } else if s[i] == ':' && i + 1 < s.len() && s[i + 1] == ':' {
+            i += 2;
+        } else {
+            break;
+        }
+    }
+    let name: String = s[nstart..i].iter().collect();
+    if i < s.len() && s[i] == '(' {
+        let mut depth = 0;
+        let mut k = i + 1;
+        while k < s.len() {
+            match s[k] {
+                '\\' => k += 1,
+                '[' => k = find_close_bracket(s, k).unwrap_or(s.len()),
+                '(' => depth += 1,
+                ')' => {
+                    if depth == 0 {
+                        break;
+                    }
+                    depth -= 1;
+                }
+                _ => {}
+            }
+            k += 1;
+        }
+        if k >= s.len() {
+            return None;
+        }
+        let idx: String = s[i + 1..k].iter().collect();
+        return Some((VarRef::Elem(name, idx), k + 1));
+    }
+    if name.is_empty() {
+        return None;
+    }
+    Some((VarRef::Scalar(name), i))
+}
+
+/// Reads the variable a [`VarRef`] names, substituting the array index.
+pub fn read_var_ref(interp: &mut Interp, r: &VarRef) -> Result<String, Exception> {
+    match r {
+        VarRef::Scalar(n) => with_qualified(interp, &Value::from(n.as_str()), |i, n| i.var(n))
+            .map(|v| v.as_str().to_string()),
+        VarRef::Elem(n, idx) => {
+            let idx = subst_str(interp, idx)?;
+            let full = Value::from(format!("{}({})", n, idx));
+            with_qualified(interp, &full, |i, n| i.var(n)).map(|v| v.as_str().to_string())
+        }
+    }
+}
+
+/// Decodes one backslash sequence starting at `s[i] == '\\'`; returns the text and the
+/// index just past the sequence.
+pub fn backslash(s: &[char], i: usize) -> (String, usize) {
+    let mut j = i + 1;
+    if j >= s.len() {
+        return ("\\".into(), j);
+    }
+    let c = s[j];
+    j += 1;
+    let hex = |j: &mut usize, max: usize| -> Option<u32> {
+        let st = *j;
+        while *j < s.len() && *j - st < max && s[*j].is_ascii_hexdigit() {
+            *j += 1;
+        }
+        if *j == st {
+            None
+        } else {
+            u32::from_str_radix(&s[st..*j].iter().collect::<String>(), 16).ok()
+        }
+    };
+    let out = match c {
+        'n' => "\n".into(),
+        't' => "\t".into(),
+        'r' => "\r".into(),
+        'a' => "\x07".into(),
+        'b' => "\x08".into(),
+        'f' => "\x0c".into(),
+        'v' => "\x0b".into(),
+        'x' => match hex(&mut j, 2) {
+            Some(v) => char::from_u32(v).map(String::from).unwrap_or_default(),
+            None => "x".into(),
+        },
+        'u' => match hex(&mut j, 4) {
+            Some(v) => char::from_u32(v).map(String::from).unwrap_or_default(),
+            None => "u".into(),
+        },
+        'U' => match hex(&mut j, 8) {
+            Some(v) => char::from_u32(v).map(String::from).unwrap_or_default(),
+            None => "U".into(),
+        },
+        '0'..='7' => {
+            let st = j - 1;
+            while j < s.len() && j - st < 3 && ('0'..='7').contains(&s[j]) {
+                j += 1;
+            }
+            let v = u32::from_str_radix(&s[st..j].iter().collect::<String>(), 8).unwrap_or(0);
+            char::from_u32(v & 0xff)
+                .map(String::from)
+                .unwrap_or_default()
+        }
+        '\n' => {
+            while j < s.len() && (s[j] == ' ' || s[j] == '\t') {
+                j += 1;
+            }
+            " ".into()
+        }
+        other => other.to_string(),
+    };
+    (out, j)
+}
+
+/// Performs Tcl backslash, variable and command substitution on `text`.
+pub fn subst_str(interp: &mut Interp, text: &str) -> Result<String, Exception> {
+    subst_opts(interp, text, true, true, true)
+}
+
+/// Substitution with each kind selectable (for `subst -nobackslashes` etc.).
+pub fn subst_opts(
+    interp: &mut Interp,
+    text: &str,
+    bs: bool,
+    vars: bool,
+    cmds: bool,
+) -> Result<String, Exception> {
+    let s: Vec<char> = text.chars().collect();
+    let mut out = String::new();
+    let mut i = 0;
+    while i < s.len() {
+        match s[i] {
+            '\\' if bs => {
+                let (t, j) = backslash(&s, i);
+                out.push_str(&t);
+                i = j;
+            }
+            '$' if vars => match scan_var_ref(&s, i) {
+                Some((r, j)) => {
+                    out.push_str(&read_var_ref(interp, &r)?);
+                    i = j;
+                }
+                None => {
+                    out.push('$');
+                    i += 1;
+                }
+            },
+            '[' if cmds => {
+                let end = match find_close_bracket(&s, i) {
+                    Some(e) => e,
+                    None => return err("missing close-bracket"),
+                };
+                let script: String = s[i + 1..end].iter().collect();
+                out.push_str(interp.eval(&script)?.as_str());
+                i = end + 1;
+            }
+            c => {
+                out.push(c);
+                i += 1;
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Makes a list value from string items.
+pub fn list_of(items: &[Value]) -> Value {
+    Value::from(items)
+}
+
+/// Formats one list element with Tcl 8.6's quoting rules (`first`: it is the first element,
+/// where a leading `#` must be quoted).
+pub fn list_element(s: &str, first: bool) -> String {
+    if s.is_empty() {
+        return "{}".into();
+    }
+    let chars: Vec<char> = s.chars().collect();
+    let mut brace = matches!(chars[0], '{' | '"') || (first && chars[0] == '#');
+    let mut escape = false;
+    let mut quote_only = false;
+    let mut depth = 0i32;
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        match c {
+            '{' => depth += 1,
+            '}' => {
+                depth -= 1;
+                if depth < 0 {
+                    escape = true;
+                }
+            }
+            '\\' => {
+                brace = true;
+                if i + 1 == chars.len() || chars[i + 1] == '\n' {
+                    escape = true;
+                }
+                i += 1;
+            }
+            '"' => quote_only = true,
+            '[' | ']' | '$' | ';' => brace = true,
+            c if c.is_whitespace() => brace = true,
+            _ => {}
+        }
+        i += 1;
+    }
+    if depth != 0 {
+        escape = true;
+    }
+    if !escape && brace {
+        return format!("{{{}}}", s);
+    }
+    if !escape && !quote_only {
+        return s.to_string();
+    }
+    let mut out = String::new();
+    for (k, c) in chars.iter().enumerate() {
+        match c {
+            '{' | '}' | '[' | ']' | '$' | ';' | '"' | '\\' | ' ' => {
+                out.push('\\');
+                out.push(*c);
+            }
+            '#' if k == 0 && first => out.push_str("\\#"),
+            '\n' => out.push_str("\\n"),
+            '\t' => out.push_str("\\t"),
+            '\r' => out.push_str("\\r"),
+            '\x0b' => out.push_str("\\v"),
+            '\x0c' => out.push_str("\\f"),
+            c => out.push(*c),
+        }
+    }
+    out
+}
+
+/// Builds a list value whose string form follows Tcl 8.6's quoting rules.
+pub fn tcl_list<T: AsRef<[Value]>>(items: T) -> Value {
+    let items = items.as_ref();
+    let parts: Vec<String> = items
+        .iter()
+        .enumerate()
+        .map(|(k, v)| list_element(v.as_str(), k == 0))
+        .collect();
+    Value::from(parts.join(" "))
+}
+
+/// Runs `f` on the variable `name`, resolving a leading `::` (global namespace) by
+/// temporarily linking the global variable; `f` gets the unqualified name.
+pub fn with_qualified<T>(
+    interp: &mut Interp,
+    name: &Value,
+    f: impl FnOnce(&mut Interp, &Value) -> T,
+) -> T {
+    let s = name.as_str();
+    match s.strip_prefix("::") {
+        Some(rest) if !rest.is_empty() => {
+            let plain = Value::from(rest);
+            let base = rest.split('(').next().unwrap_or(rest).to_string();
+            if interp.scope_level() == 0 {
+                return f(interp, &plain);
+            }
+            interp.push_scope();
+            interp.upvar(0, &base);
+            let r = f(interp, &plain);
+            interp.pop_scope();
+            r
+        }
+        _ => f(interp, name),
+    }
+}
+
+/// Prepares script text for molt: joins backslash-newline continuations and rewrites
+/// `$::name` global references (see [`rewrite_globals`]).  Runners should pass top-level
+/// scripts through this before `Interp::eval`.
+pub fn prepare_script(script: &str) -> String {
+    rewrite_globals(script)
+}
+
+/// Joins continuations (see [`join_continuations`]) and rewrites `$::name` and `$::name(index)` references into `[set ::name]` so that they
+/// reach the global variable: molt's own parser (private to molt) treats `$::name` as the
+/// literal text.  Applied to procedure bodies and to sourced scripts; runners should apply
+/// it to the top-level script too.  (A `$::name` inside a braced literal that is never
+/// evaluated is rewritten as well, a known limitation.)
+pub fn rewrite_globals(script: &str) -> String {
+    let joined;
+    let script = if script.contains("\\\n") {
+        joined = join_continuations(script);
+        joined.as_str()
+    } else {
+        script
+    };
+    if !script.contains("$::") {
+        return script.to_string();
+    }
+    let s: Vec<char> = script.chars().collect();
+    let mut out = String::with_capacity(script.len() + 16);
+    let mut i = 0;
+    while i < s.len() {
+        if s[i] == '\\' && i + 1 < s.len() {
+            out.push(s[i]);
+            out.push(s[i + 1]);
+            i += 2;
+            continue;
+        }
+        if s[i] == '$' && i + 2 < s.len() && s[i + 1] == ':' && s[i + 2] == ':' {
+            let mut j = i + 3;
+            while j < s.len() && (s[j].is_alphanumeric() || s[j] == '_') {
+                j += 1;
+            }
+            if j > i + 3 {
+                let mut end = j;
+                if j < s.len() && s[j] == '(' {
+                    if let Some(k) = (j + 1..s.len()).find(|&k| s[k] == ')' || s[k].is_whitespace())
+                    {
+                        if s[k] == ')' {
+                            end = k + 1;
+                        }
+                    }
+                }
+                let name: String = s[i + 1..end].iter().collect();
+                out.push_str("[set ");
+                out.push_str(&name);
+                out.push(']');
+                i = end;
+                continue;
+            }
+        }
+        out.push(s[i]);
+        i += 1;
+    }
+    out
+}
+
+/// Replaces each backslash-newline (and the white space after it) by one space, as the Tcl
+/// parser does before anything else; molt's parser turns it into a newline word instead.
+pub fn join_continuations(script: &str) -> String {
+    let s: Vec<char> = script.chars().collect();
+    let mut out = String::with_capacity(script.len());
+    let mut i = 0;
+    while i < s.len() {
+        if s[i] == '\\' && i + 1 < s.len() {
+            if s[i + 1] == '\n' {
+                out.push(' ');
+                i += 2;
+                while i < s.len() && (s[i] == ' ' || s[i] == '\t') {
+                    i += 1;
+                }
+                continue;
+            }
+            out.push(s[i]);
+            out.push(s[i + 1]);
+            i += 2;
+            continue;
+        }
+        out.push(s[i]);
+        i += 1;
+    }
+    out
+}
