@@ -47,6 +47,9 @@ pub enum SessionError {
     /// The renderer failed.
     #[error("render failed: {0}")]
     Render(#[from] RenderError),
+    /// The render was interrupted (Ctrl-C); the partial image is kept as the last image.
+    #[error("render aborted")]
+    Aborted,
     /// `save_image` with no image yet.
     #[error("No image to save!")]
     NoImage,
@@ -229,7 +232,11 @@ impl Session {
         self.renderer.set_settings(self.settings.clone());
         self.renderer.set_view(self.view());
         let r = self.renderer.render(RENDER_TIMEOUT, poll)?;
+        let aborted = r.aborted;
         self.last_image = Some(r.image);
+        if aborted {
+            return Err(SessionError::Aborted);
+        }
         Ok(self.last_image.as_ref().expect("just set"))
     }
 
