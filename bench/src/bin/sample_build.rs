@@ -17,43 +17,59 @@ fn median(mut v: Vec<Duration>) -> Duration {
     v[v.len() / 2]
 }
 
-/// Median build time over `runs` builds in a pool of `threads` threads (after one warm-up).
+/// CPU time consumed so far by the calling thread.
+fn thread_cpu_time() -> Duration {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid, writable timespec.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    Duration::new(ts.tv_sec as u64, ts.tv_nsec as u32)
+}
+
+/// Median wall-clock build time over `runs` builds in a pool of `threads` threads (after
+/// one warm-up), and the median CPU time of the calling pool thread (the whole build when
+/// `threads == 1`; unaffected by other processes sharing the machine).
 fn time_builds(
     tf: &TransferFunction,
     vols: &[&DataVolume],
     threads: usize,
     runs: usize,
-) -> anyhow::Result<Duration> {
+) -> anyhow::Result<(Duration, Duration)> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()?;
     let region = EvalRegion::whole(vols[0].dims());
-    pool.install(|| -> anyhow::Result<Duration> {
+    pool.install(|| -> anyhow::Result<(Duration, Duration)> {
         drop(SampleVolume::build(tf, vols, &region)?);
-        let mut times = Vec::with_capacity(runs);
+        let mut wall = Vec::with_capacity(runs);
+        let mut cpu = Vec::with_capacity(runs);
         for _ in 0..runs {
-            let t = Instant::now();
+            let (t, c) = (Instant::now(), thread_cpu_time());
             let sv = SampleVolume::build(tf, vols, &region)?;
-            times.push(t.elapsed());
+            wall.push(t.elapsed());
+            cpu.push(thread_cpu_time() - c);
             drop(sv);
         }
-        Ok(median(times))
+        Ok((median(wall), median(cpu)))
     })
 }
 
 fn report(label: &str, tf: &TransferFunction, vol: &DataVolume, runs: usize) -> anyhow::Result<()> {
     let vols: Vec<&DataVolume> = vec![vol; tf.ndata().max(1)];
     let all = rayon::current_num_threads();
-    let one = time_builds(tf, &vols, 1, runs)?;
-    let many = time_builds(tf, &vols, all, runs)?;
+    let (one, one_cpu) = time_builds(tf, &vols, 1, runs)?;
+    let (many, _) = time_builds(tf, &vols, all, runs)?;
     let sv = SampleVolume::build(tf, &vols, &EvalRegion::whole(vol.dims()))?;
     let voxels = vol.grid.len() as f64;
     println!(
-        "{label}: dims {:?}, {} levels: 1 thread {:.1} ms, {all} threads {:.1} ms (median of {runs}), \
-         {:.3} bytes/voxel ({:.1} MiB of cells)",
+        "{label}: dims {:?}, {} levels: 1 thread {:.1} ms (CPU {:.1} ms), {all} threads {:.1} ms \
+         (medians of {runs}), {:.3} bytes/voxel ({:.1} MiB of cells)",
         vol.dims(),
         sv.levels.len(),
         one.as_secs_f64() * 1e3,
+        one_cpu.as_secs_f64() * 1e3,
         many.as_secs_f64() * 1e3,
         sv.cell_bytes() as f64 / voxels,
         sv.cell_bytes() as f64 / (1024.0 * 1024.0),
