@@ -3,7 +3,9 @@
 //! Prints, for `vortices.hdf` with `sample.tfn` (skipped with a note when the shared files
 //! are missing) and for a 256³ demo volume (`vfleet::demo`, mixed tubes and rings) with the
 //! same transfer function, the median build time of several runs in a 1-thread rayon pool
-//! and in a pool of all threads, and the pyramid's bytes per voxel.
+//! (wall clock and the builder thread's CPU time) and in a pool of all threads, the median
+//! time of `regenerate` (allocation kept, so no page faults), and the pyramid's bytes per
+//! voxel (cells of all levels over voxels).
 //!
 //! Options: `--runs N` (default 7), `--size N` (edge of the demo cube, default 256).
 
@@ -56,11 +58,36 @@ fn time_builds(
     })
 }
 
+/// Median wall-clock time of `regenerate` (allocation kept) in a pool of `threads` threads.
+fn time_regenerate(
+    tf: &TransferFunction,
+    vols: &[&DataVolume],
+    threads: usize,
+    runs: usize,
+) -> anyhow::Result<Duration> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()?;
+    let region = EvalRegion::whole(vols[0].dims());
+    pool.install(|| -> anyhow::Result<Duration> {
+        let mut sv = SampleVolume::build(tf, vols, &region)?;
+        let mut wall = Vec::with_capacity(runs);
+        for _ in 0..runs {
+            let t = Instant::now();
+            sv.regenerate(tf, vols, &region)?;
+            wall.push(t.elapsed());
+        }
+        Ok(median(wall))
+    })
+}
+
 fn report(label: &str, tf: &TransferFunction, vol: &DataVolume, runs: usize) -> anyhow::Result<()> {
     let vols: Vec<&DataVolume> = vec![vol; tf.ndata().max(1)];
     let all = rayon::current_num_threads();
     let (one, one_cpu) = time_builds(tf, &vols, 1, runs)?;
     let (many, _) = time_builds(tf, &vols, all, runs)?;
+    let regen_one = time_regenerate(tf, &vols, 1, runs)?;
+    let regen_many = time_regenerate(tf, &vols, all, runs)?;
     let sv = SampleVolume::build(tf, &vols, &EvalRegion::whole(vol.dims()))?;
     let voxels = vol.grid.len() as f64;
     println!(
@@ -73,6 +100,11 @@ fn report(label: &str, tf: &TransferFunction, vol: &DataVolume, runs: usize) -> 
         many.as_secs_f64() * 1e3,
         sv.cell_bytes() as f64 / voxels,
         sv.cell_bytes() as f64 / (1024.0 * 1024.0),
+    );
+    println!(
+        "{label}: regenerate (allocation kept): 1 thread {:.1} ms, {all} threads {:.1} ms",
+        regen_one.as_secs_f64() * 1e3,
+        regen_many.as_secs_f64() * 1e3,
     );
     Ok(())
 }
