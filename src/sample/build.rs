@@ -223,43 +223,39 @@ fn coarsen(child: &Level, parent: &mut Level) {
                 }
                 let rows = &rows[..nr];
                 for (k, o) in out.iter_mut().enumerate() {
-                    let mut kids = [Cell::default(); 8];
-                    let mut n = 0;
-                    let zs = 2 * k..(2 * k + 2).min(cz);
-                    for r in rows {
-                        for c in &r[zs.clone()] {
-                            kids[n] = *c;
-                            n += 1;
-                        }
-                    }
-                    *o = combine(&kids[..n]);
+                    let z0 = 2 * k;
+                    *o = combine(rows, z0, if z0 + 1 < cz { 2 } else { 1 });
                 }
             }
         });
 }
 
-/// The parent of `kids` (1 to 8 existing children).
+/// The parent of the children `rows[r][z0..z0 + nz]` (1 to 4 rows of 1 or 2 cells).
 #[inline]
-fn combine(kids: &[Cell]) -> Cell {
+fn combine(rows: &[&[Cell]], z0: usize, nz: usize) -> Cell {
     let mut sum = [0u32; 4];
     let mut gsum = [0i32; 3];
-    for c in kids {
-        for (s, &v) in sum.iter_mut().zip(&c.rgba.0) {
-            *s += v as u32;
-        }
-        for (s, &v) in gsum.iter_mut().zip(&c.grad) {
-            *s += v as i32;
+    for r in rows {
+        for c in &r[z0..z0 + nz] {
+            for (s, &v) in sum.iter_mut().zip(&c.rgba.0) {
+                *s += v as u32;
+            }
+            for (s, &v) in gsum.iter_mut().zip(&c.grad) {
+                *s += v as i32;
+            }
         }
     }
     let rgba = Rgba8(sum.map(|s| (s >> 3) as u8));
     let grad = gsum.map(|s| (s >> 3) as i8);
     let mut err = 0u32;
-    for c in kids {
-        let d = (0..4)
-            .map(|ch| c.rgba.0[ch].abs_diff(rgba.0[ch]))
-            .max()
-            .unwrap_or(0);
-        err = err.max(d as u32 + c.err as u32);
+    for r in rows {
+        for c in &r[z0..z0 + nz] {
+            let d = (0..4)
+                .map(|ch| c.rgba.0[ch].abs_diff(rgba.0[ch]))
+                .max()
+                .unwrap_or(0);
+            err = err.max(d as u32 + c.err as u32);
+        }
     }
     Cell {
         rgba,

@@ -41,6 +41,18 @@ pub fn smooth(prev: i8, v: i8, next: i8) -> i8 {
     ((1 + v as i32 + ((prev as i32) >> 1) + ((next as i32) >> 1)) >> 1) as i8
 }
 
+/// [`quantize`] for every `d` a stencil can give (|d| ≤ 510), at index `d + 512`.
+type Lut = [i8; 1025];
+
+fn lut(rho: f32) -> Lut {
+    std::array::from_fn(|x| quantize(x as i32 - 512, rho))
+}
+
+#[inline]
+fn qz(d: i32, lut: &Lut) -> i8 {
+    lut[(d + 512) as usize]
+}
+
 #[inline]
 fn alpha(c: &Cell) -> i32 {
     c.rgba.0[3] as i32
@@ -52,6 +64,7 @@ pub fn gradients_and_errors(cells: &mut [Cell], dims: [usize; 3], rho: [f32; 3])
     let [nx, ny, nz] = dims;
     debug_assert!(dims.iter().all(|&n| n >= 3));
     let p = ny * nz;
+    let luts = rho.map(lut);
     let threads = rayon::current_num_threads().max(1);
     // At least two planes per chunk, so that a chunk's two-plane halo lies in its
     // neighbours; a few chunks per thread and sweep for balance.
@@ -84,7 +97,7 @@ pub fn gradients_and_errors(cells: &mut [Cell], dims: [usize; 3], rho: [f32; 3])
                         .flatten()
                         .map(|c| ((t + 1) * cp, c)),
                 };
-                process_chunk(own, t * cp, &halo, dims, rho, s);
+                process_chunk(own, t * cp, &halo, dims, &luts, s);
             },
         );
     }
@@ -156,7 +169,7 @@ fn process_chunk(
     a: usize,
     halo: &Halo<'_>,
     dims: [usize; 3],
-    rho: [f32; 3],
+    luts: &[Lut; 3],
     s: &mut Scratch,
 ) {
     let [nx, ny, nz] = dims;
@@ -173,7 +186,7 @@ fn process_chunk(
                 if s.xg_tag[q % 3] != q {
                     let (ls, cs) = stencil(nx, q);
                     let planes = ls.map(|l| plane(l, ro, a, halo, p));
-                    x_gradient(planes, cs, rho[0], &mut s.xg[q % 3]);
+                    x_gradient(planes, cs, &luts[0], &mut s.xg[q % 3]);
                     s.xg_tag[q % 3] = q;
                 }
                 if s.box_tag[q % 3] != q {
@@ -205,7 +218,7 @@ fn process_chunk(
                 }
             }
             // y component, smoothed along y.
-            y_gradient(cur, ny, nz, rho[1], &mut s.yg);
+            y_gradient(cur, ny, nz, &luts[1], &mut s.yg);
             for j in 0..ny {
                 let out = &mut s.out_grad[j * nz..][..nz];
                 let yc = &s.yg[j * nz..][..nz];
@@ -224,7 +237,7 @@ fn process_chunk(
             // z component, smoothed along z.
             for j in 0..ny {
                 let row = &cur[j * nz..][..nz];
-                z_gradient(row, rho[2], &mut s.zg);
+                z_gradient(row, &luts[2], &mut s.zg);
                 let out = &mut s.out_grad[j * nz..][..nz];
                 out[0][2] = s.zg[0];
                 out[nz - 1][2] = s.zg[nz - 1];
@@ -267,34 +280,34 @@ fn process_chunk(
 }
 
 /// Unsmoothed x-gradient of one plane from the three planes of its stencil.
-fn x_gradient(planes: [&[Cell]; 3], cs: [i32; 3], rho: f32, out: &mut [i8]) {
+fn x_gradient(planes: [&[Cell]; 3], cs: [i32; 3], lut: &Lut, out: &mut [i8]) {
     let [p0, p1, p2] = planes;
     for (((o, c0), c1), c2) in out.iter_mut().zip(p0).zip(p1).zip(p2) {
         let d = cs[0] * alpha(c0) + cs[1] * alpha(c1) + cs[2] * alpha(c2);
-        *o = quantize(d / 2, rho);
+        *o = qz(d / 2, lut);
     }
 }
 
 /// Unsmoothed y-gradient of every voxel of one plane.
-fn y_gradient(cur: &[Cell], ny: usize, nz: usize, rho: f32, out: &mut [i8]) {
+fn y_gradient(cur: &[Cell], ny: usize, nz: usize, lut: &Lut, out: &mut [i8]) {
     for j in 0..ny {
         let (ls, cs) = stencil(ny, j);
         let [r0, r1, r2] = ls.map(|l| &cur[l * nz..][..nz]);
         for (((o, c0), c1), c2) in out[j * nz..][..nz].iter_mut().zip(r0).zip(r1).zip(r2) {
             let d = cs[0] * alpha(c0) + cs[1] * alpha(c1) + cs[2] * alpha(c2);
-            *o = quantize(d / 2, rho);
+            *o = qz(d / 2, lut);
         }
     }
 }
 
 /// Unsmoothed z-gradient of one row.
-fn z_gradient(row: &[Cell], rho: f32, out: &mut [i8]) {
+fn z_gradient(row: &[Cell], lut: &Lut, out: &mut [i8]) {
     let n = row.len();
     let a = |k: usize| alpha(&row[k]);
-    out[0] = quantize((-3 * a(0) + 4 * a(1) - a(2)) / 2, rho);
-    out[n - 1] = quantize((3 * a(n - 1) - 4 * a(n - 2) + a(n - 3)) / 2, rho);
+    out[0] = qz((-3 * a(0) + 4 * a(1) - a(2)) / 2, lut);
+    out[n - 1] = qz((3 * a(n - 1) - 4 * a(n - 2) + a(n - 3)) / 2, lut);
     for ((o, l), r) in out[1..n - 1].iter_mut().zip(&row[..n - 2]).zip(&row[2..]) {
-        *o = quantize((alpha(r) - alpha(l)) / 2, rho);
+        *o = qz((alpha(r) - alpha(l)) / 2, lut);
     }
 }
 
