@@ -6,6 +6,10 @@
 //! is the single root cell. Cell `(i, j, k)` of level ℓ covers voxels
 //! `[i·2^{L−ℓ}, (i+1)·2^{L−ℓ})` per axis; its children are `(2i+a, 2j+b, 2k+c)` where
 //! those exist.
+//!
+//! [`SampleVolume::build`] fills a new pyramid from a transfer function and its data
+//! volumes; [`SampleVolume::regenerate`] refills an existing one in place. Both run in
+//! parallel (rayon) and give identical cells whatever the thread count.
 
 use crate::color::Rgba8;
 use crate::grid::Grid;
