@@ -86,16 +86,12 @@ pub fn sat8(v: i64) -> u8 {
 /// weight gives 0 (quirk C-5 fixed: the original wrapped).
 #[inline]
 pub fn bmul(c: Rgba8, w: f32) -> Rgba8 {
-    Rgba8(c.0.map(|x| {
-        let v = (w * x as f32).trunc();
-        if v <= 0.0 {
-            0
-        } else if v >= 255.0 {
-            255
-        } else {
-            v as u8
-        }
-    }))
+    if w == 1.0 {
+        return c; // exact, and by far the most common weight
+    }
+    // `as u8` truncates toward zero and saturates (NaN → 0): exactly sat8(trunc(·)) with
+    // negatives clamped, without a call to `truncf`.
+    Rgba8(c.0.map(|x| (w * x as f32) as u8))
 }
 
 /// Saturating per-channel sum `min(c1 + c2, 255)`.
@@ -112,7 +108,7 @@ pub fn badd(c1: Rgba8, c2: Rgba8) -> Rgba8 {
 /// Alpha scaling: `a ← trunc(a·f)`, colour untouched (Mask).
 #[inline]
 pub fn ascale(c: Rgba8, f: f32) -> Rgba8 {
-    let a = (c.0[3] as f32 * f).trunc().clamp(0.0, 255.0) as u8;
+    let a = (c.0[3] as f32 * f) as u8; // truncates toward zero, saturates
     Rgba8([c.0[0], c.0[1], c.0[2], a])
 }
 

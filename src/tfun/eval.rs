@@ -120,6 +120,22 @@ fn ssum_combine(children: &[Weighted], colors: impl Iterator<Item = Rgba8>) -> R
     )
 }
 
+thread_local! {
+    /// Row buffers reused across calls (nested Sums take one each), so filling a sample
+    /// volume allocates nothing per row.
+    static SCRATCH: std::cell::RefCell<Vec<Vec<Rgba8>>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Runs `f` with a cleared scratch row of `n` colours.
+fn with_scratch<R>(n: usize, f: impl FnOnce(&mut [Rgba8]) -> R) -> R {
+    let mut buf = SCRATCH.with(|s| s.borrow_mut().pop()).unwrap_or_default();
+    buf.clear();
+    buf.resize(n, Rgba8::CLEAR);
+    let r = f(&mut buf);
+    SCRATCH.with(|s| s.borrow_mut().push(buf));
+    r
+}
+
 fn mask_factor(m: &Mask, mask_color: Rgba8) -> f32 {
     (m.mask_weight * b2f(mask_color.a()) * m.input_weight).clamp(0.0, 1.0)
 }
@@ -203,9 +219,24 @@ impl TransferFunction {
                     *o = grad_alpha(t, vols[0], i, j, k, row[k]);
                 }
             }
-            TransferFunction::BoundBox | TransferFunction::Block(_) => {
+            TransferFunction::BoundBox => {
+                let (fi, fj) = ((region.origin[0] + i) as i64, (region.origin[1] + j) as i64);
+                let k0 = region.origin[2] as i64;
                 for (k, o) in out.iter_mut().enumerate() {
-                    *o = self.eval_voxel(region, vols, i, j, k);
+                    *o = bound_box_color([fi, fj, k0 + k as i64], region.full_dims);
+                }
+            }
+            TransferFunction::Block(b) => {
+                let (fi, fj) = ((region.origin[0] + i) as i64, (region.origin[1] + j) as i64);
+                let (xlo, xhi) = b.bounds(0, region.full_dims[0]);
+                let (ylo, yhi) = b.bounds(1, region.full_dims[1]);
+                let (zlo, zhi) = b.bounds(2, region.full_dims[2]);
+                let row_in = xlo <= fi && fi <= xhi && ylo <= fj && fj <= yhi;
+                let k0 = region.origin[2] as i64;
+                for (k, o) in out.iter_mut().enumerate() {
+                    let fk = k0 + k as i64;
+                    let covered = row_in && zlo <= fk && fk <= zhi;
+                    *o = if covered == b.inside { b.color } else { Rgba8::CLEAR };
                 }
             }
             TransferFunction::Sum(children) => {
