@@ -104,7 +104,8 @@ pub enum AccuracyRule {
 /// which depends on trace order and thread timing). Both choices are deterministic.
 ///
 /// Measured against `vortices_sample_default_300` (the original's default picture), share
-/// of pixels within 2 levels in every channel: `PerGradient` 96.6 %, `BinCentre` 93.4 %.
+/// of pixels within 2 levels in every channel: `PerGradient` 96.5 %, `BinCentre` 93.8 %
+/// (exact lighting, `fast_light` off: 95.9 %).
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum FastLightCache {
     /// A perfect cache: every gradient's own exact light factor, stored as the original's
