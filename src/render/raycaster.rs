@@ -376,6 +376,15 @@ impl Tracer<'_> {
             if t >= yon {
                 break;
             }
+            // Empty-space skip (a speed-up with the same result): the error byte bounds how
+            // far every cell below differs from this one in every channel, alpha included,
+            // so if `alpha + error` is below the Opacity Minimum every cell the walk could
+            // reach inside it would be skipped. Pass over it whole.
+            if (cell.rgba.a() as u16 + cell.err as u16) < self.opacity_min as u16 {
+                t += len;
+                walker.advance();
+                continue;
+            }
             // 3. Accuracy test; leaves are always accepted.
             if !leaf {
                 let err = cell.err as f32;

@@ -17,6 +17,15 @@ use vfleet::render::{RayCaster, RenderSettings, RenderStats, View};
 use vfleet::sample::SampleVolume;
 use vfleet::tfun::{EvalRegion, Table, TransferFunction, Weighted};
 
+/// CPU seconds (user + system) used by the whole process so far.
+fn cpu_seconds() -> f64 {
+    // SAFETY: getrusage only writes into the zeroed struct we pass.
+    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
+    unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut u) };
+    let tv = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    tv(u.ru_utime) + tv(u.ru_stime)
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));
     v[v.len() / 2]
@@ -33,20 +42,24 @@ fn bench(label: &str, sv: &SampleVolume, size: usize, frames: usize) -> anyhow::
             .build()?;
         let mut rc = RayCaster::new();
         let mut times = Vec::with_capacity(frames);
+        let mut cpu = Vec::with_capacity(frames);
         let mut stats = RenderStats::default();
         pool.install(|| -> anyhow::Result<()> {
             rc.render(sv, &view, &settings, &abort)?; // warm-up
             for _ in 0..frames {
                 let t = Instant::now();
+                let c = cpu_seconds();
                 let out = rc.render(sv, &view, &settings, &abort)?;
                 times.push(t.elapsed().as_secs_f64() * 1e3);
+                cpu.push((cpu_seconds() - c) * 1e3);
                 stats = out.stats;
             }
             Ok(())
         })?;
         let ms = median(times);
+        let cpu_ms = median(cpu);
         println!(
-            "{label:<28} {size:>4}²  threads {threads:>2}  median {ms:8.2} ms/frame  {:7.1} M cells integrated/s  {:8.1} M cells visited/s  rays {:>7}  ended early {:5.1}%",
+            "{label:<24} {size:>4}²  threads {threads:>2}  median {ms:7.2} ms/frame (cpu {cpu_ms:7.2} ms)  {:6.1} M cells integrated/s  {:8.1} M cells visited/s  rays {:>7}  ended early {:5.1}%",
             stats.cells_integrated as f64 / ms / 1e3,
             stats.cells_visited as f64 / ms / 1e3,
             stats.rays_traced,
