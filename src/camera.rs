@@ -433,12 +433,21 @@ mod tests {
         c.at = c.from;
         assert!(matches!(c.validate(), Err(CameraError::FromEqualsAt(_))));
         assert!(c.rays(10, 10).is_err());
-        let c = Camera { fovea_deg: 0.0, ..Camera::default() };
+        let c = Camera {
+            fovea_deg: 0.0,
+            ..Camera::default()
+        };
         assert!(matches!(c.validate(), Err(CameraError::BadFovea(_))));
-        let c = Camera { up: Vec3::new(f32::NAN, 0.0, 0.0), ..Camera::default() };
+        let c = Camera {
+            up: Vec3::new(f32::NAN, 0.0, 0.0),
+            ..Camera::default()
+        };
         assert!(matches!(c.validate(), Err(CameraError::NotFinite("up"))));
         // Up parallel to the view falls back to +z, then +y.
-        let c = Camera { up: Vec3::new(0.0, 0.0, 3.0), ..Camera::default() };
+        let c = Camera {
+            up: Vec3::new(0.0, 0.0, 3.0),
+            ..Camera::default()
+        };
         let b = c.basis().unwrap();
         assert!((b.right.length() - 1.0).abs() < 1e-6 && b.right.dot(b.look).abs() < 1e-6);
     }
@@ -477,11 +486,25 @@ mod tests {
         assert_eq!(c.yon, 7.457);
         assert_eq!(c.hither, 7.457);
         assert!(c.parallel);
-        let d = Camera { fovea_deg: 120.0, yon: -2.0, hither: -1.0, ..Camera::default() }.quantised();
+        let d = Camera {
+            fovea_deg: 120.0,
+            yon: -2.0,
+            hither: -1.0,
+            ..Camera::default()
+        }
+        .quantised();
         assert_eq!((d.fovea_deg, d.yon, d.hither), (90.0, 0.0, 0.0));
-        let e = Camera { fovea_deg: 0.3, ..Camera::default() }.quantised();
+        let e = Camera {
+            fovea_deg: 0.3,
+            ..Camera::default()
+        }
+        .quantised();
         assert_eq!(e.fovea_deg, 1.0);
-        let f = Camera { fovea_deg: f32::NAN, ..Camera::default() }.quantised();
+        let f = Camera {
+            fovea_deg: f32::NAN,
+            ..Camera::default()
+        }
+        .quantised();
         assert_eq!(f.fovea_deg, 15.0);
     }
 }

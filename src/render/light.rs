@@ -127,9 +127,10 @@ impl Light {
     }
 }
 
-/// The fast-lighting cache, deterministic: every one of the 32768 bins is evaluated once
-/// per render at the bin's **centre** gradient and stored as a byte (`trn8`), as the
-/// original stored its entries. (The original filled a bin with the first gradient that
+/// The original's fast-lighting table made deterministic
+/// ([`FastLightCache::BinCentre`](super::FastLightCache::BinCentre)): every one of the 32768
+/// bins is evaluated once per render at the bin's **centre** gradient and stored as a byte
+/// (`trn8`), as the original stored its entries. (The original filled a bin with the first gradient that
 /// happened to fall in it, which depends on trace order and threads – quirk C-12 fixed.)
 /// The specular table uses one view direction for the whole image: the camera's viewing
 /// direction mapped into object space (the original used the unrotated world direction,

@@ -1,8 +1,23 @@
 //! The RayCaster: one ray per pixel through the sample volume's oct-pyramid, front to back
 //! (semantics §5.1–5.6, §5.8), multithreaded over bands of image rows with rayon.
 //!
-//! Every pixel is independent and the lighting cache is filled before tracing starts, so
-//! the image is bit-identical for any number of threads.
+//! Every pixel is independent and no lighting state is filled while tracing, so the image
+//! is bit-identical for any number of threads.
+//!
+//! # Fidelity notes (measured against `shared/reference/`, share of pixels within 2 levels
+//! in every channel)
+//!
+//! * The walk is an exact floating-point traversal, but its **start point is floored to a
+//!   grid of `N/32768` leaf voxels** (the original's walker holds positions in 15-bit fixed
+//!   point over the extended box and truncates). Without it the pictures show one-pixel
+//!   lines along projected voxel faces: sample.tfn unlit 97.9 % → 99.2 % with it, test.tfn
+//!   unlit 97.8 % → 99.0 % (a grid of `N/32767` gave 98.4 %, rounding instead of flooring
+//!   worse).
+//! * Fast lighting: see [`FastLightCache`]; the default picture matches 96.5 %.
+//! * Every pixel whose ray meets the box is traced (quirk C-11 fixed), the background is
+//!   transparent black (C-30), yon is tested per cell (C-34), the Opacity-Limit rescale
+//!   happens only before a further cell (C-40).
+//! * Not implemented yet: 3D mipmapping and trilinear mode (the option flags are ignored).
 
 use super::light::{fast_bin, FastLight, Light};
 use super::settings::{AccuracyRule, FastLightCache, RenderSettings, View};
@@ -354,7 +369,8 @@ impl Tracer<'_> {
         };
         // The original's walker holds positions in 15-bit fixed point over the extended
         // box (truncated); flooring the start point to that grid reproduces its pictures
-        // measurably better (see the module docs).
+        // measurably better (see the module docs). Flooring moves the point by less than one
+        // grid step (1/512 voxel for N = 64) towards the box's minimum corner.
         let start = ((o + d * t0 - self.bmin) * self.inv_spacing * self.fixed_scale).floor()
             / self.fixed_scale;
         let dv = d * self.inv_spacing;
