@@ -138,7 +138,7 @@ struct Tracer<'a> {
     /// `1/spacing` per axis: object units → leaf-voxel units.
     inv_spacing: Vec3,
     size_scale: f32,
-    opacity_limit: i32,
+    opacity_limit: f32,
     tolerance: f32,
     loosen: bool,
     opacity_min: u8,
@@ -232,7 +232,7 @@ impl RayCaster {
             bmax: sv.grid.bbox.max,
             inv_spacing,
             size_scale: settings.opacity_scale * inv_spacing.max_element(),
-            opacity_limit: settings.quality.opacity_limit as i32,
+            opacity_limit: settings.quality.opacity_limit as f32,
             tolerance: settings.quality.color_comp_error as f32,
             loosen: settings.accuracy == AccuracyRule::Loosen,
             opacity_min: settings.quality.opacity_min.max(1),
@@ -384,7 +384,8 @@ impl Tracer<'_> {
         while let Some((cell, len, leaf)) = walker.current() {
             visited += 1;
             // 1. Opacity Limit, before each cell.
-            if (255.0 * ca + 0.5) as i32 >= self.opacity_limit {
+            // `trunc(255·A + 0.5) ≥ OL` ⇔ `255·A + 0.5 ≥ OL` for an integer OL and A ≥ 0.
+            if 255.0 * ca + 0.5 >= self.opacity_limit {
                 terminated = true;
                 break;
             }

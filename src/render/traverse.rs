@@ -68,8 +68,11 @@ pub(crate) struct Walker<'p, 'a> {
     pyr: &'p Pyramid<'a>,
     /// Starting point (leaf-voxel units).
     o: [f32; 3],
-    /// `1/d` per axis (leaf-voxel units per world unit), for non-zero components.
+    /// `1/d` per axis (leaf-voxel units per world unit); +∞ for zero components.
     inv: [f32; 3],
+    /// The start point as used for exit planes: `o`, except `−1e30` for a zero direction
+    /// component, so that `(plane − o)·inv` is +∞ there (the ray never crosses those planes).
+    o_exit: [f32; 3],
     /// Sign of each direction component: +1, −1, or 0.
     step: [i32; 3],
     /// Current level.
@@ -90,9 +93,13 @@ impl<'p, 'a> Walker<'p, 'a> {
     /// object-space direction whose components in leaf-voxel units are `d`.
     #[inline]
     pub(crate) fn new(pyr: &'p Pyramid<'a>, o: [f32; 3], d: [f32; 3]) -> Self {
-        let mut inv = [0.0f32; 3];
+        let mut inv = [f32::INFINITY; 3];
         let mut step = [0i32; 3];
+        let mut o_exit = [-1e30f32; 3];
         for a in 0..3 {
+            if d[a] != 0.0 {
+                o_exit[a] = o[a];
+            }
             if d[a] > 0.0 {
                 step[a] = 1;
                 inv[a] = 1.0 / d[a];
@@ -106,6 +113,7 @@ impl<'p, 'a> Walker<'p, 'a> {
             pyr,
             o,
             inv,
+            o_exit,
             step,
             level: 0,
             idx: [0; 3],
@@ -148,7 +156,7 @@ impl<'p, 'a> Walker<'p, 'a> {
             let mut axis = 0;
             for a in 0..3 {
                 let plane = (self.idx[a] + (self.step[a] > 0) as i32) as f32 * s;
-                let ta = self.plane_t(a, plane);
+                let ta = (plane - self.o_exit[a]) * self.inv[a];
                 if ta < exit {
                     exit = ta;
                     axis = a;
