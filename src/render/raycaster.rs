@@ -1,8 +1,23 @@
 //! The RayCaster: one ray per pixel through the sample volume's oct-pyramid, front to back
 //! (semantics §5.1–5.6, §5.8), multithreaded over bands of image rows with rayon.
 //!
-//! Every pixel is independent and the lighting cache is filled before tracing starts, so
-//! the image is bit-identical for any number of threads.
+//! Every pixel is independent and no lighting state is filled while tracing, so the image
+//! is bit-identical for any number of threads.
+//!
+//! # Fidelity notes (measured against `shared/reference/`, share of pixels within 2 levels
+//! in every channel)
+//!
+//! * The walk is an exact floating-point traversal, but its **start point is floored to a
+//!   grid of `N/32768` leaf voxels** (the original's walker holds positions in 15-bit fixed
+//!   point over the extended box and truncates). Without it the pictures show one-pixel
+//!   lines along projected voxel faces: sample.tfn unlit 97.9 % → 99.2 % with it, test.tfn
+//!   unlit 97.8 % → 99.0 % (a grid of `N/32767` gave 98.4 %, rounding instead of flooring
+//!   worse).
+//! * Fast lighting: see [`FastLightCache`]; the default picture matches 96.5 %.
+//! * Every pixel whose ray meets the box is traced (quirk C-11 fixed), the background is
+//!   transparent black (C-30), yon is tested per cell (C-34), the Opacity-Limit rescale
+//!   happens only before a further cell (C-40).
+//! * Not implemented yet: 3D mipmapping and trilinear mode (the option flags are ignored).
 
 use super::light::{fast_bin, FastLight, Light};
 use super::settings::{AccuracyRule, FastLightCache, RenderSettings, View};
@@ -123,7 +138,7 @@ struct Tracer<'a> {
     /// `1/spacing` per axis: object units → leaf-voxel units.
     inv_spacing: Vec3,
     size_scale: f32,
-    opacity_limit: i32,
+    opacity_limit: f32,
     tolerance: f32,
     loosen: bool,
     opacity_min: u8,
@@ -217,7 +232,7 @@ impl RayCaster {
             bmax: sv.grid.bbox.max,
             inv_spacing,
             size_scale: settings.opacity_scale * inv_spacing.max_element(),
-            opacity_limit: settings.quality.opacity_limit as i32,
+            opacity_limit: settings.quality.opacity_limit as f32,
             tolerance: settings.quality.color_comp_error as f32,
             loosen: settings.accuracy == AccuracyRule::Loosen,
             opacity_min: settings.quality.opacity_min.max(1),
@@ -354,7 +369,8 @@ impl Tracer<'_> {
         };
         // The original's walker holds positions in 15-bit fixed point over the extended
         // box (truncated); flooring the start point to that grid reproduces its pictures
-        // measurably better (see the module docs).
+        // measurably better (see the module docs). Flooring moves the point by less than one
+        // grid step (1/512 voxel for N = 64) towards the box's minimum corner.
         let start = ((o + d * t0 - self.bmin) * self.inv_spacing * self.fixed_scale).floor()
             / self.fixed_scale;
         let dv = d * self.inv_spacing;
@@ -368,13 +384,23 @@ impl Tracer<'_> {
         while let Some((cell, len, leaf)) = walker.current() {
             visited += 1;
             // 1. Opacity Limit, before each cell.
-            if (255.0 * ca + 0.5) as i32 >= self.opacity_limit {
+            // `trunc(255·A + 0.5) ≥ OL` ⇔ `255·A + 0.5 ≥ OL` for an integer OL and A ≥ 0.
+            if 255.0 * ca + 0.5 >= self.opacity_limit {
                 terminated = true;
                 break;
             }
             // 2. Yon, checked per cell (quirk C-34 kept).
             if t >= yon {
                 break;
+            }
+            // Empty-space skip (a speed-up with the same result): the error byte bounds how
+            // far every cell below differs from this one in every channel, alpha included,
+            // so if `alpha + error` is below the Opacity Minimum every cell the walk could
+            // reach inside it would be skipped. Pass over it whole.
+            if (cell.rgba.a() as u16 + cell.err as u16) < self.opacity_min as u16 {
+                t += len;
+                walker.advance();
+                continue;
             }
             // 3. Accuracy test; leaves are always accepted.
             if !leaf {
