@@ -125,8 +125,8 @@ fn test_tfn_unlit_matches_the_original() {
 
 /// The default picture (lighting + fast lighting). The original's fast-lighting bins held
 /// whichever gradient was traced into them first, which no deterministic renderer can
-/// reproduce; the per-gradient cache is the measured best choice. The bound asserted here
-/// is the measured level minus a margin, not the 99 % of the unlit pictures.
+/// reproduce; the per-gradient cache is the measured best choice (99.55 % within 2 levels),
+/// held to the same 99 % as the unlit pictures.
 #[test]
 fn sample_default_matches_the_original() {
     let s = RenderSettings::default();
@@ -135,7 +135,7 @@ fn sample_default_matches_the_original() {
         "vortices_sample_default_300",
         "default: fast, per-gradient cache",
         &s,
-        95.0,
+        99.0,
     );
     let bins = RenderSettings {
         fast_light_cache: FastLightCache::BinCentre,
