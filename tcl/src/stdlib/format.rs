@@ -8,20 +8,34 @@ use molt::{ContextID, Interp, MoltResult, Value};
 /// Formats a double the way Tcl 8.6 prints it with `tcl_precision` 0: the shortest string
 /// that reads back as the same double, always with a `.` or an exponent.
 pub fn tcl_double(x: f64) -> String {
+    tcl_double_prec(x, 0)
+}
+
+/// Formats a double as Tcl 8.6 does for `tcl_precision` `prec` (0 = shortest round-trip):
+/// fixed notation for decimal exponents -4..=16 (with `.0` added to integral values),
+/// exponential otherwise.
+pub fn tcl_double_prec(x: f64, prec: usize) -> String {
     if x.is_nan() {
         return "NaN".into();
     }
     if x.is_infinite() {
         return if x > 0.0 { "Inf".into() } else { "-Inf".into() };
     }
-    let s = format!("{:e}", x);
+    let s = if prec == 0 {
+        format!("{:e}", x)
+    } else {
+        format!("{:.*e}", prec.min(17) - 1, x)
+    };
     let (mant, exp) = s.split_once('e').unwrap_or((&s, "0"));
     let exp: i32 = exp.parse().unwrap_or(0);
     let (neg, mant) = match mant.strip_prefix('-') {
         Some(m) => (true, m),
         None => (false, mant),
     };
-    let digits: String = mant.chars().filter(|c| *c != '.').collect();
+    let mut digits: String = mant.chars().filter(|c| *c != '.').collect();
+    while digits.len() > 1 && digits.ends_with('0') {
+        digits.pop();
+    }
     let mut out = String::new();
     if neg {
         out.push('-');
@@ -33,7 +47,11 @@ pub fn tcl_double(x: f64) -> String {
             out.push_str(&digits[1..]);
         }
         if exp < 0 {
-            out.push_str(&format!("e-{}", -exp));
+            if prec == 0 {
+                out.push_str(&format!("e-{}", -exp));
+            } else {
+                out.push_str(&format!("e-{:02}", -exp));
+            }
         } else {
             out.push_str(&format!("e+{:02}", exp));
         }
@@ -65,14 +83,7 @@ pub fn tcl_double_interp(interp: &mut Interp, x: f64) -> String {
     let prec = super::get_global(interp, "tcl_precision")
         .and_then(|v| v.as_str().trim().parse::<usize>().ok())
         .unwrap_or(0);
-    if prec == 0 || !x.is_finite() {
-        return tcl_double(x);
-    }
-    let mut s = c_float(x, 'g', Some(prec.min(17)), false);
-    if !s.contains(['.', 'e', 'n', 'i']) {
-        s.push_str(".0");
-    }
-    s
+    tcl_double_prec(x, prec)
 }
 
 /// C `printf` of one double for conversion `conv` (one of `f e E g G`), with an optional
