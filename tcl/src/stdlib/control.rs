@@ -1365,3 +1365,142 @@ mod tests {
         );
     }
 }
+
+/// Implements Tcl's `lmap varList list ?varList list ...? command`.
+pub fn cmd_lmap(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 4 || argv.len() % 2 != 0 {
+        return wrong_args("lmap varList list ?varList list ...? command");
+    }
+    let body = &argv[argv.len() - 1];
+    let mut groups = Vec::new();
+    let mut iters = 0;
+    for pair in argv[1..argv.len() - 1].chunks(2) {
+        let vars = pair[0].to_list()?;
+        if vars.is_empty() {
+            return err("lmap varlist is empty");
+        }
+        let vals = pair[1].to_list()?;
+        iters = iters.max(vals.len().div_ceil(vars.len()));
+        groups.push((vars, vals));
+    }
+    let mut out = Vec::new();
+    for k in 0..iters {
+        for (vars, vals) in &groups {
+            for (j, v) in vars.iter().enumerate() {
+                let val = vals
+                    .get(k * vars.len() + j)
+                    .cloned()
+                    .unwrap_or_else(Value::empty);
+                interp.set_var(v, val)?;
+            }
+        }
+        match interp.eval_value(body) {
+            Ok(v) => out.push(v),
+            Err(e) => match e.code() {
+                ResultCode::Break => break,
+                ResultCode::Continue => {}
+                _ => return Err(e),
+            },
+        }
+    }
+    Ok(super::tcl_list(out))
+}
+
+/// Implements Tcl's `update ?idletasks?` (there is no event loop: a no-op).
+pub fn cmd_update(_: &mut Interp, _: ContextID, _argv: &[Value]) -> MoltResult {
+    Ok(Value::empty())
+}
+
+/// Implements Tcl 8.6's `try body ?on code varList script ...? ?trap pattern varList script ...? ?finally script?`.
+pub fn cmd_try(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 {
+        return wrong_args("try body ?handler ...? ?finally script?");
+    }
+    let result = interp.eval_value(&argv[1]);
+    let code = match &result {
+        Ok(_) => 0,
+        Err(e) => match e.code() {
+            ResultCode::Okay => 0,
+            ResultCode::Error => 1,
+            ResultCode::Return => 2,
+            ResultCode::Break => 3,
+            ResultCode::Continue => 4,
+            ResultCode::Other(n) => n,
+        },
+    };
+    let value = match &result {
+        Ok(v) => v.clone(),
+        Err(e) => e.value(),
+    };
+    let ecode = result
+        .as_ref()
+        .err()
+        .and_then(|e| e.error_data().map(|d| d.error_code()))
+        .unwrap_or_else(|| Value::from("NONE"));
+    let mut i = 2;
+    let mut outcome: Option<MoltResult> = None;
+    let mut finally: Option<Value> = None;
+    while i < argv.len() {
+        match argv[i].as_str() {
+            "on" | "trap" if i + 3 < argv.len() => {
+                let matched = outcome.is_none()
+                    && if argv[i].as_str() == "on" {
+                        code_of(argv[i + 1].as_str()).map(|c| {
+                            let n = match c {
+                                ResultCode::Okay => 0,
+                                ResultCode::Error => 1,
+                                ResultCode::Return => 2,
+                                ResultCode::Break => 3,
+                                ResultCode::Continue => 4,
+                                ResultCode::Other(n) => n,
+                            };
+                            n == code
+                        }) == Some(true)
+                    } else {
+                        let pat = argv[i + 1].to_list()?;
+                        let ec = ecode.to_list()?;
+                        code == 1
+                            && pat.len() <= ec.len()
+                            && pat
+                                .iter()
+                                .zip(ec.iter())
+                                .all(|(a, b)| a.as_str() == b.as_str())
+                    };
+                if matched {
+                    let mut body = i + 3;
+                    while body < argv.len() && argv[body].as_str() == "-" {
+                        body += 4;
+                    }
+                    let vars = argv[i + 2].to_list()?;
+                    if let Some(v) = vars.first() {
+                        interp.set_var(v, value.clone())?;
+                    }
+                    if let Some(v) = vars.get(1) {
+                        let opts = vec![
+                            Value::from("-code"),
+                            Value::from(code.to_string()),
+                            Value::from("-errorcode"),
+                            ecode.clone(),
+                        ];
+                        interp.set_var(v, super::tcl_list(opts))?;
+                    }
+                    outcome = Some(match argv.get(body) {
+                        Some(b) => interp.eval_value(b),
+                        None => Ok(Value::empty()),
+                    });
+                }
+                i += 4;
+            }
+            "finally" if i + 1 < argv.len() => {
+                finally = Some(argv[i + 1].clone());
+                i += 2;
+            }
+            _ => return wrong_args("try body ?handler ...? ?finally script?"),
+        }
+    }
+    let r = outcome.unwrap_or(result);
+    if let Some(f) = finally {
+        interp.eval_value(&f)?;
+    }
+    r
+}
