@@ -471,7 +471,7 @@ pub fn cmd_error(_interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
 /// Implements Tcl's `catch script ?resultVarName? ?optionsVarName?`.
 pub fn cmd_catch(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     if argv.len() < 2 || argv.len() > 4 {
-        return wrong_args("catch script ?resultVarName? ?optionsVarName?");
+        return wrong_args("catch script ?resultVarName? ?optionVarName?");
     }
     let depth = STATE.with(|s| s.borrow().frames.len());
     let result = interp.eval_value(&argv[1]);
@@ -1067,7 +1067,15 @@ pub fn proc_arglist(name: &str) -> Option<Value> {
 /// Implements Tcl's `array exists|get|names|size|set|unset arrayName ?arg ...?`.
 pub fn cmd_array(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     if argv.len() < 3 {
-        return wrong_args("array subcommand ?arg ...?");
+        let usage = match argv.get(1).map(|v| v.as_str()) {
+            Some("get") | Some("names") | Some("unset") => {
+                format!("array {} arrayName ?pattern?", argv[1].as_str())
+            }
+            Some("set") => "array set arrayName list".to_string(),
+            Some("exists") | Some("size") => format!("array {} arrayName", argv[1].as_str()),
+            _ => "array subcommand ?arg ...?".to_string(),
+        };
+        return wrong_args(&usage);
     }
     let sub = argv[1].as_str();
     let name = argv[2].as_str();

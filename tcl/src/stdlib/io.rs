@@ -244,7 +244,7 @@ pub fn cmd_read(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
         args = &args[1..];
     }
     if args.is_empty() || args.len() > 2 {
-        return wrong_args("read channelId ?numChars? | read ?-nonewline? channelId");
+        return err("wrong # args: should be \"read channelId ?numChars?\" or \"read ?-nonewline? channelId\"");
     }
     let name = args[0].as_str();
     let limit = args
@@ -433,7 +433,18 @@ fn normalize(p: &str) -> String {
 /// split normalize size delete mkdir readable writable executable mtime type).
 pub fn cmd_file(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     if argv.len() < 3 {
-        return wrong_args("file subcommand ?arg ...?");
+        let usage = match argv.get(1).map(|v| v.as_str()) {
+            Some("join") => "file join name ?name ...?".to_string(),
+            Some(
+                s @ ("tail" | "dirname" | "rootname" | "extension" | "split" | "normalize"
+                | "exists" | "isfile" | "isdirectory" | "readable" | "writable" | "executable"
+                | "size" | "mtime" | "type"),
+            ) => {
+                format!("file {} name", s)
+            }
+            _ => "file subcommand ?arg ...?".to_string(),
+        };
+        return wrong_args(&usage);
     }
     let sub = argv[1].as_str();
     let a = argv[2].as_str();
@@ -518,7 +529,7 @@ pub fn cmd_file(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
             Ok(Value::empty())
         }
         _ => err(&format!(
-            "unknown or ambiguous subcommand \"{}\": must be atime, attributes, channels, copy, delete, dirname, executable, exists, extension, isdirectory, isfile, join, link, lstat, mkdir, mtime, nativename, normalize, owned, pathtype, readable, readlink, rename, rootname, separator, size, split, stat, system, tail, tempdir, tempfile, type, volumes, or writable",
+            "unknown or ambiguous subcommand \"{}\": must be atime, attributes, channels, copy, delete, dirname, executable, exists, extension, isdirectory, isfile, join, link, lstat, mkdir, mtime, nativename, normalize, owned, pathtype, readable, readlink, rename, rootname, separator, size, split, stat, system, tail, tempfile, type, volumes, or writable",
             sub
         )),
     }
@@ -618,7 +629,7 @@ pub fn cmd_glob(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
         let pats: Vec<&str> = argv[i..].iter().map(|v| v.as_str()).collect();
         return err(&format!(
             "no files matched glob pattern{} \"{}\"",
-            if pats.len() > 1 { "s" } else { "" },
+            if pats.len() == 1 { "" } else { "s" },
             pats.join(" ")
         ));
     }

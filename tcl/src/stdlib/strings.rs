@@ -139,7 +139,7 @@ fn is_class(class: &str, s: &str, strict: bool) -> Result<bool, Exception> {
         "list" => Value::from(s).as_list().is_ok(),
         _ => {
             return err(&format!(
-                "bad class \"{}\": must be alnum, alpha, ascii, control, boolean, dict, digit, double, entier, false, graph, integer, list, lower, print, punct, space, true, upper, wideinteger, wordchar, or xdigit",
+                "bad class \"{}\": must be alnum, alpha, ascii, control, boolean, digit, double, entier, false, graph, integer, list, lower, print, punct, space, true, upper, wideinteger, wordchar, or xdigit",
                 class
             ))
         }
