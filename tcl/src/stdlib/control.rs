@@ -78,6 +78,12 @@ fn real_of_logical(l: usize) -> usize {
     })
 }
 
+/// Whether an argument has the form of a level (`N` or `#N`).
+fn looks_like_level(s: &str) -> bool {
+    let d = s.strip_prefix('#').unwrap_or(s);
+    !d.is_empty() && d.chars().all(|c| c.is_ascii_digit())
+}
+
 /// Parses an `upvar`/`uplevel` level argument; returns the target Tcl level.
 fn parse_level(s: &str) -> Option<usize> {
     let cur = logical_level() as i128;
@@ -568,9 +574,10 @@ pub fn cmd_upvar(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     if argv.len() < 3 {
         return wrong_args(usage);
     }
+    let looks = looks_like_level(argv[1].as_str());
     let (target, mut i) = match parse_level(argv[1].as_str()) {
         Some(t) if argv.len() % 2 == 0 => (t, 2),
-        _ if argv[1].as_str().starts_with('#') => {
+        None if looks && argv.len() % 2 == 0 => {
             return err(&format!("bad level \"{}\"", argv[1].as_str()))
         }
         _ => (logical_level().saturating_sub(1), 1),
@@ -626,9 +633,10 @@ pub fn cmd_uplevel(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
     if argv.len() < 2 {
         return wrong_args("uplevel ?level? command ?arg ...?");
     }
+    let looks = looks_like_level(argv[1].as_str());
     let (target, first) = match parse_level(argv[1].as_str()) {
         Some(t) if argv.len() > 2 => (t, 2),
-        _ if argv[1].as_str().starts_with('#') && argv.len() > 2 => {
+        None if looks && argv.len() > 2 => {
             return err(&format!("bad level \"{}\"", argv[1].as_str()))
         }
         _ => (logical_level().saturating_sub(1), 1),
@@ -1111,7 +1119,8 @@ pub fn cmd_array(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
                 return err("list must have an even number of elements");
             }
             if !interp.array_exists(name) && interp.var_exists(&argv[2]) {
-                return err(&format!("can't array set \"{}\": variable isn't array", name));
+                let key = kv.first().map(|k| k.as_str().to_string()).unwrap_or_default();
+                return err(&format!("can't set \"{}({})\": variable isn't array", name, key));
             }
             interp.array_set(name, &kv)?;
             Ok(Value::empty())

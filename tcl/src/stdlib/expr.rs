@@ -764,6 +764,24 @@ fn next_rand() -> f64 {
     })
 }
 
+fn float_arg(v: &V) -> Result<Num, Exception> {
+    v.num().ok_or_else(|| {
+        Exception::molt_err(Value::from(format!(
+            "expected floating-point number but got \"{}\"",
+            v.plain_string()
+        )))
+    })
+}
+
+fn number_arg(v: &V) -> Result<Num, Exception> {
+    v.num().ok_or_else(|| {
+        Exception::molt_err(Value::from(format!(
+            "expected number but got \"{}\"",
+            v.plain_string()
+        )))
+    })
+}
+
 fn call_func(interp: &mut Interp, name: &str, args: &[V]) -> R {
     let _ = interp;
     let arity = |n: usize| -> Result<(), Exception> {
@@ -780,7 +798,7 @@ fn call_func(interp: &mut Interp, name: &str, args: &[V]) -> R {
     };
     let f1 = |f: fn(f64) -> f64| -> R {
         arity(1)?;
-        let x = dbl(num_or_err(&args[0], name)?);
+        let x = dbl(float_arg(&args[0])?);
         check_dbl(f(x))
     };
     match name {
@@ -802,8 +820,8 @@ fn call_func(interp: &mut Interp, name: &str, args: &[V]) -> R {
         "double" => f1(|x| x),
         "atan2" | "pow" | "fmod" | "hypot" => {
             arity(2)?;
-            let x = dbl(num_or_err(&args[0], name)?);
-            let y = dbl(num_or_err(&args[1], name)?);
+            let x = dbl(float_arg(&args[0])?);
+            let y = dbl(float_arg(&args[1])?);
             if name == "fmod" && y == 0.0 {
                 return err("domain error: argument not in valid range");
             }
@@ -816,14 +834,14 @@ fn call_func(interp: &mut Interp, name: &str, args: &[V]) -> R {
         }
         "abs" => {
             arity(1)?;
-            match num_or_err(&args[0], name)? {
+            match number_arg(&args[0])? {
                 Num::Int(i) => Ok(V::Int(i.abs())),
                 Num::Dbl(d) => Ok(V::Dbl(d.abs())),
             }
         }
         "int" | "entier" | "wide" | "round" => {
             arity(1)?;
-            let n = num_or_err(&args[0], name)?;
+            let n = number_arg(&args[0])?;
             let i = match n {
                 Num::Int(i) => i,
                 Num::Dbl(d) => {

@@ -768,7 +768,13 @@ pub fn cmd_after(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
             }
             Ok(Value::empty())
         }
-        None => Ok(Value::empty()),
+        None => match argv[1].as_str() {
+            "cancel" | "idle" | "info" => Ok(Value::empty()),
+            o => err(&format!(
+                "bad argument \"{}\": must be cancel, idle, info, or an integer",
+                o
+            )),
+        },
     }
 }
 
