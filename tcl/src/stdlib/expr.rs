@@ -636,7 +636,8 @@ impl Parser<'_> {
         let lit: String = s[start..i].iter().collect();
         self.pos = i;
         match parse_num(&lit) {
-            Some(n) => Ok(from_num(n)),
+            // Keep the literal text: Tcl compares literals such as 0x10 by their text in eq/ne.
+            Some(_) => Ok(V::Str(lit)),
             None => Err(Exception::molt_err(Value::from(format!(
                 "invalid bareword \"{}\"\nin expression \"{}\";\nshould be \"${}\" or \"{{{}}}\" or \"{}(...)\" or ... (invalid octal number?)",
                 lit, self.text, lit, lit, lit
