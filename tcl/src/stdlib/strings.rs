@@ -618,12 +618,37 @@ pub fn cmd_scan(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
                     ch.is_ascii_digit() || (k == 0 && (ch == '-' || ch == '+'))
                 });
                 let t: String = s[start..si].iter().collect();
-                t.parse::<i64>().ok().map(Value::from)
+                t.parse::<i64>().ok().map(|v| {
+                    if conv == 'u' && v < 0 {
+                        Value::from((v as u64).to_string())
+                    } else {
+                        Value::from(v)
+                    }
+                })
             }
             'x' | 'X' => {
-                take(&mut si, &|ch, _| ch.is_ascii_hexdigit());
+                take(&mut si, &|ch, k| {
+                    ch.is_ascii_hexdigit()
+                        || (k == 0 && (ch == '-' || ch == '+'))
+                        || (k == 1 && (ch == 'x' || ch == 'X'))
+                });
                 let t: String = s[start..si].iter().collect();
-                i64::from_str_radix(&t, 16).ok().map(Value::from)
+                let (neg, body) = match t.strip_prefix('-') {
+                    Some(b) => (true, b.to_string()),
+                    None => (false, t.trim_start_matches('+').to_string()),
+                };
+                let body = body
+                    .trim_start_matches("0x")
+                    .trim_start_matches("0X")
+                    .to_string();
+                let body = if body.is_empty() && t.contains('0') {
+                    "0".to_string()
+                } else {
+                    body
+                };
+                i64::from_str_radix(&body, 16)
+                    .ok()
+                    .map(|v| Value::from(if neg { -v } else { v }))
             }
             'o' => {
                 take(&mut si, &|ch, _| ('0'..='7').contains(&ch));
@@ -677,7 +702,20 @@ pub fn cmd_scan(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
                     fi += 1;
                 }
                 fi += 1;
-                take(&mut si, &|ch, _| set.contains(&ch) != neg);
+                let mut ranges: Vec<(char, char)> = Vec::new();
+                let mut k = 0;
+                while k < set.len() {
+                    if k + 2 < set.len() && set[k + 1] == '-' {
+                        ranges.push((set[k], set[k + 2]));
+                        k += 3;
+                    } else {
+                        ranges.push((set[k], set[k]));
+                        k += 1;
+                    }
+                }
+                take(&mut si, &|ch, _| {
+                    ranges.iter().any(|(lo, hi)| *lo <= ch && ch <= *hi) != neg
+                });
                 Some(Value::from(s[start..si].iter().collect::<String>()))
             }
             other => return err(&format!("bad scan conversion character \"{}\"", other)),
@@ -705,7 +743,7 @@ pub fn cmd_scan(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
             out.push(Value::empty());
         }
         if failed_input && out.iter().all(|v| v.as_str().is_empty()) {
-            return Ok(Value::from(-1i64));
+            return Ok(Value::empty());
         }
         return Ok(super::tcl_list(out));
     }
