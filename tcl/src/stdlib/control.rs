@@ -1342,47 +1342,6 @@ pub fn cmd_dict(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
     }
 }
 
-#[cfg(test)]
-mod tests {
-    fn run(script: &str) -> String {
-        let mut interp = molt::Interp::new();
-        super::super::install(&mut interp);
-        match interp.eval(script) {
-            Ok(v) => v.as_str().to_string(),
-            Err(e) => format!("ERR {}", e.value()),
-        }
-    }
-
-    #[test]
-    fn procs_and_scopes_match_tclsh() {
-        // Verified with tclsh 8.6.13.
-        assert_eq!(
-            run("proc f {a {b 2} args} {}; f"),
-            "ERR wrong # args: should be \"f a ?b? ?arg ...?\""
-        );
-        assert_eq!(
-            run("proc inner {} {return -code return x}; proc outer {} {inner; return y}; outer"),
-            "x"
-        );
-        assert_eq!(run("proc f {} {uplevel 1 {set v 42}}; f; set v"), "42");
-        assert_eq!(run("proc f {n} {upvar $n x; set x 7}; f q; set q"), "7");
-        assert_eq!(
-            run("set x 0; proc q {} {global x; return $x}; proc p {} {upvar x y; set y 5; q}; p"),
-            "5"
-        );
-        assert_eq!(run("proc n2 {a b} {}; catch {n2 1}; info level"), "0");
-        assert_eq!(run("catch {error boom} m o; dict get $o -code"), "1");
-        assert_eq!(
-            run("switch -glob -- a.tif {*.tiff - *.tif {set r tiff} default {set r x}}"),
-            "tiff"
-        );
-        assert_eq!(
-            run("set s {}; foreach {a b} {1 2 3} {append s <$a$b>}; set s"),
-            "<12><3>"
-        );
-    }
-}
-
 /// Implements Tcl's `lmap varList list ?varList list ...? command`.
 pub fn cmd_lmap(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     if argv.len() < 4 || argv.len() % 2 != 0 {
@@ -1520,4 +1479,45 @@ pub fn cmd_try(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult 
         interp.eval_value(&f)?;
     }
     r
+}
+
+#[cfg(test)]
+mod tests {
+    fn run(script: &str) -> String {
+        let mut interp = molt::Interp::new();
+        super::super::install(&mut interp);
+        match interp.eval(script) {
+            Ok(v) => v.as_str().to_string(),
+            Err(e) => format!("ERR {}", e.value()),
+        }
+    }
+
+    #[test]
+    fn procs_and_scopes_match_tclsh() {
+        // Verified with tclsh 8.6.13.
+        assert_eq!(
+            run("proc f {a {b 2} args} {}; f"),
+            "ERR wrong # args: should be \"f a ?b? ?arg ...?\""
+        );
+        assert_eq!(
+            run("proc inner {} {return -code return x}; proc outer {} {inner; return y}; outer"),
+            "x"
+        );
+        assert_eq!(run("proc f {} {uplevel 1 {set v 42}}; f; set v"), "42");
+        assert_eq!(run("proc f {n} {upvar $n x; set x 7}; f q; set q"), "7");
+        assert_eq!(
+            run("set x 0; proc q {} {global x; return $x}; proc p {} {upvar x y; set y 5; q}; p"),
+            "5"
+        );
+        assert_eq!(run("proc n2 {a b} {}; catch {n2 1}; info level"), "0");
+        assert_eq!(run("catch {error boom} m o; dict get $o -code"), "1");
+        assert_eq!(
+            run("switch -glob -- a.tif {*.tiff - *.tif {set r tiff} default {set r x}}"),
+            "tiff"
+        );
+        assert_eq!(
+            run("set s {}; foreach {a b} {1 2 3} {append s <$a$b>}; set s"),
+            "<12><3>"
+        );
+    }
 }
