@@ -314,7 +314,7 @@ pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     interp.pop_scope();
     // And pick up whatever the callee changed through them.
     for ((local, level, target), w) in caller_links.iter().zip(&written) {
-        let sn = with_var_at(interp, *level, target, |interp| snap(interp, target));
+        let sn = target_snap(interp, *level, target);
         if snap_repr(&sn) != *w {
             restore(interp, local, sn, None);
         }
@@ -342,9 +342,45 @@ pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
 fn copy_out_links(interp: &mut Interp, links: &[(String, usize, String)]) {
     for (local, level, target) in links {
         let s = snap(interp, local);
-        with_var_at(interp, *level, target, |interp| {
-            restore(interp, target, s, Some(*level))
-        });
+        target_write(interp, *level, target, s);
+    }
+}
+
+/// Splits `name(index)` into its parts.
+fn split_elem(target: &str) -> Option<(&str, &str)> {
+    let p = target.find('(')?;
+    if !target.ends_with(')') {
+        return None;
+    }
+    Some((&target[..p], &target[p + 1..target.len() - 1]))
+}
+
+/// Reads an alias target (a variable or an array element) at molt level `level`.
+fn target_snap(interp: &mut Interp, level: usize, target: &str) -> Snap {
+    match split_elem(target) {
+        Some((base, idx)) => with_var_at(interp, level, base, |interp| {
+            match interp.element(base, idx) {
+                Ok(v) => Snap::Scalar(v),
+                Err(_) => Snap::Missing,
+            }
+        }),
+        None => with_var_at(interp, level, target, |interp| snap(interp, target)),
+    }
+}
+
+/// Writes an alias target (a variable or an array element) at molt level `level`.
+fn target_write(interp: &mut Interp, level: usize, target: &str, s: Snap) {
+    match split_elem(target) {
+        Some((base, idx)) => with_var_at(interp, level, base, |interp| match s {
+            Snap::Scalar(v) => {
+                let _ = interp.set_element(base, idx, v);
+            }
+            Snap::Missing => interp.unset_element(base, idx),
+            Snap::Array(_) => {}
+        }),
+        None => with_var_at(interp, level, target, |interp| {
+            restore(interp, target, s, Some(level))
+        }),
     }
 }
 
@@ -607,21 +643,15 @@ pub fn cmd_upvar(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
             ),
             _ => (other.clone(), None),
         };
-        let s = with_var_at(interp, real, &oname, |interp| match &oidx {
-            None => snap(interp, &oname),
-            Some(idx) => match interp.element(&oname, idx) {
-                Ok(v) => Snap::Scalar(v),
-                Err(_) => Snap::Missing,
-            },
-        });
+        let target = match &oidx {
+            Some(idx) => format!("{}({})", oname, idx),
+            None => oname.clone(),
+        };
+        let s = target_snap(interp, real, &target);
         restore(interp, &local, s, None);
-        if oidx.is_some() {
-            // Element aliases are copied in only.
-            continue;
-        }
         STATE.with(|st| {
             if let Some(f) = st.borrow_mut().frames.last_mut() {
-                f.links.push((local.clone(), real, oname.clone()));
+                f.links.push((local.clone(), real, target.clone()));
             }
         });
     }
