@@ -59,6 +59,7 @@ pub fn install(interp: &mut Interp) {
         ("glob", io::cmd_glob),
         ("clock", io::cmd_clock),
         ("pwd", io::cmd_pwd),
+        ("exec", io::cmd_exec),
         ("cd", io::cmd_cd),
         ("list", lists::cmd_list),
         ("llength", lists::cmd_llength),
