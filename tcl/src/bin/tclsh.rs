@@ -4,17 +4,27 @@
 use molt::{Interp, ResultCode, Value};
 
 fn main() {
+    // Deep Tcl recursion needs a deep Rust stack.
+    let child = std::thread::Builder::new()
+        .stack_size(512 << 20)
+        .spawn(run)
+        .expect("spawn interpreter thread");
+    let code = child.join().unwrap_or(1);
+    std::process::exit(code);
+}
+
+fn run() -> i32 {
     let args: Vec<String> = std::env::args().collect();
     let mut interp = Interp::new();
     vfleet_tcl::stdlib::install(&mut interp);
     let Some(script) = args.get(1) else {
         eprintln!("usage: vfleet-tclsh script.tcl ?arg ...?");
-        std::process::exit(2);
+        return 2;
     };
     let rest: Vec<Value> = args[2..].iter().map(|s| Value::from(s.as_str())).collect();
     let _ = interp.set_scalar("argv0", Value::from(script.as_str()));
     let _ = interp.set_scalar("argc", Value::from(rest.len() as i64));
-    let _ = interp.set_scalar("argv", Value::from(rest));
+    let _ = interp.set_scalar("argv", vfleet_tcl::stdlib::tcl_list(rest));
     let text = match std::fs::read_to_string(script) {
         Ok(t) => t,
         Err(e) => {
@@ -38,7 +48,8 @@ fn main() {
             } else {
                 eprintln!("{}", info);
             }
-            std::process::exit(1);
+            return 1;
         }
     }
+    0
 }

@@ -325,6 +325,13 @@ pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
             ResultCode::Return => finish_return(e),
             ResultCode::Break => err("invoked \"break\" outside of a loop"),
             ResultCode::Continue => err("invoked \"continue\" outside of a loop"),
+            ResultCode::Error
+                if e.value()
+                    .as_str()
+                    .starts_with("too many nested calls to Interp::eval") =>
+            {
+                err("too many nested evaluations (infinite loop?)")
+            }
             ResultCode::Error => {
                 let mut e = e;
                 let line = error_line(e.error_info().as_str(), def.text.as_str());

@@ -90,6 +90,11 @@ pub fn install(interp: &mut Interp) {
     for (name, f) in cmds {
         interp.add_command(name, *f);
     }
+    // molt counts every nested script evaluation; Tcl allows 1000 nested procedure calls,
+    // each of which costs molt about three evaluations.
+    if interp.recursion_limit() < 3000 {
+        interp.set_recursion_limit(3000);
+    }
     let _ = interp.set_scalar("tcl_version", Value::from("8.6"));
     let _ = interp.set_scalar("tcl_patchLevel", Value::from("8.6.13"));
     let _ = interp.set_scalar("errorCode", Value::from("NONE"));
