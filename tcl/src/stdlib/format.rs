@@ -325,9 +325,13 @@ pub fn tcl_format(fmt: &str, args: &[Value]) -> Result<String, molt::Exception> 
             }
             'c' => {
                 let v = int_arg(&take(&mut next_arg)?)?;
-                body = char::from_u32(v as u32)
-                    .map(String::from)
-                    .unwrap_or_default();
+                // Tcl 8.6 characters are 16-bit: anything else becomes U+FFFD.
+                let c = if (0..=0xFFFF).contains(&v) {
+                    char::from_u32(v as u32).unwrap_or('\u{FFFD}')
+                } else {
+                    '\u{FFFD}'
+                };
+                body = c.to_string();
                 numeric = false;
             }
             'd' | 'i' | 'u' | 'x' | 'X' | 'o' | 'b' => {
@@ -365,23 +369,27 @@ pub fn tcl_format(fmt: &str, args: &[Value]) -> Result<String, molt::Exception> 
                     'b' => format!("{:b}", unsigned(v)),
                     _ => format!("{:o}", unsigned(v)),
                 };
-                if alt && v != 0 {
+                if alt {
                     match conv {
                         'x' => prefix.push_str("0x"),
                         'X' => prefix.push_str("0X"),
                         'b' => prefix.push_str("0b"),
-                        'o' => prefix.push('0'),
+                        'o' if prec.is_none_or(|p| p <= digits.len())
+                            && !digits.starts_with('0') =>
+                        {
+                            prefix.push('0')
+                        }
                         _ => {}
                     }
                 }
                 if let Some(p) = prec {
-                    if p == 0 && v == 0 {
-                        digits.clear();
-                    }
                     while digits.len() < p {
                         digits.insert(0, '0');
                     }
                     zero = false;
+                } else if zero {
+                    // Tcl zero-fills integers to the width even with `-`.
+                    left = false;
                 }
                 body = digits;
             }
@@ -418,7 +426,17 @@ pub fn tcl_format(fmt: &str, args: &[Value]) -> Result<String, molt::Exception> 
         }
         let len = sign.chars().count() + prefix.chars().count() + body.chars().count();
         let pad = width.saturating_sub(len);
-        if left {
+        if !numeric {
+            // %s and %c: Tcl pads with zeros too when asked, on either side.
+            let fill = if zero { '0' } else { ' ' };
+            if left {
+                out.push_str(&body);
+                out.extend(std::iter::repeat_n(fill, pad));
+            } else {
+                out.extend(std::iter::repeat_n(fill, pad));
+                out.push_str(&body);
+            }
+        } else if left {
             out.push_str(&sign);
             out.push_str(&prefix);
             out.push_str(&body);
