@@ -65,6 +65,10 @@ fn operand_err(v: &V, op: &str) -> Exception {
 
 fn num_or_err(v: &V, op: &str) -> Result<Num, Exception> {
     match v.num() {
+        Some(Num::Dbl(d)) if d.is_nan() => Err(Exception::molt_err(Value::from(format!(
+            "can't use non-numeric floating-point value as operand of \"{}\"",
+            op
+        )))),
         Some(n) => Ok(n),
         None => {
             let what = match v {
@@ -657,6 +661,10 @@ fn compare(a: &V, b: &V) -> Option<std::cmp::Ordering> {
 
 fn arith(op: char, l: &V, r: &V) -> R {
     let ops = op.to_string();
+    if op == '%' {
+        int_or_err(l, "%")?;
+        int_or_err(r, "%")?;
+    }
     let a = num_or_err(l, &ops)?;
     let b = num_or_err(r, &ops)?;
     match (a, b) {
@@ -812,7 +820,11 @@ fn call_func(interp: &mut Interp, name: &str, args: &[V]) -> R {
         "sinh" => f1(f64::sinh),
         "cosh" => f1(f64::cosh),
         "tanh" => f1(f64::tanh),
-        "sqrt" => f1(f64::sqrt),
+        // Tcl's sqrt() lets NaN through (an error only when it is used).
+        "sqrt" => {
+            arity(1)?;
+            Ok(V::Dbl(dbl(float_arg(&args[0])?).sqrt()))
+        }
         "exp" => f1(f64::exp),
         "log" => f1(f64::ln),
         "log10" => f1(f64::log10),
@@ -846,6 +858,9 @@ fn call_func(interp: &mut Interp, name: &str, args: &[V]) -> R {
             let i = match n {
                 Num::Int(i) => i,
                 Num::Dbl(d) => {
+                    if d.is_nan() {
+                        return err("floating point value is Not a Number");
+                    }
                     if !d.is_finite() {
                         return err("integer value too large to represent");
                     }
@@ -860,7 +875,7 @@ fn call_func(interp: &mut Interp, name: &str, args: &[V]) -> R {
         }
         "isqrt" => {
             arity(1)?;
-            let x = match num_or_err(&args[0], name)? {
+            let x = match number_arg(&args[0])? {
                 Num::Int(i) => i as f64,
                 Num::Dbl(d) => d.floor(),
             };
@@ -889,9 +904,9 @@ fn call_func(interp: &mut Interp, name: &str, args: &[V]) -> R {
                 ));
             }
             let mut best = args[0].clone();
-            num_or_err(&best, name)?;
+            float_arg(&best)?;
             for a in &args[1..] {
-                num_or_err(a, name)?;
+                float_arg(a)?;
                 let o = compare(a, &best);
                 let better = if name == "min" {
                     o == Some(std::cmp::Ordering::Less)
@@ -940,7 +955,13 @@ pub fn eval_expr(interp: &mut Interp, text: &str) -> R {
 
 /// Evaluates an expression to its Tcl string value.
 pub fn expr_value(interp: &mut Interp, text: &str) -> MoltResult {
-    let v = match eval_expr(interp, text)? {
+    let v = eval_expr(interp, text)?;
+    if let V::Dbl(d) = v {
+        if d.is_nan() {
+            return err("domain error: argument not in valid range");
+        }
+    }
+    let v = match v {
         V::Str(s) => match parse_num(&s) {
             Some(n) => from_num(n),
             None => V::Str(s),
