@@ -160,7 +160,7 @@ pub fn dict_cmp(a: &str, b: &str) -> Ordering {
                 return o;
             }
             if tie == Ordering::Equal {
-                tie = nb.len().cmp(&na.len());
+                tie = na.len().cmp(&nb.len());
             }
             continue;
         }

@@ -101,9 +101,23 @@ pub fn build_regex(pat: &str, nocase: bool) -> Result<regex::Regex, Exception> {
         .case_insensitive(nocase)
         .build()
         .map_err(|e| {
+            let text = e.to_string();
+            let why = if text.contains("repetition operator missing expression") {
+                "quantifier operand invalid"
+            } else if text.contains("unclosed group") || text.contains("unopened group") {
+                "parentheses () not balanced"
+            } else if text.contains("unclosed character class") {
+                "brackets [] not balanced"
+            } else if text.contains("unclosed counted repetition") {
+                "braces {} not balanced"
+            } else if text.contains("incomplete escape") {
+                "invalid escape \\ sequence"
+            } else {
+                "invalid argument to regex routine"
+            };
             Exception::molt_err(Value::from(format!(
                 "couldn't compile regular expression pattern: {}",
-                e.to_string().lines().last().unwrap_or("")
+                why
             )))
         })
 }
