@@ -37,7 +37,7 @@ fn run() -> i32 {
         }
     };
     vfleet_tcl::stdlib::control::push_script(script);
-    let result = interp.eval(&vfleet_tcl::stdlib::prepare_script(&text));
+    let result = vfleet_tcl::stdlib::eval_file_text(&mut interp, &text);
     vfleet_tcl::stdlib::io::flush_all();
     if let Err(e) = result {
         if e.code() == ResultCode::Error {

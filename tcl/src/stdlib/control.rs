@@ -892,7 +892,7 @@ pub fn cmd_source(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
         }
     };
     push_script(path);
-    let r = interp.eval(&super::rewrite_globals(&text));
+    let r = super::eval_file_text(interp, &text);
     STATE.with(|s| s.borrow_mut().scripts.pop());
     match r {
         Err(e) if e.code() == ResultCode::Return => finish_return(e),

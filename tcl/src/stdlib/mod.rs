@@ -558,3 +558,31 @@ pub fn join_continuations(script: &str) -> String {
     }
     out
 }
+
+/// Evaluates a whole script file the way `tclsh` does: when the script has a syntax error,
+/// the commands before it still run (molt parses a script completely before running any of
+/// it, so such a script is run command by command).  The text is passed through [`prepare_script`] first.
+pub fn eval_file_text(interp: &mut Interp, text: &str) -> molt::MoltResult {
+    let text = prepare_script(text);
+    if interp.complete(&text) {
+        // Well-formed: evaluate in one piece so that a top-level `return` ends the script.
+        return interp.eval(&text);
+    }
+    let mut chunk = String::new();
+    let mut result = Ok(Value::empty());
+    for line in text.split_inclusive('\n') {
+        chunk.push_str(line);
+        if !interp.complete(&chunk) {
+            continue;
+        }
+        result = interp.eval(&chunk);
+        chunk.clear();
+        if result.is_err() {
+            return result;
+        }
+    }
+    if !chunk.is_empty() {
+        result = interp.eval(&chunk);
+    }
+    result
+}
