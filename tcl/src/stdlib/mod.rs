@@ -575,11 +575,9 @@ pub fn eval_file_text(interp: &mut Interp, text: &str) -> molt::MoltResult {
         if !interp.complete(&chunk) {
             continue;
         }
-        result = interp.eval(&chunk);
+        let r = interp.eval(&chunk);
         chunk.clear();
-        if result.is_err() {
-            return result;
-        }
+        result = Ok(r?);
     }
     if !chunk.is_empty() {
         result = interp.eval(&chunk);
