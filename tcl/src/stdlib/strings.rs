@@ -355,6 +355,9 @@ pub fn cmd_string(_interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
             if l < f || l < 0 || f >= c.len() as i64 {
                 return Ok(argv[2].clone());
             }
+            if c.is_empty() {
+                return ok_s(a(5).to_string());
+            }
             let f = f.max(0) as usize;
             let l = (l as usize).min(c.len() - 1);
             let mut out: String = c[..f].iter().collect();
