@@ -271,7 +271,7 @@ pub fn tcl_format(fmt: &str, args: &[Value]) -> Result<String, molt::Exception> 
             i += 1;
         } else {
             while i < chars.len() && chars[i].is_ascii_digit() {
-                width = width * 10 + chars[i].to_digit(10).unwrap() as usize;
+                width = (width * 10 + chars[i].to_digit(10).unwrap() as usize).min(1 << 20);
                 i += 1;
             }
         }
@@ -285,7 +285,7 @@ pub fn tcl_format(fmt: &str, args: &[Value]) -> Result<String, molt::Exception> 
             } else {
                 let mut p = 0usize;
                 while i < chars.len() && chars[i].is_ascii_digit() {
-                    p = p * 10 + chars[i].to_digit(10).unwrap() as usize;
+                    p = (p * 10 + chars[i].to_digit(10).unwrap() as usize).min(1 << 20);
                     i += 1;
                 }
                 prec = Some(p);

@@ -602,7 +602,7 @@ pub fn cmd_scan(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
         }
         let mut width = 0usize;
         while fi < f.len() && f[fi].is_ascii_digit() {
-            width = width * 10 + f[fi].to_digit(10).unwrap() as usize;
+            width = (width * 10 + f[fi].to_digit(10).unwrap() as usize).min(1 << 20);
             fi += 1;
         }
         while fi < f.len() && matches!(f[fi], 'l' | 'h' | 'L') {
