@@ -803,6 +803,20 @@ pub fn cmd_cd(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     }
 }
 
+/// Implements Tcl's `fconfigure channelId ?option value ...?` (options are accepted and
+/// ignored; querying returns an empty list).
+pub fn cmd_fconfigure(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 {
+        return wrong_args("fconfigure channelId ?-option value ...?");
+    }
+    Ok(Value::empty())
+}
+
+/// Implements Tcl's `pid`.
+pub fn cmd_pid(_: &mut Interp, _: ContextID, _argv: &[Value]) -> MoltResult {
+    Ok(Value::from(std::process::id() as i64))
+}
+
 /// Implements a basic Tcl `exec ?-ignorestderr? ?--? arg ?arg ...?`: runs the program,
 /// returns its standard output without the final newline; `<`/`>`/`>>` redirections and a
 /// trailing `&` are honoured, pipelines are not.

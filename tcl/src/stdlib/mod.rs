@@ -77,6 +77,8 @@ pub fn install(interp: &mut Interp) {
         ("clock", guarded!(io::cmd_clock)),
         ("pwd", guarded!(io::cmd_pwd)),
         ("exec", guarded!(io::cmd_exec)),
+        ("fconfigure", guarded!(io::cmd_fconfigure)),
+        ("pid", guarded!(io::cmd_pid)),
         ("cd", guarded!(io::cmd_cd)),
         ("list", guarded!(lists::cmd_list)),
         ("llength", guarded!(lists::cmd_llength)),

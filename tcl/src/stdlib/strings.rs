@@ -365,6 +365,12 @@ pub fn cmd_string(_interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
             out.extend(c[l + 1..].iter());
             ok_s(out)
         }
+        "bytelength" => {
+            if n != 3 {
+                return wrong_args("string bytelength string");
+            }
+            Ok(Value::from(a(2).len() as i64))
+        }
         "cat" => ok_s(argv[2..].iter().map(|v| v.as_str()).collect()),
         "is" => {
             if n < 4 {
