@@ -345,6 +345,22 @@ pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     }
 }
 
+/// Writes the current frame's renamed `upvar` aliases back to their targets (so that a
+/// direct access to a target sees the alias's latest value).
+pub fn flush_links(interp: &mut Interp) {
+    let links = STATE.with(|s| {
+        s.borrow()
+            .frames
+            .last()
+            .filter(|f| f.real == interp.scope_level())
+            .map(|f| f.links.clone())
+            .unwrap_or_default()
+    });
+    if !links.is_empty() {
+        copy_out_links(interp, &links);
+    }
+}
+
 /// Writes `upvar` aliases with differing names back to their targets.
 fn copy_out_links(interp: &mut Interp, links: &[(String, usize, String)]) {
     for (local, level, target) in links {
@@ -687,6 +703,7 @@ pub fn cmd_uplevel(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
     if target == cur {
         return interp.eval_value(&script);
     }
+    flush_links(interp);
     let real = real_of_logical(target);
     let names: Vec<String> = if real == 0 {
         interp
@@ -748,6 +765,19 @@ pub fn cmd_uplevel(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
         });
     }
     interp.pop_scope();
+    // Pick up changes the script made to targets of this frame's renamed aliases.
+    let links = STATE.with(|s| {
+        s.borrow()
+            .frames
+            .last()
+            .filter(|f| f.real == interp.scope_level())
+            .map(|f| f.links.clone())
+            .unwrap_or_default()
+    });
+    for (local, level, target) in &links {
+        let sn = target_snap(interp, *level, target);
+        restore(interp, local, sn, None);
+    }
     result
 }
 

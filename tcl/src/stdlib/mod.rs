@@ -474,6 +474,7 @@ pub fn with_qualified<T>(
     let s = name.as_str();
     match s.strip_prefix("::") {
         Some(rest) if !rest.is_empty() => {
+            control::flush_links(interp);
             let plain = Value::from(rest);
             let base = rest.split('(').next().unwrap_or(rest).to_string();
             if interp.scope_level() == 0 {
