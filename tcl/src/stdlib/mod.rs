@@ -4,6 +4,17 @@
 //! formatting, `expr` rules, missing commands).  [`install`] registers replacement and
 //! additional commands so that legacy scripts written for `tclsh` 8.6 run unchanged.
 //! Nothing here is VFleet-specific.
+//!
+//! Runners should evaluate script files with [`eval_file_text`] (or at least pass the text
+//! through [`prepare_script`]) so that backslash-newline continuations and `$::name`
+//! references work; see those functions.
+//!
+//! Known gaps that live in molt's private core (parser, scope stack, error trace):
+//! * `upvar` with differing names is emulated by copying (synchronised around procedure
+//!   calls, `uplevel` and `::name` access), not a true alias;
+//! * `$::name` is rewritten textually, so it also changes inside never-evaluated braced text;
+//! * `errorInfo` quotes the substituted words, not the source text, of a failing command;
+//! * no namespaces; integers beyond 128 bits become doubles instead of bignums.
 
 pub mod control;
 pub mod expr;
