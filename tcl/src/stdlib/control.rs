@@ -39,6 +39,8 @@ struct Frame {
 
 #[derive(Default)]
 struct State {
+    /// Element creation order per array name (for Tcl's hash-table iteration order).
+    array_keys: HashMap<String, Vec<String>>,
     procs: HashMap<String, Rc<ProcDef>>,
     frames: Vec<Frame>,
     scripts: Vec<String>,
@@ -1160,19 +1162,23 @@ pub fn cmd_array(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         "exists" => Ok(Value::from(if interp.array_exists(name) { "1" } else { "0" })),
         "size" => Ok(Value::from(interp.array_size(name) as i64)),
         "names" => {
-            let names: Vec<Value> = interp
-                .array_names(name)
+            let present: Vec<String> = interp.array_names(name).iter().map(|k| k.as_str().to_string()).collect();
+            let names: Vec<Value> = tcl_key_order(name, present)
                 .into_iter()
-                .filter(|k| matches(k.as_str()))
+                .filter(|k| matches(k))
+                .map(Value::from)
                 .collect();
             Ok(super::tcl_list(names))
         }
         "get" => {
-            let kv = interp.array_get(name);
+            let present: Vec<String> = interp.array_names(name).iter().map(|k| k.as_str().to_string()).collect();
             let mut out = Vec::new();
-            for pair in kv.chunks(2) {
-                if pair.len() == 2 && matches(pair[0].as_str()) {
-                    out.extend_from_slice(pair);
+            for k in tcl_key_order(name, present) {
+                if matches(&k) {
+                    if let Ok(v) = interp.element(name, &k) {
+                        out.push(Value::from(k.as_str()));
+                        out.push(v);
+                    }
                 }
             }
             Ok(super::tcl_list(out))
@@ -1190,6 +1196,9 @@ pub fn cmd_array(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
                 return err(&format!("can't set \"{}({})\": variable isn't array", name, key));
             }
             interp.array_set(name, &kv)?;
+            for pair in kv.chunks(2) {
+                note_array_key(name, pair[0].as_str());
+            }
             Ok(Value::empty())
         }
         "unset" => {
@@ -1255,6 +1264,12 @@ pub fn cmd_set(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult 
     match argv.len() {
         2 => super::with_qualified(interp, &argv[1], |i, n| i.var(n)),
         3 => {
+            let s = argv[1].as_str().trim_start_matches("::");
+            if let Some(p) = s.find('(') {
+                if s.ends_with(')') {
+                    note_array_key(&s[..p], &s[p + 1..s.len() - 1]);
+                }
+            }
             let v = argv[2].clone();
             super::with_qualified(interp, &argv[1], |i, n| i.set_var_return(n, v))
         }
@@ -1587,4 +1602,71 @@ mod tests {
             "<12><3>"
         );
     }
+}
+
+/// Records the element named by a variable name of the form `name(key)`, if it is one.
+pub fn note_var(var: &str) {
+    let s = var.trim_start_matches("::");
+    if let Some(p) = s.find('(') {
+        if s.ends_with(')') {
+            note_array_key(&s[..p], &s[p + 1..s.len() - 1]);
+        }
+    }
+}
+
+/// Records that element `key` of array `name` was (possibly) created.
+pub fn note_array_key(name: &str, key: &str) {
+    STATE.with(|s| {
+        let mut st = s.borrow_mut();
+        let v = st.array_keys.entry(name.to_string()).or_default();
+        if !v.iter().any(|k| k == key) {
+            v.push(key.to_string());
+        }
+    })
+}
+
+/// Tcl's string hash for hash-table keys.
+fn tcl_hash(key: &str) -> u32 {
+    let mut r: u32 = 0;
+    for b in key.bytes() {
+        r = r.wrapping_add(r << 3).wrapping_add(b as u32);
+    }
+    r
+}
+
+/// Orders the present keys of array `name` as Tcl 8.6's hash table iterates them, given
+/// the creation order we recorded (unrecorded keys count as created last, in sorted order).
+fn tcl_key_order(name: &str, present: Vec<String>) -> Vec<String> {
+    let mut known = STATE.with(|s| s.borrow().array_keys.get(name).cloned().unwrap_or_default());
+    known.retain(|k| present.contains(k));
+    let mut extra: Vec<String> = present
+        .iter()
+        .filter(|k| !known.contains(k))
+        .cloned()
+        .collect();
+    extra.sort();
+    for k in &extra {
+        note_array_key(name, k);
+    }
+    known.extend(extra);
+    // Simulate insertion into a Tcl hash table: new entries go to the head of their bucket;
+    // the table grows x4 when it holds 3 entries per bucket.
+    let mut buckets: Vec<Vec<String>> = vec![Vec::new(); 4];
+    let mut count = 0;
+    for k in known {
+        let n = buckets.len();
+        buckets[(tcl_hash(&k) as usize) & (n - 1)].insert(0, k);
+        count += 1;
+        if count >= buckets.len() * 3 {
+            let mut nb: Vec<Vec<String>> = vec![Vec::new(); buckets.len() * 4];
+            let m = nb.len() - 1;
+            for chain in &buckets {
+                for k in chain {
+                    nb[(tcl_hash(k) as usize) & m].insert(0, k.clone());
+                }
+            }
+            buckets = nb;
+        }
+    }
+    buckets.into_iter().flatten().collect()
 }

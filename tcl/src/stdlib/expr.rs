@@ -1085,6 +1085,7 @@ pub fn cmd_incr(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
     if argv.len() < 2 || argv.len() > 3 {
         return wrong_args("incr varName ?increment?");
     }
+    super::control::note_var(argv[1].as_str());
     let by = if argv.len() == 3 {
         match parse_int(argv[2].as_str()) {
             Some(i) => i,

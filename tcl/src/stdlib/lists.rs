@@ -92,6 +92,7 @@ pub fn cmd_lappend(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
     if argv.len() < 2 {
         return wrong_args("lappend varName ?value ...?");
     }
+    super::control::note_var(argv[1].as_str());
     let mut l = if interp.var_exists(&argv[1]) {
         interp.var(&argv[1])?.to_list()?
     } else {

@@ -415,6 +415,7 @@ pub fn cmd_append(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
     if argv.len() < 2 {
         return wrong_args("append varName ?value ...?");
     }
+    super::control::note_var(argv[1].as_str());
     let mut s = if interp.var_exists(&argv[1]) {
         interp.var(&argv[1])?.as_str().to_string()
     } else {
