@@ -1563,47 +1563,6 @@ pub fn cmd_try(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult 
     r
 }
 
-#[cfg(test)]
-mod tests {
-    fn run(script: &str) -> String {
-        let mut interp = molt::Interp::new();
-        super::super::install(&mut interp);
-        match interp.eval(script) {
-            Ok(v) => v.as_str().to_string(),
-            Err(e) => format!("ERR {}", e.value()),
-        }
-    }
-
-    #[test]
-    fn procs_and_scopes_match_tclsh() {
-        // Verified with tclsh 8.6.13.
-        assert_eq!(
-            run("proc f {a {b 2} args} {}; f"),
-            "ERR wrong # args: should be \"f a ?b? ?arg ...?\""
-        );
-        assert_eq!(
-            run("proc inner {} {return -code return x}; proc outer {} {inner; return y}; outer"),
-            "x"
-        );
-        assert_eq!(run("proc f {} {uplevel 1 {set v 42}}; f; set v"), "42");
-        assert_eq!(run("proc f {n} {upvar $n x; set x 7}; f q; set q"), "7");
-        assert_eq!(
-            run("set x 0; proc q {} {global x; return $x}; proc p {} {upvar x y; set y 5; q}; p"),
-            "5"
-        );
-        assert_eq!(run("proc n2 {a b} {}; catch {n2 1}; info level"), "0");
-        assert_eq!(run("catch {error boom} m o; dict get $o -code"), "1");
-        assert_eq!(
-            run("switch -glob -- a.tif {*.tiff - *.tif {set r tiff} default {set r x}}"),
-            "tiff"
-        );
-        assert_eq!(
-            run("set s {}; foreach {a b} {1 2 3} {append s <$a$b>}; set s"),
-            "<12><3>"
-        );
-    }
-}
-
 /// Records the element named by a variable name of the form `name(key)`, if it is one.
 pub fn note_var(var: &str) {
     let s = var.trim_start_matches("::");
@@ -1669,4 +1628,45 @@ fn tcl_key_order(name: &str, present: Vec<String>) -> Vec<String> {
         }
     }
     buckets.into_iter().flatten().collect()
+}
+
+#[cfg(test)]
+mod tests {
+    fn run(script: &str) -> String {
+        let mut interp = molt::Interp::new();
+        super::super::install(&mut interp);
+        match interp.eval(script) {
+            Ok(v) => v.as_str().to_string(),
+            Err(e) => format!("ERR {}", e.value()),
+        }
+    }
+
+    #[test]
+    fn procs_and_scopes_match_tclsh() {
+        // Verified with tclsh 8.6.13.
+        assert_eq!(
+            run("proc f {a {b 2} args} {}; f"),
+            "ERR wrong # args: should be \"f a ?b? ?arg ...?\""
+        );
+        assert_eq!(
+            run("proc inner {} {return -code return x}; proc outer {} {inner; return y}; outer"),
+            "x"
+        );
+        assert_eq!(run("proc f {} {uplevel 1 {set v 42}}; f; set v"), "42");
+        assert_eq!(run("proc f {n} {upvar $n x; set x 7}; f q; set q"), "7");
+        assert_eq!(
+            run("set x 0; proc q {} {global x; return $x}; proc p {} {upvar x y; set y 5; q}; p"),
+            "5"
+        );
+        assert_eq!(run("proc n2 {a b} {}; catch {n2 1}; info level"), "0");
+        assert_eq!(run("catch {error boom} m o; dict get $o -code"), "1");
+        assert_eq!(
+            run("switch -glob -- a.tif {*.tiff - *.tif {set r tiff} default {set r x}}"),
+            "tiff"
+        );
+        assert_eq!(
+            run("set s {}; foreach {a b} {1 2 3} {append s <$a$b>}; set s"),
+            "<12><3>"
+        );
+    }
 }
