@@ -614,6 +614,9 @@ pub fn cmd_eval(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
     } else {
         super::lists::concat_values(&argv[1..])
     };
+    if script.as_str().contains("\\\n") {
+        return interp.eval(&super::join_continuations(script.as_str()));
+    }
     interp.eval_value(&script)
 }
 
@@ -622,6 +625,7 @@ pub fn cmd_global(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
     if interp.scope_level() == 0 {
         return Ok(Value::empty());
     }
+    flush_links(interp);
     for name in &argv[1..] {
         let n = name.as_str().trim_start_matches("::");
         interp.upvar(0, n);
