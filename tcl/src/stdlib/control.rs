@@ -39,6 +39,8 @@ struct Frame {
 
 #[derive(Default)]
 struct State {
+    /// Element creation order per array name (for Tcl's hash-table iteration order).
+    array_keys: HashMap<String, Vec<String>>,
     procs: HashMap<String, Rc<ProcDef>>,
     frames: Vec<Frame>,
     scripts: Vec<String>,
@@ -76,6 +78,12 @@ fn real_of_logical(l: usize) -> usize {
             .map(|f| f.real)
             .unwrap_or(0)
     })
+}
+
+/// Whether an argument has the form of a level (`N` or `#N`).
+fn looks_like_level(s: &str) -> bool {
+    let d = s.strip_prefix('#').unwrap_or(s);
+    !d.is_empty() && d.chars().all(|c| c.is_ascii_digit())
 }
 
 /// Parses an `upvar`/`uplevel` level argument; returns the target Tcl level.
@@ -308,7 +316,7 @@ pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     interp.pop_scope();
     // And pick up whatever the callee changed through them.
     for ((local, level, target), w) in caller_links.iter().zip(&written) {
-        let sn = with_var_at(interp, *level, target, |interp| snap(interp, target));
+        let sn = target_snap(interp, *level, target);
         if snap_repr(&sn) != *w {
             restore(interp, local, sn, None);
         }
@@ -319,6 +327,13 @@ pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
             ResultCode::Return => finish_return(e),
             ResultCode::Break => err("invoked \"break\" outside of a loop"),
             ResultCode::Continue => err("invoked \"continue\" outside of a loop"),
+            ResultCode::Error
+                if e.value()
+                    .as_str()
+                    .starts_with("too many nested calls to Interp::eval") =>
+            {
+                err("too many nested evaluations (infinite loop?)")
+            }
             ResultCode::Error => {
                 let mut e = e;
                 let line = error_line(e.error_info().as_str(), def.text.as_str());
@@ -332,13 +347,65 @@ pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     }
 }
 
+/// Writes the current frame's renamed `upvar` aliases back to their targets (so that a
+/// direct access to a target sees the alias's latest value).
+pub fn flush_links(interp: &mut Interp) {
+    let links = STATE.with(|s| {
+        s.borrow()
+            .frames
+            .last()
+            .filter(|f| f.real == interp.scope_level())
+            .map(|f| f.links.clone())
+            .unwrap_or_default()
+    });
+    if !links.is_empty() {
+        copy_out_links(interp, &links);
+    }
+}
+
 /// Writes `upvar` aliases with differing names back to their targets.
 fn copy_out_links(interp: &mut Interp, links: &[(String, usize, String)]) {
     for (local, level, target) in links {
         let s = snap(interp, local);
-        with_var_at(interp, *level, target, |interp| {
-            restore(interp, target, s, Some(*level))
-        });
+        target_write(interp, *level, target, s);
+    }
+}
+
+/// Splits `name(index)` into its parts.
+fn split_elem(target: &str) -> Option<(&str, &str)> {
+    let p = target.find('(')?;
+    if !target.ends_with(')') {
+        return None;
+    }
+    Some((&target[..p], &target[p + 1..target.len() - 1]))
+}
+
+/// Reads an alias target (a variable or an array element) at molt level `level`.
+fn target_snap(interp: &mut Interp, level: usize, target: &str) -> Snap {
+    match split_elem(target) {
+        Some((base, idx)) => with_var_at(interp, level, base, |interp| {
+            match interp.element(base, idx) {
+                Ok(v) => Snap::Scalar(v),
+                Err(_) => Snap::Missing,
+            }
+        }),
+        None => with_var_at(interp, level, target, |interp| snap(interp, target)),
+    }
+}
+
+/// Writes an alias target (a variable or an array element) at molt level `level`.
+fn target_write(interp: &mut Interp, level: usize, target: &str, s: Snap) {
+    match split_elem(target) {
+        Some((base, idx)) => with_var_at(interp, level, base, |interp| match s {
+            Snap::Scalar(v) => {
+                let _ = interp.set_element(base, idx, v);
+            }
+            Snap::Missing => interp.unset_element(base, idx),
+            Snap::Array(_) => {}
+        }),
+        None => with_var_at(interp, level, target, |interp| {
+            restore(interp, target, s, Some(level))
+        }),
     }
 }
 
@@ -471,7 +538,7 @@ pub fn cmd_error(_interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
 /// Implements Tcl's `catch script ?resultVarName? ?optionsVarName?`.
 pub fn cmd_catch(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     if argv.len() < 2 || argv.len() > 4 {
-        return wrong_args("catch script ?resultVarName? ?optionsVarName?");
+        return wrong_args("catch script ?resultVarName? ?optionVarName?");
     }
     let depth = STATE.with(|s| s.borrow().frames.len());
     let result = interp.eval_value(&argv[1]);
@@ -547,6 +614,9 @@ pub fn cmd_eval(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
     } else {
         super::lists::concat_values(&argv[1..])
     };
+    if script.as_str().contains("\\\n") {
+        return interp.eval(&super::join_continuations(script.as_str()));
+    }
     interp.eval_value(&script)
 }
 
@@ -555,6 +625,7 @@ pub fn cmd_global(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
     if interp.scope_level() == 0 {
         return Ok(Value::empty());
     }
+    flush_links(interp);
     for name in &argv[1..] {
         let n = name.as_str().trim_start_matches("::");
         interp.upvar(0, n);
@@ -568,9 +639,10 @@ pub fn cmd_upvar(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     if argv.len() < 3 {
         return wrong_args(usage);
     }
+    let looks = looks_like_level(argv[1].as_str());
     let (target, mut i) = match parse_level(argv[1].as_str()) {
         Some(t) if argv.len() % 2 == 0 => (t, 2),
-        _ if argv[1].as_str().starts_with('#') => {
+        None if looks && argv.len() % 2 == 0 => {
             return err(&format!("bad level \"{}\"", argv[1].as_str()))
         }
         _ => (logical_level().saturating_sub(1), 1),
@@ -600,21 +672,15 @@ pub fn cmd_upvar(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
             ),
             _ => (other.clone(), None),
         };
-        let s = with_var_at(interp, real, &oname, |interp| match &oidx {
-            None => snap(interp, &oname),
-            Some(idx) => match interp.element(&oname, idx) {
-                Ok(v) => Snap::Scalar(v),
-                Err(_) => Snap::Missing,
-            },
-        });
+        let target = match &oidx {
+            Some(idx) => format!("{}({})", oname, idx),
+            None => oname.clone(),
+        };
+        let s = target_snap(interp, real, &target);
         restore(interp, &local, s, None);
-        if oidx.is_some() {
-            // Element aliases are copied in only.
-            continue;
-        }
         STATE.with(|st| {
             if let Some(f) = st.borrow_mut().frames.last_mut() {
-                f.links.push((local.clone(), real, oname.clone()));
+                f.links.push((local.clone(), real, target.clone()));
             }
         });
     }
@@ -626,9 +692,10 @@ pub fn cmd_uplevel(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
     if argv.len() < 2 {
         return wrong_args("uplevel ?level? command ?arg ...?");
     }
+    let looks = looks_like_level(argv[1].as_str());
     let (target, first) = match parse_level(argv[1].as_str()) {
         Some(t) if argv.len() > 2 => (t, 2),
-        _ if argv[1].as_str().starts_with('#') && argv.len() > 2 => {
+        None if looks && argv.len() > 2 => {
             return err(&format!("bad level \"{}\"", argv[1].as_str()))
         }
         _ => (logical_level().saturating_sub(1), 1),
@@ -642,6 +709,7 @@ pub fn cmd_uplevel(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
     if target == cur {
         return interp.eval_value(&script);
     }
+    flush_links(interp);
     let real = real_of_logical(target);
     let names: Vec<String> = if real == 0 {
         interp
@@ -703,6 +771,19 @@ pub fn cmd_uplevel(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
         });
     }
     interp.pop_scope();
+    // Pick up changes the script made to targets of this frame's renamed aliases.
+    let links = STATE.with(|s| {
+        s.borrow()
+            .frames
+            .last()
+            .filter(|f| f.real == interp.scope_level())
+            .map(|f| f.links.clone())
+            .unwrap_or_default()
+    });
+    for (local, level, target) in &links {
+        let sn = target_snap(interp, *level, target);
+        restore(interp, local, sn, None);
+    }
     result
 }
 
@@ -847,7 +928,7 @@ pub fn cmd_source(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
         }
     };
     push_script(path);
-    let r = interp.eval(&super::rewrite_globals(&text));
+    let r = super::eval_file_text(interp, &text);
     STATE.with(|s| s.borrow_mut().scripts.pop());
     match r {
         Err(e) if e.code() == ResultCode::Return => finish_return(e),
@@ -1067,7 +1148,15 @@ pub fn proc_arglist(name: &str) -> Option<Value> {
 /// Implements Tcl's `array exists|get|names|size|set|unset arrayName ?arg ...?`.
 pub fn cmd_array(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     if argv.len() < 3 {
-        return wrong_args("array subcommand ?arg ...?");
+        let usage = match argv.get(1).map(|v| v.as_str()) {
+            Some("get") | Some("names") | Some("unset") => {
+                format!("array {} arrayName ?pattern?", argv[1].as_str())
+            }
+            Some("set") => "array set arrayName list".to_string(),
+            Some("exists") | Some("size") => format!("array {} arrayName", argv[1].as_str()),
+            _ => "array subcommand ?arg ...?".to_string(),
+        };
+        return wrong_args(&usage);
     }
     let sub = argv[1].as_str();
     let name = argv[2].as_str();
@@ -1077,19 +1166,23 @@ pub fn cmd_array(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         "exists" => Ok(Value::from(if interp.array_exists(name) { "1" } else { "0" })),
         "size" => Ok(Value::from(interp.array_size(name) as i64)),
         "names" => {
-            let names: Vec<Value> = interp
-                .array_names(name)
+            let present: Vec<String> = interp.array_names(name).iter().map(|k| k.as_str().to_string()).collect();
+            let names: Vec<Value> = tcl_key_order(name, present)
                 .into_iter()
-                .filter(|k| matches(k.as_str()))
+                .filter(|k| matches(k))
+                .map(Value::from)
                 .collect();
             Ok(super::tcl_list(names))
         }
         "get" => {
-            let kv = interp.array_get(name);
+            let present: Vec<String> = interp.array_names(name).iter().map(|k| k.as_str().to_string()).collect();
             let mut out = Vec::new();
-            for pair in kv.chunks(2) {
-                if pair.len() == 2 && matches(pair[0].as_str()) {
-                    out.extend_from_slice(pair);
+            for k in tcl_key_order(name, present) {
+                if matches(&k) {
+                    if let Ok(v) = interp.element(name, &k) {
+                        out.push(Value::from(k.as_str()));
+                        out.push(v);
+                    }
                 }
             }
             Ok(super::tcl_list(out))
@@ -1103,9 +1196,13 @@ pub fn cmd_array(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
                 return err("list must have an even number of elements");
             }
             if !interp.array_exists(name) && interp.var_exists(&argv[2]) {
-                return err(&format!("can't array set \"{}\": variable isn't array", name));
+                let key = kv.first().map(|k| k.as_str().to_string()).unwrap_or_default();
+                return err(&format!("can't set \"{}({})\": variable isn't array", name, key));
             }
             interp.array_set(name, &kv)?;
+            for pair in kv.chunks(2) {
+                note_array_key(name, pair[0].as_str());
+            }
             Ok(Value::empty())
         }
         "unset" => {
@@ -1171,6 +1268,12 @@ pub fn cmd_set(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult 
     match argv.len() {
         2 => super::with_qualified(interp, &argv[1], |i, n| i.var(n)),
         3 => {
+            let s = argv[1].as_str().trim_start_matches("::");
+            if let Some(p) = s.find('(') {
+                if s.ends_with(')') {
+                    note_array_key(&s[..p], &s[p + 1..s.len() - 1]);
+                }
+            }
             let v = argv[2].clone();
             super::with_qualified(interp, &argv[1], |i, n| i.set_var_return(n, v))
         }
@@ -1323,6 +1426,212 @@ pub fn cmd_dict(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
             interp.eval_value(&Value::from(words))
         }
     }
+}
+
+/// Implements Tcl's `lmap varList list ?varList list ...? command`.
+pub fn cmd_lmap(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 4 || argv.len() % 2 != 0 {
+        return wrong_args("lmap varList list ?varList list ...? command");
+    }
+    let body = &argv[argv.len() - 1];
+    let mut groups = Vec::new();
+    let mut iters = 0;
+    for pair in argv[1..argv.len() - 1].chunks(2) {
+        let vars = pair[0].to_list()?;
+        if vars.is_empty() {
+            return err("lmap varlist is empty");
+        }
+        let vals = pair[1].to_list()?;
+        iters = iters.max(vals.len().div_ceil(vars.len()));
+        groups.push((vars, vals));
+    }
+    let mut out = Vec::new();
+    for k in 0..iters {
+        for (vars, vals) in &groups {
+            for (j, v) in vars.iter().enumerate() {
+                let val = vals
+                    .get(k * vars.len() + j)
+                    .cloned()
+                    .unwrap_or_else(Value::empty);
+                interp.set_var(v, val)?;
+            }
+        }
+        match interp.eval_value(body) {
+            Ok(v) => out.push(v),
+            Err(e) => match e.code() {
+                ResultCode::Break => break,
+                ResultCode::Continue => {}
+                _ => return Err(e),
+            },
+        }
+    }
+    Ok(super::tcl_list(out))
+}
+
+/// Implements Tcl's `update ?idletasks?` (there is no event loop: a no-op).
+pub fn cmd_update(_: &mut Interp, _: ContextID, _argv: &[Value]) -> MoltResult {
+    Ok(Value::empty())
+}
+
+/// Implements Tcl 8.6's `try body ?on code varList script ...? ?trap pattern varList script ...? ?finally script?`.
+pub fn cmd_try(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 {
+        return wrong_args("try body ?handler ...? ?finally script?");
+    }
+    let result = interp.eval_value(&argv[1]);
+    let code = match &result {
+        Ok(_) => 0,
+        Err(e) => match e.code() {
+            ResultCode::Okay => 0,
+            ResultCode::Error => 1,
+            ResultCode::Return => 2,
+            ResultCode::Break => 3,
+            ResultCode::Continue => 4,
+            ResultCode::Other(n) => n,
+        },
+    };
+    let value = match &result {
+        Ok(v) => v.clone(),
+        Err(e) => e.value(),
+    };
+    let ecode = result
+        .as_ref()
+        .err()
+        .and_then(|e| e.error_data().map(|d| d.error_code()))
+        .unwrap_or_else(|| Value::from("NONE"));
+    let mut i = 2;
+    let mut outcome: Option<MoltResult> = None;
+    let mut finally: Option<Value> = None;
+    while i < argv.len() {
+        match argv[i].as_str() {
+            "on" | "trap" if i + 3 < argv.len() => {
+                let matched = outcome.is_none()
+                    && if argv[i].as_str() == "on" {
+                        code_of(argv[i + 1].as_str()).map(|c| {
+                            let n = match c {
+                                ResultCode::Okay => 0,
+                                ResultCode::Error => 1,
+                                ResultCode::Return => 2,
+                                ResultCode::Break => 3,
+                                ResultCode::Continue => 4,
+                                ResultCode::Other(n) => n,
+                            };
+                            n == code
+                        }) == Some(true)
+                    } else {
+                        let pat = argv[i + 1].to_list()?;
+                        let ec = ecode.to_list()?;
+                        code == 1
+                            && pat.len() <= ec.len()
+                            && pat
+                                .iter()
+                                .zip(ec.iter())
+                                .all(|(a, b)| a.as_str() == b.as_str())
+                    };
+                if matched {
+                    let mut body = i + 3;
+                    while body < argv.len() && argv[body].as_str() == "-" {
+                        body += 4;
+                    }
+                    let vars = argv[i + 2].to_list()?;
+                    if let Some(v) = vars.first() {
+                        interp.set_var(v, value.clone())?;
+                    }
+                    if let Some(v) = vars.get(1) {
+                        let opts = vec![
+                            Value::from("-code"),
+                            Value::from(code.to_string()),
+                            Value::from("-errorcode"),
+                            ecode.clone(),
+                        ];
+                        interp.set_var(v, super::tcl_list(opts))?;
+                    }
+                    outcome = Some(match argv.get(body) {
+                        Some(b) => interp.eval_value(b),
+                        None => Ok(Value::empty()),
+                    });
+                }
+                i += 4;
+            }
+            "finally" if i + 1 < argv.len() => {
+                finally = Some(argv[i + 1].clone());
+                i += 2;
+            }
+            _ => return wrong_args("try body ?handler ...? ?finally script?"),
+        }
+    }
+    let r = outcome.unwrap_or(result);
+    if let Some(f) = finally {
+        interp.eval_value(&f)?;
+    }
+    r
+}
+
+/// Records the element named by a variable name of the form `name(key)`, if it is one.
+pub fn note_var(var: &str) {
+    let s = var.trim_start_matches("::");
+    if let Some(p) = s.find('(') {
+        if s.ends_with(')') {
+            note_array_key(&s[..p], &s[p + 1..s.len() - 1]);
+        }
+    }
+}
+
+/// Records that element `key` of array `name` was (possibly) created.
+pub fn note_array_key(name: &str, key: &str) {
+    STATE.with(|s| {
+        let mut st = s.borrow_mut();
+        let v = st.array_keys.entry(name.to_string()).or_default();
+        if !v.iter().any(|k| k == key) {
+            v.push(key.to_string());
+        }
+    })
+}
+
+/// Tcl's string hash for hash-table keys.
+fn tcl_hash(key: &str) -> u32 {
+    let mut r: u32 = 0;
+    for b in key.bytes() {
+        r = r.wrapping_add(r << 3).wrapping_add(b as u32);
+    }
+    r
+}
+
+/// Orders the present keys of array `name` as Tcl 8.6's hash table iterates them, given
+/// the creation order we recorded (unrecorded keys count as created last, in sorted order).
+fn tcl_key_order(name: &str, present: Vec<String>) -> Vec<String> {
+    let mut known = STATE.with(|s| s.borrow().array_keys.get(name).cloned().unwrap_or_default());
+    known.retain(|k| present.contains(k));
+    let mut extra: Vec<String> = present
+        .iter()
+        .filter(|k| !known.contains(k))
+        .cloned()
+        .collect();
+    extra.sort();
+    for k in &extra {
+        note_array_key(name, k);
+    }
+    known.extend(extra);
+    // Simulate insertion into a Tcl hash table: new entries go to the head of their bucket;
+    // the table grows x4 when it holds 3 entries per bucket.
+    let mut buckets: Vec<Vec<String>> = vec![Vec::new(); 4];
+    let mut count = 0;
+    for k in known {
+        let n = buckets.len();
+        buckets[(tcl_hash(&k) as usize) & (n - 1)].insert(0, k);
+        count += 1;
+        if count >= buckets.len() * 3 {
+            let mut nb: Vec<Vec<String>> = vec![Vec::new(); buckets.len() * 4];
+            let m = nb.len() - 1;
+            for chain in &buckets {
+                for k in chain {
+                    nb[(tcl_hash(k) as usize) & m].insert(0, k.clone());
+                }
+            }
+            buckets = nb;
+        }
+    }
+    buckets.into_iter().flatten().collect()
 }
 
 #[cfg(test)]

@@ -65,6 +65,10 @@ fn operand_err(v: &V, op: &str) -> Exception {
 
 fn num_or_err(v: &V, op: &str) -> Result<Num, Exception> {
     match v.num() {
+        Some(Num::Dbl(d)) if d.is_nan() => Err(Exception::molt_err(Value::from(format!(
+            "can't use non-numeric floating-point value as operand of \"{}\"",
+            op
+        )))),
         Some(n) => Ok(n),
         None => {
             let what = match v {
@@ -636,7 +640,8 @@ impl Parser<'_> {
         let lit: String = s[start..i].iter().collect();
         self.pos = i;
         match parse_num(&lit) {
-            Some(n) => Ok(from_num(n)),
+            // Keep the literal text: Tcl compares literals such as 0x10 by their text in eq/ne.
+            Some(_) => Ok(V::Str(lit)),
             None => Err(Exception::molt_err(Value::from(format!(
                 "invalid bareword \"{}\"\nin expression \"{}\";\nshould be \"${}\" or \"{{{}}}\" or \"{}(...)\" or ... (invalid octal number?)",
                 lit, self.text, lit, lit, lit
@@ -656,6 +661,10 @@ fn compare(a: &V, b: &V) -> Option<std::cmp::Ordering> {
 
 fn arith(op: char, l: &V, r: &V) -> R {
     let ops = op.to_string();
+    if op == '%' {
+        int_or_err(l, "%")?;
+        int_or_err(r, "%")?;
+    }
     let a = num_or_err(l, &ops)?;
     let b = num_or_err(r, &ops)?;
     match (a, b) {
@@ -764,6 +773,24 @@ fn next_rand() -> f64 {
     })
 }
 
+fn float_arg(v: &V) -> Result<Num, Exception> {
+    v.num().ok_or_else(|| {
+        Exception::molt_err(Value::from(format!(
+            "expected floating-point number but got \"{}\"",
+            v.plain_string()
+        )))
+    })
+}
+
+fn number_arg(v: &V) -> Result<Num, Exception> {
+    v.num().ok_or_else(|| {
+        Exception::molt_err(Value::from(format!(
+            "expected number but got \"{}\"",
+            v.plain_string()
+        )))
+    })
+}
+
 fn call_func(interp: &mut Interp, name: &str, args: &[V]) -> R {
     let _ = interp;
     let arity = |n: usize| -> Result<(), Exception> {
@@ -780,7 +807,7 @@ fn call_func(interp: &mut Interp, name: &str, args: &[V]) -> R {
     };
     let f1 = |f: fn(f64) -> f64| -> R {
         arity(1)?;
-        let x = dbl(num_or_err(&args[0], name)?);
+        let x = dbl(float_arg(&args[0])?);
         check_dbl(f(x))
     };
     match name {
@@ -793,7 +820,11 @@ fn call_func(interp: &mut Interp, name: &str, args: &[V]) -> R {
         "sinh" => f1(f64::sinh),
         "cosh" => f1(f64::cosh),
         "tanh" => f1(f64::tanh),
-        "sqrt" => f1(f64::sqrt),
+        // Tcl's sqrt() lets NaN through (an error only when it is used).
+        "sqrt" => {
+            arity(1)?;
+            Ok(V::Dbl(dbl(float_arg(&args[0])?).sqrt()))
+        }
         "exp" => f1(f64::exp),
         "log" => f1(f64::ln),
         "log10" => f1(f64::log10),
@@ -802,8 +833,8 @@ fn call_func(interp: &mut Interp, name: &str, args: &[V]) -> R {
         "double" => f1(|x| x),
         "atan2" | "pow" | "fmod" | "hypot" => {
             arity(2)?;
-            let x = dbl(num_or_err(&args[0], name)?);
-            let y = dbl(num_or_err(&args[1], name)?);
+            let x = dbl(float_arg(&args[0])?);
+            let y = dbl(float_arg(&args[1])?);
             if name == "fmod" && y == 0.0 {
                 return err("domain error: argument not in valid range");
             }
@@ -816,17 +847,20 @@ fn call_func(interp: &mut Interp, name: &str, args: &[V]) -> R {
         }
         "abs" => {
             arity(1)?;
-            match num_or_err(&args[0], name)? {
+            match number_arg(&args[0])? {
                 Num::Int(i) => Ok(V::Int(i.abs())),
                 Num::Dbl(d) => Ok(V::Dbl(d.abs())),
             }
         }
         "int" | "entier" | "wide" | "round" => {
             arity(1)?;
-            let n = num_or_err(&args[0], name)?;
+            let n = number_arg(&args[0])?;
             let i = match n {
                 Num::Int(i) => i,
                 Num::Dbl(d) => {
+                    if d.is_nan() {
+                        return err("floating point value is Not a Number");
+                    }
                     if !d.is_finite() {
                         return err("integer value too large to represent");
                     }
@@ -841,7 +875,7 @@ fn call_func(interp: &mut Interp, name: &str, args: &[V]) -> R {
         }
         "isqrt" => {
             arity(1)?;
-            let x = match num_or_err(&args[0], name)? {
+            let x = match number_arg(&args[0])? {
                 Num::Int(i) => i as f64,
                 Num::Dbl(d) => d.floor(),
             };
@@ -870,9 +904,9 @@ fn call_func(interp: &mut Interp, name: &str, args: &[V]) -> R {
                 ));
             }
             let mut best = args[0].clone();
-            num_or_err(&best, name)?;
+            float_arg(&best)?;
             for a in &args[1..] {
-                num_or_err(a, name)?;
+                float_arg(a)?;
                 let o = compare(a, &best);
                 let better = if name == "min" {
                     o == Some(std::cmp::Ordering::Less)
@@ -921,7 +955,13 @@ pub fn eval_expr(interp: &mut Interp, text: &str) -> R {
 
 /// Evaluates an expression to its Tcl string value.
 pub fn expr_value(interp: &mut Interp, text: &str) -> MoltResult {
-    let v = match eval_expr(interp, text)? {
+    let v = eval_expr(interp, text)?;
+    if let V::Dbl(d) = v {
+        if d.is_nan() {
+            return err("domain error: argument not in valid range");
+        }
+    }
+    let v = match v {
         V::Str(s) => match parse_num(&s) {
             Some(n) => from_num(n),
             None => V::Str(s),
@@ -1045,6 +1085,7 @@ pub fn cmd_incr(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
     if argv.len() < 2 || argv.len() > 3 {
         return wrong_args("incr varName ?increment?");
     }
+    super::control::note_var(argv[1].as_str());
     let by = if argv.len() == 3 {
         match parse_int(argv[2].as_str()) {
             Some(i) => i,

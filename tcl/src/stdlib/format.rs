@@ -8,20 +8,34 @@ use molt::{ContextID, Interp, MoltResult, Value};
 /// Formats a double the way Tcl 8.6 prints it with `tcl_precision` 0: the shortest string
 /// that reads back as the same double, always with a `.` or an exponent.
 pub fn tcl_double(x: f64) -> String {
+    tcl_double_prec(x, 0)
+}
+
+/// Formats a double as Tcl 8.6 does for `tcl_precision` `prec` (0 = shortest round-trip):
+/// fixed notation for decimal exponents -4..=16 (with `.0` added to integral values),
+/// exponential otherwise.
+pub fn tcl_double_prec(x: f64, prec: usize) -> String {
     if x.is_nan() {
         return "NaN".into();
     }
     if x.is_infinite() {
         return if x > 0.0 { "Inf".into() } else { "-Inf".into() };
     }
-    let s = format!("{:e}", x);
+    let s = if prec == 0 {
+        format!("{:e}", x)
+    } else {
+        format!("{:.*e}", prec.min(17) - 1, x)
+    };
     let (mant, exp) = s.split_once('e').unwrap_or((&s, "0"));
     let exp: i32 = exp.parse().unwrap_or(0);
     let (neg, mant) = match mant.strip_prefix('-') {
         Some(m) => (true, m),
         None => (false, mant),
     };
-    let digits: String = mant.chars().filter(|c| *c != '.').collect();
+    let mut digits: String = mant.chars().filter(|c| *c != '.').collect();
+    while digits.len() > 1 && digits.ends_with('0') {
+        digits.pop();
+    }
     let mut out = String::new();
     if neg {
         out.push('-');
@@ -33,7 +47,11 @@ pub fn tcl_double(x: f64) -> String {
             out.push_str(&digits[1..]);
         }
         if exp < 0 {
-            out.push_str(&format!("e-{}", -exp));
+            if prec == 0 {
+                out.push_str(&format!("e-{}", -exp));
+            } else {
+                out.push_str(&format!("e-{:02}", -exp));
+            }
         } else {
             out.push_str(&format!("e+{:02}", exp));
         }
@@ -65,14 +83,7 @@ pub fn tcl_double_interp(interp: &mut Interp, x: f64) -> String {
     let prec = super::get_global(interp, "tcl_precision")
         .and_then(|v| v.as_str().trim().parse::<usize>().ok())
         .unwrap_or(0);
-    if prec == 0 || !x.is_finite() {
-        return tcl_double(x);
-    }
-    let mut s = c_float(x, 'g', Some(prec.min(17)), false);
-    if !s.contains(['.', 'e', 'n', 'i']) {
-        s.push_str(".0");
-    }
-    s
+    tcl_double_prec(x, prec)
 }
 
 /// C `printf` of one double for conversion `conv` (one of `f e E g G`), with an optional
@@ -260,7 +271,7 @@ pub fn tcl_format(fmt: &str, args: &[Value]) -> Result<String, molt::Exception> 
             i += 1;
         } else {
             while i < chars.len() && chars[i].is_ascii_digit() {
-                width = width * 10 + chars[i].to_digit(10).unwrap() as usize;
+                width = (width * 10 + chars[i].to_digit(10).unwrap() as usize).min(1 << 20);
                 i += 1;
             }
         }
@@ -274,7 +285,7 @@ pub fn tcl_format(fmt: &str, args: &[Value]) -> Result<String, molt::Exception> 
             } else {
                 let mut p = 0usize;
                 while i < chars.len() && chars[i].is_ascii_digit() {
-                    p = p * 10 + chars[i].to_digit(10).unwrap() as usize;
+                    p = (p * 10 + chars[i].to_digit(10).unwrap() as usize).min(1 << 20);
                     i += 1;
                 }
                 prec = Some(p);
@@ -314,9 +325,13 @@ pub fn tcl_format(fmt: &str, args: &[Value]) -> Result<String, molt::Exception> 
             }
             'c' => {
                 let v = int_arg(&take(&mut next_arg)?)?;
-                body = char::from_u32(v as u32)
-                    .map(String::from)
-                    .unwrap_or_default();
+                // Tcl 8.6 characters are 16-bit: anything else becomes U+FFFD.
+                let c = if (0..=0xFFFF).contains(&v) {
+                    char::from_u32(v as u32).unwrap_or('\u{FFFD}')
+                } else {
+                    '\u{FFFD}'
+                };
+                body = c.to_string();
                 numeric = false;
             }
             'd' | 'i' | 'u' | 'x' | 'X' | 'o' | 'b' => {
@@ -354,23 +369,27 @@ pub fn tcl_format(fmt: &str, args: &[Value]) -> Result<String, molt::Exception> 
                     'b' => format!("{:b}", unsigned(v)),
                     _ => format!("{:o}", unsigned(v)),
                 };
-                if alt && v != 0 {
+                if alt {
                     match conv {
                         'x' => prefix.push_str("0x"),
                         'X' => prefix.push_str("0X"),
                         'b' => prefix.push_str("0b"),
-                        'o' => prefix.push('0'),
+                        'o' if prec.is_none_or(|p| p <= digits.len())
+                            && !digits.starts_with('0') =>
+                        {
+                            prefix.push('0')
+                        }
                         _ => {}
                     }
                 }
                 if let Some(p) = prec {
-                    if p == 0 && v == 0 {
-                        digits.clear();
-                    }
                     while digits.len() < p {
                         digits.insert(0, '0');
                     }
                     zero = false;
+                } else if zero {
+                    // Tcl zero-fills integers to the width even with `-`.
+                    left = false;
                 }
                 body = digits;
             }
@@ -407,7 +426,17 @@ pub fn tcl_format(fmt: &str, args: &[Value]) -> Result<String, molt::Exception> 
         }
         let len = sign.chars().count() + prefix.chars().count() + body.chars().count();
         let pad = width.saturating_sub(len);
-        if left {
+        if !numeric {
+            // %s and %c: Tcl pads with zeros too when asked, on either side.
+            let fill = if zero { '0' } else { ' ' };
+            if left {
+                out.push_str(&body);
+                out.extend(std::iter::repeat_n(fill, pad));
+            } else {
+                out.extend(std::iter::repeat_n(fill, pad));
+                out.push_str(&body);
+            }
+        } else if left {
             out.push_str(&sign);
             out.push_str(&prefix);
             out.push_str(&body);

@@ -92,6 +92,7 @@ pub fn cmd_lappend(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
     if argv.len() < 2 {
         return wrong_args("lappend varName ?value ...?");
     }
+    super::control::note_var(argv[1].as_str());
     let mut l = if interp.var_exists(&argv[1]) {
         interp.var(&argv[1])?.to_list()?
     } else {
@@ -160,7 +161,7 @@ pub fn dict_cmp(a: &str, b: &str) -> Ordering {
                 return o;
             }
             if tie == Ordering::Equal {
-                tie = nb.len().cmp(&na.len());
+                tie = na.len().cmp(&nb.len());
             }
             continue;
         }

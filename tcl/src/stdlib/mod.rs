@@ -4,6 +4,17 @@
 //! formatting, `expr` rules, missing commands).  [`install`] registers replacement and
 //! additional commands so that legacy scripts written for `tclsh` 8.6 run unchanged.
 //! Nothing here is VFleet-specific.
+//!
+//! Runners should evaluate script files with [`eval_file_text`] (or at least pass the text
+//! through [`prepare_script`]) so that backslash-newline continuations and `$::name`
+//! references work; see those functions.
+//!
+//! Known gaps that live in molt's private core (parser, scope stack, error trace):
+//! * `upvar` with differing names is emulated by copying (synchronised around procedure
+//!   calls, `uplevel` and `::name` access), not a true alias;
+//! * `$::name` is rewritten textually, so it also changes inside never-evaluated braced text;
+//! * `errorInfo` quotes the substituted words, not the source text, of a failing command;
+//! * no namespaces; integers beyond 128 bits become doubles instead of bignums.
 
 pub mod control;
 pub mod expr;
@@ -15,69 +26,92 @@ pub mod strings;
 
 use molt::{Exception, Interp, Value};
 
+/// Wraps a command function so that a Rust panic inside it becomes a Tcl error instead of
+/// taking the whole interpreter down.
+macro_rules! guarded {
+    ($f:path) => {{
+        fn wrapped(interp: &mut Interp, ctx: molt::ContextID, argv: &[Value]) -> molt::MoltResult {
+            match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| $f(interp, ctx, argv))) {
+                Ok(r) => r,
+                Err(_) => err(&format!(
+                    "internal error in \"{}\"",
+                    argv.first().map(|v| v.as_str()).unwrap_or("")
+                )),
+            }
+        }
+        wrapped as molt::CommandFunc
+    }};
+}
+
 /// Registers the Tcl 8.6 compatibility commands in `interp`, replacing molt's own versions
 /// where they differ from Tcl, and sets `tcl_version`, `tcl_patchLevel`, `tcl_platform` and
 /// `errorCode`/`errorInfo`.
 pub fn install(interp: &mut Interp) {
     let cmds: &[(&str, molt::CommandFunc)] = &[
-        ("expr", expr::cmd_expr),
-        ("if", expr::cmd_if),
-        ("while", expr::cmd_while),
-        ("for", expr::cmd_for),
-        ("incr", expr::cmd_incr),
-        ("format", format::cmd_format),
-        ("proc", control::cmd_proc),
-        ("upvar", control::cmd_upvar),
-        ("uplevel", control::cmd_uplevel),
-        ("global", control::cmd_global),
-        ("catch", control::cmd_catch),
-        ("error", control::cmd_error),
-        ("return", control::cmd_return),
-        ("eval", control::cmd_eval),
-        ("info", control::cmd_info),
-        ("switch", control::cmd_switch),
-        ("foreach", control::cmd_foreach),
-        ("source", control::cmd_source),
-        ("exit", control::cmd_exit),
-        ("rename", control::cmd_rename),
-        ("subst", control::cmd_subst),
-        ("set", control::cmd_set),
-        ("unset", control::cmd_unset),
-        ("array", control::cmd_array),
-        ("after", io::cmd_after),
-        ("puts", io::cmd_puts),
-        ("open", io::cmd_open),
-        ("close", io::cmd_close),
-        ("gets", io::cmd_gets),
-        ("read", io::cmd_read),
-        ("eof", io::cmd_eof),
-        ("flush", io::cmd_flush),
-        ("file", io::cmd_file),
-        ("glob", io::cmd_glob),
-        ("clock", io::cmd_clock),
-        ("pwd", io::cmd_pwd),
-        ("cd", io::cmd_cd),
-        ("list", lists::cmd_list),
-        ("llength", lists::cmd_llength),
-        ("lindex", lists::cmd_lindex),
-        ("lrange", lists::cmd_lrange),
-        ("lappend", lists::cmd_lappend),
-        ("linsert", lists::cmd_linsert),
-        ("lreplace", lists::cmd_lreplace),
-        ("lsort", lists::cmd_lsort),
-        ("lsearch", lists::cmd_lsearch),
-        ("lassign", lists::cmd_lassign),
-        ("lrepeat", lists::cmd_lrepeat),
-        ("lreverse", lists::cmd_lreverse),
-        ("lset", lists::cmd_lset),
-        ("concat", lists::cmd_concat),
-        ("join", lists::cmd_join),
-        ("split", lists::cmd_split),
-        ("string", strings::cmd_string),
-        ("append", strings::cmd_append),
-        ("regexp", strings::cmd_regexp),
-        ("regsub", strings::cmd_regsub),
-        ("scan", strings::cmd_scan),
+        ("expr", guarded!(expr::cmd_expr)),
+        ("if", guarded!(expr::cmd_if)),
+        ("while", guarded!(expr::cmd_while)),
+        ("for", guarded!(expr::cmd_for)),
+        ("incr", guarded!(expr::cmd_incr)),
+        ("format", guarded!(format::cmd_format)),
+        ("proc", guarded!(control::cmd_proc)),
+        ("upvar", guarded!(control::cmd_upvar)),
+        ("uplevel", guarded!(control::cmd_uplevel)),
+        ("global", guarded!(control::cmd_global)),
+        ("catch", guarded!(control::cmd_catch)),
+        ("error", guarded!(control::cmd_error)),
+        ("return", guarded!(control::cmd_return)),
+        ("eval", guarded!(control::cmd_eval)),
+        ("info", guarded!(control::cmd_info)),
+        ("switch", guarded!(control::cmd_switch)),
+        ("foreach", guarded!(control::cmd_foreach)),
+        ("source", guarded!(control::cmd_source)),
+        ("exit", guarded!(control::cmd_exit)),
+        ("rename", guarded!(control::cmd_rename)),
+        ("subst", guarded!(control::cmd_subst)),
+        ("lmap", guarded!(control::cmd_lmap)),
+        ("update", guarded!(control::cmd_update)),
+        ("try", guarded!(control::cmd_try)),
+        ("set", guarded!(control::cmd_set)),
+        ("unset", guarded!(control::cmd_unset)),
+        ("array", guarded!(control::cmd_array)),
+        ("after", guarded!(io::cmd_after)),
+        ("puts", guarded!(io::cmd_puts)),
+        ("open", guarded!(io::cmd_open)),
+        ("close", guarded!(io::cmd_close)),
+        ("gets", guarded!(io::cmd_gets)),
+        ("read", guarded!(io::cmd_read)),
+        ("eof", guarded!(io::cmd_eof)),
+        ("flush", guarded!(io::cmd_flush)),
+        ("file", guarded!(io::cmd_file)),
+        ("glob", guarded!(io::cmd_glob)),
+        ("clock", guarded!(io::cmd_clock)),
+        ("pwd", guarded!(io::cmd_pwd)),
+        ("exec", guarded!(io::cmd_exec)),
+        ("fconfigure", guarded!(io::cmd_fconfigure)),
+        ("pid", guarded!(io::cmd_pid)),
+        ("cd", guarded!(io::cmd_cd)),
+        ("list", guarded!(lists::cmd_list)),
+        ("llength", guarded!(lists::cmd_llength)),
+        ("lindex", guarded!(lists::cmd_lindex)),
+        ("lrange", guarded!(lists::cmd_lrange)),
+        ("lappend", guarded!(lists::cmd_lappend)),
+        ("linsert", guarded!(lists::cmd_linsert)),
+        ("lreplace", guarded!(lists::cmd_lreplace)),
+        ("lsort", guarded!(lists::cmd_lsort)),
+        ("lsearch", guarded!(lists::cmd_lsearch)),
+        ("lassign", guarded!(lists::cmd_lassign)),
+        ("lrepeat", guarded!(lists::cmd_lrepeat)),
+        ("lreverse", guarded!(lists::cmd_lreverse)),
+        ("lset", guarded!(lists::cmd_lset)),
+        ("concat", guarded!(lists::cmd_concat)),
+        ("join", guarded!(lists::cmd_join)),
+        ("split", guarded!(lists::cmd_split)),
+        ("string", guarded!(strings::cmd_string)),
+        ("append", guarded!(strings::cmd_append)),
+        ("regexp", guarded!(strings::cmd_regexp)),
+        ("regsub", guarded!(strings::cmd_regsub)),
+        ("scan", guarded!(strings::cmd_scan)),
     ];
     if interp.has_command("dict") && !interp.has_command("::molt_dict") {
         interp.rename_command("dict", "::molt_dict");
@@ -85,6 +119,11 @@ pub fn install(interp: &mut Interp) {
     }
     for (name, f) in cmds {
         interp.add_command(name, *f);
+    }
+    // molt counts every nested script evaluation; Tcl allows 1000 nested procedure calls,
+    // each of which costs molt about three evaluations.
+    if interp.recursion_limit() < 3000 {
+        interp.set_recursion_limit(3000);
     }
     let _ = interp.set_scalar("tcl_version", Value::from("8.6"));
     let _ = interp.set_scalar("tcl_patchLevel", Value::from("8.6.13"));
@@ -446,6 +485,7 @@ pub fn with_qualified<T>(
     let s = name.as_str();
     match s.strip_prefix("::") {
         Some(rest) if !rest.is_empty() => {
+            control::flush_links(interp);
             let plain = Value::from(rest);
             let base = rest.split('(').next().unwrap_or(rest).to_string();
             if interp.scope_level() == 0 {
@@ -548,4 +588,30 @@ pub fn join_continuations(script: &str) -> String {
         i += 1;
     }
     out
+}
+
+/// Evaluates a whole script file the way `tclsh` does: when the script has a syntax error,
+/// the commands before it still run (molt parses a script completely before running any of
+/// it, so such a script is run command by command).  The text is passed through [`prepare_script`] first.
+pub fn eval_file_text(interp: &mut Interp, text: &str) -> molt::MoltResult {
+    let text = prepare_script(text);
+    if interp.complete(&text) {
+        // Well-formed: evaluate in one piece so that a top-level `return` ends the script.
+        return interp.eval(&text);
+    }
+    let mut chunk = String::new();
+    let mut result = Ok(Value::empty());
+    for line in text.split_inclusive('\n') {
+        chunk.push_str(line);
+        if !interp.complete(&chunk) {
+            continue;
+        }
+        let r = interp.eval(&chunk);
+        chunk.clear();
+        result = Ok(r?);
+    }
+    if !chunk.is_empty() {
+        result = interp.eval(&chunk);
+    }
+    result
 }

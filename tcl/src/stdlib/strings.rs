@@ -101,9 +101,23 @@ pub fn build_regex(pat: &str, nocase: bool) -> Result<regex::Regex, Exception> {
         .case_insensitive(nocase)
         .build()
         .map_err(|e| {
+            let text = e.to_string();
+            let why = if text.contains("repetition operator missing expression") {
+                "quantifier operand invalid"
+            } else if text.contains("unclosed group") || text.contains("unopened group") {
+                "parentheses () not balanced"
+            } else if text.contains("unclosed character class") {
+                "brackets [] not balanced"
+            } else if text.contains("unclosed counted repetition") {
+                "braces {} not balanced"
+            } else if text.contains("incomplete escape") {
+                "invalid escape \\ sequence"
+            } else {
+                "invalid argument to regex routine"
+            };
             Exception::molt_err(Value::from(format!(
                 "couldn't compile regular expression pattern: {}",
-                e.to_string().lines().last().unwrap_or("")
+                why
             )))
         })
 }
@@ -139,7 +153,7 @@ fn is_class(class: &str, s: &str, strict: bool) -> Result<bool, Exception> {
         "list" => Value::from(s).as_list().is_ok(),
         _ => {
             return err(&format!(
-                "bad class \"{}\": must be alnum, alpha, ascii, control, boolean, dict, digit, double, entier, false, graph, integer, list, lower, print, punct, space, true, upper, wideinteger, wordchar, or xdigit",
+                "bad class \"{}\": must be alnum, alpha, ascii, control, boolean, digit, double, entier, false, graph, integer, list, lower, print, punct, space, true, upper, wideinteger, wordchar, or xdigit",
                 class
             ))
         }
@@ -341,12 +355,21 @@ pub fn cmd_string(_interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
             if l < f || l < 0 || f >= c.len() as i64 {
                 return Ok(argv[2].clone());
             }
+            if c.is_empty() {
+                return ok_s(a(5).to_string());
+            }
             let f = f.max(0) as usize;
             let l = (l as usize).min(c.len() - 1);
             let mut out: String = c[..f].iter().collect();
             out.push_str(a(5));
             out.extend(c[l + 1..].iter());
             ok_s(out)
+        }
+        "bytelength" => {
+            if n != 3 {
+                return wrong_args("string bytelength string");
+            }
+            Ok(Value::from(a(2).len() as i64))
         }
         "cat" => ok_s(argv[2..].iter().map(|v| v.as_str()).collect()),
         "is" => {
@@ -392,6 +415,7 @@ pub fn cmd_append(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
     if argv.len() < 2 {
         return wrong_args("append varName ?value ...?");
     }
+    super::control::note_var(argv[1].as_str());
     let mut s = if interp.var_exists(&argv[1]) {
         interp.var(&argv[1])?.as_str().to_string()
     } else {
@@ -585,7 +609,7 @@ pub fn cmd_scan(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
         }
         let mut width = 0usize;
         while fi < f.len() && f[fi].is_ascii_digit() {
-            width = width * 10 + f[fi].to_digit(10).unwrap() as usize;
+            width = (width * 10 + f[fi].to_digit(10).unwrap() as usize).min(1 << 20);
             fi += 1;
         }
         while fi < f.len() && matches!(f[fi], 'l' | 'h' | 'L') {
@@ -618,12 +642,37 @@ pub fn cmd_scan(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
                     ch.is_ascii_digit() || (k == 0 && (ch == '-' || ch == '+'))
                 });
                 let t: String = s[start..si].iter().collect();
-                t.parse::<i64>().ok().map(Value::from)
+                t.parse::<i64>().ok().map(|v| {
+                    if conv == 'u' && v < 0 {
+                        Value::from((v as u64).to_string())
+                    } else {
+                        Value::from(v)
+                    }
+                })
             }
             'x' | 'X' => {
-                take(&mut si, &|ch, _| ch.is_ascii_hexdigit());
+                take(&mut si, &|ch, k| {
+                    ch.is_ascii_hexdigit()
+                        || (k == 0 && (ch == '-' || ch == '+'))
+                        || (k == 1 && (ch == 'x' || ch == 'X'))
+                });
                 let t: String = s[start..si].iter().collect();
-                i64::from_str_radix(&t, 16).ok().map(Value::from)
+                let (neg, body) = match t.strip_prefix('-') {
+                    Some(b) => (true, b.to_string()),
+                    None => (false, t.trim_start_matches('+').to_string()),
+                };
+                let body = body
+                    .trim_start_matches("0x")
+                    .trim_start_matches("0X")
+                    .to_string();
+                let body = if body.is_empty() && t.contains('0') {
+                    "0".to_string()
+                } else {
+                    body
+                };
+                i64::from_str_radix(&body, 16)
+                    .ok()
+                    .map(|v| Value::from(if neg { -v } else { v }))
             }
             'o' => {
                 take(&mut si, &|ch, _| ('0'..='7').contains(&ch));
@@ -677,7 +726,20 @@ pub fn cmd_scan(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
                     fi += 1;
                 }
                 fi += 1;
-                take(&mut si, &|ch, _| set.contains(&ch) != neg);
+                let mut ranges: Vec<(char, char)> = Vec::new();
+                let mut k = 0;
+                while k < set.len() {
+                    if k + 2 < set.len() && set[k + 1] == '-' {
+                        ranges.push((set[k], set[k + 2]));
+                        k += 3;
+                    } else {
+                        ranges.push((set[k], set[k]));
+                        k += 1;
+                    }
+                }
+                take(&mut si, &|ch, _| {
+                    ranges.iter().any(|(lo, hi)| *lo <= ch && ch <= *hi) != neg
+                });
                 Some(Value::from(s[start..si].iter().collect::<String>()))
             }
             other => return err(&format!("bad scan conversion character \"{}\"", other)),
@@ -705,7 +767,7 @@ pub fn cmd_scan(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
             out.push(Value::empty());
         }
         if failed_input && out.iter().all(|v| v.as_str().is_empty()) {
-            return Ok(Value::from(-1i64));
+            return Ok(Value::empty());
         }
         return Ok(super::tcl_list(out));
     }
