@@ -241,17 +241,23 @@ impl TransferFunction {
             }
             TransferFunction::Sum(children) => {
                 out.fill(Rgba8::CLEAR);
-                let mut scratch = vec![Rgba8::CLEAR; nz];
-                let mut off = 0;
-                for w in children {
-                    let n = w.tfun.ndata();
-                    w.tfun
-                        .eval_row(region, &vols[off..off + n], i, j, &mut scratch);
-                    for (o, &c) in out.iter_mut().zip(&scratch) {
-                        *o = badd(*o, bmul(c, w.weight));
+                with_scratch(nz, |scratch| {
+                    let mut off = 0;
+                    for w in children {
+                        let n = w.tfun.ndata();
+                        w.tfun.eval_row(region, &vols[off..off + n], i, j, scratch);
+                        if w.weight == 1.0 {
+                            for (o, &c) in out.iter_mut().zip(scratch.iter()) {
+                                *o = badd(*o, c);
+                            }
+                        } else {
+                            for (o, &c) in out.iter_mut().zip(scratch.iter()) {
+                                *o = badd(*o, bmul(c, w.weight));
+                            }
+                        }
+                        off += n;
                     }
-                    off += n;
-                }
+                });
             }
             TransferFunction::SSum(children) => {
                 let mut rows = vec![vec![Rgba8::CLEAR; nz]; children.len()];

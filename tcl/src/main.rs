@@ -40,13 +40,26 @@ struct Cli {
 
 fn main() {
     let cli = Cli::parse();
-    std::process::exit(match run(cli) {
-        Ok(code) => code,
-        Err(e) => {
+    // Deep Tcl recursion needs a deep Rust stack: the interpreter runs on a thread of its
+    // own with 512 MiB of (lazily committed) stack.
+    let worker = std::thread::Builder::new().name("tcl".into()).stack_size(512 << 20).spawn(move || run(cli));
+    let code = match worker.map(|h| h.join()) {
+        Ok(Ok(Ok(code))) => code,
+        Ok(Ok(Err(e))) => {
             eprintln!("vfleet: {e:#}");
             1
         }
-    });
+        Ok(Err(_)) => {
+            eprintln!("vfleet: internal error (the interpreter thread panicked)");
+            70
+        }
+        Err(e) => {
+            eprintln!("vfleet: cannot start the interpreter thread: {e}");
+            1
+        }
+    };
+    vfleet_tcl::stdlib::io::flush_all();
+    std::process::exit(code);
 }
 
 fn run(cli: Cli) -> anyhow::Result<i32> {
