@@ -17,7 +17,7 @@ use vfleet::tfun::TransferFunction;
 use vfleet::volume::DataVolume;
 
 /// How the renderer tree is built.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct RendererConfig {
     /// Threads per ray caster (0: all cores).
     pub threads: usize,
@@ -25,16 +25,6 @@ pub struct RendererConfig {
     pub quiet: bool,
     /// Copy every log line to this channel as well.
     pub log_tap: Option<Sender<String>>,
-}
-
-impl Default for RendererConfig {
-    fn default() -> Self {
-        RendererConfig {
-            threads: 0,
-            quiet: false,
-            log_tap: None,
-        }
-    }
 }
 
 /// Why a render produced no image.

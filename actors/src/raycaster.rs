@@ -218,9 +218,12 @@ impl Engine {
         let region = EvalRegion::whole(first.dims());
         self.log("Precalculations begin");
         match self.sample.as_mut() {
-            Some(sv) => sv.regenerate(tf, &bound, &region).map_err(|e| e.to_string())?,
+            Some(sv) => sv
+                .regenerate(tf, &bound, &region)
+                .map_err(|e| e.to_string())?,
             None => {
-                self.sample = Some(SampleVolume::build(tf, &bound, &region).map_err(|e| e.to_string())?)
+                self.sample =
+                    Some(SampleVolume::build(tf, &bound, &region).map_err(|e| e.to_string())?)
             }
         }
         self.sample_stale = false;
@@ -238,7 +241,7 @@ impl Engine {
             return Err("no data volume loaded".into());
         }
         self.prepare()?;
-        let view = self.view.clone().ok_or("no view set")?;
+        let view = self.view.ok_or("no view set")?;
         let sv = self.sample.as_ref().ok_or("no sample volume")?;
         self.log(format!(
             "render started: {:4} {:4}",

@@ -14,18 +14,34 @@ use vfleet_actors::{LocalRenderer, RendererConfig};
 
 fn start() -> (LocalRenderer, Receiver<String>) {
     let (tx, rx) = unbounded();
-    let r = LocalRenderer::start(RendererConfig { threads: 2, quiet: true, log_tap: Some(tx) }).unwrap();
+    let r = LocalRenderer::start(RendererConfig {
+        threads: 2,
+        quiet: true,
+        log_tap: Some(tx),
+    })
+    .unwrap();
     (r, rx)
 }
 
 fn ramp_tfun() -> TransferFunction {
     let mut t = Table::new(0);
     for (v, e) in t.entries.iter_mut().enumerate() {
-        *e = vfleet::color::Rgba8::new(v as u8, 128, 255 - v as u8, if v > 30 { v as u8 } else { 0 });
+        *e = vfleet::color::Rgba8::new(
+            v as u8,
+            128,
+            255 - v as u8,
+            if v > 30 { v as u8 } else { 0 },
+        );
     }
     TransferFunction::Sum(vec![
-        Weighted { weight: 1.0, tfun: TransferFunction::Table(t) },
-        Weighted { weight: 1.0, tfun: TransferFunction::BoundBox },
+        Weighted {
+            weight: 1.0,
+            tfun: TransferFunction::Table(t),
+        },
+        Weighted {
+            weight: 1.0,
+            tfun: TransferFunction::BoundBox,
+        },
     ])
 }
 
@@ -52,8 +68,18 @@ fn renders_and_rebuilds_the_sample_volume_only_when_needed() {
     assert!(first.image.pixels.iter().any(|p| p.a() > 0));
     assert!(!first.aborted);
     let l = lines(&log);
-    assert_eq!(l.iter().filter(|s| s.contains("Precalculations begin")).count(), 1, "{l:?}");
-    assert!(l.iter().any(|s| s.starts_with("[raycaster 1/1] render complete: ")), "{l:?}");
+    assert_eq!(
+        l.iter()
+            .filter(|s| s.contains("Precalculations begin"))
+            .count(),
+        1,
+        "{l:?}"
+    );
+    assert!(
+        l.iter()
+            .any(|s| s.starts_with("[raycaster 1/1] render complete: ")),
+        "{l:?}"
+    );
 
     // A new camera re-renders without rebuilding.
     let mut cam = Camera::for_bbox(&vol.grid.bbox);
@@ -68,14 +94,23 @@ fn renders_and_rebuilds_the_sample_volume_only_when_needed() {
     r.set_transfer_function(TransferFunction::BoundBox);
     r.render(Duration::from_secs(60), || false).unwrap();
     let l = lines(&log);
-    assert_eq!(l.iter().filter(|s| s.contains("Precalculations begin")).count(), 1, "{l:?}");
+    assert_eq!(
+        l.iter()
+            .filter(|s| s.contains("Precalculations begin"))
+            .count(),
+        1,
+        "{l:?}"
+    );
 }
 
 #[test]
 fn errors_come_back_as_failures() {
     let (mut r, _log) = start();
     let err = r.render(Duration::from_secs(10), || false).unwrap_err();
-    assert!(matches!(&err, RenderError::Failed { text, .. } if text.contains("no data volume")), "{err:?}");
+    assert!(
+        matches!(&err, RenderError::Failed { text, .. } if text.contains("no data volume")),
+        "{err:?}"
+    );
     r.set_volume(0, demo(8));
     let err = r.render(Duration::from_secs(10), || false).unwrap_err();
     assert!(err.to_string().contains("no transfer function"), "{err}");

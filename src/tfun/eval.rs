@@ -236,7 +236,11 @@ impl TransferFunction {
                 for (k, o) in out.iter_mut().enumerate() {
                     let fk = k0 + k as i64;
                     let covered = row_in && zlo <= fk && fk <= zhi;
-                    *o = if covered == b.inside { b.color } else { Rgba8::CLEAR };
+                    *o = if covered == b.inside {
+                        b.color
+                    } else {
+                        Rgba8::CLEAR
+                    };
                 }
             }
             TransferFunction::Sum(children) => {

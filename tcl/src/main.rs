@@ -42,7 +42,10 @@ fn main() {
     let cli = Cli::parse();
     // Deep Tcl recursion needs a deep Rust stack: the interpreter runs on a thread of its
     // own with 512 MiB of (lazily committed) stack.
-    let worker = std::thread::Builder::new().name("tcl".into()).stack_size(512 << 20).spawn(move || run(cli));
+    let worker = std::thread::Builder::new()
+        .name("tcl".into())
+        .stack_size(512 << 20)
+        .spawn(move || run(cli));
     let code = match worker.map(|h| h.join()) {
         Ok(Ok(Ok(code))) => code,
         Ok(Ok(Err(e))) => {

@@ -209,7 +209,7 @@ impl Session {
     /// The view the next render uses.
     pub fn view(&self) -> View {
         View {
-            camera: self.camera.clone(),
+            camera: self.camera,
             model: self.orientation.matrix,
             width: self.size.0,
             height: self.size.1,
@@ -229,7 +229,7 @@ impl Session {
             self.renderer.set_transfer_function(tf.clone());
             self.tfun_dirty = false;
         }
-        self.renderer.set_settings(self.settings.clone());
+        self.renderer.set_settings(self.settings);
         self.renderer.set_view(self.view());
         let r = self.renderer.render(RENDER_TIMEOUT, poll)?;
         let aborted = r.aborted;

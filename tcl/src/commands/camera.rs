@@ -60,7 +60,7 @@ pub fn cmd_camera(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltRe
     }
     let rest = &argv[2..];
     let s = session(interp, ctx);
-    let mut cam = s.camera.clone();
+    let mut cam = s.camera;
     match sub {
         "set_from" => cam.from = vec3(rest)?,
         "set_at" => cam.at = vec3(rest)?,
@@ -74,7 +74,7 @@ pub fn cmd_camera(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltRe
         "perspective" => cam.parallel = false,
         _ => {
             // add_cam_to_list: the camera as the dialog shows it.
-            let c = s.camera.clone();
+            let c = s.camera;
             s.camera_list.push(c);
             return Ok(Value::empty());
         }
