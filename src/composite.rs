@@ -31,20 +31,6 @@ pub fn over(front: Rgba8, back: Rgba8) -> Rgba8 {
     )
 }
 
-/// The smallest rectangle holding both (either may be absent).
-pub fn union(a: Option<ScreenRect>, b: Option<ScreenRect>) -> Option<ScreenRect> {
-    match (a, b) {
-        (Some(a), Some(b)) => Some(ScreenRect {
-            x0: a.x0.min(b.x0),
-            y0: a.y0.min(b.y0),
-            x1: a.x1.max(b.x1),
-            y1: a.y1.max(b.y1),
-        }),
-        (a, None) => a,
-        (None, b) => b,
-    }
-}
-
 /// Composites `front` over `back` in place (the result is left in `back`), touching only
 /// the pixels of `rect` (the union of what the two renderers drew; everything outside it is
 /// transparent in both). The images must have the same size.

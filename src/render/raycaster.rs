@@ -62,7 +62,8 @@ pub struct ScreenRect {
 }
 
 impl ScreenRect {
-    fn union(a: Option<ScreenRect>, b: Option<ScreenRect>) -> Option<ScreenRect> {
+    /// The smallest rectangle holding both (either may be absent).
+    pub fn union(a: Option<ScreenRect>, b: Option<ScreenRect>) -> Option<ScreenRect> {
         match (a, b) {
             (Some(a), Some(b)) => Some(ScreenRect {
                 x0: a.x0.min(b.x0),
