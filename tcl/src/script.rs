@@ -51,6 +51,13 @@ pub fn run(interp: &mut Interp, text: &str, file: &str) -> Result<Value, ScriptE
 fn run_commands(interp: &mut Interp, text: &str, file: &str) -> Result<Value, ScriptError> {
     let mut last = Value::empty();
     for (line, cmd) in commands(interp, text) {
+        if crate::interrupt::take() {
+            return Err(ScriptError {
+                file: file.to_string(),
+                line,
+                message: "script aborted".into(),
+            });
+        }
         match interp.eval(&crate::stdlib::prepare_script(&cmd)) {
             Ok(v) => last = v,
             Err(e) if e.is_error() => {

@@ -59,7 +59,7 @@ pub fn cmd_camera(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltRe
         return Err(wrong_args(&sub_usage(sub)));
     }
     let rest = &argv[2..];
-    let s = session(interp, ctx);
+    let s = session(interp, ctx)?;
     let mut cam = s.camera;
     match sub {
         "set_from" => cam.from = vec3(rest)?,

@@ -26,7 +26,7 @@ pub fn cmd_set_control(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> M
             "bad key \"{key}\": must be use_light, fast_light, trilin, specular, mipmap, or opacity"
         )));
     };
-    let s = session(interp, ctx);
+    let s = session(interp, ctx)?;
     let o = &mut s.settings.options;
     match *matched {
         "use_light" => o.use_light = boolean(&argv[2])?,
@@ -51,7 +51,7 @@ pub fn cmd_set_control(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> M
 /// `quit_vfleet`: shuts the renderers down and exits with status 0.
 pub fn cmd_quit_vfleet(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 1, usage("quit_vfleet"))?;
-    session(interp, ctx).shutdown();
+    session(interp, ctx)?.shutdown();
     crate::stdlib::io::flush_all();
     std::process::exit(0)
 }

@@ -8,7 +8,7 @@ use molt::Interp;
 /// `load_data filename`: appends a data volume read from an HDF4 or HDF5 file.
 pub fn cmd_load_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 2, usage("load_data"))?;
-    session(interp, ctx)
+    session(interp, ctx)?
         .load_data(argv[1].as_str(), None)
         .map_err(to_tcl)?;
     Ok(Value::empty())
@@ -20,7 +20,7 @@ pub fn cmd_load_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> Mol
 pub fn cmd_replace_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 3, usage("replace_data"))?;
     let index = int(&argv[1])?;
-    let s = session(interp, ctx);
+    let s = session(interp, ctx)?;
     let loaded = s.volumes().len();
     let which = if index <= 0 {
         None

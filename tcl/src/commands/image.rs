@@ -9,7 +9,7 @@ use molt::Interp;
 /// PNG for `.png`).
 pub fn cmd_save_image(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 2, usage("save_image"))?;
-    session(interp, ctx)
+    session(interp, ctx)?
         .save_image(argv[1].as_str())
         .map_err(to_tcl)?;
     Ok(Value::empty())
@@ -29,6 +29,6 @@ pub fn cmd_resize_image(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> 
             )));
         }
     }
-    session(interp, ctx).size = (w as usize, h as usize);
+    session(interp, ctx)?.size = (w as usize, h as usize);
     Ok(Value::empty())
 }

@@ -54,9 +54,14 @@ pub fn install(interp: &mut Interp, session: Session) -> ContextID {
     ctx
 }
 
-/// The session behind a command's context.
-pub(crate) fn session(interp: &mut Interp, ctx: ContextID) -> &mut Session {
-    interp.context::<Session>(ctx)
+/// The session behind a command's context. If Ctrl-C was pressed since the last VFleet
+/// command, the command fails with `script aborted` instead (the original's *Abort
+/// Script*: the next VFleet command sees the flag).
+pub(crate) fn session(interp: &mut Interp, ctx: ContextID) -> Result<&mut Session, Exception> {
+    if crate::interrupt::take() {
+        return Err(crate::args::tcl_error("script aborted"));
+    }
+    Ok(interp.context::<Session>(ctx))
 }
 
 /// A session error as a Tcl error.

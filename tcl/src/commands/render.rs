@@ -11,7 +11,7 @@ use molt::Interp;
 /// quirk C-36; a script is better told).
 pub fn cmd_render(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 1, usage("render"))?;
-    session(interp, ctx)
+    session(interp, ctx)?
         .render(crate::interrupt::take)
         .map_err(to_tcl)?;
     Ok(Value::empty())
@@ -27,13 +27,13 @@ fn angle_axis(argv: &[Value], name: &str) -> Result<(f32, Vec3), molt::types::Ex
 /// `rotate angle ax ay az`: `M ← R(axis, angle)·M`, about a world axis, cumulative.
 pub fn cmd_rotate(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     let (angle, axis) = angle_axis(argv, "rotate")?;
-    session(interp, ctx).rotate(angle, axis);
+    session(interp, ctx)?.rotate(angle, axis);
     Ok(Value::empty())
 }
 
 /// `orient angle ax ay az`: `M ← R(axis, angle)`.
 pub fn cmd_orient(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     let (angle, axis) = angle_axis(argv, "orient")?;
-    session(interp, ctx).orient(angle, axis);
+    session(interp, ctx)?.orient(angle, axis);
     Ok(Value::empty())
 }
