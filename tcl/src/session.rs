@@ -15,7 +15,7 @@ use vfleet::grid::BBox;
 use vfleet::image::{Image, ImageFormat};
 use vfleet::render::{RenderSettings, View};
 use vfleet::tfun::TransferFunction;
-use vfleet::volume::DataVolume;
+use vfleet::volume::{DataVolume, VolumeInfo};
 use vfleet_actors::local::RenderError;
 use vfleet_actors::{LocalRenderer, RendererConfig};
 
@@ -62,6 +62,7 @@ pub enum SessionError {
 pub struct Session {
     renderer: LocalRenderer,
     volumes: Vec<Arc<DataVolume>>,
+    infos: Vec<VolumeInfo>,
     tfun: Option<TransferFunction>,
     tfun_dirty: bool,
     /// The current camera (already quantised as the Camera Controls dialog would).
@@ -86,6 +87,7 @@ impl Session {
         Ok(Session {
             renderer: LocalRenderer::start(config)?,
             volumes: Vec::new(),
+            infos: Vec::new(),
             tfun: None,
             tfun_dirty: true,
             camera: Camera::default(),
@@ -112,6 +114,43 @@ impl Session {
     /// The loaded data volumes, in list order.
     pub fn volumes(&self) -> &[Arc<DataVolume>] {
         &self.volumes
+    }
+
+    /// What was read for each volume (file, type, range, strings), in list order.
+    pub fn infos(&self) -> &[VolumeInfo] {
+        &self.infos
+    }
+
+    /// Removes volume `index` (0-based). Later volumes move up one place; indices of Table
+    /// nodes past the new end reset to 0; removing the last volume discards the transfer
+    /// function too (semantics §3.6).
+    pub fn free_data(&mut self, index: usize) -> Result<(), String> {
+        if index >= self.volumes.len() {
+            return Err(format!(
+                "no data volume {} ({} loaded)",
+                index + 1,
+                self.volumes.len()
+            ));
+        }
+        let v = self.volumes.remove(index);
+        self.infos.remove(index);
+        self.renderer.free_volume(index);
+        if self.volumes.is_empty() {
+            self.tfun = None;
+        } else if let Some(tf) = self.tfun.as_mut() {
+            tf.reset_stale_indices(self.volumes.len());
+        }
+        self.tfun_dirty = true;
+        self.log(format!("Freed data volume {}", v.name));
+        Ok(())
+    }
+
+    /// Writes the transfer function to `file` in the `.tfn` format (whole tree).
+    pub fn save_tfun(&self, file: &str) -> Result<(), String> {
+        let tf = self.tfun.as_ref().ok_or("no transfer function loaded")?;
+        vfleet::tfun::save_tfn(Path::new(file), tf).map_err(|e| e.to_string())?;
+        self.log(format!("Tfun saved to {file}"));
+        Ok(())
     }
 
     /// The current transfer function, if any.
@@ -142,7 +181,7 @@ impl Session {
             .unwrap_or_default();
         self.log(format!("Loading {name}..."));
         let bbox = self.volumes.first().map_or(BBox::UNIT, |v| v.grid.bbox);
-        let (vol, _info) = vfleet::volume::load_with_bbox(Path::new(file), bbox)
+        let (vol, info) = vfleet::volume::load_with_bbox(Path::new(file), bbox)
             .map_err(|e| fail(e.to_string()))?;
         let replacing = which.filter(|&w| w < self.volumes.len());
         let reference = match replacing {
@@ -162,10 +201,12 @@ impl Session {
         let slot = match replacing {
             Some(w) => {
                 self.volumes[w] = vol.clone();
+                self.infos[w] = info;
                 w
             }
             None => {
                 self.volumes.push(vol.clone());
+                self.infos.push(info);
                 self.volumes.len() - 1
             }
         };

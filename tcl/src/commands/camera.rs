@@ -18,6 +18,11 @@ pub const SUBCOMMANDS: &[(&str, &str)] = &[
     ("parallel", ""),
     ("perspective", ""),
     ("add_cam_to_list", ""),
+    ("get", ""),
+    ("dolly", "amount"),
+    ("twist", "degrees"),
+    ("save_list", "filename"),
+    ("list_size", ""),
 ];
 
 fn sub_usage(sub: &str) -> String {
@@ -72,14 +77,149 @@ pub fn cmd_camera(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltRe
         }
         "parallel" => cam.parallel = true,
         "perspective" => cam.parallel = false,
-        _ => {
-            // add_cam_to_list: the camera as the dialog shows it.
+        "dolly" => cam = dolly(&cam, float(&rest[0])?),
+        "twist" => cam = twist(&cam, float(&rest[0])?),
+        "add_cam_to_list" => {
+            // The camera as the dialog shows it.
             let c = s.camera;
             s.camera_list.push(c);
+            return Ok(Value::empty());
+        }
+        "get" => return Ok(Value::from(describe(&s.camera))),
+        "list_size" => return Ok(Value::from(s.camera_list.len() as i64)),
+        _ => {
+            // save_list
+            let text: String = s.camera_list.iter().map(list_entry).collect();
+            let file = rest[0].as_str();
+            vfleet::image::write_atomically(std::path::Path::new(file), text.as_bytes())
+                .map_err(|e| tcl_error(format!("camera save_list: cannot write {file}: {e}")))?;
             return Ok(Value::empty());
         }
     }
     s.set_camera(cam)
         .map_err(|e| tcl_error(format!("camera {sub}: {e}")))?;
     Ok(Value::empty())
+}
+
+/// A real as Tcl prints it, from the `f32` the camera stores (shortest form of the `f32`,
+/// so that `0.05` prints as `0.05`).
+fn real(x: f32) -> String {
+    let x = x + 0.0; // -0.0 → 0.0
+    let shortest: f64 = format!("{x}").parse().unwrap_or(x as f64);
+    crate::stdlib::format::tcl_double(shortest)
+}
+
+fn triple(v: Vec3) -> String {
+    format!("{{{} {} {}}}", real(v.x), real(v.y), real(v.z))
+}
+
+/// `camera get`: a Tcl dict of the current camera as the Camera Controls dialog shows it
+/// (3 decimals, integer fovea); hither and yon as positive distances.
+pub fn describe(c: &vfleet::camera::Camera) -> String {
+    let c = &c.quantised();
+    format!(
+        "from {} at {} up {} fovea {} hither {} yon {} projection {}",
+        triple(c.from),
+        triple(c.at),
+        triple(c.up),
+        real(c.fovea_deg),
+        real(c.hither),
+        real(c.yon),
+        if c.parallel {
+            "parallel"
+        } else {
+            "perspective"
+        }
+    )
+}
+
+/// One camera of a camera-list file (semantics §6.5): a Tcl script that rebuilds it.
+pub fn list_entry(c: &vfleet::camera::Camera) -> String {
+    let f = |x: f32| format!("{:.6}", (x + 0.0) as f64); // no "-0.000000"
+    format!(
+        "camera set_from {} {} {}\ncamera set_at {} {} {}\ncamera set_up {} {} {}\n\
+         camera set_fovea {}\ncamera set_hither_yon {} {}\ncamera {}\ncamera add_cam_to_list\n",
+        f(c.from.x),
+        f(c.from.y),
+        f(c.from.z),
+        f(c.at.x),
+        f(c.at.y),
+        f(c.at.z),
+        f(c.up.x),
+        f(c.up.y),
+        f(c.up.z),
+        f(c.fovea_deg),
+        f(c.hither),
+        f(c.yon),
+        if c.parallel {
+            "parallel"
+        } else {
+            "perspective"
+        }
+    )
+}
+
+/// *Dolly*: moves the eye `amount` world units along the viewing direction (negative:
+/// back); when the amount is not smaller than the eye–target distance the target moves by
+/// the same amount too, so the eye never passes it.
+pub fn dolly(c: &vfleet::camera::Camera, amount: f32) -> vfleet::camera::Camera {
+    let mut out = *c;
+    let d = c.at - c.from;
+    let dist = d.length();
+    if dist == 0.0 {
+        return out;
+    }
+    let step = d / dist * amount;
+    out.from += step;
+    if amount >= dist {
+        out.at += step;
+    }
+    out
+}
+
+/// *Twist*: turns the up vector by `degrees` about the viewing direction:
+/// `up ← cos θ·u⊥ + sin θ·(L × u⊥)`, `u⊥` the unit part of up perpendicular to `L`.
+pub fn twist(c: &vfleet::camera::Camera, degrees: f32) -> vfleet::camera::Camera {
+    let mut out = *c;
+    let l = (c.at - c.from).normalize_or_zero();
+    let perp = (c.up - l * c.up.dot(l)).normalize_or_zero();
+    if l == Vec3::ZERO || perp == Vec3::ZERO {
+        return out;
+    }
+    let t = degrees.to_radians();
+    out.up = perp * t.cos() + l.cross(perp) * t.sin();
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use vfleet::camera::Camera;
+
+    #[test]
+    fn dolly_stops_at_the_target_and_twist_turns_up() {
+        let c = Camera::for_bbox(&vfleet::grid::BBox::UNIT);
+        let d = dolly(&c, 1.0);
+        assert_eq!(d.from, Vec3::new(0.0, 0.0, 4.0));
+        assert_eq!(d.at, c.at);
+        let far = dolly(&c, 6.0);
+        assert_eq!(far.at, Vec3::new(0.0, 0.0, -6.0));
+        let t = twist(&c, 90.0);
+        // L = -z, up = +y: L × up = +x.
+        assert!((t.up - Vec3::X).length() < 1e-6, "{}", t.up);
+    }
+
+    #[test]
+    fn get_and_list_entries_read_as_tcl() {
+        let c = Camera::for_bbox(&vfleet::grid::BBox::UNIT);
+        assert_eq!(
+            describe(&c),
+            "from {0.0 0.0 5.0} at {0.0 0.0 0.0} up {0.0 1.0 0.0} fovea 15.0 hither 0.05 yon 7.5 projection perspective"
+        );
+        let e = list_entry(&c);
+        assert!(e.starts_with("camera set_from 0.000000 0.000000 5.000000\n"));
+        assert!(e.contains(
+            "camera set_hither_yon 0.050000 7.500000\ncamera perspective\ncamera add_cam_to_list\n"
+        ));
+    }
 }

@@ -1,4 +1,4 @@
-//! `set_control` and `quit_vfleet`.
+//! `set_control`, `get_control`, `set_quality`, `get_quality` and `quit_vfleet`.
 
 use super::{session, usage};
 use crate::args::{boolean, expect_args, float, tcl_error};
@@ -21,14 +21,10 @@ pub const CONTROL_KEYS: &[&str] = &[
 pub fn cmd_set_control(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 3, usage("set_control"))?;
     let key = argv[1].as_str();
-    let Some(matched) = CONTROL_KEYS.iter().find(|k| key.starts_with(**k)) else {
-        return Err(tcl_error(format!(
-            "bad key \"{key}\": must be use_light, fast_light, trilin, specular, mipmap, or opacity"
-        )));
-    };
+    let matched = control_key(key)?;
     let s = session(interp, ctx)?;
     let o = &mut s.settings.options;
-    match *matched {
+    match matched {
         "use_light" => o.use_light = boolean(&argv[2])?,
         "fast_light" => o.fast_light = boolean(&argv[2])?,
         "trilin" => o.trilinear = boolean(&argv[2])?,
@@ -54,4 +50,106 @@ pub fn cmd_quit_vfleet(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> M
     session(interp, ctx)?.shutdown();
     crate::stdlib::io::flush_all();
     std::process::exit(0)
+}
+
+fn control_key(key: &str) -> Result<&'static str, molt::types::Exception> {
+    CONTROL_KEYS
+        .iter()
+        .copied()
+        .find(|k| key.starts_with(*k))
+        .ok_or_else(|| {
+            tcl_error(format!(
+            "bad key \"{key}\": must be use_light, fast_light, trilin, specular, mipmap, or opacity"
+        ))
+        })
+}
+
+/// `get_control key`: the current value of a `set_control` setting (`1`/`0`, or the
+/// opacity scale).
+pub fn cmd_get_control(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
+    expect_args(argv, 2, usage("get_control"))?;
+    let key = control_key(argv[1].as_str())?;
+    let s = session(interp, ctx)?;
+    let o = &s.settings.options;
+    let flag = |b: bool| Ok(Value::from(b as i64));
+    match key {
+        "use_light" => flag(o.use_light),
+        "fast_light" => flag(o.fast_light),
+        "trilin" => flag(o.trilinear),
+        "specular" => flag(o.specular),
+        "mipmap" => flag(o.mipmap),
+        _ => Ok(Value::from(crate::stdlib::format::tcl_double(
+            format!("{}", s.settings.opacity_scale)
+                .parse()
+                .unwrap_or(0.0),
+        ))),
+    }
+}
+
+/// The quality settings of the original's Quality dialog, scriptable here.
+pub const QUALITY_KEYS: &[&str] = &["opacity_limit", "color_comp_error", "opacity_minimum"];
+
+fn quality_key(key: &str) -> Result<&'static str, molt::types::Exception> {
+    QUALITY_KEYS
+        .iter()
+        .copied()
+        .find(|k| key.starts_with(*k))
+        .ok_or_else(|| {
+            tcl_error(format!(
+                "bad key \"{key}\": must be opacity_limit, color_comp_error, or opacity_minimum"
+            ))
+        })
+}
+
+/// `set_quality key value`: `opacity_limit` and `color_comp_error` are reals 0..1 (the
+/// dialog's sliders, 2 decimals, stored as bytes `rnd8(v)`: 0.90 → 230), `opacity_minimum`
+/// an integer 1..100 compared with cell alpha bytes.
+pub fn cmd_set_quality(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
+    expect_args(argv, 3, usage("set_quality"))?;
+    let key = quality_key(argv[1].as_str())?;
+    let bad = |range: &str| {
+        tcl_error(format!(
+            "bad {key} \"{}\": must be {range}",
+            argv[2].as_str()
+        ))
+    };
+    let q = &mut session(interp, ctx)?.settings.quality;
+    match key {
+        "opacity_minimum" => {
+            let v = crate::args::int(&argv[2])?;
+            if !(1..=100).contains(&v) {
+                return Err(bad("an integer from 1 to 100"));
+            }
+            q.opacity_min = v as u8;
+        }
+        _ => {
+            let v = float(&argv[2])?;
+            if !(0.0..=1.0).contains(&v) {
+                return Err(bad("a number from 0 to 1"));
+            }
+            let byte = vfleet::color::rnd8((v * 100.0).round() / 100.0);
+            if key == "opacity_limit" {
+                q.opacity_limit = byte;
+            } else {
+                q.color_comp_error = byte;
+            }
+        }
+    }
+    Ok(Value::empty())
+}
+
+/// `get_quality key`: the current quality value, as `set_quality` takes it.
+pub fn cmd_get_quality(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
+    expect_args(argv, 2, usage("get_quality"))?;
+    let key = quality_key(argv[1].as_str())?;
+    let q = session(interp, ctx)?.settings.quality;
+    let slider = |b: u8| {
+        let v = (b as f64 / 255.0 * 100.0).round() / 100.0;
+        Value::from(crate::stdlib::format::tcl_double(v))
+    };
+    Ok(match key {
+        "opacity_limit" => slider(q.opacity_limit),
+        "color_comp_error" => slider(q.color_comp_error),
+        _ => Value::from(q.opacity_min as i64),
+    })
 }

@@ -34,3 +34,74 @@ pub fn cmd_replace_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> 
     s.load_data(argv[2].as_str(), which).map_err(to_tcl)?;
     Ok(Value::empty())
 }
+
+/// `free_data index`: removes data volume `index` (1-based).
+pub fn cmd_free_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
+    expect_args(argv, 2, usage("free_data"))?;
+    let index = int(&argv[1])?;
+    let s = session(interp, ctx)?;
+    if index < 1 {
+        return Err(tcl_error(format!(
+            "free_data: no data volume {index} ({} loaded)",
+            s.volumes().len()
+        )));
+    }
+    s.free_data(index as usize - 1)
+        .map_err(|e| tcl_error(format!("free_data: {e}")))?;
+    Ok(Value::empty())
+}
+
+/// `data_info index`: a Tcl dict describing data volume `index` (1-based): name, file,
+/// dims, source type, the range used for the conversion to bytes, whether it was stored in
+/// the file, and the world box `{xmin ymin zmin xmax ymax zmax}`.
+pub fn cmd_data_info(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
+    use crate::stdlib::format::tcl_double;
+    expect_args(argv, 2, usage("data_info"))?;
+    let index = int(&argv[1])?;
+    let s = session(interp, ctx)?;
+    let n = s.volumes().len();
+    if index < 1 || index as usize > n {
+        return Err(tcl_error(format!(
+            "data_info: no data volume {index} ({n} loaded)"
+        )));
+    }
+    let (v, info) = (
+        &s.volumes()[index as usize - 1],
+        &s.infos()[index as usize - 1],
+    );
+    let [nx, ny, nz] = v.dims();
+    let b = v.grid.bbox;
+    let r = |x: f32| tcl_double(format!("{x}").parse().unwrap_or(x as f64));
+    let list = |items: &[String]| {
+        Value::from(
+            items
+                .iter()
+                .map(|i| Value::from(i.as_str()))
+                .collect::<Vec<_>>(),
+        )
+    };
+    let entries: Vec<Value> = vec![
+        Value::from("name"),
+        Value::from(v.name.as_str()),
+        Value::from("file"),
+        Value::from(info.path.display().to_string()),
+        Value::from("dims"),
+        list(&[nx.to_string(), ny.to_string(), nz.to_string()]),
+        Value::from("type"),
+        Value::from(info.source_type.to_string()),
+        Value::from("range"),
+        list(&[tcl_double(info.range.min), tcl_double(info.range.max)]),
+        Value::from("range_stored"),
+        Value::from(info.range_is_stored() as i64),
+        Value::from("box"),
+        list(&[
+            r(b.min.x),
+            r(b.min.y),
+            r(b.min.z),
+            r(b.max.x),
+            r(b.max.y),
+            r(b.max.z),
+        ]),
+    ];
+    Ok(Value::from(entries))
+}

@@ -26,6 +26,12 @@ pub const USAGE: &[(&str, &str)] = &[
     ("set_control", "set_control key value"),
     ("camera", "camera subcommand ?arg ...?"),
     ("quit_vfleet", "quit_vfleet"),
+    ("get_control", "get_control key"),
+    ("set_quality", "set_quality key value"),
+    ("get_quality", "get_quality key"),
+    ("free_data", "free_data index"),
+    ("data_info", "data_info index"),
+    ("save_tfun", "save_tfun filename"),
 ];
 
 /// The usage line of a VFleet command.
@@ -51,6 +57,12 @@ pub fn install(interp: &mut Interp, session: Session) -> ContextID {
     interp.add_context_command("camera", camera::cmd_camera, ctx);
     interp.add_context_command("quit_vfleet", control::cmd_quit_vfleet, ctx);
     interp.add_context_command("help", cmd_help, ctx);
+    interp.add_context_command("get_control", control::cmd_get_control, ctx);
+    interp.add_context_command("set_quality", control::cmd_set_quality, ctx);
+    interp.add_context_command("get_quality", control::cmd_get_quality, ctx);
+    interp.add_context_command("free_data", data::cmd_free_data, ctx);
+    interp.add_context_command("data_info", data::cmd_data_info, ctx);
+    interp.add_context_command("save_tfun", tfun::cmd_save_tfun, ctx);
     ctx
 }
 
