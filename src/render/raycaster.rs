@@ -381,7 +381,7 @@ impl Tracer<'_> {
         let mut terminated = false;
         let mut visited = 0u32;
         let mut integrated = 0u32;
-        while let Some((cell, len, leaf)) = walker.current() {
+        while let Some((cell, len, leaf, max_alpha)) = walker.current() {
             visited += 1;
             // 1. Opacity Limit, before each cell.
             // `trunc(255·A + 0.5) ≥ OL` ⇔ `255·A + 0.5 ≥ OL` for an integer OL and A ≥ 0.
@@ -397,7 +397,11 @@ impl Tracer<'_> {
             // far every cell below differs from this one in every channel, alpha included,
             // so if `alpha + error` is below the Opacity Minimum every cell the walk could
             // reach inside it would be skipped. Pass over it whole.
-            if (cell.rgba.a() as u16 + cell.err as u16) < self.opacity_min as u16 {
+            // Exact skip: no leaf below has alpha ≥ the Opacity Minimum, and a coarse alpha
+            // (a sum over children / 8) never exceeds the largest leaf alpha below it.
+            if max_alpha < self.opacity_min
+                || (cell.rgba.a() as u16 + cell.err as u16) < self.opacity_min as u16
+            {
                 t += len;
                 walker.advance();
                 continue;

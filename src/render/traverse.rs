@@ -20,6 +20,9 @@ pub(crate) struct LevelView<'a> {
     dims: [i32; 3],
     /// Dense cells, x slowest.
     cells: &'a [Cell],
+    /// Per cell, the largest leaf alpha below it ([`crate::sample::Level::max_alpha`]);
+    /// empty for the leaves or when not computed (then no cell is known to be empty).
+    max: &'a [u8],
     /// Cell edge in leaf-voxel units.
     size: f32,
 }
@@ -42,6 +45,7 @@ impl<'a> Pyramid<'a> {
             .map(|(l, lv)| LevelView {
                 dims: lv.dims.map(|d| d as i32),
                 cells: &lv.cells,
+                max: lv.max_alpha().unwrap_or(&[]),
                 size: (1u64 << (depth - l)) as f32,
             })
             .collect();
@@ -142,10 +146,11 @@ impl<'p, 'a> Walker<'p, 'a> {
     }
 
     /// The current existing cell, its length from the current position to its exit
-    /// (world units), and whether it is a leaf; `None` once the ray has left the extended
-    /// box. Cells in the padding beyond the +faces are skipped (they contribute no length).
+    /// (world units), whether it is a leaf, and the largest leaf alpha below it (its own
+    /// alpha for a leaf, 255 when unknown); `None` once the ray has left the extended box.
+    /// Cells in the padding beyond the +faces are skipped (they contribute no length).
     #[inline]
-    pub(crate) fn current(&mut self) -> Option<(&'a Cell, f32, bool)> {
+    pub(crate) fn current(&mut self) -> Option<(&'a Cell, f32, bool, u8)> {
         loop {
             if self.done {
                 return None;
@@ -166,8 +171,15 @@ impl<'p, 'a> Walker<'p, 'a> {
             self.exit_axis = axis;
             let [i, j, k] = self.idx;
             if i < lv.dims[0] && j < lv.dims[1] && k < lv.dims[2] {
-                let cell = &lv.cells[((i * lv.dims[1] + j) * lv.dims[2] + k) as usize];
-                return Some((cell, (exit - self.t).max(0.0), self.level == self.pyr.depth));
+                let n = ((i * lv.dims[1] + j) * lv.dims[2] + k) as usize;
+                let cell = &lv.cells[n];
+                let leaf = self.level == self.pyr.depth;
+                let max = if leaf {
+                    cell.rgba.a()
+                } else {
+                    lv.max.get(n).copied().unwrap_or(255)
+                };
+                return Some((cell, (exit - self.t).max(0.0), leaf, max));
             }
             // Padding: skip without length.
             self.advance();
@@ -255,7 +267,7 @@ mod tests {
         let pyr = Pyramid::new(sv);
         let mut w = Walker::new(&pyr, o, d);
         let mut out = Vec::new();
-        while let Some((_, len, leaf)) = w.current() {
+        while let Some((_, len, leaf, _)) = w.current() {
             if leaf {
                 out.push((w.idx, len));
                 w.advance();
@@ -313,7 +325,7 @@ mod tests {
         let pyr = Pyramid::new(&sv);
         let mut w = Walker::new(&pyr, [0.5, 0.5, 0.0], [0.0, 0.0, 1.0]);
         let mut lens = Vec::new();
-        while let Some((_, len, _)) = w.current() {
+        while let Some((_, len, _, _)) = w.current() {
             assert_eq!(w.level(), 1);
             lens.push(len);
             w.advance();

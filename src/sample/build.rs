@@ -169,7 +169,45 @@ impl SampleVolume {
             let (coarse, fine) = self.levels.split_at_mut(l + 1);
             coarsen(&fine[0], &mut coarse[l]);
         }
+        self.update_max_alpha();
     }
+}
+
+/// The max-alpha summary of `parent` from the level below it: per parent cell, the largest
+/// of its existing children's alpha bytes (when `child_is_leaf`) or max-alpha bytes.
+/// Reuses `parent`'s allocation when it has the right size.
+pub(super) fn coarsen_max_alpha(child: &Level, child_is_leaf: bool, parent: &mut Level) {
+    let [cx, cy, cz] = child.dims;
+    let [_, py, pz] = parent.dims;
+    let n = parent.cells.len();
+    let mut out = std::mem::take(&mut parent.max_alpha);
+    out.resize(n, 0);
+    let child_max: &[u8] = if child_is_leaf { &[] } else { &child.max_alpha };
+    let value = |idx: usize| -> u8 {
+        if child_is_leaf {
+            child.cells[idx].rgba.a()
+        } else {
+            child_max[idx]
+        }
+    };
+    out.par_chunks_mut(py * pz)
+        .enumerate()
+        .for_each(|(i, plane)| {
+            for (j, row) in plane.chunks_exact_mut(pz).enumerate() {
+                row.fill(0);
+                for a in 2 * i..(2 * i + 2).min(cx) {
+                    for b in 2 * j..(2 * j + 2).min(cy) {
+                        let base = (a * cy + b) * cz;
+                        for (k, o) in row.iter_mut().enumerate() {
+                            for c in 2 * k..(2 * k + 2).min(cz) {
+                                *o = (*o).max(value(base + c));
+                            }
+                        }
+                    }
+                }
+            }
+        });
+    parent.max_alpha = out;
 }
 
 /// Pass 1: every leaf's colour from the transfer function's row evaluation, parallel over

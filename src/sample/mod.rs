@@ -32,13 +32,27 @@ pub struct Cell {
 }
 
 /// One level of the pyramid: a dense grid of cells, x slowest, z fastest.
-#[derive(Clone, Debug, PartialEq, Eq)]
+///
+/// Equality compares `dims` and `cells` only (the max-alpha summary is derived from them).
+#[derive(Clone, Debug)]
 pub struct Level {
     /// Cells per axis.
     pub dims: [usize; 3],
     /// `dims[0]·dims[1]·dims[2]` cells, index `(i*dims[1] + j)*dims[2] + k`.
     pub cells: Vec<Cell>,
+    /// Per cell (same index), the largest alpha byte of the leaves below it: filled by
+    /// [`SampleVolume::update_max_alpha`] (called by build and regenerate) for the coarse
+    /// levels; empty for the leaves and for levels filled by hand.
+    max_alpha: Vec<u8>,
 }
+
+impl PartialEq for Level {
+    fn eq(&self, other: &Self) -> bool {
+        self.dims == other.dims && self.cells == other.cells
+    }
+}
+
+impl Eq for Level {}
 
 impl Level {
     /// A level of `dims` default (all-zero) cells.
@@ -49,7 +63,18 @@ impl Level {
         Level {
             dims,
             cells: zeroed_cells(dims[0] * dims[1] * dims[2]),
+            max_alpha: Vec::new(),
         }
+    }
+    /// Per cell, the largest alpha byte of the leaves below it (the ray caster's exact
+    /// empty-space skip), or `None` when it has not been computed for this level (the
+    /// leaves, or a level filled by hand without [`SampleVolume::update_max_alpha`]).
+    ///
+    /// It is only as current as the last build, regenerate or `update_max_alpha`: after
+    /// editing `cells` of any level by hand, call `update_max_alpha` again.
+    #[inline]
+    pub fn max_alpha(&self) -> Option<&[u8]> {
+        (self.max_alpha.len() == self.cells.len()).then_some(&self.max_alpha[..])
     }
     /// Linear index of cell `(i, j, k)`.
     #[inline]
@@ -110,6 +135,19 @@ impl SampleVolume {
     #[inline]
     pub fn leaves(&self) -> &Level {
         &self.levels[self.depth]
+    }
+
+    /// Recomputes every coarse level's max-alpha summary ([`Level::max_alpha`]) from the
+    /// leaves, bottom-up, in parallel (deterministic). The leaf level keeps none.
+    pub fn update_max_alpha(&mut self) {
+        let depth = self.depth.min(self.levels.len().saturating_sub(1));
+        if let Some(leaves) = self.levels.get_mut(depth) {
+            leaves.max_alpha = Vec::new();
+        }
+        for l in (0..depth).rev() {
+            let (coarse, fine) = self.levels.split_at_mut(l + 1);
+            build::coarsen_max_alpha(&fine[0], l + 1 == depth, &mut coarse[l]);
+        }
     }
 
     /// Bytes held by the pyramid's cells (all levels).

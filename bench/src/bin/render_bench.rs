@@ -1,5 +1,6 @@
-//! Ray-caster timings: median milliseconds per frame, cells integrated per second and the
-//! share of rays stopped by the Opacity Limit, single-threaded and on all threads.
+//! Ray-caster timings: median milliseconds per frame, cells integrated and visited per
+//! second, cells visited per ray, the share of rays stopped by the Opacity Limit and a hash
+//! of the image (to check that a change keeps the pictures bit-identical), single-threaded and on all threads.
 //!
 //! Cases: vortices.hdf + sample.tfn at 300² and 512² (default options: lighting + fast
 //! lighting; skipped with a note when the shared files are missing), and a 256³ synthetic
@@ -44,6 +45,7 @@ fn bench(label: &str, sv: &SampleVolume, size: usize, frames: usize) -> anyhow::
         let mut times = Vec::with_capacity(frames);
         let mut cpu = Vec::with_capacity(frames);
         let mut stats = RenderStats::default();
+        let mut hash = 0xcbf2_9ce4_8422_2325u64;
         pool.install(|| -> anyhow::Result<()> {
             rc.render(sv, &view, &settings, &abort)?; // warm-up
             for _ in 0..frames {
@@ -53,15 +55,23 @@ fn bench(label: &str, sv: &SampleVolume, size: usize, frames: usize) -> anyhow::
                 times.push(t.elapsed().as_secs_f64() * 1e3);
                 cpu.push((cpu_seconds() - c) * 1e3);
                 stats = out.stats;
+                hash = out
+                    .image
+                    .pixels
+                    .iter()
+                    .fold(0xcbf2_9ce4_8422_2325u64, |h, p| {
+                        (h ^ u32::from_le_bytes(p.0) as u64).wrapping_mul(0x100_0000_01b3)
+                    });
             }
             Ok(())
         })?;
         let ms = median(times);
         let cpu_ms = median(cpu);
         println!(
-            "{label:<24} {size:>4}²  threads {threads:>2}  median {ms:7.2} ms/frame (cpu {cpu_ms:7.2} ms)  {:6.1} M cells integrated/s  {:8.1} M cells visited/s  rays {:>7}  ended early {:5.1}%",
+            "{label:<24} {size:>4}²  threads {threads:>2}  median {ms:7.2} ms/frame (cpu {cpu_ms:7.2} ms)  {:6.1} M cells integrated/s  {:8.1} M cells visited/s  {:5.1} visited/ray  rays {:>7}  ended early {:5.1}%  image {hash:016x}",
             stats.cells_integrated as f64 / ms / 1e3,
             stats.cells_visited as f64 / ms / 1e3,
+            stats.cells_visited as f64 / stats.rays_traced.max(1) as f64,
             stats.rays_traced,
             100.0 * stats.rays_terminated as f64 / stats.rays_traced.max(1) as f64,
         );
