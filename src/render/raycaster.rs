@@ -495,3 +495,39 @@ impl Tracer<'_> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::camera::{Camera, Orientation};
+    use crate::grid::BBox;
+
+    /// The max-alpha skip is exact: stripping the summary (the walker then bounds leaf
+    /// alpha by `alpha + err` only, the skip it had before) gives the same pixels.
+    #[test]
+    fn max_alpha_skip_keeps_the_image() {
+        let sv = crate::sample::tests::sparse_demo([29, 24, 31]);
+        let mut plain = sv.clone();
+        for l in &mut plain.levels {
+            l.clear_max_alpha();
+        }
+        assert!(plain.levels[1].max_alpha().is_none());
+        let mut view = View::new(Camera::for_bbox(&BBox::UNIT), 97, 83);
+        view.model = Orientation::rotation(25.0, Vec3::new(1.0, 0.5, 0.2)).0;
+        let abort = AtomicBool::new(false);
+        for settings in [
+            RenderSettings::default(),
+            RenderSettings {
+                options: super::super::RenderOptions::NONE,
+                ..Default::default()
+            },
+        ] {
+            let a = render(&sv, &view, &settings, &abort).unwrap();
+            let b = render(&plain, &view, &settings, &abort).unwrap();
+            assert_eq!(a.image, b.image);
+            assert_eq!(a.stats.cells_integrated, b.stats.cells_integrated);
+            assert!(a.stats.cells_visited < b.stats.cells_visited);
+            assert!(a.stats.cells_integrated > 0);
+        }
+    }
+}

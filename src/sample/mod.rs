@@ -66,6 +66,11 @@ impl Level {
             max_alpha: Vec::new(),
         }
     }
+    /// Drops the max-alpha summary (for tests of the paths without it).
+    #[cfg(test)]
+    pub(crate) fn clear_max_alpha(&mut self) {
+        self.max_alpha = Vec::new();
+    }
     /// Per cell, the largest alpha byte of the leaves below it (the ray caster's exact
     /// empty-space skip), or `None` when it has not been computed for this level (the
     /// leaves, or a level filled by hand without [`SampleVolume::update_max_alpha`]).
@@ -160,7 +165,7 @@ impl SampleVolume {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     #[test]
@@ -177,5 +182,67 @@ mod tests {
         assert_eq!(l, 4);
         assert_eq!(d[3], [3, 2, 5]);
         assert_eq!(std::mem::size_of::<Cell>(), 8);
+    }
+
+    /// A demo volume (odd dims, so coarse levels have partial children) coloured by a
+    /// table with many transparent entries.
+    pub(crate) fn sparse_demo(dims: [usize; 3]) -> SampleVolume {
+        use crate::demo::{DemoSpec, Kind};
+        use crate::tfun::{EvalRegion, Table, TransferFunction};
+        let mut spec = DemoSpec::cube(dims[0], Kind::Mixed);
+        spec.dims = dims;
+        let vol = crate::demo::volume(&spec, crate::grid::BBox::UNIT).unwrap();
+        let mut t = Table::new(0);
+        for (v, e) in t.entries.iter_mut().enumerate() {
+            let x = v as u8;
+            *e = if v < 90 {
+                Rgba8::CLEAR
+            } else {
+                Rgba8::new(x, 255 - x, 90, x / 5)
+            };
+        }
+        let tf = TransferFunction::Table(t);
+        SampleVolume::build(&tf, &[&vol], &EvalRegion::whole(vol.dims())).unwrap()
+    }
+
+    #[test]
+    fn max_alpha_is_the_largest_leaf_alpha_below() {
+        let sv = sparse_demo([19, 12, 23]);
+        let leaves = sv.leaves();
+        assert!(leaves.max_alpha().is_none());
+        for l in 0..sv.depth {
+            let lv = &sv.levels[l];
+            let max = lv.max_alpha().expect("coarse levels have the summary");
+            let s = 1usize << (sv.depth - l);
+            for i in 0..lv.dims[0] {
+                for j in 0..lv.dims[1] {
+                    for k in 0..lv.dims[2] {
+                        let mut want = 0u8;
+                        for x in i * s..((i + 1) * s).min(leaves.dims[0]) {
+                            for y in j * s..((j + 1) * s).min(leaves.dims[1]) {
+                                for z in k * s..((k + 1) * s).min(leaves.dims[2]) {
+                                    want = want.max(leaves.get(x, y, z).unwrap().rgba.a());
+                                }
+                            }
+                        }
+                        assert_eq!(max[lv.index(i, j, k)], want, "level {l} ({i},{j},{k})");
+                        assert!(lv.get(i, j, k).unwrap().rgba.a() <= want);
+                    }
+                }
+            }
+        }
+        // Some coarse cells are empty and some are not, so the test means something.
+        let l2 = sv.levels[2].max_alpha().unwrap();
+        assert!(l2.contains(&0) && l2.iter().any(|&m| m > 10));
+        // A hand edit is followed by `update_max_alpha`; equality ignores the summary.
+        let mut copy = sv.clone();
+        for l in &mut copy.levels {
+            l.clear_max_alpha();
+        }
+        assert_eq!(copy, sv);
+        copy.update_max_alpha();
+        for (a, b) in copy.levels.iter().zip(&sv.levels) {
+            assert_eq!(a.max_alpha(), b.max_alpha());
+        }
     }
 }
