@@ -1,6 +1,7 @@
 //! Ray-caster timings: median milliseconds per frame, cells integrated and visited per
 //! second, cells visited per ray, the share of rays stopped by the Opacity Limit and a hash
-//! of the image (to check that a change keeps the pictures bit-identical), single-threaded and on all threads.
+//! of the image (to check that a change keeps the pictures bit-identical), single-threaded
+//! and on all threads.
 //!
 //! Cases: vortices.hdf + sample.tfn at 300² and 512² (default options: lighting + fast
 //! lighting; skipped with a note when the shared files are missing), and a 256³ synthetic
