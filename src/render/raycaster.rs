@@ -382,7 +382,7 @@ impl Tracer<'_> {
         let mut terminated = false;
         let mut visited = 0u32;
         let mut integrated = 0u32;
-        while let Some((cell, len, leaf)) = walker.current() {
+        while let Some((cell, len, leaf, max_alpha)) = walker.current() {
             visited += 1;
             // 1. Opacity Limit, before each cell.
             // `trunc(255·A + 0.5) ≥ OL` ⇔ `255·A + 0.5 ≥ OL` for an integer OL and A ≥ 0.
@@ -398,7 +398,11 @@ impl Tracer<'_> {
             // far every cell below differs from this one in every channel, alpha included,
             // so if `alpha + error` is below the Opacity Minimum every cell the walk could
             // reach inside it would be skipped. Pass over it whole.
-            if (cell.rgba.a() as u16 + cell.err as u16) < self.opacity_min as u16 {
+            // Exact skip: no leaf below has alpha ≥ the Opacity Minimum, and a coarse alpha
+            // (a sum over children / 8) never exceeds the largest leaf alpha below it.
+            if max_alpha < self.opacity_min
+                || (cell.rgba.a() as u16 + cell.err as u16) < self.opacity_min as u16
+            {
                 t += len;
                 walker.advance();
                 continue;
@@ -489,6 +493,42 @@ impl Tracer<'_> {
             (c.map(|x| (x + s).min(1.0)), (fa + s).min(1.0))
         } else {
             (c, fa)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::camera::{Camera, Orientation};
+    use crate::grid::BBox;
+
+    /// The max-alpha skip is exact: stripping the summary (the walker then bounds leaf
+    /// alpha by `alpha + err` only, the skip it had before) gives the same pixels.
+    #[test]
+    fn max_alpha_skip_keeps_the_image() {
+        let sv = crate::sample::tests::sparse_demo([29, 24, 31]);
+        let mut plain = sv.clone();
+        for l in &mut plain.levels {
+            l.clear_max_alpha();
+        }
+        assert!(plain.levels[1].max_alpha().is_none());
+        let mut view = View::new(Camera::for_bbox(&BBox::UNIT), 97, 83);
+        view.model = Orientation::rotation(25.0, Vec3::new(1.0, 0.5, 0.2)).0;
+        let abort = AtomicBool::new(false);
+        for settings in [
+            RenderSettings::default(),
+            RenderSettings {
+                options: super::super::RenderOptions::NONE,
+                ..Default::default()
+            },
+        ] {
+            let a = render(&sv, &view, &settings, &abort).unwrap();
+            let b = render(&plain, &view, &settings, &abort).unwrap();
+            assert_eq!(a.image, b.image);
+            assert_eq!(a.stats.cells_integrated, b.stats.cells_integrated);
+            assert!(a.stats.cells_visited < b.stats.cells_visited);
+            assert!(a.stats.cells_integrated > 0);
         }
     }
 }

@@ -32,13 +32,27 @@ pub struct Cell {
 }
 
 /// One level of the pyramid: a dense grid of cells, x slowest, z fastest.
-#[derive(Clone, Debug, PartialEq, Eq)]
+///
+/// Equality compares `dims` and `cells` only (the max-alpha summary is derived from them).
+#[derive(Clone, Debug)]
 pub struct Level {
     /// Cells per axis.
     pub dims: [usize; 3],
     /// `dims[0]·dims[1]·dims[2]` cells, index `(i*dims[1] + j)*dims[2] + k`.
     pub cells: Vec<Cell>,
+    /// Per cell (same index), the largest alpha byte of the leaves below it: filled by
+    /// [`SampleVolume::update_max_alpha`] (called by build and regenerate) for the coarse
+    /// levels; empty for the leaves and for levels filled by hand.
+    max_alpha: Vec<u8>,
 }
+
+impl PartialEq for Level {
+    fn eq(&self, other: &Self) -> bool {
+        self.dims == other.dims && self.cells == other.cells
+    }
+}
+
+impl Eq for Level {}
 
 impl Level {
     /// A level of `dims` default (all-zero) cells.
@@ -49,7 +63,23 @@ impl Level {
         Level {
             dims,
             cells: zeroed_cells(dims[0] * dims[1] * dims[2]),
+            max_alpha: Vec::new(),
         }
+    }
+    /// Drops the max-alpha summary (for tests of the paths without it).
+    #[cfg(test)]
+    pub(crate) fn clear_max_alpha(&mut self) {
+        self.max_alpha = Vec::new();
+    }
+    /// Per cell, the largest alpha byte of the leaves below it (the ray caster's exact
+    /// empty-space skip), or `None` when it has not been computed for this level (the
+    /// leaves, or a level filled by hand without [`SampleVolume::update_max_alpha`]).
+    ///
+    /// It is only as current as the last build, regenerate or `update_max_alpha`: after
+    /// editing `cells` of any level by hand, call `update_max_alpha` again.
+    #[inline]
+    pub fn max_alpha(&self) -> Option<&[u8]> {
+        (self.max_alpha.len() == self.cells.len()).then_some(&self.max_alpha[..])
     }
     /// Linear index of cell `(i, j, k)`.
     #[inline]
@@ -112,6 +142,19 @@ impl SampleVolume {
         &self.levels[self.depth]
     }
 
+    /// Recomputes every coarse level's max-alpha summary ([`Level::max_alpha`]) from the
+    /// leaves, bottom-up, in parallel (deterministic). The leaf level keeps none.
+    pub fn update_max_alpha(&mut self) {
+        let depth = self.depth.min(self.levels.len().saturating_sub(1));
+        if let Some(leaves) = self.levels.get_mut(depth) {
+            leaves.max_alpha = Vec::new();
+        }
+        for l in (0..depth).rev() {
+            let (coarse, fine) = self.levels.split_at_mut(l + 1);
+            build::coarsen_max_alpha(&fine[0], l + 1 == depth, &mut coarse[l]);
+        }
+    }
+
     /// Bytes held by the pyramid's cells (all levels).
     pub fn cell_bytes(&self) -> usize {
         self.levels
@@ -122,7 +165,7 @@ impl SampleVolume {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     #[test]
@@ -139,5 +182,67 @@ mod tests {
         assert_eq!(l, 4);
         assert_eq!(d[3], [3, 2, 5]);
         assert_eq!(std::mem::size_of::<Cell>(), 8);
+    }
+
+    /// A demo volume (odd dims, so coarse levels have partial children) coloured by a
+    /// table with many transparent entries.
+    pub(crate) fn sparse_demo(dims: [usize; 3]) -> SampleVolume {
+        use crate::demo::{DemoSpec, Kind};
+        use crate::tfun::{EvalRegion, Table, TransferFunction};
+        let mut spec = DemoSpec::cube(dims[0], Kind::Mixed);
+        spec.dims = dims;
+        let vol = crate::demo::volume(&spec, crate::grid::BBox::UNIT).unwrap();
+        let mut t = Table::new(0);
+        for (v, e) in t.entries.iter_mut().enumerate() {
+            let x = v as u8;
+            *e = if v < 90 {
+                Rgba8::CLEAR
+            } else {
+                Rgba8::new(x, 255 - x, 90, x / 5)
+            };
+        }
+        let tf = TransferFunction::Table(t);
+        SampleVolume::build(&tf, &[&vol], &EvalRegion::whole(vol.dims())).unwrap()
+    }
+
+    #[test]
+    fn max_alpha_is_the_largest_leaf_alpha_below() {
+        let sv = sparse_demo([19, 12, 23]);
+        let leaves = sv.leaves();
+        assert!(leaves.max_alpha().is_none());
+        for l in 0..sv.depth {
+            let lv = &sv.levels[l];
+            let max = lv.max_alpha().expect("coarse levels have the summary");
+            let s = 1usize << (sv.depth - l);
+            for i in 0..lv.dims[0] {
+                for j in 0..lv.dims[1] {
+                    for k in 0..lv.dims[2] {
+                        let mut want = 0u8;
+                        for x in i * s..((i + 1) * s).min(leaves.dims[0]) {
+                            for y in j * s..((j + 1) * s).min(leaves.dims[1]) {
+                                for z in k * s..((k + 1) * s).min(leaves.dims[2]) {
+                                    want = want.max(leaves.get(x, y, z).unwrap().rgba.a());
+                                }
+                            }
+                        }
+                        assert_eq!(max[lv.index(i, j, k)], want, "level {l} ({i},{j},{k})");
+                        assert!(lv.get(i, j, k).unwrap().rgba.a() <= want);
+                    }
+                }
+            }
+        }
+        // Some coarse cells are empty and some are not, so the test means something.
+        let l2 = sv.levels[2].max_alpha().unwrap();
+        assert!(l2.contains(&0) && l2.iter().any(|&m| m > 10));
+        // A hand edit is followed by `update_max_alpha`; equality ignores the summary.
+        let mut copy = sv.clone();
+        for l in &mut copy.levels {
+            l.clear_max_alpha();
+        }
+        assert_eq!(copy, sv);
+        copy.update_max_alpha();
+        for (a, b) in copy.levels.iter().zip(&sv.levels) {
+            assert_eq!(a.max_alpha(), b.max_alpha());
+        }
     }
 }
