@@ -376,6 +376,10 @@ impl Tracer<'_> {
             / self.fixed_scale;
         let dv = d * self.inv_spacing;
         let mut walker = Walker::new(&self.pyr, start.to_array(), dv.to_array());
+        if !self.loosen {
+            // Under the original's rule `err ≤ (1 − A)·E` a cell with err > E always fails.
+            walker.force_descent(self.tolerance as u8, self.opacity_min);
+        }
 
         let mut t = t0;
         let (mut cr, mut cg, mut cb, mut ca) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
@@ -435,6 +439,12 @@ impl Tracer<'_> {
             }
             t += len;
             walker.advance();
+        }
+        // Cells the walker descended into on its own were still cells the ray entered:
+        // if the walk ended right after them, the Opacity Limit check they would have
+        // made is made now (same opacity, so the same decision).
+        if !terminated && walker.forced_pending() && 255.0 * ca + 0.5 >= self.opacity_limit {
+            terminated = true;
         }
         if terminated {
             let inv = 1.0 / ca;

@@ -90,6 +90,13 @@ pub(crate) struct Walker<'p, 'a> {
     exit_axis: usize,
     done: bool,
     start: usize,
+    /// Coarse cells whose error byte is above this and that are not empty (see
+    /// [`Walker::force_descent`]) are descended at once; 255 disables it.
+    force_err: u8,
+    /// The Opacity Minimum used for the emptiness part of that test.
+    force_om: u8,
+    /// Whether cells were descended at once since the last cell yielded.
+    forced_pending: bool,
 }
 
 impl<'p, 'a> Walker<'p, 'a> {
@@ -126,12 +133,35 @@ impl<'p, 'a> Walker<'p, 'a> {
             exit_axis: 0,
             done: pyr.is_empty(),
             start,
+            force_err: 255,
+            force_om: 0,
+            forced_pending: false,
         };
         // Enter level 1 exactly as a descent from the (never visited) root would.
         if start == 1 {
             w.descend();
         }
         w
+    }
+
+    /// Lets the walker itself descend into every coarse cell that the ray caster would
+    /// descend into whatever the ray's opacity: a cell that is not empty (largest leaf alpha
+    /// below it and `alpha + error` both at least `opacity_min`) and whose error byte is
+    /// above `err_above`, which fails the accuracy test `err ≤ (1 − A)·E` for every
+    /// `A ≥ 0` when `err_above = E`. Such a cell contributes nothing and changes neither
+    /// `t` nor the ray, so yielding it only costs its exit planes; the picture is the same.
+    #[inline]
+    pub(crate) fn force_descent(&mut self, err_above: u8, opacity_min: u8) {
+        self.force_err = err_above;
+        self.force_om = opacity_min;
+    }
+
+    /// Whether the walk passed cells through [`Walker::force_descent`] after the last cell
+    /// it yielded. When the walk then ends, the ray caster owes those cells the checks it
+    /// makes at the start of every cell (the Opacity Limit).
+    #[inline]
+    pub(crate) fn forced_pending(&self) -> bool {
+        self.forced_pending
     }
 
     /// The parameter at which the ray crosses plane `p` of axis `a` (world units from the
@@ -156,6 +186,29 @@ impl<'p, 'a> Walker<'p, 'a> {
                 return None;
             }
             let lv = &self.pyr.levels[self.level];
+            let [i, j, k] = self.idx;
+            let exists = i < lv.dims[0] && j < lv.dims[1] && k < lv.dims[2];
+            let mut found = None;
+            if exists {
+                let n = ((i * lv.dims[1] + j) * lv.dims[2] + k) as usize;
+                let cell = &lv.cells[n];
+                let leaf = self.level == self.pyr.depth;
+                let max = if leaf {
+                    cell.rgba.a()
+                } else {
+                    lv.max.get(n).copied().unwrap_or(255)
+                };
+                if !leaf
+                    && cell.err > self.force_err
+                    && max >= self.force_om
+                    && cell.rgba.a() as u16 + cell.err as u16 >= self.force_om as u16
+                {
+                    self.descend();
+                    self.forced_pending = true;
+                    continue;
+                }
+                found = Some((cell, leaf, max));
+            }
             let s = lv.size;
             let mut exit = f32::INFINITY;
             let mut axis = 0;
@@ -169,16 +222,8 @@ impl<'p, 'a> Walker<'p, 'a> {
             }
             self.exit = exit;
             self.exit_axis = axis;
-            let [i, j, k] = self.idx;
-            if i < lv.dims[0] && j < lv.dims[1] && k < lv.dims[2] {
-                let n = ((i * lv.dims[1] + j) * lv.dims[2] + k) as usize;
-                let cell = &lv.cells[n];
-                let leaf = self.level == self.pyr.depth;
-                let max = if leaf {
-                    cell.rgba.a()
-                } else {
-                    lv.max.get(n).copied().unwrap_or(255)
-                };
+            if let Some((cell, leaf, max)) = found {
+                self.forced_pending = false;
                 return Some((cell, (exit - self.t).max(0.0), leaf, max));
             }
             // Padding: skip without length.
