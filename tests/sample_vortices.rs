@@ -261,8 +261,12 @@ fn pyramid_and_threads() {
         }
     }
     assert_eq!(corner.err, want);
+    // 8 bytes per cell, plus one max-alpha byte per cell of the levels above the leaves'
+    // parents.
+    let summaries: usize = a.levels[..a.depth - 1].iter().map(|l| l.cells.len()).sum();
     assert_eq!(
         a.cell_bytes(),
-        8 * a.levels.iter().map(|l| l.cells.len()).sum::<usize>()
+        8 * a.levels.iter().map(|l| l.cells.len()).sum::<usize>() + summaries
     );
+    assert!(a.cell_bytes() as f64 / (48.0 * 48.0 * 48.0) <= 9.2);
 }

@@ -143,7 +143,10 @@ impl SampleVolume {
     }
 
     /// Recomputes every coarse level's max-alpha summary ([`Level::max_alpha`]) from the
-    /// leaves, bottom-up, in parallel (deterministic). The leaf level keeps none.
+    /// leaves, bottom-up, in parallel (deterministic). The leaf level keeps none, and
+    /// neither does the level just above it once the level above that has been computed:
+    /// it would cost 1/8 byte per voxel (pushing the pyramid past the original's 9.2 bytes
+    /// per voxel) for a skip the walker mostly gets from `alpha + error` there anyway.
     pub fn update_max_alpha(&mut self) {
         let depth = self.depth.min(self.levels.len().saturating_sub(1));
         if let Some(leaves) = self.levels.get_mut(depth) {
@@ -152,14 +155,17 @@ impl SampleVolume {
         for l in (0..depth).rev() {
             let (coarse, fine) = self.levels.split_at_mut(l + 1);
             build::coarsen_max_alpha(&fine[0], l + 1 == depth, &mut coarse[l]);
+            if l + 2 == depth {
+                fine[0].max_alpha = Vec::new();
+            }
         }
     }
 
-    /// Bytes held by the pyramid's cells (all levels).
+    /// Bytes held by the pyramid: the cells of all levels plus the max-alpha summaries.
     pub fn cell_bytes(&self) -> usize {
         self.levels
             .iter()
-            .map(|l| l.cells.len() * std::mem::size_of::<Cell>())
+            .map(|l| l.cells.len() * std::mem::size_of::<Cell>() + l.max_alpha.len())
             .sum()
     }
 }
@@ -210,7 +216,9 @@ pub(crate) mod tests {
         let sv = sparse_demo([19, 12, 23]);
         let leaves = sv.leaves();
         assert!(leaves.max_alpha().is_none());
-        for l in 0..sv.depth {
+        // The level above the leaves keeps no summary (memory); the others do.
+        assert!(sv.levels[sv.depth - 1].max_alpha().is_none());
+        for l in 0..sv.depth - 1 {
             let lv = &sv.levels[l];
             let max = lv.max_alpha().expect("coarse levels have the summary");
             let s = 1usize << (sv.depth - l);
