@@ -129,40 +129,27 @@ pub trait Sample: Copy + Send + Sync + 'static {
     fn to_byte(self, range: ValueRange) -> u8;
 }
 
-/// The float rule in `f32`: `trunc(255·(clamp(v,min,max) − min)/(max − min))`.
-#[inline]
-pub fn f32_to_byte(v: f32, min: f32, max: f32) -> u8 {
-    let (min, max) = if max < min { (max, min) } else { (min, max) };
-    if max == min || v.is_nan() {
-        return 0;
-    }
-    let c = if v < min {
-        min
-    } else if v > max {
-        max
-    } else {
-        v
+/// Defines the float rule `trunc(255·(clamp(v,min,max) − min)/(max − min))` evaluated in
+/// the source float type (semantics §3.2); reversed bounds are swapped, `min == max` and
+/// NaN give 0.
+macro_rules! float_to_byte {
+    ($name:ident, $t:ty) => {
+        #[doc = concat!("The float rule in `", stringify!($t), "`: `trunc(255·(clamp(v,min,max) − min)/(max − min))`.")]
+        #[inline]
+        pub fn $name(v: $t, min: $t, max: $t) -> u8 {
+            let (min, max) = if max < min { (max, min) } else { (min, max) };
+            if max == min || v.is_nan() || min.is_nan() || max.is_nan() {
+                return 0;
+            }
+            let c = v.clamp(min, max);
+            // `as` truncates toward zero and saturates into 0..=255.
+            (255.0 * (c - min) / (max - min)) as u8
+        }
     };
-    // `as` truncates toward zero and saturates into 0..=255.
-    (255.0f32 * (c - min) / (max - min)) as u8
 }
 
-/// The float rule in `f64`: `trunc(255·(clamp(v,min,max) − min)/(max − min))`.
-#[inline]
-pub fn f64_to_byte(v: f64, min: f64, max: f64) -> u8 {
-    let (min, max) = if max < min { (max, min) } else { (min, max) };
-    if max == min || v.is_nan() {
-        return 0;
-    }
-    let c = if v < min {
-        min
-    } else if v > max {
-        max
-    } else {
-        v
-    };
-    (255.0f64 * (c - min) / (max - min)) as u8
-}
+float_to_byte!(f32_to_byte, f32);
+float_to_byte!(f64_to_byte, f64);
 
 /// uint16 → byte: the high byte `v >> 8` (the original's rule; the range is ignored).
 #[inline]

@@ -6,7 +6,7 @@ use super::expr::loop_body;
 use super::num::parse_int;
 use super::strings::glob_match;
 use super::{err, subst_opts, wrong_args};
-use molt::{ContextID, Exception, Interp, MoltResult, ResultCode, Value};
+use molt::{ContextID, Exception, Interp, MoltList, MoltResult, ResultCode, Value};
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::rc::Rc;
@@ -787,34 +787,50 @@ pub fn cmd_uplevel(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
     result
 }
 
-/// Implements Tcl's `foreach varList list ?varList list ...? command`.
-pub fn cmd_foreach(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+/// The `varList list` pairs of `foreach`/`lmap` (`argv[1..len-1]`) with the number of
+/// iterations they make; `cmd` names the command in errors.
+fn var_groups(argv: &[Value], cmd: &str) -> Result<(Vec<(MoltList, MoltList)>, usize), Exception> {
     if argv.len() < 4 || argv.len() % 2 != 0 {
-        return wrong_args("foreach varList list ?varList list ...? command");
+        return wrong_args(&format!("{cmd} varList list ?varList list ...? command"));
     }
-    let body = &argv[argv.len() - 1];
     let mut groups = Vec::new();
     let mut iters = 0;
     for pair in argv[1..argv.len() - 1].chunks(2) {
         let vars = pair[0].to_list()?;
         if vars.is_empty() {
-            return err("foreach varlist is empty");
+            return err(&format!("{cmd} varlist is empty"));
         }
         let vals = pair[1].to_list()?;
-        let n = vals.len().div_ceil(vars.len());
-        iters = iters.max(n);
+        iters = iters.max(vals.len().div_ceil(vars.len()));
         groups.push((vars, vals));
     }
-    for k in 0..iters {
-        for (vars, vals) in &groups {
-            for (j, v) in vars.iter().enumerate() {
-                let val = vals
-                    .get(k * vars.len() + j)
-                    .cloned()
-                    .unwrap_or_else(Value::empty);
-                interp.set_var(v, val)?;
-            }
+    Ok((groups, iters))
+}
+
+/// Sets the loop variables of iteration `k` of [`var_groups`] (missing values: empty).
+fn set_iteration(
+    interp: &mut Interp,
+    groups: &[(MoltList, MoltList)],
+    k: usize,
+) -> Result<(), Exception> {
+    for (vars, vals) in groups {
+        for (j, v) in vars.iter().enumerate() {
+            let val = vals
+                .get(k * vars.len() + j)
+                .cloned()
+                .unwrap_or_else(Value::empty);
+            interp.set_var(v, val)?;
         }
+    }
+    Ok(())
+}
+
+/// Implements Tcl's `foreach varList list ?varList list ...? command`.
+pub fn cmd_foreach(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    let (groups, iters) = var_groups(argv, "foreach")?;
+    let body = &argv[argv.len() - 1];
+    for k in 0..iters {
+        set_iteration(interp, &groups, k)?;
         if loop_body(interp, body)? {
             break;
         }
@@ -1430,32 +1446,11 @@ pub fn cmd_dict(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
 
 /// Implements Tcl's `lmap varList list ?varList list ...? command`.
 pub fn cmd_lmap(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
-    if argv.len() < 4 || argv.len() % 2 != 0 {
-        return wrong_args("lmap varList list ?varList list ...? command");
-    }
+    let (groups, iters) = var_groups(argv, "lmap")?;
     let body = &argv[argv.len() - 1];
-    let mut groups = Vec::new();
-    let mut iters = 0;
-    for pair in argv[1..argv.len() - 1].chunks(2) {
-        let vars = pair[0].to_list()?;
-        if vars.is_empty() {
-            return err("lmap varlist is empty");
-        }
-        let vals = pair[1].to_list()?;
-        iters = iters.max(vals.len().div_ceil(vars.len()));
-        groups.push((vars, vals));
-    }
     let mut out = Vec::new();
     for k in 0..iters {
-        for (vars, vals) in &groups {
-            for (j, v) in vars.iter().enumerate() {
-                let val = vals
-                    .get(k * vars.len() + j)
-                    .cloned()
-                    .unwrap_or_else(Value::empty);
-                interp.set_var(v, val)?;
-            }
-        }
+        set_iteration(interp, &groups, k)?;
         match interp.eval_value(body) {
             Ok(v) => out.push(v),
             Err(e) => match e.code() {
