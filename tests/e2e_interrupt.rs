@@ -8,6 +8,51 @@ use std::io::{BufRead, BufReader, Read};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+/// Runs `vfleet ARGS` in `dir`, waits until a line of its stderr contains `ready`, sends
+/// SIGINT 200 ms later and returns the exit status and stdout.
+fn interrupt_when(
+    dir: &std::path::Path,
+    args: &[&str],
+    ready: &str,
+) -> (std::process::ExitStatus, String) {
+    let mut child = Command::new(common::vfleet_bin())
+        .args(args)
+        .current_dir(dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut err = BufReader::new(child.stderr.take().unwrap());
+    let start = Instant::now();
+    let mut line = String::new();
+    loop {
+        line.clear();
+        assert!(
+            err.read_line(&mut line).unwrap() > 0,
+            "vfleet ended before {ready:?}"
+        );
+        if line.contains(ready) {
+            break;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "no {ready:?} on stderr"
+        );
+    }
+    std::thread::sleep(Duration::from_millis(200));
+    // SAFETY: kill(2) on our own child's pid.
+    assert_eq!(unsafe { libc::kill(child.id() as i32, libc::SIGINT) }, 0);
+    let status = child.wait().unwrap();
+    let mut out = String::new();
+    child
+        .stdout
+        .take()
+        .unwrap()
+        .read_to_string(&mut out)
+        .unwrap();
+    (status, out)
+}
+
 #[test]
 fn sigint_aborts_the_render_not_the_program() {
     let dir = tempfile::tempdir().unwrap();
@@ -24,44 +69,8 @@ fn sigint_aborts_the_render_not_the_program() {
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/data/vortex.tfn").display()
     );
     std::fs::write(dir.path().join("s.tcl"), script).unwrap();
-    let mut child = Command::new(common::vfleet_bin())
-        .arg("-T")
-        .arg("1")
-        .arg("s.tcl")
-        .current_dir(dir.path())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // Wait for the render to start (the logger says so on stderr).
-    let mut err = BufReader::new(child.stderr.take().unwrap());
-    let start = Instant::now();
-    let mut line = String::new();
-    loop {
-        line.clear();
-        assert!(
-            err.read_line(&mut line).unwrap() > 0,
-            "vfleet ended before rendering"
-        );
-        if line.contains("render started") {
-            break;
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(120),
-            "no render started"
-        );
-    }
-    std::thread::sleep(Duration::from_millis(200));
-    // SAFETY: kill(2) on our own child's pid.
-    assert_eq!(unsafe { libc::kill(child.id() as i32, libc::SIGINT) }, 0);
-    let status = child.wait().unwrap();
-    let mut out = String::new();
-    child
-        .stdout
-        .take()
-        .unwrap()
-        .read_to_string(&mut out)
-        .unwrap();
+    // The logger says when the render has started.
+    let (status, out) = interrupt_when(dir.path(), &["-T", "1", "s.tcl"], "render started");
     assert!(status.success(), "vfleet died: {status:?}");
     assert_eq!(out, "caught: render aborted\nafter\n");
 }
@@ -73,28 +82,7 @@ fn sigint_stops_a_running_script_at_the_next_vfleet_command() {
                   if {[catch {while 1 { incr i; resize_image 10 10 }} msg]} { puts \"caught: $msg\" }\n\
                   puts after\n";
     std::fs::write(dir.path().join("s.tcl"), script).unwrap();
-    let mut child = Command::new(common::vfleet_bin())
-        .args(["-q", "s.tcl"])
-        .current_dir(dir.path())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut err = BufReader::new(child.stderr.take().unwrap());
-    let mut line = String::new();
-    err.read_line(&mut line).unwrap();
-    assert_eq!(line, "ready\n");
-    std::thread::sleep(Duration::from_millis(200));
-    // SAFETY: kill(2) on our own child's pid.
-    assert_eq!(unsafe { libc::kill(child.id() as i32, libc::SIGINT) }, 0);
-    let status = child.wait().unwrap();
-    let mut out = String::new();
-    child
-        .stdout
-        .take()
-        .unwrap()
-        .read_to_string(&mut out)
-        .unwrap();
+    let (status, out) = interrupt_when(dir.path(), &["-q", "s.tcl"], "ready");
     assert!(status.success(), "vfleet died: {status:?}");
     assert_eq!(out, "caught: script aborted\nafter\n");
 }
