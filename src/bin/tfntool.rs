@@ -50,23 +50,11 @@ enum Cmd {
     },
 }
 
-fn kind(tf: &TransferFunction) -> &'static str {
-    match tf {
-        TransferFunction::BoundBox => "BoundBox",
-        TransferFunction::Sum(_) => "Sum",
-        TransferFunction::Table(_) => "Table",
-        TransferFunction::GradTable(_) => "GradTable",
-        TransferFunction::SSum(_) => "SSum",
-        TransferFunction::Mask(_) => "Mask",
-        TransferFunction::Block(_) => "Block",
-    }
-}
-
 /// "Sum of 2", "Table", "Mask (mask, input)".
 fn short(tf: &TransferFunction) -> String {
     match tf {
         TransferFunction::Sum(c) | TransferFunction::SSum(c) => {
-            format!("{} of {}", kind(tf), c.len())
+            format!("{} of {}", tf.kind_name(), c.len())
         }
         TransferFunction::Mask(m) => match (&m.mask, &m.input) {
             (Some(_), Some(_)) => "Mask".into(),
@@ -74,7 +62,7 @@ fn short(tf: &TransferFunction) -> String {
             (None, _) => "Mask lacking mask child".into(),
             _ => "Mask lacking input child".into(),
         },
-        _ => kind(tf).into(),
+        _ => tf.kind_name().into(),
     }
 }
 
@@ -104,7 +92,7 @@ fn tree(tf: &TransferFunction, depth: usize, label: &str, out: &mut String) {
     let pad = "  ".repeat(depth);
     let head = format!(
         "{pad}{label}{} (type {}, ndata {})",
-        kind(tf),
+        tf.kind_name(),
         tf.type_code(),
         tf.ndata()
     );

@@ -131,6 +131,20 @@ impl TransferFunction {
         }
     }
 
+    /// The name of the node's kind: `Table`, `GradTable`, `Sum`, `SSum`, `Mask`, `Block` or
+    /// `BoundBox`.
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            TransferFunction::BoundBox => "BoundBox",
+            TransferFunction::Sum(_) => "Sum",
+            TransferFunction::Table(_) => "Table",
+            TransferFunction::GradTable(_) => "GradTable",
+            TransferFunction::SSum(_) => "SSum",
+            TransferFunction::Mask(_) => "Mask",
+            TransferFunction::Block(_) => "Block",
+        }
+    }
+
     /// The number of data volumes this subtree consumes: 1 per Table/GradTable, 0 for
     /// BoundBox/Block, the sum over children otherwise.
     pub fn ndata(&self) -> usize {

@@ -481,7 +481,7 @@ impl<'a> Parser<'a> {
                 column,
                 message: format!(
                     "NDATA says {ndata} but this {} consumes {real} data volume{}; using {real}",
-                    kind_name(&tf),
+                    tf.kind_name(),
                     if real == 1 { "" } else { "s" }
                 ),
             });
@@ -655,18 +655,6 @@ pub fn c_fmt_f(x: f32) -> String {
     }
 }
 
-fn kind_name(tf: &TransferFunction) -> &'static str {
-    match tf {
-        TransferFunction::BoundBox => "BoundBox",
-        TransferFunction::Sum(_) => "Sum",
-        TransferFunction::Table(_) => "Table",
-        TransferFunction::GradTable(_) => "GradTable",
-        TransferFunction::SSum(_) => "SSum",
-        TransferFunction::Mask(_) => "Mask",
-        TransferFunction::Block(_) => "Block",
-    }
-}
-
 fn write_node(tf: &TransferFunction, path: &str, out: &mut String) -> Result<(), TfnError> {
     // Writing to a String cannot fail.
     let _ = write!(out, "{} {} ", tf.type_code(), tf.ndata());
@@ -688,7 +676,7 @@ fn write_node(tf: &TransferFunction, path: &str, out: &mut String) -> Result<(),
             }
             out.push('\n');
             for (i, w) in c.iter().enumerate() {
-                let p = format!("{path} > child {} ({})", i + 1, kind_name(&w.tfun));
+                let p = format!("{path} > child {} ({})", i + 1, w.tfun.kind_name());
                 write_node(&w.tfun, &p, out)?;
             }
         }
@@ -742,10 +730,10 @@ fn write_node(tf: &TransferFunction, path: &str, out: &mut String) -> Result<(),
                 c_fmt_f(m.mask_weight),
                 c_fmt_f(m.input_weight)
             );
-            write_node(mask, &format!("{path} > mask ({})", kind_name(mask)), out)?;
+            write_node(mask, &format!("{path} > mask ({})", mask.kind_name()), out)?;
             write_node(
                 input,
-                &format!("{path} > input ({})", kind_name(input)),
+                &format!("{path} > input ({})", input.kind_name()),
                 out,
             )?;
         }
@@ -758,7 +746,7 @@ fn write_node(tf: &TransferFunction, path: &str, out: &mut String) -> Result<(),
 /// fixed) or a table without 256 entries.
 pub fn write_tfn(tf: &TransferFunction) -> Result<String, TfnError> {
     let mut out = String::new();
-    write_node(tf, &format!("top-level {}", kind_name(tf)), &mut out)?;
+    write_node(tf, &format!("top-level {}", tf.kind_name()), &mut out)?;
     Ok(out)
 }
 
