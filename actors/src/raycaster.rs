@@ -183,7 +183,7 @@ impl Engine {
             }
             Job::View(v) => self.view = Some(v),
             Job::Settings(s) => self.settings = s,
-            Job::Render(frame) => match self.render(frame) {
+            Job::Render(frame) => match self.render_guarded(frame) {
                 Ok(r) => self.out.rendered.do_send(r),
                 Err(text) => {
                     self.log(format!("render failed: {text}"));
@@ -229,6 +229,25 @@ impl Engine {
         self.sample_stale = false;
         self.log("Precalculations complete");
         Ok(())
+    }
+
+    /// [`Engine::render`], with a panic of the engine turned into a failure report (the
+    /// sample volume is dropped, so the next render rebuilds it) instead of a dead thread
+    /// and a caller waiting for an answer that never comes.
+    fn render_guarded(&mut self, frame: u64) -> Result<Rendered, String> {
+        match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.render(frame))) {
+            Ok(r) => r,
+            Err(p) => {
+                self.sample = None;
+                self.sample_stale = true;
+                let what = p
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| p.downcast_ref::<String>().cloned())
+                    .unwrap_or_else(|| "unknown cause".into());
+                Err(format!("the ray caster crashed: {what}"))
+            }
+        }
     }
 
     fn render(&mut self, frame: u64) -> Result<Rendered, String> {
