@@ -184,3 +184,39 @@ impl LoadError {
         }
     }
 }
+
+/// The most voxels VFleet loads into one data volume: 2³³ (8 G voxels, 2048³). A file that
+/// claims more — a corrupt header, or an unfilled dataset's dimensions — is refused before
+/// anything is allocated.
+pub const MAX_VOXELS: u64 = 1 << 33;
+
+/// Checks that `dims` multiply to at most [`MAX_VOXELS`] (without overflow).
+pub fn check_voxel_count(path: &std::path::Path, dims: [usize; 3]) -> Result<(), LoadError> {
+    let n = dims
+        .iter()
+        .try_fold(1u64, |acc, &d| acc.checked_mul(d as u64))
+        .unwrap_or(u64::MAX);
+    if n > MAX_VOXELS {
+        return Err(LoadError::TooLarge {
+            path: path.to_path_buf(),
+            format: "VFleet",
+            bytes: n,
+            limit: MAX_VOXELS,
+        });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod voxel_count_tests {
+    use super::*;
+
+    #[test]
+    fn huge_or_overflowing_dims_are_refused() {
+        let p = std::path::Path::new("big.hdf");
+        assert!(check_voxel_count(p, [1024, 1024, 1024]).is_ok());
+        let e = check_voxel_count(p, [100_000, 100_000, 100_000]).unwrap_err();
+        assert!(e.to_string().starts_with("big.hdf: "), "{e}");
+        assert!(check_voxel_count(p, [usize::MAX, 2, 2]).is_err());
+    }
+}

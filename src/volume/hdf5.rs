@@ -184,6 +184,7 @@ pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo),
             source: super::VolumeShapeError::Empty(dims),
         });
     }
+    super::error::check_voxel_count(path, dims)?;
     let stored = stored_range(&ds);
     let (bytes, range) = match ty {
         SourceType::F32 => read_typed::<f32>(path, &ds, dims, stored)?,

@@ -89,6 +89,7 @@ pub fn read(path: &Path, spec: &RawSpec) -> Result<(Vec<u8>, VolumeInfo), LoadEr
             source: super::VolumeShapeError::Empty(dims),
         });
     }
+    super::error::check_voxel_count(path, dims)?;
     let (ty, size) = match spec.ty {
         RawType::U8 => (SourceType::U8, 1),
         RawType::U16 => (SourceType::U16, 2),

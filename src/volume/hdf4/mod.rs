@@ -210,6 +210,7 @@ pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo),
             });
         }
         let udims = dims.map(|d| d as usize);
+        super::error::check_voxel_count(path, udims)?;
 
         // Stored range (in the dataset's own number type).
         let mut pmax = [0u8; 8];
