@@ -347,17 +347,23 @@ pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     }
 }
 
-/// Writes the current frame's renamed `upvar` aliases back to their targets (so that a
-/// direct access to a target sees the alias's latest value).
-pub fn flush_links(interp: &mut Interp) {
-    let links = STATE.with(|s| {
+/// The renamed `upvar` aliases of the frame at the interpreter's current scope (none if the
+/// current scope is not a proc frame of ours).
+fn current_links(interp: &Interp) -> Vec<(String, usize, String)> {
+    STATE.with(|s| {
         s.borrow()
             .frames
             .last()
             .filter(|f| f.real == interp.scope_level())
             .map(|f| f.links.clone())
             .unwrap_or_default()
-    });
+    })
+}
+
+/// Writes the current frame's renamed `upvar` aliases back to their targets (so that a
+/// direct access to a target sees the alias's latest value).
+pub fn flush_links(interp: &mut Interp) {
+    let links = current_links(interp);
     if !links.is_empty() {
         copy_out_links(interp, &links);
     }
@@ -772,14 +778,7 @@ pub fn cmd_uplevel(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
     }
     interp.pop_scope();
     // Pick up changes the script made to targets of this frame's renamed aliases.
-    let links = STATE.with(|s| {
-        s.borrow()
-            .frames
-            .last()
-            .filter(|f| f.real == interp.scope_level())
-            .map(|f| f.links.clone())
-            .unwrap_or_default()
-    });
+    let links = current_links(interp);
     for (local, level, target) in &links {
         let sn = target_snap(interp, *level, target);
         restore(interp, local, sn, None);
@@ -1632,12 +1631,7 @@ fn tcl_key_order(name: &str, present: Vec<String>) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     fn run(script: &str) -> String {
-        let mut interp = molt::Interp::new();
-        super::super::install(&mut interp);
-        match interp.eval(script) {
-            Ok(v) => v.as_str().to_string(),
-            Err(e) => format!("ERR {}", e.value()),
-        }
+        super::super::run_for_test(script)
     }
 
     #[test]

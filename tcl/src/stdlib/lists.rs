@@ -580,15 +580,8 @@ pub fn cmd_split(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
-
     fn run(script: &str) -> String {
-        let mut interp = Interp::new();
-        super::super::install(&mut interp);
-        match interp.eval(script) {
-            Ok(v) => v.as_str().to_string(),
-            Err(e) => format!("ERR {}", e.value()),
-        }
+        super::super::run_for_test(script)
     }
 
     #[test]

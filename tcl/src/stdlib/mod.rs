@@ -615,3 +615,15 @@ pub fn eval_file_text(interp: &mut Interp, text: &str) -> molt::MoltResult {
     }
     result
 }
+
+/// Test support: evaluates `script` in a fresh interpreter with the stdlib installed and
+/// returns the result, or `ERR message`.
+#[cfg(test)]
+pub(crate) fn run_for_test(script: &str) -> String {
+    let mut interp = Interp::new();
+    install(&mut interp);
+    match interp.eval(script) {
+        Ok(v) => v.as_str().to_string(),
+        Err(e) => format!("ERR {}", e.value()),
+    }
+}
