@@ -12,6 +12,7 @@
 //!   oct-pyramid of averaged cells;
 //! * [`camera::Camera`] — the viewer, and the rays it implies;
 //! * [`render`] — the ray caster that walks the oct-pyramid;
+//! * [`partition`] — the recursive binary split of a volume among renderers;
 //! * [`composite`] — the over operator that joins sub-images;
 //! * [`image::Image`] — premultiplied RGBA pixels and their file formats.
 //!
@@ -25,6 +26,7 @@ pub mod composite;
 pub mod demo;
 pub mod grid;
 pub mod image;
+pub mod partition;
 pub mod render;
 pub mod sample;
 pub mod shared;

@@ -316,11 +316,8 @@ fn reference(tf: &TransferFunction, vols: &[&DataVolume]) -> SampleVolume {
             }
         }
     }
-    SampleVolume {
-        grid,
-        depth,
-        levels,
-    }
+    let _ = depth;
+    SampleVolume::from_levels(grid, levels)
 }
 
 /// A deterministic pseudo-random byte field.

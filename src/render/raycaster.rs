@@ -145,8 +145,15 @@ struct Tracer<'a> {
     opacity_min: u8,
     lighting: Lighting,
     specular: bool,
-    /// Fixed-point grid of the start position: cells of `N/32768` leaf voxels.
+    /// Fixed-point grid of the start position: cells of `N/32768` leaf voxels of the full
+    /// volume (whose pyramid has `N` voxels per axis).
     fixed_scale: f32,
+    /// The full volume's minimum corner (object space), where that lattice starts.
+    lattice_min: Vec3,
+    /// Full-volume voxel index of this sample volume's leaf `(0, 0, 0)`.
+    origin: Vec3,
+    /// Leaf counts of this sample volume.
+    dims: Vec3,
     hither: f32,
     yon: f32,
 }
@@ -223,8 +230,12 @@ impl RayCaster {
                 }
             }
         };
-        let spacing = sv.grid.spacing();
+        // A piece of a split volume renders with the full volume's spacing and on its
+        // fixed-point lattice, so that the pieces' pictures composite to the whole's.
+        let full = sv.placement.full;
+        let spacing = full.spacing();
         let inv_spacing = Vec3::ONE / spacing;
+        let full_depth = SampleVolume::level_dims(full.dims).0;
         let tracer = Tracer {
             pyr: Pyramid::new(sv),
             rays,
@@ -239,7 +250,18 @@ impl RayCaster {
             opacity_min: settings.quality.opacity_min.max(1),
             lighting,
             specular: opts.specular,
-            fixed_scale: 32768.0 / (1u64 << sv.depth.min(62)) as f32,
+            fixed_scale: 32768.0 / (1u64 << full_depth.min(62)) as f32,
+            lattice_min: full.bbox.min,
+            origin: Vec3::new(
+                sv.placement.origin[0] as f32,
+                sv.placement.origin[1] as f32,
+                sv.placement.origin[2] as f32,
+            ),
+            dims: Vec3::new(
+                sv.grid.dims[0] as f32,
+                sv.grid.dims[1] as f32,
+                sv.grid.dims[2] as f32,
+            ),
             hither: view.camera.hither,
             yon: view.camera.yon,
         };
@@ -372,8 +394,13 @@ impl Tracer<'_> {
         // box (truncated); flooring the start point to that grid reproduces its pictures
         // measurably better (see the module docs). Flooring moves the point by less than one
         // grid step (1/512 voxel for N = 64) towards the box's minimum corner.
-        let start = ((o + d * t0 - self.bmin) * self.inv_spacing * self.fixed_scale).floor()
-            / self.fixed_scale;
+        // For a piece, the point is floored on the full volume's lattice and then moved
+        // into the piece's own voxel coordinates (kept inside it: flooring may step just
+        // across the face the ray entered by).
+        let start = ((o + d * t0 - self.lattice_min) * self.inv_spacing * self.fixed_scale).floor()
+            / self.fixed_scale
+            - self.origin;
+        let start = start.clamp(Vec3::ZERO, self.dims);
         let dv = d * self.inv_spacing;
         let mut walker = Walker::new(&self.pyr, start.to_array(), dv.to_array());
         if !self.loosen {

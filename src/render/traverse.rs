@@ -298,13 +298,9 @@ mod tests {
     use crate::sample::Level;
 
     fn pyramid_of(dims: [usize; 3]) -> SampleVolume {
-        let (depth, widths) = SampleVolume::level_dims(dims);
+        let (_, widths) = SampleVolume::level_dims(dims);
         let levels = widths.iter().map(|&w| Level::new(w)).collect();
-        SampleVolume {
-            grid: Grid::new(dims, BBox::UNIT),
-            depth,
-            levels,
-        }
+        SampleVolume::from_levels(Grid::new(dims, BBox::UNIT), levels)
     }
 
     /// Walks always descending to the leaves; returns (leaf index, length) pairs.

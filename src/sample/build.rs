@@ -47,6 +47,21 @@ pub enum SampleError {
     /// A dimension is below 3 (the gradient formulas need three voxels per axis).
     #[error("dimensions {0:?}: every dimension must be at least 3 voxels")]
     TooSmall([usize; 3]),
+    /// A piece's owned brick is not inside its data brick, the data brick not inside the
+    /// full volume, or the data volumes do not have the data brick's dimensions.
+    #[error(
+        "brick {owned_dims:?} at {owned:?} is not inside its data {data_dims:?} at {data:?} (or the data does not match)"
+    )]
+    PieceOutside {
+        /// Owned brick's first voxel (full-volume index).
+        owned: [usize; 3],
+        /// Owned brick's dimensions.
+        owned_dims: [usize; 3],
+        /// Data brick's first voxel.
+        data: [usize; 3],
+        /// Data brick's dimensions.
+        data_dims: [usize; 3],
+    },
     /// The local voxels do not fit inside the evaluation region's full volume.
     #[error("voxels {dims:?} at origin {origin:?} do not fit in the full volume {full_dims:?}")]
     RegionOutside {
@@ -60,7 +75,7 @@ pub enum SampleError {
 }
 
 /// Checks the inputs of a build and returns the leaf grid (that of `vols[0]`).
-fn validate(
+pub(super) fn validate(
     tf: &TransferFunction,
     vols: &[&DataVolume],
     region: &EvalRegion,
@@ -144,27 +159,46 @@ impl SampleVolume {
             *self = Self::allocate(grid);
         }
         self.grid = grid;
+        self.placement = super::Placement::whole(grid);
+        self.halo = None;
         self.fill(tf, vols, region);
         Ok(())
     }
 
     /// A pyramid of default cells for `grid`.
-    fn allocate(grid: Grid) -> Self {
+    pub(super) fn allocate(grid: Grid) -> Self {
         let (depth, dims) = Self::level_dims(grid.dims);
         let levels = dims.into_iter().map(Level::new).collect();
         SampleVolume {
             grid,
             depth,
             levels,
+            placement: super::Placement::whole(grid),
+            halo: None,
         }
     }
 
     /// Fills every level from the transfer function (inputs already validated).
     fn fill(&mut self, tf: &TransferFunction, vols: &[&DataVolume], region: &EvalRegion) {
-        let rho = gradient_scale(&self.grid);
+        self.fill_leaves(tf, vols, region, gradient_scale(&self.grid));
+        self.coarsen_all();
+    }
+
+    /// Passes 1 and 2: leaf colours, gradients (with the inverse aspect `rho`) and errors.
+    pub(super) fn fill_leaves(
+        &mut self,
+        tf: &TransferFunction,
+        vols: &[&DataVolume],
+        region: &EvalRegion,
+        rho: [f32; 3],
+    ) {
         let leaves = &mut self.levels[self.depth];
         fill_leaf_colours(leaves, tf, vols, region);
         leaf::gradients_and_errors(&mut leaves.cells, leaves.dims, rho);
+    }
+
+    /// Pass 3: every coarse level from the leaves, then the max-alpha summaries.
+    pub(super) fn coarsen_all(&mut self) {
         for l in (0..self.depth).rev() {
             let (coarse, fine) = self.levels.split_at_mut(l + 1);
             coarsen(&fine[0], &mut coarse[l]);

@@ -16,7 +16,9 @@ use crate::grid::Grid;
 
 mod build;
 mod leaf;
+mod piece;
 pub use build::{gradient_scale, SampleError};
+pub use piece::{Halo, Placement};
 
 /// One cell of the oct-pyramid: 8 bytes.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
@@ -114,6 +116,9 @@ fn zeroed_cells(n: usize) -> Vec<Cell> {
 }
 
 /// The transfer function's colours on a grid, with the full oct-pyramid above them.
+///
+/// A sample volume covers either a whole data volume or, in a split renderer, one brick of
+/// it ([`SampleVolume::build_piece`]); [`SampleVolume::placement`] says which.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SampleVolume {
     /// The voxel grid of the leaves (dims and world box).
@@ -122,9 +127,26 @@ pub struct SampleVolume {
     pub depth: usize,
     /// `levels[ℓ]` for `ℓ = 0 (root) ..= L (leaves)`.
     pub levels: Vec<Level>,
+    /// Where the leaves sit in the full volume (the whole of it unless this is a piece).
+    pub placement: Placement,
+    /// A piece's ghost leaves one voxel around it (trilinear corners at split faces).
+    pub halo: Option<Halo>,
 }
 
 impl SampleVolume {
+    /// A whole-volume sample volume from hand-filled levels (`levels[0]` the root, the last
+    /// the leaves, with the widths of [`SampleVolume::level_dims`] for `grid.dims`). Call
+    /// [`SampleVolume::update_max_alpha`] afterwards for the walker's empty-space skip.
+    pub fn from_levels(grid: Grid, levels: Vec<Level>) -> Self {
+        SampleVolume {
+            grid,
+            depth: levels.len().saturating_sub(1),
+            levels,
+            placement: Placement::whole(grid),
+            halo: None,
+        }
+    }
+
     /// Level widths for a grid of `dims` voxels: `(L, [w_0, …, w_L])`.
     pub fn level_dims(dims: [usize; 3]) -> (usize, Vec<[usize; 3]>) {
         let n = dims.iter().copied().max().unwrap_or(1).max(1);

@@ -25,6 +25,7 @@ pub use error::LoadError;
 pub use info::{FileFormat, VolumeInfo};
 
 use crate::grid::{BBox, Grid};
+use crate::partition::Brick;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -153,6 +154,16 @@ pub enum VolumeShapeError {
     /// A dimension is zero.
     #[error("dimensions {0:?} contain a zero")]
     Empty([usize; 3]),
+    /// A part asked for does not lie inside the volume.
+    #[error("voxels {part:?} at {origin:?} do not lie inside a volume of {dims:?}")]
+    Outside {
+        /// The volume's dimensions.
+        dims: [usize; 3],
+        /// The part's first voxel.
+        origin: [usize; 3],
+        /// The part's dimensions.
+        part: [usize; 3],
+    },
 }
 
 impl DataVolume {
@@ -232,6 +243,39 @@ impl DataVolume {
         )
     }
 
+    /// The voxels of `part` (a brick in this volume's own index space) as a volume of
+    /// their own, on the sub-box of this volume's world box they fill (same voxel
+    /// spacing; see [`Brick::bbox`]). `G_max` is kept from this volume, so that a
+    /// GradTable scales a piece of a split volume exactly as it scales the whole.
+    ///
+    /// Errors when `part` is empty or does not lie inside this volume.
+    pub fn crop(&self, part: &Brick) -> Result<DataVolume, VolumeShapeError> {
+        if part.dims.contains(&0) {
+            return Err(VolumeShapeError::Empty(part.dims));
+        }
+        if !Brick::whole(self.dims()).contains(part) {
+            return Err(VolumeShapeError::Outside {
+                dims: self.dims(),
+                origin: part.origin,
+                part: part.dims,
+            });
+        }
+        let [px, py, pz] = part.dims;
+        let [ox, oy, oz] = part.origin;
+        let mut data = Vec::with_capacity(part.len());
+        for i in ox..ox + px {
+            for j in oy..oy + py {
+                data.extend_from_slice(&self.row(i, j)[oz..oz + pz]);
+            }
+        }
+        Ok(DataVolume {
+            name: self.name.clone(),
+            grid: part.grid(&self.grid),
+            data,
+            max_gradient: self.max_gradient,
+        })
+    }
+
     /// `G_max` over the whole volume (computed once at load).
     pub fn compute_max_gradient(&self) -> f32 {
         use rayon::prelude::*;
@@ -274,6 +318,29 @@ mod tests {
             assert_eq!(g.y, 0.0);
         }
         assert!((v.max_gradient - 0.8).abs() < 1e-5);
+    }
+
+    #[test]
+    fn crop_keeps_spacing_and_g_max() {
+        let dims = [5, 6, 7];
+        let data: Vec<u8> = (0..210).map(|x| (x * 7 % 251) as u8).collect();
+        let v = DataVolume::from_bytes("v", dims, BBox::UNIT, data).unwrap();
+        let part = Brick {
+            origin: [1, 2, 3],
+            dims: [3, 4, 4],
+        };
+        let c = v.crop(&part).unwrap();
+        assert_eq!(c.dims(), [3, 4, 4]);
+        assert_eq!(c.get(0, 0, 0), v.get(1, 2, 3));
+        assert_eq!(c.get(2, 3, 3), v.get(3, 5, 6));
+        assert_eq!(c.max_gradient, v.max_gradient);
+        assert!((c.grid.spacing() - v.grid.spacing()).abs().max_element() < 1e-6);
+        assert_eq!(c.grid.bbox.max.z, v.grid.bbox.max.z);
+        let outside = Brick {
+            origin: [3, 0, 0],
+            dims: [3, 1, 1],
+        };
+        assert!(v.crop(&outside).is_err());
     }
 
     #[test]
