@@ -6,7 +6,7 @@
 
 use crate::color::Rgba8;
 use crate::image::Image;
-use crate::render::ScreenRect;
+use crate::render::{ScreenRect, View};
 use glam::Vec3;
 
 /// `front` over `back`, both premultiplied: `F + (1 − F.a/255)·B` per channel, rounded to
@@ -56,6 +56,23 @@ pub fn over_in_place(front: &Image, back: &mut Image, rect: Option<ScreenRect>) 
 /// low half's centre is strictly farther from the eye; ties put the low half in front.
 pub fn high_half_in_front(eye: Vec3, c_low: Vec3, c_high: Vec3) -> bool {
     (c_low - eye).length_squared() > (c_high - eye).length_squared()
+}
+
+/// Whether the rays of `view` meet the *low* half of a split along `axis` (0 = x, 1 = y,
+/// 2 = z) at object-space coordinate `plane` before the high half: the exact order in
+/// which a split volume's pieces must be traversed front to back (a ray crosses the plane
+/// at most once). In perspective the half holding the eye comes first; in parallel
+/// projection the half the viewing direction leaves. An eye on the plane, or a direction
+/// along it, puts the low half first (no ray then meets both).
+pub fn low_half_first(view: &View, axis: usize, plane: f32) -> bool {
+    let to_object = view.model.transpose();
+    if view.camera.parallel {
+        let d = to_object * (view.camera.at - view.camera.from);
+        d[axis] >= 0.0
+    } else {
+        let eye = to_object * view.camera.from;
+        eye[axis] <= plane
+    }
 }
 
 #[cfg(test)]

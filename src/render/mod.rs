@@ -17,6 +17,7 @@ pub mod settings;
 mod traverse;
 
 pub use raycaster::{
-    render, RayCaster, RenderError, RenderOutput, RenderStats, ScreenRect, TILE_ROWS,
+    render, PassOutput, RayCaster, RayState, RayStates, RenderError, RenderOutput, RenderStats,
+    ScreenRect, TILE_ROWS,
 };
 pub use settings::{AccuracyRule, FastLightCache, Quality, RenderOptions, RenderSettings, View};

@@ -46,6 +46,14 @@ pub enum RenderError {
     /// The opacity scale is negative or not finite.
     #[error("opacity scale {0} must be a finite number ≥ 0")]
     BadOpacityScale(f32),
+    /// The ray states passed on are not of the view's size.
+    #[error("ray states of {width}×{height} do not fit the view")]
+    StatesSize {
+        /// Their width.
+        width: usize,
+        /// Their height.
+        height: usize,
+    },
 }
 
 /// A rectangle of image pixels: columns `x0..x1`, rows `y0..y1` (half-open, row 0 = top).
@@ -114,6 +122,85 @@ pub struct RenderOutput {
     pub aborted: bool,
 }
 
+/// The state of one ray where it leaves a piece of a split volume: the premultiplied
+/// colour and opacity accumulated so far (each in `[0, 1]`, not yet rounded to bytes) and
+/// whether the Opacity Limit has stopped it. A ray continued through the next piece from
+/// this state takes exactly the steps the unsplit ray would take there, so the pieces of
+/// a split volume rendered front to back give the unsplit picture.
+#[derive(Copy, Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RayState {
+    /// Accumulated premultiplied red, green, blue and opacity.
+    pub rgba: [f32; 4],
+    /// The ray was stopped by the Opacity Limit (it is rescaled to full opacity when it
+    /// becomes a pixel).
+    pub terminated: bool,
+}
+
+impl RayState {
+    /// A ray that has met nothing yet.
+    pub const CLEAR: RayState = RayState {
+        rgba: [0.0; 4],
+        terminated: false,
+    };
+
+    /// The pixel of a finished ray: a ray stopped by the Opacity Limit is divided by its
+    /// opacity and made opaque (semantics §5.6), then every channel is truncated to a byte.
+    pub fn to_pixel(self) -> Rgba8 {
+        let [mut r, mut g, mut b, mut a] = self.rgba;
+        if self.terminated {
+            let inv = 1.0 / a;
+            r = (r * inv).clamp(0.0, 1.0);
+            g = (g * inv).clamp(0.0, 1.0);
+            b = (b * inv).clamp(0.0, 1.0);
+            a = 1.0;
+        }
+        Rgba8([trn8(r), trn8(g), trn8(b), trn8(a)])
+    }
+}
+
+/// The state of every ray of a view (row 0 at the top, as in [`Image`]), passed from each
+/// piece of a split volume to the piece behind it.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RayStates {
+    /// Image width in pixels.
+    pub width: usize,
+    /// Image height in pixels.
+    pub height: usize,
+    /// One state per pixel, row-major.
+    pub states: Vec<RayState>,
+}
+
+impl RayStates {
+    /// Rays that have met nothing yet.
+    pub fn new(width: usize, height: usize) -> Self {
+        RayStates {
+            width,
+            height,
+            states: vec![RayState::CLEAR; width * height],
+        }
+    }
+
+    /// The finished image.
+    pub fn to_image(&self) -> Image {
+        let mut img = Image::new(self.width, self.height);
+        for (p, s) in img.pixels.iter_mut().zip(&self.states) {
+            *p = s.to_pixel();
+        }
+        img
+    }
+}
+
+/// The result of continuing rays through one piece ([`RayCaster::render_continue`]).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct PassOutput {
+    /// The pixels whose rays met this piece's box, or `None` if none did.
+    pub rect: Option<ScreenRect>,
+    /// Counters.
+    pub stats: RenderStats,
+    /// Whether the abort flag stopped the pass (the states then hold what was finished).
+    pub aborted: bool,
+}
+
 /// The ray caster. It keeps the fast-lighting tables between renders while the light and
 /// view direction in object space stay the same.
 #[derive(Default)]
@@ -150,6 +237,8 @@ struct Tracer<'a> {
     fixed_scale: f32,
     /// The full volume's minimum corner (object space), where that lattice starts.
     lattice_min: Vec3,
+    /// The full volume's box when this sample volume is a piece of it (object space).
+    full_box: Option<(Vec3, Vec3)>,
     /// Full-volume voxel index of this sample volume's leaf `(0, 0, 0)`.
     origin: Vec3,
     /// Leaf counts of this sample volume.
@@ -173,11 +262,20 @@ enum Lighting {
 
 /// The outcome of one ray.
 struct RayResult {
-    pixel: Rgba8,
     hit: bool,
     terminated: bool,
     visited: u32,
     integrated: u32,
+}
+
+impl RayResult {
+    /// A ray that did not meet the box.
+    const MISS: RayResult = RayResult {
+        hit: false,
+        terminated: false,
+        visited: 0,
+        integrated: 0,
+    };
 }
 
 impl RayCaster {
@@ -196,6 +294,70 @@ impl RayCaster {
         settings: &RenderSettings,
         abort: &AtomicBool,
     ) -> Result<RenderOutput, RenderError> {
+        let tracer = self.tracer(sv, view, settings)?;
+        let (w, h) = (view.width, view.height);
+        let mut image = Image::new(w, h);
+        let (stats, rect, aborted) = tracer.render_tiles(&mut image.pixels, abort, |t, i, j, p| {
+            let (st, res) = t.trace(i, j, RayState::CLEAR);
+            *p = st.to_pixel();
+            res
+        });
+        Ok(RenderOutput {
+            image,
+            rect,
+            stats,
+            aborted,
+        })
+    }
+
+    /// Continues every ray of `states` (the rays of `view`, as they left the pieces in
+    /// front of this one) through `sv`, a piece of a split volume, updating them in place.
+    /// Rays already stopped by the Opacity Limit, and rays that miss the piece, are left
+    /// as they are. Continuing [`RayStates::new`] through the whole volume and converting
+    /// with [`RayStates::to_image`] gives [`RayCaster::render`]'s image.
+    ///
+    /// Errors as [`RayCaster::render`], and [`RenderError::StatesSize`] when `states` is not
+    /// of the view's size.
+    pub fn render_continue(
+        &mut self,
+        sv: &SampleVolume,
+        view: &View,
+        settings: &RenderSettings,
+        abort: &AtomicBool,
+        states: &mut RayStates,
+    ) -> Result<PassOutput, RenderError> {
+        if (states.width, states.height) != (view.width, view.height)
+            || states.states.len() != view.width * view.height
+        {
+            return Err(RenderError::StatesSize {
+                width: states.width,
+                height: states.height,
+            });
+        }
+        let tracer = self.tracer(sv, view, settings)?;
+        let (stats, rect, aborted) =
+            tracer.render_tiles(&mut states.states, abort, |t, i, j, s| {
+                if s.terminated {
+                    return RayResult::MISS;
+                }
+                let (st, res) = t.trace(i, j, *s);
+                *s = st;
+                res
+            });
+        Ok(PassOutput {
+            rect,
+            stats,
+            aborted,
+        })
+    }
+
+    /// Everything a render of `sv` by `view` needs, checked.
+    fn tracer<'a>(
+        &mut self,
+        sv: &'a SampleVolume,
+        view: &View,
+        settings: &RenderSettings,
+    ) -> Result<Tracer<'a>, RenderError> {
         let rays = view.camera.rays(view.width, view.height)?;
         if sv.levels.len() != sv.depth + 1 || sv.levels.iter().any(|l| l.cells.is_empty()) {
             return Err(RenderError::EmptyVolume);
@@ -252,6 +414,8 @@ impl RayCaster {
             specular: opts.specular,
             fixed_scale: 32768.0 / (1u64 << full_depth.min(62)) as f32,
             lattice_min: full.bbox.min,
+            full_box: (!sv.placement.is_whole(sv.grid.dims))
+                .then_some((full.bbox.min, full.bbox.max)),
             origin: Vec3::new(
                 sv.placement.origin[0] as f32,
                 sv.placement.origin[1] as f32,
@@ -265,7 +429,7 @@ impl RayCaster {
             hither: view.camera.hither,
             yon: view.camera.yon,
         };
-        Ok(tracer.render_all(abort))
+        Ok(tracer)
     }
 }
 
@@ -280,19 +444,20 @@ pub fn render(
 }
 
 impl Tracer<'_> {
-    fn render_all(&self, abort: &AtomicBool) -> RenderOutput {
+    /// Runs `per_pixel(tracer, column, row-from-bottom, output)` for every pixel of the
+    /// view over tiles of [`TILE_ROWS`] rows in parallel; returns the summed counters, the
+    /// rectangle of the rays that met the box and whether the abort flag stopped it.
+    fn render_tiles<T: Send>(
+        &self,
+        out: &mut [T],
+        abort: &AtomicBool,
+        per_pixel: impl Fn(&Self, usize, usize, &mut T) -> RayResult + Sync,
+    ) -> (RenderStats, Option<ScreenRect>, bool) {
         let (w, h) = (self.rays.width, self.rays.height);
-        let mut image = Image::new(w, h);
         if w == 0 || h == 0 {
-            return RenderOutput {
-                image,
-                rect: None,
-                stats: RenderStats::default(),
-                aborted: false,
-            };
+            return (RenderStats::default(), None, false);
         }
-        let results: Vec<(RenderStats, Option<ScreenRect>, bool)> = image
-            .pixels
+        let results: Vec<(RenderStats, Option<ScreenRect>, bool)> = out
             .par_chunks_mut(w * TILE_ROWS)
             .enumerate()
             .map(|(tile, px)| {
@@ -306,8 +471,7 @@ impl Tracer<'_> {
                     let j = h - 1 - y;
                     let mut xs: Option<(usize, usize)> = None;
                     for (i, p) in row.iter_mut().enumerate() {
-                        let res = self.trace(i, j);
-                        *p = res.pixel;
+                        let res = per_pixel(self, i, j, p);
                         if res.hit {
                             stats.rays_traced += 1;
                             stats.rays_terminated += res.terminated as u64;
@@ -342,74 +506,55 @@ impl Tracer<'_> {
             rect = ScreenRect::union(rect, *r);
             aborted |= *a;
         }
-        RenderOutput {
-            image,
-            rect,
-            stats,
-            aborted,
-        }
+        (stats, rect, aborted)
     }
 
-    /// Traces the ray of pixel column `i`, row-from-bottom `j`.
+    /// Traces the ray of pixel column `i`, row-from-bottom `j`, continuing from `init`
+    /// (a ray that missed the box keeps `init`).
     #[inline]
-    fn trace(&self, i: usize, j: usize) -> RayResult {
-        let miss = RayResult {
-            pixel: Rgba8::CLEAR,
-            hit: false,
-            terminated: false,
-            visited: 0,
-            integrated: 0,
-        };
+    fn trace(&self, i: usize, j: usize, init: RayState) -> (RayState, RayResult) {
+        let miss = (init, RayResult::MISS);
         let (ow, dw) = self.rays.ray(i, j);
         let o = self.to_object * ow;
         let d = self.to_object * dw;
-        // Clip to the box within [hither, yon] (semantics §5.3).
-        let (h, yon) = (self.hither, self.yon);
-        let ph = o + d * h;
-        let t0 = if ph.cmpge(self.bmin).all() && ph.cmple(self.bmax).all() {
-            h
-        } else {
-            let mut tn = h;
-            let mut tf = yon;
-            for a in 0..3 {
-                if d[a] != 0.0 {
-                    let inv = 1.0 / d[a];
-                    let (mut t1, mut t2) =
-                        ((self.bmin[a] - o[a]) * inv, (self.bmax[a] - o[a]) * inv);
-                    if t1 > t2 {
-                        std::mem::swap(&mut t1, &mut t2);
-                    }
-                    tn = tn.max(t1);
-                    tf = tf.min(t2);
-                } else if o[a] < self.bmin[a] || o[a] > self.bmax[a] {
-                    return miss;
-                }
-            }
-            if tn > tf || tn.is_nan() {
-                return miss;
-            }
-            tn
+        // Clip to the box within [hither, yon] (semantics §5.3). A piece of a split
+        // volume clips to the full volume's box, as the unsplit walk does.
+        let (bmin, bmax) = self.full_box.unwrap_or((self.bmin, self.bmax));
+        let Some(t0) = self.enter(o, d, bmin, bmax) else {
+            return miss;
         };
         // The original's walker holds positions in 15-bit fixed point over the extended
         // box (truncated); flooring the start point to that grid reproduces its pictures
         // measurably better (see the module docs). Flooring moves the point by less than one
         // grid step (1/512 voxel for N = 64) towards the box's minimum corner.
-        // For a piece, the point is floored on the full volume's lattice and then moved
-        // into the piece's own voxel coordinates (kept inside it: flooring may step just
-        // across the face the ray entered by).
         let start = ((o + d * t0 - self.lattice_min) * self.inv_spacing * self.fixed_scale).floor()
-            / self.fixed_scale
-            - self.origin;
-        let start = start.clamp(Vec3::ZERO, self.dims);
+            / self.fixed_scale;
         let dv = d * self.inv_spacing;
-        let mut walker = Walker::new(&self.pyr, start.to_array(), dv.to_array());
+        // A piece takes the unsplit walk up where it enters the piece, in the piece's own
+        // voxel coordinates (exact: the start lies on the fixed-point lattice).
+        let (mut walker, mut t) = if self.full_box.is_none() {
+            (Walker::new(&self.pyr, start.to_array(), dv.to_array()), t0)
+        } else {
+            let local = start - self.origin;
+            match Walker::entering(
+                &self.pyr,
+                local.to_array(),
+                dv.to_array(),
+                self.dims.to_array(),
+            ) {
+                Some(w) => {
+                    let t = t0 + w.t();
+                    (w, t)
+                }
+                None => return miss,
+            }
+        };
         if !self.loosen {
             // Under the original's rule `err ≤ (1 − A)·E` a cell with err > E always fails.
             walker.force_descent(self.tolerance as u8, self.opacity_min);
         }
 
-        let mut t = t0;
-        let (mut cr, mut cg, mut cb, mut ca) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+        let [mut cr, mut cg, mut cb, mut ca] = init.rgba;
         let mut terminated = false;
         let mut visited = 0u32;
         let mut integrated = 0u32;
@@ -422,7 +567,7 @@ impl Tracer<'_> {
                 break;
             }
             // 2. Yon, checked per cell (quirk C-34 kept).
-            if t >= yon {
+            if t >= self.yon {
                 break;
             }
             // Empty-space skip (a speed-up with the same result): the error byte bounds how
@@ -473,20 +618,49 @@ impl Tracer<'_> {
         if !terminated && walker.forced_pending() && 255.0 * ca + 0.5 >= self.opacity_limit {
             terminated = true;
         }
-        if terminated {
-            let inv = 1.0 / ca;
-            cr = (cr * inv).clamp(0.0, 1.0);
-            cg = (cg * inv).clamp(0.0, 1.0);
-            cb = (cb * inv).clamp(0.0, 1.0);
-            ca = 1.0;
+        (
+            RayState {
+                rgba: [cr, cg, cb, ca],
+                terminated,
+            },
+            RayResult {
+                hit: true,
+                terminated,
+                visited,
+                integrated,
+            },
+        )
+    }
+
+    /// Where the ray `o + t·d` (object space) enters the box `[bmin, bmax]` within
+    /// `[hither, yon]`: `hither` itself when that point is inside, `None` when the ray
+    /// misses.
+    #[inline]
+    fn enter(&self, o: Vec3, d: Vec3, bmin: Vec3, bmax: Vec3) -> Option<f32> {
+        let (h, yon) = (self.hither, self.yon);
+        let ph = o + d * h;
+        if ph.cmpge(bmin).all() && ph.cmple(bmax).all() {
+            return Some(h);
         }
-        RayResult {
-            pixel: Rgba8([trn8(cr), trn8(cg), trn8(cb), trn8(ca)]),
-            hit: true,
-            terminated,
-            visited,
-            integrated,
+        let mut tn = h;
+        let mut tf = yon;
+        for a in 0..3 {
+            if d[a] != 0.0 {
+                let inv = 1.0 / d[a];
+                let (mut t1, mut t2) = ((bmin[a] - o[a]) * inv, (bmax[a] - o[a]) * inv);
+                if t1 > t2 {
+                    std::mem::swap(&mut t1, &mut t2);
+                }
+                tn = tn.max(t1);
+                tf = tf.min(t2);
+            } else if o[a] < bmin[a] || o[a] > bmax[a] {
+                return None;
+            }
         }
+        if tn > tf || tn.is_nan() {
+            return None;
+        }
+        Some(tn)
     }
 
     /// The lit straight colour `(rgb clamped to [0, 1], alpha extinction)` of a cell seen

@@ -104,6 +104,17 @@ impl<'p, 'a> Walker<'p, 'a> {
     /// object-space direction whose components in leaf-voxel units are `d`.
     #[inline]
     pub(crate) fn new(pyr: &'p Pyramid<'a>, o: [f32; 3], d: [f32; 3]) -> Self {
+        let mut w = Walker::new_at(pyr, o, d);
+        // Enter level 1 exactly as a descent from the (never visited) root would.
+        if w.start == 1 {
+            w.descend();
+        }
+        w
+    }
+
+    /// The walker at the root, before its first descent.
+    #[inline]
+    fn new_at(pyr: &'p Pyramid<'a>, o: [f32; 3], d: [f32; 3]) -> Self {
         let mut inv = [f32::INFINITY; 3];
         let mut step = [0i32; 3];
         let mut o_exit = [-1e30f32; 3];
@@ -120,7 +131,7 @@ impl<'p, 'a> Walker<'p, 'a> {
             }
         }
         let start = pyr.start_level();
-        let mut w = Walker {
+        Walker {
             pyr,
             o,
             inv,
@@ -136,12 +147,52 @@ impl<'p, 'a> Walker<'p, 'a> {
             force_err: 255,
             force_om: 0,
             forced_pending: false,
-        };
-        // Enter level 1 exactly as a descent from the (never visited) root would.
-        if start == 1 {
+        }
+    }
+
+    /// The walk of a ray that starts at `o` (leaf-voxel units; it may lie outside this
+    /// pyramid's box `[0, dims]`, as the start of an unsplit walk does for a piece of a
+    /// split volume), taken up where it enters that box; `None` when it misses it. The
+    /// entry parameter is computed exactly as the unsplit walk computes its exit from the
+    /// cell before, so both walks continue bit for bit alike.
+    #[inline]
+    pub(crate) fn entering(
+        pyr: &'p Pyramid<'a>,
+        o: [f32; 3],
+        d: [f32; 3],
+        dims: [f32; 3],
+    ) -> Option<Self> {
+        let mut w = Walker::new_at(pyr, o, d);
+        let (mut t_in, mut t_out) = (0.0f32, f32::INFINITY);
+        for a in 0..3 {
+            if w.step[a] == 0 {
+                if o[a] < 0.0 || o[a] > dims[a] {
+                    return None;
+                }
+                continue;
+            }
+            let near = if w.step[a] > 0 { 0.0 } else { dims[a] };
+            let far = dims[a] - near;
+            t_in = t_in.max((near - o[a]) * w.inv[a]);
+            t_out = t_out.min((far - o[a]) * w.inv[a]);
+        }
+        // A ray grazing an edge of the box may enter after it leaves by a rounding error;
+        // the unsplit walk steps into that edge cell (for no length), so this one does too.
+        let slack = (t_in.abs() + t_out.abs()) * 4.0 * f32::EPSILON;
+        if t_in > t_out + slack || t_in.is_nan() {
+            return None;
+        }
+        w.t = t_in;
+        if w.start == 1 {
             w.descend();
         }
-        w
+        Some(w)
+    }
+
+    /// Parameter (world units from the start) where the walk currently is.
+    #[inline]
+    pub(crate) fn t(&self) -> f32 {
+        self.t
     }
 
     /// Lets the walker itself descend into every coarse cell that the ray caster would

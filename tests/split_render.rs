@@ -1,0 +1,185 @@
+//! The recursive split of semantics §7.3 in the core, without actors: vortices.hdf with
+//! sample.tfn cut into N bricks (ghost layers included), each rendered on its own and
+//! composited back to front, against the picture of the whole volume.
+
+use glam::{Mat3, Vec3};
+use std::sync::atomic::AtomicBool;
+use vfleet::camera::Camera;
+use vfleet::composite::{high_half_in_front, low_half_first, over_in_place};
+use vfleet::grid::{BBox, Grid};
+use vfleet::image::Image;
+use vfleet::partition::{split_axis, split_procs, Brick, GHOST};
+use vfleet::render::{render, RayCaster, RayStates, RenderSettings, ScreenRect, View};
+use vfleet::sample::SampleVolume;
+use vfleet::tfun::{read_tfn, EvalRegion, TransferFunction};
+use vfleet::volume::DataVolume;
+
+struct Scene {
+    vol: DataVolume,
+    tf: TransferFunction,
+    full: Grid,
+}
+
+fn scene() -> Option<Scene> {
+    let hdf = vfleet::shared::shared_file("legacy/vortices.hdf")?;
+    let tfn = vfleet::shared::shared_file("legacy/sample.tfn")?;
+    let (vol, _) = vfleet::volume::load(&hdf).expect("load vortices.hdf");
+    let tf = read_tfn(&tfn).expect("read sample.tfn");
+    let full = Grid::new(vol.dims(), BBox::UNIT);
+    Some(Scene { vol, tf, full })
+}
+
+fn render_tree(
+    s: &Scene,
+    brick: Brick,
+    procs: usize,
+    depth: usize,
+    view: &View,
+    settings: &RenderSettings,
+) -> (Image, Option<ScreenRect>) {
+    if procs <= 1 {
+        let data = brick.grow(GHOST, s.full.dims);
+        let piece = s.vol.crop(&data).expect("crop");
+        let sv =
+            SampleVolume::build_piece(&s.tf, &[&piece], data, brick, s.full).expect("build piece");
+        let out = render(&sv, view, settings, &AtomicBool::new(false)).expect("render");
+        return (out.image, out.rect);
+    }
+    let axis = split_axis(depth);
+    let (lo, hi) = brick.split(axis);
+    let (pl, ph) = split_procs(procs);
+    let (img_lo, r_lo) = render_tree(s, lo, pl, depth + 1, view, settings);
+    let (mut img_hi, r_hi) = render_tree(s, hi, ph, depth + 1, view, settings);
+    let eye = view.model.transpose() * view.camera.from;
+    let c_lo = lo.bbox(&s.full).center();
+    let c_hi = hi.bbox(&s.full).center();
+    let rect = ScreenRect::union(r_lo, r_hi);
+    if high_half_in_front(eye, c_lo, c_hi) {
+        // Result in the low image.
+        let mut img_lo = img_lo;
+        let front = img_hi;
+        over_in_place(&front, &mut img_lo, rect);
+        (img_lo, rect)
+    } else {
+        over_in_place(&img_lo, &mut img_hi, rect);
+        (img_hi, rect)
+    }
+}
+
+/// Front to back through the tree: each piece continues the rays where the pieces in
+/// front of it left them.
+fn continue_tree(
+    s: &Scene,
+    brick: Brick,
+    procs: usize,
+    depth: usize,
+    view: &View,
+    settings: &RenderSettings,
+    states: &mut RayStates,
+) {
+    if procs <= 1 {
+        let data = brick.grow(GHOST, s.full.dims);
+        let piece = s.vol.crop(&data).expect("crop");
+        let sv =
+            SampleVolume::build_piece(&s.tf, &[&piece], data, brick, s.full).expect("build piece");
+        RayCaster::new()
+            .render_continue(&sv, view, settings, &AtomicBool::new(false), states)
+            .expect("render");
+        return;
+    }
+    let axis = split_axis(depth);
+    let (lo, hi) = brick.split(axis);
+    let (pl, ph) = split_procs(procs);
+    let plane = lo.bbox(&s.full).max[axis];
+    if low_half_first(view, axis, plane) {
+        continue_tree(s, lo, pl, depth + 1, view, settings, states);
+        continue_tree(s, hi, ph, depth + 1, view, settings, states);
+    } else {
+        continue_tree(s, hi, ph, depth + 1, view, settings, states);
+        continue_tree(s, lo, pl, depth + 1, view, settings, states);
+    }
+}
+
+/// The largest channel difference, the pixels off by more than one level, and how many of
+/// those differ only because one of the two rays was rescaled by the Opacity Limit (one is
+/// opaque, the other not).
+fn differences(a: &Image, b: &Image) -> (i32, usize, usize) {
+    let mut worst = 0;
+    let (mut off, mut rescaled) = (0, 0);
+    for (p, q) in a.pixels.iter().zip(&b.pixels) {
+        let d = (0..4)
+            .map(|c| (p.0[c] as i32 - q.0[c] as i32).abs())
+            .max()
+            .unwrap();
+        worst = worst.max(d);
+        if d > 1 {
+            off += 1;
+            rescaled += ((p.a() == 255) != (q.a() == 255)) as usize;
+        }
+    }
+    (worst, off, rescaled)
+}
+
+fn check(label: &str, view: &View, settings: &RenderSettings) {
+    // `shared_file` has printed the skip note.
+    let Some(s) = scene() else { return };
+    let sv = SampleVolume::build(&s.tf, &[&s.vol], &EvalRegion::whole(s.vol.dims())).unwrap();
+    let whole = render(&sv, view, settings, &AtomicBool::new(false)).unwrap();
+    let npix = whole.image.pixels.len();
+    for n in [1, 2, 3, 4, 5, 8, 16] {
+        let whole_brick = Brick::whole(s.full.dims);
+        // The original's way: every piece on its own, composited with "over".
+        let (img, _) = render_tree(&s, whole_brick, n, 0, view, settings);
+        let (worst, off, _) = differences(&img, &whole.image);
+        eprintln!("{label} N={n} over: worst {worst}, {off} of {npix} pixels off by more than 1");
+        assert!(
+            off * 100 <= npix * 3,
+            "{label} N={n}: composited with over, {off} pixels off"
+        );
+        // Front to back, each piece continuing the rays of the pieces in front.
+        let mut states = RayStates::new(view.width, view.height);
+        continue_tree(&s, whole_brick, n, 0, view, settings, &mut states);
+        let (worst, off, rescaled) = differences(&states.to_image(), &whole.image);
+        eprintln!(
+            "{label} N={n} continued: worst {worst}, {off} pixels off by more than 1 \
+             ({rescaled} by the Opacity-Limit rescale)"
+        );
+        // Within one level everywhere, except rays that end just after an Opacity-Limit
+        // crossing, where the unsplit walk may still pass the padding of a coarse cell
+        // beyond the volume (and so rescale) and the piece cannot know: at most 1 in 10⁴.
+        assert_eq!(off, rescaled, "{label} N={n}: continued rays differ");
+        assert!(
+            off * 10_000 <= npix,
+            "{label} N={n}: {off} rescaled pixels differ"
+        );
+    }
+}
+
+#[test]
+fn split_default() {
+    let view = View::new(Camera::for_bbox(&BBox::UNIT), 300, 300);
+    check("default", &view, &RenderSettings::default());
+}
+
+#[test]
+fn split_unlit() {
+    let view = View::new(Camera::for_bbox(&BBox::UNIT), 300, 300);
+    let mut st = RenderSettings::default();
+    st.options.use_light = false;
+    check("unlit", &view, &st);
+}
+
+#[test]
+fn split_rotated() {
+    let mut view = View::new(Camera::for_bbox(&BBox::UNIT), 300, 300);
+    view.model = Mat3::from_axis_angle(Vec3::new(1.0, 2.0, 0.5).normalize(), 0.7);
+    check("rotated", &view, &RenderSettings::default());
+}
+
+#[test]
+fn split_parallel() {
+    let mut cam = Camera::for_bbox(&BBox::UNIT);
+    cam.parallel = true;
+    let view = View::new(cam, 300, 300);
+    check("parallel", &view, &RenderSettings::default());
+}
