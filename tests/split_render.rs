@@ -146,7 +146,7 @@ fn check(label: &str, view: &View, settings: &RenderSettings) {
         );
         // Within one level everywhere, except rays that end just after an Opacity-Limit
         // crossing, where the unsplit walk may still pass the padding of a coarse cell
-        // beyond the volume (and so rescale) and the piece cannot know: at most 1 in 10⁴.
+        // beyond the volume (and so rescale) and the piece cannot know: at most 1 in 5000.
         assert_eq!(off, rescaled, "{label} N={n}: continued rays differ");
         assert!(
             off * 10_000 <= npix,

@@ -8,14 +8,23 @@
 //! * [`messages`] — the serde message types.
 //! * [`raycaster`] — the leaf renderer: owns its volumes and sample volume and renders on
 //!   a thread of its own, so its mailbox stays free for `Abort`.
+//! * [`compositor`] — a renderer with two children: splits its part of the volume and runs
+//!   the children front to back.
+//! * [`service`] — the service manager: builds the tree of `-n N` renderers.
+//! * [`handle`] — the address of any renderer, for every message.
+//! * [`fault`] — fault injection for tests.
 //! * [`logger`] — collects log lines from every renderer, tagged with who sent them.
 //! * [`local`] — [`local::LocalRenderer`], the synchronous handle the Tcl thread uses to
 //!   talk to the root renderer through crossbeam channels.
 
+pub mod compositor;
+pub mod fault;
+pub mod handle;
 pub mod local;
 pub mod logger;
 pub mod messages;
 pub mod raycaster;
+pub mod service;
 
 pub use local::{LocalRenderer, RendererConfig};
 pub use messages::RendererId;

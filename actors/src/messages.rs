@@ -8,8 +8,10 @@ use actix::Message;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::sync::Arc;
+use vfleet::grid::Grid;
 use vfleet::image::Image;
-use vfleet::render::{RenderSettings, ScreenRect, View};
+use vfleet::partition::Brick;
+use vfleet::render::{RayStates, RenderSettings, ScreenRect, View};
 use vfleet::tfun::TransferFunction;
 use vfleet::volume::DataVolume;
 
@@ -49,8 +51,51 @@ impl fmt::Display for RendererId {
 pub struct SetVolume {
     /// 0-based position in the data-volume list.
     pub slot: usize,
-    /// The renderer's own part of the volume.
+    /// The renderer's own part of the volume: the whole volume, or for a renderer of a
+    /// split tree its brick with the ghost layer around it (see [`Part`]).
     pub volume: Arc<DataVolume>,
+    /// Where `volume` lies in the full volume; `None` when it is the whole volume.
+    pub part: Option<Part>,
+}
+
+/// Where a renderer's part of a split volume lies (all in the full volume's voxel indices).
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Part {
+    /// The voxels the data holds: the owned brick grown by the ghost layer, clipped to the
+    /// full volume.
+    pub data: Brick,
+    /// The voxels this renderer (or subtree) renders.
+    pub owned: Brick,
+    /// The full volume's grid (dimensions and box).
+    pub full: Grid,
+}
+
+/// Continue the rays of a view through this renderer's part of the volume, front to
+/// back, starting from `states` (what the parts in front of it left): the way a split tree
+/// renders (see the compositor module). Answered with [`Traced`].
+#[derive(Clone, Debug, Serialize, Deserialize, Message)]
+#[rtype(result = "()")]
+pub struct Trace {
+    /// Frame number.
+    pub frame: u64,
+    /// The rays as they enter this part.
+    pub states: RayStates,
+}
+
+/// The answer to [`Trace`]: the rays as they leave this renderer's part.
+#[derive(Clone, Debug, Serialize, Deserialize, Message)]
+#[rtype(result = "()")]
+pub struct Traced {
+    /// Frame number.
+    pub frame: u64,
+    /// Who traced.
+    pub from: RendererId,
+    /// The rays as they leave.
+    pub states: RayStates,
+    /// The pixels whose rays met this part (and the parts before it in this subtree).
+    pub rect: Option<ScreenRect>,
+    /// Whether an [`Abort`] stopped the tracing (the states hold what was finished).
+    pub aborted: bool,
 }
 
 /// Remove the data volume at `slot` (0-based).

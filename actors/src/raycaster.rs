@@ -24,6 +24,7 @@ enum Job {
     View(View),
     Settings(RenderSettings),
     Render(u64),
+    Trace(Trace),
 }
 
 /// Abort bookkeeping shared by the actor and its engine thread.
@@ -48,6 +49,8 @@ pub struct RayCaster {
 pub struct Outputs {
     /// Receives finished frames.
     pub rendered: Recipient<Rendered>,
+    /// Where [`Traced`] answers go (the parent compositor of a split tree).
+    pub traced: Recipient<Traced>,
     /// Receives failures.
     pub failed: Recipient<RenderFailed>,
     /// The logger.
@@ -57,7 +60,12 @@ pub struct Outputs {
 impl RayCaster {
     /// A ray caster named `id` that renders with `threads` threads (0: all cores) and
     /// pushes its results to `outputs`.
-    pub fn new(id: RendererId, threads: usize, outputs: Outputs) -> Self {
+    pub fn new(
+        id: RendererId,
+        threads: usize,
+        outputs: Outputs,
+        fault: Option<crate::fault::Fault>,
+    ) -> Self {
         let (jobs, rx) = unbounded::<Job>();
         let abort = Arc::new(AbortState::default());
         let engine_abort = abort.clone();
@@ -68,7 +76,7 @@ impl RayCaster {
                     .num_threads(threads)
                     .thread_name(move |i| format!("raytile-{i}"))
                     .build();
-                let mut engine = Engine::new(id, outputs, engine_abort);
+                let mut engine = Engine::new(id, outputs, engine_abort, fault);
                 let run = |engine: &mut Engine| {
                     for job in rx.iter() {
                         engine.handle(job);
@@ -109,6 +117,7 @@ forward!(SetTransferFunction, |m| Job::Tfun(m.tfun));
 forward!(SetView, |m| Job::View(m.view));
 forward!(SetSettings, |m| Job::Settings(m.settings));
 forward!(Render, |m| Job::Render(m.frame));
+forward!(Trace, |m| Job::Trace(m));
 
 impl Handler<Abort> for RayCaster {
     type Result = ();
@@ -126,6 +135,9 @@ struct Engine {
     out: Outputs,
     abort: Arc<AbortState>,
     volumes: Vec<Arc<DataVolume>>,
+    /// Where the first volume lies in the full volume (all volumes of a tree share it).
+    part: Option<Part>,
+    fault: Option<crate::fault::Fault>,
     tfun: Option<TransferFunction>,
     sample: Option<SampleVolume>,
     sample_stale: bool,
@@ -135,12 +147,19 @@ struct Engine {
 }
 
 impl Engine {
-    fn new(id: RendererId, out: Outputs, abort: Arc<AbortState>) -> Self {
+    fn new(
+        id: RendererId,
+        out: Outputs,
+        abort: Arc<AbortState>,
+        fault: Option<crate::fault::Fault>,
+    ) -> Self {
         Engine {
             id,
             out,
             abort,
             volumes: Vec::new(),
+            part: None,
+            fault,
             tfun: None,
             sample: None,
             sample_stale: true,
@@ -160,7 +179,8 @@ impl Engine {
 
     fn handle(&mut self, job: Job) {
         match job {
-            Job::Volume(SetVolume { slot, volume }) => {
+            Job::Volume(SetVolume { slot, volume, part }) => {
+                self.part = part;
                 if slot < self.volumes.len() {
                     self.volumes[slot] = volume;
                 } else {
@@ -183,22 +203,35 @@ impl Engine {
             }
             Job::View(v) => self.view = Some(v),
             Job::Settings(s) => self.settings = s,
-            Job::Render(frame) => match self.render_guarded(frame) {
+            Job::Render(frame) => match self.guarded(|e| e.render(frame)) {
                 Ok(r) => self.out.rendered.do_send(r),
-                Err(text) => {
-                    self.log(format!("render failed: {text}"));
-                    self.out.failed.do_send(RenderFailed {
-                        frame,
-                        from: self.id.clone(),
-                        text,
-                        fatal: false,
-                    })
-                }
+                Err((text, fatal)) => self.fail(frame, text, fatal),
             },
+            Job::Trace(t) => {
+                let frame = t.frame;
+                match self.guarded(|e| e.trace(t)) {
+                    Ok(r) => self.out.traced.do_send(r),
+                    Err((text, fatal)) => self.fail(frame, text, fatal),
+                }
+            }
         }
     }
 
     /// Rebuilds the sample volume if the data or the transfer function changed.
+    fn fail(&self, frame: u64, text: String, fatal: bool) {
+        if text.ends_with(crate::fault::HANG_MARK) {
+            // An injected hang: the frame is dropped without any answer.
+            return;
+        }
+        self.log(format!("render failed: {text}"));
+        self.out.failed.do_send(RenderFailed {
+            frame,
+            from: self.id.clone(),
+            text,
+            fatal,
+        })
+    }
+
     fn prepare(&mut self) -> Result<(), String> {
         if !self.sample_stale && self.sample.is_some() {
             return Ok(());
@@ -217,6 +250,15 @@ impl Engine {
         }
         let region = EvalRegion::whole(first.dims());
         self.log("Precalculations begin");
+        if let Some(part) = self.part {
+            // A part of a split volume: built from its ghosted data, cut to its brick.
+            let sv = SampleVolume::build_piece(tf, &bound, part.data, part.owned, part.full)
+                .map_err(|e| e.to_string())?;
+            self.sample = Some(sv);
+            self.sample_stale = false;
+            self.log("Precalculations complete");
+            return Ok(());
+        }
         match self.sample.as_mut() {
             Some(sv) => sv
                 .regenerate(tf, &bound, &region)
@@ -234,9 +276,14 @@ impl Engine {
     /// [`Engine::render`], with a panic of the engine turned into a failure report (the
     /// sample volume is dropped, so the next render rebuilds it) instead of a dead thread
     /// and a caller waiting for an answer that never comes.
-    fn render_guarded(&mut self, frame: u64) -> Result<Rendered, String> {
-        match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.render(frame))) {
-            Ok(r) => r,
+    /// Runs `f`, turning a panic into a fatal error (the sample volume is dropped, as it
+    /// may be half-built). Errors are `(text, fatal)`.
+    fn guarded<T>(
+        &mut self,
+        f: impl FnOnce(&mut Self) -> Result<T, String>,
+    ) -> Result<T, (String, bool)> {
+        match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(self))) {
+            Ok(r) => r.map_err(|e| (e, false)),
             Err(p) => {
                 self.sample = None;
                 self.sample_stale = true;
@@ -245,12 +292,13 @@ impl Engine {
                     .map(|s| s.to_string())
                     .or_else(|| p.downcast_ref::<String>().cloned())
                     .unwrap_or_else(|| "unknown cause".into());
-                Err(format!("the ray caster crashed: {what}"))
+                Err((format!("the ray caster crashed: {what}"), true))
             }
         }
     }
 
-    fn render(&mut self, frame: u64) -> Result<Rendered, String> {
+    /// Arms the abort flag for `frame` and makes the sample volume current.
+    fn begin(&mut self, frame: u64) -> Result<View, String> {
         self.abort.flag.store(false, Ordering::SeqCst);
         self.abort.current.store(frame, Ordering::SeqCst);
         if self.abort.abort_upto.load(Ordering::SeqCst) >= frame {
@@ -261,11 +309,43 @@ impl Engine {
         }
         self.prepare()?;
         let view = self.view.ok_or("no view set")?;
-        let sv = self.sample.as_ref().ok_or("no sample volume")?;
         self.log(format!(
             "render started: {:4} {:4}",
             view.width, view.height
         ));
+        if let Some(f) = &self.fault {
+            f.strike(frame, &self.id, &self.abort.flag);
+        }
+        Ok(view)
+    }
+
+    fn trace(&mut self, msg: Trace) -> Result<Traced, String> {
+        let Trace { frame, mut states } = msg;
+        let view = self.begin(frame)?;
+        let sv = self.sample.as_ref().ok_or("no sample volume")?;
+        let t0 = cpu_times();
+        let out = self
+            .caster
+            .render_continue(sv, &view, &self.settings, &self.abort.flag, &mut states)
+            .map_err(|e| e.to_string())?;
+        let t1 = cpu_times();
+        self.log(format!(
+            "render complete: {}u   {}s",
+            seconds_text(t1.0 - t0.0),
+            seconds_text(t1.1 - t0.1)
+        ));
+        Ok(Traced {
+            frame,
+            from: self.id.clone(),
+            states,
+            rect: out.rect,
+            aborted: out.aborted,
+        })
+    }
+
+    fn render(&mut self, frame: u64) -> Result<Rendered, String> {
+        let view = self.begin(frame)?;
+        let sv = self.sample.as_ref().ok_or("no sample volume")?;
         let t0 = cpu_times();
         let out = self
             .caster
@@ -289,7 +369,8 @@ impl Engine {
 }
 
 /// User and system CPU seconds used by this process so far.
-fn cpu_times() -> (f64, f64) {
+/// User and system CPU seconds of this process so far.
+pub(crate) fn cpu_times() -> (f64, f64) {
     // SAFETY: getrusage writes into the struct we pass and nothing else.
     let mut ru: libc::rusage = unsafe { std::mem::zeroed() };
     let rc = unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut ru) };

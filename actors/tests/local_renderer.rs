@@ -18,6 +18,7 @@ fn start() -> (LocalRenderer, Receiver<String>) {
         threads: 2,
         quiet: true,
         log_tap: Some(tx),
+        ..Default::default()
     })
     .unwrap();
     (r, rx)

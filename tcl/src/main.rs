@@ -10,8 +10,8 @@ use vfleet_tcl::{interrupt, repl, script, Session};
 #[derive(Parser, Debug)]
 #[command(name = "vfleet", version, about)]
 struct Cli {
-    /// Number of render workers (the actor tree; 0 or absent: local mode). Accepted, and
-    /// ignored until the actor-tree renderer lands.
+    /// Number of ray casters (the actor tree of compositors and ray casters, each caster
+    /// with its own part of the volume); 0 or absent: local mode, one ray caster.
     #[arg(short = 'n', value_name = "N", default_value_t = 0)]
     workers: usize,
     /// Threads per ray caster (0: all cores).
@@ -70,6 +70,8 @@ fn run(cli: Cli) -> anyhow::Result<i32> {
         threads: cli.threads,
         quiet: cli.quiet,
         log_tap: None,
+        procs: cli.workers,
+        fault: None,
     })
     .context("cannot start the renderer")?;
     let mut interp = vfleet_tcl::interpreter(session);

@@ -1,0 +1,298 @@
+//! The Compositor actor: a renderer granted `p > 1` processors (semantics §7.3). It splits
+//! its brick of the volume in two along the axis of its depth (y, z, x, …), owns two child
+//! renderers (⌊p/2⌋ and p − ⌊p/2⌋ processors), forwards every state message to both —
+//! each child gets only its own part of a data volume, with the ghost layer — and puts the
+//! children's pictures together.
+//!
+//! # How the pictures are put together (a departure from §7.5)
+//!
+//! The original had each leaf render its part on its own and composited the two images of
+//! every compositor with "over", nearer half first. That cannot give the unsplit picture:
+//! a ray's Opacity-Limit stop and its accuracy test depend on the opacity gathered in front
+//! of it, which a leaf rendering alone does not know (measured on vortices.hdf: about 2 %
+//! of the pixels differ, by up to 26 levels). So here the children are run front to back:
+//! the compositor hands the rays of the view ([`vfleet::render::RayStates`]) to the child
+//! the rays meet first, then what comes back to the other child, and pushes the result up
+//! (as an image at the root). Each leaf continues the unsplit ray exactly, so the picture
+//! is the local mode's. Leaves of one tree then trace one after the other, each with all
+//! its threads; over a network the same protocol pipelines frames.
+//!
+//! Nobody polls: every step is a pushed message. A child's failure is passed up at once
+//! naming that child, and the frame is given up.
+
+use crate::handle::RendererHandle;
+use crate::messages::*;
+use crate::raycaster::{cpu_times, seconds_text, Outputs};
+use actix::{Actor, Context, Handler};
+use std::sync::Arc;
+use std::time::Instant;
+use vfleet::composite::low_half_first;
+use vfleet::partition::{Brick, GHOST};
+use vfleet::render::{RayStates, ScreenRect, View};
+
+/// Who asked for the frame in flight.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+enum Asker {
+    /// The user interface (`Render`): answer with an image.
+    Root,
+    /// The parent compositor (`Trace`): answer with the rays.
+    Parent,
+}
+
+struct Frame {
+    frame: u64,
+    asker: Asker,
+    /// The children in the order the rays meet them.
+    order: [usize; 2],
+    /// How many children have answered.
+    done: usize,
+    rect: Option<ScreenRect>,
+    aborted: bool,
+    wall: Instant,
+    cpu: (f64, f64),
+}
+
+/// A renderer with two children (see the module docs).
+pub struct Compositor {
+    id: RendererId,
+    axis: usize,
+    /// Low half, high half.
+    children: [RendererHandle; 2],
+    out: Outputs,
+    /// Where this compositor's part lies (set with the first volume).
+    part: Option<Part>,
+    /// Why the volume could not be shared out, reported at the next frame.
+    volume_error: Option<String>,
+    view: Option<View>,
+    current: Option<Frame>,
+}
+
+impl Compositor {
+    /// A compositor named `id` splitting along `axis` (0 = x, 1 = y, 2 = z) between
+    /// `children` (low half first), answering to `out`.
+    pub fn new(id: RendererId, axis: usize, children: [RendererHandle; 2], out: Outputs) -> Self {
+        Compositor {
+            id,
+            axis,
+            children,
+            out,
+            part: None,
+            volume_error: None,
+            view: None,
+            current: None,
+        }
+    }
+
+    fn log(&self, text: impl Into<String>) {
+        self.out.logger.do_send(Log {
+            from: Some(self.id.clone()),
+            level: LogLevel::Info,
+            text: text.into(),
+        });
+    }
+
+    fn fail(&mut self, frame: u64, from: RendererId, text: String, fatal: bool) {
+        self.current = None;
+        self.out.failed.do_send(RenderFailed {
+            frame,
+            from,
+            text,
+            fatal,
+        });
+    }
+
+    /// Sends each child its part of `volume` (this compositor's part, `part`).
+    fn share_volume(&mut self, slot: usize, volume: Arc<vfleet::volume::DataVolume>, part: Part) {
+        let (lo, hi) = part.owned.split(self.axis);
+        for (child, owned) in self.children.iter().zip([lo, hi]) {
+            if owned.is_empty() {
+                self.volume_error = Some(format!(
+                    "the volume is too thin to split among the renderers of {}",
+                    self.id
+                ));
+                return;
+            }
+            let data = owned.grow(GHOST, part.full.dims);
+            let local = Brick {
+                origin: [0, 1, 2].map(|a| data.origin[a] - part.data.origin[a]),
+                dims: data.dims,
+            };
+            match volume.crop(&local) {
+                Ok(v) => child.set_volume.do_send(SetVolume {
+                    slot,
+                    volume: Arc::new(v),
+                    part: Some(Part {
+                        data,
+                        owned,
+                        full: part.full,
+                    }),
+                }),
+                Err(e) => {
+                    self.volume_error = Some(format!("cannot share out the volume: {e}"));
+                    return;
+                }
+            }
+        }
+    }
+
+    fn start(&mut self, frame: u64, states: RayStates, asker: Asker) {
+        if let Some(e) = self.volume_error.clone() {
+            return self.fail(frame, self.id.clone(), e, false);
+        }
+        let (Some(part), Some(view)) = (self.part, self.view) else {
+            let what = if self.part.is_none() {
+                "no data volume loaded"
+            } else {
+                "no view set"
+            };
+            return self.fail(frame, self.id.clone(), what.into(), false);
+        };
+        let (lo, _) = part.owned.split(self.axis);
+        let plane = lo.bbox(&part.full).max[self.axis];
+        let order = if low_half_first(&view, self.axis, plane) {
+            [0, 1]
+        } else {
+            [1, 0]
+        };
+        self.log(format!(
+            "rendering by children at: {} {}",
+            view.width, view.height
+        ));
+        self.current = Some(Frame {
+            frame,
+            asker,
+            order,
+            done: 0,
+            rect: None,
+            aborted: false,
+            wall: Instant::now(),
+            cpu: cpu_times(),
+        });
+        self.children[order[0]]
+            .trace
+            .do_send(Trace { frame, states });
+    }
+}
+
+impl Actor for Compositor {
+    type Context = Context<Self>;
+}
+
+impl Handler<SetVolume> for Compositor {
+    type Result = ();
+    fn handle(&mut self, msg: SetVolume, _: &mut Context<Self>) {
+        let part = msg.part.unwrap_or_else(|| {
+            let whole = Brick::whole(msg.volume.dims());
+            Part {
+                data: whole,
+                owned: whole,
+                full: msg.volume.grid,
+            }
+        });
+        self.part = Some(part);
+        self.volume_error = None;
+        self.share_volume(msg.slot, msg.volume, part);
+    }
+}
+
+macro_rules! fan_out {
+    ($msg:ty, $field:ident $(, |$s:ident, $m:ident| $keep:expr)?) => {
+        impl Handler<$msg> for Compositor {
+            type Result = ();
+            fn handle(&mut self, msg: $msg, _: &mut Context<Self>) {
+                $( { let $s = &mut *self; let $m = &msg; $keep; } )?
+                for c in &self.children {
+                    c.$field.do_send(msg.clone());
+                }
+            }
+        }
+    };
+}
+
+fan_out!(FreeVolume, free_volume);
+fan_out!(SetTransferFunction, set_tfun);
+fan_out!(SetView, set_view, |s, m| s.view = Some(m.view));
+fan_out!(SetSettings, set_settings);
+fan_out!(Abort, abort);
+
+impl Handler<Render> for Compositor {
+    type Result = ();
+    fn handle(&mut self, msg: Render, _: &mut Context<Self>) {
+        let Some(view) = self.view else {
+            return self.fail(msg.frame, self.id.clone(), "no view set".into(), false);
+        };
+        let states = RayStates::new(view.width, view.height);
+        self.start(msg.frame, states, Asker::Root);
+    }
+}
+
+impl Handler<Trace> for Compositor {
+    type Result = ();
+    fn handle(&mut self, msg: Trace, _: &mut Context<Self>) {
+        self.start(msg.frame, msg.states, Asker::Parent);
+    }
+}
+
+impl Handler<Traced> for Compositor {
+    type Result = ();
+    fn handle(&mut self, msg: Traced, _: &mut Context<Self>) {
+        let Some(f) = self.current.as_mut() else {
+            return; // a frame given up after a failure
+        };
+        if f.frame != msg.frame || msg.from != self.children[f.order[f.done]].id {
+            return;
+        }
+        f.rect = ScreenRect::union(f.rect, msg.rect);
+        f.aborted |= msg.aborted;
+        f.done += 1;
+        if f.done == 1 {
+            let next = f.order[1];
+            self.children[next].trace.do_send(Trace {
+                frame: msg.frame,
+                states: msg.states,
+            });
+            return;
+        }
+        let f = self.current.take().expect("frame in flight");
+        let cpu = cpu_times();
+        self.log(format!(
+            "Compositing done; {}u {}s {:5.3}WC",
+            seconds_text(cpu.0 - f.cpu.0),
+            seconds_text(cpu.1 - f.cpu.1),
+            f.wall.elapsed().as_secs_f64()
+        ));
+        match f.asker {
+            Asker::Root => self.out.rendered.do_send(Rendered {
+                frame: f.frame,
+                from: self.id.clone(),
+                image: msg.states.to_image(),
+                rect: f.rect,
+                aborted: f.aborted,
+            }),
+            Asker::Parent => self.out.traced.do_send(Traced {
+                frame: f.frame,
+                from: self.id.clone(),
+                states: msg.states,
+                rect: f.rect,
+                aborted: f.aborted,
+            }),
+        }
+    }
+}
+
+impl Handler<RenderFailed> for Compositor {
+    type Result = ();
+    fn handle(&mut self, msg: RenderFailed, _: &mut Context<Self>) {
+        if self.current.as_ref().is_some_and(|f| f.frame == msg.frame) {
+            self.fail(msg.frame, msg.from, msg.text, msg.fatal);
+        }
+    }
+}
+
+impl Handler<Rendered> for Compositor {
+    type Result = ();
+    fn handle(&mut self, msg: Rendered, _: &mut Context<Self>) {
+        // Children are only ever asked to trace; an image from one is a protocol error.
+        self.log(format!("ignored an image from {}", msg.from));
+    }
+}
