@@ -1,1 +1,53 @@
 //! Shared helpers for the VFleet benchmark binaries.
+
+use vfleet::color::Rgba8;
+use vfleet::tfun::{Table, TransferFunction, Weighted};
+
+/// CPU seconds (user + system) used by the whole process so far.
+pub fn cpu_seconds() -> f64 {
+    // SAFETY: getrusage only writes into the zeroed struct we pass.
+    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
+    unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut u) };
+    let tv = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    tv(u.ru_utime) + tv(u.ru_stime)
+}
+
+/// The median of `v` (the upper one for an even count); `v` must not be empty.
+pub fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[v.len() / 2]
+}
+
+/// The transfer function of the synthetic benchmark volumes: a ramp table (values below
+/// 40 clear) plus a BoundBox.
+pub fn synthetic_tfun() -> TransferFunction {
+    let mut t = Table::new(0);
+    for (v, e) in t.entries.iter_mut().enumerate() {
+        let x = v as u8;
+        *e = if v < 40 {
+            Rgba8::CLEAR
+        } else {
+            Rgba8::new(x, 255 - x, 160, x / 4)
+        };
+    }
+    TransferFunction::Sum(vec![
+        Weighted {
+            weight: 1.0,
+            tfun: TransferFunction::Table(t),
+        },
+        Weighted {
+            weight: 1.0,
+            tfun: TransferFunction::BoundBox,
+        },
+    ])
+}
+
+/// The largest difference of any channel of any pixel between two images of one size.
+pub fn max_channel_difference(a: &vfleet::image::Image, b: &vfleet::image::Image) -> u8 {
+    a.pixels
+        .iter()
+        .zip(&b.pixels)
+        .flat_map(|(p, q)| (0..4).map(move |c| p.0[c].abs_diff(q.0[c])))
+        .max()
+        .unwrap_or(0)
+}

@@ -243,6 +243,9 @@ struct Tracer<'a> {
     origin: Vec3,
     /// Leaf counts of this sample volume.
     dims: Vec3,
+    /// For a piece: the pixels its box can cover, `[i0, i1, j0, j1]` (columns `i0..i1`,
+    /// rows-from-bottom `j0..j1`, with a margin); the rays outside it miss the piece.
+    window: Option<[usize; 4]>,
     hither: f32,
     yon: f32,
 }
@@ -426,6 +429,11 @@ impl RayCaster {
                 sv.grid.dims[1] as f32,
                 sv.grid.dims[2] as f32,
             ),
+            window: if sv.placement.is_whole(sv.grid.dims) {
+                None
+            } else {
+                screen_window(&rays, &view.model, &sv.grid.bbox)
+            },
             hither: view.camera.hither,
             yon: view.camera.yon,
         };
@@ -441,6 +449,49 @@ pub fn render(
     abort: &AtomicBool,
 ) -> Result<RenderOutput, RenderError> {
     RayCaster::new().render(sv, view, settings, abort)
+}
+
+/// The pixels (columns `i0..i1`, rows-from-bottom `j0..j1`) that the projection of the
+/// object-space box `bbox` under the model rotation `model` can cover, two pixels wider on
+/// every side; `None` (every pixel) when part of the box is not in front of the eye.
+fn screen_window(rays: &PixelRays, model: &Mat3, bbox: &crate::grid::BBox) -> Option<[usize; 4]> {
+    let (w, h) = (rays.width as f32, rays.height as f32);
+    let (sx, sy) = (rays.screen_x, rays.screen_y);
+    let (kx, ky) = (1.0 / sx.length_squared(), 1.0 / sy.length_squared());
+    let (mut lo, mut hi) = ([f32::INFINITY; 2], [f32::NEG_INFINITY; 2]);
+    for c in 0..8 {
+        let pick = |bit: usize, a: usize| {
+            if c & bit != 0 {
+                bbox.max[a]
+            } else {
+                bbox.min[a]
+            }
+        };
+        let p = *model * Vec3::new(pick(1, 0), pick(2, 1), pick(4, 2));
+        let q = if rays.parallel {
+            p - rays.parallel_origin
+        } else {
+            let v = p - rays.from;
+            let depth = v.dot(rays.basis.look);
+            if depth < 1e-3 * rays.basis.distance {
+                return None;
+            }
+            v * (rays.basis.distance / depth) - rays.first_ray
+        };
+        let (i, j) = (q.dot(sx) * kx, q.dot(sy) * ky);
+        if !(i.is_finite() && j.is_finite()) {
+            return None;
+        }
+        lo = [lo[0].min(i), lo[1].min(j)];
+        hi = [hi[0].max(i), hi[1].max(j)];
+    }
+    let clamp = |v: f32, n: f32| v.clamp(0.0, n) as usize;
+    Some([
+        clamp(lo[0].floor() - 2.0, w),
+        clamp(hi[0].ceil() + 3.0, w),
+        clamp(lo[1].floor() - 2.0, h),
+        clamp(hi[1].ceil() + 3.0, h),
+    ])
 }
 
 impl Tracer<'_> {
@@ -466,11 +517,15 @@ impl Tracer<'_> {
                 }
                 let mut stats = RenderStats::default();
                 let mut rect: Option<ScreenRect> = None;
+                let [i0, i1, j0, j1] = self.window.unwrap_or([0, w, 0, h]);
                 for (r, row) in px.chunks_mut(w).enumerate() {
                     let y = tile * TILE_ROWS + r;
                     let j = h - 1 - y;
+                    if j < j0 || j >= j1 {
+                        continue;
+                    }
                     let mut xs: Option<(usize, usize)> = None;
-                    for (i, p) in row.iter_mut().enumerate() {
+                    for (i, p) in row.iter_mut().enumerate().take(i1).skip(i0) {
                         let res = per_pixel(self, i, j, p);
                         if res.hit {
                             stats.rays_traced += 1;

@@ -12,26 +12,13 @@
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 use vfleet::camera::Camera;
-use vfleet::color::Rgba8;
 use vfleet::demo::{DemoSpec, Kind};
 use vfleet::grid::BBox;
 use vfleet::render::{RayCaster, RenderSettings, RenderStats, View};
 use vfleet::sample::SampleVolume;
-use vfleet::tfun::{EvalRegion, Table, TransferFunction, Weighted};
+use vfleet::tfun::EvalRegion;
 
-/// CPU seconds (user + system) used by the whole process so far.
-fn cpu_seconds() -> f64 {
-    // SAFETY: getrusage only writes into the zeroed struct we pass.
-    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
-    unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut u) };
-    let tv = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
-    tv(u.ru_utime) + tv(u.ru_stime)
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    v[v.len() / 2]
-}
+use vfleet_bench::{cpu_seconds, median, synthetic_tfun};
 
 fn bench(label: &str, sv: &SampleVolume, size: usize, frames: usize) -> anyhow::Result<()> {
     let view = View::new(Camera::for_bbox(&sv.grid.bbox), size, size);
@@ -103,25 +90,7 @@ fn vortices() -> anyhow::Result<Option<SampleVolume>> {
 fn synthetic(n: usize) -> anyhow::Result<SampleVolume> {
     let vol = vfleet::demo::volume(&DemoSpec::cube(n, Kind::Mixed), BBox::UNIT)
         .map_err(anyhow::Error::msg)?;
-    let mut t = Table::new(0);
-    for (v, e) in t.entries.iter_mut().enumerate() {
-        let x = v as u8;
-        *e = if v < 40 {
-            Rgba8::CLEAR
-        } else {
-            Rgba8::new(x, 255 - x, 160, x / 4)
-        };
-    }
-    let tf = TransferFunction::Sum(vec![
-        Weighted {
-            weight: 1.0,
-            tfun: TransferFunction::Table(t),
-        },
-        Weighted {
-            weight: 1.0,
-            tfun: TransferFunction::BoundBox,
-        },
-    ]);
+    let tf = synthetic_tfun();
     Ok(SampleVolume::build(
         &tf,
         &[&vol],
