@@ -20,6 +20,7 @@
 //! ([`grid::BBox`]) centred on the origin. Voxel `(i, j, k)` lies along `(x, y, z)`, and
 //! storage is x slowest, z fastest: linear index `(i*ny + j)*nz + k`.
 
+pub mod atomic;
 pub mod camera;
 pub mod color;
 pub mod composite;

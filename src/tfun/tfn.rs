@@ -45,7 +45,6 @@
 use super::{code, Block, Mask, Table, TransferFunction, Weighted};
 use crate::color::{sat8, Rgba8};
 use std::fmt::Write as _;
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 /// The deepest nesting of transfer functions the reader accepts (the top level is depth 1).
@@ -755,51 +754,10 @@ pub fn write_tfn(tf: &TransferFunction) -> Result<String, TfnError> {
 /// tree) `path` is left untouched and the temporary file removed.
 pub fn save_tfn(path: &Path, tf: &TransferFunction) -> Result<(), TfnError> {
     let text = write_tfn(tf)?;
-    let io = |source| TfnError::Io {
+    crate::atomic::write_atomically(path, text.as_bytes()).map_err(|source| TfnError::Io {
         file: path.to_path_buf(),
         source,
-    };
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let base = path
-        .file_name()
-        .map_or_else(|| "tfun".into(), |n| n.to_string_lossy().into_owned());
-    let mut tmp = None;
-    for attempt in 0..100u32 {
-        let cand = dir.join(format!(".{base}.{}.{attempt}.tmp", std::process::id()));
-        match std::fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&cand)
-        {
-            Ok(f) => {
-                tmp = Some((cand, f));
-                break;
-            }
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
-            Err(e) => return Err(io(e)),
-        }
-    }
-    let Some((tmp_path, mut f)) = tmp else {
-        return Err(io(std::io::Error::new(
-            std::io::ErrorKind::AlreadyExists,
-            "no free temporary file name",
-        )));
-    };
-    let result = f
-        .write_all(text.as_bytes())
-        .and_then(|_| f.sync_all())
-        .and_then(|_| {
-            drop(f);
-            std::fs::rename(&tmp_path, path)
-        });
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp_path);
-        return Err(io(e));
-    }
-    Ok(())
+    })
 }
 
 #[cfg(test)]
