@@ -1,7 +1,47 @@
-//! Images: premultiplied RGBA pixels, row 0 at the top, x fastest, and their file formats.
+//! Images: premultiplied RGBA pixels, row 0 at the top, x fastest, and their file formats
+//! (semantics §9.1, §9.2).
+//!
+//! One file per format:
+//!
+//! * `tiff` — the original's uncompressed RGBA TIFF with associated alpha, byte for byte;
+//! * `ps` — the original's colour PostScript (hex `colorimage`), byte for byte;
+//! * `png` — 8-bit RGBA PNG with *straight* (un-premultiplied) colour (an extension);
+//! * `ppm` — binary `P6` PPM of the image composited over black (an extension);
+//! * `jpeg` — baseline JPEG of the image composited over black, quality
+//!   [`JPEG_QUALITY`] (an extension).
+//!
+//! # Colour in the formats
+//!
+//! The pixels are premultiplied: a pixel of straight colour `C` and opacity `a` holds
+//! `C·a`. TIFF keeps them as they are, flagged as associated alpha, exactly as the
+//! original did.
+//!
+//! PNG defines its alpha as unassociated, so PNG files hold straight colour `C = c/a`
+//! (rounded, clamped to 255) with the alpha unchanged; any viewer then composites them
+//! over its own background correctly.
+//!
+//! PPM, JPEG and PostScript have no alpha channel. They hold the straight colour
+//! composited over black, `C·a + 0·(1 − a)`, which is the premultiplied colour itself: the
+//! bytes are written unchanged (no division and re-multiplication, so nothing is lost to
+//! rounding). This is also what the original's X display and PostScript writer showed
+//! (semantics §9.1, §9.2).
+//!
+//! Every file is written through [`write_atomically`]: a temporary file beside the target
+//! and a rename, so a failed write never leaves a half-written file.
 
 use crate::color::Rgba8;
 use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+mod jpeg;
+mod png;
+mod ppm;
+mod ps;
+mod tiff;
+
+pub use crate::atomic::write_atomically;
+pub use jpeg::JPEG_QUALITY;
+pub use ps::PsPlacement;
 
 /// A rendered image: `width × height` premultiplied RGBA bytes, row 0 at the top.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -33,29 +73,95 @@ impl Image {
     pub fn set(&mut self, x: usize, y: usize, c: Rgba8) {
         self.pixels[y * self.width + x] = c;
     }
+
+    /// The premultiplied R, G, B bytes of every pixel with alpha dropped (row 0 first):
+    /// the image composited over black, as the original's display showed it.
+    pub fn rgb_over_black(&self) -> Vec<u8> {
+        let mut out = Vec::with_capacity(self.pixels.len() * 3);
+        for p in &self.pixels {
+            out.extend_from_slice(&p.0[..3]);
+        }
+        out
+    }
 }
 
-/// The file formats `save_image` can write.
-#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+/// The file formats `save_image` and `save_slice` can write.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum ImageFormat {
     /// Uncompressed big-endian RGBA TIFF with associated (premultiplied) alpha, byte for byte
-    /// as the original wrote it (semantics §9.2).
+    /// as the original wrote it (semantics §9.2). The default.
     Tiff,
+    /// The original's colour PostScript: a fixed header, the premultiplied RGB as hex (alpha
+    /// dropped, i.e. over black), fitted into a 7.5 × 10 inch area (semantics §9.2).
+    Ps,
     /// 8-bit RGBA PNG holding *straight* (un-premultiplied) colour, so that viewers that
     /// composite over their own background show the right colours.
     Png,
+    /// Binary PPM (`P6`, maxval 255) of the image composited over black (the premultiplied
+    /// RGB, alpha dropped).
+    Ppm,
+    /// Baseline JPEG (4:4:4, quality [`JPEG_QUALITY`]) of the image composited over black
+    /// (the premultiplied RGB, alpha dropped).
+    Jpeg,
 }
 
 impl ImageFormat {
-    /// The format implied by a file name's extension (`.tif`/`.tiff`, `.png`), if any.
-    pub fn from_path(path: &std::path::Path) -> Option<ImageFormat> {
+    /// Every format, in the order the Tcl commands list them.
+    pub const ALL: [ImageFormat; 5] = [
+        ImageFormat::Tiff,
+        ImageFormat::Ps,
+        ImageFormat::Png,
+        ImageFormat::Ppm,
+        ImageFormat::Jpeg,
+    ];
+
+    /// The format's short name as the Tcl commands spell it: `tiff`, `ps`, `png`, `ppm` or
+    /// `jpeg` (the first two are the original's Save Image type names).
+    pub fn name(self) -> &'static str {
+        match self {
+            ImageFormat::Tiff => "tiff",
+            ImageFormat::Ps => "ps",
+            ImageFormat::Png => "png",
+            ImageFormat::Ppm => "ppm",
+            ImageFormat::Jpeg => "jpeg",
+        }
+    }
+
+    /// The format whose [`name`](ImageFormat::name) is `name` (exact, lower case).
+    pub fn from_name(name: &str) -> Option<ImageFormat> {
+        ImageFormat::ALL.into_iter().find(|f| f.name() == name)
+    }
+
+    /// The format implied by a file name's extension, compared without regard to case:
+    /// `.tif`/`.tiff`, `.ps`/`.eps`, `.png`, `.ppm`, `.jpg`/`.jpeg`. `None` for any other
+    /// extension or none (callers then use TIFF, the original's default).
+    pub fn from_extension(path: &Path) -> Option<ImageFormat> {
         let ext = path.extension()?.to_str()?.to_ascii_lowercase();
         match ext.as_str() {
             "tif" | "tiff" => Some(ImageFormat::Tiff),
+            "ps" | "eps" => Some(ImageFormat::Ps),
             "png" => Some(ImageFormat::Png),
+            "ppm" => Some(ImageFormat::Ppm),
+            "jpg" | "jpeg" => Some(ImageFormat::Jpeg),
             _ => None,
         }
     }
+}
+
+impl std::fmt::Display for ImageFormat {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Why an image could not be encoded in memory.
+#[derive(Debug, thiserror::Error, PartialEq, Eq)]
+#[error("{format} encoder: {reason}")]
+pub struct EncodeError {
+    /// The format being encoded.
+    pub format: ImageFormat,
+    /// What went wrong.
+    pub reason: String,
 }
 
 /// Why an image could not be written.
@@ -65,112 +171,47 @@ pub enum ImageError {
     #[error("cannot write image {path}: {source}")]
     Io {
         /// The file being written.
-        path: std::path::PathBuf,
+        path: PathBuf,
         /// The underlying error.
         source: std::io::Error,
     },
-    /// The encoder failed.
-    #[error("cannot encode image {path}: {reason}")]
+    /// The encoder failed (nothing was written).
+    #[error("cannot encode image {path}: {source}")]
     Encode {
         /// The file being written.
-        path: std::path::PathBuf,
+        path: PathBuf,
         /// What the encoder said.
-        reason: String,
+        source: EncodeError,
     },
 }
 
 impl Image {
-    /// The image as the original's TIFF file: a 194-byte header (13 directory entries) and
-    /// the RGBA bytes, row 0 first.
-    pub fn to_tiff_bytes(&self) -> Vec<u8> {
-        let (w, h) = (self.width as u32, self.height as u32);
-        let mut out = Vec::with_capacity(194 + self.pixels.len() * 4);
-        out.extend_from_slice(&[0x4D, 0x4D, 0x00, 0x2A, 0, 0, 0, 8]);
-        out.extend_from_slice(&13u16.to_be_bytes());
-        const SHORT: u16 = 3;
-        const LONG: u16 = 4;
-        const RATIONAL: u16 = 5;
-        let mut entry = |tag: u16, typ: u16, count: u32, value: u32| {
-            out.extend_from_slice(&tag.to_be_bytes());
-            out.extend_from_slice(&typ.to_be_bytes());
-            out.extend_from_slice(&count.to_be_bytes());
-            if typ == SHORT && count == 1 {
-                out.extend_from_slice(&(value as u16).to_be_bytes());
-                out.extend_from_slice(&[0, 0]);
-            } else {
-                out.extend_from_slice(&value.to_be_bytes());
-            }
-        };
-        entry(256, LONG, 1, w);
-        entry(257, LONG, 1, h);
-        entry(258, SHORT, 4, 170);
-        entry(259, SHORT, 1, 1);
-        entry(262, SHORT, 1, 2);
-        entry(273, LONG, 1, 194);
-        entry(277, SHORT, 1, 4);
-        entry(278, SHORT, 1, h);
-        entry(279, LONG, 1, 4 * w * h);
-        entry(282, RATIONAL, 1, 178);
-        entry(283, RATIONAL, 1, 186);
-        entry(296, SHORT, 1, 1);
-        entry(338, SHORT, 1, 1);
-        out.extend_from_slice(&[0, 0, 0, 0]);
-        for _ in 0..4 {
-            out.extend_from_slice(&8u16.to_be_bytes());
+    /// The image encoded as a whole file in `format`. A zero width or height is refused
+    /// for every format (no encoder or viewer handles it).
+    pub fn encode(&self, format: ImageFormat) -> Result<Vec<u8>, EncodeError> {
+        if self.width == 0 || self.height == 0 {
+            return Err(EncodeError {
+                format,
+                reason: format!("empty image ({} × {})", self.width, self.height),
+            });
         }
-        for _ in 0..2 {
-            out.extend_from_slice(&1u32.to_be_bytes());
-            out.extend_from_slice(&1u32.to_be_bytes());
-        }
-        debug_assert_eq!(out.len(), 194);
-        for p in &self.pixels {
-            out.extend_from_slice(&p.0);
-        }
-        out
-    }
-
-    /// Straight (un-premultiplied) RGBA bytes: colour divided by alpha, rounded and
-    /// clamped; fully transparent pixels become (0, 0, 0, 0).
-    pub fn straight_rgba(&self) -> Vec<u8> {
-        let mut out = Vec::with_capacity(self.pixels.len() * 4);
-        for p in &self.pixels {
-            let [r, g, b, a] = p.0;
-            if a == 0 {
-                out.extend_from_slice(&[0, 0, 0, 0]);
-            } else {
-                let un = |c: u8| ((c as u32 * 255 + a as u32 / 2) / a as u32).min(255) as u8;
-                out.extend_from_slice(&[un(r), un(g), un(b), a]);
-            }
-        }
-        out
-    }
-
-    /// The image encoded as a PNG file (straight RGBA).
-    pub fn to_png_bytes(&self) -> Result<Vec<u8>, String> {
-        use ::image::ImageEncoder;
-        let mut buf = Vec::new();
-        ::image::codecs::png::PngEncoder::new(&mut buf)
-            .write_image(
-                &self.straight_rgba(),
-                self.width as u32,
-                self.height as u32,
-                ::image::ExtendedColorType::Rgba8,
-            )
-            .map_err(|e| e.to_string())?;
-        Ok(buf)
-    }
-
-    /// Writes the image to `path` in `format`. The bytes go to a temporary file beside the
-    /// target, which is then renamed over it, so a failed write never leaves a half-written
-    /// file.
-    pub fn save(&self, path: &std::path::Path, format: ImageFormat) -> Result<(), ImageError> {
-        let bytes = match format {
+        match format {
             ImageFormat::Tiff => self.to_tiff_bytes(),
-            ImageFormat::Png => self.to_png_bytes().map_err(|reason| ImageError::Encode {
-                path: path.to_path_buf(),
-                reason,
-            })?,
-        };
+            ImageFormat::Ps => Ok(self.to_ps_bytes()),
+            ImageFormat::Png => self.to_png_bytes(),
+            ImageFormat::Ppm => Ok(self.to_ppm_bytes()),
+            ImageFormat::Jpeg => self.to_jpeg_bytes(),
+        }
+    }
+
+    /// Writes the image to `path` in `format` (the extension is not consulted). The bytes
+    /// are encoded first and then go to a temporary file beside the target, which is
+    /// renamed over it, so a failed encode or write never leaves a half-written file.
+    pub fn save(&self, path: &Path, format: ImageFormat) -> Result<(), ImageError> {
+        let bytes = self.encode(format).map_err(|source| ImageError::Encode {
+            path: path.to_path_buf(),
+            source,
+        })?;
         write_atomically(path, &bytes).map_err(|source| ImageError::Io {
             path: path.to_path_buf(),
             source,
@@ -178,72 +219,23 @@ impl Image {
     }
 }
 
-/// Writes `bytes` to `path` through a temporary file in the same directory and a rename.
-pub fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
-    use std::io::Write;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => std::path::PathBuf::from("."),
-    };
-    let name = path
-        .file_name()
-        .ok_or_else(|| std::io::Error::other("not a file name"))?;
-    let tmp = dir.join(format!(
-        ".{}.tmp{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
-}
-
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn sample() -> Image {
+    /// A 3 × 2 test image with two coloured pixels.
+    pub(crate) fn sample() -> Image {
         let mut im = Image::new(3, 2);
         im.set(0, 0, Rgba8::new(10, 20, 30, 40));
         im.set(2, 1, Rgba8::new(100, 50, 0, 200));
         im
     }
 
-    #[test]
-    fn tiff_header_is_the_originals() {
-        let b = sample().to_tiff_bytes();
-        assert_eq!(b.len(), 194 + 24);
-        assert_eq!(&b[0..10], &[0x4D, 0x4D, 0, 0x2A, 0, 0, 0, 8, 0, 13]);
-        // ExtraSamples entry is the last one: tag 338, SHORT, 1, value 1.
-        assert_eq!(&b[154..166], &[0x01, 0x52, 0, 3, 0, 0, 0, 1, 0, 1, 0, 0]);
-        assert_eq!(&b[194..198], &[10, 20, 30, 40]);
-    }
-
-    #[test]
-    fn tiff_decodes_with_an_independent_reader() {
-        let im = sample();
-        let dec = ::image::load_from_memory(&im.to_tiff_bytes())
+    fn names_in(dir: &Path) -> Vec<std::ffi::OsString> {
+        std::fs::read_dir(dir)
             .unwrap()
-            .to_rgba8();
-        assert_eq!(dec.dimensions(), (3, 2));
-        assert_eq!(dec.get_pixel(0, 0).0, [10, 20, 30, 40]);
-        assert_eq!(dec.get_pixel(2, 1).0, [100, 50, 0, 200]);
-    }
-
-    #[test]
-    fn png_holds_straight_colour() {
-        let dec = ::image::load_from_memory(&sample().to_png_bytes().unwrap())
-            .unwrap()
-            .to_rgba8();
-        assert_eq!(dec.get_pixel(2, 1).0, [128, 64, 0, 200]);
-        assert_eq!(dec.get_pixel(1, 0).0, [0, 0, 0, 0]);
+            .map(|e| e.unwrap().file_name())
+            .collect()
     }
 
     #[test]
@@ -253,10 +245,64 @@ mod tests {
         assert!(sample().save(&bad, ImageFormat::Tiff).is_err());
         let ok = dir.path().join("x.tiff");
         sample().save(&ok, ImageFormat::Tiff).unwrap();
-        let names: Vec<_> = std::fs::read_dir(dir.path())
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .collect();
-        assert_eq!(names.len(), 1, "{names:?}");
+        assert_eq!(names_in(dir.path()).len(), 1, "{:?}", names_in(dir.path()));
+    }
+
+    #[test]
+    fn failed_encode_leaves_the_old_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("x.jpg");
+        std::fs::write(&p, b"old").unwrap();
+        for f in ImageFormat::ALL {
+            let e = Image::new(0, 5).save(&p, f).unwrap_err();
+            assert!(matches!(e, ImageError::Encode { .. }), "{e}");
+        }
+        assert_eq!(std::fs::read(&p).unwrap(), b"old");
+        assert_eq!(names_in(dir.path()).len(), 1);
+    }
+
+    #[test]
+    fn formats_from_extensions_and_names() {
+        let f = |s: &str| ImageFormat::from_extension(Path::new(s));
+        assert_eq!(f("a.tif"), Some(ImageFormat::Tiff));
+        assert_eq!(f("a.TIFF"), Some(ImageFormat::Tiff));
+        assert_eq!(f("dir.x/a.ps"), Some(ImageFormat::Ps));
+        assert_eq!(f("a.eps"), Some(ImageFormat::Ps));
+        assert_eq!(f("a.png"), Some(ImageFormat::Png));
+        assert_eq!(f("a.ppm"), Some(ImageFormat::Ppm));
+        assert_eq!(f("a.jpg"), Some(ImageFormat::Jpeg));
+        assert_eq!(f("a.JPEG"), Some(ImageFormat::Jpeg));
+        assert_eq!(f("a.gif"), None);
+        assert_eq!(f("dir.png/a"), None);
+        assert_eq!(f("a"), None);
+        for fmt in ImageFormat::ALL {
+            assert_eq!(ImageFormat::from_name(fmt.name()), Some(fmt));
+        }
+        assert_eq!(ImageFormat::from_name("gif"), None);
+        assert_eq!(ImageFormat::from_name("TIFF"), None);
+    }
+
+    #[test]
+    fn every_format_saves_and_decodes() {
+        let dir = tempfile::tempdir().unwrap();
+        for f in ImageFormat::ALL {
+            let p = dir.path().join(format!("x.{}", f.name()));
+            sample().save(&p, f).unwrap();
+            let bytes = std::fs::read(&p).unwrap();
+            assert_eq!(bytes, sample().encode(f).unwrap(), "{f}");
+            if f != ImageFormat::Ps {
+                let dec = ::image::load_from_memory(&bytes).unwrap();
+                assert_eq!((dec.width(), dec.height()), (3, 2), "{f}");
+            }
+        }
+        assert_eq!(names_in(dir.path()).len(), ImageFormat::ALL.len());
+    }
+
+    #[test]
+    fn rgb_over_black_drops_alpha() {
+        assert_eq!(
+            sample().rgb_over_black(),
+            vec![10, 20, 30, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 100, 50, 0]
+        );
     }
 }
