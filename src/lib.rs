@@ -14,7 +14,8 @@
 //! * [`render`] — the ray caster that walks the oct-pyramid;
 //! * [`partition`] — the recursive binary split of a volume among renderers;
 //! * [`composite`] — the over operator that joins sub-images;
-//! * [`image::Image`] — premultiplied RGBA pixels and their file formats.
+//! * [`image::Image`] — premultiplied RGBA pixels and their file formats;
+//! * [`slice`] — slice images of the transfer function on one plane of the data.
 //!
 //! Coordinates: world space is right-handed; a data volume occupies an axis-aligned box
 //! ([`grid::BBox`]) centred on the origin. Voxel `(i, j, k)` lies along `(x, y, z)`, and
@@ -31,5 +32,6 @@ pub mod partition;
 pub mod render;
 pub mod sample;
 pub mod shared;
+pub mod slice;
 pub mod tfun;
 pub mod volume;
