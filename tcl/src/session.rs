@@ -14,6 +14,7 @@ use vfleet::camera::{Camera, Orientation};
 use vfleet::grid::BBox;
 use vfleet::image::{Image, ImageFormat};
 use vfleet::render::{RenderSettings, View};
+use vfleet::slice::{SliceAxis, SliceMode};
 use vfleet::tfun::TransferFunction;
 use vfleet::volume::{DataVolume, VolumeInfo};
 use vfleet_actors::local::RenderError;
@@ -53,9 +54,12 @@ pub enum SessionError {
     /// `save_image` with no image yet.
     #[error("No image to save!")]
     NoImage,
-    /// Writing an image failed.
+    /// Writing an image failed; the message names the file.
     #[error("{0}")]
     Save(String),
+    /// `save_slice` could not compute the slice.
+    #[error("cannot make slice: {0}")]
+    Slice(String),
 }
 
 /// The state of one VFleet session.
@@ -77,8 +81,8 @@ pub struct Session {
     /// Image size in pixels (width, height).
     pub size: (usize, usize),
     last_image: Option<Image>,
-    /// The format `save_image` uses when the file name's extension names none.
-    pub save_format: ImageFormat,
+    /// The image type chosen with `set_image_type`, if any; see [`Session::format_for`].
+    pub image_type: Option<ImageFormat>,
 }
 
 impl Session {
@@ -97,7 +101,7 @@ impl Session {
             settings: RenderSettings::default(),
             size: (300, 300),
             last_image: None,
-            save_format: ImageFormat::Tiff,
+            image_type: None,
         })
     }
 
@@ -281,18 +285,72 @@ impl Session {
         Ok(self.last_image.as_ref().expect("just set"))
     }
 
-    /// Writes the last image to `file`, in the format its extension names or else the
-    /// session's save format.
+    /// The format `save_image` and `save_slice` write `file` in, and whether that
+    /// disagrees with the format the file's extension names.
+    ///
+    /// * An image type chosen with `set_image_type` always wins, whatever the extension
+    ///   (the original ignored extensions; legacy scripts choose the type, then name files
+    ///   freely). A different extension is reported as the second value, so the caller can
+    ///   log it.
+    /// * Otherwise the extension decides ([`ImageFormat::from_extension`]).
+    /// * With neither, TIFF, the original's default.
+    pub fn format_for(&self, file: &Path) -> (ImageFormat, Option<ImageFormat>) {
+        let by_ext = ImageFormat::from_extension(file);
+        match self.image_type {
+            Some(t) => (t, by_ext.filter(|&e| e != t)),
+            None => (by_ext.unwrap_or(ImageFormat::Tiff), None),
+        }
+    }
+
+    /// Writes `img` to `file` in the format [`Session::format_for`] picks, logging a
+    /// mismatch between the chosen type and the extension.
+    fn write_image(&self, img: &Image, file: &str) -> Result<(), SessionError> {
+        let path = PathBuf::from(file);
+        let (format, ext) = self.format_for(&path);
+        if let Some(ext) = ext {
+            self.log(format!(
+                "Writing {file} as {format} (set_image_type), not {ext} as its extension says"
+            ));
+        }
+        img.save(&path, format)
+            .map_err(|e| SessionError::Save(e.to_string()))
+    }
+
+    /// Writes the last image to `file` (format: [`Session::format_for`]).
     pub fn save_image(&self, file: &str) -> Result<(), SessionError> {
         let Some(img) = &self.last_image else {
             self.log("No image to save!");
             return Err(SessionError::NoImage);
         };
-        let path = PathBuf::from(file);
-        let format = ImageFormat::from_path(&path).unwrap_or(self.save_format);
-        img.save(&path, format)
-            .map_err(|e| SessionError::Save(e.to_string()))?;
+        self.write_image(img, file)?;
         self.log(format!("Saved image to {file}"));
+        Ok(())
+    }
+
+    /// Writes the slice image of 0-based plane `plane` perpendicular to `axis` to `file`
+    /// (format: [`Session::format_for`]), computed from the session's data volumes and
+    /// transfer function as the original's slice views were (semantics §9.4; see
+    /// [`vfleet::slice`]). Needs a data volume and a transfer function.
+    pub fn save_slice(
+        &self,
+        axis: SliceAxis,
+        plane: usize,
+        mode: SliceMode,
+        file: &str,
+    ) -> Result<(), SessionError> {
+        let not_ready = |what: &str| SessionError::Slice(format!("no {what} loaded"));
+        if self.volumes.is_empty() {
+            return Err(not_ready("data volume"));
+        }
+        let tf = self
+            .tfun
+            .as_ref()
+            .ok_or_else(|| not_ready("transfer function"))?;
+        let vols: Vec<&DataVolume> = self.volumes.iter().map(|v| &**v).collect();
+        let img = vfleet::slice::slice_image(tf, &vols, axis, plane, mode)
+            .map_err(|e| SessionError::Slice(e.to_string()))?;
+        self.write_image(&img, file)?;
+        self.log(format!("Saved {axis} slice {} to {file}", plane + 1));
         Ok(())
     }
 

@@ -32,6 +32,11 @@ pub const USAGE: &[(&str, &str)] = &[
     ("free_data", "free_data index"),
     ("data_info", "data_info index"),
     ("save_tfun", "save_tfun filename"),
+    ("set_image_type", "set_image_type type"),
+    (
+        "save_slice",
+        "save_slice axis index filename ?-alpha_scaled?",
+    ),
 ];
 
 /// The usage line of a VFleet command.
@@ -63,6 +68,8 @@ pub fn install(interp: &mut Interp, session: Session) -> ContextID {
     interp.add_context_command("free_data", data::cmd_free_data, ctx);
     interp.add_context_command("data_info", data::cmd_data_info, ctx);
     interp.add_context_command("save_tfun", tfun::cmd_save_tfun, ctx);
+    interp.add_context_command("set_image_type", image::cmd_set_image_type, ctx);
+    interp.add_context_command("save_slice", image::cmd_save_slice, ctx);
     ctx
 }
 
