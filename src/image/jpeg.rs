@@ -6,8 +6,8 @@
 
 use super::{EncodeError, Image, ImageFormat};
 
-/// The JPEG quality (1–100) `save_image` uses: high enough that volume renderings show no
-/// visible blocking, at roughly a fifth of the PPM size.
+/// The JPEG quality (1–100) `save_image` and `save_slice` use: a high setting, so that the
+/// decoded colours stay within a few levels of the image over black.
 pub const JPEG_QUALITY: u8 = 95;
 
 /// The largest width or height a baseline JPEG frame header can hold.

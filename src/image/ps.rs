@@ -63,7 +63,9 @@ impl Image {
     /// The image as the original's PostScript file: header, `W·H` pixels as lowercase hex
     /// `rrggbb` (premultiplied colour, alpha dropped), top row first, a newline after every
     /// 12 pixels, then `grestore restore showpage` and a newline. The image must not be
-    /// empty ([`Image::encode`] checks).
+    /// empty ([`Image::encode`] checks). As in the original, the row buffer `str` holds
+    /// `3·W` bytes; PostScript interpreters limit strings to 65535 bytes, so images wider
+    /// than 21845 pixels are written but will not print.
     pub fn to_ps_bytes(&self) -> Vec<u8> {
         let (w, h) = (self.width, self.height);
         let p = PsPlacement::for_size(w, h);
