@@ -209,14 +209,20 @@ impl LocalRenderer {
         self.root.set_tfun.do_send(SetTransferFunction { tfun });
     }
 
-    /// Sets the view.
+    /// Sets the view (sent only when it changed: a new camera costs one `SetView`).
     pub fn set_view(&mut self, view: View) {
+        if self.state.view == Some(view) {
+            return;
+        }
         self.state.view = Some(view);
         self.root.set_view.do_send(SetView { view });
     }
 
-    /// Sets the settings.
+    /// Sets the settings (sent only when they changed).
     pub fn set_settings(&mut self, settings: RenderSettings) {
+        if self.state.settings == Some(settings) {
+            return;
+        }
         self.state.settings = Some(settings);
         self.root.set_settings.do_send(SetSettings { settings });
     }
@@ -232,8 +238,8 @@ impl LocalRenderer {
         self.root.abort.do_send(Abort { frame });
     }
 
-    /// The renderers of the tree, root first... in the service manager's tree order.
-    pub fn renderer_count(&self) -> usize {
+    /// The number of ray casters of the tree (1 in local mode).
+    pub fn ray_casters(&self) -> usize {
         self.config.procs.max(1)
     }
 

@@ -80,6 +80,9 @@ impl RayCaster {
                 let run = |engine: &mut Engine| {
                     for job in rx.iter() {
                         engine.handle(job);
+                        if rx.is_empty() {
+                            engine.prepare_ahead();
+                        }
                     }
                 };
                 match pool {
@@ -230,6 +233,16 @@ impl Engine {
             text,
             fatal,
         })
+    }
+
+    /// With nothing else queued, builds the sample volume as soon as volumes and transfer
+    /// function are there, so that every ray caster of a tree builds its own at once, in
+    /// parallel, instead of when its turn to trace comes. Failures are left for the next
+    /// render to report.
+    fn prepare_ahead(&mut self) {
+        if self.sample_stale && self.tfun.is_some() && !self.volumes.is_empty() {
+            let _ = self.guarded(|e| e.prepare());
+        }
     }
 
     fn prepare(&mut self) -> Result<(), String> {
