@@ -19,4 +19,6 @@ mod traverse;
 pub use raycaster::{
     render, RayCaster, RenderError, RenderOutput, RenderStats, ScreenRect, TILE_ROWS,
 };
-pub use settings::{AccuracyRule, FastLightCache, Quality, RenderOptions, RenderSettings, View};
+pub use settings::{
+    AccuracyRule, FastLightCache, MipmapBlend, Quality, RenderOptions, RenderSettings, View,
+};

@@ -17,10 +17,17 @@
 //! * Every pixel whose ray meets the box is traced (quirk C-11 fixed), the background is
 //!   transparent black (C-30), yon is tested per cell (C-34), the Opacity-Limit rescale
 //!   happens only before a further cell (C-40).
-//! * Not implemented yet: 3D mipmapping and trilinear mode (the option flags are ignored).
+//! * 3D mipmapping (§5.7) and trilinear mode (§5.9, the accuracy test still applies:
+//!   quirk C-35 kept) walk in [`Tracer::walk_modes`]; with both options off (the default)
+//!   the walk is the basic one and its pictures are unchanged. No reference pictures of the
+//!   original exist for these modes; they are held to the analytic cases of
+//!   `tests/render_modes.rs`.
+//! * In a split renderer, trilinear corners beyond a piece's faces come from its halo
+//!   ([`SampleVolume::interp_leaf`]), so leaves interpolate as in the whole volume; corners of
+//!   coarse levels (trilinear + mipmap only) are clamped to the piece.
 
 use super::light::{fast_bin, FastLight, Light};
-use super::settings::{AccuracyRule, FastLightCache, RenderSettings, View};
+use super::settings::{AccuracyRule, FastLightCache, MipmapBlend, RenderSettings, View};
 use super::traverse::{Pyramid, Walker};
 use crate::camera::{CameraError, PixelRays};
 use crate::color::{b2f, trn8, Rgba8};
@@ -131,6 +138,8 @@ struct FastKey {
 /// Everything a ray needs, prepared once per render (all object space).
 struct Tracer<'a> {
     pyr: Pyramid<'a>,
+    /// The sample volume (for trilinear corners).
+    sv: &'a SampleVolume,
     rays: PixelRays,
     /// `Mᵀ`: world → object.
     to_object: Mat3,
@@ -156,6 +165,57 @@ struct Tracer<'a> {
     dims: Vec3,
     hither: f32,
     yon: f32,
+    /// Trilinear mode (§5.9).
+    trilinear: bool,
+    /// 3D mipmapping (§5.7).
+    mipmap: bool,
+    /// Mean leaf-voxel edge `S₀ = (dx + dy + dz)/3` of the full volume (world units).
+    mip_s0: f32,
+    /// Pyramid depth `L` of the full volume (the levels mipmapping counts in).
+    full_depth: usize,
+    /// Start value of the mipmap blend factor (quirk C-2).
+    mip_blend: MipmapBlend,
+    /// Trilinear refinement tolerance `E/255 + 0.001`.
+    tri_tol: f32,
+}
+
+/// A ray that met the box, ready to walk.
+struct Entry {
+    /// Unit direction (object space).
+    d: Vec3,
+    /// The walk's starting point (leaf-voxel units of this sample volume).
+    start: Vec3,
+    /// The direction in leaf-voxel units per world unit.
+    dv: Vec3,
+    /// Distance along the ray where the walk starts (world units).
+    t0: f32,
+}
+
+/// A ray's accumulated colour: premultiplied `(r, g, b)` and alpha `A`.
+type Acc = [f32; 4];
+
+/// The mipmap state of one ray (§5.7), in this sample volume's levels.
+#[derive(Copy, Clone, Debug)]
+struct Mip {
+    /// `m_min`: the coarser level blended.
+    min: usize,
+    /// `m_max`: the finer level blended; the walk goes no deeper.
+    max: usize,
+    /// Blend factor: the weight of the coarser level's colour.
+    phi: f32,
+    /// Growth of `phi` per world unit along the ray.
+    dphi: f32,
+}
+
+/// The lit premultiplied colours of the up to 27 cells around one cell of one level (the
+/// trilinear corners of positions inside it), computed when first needed.
+struct Neighbourhood {
+    level: usize,
+    idx: [i32; 3],
+    /// Edge of a cell of `level` in leaf-voxel units.
+    size: f32,
+    vals: [[f32; 4]; 27],
+    have: u32,
 }
 
 /// How cells are shaded in one render.
@@ -238,6 +298,7 @@ impl RayCaster {
         let full_depth = SampleVolume::level_dims(full.dims).0;
         let tracer = Tracer {
             pyr: Pyramid::new(sv),
+            sv,
             rays,
             to_object,
             bmin: sv.grid.bbox.min,
@@ -264,6 +325,12 @@ impl RayCaster {
             ),
             hither: view.camera.hither,
             yon: view.camera.yon,
+            trilinear: opts.trilinear,
+            mipmap: opts.mipmap,
+            mip_s0: (spacing.x + spacing.y + spacing.z) / 3.0,
+            full_depth,
+            mip_blend: settings.mipmap_blend,
+            tri_tol: settings.quality.color_comp_error as f32 / 255.0 + 0.001,
         };
         Ok(tracer.render_all(abort))
     }
@@ -279,7 +346,7 @@ pub fn render(
     RayCaster::new().render(sv, view, settings, abort)
 }
 
-impl Tracer<'_> {
+impl<'a> Tracer<'a> {
     fn render_all(&self, abort: &AtomicBool) -> RenderOutput {
         let (w, h) = (self.rays.width, self.rays.height);
         let mut image = Image::new(w, h);
@@ -350,20 +417,13 @@ impl Tracer<'_> {
         }
     }
 
-    /// Traces the ray of pixel column `i`, row-from-bottom `j`.
+    /// Clips the ray of pixel column `i`, row-from-bottom `j` to the box within
+    /// `[hither, yon]` (semantics §5.3) and places the walk's start; `None` if it misses.
     #[inline]
-    fn trace(&self, i: usize, j: usize) -> RayResult {
-        let miss = RayResult {
-            pixel: Rgba8::CLEAR,
-            hit: false,
-            terminated: false,
-            visited: 0,
-            integrated: 0,
-        };
+    fn enter(&self, i: usize, j: usize) -> Option<Entry> {
         let (ow, dw) = self.rays.ray(i, j);
         let o = self.to_object * ow;
         let d = self.to_object * dw;
-        // Clip to the box within [hither, yon] (semantics §5.3).
         let (h, yon) = (self.hither, self.yon);
         let ph = o + d * h;
         let t0 = if ph.cmpge(self.bmin).all() && ph.cmple(self.bmax).all() {
@@ -382,11 +442,11 @@ impl Tracer<'_> {
                     tn = tn.max(t1);
                     tf = tf.min(t2);
                 } else if o[a] < self.bmin[a] || o[a] > self.bmax[a] {
-                    return miss;
+                    return None;
                 }
             }
             if tn > tf || tn.is_nan() {
-                return miss;
+                return None;
             }
             tn
         };
@@ -401,13 +461,69 @@ impl Tracer<'_> {
             / self.fixed_scale
             - self.origin;
         let start = start.clamp(Vec3::ZERO, self.dims);
-        let dv = d * self.inv_spacing;
-        let mut walker = Walker::new(&self.pyr, start.to_array(), dv.to_array());
+        Some(Entry {
+            d,
+            start,
+            dv: d * self.inv_spacing,
+            t0,
+        })
+    }
+
+    /// The final pixel of a ray (§5.5): rescaled to full opacity if the Opacity Limit
+    /// stopped it, then truncated to bytes.
+    #[inline]
+    fn finish(acc: Acc, terminated: bool, visited: u32, integrated: u32) -> RayResult {
+        let [mut cr, mut cg, mut cb, mut ca] = acc;
+        if terminated {
+            let inv = 1.0 / ca;
+            cr = (cr * inv).clamp(0.0, 1.0);
+            cg = (cg * inv).clamp(0.0, 1.0);
+            cb = (cb * inv).clamp(0.0, 1.0);
+            ca = 1.0;
+        }
+        RayResult {
+            pixel: Rgba8([trn8(cr), trn8(cg), trn8(cb), trn8(ca)]),
+            hit: true,
+            terminated,
+            visited,
+            integrated,
+        }
+    }
+
+    /// Traces the ray of pixel column `i`, row-from-bottom `j`.
+    #[inline]
+    fn trace(&self, i: usize, j: usize) -> RayResult {
+        let Some(e) = self.enter(i, j) else {
+            return RayResult {
+                pixel: Rgba8::CLEAR,
+                hit: false,
+                terminated: false,
+                visited: 0,
+                integrated: 0,
+            };
+        };
+        if self.trilinear || self.mipmap {
+            let mip = if self.mipmap {
+                self.mip_setup(e.t0)
+            } else {
+                None
+            };
+            if self.trilinear || mip.is_some() {
+                return self.walk_modes(&e, mip);
+            }
+        }
+        self.walk_basic(&e)
+    }
+
+    /// The basic walk (§5.5: no mipmap, no trilinear).
+    #[inline]
+    fn walk_basic(&self, e: &Entry) -> RayResult {
+        let (d, t0, yon) = (e.d, e.t0, self.yon);
+        let mut walker = Walker::new(&self.pyr, e.start.to_array(), e.dv.to_array());
         if !self.loosen {
             // Under the original's rule `err ≤ (1 − A)·E` a cell with err > E always fails.
             walker.force_descent(self.tolerance as u8, self.opacity_min);
         }
-
         let mut t = t0;
         let (mut cr, mut cg, mut cb, mut ca) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
         let mut terminated = false;
@@ -473,19 +589,323 @@ impl Tracer<'_> {
         if !terminated && walker.forced_pending() && 255.0 * ca + 0.5 >= self.opacity_limit {
             terminated = true;
         }
-        if terminated {
-            let inv = 1.0 / ca;
-            cr = (cr * inv).clamp(0.0, 1.0);
-            cg = (cg * inv).clamp(0.0, 1.0);
-            cb = (cb * inv).clamp(0.0, 1.0);
-            ca = 1.0;
+        Self::finish([cr, cg, cb, ca], terminated, visited, integrated)
+    }
+
+    /// Whether a cell with error byte `err` passes the accuracy test at ray opacity `a`.
+    #[inline(always)]
+    fn passes(&self, err: u8, a: f32) -> bool {
+        let err = err as f32;
+        if self.loosen {
+            err * (1.0 - a) <= self.tolerance
+        } else {
+            err <= (1.0 - a) * self.tolerance
         }
-        RayResult {
-            pixel: Rgba8([trn8(cr), trn8(cg), trn8(cb), trn8(ca)]),
-            hit: true,
-            terminated,
-            visited,
-            integrated,
+    }
+
+    /// The mipmap set-up of a ray whose walk starts at distance `t0` (§5.7), or `None` when
+    /// its spacing there, `s = initial_separation + t0·divergence`, is at most the mean
+    /// voxel edge `S₀` (then the whole ray is walked without mipmapping).
+    fn mip_setup(&self, t0: f32) -> Option<Mip> {
+        let s = self.rays.initial_separation + t0 * self.rays.divergence;
+        if !(s > self.mip_s0) || self.full_depth == 0 {
+            return None;
+        }
+        let mut m = self.full_depth;
+        let mut size = self.mip_s0;
+        while size < s && m > 0 {
+            m -= 1;
+            size *= 2.0;
+        }
+        let phi = match self.mip_blend {
+            MipmapBlend::Original => 2.0 * (1.0 - s / size),
+            MipmapBlend::Consistent => 2.0 * s / size - 1.0,
+        };
+        // Levels are counted in the full volume; a piece's pyramid may be shallower.
+        let coarse = self.full_depth - m; // ≥ 1: the coarser level is `coarse` above the leaves
+        let max = (self.sv.depth as isize - coarse as isize + 1).max(1) as usize;
+        Some(Mip {
+            min: max - 1,
+            max,
+            phi,
+            dphi: 2.0 * self.rays.divergence / size,
+        })
+    }
+
+    /// Integrates a constant cell of lit straight colour `(c, a)` over `len` world units
+    /// (§5.6) into `acc`.
+    #[inline(always)]
+    fn splat(&self, acc: &mut Acc, c: [f32; 3], a: f32, len: f32) {
+        let seg = (1.0 - (-a * self.size_scale * len).exp()).clamp(0.0, 1.0);
+        let w = 1.0 - acc[3];
+        acc[0] += w * (c[0] * seg).min(1.0);
+        acc[1] += w * (c[1] * seg).min(1.0);
+        acc[2] += w * (c[2] * seg).min(1.0);
+        acc[3] = acc[3] + seg - acc[3] * seg;
+    }
+
+    /// The walk with trilinear interpolation and/or 3D mipmapping (§5.7, §5.9). `mip` is
+    /// the ray's mipmap state, `None` when mipmapping is off or not needed for this ray.
+    fn walk_modes(&self, e: &Entry, mut mip: Option<Mip>) -> RayResult {
+        let mut walker = Walker::new(&self.pyr, e.start.to_array(), e.dv.to_array());
+        if mip.is_none() && !self.loosen {
+            // Cells with err > E fail at any opacity; without mipmapping nothing is kept
+            // from them (trilinear corners come from the leaves), so the walker may descend
+            // them at once, empty or not.
+            walker.force_descent(self.tolerance as u8, 0);
+        }
+        let mut t = e.t0;
+        let mut acc: Acc = [0.0; 4];
+        // The coarser level's lit straight colour, and its trilinear increment with the
+        // length it was taken over (trilinear + mipmap).
+        let mut c_up = [0.0f32; 4];
+        let mut up_inc: Acc = [0.0; 4];
+        let mut up_len = 0.0f32;
+        let (mut terminated, mut visited, mut integrated) = (false, 0u32, 0u32);
+        while let Some((cell, len, leaf, _)) = walker.current() {
+            visited += 1;
+            if 255.0 * acc[3] + 0.5 >= self.opacity_limit {
+                terminated = true;
+                break;
+            }
+            if t >= self.yon {
+                break;
+            }
+            let level = walker.level();
+            let passes = self.passes(cell.err, acc[3]);
+            let at_max = leaf || mip.is_some_and(|m| level >= m.max);
+            if !passes && !at_max {
+                if let Some(m) = mip {
+                    if level == m.min {
+                        let (c, a) = self.shade(cell, e.d);
+                        c_up = [c[0], c[1], c[2], a];
+                        if self.trilinear {
+                            let u0 = walker.t();
+                            let after =
+                                self.tri_segment(acc, e, level, walker.index(), u0, u0 + len);
+                            up_inc = [0, 1, 2, 3].map(|c| after[c] - acc[c]);
+                            up_len = len;
+                        }
+                    }
+                }
+                walker.descend();
+                continue;
+            }
+            if let Some(m) = mip.as_mut() {
+                m.phi += len * m.dphi;
+            }
+            match mip {
+                None if passes => {
+                    // Constant cell with the Opacity-Minimum skip.
+                    if cell.rgba.a() >= self.opacity_min {
+                        let (c, a) = self.shade(cell, e.d);
+                        self.splat(&mut acc, c, a, len);
+                        integrated += 1;
+                    }
+                }
+                None => {
+                    // A failing leaf: trilinear, no Opacity-Minimum test.
+                    let u0 = walker.t();
+                    acc = self.tri_segment(acc, e, level, walker.index(), u0, u0 + len);
+                    integrated += 1;
+                }
+                Some(m) if at_max => {
+                    if passes || !self.trilinear {
+                        let own = if cell.rgba.a() >= self.opacity_min {
+                            let (c, a) = self.shade(cell, e.d);
+                            [c[0], c[1], c[2], a]
+                        } else {
+                            [0.0; 4]
+                        };
+                        let b = [0, 1, 2, 3]
+                            .map(|c| (m.phi * c_up[c] + (1.0 - m.phi) * own[c]).clamp(0.0, 1.0));
+                        if b[3] > 0.0 {
+                            self.splat(&mut acc, [b[0], b[1], b[2]], b[3], len);
+                            integrated += 1;
+                        }
+                    } else {
+                        let u0 = walker.t();
+                        let after = self.tri_segment(acc, e, level, walker.index(), u0, u0 + len);
+                        let share = if up_len > 0.0 { len / up_len } else { 0.0 };
+                        acc = [0, 1, 2, 3].map(|c| {
+                            (acc[c]
+                                + m.phi * up_inc[c] * share
+                                + (1.0 - m.phi) * (after[c] - acc[c]))
+                                .clamp(0.0, 1.0)
+                        });
+                        integrated += 1;
+                    }
+                }
+                Some(_) => {
+                    // Accepted above m_max: its own colour; the Opacity-Minimum skip applies
+                    // only in trilinear mode.
+                    if !self.trilinear || cell.rgba.a() >= self.opacity_min {
+                        let (c, a) = self.shade(cell, e.d);
+                        if a > 0.0 {
+                            self.splat(&mut acc, c, a, len);
+                            integrated += 1;
+                        }
+                    }
+                }
+            }
+            t += len;
+            walker.advance();
+            if let Some(m) = mip.as_mut() {
+                if m.phi > 1.0 && walker.level() != m.max {
+                    m.phi = (m.phi - 1.0) / 2.0;
+                    m.dphi /= 2.0;
+                    c_up = [0.0; 4];
+                    up_inc = [0.0; 4];
+                    up_len = 0.0;
+                    if m.min > 0 {
+                        m.min -= 1;
+                        m.max -= 1;
+                    }
+                }
+            }
+        }
+        if !terminated && walker.forced_pending() && 255.0 * acc[3] + 0.5 >= self.opacity_limit {
+            terminated = true;
+        }
+        Self::finish(acc, terminated, visited, integrated)
+    }
+
+    /// Trilinear integration (§5.9) of the ray from walk position `u0` to `u1` (world units
+    /// from the walk's start) inside cell `idx` of `level`, starting from `acc`; the
+    /// result is clamped to [0, 1].
+    fn tri_segment(
+        &self,
+        acc: Acc,
+        e: &Entry,
+        level: usize,
+        idx: [i32; 3],
+        u0: f32,
+        u1: f32,
+    ) -> Acc {
+        if !(u1 > u0) {
+            return acc;
+        }
+        let mut nb = Neighbourhood {
+            level,
+            idx,
+            size: (1u64 << (self.sv.depth - level).min(62)) as f32,
+            vals: [[0.0; 4]; 27],
+            have: 0,
+        };
+        let guess = self.tri_step(&mut nb, e, acc, u0, u1);
+        self.refine(&mut nb, e, acc, u0, u1, guess, 0)
+            .map(|x| x.clamp(0.0, 1.0))
+    }
+
+    /// One midpoint step of `dA/ds = a(1 − A)` (and `dC/ds = c(1 − A)`) over walk positions
+    /// `u0..u1`, with the interpolated premultiplied colour at the midpoint.
+    #[inline]
+    fn tri_step(&self, nb: &mut Neighbourhood, e: &Entry, acc: Acc, u0: f32, u1: f32) -> Acc {
+        let p = e.start + e.dv * (0.5 * (u0 + u1));
+        let c = self.interpolate(nb, p, e.d);
+        let h = self.size_scale * (u1 - u0);
+        let half = 0.5 * c[3] * h;
+        let am = (acc[3] + half) / (1.0 + half);
+        let w = (1.0 - am) * h;
+        [
+            acc[0] + c[0] * w,
+            acc[1] + c[1] * w,
+            acc[2] + c[2] * w,
+            acc[3] + c[3] * w,
+        ]
+    }
+
+    /// The adaptive refinement of §5.9: two half steps against the guess, recursing into
+    /// the halves (at most 5 deep) while the relative change in alpha exceeds `tri_tol`.
+    #[allow(clippy::too_many_arguments)]
+    fn refine(
+        &self,
+        nb: &mut Neighbourhood,
+        e: &Entry,
+        a0: Acc,
+        u0: f32,
+        u1: f32,
+        guess: Acc,
+        depth: u32,
+    ) -> Acc {
+        fn ratio(num: f32, den: f32) -> f32 {
+            if den == 0.0 {
+                0.0
+            } else {
+                (num / den).abs()
+            }
+        }
+        let mid = 0.5 * (u0 + u1);
+        let half = self.tri_step(nb, e, a0, u0, mid);
+        let two = self.tri_step(nb, e, half, mid, u1);
+        if ratio(two[3] - guess[3], two[3] - a0[3]) < self.tri_tol || depth >= 5 {
+            return two;
+        }
+        let r = self.refine(nb, e, a0, u0, mid, half, depth + 1);
+        let j = self.tri_step(nb, e, r, mid, u1);
+        if ratio(j[3] - two[3], j[3] - r[3]) < self.tri_tol {
+            return j;
+        }
+        self.refine(nb, e, r, mid, u1, j, depth + 1)
+    }
+
+    /// The trilinearly interpolated lit premultiplied colour at `p` (leaf-voxel units),
+    /// a point inside `nb`'s cell, on the lattice of that level's cell centres; clamped.
+    #[inline]
+    fn interpolate(&self, nb: &mut Neighbourhood, p: Vec3, d: Vec3) -> [f32; 4] {
+        let q = p / nb.size;
+        let mut lo = [0i32; 3];
+        let mut w = [0.0f32; 3];
+        for a in 0..3 {
+            let o = (q[a] - nb.idx[a] as f32 - 0.5).clamp(-0.5, 0.5);
+            if o < 0.0 {
+                lo[a] = -1;
+                w[a] = 1.0 + o;
+            } else {
+                w[a] = o;
+            }
+        }
+        let mut out = [0.0f32; 4];
+        for corner in 0..8 {
+            let bit = [corner >> 2 & 1, corner >> 1 & 1, corner & 1];
+            let mut wt = 1.0;
+            for a in 0..3 {
+                wt *= if bit[a] == 1 { w[a] } else { 1.0 - w[a] };
+            }
+            if wt == 0.0 {
+                continue;
+            }
+            let off = [lo[0] + bit[0], lo[1] + bit[1], lo[2] + bit[2]];
+            let n = ((off[0] + 1) * 9 + (off[1] + 1) * 3 + off[2] + 1) as usize;
+            if nb.have & (1 << n) == 0 {
+                let cell = self.corner_cell(
+                    nb.level,
+                    [nb.idx[0] + off[0], nb.idx[1] + off[1], nb.idx[2] + off[2]],
+                );
+                let (c, a) = self.shade(cell, d);
+                nb.vals[n] = [c[0] * a, c[1] * a, c[2] * a, a];
+                nb.have |= 1 << n;
+            }
+            let v = nb.vals[n];
+            for c in 0..4 {
+                out[c] += wt * v[c];
+            }
+        }
+        out.map(|x| x.clamp(0.0, 1.0))
+    }
+
+    /// The cell used as trilinear corner `idx` of `level` (which may lie one step outside
+    /// the level): leaves through [`SampleVolume::interp_leaf`] (a piece's halo, else the
+    /// nearest leaf), coarse cells clamped to the level.
+    #[inline]
+    fn corner_cell(&self, level: usize, idx: [i32; 3]) -> &'a Cell {
+        let sv = self.sv;
+        if level == sv.depth {
+            sv.interp_leaf(idx[0] as isize, idx[1] as isize, idx[2] as isize)
+        } else {
+            let lv = &sv.levels[level];
+            let c = [0, 1, 2].map(|a| (idx[a].max(0) as usize).min(lv.dims[a] - 1));
+            &lv.cells[lv.index(c[0], c[1], c[2])]
         }
     }
 

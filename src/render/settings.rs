@@ -14,10 +14,13 @@ pub struct RenderOptions {
     pub fast_light: bool,
     /// Add specular highlights (bit 32); they add opacity too (quirk C-6).
     pub specular: bool,
-    /// 3D mipmapping (bit 64). Not implemented yet by this ray caster: ignored.
+    /// 3D mipmapping (bit 64, semantics §5.7): where rays are farther apart than voxels,
+    /// cells of two levels matching the ray spacing are blended and the walk goes no
+    /// deeper (see [`MipmapBlend`] for the blend factor's start value).
     pub mipmap: bool,
-    /// Trilinear interpolation of failing leaves (bit 16). Not implemented yet by this ray
-    /// caster: ignored.
+    /// Trilinear interpolation (bit 16, semantics §5.9): leaves that fail the accuracy
+    /// test are integrated with trilinearly interpolated lit colours (adaptive midpoint
+    /// rule); cells that pass it stay constant (quirk C-35 kept).
     pub trilinear: bool,
 }
 
@@ -119,6 +122,20 @@ pub enum FastLightCache {
     BinCentre,
 }
 
+/// How 3D mipmapping starts its blend factor `φ` (the weight of the coarser level's
+/// colour) for a ray whose spacing at its entry point is `s`, with `S` the cell size of the
+/// coarser of the two levels blended (`S/2 < s ≤ S`, world units). Quirk C-2.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum MipmapBlend {
+    /// The original's `φ = 2·(1 − s/S)`: pure finer level when the rays are exactly as far
+    /// apart as the coarser cells, which runs against the later growth of `φ` along the ray.
+    #[default]
+    Original,
+    /// Consistent with the growth and the step-up rule: `φ = 2s/S − 1` (0 at `s = S/2`,
+    /// 1 at `s = S`).
+    Consistent,
+}
+
 /// Everything that controls a render except the view and the volume.
 #[derive(Copy, Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RenderSettings {
@@ -132,6 +149,8 @@ pub struct RenderSettings {
     pub accuracy: AccuracyRule,
     /// How fast lighting caches light factors.
     pub fast_light_cache: FastLightCache,
+    /// The start value of the mipmap blend factor (quirk C-2); the original's by default.
+    pub mipmap_blend: MipmapBlend,
 }
 
 impl Default for RenderSettings {
@@ -142,6 +161,7 @@ impl Default for RenderSettings {
             opacity_scale: 1.0,
             accuracy: AccuracyRule::Tighten,
             fast_light_cache: FastLightCache::PerGradient,
+            mipmap_blend: MipmapBlend::Original,
         }
     }
 }

@@ -284,9 +284,23 @@ impl<'p, 'a> Walker<'p, 'a> {
     }
 
     /// The current level (0 = root).
-    #[cfg(test)]
+    #[inline]
     pub(crate) fn level(&self) -> usize {
         self.level
+    }
+
+    /// The index of the current cell at its level.
+    #[inline]
+    pub(crate) fn index(&self) -> [i32; 3] {
+        self.idx
+    }
+
+    /// The current position along the ray: world units from the walk's starting point
+    /// (the entry of the cell [`Walker::current`] last yielded, or a point inside it where
+    /// the walk started).
+    #[inline]
+    pub(crate) fn t(&self) -> f32 {
+        self.t
     }
 }
 
