@@ -783,3 +783,73 @@ fn opacity_scale_multiplies_the_optical_length() {
         );
     }
 }
+
+// ---------------------------------------------------------------- split volumes
+
+#[test]
+fn trilinear_pieces_composite_to_the_whole_picture() {
+    // Two bricks split along y, each with its ghost layer: leaves interpolate across the
+    // split face through the piece's halo, so the composited picture is the whole one.
+    use vfleet::composite::{high_half_in_front, over_in_place};
+    use vfleet::partition::{leaf_bricks, Brick, GHOST};
+    let dims = [24, 26, 22];
+    let mut spec = DemoSpec::cube(24, Kind::Mixed);
+    spec.dims = dims;
+    let vol = vfleet::demo::volume(&spec, BBox::UNIT).unwrap();
+    let mut t = Table::new(0);
+    for (v, e) in t.entries.iter_mut().enumerate() {
+        let v = v as u8;
+        *e = if v < 60 {
+            Rgba8::CLEAR
+        } else {
+            Rgba8::new(v, 255 - v, 128, v / 2)
+        };
+    }
+    let tf = TransferFunction::Table(t);
+    let whole = SampleVolume::build(&tf, &[&vol], &EvalRegion::whole(dims)).unwrap();
+    let bricks = leaf_bricks(Brick::whole(dims), 2).unwrap();
+    let pieces: Vec<SampleVolume> = bricks
+        .iter()
+        .map(|owned| {
+            let data = owned.grow(GHOST, dims);
+            let part = vol.crop(&data).unwrap();
+            SampleVolume::build_piece(&tf, &[&part], data, *owned, vol.grid).unwrap()
+        })
+        .collect();
+    let mut cam = Camera::for_bbox(&BBox::UNIT);
+    cam.from = Vec3::new(0.8, 1.5, 4.5);
+    let view = View::new(cam, 64, 64);
+    let abort = AtomicBool::new(false);
+    for lit in [false, true] {
+        let mut s = if lit {
+            RenderSettings::default()
+        } else {
+            unlit()
+        };
+        s.options.trilinear = true;
+        let want = render(&whole, &view, &s, &abort).unwrap().image;
+        let lo = render(&pieces[0], &view, &s, &abort).unwrap();
+        let hi = render(&pieces[1], &view, &s, &abort).unwrap();
+        let centre = |sv: &SampleVolume| sv.grid.bbox.center();
+        let (front, mut back) =
+            if high_half_in_front(cam.from, centre(&pieces[0]), centre(&pieces[1])) {
+                (hi, lo)
+            } else {
+                (lo, hi)
+            };
+        let rect = vfleet::render::ScreenRect::union(front.rect, back.rect);
+        over_in_place(&front.image, &mut back.image, rect);
+        let n = want.pixels.len();
+        let within = want
+            .pixels
+            .iter()
+            .zip(&back.image.pixels)
+            .filter(|(a, b)| (0..4).all(|c| (a.0[c] as i32 - b.0[c] as i32).abs() <= 2))
+            .count();
+        assert!(
+            within * 100 >= 99 * n,
+            "lit {lit}: {within} of {n} within 2 levels"
+        );
+        assert!(want.pixels.iter().filter(|p| p.a() > 0).count() > 500);
+    }
+}
