@@ -608,7 +608,7 @@ impl<'a> Tracer<'a> {
     /// voxel edge `S₀` (then the whole ray is walked without mipmapping).
     fn mip_setup(&self, t0: f32) -> Option<Mip> {
         let s = self.rays.initial_separation + t0 * self.rays.divergence;
-        if !(s > self.mip_s0) || self.full_depth == 0 {
+        if s.is_nan() || s <= self.mip_s0 || self.full_depth == 0 {
             return None;
         }
         let mut m = self.full_depth;
@@ -782,7 +782,7 @@ impl<'a> Tracer<'a> {
         u0: f32,
         u1: f32,
     ) -> Acc {
-        if !(u1 > u0) {
+        if u1.is_nan() || u1 <= u0 {
             return acc;
         }
         let mut nb = Neighbourhood {

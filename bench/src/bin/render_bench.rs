@@ -7,7 +7,16 @@
 //! lighting; skipped with a note when the shared files are missing), and a 256³ synthetic
 //! volume (the demo generator's mixed vortices, a ramp table plus BoundBox) at 512².
 //!
-//! Run with `cargo run -p vfleet-bench --release --bin render_bench [-- frames]`.
+//! Run with `cargo run -p vfleet-bench --release --bin render_bench [-- OPTIONS] [frames]`.
+//! Options select the rendering modes timed (default: lighting + fast lighting only):
+//!
+//! * `--trilinear` — trilinear interpolation of failing leaves (semantics §5.9);
+//! * `--mipmap` — 3D mipmapping (§5.7); it only changes rays that are farther apart than
+//!   voxels where they meet the volume, so the bench prints the ray spacing against the
+//!   voxel size of each case;
+//! * `--far K` — the eye `K` times the default distance from the volume, hither and yon
+//!   scaled with it (e.g. `--far 4` makes 512² rays sparser than the 256³ voxels);
+//! * `--modes` — each case with the default options, then trilinear, mipmap and both.
 
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
@@ -33,9 +42,66 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-fn bench(label: &str, sv: &SampleVolume, size: usize, frames: usize) -> anyhow::Result<()> {
-    let view = View::new(Camera::for_bbox(&sv.grid.bbox), size, size);
-    let settings = RenderSettings::default();
+/// What to time.
+#[derive(Copy, Clone)]
+struct Config {
+    frames: usize,
+    /// Eye distance as a multiple of the default camera's.
+    far: f32,
+    /// Render option sets, with a label each.
+    modes: &'static [(&'static str, bool, bool)],
+}
+
+/// The default camera for `sv`, moved `far` times as far from the volume centre.
+fn camera(sv: &SampleVolume, far: f32) -> Camera {
+    let mut cam = Camera::for_bbox(&sv.grid.bbox);
+    cam.from = cam.at + (cam.from - cam.at) * far;
+    cam.hither *= far;
+    cam.yon *= far;
+    cam
+}
+
+fn bench(label: &str, sv: &SampleVolume, size: usize, cfg: Config) -> anyhow::Result<()> {
+    let cam = camera(sv, cfg.far);
+    let view = View::new(cam, size, size);
+    // Ray spacing where the rays reach the volume's front, against the mean voxel edge.
+    let rays = cam.rays(size, size)?;
+    let front = (cam.from - cam.at).length() - sv.grid.bbox.extent().z / 2.0;
+    let spacing = rays.initial_separation + front * rays.divergence;
+    let s = sv.grid.spacing();
+    let voxel = (s.x + s.y + s.z) / 3.0;
+    for &(mode, trilinear, mipmap) in cfg.modes {
+        let mut settings = RenderSettings::default();
+        settings.options.trilinear = trilinear;
+        settings.options.mipmap = mipmap;
+        let note = if mipmap {
+            format!(
+                " (ray spacing {spacing:.4} vs voxel {voxel:.4}: {})",
+                if spacing > voxel {
+                    "mipmapping applies"
+                } else {
+                    "no effect at this distance"
+                }
+            )
+        } else {
+            String::new()
+        };
+        println!("  {label}, {size}², {mode}{note}");
+        bench_settings(label, sv, &view, &settings, cfg.frames)?;
+    }
+    Ok(())
+}
+
+fn bench_settings(
+    label: &str,
+    sv: &SampleVolume,
+    view: &View,
+    settings: &RenderSettings,
+    frames: usize,
+) -> anyhow::Result<()> {
+    let size = view.width;
+    let view = *view;
+    let settings = *settings;
     let abort = AtomicBool::new(false);
     let all = rayon::current_num_threads();
     for threads in [1, all] {
@@ -129,17 +195,58 @@ fn synthetic(n: usize) -> anyhow::Result<SampleVolume> {
     )?)
 }
 
+const DEFAULT: &[(&str, bool, bool)] = &[("default options", false, false)];
+const TRILINEAR: &[(&str, bool, bool)] = &[("trilinear", true, false)];
+const MIPMAP: &[(&str, bool, bool)] = &[("mipmap", false, true)];
+const BOTH: &[(&str, bool, bool)] = &[("trilinear + mipmap", true, true)];
+const ALL: &[(&str, bool, bool)] = &[
+    ("default options", false, false),
+    ("trilinear", true, false),
+    ("mipmap", false, true),
+    ("trilinear + mipmap", true, true),
+];
+
 fn main() -> anyhow::Result<()> {
-    let frames: usize = std::env::args()
-        .nth(1)
-        .and_then(|a| a.parse().ok())
-        .unwrap_or(15);
-    println!("render_bench: {frames} frames per case (median), default options (lighting + fast lighting)");
+    let mut frames = 15usize;
+    let (mut trilinear, mut mipmap, mut all, mut far) = (false, false, false, 1.0f32);
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--trilinear" => trilinear = true,
+            "--mipmap" => mipmap = true,
+            "--modes" => all = true,
+            "--far" => {
+                far = args
+                    .next()
+                    .and_then(|v| v.parse().ok())
+                    .filter(|k: &f32| k.is_finite() && *k > 0.0)
+                    .ok_or_else(|| anyhow::anyhow!("--far needs a positive number"))?
+            }
+            n => {
+                frames = n.parse().map_err(|_| {
+                    anyhow::anyhow!(
+                        "usage: render_bench [--trilinear] [--mipmap] [--modes] [--far K] [frames]"
+                    )
+                })?
+            }
+        }
+    }
+    let modes = match (all, trilinear, mipmap) {
+        (true, _, _) => ALL,
+        (_, true, true) => BOTH,
+        (_, true, false) => TRILINEAR,
+        (_, false, true) => MIPMAP,
+        _ => DEFAULT,
+    };
+    let cfg = Config { frames, far, modes };
+    println!(
+        "render_bench: {frames} frames per case (median), lighting + fast lighting, eye at {far}× the default distance"
+    );
     if let Some(sv) = vortices()? {
-        bench("vortices 48³ sample.tfn", &sv, 300, frames)?;
-        bench("vortices 48³ sample.tfn", &sv, 512, frames)?;
+        bench("vortices 48³ sample.tfn", &sv, 300, cfg)?;
+        bench("vortices 48³ sample.tfn", &sv, 512, cfg)?;
     }
     let sv = synthetic(256)?;
-    bench("synthetic 256³", &sv, 512, frames)?;
+    bench("synthetic 256³", &sv, 512, cfg)?;
     Ok(())
 }
