@@ -853,3 +853,88 @@ fn trilinear_pieces_composite_to_the_whole_picture() {
         assert!(want.pixels.iter().filter(|p| p.a() > 0).count() > 500);
     }
 }
+
+/// Front-to-back constant-cell integration of `(straight colour, length)` pairs, with
+/// `size_scale` 8 and no Opacity Limit.
+fn integrate_lens(cells: &[([f32; 4], f32)]) -> [f32; 4] {
+    let mut acc = [0.0f32; 4];
+    for (c, len) in cells {
+        let c = c.map(|x| x.clamp(0.0, 1.0));
+        acc = {
+            let seg = 1.0 - (-c[3] * 8.0 * len).exp();
+            let w = 1.0 - acc[3];
+            [
+                acc[0] + w * (c[0] * seg).min(1.0),
+                acc[1] + w * (c[1] * seg).min(1.0),
+                acc[2] + w * (c[2] * seg).min(1.0),
+                acc[3] + seg - acc[3] * seg,
+            ]
+        };
+    }
+    acc
+}
+
+#[test]
+fn mipmap_blend_grows_along_diverging_rays_and_steps_up() {
+    // One perspective ray along −z (a 1×1 image) whose spacing is 0.24 where it enters the
+    // z-slab volume at distance 4.5: divergence = fovea in radians = 0.24/4.5. As above
+    // m_min = 2, m_max = 3, now with δφ = 2·divergence/S = 0.4267 per world unit.
+    let sv = z_slabs();
+    let div = 0.24f32 / 4.5;
+    let cam = Camera {
+        from: Vec3::new(0.01, 0.02, 5.0),
+        at: Vec3::new(0.01, 0.02, 0.0),
+        up: Vec3::Y,
+        fovea_deg: div.to_degrees(),
+        hither: 0.05,
+        yon: 20.0,
+        parallel: false,
+    };
+    let dphi = 2.0 * div / 0.25;
+    let up = [127.0 / 255.0, 127.0 / 255.0, 127.0 / 255.0, 100.0 / 255.0];
+    let white = [1.0, 1.0, 1.0, 200.0 / 255.0];
+    let mix = |phi: f32, own: [f32; 4]| [0, 1, 2, 3].map(|c| phi * up[c] + (1.0 - phi) * own[c]);
+    let run = |blend: MipmapBlend| {
+        let s = RenderSettings {
+            options: opts(false, true),
+            quality: Quality {
+                opacity_limit: 255,
+                ..Quality::default()
+            },
+            mipmap_blend: blend,
+            ..Default::default()
+        };
+        render(&sv, &View::new(cam, 1, 1), &s, &AtomicBool::new(false))
+            .unwrap()
+            .image
+            .pixels[0]
+    };
+    // The original's start φ = 2(1 − 0.24/0.25) = 0.08 grows by δφ·(1/8) per leaf and
+    // stays below 1: every leaf blends with its level-2 parent.
+    let leaves: Vec<([f32; 4], f32)> = (0..8)
+        .map(|n| {
+            let k = 7 - n;
+            let phi = 0.08 + (n + 1) as f32 / 8.0 * dphi;
+            let own = if k % 2 == 0 { white } else { [0.0; 4] };
+            (mix(phi, own), 1.0 / 8.0)
+        })
+        .collect();
+    near(run(MipmapBlend::Original), integrate_lens(&leaves), 1);
+    // The consistent start φ = 2·0.96 − 1 = 0.92 passes 1 in the second leaf. Leaving that
+    // leaf's parent, the blend steps up a level: φ ← (φ − 1)/2, δφ ← δφ/2, c_up ← 0, and
+    // the level-2 cells become the finest the walk visits. The next one blends the
+    // (reset) c_up with its own colour; the two after it have the level-1 parent (the same
+    // colour) as c_up.
+    let phi1 = 0.92 + dphi / 8.0;
+    let phi2 = 0.92 + dphi / 4.0;
+    assert!(phi1 < 1.0 && phi2 > 1.0);
+    let phi3 = (phi2 - 1.0) / 2.0 + 0.25 * dphi / 2.0;
+    let cells = [
+        (mix(phi1, [0.0; 4]), 0.125),
+        (mix(phi2, white), 0.125),
+        (up.map(|c| (1.0 - phi3) * c), 0.25),
+        (up, 0.25),
+        (up, 0.25),
+    ];
+    near(run(MipmapBlend::Consistent), integrate_lens(&cells), 1);
+}
