@@ -938,3 +938,71 @@ fn mipmap_blend_grows_along_diverging_rays_and_steps_up() {
     ];
     near(run(MipmapBlend::Consistent), integrate_lens(&cells), 1);
 }
+
+#[test]
+fn trilinear_mipmap_blends_increments_of_the_two_levels() {
+    // A hand-filled 8³ pyramid, uniform per level but not averaged: leaves white alpha 40,
+    // coarser cells white alpha 120, every error byte 255 (so every cell fails the
+    // accuracy test). On a parallel ray with spacing 0.2 (φ = 0.4, m_min = 2, m_max = 3):
+    // each level-2 parent is integrated trilinearly over its length (increment P from the
+    // state at its entry), and each of its two leaves adds φ·P·½ + (1 − φ)·(its own
+    // increment). Uniform levels interpolate to constants, so the increments are slab
+    // increments (up to the adaptive midpoint rule's error).
+    use vfleet::grid::Grid;
+    use vfleet::sample::{Cell, Level};
+    let dims = [8; 3];
+    let (_, widths) = SampleVolume::level_dims(dims);
+    let levels: Vec<Level> = widths
+        .iter()
+        .enumerate()
+        .map(|(l, &w)| {
+            let mut lv = Level::new(w);
+            let a = if l == 3 { 40 } else { 120 };
+            for c in &mut lv.cells {
+                *c = Cell {
+                    rgba: Rgba8::new(255, 255, 255, a),
+                    grad: [0; 3],
+                    err: 255,
+                };
+            }
+            lv
+        })
+        .collect();
+    let mut sv = SampleVolume::from_levels(Grid::new(dims, BBox::UNIT), levels);
+    sv.update_max_alpha();
+    let (ac, ap) = (40.0f32 / 255.0, 120.0f32 / 255.0);
+    let fovea = 2.0 * (0.02f32).atan().to_degrees();
+    let (from, at) = (Vec3::new(0.01, 0.02, 5.0), Vec3::new(0.01, 0.02, 0.0));
+    let no_limit = Quality {
+        opacity_limit: 255,
+        ..Quality::default()
+    };
+    let run = |trilinear: bool, mipmap: bool| {
+        let s = RenderSettings {
+            options: opts(trilinear, mipmap),
+            quality: no_limit,
+            ..Default::default()
+        };
+        ray_from(&sv, from, at, Vec3::Y, fovea, &s).image.pixels[0]
+    };
+    let phi = 0.4f32;
+    let slab_inc = |a: f32, tau: f32, acc: f32| (1.0 - acc) * (1.0 - (-a * tau).exp());
+    // Trilinear + mipmap: 4 parents (optical length 2) of 2 leaves (1) each.
+    let mut acc = 0.0f32;
+    for _ in 0..4 {
+        let p = slab_inc(ap, 2.0, acc);
+        for _ in 0..2 {
+            acc += phi * p * 0.5 + (1.0 - phi) * slab_inc(ac, 1.0, acc);
+        }
+    }
+    near(run(true, true), [acc; 4], 2);
+    // Trilinear alone: the leaves, a homogeneous slab of optical length 8.
+    let leaves = 1.0 - (-ac * 8.0).exp();
+    near(run(true, false), [leaves; 4], 2);
+    // Mipmap alone: constant cells of the blended colour φ·c_up + (1 − φ)·c_leaf.
+    let blended = 1.0 - (-(phi * ap + (1.0 - phi) * ac) * 8.0).exp();
+    near(run(false, true), [blended; 4], 1);
+    // The basic walk: the leaves as constant cells.
+    near(run(false, false), [leaves; 4], 1);
+    assert!(trn8(acc) > trn8(leaves) + 20);
+}

@@ -18,13 +18,19 @@
 //!   transparent black (C-30), yon is tested per cell (C-34), the Opacity-Limit rescale
 //!   happens only before a further cell (C-40).
 //! * 3D mipmapping (§5.7) and trilinear mode (§5.9, the accuracy test still applies:
-//!   quirk C-35 kept) walk in [`Tracer::walk_modes`]; with both options off (the default)
+//!   quirk C-35 kept) have a walk of their own; with both options off (the default)
 //!   the walk is the basic one and its pictures are unchanged. No reference pictures of the
 //!   original exist for these modes; they are held to the analytic cases of
 //!   `tests/render_modes.rs`.
 //! * In a split renderer, trilinear corners beyond a piece's faces come from its halo
 //!   ([`SampleVolume::interp_leaf`]), so leaves interpolate as in the whole volume; corners of
-//!   coarse levels (trilinear + mipmap only) are clamped to the piece.
+//!   coarse levels (trilinear + mipmap only) are clamped to the piece. Mipmapping accepts
+//!   cells at `m_max` whatever their error byte, so a piece's coarse cells that straddle a
+//!   split face (which the basic walk never accepts) can be blended: with mipmapping a
+//!   split volume's picture is close to, not equal to, the whole one's.
+//! * The mode walks skip no empty space beyond what the accuracy test accepts (a
+//!   trilinear leaf next to an empty cell interpolates into it, and mipmapping blends
+//!   coarse colours into empty cells), so they visit more cells than the basic walk.
 
 use super::light::{fast_bin, FastLight, Light};
 use super::settings::{AccuracyRule, FastLightCache, MipmapBlend, RenderSettings, View};
