@@ -224,6 +224,54 @@ struct Neighbourhood {
     have: u32,
 }
 
+impl Neighbourhood {
+    /// An empty cache.
+    fn new() -> Self {
+        Neighbourhood {
+            level: usize::MAX,
+            idx: [0; 3],
+            size: 1.0,
+            vals: [[0.0; 4]; 27],
+            have: 0,
+        }
+    }
+
+    /// Re-centres the cache on cell `idx` of `level` (edge `size` leaf voxels), keeping the
+    /// corners it shares with the previous centre when that was a neighbour on the same
+    /// level.
+    #[inline]
+    fn move_to(&mut self, level: usize, idx: [i32; 3], size: f32) {
+        let d = [
+            idx[0] - self.idx[0],
+            idx[1] - self.idx[1],
+            idx[2] - self.idx[2],
+        ];
+        if self.level == level && d == [0; 3] {
+            return;
+        }
+        let mut have = 0u32;
+        if self.level == level && d.iter().all(|x| x.abs() <= 1) {
+            let old = self.vals;
+            let mut bits = self.have;
+            while bits != 0 {
+                let m = bits.trailing_zeros() as i32;
+                bits &= bits - 1;
+                // Old offset o (−1..=1 per axis) is new offset o − d.
+                let o = [m / 9 - 1 - d[0], m / 3 % 3 - 1 - d[1], m % 3 - 1 - d[2]];
+                if o.iter().all(|x| x.abs() <= 1) {
+                    let n = ((o[0] + 1) * 9 + (o[1] + 1) * 3 + o[2] + 1) as usize;
+                    self.vals[n] = old[m as usize];
+                    have |= 1 << n;
+                }
+            }
+        }
+        self.level = level;
+        self.idx = idx;
+        self.size = size;
+        self.have = have;
+    }
+}
+
 /// How cells are shaded in one render.
 enum Lighting {
     /// Cell colours used unchanged.
@@ -667,6 +715,10 @@ impl<'a> Tracer<'a> {
         let mut c_up = [0.0f32; 4];
         let mut up_inc: Acc = [0.0; 4];
         let mut up_len = 0.0f32;
+        // Lit trilinear corners, kept from one interpolated cell to the next along the ray
+        // (one cache for the finest cells, one for the mipmap parents).
+        let mut nb = Neighbourhood::new();
+        let mut nb_up = Neighbourhood::new();
         let (mut terminated, mut visited, mut integrated) = (false, 0u32, 0u32);
         while let Some((cell, len, leaf, _)) = walker.current() {
             visited += 1;
@@ -687,8 +739,15 @@ impl<'a> Tracer<'a> {
                         c_up = [c[0], c[1], c[2], a];
                         if self.trilinear {
                             let u0 = walker.t();
-                            let after =
-                                self.tri_segment(acc, e, level, walker.index(), u0, u0 + len);
+                            let after = self.tri_segment(
+                                &mut nb_up,
+                                acc,
+                                e,
+                                level,
+                                walker.index(),
+                                u0,
+                                u0 + len,
+                            );
                             up_inc = [0, 1, 2, 3].map(|c| after[c] - acc[c]);
                             up_len = len;
                         }
@@ -712,7 +771,7 @@ impl<'a> Tracer<'a> {
                 None => {
                     // A failing leaf: trilinear, no Opacity-Minimum test.
                     let u0 = walker.t();
-                    acc = self.tri_segment(acc, e, level, walker.index(), u0, u0 + len);
+                    acc = self.tri_segment(&mut nb, acc, e, level, walker.index(), u0, u0 + len);
                     integrated += 1;
                 }
                 Some(m) if at_max => {
@@ -731,7 +790,8 @@ impl<'a> Tracer<'a> {
                         }
                     } else {
                         let u0 = walker.t();
-                        let after = self.tri_segment(acc, e, level, walker.index(), u0, u0 + len);
+                        let after =
+                            self.tri_segment(&mut nb, acc, e, level, walker.index(), u0, u0 + len);
                         let share = if up_len > 0.0 { len / up_len } else { 0.0 };
                         acc = [0, 1, 2, 3].map(|c| {
                             (acc[c]
@@ -779,8 +839,12 @@ impl<'a> Tracer<'a> {
     /// Trilinear integration (§5.9) of the ray from walk position `u0` to `u1` (world units
     /// from the walk's start) inside cell `idx` of `level`, starting from `acc`; the
     /// result is clamped to [0, 1].
+    /// `nb` holds the corners of the ray's previous cell of that kind and keeps those the
+    /// two cells share.
+    #[allow(clippy::too_many_arguments)]
     fn tri_segment(
         &self,
+        nb: &mut Neighbourhood,
         acc: Acc,
         e: &Entry,
         level: usize,
@@ -791,15 +855,9 @@ impl<'a> Tracer<'a> {
         if u1.is_nan() || u1 <= u0 {
             return acc;
         }
-        let mut nb = Neighbourhood {
-            level,
-            idx,
-            size: (1u64 << (self.sv.depth - level).min(62)) as f32,
-            vals: [[0.0; 4]; 27],
-            have: 0,
-        };
-        let guess = self.tri_step(&mut nb, e, acc, u0, u1);
-        self.refine(&mut nb, e, acc, u0, u1, guess, 0)
+        nb.move_to(level, idx, (1u64 << (self.sv.depth - level).min(62)) as f32);
+        let guess = self.tri_step(nb, e, acc, u0, u1);
+        self.refine(nb, e, acc, u0, u1, guess, 0)
             .map(|x| x.clamp(0.0, 1.0))
     }
 
