@@ -20,4 +20,6 @@ pub use raycaster::{
     render, PassOutput, RayCaster, RayState, RayStates, RenderError, RenderOutput, RenderStats,
     ScreenRect, TILE_ROWS,
 };
-pub use settings::{AccuracyRule, FastLightCache, Quality, RenderOptions, RenderSettings, View};
+pub use settings::{
+    AccuracyRule, FastLightCache, MipmapBlend, Quality, RenderOptions, RenderSettings, View,
+};

@@ -189,12 +189,6 @@ impl<'p, 'a> Walker<'p, 'a> {
         Some(w)
     }
 
-    /// Parameter (world units from the start) where the walk currently is.
-    #[inline]
-    pub(crate) fn t(&self) -> f32 {
-        self.t
-    }
-
     /// Lets the walker itself descend into every coarse cell that the ray caster would
     /// descend into whatever the ray's opacity: a cell that is not empty (largest leaf alpha
     /// below it and `alpha + error` both at least `opacity_min`) and whose error byte is
@@ -335,9 +329,23 @@ impl<'p, 'a> Walker<'p, 'a> {
     }
 
     /// The current level (0 = root).
-    #[cfg(test)]
+    #[inline]
     pub(crate) fn level(&self) -> usize {
         self.level
+    }
+
+    /// The index of the current cell at its level.
+    #[inline]
+    pub(crate) fn index(&self) -> [i32; 3] {
+        self.idx
+    }
+
+    /// The current position along the ray: world units from the walk's starting point
+    /// (the entry of the cell [`Walker::current`] last yielded, or a point inside it where
+    /// the walk started).
+    #[inline]
+    pub(crate) fn t(&self) -> f32 {
+        self.t
     }
 }
 
