@@ -192,27 +192,33 @@ fn restore(interp: &mut Interp, name: &str, s: Snap, relink: Option<usize>) {
     }
 }
 
+/// The parameter specs of an argument list: names with optional defaults.
+fn parse_params(arglist: &Value) -> Result<Vec<(String, Option<Value>)>, Exception> {
+    let mut params = Vec::new();
+    for spec in arglist.as_list()?.iter() {
+        let v = spec.as_list()?;
+        match v.len() {
+            1 => params.push((v[0].as_str().to_string(), None)),
+            2 => params.push((v[0].as_str().to_string(), Some(v[1].clone()))),
+            0 => return Err(Exception::molt_err(Value::from("argument with no name"))),
+            _ => {
+                return Err(Exception::molt_err(Value::from(format!(
+                    "too many fields in argument specifier \"{}\"",
+                    spec.as_str()
+                ))))
+            }
+        }
+    }
+    Ok(params)
+}
+
 /// Implements Tcl's `proc name args body`.
 pub fn cmd_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     if argv.len() != 4 {
         return wrong_args("proc name args body");
     }
     let name = argv[1].as_str().trim_start_matches("::").to_string();
-    let mut params = Vec::new();
-    for spec in argv[2].as_list()?.iter() {
-        let v = spec.as_list()?;
-        match v.len() {
-            1 => params.push((v[0].as_str().to_string(), None)),
-            2 => params.push((v[0].as_str().to_string(), Some(v[1].clone()))),
-            0 => return err("argument with no name"),
-            _ => {
-                return err(&format!(
-                    "too many fields in argument specifier \"{}\"",
-                    spec.as_str()
-                ))
-            }
-        }
-    }
+    let params = parse_params(&argv[2])?;
     let def = ProcDef {
         params,
         arglist: argv[2].clone(),
@@ -248,9 +254,60 @@ pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         Some(d) => d,
         None => return err(&format!("invalid command name \"{}\"", name)),
     };
+    let usage_name = argv[0].as_str().to_string();
+    run_body(
+        interp,
+        &def,
+        argv,
+        1,
+        &usage_name,
+        &format!("procedure \"{}\"", name),
+    )
+}
+
+/// Implements Tcl's `apply lambdaExpr ?arg ...?`: calls an anonymous procedure
+/// `{args body}` (a third element, a namespace, is accepted and ignored: no namespaces).
+pub fn cmd_apply(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 {
+        return wrong_args("apply lambdaExpr ?arg ...?");
+    }
+    let lambda = argv[1].as_list()?;
+    if !(2..=3).contains(&lambda.len()) {
+        return err(&format!(
+            "can't interpret \"{}\" as a lambda expression",
+            argv[1].as_str()
+        ));
+    }
+    let def = ProcDef {
+        params: parse_params(&lambda[0])?,
+        arglist: lambda[0].clone(),
+        body: Value::from(super::rewrite_globals(lambda[1].as_str())),
+        text: lambda[1].clone(),
+    };
+    run_body(
+        interp,
+        &def,
+        argv,
+        2,
+        "apply lambdaExpr",
+        &format!("lambda term \"{}\"", argv[1].as_str()),
+    )
+}
+
+/// Binds `argv[first..]` to the parameters of `def`, runs its body in a new frame and
+/// turns `return`/`break`/`continue` and errors into what a procedure call gives.
+/// `usage_name` starts the `wrong # args` message; `what` names the body in `errorInfo`.
+fn run_body(
+    interp: &mut Interp,
+    def: &ProcDef,
+    argv: &[Value],
+    first: usize,
+    usage_name: &str,
+    what: &str,
+) -> MoltResult {
     // Bind the arguments before pushing anything.
     let mut bindings: Vec<(String, Value)> = Vec::new();
-    let mut argi = 1;
+    let mut argi = first;
     let n = def.params.len();
     for (i, (p, d)) in def.params.iter().enumerate() {
         if p == "args" && i == n - 1 {
@@ -269,11 +326,11 @@ pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         } else if let Some(d) = d {
             bindings.push((p.clone(), d.clone()));
         } else {
-            return err(&proc_usage(argv[0].as_str(), &def));
+            return err(&proc_usage(usage_name, def));
         }
     }
     if argi < argv.len() {
-        return err(&proc_usage(argv[0].as_str(), &def));
+        return err(&proc_usage(usage_name, def));
     }
     // Make the caller's renamed `upvar` aliases visible to the callee.
     let caller_links = STATE.with(|s| {
@@ -337,7 +394,7 @@ pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
             ResultCode::Error => {
                 let mut e = e;
                 let line = error_line(e.error_info().as_str(), def.text.as_str());
-                e.add_error_info(&format!("    (procedure \"{}\" line {})", name, line));
+                e.add_error_info(&format!("    ({what} line {line})"));
                 e.add_error_info("    invoked from within");
                 e.add_error_info(&format!("\"{}\"", super::tcl_list(argv).as_str()));
                 Err(e)

@@ -55,6 +55,7 @@ pub fn install(interp: &mut Interp) {
         ("incr", guarded!(expr::cmd_incr)),
         ("format", guarded!(format::cmd_format)),
         ("proc", guarded!(control::cmd_proc)),
+        ("apply", guarded!(control::cmd_apply)),
         ("upvar", guarded!(control::cmd_upvar)),
         ("uplevel", guarded!(control::cmd_uplevel)),
         ("global", guarded!(control::cmd_global)),
