@@ -8,6 +8,7 @@
 pub mod args;
 pub mod commands;
 pub mod interrupt;
+pub mod progress;
 pub mod repl;
 pub mod script;
 pub mod session;

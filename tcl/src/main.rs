@@ -4,7 +4,7 @@ use anyhow::Context;
 use clap::Parser;
 use std::io::{IsTerminal, Read};
 use vfleet_actors::RendererConfig;
-use vfleet_tcl::{interrupt, repl, script, Session};
+use vfleet_tcl::{interrupt, progress, repl, script, Session};
 
 /// VFleet: a volume renderer driven by Tcl scripts.
 #[derive(Parser, Debug)]
@@ -61,15 +61,23 @@ fn main() {
             1
         }
     };
+    vfleet_tcl::progress::drain_log();
     vfleet_tcl::stdlib::io::flush_all();
     std::process::exit(code);
 }
 
 fn run(cli: Cli) -> anyhow::Result<i32> {
+    // On a terminal the log lines go through the progress module, which prints them
+    // above a render's spinner instead of through it.
+    let tap = if !cli.quiet && std::io::stderr().is_terminal() {
+        progress::log_tap()
+    } else {
+        None
+    };
     let session = Session::new(RendererConfig {
         threads: cli.threads,
-        quiet: cli.quiet,
-        log_tap: None,
+        quiet: cli.quiet || tap.is_some(),
+        log_tap: tap,
     })
     .context("cannot start the renderer")?;
     let mut interp = vfleet_tcl::interpreter(session);

@@ -79,6 +79,8 @@ pub struct Session {
     last_image: Option<Image>,
     /// The format `save_image` uses when the file name's extension names none.
     pub save_format: ImageFormat,
+    /// `set_control progress` and the frame count it reports.
+    pub progress: crate::progress::Progress,
 }
 
 impl Session {
@@ -98,12 +100,14 @@ impl Session {
             size: (300, 300),
             last_image: None,
             save_format: ImageFormat::Tiff,
+            progress: Default::default(),
         })
     }
 
     /// Stops the renderer tree (its threads end); the session renders no more.
     pub fn shutdown(&mut self) {
         self.renderer.shutdown();
+        crate::progress::drain_log();
     }
 
     /// Logs a line from the user interface.

@@ -14,10 +14,13 @@ pub const CONTROL_KEYS: &[&str] = &[
     "specular",
     "mipmap",
     "opacity",
+    "progress",
 ];
 
 /// `set_control key value`: a rendering option (Tcl boolean) or the opacity scale (real).
 /// The opacity scale is remembered for sample volumes built later (quirk C-16 fixed).
+/// `progress` (not in the original) takes a boolean or a frame count: see
+/// [`crate::progress::ProgressMode::parse`].
 pub fn cmd_set_control(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 3, usage("set_control"))?;
     let key = argv[1].as_str();
@@ -30,6 +33,15 @@ pub fn cmd_set_control(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> M
         "trilin" => o.trilinear = boolean(&argv[2])?,
         "specular" => o.specular = boolean(&argv[2])?,
         "mipmap" => o.mipmap = boolean(&argv[2])?,
+        "progress" => match crate::progress::ProgressMode::parse(&argv[2]) {
+            Some(mode) => s.progress.set_mode(mode),
+            None => {
+                return Err(tcl_error(format!(
+                    "bad progress \"{}\": must be a boolean or a number of frames",
+                    argv[2].as_str()
+                )))
+            }
+        },
         _ => {
             let v = float(&argv[2])?;
             if !v.is_finite() || v < 0.0 {
@@ -59,7 +71,7 @@ fn control_key(key: &str) -> Result<&'static str, molt::types::Exception> {
         .find(|k| key.starts_with(*k))
         .ok_or_else(|| {
             tcl_error(format!(
-            "bad key \"{key}\": must be use_light, fast_light, trilin, specular, mipmap, or opacity"
+            "bad key \"{key}\": must be use_light, fast_light, trilin, specular, mipmap, opacity, or progress"
         ))
         })
 }
@@ -78,6 +90,7 @@ pub fn cmd_get_control(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> M
         "trilin" => flag(o.trilinear),
         "specular" => flag(o.specular),
         "mipmap" => flag(o.mipmap),
+        "progress" => Ok(Value::from(s.progress.mode.value())),
         _ => Ok(Value::from(crate::stdlib::format::tcl_double(
             format!("{}", s.settings.opacity_scale)
                 .parse()

@@ -6,12 +6,12 @@ use molt::types::{ContextID, MoltResult, Value};
 use molt::Interp;
 
 /// `save_image filename`: writes the last image (TIFF for `.tif`/`.tiff` and by default,
-/// PNG for `.png`).
+/// PNG for `.png`). With `set_control progress` on, reports `frame N/M: FILE` on stderr.
 pub fn cmd_save_image(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 2, usage("save_image"))?;
-    session(interp, ctx)?
-        .save_image(argv[1].as_str())
-        .map_err(to_tcl)?;
+    let s = session(interp, ctx)?;
+    s.save_image(argv[1].as_str()).map_err(to_tcl)?;
+    s.progress.frame_saved(argv[1].as_str());
     Ok(Value::empty())
 }
 

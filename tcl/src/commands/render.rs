@@ -2,18 +2,25 @@
 
 use super::{session, to_tcl, usage};
 use crate::args::{expect_args, float};
+use crate::progress::RenderSpinner;
 use glam::Vec3;
 use molt::types::{ContextID, MoltResult, Value};
 use molt::Interp;
 
 /// `render`: renders the current state and waits for the image. With no data or no
 /// transfer function it is a Tcl error (the original showed a dialog and returned OK,
-/// quirk C-36; a script is better told).
+/// quirk C-36; a script is better told). A render longer than a second shows a spinner on
+/// a terminal's stderr (see [`crate::progress`]).
 pub fn cmd_render(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 1, usage("render"))?;
-    session(interp, ctx)?
-        .render(crate::interrupt::take)
-        .map_err(to_tcl)?;
+    let s = session(interp, ctx)?;
+    let mut spinner = RenderSpinner::new(s.progress.mode, s.size.0, s.size.1);
+    let result = s.render(|| {
+        spinner.tick();
+        crate::interrupt::take()
+    });
+    drop(spinner);
+    result.map_err(to_tcl)?;
     Ok(Value::empty())
 }
 
