@@ -10,8 +10,13 @@ use rustyline::error::ReadlineError;
 use rustyline::highlight::Highlighter;
 use rustyline::hint::Hinter;
 use rustyline::validate::Validator;
-use rustyline::{Context, Editor, Helper};
+use rustyline::{
+    Cmd, ConditionalEventHandler, Context, Editor, Event, EventContext, EventHandler, Helper,
+    KeyEvent, RepeatCount,
+};
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 /// Completes the word under the cursor: command names in command position, subcommands
 /// after `camera`, keys after `set_control`, command names after `help`.
@@ -94,7 +99,65 @@ fn command_names(interp: &Interp) -> Vec<String> {
         .collect()
 }
 
-/// Runs the prompt until end of input, `quit_vfleet` or Ctrl-C at an empty prompt.
+/// What Ctrl-C at the prompt does: the first one drops the input being typed (or, on an
+/// empty prompt, says how to leave); a second one in a row leaves the REPL.
+#[derive(Debug, Default)]
+pub struct InterruptAtPrompt {
+    armed: bool,
+}
+
+/// The outcome of one Ctrl-C at the prompt.
+#[derive(Debug, PartialEq, Eq)]
+pub enum PromptInterrupt {
+    /// The pending input was dropped; the prompt starts afresh.
+    Cleared,
+    /// Nothing was pending: tell the user that another Ctrl-C leaves.
+    Warn,
+    /// The second Ctrl-C in a row: leave.
+    Leave,
+}
+
+/// The line shown after a first Ctrl-C on an empty prompt.
+pub const LEAVE_HINT: &str = "(Ctrl-C again, Ctrl-D or exit leaves)";
+
+impl InterruptAtPrompt {
+    /// A Ctrl-C at the prompt, with `pending` input (`true` if a line was half typed or a
+    /// multi-line command was open).
+    pub fn interrupt(&mut self, pending: bool) -> PromptInterrupt {
+        if self.armed {
+            return PromptInterrupt::Leave;
+        }
+        self.armed = true;
+        if pending {
+            PromptInterrupt::Cleared
+        } else {
+            PromptInterrupt::Warn
+        }
+    }
+
+    /// Anything else was entered: the next Ctrl-C is a first one again.
+    pub fn reset(&mut self) {
+        self.armed = false;
+    }
+}
+
+/// Evaluates one complete command as the REPL does and prints the outcome as tclsh does:
+/// a non-empty result on stdout, an error message on stderr.
+pub fn eval_and_show(interp: &mut Interp, cmd: &str) {
+    // A Ctrl-C pressed before this command must not abort it.
+    crate::interrupt::take();
+    let outcome = interp.eval(&crate::stdlib::prepare_script(cmd));
+    crate::stdlib::io::flush_all();
+    match outcome {
+        Ok(v) if !v.as_str().is_empty() => println!("{}", v.as_str()),
+        Ok(_) => {}
+        Err(e) => eprintln!("{}", e.value().as_str()),
+    }
+}
+
+/// Runs the prompt until end of input, `exit`, `quit_vfleet`, or two Ctrl-C in a row at
+/// the prompt. A Ctrl-C while a command runs interrupts that command instead (a render
+/// aborts; a script stops at its next VFleet command).
 pub fn run(interp: &mut Interp) -> rustyline::Result<()> {
     let mut rl: Editor<TclHelper, rustyline::history::DefaultHistory> = Editor::new()?;
     rl.set_helper(Some(TclHelper {
@@ -104,7 +167,15 @@ pub fn run(interp: &mut Interp) -> rustyline::Result<()> {
     if let Some(h) = &history {
         let _ = rl.load_history(h);
     }
+    // Ctrl-C keeps its meaning (abandon the line); the handler only notes whether the
+    // line being abandoned had text, which rustyline's `Interrupted` does not say.
+    let typed = Arc::new(AtomicBool::new(false));
+    rl.bind_sequence(
+        KeyEvent::ctrl('C'),
+        EventHandler::Conditional(Box::new(NoteTyped(typed.clone()))),
+    );
     let mut pending = String::new();
+    let mut ctrl_c = InterruptAtPrompt::default();
     let result = loop {
         if let Some(h) = rl.helper_mut() {
             h.commands = command_names(interp);
@@ -112,9 +183,10 @@ pub fn run(interp: &mut Interp) -> rustyline::Result<()> {
         let prompt = if pending.is_empty() { "vfleet> " } else { "> " };
         match rl.readline(prompt) {
             Ok(line) => {
+                ctrl_c.reset();
                 pending.push_str(&line);
                 pending.push('\n');
-                if !interp.complete(&pending) {
+                if !crate::script::is_complete(interp, &pending) {
                     continue;
                 }
                 let cmd = std::mem::take(&mut pending);
@@ -122,16 +194,16 @@ pub fn run(interp: &mut Interp) -> rustyline::Result<()> {
                     continue;
                 }
                 let _ = rl.add_history_entry(cmd.trim_end());
-                crate::interrupt::take();
-                match interp.eval(&cmd) {
-                    Ok(v) if !v.as_str().is_empty() => println!("{}", v.as_str()),
-                    Ok(_) => {}
-                    Err(e) => eprintln!("{}", e.value().as_str()),
-                }
+                // Saved now, so that a script's `exit` keeps the history too.
+                save_history(&mut rl, history.as_deref());
+                eval_and_show(interp, &cmd);
             }
             Err(ReadlineError::Interrupted) => {
-                if pending.is_empty() {
-                    break Ok(());
+                let had_text = typed.swap(false, Ordering::SeqCst);
+                match ctrl_c.interrupt(had_text || !pending.is_empty()) {
+                    PromptInterrupt::Leave => break Ok(()),
+                    PromptInterrupt::Warn => eprintln!("{LEAVE_HINT}"),
+                    PromptInterrupt::Cleared => {}
                 }
                 pending.clear();
             }
@@ -139,13 +211,30 @@ pub fn run(interp: &mut Interp) -> rustyline::Result<()> {
             Err(e) => break Err(e),
         }
     };
-    if let Some(h) = &history {
+    save_history(&mut rl, history.as_deref());
+    result
+}
+
+/// Records whether the line had text when Ctrl-C was pressed; leaves the key's default.
+struct NoteTyped(Arc<AtomicBool>);
+
+impl ConditionalEventHandler for NoteTyped {
+    fn handle(&self, _: &Event, _: RepeatCount, _: bool, ctx: &EventContext) -> Option<Cmd> {
+        self.0.store(!ctx.line().is_empty(), Ordering::SeqCst);
+        None
+    }
+}
+
+fn save_history(
+    rl: &mut Editor<TclHelper, rustyline::history::DefaultHistory>,
+    path: Option<&std::path::Path>,
+) {
+    if let Some(h) = path {
         if let Some(dir) = h.parent() {
             let _ = std::fs::create_dir_all(dir);
         }
         let _ = rl.save_history(h);
     }
-    result
 }
 
 #[cfg(test)]
@@ -180,5 +269,19 @@ mod tests {
             (6, vec!["render".to_string()])
         );
         assert!(candidates(&cmds, "rotate 3", 8).1.is_empty());
+    }
+
+    #[test]
+    fn a_second_ctrl_c_in_a_row_leaves() {
+        let mut c = InterruptAtPrompt::default();
+        assert_eq!(c.interrupt(false), PromptInterrupt::Warn);
+        assert_eq!(c.interrupt(false), PromptInterrupt::Leave);
+        let mut c = InterruptAtPrompt::default();
+        assert_eq!(c.interrupt(true), PromptInterrupt::Cleared);
+        c.reset();
+        assert_eq!(c.interrupt(false), PromptInterrupt::Warn);
+        c.reset();
+        assert_eq!(c.interrupt(false), PromptInterrupt::Warn);
+        assert_eq!(c.interrupt(true), PromptInterrupt::Leave);
     }
 }

@@ -27,9 +27,7 @@ pub fn commands(interp: &mut Interp, text: &str) -> Vec<(usize, String)> {
             start = n + 1;
         }
         chunk.push_str(line);
-        let body = chunk.trim_end_matches(['\n', '\r']);
-        let trailing_backslashes = body.len() - body.trim_end_matches('\\').len();
-        if trailing_backslashes % 2 == 0 && interp.complete(&chunk) {
+        if is_complete(interp, &chunk) {
             out.push((start, std::mem::take(&mut chunk)));
         }
     }
@@ -37,6 +35,14 @@ pub fn commands(interp: &mut Interp, text: &str) -> Vec<(usize, String)> {
         out.push((start, chunk));
     }
     out
+}
+
+/// Whether `text` is a complete command by Tcl's rule: no open brace, quote or bracket,
+/// and no backslash-newline at its end.
+pub fn is_complete(interp: &mut Interp, text: &str) -> bool {
+    let body = text.trim_end_matches(['\n', '\r']);
+    let trailing_backslashes = body.len() - body.trim_end_matches('\\').len();
+    trailing_backslashes % 2 == 0 && interp.complete(text)
 }
 
 /// Evaluates `text` (named `file` in errors and in `info script`) command by command;

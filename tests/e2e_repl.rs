@@ -1,0 +1,176 @@
+//! The interactive prompt, driven through a pseudo-terminal (rexpect) as a user would:
+//! a multi-line `proc`, history recall with the up arrow, tab completion, an error, a
+//! long render with its progress spinner interrupted by Ctrl-C, and two Ctrl-C in a row
+//! at the prompt to leave. The history file lands in `$XDG_DATA_HOME/vfleet/history`.
+//!
+//! Only output is waited for (with generous bounds); nothing is timed.
+
+mod common;
+
+use rexpect::session::{spawn_command, PtySession};
+use std::path::Path;
+use std::process::Command;
+
+/// How long any one expected output may take (the machine may be busy).
+const PATIENCE_MS: u64 = 180_000;
+
+/// `vfleet ARGS` on a fresh pseudo-terminal, with its history under `data_home`.
+fn spawn_repl(dir: &Path, data_home: &Path, args: &[&str]) -> PtySession {
+    let mut cmd = Command::new(common::vfleet_bin());
+    cmd.args(args)
+        .current_dir(dir)
+        .env("XDG_DATA_HOME", data_home)
+        .env("TERM", "xterm")
+        .env_remove("NO_COLOR");
+    spawn_command(cmd, Some(PATIENCE_MS)).expect("cannot start vfleet on a pty")
+}
+
+/// The main prompt.
+const PROMPT: &str = "vfleet> ";
+
+/// Types `line` and Enter, as a user does: only once a prompt is showing (input typed
+/// ahead while a command runs may be lost, as with any line editor).
+fn enter(p: &mut PtySession, line: &str) {
+    p.send_line(line).expect("cannot write to the pty");
+}
+
+/// Types `keys` (no Enter added) and sends them at once.
+fn keys(p: &mut PtySession, keys: &str) {
+    p.send(keys).expect("cannot write to the pty");
+    p.flush().expect("cannot write to the pty");
+}
+
+/// Types `line`, waits for `output` (if any) and then for the next main prompt.
+fn command(p: &mut PtySession, line: &str, output: Option<&str>) {
+    enter(p, line);
+    if let Some(text) = output {
+        expect(p, text);
+    }
+    expect(p, PROMPT);
+}
+
+/// Waits for `text` in the output (the echo of typed input counts too, so the tests wait
+/// for strings the input does not contain).
+fn expect(p: &mut PtySession, text: &str) {
+    if let Err(e) = p.exp_string(text) {
+        panic!("no {text:?} from the REPL: {e}");
+    }
+}
+
+#[test]
+fn prompt_edits_recalls_completes_reports_and_leaves() {
+    let dir = tempfile::tempdir().unwrap();
+    let home = tempfile::tempdir().unwrap();
+    let mut p = spawn_repl(dir.path(), home.path(), &["-q"]);
+    expect(&mut p, PROMPT);
+
+    // A procedure typed over three lines: the continuation prompt, then its result.
+    enter(&mut p, "proc sq {n} {");
+    expect(&mut p, "> ");
+    enter(&mut p, "  return [expr {$n * $n}]");
+    expect(&mut p, "> ");
+    command(&mut p, "}", None);
+    command(&mut p, "sq 12", Some("144"));
+
+    // History: the up arrow brings `incr x` back.
+    command(&mut p, "set x 41", None);
+    command(&mut p, "incr x", Some("42"));
+    keys(&mut p, "\x1b[A");
+    keys(&mut p, "\r");
+    expect(&mut p, "43");
+    expect(&mut p, PROMPT);
+
+    // Completion: `help rota<Tab>` becomes `help rotate`, whose usage then shows.
+    keys(&mut p, "help rota");
+    keys(&mut p, "\t");
+    keys(&mut p, "\r");
+    expect(&mut p, "angle axis_x axis_y axis_z");
+    expect(&mut p, PROMPT);
+    // And a subcommand after `camera`: `camera set_hi<Tab>` completes to set_hither_yon,
+    // whose usage then shows in the `wrong # args` message.
+    keys(&mut p, "camera set_hi");
+    keys(&mut p, "\t");
+    keys(&mut p, " 1\r");
+    expect(&mut p, "should be \"camera set_hither_yon hither yon\"");
+    expect(&mut p, PROMPT);
+
+    // An error is reported as tclsh reports it, and the prompt carries on.
+    command(
+        &mut p,
+        "nosuchcmd 1",
+        Some("invalid command name \"nosuchcmd\""),
+    );
+    command(
+        &mut p,
+        "puts [string toupper carried_on]",
+        Some("CARRIED_ON"),
+    );
+
+    // Ctrl-C with half a command typed drops it; the next Ctrl-C on the empty prompt only
+    // says how to leave; a third one (the second in a row on an empty prompt) leaves.
+    keys(&mut p, "puts never");
+    p.send_control('c').unwrap();
+    expect(&mut p, PROMPT);
+    command(
+        &mut p,
+        "puts [string toupper still_here]",
+        Some("STILL_HERE"),
+    );
+    p.send_control('c').unwrap();
+    expect(&mut p, "Ctrl-C again");
+    expect(&mut p, PROMPT);
+    p.send_control('c').unwrap();
+    p.exp_eof()
+        .expect("the REPL did not leave on the second Ctrl-C");
+    let status = p.process.wait().unwrap();
+    assert!(
+        matches!(status, rexpect::process::wait::WaitStatus::Exited(_, 0)),
+        "{status:?}"
+    );
+
+    let history = std::fs::read_to_string(home.path().join("vfleet").join("history"))
+        .expect("no history file");
+    assert!(history.contains("incr x"), "{history}");
+    assert!(history.contains("sq 12"), "{history}");
+    assert!(!history.contains("puts never"), "{history}");
+}
+
+#[test]
+fn ctrl_c_during_a_render_aborts_it_and_keeps_the_prompt() {
+    let dir = tempfile::tempdir().unwrap();
+    let home = tempfile::tempdir().unwrap();
+    let vol = dir.path().join("v.h5");
+    vfleet::demo::write(
+        &vfleet::demo::DemoSpec::cube(64, vfleet::demo::Kind::Mixed),
+        &vol,
+    )
+    .unwrap();
+    let tfn = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/data/vortex.tfn");
+    let mut p = spawn_repl(dir.path(), home.path(), &["-q", "-T", "1"]);
+    expect(&mut p, PROMPT);
+    command(&mut p, &format!("load_data {}", vol.display()), None);
+    command(&mut p, &format!("load_tfun {}", tfn.display()), None);
+    command(&mut p, "resize_image 6000 6000", None);
+    // Renders until interrupted; each long render shows the spinner after a second.
+    enter(&mut p, "while 1 { render }");
+    expect(&mut p, "rendering 6000x6000");
+    p.send_control('c').unwrap();
+    // Most likely the running render is aborted; should the Ctrl-C fall between two
+    // renders, the next `render` stops the loop instead. Either way the loop ends.
+    if let Err(e) = p.exp_regex("(render|script) aborted") {
+        panic!("Ctrl-C did not stop the render: {e}");
+    }
+    expect(&mut p, PROMPT);
+    command(&mut p, "puts [string toupper alive]", Some("ALIVE"));
+    // The Ctrl-C that aborted the render does not count towards leaving.
+    p.send_control('c').unwrap();
+    expect(&mut p, "Ctrl-C again");
+    expect(&mut p, PROMPT);
+    enter(&mut p, "exit 3");
+    p.exp_eof().expect("exit did not end the REPL");
+    let status = p.process.wait().unwrap();
+    assert!(
+        matches!(status, rexpect::process::wait::WaitStatus::Exited(_, 3)),
+        "{status:?}"
+    );
+}
