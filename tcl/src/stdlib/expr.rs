@@ -73,6 +73,7 @@ fn num_or_err(v: &V, op: &str) -> Result<Num, Exception> {
         None => {
             let what = match v {
                 V::Str(s) if s.is_empty() => "empty string",
+                V::Str(s) if super::num::looks_like_bad_octal(s) => "invalid octal number",
                 _ => "non-numeric string",
             };
             Err(Exception::molt_err(Value::from(format!(
@@ -637,15 +638,30 @@ impl Parser<'_> {
                 }
             }
         }
+        // Letters or `_` straight after the digits make the whole run one bad word (`1abc`,
+        // `1_000`: Tcl 8.6 has no digit separators).
+        let mut end = i;
+        while end < s.len() && (s[end].is_ascii_alphanumeric() || s[end] == '_') {
+            end += 1;
+        }
         let lit: String = s[start..i].iter().collect();
-        self.pos = i;
+        let word: String = s[start..end].iter().collect();
+        self.pos = end;
         match parse_num(&lit) {
             // Keep the literal text: Tcl compares literals such as 0x10 by their text in eq/ne.
-            Some(_) => Ok(V::Str(lit)),
-            None => Err(Exception::molt_err(Value::from(format!(
-                "invalid bareword \"{}\"\nin expression \"{}\";\nshould be \"${}\" or \"{{{}}}\" or \"{}(...)\" or ... (invalid octal number?)",
-                lit, self.text, lit, lit, lit
-            )))),
+            Some(_) if end == i => Ok(V::Str(lit)),
+            _ => {
+                let hint = if super::num::looks_like_bad_octal(&word) {
+                    " (invalid octal number?)"
+                } else {
+                    ""
+                };
+                Err(Exception::molt_err(Value::from(format!(
+                    "invalid bareword \"{w}\"\nin expression \"{}\";\nshould be \"${w}\" or \"{{{w}}}\" or \"{w}(...)\" or ...{hint}",
+                    self.text,
+                    w = word
+                ))))
+            }
         }
     }
 }
@@ -866,12 +882,26 @@ fn call_func(interp: &mut Interp, name: &str, args: &[V]) -> R {
                     }
                     if name == "round" {
                         d.round() as i128
-                    } else {
+                    } else if name == "entier" {
                         d.trunc() as i128
+                    } else {
+                        // int() and wide() keep the low 64 bits, as Tcl 8.6 does. Beyond
+                        // 2^63 a double is a multiple of 2^11, so its remainder by 2^64 is
+                        // exact.
+                        let t = d.trunc();
+                        if t.abs() < 9_223_372_036_854_775_808.0 {
+                            t as i128
+                        } else {
+                            t.rem_euclid(18_446_744_073_709_551_616.0) as u64 as i64 as i128
+                        }
                     }
                 }
             };
-            Ok(V::Int(if name == "wide" { i as i64 as i128 } else { i }))
+            Ok(V::Int(if name == "wide" || name == "int" {
+                i as i64 as i128
+            } else {
+                i
+            }))
         }
         "isqrt" => {
             arity(1)?;

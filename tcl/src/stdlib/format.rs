@@ -170,6 +170,10 @@ fn float_arg(s: &str) -> Result<f64, molt::Exception> {
     match parse_num(s) {
         Some(Num::Int(i)) => Ok(i as f64),
         Some(Num::Dbl(d)) => Ok(d),
+        None if super::num::looks_like_bad_octal(s) => err(&format!(
+            "expected floating-point number but got \"{}\" (looks like invalid octal number)",
+            s
+        )),
         None => err(&format!("expected floating-point number but got \"{}\"", s)),
     }
 }

@@ -69,7 +69,20 @@ pub fn parse_double(s: &str) -> Option<f64> {
     {
         return None;
     }
+    if looks_like_bad_octal(t) {
+        return None;
+    }
     t.parse::<f64>().ok()
+}
+
+/// Whether `s` is digits only with a leading `0` and an `8` or `9` among them (`08`,
+/// `-019`): Tcl 8.6 reads a leading zero as octal, so such a word is no number at all.
+pub fn looks_like_bad_octal(s: &str) -> bool {
+    let body = s.trim_matches(is_space).trim_start_matches(['+', '-']);
+    body.len() > 1
+        && body.starts_with('0')
+        && body.bytes().all(|c| c.is_ascii_digit())
+        && body.bytes().any(|c| c == b'8' || c == b'9')
 }
 
 /// Parses any Tcl number, preferring an integer reading.
