@@ -40,20 +40,24 @@ fn keys(p: &mut PtySession, keys: &str) {
     p.flush().expect("cannot write to the pty");
 }
 
-/// Types `line`, waits for `output` (if any) and then for the next main prompt.
-fn command(p: &mut PtySession, line: &str, output: Option<&str>) {
+/// Types `line`, waits for `output` (if any) and then for the next main prompt; returns
+/// what was shown meanwhile.
+fn command(p: &mut PtySession, line: &str, output: Option<&str>) -> String {
     enter(p, line);
+    let mut shown = String::new();
     if let Some(text) = output {
-        expect(p, text);
+        shown.push_str(&expect(p, text));
     }
-    expect(p, PROMPT);
+    shown + &expect(p, PROMPT)
 }
 
 /// Waits for `text` in the output (the echo of typed input counts too, so the tests wait
 /// for strings the input does not contain).
-fn expect(p: &mut PtySession, text: &str) {
-    if let Err(e) = p.exp_string(text) {
-        panic!("no {text:?} from the REPL: {e}");
+/// Returns the output up to and including `text`.
+fn expect(p: &mut PtySession, text: &str) -> String {
+    match p.exp_string(text) {
+        Ok(before) => before + text,
+        Err(e) => panic!("no {text:?} from the REPL: {e}"),
     }
 }
 
@@ -146,14 +150,19 @@ fn ctrl_c_during_a_render_aborts_it_and_keeps_the_prompt() {
     )
     .unwrap();
     let tfn = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/data/vortex.tfn");
-    let mut p = spawn_repl(dir.path(), home.path(), &["-q", "-T", "1"]);
+    // Not quiet: on a terminal the log lines go through the progress module's printer
+    // (above the prompt, or above the spinner).
+    let mut p = spawn_repl(dir.path(), home.path(), &["-T", "1"]);
     expect(&mut p, PROMPT);
-    command(&mut p, &format!("load_data {}", vol.display()), None);
-    command(&mut p, &format!("load_tfun {}", tfn.display()), None);
-    command(&mut p, "resize_image 6000 6000", None);
+    // The log lines come asynchronously (before or after the next prompt), so they are
+    // looked for in all that was shown up to the spinner.
+    let mut shown = command(&mut p, &format!("load_data {}", vol.display()), None);
+    shown += &command(&mut p, &format!("load_tfun {}", tfn.display()), None);
+    shown += &command(&mut p, "resize_image 6000 6000", None);
     // Renders until interrupted; each long render shows the spinner after a second.
     enter(&mut p, "while 1 { render }");
-    expect(&mut p, "rendering 6000x6000");
+    shown.push_str(&expect(&mut p, "rendering 6000x6000"));
+    assert!(shown.contains("Dataset v.h5 loaded"), "{shown}");
     p.send_control('c').unwrap();
     // Most likely the running render is aborted; should the Ctrl-C fall between two
     // renders, the next `render` stops the loop instead. Either way the loop ends.

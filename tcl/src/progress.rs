@@ -174,7 +174,8 @@ impl RenderSpinner {
             return;
         }
         if self.bar.is_none() && self.start.elapsed() >= SPINNER_DELAY {
-            let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
+            let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr())
+                .with_elapsed(self.start.elapsed());
             if let Ok(style) = ProgressStyle::with_template("{spinner} {msg} {elapsed}") {
                 bar.set_style(style);
             }
