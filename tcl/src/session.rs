@@ -83,6 +83,8 @@ pub struct Session {
     last_image: Option<Image>,
     /// The image type chosen with `set_image_type`, if any; see [`Session::format_for`].
     pub image_type: Option<ImageFormat>,
+    /// `set_control progress` and the frame count it reports.
+    pub progress: crate::progress::Progress,
 }
 
 impl Session {
@@ -102,12 +104,14 @@ impl Session {
             size: (300, 300),
             last_image: None,
             image_type: None,
+            progress: Default::default(),
         })
     }
 
     /// Stops the renderer tree (its threads end); the session renders no more.
     pub fn shutdown(&mut self) {
         self.renderer.shutdown();
+        crate::progress::drain_log();
     }
 
     /// Logs a line from the user interface.
