@@ -181,3 +181,11 @@ fn split_parallel() {
     let view = View::new(cam, 300, 300);
     check("parallel", &view, &RenderSettings::default());
 }
+
+#[test]
+fn split_trilinear() {
+    let view = View::new(Camera::for_bbox(&BBox::UNIT), 300, 300);
+    let mut st = RenderSettings::default();
+    st.options.trilinear = true;
+    check("trilinear", &view, &st);
+}

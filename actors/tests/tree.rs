@@ -114,6 +114,13 @@ fn rotated_matches_local_mode() {
 }
 
 #[test]
+fn trilinear_matches_local_mode() {
+    let mut s = RenderSettings::default();
+    s.options.trilinear = true;
+    same_as_local("trilinear", view(), s);
+}
+
+#[test]
 fn parallel_matches_local_mode() {
     let mut v = view();
     v.camera.parallel = true;
