@@ -1115,7 +1115,8 @@ pub fn cmd_info(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
             if argv.len() != 3 {
                 return wrong_args("info exists varName");
             }
-            Ok(Value::from(if interp.var_exists(&argv[2]) { "1" } else { "0" }))
+            let exists = super::with_qualified(interp, &argv[2], |i, n| i.var_exists(n));
+            Ok(Value::from(if exists { "1" } else { "0" }))
         }
         "level" => {
             if argv.len() == 2 {
