@@ -6,6 +6,9 @@
 //! every leaf's pass over its screen window. A leaf of a tree traces after the leaves in
 //! front of it (see the compositor module), so the same T is the same total threads busy.
 //!
+//! CPU time (all threads of the process) is printed beside the wall time: on a shared
+//! machine it is the steadier figure.
+//!
 //! Run with `cargo run -p vfleet-bench --release --bin tree_bench [-- frames [T]]`.
 
 use std::sync::Arc;
@@ -15,7 +18,7 @@ use vfleet::demo::{DemoSpec, Kind};
 use vfleet::grid::BBox;
 use vfleet::render::{RenderSettings, View};
 use vfleet_actors::{LocalRenderer, RendererConfig};
-use vfleet_bench::{max_channel_difference, median, synthetic_tfun};
+use vfleet_bench::{cpu_seconds, max_channel_difference, median, synthetic_tfun};
 
 fn main() -> anyhow::Result<()> {
     let mut args = std::env::args().skip(1);
@@ -46,12 +49,16 @@ fn main() -> anyhow::Result<()> {
         let first = r.render(wait, || false)?; // builds the sample volumes
         let build_ms = t.elapsed().as_secs_f64() * 1e3;
         let mut times = Vec::with_capacity(frames);
+        let mut cpu = Vec::with_capacity(frames);
         for _ in 0..frames {
             let t = Instant::now();
+            let c = cpu_seconds();
             r.render(wait, || false)?;
             times.push(t.elapsed().as_secs_f64() * 1e3);
+            cpu.push((cpu_seconds() - c) * 1e3);
         }
         let ms = median(times);
+        let cpu_ms = median(cpu);
         let label = if procs == 0 {
             "local mode".to_string()
         } else {
@@ -69,13 +76,17 @@ fn main() -> anyhow::Result<()> {
         };
         let overhead = match local_ms {
             None => {
-                local_ms = Some(ms);
+                local_ms = Some((ms, cpu_ms));
                 String::new()
             }
-            Some(l) => format!("  overhead {:+5.1}%", 100.0 * (ms / l - 1.0)),
+            Some((l, lc)) => format!(
+                "  overhead {:+5.1}% wall, {:+5.1}% cpu",
+                100.0 * (ms / l - 1.0),
+                100.0 * (cpu_ms / lc - 1.0)
+            ),
         };
         println!(
-            "{label:<11} median {ms:7.2} ms/frame  (first frame with sample-volume build {build_ms:7.1} ms){overhead}{same}"
+            "{label:<11} median {ms:7.2} ms/frame, cpu {cpu_ms:7.2} ms  (first frame with sample-volume build {build_ms:7.1} ms){overhead}{same}"
         );
     }
     Ok(())
