@@ -65,10 +65,11 @@ fn create_temp(dir: &Path, name: &str) -> std::io::Result<(PathBuf, std::fs::Fil
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn names_in(dir: &Path) -> Vec<std::ffi::OsString> {
+    /// The names of the entries of `dir`.
+    pub(crate) fn names_in(dir: &Path) -> Vec<std::ffi::OsString> {
         std::fs::read_dir(dir)
             .unwrap()
             .map(|e| e.unwrap().file_name())

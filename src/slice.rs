@@ -185,7 +185,7 @@ fn pixel(c: Rgba8, mode: SliceMode) -> Rgba8 {
 mod tests {
     use super::*;
     use crate::grid::BBox;
-    use crate::tfun::{Table, Weighted};
+    use crate::tfun::Table;
 
     /// A 2 × 3 × 4 volume whose byte is `100i + 10j + k`.
     fn vol() -> DataVolume {
@@ -259,16 +259,7 @@ mod tests {
         for (i, e) in t.entries.iter_mut().enumerate() {
             *e = Rgba8::new(i as u8, 0, 0, 10);
         }
-        let tf = TransferFunction::Sum(vec![
-            Weighted {
-                weight: 1.0,
-                tfun: TransferFunction::Table(t),
-            },
-            Weighted {
-                weight: 1.0,
-                tfun: TransferFunction::BoundBox,
-            },
-        ]);
+        let tf = TransferFunction::sum_of([TransferFunction::Table(t), TransferFunction::BoundBox]);
         let img = slice_image(&tf, &[&a, &b], SliceAxis::X, 2, SliceMode::Raw).unwrap();
         // Voxel (2, 2, 2) is on no box edge: the table's value of volume 2.
         assert_eq!(img.get(2, 2), Rgba8::new(200, 0, 0, 255));

@@ -32,19 +32,23 @@ fn max_diff(a: &[u8], b: &[u8]) -> (u8, usize) {
     (worst, off)
 }
 
-#[test]
-fn tree_pictures_are_local_modes() {
-    let (Some(hdf), Some(tfn)) = (
-        shared_file("legacy/vortices.hdf"),
-        shared_file("legacy/sample.tfn"),
-    ) else {
-        return;
-    };
-    let script = format!(
-        "load_data {}\nload_tfun {}\nrotate 40 1 2 0.5\nrender\nsave_image out.tiff\n",
+/// A script that renders vortices.hdf with sample.tfn after `extra` and saves
+/// `out.tiff`; `None` (after the skip note) without the shared files.
+fn vortices_script(extra: &str) -> Option<String> {
+    let hdf = shared_file("legacy/vortices.hdf")?;
+    let tfn = shared_file("legacy/sample.tfn")?;
+    Some(format!(
+        "load_data {}\nload_tfun {}\n{extra}\nrender\nsave_image out.tiff\n",
         hdf.display(),
         tfn.display()
-    );
+    ))
+}
+
+#[test]
+fn tree_pictures_are_local_modes() {
+    let Some(script) = vortices_script("rotate 40 1 2 0.5") else {
+        return;
+    };
     let (local, _) = run(&script, &["-q"]);
     for n in ["2", "3", "8"] {
         let (img, _) = run(&script, &["-q", "-n", n]);
@@ -56,17 +60,9 @@ fn tree_pictures_are_local_modes() {
 
 #[test]
 fn the_logger_names_every_renderer_and_q_silences_it() {
-    let (Some(hdf), Some(tfn)) = (
-        shared_file("legacy/vortices.hdf"),
-        shared_file("legacy/sample.tfn"),
-    ) else {
+    let Some(script) = vortices_script("") else {
         return;
     };
-    let script = format!(
-        "load_data {}\nload_tfun {}\nrender\nsave_image out.tiff\n",
-        hdf.display(),
-        tfn.display()
-    );
     let (_, err) = run(&script, &["-n", "3"]);
     for id in ["raycaster 1/3", "raycaster 2/3", "raycaster 3/3"] {
         let tag = format!("[{id}] render complete: ");

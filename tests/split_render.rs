@@ -29,6 +29,13 @@ fn scene() -> Option<Scene> {
     Some(Scene { vol, tf, full })
 }
 
+/// The sample volume of `brick`, built from its data with the ghost layer.
+fn piece(s: &Scene, brick: Brick) -> SampleVolume {
+    let data = brick.grow(GHOST, s.full.dims);
+    let vol = s.vol.crop(&data).expect("crop");
+    SampleVolume::build_piece(&s.tf, &[&vol], data, brick, s.full).expect("build piece")
+}
+
 fn render_tree(
     s: &Scene,
     brick: Brick,
@@ -38,10 +45,7 @@ fn render_tree(
     settings: &RenderSettings,
 ) -> (Image, Option<ScreenRect>) {
     if procs <= 1 {
-        let data = brick.grow(GHOST, s.full.dims);
-        let piece = s.vol.crop(&data).expect("crop");
-        let sv =
-            SampleVolume::build_piece(&s.tf, &[&piece], data, brick, s.full).expect("build piece");
+        let sv = piece(s, brick);
         let out = render(&sv, view, settings, &AtomicBool::new(false)).expect("render");
         return (out.image, out.rect);
     }
@@ -78,10 +82,7 @@ fn continue_tree(
     states: &mut RayStates,
 ) {
     if procs <= 1 {
-        let data = brick.grow(GHOST, s.full.dims);
-        let piece = s.vol.crop(&data).expect("crop");
-        let sv =
-            SampleVolume::build_piece(&s.tf, &[&piece], data, brick, s.full).expect("build piece");
+        let sv = piece(s, brick);
         RayCaster::new()
             .render_continue(&sv, view, settings, &AtomicBool::new(false), states)
             .expect("render");

@@ -332,21 +332,44 @@ impl Engine {
         Ok(view)
     }
 
-    fn trace(&mut self, msg: Trace) -> Result<Traced, String> {
-        let Trace { frame, mut states } = msg;
+    /// Runs `f` on the prepared sample volume and view, logging its CPU time as the
+    /// original's `render complete: …u …s` line.
+    fn timed<T>(
+        &mut self,
+        frame: u64,
+        f: impl FnOnce(
+            &mut vfleet::render::RayCaster,
+            &SampleVolume,
+            &View,
+            &RenderSettings,
+            &AtomicBool,
+        ) -> Result<T, vfleet::render::RenderError>,
+    ) -> Result<T, String> {
         let view = self.begin(frame)?;
         let sv = self.sample.as_ref().ok_or("no sample volume")?;
         let t0 = cpu_times();
-        let out = self
-            .caster
-            .render_continue(sv, &view, &self.settings, &self.abort.flag, &mut states)
-            .map_err(|e| e.to_string())?;
+        let out = f(
+            &mut self.caster,
+            sv,
+            &view,
+            &self.settings,
+            &self.abort.flag,
+        )
+        .map_err(|e| e.to_string())?;
         let t1 = cpu_times();
         self.log(format!(
             "render complete: {}u   {}s",
             seconds_text(t1.0 - t0.0),
             seconds_text(t1.1 - t0.1)
         ));
+        Ok(out)
+    }
+
+    fn trace(&mut self, msg: Trace) -> Result<Traced, String> {
+        let Trace { frame, mut states } = msg;
+        let out = self.timed(frame, |rc, sv, view, settings, abort| {
+            rc.render_continue(sv, view, settings, abort, &mut states)
+        })?;
         Ok(Traced {
             frame,
             from: self.id.clone(),
@@ -357,31 +380,19 @@ impl Engine {
     }
 
     fn render(&mut self, frame: u64) -> Result<Rendered, String> {
-        let view = self.begin(frame)?;
-        let sv = self.sample.as_ref().ok_or("no sample volume")?;
-        let t0 = cpu_times();
-        let out = self
-            .caster
-            .render(sv, &view, &self.settings, &self.abort.flag)
-            .map_err(|e| e.to_string())?;
-        let t1 = cpu_times();
-        let aborted = out.aborted;
-        self.log(format!(
-            "render complete: {}u   {}s",
-            seconds_text(t1.0 - t0.0),
-            seconds_text(t1.1 - t0.1)
-        ));
+        let out = self.timed(frame, |rc, sv, view, settings, abort| {
+            rc.render(sv, view, settings, abort)
+        })?;
         Ok(Rendered {
             frame,
             from: self.id.clone(),
             rect: out.rect,
             image: out.image,
-            aborted,
+            aborted: out.aborted,
         })
     }
 }
 
-/// User and system CPU seconds used by this process so far.
 /// User and system CPU seconds of this process so far.
 pub(crate) fn cpu_times() -> (f64, f64) {
     // SAFETY: getrusage writes into the struct we pass and nothing else.

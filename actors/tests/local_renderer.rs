@@ -8,7 +8,7 @@ use vfleet::camera::Camera;
 use vfleet::demo::{volume, DemoSpec, Kind};
 use vfleet::grid::BBox;
 use vfleet::render::{RenderSettings, View};
-use vfleet::tfun::{Table, TransferFunction, Weighted};
+use vfleet::tfun::{Table, TransferFunction};
 use vfleet_actors::local::RenderError;
 use vfleet_actors::{LocalRenderer, RendererConfig};
 
@@ -34,16 +34,7 @@ fn ramp_tfun() -> TransferFunction {
             if v > 30 { v as u8 } else { 0 },
         );
     }
-    TransferFunction::Sum(vec![
-        Weighted {
-            weight: 1.0,
-            tfun: TransferFunction::Table(t),
-        },
-        Weighted {
-            weight: 1.0,
-            tfun: TransferFunction::BoundBox,
-        },
-    ])
+    TransferFunction::sum_of([TransferFunction::Table(t), TransferFunction::BoundBox])
 }
 
 fn demo(n: usize) -> Arc<vfleet::volume::DataVolume> {

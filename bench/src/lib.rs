@@ -1,7 +1,7 @@
 //! Shared helpers for the VFleet benchmark binaries.
 
 use vfleet::color::Rgba8;
-use vfleet::tfun::{Table, TransferFunction, Weighted};
+use vfleet::tfun::{Table, TransferFunction};
 
 /// CPU seconds (user + system) used by the whole process so far.
 pub fn cpu_seconds() -> f64 {
@@ -30,16 +30,7 @@ pub fn synthetic_tfun() -> TransferFunction {
             Rgba8::new(x, 255 - x, 160, x / 4)
         };
     }
-    TransferFunction::Sum(vec![
-        Weighted {
-            weight: 1.0,
-            tfun: TransferFunction::Table(t),
-        },
-        Weighted {
-            weight: 1.0,
-            tfun: TransferFunction::BoundBox,
-        },
-    ])
+    TransferFunction::sum_of([TransferFunction::Table(t), TransferFunction::BoundBox])
 }
 
 /// The largest difference of any channel of any pixel between two images of one size.

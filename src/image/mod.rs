@@ -231,12 +231,7 @@ pub(crate) mod tests {
         im
     }
 
-    fn names_in(dir: &Path) -> Vec<std::ffi::OsString> {
-        std::fs::read_dir(dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .collect()
-    }
+    use crate::atomic::tests::names_in;
 
     #[test]
     fn failed_save_leaves_nothing() {

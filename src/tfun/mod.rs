@@ -118,6 +118,17 @@ pub enum TransferFunction {
 }
 
 impl TransferFunction {
+    /// A Sum of `nodes`, each with weight 1 (the usual way to add a BoundBox to a table:
+    /// `sum_of([TransferFunction::Table(t), TransferFunction::BoundBox])`).
+    pub fn sum_of(nodes: impl IntoIterator<Item = TransferFunction>) -> TransferFunction {
+        TransferFunction::Sum(
+            nodes
+                .into_iter()
+                .map(|tfun| Weighted { weight: 1.0, tfun })
+                .collect(),
+        )
+    }
+
     /// The type code written in `.tfn` files.
     pub fn type_code(&self) -> i32 {
         match self {

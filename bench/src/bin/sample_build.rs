@@ -162,7 +162,7 @@ fn main() -> anyhow::Result<()> {
 /// Sum(Table ramp, BoundBox), shaped like `sample.tfn`.
 fn fallback_tf() -> TransferFunction {
     use vfleet::color::Rgba8;
-    use vfleet::tfun::{Table, Weighted};
+    use vfleet::tfun::Table;
     let mut t = Table::new(0);
     for (v, e) in t.entries.iter_mut().enumerate() {
         *e = Rgba8::new(
@@ -172,14 +172,5 @@ fn fallback_tf() -> TransferFunction {
             v.saturating_sub(74).min(255) as u8,
         );
     }
-    TransferFunction::Sum(vec![
-        Weighted {
-            weight: 1.0,
-            tfun: TransferFunction::Table(t),
-        },
-        Weighted {
-            weight: 1.0,
-            tfun: TransferFunction::BoundBox,
-        },
-    ])
+    TransferFunction::sum_of([TransferFunction::Table(t), TransferFunction::BoundBox])
 }
