@@ -146,10 +146,12 @@ fn check(label: &str, view: &View, settings: &RenderSettings) {
              ({rescaled} by the Opacity-Limit rescale)"
         );
         // Within one level everywhere except, at most 1 pixel in 5000: rays that end just
-        // after an Opacity-Limit crossing, where the unsplit walk may still pass the padding
-        // of a coarse cell beyond the volume (and so rescale) and the piece cannot know; and
-        // rays that meet a coarse cell across a split face, which the unsplit walk may
-        // accept whole while the piece, not knowing the far side, descends.
+        // after an Opacity-Limit crossing, where the unsplit walk may still enter a coarse
+        // cell of the full pyramid in its padding beyond the volume (and so rescale, C-40)
+        // while a piece's pyramid has its cell boundaries elsewhere and cannot know (the
+        // cell's error and opacity depend on other pieces); and rays that meet a coarse
+        // cell across a split face, which the unsplit walk may accept whole while the
+        // piece, not knowing the far side, descends.
         assert!(off * 5_000 <= npix, "{label} N={n}: {off} pixels differ");
     }
 }
@@ -190,3 +192,4 @@ fn split_trilinear() {
     st.options.trilinear = true;
     check("trilinear", &view, &st);
 }
+
