@@ -20,6 +20,19 @@ struct Scene {
     full: Grid,
 }
 
+/// The project's own demo volume (96³ mixed tubes and rings) with examples/data/vortex.tfn.
+fn demo_scene() -> Scene {
+    let vol = vfleet::demo::volume(
+        &vfleet::demo::DemoSpec::cube(96, vfleet::demo::Kind::Mixed),
+        BBox::UNIT,
+    )
+    .expect("demo volume");
+    let tfn = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/data/vortex.tfn");
+    let tf = read_tfn(&tfn).expect("read vortex.tfn");
+    let full = Grid::new(vol.dims(), BBox::UNIT);
+    Scene { vol, tf, full }
+}
+
 fn scene() -> Option<Scene> {
     let hdf = vfleet::shared::shared_file("legacy/vortices.hdf")?;
     let tfn = vfleet::shared::shared_file("legacy/sample.tfn")?;
@@ -124,13 +137,23 @@ fn differences(a: &Image, b: &Image) -> (i32, usize, usize) {
 fn check(label: &str, view: &View, settings: &RenderSettings) {
     // `shared_file` has printed the skip note.
     let Some(s) = scene() else { return };
+    check_scene(&s, label, view, settings);
+}
+
+/// Checks every N of the tree against the whole volume: at most one pixel in `per` may be
+/// off by more than one level once the rays are continued front to back.
+fn check_scene(s: &Scene, label: &str, view: &View, settings: &RenderSettings) {
+    check_scene_within(s, label, view, settings, 5_000)
+}
+
+fn check_scene_within(s: &Scene, label: &str, view: &View, settings: &RenderSettings, per: usize) {
     let sv = SampleVolume::build(&s.tf, &[&s.vol], &EvalRegion::whole(s.vol.dims())).unwrap();
     let whole = render(&sv, view, settings, &AtomicBool::new(false)).unwrap();
     let npix = whole.image.pixels.len();
     for n in [1, 2, 3, 4, 5, 8, 16] {
         let whole_brick = Brick::whole(s.full.dims);
         // The original's way: every piece on its own, composited with "over".
-        let (img, _) = render_tree(&s, whole_brick, n, 0, view, settings);
+        let (img, _) = render_tree(s, whole_brick, n, 0, view, settings);
         let (worst, off, _) = differences(&img, &whole.image);
         eprintln!("{label} N={n} over: worst {worst}, {off} of {npix} pixels off by more than 1");
         assert!(
@@ -139,7 +162,7 @@ fn check(label: &str, view: &View, settings: &RenderSettings) {
         );
         // Front to back, each piece continuing the rays of the pieces in front.
         let mut states = RayStates::new(view.width, view.height);
-        continue_tree(&s, whole_brick, n, 0, view, settings, &mut states);
+        continue_tree(s, whole_brick, n, 0, view, settings, &mut states);
         let (worst, off, rescaled) = differences(&states.to_image(), &whole.image);
         eprintln!(
             "{label} N={n} continued: worst {worst}, {off} pixels off by more than 1 \
@@ -152,7 +175,7 @@ fn check(label: &str, view: &View, settings: &RenderSettings) {
         // cell's error and opacity depend on other pieces); and rays that meet a coarse
         // cell across a split face, which the unsplit walk may accept whole while the
         // piece, not knowing the far side, descends.
-        assert!(off * 5_000 <= npix, "{label} N={n}: {off} pixels differ");
+        assert!(off * per <= npix, "{label} N={n}: {off} pixels differ");
     }
 }
 
@@ -193,3 +216,14 @@ fn split_trilinear() {
     check("trilinear", &view, &st);
 }
 
+#[test]
+fn split_demo_volume_rotated() {
+    let s = demo_scene();
+    for deg in [0.0f32, 50.0, 130.0] {
+        let mut view = View::new(Camera::for_bbox(&BBox::UNIT), 240, 240);
+        view.model = Mat3::from_axis_angle(Vec3::new(0.3, 1.0, 0.2).normalize(), deg.to_radians());
+        // Denser than vortices, so more rays meet a coarse cell across a split face.
+        let label = format!("demo {deg}°");
+        check_scene_within(&s, &label, &view, &RenderSettings::default(), 1_000);
+    }
+}
