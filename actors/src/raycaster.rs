@@ -58,11 +58,30 @@ pub struct Outputs {
 }
 
 impl RayCaster {
-    /// A ray caster named `id` that renders with `threads` threads (0: all cores) and
-    /// pushes its results to `outputs`.
+    /// A ray caster named `id` that renders with a pool of `threads` threads of its own
+    /// (0: all cores) and pushes its results to `outputs`.
     pub fn new(
         id: RendererId,
         threads: usize,
+        outputs: Outputs,
+        fault: Option<crate::fault::Fault>,
+    ) -> Self {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .thread_name(move |i| format!("raytile-{i}"))
+            .build()
+            .ok()
+            .map(Arc::new);
+        Self::with_pool(id, pool, outputs, fault)
+    }
+
+    /// A ray caster whose tracing and sample-volume builds run on `pool` (shared, for
+    /// instance, by every ray caster of a tree, which trace one after another), or on the
+    /// global rayon pool when `None`. Its engine — state and message order — keeps a
+    /// thread of its own either way.
+    pub fn with_pool(
+        id: RendererId,
+        pool: Option<Arc<rayon::ThreadPool>>,
         outputs: Outputs,
         fault: Option<crate::fault::Fault>,
     ) -> Self {
@@ -72,22 +91,12 @@ impl RayCaster {
         std::thread::Builder::new()
             .name(format!("{id}"))
             .spawn(move || {
-                let pool = rayon::ThreadPoolBuilder::new()
-                    .num_threads(threads)
-                    .thread_name(move |i| format!("raytile-{i}"))
-                    .build();
                 let mut engine = Engine::new(id, outputs, engine_abort, fault);
-                let run = |engine: &mut Engine| {
-                    for job in rx.iter() {
-                        engine.handle(job);
-                        if rx.is_empty() {
-                            engine.prepare_ahead();
-                        }
+                for job in rx.iter() {
+                    in_pool(&pool, || engine.handle(job));
+                    if rx.is_empty() {
+                        in_pool(&pool, || engine.prepare_ahead());
                     }
-                };
-                match pool {
-                    Ok(pool) => pool.install(|| run(&mut engine)),
-                    Err(_) => run(&mut engine),
                 }
             })
             .expect("cannot start a ray-caster thread");
@@ -96,6 +105,14 @@ impl RayCaster {
 
     fn send(&self, job: Job) {
         let _ = self.jobs.send(job);
+    }
+}
+
+/// Runs `f` on `pool` (waiting for it), or right here without one.
+fn in_pool(pool: &Option<Arc<rayon::ThreadPool>>, f: impl FnOnce() + Send) {
+    match pool {
+        Some(p) => p.install(f),
+        None => f(),
     }
 }
 

@@ -2,6 +2,10 @@
 //! knows which exist. A renderer granted `p > 1` processors is a [`Compositor`] with two
 //! children granted `⌊p/2⌋` and `p − ⌊p/2⌋`; `p = 1` is a [`RayCaster`]. Ray casters are
 //! numbered `raycaster 1/N … N/N` and compositors `compositor 1/(N−1) …` in tree order.
+//!
+//! The ray casters of one tree share one pool of `-T` threads: they trace one after
+//! another (see the compositor module), so a pool each would only leave idle workers
+//! spinning against the one at work. Each keeps its own engine thread for its state.
 
 use crate::compositor::Compositor;
 use crate::fault::Fault;
@@ -11,6 +15,7 @@ use crate::messages::{Log, LogLevel, RendererId};
 use crate::raycaster::{Outputs, RayCaster};
 use actix::{Actor, Addr, AsyncContext, Context, Handler, Message};
 use crossbeam_channel::Sender;
+use std::sync::Arc;
 use vfleet::partition::{split_axis, split_procs};
 
 /// Build a tree of `procs` renderers (at least 1) whose root answers to `outputs`; the
@@ -59,7 +64,8 @@ impl Actor for ServiceManager {
 
 struct Builder<'a> {
     procs: usize,
-    threads: usize,
+    /// The threads every ray caster of the tree traces on (they take turns).
+    pool: Option<Arc<rayon::ThreadPool>>,
     fault: Option<Fault>,
     logger: Addr<Logger>,
     next_leaf: usize,
@@ -77,7 +83,8 @@ impl Builder<'_> {
                 count: self.procs,
             };
             self.made.push(id.clone());
-            let addr = RayCaster::new(id.clone(), self.threads, outputs, self.fault).start();
+            let addr =
+                RayCaster::with_pool(id.clone(), self.pool.clone(), outputs, self.fault).start();
             return RendererHandle::of(id, &addr);
         }
         self.next_comp += 1;
@@ -112,9 +119,15 @@ impl Handler<BuildTree> for ServiceManager {
     fn handle(&mut self, msg: BuildTree, _: &mut Context<Self>) {
         let procs = msg.procs.max(1);
         self.renderers.clear();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(msg.threads)
+            .thread_name(|i| format!("raytile-{i}"))
+            .build()
+            .ok()
+            .map(Arc::new);
         let mut b = Builder {
             procs,
-            threads: msg.threads,
+            pool,
             fault: msg.fault,
             logger: self.logger.clone(),
             next_leaf: 0,

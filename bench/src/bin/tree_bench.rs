@@ -1,24 +1,102 @@
 //! The actor tree of `-n N` against local mode: median frame time for N = 1, 2, 4, 8 ray
 //! casters on the 256³ synthetic volume (the demo generator's mixed vortices) at 512²,
-//! default options, each ray caster with T threads; local mode (one ray caster, no
-//! compositor, no ray states passed) with the same T, measured in the same run. The
-//! overhead column is the tree's extra time over local mode: messages, compositors and
-//! every leaf's pass over its screen window. A leaf of a tree traces after the leaves in
-//! front of it (see the compositor module), so the same T is the same total threads busy.
+//! default options, the tree's ray casters sharing one pool of T threads; local mode (one
+//! ray caster, no compositor, no ray states passed) with the same T, measured in the same
+//! run. A leaf of a tree traces after the leaves in front of it (see the compositor
+//! module), so the same T is the same total threads busy. The overhead column is the
+//! tree's extra time over local mode; the line under each tree is the same pieces traced
+//! front to back without actors, so the difference between the two lines is what the
+//! messages and compositors cost, and the rest is the split itself (every ray restarting
+//! its walk in every piece it crosses).
 //!
 //! CPU time (all threads of the process) is printed beside the wall time: on a shared
 //! machine it is the steadier figure.
 //!
 //! Run with `cargo run -p vfleet-bench --release --bin tree_bench [-- frames [T]]`.
 
+use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 use vfleet::camera::Camera;
+use vfleet::composite::low_half_first;
 use vfleet::demo::{DemoSpec, Kind};
-use vfleet::grid::BBox;
-use vfleet::render::{RenderSettings, View};
+use vfleet::grid::{BBox, Grid};
+use vfleet::partition::{split_axis, split_procs, Brick, GHOST};
+use vfleet::render::{RayCaster, RayStates, RenderSettings, View};
+use vfleet::sample::SampleVolume;
 use vfleet_actors::{LocalRenderer, RendererConfig};
 use vfleet_bench::{cpu_seconds, max_channel_difference, median, synthetic_tfun};
+
+/// The leaves of a tree of `procs` over `brick`, in the order the rays of `view` meet them.
+fn front_to_back(
+    brick: Brick,
+    procs: usize,
+    depth: usize,
+    view: &View,
+    full: &Grid,
+    out: &mut Vec<Brick>,
+) {
+    if procs <= 1 {
+        out.push(brick);
+        return;
+    }
+    let axis = split_axis(depth);
+    let (lo, hi) = brick.split(axis);
+    let (pl, ph) = split_procs(procs);
+    let plane = lo.bbox(full).max[axis];
+    let halves = if low_half_first(view, axis, plane) {
+        [(lo, pl), (hi, ph)]
+    } else {
+        [(hi, ph), (lo, pl)]
+    };
+    for (b, p) in halves {
+        front_to_back(b, p, depth + 1, view, full, out);
+    }
+}
+
+/// The same split without actors: the pieces' sample volumes continued front to back on
+/// one pool of `threads` threads; median wall and CPU milliseconds per frame.
+fn core_chain(
+    vol: &vfleet::volume::DataVolume,
+    procs: usize,
+    threads: usize,
+    view: &View,
+    frames: usize,
+) -> anyhow::Result<(f64, f64)> {
+    let full = Grid::new(vol.dims(), BBox::UNIT);
+    let tf = synthetic_tfun();
+    let mut order = Vec::new();
+    front_to_back(Brick::whole(full.dims), procs, 0, view, &full, &mut order);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()?;
+    pool.install(|| -> anyhow::Result<(f64, f64)> {
+        let mut leaves = Vec::new();
+        for b in &order {
+            let data = b.grow(GHOST, full.dims);
+            let part = vol.crop(&data)?;
+            let sv = SampleVolume::build_piece(&tf, &[&part], data, *b, full)?;
+            leaves.push((sv, RayCaster::new()));
+        }
+        let settings = RenderSettings::default();
+        let abort = AtomicBool::new(false);
+        let (mut wall, mut cpu) = (Vec::new(), Vec::new());
+        for _ in 0..frames + 1 {
+            let t = Instant::now();
+            let c = cpu_seconds();
+            let mut states = RayStates::new(view.width, view.height);
+            for (sv, rc) in &mut leaves {
+                rc.render_continue(sv, view, &settings, &abort, &mut states)?;
+            }
+            std::hint::black_box(states.to_image());
+            wall.push(t.elapsed().as_secs_f64() * 1e3);
+            cpu.push((cpu_seconds() - c) * 1e3);
+        }
+        wall.remove(0);
+        cpu.remove(0);
+        Ok((median(wall), median(cpu)))
+    })
+}
 
 fn main() -> anyhow::Result<()> {
     let mut args = std::env::args().skip(1);
@@ -88,6 +166,14 @@ fn main() -> anyhow::Result<()> {
         println!(
             "{label:<11} median {ms:7.2} ms/frame, cpu {cpu_ms:7.2} ms  (first frame with sample-volume build {build_ms:7.1} ms){overhead}{same}"
         );
+        if procs > 0 {
+            let view = View::new(Camera::for_bbox(&BBox::UNIT), size, size);
+            let (w, c) = core_chain(&vol, procs, threads, &view, frames)?;
+            println!(
+                "{:<11} median {w:7.2} ms/frame, cpu {c:7.2} ms  (the same pieces without actors)",
+                ""
+            );
+        }
     }
     Ok(())
 }
