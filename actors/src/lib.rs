@@ -14,6 +14,9 @@
 //! * [`handle`] — the address of any renderer, for every message.
 //! * [`fault`] — fault injection for tests.
 //! * [`logger`] — collects log lines from every renderer, tagged with who sent them.
+//! * [`placement`] — which MPI rank each renderer of a tree runs on.
+//! * `mpi` (cargo feature `mpi`) — the MPI transport: subtrees on other ranks behind
+//!   proxy actors with the same face as any renderer.
 //! * [`local`] — [`local::LocalRenderer`], the synchronous handle the Tcl thread uses to
 //!   talk to the root renderer through crossbeam channels.
 
@@ -23,6 +26,9 @@ pub mod handle;
 pub mod local;
 pub mod logger;
 pub mod messages;
+#[cfg(feature = "mpi")]
+pub mod mpi;
+pub mod placement;
 pub mod raycaster;
 pub mod service;
 

@@ -65,10 +65,21 @@ struct Builder<'a> {
     next_leaf: usize,
     next_comp: usize,
     made: &'a mut Vec<RendererId>,
+    /// The tree's generation (names it to remote ranks; 0 in process).
+    #[cfg_attr(not(feature = "mpi"), allow(dead_code))]
+    gen: u64,
 }
 
 impl Builder<'_> {
-    fn build(&mut self, procs: usize, depth: usize, outputs: Outputs) -> RendererHandle {
+    /// Builds a subtree of `procs` ray casters at `depth`, placing remote children on
+    /// `ranks` (see [`crate::placement`]; empty: all in this process).
+    fn build(
+        &mut self,
+        procs: usize,
+        depth: usize,
+        outputs: Outputs,
+        ranks: Vec<i32>,
+    ) -> RendererHandle {
         if procs <= 1 {
             self.next_leaf += 1;
             let id = RendererId {
@@ -99,12 +110,105 @@ impl Builder<'_> {
                 failed: me.recipient(),
                 logger,
             };
-            let lo = self.build(pl, depth + 1, child_out.clone());
-            let hi = self.build(ph, depth + 1, child_out);
+            let share = crate::placement::share(&ranks, pl, ph);
+            let lo = match share.low {
+                Some((rank, below)) => self.remote(rank, pl, depth + 1, child_out.clone(), below),
+                None => self.build(pl, depth + 1, child_out.clone(), Vec::new()),
+            };
+            let hi = self.build(ph, depth + 1, child_out, share.high);
             Compositor::new(comp_id, axis, [lo, hi], outputs)
         });
         RendererHandle::of(id, &addr)
     }
+
+    /// A subtree of `procs` ray casters at `depth` on `rank`, behind a proxy here; its
+    /// renderers are numbered as if built here.
+    #[cfg(feature = "mpi")]
+    fn remote(
+        &mut self,
+        rank: i32,
+        procs: usize,
+        depth: usize,
+        outputs: Outputs,
+        ranks: Vec<i32>,
+    ) -> RendererHandle {
+        let spec = crate::mpi::wire::BuildSpec {
+            gen: self.gen,
+            procs,
+            depth,
+            leaves_before: self.next_leaf,
+            comps_before: self.next_comp,
+            total: self.procs,
+            threads: self.threads,
+            ranks,
+            fault: self.fault.map(Into::into),
+        };
+        let id = if procs <= 1 {
+            RendererId {
+                kind: "raycaster".into(),
+                index: self.next_leaf + 1,
+                count: self.procs,
+            }
+        } else {
+            RendererId {
+                kind: "compositor".into(),
+                index: self.next_comp + 1,
+                count: self.procs - 1,
+            }
+        };
+        self.next_leaf += procs;
+        self.next_comp += procs - 1;
+        self.made.push(id.clone());
+        crate::mpi::proxy::spawn(rank, spec, id, outputs)
+    }
+
+    /// Without the MPI transport there are no other ranks: the subtree nests here.
+    #[cfg(not(feature = "mpi"))]
+    fn remote(
+        &mut self,
+        _rank: i32,
+        procs: usize,
+        depth: usize,
+        outputs: Outputs,
+        _ranks: Vec<i32>,
+    ) -> RendererHandle {
+        self.build(procs, depth, outputs, Vec::new())
+    }
+}
+
+/// The ranks a new tree may use: 1 … K−1 under `mpirun -np K` (rank 0 is the user
+/// interface's), none otherwise.
+fn tree_ranks() -> Vec<i32> {
+    #[cfg(feature = "mpi")]
+    {
+        crate::mpi::renderer_ranks()
+    }
+    #[cfg(not(feature = "mpi"))]
+    {
+        Vec::new()
+    }
+}
+
+/// Builds, on a server rank, the subtree a parent rank asked for (same numbering and
+/// placement rules as a tree built in one piece).
+#[cfg(feature = "mpi")]
+pub(crate) fn build_subtree(
+    spec: &crate::mpi::wire::BuildSpec,
+    logger: Addr<Logger>,
+    outputs: Outputs,
+) -> RendererHandle {
+    let mut made = Vec::new();
+    let mut b = Builder {
+        procs: spec.total,
+        threads: spec.threads,
+        fault: spec.fault.map(Into::into),
+        logger,
+        next_leaf: spec.leaves_before,
+        next_comp: spec.comps_before,
+        made: &mut made,
+        gen: spec.gen,
+    };
+    b.build(spec.procs.max(1), spec.depth, outputs, spec.ranks.clone())
 }
 
 impl Handler<BuildTree> for ServiceManager {
@@ -120,8 +224,21 @@ impl Handler<BuildTree> for ServiceManager {
             next_leaf: 0,
             next_comp: 0,
             made: &mut self.renderers,
+            gen: 0,
         };
-        let root = b.build(procs, 0, msg.outputs);
+        let ranks = tree_ranks();
+        let root = match ranks.split_first() {
+            // Under mpirun the whole tree is served from other ranks (rank 0 is the user
+            // interface's), as the original's top `netVRen` lived in a `vrenserver`.
+            Some((&top, rest)) => {
+                #[cfg(feature = "mpi")]
+                if let Some(t) = crate::mpi::transport() {
+                    b.gen = t.next_number();
+                }
+                b.remote(top, procs, 0, msg.outputs, rest.to_vec())
+            }
+            None => b.build(procs, 0, msg.outputs, Vec::new()),
+        };
         self.logger.do_send(Log {
             from: None,
             level: LogLevel::Info,

@@ -22,3 +22,12 @@ pub fn interpreter(session: Session) -> molt::Interp {
     commands::install(&mut interp, session);
     interp
 }
+
+/// Ends the program with `code`: flushes Tcl's channels and, under `mpirun`, shuts every
+/// other rank down first (each acknowledges, then MPI is finalised).
+pub fn exit(code: i32) -> ! {
+    stdlib::io::flush_all();
+    #[cfg(feature = "mpi")]
+    vfleet_actors::mpi::finish();
+    std::process::exit(code)
+}

@@ -3,6 +3,7 @@
 use anyhow::Context;
 use clap::Parser;
 use std::io::{IsTerminal, Read};
+use vfleet_actors::fault::{Fault, FaultKind};
 use vfleet_actors::RendererConfig;
 use vfleet_tcl::{interrupt, repl, script, Session};
 
@@ -40,6 +41,12 @@ struct Cli {
 
 fn main() {
     let cli = Cli::parse();
+    // Under mpirun every rank but 0 serves renderers here until rank 0 ends the run.
+    #[cfg(feature = "mpi")]
+    if let Err(e) = vfleet_actors::mpi::start(cli.quiet) {
+        eprintln!("vfleet: {e}");
+        std::process::exit(1);
+    }
     // Deep Tcl recursion needs a deep Rust stack: the interpreter runs on a thread of its
     // own with 512 MiB of (lazily committed) stack.
     let worker = std::thread::Builder::new()
@@ -61,8 +68,30 @@ fn main() {
             1
         }
     };
-    vfleet_tcl::stdlib::io::flush_all();
-    std::process::exit(code);
+    vfleet_tcl::exit(code);
+}
+
+/// A fault planted in one ray caster, from `VFLEET_FAULT` — for the failure tests only:
+/// `panic:LEAF:FRAME` or `hang:LEAF:FRAME:MILLISECONDS` (LEAF as in `raycaster LEAF/N`).
+fn fault_from_env() -> Option<Fault> {
+    let spec = std::env::var("VFLEET_FAULT").ok()?;
+    let parts: Vec<&str> = spec.split(':').collect();
+    let num = |i: usize| parts.get(i).and_then(|p| p.parse::<u64>().ok());
+    let kind = match (parts.first().copied(), num(3)) {
+        (Some("panic"), _) => FaultKind::Panic,
+        (Some("hang"), Some(ms)) => FaultKind::Hang(std::time::Duration::from_millis(ms)),
+        _ => {
+            eprintln!(
+                "vfleet: ignoring VFLEET_FAULT={spec}: want panic:LEAF:FRAME or hang:LEAF:FRAME:MS"
+            );
+            return None;
+        }
+    };
+    Some(Fault {
+        leaf: num(1)? as usize,
+        frame: num(2)?,
+        kind,
+    })
 }
 
 fn run(cli: Cli) -> anyhow::Result<i32> {
@@ -71,7 +100,7 @@ fn run(cli: Cli) -> anyhow::Result<i32> {
         quiet: cli.quiet,
         log_tap: None,
         procs: cli.workers,
-        fault: None,
+        fault: fault_from_env(),
     })
     .context("cannot start the renderer")?;
     let mut interp = vfleet_tcl::interpreter(session);

@@ -20,8 +20,19 @@ use vfleet::volume::{DataVolume, VolumeInfo};
 use vfleet_actors::local::RenderError;
 use vfleet_actors::{LocalRenderer, RendererConfig};
 
-/// How long `render` waits for the renderer before giving up.
+/// How long `render` waits for the renderer before giving up, unless
+/// `VFLEET_RENDER_TIMEOUT` (seconds) says otherwise (see [`render_timeout`]).
 pub const RENDER_TIMEOUT: Duration = Duration::from_secs(600);
+
+/// How long `render` (and a remote read) waits: `VFLEET_RENDER_TIMEOUT` seconds if set to
+/// a positive number, else [`RENDER_TIMEOUT`].
+pub fn render_timeout() -> Duration {
+    std::env::var("VFLEET_RENDER_TIMEOUT")
+        .ok()
+        .and_then(|s| s.parse::<f64>().ok())
+        .filter(|s| *s > 0.0)
+        .map_or(RENDER_TIMEOUT, Duration::from_secs_f64)
+}
 
 /// Why a session operation failed; the Display text is the Tcl error message.
 #[derive(Debug, thiserror::Error)]
@@ -33,6 +44,17 @@ pub enum SessionError {
         name: String,
         /// What went wrong.
         reason: String,
+    },
+    /// `load_remote_data` / `replace_remote_data` failed: the original's message, with
+    /// the reason when there is one beyond local mode.
+    #[error("Remote data {verb} failed on {name}{}", reason.as_ref().map(|r| format!(": {r}")).unwrap_or_default())]
+    RemoteLoad {
+        /// `load` or `replace`.
+        verb: &'static str,
+        /// The path as the user gave it.
+        name: String,
+        /// What went wrong (`None` in local mode, where it always fails).
+        reason: Option<String>,
     },
     /// `load_tfun` failed.
     #[error("tfun load failed on {name}: {reason}")]
@@ -227,6 +249,97 @@ impl Session {
         Ok(())
     }
 
+    /// `load_remote_data` / `replace_remote_data` (semantics §8.1): the top renderer's
+    /// MPI rank reads `file` and shares it out to its subtree, so the voxels never pass
+    /// through this process; the session keeps the volume's shape (dims, box, name) for
+    /// its list, the box rule and `data_info`. Only with renderers on other ranks
+    /// (`mpirun -np K`, K ≥ 2, in a build with the `mpi` feature); otherwise it fails
+    /// with the original's message.
+    pub fn load_remote_data(
+        &mut self,
+        file: &str,
+        which: Option<usize>,
+    ) -> Result<(), SessionError> {
+        let verb = if which.is_some() { "replace" } else { "load" };
+        let fail = |reason: Option<String>| SessionError::RemoteLoad {
+            verb,
+            name: file.to_string(),
+            reason,
+        };
+        self.log(format!("Loading {file} remotely..."));
+        let bbox = self.volumes.first().map_or(BBox::UNIT, |v| v.grid.bbox);
+        let (vol, info) = self.open_remote(file, bbox).map_err(|e| {
+            if let Some(e) = &e {
+                self.log(e.clone());
+            } else {
+                self.log("No remote renderer: the renderers run in this process.");
+            }
+            fail(e)
+        })?;
+        let replacing = which.filter(|&w| w < self.volumes.len());
+        let reference = match replacing {
+            Some(0) if self.volumes.len() == 1 => None,
+            _ => self.volumes.first(),
+        };
+        if let Some(first) = reference {
+            if first.grid != vol.grid {
+                return Err(fail(Some(format!(
+                    "incommensurate with the loaded data: {:?} voxels, first volume has {:?}",
+                    vol.dims(),
+                    first.dims()
+                ))));
+            }
+        }
+        let slot = match replacing {
+            Some(w) => {
+                self.volumes[w] = vol.clone();
+                self.infos[w] = info;
+                w
+            }
+            None => {
+                self.volumes.push(vol.clone());
+                self.infos.push(info);
+                self.volumes.len() - 1
+            }
+        };
+        self.renderer.set_volume(slot, vol.clone());
+        if !self.camera_from_data {
+            self.camera = Camera::for_bbox(&vol.grid.bbox);
+            self.camera_from_data = true;
+        }
+        if let Some(tf) = self.tfun.as_mut() {
+            tf.reset_stale_indices(self.volumes.len());
+        }
+        self.tfun_dirty = true;
+        self.log(format!("Dataset {} loaded", vol.name));
+        Ok(())
+    }
+
+    /// Asks the top renderer's rank to read `file`: the volume's shape (no voxels) and
+    /// description. `Err(None)`: there is no renderer on another rank.
+    #[cfg(feature = "mpi")]
+    fn open_remote(
+        &self,
+        file: &str,
+        bbox: BBox,
+    ) -> Result<(Arc<DataVolume>, VolumeInfo), Option<String>> {
+        let t = vfleet_actors::mpi::transport()
+            .filter(|t| t.size() > 1)
+            .ok_or(None)?;
+        t.open_remote(file, bbox, render_timeout())
+            .map_err(|e| Some(e.to_string()))
+    }
+
+    /// Without the `mpi` feature there is never a renderer on another rank.
+    #[cfg(not(feature = "mpi"))]
+    fn open_remote(
+        &self,
+        _file: &str,
+        _bbox: BBox,
+    ) -> Result<(Arc<DataVolume>, VolumeInfo), Option<String>> {
+        Err(None)
+    }
+
     /// Loads a `.tfn` file as the transfer function (a data volume must be loaded).
     pub fn load_tfun(&mut self, file: &str) -> Result<(), SessionError> {
         let fail = |reason: String| SessionError::TfunLoad {
@@ -276,7 +389,7 @@ impl Session {
         }
         self.renderer.set_settings(self.settings);
         self.renderer.set_view(self.view());
-        let r = self.renderer.render(RENDER_TIMEOUT, poll)?;
+        let r = self.renderer.render(render_timeout(), poll)?;
         let aborted = r.aborted;
         self.last_image = Some(r.image);
         if aborted {
@@ -346,6 +459,12 @@ impl Session {
             .tfun
             .as_ref()
             .ok_or_else(|| not_ready("transfer function"))?;
+        if let Some(v) = self.volumes.iter().find(|v| v.data.is_empty()) {
+            return Err(SessionError::Slice(format!(
+                "{} was loaded remotely: its voxels are on the renderers' rank only",
+                v.name
+            )));
+        }
         let vols: Vec<&DataVolume> = self.volumes.iter().map(|v| &**v).collect();
         let img = vfleet::slice::slice_image(tf, &vols, axis, plane, mode)
             .map_err(|e| SessionError::Slice(e.to_string()))?;

@@ -48,8 +48,7 @@ pub fn cmd_set_control(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> M
 pub fn cmd_quit_vfleet(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 1, usage("quit_vfleet"))?;
     session(interp, ctx)?.shutdown();
-    crate::stdlib::io::flush_all();
-    std::process::exit(0)
+    crate::exit(0)
 }
 
 fn control_key(key: &str) -> Result<&'static str, molt::types::Exception> {

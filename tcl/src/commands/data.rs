@@ -1,4 +1,5 @@
-//! `load_data` and `replace_data`.
+//! `load_data`, `replace_data`, `load_remote_data`, `replace_remote_data`, `free_data`
+//! and `data_info`.
 
 use super::{session, to_tcl, usage};
 use crate::args::{expect_args, int, tcl_error};
@@ -32,6 +33,37 @@ pub fn cmd_replace_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> 
         )));
     };
     s.load_data(argv[2].as_str(), which).map_err(to_tcl)?;
+    Ok(Value::empty())
+}
+
+/// `load_remote_data path`: appends a data volume read on the top renderer's MPI rank
+/// (semantics §8.1; fails in local mode).
+pub fn cmd_load_remote_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
+    expect_args(argv, 2, usage("load_remote_data"))?;
+    session(interp, ctx)?
+        .load_remote_data(argv[1].as_str(), None)
+        .map_err(to_tcl)?;
+    Ok(Value::empty())
+}
+
+/// `replace_remote_data index path`: as `replace_data`, read on the top renderer's rank.
+pub fn cmd_replace_remote_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
+    expect_args(argv, 3, usage("replace_remote_data"))?;
+    let index = int(&argv[1])?;
+    let s = session(interp, ctx)?;
+    let loaded = s.volumes().len();
+    let which = if index <= 0 {
+        None
+    } else if index as usize <= loaded {
+        Some(index as usize - 1)
+    } else {
+        return Err(tcl_error(format!(
+            "replace_remote_data: no data volume {index} to replace ({loaded} loaded)"
+        )));
+    };
+    // `Some(past the end)` appends but is still a replace for the message.
+    s.load_remote_data(argv[2].as_str(), Some(which.unwrap_or(usize::MAX)))
+        .map_err(to_tcl)?;
     Ok(Value::empty())
 }
 

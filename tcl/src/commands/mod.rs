@@ -17,6 +17,8 @@ pub mod tfun;
 pub const USAGE: &[(&str, &str)] = &[
     ("load_data", "load_data filename"),
     ("replace_data", "replace_data index filename"),
+    ("load_remote_data", "load_remote_data path"),
+    ("replace_remote_data", "replace_remote_data index path"),
     ("load_tfun", "load_tfun filename"),
     ("render", "render"),
     ("save_image", "save_image filename"),
@@ -52,6 +54,8 @@ pub fn install(interp: &mut Interp, session: Session) -> ContextID {
     let ctx = interp.save_context(session);
     interp.add_context_command("load_data", data::cmd_load_data, ctx);
     interp.add_context_command("replace_data", data::cmd_replace_data, ctx);
+    interp.add_context_command("load_remote_data", data::cmd_load_remote_data, ctx);
+    interp.add_context_command("replace_remote_data", data::cmd_replace_remote_data, ctx);
     interp.add_context_command("load_tfun", tfun::cmd_load_tfun, ctx);
     interp.add_context_command("render", render::cmd_render, ctx);
     interp.add_context_command("save_image", image::cmd_save_image, ctx);

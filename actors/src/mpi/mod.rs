@@ -1,0 +1,498 @@
+//! The MPI transport (cargo feature `mpi`): the renderer tree spread over the ranks of
+//! `mpirun -np K`, the baseNet side of the design (semantics §7.1–§7.3).
+//!
+//! * Rank 0 runs the user interface (the Tcl host), the [`crate::ServiceManager`] and the
+//!   [`crate::logger::Logger`]. With K > 1 its service manager places the top renderer on
+//!   rank 1; at every split of a renderer on rank r the low-half child (the original's
+//!   remote child) goes to a further rank while ranks remain, the high half stays on r, and
+//!   what is left nests in-process as actors (see [`crate::placement`]).
+//! * A remote subtree is driven by a [`proxy::RemoteRenderer`] on its parent's rank: an
+//!   actor with the same handlers as any renderer, so `RendererHandle::of(proxy)` is all a
+//!   compositor (or the user interface) ever sees. On the child rank a [`server`] hosts an
+//!   ordinary in-process subtree built by the same service-manager code.
+//! * Every rank has one communication thread that owns MPI: it posts non-blocking sends,
+//!   probes for incoming messages and hands them to actors; nothing else calls MPI, and
+//!   no call blocks, so two ranks sending each other large messages cannot deadlock.
+//! * Messages are the actor messages serialised with postcard ([`wire`]); ray states and
+//!   images travel as the rectangle that changed; a data volume travels as the receiving
+//!   subtree's own part.
+//! * Every log line of every rank goes to rank 0's Logger tagged `[rank r]`.
+//! * Every wait has a bound: rank 0's render waits are bounded by the user interface;
+//!   each server rank gives up (and ends the job) when rank 0 has not been heard from for
+//!   [`liveness_timeout`]; shutting down waits at most [`QUIT_TIMEOUT`] for every rank.
+
+pub mod proxy;
+pub mod server;
+pub mod wire;
+
+use crate::logger::Logger;
+use crate::messages::{Log, LogLevel};
+use actix::{Addr, Recipient};
+use crossbeam_channel::{unbounded, Receiver, RecvTimeoutError, Sender};
+use mpi::request::{Request, StaticScope};
+use mpi::topology::{Communicator, SimpleCommunicator};
+use mpi::traits::*;
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex, OnceLock, Weak};
+use std::time::{Duration, Instant};
+use vfleet::grid::BBox;
+use vfleet::volume::{DataVolume, VolumeInfo};
+use wire::{OpenRequest, Packet};
+
+/// How long shutting down waits for every rank to acknowledge `Quit`.
+pub const QUIT_TIMEOUT: Duration = Duration::from_secs(20);
+
+/// How often rank 0 tells the other ranks it is alive.
+const PING_EVERY: Duration = Duration::from_secs(1);
+
+/// Why the transport could not do something.
+#[derive(Debug, thiserror::Error)]
+pub enum MpiError {
+    /// MPI could not be initialised.
+    #[error("MPI could not be initialised (was the program started by mpirun?)")]
+    Init,
+    /// The transport thread could not be started.
+    #[error("cannot start the MPI transport thread: {0}")]
+    Thread(#[from] std::io::Error),
+    /// There is no renderer on another rank.
+    #[error("no renderer runs on another MPI rank")]
+    NoRemote,
+    /// No answer within the bound.
+    #[error("no answer from rank {rank} within {waited:?}")]
+    Timeout {
+        /// Who did not answer.
+        rank: i32,
+        /// How long we waited.
+        waited: Duration,
+    },
+    /// The remote rank reported a failure.
+    #[error("{0}")]
+    Remote(String),
+}
+
+/// Whether this process was started by an MPI launcher (`mpirun`, `srun`, …).
+pub fn launched_by_mpirun() -> bool {
+    ["OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "PMI_RANK"]
+        .iter()
+        .any(|v| std::env::var_os(v).is_some())
+}
+
+/// How long a server rank waits to hear from rank 0 before it ends the job:
+/// `VFLEET_MPI_TIMEOUT` seconds, 30 by default.
+pub fn liveness_timeout() -> Duration {
+    std::env::var("VFLEET_MPI_TIMEOUT")
+        .ok()
+        .and_then(|s| s.parse::<f64>().ok())
+        .filter(|s| *s > 0.0)
+        .map(Duration::from_secs_f64)
+        .unwrap_or(Duration::from_secs(30))
+}
+
+/// Work for the communication thread.
+enum Outgoing {
+    /// Send these bytes to that rank.
+    Send(i32, Vec<u8>),
+    /// Send what is queued, finalise MPI and end the thread.
+    Finish,
+    /// End the whole job now with this code.
+    Abort(i32),
+}
+
+/// A packet for an actor on this rank, from rank `from`.
+#[derive(actix::Message)]
+#[rtype(result = "()")]
+pub struct Incoming {
+    /// The sending rank.
+    pub from: i32,
+    /// What it sent.
+    pub packet: Packet,
+}
+
+/// The transport of this process: one per process, set up by [`start`].
+pub struct Transport {
+    rank: i32,
+    size: i32,
+    out: Sender<Outgoing>,
+    /// Proxies by the rank of the subtree they drive.
+    routes: Mutex<HashMap<i32, Recipient<Incoming>>>,
+    /// Packets for the server (ranks ≥ 1) or for waiting callers (rank 0).
+    inbox: Receiver<(i32, Packet)>,
+    /// Rank 0's logger.
+    log_sink: Mutex<Option<Addr<Logger>>>,
+    /// Volumes read on the top renderer's rank, known here by shape only.
+    placeholders: Mutex<Vec<(Weak<DataVolume>, OpenRequest)>>,
+    /// Tree generations (rank 0) and `Open` tickets.
+    counter: AtomicU64,
+    /// Bytes and messages this rank sent.
+    bytes: Arc<AtomicU64>,
+    messages: Arc<AtomicU64>,
+    thread: Mutex<Option<std::thread::JoinHandle<()>>>,
+    /// Serialises the callers that wait on `inbox` on rank 0.
+    waiting: Mutex<()>,
+}
+
+static TRANSPORT: OnceLock<Transport> = OnceLock::new();
+
+/// The transport, if [`start`] set one up.
+pub fn transport() -> Option<&'static Transport> {
+    TRANSPORT.get()
+}
+
+/// The ranks a tree built on rank 0 may use (1 … K−1), empty without MPI or with K = 1.
+pub fn renderer_ranks() -> Vec<i32> {
+    match transport() {
+        Some(t) if t.rank == 0 => (1..t.size).collect(),
+        _ => Vec::new(),
+    }
+}
+
+/// What [`start`] found.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Role {
+    /// Not started by an MPI launcher: everything in this process.
+    Alone,
+    /// Rank 0 of `size` ranks: the user interface (renderers on ranks 1 … size−1).
+    Host {
+        /// K.
+        size: i32,
+    },
+}
+
+/// Starts MPI if this process was started by an MPI launcher. On rank 0 it returns
+/// [`Role::Host`]; on every other rank it serves renderer subtrees until rank 0 says
+/// `Quit`, and then ends the process (exit status 0), never returning. Without a launcher
+/// it returns [`Role::Alone`] and MPI is not touched.
+pub fn start(quiet: bool) -> Result<Role, MpiError> {
+    if !launched_by_mpirun() {
+        return Ok(Role::Alone);
+    }
+    let (ready_tx, ready_rx) = crossbeam_channel::bounded(1);
+    let (out_tx, out_rx) = unbounded::<Outgoing>();
+    let (inbox_tx, inbox_rx) = unbounded::<(i32, Packet)>();
+    let bytes = Arc::new(AtomicU64::new(0));
+    let messages = Arc::new(AtomicU64::new(0));
+    let (b, m) = (bytes.clone(), messages.clone());
+    let thread = std::thread::Builder::new()
+        .name("vfleet-mpi".into())
+        .spawn(move || {
+            let Some((universe, _)) = mpi::initialize_with_threading(mpi::Threading::Serialized)
+            else {
+                let _ = ready_tx.send(None);
+                return;
+            };
+            let world = universe.world();
+            let _ = ready_tx.send(Some((world.rank(), world.size())));
+            comm_loop(&world, out_rx, inbox_tx, b, m);
+            drop(universe); // MPI_Finalize
+        })?;
+    let (rank, size) = ready_rx.recv().ok().flatten().ok_or(MpiError::Init)?;
+    let t = Transport {
+        rank,
+        size,
+        out: out_tx,
+        routes: Mutex::new(HashMap::new()),
+        inbox: inbox_rx,
+        log_sink: Mutex::new(None),
+        placeholders: Mutex::new(Vec::new()),
+        counter: AtomicU64::new(0),
+        bytes,
+        messages,
+        thread: Mutex::new(Some(thread)),
+        waiting: Mutex::new(()),
+    };
+    let t = match TRANSPORT.set(t) {
+        Ok(()) => transport().expect("just set"),
+        Err(_) => return Err(MpiError::Init), // started twice
+    };
+    if rank == 0 {
+        return Ok(Role::Host { size });
+    }
+    let code = server::serve(t, quiet);
+    t.finish();
+    std::process::exit(code);
+}
+
+/// The communication thread: the only caller of MPI.
+fn comm_loop(
+    world: &SimpleCommunicator,
+    out: Receiver<Outgoing>,
+    inbox: Sender<(i32, Packet)>,
+    bytes: Arc<AtomicU64>,
+    messages: Arc<AtomicU64>,
+) {
+    let rank = world.rank();
+    // Sends in flight with the buffers they read (leaked until the send completes).
+    let mut pending: Vec<(Request<'static, [u8], StaticScope>, *mut [u8])> = Vec::new();
+    let mut finishing = false;
+    let mut last_ping = Instant::now();
+    let post = |pending: &mut Vec<_>, dest: i32, data: Vec<u8>| {
+        bytes.fetch_add(data.len() as u64, Ordering::Relaxed);
+        messages.fetch_add(1, Ordering::Relaxed);
+        let raw: *mut [u8] = Box::into_raw(data.into_boxed_slice());
+        // SAFETY: `raw` came from `Box::into_raw` just above and is freed only after the
+        // request completed (below), so the buffer outlives the send that reads it.
+        let buf: &'static [u8] = unsafe { &*raw };
+        let req = world.process_at_rank(dest).immediate_send(StaticScope, buf);
+        pending.push((req, raw));
+    };
+    loop {
+        let mut busy = false;
+        while let Ok(o) = out.try_recv() {
+            busy = true;
+            match o {
+                Outgoing::Send(dest, data) => post(&mut pending, dest, data),
+                Outgoing::Finish => finishing = true,
+                Outgoing::Abort(code) => world.abort(code),
+            }
+        }
+        if rank == 0 && world.size() > 1 && !finishing && last_ping.elapsed() >= PING_EVERY {
+            last_ping = Instant::now();
+            let ping = wire::encode(&Packet::Ping);
+            for r in 1..world.size() {
+                post(&mut pending, r, ping.clone());
+            }
+        }
+        let mut still = Vec::with_capacity(pending.len());
+        for (req, raw) in pending.drain(..) {
+            match req.test() {
+                // SAFETY: the send that read the buffer is complete; nothing else holds it.
+                Ok(_) => drop(unsafe { Box::from_raw(raw) }),
+                Err(req) => still.push((req, raw)),
+            }
+        }
+        pending = still;
+        while let Some(probed) = world.any_process().immediate_matched_probe() {
+            busy = true;
+            let (data, status) = probed.matched_receive_vec::<u8>();
+            let from = status.source_rank();
+            match wire::decode(&data) {
+                Ok(Packet::StatsRequest) => {
+                    let p = Packet::Stats {
+                        bytes: bytes.load(Ordering::Relaxed),
+                        messages: messages.load(Ordering::Relaxed),
+                    };
+                    post(&mut pending, from, wire::encode(&p));
+                }
+                Ok(packet) => deliver(from, packet, &inbox),
+                Err(e) => eprintln!("[rank {rank}] dropped a message from rank {from}: {e}"),
+            }
+        }
+        if finishing && pending.is_empty() && out.is_empty() {
+            return;
+        }
+        if !busy {
+            match out.recv_timeout(Duration::from_micros(300)) {
+                Ok(Outgoing::Send(dest, data)) => post(&mut pending, dest, data),
+                Ok(Outgoing::Finish) => finishing = true,
+                Ok(Outgoing::Abort(code)) => world.abort(code),
+                Err(RecvTimeoutError::Timeout) => {}
+                Err(RecvTimeoutError::Disconnected) => finishing = true,
+            }
+        }
+    }
+}
+
+/// Hands a received packet to its actor or to the inbox.
+fn deliver(from: i32, packet: Packet, inbox: &Sender<(i32, Packet)>) {
+    let Some(t) = transport() else {
+        let _ = inbox.send((from, packet));
+        return;
+    };
+    match packet {
+        Packet::Up { .. } => {
+            let route = t.routes.lock().expect("routes").get(&from).cloned();
+            if let Some(r) = route {
+                r.do_send(Incoming { from, packet });
+            }
+        }
+        Packet::Log { rank, line } => {
+            let sink = t.log_sink.lock().expect("log sink").clone();
+            match sink {
+                Some(s) => s.do_send(Log {
+                    from: None,
+                    level: LogLevel::Info,
+                    text: format!("[rank {rank}] {line}"),
+                }),
+                None => eprintln!("[rank {rank}] {line}"),
+            }
+        }
+        other => {
+            let _ = inbox.send((from, other));
+        }
+    }
+}
+
+impl Transport {
+    /// This process's rank.
+    pub fn rank(&self) -> i32 {
+        self.rank
+    }
+
+    /// How many ranks the job has (K).
+    pub fn size(&self) -> i32 {
+        self.size
+    }
+
+    /// Sends a packet to `dest` (non-blocking; it leaves in order with the others to
+    /// `dest`).
+    pub fn send(&self, dest: i32, packet: &Packet) {
+        let _ = self.out.send(Outgoing::Send(dest, wire::encode(packet)));
+    }
+
+    /// A fresh number (tree generations, tickets).
+    pub(crate) fn next_number(&self) -> u64 {
+        self.counter.fetch_add(1, Ordering::SeqCst) + 1
+    }
+
+    /// Routes the answers of the subtree on `rank` to `to`.
+    pub(crate) fn route(&self, rank: i32, to: Recipient<Incoming>) {
+        self.routes.lock().expect("routes").insert(rank, to);
+    }
+
+    /// Makes `logger` rank 0's destination for the other ranks' log lines.
+    pub(crate) fn set_log_sink(&self, logger: Addr<Logger>) {
+        *self.log_sink.lock().expect("log sink") = Some(logger);
+    }
+
+    /// Waits at most `timeout` for an inbox packet `pick` accepts (others are dropped).
+    fn wait_for<T>(
+        &self,
+        rank: i32,
+        timeout: Duration,
+        mut pick: impl FnMut(i32, Packet) -> Option<T>,
+    ) -> Result<T, MpiError> {
+        let _one = self.waiting.lock().expect("waiting");
+        let deadline = Instant::now() + timeout;
+        loop {
+            let left = deadline.saturating_duration_since(Instant::now());
+            match self.inbox.recv_timeout(left) {
+                Ok((from, p)) => {
+                    if let Some(v) = pick(from, p) {
+                        return Ok(v);
+                    }
+                }
+                Err(_) => {
+                    return Err(MpiError::Timeout {
+                        rank,
+                        waited: timeout,
+                    })
+                }
+            }
+        }
+    }
+
+    /// Bytes and messages sent so far by every rank (index = rank), asked of each.
+    pub fn traffic(&self, timeout: Duration) -> Result<Vec<(u64, u64)>, MpiError> {
+        let mut all = vec![(0, 0); self.size as usize];
+        all[self.rank as usize] = (
+            self.bytes.load(Ordering::Relaxed),
+            self.messages.load(Ordering::Relaxed),
+        );
+        let others: Vec<i32> = (0..self.size).filter(|&r| r != self.rank).collect();
+        for &r in &others {
+            self.send(r, &Packet::StatsRequest);
+        }
+        let mut missing = others.len();
+        let mut last = 0;
+        while missing > 0 {
+            let (r, b, m) = self.wait_for(last, timeout, |from, p| match p {
+                Packet::Stats { bytes, messages } => Some((from, bytes, messages)),
+                _ => None,
+            })?;
+            last = r;
+            all[r as usize] = (b, m);
+            missing -= 1;
+        }
+        Ok(all)
+    }
+
+    /// Reads a data file on the top renderer's rank (rank 1): `load_remote_data`. Returns
+    /// a placeholder volume (the shape, no voxels) for the user interface's list and the
+    /// file's description; handing the placeholder to the tree (`SetVolume`) makes the top
+    /// renderer use the volume it read. The voxels never come to this rank.
+    pub fn open_remote(
+        &self,
+        path: &str,
+        bbox: BBox,
+        timeout: Duration,
+    ) -> Result<(Arc<DataVolume>, VolumeInfo), MpiError> {
+        if self.rank != 0 || self.size < 2 {
+            return Err(MpiError::NoRemote);
+        }
+        let ticket = self.next_number();
+        let req = OpenRequest {
+            ticket,
+            path: path.to_string(),
+            bbox,
+        };
+        self.send(1, &Packet::Open(req.clone()));
+        let meta = self.wait_for(1, timeout, |_, p| match p {
+            Packet::Opened { ticket: t, result } if t == ticket => Some(result),
+            _ => None,
+        })?;
+        let meta = meta.map_err(MpiError::Remote)?;
+        let shape = Arc::new(meta.shape);
+        let mut list = self.placeholders.lock().expect("placeholders");
+        list.retain(|(w, _)| w.strong_count() > 0);
+        list.push((Arc::downgrade(&shape), req));
+        Ok((shape, meta.info))
+    }
+
+    /// The request that read `volume` remotely, if it is such a placeholder.
+    pub(crate) fn placeholder(&self, volume: &Arc<DataVolume>) -> Option<OpenRequest> {
+        let list = self.placeholders.lock().expect("placeholders");
+        list.iter()
+            .find(|(w, _)| std::ptr::eq(w.as_ptr(), Arc::as_ptr(volume)))
+            .map(|(_, r)| r.clone())
+    }
+
+    /// Ends the run on every rank (rank 0; idempotent): `Quit` to all, waits at most
+    /// [`QUIT_TIMEOUT`] for their acknowledgements, then finalises MPI. A rank that does
+    /// not answer makes it end the whole job instead (MPI_Abort, exit status 1).
+    pub fn shutdown(&self) -> Result<(), MpiError> {
+        if self.rank == 0 && self.size > 1 {
+            for r in 1..self.size {
+                self.send(r, &Packet::Quit);
+            }
+            let mut left = self.size - 1;
+            while left > 0 {
+                let acked = self.wait_for(0, QUIT_TIMEOUT, |_, p| {
+                    matches!(p, Packet::QuitAck).then_some(())
+                });
+                if acked.is_err() {
+                    eprintln!(
+                        "vfleet: {left} rank(s) did not acknowledge the shutdown within {QUIT_TIMEOUT:?}; ending the MPI job"
+                    );
+                    self.abort(1);
+                }
+                left -= 1;
+            }
+        }
+        self.finish();
+        Ok(())
+    }
+
+    /// Sends what is queued, finalises MPI and waits for the communication thread.
+    fn finish(&self) {
+        let _ = self.out.send(Outgoing::Finish);
+        if let Some(t) = self.thread.lock().expect("thread").take() {
+            let _ = t.join();
+        }
+    }
+
+    /// Ends the whole MPI job at once with `code`.
+    pub fn abort(&self, code: i32) -> ! {
+        let _ = self.out.send(Outgoing::Abort(code));
+        std::thread::sleep(Duration::from_secs(5));
+        std::process::exit(code);
+    }
+}
+
+/// Shuts every rank down if MPI was started (see [`Transport::shutdown`]); nothing
+/// otherwise. Call it before the process exits.
+pub fn finish() {
+    if let Some(t) = transport() {
+        let _ = t.shutdown();
+    }
+}

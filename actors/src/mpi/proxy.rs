@@ -1,0 +1,165 @@
+//! [`RemoteRenderer`]: the local half of a renderer subtree on another rank (the
+//! original's `netVRen`). It has every handler of the renderer interface, so a
+//! [`RendererHandle`] of it is what its parent holds; each message goes to the subtree's
+//! rank as a packet, and the subtree's answers come back to it and go on to the parent
+//! exactly as a local child's would.
+
+use super::wire::{BuildSpec, DownMsg, ImagePatch, Packet, Patch, UpMsg};
+use super::{transport, Incoming, Transport};
+use crate::handle::RendererHandle;
+use crate::messages::*;
+use crate::raycaster::Outputs;
+use actix::{Actor, AsyncContext, Context, Handler};
+use vfleet::render::RayStates;
+
+/// The proxy of a subtree on rank `rank` (see the module docs).
+pub struct RemoteRenderer {
+    t: &'static Transport,
+    rank: i32,
+    gen: u64,
+    id: RendererId,
+    out: Outputs,
+    /// The rays last sent down, the base of the patch that comes back.
+    sent: Option<(u64, RayStates)>,
+}
+
+/// Starts a proxy for a subtree built on `rank` as `spec` says, whose root is `id` and
+/// answers to `out`, and asks that rank to build it. Returns the proxy's handle.
+pub(crate) fn spawn(rank: i32, spec: BuildSpec, id: RendererId, out: Outputs) -> RendererHandle {
+    let t = transport().expect("the MPI transport is started before remote renderers");
+    if t.rank() == 0 {
+        t.set_log_sink(out.logger.clone());
+    }
+    let gen = spec.gen;
+    t.send(rank, &Packet::Build(spec));
+    let addr = RemoteRenderer {
+        t,
+        rank,
+        gen,
+        id: id.clone(),
+        out,
+        sent: None,
+    }
+    .start();
+    RendererHandle::of(id, &addr)
+}
+
+impl RemoteRenderer {
+    fn down(&self, msg: DownMsg) {
+        self.t.send(self.rank, &Packet::Down { gen: self.gen, msg });
+    }
+
+    fn fail(&self, frame: u64, text: String) {
+        self.out.failed.do_send(RenderFailed {
+            frame,
+            from: self.id.clone(),
+            text,
+            fatal: true,
+        });
+    }
+}
+
+impl Actor for RemoteRenderer {
+    type Context = Context<Self>;
+
+    fn started(&mut self, ctx: &mut Context<Self>) {
+        self.t.route(self.rank, ctx.address().recipient());
+    }
+}
+
+impl Handler<SetVolume> for RemoteRenderer {
+    type Result = ();
+    fn handle(&mut self, msg: SetVolume, _: &mut Context<Self>) {
+        match self.t.placeholder(&msg.volume) {
+            Some(request) => self.down(DownMsg::SetOpenedVolume {
+                slot: msg.slot,
+                ticket: request.ticket,
+                request,
+            }),
+            None => self.down(DownMsg::SetVolume(msg)),
+        }
+    }
+}
+
+macro_rules! pass_down {
+    ($msg:ty, $variant:ident) => {
+        impl Handler<$msg> for RemoteRenderer {
+            type Result = ();
+            fn handle(&mut self, msg: $msg, _: &mut Context<Self>) {
+                self.down(DownMsg::$variant(msg));
+            }
+        }
+    };
+}
+
+pass_down!(FreeVolume, FreeVolume);
+pass_down!(SetTransferFunction, SetTfun);
+pass_down!(SetView, SetView);
+pass_down!(SetSettings, SetSettings);
+pass_down!(Render, Render);
+pass_down!(Abort, Abort);
+
+impl Handler<Trace> for RemoteRenderer {
+    type Result = ();
+    fn handle(&mut self, msg: Trace, _: &mut Context<Self>) {
+        let states = Patch::diff(&msg.states, None);
+        self.sent = Some((msg.frame, msg.states));
+        self.down(DownMsg::Trace {
+            frame: msg.frame,
+            states,
+        });
+    }
+}
+
+impl Handler<Incoming> for RemoteRenderer {
+    type Result = ();
+    fn handle(&mut self, msg: Incoming, _: &mut Context<Self>) {
+        let Packet::Up { gen, msg } = msg.packet else {
+            return;
+        };
+        if gen != self.gen {
+            return; // an answer of an earlier tree
+        }
+        match msg {
+            UpMsg::Traced {
+                frame,
+                from,
+                states,
+                rect,
+                aborted,
+            } => {
+                let base = match self.sent.take() {
+                    Some((f, s)) if f == frame => Some(s),
+                    _ => None,
+                };
+                match states.apply(base) {
+                    Ok(states) => self.out.traced.do_send(Traced {
+                        frame,
+                        from,
+                        states,
+                        rect,
+                        aborted,
+                    }),
+                    Err(e) => self.fail(frame, format!("rank {}: {e}", self.rank)),
+                }
+            }
+            UpMsg::Rendered {
+                frame,
+                from,
+                image,
+                rect,
+                aborted,
+            } => match ImagePatch::to_image(&image) {
+                Ok(image) => self.out.rendered.do_send(Rendered {
+                    frame,
+                    from,
+                    image,
+                    rect,
+                    aborted,
+                }),
+                Err(e) => self.fail(frame, format!("rank {}: {e}", self.rank)),
+            },
+            UpMsg::Failed(f) => self.out.failed.do_send(f),
+        }
+    }
+}

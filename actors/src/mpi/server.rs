@@ -1,0 +1,309 @@
+//! The server of a rank ≥ 1 (the original's `vrenserver`): hosts the renderer subtree its
+//! parent's [`super::proxy::RemoteRenderer`] asked for, as ordinary in-process actors,
+//! passes the parent's messages to the subtree's root and the root's answers back up.
+//! Its log lines go to rank 0. It ends when rank 0 says `Quit`, or ends the job when rank 0
+//! has not been heard from for [`super::liveness_timeout`].
+
+use super::wire::{BuildSpec, DownMsg, ImagePatch, OpenRequest, Packet, Patch, RemoteMeta, UpMsg};
+use super::{liveness_timeout, Incoming, Transport};
+use crate::handle::RendererHandle;
+use crate::logger::Logger;
+use crate::messages::*;
+use crate::raycaster::Outputs;
+use actix::{Actor, Addr, Context, Handler, System};
+use crossbeam_channel::{bounded, unbounded, RecvTimeoutError};
+use std::path::Path;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+use vfleet::render::RayStates;
+use vfleet::volume::DataVolume;
+
+/// How many volumes read for `load_remote_data` a rank keeps (older ones are read again
+/// from their file if the tree needs them, e.g. after a rebuild).
+const KEEP_OPENED: usize = 4;
+
+/// Serves until `Quit`; returns the process's exit status.
+pub(crate) fn serve(t: &'static Transport, _quiet: bool) -> i32 {
+    let rank = t.rank();
+    let (log_tx, log_rx) = unbounded::<String>();
+    let _ = std::thread::Builder::new()
+        .name("vfleet-mpi-log".into())
+        .spawn(move || {
+            for line in log_rx {
+                t.send(0, &Packet::Log { rank, line });
+            }
+        });
+    let (ready_tx, ready_rx) = bounded(1);
+    let started = std::thread::Builder::new()
+        .name("vfleet-actors".into())
+        .spawn(move || {
+            let sys = System::new();
+            sys.block_on(async move {
+                let logger = Logger::new(true, Some(log_tx)).start();
+                let host = Host {
+                    t,
+                    logger,
+                    gen: 0,
+                    root: None,
+                    input: Arc::new(Mutex::new(None)),
+                    opened: Vec::new(),
+                }
+                .start();
+                let _ = ready_tx.send((host, System::current()));
+            });
+            let _ = sys.run();
+        });
+    let Ok((host, system)) = started
+        .map_err(|e| e.to_string())
+        .and_then(|_| ready_rx.recv().map_err(|e| e.to_string()))
+    else {
+        eprintln!("[rank {rank}] vfleet: cannot start the actor system");
+        return 1;
+    };
+    let patience = liveness_timeout();
+    let mut heard = Instant::now();
+    loop {
+        match t.inbox.recv_timeout(Duration::from_millis(200)) {
+            Ok((_, Packet::Quit)) => break,
+            Ok((from, packet)) => {
+                if from == 0 {
+                    heard = Instant::now();
+                }
+                if !matches!(packet, Packet::Ping) {
+                    host.do_send(Incoming { from, packet });
+                }
+            }
+            Err(RecvTimeoutError::Timeout) => {}
+            Err(RecvTimeoutError::Disconnected) => break,
+        }
+        if heard.elapsed() > patience {
+            eprintln!(
+                "[rank {rank}] vfleet: no word from rank 0 for {patience:?}; ending the MPI job"
+            );
+            t.abort(1);
+        }
+    }
+    // Ray casters busy with a frame are not waited for: the process ends after MPI does.
+    system.stop();
+    t.send(0, &Packet::QuitAck);
+    0
+}
+
+/// The actor that owns this rank's subtree.
+struct Host {
+    t: &'static Transport,
+    logger: Addr<Logger>,
+    gen: u64,
+    root: Option<RendererHandle>,
+    /// The rays last sent down, shared with the [`UpSink`] that patches the answer.
+    input: Arc<Mutex<Option<(u64, RayStates)>>>,
+    /// Volumes read here for `load_remote_data`, newest last.
+    opened: Vec<(u64, Arc<DataVolume>)>,
+}
+
+impl Actor for Host {
+    type Context = Context<Self>;
+}
+
+impl Host {
+    fn log(&self, text: String) {
+        self.logger.do_send(Log {
+            from: None,
+            level: LogLevel::Info,
+            text,
+        });
+    }
+
+    fn build(&mut self, from: i32, spec: BuildSpec) {
+        self.gen = spec.gen;
+        *self.input.lock().expect("input") = None;
+        let sink = UpSink {
+            t: self.t,
+            parent: from,
+            gen: spec.gen,
+            input: self.input.clone(),
+        }
+        .start();
+        let outputs = Outputs {
+            rendered: sink.clone().recipient(),
+            traced: sink.clone().recipient(),
+            failed: sink.recipient(),
+            logger: self.logger.clone(),
+        };
+        let root = crate::service::build_subtree(&spec, self.logger.clone(), outputs);
+        self.log(format!(
+            "serving {} ({} ray caster(s)) for rank {from}",
+            root.id, spec.procs
+        ));
+        self.root = Some(root);
+    }
+
+    /// Reads the file of a `load_remote_data` request.
+    fn read(&mut self, req: &OpenRequest) -> Result<Arc<DataVolume>, String> {
+        if let Some((_, v)) = self.opened.iter().find(|(t, _)| *t == req.ticket) {
+            return Ok(v.clone());
+        }
+        let path = Path::new(&req.path);
+        if std::fs::File::open(path).is_err() {
+            self.log("File does not exist or is not readable.".into());
+            return Err(format!("{} does not exist or is not readable", req.path));
+        }
+        let (vol, _) = vfleet::volume::load_with_bbox(path, req.bbox).map_err(|e| e.to_string())?;
+        let vol = Arc::new(vol);
+        self.keep(req.ticket, vol.clone());
+        Ok(vol)
+    }
+
+    fn keep(&mut self, ticket: u64, vol: Arc<DataVolume>) {
+        self.opened.retain(|(t, _)| *t != ticket);
+        self.opened.push((ticket, vol));
+        if self.opened.len() > KEEP_OPENED {
+            self.opened.remove(0);
+        }
+    }
+
+    fn open(&mut self, from: i32, req: OpenRequest) {
+        let path = Path::new(&req.path);
+        let result = if std::fs::File::open(path).is_err() {
+            self.log("File does not exist or is not readable.".into());
+            Err(format!("{} does not exist or is not readable", req.path))
+        } else {
+            match vfleet::volume::load_with_bbox(path, req.bbox) {
+                Ok((vol, info)) => {
+                    let shape = DataVolume {
+                        name: vol.name.clone(),
+                        grid: vol.grid,
+                        data: Vec::new(),
+                        max_gradient: vol.max_gradient,
+                    };
+                    self.log(format!("read {} here", req.path));
+                    self.keep(req.ticket, Arc::new(vol));
+                    Ok(RemoteMeta { shape, info })
+                }
+                Err(e) => Err(e.to_string()),
+            }
+        };
+        self.t.send(
+            from,
+            &Packet::Opened {
+                ticket: req.ticket,
+                result,
+            },
+        );
+    }
+
+    fn down(&mut self, msg: DownMsg) {
+        let Some(root) = self.root.clone() else {
+            return;
+        };
+        match msg {
+            DownMsg::SetVolume(m) => root.set_volume.do_send(m),
+            DownMsg::SetOpenedVolume {
+                slot,
+                ticket: _,
+                request,
+            } => match self.read(&request) {
+                Ok(volume) => root.set_volume.do_send(SetVolume {
+                    slot,
+                    volume,
+                    part: None,
+                }),
+                Err(e) => self.log(format!("cannot use {}: {e}", request.path)),
+            },
+            DownMsg::FreeVolume(m) => root.free_volume.do_send(m),
+            DownMsg::SetTfun(m) => root.set_tfun.do_send(m),
+            DownMsg::SetView(m) => root.set_view.do_send(m),
+            DownMsg::SetSettings(m) => root.set_settings.do_send(m),
+            DownMsg::Render(m) => root.render.do_send(m),
+            DownMsg::Abort(m) => root.abort.do_send(m),
+            DownMsg::Trace { frame, states } => match states.apply(None) {
+                Ok(states) => {
+                    *self.input.lock().expect("input") = Some((frame, states.clone()));
+                    root.trace.do_send(Trace { frame, states });
+                }
+                Err(e) => self.t.send(
+                    0,
+                    &Packet::Log {
+                        rank: self.t.rank(),
+                        line: format!("dropped a frame: {e}"),
+                    },
+                ),
+            },
+        }
+    }
+}
+
+impl Handler<Incoming> for Host {
+    type Result = ();
+    fn handle(&mut self, msg: Incoming, _: &mut Context<Self>) {
+        match msg.packet {
+            Packet::Build(spec) => self.build(msg.from, spec),
+            Packet::Down { gen, msg } if gen == self.gen => self.down(msg),
+            Packet::Open(req) => self.open(msg.from, req),
+            _ => {}
+        }
+    }
+}
+
+/// Where the hosted root answers: sends each answer up to the parent's rank.
+struct UpSink {
+    t: &'static Transport,
+    parent: i32,
+    gen: u64,
+    input: Arc<Mutex<Option<(u64, RayStates)>>>,
+}
+
+impl Actor for UpSink {
+    type Context = Context<Self>;
+}
+
+impl UpSink {
+    fn up(&self, msg: UpMsg) {
+        self.t.send(self.parent, &Packet::Up { gen: self.gen, msg });
+    }
+}
+
+impl Handler<Traced> for UpSink {
+    type Result = ();
+    fn handle(&mut self, msg: Traced, _: &mut Context<Self>) {
+        let base = match self.input.lock().expect("input").take() {
+            Some((f, s)) if f == msg.frame => Some(s),
+            _ => None,
+        };
+        // Without the base the parent would patch other rays than these: send them all.
+        let states = match &base {
+            Some(b) => Patch::diff(&msg.states, Some(b)),
+            None => Patch::whole(&msg.states),
+        };
+        self.up(UpMsg::Traced {
+            frame: msg.frame,
+            from: msg.from,
+            states,
+            rect: msg.rect,
+            aborted: msg.aborted,
+        });
+    }
+}
+
+impl Handler<Rendered> for UpSink {
+    type Result = ();
+    fn handle(&mut self, msg: Rendered, _: &mut Context<Self>) {
+        self.up(UpMsg::Rendered {
+            frame: msg.frame,
+            from: msg.from,
+            image: ImagePatch::of(&msg.image),
+            rect: msg.rect,
+            aborted: msg.aborted,
+        });
+    }
+}
+
+impl Handler<RenderFailed> for UpSink {
+    type Result = ();
+    fn handle(&mut self, mut msg: RenderFailed, _: &mut Context<Self>) {
+        if !msg.text.starts_with("[rank ") {
+            msg.text = format!("[rank {}] {}", self.t.rank(), msg.text);
+        }
+        self.up(UpMsg::Failed(msg));
+    }
+}

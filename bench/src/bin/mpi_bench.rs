@@ -1,0 +1,85 @@
+//! The renderer tree over MPI: frame time and bytes sent per frame for the ranks of one
+//! `mpirun -np K` job, on the 256³ and 512³ synthetic volumes (the demo generator's mixed
+//! vortices) at 512², `-n N` ray casters (4 by default) with T threads each. Rank 0 is the
+//! user interface; with K = 1 the whole tree runs in rank 0's process (no bytes sent).
+//! Bytes are the serialised packets every rank posted (pings included), counted by each
+//! rank's transport and summed; setting up (volume, transfer function) is not counted.
+//!
+//! Run with `bench/mpi_bench.sh` (all of K = 1, 2, 3), or by hand:
+//! `mpirun -np K target/release/mpi_bench [N [frames [T [sizes]]]]`, sizes like `256,512`.
+
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+use vfleet::camera::Camera;
+use vfleet::demo::{DemoSpec, Kind};
+use vfleet::grid::BBox;
+use vfleet::render::{RenderSettings, View};
+use vfleet_actors::mpi::{self, Role};
+use vfleet_actors::{LocalRenderer, RendererConfig};
+use vfleet_bench::{median, synthetic_tfun};
+
+fn main() -> anyhow::Result<()> {
+    let role = mpi::start(true)?;
+    let k = match role {
+        Role::Alone => 1,
+        Role::Host { size } => size,
+    };
+    let mut args = std::env::args().skip(1);
+    let procs: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(4);
+    let frames: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(5);
+    let threads: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(1);
+    let sizes: Vec<usize> = args
+        .next()
+        .unwrap_or_else(|| "256,512".into())
+        .split(',')
+        .filter_map(|s| s.parse().ok())
+        .collect();
+    let image = 512;
+    let wait = Duration::from_secs(1200);
+    let traffic = || -> anyhow::Result<(u64, u64)> {
+        Ok(match mpi::transport() {
+            Some(t) => t
+                .traffic(Duration::from_secs(60))?
+                .iter()
+                .fold((0, 0), |(b, m), (tb, tm)| (b + tb, m + tm)),
+            None => (0, 0),
+        })
+    };
+    for n in sizes {
+        let vol = Arc::new(
+            vfleet::demo::volume(&DemoSpec::cube(n, Kind::Mixed), BBox::UNIT)
+                .map_err(anyhow::Error::msg)?,
+        );
+        let mut r = LocalRenderer::start(RendererConfig {
+            threads,
+            quiet: true,
+            procs,
+            ..Default::default()
+        })?;
+        r.set_volume(0, vol.clone());
+        r.set_transfer_function(synthetic_tfun());
+        r.set_settings(RenderSettings::default());
+        r.set_view(View::new(Camera::for_bbox(&BBox::UNIT), image, image));
+        let t = Instant::now();
+        r.render(wait, || false)?; // ships the parts and builds the sample volumes
+        let first_ms = t.elapsed().as_secs_f64() * 1e3;
+        let (b0, m0) = traffic()?;
+        let mut times = Vec::with_capacity(frames);
+        for _ in 0..frames {
+            let t = Instant::now();
+            r.render(wait, || false)?;
+            times.push(t.elapsed().as_secs_f64() * 1e3);
+        }
+        let (b1, m1) = traffic()?;
+        let f = frames.max(1) as f64;
+        println!(
+            "mpi_bench: K = {k} ranks, -n {procs}, T = {threads}, {n}³ at {image}²: median {:8.1} ms/frame, {:10.0} bytes/frame in {:5.1} messages/frame (first frame {first_ms:8.0} ms)",
+            median(times),
+            (b1 - b0) as f64 / f,
+            (m1 - m0) as f64 / f
+        );
+        drop(r);
+    }
+    mpi::finish();
+    Ok(())
+}

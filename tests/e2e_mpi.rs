@@ -1,0 +1,302 @@
+//! The renderer tree over MPI (`mpirun -np K vfleet -n N`, cargo feature `mpi`): the same
+//! picture as the in-process `-n N` tree, bit for bit; `load_remote_data` against
+//! `load_data`; a failing or stuck rank giving a clear error and leaving no process
+//! behind; a clean shutdown. Without the feature (or without `mpirun` on the PATH, unless
+//! `VFLEET_REQUIRE_MPI=1`) only the local-mode check runs.
+
+mod common;
+
+use common::*;
+use vfleet::shared::shared_file;
+
+/// The script every picture test renders: vortices with sample.tfn, turned a little so
+/// that no split plane faces the camera squarely.
+fn picture_script(load: &str, hdf: &str, tfn: &str, out: &str) -> String {
+    format!(
+        "{load} {hdf}\nload_tfun {tfn}\nresize_image 160 140\nrotate 25 1 1 0\nrender\nsave_image {out}\n"
+    )
+}
+
+#[test]
+fn remote_loads_fail_in_local_mode_with_the_original_message() {
+    let Some(hdf) = shared_file("legacy/vortices.hdf") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let hdf = hdf.display().to_string();
+    for (cmd, want) in [
+        (
+            format!("load_remote_data {hdf}"),
+            format!("Remote data load failed on {hdf}"),
+        ),
+        (
+            format!("replace_remote_data 1 {hdf}"),
+            format!("Remote data replace failed on {hdf}"),
+        ),
+    ] {
+        let out = run_script(dir.path(), "s.tcl", &format!("{cmd}\n"));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{cmd} succeeded in local mode");
+        assert!(
+            err.lines().any(|l| l == format!("Tcl error: {want}")),
+            "{cmd}: {err}"
+        );
+    }
+}
+
+#[cfg(feature = "mpi")]
+mod over_mpi {
+    use super::*;
+    use std::path::Path;
+    use std::process::{Command, Output};
+    use std::time::{Duration, Instant};
+
+    /// `mpirun` with the options this machine needs, or `None` (skip) when there is none.
+    fn mpirun() -> Option<Command> {
+        let found = Command::new("mpirun")
+            .arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success());
+        if !found {
+            if std::env::var_os("VFLEET_REQUIRE_MPI").is_some_and(|v| v == "1") {
+                panic!("mpirun not found (VFLEET_REQUIRE_MPI=1)");
+            }
+            eprintln!("skipped: mpirun not found");
+            return None;
+        }
+        let mut c = Command::new("mpirun");
+        c.arg("--oversubscribe").args(["--bind-to", "none"]);
+        // SAFETY: geteuid has no preconditions.
+        if unsafe { libc::geteuid() } == 0 {
+            c.arg("--allow-run-as-root");
+        }
+        Some(c)
+    }
+
+    /// Runs `mpirun -np k vfleet ARGS` in `dir` with `env`.
+    fn run_mpi(dir: &Path, k: usize, args: &[&str], env: &[(&str, &str)]) -> Option<Output> {
+        let mut c = mpirun()?;
+        c.args(["-np", &k.to_string()]);
+        for (name, value) in env {
+            c.env(name, value).args(["-x", name]);
+        }
+        c.arg(vfleet_bin()).args(args).current_dir(dir);
+        Some(c.output().expect("cannot run mpirun"))
+    }
+
+    fn ok(what: &str, out: &Output) {
+        assert!(
+            out.status.success(),
+            "{what} failed ({:?}): {}",
+            out.status,
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+
+    /// The processes whose command line mentions `dir` (none should outlive a run).
+    fn left_behind(dir: &Path) -> Vec<String> {
+        let mut left = Vec::new();
+        for entry in std::fs::read_dir("/proc").into_iter().flatten().flatten() {
+            let cmd = std::fs::read(entry.path().join("cmdline")).unwrap_or_default();
+            let cmd = String::from_utf8_lossy(&cmd).replace('\0', " ");
+            if cmd.contains(&*dir.to_string_lossy()) && cmd.contains("vfleet") {
+                left.push(cmd);
+            }
+        }
+        left
+    }
+
+    fn no_process_left(dir: &Path) {
+        let until = Instant::now() + Duration::from_secs(10);
+        loop {
+            let left = left_behind(dir);
+            if left.is_empty() {
+                return;
+            }
+            assert!(Instant::now() < until, "processes left behind: {left:?}");
+            std::thread::sleep(Duration::from_millis(200));
+        }
+    }
+
+    fn files() -> Option<(String, String)> {
+        Some((
+            shared_file("legacy/vortices.hdf")?.display().to_string(),
+            shared_file("legacy/sample.tfn")?.display().to_string(),
+        ))
+    }
+
+    #[test]
+    fn k_ranks_give_the_in_process_picture_exactly() {
+        let Some((hdf, tfn)) = files() else { return };
+        if mpirun().is_none() {
+            return;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        std::fs::write(
+            d.join("s.tcl"),
+            picture_script("load_data", &hdf, &tfn, "out.tiff"),
+        )
+        .unwrap();
+        for n in [4, 8] {
+            let n_arg = n.to_string();
+            let out = run_vfleet(d, &["-q", "-n", &n_arg, "s.tcl"]);
+            ok(&format!("in-process -n {n}"), &out);
+            let (want, w, h) = read_rgba(&d.join("out.tiff"));
+            assert!(want.chunks(4).any(|p| p[3] > 0), "-n {n}: empty picture");
+            for k in [2, 3, 5] {
+                std::fs::remove_file(d.join("out.tiff")).unwrap();
+                // With 5 ranks the log is kept, to check every rank's lines arrive.
+                let mut args = vec!["-q", "-n", &n_arg, "s.tcl"];
+                if k == 5 {
+                    args.remove(0);
+                }
+                let out = run_mpi(d, k, &args, &[]).unwrap();
+                ok(&format!("mpirun -np {k} -n {n}"), &out);
+                let (got, gw, gh) = read_rgba(&d.join("out.tiff"));
+                assert_eq!((gw, gh), (w, h));
+                let off = got.iter().zip(&want).filter(|(a, b)| a != b).count();
+                eprintln!("-np {k} -n {n}: {off} channel values differ from in-process");
+                assert_eq!(off, 0, "-np {k} -n {n}: the picture differs");
+                if k == 5 {
+                    // Logged on every rank, shown on rank 0 tagged with rank and renderer.
+                    let err = String::from_utf8_lossy(&out.stderr);
+                    for r in 1..k {
+                        assert!(
+                            err.contains(&format!("[rank {r}] [")),
+                            "no log line of rank {r}: {err}"
+                        );
+                    }
+                    assert!(err.contains("] [raycaster 1/"), "{err}");
+                }
+                no_process_left(d);
+            }
+        }
+    }
+
+    #[test]
+    fn load_remote_data_renders_what_load_data_renders() {
+        let Some((hdf, tfn)) = files() else { return };
+        if mpirun().is_none() {
+            return;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        std::fs::write(
+            d.join("local.tcl"),
+            picture_script("load_data", &hdf, &tfn, "local.tiff"),
+        )
+        .unwrap();
+        let remote = format!(
+            "{}replace_remote_data 1 {hdf}\nrender\nsave_image replaced.tiff\nputs [data_info 1]\n",
+            picture_script("load_remote_data", &hdf, &tfn, "remote.tiff")
+        );
+        std::fs::write(d.join("remote.tcl"), remote).unwrap();
+        let out = run_vfleet(d, &["-q", "-n", "4", "local.tcl"]);
+        ok("load_data", &out);
+        let out = run_mpi(d, 3, &["-n", "4", "remote.tcl"], &[]).unwrap();
+        ok("load_remote_data", &out);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(&format!("Loading {hdf} remotely...")), "{err}");
+        assert!(err.contains(&format!("[rank 1] read {hdf} here")), "{err}");
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(stdout.contains("dims {"), "{stdout}");
+        let (want, ..) = read_rgba(&d.join("local.tiff"));
+        for f in ["remote.tiff", "replaced.tiff"] {
+            let (got, ..) = read_rgba(&d.join(f));
+            assert!(got == want, "{f} differs from the load_data picture");
+        }
+        // Unreadable: the original's log line and message, and the run goes on.
+        let bad = d.join("missing.hdf").display().to_string();
+        std::fs::write(
+            d.join("bad.tcl"),
+            format!("if {{[catch {{load_remote_data {bad}}} m]}} {{ puts \"caught: $m\" }}\n"),
+        )
+        .unwrap();
+        let out = run_mpi(d, 2, &["-n", "2", "bad.tcl"], &[]).unwrap();
+        ok("unreadable remote file", &out);
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            stdout.contains(&format!("caught: Remote data load failed on {bad}")),
+            "{stdout}"
+        );
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("File does not exist or is not readable."),
+            "{err}"
+        );
+        no_process_left(d);
+    }
+
+    #[test]
+    fn a_failing_rank_gives_the_error_and_leaves_no_process() {
+        let Some((hdf, tfn)) = files() else { return };
+        if mpirun().is_none() {
+            return;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        std::fs::write(
+            d.join("s.tcl"),
+            picture_script("load_data", &hdf, &tfn, "out.tiff"),
+        )
+        .unwrap();
+        // Ray caster 1 of 4 runs on rank 2 of 3 (the low half of the low half).
+        let t = Instant::now();
+        let out = run_mpi(
+            d,
+            3,
+            &["-q", "-n", "4", "s.tcl"],
+            &[("VFLEET_FAULT", "panic:1:1")],
+        )
+        .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "a crashed ray caster went unnoticed");
+        assert!(
+            err.contains(
+                "Tcl error: render failed: raycaster 1/4: [rank 2] the ray caster crashed"
+            ),
+            "{err}"
+        );
+        no_process_left(d);
+        // A stuck rank: rank 0 gives up after its bound and shuts every rank down.
+        let out = run_mpi(
+            d,
+            3,
+            &["-q", "-n", "4", "s.tcl"],
+            &[
+                ("VFLEET_FAULT", "hang:3:1:60000"),
+                ("VFLEET_RENDER_TIMEOUT", "5"),
+            ],
+        )
+        .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success());
+        assert!(
+            err.contains("no answer from the renderer within 5s"),
+            "{err}"
+        );
+        no_process_left(d);
+        assert!(t.elapsed() < Duration::from_secs(90), "{:?}", t.elapsed());
+    }
+
+    #[test]
+    fn quit_vfleet_ends_every_rank_with_status_0() {
+        let Some((hdf, tfn)) = files() else { return };
+        if mpirun().is_none() {
+            return;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let script = format!(
+            "{}quit_vfleet\nputs unreachable\n",
+            picture_script("load_data", &hdf, &tfn, "out.tiff")
+        );
+        std::fs::write(d.join("s.tcl"), script).unwrap();
+        let out = run_mpi(d, 3, &["-q", "-n", "2", "s.tcl"], &[]).unwrap();
+        ok("quit_vfleet", &out);
+        assert!(!String::from_utf8_lossy(&out.stdout).contains("unreachable"));
+        assert!(d.join("out.tiff").exists());
+        no_process_left(d);
+    }
+}
