@@ -30,7 +30,7 @@ fn remote_loads_fail_in_local_mode_with_the_original_message() {
             format!("Remote data load failed on {hdf}"),
         ),
         (
-            format!("replace_remote_data 1 {hdf}"),
+            format!("replace_remote_data 0 {hdf}"),
             format!("Remote data replace failed on {hdf}"),
         ),
     ] {
@@ -84,6 +84,39 @@ mod over_mpi {
         Some(c.output().expect("cannot run mpirun"))
     }
 
+    /// As [`run_mpi`], also counting the most processes seen working in `dir` meanwhile
+    /// (so that the check for processes left behind is known to see them).
+    fn run_mpi_watched(
+        dir: &Path,
+        k: usize,
+        args: &[&str],
+        env: &[(&str, &str)],
+    ) -> Option<(Output, usize)> {
+        let mut c = mpirun()?;
+        c.args(["-np", &k.to_string()]);
+        for (name, value) in env {
+            c.env(name, value).args(["-x", name]);
+        }
+        c.arg(vfleet_bin()).args(args).current_dir(dir);
+        c.stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped());
+        let child = c.spawn().expect("cannot run mpirun");
+        let dir2 = dir.to_path_buf();
+        let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let done2 = done.clone();
+        let watcher = std::thread::spawn(move || {
+            let mut most = 0;
+            while !done2.load(std::sync::atomic::Ordering::SeqCst) {
+                most = most.max(left_behind(&dir2).len());
+                std::thread::sleep(Duration::from_millis(100));
+            }
+            most
+        });
+        let out = child.wait_with_output().expect("mpirun");
+        done.store(true, std::sync::atomic::Ordering::SeqCst);
+        Some((out, watcher.join().unwrap()))
+    }
+
     fn ok(what: &str, out: &Output) {
         assert!(
             out.status.success(),
@@ -93,14 +126,14 @@ mod over_mpi {
         );
     }
 
-    /// The processes whose command line mentions `dir` (none should outlive a run).
+    /// The processes working in `dir` (every rank of a run does; none should outlive it).
     fn left_behind(dir: &Path) -> Vec<String> {
+        let dir = dir.canonicalize().unwrap();
         let mut left = Vec::new();
         for entry in std::fs::read_dir("/proc").into_iter().flatten().flatten() {
-            let cmd = std::fs::read(entry.path().join("cmdline")).unwrap_or_default();
-            let cmd = String::from_utf8_lossy(&cmd).replace('\0', " ");
-            if cmd.contains(&*dir.to_string_lossy()) && cmd.contains("vfleet") {
-                left.push(cmd);
+            if std::fs::read_link(entry.path().join("cwd")).is_ok_and(|c| c == dir) {
+                let cmd = std::fs::read(entry.path().join("cmdline")).unwrap_or_default();
+                left.push(String::from_utf8_lossy(&cmd).replace('\0', " "));
             }
         }
         left
@@ -260,7 +293,7 @@ mod over_mpi {
         );
         no_process_left(d);
         // A stuck rank: rank 0 gives up after its bound and shuts every rank down.
-        let out = run_mpi(
+        let (out, seen) = run_mpi_watched(
             d,
             3,
             &["-q", "-n", "4", "s.tcl"],
@@ -270,6 +303,7 @@ mod over_mpi {
             ],
         )
         .unwrap();
+        assert!(seen >= 3, "saw only {seen} processes of the run");
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(!out.status.success());
         assert!(
@@ -278,6 +312,67 @@ mod over_mpi {
         );
         no_process_left(d);
         assert!(t.elapsed() < Duration::from_secs(90), "{:?}", t.elapsed());
+    }
+
+    /// The pid of the `vfleet` process of rank `rank` working in `dir`, if running.
+    fn rank_pid(dir: &Path, rank: usize) -> Option<u32> {
+        let dir = dir.canonicalize().unwrap();
+        let want = format!("OMPI_COMM_WORLD_RANK={rank}");
+        std::fs::read_dir("/proc").ok()?.flatten().find_map(|e| {
+            let pid: u32 = e.file_name().to_str()?.parse().ok()?;
+            let cwd = std::fs::read_link(e.path().join("cwd")).ok()?;
+            let env = std::fs::read(e.path().join("environ")).ok()?;
+            let env = String::from_utf8_lossy(&env);
+            (cwd == dir && env.split('\0').any(|v| v == want)).then_some(pid)
+        })
+    }
+
+    #[test]
+    fn a_killed_rank_ends_the_job_naming_it() {
+        let Some((hdf, tfn)) = files() else { return };
+        if mpirun().is_none() {
+            return;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path().to_path_buf();
+        std::fs::write(
+            d.join("s.tcl"),
+            picture_script("load_data", &hdf, &tfn, "out.tiff"),
+        )
+        .unwrap();
+        // Ray caster 1 (rank 2) stalls the frame; meanwhile rank 2 is killed outright.
+        let d2 = d.clone();
+        let killer = std::thread::spawn(move || {
+            let until = Instant::now() + Duration::from_secs(30);
+            while Instant::now() < until {
+                if let Some(pid) = rank_pid(&d2, 2) {
+                    std::thread::sleep(Duration::from_secs(2));
+                    // SAFETY: kill has no memory-safety preconditions.
+                    unsafe { libc::kill(pid as i32, libc::SIGKILL) };
+                    return true;
+                }
+                std::thread::sleep(Duration::from_millis(50));
+            }
+            false
+        });
+        let t = Instant::now();
+        let out = run_mpi(
+            &d,
+            3,
+            &["-q", "-n", "4", "s.tcl"],
+            &[("VFLEET_FAULT", "hang:1:1:60000")],
+        )
+        .unwrap();
+        assert!(killer.join().unwrap(), "rank 2 never started");
+        assert!(!out.status.success());
+        let all = format!(
+            "{}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(all.contains("rank 2"), "{all}");
+        assert!(t.elapsed() < Duration::from_secs(50), "{:?}", t.elapsed());
+        no_process_left(&d);
     }
 
     #[test]

@@ -112,6 +112,8 @@ pub struct Incoming {
 /// The transport of this process: one per process, set up by [`start`].
 pub struct Transport {
     rank: i32,
+    /// No log lines on stderr (`-q`).
+    quiet: bool,
     size: i32,
     out: Sender<Outgoing>,
     /// Proxies by the rank of the subtree they drive.
@@ -189,6 +191,7 @@ pub fn start(quiet: bool) -> Result<Role, MpiError> {
     let (rank, size) = ready_rx.recv().ok().flatten().ok_or(MpiError::Init)?;
     let t = Transport {
         rank,
+        quiet,
         size,
         out: out_tx,
         routes: Mutex::new(HashMap::new()),
@@ -308,13 +311,15 @@ fn deliver(from: i32, packet: Packet, inbox: &Sender<(i32, Packet)>) {
         }
         Packet::Log { rank, line } => {
             let sink = t.log_sink.lock().expect("log sink").clone();
-            match sink {
+            match sink.filter(|s| s.connected()) {
                 Some(s) => s.do_send(Log {
                     from: None,
                     level: LogLevel::Info,
                     text: format!("[rank {rank}] {line}"),
                 }),
-                None => eprintln!("[rank {rank}] {line}"),
+                // Rank 0's logger is gone (shutting down): print it here.
+                None if !t.quiet => eprintln!("[rank {rank}] {line}"),
+                None => {}
             }
         }
         other => {

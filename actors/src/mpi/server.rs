@@ -26,12 +26,14 @@ const KEEP_OPENED: usize = 4;
 pub(crate) fn serve(t: &'static Transport, _quiet: bool) -> i32 {
     let rank = t.rank();
     let (log_tx, log_rx) = unbounded::<String>();
+    let (flushed_tx, flushed_rx) = bounded::<()>(1);
     let _ = std::thread::Builder::new()
         .name("vfleet-mpi-log".into())
         .spawn(move || {
             for line in log_rx {
                 t.send(0, &Packet::Log { rank, line });
             }
+            let _ = flushed_tx.send(());
         });
     let (ready_tx, ready_rx) = bounded(1);
     let started = std::thread::Builder::new()
@@ -84,7 +86,11 @@ pub(crate) fn serve(t: &'static Transport, _quiet: bool) -> i32 {
         }
     }
     // Ray casters busy with a frame are not waited for: the process ends after MPI does.
+    // The log lines written so far go out before the acknowledgement (the logger's
+    // channel closes when the actor system is gone).
     system.stop();
+    drop(host);
+    let _ = flushed_rx.recv_timeout(Duration::from_secs(1));
     t.send(0, &Packet::QuitAck);
     0
 }
@@ -106,12 +112,16 @@ impl Actor for Host {
 }
 
 impl Host {
-    fn log(&self, text: String) {
-        self.logger.do_send(Log {
-            from: None,
-            level: LogLevel::Info,
-            text,
-        });
+    /// A line of the server itself, sent straight to rank 0 (so it arrives before any
+    /// answer sent after it).
+    fn log(&self, line: String) {
+        self.t.send(
+            0,
+            &Packet::Log {
+                rank: self.t.rank(),
+                line,
+            },
+        );
     }
 
     fn build(&mut self, from: i32, spec: BuildSpec) {
