@@ -11,6 +11,7 @@ use vfleet::shared::shared_file;
 
 /// The script every picture test renders: vortices with sample.tfn, turned a little so
 /// that no split plane faces the camera squarely.
+#[cfg(feature = "mpi")]
 fn picture_script(load: &str, hdf: &str, tfn: &str, out: &str) -> String {
     format!(
         "{load} {hdf}\nload_tfun {tfn}\nresize_image 160 140\nrotate 25 1 1 0\nrender\nsave_image {out}\n"

@@ -27,11 +27,10 @@ pub fn share(free: &[i32], low: usize, high: usize) -> Share {
     // A subtree of p ray casters can use p − 1 ranks besides its own.
     let (cap_lo, cap_hi) = (low.saturating_sub(1), high.saturating_sub(1));
     let cap = cap_lo + cap_hi;
-    let mut n_lo = if cap == 0 {
-        0
-    } else {
-        ((rest.len() * cap_lo + cap / 2) / cap).min(cap_lo)
-    };
+    let mut n_lo = (rest.len() * cap_lo + cap / 2)
+        .checked_div(cap)
+        .unwrap_or(0)
+        .min(cap_lo);
     let n_hi = (rest.len() - n_lo).min(cap_hi);
     n_lo = (rest.len() - n_hi).min(cap_lo);
     Share {

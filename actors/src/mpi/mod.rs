@@ -216,6 +216,9 @@ pub fn start(quiet: bool) -> Result<Role, MpiError> {
     std::process::exit(code);
 }
 
+/// A send in flight and the buffer it reads (leaked until the send completes).
+type InFlight = (Request<'static, [u8], StaticScope>, *mut [u8]);
+
 /// The communication thread: the only caller of MPI.
 fn comm_loop(
     world: &SimpleCommunicator,
@@ -225,8 +228,7 @@ fn comm_loop(
     messages: Arc<AtomicU64>,
 ) {
     let rank = world.rank();
-    // Sends in flight with the buffers they read (leaked until the send completes).
-    let mut pending: Vec<(Request<'static, [u8], StaticScope>, *mut [u8])> = Vec::new();
+    let mut pending: Vec<InFlight> = Vec::new();
     let mut finishing = false;
     let mut last_ping = Instant::now();
     let post = |pending: &mut Vec<_>, dest: i32, data: Vec<u8>| {
