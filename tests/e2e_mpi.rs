@@ -293,6 +293,33 @@ mod over_mpi {
             "{err}"
         );
         no_process_left(d);
+        // The next render rebuilds the tree on the ranks and gives the right picture.
+        let again = format!(
+            "{}if {{[catch render m]}} {{ puts \"first: $m\" }}\nrender\nsave_image again.tiff\n",
+            picture_script("load_data", &hdf, &tfn, "unused.tiff")
+                .replace("render\nsave_image unused.tiff\n", "")
+        );
+        std::fs::write(d.join("again.tcl"), again).unwrap();
+        let out = run_mpi(
+            d,
+            3,
+            &["-q", "-n", "4", "again.tcl"],
+            &[("VFLEET_FAULT", "panic:1:1")],
+        )
+        .unwrap();
+        ok("render after a failure", &out);
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            stdout.contains("first: render failed: raycaster 1/4"),
+            "{stdout}"
+        );
+        let out = run_vfleet(d, &["-q", "-n", "4", "s.tcl"]);
+        ok("in-process -n 4", &out);
+        assert!(
+            read_rgba(&d.join("again.tiff")).0 == read_rgba(&d.join("out.tiff")).0,
+            "the rebuilt tree's picture differs"
+        );
+        no_process_left(d);
         // A stuck rank: rank 0 gives up after its bound and shuts every rank down.
         let (out, seen) = run_mpi_watched(
             d,
