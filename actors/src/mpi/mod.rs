@@ -91,8 +91,8 @@ pub fn liveness_timeout() -> Duration {
 
 /// Work for the communication thread.
 enum Outgoing {
-    /// Send these bytes to that rank.
-    Send(i32, Vec<u8>),
+    /// Send these bytes to that rank; `true`: a renderer message (else log, ping, …).
+    Send(i32, Vec<u8>, bool),
     /// Send what is queued, finalise MPI and end the thread.
     Finish,
     /// End the whole job now with this code.
@@ -126,9 +126,8 @@ pub struct Transport {
     placeholders: Mutex<Vec<(Weak<DataVolume>, OpenRequest)>>,
     /// Tree generations (rank 0) and `Open` tickets.
     counter: AtomicU64,
-    /// Bytes and messages this rank sent.
-    bytes: Arc<AtomicU64>,
-    messages: Arc<AtomicU64>,
+    /// What this rank sent (see [`Traffic`]).
+    counts: Counters,
     thread: Mutex<Option<std::thread::JoinHandle<()>>>,
     /// Serialises the callers that wait on `inbox` on rank 0.
     waiting: Mutex<()>,
@@ -172,9 +171,8 @@ pub fn start(quiet: bool) -> Result<Role, MpiError> {
     let (ready_tx, ready_rx) = crossbeam_channel::bounded(1);
     let (out_tx, out_rx) = unbounded::<Outgoing>();
     let (inbox_tx, inbox_rx) = unbounded::<(i32, Packet)>();
-    let bytes = Arc::new(AtomicU64::new(0));
-    let messages = Arc::new(AtomicU64::new(0));
-    let (b, m) = (bytes.clone(), messages.clone());
+    let counts: Counters = Arc::new(Default::default());
+    let c = counts.clone();
     let thread = std::thread::Builder::new()
         .name("vfleet-mpi".into())
         .spawn(move || {
@@ -185,7 +183,7 @@ pub fn start(quiet: bool) -> Result<Role, MpiError> {
             };
             let world = universe.world();
             let _ = ready_tx.send(Some((world.rank(), world.size())));
-            comm_loop(&world, out_rx, inbox_tx, b, m);
+            comm_loop(&world, out_rx, inbox_tx, c);
             drop(universe); // MPI_Finalize
         })?;
     let (rank, size) = ready_rx.recv().ok().flatten().ok_or(MpiError::Init)?;
@@ -199,8 +197,7 @@ pub fn start(quiet: bool) -> Result<Role, MpiError> {
         log_sink: Mutex::new(None),
         placeholders: Mutex::new(Vec::new()),
         counter: AtomicU64::new(0),
-        bytes,
-        messages,
+        counts,
         thread: Mutex::new(Some(thread)),
         waiting: Mutex::new(()),
     };
@@ -219,21 +216,74 @@ pub fn start(quiet: bool) -> Result<Role, MpiError> {
 /// A send in flight and the buffer it reads (leaked until the send completes).
 type InFlight = (Request<'static, [u8], StaticScope>, *mut [u8]);
 
+/// Bytes and messages sent: renderer messages, then the rest.
+type Counters = Arc<[AtomicU64; 4]>;
+
+/// What one rank has sent so far: the renderer messages (the tree's messages, remote
+/// reads) and the rest (log lines, pings, these statistics, shutdown).
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct Traffic {
+    /// Bytes of renderer messages.
+    pub bytes: u64,
+    /// Renderer messages.
+    pub messages: u64,
+    /// Bytes of the rest.
+    pub other_bytes: u64,
+    /// Messages of the rest.
+    pub other_messages: u64,
+}
+
+impl Traffic {
+    fn of(c: &Counters) -> Traffic {
+        let get = |i: usize| c[i].load(Ordering::Relaxed);
+        Traffic {
+            bytes: get(0),
+            messages: get(1),
+            other_bytes: get(2),
+            other_messages: get(3),
+        }
+    }
+}
+
+impl std::ops::Sub for Traffic {
+    type Output = Traffic;
+    fn sub(self, o: Traffic) -> Traffic {
+        Traffic {
+            bytes: self.bytes - o.bytes,
+            messages: self.messages - o.messages,
+            other_bytes: self.other_bytes - o.other_bytes,
+            other_messages: self.other_messages - o.other_messages,
+        }
+    }
+}
+
+impl std::ops::Add for Traffic {
+    type Output = Traffic;
+    fn add(self, o: Traffic) -> Traffic {
+        Traffic {
+            bytes: self.bytes + o.bytes,
+            messages: self.messages + o.messages,
+            other_bytes: self.other_bytes + o.other_bytes,
+            other_messages: self.other_messages + o.other_messages,
+        }
+    }
+}
+
 /// The communication thread: the only caller of MPI.
 fn comm_loop(
     world: &SimpleCommunicator,
     out: Receiver<Outgoing>,
     inbox: Sender<(i32, Packet)>,
-    bytes: Arc<AtomicU64>,
-    messages: Arc<AtomicU64>,
+    counts: Counters,
 ) {
     let rank = world.rank();
     let mut pending: Vec<InFlight> = Vec::new();
     let mut finishing = false;
     let mut last_ping = Instant::now();
-    let post = |pending: &mut Vec<_>, dest: i32, data: Vec<u8>| {
-        bytes.fetch_add(data.len() as u64, Ordering::Relaxed);
-        messages.fetch_add(1, Ordering::Relaxed);
+    let post = |pending: &mut Vec<_>, dest: i32, data: Vec<u8>, renderer: bool| {
+        let at = if renderer { 0 } else { 2 };
+        counts[at].fetch_add(data.len() as u64, Ordering::Relaxed);
+        counts[at + 1].fetch_add(1, Ordering::Relaxed);
         let raw: *mut [u8] = Box::into_raw(data.into_boxed_slice());
         // SAFETY: `raw` came from `Box::into_raw` just above and is freed only after the
         // request completed (below), so the buffer outlives the send that reads it.
@@ -246,7 +296,7 @@ fn comm_loop(
         while let Ok(o) = out.try_recv() {
             busy = true;
             match o {
-                Outgoing::Send(dest, data) => post(&mut pending, dest, data),
+                Outgoing::Send(dest, data, r) => post(&mut pending, dest, data, r),
                 Outgoing::Finish => finishing = true,
                 Outgoing::Abort(code) => world.abort(code),
             }
@@ -255,7 +305,7 @@ fn comm_loop(
             last_ping = Instant::now();
             let ping = wire::encode(&Packet::Ping);
             for r in 1..world.size() {
-                post(&mut pending, r, ping.clone());
+                post(&mut pending, r, ping.clone(), false);
             }
         }
         let mut still = Vec::with_capacity(pending.len());
@@ -273,11 +323,8 @@ fn comm_loop(
             let from = status.source_rank();
             match wire::decode(&data) {
                 Ok(Packet::StatsRequest) => {
-                    let p = Packet::Stats {
-                        bytes: bytes.load(Ordering::Relaxed),
-                        messages: messages.load(Ordering::Relaxed),
-                    };
-                    post(&mut pending, from, wire::encode(&p));
+                    let p = Packet::Stats(Traffic::of(&counts));
+                    post(&mut pending, from, wire::encode(&p), false);
                 }
                 Ok(packet) => deliver(from, packet, &inbox),
                 Err(e) => eprintln!("[rank {rank}] dropped a message from rank {from}: {e}"),
@@ -288,7 +335,7 @@ fn comm_loop(
         }
         if !busy {
             match out.recv_timeout(Duration::from_micros(300)) {
-                Ok(Outgoing::Send(dest, data)) => post(&mut pending, dest, data),
+                Ok(Outgoing::Send(dest, data, r)) => post(&mut pending, dest, data, r),
                 Ok(Outgoing::Finish) => finishing = true,
                 Ok(Outgoing::Abort(code)) => world.abort(code),
                 Err(RecvTimeoutError::Timeout) => {}
@@ -344,7 +391,17 @@ impl Transport {
     /// Sends a packet to `dest` (non-blocking; it leaves in order with the others to
     /// `dest`).
     pub fn send(&self, dest: i32, packet: &Packet) {
-        let _ = self.out.send(Outgoing::Send(dest, wire::encode(packet)));
+        let renderer = matches!(
+            packet,
+            Packet::Build(_)
+                | Packet::Down { .. }
+                | Packet::Up { .. }
+                | Packet::Open(_)
+                | Packet::Opened { .. }
+        );
+        let _ = self
+            .out
+            .send(Outgoing::Send(dest, wire::encode(packet), renderer));
     }
 
     /// A fresh number (tree generations, tickets).
@@ -389,13 +446,10 @@ impl Transport {
         }
     }
 
-    /// Bytes and messages sent so far by every rank (index = rank), asked of each.
-    pub fn traffic(&self, timeout: Duration) -> Result<Vec<(u64, u64)>, MpiError> {
-        let mut all = vec![(0, 0); self.size as usize];
-        all[self.rank as usize] = (
-            self.bytes.load(Ordering::Relaxed),
-            self.messages.load(Ordering::Relaxed),
-        );
+    /// What every rank (index = rank) has sent so far, asked of each.
+    pub fn traffic(&self, timeout: Duration) -> Result<Vec<Traffic>, MpiError> {
+        let mut all = vec![Traffic::default(); self.size as usize];
+        all[self.rank as usize] = Traffic::of(&self.counts);
         let others: Vec<i32> = (0..self.size).filter(|&r| r != self.rank).collect();
         for &r in &others {
             self.send(r, &Packet::StatsRequest);
@@ -403,12 +457,12 @@ impl Transport {
         let mut missing = others.len();
         let mut last = 0;
         while missing > 0 {
-            let (r, b, m) = self.wait_for(last, timeout, |from, p| match p {
-                Packet::Stats { bytes, messages } => Some((from, bytes, messages)),
+            let (r, t) = self.wait_for(last, timeout, |from, p| match p {
+                Packet::Stats(t) => Some((from, t)),
                 _ => None,
             })?;
             last = r;
-            all[r as usize] = (b, m);
+            all[r as usize] = t;
             missing -= 1;
         }
         Ok(all)

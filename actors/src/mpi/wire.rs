@@ -67,13 +67,8 @@ pub enum Packet {
     },
     /// Rank 0 → every rank: how much have you sent so far?
     StatsRequest,
-    /// The answer to [`Packet::StatsRequest`]: bytes and messages this rank sent.
-    Stats {
-        /// Bytes (serialised packets).
-        bytes: u64,
-        /// Messages.
-        messages: u64,
-    },
+    /// The answer to [`Packet::StatsRequest`]: what this rank sent.
+    Stats(super::Traffic),
     /// Rank 0 → every rank, every second: rank 0 is alive.
     Ping,
     /// Rank 0 → every rank: end the run.

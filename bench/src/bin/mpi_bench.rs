@@ -2,8 +2,9 @@
 //! `mpirun -np K` job, on the 256³ and 512³ synthetic volumes (the demo generator's mixed
 //! vortices) at 512², `-n N` ray casters (4 by default) with T threads each. Rank 0 is the
 //! user interface; with K = 1 the whole tree runs in rank 0's process (no bytes sent).
-//! Bytes are the serialised packets every rank posted (pings included), counted by each
-//! rank's transport and summed; setting up (volume, transfer function) is not counted.
+//! Bytes are the serialised packets every rank posted, counted by each rank's transport
+//! and summed: the renderer messages apart from the log lines, pings and statistics;
+//! setting up (volume, transfer function, the first frame) is not counted.
 //!
 //! Run with `bench/mpi_bench.sh` (all of K = 1, 2, 3), or by hand:
 //! `mpirun -np K target/release/mpi_bench [N [frames [T [sizes]]]]`, sizes like `256,512`.
@@ -14,7 +15,7 @@ use vfleet::camera::Camera;
 use vfleet::demo::{DemoSpec, Kind};
 use vfleet::grid::BBox;
 use vfleet::render::{RenderSettings, View};
-use vfleet_actors::mpi::{self, Role};
+use vfleet_actors::mpi::{self, Role, Traffic};
 use vfleet_actors::{LocalRenderer, RendererConfig};
 use vfleet_bench::{median, synthetic_tfun};
 
@@ -36,13 +37,13 @@ fn main() -> anyhow::Result<()> {
         .collect();
     let image = 512;
     let wait = Duration::from_secs(1200);
-    let traffic = || -> anyhow::Result<(u64, u64)> {
+    let traffic = || -> anyhow::Result<Traffic> {
         Ok(match mpi::transport() {
             Some(t) => t
                 .traffic(Duration::from_secs(60))?
-                .iter()
-                .fold((0, 0), |(b, m), (tb, tm)| (b + tb, m + tm)),
-            None => (0, 0),
+                .into_iter()
+                .fold(Traffic::default(), |a, b| a + b),
+            None => Traffic::default(),
         })
     };
     for n in sizes {
@@ -63,20 +64,22 @@ fn main() -> anyhow::Result<()> {
         let t = Instant::now();
         r.render(wait, || false)?; // ships the parts and builds the sample volumes
         let first_ms = t.elapsed().as_secs_f64() * 1e3;
-        let (b0, m0) = traffic()?;
+        let before = traffic()?;
         let mut times = Vec::with_capacity(frames);
         for _ in 0..frames {
             let t = Instant::now();
             r.render(wait, || false)?;
             times.push(t.elapsed().as_secs_f64() * 1e3);
         }
-        let (b1, m1) = traffic()?;
+        let d = traffic()? - before;
         let f = frames.max(1) as f64;
         println!(
-            "mpi_bench: K = {k} ranks, -n {procs}, T = {threads}, {n}³ at {image}²: median {:8.1} ms/frame, {:10.0} bytes/frame in {:5.1} messages/frame (first frame {first_ms:8.0} ms)",
+            "mpi_bench: K = {k}, -n {procs}, T = {threads}, {n}³ at {image}²: median {:7.1} ms/frame; per frame {:9.0} bytes in {:4.1} renderer messages, {:6.0} bytes in {:4.1} log/ping messages (first frame {first_ms:6.0} ms)",
             median(times),
-            (b1 - b0) as f64 / f,
-            (m1 - m0) as f64 / f
+            d.bytes as f64 / f,
+            d.messages as f64 / f,
+            d.other_bytes as f64 / f,
+            d.other_messages as f64 / f
         );
         drop(r);
     }
