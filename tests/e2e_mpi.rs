@@ -259,6 +259,14 @@ mod over_mpi {
             err.contains("File does not exist or is not readable."),
             "{err}"
         );
+        // Local mode (no -n) fails under mpirun too, with the original's message.
+        let out = run_mpi(d, 2, &["bad.tcl"], &[]).unwrap();
+        ok("local mode under mpirun", &out);
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            stdout.contains(&format!("caught: Remote data load failed on {bad}\n")),
+            "{stdout}"
+        );
         no_process_left(d);
     }
 

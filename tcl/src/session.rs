@@ -105,12 +105,17 @@ pub struct Session {
     last_image: Option<Image>,
     /// The image type chosen with `set_image_type`, if any; see [`Session::format_for`].
     pub image_type: Option<ImageFormat>,
+    /// `-n N` with N > 0 (distributed mode); without it, local mode.
+    #[cfg_attr(not(feature = "mpi"), allow(dead_code))]
+    distributed: bool,
 }
 
 impl Session {
     /// A session with the start-up defaults (semantics Appendix B) and its renderer.
     pub fn new(config: RendererConfig) -> std::io::Result<Self> {
+        let distributed = config.procs > 0;
         Ok(Session {
+            distributed,
             renderer: LocalRenderer::start(config)?,
             volumes: Vec::new(),
             infos: Vec::new(),
@@ -324,7 +329,7 @@ impl Session {
         bbox: BBox,
     ) -> Result<(Arc<DataVolume>, VolumeInfo), Option<String>> {
         let t = vfleet_actors::mpi::transport()
-            .filter(|t| t.size() > 1)
+            .filter(|t| t.size() > 1 && self.distributed)
             .ok_or(None)?;
         t.open_remote(file, bbox, render_timeout())
             .map_err(|e| Some(e.to_string()))

@@ -1,7 +1,7 @@
 //! The MPI transport (cargo feature `mpi`): the renderer tree spread over the ranks of
 //! `mpirun -np K`, the baseNet side of the design (semantics §7.1–§7.3).
 //!
-//! * Rank 0 runs the user interface (the Tcl host), the [`crate::ServiceManager`] and the
+//! * Rank 0 runs the user interface (the Tcl host), the [`crate::service::ServiceManager`] and the
 //!   [`crate::logger::Logger`]. With K > 1 its service manager places the top renderer on
 //!   rank 1; at every split of a renderer on rank r the low-half child (the original's
 //!   remote child) goes to a further rank while ranks remain, the high half stays on r, and

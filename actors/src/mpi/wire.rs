@@ -86,7 +86,7 @@ pub struct BuildSpec {
     pub procs: usize,
     /// Depth of the subtree's root in the whole tree (picks the split axis).
     pub depth: usize,
-    /// Ray casters and compositors numbered before this subtree.
+    /// Ray casters numbered before this subtree.
     pub leaves_before: usize,
     /// Compositors numbered before this subtree.
     pub comps_before: usize,
