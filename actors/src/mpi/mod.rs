@@ -280,6 +280,7 @@ fn comm_loop(
     let mut pending: Vec<InFlight> = Vec::new();
     let mut finishing = false;
     let mut last_ping = Instant::now();
+    let mut last_busy = Instant::now();
     let post = |pending: &mut Vec<_>, dest: i32, data: Vec<u8>, renderer: bool| {
         let at = if renderer { 0 } else { 2 };
         counts[at].fetch_add(data.len() as u64, Ordering::Relaxed);
@@ -333,8 +334,16 @@ fn comm_loop(
         if finishing && pending.is_empty() && out.is_empty() {
             return;
         }
-        if !busy {
-            match out.recv_timeout(Duration::from_micros(300)) {
+        if busy {
+            last_busy = Instant::now();
+        } else {
+            // Quick to answer while messages flow; easy on the CPU when all is quiet.
+            let nap = if last_busy.elapsed() < Duration::from_millis(100) {
+                Duration::from_micros(200)
+            } else {
+                Duration::from_millis(2)
+            };
+            match out.recv_timeout(nap) {
                 Ok(Outgoing::Send(dest, data, r)) => post(&mut pending, dest, data, r),
                 Ok(Outgoing::Finish) => finishing = true,
                 Ok(Outgoing::Abort(code)) => world.abort(code),
