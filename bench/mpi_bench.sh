@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Frame time and bytes sent per frame of the renderer tree over MPI for K = 1, 2, 3 ranks
 # on the 256³ and 512³ synthetic volumes (see bench/src/bin/mpi_bench.rs).
-# Usage: bench/mpi_bench.sh [N [frames [T [sizes]]]]   (defaults: 4 5 1 256,512)
+# Usage: bench/mpi_bench.sh [N [frames [T [sizes [image]]]]]   (defaults: 4 5 1 256,512 512)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/setup.sh

@@ -7,7 +7,8 @@
 //! setting up (volume, transfer function, the first frame) is not counted.
 //!
 //! Run with `bench/mpi_bench.sh` (all of K = 1, 2, 3), or by hand:
-//! `mpirun -np K target/release/mpi_bench [N [frames [T [sizes]]]]`, sizes like `256,512`.
+//! `mpirun -np K target/release/mpi_bench [N [frames [T [sizes [image]]]]]`, sizes like
+//! `256,512`, image the width and height in pixels (512).
 
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -35,7 +36,7 @@ fn main() -> anyhow::Result<()> {
         .split(',')
         .filter_map(|s| s.parse().ok())
         .collect();
-    let image = 512;
+    let image: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(512);
     let wait = Duration::from_secs(1200);
     let traffic = || -> anyhow::Result<Traffic> {
         Ok(match mpi::transport() {
