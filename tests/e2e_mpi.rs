@@ -202,6 +202,16 @@ mod over_mpi {
                         );
                     }
                     assert!(err.contains("] [raycaster 1/"), "{err}");
+                    // Below the top renderer's rank each rank receives only its part.
+                    for r in 2..k {
+                        let line = err
+                            .lines()
+                            .find(|l| l.starts_with(&format!("[rank {r}] volume 1 received: ")))
+                            .unwrap_or_else(|| panic!("rank {r} got no volume: {err}"));
+                        let n: Vec<usize> =
+                            line.split(' ').filter_map(|w| w.parse().ok()).collect();
+                        assert!(n.len() == 3 && n[1] < n[2], "{line}");
+                    }
                 }
                 no_process_left(d);
             }

@@ -207,7 +207,18 @@ impl Host {
             return;
         };
         match msg {
-            DownMsg::SetVolume(m) => root.set_volume.do_send(m),
+            DownMsg::SetVolume(m) => {
+                let full: usize = match &m.part {
+                    Some(p) => p.full.dims.iter().product(),
+                    None => m.volume.data.len(),
+                };
+                self.log(format!(
+                    "volume {} received: {} of the full volume's {full} voxels",
+                    m.slot + 1,
+                    m.volume.data.len()
+                ));
+                root.set_volume.do_send(m)
+            }
             DownMsg::SetOpenedVolume {
                 slot,
                 ticket: _,
