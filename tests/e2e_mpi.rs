@@ -1,0 +1,443 @@
+//! The renderer tree over MPI (`mpirun -np K vfleet -n N`, cargo feature `mpi`): the same
+//! picture as the in-process `-n N` tree, bit for bit; `load_remote_data` against
+//! `load_data`; a failing or stuck rank giving a clear error and leaving no process
+//! behind; a clean shutdown. Without the feature (or without `mpirun` on the PATH, unless
+//! `VFLEET_REQUIRE_MPI=1`) only the local-mode check runs.
+
+mod common;
+
+use common::*;
+use vfleet::shared::shared_file;
+
+/// The script every picture test renders: vortices with sample.tfn, turned a little so
+/// that no split plane faces the camera squarely.
+#[cfg(feature = "mpi")]
+fn picture_script(load: &str, hdf: &str, tfn: &str, out: &str) -> String {
+    format!(
+        "{load} {hdf}\nload_tfun {tfn}\nresize_image 160 140\nrotate 25 1 1 0\nrender\nsave_image {out}\n"
+    )
+}
+
+#[test]
+fn remote_loads_fail_in_local_mode_with_the_original_message() {
+    let Some(hdf) = shared_file("legacy/vortices.hdf") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let hdf = hdf.display().to_string();
+    for (cmd, want) in [
+        (
+            format!("load_remote_data {hdf}"),
+            format!("Remote data load failed on {hdf}"),
+        ),
+        (
+            format!("replace_remote_data 0 {hdf}"),
+            format!("Remote data replace failed on {hdf}"),
+        ),
+    ] {
+        let out = run_script(dir.path(), "s.tcl", &format!("{cmd}\n"));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{cmd} succeeded in local mode");
+        assert!(
+            err.lines().any(|l| l == format!("Tcl error: {want}")),
+            "{cmd}: {err}"
+        );
+    }
+}
+
+#[cfg(feature = "mpi")]
+mod over_mpi {
+    use super::*;
+    use std::path::Path;
+    use std::process::{Command, Output};
+    use std::time::{Duration, Instant};
+
+    /// `mpirun` with the options this machine needs, or `None` (skip) when there is none.
+    fn mpirun() -> Option<Command> {
+        let found = Command::new("mpirun")
+            .arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success());
+        if !found {
+            if std::env::var_os("VFLEET_REQUIRE_MPI").is_some_and(|v| v == "1") {
+                panic!("mpirun not found (VFLEET_REQUIRE_MPI=1)");
+            }
+            eprintln!("skipped: mpirun not found");
+            return None;
+        }
+        let mut c = Command::new("mpirun");
+        c.arg("--oversubscribe").args(["--bind-to", "none"]);
+        // SAFETY: geteuid has no preconditions.
+        if unsafe { libc::geteuid() } == 0 {
+            c.arg("--allow-run-as-root");
+        }
+        Some(c)
+    }
+
+    /// Runs `mpirun -np k vfleet ARGS` in `dir` with `env`.
+    fn run_mpi(dir: &Path, k: usize, args: &[&str], env: &[(&str, &str)]) -> Option<Output> {
+        let mut c = mpirun()?;
+        c.args(["-np", &k.to_string()]);
+        for (name, value) in env {
+            c.env(name, value).args(["-x", name]);
+        }
+        c.arg(vfleet_bin()).args(args).current_dir(dir);
+        Some(c.output().expect("cannot run mpirun"))
+    }
+
+    /// As [`run_mpi`], also counting the most processes seen working in `dir` meanwhile
+    /// (so that the check for processes left behind is known to see them).
+    fn run_mpi_watched(
+        dir: &Path,
+        k: usize,
+        args: &[&str],
+        env: &[(&str, &str)],
+    ) -> Option<(Output, usize)> {
+        let mut c = mpirun()?;
+        c.args(["-np", &k.to_string()]);
+        for (name, value) in env {
+            c.env(name, value).args(["-x", name]);
+        }
+        c.arg(vfleet_bin()).args(args).current_dir(dir);
+        c.stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped());
+        let child = c.spawn().expect("cannot run mpirun");
+        let dir2 = dir.to_path_buf();
+        let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let done2 = done.clone();
+        let watcher = std::thread::spawn(move || {
+            let mut most = 0;
+            while !done2.load(std::sync::atomic::Ordering::SeqCst) {
+                most = most.max(left_behind(&dir2).len());
+                std::thread::sleep(Duration::from_millis(100));
+            }
+            most
+        });
+        let out = child.wait_with_output().expect("mpirun");
+        done.store(true, std::sync::atomic::Ordering::SeqCst);
+        Some((out, watcher.join().unwrap()))
+    }
+
+    fn ok(what: &str, out: &Output) {
+        assert!(
+            out.status.success(),
+            "{what} failed ({:?}): {}",
+            out.status,
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+
+    /// The processes working in `dir` (every rank of a run does; none should outlive it).
+    fn left_behind(dir: &Path) -> Vec<String> {
+        let dir = dir.canonicalize().unwrap();
+        let mut left = Vec::new();
+        for entry in std::fs::read_dir("/proc").into_iter().flatten().flatten() {
+            if std::fs::read_link(entry.path().join("cwd")).is_ok_and(|c| c == dir) {
+                let cmd = std::fs::read(entry.path().join("cmdline")).unwrap_or_default();
+                left.push(String::from_utf8_lossy(&cmd).replace('\0', " "));
+            }
+        }
+        left
+    }
+
+    fn no_process_left(dir: &Path) {
+        let until = Instant::now() + Duration::from_secs(10);
+        loop {
+            let left = left_behind(dir);
+            if left.is_empty() {
+                return;
+            }
+            assert!(Instant::now() < until, "processes left behind: {left:?}");
+            std::thread::sleep(Duration::from_millis(200));
+        }
+    }
+
+    fn files() -> Option<(String, String)> {
+        Some((
+            shared_file("legacy/vortices.hdf")?.display().to_string(),
+            shared_file("legacy/sample.tfn")?.display().to_string(),
+        ))
+    }
+
+    #[test]
+    fn k_ranks_give_the_in_process_picture_exactly() {
+        let Some((hdf, tfn)) = files() else { return };
+        if mpirun().is_none() {
+            return;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        std::fs::write(
+            d.join("s.tcl"),
+            picture_script("load_data", &hdf, &tfn, "out.tiff"),
+        )
+        .unwrap();
+        for n in [4, 8] {
+            let n_arg = n.to_string();
+            let out = run_vfleet(d, &["-q", "-n", &n_arg, "s.tcl"]);
+            ok(&format!("in-process -n {n}"), &out);
+            let (want, w, h) = read_rgba(&d.join("out.tiff"));
+            assert!(want.chunks(4).any(|p| p[3] > 0), "-n {n}: empty picture");
+            for k in [2, 3, 5] {
+                std::fs::remove_file(d.join("out.tiff")).unwrap();
+                // With 5 ranks the log is kept, to check every rank's lines arrive.
+                let mut args = vec!["-q", "-n", &n_arg, "s.tcl"];
+                if k == 5 {
+                    args.remove(0);
+                }
+                let out = run_mpi(d, k, &args, &[]).unwrap();
+                ok(&format!("mpirun -np {k} -n {n}"), &out);
+                let (got, gw, gh) = read_rgba(&d.join("out.tiff"));
+                assert_eq!((gw, gh), (w, h));
+                let off = got.iter().zip(&want).filter(|(a, b)| a != b).count();
+                eprintln!("-np {k} -n {n}: {off} channel values differ from in-process");
+                assert_eq!(off, 0, "-np {k} -n {n}: the picture differs");
+                if k == 5 {
+                    // Logged on every rank, shown on rank 0 tagged with rank and renderer.
+                    let err = String::from_utf8_lossy(&out.stderr);
+                    for r in 1..k {
+                        assert!(
+                            err.contains(&format!("[rank {r}] [")),
+                            "no log line of rank {r}: {err}"
+                        );
+                    }
+                    assert!(err.contains("] [raycaster 1/"), "{err}");
+                    // Below the top renderer's rank each rank receives only its part.
+                    for r in 2..k {
+                        let line = err
+                            .lines()
+                            .find(|l| l.starts_with(&format!("[rank {r}] volume 1 received: ")))
+                            .unwrap_or_else(|| panic!("rank {r} got no volume: {err}"));
+                        let n: Vec<usize> =
+                            line.split(' ').filter_map(|w| w.parse().ok()).collect();
+                        assert!(n.len() == 3 && n[1] < n[2], "{line}");
+                    }
+                }
+                no_process_left(d);
+            }
+        }
+    }
+
+    #[test]
+    fn load_remote_data_renders_what_load_data_renders() {
+        let Some((hdf, tfn)) = files() else { return };
+        if mpirun().is_none() {
+            return;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        std::fs::write(
+            d.join("local.tcl"),
+            picture_script("load_data", &hdf, &tfn, "local.tiff"),
+        )
+        .unwrap();
+        let remote = format!(
+            "{}replace_remote_data 1 {hdf}\nrender\nsave_image replaced.tiff\nputs [data_info 1]\n",
+            picture_script("load_remote_data", &hdf, &tfn, "remote.tiff")
+        );
+        std::fs::write(d.join("remote.tcl"), remote).unwrap();
+        let out = run_vfleet(d, &["-q", "-n", "4", "local.tcl"]);
+        ok("load_data", &out);
+        let out = run_mpi(d, 3, &["-n", "4", "remote.tcl"], &[]).unwrap();
+        ok("load_remote_data", &out);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(&format!("Loading {hdf} remotely...")), "{err}");
+        assert!(err.contains(&format!("[rank 1] read {hdf} here")), "{err}");
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(stdout.contains("dims {"), "{stdout}");
+        let (want, ..) = read_rgba(&d.join("local.tiff"));
+        for f in ["remote.tiff", "replaced.tiff"] {
+            let (got, ..) = read_rgba(&d.join(f));
+            assert!(got == want, "{f} differs from the load_data picture");
+        }
+        // Unreadable: the original's log line and message, and the run goes on.
+        let bad = d.join("missing.hdf").display().to_string();
+        std::fs::write(
+            d.join("bad.tcl"),
+            format!("if {{[catch {{load_remote_data {bad}}} m]}} {{ puts \"caught: $m\" }}\n"),
+        )
+        .unwrap();
+        let out = run_mpi(d, 2, &["-n", "2", "bad.tcl"], &[]).unwrap();
+        ok("unreadable remote file", &out);
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            stdout.contains(&format!("caught: Remote data load failed on {bad}")),
+            "{stdout}"
+        );
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("File does not exist or is not readable."),
+            "{err}"
+        );
+        // Local mode (no -n) fails under mpirun too, with the original's message.
+        let out = run_mpi(d, 2, &["bad.tcl"], &[]).unwrap();
+        ok("local mode under mpirun", &out);
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            stdout.contains(&format!("caught: Remote data load failed on {bad}\n")),
+            "{stdout}"
+        );
+        no_process_left(d);
+    }
+
+    #[test]
+    fn a_failing_rank_gives_the_error_and_leaves_no_process() {
+        let Some((hdf, tfn)) = files() else { return };
+        if mpirun().is_none() {
+            return;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        std::fs::write(
+            d.join("s.tcl"),
+            picture_script("load_data", &hdf, &tfn, "out.tiff"),
+        )
+        .unwrap();
+        // Ray caster 1 of 4 runs on rank 2 of 3 (the low half of the low half).
+        let t = Instant::now();
+        let out = run_mpi(
+            d,
+            3,
+            &["-q", "-n", "4", "s.tcl"],
+            &[("VFLEET_FAULT", "panic:1:1")],
+        )
+        .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "a crashed ray caster went unnoticed");
+        assert!(
+            err.contains(
+                "Tcl error: render failed: raycaster 1/4: [rank 2] the ray caster crashed"
+            ),
+            "{err}"
+        );
+        no_process_left(d);
+        // The next render rebuilds the tree on the ranks and gives the right picture.
+        let again = format!(
+            "{}if {{[catch render m]}} {{ puts \"first: $m\" }}\nrender\nsave_image again.tiff\n",
+            picture_script("load_data", &hdf, &tfn, "unused.tiff")
+                .replace("render\nsave_image unused.tiff\n", "")
+        );
+        std::fs::write(d.join("again.tcl"), again).unwrap();
+        let out = run_mpi(
+            d,
+            3,
+            &["-q", "-n", "4", "again.tcl"],
+            &[("VFLEET_FAULT", "panic:1:1")],
+        )
+        .unwrap();
+        ok("render after a failure", &out);
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            stdout.contains("first: render failed: raycaster 1/4"),
+            "{stdout}"
+        );
+        let out = run_vfleet(d, &["-q", "-n", "4", "s.tcl"]);
+        ok("in-process -n 4", &out);
+        assert!(
+            read_rgba(&d.join("again.tiff")).0 == read_rgba(&d.join("out.tiff")).0,
+            "the rebuilt tree's picture differs"
+        );
+        no_process_left(d);
+        // A stuck rank: rank 0 gives up after its bound and shuts every rank down.
+        let (out, seen) = run_mpi_watched(
+            d,
+            3,
+            &["-q", "-n", "4", "s.tcl"],
+            &[
+                ("VFLEET_FAULT", "hang:3:1:60000"),
+                ("VFLEET_RENDER_TIMEOUT", "5"),
+            ],
+        )
+        .unwrap();
+        assert!(seen >= 3, "saw only {seen} processes of the run");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success());
+        assert!(
+            err.contains("no answer from the renderer within 5s"),
+            "{err}"
+        );
+        no_process_left(d);
+        assert!(t.elapsed() < Duration::from_secs(90), "{:?}", t.elapsed());
+    }
+
+    /// The pid of the `vfleet` process of rank `rank` working in `dir`, if running.
+    fn rank_pid(dir: &Path, rank: usize) -> Option<u32> {
+        let dir = dir.canonicalize().unwrap();
+        let want = format!("OMPI_COMM_WORLD_RANK={rank}");
+        std::fs::read_dir("/proc").ok()?.flatten().find_map(|e| {
+            let pid: u32 = e.file_name().to_str()?.parse().ok()?;
+            let cwd = std::fs::read_link(e.path().join("cwd")).ok()?;
+            let env = std::fs::read(e.path().join("environ")).ok()?;
+            let env = String::from_utf8_lossy(&env);
+            (cwd == dir && env.split('\0').any(|v| v == want)).then_some(pid)
+        })
+    }
+
+    #[test]
+    fn a_killed_rank_ends_the_job_naming_it() {
+        let Some((hdf, tfn)) = files() else { return };
+        if mpirun().is_none() {
+            return;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path().to_path_buf();
+        std::fs::write(
+            d.join("s.tcl"),
+            picture_script("load_data", &hdf, &tfn, "out.tiff"),
+        )
+        .unwrap();
+        // Ray caster 1 (rank 2) stalls the frame; meanwhile rank 2 is killed outright.
+        let d2 = d.clone();
+        let killer = std::thread::spawn(move || {
+            let until = Instant::now() + Duration::from_secs(30);
+            while Instant::now() < until {
+                if let Some(pid) = rank_pid(&d2, 2) {
+                    std::thread::sleep(Duration::from_secs(2));
+                    // SAFETY: kill has no memory-safety preconditions.
+                    unsafe { libc::kill(pid as i32, libc::SIGKILL) };
+                    return true;
+                }
+                std::thread::sleep(Duration::from_millis(50));
+            }
+            false
+        });
+        let t = Instant::now();
+        let out = run_mpi(
+            &d,
+            3,
+            &["-q", "-n", "4", "s.tcl"],
+            &[("VFLEET_FAULT", "hang:1:1:60000")],
+        )
+        .unwrap();
+        assert!(killer.join().unwrap(), "rank 2 never started");
+        assert!(!out.status.success());
+        let all = format!(
+            "{}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(all.contains("rank 2"), "{all}");
+        assert!(t.elapsed() < Duration::from_secs(50), "{:?}", t.elapsed());
+        no_process_left(&d);
+    }
+
+    #[test]
+    fn quit_vfleet_ends_every_rank_with_status_0() {
+        let Some((hdf, tfn)) = files() else { return };
+        if mpirun().is_none() {
+            return;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let script = format!(
+            "{}quit_vfleet\nputs unreachable\n",
+            picture_script("load_data", &hdf, &tfn, "out.tiff")
+        );
+        std::fs::write(d.join("s.tcl"), script).unwrap();
+        let out = run_mpi(d, 3, &["-q", "-n", "2", "s.tcl"], &[]).unwrap();
+        ok("quit_vfleet", &out);
+        assert!(!String::from_utf8_lossy(&out.stdout).contains("unreachable"));
+        assert!(d.join("out.tiff").exists());
+        no_process_left(d);
+    }
+}
