@@ -54,7 +54,13 @@ fn tree_pictures_are_local_modes() {
         let (img, _) = run(&script, &["-q", "-n", n]);
         let (worst, off) = max_diff(&img, &local);
         eprintln!("-n {n}: worst {worst}, {off} pixels off by more than 1");
-        assert!(off * 5_000 <= img.len() / 4, "-n {n}: {off} pixels off");
+        // Within one level but for a ray that meets a coarse cell across a split face,
+        // which the unsplit walk may accept whole while a piece, lacking the far side,
+        // descends (see tests/split_render.rs): a few pixels at some views.
+        assert!(
+            off * 5_000 <= img.len() / 4,
+            "-n {n}: {off} pixels off by more than 1"
+        );
     }
 }
 

@@ -140,10 +140,10 @@ fn check(label: &str, view: &View, settings: &RenderSettings) {
     check_scene(&s, label, view, settings);
 }
 
-/// Checks every N of the tree against the whole volume: at most one pixel in `per` may be
-/// off by more than one level once the rays are continued front to back.
+/// Checks every N of the tree against the whole volume: once the rays are continued front
+/// to back, no pixel may be off by more than one level.
 fn check_scene(s: &Scene, label: &str, view: &View, settings: &RenderSettings) {
-    check_scene_within(s, label, view, settings, 5_000)
+    check_scene_within(s, label, view, settings, 0)
 }
 
 fn check_scene_within(s: &Scene, label: &str, view: &View, settings: &RenderSettings, per: usize) {
@@ -168,14 +168,14 @@ fn check_scene_within(s: &Scene, label: &str, view: &View, settings: &RenderSett
             "{label} N={n} continued: worst {worst}, {off} pixels off by more than 1 \
              ({rescaled} by the Opacity-Limit rescale)"
         );
-        // Within one level everywhere except, at most 1 pixel in 5000: rays that end just
-        // after an Opacity-Limit crossing, where the unsplit walk may still enter a coarse
-        // cell of the full pyramid in its padding beyond the volume (and so rescale, C-40)
-        // while a piece's pyramid has its cell boundaries elsewhere and cannot know (the
-        // cell's error and opacity depend on other pieces); and rays that meet a coarse
-        // cell across a split face, which the unsplit walk may accept whole while the
-        // piece, not knowing the far side, descends.
-        assert!(off * per <= npix, "{label} N={n}: {off} pixels differ");
+        // `per == 0`: within one level on every pixel. Otherwise at most one pixel in
+        // `per` may differ more: a ray that meets a coarse cell across a split face, which
+        // the unsplit walk may accept whole while a piece, lacking the far side, descends.
+        if per == 0 {
+            assert_eq!(off, 0, "{label} N={n}: {off} pixels off by more than 1");
+        } else {
+            assert!(off * per <= npix, "{label} N={n}: {off} pixels differ");
+        }
     }
 }
 

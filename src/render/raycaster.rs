@@ -16,7 +16,10 @@
 //! * Fast lighting: see [`FastLightCache`]; the default picture matches 96.5 %.
 //! * Every pixel whose ray meets the box is traced (quirk C-11 fixed), the background is
 //!   transparent black (C-30), yon is tested per cell (C-34), the Opacity-Limit rescale
-//!   happens only before a further cell (C-40).
+//!   happens only before a further cell (C-40); a walk ends where its ray leaves the real
+//!   voxels (coarse cells entered in the +face padding are not visited: §5.5's "if the ray
+//!   leaves the volume right after crossing the limit, no rescale happens"; the reference
+//!   matches did not change).
 //! * 3D mipmapping (§5.7) and trilinear mode (§5.9, the accuracy test still applies:
 //!   quirk C-35 kept) have a walk of their own; with both options off (the default)
 //!   the walk is the basic one and its pictures are unchanged. No reference pictures of the

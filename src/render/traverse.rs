@@ -77,6 +77,9 @@ pub(crate) struct Walker<'p, 'a> {
     /// The start point as used for exit planes: `o`, except `−1e30` for a zero direction
     /// component, so that `(plane − o)·inv` is +∞ there (the ray never crosses those planes).
     o_exit: [f32; 3],
+    /// Where the ray leaves the box of real voxels (world units from the start): cells
+    /// entered from there on lie in the padding beyond the +faces and end the walk.
+    t_end: f32,
     /// Sign of each direction component: +1, −1, or 0.
     step: [i32; 3],
     /// Current level.
@@ -131,9 +134,25 @@ impl<'p, 'a> Walker<'p, 'a> {
             }
         }
         let start = pyr.start_level();
+        // Where the ray leaves the box of real voxels `[0, dims]` (the same arithmetic as a
+        // cell's exit through that face, so a walk leaving by it ends bit-exactly there).
+        let mut t_end = f32::INFINITY;
+        if let Some(leaves) = pyr.levels.get(pyr.depth) {
+            for a in 0..3 {
+                if step[a] != 0 {
+                    let far = if step[a] > 0 {
+                        leaves.dims[a] as f32
+                    } else {
+                        0.0
+                    };
+                    t_end = t_end.min((far - o_exit[a]) * inv[a]);
+                }
+            }
+        }
         Walker {
             pyr,
             o,
+            t_end,
             inv,
             o_exit,
             step,
@@ -223,11 +242,22 @@ impl<'p, 'a> Walker<'p, 'a> {
     /// The current existing cell, its length from the current position to its exit
     /// (world units), whether it is a leaf, and the largest leaf alpha below it (its own
     /// alpha for a leaf, 255 when unknown); `None` once the ray has left the extended box.
-    /// Cells in the padding beyond the +faces are skipped (they contribute no length).
+    /// Cells in the padding beyond the +faces are skipped (they contribute no length), and
+    /// the walk ends once the ray has left the box of real voxels: a coarse cell entered
+    /// there (one that reaches real voxels elsewhere) is not visited, so a ray that leaves
+    /// the volume right after crossing the Opacity Limit is not rescaled (semantics §5.5).
+    /// A cell entered inside still yields its whole length, padding part included.
     #[inline]
     pub(crate) fn current(&mut self) -> Option<(&'a Cell, f32, bool, u8)> {
         loop {
             if self.done {
+                return None;
+            }
+            if self.t >= self.t_end {
+                // Past the real voxels: what is left is padding. Ending here also gives
+                // every piece of a split volume the unsplit walk's end (a piece's own
+                // padding lies over its neighbours' voxels).
+                self.done = true;
                 return None;
             }
             let lv = &self.pyr.levels[self.level];
