@@ -258,7 +258,7 @@ pub fn fill_planes(spec: &DemoSpec, i0: usize, n: usize, buf: &mut [f32]) {
 }
 
 /// The whole float32 field (`nx·ny·nz` values, x slowest). Needs 4 bytes per voxel; for
-/// big volumes prefer [`volume`] (1 byte per voxel) or [`write`] (bounded memory).
+/// big volumes prefer [`volume`] (1 byte per voxel) or [`write()`] (bounded memory).
 pub fn field(spec: &DemoSpec) -> Result<Vec<f32>, String> {
     check(spec)?;
     let [nx, ny, nz] = spec.dims;
@@ -268,7 +268,7 @@ pub fn field(spec: &DemoSpec) -> Result<Vec<f32>, String> {
 }
 
 /// The field as a [`DataVolume`] over `bbox`, with exactly the bytes loading a file from
-/// [`write`] gives (float rule with [`VALID_RANGE`]). Generated straight to bytes, one
+/// [`write()`] gives (float rule with [`VALID_RANGE`]). Generated straight to bytes, one
 /// x-plane of floats per thread at a time.
 pub fn volume(spec: &DemoSpec, bbox: BBox) -> Result<DataVolume, String> {
     check(spec)?;

@@ -15,7 +15,7 @@
 //! * [`partition`] — the recursive binary split of a volume among renderers;
 //! * [`composite`] — the over operator that joins sub-images;
 //! * [`image::Image`] — premultiplied RGBA pixels and their file formats;
-//! * [`slice`] — slice images of the transfer function on one plane of the data.
+//! * [`slice`](mod@slice) — slice images of the transfer function on one plane of the data.
 //!
 //! Coordinates: world space is right-handed; a data volume occupies an axis-aligned box
 //! ([`grid::BBox`]) centred on the origin. Voxel `(i, j, k)` lies along `(x, y, z)`, and
