@@ -10,6 +10,13 @@
 //!
 //! Every cell boundary crossing is computed as `(plane − o)·(1/d)` from the integer index
 //! of the plane, so a parent and its children agree exactly on shared faces.
+//!
+//! The walker keeps the exit parameter of the current cell per axis, so each step computes
+//! only the planes that changed: a step to a sibling one plane, a descent none beyond the
+//! mid planes it compares anyway (a child's far face is its parent's or the mid plane),
+//! and a return to the parent restores the parent's three from a per-level stack. Each
+//! value is the same expression of the same plane as a fresh computation would give, so
+//! the walk is bit for bit the one that recomputed all three planes at every cell.
 
 use crate::sample::{Cell, SampleVolume};
 
@@ -65,6 +72,9 @@ impl<'a> Pyramid<'a> {
     }
 }
 
+/// Levels the walker's per-level stack holds (a pyramid of up to `2^31` leaves per axis).
+const MAX_LEVELS: usize = 32;
+
 /// The state of one ray's walk. Protocol: call [`Walker::current`] to get the current
 /// existing cell and the length of the ray inside it from the current position; then
 /// either [`Walker::descend`] into its children or [`Walker::advance`] past it.
@@ -79,6 +89,17 @@ pub(crate) struct Walker<'p, 'a> {
     o_exit: [f32; 3],
     /// Sign of each direction component: +1, −1, or 0.
     step: [i32; 3],
+    /// `1` where the direction component is positive (the exit face of a cell is then its
+    /// upper one, at index `idx + 1`), else `0`.
+    up: [i32; 3],
+    /// Edge of a cell at the current level, in leaf-voxel units.
+    size: f32,
+    /// Per axis, the parameter at which the ray crosses the exit face of the current cell,
+    /// `(plane − o_exit)·inv` (+∞ for a zero direction component).
+    texit: [f32; 3],
+    /// `texit` of the cells above the current one: entry `ℓ` is that of the level-ℓ cell
+    /// the walk descended from (restored when the walk returns to it).
+    stack: [[f32; 3]; MAX_LEVELS],
     /// Current level.
     level: usize,
     /// Current cell index at `level`.
@@ -102,7 +123,7 @@ pub(crate) struct Walker<'p, 'a> {
 impl<'p, 'a> Walker<'p, 'a> {
     /// A walk from `o` (leaf-voxel units, inside or on the extended box) along the
     /// object-space direction whose components in leaf-voxel units are `d`.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn new(pyr: &'p Pyramid<'a>, o: [f32; 3], d: [f32; 3]) -> Self {
         let mut w = Walker::new_at(pyr, o, d);
         // Enter level 1 exactly as a descent from the (never visited) root would.
@@ -113,7 +134,7 @@ impl<'p, 'a> Walker<'p, 'a> {
     }
 
     /// The walker at the root, before its first descent.
-    #[inline]
+    #[inline(always)]
     fn new_at(pyr: &'p Pyramid<'a>, o: [f32; 3], d: [f32; 3]) -> Self {
         let mut inv = [f32::INFINITY; 3];
         let mut step = [0i32; 3];
@@ -131,12 +152,22 @@ impl<'p, 'a> Walker<'p, 'a> {
             }
         }
         let start = pyr.start_level();
+        let up = step.map(|s| (s > 0) as i32);
+        let size = pyr.levels.first().map_or(1.0, |l| l.size);
+        let mut texit = [f32::INFINITY; 3];
+        for a in 0..3 {
+            texit[a] = (up[a] as f32 * size - o_exit[a]) * inv[a];
+        }
         Walker {
             pyr,
             o,
             inv,
             o_exit,
             step,
+            up,
+            size,
+            texit,
+            stack: [[0.0; 3]; MAX_LEVELS],
             level: 0,
             idx: [0; 3],
             t: 0.0,
@@ -224,7 +255,7 @@ impl<'p, 'a> Walker<'p, 'a> {
     /// (world units), whether it is a leaf, and the largest leaf alpha below it (its own
     /// alpha for a leaf, 255 when unknown); `None` once the ray has left the extended box.
     /// Cells in the padding beyond the +faces are skipped (they contribute no length).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn current(&mut self) -> Option<(&'a Cell, f32, bool, u8)> {
         loop {
             if self.done {
@@ -254,12 +285,10 @@ impl<'p, 'a> Walker<'p, 'a> {
                 }
                 found = Some((cell, leaf, max));
             }
-            let s = lv.size;
             let mut exit = f32::INFINITY;
             let mut axis = 0;
             for a in 0..3 {
-                let plane = (self.idx[a] + (self.step[a] > 0) as i32) as f32 * s;
-                let ta = (plane - self.o_exit[a]) * self.inv[a];
+                let ta = self.texit[a];
                 if ta < exit {
                     exit = ta;
                     axis = a;
@@ -278,7 +307,7 @@ impl<'p, 'a> Walker<'p, 'a> {
 
     /// Moves past the current cell to the next one along the ray, returning to coarser
     /// levels when the children of a parent are exhausted.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn advance(&mut self) {
         if self.exit == f32::INFINITY {
             self.done = true;
@@ -294,37 +323,67 @@ impl<'p, 'a> Walker<'p, 'a> {
                     self.done = true;
                     return;
                 }
-                self.idx[a] = new;
+                self.step_to(a, new);
                 return;
             }
             if (new >> 1) != (old >> 1) {
                 // Leaving the parent: continue with the parent's next cell.
                 self.level -= 1;
                 self.idx = self.idx.map(|x| x >> 1);
+                self.size *= 2.0;
+                self.texit = self.stack[self.level];
                 continue;
             }
-            self.idx[a] = new;
+            self.step_to(a, new);
             return;
         }
     }
 
+    /// Moves to the sibling at index `new` along axis `a` (the direction of the ray on
+    /// that axis), updating that axis's exit parameter.
+    #[inline(always)]
+    fn step_to(&mut self, a: usize, new: i32) {
+        self.idx[a] = new;
+        let plane = (new + self.up[a]) as f32 * self.size;
+        self.texit[a] = (plane - self.o_exit[a]) * self.inv[a];
+    }
+
     /// Continues with the children of the current cell, starting with the child that
     /// contains the current position (on a shared face: the one the ray is heading into).
-    #[inline]
+    ///
+    /// A child's exit face on each axis is either its parent's or the mid plane, whose
+    /// parameter the choice of child has just computed.
+    #[inline(always)]
     pub(crate) fn descend(&mut self) {
         if self.level >= self.pyr.depth {
             return;
         }
-        let half = self.pyr.levels[self.level].size * 0.5;
+        self.stack[self.level] = self.texit;
+        let half = self.size * 0.5;
         for a in 0..3 {
             let mid = (2 * self.idx[a] + 1) as f32 * half;
             let upper = match self.step[a] {
-                1 => self.plane_t(a, mid) <= self.t,
-                -1 => self.plane_t(a, mid) > self.t,
+                1 => {
+                    let tm = self.plane_t(a, mid);
+                    let upper = tm <= self.t;
+                    if !upper {
+                        self.texit[a] = tm;
+                    }
+                    upper
+                }
+                -1 => {
+                    let tm = self.plane_t(a, mid);
+                    let upper = tm > self.t;
+                    if upper {
+                        self.texit[a] = tm;
+                    }
+                    upper
+                }
                 _ => self.o[a] >= mid,
             };
             self.idx[a] = 2 * self.idx[a] + upper as i32;
         }
+        self.size = half;
         self.level += 1;
     }
 

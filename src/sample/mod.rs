@@ -112,7 +112,38 @@ fn zeroed_cells(n: usize) -> Vec<Cell> {
     // SAFETY: the allocation came from a `Vec<u64>` with an identical layout per element,
     // so `Vec<Cell>` may own and free it; every field of `Cell` is a byte or byte array,
     // for which all-zero bits are a valid value (the same as `Cell::default()`).
-    unsafe { Vec::from_raw_parts(ptr.cast::<Cell>(), len, cap) }
+    let cells = unsafe { Vec::from_raw_parts(ptr.cast::<Cell>(), len, cap) };
+    advise_huge_pages(&cells);
+    cells
+}
+
+/// Asks the kernel to back the 2 MiB-aligned interior of a large cell array with
+/// transparent huge pages (Linux, where THP is in `madvise` mode). The ray caster reaches
+/// a leaf level of hundreds of MiB in an order that touches a new 4 KiB page on nearly
+/// every cell (neighbouring image columns are a whole `x` slab apart), so with small pages
+/// most cell loads also miss the TLB. A hint only: the contents and the byte count are
+/// unchanged, and nothing happens on other systems or when the kernel declines.
+fn advise_huge_pages(cells: &[Cell]) {
+    #[cfg(target_os = "linux")]
+    {
+        const HUGE: usize = 2 << 20;
+        let bytes = std::mem::size_of_val(cells);
+        if bytes < 2 * HUGE {
+            return;
+        }
+        let start = cells.as_ptr() as usize;
+        let lo = start.next_multiple_of(HUGE);
+        let hi = (start + bytes) / HUGE * HUGE;
+        if hi > lo {
+            // SAFETY: `[lo, hi)` lies inside the allocation that `cells` owns; MADV_HUGEPAGE
+            // only changes how the kernel backs those pages, never their contents.
+            unsafe {
+                libc::madvise(lo as *mut libc::c_void, hi - lo, libc::MADV_HUGEPAGE);
+            }
+        }
+    }
+    #[cfg(not(target_os = "linux"))]
+    let _ = cells;
 }
 
 /// The transfer function's colours on a grid, with the full oct-pyramid above them.

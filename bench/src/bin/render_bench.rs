@@ -5,7 +5,8 @@
 //!
 //! Cases: vortices.hdf + sample.tfn at 300² and 512² (default options: lighting + fast
 //! lighting; skipped with a note when the shared files are missing), and a 256³ synthetic
-//! volume (the demo generator's mixed vortices, a ramp table plus BoundBox) at 512².
+//! volume and a 512³ one (the demo generator's mixed vortices, a ramp table plus BoundBox)
+//! at 512².
 //!
 //! Run with `cargo run -p vfleet-bench --release --bin render_bench [-- OPTIONS] [frames]`.
 //! Options select the rendering modes timed (default: lighting + fast lighting only):
@@ -16,7 +17,12 @@
 //!   voxel size of each case;
 //! * `--far K` — the eye `K` times the default distance from the volume, hither and yon
 //!   scaled with it (e.g. `--far 4` makes 512² rays sparser than the 256³ voxels);
-//! * `--modes` — each case with the default options, then trilinear, mipmap and both.
+//! * `--modes` — each case with the default options, then trilinear, mipmap and both;
+//! * `--sizes A,B,…` — the synthetic volumes timed (edge in voxels; default `256,512`,
+//!   `none` for none);
+//! * `--image P` — the synthetic cases' image edge in pixels (default 512);
+//! * `--no-vortices` — skip the vortices cases;
+//! * `--threads T` — time with `T` threads only (default: 1, then all).
 
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
@@ -37,6 +43,8 @@ struct Config {
     far: f32,
     /// Render option sets, with a label each.
     modes: &'static [(&'static str, bool, bool)],
+    /// Thread counts timed.
+    threads: Option<usize>,
 }
 
 /// The default camera for `sv`, moved `far` times as far from the volume centre.
@@ -74,7 +82,7 @@ fn bench(label: &str, sv: &SampleVolume, size: usize, cfg: Config) -> anyhow::Re
             String::new()
         };
         println!("  {label}, {size}², {mode}{note}");
-        bench_settings(label, sv, &view, &settings, cfg.frames)?;
+        bench_settings(label, sv, &view, &settings, cfg)?;
     }
     Ok(())
 }
@@ -84,14 +92,20 @@ fn bench_settings(
     sv: &SampleVolume,
     view: &View,
     settings: &RenderSettings,
-    frames: usize,
+    cfg: Config,
 ) -> anyhow::Result<()> {
+    let frames = cfg.frames;
     let size = view.width;
     let view = *view;
     let settings = *settings;
     let abort = AtomicBool::new(false);
     let all = rayon::current_num_threads();
-    for threads in [1, all] {
+    let counts = match cfg.threads {
+        Some(t) => vec![t],
+        None if all > 1 => vec![1, all],
+        None => vec![1],
+    };
+    for threads in counts {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()?;
@@ -129,9 +143,6 @@ fn bench_settings(
             stats.rays_traced,
             100.0 * stats.rays_terminated as f64 / stats.rays_traced.max(1) as f64,
         );
-        if threads == all {
-            break;
-        }
     }
     Ok(())
 }
@@ -178,12 +189,41 @@ const ALL: &[(&str, bool, bool)] = &[
 fn main() -> anyhow::Result<()> {
     let mut frames = 15usize;
     let (mut trilinear, mut mipmap, mut all, mut far) = (false, false, false, 1.0f32);
+    let (mut sizes, mut image, mut vort, mut threads) = (vec![256usize, 512], 512usize, true, None);
+    let usage = "usage: render_bench [--trilinear] [--mipmap] [--modes] [--far K] [--sizes A,B,…|none] [--image P] [--no-vortices] [--threads T] [frames]";
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--trilinear" => trilinear = true,
             "--mipmap" => mipmap = true,
             "--modes" => all = true,
+            "--no-vortices" => vort = false,
+            "--sizes" => {
+                let v = args.next().unwrap_or_default();
+                sizes = if v == "none" {
+                    Vec::new()
+                } else {
+                    v.split(',')
+                        .map(|x| x.parse().ok().filter(|&n: &usize| n > 0))
+                        .collect::<Option<_>>()
+                        .ok_or_else(|| anyhow::anyhow!("--sizes needs edges like 256,512"))?
+                };
+            }
+            "--image" => {
+                image = args
+                    .next()
+                    .and_then(|v| v.parse().ok())
+                    .filter(|&p: &usize| p > 0)
+                    .ok_or_else(|| anyhow::anyhow!("--image needs a positive pixel count"))?
+            }
+            "--threads" => {
+                threads = Some(
+                    args.next()
+                        .and_then(|v| v.parse().ok())
+                        .filter(|&t: &usize| t > 0)
+                        .ok_or_else(|| anyhow::anyhow!("--threads needs a positive count"))?,
+                )
+            }
             "--far" => {
                 far = args
                     .next()
@@ -192,11 +232,11 @@ fn main() -> anyhow::Result<()> {
                     .ok_or_else(|| anyhow::anyhow!("--far needs a positive number"))?
             }
             n => {
-                frames = n.parse().map_err(|_| {
-                    anyhow::anyhow!(
-                        "usage: render_bench [--trilinear] [--mipmap] [--modes] [--far K] [frames]"
-                    )
-                })?
+                frames = n
+                    .parse()
+                    .ok()
+                    .filter(|&f: &usize| f > 0)
+                    .ok_or_else(|| anyhow::anyhow!(usage))?
             }
         }
     }
@@ -207,15 +247,24 @@ fn main() -> anyhow::Result<()> {
         (_, false, true) => MIPMAP,
         _ => DEFAULT,
     };
-    let cfg = Config { frames, far, modes };
+    let cfg = Config {
+        frames,
+        far,
+        modes,
+        threads,
+    };
     println!(
         "render_bench: {frames} frames per case (median), lighting + fast lighting, eye at {far}× the default distance"
     );
-    if let Some(sv) = vortices()? {
-        bench("vortices 48³ sample.tfn", &sv, 300, cfg)?;
-        bench("vortices 48³ sample.tfn", &sv, 512, cfg)?;
+    if vort {
+        if let Some(sv) = vortices()? {
+            bench("vortices 48³ sample.tfn", &sv, 300, cfg)?;
+            bench("vortices 48³ sample.tfn", &sv, 512, cfg)?;
+        }
     }
-    let sv = synthetic(256)?;
-    bench("synthetic 256³", &sv, 512, cfg)?;
+    for n in sizes {
+        let sv = synthetic(n)?;
+        bench(&format!("synthetic {n}³"), &sv, image, cfg)?;
+    }
     Ok(())
 }
