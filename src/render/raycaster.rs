@@ -479,7 +479,12 @@ impl RayCaster {
         settings: &RenderSettings,
     ) -> Result<Tracer<'a>, RenderError> {
         let rays = view.camera.rays(view.width, view.height)?;
-        if sv.levels.len() != sv.depth + 1 || sv.levels.iter().any(|l| l.cells.is_empty()) {
+        if sv.levels.len() != sv.depth + 1
+            || sv
+                .levels
+                .iter()
+                .any(|l| l.cells.is_empty() || l.cells.len() != l.dims[0] * l.dims[1] * l.dims[2])
+        {
             return Err(RenderError::EmptyVolume);
         }
         if !(settings.opacity_scale.is_finite() && settings.opacity_scale >= 0.0) {

@@ -39,6 +39,8 @@ pub(crate) struct Pyramid<'a> {
     levels: Vec<LevelView<'a>>,
     /// `L`, the leaf level.
     depth: usize,
+    /// See [`Pyramid::is_empty`].
+    empty: bool,
 }
 
 impl<'a> Pyramid<'a> {
@@ -55,8 +57,17 @@ impl<'a> Pyramid<'a> {
                 max: lv.max_alpha().unwrap_or(&[]),
                 size: (1u64 << (depth - l)) as f32,
             })
-            .collect();
-        Pyramid { levels, depth }
+            .collect::<Vec<_>>();
+        let empty = levels.is_empty()
+            || levels.iter().any(|l| {
+                let n = l.dims.iter().map(|&d| d.max(0) as usize).product::<usize>();
+                l.cells.is_empty() || l.cells.len() != n || !(l.max.is_empty() || l.max.len() == n)
+            });
+        Pyramid {
+            levels,
+            depth,
+            empty,
+        }
     }
 
     /// The level a walk starts at: 1 (the root is never visited), or 0 for a one-voxel
@@ -66,9 +77,12 @@ impl<'a> Pyramid<'a> {
         self.depth.min(1)
     }
 
-    /// Whether the pyramid has any cell at all.
+    /// Whether the pyramid has no cell to walk: no level, an empty level, or a malformed
+    /// one (cells not `dims[0]·dims[1]·dims[2]`, or a max-alpha summary of another length).
+    /// The walker's unchecked cell reads rely on this being false for every walk it makes.
+    #[inline]
     pub(crate) fn is_empty(&self) -> bool {
-        self.levels.is_empty() || self.levels.iter().any(|l| l.cells.is_empty())
+        self.empty
     }
 }
 
@@ -261,18 +275,29 @@ impl<'p, 'a> Walker<'p, 'a> {
             if self.done {
                 return None;
             }
-            let lv = &self.pyr.levels[self.level];
+            debug_assert!(self.level <= self.pyr.depth && self.pyr.depth < self.pyr.levels.len());
+            // SAFETY: `level` only grows in `descend`, which stops at `depth`, and
+            // `Pyramid::new` keeps `depth + 1` levels.
+            let lv = unsafe { self.pyr.levels.get_unchecked(self.level) };
             let [i, j, k] = self.idx;
+            // Indices below the start level are never negative (`advance` ends the walk
+            // there), so these tests bound `n` below `dims[0]·dims[1]·dims[2]`.
             let exists = i < lv.dims[0] && j < lv.dims[1] && k < lv.dims[2];
             let mut found = None;
             if exists {
                 let n = ((i * lv.dims[1] + j) * lv.dims[2] + k) as usize;
-                let cell = &lv.cells[n];
+                debug_assert!(n < lv.cells.len());
+                // SAFETY: a walk is only made over a pyramid that is not `is_empty`, whose
+                // levels hold exactly `dims[0]·dims[1]·dims[2]` cells, and `n` is below that.
+                let cell = unsafe { lv.cells.get_unchecked(n) };
                 let leaf = self.level == self.pyr.depth;
                 let max = if leaf {
                     cell.rgba.a()
+                } else if lv.max.is_empty() {
+                    255
                 } else {
-                    lv.max.get(n).copied().unwrap_or(255)
+                    // SAFETY: a non-empty summary has one byte per cell (`is_empty`).
+                    unsafe { *lv.max.get_unchecked(n) }
                 };
                 if !leaf
                     && cell.err > self.force_err
