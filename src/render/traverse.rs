@@ -338,8 +338,10 @@ impl<'p, 'a> Walker<'p, 'a> {
             self.done = true;
             return;
         }
+        let t_prev = self.t;
         self.t = self.t.max(self.exit);
         let a = self.exit_axis;
+        let (from, old_idx, old_texit) = (self.level, self.idx, self.texit);
         loop {
             let old = self.idx[a];
             let new = old + self.step[a];
@@ -349,7 +351,7 @@ impl<'p, 'a> Walker<'p, 'a> {
                     return;
                 }
                 self.step_to(a, new);
-                return;
+                break;
             }
             if (new >> 1) != (old >> 1) {
                 // Leaving the parent: continue with the parent's next cell.
@@ -360,7 +362,87 @@ impl<'p, 'a> Walker<'p, 'a> {
                 continue;
             }
             self.step_to(a, new);
-            return;
+            break;
+        }
+        if self.level < from && self.force_err < 255 && self.exit >= t_prev {
+            let mut target = old_idx;
+            target[a] += self.step[a];
+            self.redescend(from, target, old_texit);
+        }
+    }
+
+    /// After `advance` stepped out of a cell of level `from` through a face of its parent
+    /// (now at a coarser level, on the neighbouring cell there), passes down again through
+    /// the forced cells ([`Walker::force_descent`]) on the way to `target`, the neighbour at
+    /// level `from` of the cell it left (whose exit parameters were `old_texit`), without
+    /// the mid-plane comparisons of [`Walker::descend`]. It stops at the first cell that is
+    /// missing or not forced, or at `target`; [`Walker::current`] takes over from there.
+    ///
+    /// This is exactly the walk `descend` would make, because its comparisons are decided:
+    /// `t` is the parameter of the crossed plane `p` (the caller checks that the step did
+    /// not start behind it), every mid plane on the crossing axis lies at least one leaf
+    /// beyond `p`, so its parameter is strictly larger (the planes are integers below
+    /// `2^22` and `(plane − o)·inv` is monotonic and cannot merge values that far apart);
+    /// and on each other axis the left cell's chain of children holds, because where it
+    /// took a lower-side child the mid plane's parameter is at least that cell's exit
+    /// parameter there, checked here to be strictly above `t` (otherwise the ray leaves
+    /// through an edge or corner, and the walk takes the general path). The exit
+    /// parameters set are those the same planes give in `descend` or `step_to`.
+    #[inline(never)]
+    fn redescend(&mut self, from: usize, target: [i32; 3], old_texit: [f32; 3]) {
+        let a = self.exit_axis;
+        for b in 0..3 {
+            if b != a && self.step[b] != 0 && !(old_texit[b] > self.t) {
+                return;
+            }
+        }
+        let mut forced = false;
+        while self.level < from {
+            // SAFETY: as in `current` (`level < from ≤ depth`).
+            let lv = unsafe { self.pyr.levels.get_unchecked(self.level) };
+            let [i, j, k] = self.idx;
+            if !(i < lv.dims[0] && j < lv.dims[1] && k < lv.dims[2]) {
+                break;
+            }
+            let n = ((i * lv.dims[1] + j) * lv.dims[2] + k) as usize;
+            // SAFETY: as in `current`.
+            let cell = unsafe { lv.cells.get_unchecked(n) };
+            if cell.err <= self.force_err {
+                break;
+            }
+            let max = if lv.max.is_empty() {
+                255
+            } else {
+                // SAFETY: as in `current`.
+                unsafe { *lv.max.get_unchecked(n) }
+            };
+            if max < self.force_om
+                || (cell.rgba.a() as u16 + cell.err as u16) < self.force_om as u16
+            {
+                break;
+            }
+            // A forced cell: enter the child on the way to `target`.
+            self.stack[self.level] = self.texit;
+            self.level += 1;
+            self.size *= 0.5;
+            let shift = from - self.level;
+            self.idx = target.map(|x| x >> shift);
+            let keep = if self.level == from {
+                old_texit
+            } else {
+                self.stack[self.level]
+            };
+            for b in 0..3 {
+                if b != a {
+                    self.texit[b] = keep[b];
+                }
+            }
+            let plane = (self.idx[a] + self.up[a]) as f32 * self.size;
+            self.texit[a] = (plane - self.o_exit[a]) * self.inv[a];
+            forced = true;
+        }
+        if forced {
+            self.forced_pending = true;
         }
     }
 
