@@ -19,6 +19,7 @@
 //! the walk is bit for bit the one that recomputed all three planes at every cell.
 
 use crate::sample::{Cell, SampleVolume};
+use std::cmp::Ordering;
 
 /// One level of the pyramid as the walker sees it.
 #[derive(Copy, Clone, Debug)]
@@ -304,8 +305,7 @@ impl<'p, 'a> Walker<'p, 'a> {
                     && max >= self.force_om
                     && cell.rgba.a() as u16 + cell.err as u16 >= self.force_om as u16
                 {
-                    self.descend();
-                    self.forced_pending = true;
+                    self.descend_forced();
                     continue;
                 }
                 found = Some((cell, leaf, max));
@@ -371,6 +371,46 @@ impl<'p, 'a> Walker<'p, 'a> {
         }
     }
 
+    /// Descends into the current (forced) cell and on through every forced cell below it
+    /// in a loop of its own, stopping at a cell that is missing, not forced or a leaf;
+    /// [`Walker::current`] takes over from there (and checks that cell again).
+    #[inline(never)]
+    fn descend_forced(&mut self) {
+        self.forced_pending = true;
+        self.descend();
+        while self.level < self.pyr.depth {
+            // SAFETY: as in `current` (`level < depth`).
+            let lv = unsafe { self.pyr.levels.get_unchecked(self.level) };
+            let [i, j, k] = self.idx;
+            if !(i < lv.dims[0] && j < lv.dims[1] && k < lv.dims[2]) {
+                return;
+            }
+            let n = ((i * lv.dims[1] + j) * lv.dims[2] + k) as usize;
+            // SAFETY: as in `current`.
+            let cell = unsafe { lv.cells.get_unchecked(n) };
+            if !self.forced(lv, cell, n) {
+                return;
+            }
+            self.descend();
+        }
+    }
+
+    /// Whether coarse cell `cell` (index `n` of level `lv`) is one the walker descends
+    /// into on its own ([`Walker::force_descent`]).
+    #[inline(always)]
+    fn forced(&self, lv: &LevelView<'_>, cell: &Cell, n: usize) -> bool {
+        if cell.err <= self.force_err {
+            return false;
+        }
+        let max = if lv.max.is_empty() {
+            255
+        } else {
+            // SAFETY: a non-empty summary has one byte per cell (`Pyramid::is_empty`).
+            unsafe { *lv.max.get_unchecked(n) }
+        };
+        max >= self.force_om && cell.rgba.a() as u16 + cell.err as u16 >= self.force_om as u16
+    }
+
     /// After `advance` stepped out of a cell of level `from` through a face of its parent
     /// (now at a coarser level, on the neighbouring cell there), passes down again through
     /// the forced cells ([`Walker::force_descent`]) on the way to `target`, the neighbour at
@@ -391,8 +431,9 @@ impl<'p, 'a> Walker<'p, 'a> {
     #[inline(never)]
     fn redescend(&mut self, from: usize, target: [i32; 3], old_texit: [f32; 3]) {
         let a = self.exit_axis;
-        for b in 0..3 {
-            if b != a && self.step[b] != 0 && !(old_texit[b] > self.t) {
+        for (b, &tb) in old_texit.iter().enumerate() {
+            // Not strictly above `t` (a NaN included): a tie, take the general path.
+            if b != a && self.step[b] != 0 && tb.partial_cmp(&self.t) != Some(Ordering::Greater) {
                 return;
             }
         }
@@ -407,18 +448,7 @@ impl<'p, 'a> Walker<'p, 'a> {
             let n = ((i * lv.dims[1] + j) * lv.dims[2] + k) as usize;
             // SAFETY: as in `current`.
             let cell = unsafe { lv.cells.get_unchecked(n) };
-            if cell.err <= self.force_err {
-                break;
-            }
-            let max = if lv.max.is_empty() {
-                255
-            } else {
-                // SAFETY: as in `current`.
-                unsafe { *lv.max.get_unchecked(n) }
-            };
-            if max < self.force_om
-                || (cell.rgba.a() as u16 + cell.err as u16) < self.force_om as u16
-            {
+            if !self.forced(lv, cell, n) {
                 break;
             }
             // A forced cell: enter the child on the way to `target`.
@@ -432,9 +462,9 @@ impl<'p, 'a> Walker<'p, 'a> {
             } else {
                 self.stack[self.level]
             };
-            for b in 0..3 {
+            for (b, &kb) in keep.iter().enumerate() {
                 if b != a {
-                    self.texit[b] = keep[b];
+                    self.texit[b] = kb;
                 }
             }
             let plane = (self.idx[a] + self.up[a]) as f32 * self.size;
