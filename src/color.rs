@@ -49,11 +49,23 @@ impl Rgba8 {
     }
 }
 
-/// Byte → float: `c / 255`.
+/// Byte → float: `c / 255` (read from a table of those quotients, so no division runs).
 #[inline]
 pub fn b2f(c: u8) -> f32 {
-    c as f32 / 255.0
+    B2F[c as usize]
 }
+
+/// `c as f32 / 255.0` for every byte `c`, computed at compile time (the same IEEE
+/// quotients as at run time).
+static B2F: [f32; 256] = {
+    let mut t = [0.0f32; 256];
+    let mut c = 0;
+    while c < 256 {
+        t[c] = c as f32 / 255.0;
+        c += 1;
+    }
+    t
+};
 
 /// Float → byte by rounding: `⌊255·x + 0.5⌋`, clamped to 0..=255 (the original left out of
 /// range values undefined; clamping is what a user expects). Used for SSum outputs,

@@ -55,6 +55,18 @@ fn bin_centre(b: usize) -> f32 {
     (((b << 3) as u8) as i8) as f32 + 3.5
 }
 
+/// `(b as i8) as f32 / 127.0` for every byte `b` (a gradient component's two's-complement
+/// byte), computed at compile time.
+static OVER_127: [f32; 256] = {
+    let mut t = [0.0f32; 256];
+    let mut b = 0;
+    while b < 256 {
+        t[b] = (b as u8 as i8) as f32 / 127.0;
+        b += 1;
+    }
+    t
+};
+
 /// The light as the ray caster uses it for one model rotation: the quantised direction of
 /// travel in object space and the specular table.
 #[derive(Clone, Debug, PartialEq)]
@@ -101,6 +113,19 @@ impl Light {
     #[inline]
     pub fn diffuse(&self, n: Vec3) -> f32 {
         let cos = ((n / 127.0).dot(self.dir) / 3f32.sqrt()).max(0.0);
+        (AMBIENT + cos).min(1.0)
+    }
+
+    /// [`Light::diffuse`] of a stored gradient, bit for bit, with the three divisions
+    /// `g/127` read from a table.
+    #[inline]
+    pub fn diffuse_grad(&self, g: [i8; 3]) -> f32 {
+        let n = Vec3::new(
+            OVER_127[g[0] as u8 as usize],
+            OVER_127[g[1] as u8 as usize],
+            OVER_127[g[2] as u8 as usize],
+        );
+        let cos = (n.dot(self.dir) / 3f32.sqrt()).max(0.0);
         (AMBIENT + cos).min(1.0)
     }
 
@@ -181,6 +206,32 @@ mod tests {
         let m = crate::camera::Orientation::rotation(90.0, Vec3::X).0;
         let r = Light::for_model(&m);
         assert_eq!(quantise_dir(r.dir * 1.0001), [0, -89, 89]);
+    }
+
+    /// The table form equals the division form bit for bit, for every stored gradient
+    /// under a few light directions; and `b2f` equals `c / 255`.
+    #[test]
+    fn diffuse_grad_is_diffuse_bit_for_bit() {
+        for axis in [
+            Vec3::X,
+            Vec3::new(0.3, 1.0, -0.2),
+            Vec3::new(-1.0, 0.2, 0.7),
+        ] {
+            let m = crate::camera::Orientation::rotation(37.0, axis).0;
+            let l = Light::for_model(&m);
+            for x in (-128i32..128).step_by(3) {
+                for y in -128i32..128 {
+                    for z in (-128i32..128).step_by(5) {
+                        let g = [x as i8, y as i8, z as i8];
+                        let n = Vec3::new(x as f32, y as f32, z as f32);
+                        assert_eq!(l.diffuse_grad(g).to_bits(), l.diffuse(n).to_bits(), "{g:?}");
+                    }
+                }
+            }
+        }
+        for c in 0..=255u8 {
+            assert_eq!(b2f(c).to_bits(), (c as f32 / 255.0).to_bits());
+        }
     }
 
     #[test]

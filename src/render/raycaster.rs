@@ -1239,7 +1239,7 @@ impl<'a> Tracer<'a> {
                 } else {
                     0.0
                 };
-                (light.diffuse(n()), s)
+                (light.diffuse_grad(grad), s)
             }
             Lighting::FastPerGradient(light, view) => {
                 let s = if self.specular {
@@ -1247,7 +1247,7 @@ impl<'a> Tracer<'a> {
                 } else {
                     0.0
                 };
-                (b2f(trn8(light.diffuse(n()))), s)
+                (b2f(trn8(light.diffuse_grad(grad))), s)
             }
             Lighting::FastBins(fast) => {
                 let bin = fast_bin(grad);
