@@ -275,6 +275,10 @@ struct Tracer<'a> {
     mip_blend: MipmapBlend,
     /// Trilinear refinement tolerance `E/255 + 0.001`.
     tri_tol: f32,
+    /// Offset in leaf cells from a leaf to the one the next ray of the same image row most
+    /// likely meets at the same depth: one cell along the object axis closest to the
+    /// image's column direction ([`prefetch_next_ray`]).
+    next_ray_stride: isize,
 }
 
 /// A ray that met the box, ready to walk.
@@ -565,9 +569,54 @@ impl RayCaster {
             full_depth,
             mip_blend: settings.mipmap_blend,
             tri_tol: settings.quality.color_comp_error as f32 / 255.0 + 0.001,
+            next_ray_stride: next_ray_stride(&rays, &to_object, inv_spacing, sv.leaves().dims),
         };
         Ok(tracer)
     }
+}
+
+/// The leaf-cell offset of [`Tracer::next_ray_stride`]: the image's column step turned
+/// into object space and leaf-voxel units; its largest component picks the axis, its sign
+/// the direction (cells are x slowest, z fastest).
+fn next_ray_stride(
+    rays: &PixelRays,
+    to_object: &Mat3,
+    inv_spacing: Vec3,
+    dims: [usize; 3],
+) -> isize {
+    let step = (*to_object * rays.screen_x) * inv_spacing;
+    let abs = step.abs();
+    let strides = [(dims[1] * dims[2]) as isize, dims[2] as isize, 1];
+    let a = if abs.x >= abs.y && abs.x >= abs.z {
+        0
+    } else if abs.y >= abs.z {
+        1
+    } else {
+        2
+    };
+    if step[a] < 0.0 {
+        -strides[a]
+    } else {
+        strides[a]
+    }
+}
+
+/// Asks the processor to bring the leaf cell at `offset` cells from `cell` into cache: the
+/// cell the next ray of the row will probably read. Neighbouring rays of a large volume are
+/// a whole slab of cells apart, so each ray's leaves are otherwise a fresh miss to memory
+/// on every cache line, taken one at a time along the ray. A hint only: the address is
+/// never dereferenced (it may lie outside the level) and nothing else changes.
+#[inline(always)]
+fn prefetch_next_ray(cell: &Cell, offset: isize) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let p = (cell as *const Cell).wrapping_offset(offset);
+        // SAFETY: prefetching never faults and never touches memory as far as the program
+        // can observe, whatever the address.
+        unsafe { std::arch::x86_64::_mm_prefetch(p.cast::<i8>(), std::arch::x86_64::_MM_HINT_T0) };
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (cell, offset);
 }
 
 /// Renders with a fresh [`RayCaster`] (no lighting cache kept); see [`RayCaster::render`].
@@ -804,6 +853,9 @@ impl<'a> Tracer<'a> {
         let mut integrated = 0u32;
         while let Some((cell, len, leaf, max_alpha)) = walker.current() {
             visited += 1;
+            if leaf {
+                prefetch_next_ray(cell, self.next_ray_stride);
+            }
             // 1. Opacity Limit, before each cell.
             // `trunc(255·A + 0.5) ≥ OL` ⇔ `255·A + 0.5 ≥ OL` for an integer OL and A ≥ 0.
             if 255.0 * ca + 0.5 >= self.opacity_limit {
