@@ -10,8 +10,16 @@
 //!
 //! Every cell boundary crossing is computed as `(plane − o)·(1/d)` from the integer index
 //! of the plane, so a parent and its children agree exactly on shared faces.
+//!
+//! The walker keeps the exit parameter of the current cell per axis, so each step computes
+//! only the planes that changed: a step to a sibling one plane, a descent none beyond the
+//! mid planes it compares anyway (a child's far face is its parent's or the mid plane),
+//! and a return to the parent restores the parent's three from a per-level stack. Each
+//! value is the same expression of the same plane as a fresh computation would give, so
+//! the walk is bit for bit the one that recomputed all three planes at every cell.
 
 use crate::sample::{Cell, SampleVolume};
+use std::cmp::Ordering;
 
 /// One level of the pyramid as the walker sees it.
 #[derive(Copy, Clone, Debug)]
@@ -32,6 +40,8 @@ pub(crate) struct Pyramid<'a> {
     levels: Vec<LevelView<'a>>,
     /// `L`, the leaf level.
     depth: usize,
+    /// See [`Pyramid::is_empty`].
+    empty: bool,
 }
 
 impl<'a> Pyramid<'a> {
@@ -48,8 +58,17 @@ impl<'a> Pyramid<'a> {
                 max: lv.max_alpha().unwrap_or(&[]),
                 size: (1u64 << (depth - l)) as f32,
             })
-            .collect();
-        Pyramid { levels, depth }
+            .collect::<Vec<_>>();
+        let empty = levels.is_empty()
+            || levels.iter().any(|l| {
+                let n = l.dims.iter().map(|&d| d.max(0) as usize).product::<usize>();
+                l.cells.is_empty() || l.cells.len() != n || !(l.max.is_empty() || l.max.len() == n)
+            });
+        Pyramid {
+            levels,
+            depth,
+            empty,
+        }
     }
 
     /// The level a walk starts at: 1 (the root is never visited), or 0 for a one-voxel
@@ -59,11 +78,17 @@ impl<'a> Pyramid<'a> {
         self.depth.min(1)
     }
 
-    /// Whether the pyramid has any cell at all.
+    /// Whether the pyramid has no cell to walk: no level, an empty level, or a malformed
+    /// one (cells not `dims[0]·dims[1]·dims[2]`, or a max-alpha summary of another length).
+    /// The walker's unchecked cell reads rely on this being false for every walk it makes.
+    #[inline]
     pub(crate) fn is_empty(&self) -> bool {
-        self.levels.is_empty() || self.levels.iter().any(|l| l.cells.is_empty())
+        self.empty
     }
 }
+
+/// Levels the walker's per-level stack holds (a pyramid of up to `2^31` leaves per axis).
+const MAX_LEVELS: usize = 32;
 
 /// The state of one ray's walk. Protocol: call [`Walker::current`] to get the current
 /// existing cell and the length of the ray inside it from the current position; then
@@ -82,6 +107,17 @@ pub(crate) struct Walker<'p, 'a> {
     t_end: f32,
     /// Sign of each direction component: +1, −1, or 0.
     step: [i32; 3],
+    /// `1` where the direction component is positive (the exit face of a cell is then its
+    /// upper one, at index `idx + 1`), else `0`.
+    up: [i32; 3],
+    /// Edge of a cell at the current level, in leaf-voxel units.
+    size: f32,
+    /// Per axis, the parameter at which the ray crosses the exit face of the current cell,
+    /// `(plane − o_exit)·inv` (+∞ for a zero direction component).
+    texit: [f32; 3],
+    /// `texit` of the cells above the current one: entry `ℓ` is that of the level-ℓ cell
+    /// the walk descended from (restored when the walk returns to it).
+    stack: [[f32; 3]; MAX_LEVELS],
     /// Current level.
     level: usize,
     /// Current cell index at `level`.
@@ -105,7 +141,7 @@ pub(crate) struct Walker<'p, 'a> {
 impl<'p, 'a> Walker<'p, 'a> {
     /// A walk from `o` (leaf-voxel units, inside or on the extended box) along the
     /// object-space direction whose components in leaf-voxel units are `d`.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn new(pyr: &'p Pyramid<'a>, o: [f32; 3], d: [f32; 3]) -> Self {
         let mut w = Walker::new_at(pyr, o, d);
         // Enter level 1 exactly as a descent from the (never visited) root would.
@@ -116,7 +152,7 @@ impl<'p, 'a> Walker<'p, 'a> {
     }
 
     /// The walker at the root, before its first descent.
-    #[inline]
+    #[inline(always)]
     fn new_at(pyr: &'p Pyramid<'a>, o: [f32; 3], d: [f32; 3]) -> Self {
         let mut inv = [f32::INFINITY; 3];
         let mut step = [0i32; 3];
@@ -149,6 +185,12 @@ impl<'p, 'a> Walker<'p, 'a> {
                 }
             }
         }
+        let up = step.map(|s| (s > 0) as i32);
+        let size = pyr.levels.first().map_or(1.0, |l| l.size);
+        let mut texit = [f32::INFINITY; 3];
+        for a in 0..3 {
+            texit[a] = (up[a] as f32 * size - o_exit[a]) * inv[a];
+        }
         Walker {
             pyr,
             o,
@@ -156,6 +198,10 @@ impl<'p, 'a> Walker<'p, 'a> {
             inv,
             o_exit,
             step,
+            up,
+            size,
+            texit,
+            stack: [[0.0; 3]; MAX_LEVELS],
             level: 0,
             idx: [0; 3],
             t: 0.0,
@@ -247,7 +293,7 @@ impl<'p, 'a> Walker<'p, 'a> {
     /// there (one that reaches real voxels elsewhere) is not visited, so a ray that leaves
     /// the volume right after crossing the Opacity Limit is not rescaled (semantics §5.5).
     /// A cell entered inside still yields its whole length, padding part included.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn current(&mut self) -> Option<(&'a Cell, f32, bool, u8)> {
         loop {
             if self.done {
@@ -260,36 +306,44 @@ impl<'p, 'a> Walker<'p, 'a> {
                 self.done = true;
                 return None;
             }
-            let lv = &self.pyr.levels[self.level];
+            debug_assert!(self.level <= self.pyr.depth && self.pyr.depth < self.pyr.levels.len());
+            // SAFETY: `level` only grows in `descend`, which stops at `depth`, and
+            // `Pyramid::new` keeps `depth + 1` levels.
+            let lv = unsafe { self.pyr.levels.get_unchecked(self.level) };
             let [i, j, k] = self.idx;
+            // Indices below the start level are never negative (`advance` ends the walk
+            // there), so these tests bound `n` below `dims[0]·dims[1]·dims[2]`.
             let exists = i < lv.dims[0] && j < lv.dims[1] && k < lv.dims[2];
             let mut found = None;
             if exists {
                 let n = ((i * lv.dims[1] + j) * lv.dims[2] + k) as usize;
-                let cell = &lv.cells[n];
+                debug_assert!(n < lv.cells.len());
+                // SAFETY: a walk is only made over a pyramid that is not `is_empty`, whose
+                // levels hold exactly `dims[0]·dims[1]·dims[2]` cells, and `n` is below that.
+                let cell = unsafe { lv.cells.get_unchecked(n) };
                 let leaf = self.level == self.pyr.depth;
                 let max = if leaf {
                     cell.rgba.a()
+                } else if lv.max.is_empty() {
+                    255
                 } else {
-                    lv.max.get(n).copied().unwrap_or(255)
+                    // SAFETY: a non-empty summary has one byte per cell (`is_empty`).
+                    unsafe { *lv.max.get_unchecked(n) }
                 };
                 if !leaf
                     && cell.err > self.force_err
                     && max >= self.force_om
                     && cell.rgba.a() as u16 + cell.err as u16 >= self.force_om as u16
                 {
-                    self.descend();
-                    self.forced_pending = true;
+                    self.descend_forced();
                     continue;
                 }
                 found = Some((cell, leaf, max));
             }
-            let s = lv.size;
             let mut exit = f32::INFINITY;
             let mut axis = 0;
             for a in 0..3 {
-                let plane = (self.idx[a] + (self.step[a] > 0) as i32) as f32 * s;
-                let ta = (plane - self.o_exit[a]) * self.inv[a];
+                let ta = self.texit[a];
                 if ta < exit {
                     exit = ta;
                     axis = a;
@@ -308,14 +362,16 @@ impl<'p, 'a> Walker<'p, 'a> {
 
     /// Moves past the current cell to the next one along the ray, returning to coarser
     /// levels when the children of a parent are exhausted.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn advance(&mut self) {
         if self.exit == f32::INFINITY {
             self.done = true;
             return;
         }
+        let t_prev = self.t;
         self.t = self.t.max(self.exit);
         let a = self.exit_axis;
+        let (from, old_idx, old_texit) = (self.level, self.idx, self.texit);
         loop {
             let old = self.idx[a];
             let new = old + self.step[a];
@@ -324,37 +380,177 @@ impl<'p, 'a> Walker<'p, 'a> {
                     self.done = true;
                     return;
                 }
-                self.idx[a] = new;
-                return;
+                self.step_to(a, new);
+                break;
             }
             if (new >> 1) != (old >> 1) {
                 // Leaving the parent: continue with the parent's next cell.
                 self.level -= 1;
                 self.idx = self.idx.map(|x| x >> 1);
+                self.size *= 2.0;
+                self.texit = self.stack[self.level];
                 continue;
             }
-            self.idx[a] = new;
-            return;
+            self.step_to(a, new);
+            break;
         }
+        if self.level < from && self.force_err < 255 && self.exit >= t_prev {
+            let mut target = old_idx;
+            target[a] += self.step[a];
+            self.redescend(from, target, old_texit);
+        }
+    }
+
+    /// Descends into the current (forced) cell and on through every forced cell below it
+    /// in a loop of its own, stopping at a cell that is missing, not forced or a leaf;
+    /// [`Walker::current`] takes over from there (and checks that cell again).
+    #[inline(never)]
+    fn descend_forced(&mut self) {
+        self.forced_pending = true;
+        self.descend();
+        while self.level < self.pyr.depth {
+            // SAFETY: as in `current` (`level < depth`).
+            let lv = unsafe { self.pyr.levels.get_unchecked(self.level) };
+            let [i, j, k] = self.idx;
+            if !(i < lv.dims[0] && j < lv.dims[1] && k < lv.dims[2]) {
+                return;
+            }
+            let n = ((i * lv.dims[1] + j) * lv.dims[2] + k) as usize;
+            // SAFETY: as in `current`.
+            let cell = unsafe { lv.cells.get_unchecked(n) };
+            if !self.forced(lv, cell, n) {
+                return;
+            }
+            self.descend();
+        }
+    }
+
+    /// Whether coarse cell `cell` (index `n` of level `lv`) is one the walker descends
+    /// into on its own ([`Walker::force_descent`]).
+    #[inline(always)]
+    fn forced(&self, lv: &LevelView<'_>, cell: &Cell, n: usize) -> bool {
+        if cell.err <= self.force_err {
+            return false;
+        }
+        let max = if lv.max.is_empty() {
+            255
+        } else {
+            // SAFETY: a non-empty summary has one byte per cell (`Pyramid::is_empty`).
+            unsafe { *lv.max.get_unchecked(n) }
+        };
+        max >= self.force_om && cell.rgba.a() as u16 + cell.err as u16 >= self.force_om as u16
+    }
+
+    /// After `advance` stepped out of a cell of level `from` through a face of its parent
+    /// (now at a coarser level, on the neighbouring cell there), passes down again through
+    /// the forced cells ([`Walker::force_descent`]) on the way to `target`, the neighbour at
+    /// level `from` of the cell it left (whose exit parameters were `old_texit`), without
+    /// the mid-plane comparisons of [`Walker::descend`]. It stops at the first cell that is
+    /// missing or not forced, or at `target`; [`Walker::current`] takes over from there.
+    ///
+    /// This is exactly the walk `descend` would make, because its comparisons are decided:
+    /// `t` is the parameter of the crossed plane `p` (the caller checks that the step did
+    /// not start behind it), every mid plane on the crossing axis lies at least one leaf
+    /// beyond `p`, so its parameter is strictly larger (the planes are integers below
+    /// `2^22` and `(plane − o)·inv` is monotonic and cannot merge values that far apart);
+    /// and on each other axis the left cell's chain of children holds, because where it
+    /// took a lower-side child the mid plane's parameter is at least that cell's exit
+    /// parameter there, checked here to be strictly above `t` (otherwise the ray leaves
+    /// through an edge or corner, and the walk takes the general path). The exit
+    /// parameters set are those the same planes give in `descend` or `step_to`.
+    #[inline(never)]
+    fn redescend(&mut self, from: usize, target: [i32; 3], old_texit: [f32; 3]) {
+        let a = self.exit_axis;
+        for (b, &tb) in old_texit.iter().enumerate() {
+            // Not strictly above `t` (a NaN included): a tie, take the general path.
+            if b != a && self.step[b] != 0 && tb.partial_cmp(&self.t) != Some(Ordering::Greater) {
+                return;
+            }
+        }
+        let mut forced = false;
+        while self.level < from {
+            // SAFETY: as in `current` (`level < from ≤ depth`).
+            let lv = unsafe { self.pyr.levels.get_unchecked(self.level) };
+            let [i, j, k] = self.idx;
+            if !(i < lv.dims[0] && j < lv.dims[1] && k < lv.dims[2]) {
+                break;
+            }
+            let n = ((i * lv.dims[1] + j) * lv.dims[2] + k) as usize;
+            // SAFETY: as in `current`.
+            let cell = unsafe { lv.cells.get_unchecked(n) };
+            if !self.forced(lv, cell, n) {
+                break;
+            }
+            // A forced cell: enter the child on the way to `target`.
+            self.stack[self.level] = self.texit;
+            self.level += 1;
+            self.size *= 0.5;
+            let shift = from - self.level;
+            self.idx = target.map(|x| x >> shift);
+            let keep = if self.level == from {
+                old_texit
+            } else {
+                self.stack[self.level]
+            };
+            for (b, &kb) in keep.iter().enumerate() {
+                if b != a {
+                    self.texit[b] = kb;
+                }
+            }
+            let plane = (self.idx[a] + self.up[a]) as f32 * self.size;
+            self.texit[a] = (plane - self.o_exit[a]) * self.inv[a];
+            forced = true;
+        }
+        if forced {
+            self.forced_pending = true;
+        }
+    }
+
+    /// Moves to the sibling at index `new` along axis `a` (the direction of the ray on
+    /// that axis), updating that axis's exit parameter.
+    #[inline(always)]
+    fn step_to(&mut self, a: usize, new: i32) {
+        self.idx[a] = new;
+        let plane = (new + self.up[a]) as f32 * self.size;
+        self.texit[a] = (plane - self.o_exit[a]) * self.inv[a];
     }
 
     /// Continues with the children of the current cell, starting with the child that
     /// contains the current position (on a shared face: the one the ray is heading into).
-    #[inline]
+    ///
+    /// A child's exit face on each axis is either its parent's or the mid plane, whose
+    /// parameter the choice of child has just computed.
+    #[inline(always)]
     pub(crate) fn descend(&mut self) {
         if self.level >= self.pyr.depth {
             return;
         }
-        let half = self.pyr.levels[self.level].size * 0.5;
+        self.stack[self.level] = self.texit;
+        let half = self.size * 0.5;
         for a in 0..3 {
             let mid = (2 * self.idx[a] + 1) as f32 * half;
             let upper = match self.step[a] {
-                1 => self.plane_t(a, mid) <= self.t,
-                -1 => self.plane_t(a, mid) > self.t,
+                1 => {
+                    let tm = self.plane_t(a, mid);
+                    let upper = tm <= self.t;
+                    if !upper {
+                        self.texit[a] = tm;
+                    }
+                    upper
+                }
+                -1 => {
+                    let tm = self.plane_t(a, mid);
+                    let upper = tm > self.t;
+                    if upper {
+                        self.texit[a] = tm;
+                    }
+                    upper
+                }
                 _ => self.o[a] >= mid,
             };
             self.idx[a] = 2 * self.idx[a] + upper as i32;
         }
+        self.size = half;
         self.level += 1;
     }
 
