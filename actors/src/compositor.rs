@@ -65,6 +65,9 @@ pub struct Compositor {
     volume_error: Option<String>,
     view: Option<View>,
     current: Option<Frame>,
+    /// The root's ray states of the last frame, kept for the next (a fresh 5 MB buffer
+    /// per frame costs its page faults every time).
+    spare: Option<RayStates>,
 }
 
 impl Compositor {
@@ -80,6 +83,7 @@ impl Compositor {
             volume_error: None,
             view: None,
             current: None,
+            spare: None,
         }
     }
 
@@ -221,7 +225,13 @@ impl Handler<Render> for Compositor {
         let Some(view) = self.view else {
             return self.fail(msg.frame, self.id.clone(), "no view set".into(), false);
         };
-        let states = RayStates::new(view.width, view.height);
+        let states = match self.spare.take() {
+            Some(mut s) if (s.width, s.height) == (view.width, view.height) => {
+                s.clear();
+                s
+            }
+            _ => RayStates::new(view.width, view.height),
+        };
         self.start(msg.frame, states, Asker::Root);
     }
 }
@@ -262,13 +272,16 @@ impl Handler<Traced> for Compositor {
             f.wall.elapsed().as_secs_f64()
         ));
         match f.asker {
-            Asker::Root => self.out.rendered.do_send(Rendered {
-                frame: f.frame,
-                from: self.id.clone(),
-                image: msg.states.to_image(),
-                rect: f.rect,
-                aborted: f.aborted,
-            }),
+            Asker::Root => {
+                self.out.rendered.do_send(Rendered {
+                    frame: f.frame,
+                    from: self.id.clone(),
+                    image: msg.states.to_image(),
+                    rect: f.rect,
+                    aborted: f.aborted,
+                });
+                self.spare = Some(msg.states);
+            }
             Asker::Parent => self.out.traced.do_send(Traced {
                 frame: f.frame,
                 from: self.id.clone(),

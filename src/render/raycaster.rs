@@ -196,6 +196,11 @@ impl RayStates {
         }
     }
 
+    /// Makes every ray one that has met nothing yet (keeping the allocation).
+    pub fn clear(&mut self) {
+        self.states.fill(RayState::CLEAR);
+    }
+
     /// The finished image.
     pub fn to_image(&self) -> Image {
         let mut img = Image::new(self.width, self.height);
@@ -776,17 +781,12 @@ impl<'a> Tracer<'a> {
         // A piece takes the unsplit walk up where it enters the piece, in the piece's own
         // voxel coordinates (exact: the start lies on the fixed-point lattice).
         let start = floored - self.origin;
-        let w = Walker::entering(
-            &self.pyr,
-            start.to_array(),
-            dv.to_array(),
-            self.dims.to_array(),
-        )?;
+        let t_in = Walker::entry_t(start.to_array(), dv.to_array(), self.dims.to_array())?;
         Some(Entry {
             d,
             start,
             dv,
-            t0: t0 + w.t(),
+            t0: t0 + t_in,
             piece: true,
         })
     }

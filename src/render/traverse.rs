@@ -227,19 +227,33 @@ impl<'p, 'a> Walker<'p, 'a> {
         d: [f32; 3],
         dims: [f32; 3],
     ) -> Option<Self> {
+        let t_in = Self::entry_t(o, d, dims)?;
         let mut w = Walker::new_at(pyr, o, d);
+        w.t = t_in;
+        if w.start == 1 {
+            w.descend();
+        }
+        Some(w)
+    }
+
+    /// Where [`Walker::entering`] takes the walk up (world units from `o`), or `None` when
+    /// the ray misses the box `[0, dims]`; no walker is made.
+    #[inline]
+    pub(crate) fn entry_t(o: [f32; 3], d: [f32; 3], dims: [f32; 3]) -> Option<f32> {
         let (mut t_in, mut t_out) = (0.0f32, f32::INFINITY);
         for a in 0..3 {
-            if w.step[a] == 0 {
+            if d[a] == 0.0 {
                 if o[a] < 0.0 || o[a] > dims[a] {
                     return None;
                 }
                 continue;
             }
-            let near = if w.step[a] > 0 { 0.0 } else { dims[a] };
+            // The same reciprocal as the walker's (`new_at`).
+            let inv = 1.0 / d[a];
+            let near = if d[a] > 0.0 { 0.0 } else { dims[a] };
             let far = dims[a] - near;
-            t_in = t_in.max((near - o[a]) * w.inv[a]);
-            t_out = t_out.min((far - o[a]) * w.inv[a]);
+            t_in = t_in.max((near - o[a]) * inv);
+            t_out = t_out.min((far - o[a]) * inv);
         }
         // A ray grazing an edge of the box may enter after it leaves by a rounding error;
         // the unsplit walk steps into that edge cell (for no length), so this one does too.
@@ -247,11 +261,7 @@ impl<'p, 'a> Walker<'p, 'a> {
         if t_in > t_out + slack || t_in.is_nan() {
             return None;
         }
-        w.t = t_in;
-        if w.start == 1 {
-            w.descend();
-        }
-        Some(w)
+        Some(t_in)
     }
 
     /// Lets the walker itself descend into every coarse cell that the ray caster would
