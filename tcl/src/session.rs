@@ -232,29 +232,7 @@ impl Session {
                 )));
             }
         }
-        let vol = Arc::new(vol);
-        let slot = match replacing {
-            Some(w) => {
-                self.volumes[w] = vol.clone();
-                self.infos[w] = info;
-                w
-            }
-            None => {
-                self.volumes.push(vol.clone());
-                self.infos.push(info);
-                self.volumes.len() - 1
-            }
-        };
-        self.renderer.set_volume(slot, vol.clone());
-        if !self.camera_from_data {
-            self.camera = Camera::for_bbox(&vol.grid.bbox);
-            self.camera_from_data = true;
-        }
-        if let Some(tf) = self.tfun.as_mut() {
-            tf.reset_stale_indices(self.volumes.len());
-        }
-        self.tfun_dirty = true;
-        self.log(format!("Dataset {name} loaded"));
+        self.store_volume(Arc::new(vol), info, replacing, &name);
         Ok(())
     }
 
@@ -299,6 +277,21 @@ impl Session {
                 ))));
             }
         }
+        let name = vol.name.clone();
+        self.store_volume(vol, info, replacing, &name);
+        Ok(())
+    }
+
+    /// Puts a loaded volume at `replacing` (0-based) or appends it, sends it to the
+    /// renderer, takes the first volume's box for the camera, and marks the transfer
+    /// function for sending again; logs `Dataset NAME loaded`.
+    fn store_volume(
+        &mut self,
+        vol: Arc<DataVolume>,
+        info: VolumeInfo,
+        replacing: Option<usize>,
+        name: &str,
+    ) {
         let slot = match replacing {
             Some(w) => {
                 self.volumes[w] = vol.clone();
@@ -320,8 +313,7 @@ impl Session {
             tf.reset_stale_indices(self.volumes.len());
         }
         self.tfun_dirty = true;
-        self.log(format!("Dataset {} loaded", vol.name));
-        Ok(())
+        self.log(format!("Dataset {name} loaded"));
     }
 
     /// Asks the top renderer's rank to read `file`: the volume's shape (no voxels) and

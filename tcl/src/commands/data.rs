@@ -6,6 +6,25 @@ use crate::args::{expect_args, int, tcl_error};
 use molt::types::{ContextID, MoltResult, Value};
 use molt::Interp;
 
+/// The 0-based volume a `replace_data`-style INDEX (1-based) names: `None` (append) for an
+/// index ≤ 0 (quirk C-20, kept), an error for one past the `loaded` volumes.
+fn replace_index(
+    index: &Value,
+    loaded: usize,
+    cmd: &str,
+) -> Result<Option<usize>, molt::types::Exception> {
+    let index = int(index)?;
+    if index <= 0 {
+        Ok(None)
+    } else if index as usize <= loaded {
+        Ok(Some(index as usize - 1))
+    } else {
+        Err(tcl_error(format!(
+            "{cmd}: no data volume {index} to replace ({loaded} loaded)"
+        )))
+    }
+}
+
 /// `load_data filename`: appends a data volume read from an HDF4 or HDF5 file.
 pub fn cmd_load_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 2, usage("load_data"))?;
@@ -20,18 +39,8 @@ pub fn cmd_load_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> Mol
 /// error (the original appended silently, hiding typos in scripts).
 pub fn cmd_replace_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 3, usage("replace_data"))?;
-    let index = int(&argv[1])?;
     let s = session(interp, ctx)?;
-    let loaded = s.volumes().len();
-    let which = if index <= 0 {
-        None
-    } else if index as usize <= loaded {
-        Some(index as usize - 1)
-    } else {
-        return Err(tcl_error(format!(
-            "replace_data: no data volume {index} to replace ({loaded} loaded)"
-        )));
-    };
+    let which = replace_index(&argv[1], s.volumes().len(), "replace_data")?;
     s.load_data(argv[2].as_str(), which).map_err(to_tcl)?;
     Ok(Value::empty())
 }
@@ -49,18 +58,8 @@ pub fn cmd_load_remote_data(interp: &mut Interp, ctx: ContextID, argv: &[Value])
 /// `replace_remote_data index path`: as `replace_data`, read on the top renderer's rank.
 pub fn cmd_replace_remote_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 3, usage("replace_remote_data"))?;
-    let index = int(&argv[1])?;
     let s = session(interp, ctx)?;
-    let loaded = s.volumes().len();
-    let which = if index <= 0 {
-        None
-    } else if index as usize <= loaded {
-        Some(index as usize - 1)
-    } else {
-        return Err(tcl_error(format!(
-            "replace_remote_data: no data volume {index} to replace ({loaded} loaded)"
-        )));
-    };
+    let which = replace_index(&argv[1], s.volumes().len(), "replace_remote_data")?;
     // `Some(past the end)` appends but is still a replace for the message.
     s.load_remote_data(argv[2].as_str(), Some(which.unwrap_or(usize::MAX)))
         .map_err(to_tcl)?;
