@@ -42,3 +42,26 @@ pub fn max_channel_difference(a: &vfleet::image::Image, b: &vfleet::image::Image
         .max()
         .unwrap_or(0)
 }
+
+/// A renderer tree of `procs` ray casters (0: local mode) on `threads` threads, quiet,
+/// holding `vol` with [`synthetic_tfun`], default settings and the default camera at
+/// `size × size` pixels.
+pub fn synthetic_renderer(
+    vol: &std::sync::Arc<vfleet::volume::DataVolume>,
+    procs: usize,
+    threads: usize,
+    size: usize,
+) -> std::io::Result<vfleet_actors::LocalRenderer> {
+    let mut r = vfleet_actors::LocalRenderer::start(vfleet_actors::RendererConfig {
+        threads,
+        quiet: true,
+        procs,
+        ..Default::default()
+    })?;
+    r.set_volume(0, vol.clone());
+    r.set_transfer_function(synthetic_tfun());
+    r.set_settings(vfleet::render::RenderSettings::default());
+    let camera = vfleet::camera::Camera::for_bbox(&vfleet::grid::BBox::UNIT);
+    r.set_view(vfleet::render::View::new(camera, size, size));
+    Ok(r)
+}

@@ -12,13 +12,10 @@
 
 use std::sync::Arc;
 use std::time::{Duration, Instant};
-use vfleet::camera::Camera;
 use vfleet::demo::{DemoSpec, Kind};
 use vfleet::grid::BBox;
-use vfleet::render::{RenderSettings, View};
 use vfleet_actors::mpi::{self, Role, Traffic};
-use vfleet_actors::{LocalRenderer, RendererConfig};
-use vfleet_bench::{median, synthetic_tfun};
+use vfleet_bench::{median, synthetic_renderer};
 
 fn main() -> anyhow::Result<()> {
     let role = mpi::start(true)?;
@@ -52,16 +49,7 @@ fn main() -> anyhow::Result<()> {
             vfleet::demo::volume(&DemoSpec::cube(n, Kind::Mixed), BBox::UNIT)
                 .map_err(anyhow::Error::msg)?,
         );
-        let mut r = LocalRenderer::start(RendererConfig {
-            threads,
-            quiet: true,
-            procs,
-            ..Default::default()
-        })?;
-        r.set_volume(0, vol.clone());
-        r.set_transfer_function(synthetic_tfun());
-        r.set_settings(RenderSettings::default());
-        r.set_view(View::new(Camera::for_bbox(&BBox::UNIT), image, image));
+        let mut r = synthetic_renderer(&vol, procs, threads, image)?;
         let t = Instant::now();
         r.render(wait, || false)?; // ships the parts and builds the sample volumes
         let first_ms = t.elapsed().as_secs_f64() * 1e3;

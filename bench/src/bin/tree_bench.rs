@@ -24,8 +24,9 @@ use vfleet::grid::{BBox, Grid};
 use vfleet::partition::{split_axis, split_procs, Brick, GHOST};
 use vfleet::render::{RayCaster, RayStates, RenderSettings, View};
 use vfleet::sample::SampleVolume;
-use vfleet_actors::{LocalRenderer, RendererConfig};
-use vfleet_bench::{cpu_seconds, max_channel_difference, median, synthetic_tfun};
+use vfleet_bench::{
+    cpu_seconds, max_channel_difference, median, synthetic_renderer, synthetic_tfun,
+};
 
 /// The leaves of a tree of `procs` over `brick`, in the order the rays of `view` meet them.
 fn front_to_back(
@@ -112,16 +113,7 @@ fn main() -> anyhow::Result<()> {
     let mut local_ms = None;
     let mut local_image = None;
     for procs in [0, 1, 2, 4, 8] {
-        let mut r = LocalRenderer::start(RendererConfig {
-            threads,
-            quiet: true,
-            procs,
-            ..Default::default()
-        })?;
-        r.set_volume(0, vol.clone());
-        r.set_transfer_function(synthetic_tfun());
-        r.set_settings(RenderSettings::default());
-        r.set_view(View::new(Camera::for_bbox(&BBox::UNIT), size, size));
+        let mut r = synthetic_renderer(&vol, procs, threads, size)?;
         let wait = Duration::from_secs(600);
         let t = Instant::now();
         let first = r.render(wait, || false)?; // builds the sample volumes
