@@ -14,8 +14,10 @@
 //! the compositor hands the rays of the view ([`vfleet::render::RayStates`]) to the child
 //! the rays meet first, then what comes back to the other child, and pushes the result up
 //! (as an image at the root). Each leaf continues the unsplit ray exactly, so the picture
-//! is the local mode's. Leaves of one tree then trace one after the other, each with all
-//! its threads; over a network the same protocol pipelines frames.
+//! is the local mode's. Leaves of one frame then trace one after the other, each on all the
+//! threads of the tree's shared pool (see the service module); across machines (the MPI
+//! transport) the same protocol holds, and more ranks buy memory rather than frame time
+//! until several frames are kept in flight.
 //!
 //! Nobody polls: every step is a pushed message. A child's failure is passed up at once
 //! naming that child, and the frame is given up.
