@@ -219,19 +219,7 @@ impl Session {
         let (vol, info) = vfleet::volume::load_with_bbox(Path::new(file), bbox)
             .map_err(|e| fail(e.to_string()))?;
         let replacing = which.filter(|&w| w < self.volumes.len());
-        let reference = match replacing {
-            Some(0) if self.volumes.len() == 1 => None,
-            _ => self.volumes.first(),
-        };
-        if let Some(first) = reference {
-            if first.grid != vol.grid {
-                return Err(fail(format!(
-                    "incommensurate with the loaded data: {:?} voxels, first volume has {:?}",
-                    vol.dims(),
-                    first.dims()
-                )));
-            }
-        }
+        self.check_commensurate(&vol, replacing).map_err(fail)?;
         self.store_volume(Arc::new(vol), info, replacing, &name);
         Ok(())
     }
@@ -264,22 +252,28 @@ impl Session {
             fail(e)
         })?;
         let replacing = which.filter(|&w| w < self.volumes.len());
+        self.check_commensurate(&vol, replacing)
+            .map_err(|e| fail(Some(e)))?;
+        let name = vol.name.clone();
+        self.store_volume(vol, info, replacing, &name);
+        Ok(())
+    }
+
+    /// Whether `vol` may join the loaded volumes (at `replacing`, or appended): every
+    /// volume must share the first one's grid, unless it replaces the only one.
+    fn check_commensurate(&self, vol: &DataVolume, replacing: Option<usize>) -> Result<(), String> {
         let reference = match replacing {
             Some(0) if self.volumes.len() == 1 => None,
             _ => self.volumes.first(),
         };
-        if let Some(first) = reference {
-            if first.grid != vol.grid {
-                return Err(fail(Some(format!(
-                    "incommensurate with the loaded data: {:?} voxels, first volume has {:?}",
-                    vol.dims(),
-                    first.dims()
-                ))));
-            }
+        match reference {
+            Some(first) if first.grid != vol.grid => Err(format!(
+                "incommensurate with the loaded data: {:?} voxels, first volume has {:?}",
+                vol.dims(),
+                first.dims()
+            )),
+            _ => Ok(()),
         }
-        let name = vol.name.clone();
-        self.store_volume(vol, info, replacing, &name);
-        Ok(())
     }
 
     /// Puts a loaded volume at `replacing` (0-based) or appends it, sends it to the
