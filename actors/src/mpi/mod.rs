@@ -123,7 +123,7 @@ pub struct Transport {
     /// Rank 0's logger.
     log_sink: Mutex<Option<Addr<Logger>>>,
     /// Volumes read on the top renderer's rank, known here by shape only.
-    placeholders: Mutex<Vec<(Weak<DataVolume>, OpenRequest)>>,
+    remote_shapes: Mutex<Vec<(Weak<DataVolume>, OpenRequest)>>,
     /// Tree generations (rank 0) and `Open` tickets.
     counter: AtomicU64,
     /// What this rank sent (see [`Traffic`]).
@@ -195,7 +195,7 @@ pub fn start(quiet: bool) -> Result<Role, MpiError> {
         routes: Mutex::new(HashMap::new()),
         inbox: inbox_rx,
         log_sink: Mutex::new(None),
-        placeholders: Mutex::new(Vec::new()),
+        remote_shapes: Mutex::new(Vec::new()),
         counter: AtomicU64::new(0),
         counts,
         thread: Mutex::new(Some(thread)),
@@ -478,8 +478,8 @@ impl Transport {
     }
 
     /// Reads a data file on the top renderer's rank (rank 1): `load_remote_data`. Returns
-    /// a placeholder volume (the shape, no voxels) for the user interface's list and the
-    /// file's description; handing the placeholder to the tree (`SetVolume`) makes the top
+    /// a shape-only volume (dims, box and name; no voxels) for the user interface's list and
+    /// the file's description; handing that volume to the tree (`SetVolume`) makes the top
     /// renderer use the volume it read. The voxels never come to this rank.
     pub fn open_remote(
         &self,
@@ -503,15 +503,16 @@ impl Transport {
         })?;
         let meta = meta.map_err(MpiError::Remote)?;
         let shape = Arc::new(meta.shape);
-        let mut list = self.placeholders.lock().expect("placeholders");
+        let mut list = self.remote_shapes.lock().expect("remote shapes");
         list.retain(|(w, _)| w.strong_count() > 0);
         list.push((Arc::downgrade(&shape), req));
         Ok((shape, meta.info))
     }
 
-    /// The request that read `volume` remotely, if it is such a placeholder.
-    pub(crate) fn placeholder(&self, volume: &Arc<DataVolume>) -> Option<OpenRequest> {
-        let list = self.placeholders.lock().expect("placeholders");
+    /// The request that read `volume` remotely, if it is the shape-only volume
+    /// [`Transport::open_remote`] returned.
+    pub(crate) fn remote_request(&self, volume: &Arc<DataVolume>) -> Option<OpenRequest> {
+        let list = self.remote_shapes.lock().expect("remote shapes");
         list.iter()
             .find(|(w, _)| std::ptr::eq(w.as_ptr(), Arc::as_ptr(volume)))
             .map(|(_, r)| r.clone())

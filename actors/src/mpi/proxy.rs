@@ -70,7 +70,7 @@ impl Actor for RemoteRenderer {
 impl Handler<SetVolume> for RemoteRenderer {
     type Result = ();
     fn handle(&mut self, msg: SetVolume, _: &mut Context<Self>) {
-        match self.t.placeholder(&msg.volume) {
+        match self.t.remote_request(&msg.volume) {
             Some(request) => self.down(DownMsg::SetOpenedVolume {
                 slot: msg.slot,
                 ticket: request.ticket,
