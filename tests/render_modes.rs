@@ -251,7 +251,10 @@ fn mipmap_blends_the_two_levels_around_the_ray_spacing() {
     let sv = z_slabs();
     // The level-2 cells (2³ voxels): rgb (4·255) >> 3 = 127, alpha (4·200) >> 3 = 100.
     let up = [127.0 / 255.0, 127.0 / 255.0, 127.0 / 255.0, 100.0 / 255.0];
-    assert_eq!(sv.levels[2].cells[0].rgba, Rgba8::new(127, 127, 127, 100));
+    assert_eq!(
+        sv.levels[2].get(0, 0, 0).unwrap().rgba,
+        Rgba8::new(127, 127, 127, 100)
+    );
     // A 1×1 parallel view has ray spacing s = 2·D·tan(φ/2) = 0.2 for D = 5: S₀ = 1/8 <
     // s ≤ 2·S₀, so m_min = 2, m_max = 3 (the leaves); φ = 2(1 − s/S) = 0.4 as the
     // original starts it, 2s/S − 1 = 0.6 consistently (C-2); parallel rays keep φ.
@@ -399,8 +402,8 @@ fn demo_volume(n: usize) -> SampleVolume {
 
 /// The one gradient every leaf of `sv` has.
 fn uniform_gradient(sv: &SampleVolume) -> Vec3 {
-    let g = sv.leaves().cells[0].grad;
-    assert!(sv.leaves().cells.iter().all(|c| c.grad == g));
+    let g = sv.leaves().get(0, 0, 0).unwrap().grad;
+    assert!(sv.leaves().iter().all(|(_, c)| c.grad == g));
     Vec3::new(g[0] as f32, g[1] as f32, g[2] as f32)
 }
 
@@ -958,12 +961,16 @@ fn trilinear_mipmap_blends_increments_of_the_two_levels() {
         .map(|(l, &w)| {
             let mut lv = Level::new(w);
             let a = if l == 3 { 40 } else { 120 };
-            for c in &mut lv.cells {
-                *c = Cell {
-                    rgba: Rgba8::new(255, 255, 255, a),
-                    grad: [0; 3],
-                    err: 255,
-                };
+            for i in 0..w[0] {
+                for j in 0..w[1] {
+                    for k in 0..w[2] {
+                        *lv.get_mut(i, j, k).unwrap() = Cell {
+                            rgba: Rgba8::new(255, 255, 255, a),
+                            grad: [0; 3],
+                            err: 255,
+                        };
+                    }
+                }
             }
             lv
         })

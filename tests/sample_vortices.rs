@@ -224,15 +224,15 @@ fn pyramid_and_threads() {
     // 48³ → L = 6, levels 1, 2, 3, 6, 12, 24, 48 per axis (no padding cells lost).
     assert_eq!(a.depth, 6);
     assert_eq!(
-        a.levels.iter().map(|l| l.dims[0]).collect::<Vec<_>>(),
+        a.levels.iter().map(|l| l.dims()[0]).collect::<Vec<_>>(),
         [1, 2, 3, 6, 12, 24, 48]
     );
     // Every coarse cell is the parent of its existing children.
     for l in 0..a.depth {
         let (p, c) = (&a.levels[l], &a.levels[l + 1]);
-        for i in 0..p.dims[0] {
-            for j in 0..p.dims[1] {
-                for k in 0..p.dims[2] {
+        for i in 0..p.dims()[0] {
+            for j in 0..p.dims()[1] {
+                for k in 0..p.dims()[2] {
                     let kids: Vec<Cell> = (0..8)
                         .filter_map(|n| {
                             c.get(2 * i + (n >> 2), 2 * j + ((n >> 1) & 1), 2 * k + (n & 1))
@@ -251,7 +251,7 @@ fn pyramid_and_threads() {
     // The leaf (0,0,0) error is the largest channel step to its 7 neighbours (the corner
     // of the volume clips the other 19).
     let l2 = &a.levels[2];
-    assert_eq!(l2.dims, [3, 3, 3]);
+    assert_eq!(l2.dims(), [3, 3, 3]);
     let corner = a.leaves().get(0, 0, 0).unwrap();
     let mut want = 0u8;
     for n in 1..8 {
@@ -261,12 +261,40 @@ fn pyramid_and_threads() {
         }
     }
     assert_eq!(corner.err, want);
-    // 8 bytes per cell, plus one max-alpha byte per cell of the levels above the leaves'
-    // parents.
-    let summaries: usize = a.levels[..a.depth - 1].iter().map(|l| l.cells.len()).sum();
+    // 8 bytes per stored cell, 4 per brick-table entry, plus one max-alpha byte per stored
+    // cell of the levels above the leaves' parents.
+    let summaries: usize = a.levels[..a.depth - 1]
+        .iter()
+        .map(|l| l.cells().len())
+        .sum();
     assert_eq!(
         a.cell_bytes(),
-        8 * a.levels.iter().map(|l| l.cells.len()).sum::<usize>() + summaries
+        a.levels
+            .iter()
+            .map(|l| 8 * l.cells().len() + 4 * l.table().len())
+            .sum::<usize>()
+            + summaries
     );
-    assert!(a.cell_bytes() as f64 / (48.0 * 48.0 * 48.0) <= 9.2);
+    // Every stored brick but the shared zero brick holds a cell that is not zero.
+    for l in &a.levels {
+        let stored: std::collections::BTreeSet<u32> = l.table().iter().copied().collect();
+        assert_eq!(
+            stored.len() + usize::from(!stored.contains(&0)),
+            l.stored_bricks()
+        );
+    }
+    // Dense, this pyramid would cost 8 bytes per cell plus the summaries: under the
+    // original's 9.2 bytes per voxel. The bricks add a fixed cost (the padding of the small
+    // coarse levels' partial bricks, the tables), under 64 KiB however large the volume.
+    let cells = |l: &vfleet::sample::Level| l.dims().iter().product::<usize>();
+    let dense = 8 * a.levels.iter().map(cells).sum::<usize>()
+        + a.levels[..a.depth - 1].iter().map(cells).sum::<usize>();
+    assert!(dense as f64 / (48.0 * 48.0 * 48.0) <= 9.2);
+    assert!(
+        a.cell_bytes() <= dense + 64 * 1024,
+        "{} {dense}",
+        a.cell_bytes()
+    );
+    // sample.tfn leaves no 8³ brick of vortices empty: every leaf brick is stored once.
+    assert_eq!(a.leaves().stored_bricks(), 6 * 6 * 6);
 }

@@ -491,12 +491,7 @@ impl RayCaster {
         settings: &RenderSettings,
     ) -> Result<Tracer<'a>, RenderError> {
         let rays = view.camera.rays(view.width, view.height)?;
-        if sv.levels.len() != sv.depth + 1
-            || sv
-                .levels
-                .iter()
-                .any(|l| l.cells.is_empty() || l.cells.len() != l.dims[0] * l.dims[1] * l.dims[2])
-        {
+        if sv.levels.len() != sv.depth + 1 || sv.levels.iter().any(|l| l.dims().contains(&0)) {
             return Err(RenderError::EmptyVolume);
         }
         if !(settings.opacity_scale.is_finite() && settings.opacity_scale >= 0.0) {
@@ -577,7 +572,7 @@ impl RayCaster {
             full_depth,
             mip_blend: settings.mipmap_blend,
             tri_tol: settings.quality.color_comp_error as f32 / 255.0 + 0.001,
-            next_ray_stride: next_ray_stride(&rays, &to_object, inv_spacing, sv.leaves().dims),
+            next_ray_stride: next_ray_stride(&rays, &to_object, inv_spacing, sv.leaves().dims()),
         };
         Ok(tracer)
     }
@@ -1242,8 +1237,8 @@ impl<'a> Tracer<'a> {
             sv.interp_leaf(idx[0] as isize, idx[1] as isize, idx[2] as isize)
         } else {
             let lv = &sv.levels[level];
-            let c = [0, 1, 2].map(|a| (idx[a].max(0) as usize).min(lv.dims[a] - 1));
-            &lv.cells[lv.index(c[0], c[1], c[2])]
+            let c = [0, 1, 2].map(|a| (idx[a].max(0) as usize).min(lv.dims()[a] - 1));
+            &lv.cells()[lv.index(c[0], c[1], c[2])]
         }
     }
 

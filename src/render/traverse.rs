@@ -18,7 +18,7 @@
 //! value is the same expression of the same plane as a fresh computation would give, so
 //! the walk is bit for bit the one that recomputed all three planes at every cell.
 
-use crate::sample::{Cell, SampleVolume};
+use crate::sample::{brick_local, Cell, SampleVolume, BRICK_SHIFT};
 use std::cmp::Ordering;
 
 /// One level of the pyramid as the walker sees it.
@@ -26,13 +26,34 @@ use std::cmp::Ordering;
 pub(crate) struct LevelView<'a> {
     /// Cells per axis.
     dims: [i32; 3],
-    /// Dense cells, x slowest.
+    /// Bricks along y and z ([`crate::sample::Level::bricks`]).
+    by: i32,
+    bz: i32,
+    /// Per brick, its slot in `cells` ([`crate::sample::Level::table`]).
+    table: &'a [u32],
+    /// The stored cells, 512 per brick.
     cells: &'a [Cell],
-    /// Per cell, the largest leaf alpha below it ([`crate::sample::Level::max_alpha`]);
-    /// empty for the leaves or when not computed (then no cell is known to be empty).
+    /// Per stored cell, the largest leaf alpha below it
+    /// ([`crate::sample::Level::max_alpha`]); empty for the leaves or when not computed
+    /// (then no cell is known to be empty).
     max: &'a [u8],
     /// Cell edge in leaf-voxel units.
     size: f32,
+}
+
+impl LevelView<'_> {
+    /// Index in `cells` (and `max`) of cell `(i, j, k)`, which must lie inside the level
+    /// (`0 ≤ i < dims[0]`, …): its brick's slot times 512 plus its place in the brick.
+    #[inline(always)]
+    fn slot(&self, i: i32, j: i32, k: i32) -> usize {
+        const S: i32 = BRICK_SHIFT as i32;
+        let b = (((i >> S) * self.by + (j >> S)) * self.bz + (k >> S)) as usize;
+        debug_assert!(b < self.table.len());
+        // SAFETY: for a cell inside the level, `b` is below the number of bricks, which is
+        // the table's length (a `Level` invariant).
+        let base = (unsafe { *self.table.get_unchecked(b) } as usize) << (3 * BRICK_SHIFT);
+        base | brick_local(i as usize, j as usize, k as usize)
+    }
 }
 
 /// The levels of a sample volume, prepared once per render.
@@ -53,17 +74,18 @@ impl<'a> Pyramid<'a> {
             .take(depth + 1)
             .enumerate()
             .map(|(l, lv)| LevelView {
-                dims: lv.dims.map(|d| d as i32),
-                cells: &lv.cells,
+                dims: lv.dims().map(|d| d as i32),
+                by: lv.bricks()[1] as i32,
+                bz: lv.bricks()[2] as i32,
+                table: lv.table(),
+                cells: lv.cells(),
                 max: lv.max_alpha().unwrap_or(&[]),
                 size: (1u64 << (depth - l)) as f32,
             })
             .collect::<Vec<_>>();
-        let empty = levels.is_empty()
-            || levels.iter().any(|l| {
-                let n = l.dims.iter().map(|&d| d.max(0) as usize).product::<usize>();
-                l.cells.is_empty() || l.cells.len() != n || !(l.max.is_empty() || l.max.len() == n)
-            });
+        // A `Level` guarantees one table entry per brick, entries below its stored bricks
+        // and a summary of one byte per stored cell or none.
+        let empty = levels.is_empty() || levels.iter().any(|l| l.dims.contains(&0));
         Pyramid {
             levels,
             depth,
@@ -78,8 +100,7 @@ impl<'a> Pyramid<'a> {
         self.depth.min(1)
     }
 
-    /// Whether the pyramid has no cell to walk: no level, an empty level, or a malformed
-    /// one (cells not `dims[0]·dims[1]·dims[2]`, or a max-alpha summary of another length).
+    /// Whether the pyramid has no cell to walk: no level, or a level without cells.
     /// The walker's unchecked cell reads rely on this being false for every walk it makes.
     #[inline]
     pub(crate) fn is_empty(&self) -> bool {
@@ -322,14 +343,14 @@ impl<'p, 'a> Walker<'p, 'a> {
             let lv = unsafe { self.pyr.levels.get_unchecked(self.level) };
             let [i, j, k] = self.idx;
             // Indices below the start level are never negative (`advance` ends the walk
-            // there), so these tests bound `n` below `dims[0]·dims[1]·dims[2]`.
+            // there), so these tests put the cell inside the level.
             let exists = i < lv.dims[0] && j < lv.dims[1] && k < lv.dims[2];
             let mut found = None;
             if exists {
-                let n = ((i * lv.dims[1] + j) * lv.dims[2] + k) as usize;
+                let n = lv.slot(i, j, k);
                 debug_assert!(n < lv.cells.len());
-                // SAFETY: a walk is only made over a pyramid that is not `is_empty`, whose
-                // levels hold exactly `dims[0]·dims[1]·dims[2]` cells, and `n` is below that.
+                // SAFETY: `(i, j, k)` lies inside the level, so `n` is a stored cell (a
+                // `Level` invariant: table entries are below the stored bricks).
                 let cell = unsafe { lv.cells.get_unchecked(n) };
                 let leaf = self.level == self.pyr.depth;
                 let max = if leaf {
@@ -337,7 +358,7 @@ impl<'p, 'a> Walker<'p, 'a> {
                 } else if lv.max.is_empty() {
                     255
                 } else {
-                    // SAFETY: a non-empty summary has one byte per cell (`is_empty`).
+                    // SAFETY: a non-empty summary has one byte per stored cell (a `Level` invariant).
                     unsafe { *lv.max.get_unchecked(n) }
                 };
                 if !leaf
@@ -425,7 +446,7 @@ impl<'p, 'a> Walker<'p, 'a> {
             if !(i < lv.dims[0] && j < lv.dims[1] && k < lv.dims[2]) {
                 return;
             }
-            let n = ((i * lv.dims[1] + j) * lv.dims[2] + k) as usize;
+            let n = lv.slot(i, j, k);
             // SAFETY: as in `current`.
             let cell = unsafe { lv.cells.get_unchecked(n) };
             if !self.forced(lv, cell, n) {
@@ -445,7 +466,7 @@ impl<'p, 'a> Walker<'p, 'a> {
         let max = if lv.max.is_empty() {
             255
         } else {
-            // SAFETY: a non-empty summary has one byte per cell (`Pyramid::is_empty`).
+            // SAFETY: a non-empty summary has one byte per stored cell (a `Level` invariant).
             unsafe { *lv.max.get_unchecked(n) }
         };
         max >= self.force_om && cell.rgba.a() as u16 + cell.err as u16 >= self.force_om as u16
@@ -485,7 +506,7 @@ impl<'p, 'a> Walker<'p, 'a> {
             if !(i < lv.dims[0] && j < lv.dims[1] && k < lv.dims[2]) {
                 break;
             }
-            let n = ((i * lv.dims[1] + j) * lv.dims[2] + k) as usize;
+            let n = lv.slot(i, j, k);
             // SAFETY: as in `current`.
             let cell = unsafe { lv.cells.get_unchecked(n) };
             if !self.forced(lv, cell, n) {

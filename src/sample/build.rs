@@ -13,7 +13,10 @@
 //! (and one `f32` multiply per gradient component), so the result is identical whatever
 //! the number of threads or the chunking.
 
-use super::{leaf, Cell, Level, SampleVolume};
+use super::{
+    brick_local, copy_dense_brick, leaf, zeroed_cells, Cell, Level, LevelBuilder, SampleVolume,
+    BRICK, BRICK_CELLS, BRICK_SHIFT,
+};
 use crate::color::Rgba8;
 use crate::grid::Grid;
 use crate::tfun::{EvalRegion, TransferFunction};
@@ -136,202 +139,388 @@ impl SampleVolume {
         region: &EvalRegion,
     ) -> Result<Self, SampleError> {
         let grid = validate(tf, vols, region)?;
-        let mut sv = Self::allocate(grid);
-        sv.fill(tf, vols, region);
-        Ok(sv)
+        let leaves = build_leaves(tf, vols, region, grid.dims, gradient_scale(&grid));
+        Ok(Self::from_leaves(
+            grid,
+            leaves,
+            super::Placement::whole(grid),
+        ))
     }
 
-    /// Recomputes every cell after a change of transfer function or data, keeping the
-    /// pyramid's allocation (semantics §4.6). If the dimensions changed, the pyramid is
-    /// freed and rebuilt for the new ones; a changed world box with the same dimensions
-    /// is adopted in place (it only changes the gradient scale `ρ`). On error `self` is
-    /// left unchanged. Arguments as for [`SampleVolume::build`].
+    /// Recomputes every cell after a change of transfer function or data (semantics §4.6),
+    /// adopting the new volumes' grid. On error `self` is left unchanged.
+    ///
+    /// Unlike the original, which refilled its dense pyramid in place, the old pyramid is
+    /// freed first and a new one built: which bricks are stored depends on the transfer
+    /// function (empty space is not stored), so the old allocation does not fit the new
+    /// cells in general. Freeing first keeps the two from ever coexisting. Arguments as
+    /// for [`SampleVolume::build`].
     pub fn regenerate(
         &mut self,
         tf: &TransferFunction,
         vols: &[&DataVolume],
         region: &EvalRegion,
     ) -> Result<(), SampleError> {
-        let grid = validate(tf, vols, region)?;
-        if grid.dims != self.grid.dims {
-            // Free the old pyramid first so that the two never coexist.
-            self.levels = Vec::new();
-            *self = Self::allocate(grid);
-        }
-        self.grid = grid;
-        self.placement = super::Placement::whole(grid);
+        validate(tf, vols, region)?;
+        self.levels = Vec::new();
         self.halo = None;
-        self.fill(tf, vols, region);
+        *self = Self::build(tf, vols, region)?;
         Ok(())
     }
 
-    /// A pyramid of default cells for `grid`.
-    pub(super) fn allocate(grid: Grid) -> Self {
+    /// The sample volume over `leaves` (of `grid`'s dims): every coarse level built from
+    /// the one below it, then the max-alpha summaries.
+    pub(super) fn from_leaves(grid: Grid, leaves: Level, placement: super::Placement) -> Self {
         let (depth, dims) = Self::level_dims(grid.dims);
-        let levels = dims.into_iter().map(Level::new).collect();
-        SampleVolume {
+        let mut levels = Vec::with_capacity(depth + 1);
+        levels.push(leaves);
+        for l in (0..depth).rev() {
+            let parent = coarsen(levels.last().expect("the leaves"), dims[l]);
+            levels.push(parent);
+        }
+        levels.reverse();
+        let mut sv = SampleVolume {
             grid,
             depth,
             levels,
-            placement: super::Placement::whole(grid),
+            placement,
             halo: None,
+        };
+        sv.update_max_alpha();
+        sv
+    }
+}
+
+/// x-planes of leaves computed at a time by [`build_leaves`] (a multiple of the brick edge).
+const LEAF_SLAB: usize = 4 * BRICK;
+
+/// Passes 1 and 2 for the leaf level of `dims` voxels, stored in bricks as they are made:
+/// [`LEAF_SLAB`] x-planes at a time are coloured, given their gradients and errors (which
+/// read colours up to two planes on either side) and packed, so the only full-size array
+/// is the level itself. The two planes on either side of a slab are kept from the slab
+/// before, not coloured again. The cells equal those of [`dense_leaves`].
+pub(super) fn build_leaves(
+    tf: &TransferFunction,
+    vols: &[&DataVolume],
+    region: &EvalRegion,
+    dims: [usize; 3],
+    rho: [f32; 3],
+) -> Level {
+    let [nx, ny, nz] = dims;
+    let p = ny * nz;
+    let mut builder = LevelBuilder::new(dims);
+    let mut window = zeroed_cells((LEAF_SLAB + 4).min(nx) * p);
+    // The planes the window holds: `[w0, w1)`.
+    let (mut w0, mut w1) = (0usize, 0usize);
+    let mut a = 0;
+    while a < nx {
+        let b = (a + LEAF_SLAB).min(nx);
+        let (n0, n1) = (a.saturating_sub(2), (b + 2).min(nx));
+        let keep = w1.saturating_sub(n0);
+        if keep > 0 {
+            window.copy_within((n0 - w0) * p..(w1 - w0) * p, 0);
         }
-    }
-
-    /// Fills every level from the transfer function (inputs already validated).
-    fn fill(&mut self, tf: &TransferFunction, vols: &[&DataVolume], region: &EvalRegion) {
-        self.fill_leaves(tf, vols, region, gradient_scale(&self.grid));
-        self.coarsen_all();
-    }
-
-    /// Passes 1 and 2: leaf colours, gradients (with the inverse aspect `rho`) and errors.
-    pub(super) fn fill_leaves(
-        &mut self,
-        tf: &TransferFunction,
-        vols: &[&DataVolume],
-        region: &EvalRegion,
-        rho: [f32; 3],
-    ) {
-        let leaves = &mut self.levels[self.depth];
-        fill_leaf_colours(leaves, tf, vols, region);
-        leaf::gradients_and_errors(&mut leaves.cells, leaves.dims, rho);
-    }
-
-    /// Pass 3: every coarse level from the leaves, then the max-alpha summaries.
-    pub(super) fn coarsen_all(&mut self) {
-        for l in (0..self.depth).rev() {
-            let (coarse, fine) = self.levels.split_at_mut(l + 1);
-            coarsen(&fine[0], &mut coarse[l]);
+        fill_leaf_colours(
+            &mut window[keep * p..(n1 - n0) * p],
+            n0 + keep,
+            dims,
+            tf,
+            vols,
+            region,
+        );
+        let (before, rest) = window[..(n1 - n0) * p].split_at_mut((a - n0) * p);
+        let (own, after) = rest.split_at_mut((b - a) * p);
+        leaf::gradients_and_errors_planes(own, a, before, after, dims, rho);
+        let own: &[Cell] = own;
+        while builder.next_plane() < b {
+            builder.push_slab(|first, out| copy_dense_brick(own, a, dims, first, out));
         }
-        self.update_max_alpha();
+        (w0, w1) = (n0, n1);
+        a = b;
+    }
+    builder.finish()
+}
+
+/// Passes 1 and 2 over a dense grid of leaves (x slowest, z fastest): colours, then
+/// gradients (with the inverse aspect `rho`) and errors.
+pub(super) fn dense_leaves(
+    tf: &TransferFunction,
+    vols: &[&DataVolume],
+    region: &EvalRegion,
+    dims: [usize; 3],
+    rho: [f32; 3],
+) -> Vec<Cell> {
+    let mut cells = zeroed_cells(dims.iter().product());
+    fill_leaf_colours(&mut cells, 0, dims, tf, vols, region);
+    leaf::gradients_and_errors_planes(&mut cells, 0, &[], &[], dims, rho);
+    cells
+}
+
+/// Offsets within a brick of the eight children of a parent cell from the first one.
+const CHILDREN: [usize; 8] = [
+    0,
+    1,
+    BRICK,
+    BRICK + 1,
+    BRICK * BRICK,
+    BRICK * BRICK + 1,
+    BRICK * BRICK + BRICK,
+    BRICK * BRICK + BRICK + 1,
+];
+
+/// Splits brick number `b` of a level with `bricks` bricks per axis into brick indices.
+#[inline]
+fn brick_indices(b: usize, bricks: [usize; 3]) -> [usize; 3] {
+    [
+        b / (bricks[1] * bricks[2]),
+        b / bricks[2] % bricks[1],
+        b % bricks[2],
+    ]
+}
+
+/// Calls `f(p, g, n)` for every existing cell of the parent brick whose first cell is
+/// `first` (parent level of `pdims` cells over `child`): `p` its position within the
+/// brick, `g` its level indices and `n` the index in `child.cells()` of its first child;
+/// the others follow at `n + ` [`CHILDREN`] offsets, in the same child brick. A parent brick's children fill the 2×2×2 child
+/// bricks below it, one octant of the parent brick each.
+#[inline]
+fn for_each_parent<F>(child: &Level, pdims: [usize; 3], first: [usize; 3], mut f: F)
+where
+    F: FnMut([usize; 3], [usize; 3], usize),
+{
+    let cb = child.bricks();
+    let half = BRICK / 2;
+    for o in 0..8 {
+        let oct = [o >> 2, (o >> 1) & 1, o & 1];
+        let b = [0, 1, 2].map(|a| 2 * (first[a] >> BRICK_SHIFT) + oct[a]);
+        if (0..3).any(|a| b[a] >= cb[a]) {
+            continue; // no children there: parent padding
+        }
+        let kids = child.table()[(b[0] * cb[1] + b[1]) * cb[2] + b[2]] as usize * BRICK_CELLS;
+        for pi in 0..half {
+            for pj in 0..half {
+                for pk in 0..half {
+                    let p = [oct[0] * half + pi, oct[1] * half + pj, oct[2] * half + pk];
+                    let g = [0, 1, 2].map(|a| first[a] + p[a]);
+                    if (0..3).any(|a| g[a] >= pdims[a]) {
+                        continue;
+                    }
+                    f(p, g, kids + brick_local(2 * pi, 2 * pj, 2 * pk));
+                }
+            }
+        }
     }
 }
 
 /// The max-alpha summary of `parent` from the level below it: per parent cell, the largest
 /// of its existing children's alpha bytes (when `child_is_leaf`) or max-alpha bytes.
-/// Reuses `parent`'s allocation when it has the right size.
+/// A brick sharing the zero brick whose summary is not all zero (a level edited by hand)
+/// is given a slot of its own.
 pub(super) fn coarsen_max_alpha(child: &Level, child_is_leaf: bool, parent: &mut Level) {
-    let [cx, cy, cz] = child.dims;
-    let [_, py, pz] = parent.dims;
-    let n = parent.cells.len();
-    let mut out = std::mem::take(&mut parent.max_alpha);
-    out.resize(n, 0);
+    let pdims = parent.dims();
+    let pb = parent.bricks();
+    let nb = pb.iter().product::<usize>();
     let child_max: &[u8] = if child_is_leaf { &[] } else { &child.max_alpha };
-    let value = |idx: usize| -> u8 {
-        if child_is_leaf {
-            child.cells[idx].rgba.a()
-        } else {
-            child_max[idx]
-        }
-    };
-    out.par_chunks_mut(py * pz)
-        .enumerate()
-        .for_each(|(i, plane)| {
-            for (j, row) in plane.chunks_exact_mut(pz).enumerate() {
-                row.fill(0);
-                for a in 2 * i..(2 * i + 2).min(cx) {
-                    for b in 2 * j..(2 * j + 2).min(cy) {
-                        let base = (a * cy + b) * cz;
-                        for (k, o) in row.iter_mut().enumerate() {
-                            for c in 2 * k..(2 * k + 2).min(cz) {
-                                *o = (*o).max(value(base + c));
-                            }
+    let cells = child.cells();
+    let maxes: Vec<[u8; BRICK_CELLS]> = (0..nb)
+        .into_par_iter()
+        .map(|b| {
+            let first = brick_indices(b, pb).map(|x| x * BRICK);
+            let mut out = [0u8; BRICK_CELLS];
+            for_each_parent(child, pdims, first, |p, _, n| {
+                // Padding children have zero alpha and summary, so all eight may count.
+                let m = CHILDREN
+                    .iter()
+                    .map(|&o| {
+                        if child_is_leaf {
+                            cells[n + o].rgba.a()
+                        } else {
+                            child_max[n + o]
                         }
-                    }
-                }
-            }
-        });
+                    })
+                    .max()
+                    .unwrap_or(0);
+                out[brick_local(p[0], p[1], p[2])] = m;
+            });
+            out
+        })
+        .collect();
+    parent.max_alpha = Vec::new();
+    for (b, m) in maxes.iter().enumerate() {
+        if m.iter().any(|&x| x > 0) {
+            parent.unshare(b);
+        }
+    }
+    let mut out = vec![0u8; parent.cells().len()];
+    for (b, m) in maxes.iter().enumerate() {
+        let slot = parent.table()[b] as usize;
+        if parent.zero_slot != Some(slot as u32) {
+            out[slot * BRICK_CELLS..][..BRICK_CELLS].copy_from_slice(m);
+        }
+    }
     parent.max_alpha = out;
 }
 
-/// Pass 1: every leaf's colour from the transfer function's row evaluation, parallel over
-/// x-planes. Gradient and error fields are left for pass 2.
+/// Pass 1: the colours of x-planes `first..` of `dims` leaves into the dense `cells`
+/// (whole planes) from the transfer function's row evaluation, parallel over planes.
+/// Gradient and error fields are zeroed, for pass 2.
 fn fill_leaf_colours(
-    leaves: &mut Level,
+    cells: &mut [Cell],
+    first: usize,
+    dims: [usize; 3],
     tf: &TransferFunction,
     vols: &[&DataVolume],
     region: &EvalRegion,
 ) {
-    let [_, ny, nz] = leaves.dims;
-    leaves
-        .cells
-        .par_chunks_mut(ny * nz)
-        .enumerate()
-        .for_each_init(
-            || vec![Rgba8::CLEAR; nz],
-            |row, (i, plane)| {
-                for (j, cells) in plane.chunks_exact_mut(nz).enumerate() {
-                    row.fill(Rgba8::CLEAR);
-                    tf.eval_row(region, vols, i, j, row);
-                    for (c, &colour) in cells.iter_mut().zip(row.iter()) {
-                        c.rgba = colour;
-                    }
-                }
-            },
-        );
-}
-
-/// One coarse level from the level below it (semantics §4.4): colour channels and
-/// gradient components are the sums over the existing children shifted right by 3
-/// (always divided by 8, quirks C-3/C-4 kept), the error is
-/// `min(255, max over children (max_channel |c_child − c_parent| + err_child))`.
-fn coarsen(child: &Level, parent: &mut Level) {
-    let [cx, cy, cz] = child.dims;
-    let [_, py, pz] = parent.dims;
-    parent
-        .cells
-        .par_chunks_mut(py * pz)
-        .enumerate()
-        .for_each(|(i, plane)| {
-            for (j, out) in plane.chunks_exact_mut(pz).enumerate() {
-                // The up-to-four child rows (2i + a, 2j + b).
-                let mut rows: [&[Cell]; 4] = [&[]; 4];
-                let mut nr = 0;
-                for a in 2 * i..(2 * i + 2).min(cx) {
-                    for b in 2 * j..(2 * j + 2).min(cy) {
-                        rows[nr] = &child.cells[(a * cy + b) * cz..][..cz];
-                        nr += 1;
-                    }
-                }
-                let rows = &rows[..nr];
-                for (k, o) in out.iter_mut().enumerate() {
-                    let z0 = 2 * k;
-                    *o = combine(rows, z0, if z0 + 1 < cz { 2 } else { 1 });
+    let [_, ny, nz] = dims;
+    cells.par_chunks_mut(ny * nz).enumerate().for_each_init(
+        || vec![Rgba8::CLEAR; nz],
+        |row, (n, plane)| {
+            for (j, cells) in plane.chunks_exact_mut(nz).enumerate() {
+                row.fill(Rgba8::CLEAR);
+                tf.eval_row(region, vols, first + n, j, row);
+                for (c, &colour) in cells.iter_mut().zip(row.iter()) {
+                    *c = Cell {
+                        rgba: colour,
+                        ..Cell::default()
+                    };
                 }
             }
-        });
+        },
+    );
 }
 
-/// The parent of the children `rows[r][z0..z0 + nz]` (1 to 4 rows of 1 or 2 cells).
+/// One coarse level of `pdims` cells from the level below it (semantics §4.4): colour
+/// channels and gradient components are the sums over the existing children shifted right
+/// by 3 (always divided by 8, quirks C-3/C-4 kept), the error is
+/// `min(255, max over children (max_channel |c_child − c_parent| + err_child))`.
+fn coarsen(child: &Level, pdims: [usize; 3]) -> Level {
+    let cdims = child.dims();
+    Level::from_bricks(pdims, |first, out| {
+        let cells = child.cells();
+        for_each_parent(child, pdims, first, |p, g, n| {
+            let upper = [0, 1, 2].map(|a| 2 * g[a] + 1 < cdims[a]);
+            out[brick_local(p[0], p[1], p[2])] = combine(cells, n, upper);
+        });
+    })
+}
+
+/// The parent of the eight children `cells[n + o]`, `o = (a·64 + b·8 + d)` for `a, b, d`
+/// in `0..2`, of which the upper one along axis `x` exists where `upper[x]`. Children
+/// beyond the level are padding, zero, so the sums can include them; the error counts the
+/// existing ones only.
 #[inline]
-fn combine(rows: &[&[Cell]], z0: usize, nz: usize) -> Cell {
+fn combine(cells: &[Cell], n: usize, upper: [bool; 3]) -> Cell {
+    let kids = &cells[n..n + CHILDREN[7] + 1];
+    let at =
+        |a: usize, b: usize, d: usize| &kids[(a << (2 * BRICK_SHIFT)) + (b << BRICK_SHIFT) + d];
     let mut sum = [0u32; 4];
     let mut gsum = [0i32; 3];
-    for r in rows {
-        for c in &r[z0..z0 + nz] {
-            for (s, &v) in sum.iter_mut().zip(&c.rgba.0) {
-                *s += v as u32;
-            }
-            for (s, &v) in gsum.iter_mut().zip(&c.grad) {
-                *s += v as i32;
+    for a in 0..2 {
+        for b in 0..2 {
+            for d in 0..2 {
+                let k = at(a, b, d);
+                for (s, &v) in sum.iter_mut().zip(&k.rgba.0) {
+                    *s += v as u32;
+                }
+                for (s, &v) in gsum.iter_mut().zip(&k.grad) {
+                    *s += v as i32;
+                }
             }
         }
     }
     let rgba = Rgba8(sum.map(|s| (s >> 3) as u8));
     let grad = gsum.map(|s| (s >> 3) as i8);
     let mut err = 0u32;
-    for r in rows {
-        for c in &r[z0..z0 + nz] {
-            let d = (0..4)
-                .map(|ch| c.rgba.0[ch].abs_diff(rgba.0[ch]))
-                .max()
-                .unwrap_or(0);
-            err = err.max(d as u32 + c.err as u32);
+    for a in 0..=upper[0] as usize {
+        for b in 0..=upper[1] as usize {
+            for d in 0..=upper[2] as usize {
+                let k = at(a, b, d);
+                let diff = (0..4)
+                    .map(|ch| k.rgba.0[ch].abs_diff(rgba.0[ch]))
+                    .max()
+                    .unwrap_or(0);
+                err = err.max(diff as u32 + k.err as u32);
+            }
         }
     }
     Cell {
         rgba,
         grad,
         err: err.min(255) as u8,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::demo::{DemoSpec, Kind};
+    use crate::grid::BBox;
+    use crate::sample::tests::sparse_demo;
+
+    #[test]
+    fn slab_by_slab_leaves_equal_the_dense_computation() {
+        // More planes than one slab, and a last slab that is not whole.
+        for dims in [[75, 9, 13], [LEAF_SLAB + 1, 5, 4], [LEAF_SLAB, 3, 3]] {
+            let mut spec = DemoSpec::cube(dims[0], Kind::Mixed);
+            spec.dims = dims;
+            let vol = crate::demo::volume(&spec, BBox::UNIT).unwrap();
+            let tf = crate::tfun::TransferFunction::sum_of([
+                crate::tfun::TransferFunction::Table(crate::tfun::Table::new(0)),
+                crate::tfun::TransferFunction::BoundBox,
+            ]);
+            let region = EvalRegion::whole(dims);
+            let rho = [1.0, 0.5, 0.75];
+            let dense = dense_leaves(&tf, &[&vol], &region, dims, rho);
+            let want = Level::from_bricks(dims, |first, out| {
+                copy_dense_brick(&dense, 0, dims, first, out)
+            });
+            let got = build_leaves(&tf, &[&vol], &region, dims, rho);
+            assert_eq!(got, want, "{dims:?}");
+            assert!(dense.iter().any(|c| c.grad != [0; 3] && c.err > 0));
+        }
+    }
+
+    #[test]
+    fn empty_bricks_are_shared_and_read_as_zero() {
+        let sv = sparse_demo([40, 12, 23]);
+        for lv in &sv.levels {
+            let zero = lv.zero_slot;
+            let shared = lv.table().iter().filter(|&&s| Some(s) == zero).count();
+            let own = lv.table().len() - shared;
+            assert_eq!(
+                lv.stored_bricks(),
+                own + zero.is_some() as usize,
+                "{:?}",
+                lv.dims()
+            );
+            assert_eq!(zero.is_some(), shared > 0);
+            // The shared brick is all zero, and every other stored brick is not.
+            for s in 0..lv.stored_bricks() {
+                let cells = &lv.cells()[s * BRICK_CELLS..][..BRICK_CELLS];
+                let all_zero = cells.iter().all(|c| *c == Cell::default());
+                assert_eq!(Some(s as u32) == zero, all_zero);
+            }
+        }
+        // The leaves have some empty bricks here, so the test means something.
+        let zero = sv.leaves().zero_slot.unwrap();
+        assert!(sv.leaves().stored_bricks() < sv.leaves().table().len());
+        // Writing into a shared brick gives it a slot of its own.
+        let mut lv = sv.leaves().clone();
+        let b = lv.table().iter().position(|&s| s == zero).unwrap();
+        let bi = brick_indices(b, lv.bricks()).map(|x| x * BRICK);
+        let before = lv.stored_bricks();
+        lv.get_mut(bi[0], bi[1], bi[2]).unwrap().err = 7;
+        assert_eq!(lv.stored_bricks(), before + 1);
+        assert_eq!(lv.get(bi[0], bi[1], bi[2]).unwrap().err, 7);
+        assert_eq!(
+            lv.get(bi[0], bi[1], bi[2] + 1),
+            sv.leaves().get(bi[0], bi[1], bi[2] + 1)
+        );
+        let z = zero as usize * BRICK_CELLS;
+        assert!(lv.cells()[z..z + BRICK_CELLS]
+            .iter()
+            .all(|c| *c == Cell::default()));
+        assert_ne!(lv, *sv.leaves());
     }
 }

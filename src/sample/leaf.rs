@@ -58,17 +58,30 @@ fn alpha(c: &Cell) -> i32 {
     c.rgba.0[3] as i32
 }
 
-/// Computes `grad` (with smoothing) and `err` of every leaf of a `dims` volume whose
-/// `cells` already hold their colours. `rho` is the per-axis gradient scale.
-pub fn gradients_and_errors(cells: &mut [Cell], dims: [usize; 3], rho: [f32; 3]) {
-    let [nx, ny, nz] = dims;
+/// Computes `grad` (with smoothing) and `err` of the leaves of x-planes
+/// `[first, first + m)` of a `dims` volume, held in `cells` (`m` whole planes, x slowest,
+/// z fastest) with their colours already set; `rho` is the per-axis gradient scale. `before` holds the colours of the planes just before
+/// `first` (the two before it, or all of them when `first < 2`), `after` those of the
+/// planes just after (two, or all that exist). Every plane's result is the same whatever
+/// the range: the whole volume at once, or slab by slab.
+pub fn gradients_and_errors_planes(
+    cells: &mut [Cell],
+    first: usize,
+    before: &[Cell],
+    after: &[Cell],
+    dims: [usize; 3],
+    rho: [f32; 3],
+) {
+    let [_, ny, nz] = dims;
     debug_assert!(dims.iter().all(|&n| n >= 3));
     let p = ny * nz;
+    let planes = cells.len() / p;
+    let outer = [(first - before.len() / p, before), (first + planes, after)];
     let luts = rho.map(lut);
     let threads = rayon::current_num_threads().max(1);
     // At least two planes per chunk, so that a chunk's two-plane halo lies in its
-    // neighbours; a few chunks per thread and sweep for balance.
-    let cp = nx.div_ceil(8 * threads).max(2);
+    // neighbours (or in `before` / `after`); a few chunks per thread and sweep for balance.
+    let cp = planes.div_ceil(8 * threads).max(2);
     let mut chunks: Vec<&mut [Cell]> = cells.chunks_mut(cp * p).collect();
     let n = chunks.len();
     for parity in 0..2 {
@@ -87,7 +100,7 @@ pub fn gradients_and_errors(cells: &mut [Cell], dims: [usize; 3], rho: [f32; 3])
             |s, (t, own)| {
                 let halo = Halo {
                     prev: if t > 0 {
-                        others[t - 1].map(|c| ((t - 1) * cp, c))
+                        others[t - 1].map(|c| (first + (t - 1) * cp, c))
                     } else {
                         None
                     },
@@ -95,9 +108,10 @@ pub fn gradients_and_errors(cells: &mut [Cell], dims: [usize; 3], rho: [f32; 3])
                         .get(t + 1)
                         .copied()
                         .flatten()
-                        .map(|c| ((t + 1) * cp, c)),
+                        .map(|c| (first + (t + 1) * cp, c)),
+                    outer,
                 };
-                process_chunk(own, t * cp, &halo, dims, &luts, s);
+                process_chunk(own, first + t * cp, &halo, dims, &luts, s);
             },
         );
     }
@@ -107,6 +121,8 @@ pub fn gradients_and_errors(cells: &mut [Cell], dims: [usize; 3], rho: [f32; 3])
 struct Halo<'a> {
     prev: Option<(usize, &'a [Cell])>,
     next: Option<(usize, &'a [Cell])>,
+    /// The planes before and after the whole range being computed.
+    outer: [(usize, &'a [Cell]); 2],
 }
 
 /// Per-thread buffers, all a few planes in size.
@@ -161,6 +177,7 @@ fn plane<'a>(q: usize, own: &'a [Cell], a: usize, halo: &Halo<'a>, p: usize) -> 
     within(a, own)
         .or_else(|| halo.prev.and_then(|(s, c)| within(s, c)))
         .or_else(|| halo.next.and_then(|(s, c)| within(s, c)))
+        .or_else(|| halo.outer.iter().find_map(|&(s, c)| within(s, c)))
         .expect("x-plane outside the chunk and its halo")
 }
 

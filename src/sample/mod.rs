@@ -33,61 +33,177 @@ pub struct Cell {
     pub err: u8,
 }
 
-/// One level of the pyramid: a dense grid of cells, x slowest, z fastest.
+/// Edge of a brick, in cells, as a shift: bricks are `8×8×8` cells.
+pub const BRICK_SHIFT: usize = 3;
+/// Edge of a brick, in cells.
+pub const BRICK: usize = 1 << BRICK_SHIFT;
+/// Cells per brick (`8³ = 512`: 4 KiB, one page).
+pub const BRICK_CELLS: usize = BRICK * BRICK * BRICK;
+
+/// The cells of one brick; cell `(i, j, k)` of the brick (each `0..8`) is at
+/// [`brick_local`]`(i, j, k)`.
+pub type BrickCells = [Cell; BRICK_CELLS];
+
+/// Index within a brick of the cell whose level indices are `(i, j, k)` (only their low
+/// three bits count): `((i mod 8)·8 + j mod 8)·8 + k mod 8`.
+#[inline(always)]
+pub fn brick_local(i: usize, j: usize, k: usize) -> usize {
+    const M: usize = BRICK - 1;
+    ((i & M) << (2 * BRICK_SHIFT)) | ((j & M) << BRICK_SHIFT) | (k & M)
+}
+
+/// One level of the pyramid: a grid of cells stored in bricks of `8×8×8`
+/// ([`BRICK_CELLS`] cells, 4 KiB) that hold a cube of neighbouring cells each, so a ray
+/// crossing a level in any direction stays within few pages.
 ///
-/// Equality compares `dims` and `cells` only (the max-alpha summary is derived from them).
+/// Cell `(i, j, k)` lies in brick `(i >> 3, j >> 3, k >> 3)`; a table gives each brick its
+/// *slot* in the cell store, and the cell sits at `slot·512 + `[`brick_local`]`(i, j, k)`
+/// ([`Level::index`]). A level made by [`Level::new`] stores every brick; the levels of a
+/// built pyramid ([`Level::from_bricks`]) store one shared all-zero brick, after the
+/// others, and point every brick whose cells are all zero (transparent, no gradient, no
+/// error: empty space) at it. That costs nothing in accuracy: such a brick reads exactly
+/// as a stored one would. Cells of a partial brick beyond `dims` (padding) are zero.
+///
+/// Invariants the ray caster's unchecked reads rely on (the fields are private for them):
+/// the table has one entry per brick, every entry is below the number of stored bricks,
+/// and the max-alpha summary is empty or has one byte per stored cell.
+///
+/// Equality compares `dims` and the cells (not how they are stored, nor the summary).
 #[derive(Clone, Debug)]
 pub struct Level {
     /// Cells per axis.
-    pub dims: [usize; 3],
-    /// `dims[0]·dims[1]·dims[2]` cells, index `(i*dims[1] + j)*dims[2] + k`.
-    pub cells: Vec<Cell>,
-    /// Per cell (same index), the largest alpha byte of the leaves below it: filled by
-    /// [`SampleVolume::update_max_alpha`] (called by build and regenerate) for the coarse
-    /// levels; empty for the leaves and for levels filled by hand.
+    dims: [usize; 3],
+    /// Bricks per axis: `⌈dims / 8⌉`.
+    bricks: [usize; 3],
+    /// Per brick (x slowest, z fastest), its slot in `cells`.
+    table: Vec<u32>,
+    /// The stored bricks, 512 cells each, one after another.
+    cells: Vec<Cell>,
+    /// The slot of the all-zero brick shared by every empty brick, if any (a brick
+    /// there is given a slot of its own before a cell of it is written).
+    zero_slot: Option<u32>,
+    /// Per stored cell (same index as `cells`), the largest alpha byte of the leaves below
+    /// it: filled by [`SampleVolume::update_max_alpha`] (called by build and regenerate)
+    /// for the coarse levels; empty for the leaves and for levels filled by hand.
     max_alpha: Vec<u8>,
 }
 
 impl PartialEq for Level {
     fn eq(&self, other: &Self) -> bool {
-        self.dims == other.dims && self.cells == other.cells
+        self.dims == other.dims
+            && (0..self.table.len()).all(|b| self.brick_cells(b) == other.brick_cells(b))
     }
 }
 
 impl Eq for Level {}
 
 impl Level {
-    /// A level of `dims` default (all-zero) cells.
+    /// A level of `dims` zero cells (`Cell::default()`), every brick stored: for filling by
+    /// hand through [`Level::get_mut`].
     ///
     /// The memory comes zeroed from the allocator (`calloc`-style), so a large level costs
     /// no up-front pass over its pages; they are first touched by whoever fills them.
     pub fn new(dims: [usize; 3]) -> Self {
+        let bricks = dims.map(|d| d.div_ceil(BRICK));
+        let n = bricks.iter().product::<usize>();
         Level {
             dims,
-            cells: zeroed_cells(dims[0] * dims[1] * dims[2]),
+            bricks,
+            table: (0..n as u32).collect(),
+            cells: zeroed_cells(n * BRICK_CELLS),
+            zero_slot: None,
             max_alpha: Vec::new(),
         }
     }
+
+    /// A level of `dims` cells computed brick by brick, in parallel: `fill(first, out)`
+    /// writes the cells of the brick whose first cell is `first` (level indices, multiples
+    /// of 8) into `out`, zeroed beforehand, at [`brick_local`] positions; it need not write
+    /// the padding beyond `dims` (it is zeroed afterwards). Bricks that come out all zero
+    /// are not stored. The result does not depend on the number of threads.
+    pub fn from_bricks<F>(dims: [usize; 3], fill: F) -> Self
+    where
+        F: Fn([usize; 3], &mut BrickCells) + Sync,
+    {
+        let mut b = LevelBuilder::new(dims);
+        while !b.is_complete() {
+            b.push_slab(&fill);
+        }
+        b.finish()
+    }
+
+    /// Cells per axis.
+    #[inline]
+    pub fn dims(&self) -> [usize; 3] {
+        self.dims
+    }
+
+    /// Bricks per axis (`⌈dims / 8⌉`).
+    #[inline]
+    pub fn bricks(&self) -> [usize; 3] {
+        self.bricks
+    }
+
+    /// Per brick (x slowest, z fastest), its slot in [`Level::cells`]: the brick's cells
+    /// are `cells[slot·512 ..][..512]`.
+    #[inline]
+    pub fn table(&self) -> &[u32] {
+        &self.table
+    }
+
+    /// The stored cells, brick after brick (see [`Level::index`]).
+    #[inline]
+    pub fn cells(&self) -> &[Cell] {
+        &self.cells
+    }
+
+    /// Bricks stored (the shared zero brick included).
+    pub fn stored_bricks(&self) -> usize {
+        self.cells.len() / BRICK_CELLS
+    }
+
+    /// The 512 cells of brick number `b` (x slowest, z fastest).
+    #[inline]
+    fn brick_cells(&self, b: usize) -> &BrickCells {
+        let s = self.table[b] as usize * BRICK_CELLS;
+        self.cells[s..s + BRICK_CELLS]
+            .try_into()
+            .expect("brick-sized")
+    }
+
+    /// The cells of the brick at brick indices `b` (each below [`Level::bricks`]).
+    #[inline]
+    pub fn brick(&self, b: [usize; 3]) -> &BrickCells {
+        self.brick_cells((b[0] * self.bricks[1] + b[1]) * self.bricks[2] + b[2])
+    }
+
+    /// Per stored cell, the largest alpha byte of the leaves below it (the ray caster's
+    /// exact empty-space skip), or `None` when it has not been computed for this level (the
+    /// leaves, or a level filled by hand without [`SampleVolume::update_max_alpha`]).
+    ///
+    /// It is only as current as the last build, regenerate or `update_max_alpha`: after
+    /// editing cells of any level by hand, call `update_max_alpha` again.
+    #[inline]
+    pub fn max_alpha(&self) -> Option<&[u8]> {
+        (self.max_alpha.len() == self.cells.len()).then_some(&self.max_alpha[..])
+    }
+
     /// Drops the max-alpha summary (for tests of the paths without it).
     #[cfg(test)]
     pub(crate) fn clear_max_alpha(&mut self) {
         self.max_alpha = Vec::new();
     }
-    /// Per cell, the largest alpha byte of the leaves below it (the ray caster's exact
-    /// empty-space skip), or `None` when it has not been computed for this level (the
-    /// leaves, or a level filled by hand without [`SampleVolume::update_max_alpha`]).
-    ///
-    /// It is only as current as the last build, regenerate or `update_max_alpha`: after
-    /// editing `cells` of any level by hand, call `update_max_alpha` again.
-    #[inline]
-    pub fn max_alpha(&self) -> Option<&[u8]> {
-        (self.max_alpha.len() == self.cells.len()).then_some(&self.max_alpha[..])
-    }
-    /// Linear index of cell `(i, j, k)`.
+
+    /// Index in [`Level::cells`] (and [`Level::max_alpha`]) of cell `(i, j, k)`, which
+    /// must lie inside the level.
     #[inline]
     pub fn index(&self, i: usize, j: usize, k: usize) -> usize {
-        (i * self.dims[1] + j) * self.dims[2] + k
+        debug_assert!(i < self.dims[0] && j < self.dims[1] && k < self.dims[2]);
+        let b = ((i >> BRICK_SHIFT) * self.bricks[1] + (j >> BRICK_SHIFT)) * self.bricks[2]
+            + (k >> BRICK_SHIFT);
+        self.table[b] as usize * BRICK_CELLS + brick_local(i, j, k)
     }
+
     /// The cell `(i, j, k)`, or `None` outside the level (in the padding).
     #[inline]
     pub fn get(&self, i: usize, j: usize, k: usize) -> Option<&Cell> {
@@ -97,10 +213,211 @@ impl Level {
             None
         }
     }
+
+    /// Every cell with its indices `(i, j, k)`, x slowest, z fastest.
+    pub fn iter(&self) -> impl Iterator<Item = ([usize; 3], &Cell)> + '_ {
+        let [nx, ny, nz] = self.dims;
+        (0..nx).flat_map(move |i| {
+            (0..ny).flat_map(move |j| {
+                (0..nz).map(move |k| ([i, j, k], &self.cells[self.index(i, j, k)]))
+            })
+        })
+    }
+
+    /// The cell `(i, j, k)` for writing, or `None` outside the level. A brick that shared
+    /// the zero brick gets a slot of its own first. Drops the max-alpha summary (call
+    /// [`SampleVolume::update_max_alpha`] after editing).
+    pub fn get_mut(&mut self, i: usize, j: usize, k: usize) -> Option<&mut Cell> {
+        if !(i < self.dims[0] && j < self.dims[1] && k < self.dims[2]) {
+            return None;
+        }
+        self.max_alpha = Vec::new();
+        let b = ((i >> BRICK_SHIFT) * self.bricks[1] + (j >> BRICK_SHIFT)) * self.bricks[2]
+            + (k >> BRICK_SHIFT);
+        self.unshare(b);
+        let n = self.index(i, j, k);
+        Some(&mut self.cells[n])
+    }
+
+    /// The cell `(i, j, k)` (inside the level) for an edit that keeps the max-alpha
+    /// summary valid (one that changes no alpha byte).
+    fn cell_mut(&mut self, i: usize, j: usize, k: usize) -> &mut Cell {
+        let b = ((i >> BRICK_SHIFT) * self.bricks[1] + (j >> BRICK_SHIFT)) * self.bricks[2]
+            + (k >> BRICK_SHIFT);
+        self.unshare(b);
+        let n = self.index(i, j, k);
+        &mut self.cells[n]
+    }
+
+    /// Gives brick `b` a slot of its own (zero cells, zero summary) if it shares the zero
+    /// brick.
+    fn unshare(&mut self, b: usize) {
+        if self.zero_slot == Some(self.table[b]) {
+            let synced = self.max_alpha.len() == self.cells.len();
+            self.table[b] = (self.cells.len() / BRICK_CELLS) as u32;
+            self.cells
+                .resize(self.cells.len() + BRICK_CELLS, Cell::default());
+            if synced {
+                self.max_alpha.resize(self.cells.len(), 0);
+            }
+        }
+    }
+
+    /// Bytes held: the stored cells, the brick table and the max-alpha summary.
+    pub fn bytes(&self) -> usize {
+        std::mem::size_of_val(&self.cells[..])
+            + std::mem::size_of_val(&self.table[..])
+            + self.max_alpha.len()
+    }
+}
+
+/// Copies into `out` the cells of the brick whose first cell is `first` from dense cells
+/// `dense` (x slowest, z fastest) of a level of `dims` cells, holding its x-planes from
+/// plane `first_plane` on.
+pub(crate) fn copy_dense_brick(
+    dense: &[Cell],
+    first_plane: usize,
+    dims: [usize; 3],
+    first: [usize; 3],
+    out: &mut BrickCells,
+) {
+    let [_, ny, nz] = dims;
+    let k1 = (first[2] + BRICK).min(nz);
+    for i in first[0]..(first[0] + BRICK).min(dims[0]) {
+        for j in first[1]..(first[1] + BRICK).min(ny) {
+            let row = &dense[((i - first_plane) * ny + j) * nz + first[2]..][..k1 - first[2]];
+            let at = brick_local(i, j, first[2]);
+            out[at..at + row.len()].copy_from_slice(row);
+        }
+    }
+}
+
+/// Builds a [`Level`] one x-slab of bricks (eight x-planes of cells) at a time, in order,
+/// storing only the bricks that are not all zero. Each slab's bricks are computed in
+/// parallel; the result does not depend on the number of threads.
+pub(crate) struct LevelBuilder {
+    dims: [usize; 3],
+    bricks: [usize; 3],
+    /// Per brick pushed so far, its slot, or [`EMPTY`] for an all-zero brick.
+    table: Vec<u32>,
+    cells: Vec<Cell>,
+    /// One slab of bricks being computed, and which of them came out all zero.
+    slab: Vec<Cell>,
+    empty: Vec<bool>,
+    /// The next slab to push.
+    next: usize,
+}
+
+impl LevelBuilder {
+    /// A builder of a level of `dims` cells.
+    pub(crate) fn new(dims: [usize; 3]) -> Self {
+        let bricks = dims.map(|d| d.div_ceil(BRICK));
+        let per_slab = bricks[1] * bricks[2];
+        LevelBuilder {
+            dims,
+            bricks,
+            table: vec![EMPTY; bricks.iter().product::<usize>()],
+            cells: Vec::new(),
+            slab: zeroed_cells(per_slab * BRICK_CELLS),
+            empty: vec![false; per_slab],
+            next: 0,
+        }
+    }
+
+    /// The first x-plane of cells of the next slab.
+    pub(crate) fn next_plane(&self) -> usize {
+        self.next * BRICK
+    }
+
+    /// Whether every slab has been pushed.
+    pub(crate) fn is_complete(&self) -> bool {
+        self.next >= self.bricks[0]
+    }
+
+    /// Computes and stores the next slab: `fill(first, out)` as for [`Level::from_bricks`].
+    pub(crate) fn push_slab<F>(&mut self, fill: F)
+    where
+        F: Fn([usize; 3], &mut BrickCells) + Sync,
+    {
+        use rayon::prelude::*;
+        assert!(
+            !self.is_complete(),
+            "every slab of the level is already built"
+        );
+        let (bx, bz, dims) = (self.next, self.bricks[2], self.dims);
+        self.slab
+            .par_chunks_mut(BRICK_CELLS)
+            .zip(self.empty.par_iter_mut())
+            .enumerate()
+            .for_each(|(n, (out, empty))| {
+                let out: &mut BrickCells = out.try_into().expect("brick-sized chunk");
+                out.fill(Cell::default());
+                let first = [bx, n / bz, n % bz].map(|b| b * BRICK);
+                fill(first, out);
+                zero_padding(out, first, dims);
+                *empty = out.iter().all(|c| *c == Cell::default());
+            });
+        let stored = self.empty.iter().filter(|e| !**e).count();
+        self.cells.reserve(stored * BRICK_CELLS);
+        let per_slab = self.empty.len();
+        for (n, out) in self.slab.chunks_exact(BRICK_CELLS).enumerate() {
+            if !self.empty[n] {
+                self.table[bx * per_slab + n] = (self.cells.len() / BRICK_CELLS) as u32;
+                self.cells.extend_from_slice(out);
+            }
+        }
+        self.next += 1;
+    }
+
+    /// The level, once every slab is pushed: the shared zero brick is stored last, if any
+    /// brick needs it.
+    pub(crate) fn finish(self) -> Level {
+        assert!(self.is_complete(), "slabs of the level are missing");
+        let (mut table, mut cells) = (self.table, self.cells);
+        let mut zero_slot = None;
+        if table.contains(&EMPTY) {
+            let slot = (cells.len() / BRICK_CELLS) as u32;
+            cells.resize(cells.len() + BRICK_CELLS, Cell::default());
+            for t in table.iter_mut().filter(|t| **t == EMPTY) {
+                *t = slot;
+            }
+            zero_slot = Some(slot);
+        }
+        cells.shrink_to_fit();
+        advise_huge_pages(&cells);
+        Level {
+            dims: self.dims,
+            bricks: self.bricks,
+            table,
+            cells,
+            zero_slot,
+            max_alpha: Vec::new(),
+        }
+    }
+}
+
+/// A brick table entry of [`LevelBuilder`]: an all-zero brick, not stored.
+const EMPTY: u32 = u32::MAX;
+
+/// Zeroes the cells of brick `out` (first cell `first`) that lie beyond `dims`.
+fn zero_padding(out: &mut BrickCells, first: [usize; 3], dims: [usize; 3]) {
+    let n = [0, 1, 2].map(|a| dims[a].saturating_sub(first[a]).min(BRICK));
+    if n == [BRICK; 3] {
+        return;
+    }
+    for i in 0..BRICK {
+        for j in 0..BRICK {
+            for k in 0..BRICK {
+                if i >= n[0] || j >= n[1] || k >= n[2] {
+                    out[brick_local(i, j, k)] = Cell::default();
+                }
+            }
+        }
+    }
 }
 
 /// `n` default cells from zeroed memory.
-fn zeroed_cells(n: usize) -> Vec<Cell> {
+pub(crate) fn zeroed_cells(n: usize) -> Vec<Cell> {
     // `vec![0u64; n]` is allocated zeroed; `u64` and `Cell` have the same size (8) and
     // alignment (8), checked below at compile time.
     const _: () = assert!(
@@ -214,12 +531,10 @@ impl SampleVolume {
         }
     }
 
-    /// Bytes held by the pyramid: the cells of all levels plus the max-alpha summaries.
+    /// Bytes held by the pyramid: the stored cells of all levels, their brick tables and
+    /// the max-alpha summaries ([`Level::bytes`]).
     pub fn cell_bytes(&self) -> usize {
-        self.levels
-            .iter()
-            .map(|l| l.cells.len() * std::mem::size_of::<Cell>() + l.max_alpha.len())
-            .sum()
+        self.levels.iter().map(Level::bytes).sum()
     }
 }
 

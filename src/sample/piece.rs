@@ -19,8 +19,8 @@
 //! * the ghost leaves next to the brick are kept as a [`Halo`], the trilinear corners
 //!   beyond the brick's faces.
 
-use super::build::validate;
-use super::{Cell, SampleError, SampleVolume};
+use super::build::{build_leaves, dense_leaves, validate};
+use super::{brick_local, Cell, Level, SampleError, SampleVolume, BRICK};
 use crate::grid::Grid;
 use crate::partition::Brick;
 use crate::tfun::{EvalRegion, TransferFunction};
@@ -107,10 +107,13 @@ impl SampleVolume {
     #[inline]
     pub fn interp_leaf(&self, i: isize, j: isize, k: isize) -> &Cell {
         let leaves = &self.levels[self.depth];
-        let d = leaves.dims.map(|n| n as isize);
+        let d = leaves.dims().map(|n| n as isize);
+        let cell = |p: [isize; 3]| {
+            &leaves.cells()[leaves.index(p[0] as usize, p[1] as usize, p[2] as usize)]
+        };
         let inside = |p: isize, n: isize| p >= 0 && p < n;
         if inside(i, d[0]) && inside(j, d[1]) && inside(k, d[2]) {
-            return &leaves.cells[((i * d[1] + j) * d[2] + k) as usize];
+            return cell([i, j, k]);
         }
         let clamp_to = |p: isize, a: usize, lo: bool, hi: bool| -> isize {
             let min = if lo { -1 } else { 0 };
@@ -125,7 +128,7 @@ impl SampleVolume {
                     clamp_to(k, 2, h.lo[2], h.hi[2]),
                 ];
                 if (0..3).all(|a| inside(p[a], d[a])) {
-                    &leaves.cells[((p[0] * d[1] + p[1]) * d[2] + p[2]) as usize]
+                    cell(p)
                 } else {
                     h.get(p)
                 }
@@ -136,7 +139,7 @@ impl SampleVolume {
                     j.clamp(0, d[1] - 1),
                     k.clamp(0, d[2] - 1),
                 ];
-                &leaves.cells[((p[0] * d[1] + p[1]) * d[2] + p[2]) as usize]
+                cell(p)
             }
         }
     }
@@ -178,66 +181,43 @@ impl SampleVolume {
         };
         let data_grid = validate(tf, vols, &region)?;
         let rho = super::gradient_scale(&full);
+        let whole = super::Placement::whole(full);
         if owned == Brick::whole(full.dims) {
-            let mut sv = Self::allocate(full);
-            sv.fill_leaves(tf, vols, &region, rho);
-            sv.coarsen_all();
-            return Ok(sv);
+            let leaves = build_leaves(tf, vols, &region, full.dims, rho);
+            return Ok(Self::from_leaves(full, leaves, whole));
         }
-        // Leaves over the ghosted data (no coarse levels needed there).
-        let mut ghosted = Self::allocate_leaves_only(data_grid);
-        ghosted.fill_leaves(tf, vols, &region, rho);
-        let g = &ghosted.levels[ghosted.depth];
+        // Leaves over the ghosted data (x slowest), then cut to the brick.
+        let gd = data_grid.dims;
+        let ghosted = dense_leaves(tf, vols, &region, gd, rho);
         let off = [0, 1, 2].map(|a| owned.origin[a] - data.origin[a]);
-
-        let mut sv = Self::allocate(owned.grid(&full));
-        sv.placement = Placement {
+        let at = |q: [usize; 3]| (q[0] * gd[1] + q[1]) * gd[2] + q[2];
+        let pd = owned.dims;
+        let leaves = Level::from_bricks(pd, |first, out| {
+            for i in first[0]..(first[0] + BRICK).min(pd[0]) {
+                for j in first[1]..(first[1] + BRICK).min(pd[1]) {
+                    let k1 = (first[2] + BRICK).min(pd[2]);
+                    let src = at([i + off[0], j + off[1], first[2] + off[2]]);
+                    let dst = brick_local(i, j, first[2]);
+                    out[dst..dst + k1 - first[2]]
+                        .copy_from_slice(&ghosted[src..src + k1 - first[2]]);
+                }
+            }
+        });
+        let halo = cut_halo(|q| ghosted[at(q)], gd, off, owned.dims);
+        drop(ghosted);
+        let placement = Placement {
             full,
             origin: owned.origin,
         };
-        {
-            let leaves = &mut sv.levels[sv.depth];
-            let [px, py, pz] = owned.dims;
-            for i in 0..px {
-                for j in 0..py {
-                    let src = g.index(i + off[0], j + off[1], off[2]);
-                    let dst = leaves.index(i, j, 0);
-                    leaves.cells[dst..dst + pz].copy_from_slice(&g.cells[src..src + pz]);
-                }
-            }
-        }
-        sv.halo = Some(cut_halo(g, off, owned.dims));
-        drop(ghosted);
-        sv.coarsen_all();
+        let mut sv = Self::from_leaves(owned.grid(&full), leaves, placement);
+        sv.halo = Some(halo);
         sv.mark_unshared_cells();
         Ok(sv)
     }
 
-    /// A sample volume with only its leaf level allocated (the others empty).
-    fn allocate_leaves_only(grid: Grid) -> Self {
-        let (depth, dims) = Self::level_dims(grid.dims);
-        let levels = dims
-            .iter()
-            .enumerate()
-            .map(|(l, &d)| {
-                if l == depth {
-                    super::Level::new(d)
-                } else {
-                    super::Level::new([0, 0, 0])
-                }
-            })
-            .collect();
-        SampleVolume {
-            grid,
-            depth,
-            levels,
-            placement: Placement::whole(grid),
-            halo: None,
-        }
-    }
-
     /// Sets the error byte of every coarse cell that is not a cell of the full volume's
-    /// pyramid to 255 (see the module docs).
+    /// pyramid to 255 (see the module docs). Alpha bytes are unchanged, so the max-alpha
+    /// summaries stay valid.
     fn mark_unshared_cells(&mut self) {
         let origin = self.placement.origin;
         let full = self.placement.full.dims;
@@ -245,10 +225,11 @@ impl SampleVolume {
         for l in 0..self.depth {
             let size = 1usize << (self.depth - l);
             let level = &mut self.levels[l];
+            let ld = level.dims();
             // Per axis, which cell indices are shared.
             let shared: Vec<Vec<bool>> = (0..3)
                 .map(|a| {
-                    (0..level.dims[a])
+                    (0..ld[a])
                         .map(|m| {
                             origin[a] % size == 0
                                 && ((m + 1) * size <= dims[a] || origin[a] + dims[a] == full[a])
@@ -256,11 +237,13 @@ impl SampleVolume {
                         .collect()
                 })
                 .collect();
-            let [_, ny, nz] = level.dims;
-            for (n, c) in level.cells.iter_mut().enumerate() {
-                let (i, j, k) = (n / (ny * nz), n / nz % ny, n % nz);
-                if !(shared[0][i] && shared[1][j] && shared[2][k]) {
-                    c.err = 255;
+            for i in 0..ld[0] {
+                for j in 0..ld[1] {
+                    for k in 0..ld[2] {
+                        if !(shared[0][i] && shared[1][j] && shared[2][k]) {
+                            level.cell_mut(i, j, k).err = 255;
+                        }
+                    }
                 }
             }
         }
@@ -268,10 +251,15 @@ impl SampleVolume {
 }
 
 /// The ghost leaves one voxel around the piece at offset `off` (dims `dims`) inside the
-/// ghosted leaf level `g`.
-fn cut_halo(g: &super::Level, off: [usize; 3], dims: [usize; 3]) -> Halo {
+/// ghosted leaves of `gd` cells, whose cell `q` is `g(q)`.
+fn cut_halo(
+    g: impl Fn([usize; 3]) -> Cell,
+    gd: [usize; 3],
+    off: [usize; 3],
+    dims: [usize; 3],
+) -> Halo {
     let lo = [0, 1, 2].map(|a| off[a] > 0);
-    let hi = [0, 1, 2].map(|a| off[a] + dims[a] < g.dims[a]);
+    let hi = [0, 1, 2].map(|a| off[a] + dims[a] < gd[a]);
     let mut halo = Halo {
         lo,
         hi,
@@ -280,10 +268,7 @@ fn cut_halo(g: &super::Level, off: [usize; 3], dims: [usize; 3]) -> Halo {
     };
     let (y0, gy) = halo.span(1);
     let (z0, gz) = halo.span(2);
-    let at = |p: [isize; 3]| -> Cell {
-        let q = [0, 1, 2].map(|a| (p[a] + off[a] as isize) as usize);
-        g.cells[g.index(q[0], q[1], q[2])]
-    };
+    let at = |p: [isize; 3]| -> Cell { g([0, 1, 2].map(|a| (p[a] + off[a] as isize) as usize)) };
     let [nx, ny, nz] = dims.map(|d| d as isize);
     for (s, (exists, x)) in [(lo[0], -1), (hi[0], nx)].into_iter().enumerate() {
         if exists {
