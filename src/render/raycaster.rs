@@ -622,6 +622,23 @@ fn prefetch_next_ray(cell: &Cell, offset: isize) {
     let _ = (cell, offset);
 }
 
+/// `⌊x⌋`, exactly, for `|x| < 2³¹` (the start points of walks, in lattice steps) and NaN;
+/// inline, where `f32::floor` is a library call on baseline x86-64.
+#[inline(always)]
+fn floor(x: f32) -> f32 {
+    if x.is_nan() || x.abs() >= 2_147_483_648.0 {
+        return x.floor();
+    }
+    let t = x as i32 as f32; // truncation toward zero
+    if t > x {
+        t - 1.0
+    } else if t == 0.0 {
+        t.copysign(x) // −0 stays −0
+    } else {
+        t
+    }
+}
+
 /// Renders with a fresh [`RayCaster`] (no lighting cache kept); see [`RayCaster::render`].
 pub fn render(
     sv: &SampleVolume,
@@ -761,7 +778,7 @@ impl<'a> Tracer<'a> {
         // measurably better (see the module docs). Flooring moves the point by less than one
         // grid step (1/512 voxel for N = 64) towards the box's minimum corner.
         let floored = ((o + d * t0 - self.lattice_min) * self.inv_spacing * self.fixed_scale)
-            .floor()
+            .map(floor)
             / self.fixed_scale;
         let dv = d * self.inv_spacing;
         if self.full_box.is_none() {
@@ -1323,6 +1340,16 @@ mod tests {
     use super::*;
     use crate::camera::{Camera, Orientation};
     use crate::grid::BBox;
+
+    #[test]
+    fn inline_floor_matches_the_library() {
+        for x in [
+            0.0f32, -0.0, 0.5, -0.5, 1.0, -1.0, 1e-30, -1e-30, 32767.9, -3.2, 7e9, -7e9,
+        ] {
+            assert_eq!(floor(x).to_bits(), x.floor().to_bits(), "{x}");
+        }
+        assert!(floor(f32::NAN).is_nan());
+    }
 
     /// The max-alpha skip is exact: stripping the summary (the walker then bounds leaf
     /// alpha by `alpha + err` only, the skip it had before) gives the same pixels.
