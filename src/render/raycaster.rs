@@ -580,7 +580,9 @@ impl RayCaster {
 
 /// The leaf-cell offset of [`Tracer::next_ray_stride`]: the image's column step turned
 /// into object space and leaf-voxel units; its largest component picks the axis, its sign
-/// the direction (cells are x slowest, z fastest).
+/// the direction. The offset is that of the neighbouring cell along that axis within an
+/// 8³ brick (cells of a brick are x slowest, z fastest), right for seven cells in eight;
+/// across a brick face it points into the same brick's other side, a harmless miss.
 fn next_ray_stride(
     rays: &PixelRays,
     to_object: &Mat3,
@@ -589,7 +591,9 @@ fn next_ray_stride(
 ) -> isize {
     let step = (*to_object * rays.screen_x) * inv_spacing;
     let abs = step.abs();
-    let strides = [(dims[1] * dims[2]) as isize, dims[2] as isize, 1];
+    let _ = dims;
+    let b = crate::sample::BRICK as isize;
+    let strides = [b * b, b, 1];
     let a = if abs.x >= abs.y && abs.x >= abs.z {
         0
     } else if abs.y >= abs.z {
