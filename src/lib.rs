@@ -19,7 +19,8 @@
 //!
 //! Coordinates: world space is right-handed; a data volume occupies an axis-aligned box
 //! ([`grid::BBox`]) centred on the origin. Voxel `(i, j, k)` lies along `(x, y, z)`, and
-//! storage is x slowest, z fastest: linear index `(i*ny + j)*nz + k`.
+//! a data volume's storage is x slowest, z fastest: linear index `(i*ny + j)*nz + k` (the
+//! sample volume's levels are stored in 8³ bricks instead, see [`sample::Level`]).
 
 pub mod atomic;
 pub mod camera;

@@ -572,7 +572,7 @@ impl RayCaster {
             full_depth,
             mip_blend: settings.mipmap_blend,
             tri_tol: settings.quality.color_comp_error as f32 / 255.0 + 0.001,
-            next_ray_stride: next_ray_stride(&rays, &to_object, inv_spacing, sv.leaves().dims()),
+            next_ray_stride: next_ray_stride(&rays, &to_object, inv_spacing),
         };
         Ok(tracer)
     }
@@ -583,15 +583,9 @@ impl RayCaster {
 /// the direction. The offset is that of the neighbouring cell along that axis within an
 /// 8³ brick (cells of a brick are x slowest, z fastest), right for seven cells in eight;
 /// across a brick face it points into the same brick's other side, a harmless miss.
-fn next_ray_stride(
-    rays: &PixelRays,
-    to_object: &Mat3,
-    inv_spacing: Vec3,
-    dims: [usize; 3],
-) -> isize {
+fn next_ray_stride(rays: &PixelRays, to_object: &Mat3, inv_spacing: Vec3) -> isize {
     let step = (*to_object * rays.screen_x) * inv_spacing;
     let abs = step.abs();
-    let _ = dims;
     let b = crate::sample::BRICK as isize;
     let strides = [b * b, b, 1];
     let a = if abs.x >= abs.y && abs.x >= abs.z {

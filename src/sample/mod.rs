@@ -7,9 +7,18 @@
 //! `[i·2^{L−ℓ}, (i+1)·2^{L−ℓ})` per axis; its children are `(2i+a, 2j+b, 2k+c)` where
 //! those exist.
 //!
-//! [`SampleVolume::build`] fills a new pyramid from a transfer function and its data
-//! volumes; [`SampleVolume::regenerate`] refills an existing one in place. Both run in
-//! parallel (rayon) and give identical cells whatever the thread count.
+//! Each level is stored in bricks of 8×8×8 cells ([`Level`]); bricks whose cells are all
+//! zero (empty space: transparent, no gradient, no error) share one stored zero brick, so
+//! a pyramid costs 8 bytes per cell of the bricks that hold something, plus 4 bytes per
+//! brick for the table. A dense volume costs about what the original's dense pyramid did
+//! (9.2 bytes per voxel); a volume that is mostly transparent under its transfer function
+//! costs far less (about 1 byte per voxel for the demo volume's tubes under the bench
+//! table).
+//!
+//! [`SampleVolume::build`] makes a new pyramid from a transfer function and its data
+//! volumes, the leaves a slab of x-planes at a time (no full-size scratch array);
+//! [`SampleVolume::regenerate`] replaces an existing one. Both run in parallel (rayon) and
+//! give identical cells whatever the thread count.
 
 use crate::color::Rgba8;
 use crate::grid::Grid;

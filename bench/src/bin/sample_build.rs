@@ -4,7 +4,7 @@
 //! are missing) and for a 256³ demo volume (`vfleet::demo`, mixed tubes and rings) with the
 //! same transfer function, the median build time of several runs in a 1-thread rayon pool
 //! (wall clock and the builder thread's CPU time) and in a pool of all threads, the median
-//! time of `regenerate` (allocation kept, so no page faults), and the pyramid's bytes per
+//! time of `regenerate` (which frees the old pyramid and builds a new one), and the pyramid's bytes per
 //! voxel (cells of all levels over voxels).
 //!
 //! Options: `--runs N` (default 7), `--size N` (edge of the demo cube, default 256).
@@ -58,7 +58,7 @@ fn time_builds(
     })
 }
 
-/// Median wall-clock time of `regenerate` (allocation kept) in a pool of `threads` threads.
+/// Median wall-clock time of `regenerate` in a pool of `threads` threads.
 fn time_regenerate(
     tf: &TransferFunction,
     vols: &[&DataVolume],
@@ -102,7 +102,7 @@ fn report(label: &str, tf: &TransferFunction, vol: &DataVolume, runs: usize) -> 
         sv.cell_bytes() as f64 / (1024.0 * 1024.0),
     );
     println!(
-        "{label}: regenerate (allocation kept): 1 thread {:.1} ms, {all} threads {:.1} ms",
+        "{label}: regenerate (the old pyramid freed first): 1 thread {:.1} ms, {all} threads {:.1} ms",
         regen_one.as_secs_f64() * 1e3,
         regen_many.as_secs_f64() * 1e3,
     );
