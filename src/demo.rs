@@ -243,6 +243,24 @@ fn check(spec: &DemoSpec) -> Result<(), String> {
     Ok(())
 }
 
+/// A table transfer function on data volume 0 for the demo data, as the benches and tests
+/// use it: bytes below `clear_below` transparent black, byte `v` from there on the straight
+/// colour `(v, 255 − v, blue)` (green to red) with alpha `v / alpha_div`.
+///
+/// Panics when `alpha_div` is 0.
+pub fn ramp_table(clear_below: u8, blue: u8, alpha_div: u8) -> crate::tfun::Table {
+    let mut t = crate::tfun::Table::new(0);
+    for (v, e) in t.entries.iter_mut().enumerate() {
+        let x = v as u8;
+        *e = if x < clear_below {
+            crate::color::Rgba8::CLEAR
+        } else {
+            crate::color::Rgba8::new(x, 255 - x, blue, x / alpha_div)
+        };
+    }
+    t
+}
+
 /// Fills `buf` (length `n·ny·nz`) with the field on x-planes `i0 .. i0 + n`, in parallel
 /// over planes. Deterministic: each voxel is computed alone.
 ///

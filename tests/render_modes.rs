@@ -799,16 +799,7 @@ fn trilinear_pieces_composite_to_the_whole_picture() {
     let mut spec = DemoSpec::cube(24, Kind::Mixed);
     spec.dims = dims;
     let vol = vfleet::demo::volume(&spec, BBox::UNIT).unwrap();
-    let mut t = Table::new(0);
-    for (v, e) in t.entries.iter_mut().enumerate() {
-        let v = v as u8;
-        *e = if v < 60 {
-            Rgba8::CLEAR
-        } else {
-            Rgba8::new(v, 255 - v, 128, v / 2)
-        };
-    }
-    let tf = TransferFunction::Table(t);
+    let tf = TransferFunction::Table(vfleet::demo::ramp_table(60, 128, 2));
     let whole = SampleVolume::build(&tf, &[&vol], &EvalRegion::whole(dims)).unwrap();
     let bricks = leaf_bricks(Brick::whole(dims), 2).unwrap();
     let pieces: Vec<SampleVolume> = bricks

@@ -6,26 +6,16 @@
 use glam::Vec3;
 use std::sync::atomic::AtomicBool;
 use vfleet::camera::{Camera, Orientation};
-use vfleet::color::Rgba8;
 use vfleet::demo::{DemoSpec, Kind};
 use vfleet::grid::{BBox, Grid};
 use vfleet::render::{render, RenderOptions, RenderSettings, View};
 use vfleet::sample::{Level, SampleVolume};
-use vfleet::tfun::{EvalRegion, Table, TransferFunction};
+use vfleet::tfun::{EvalRegion, TransferFunction};
 
 /// The demo volume's vortex tubes and rings, bytes below 40 transparent.
 fn sparse(n: usize) -> SampleVolume {
     let vol = vfleet::demo::volume(&DemoSpec::cube(n, Kind::Mixed), BBox::UNIT).unwrap();
-    let mut t = Table::new(0);
-    for (v, e) in t.entries.iter_mut().enumerate() {
-        let x = v as u8;
-        *e = if v < 40 {
-            Rgba8::CLEAR
-        } else {
-            Rgba8::new(x, 255 - x, 160, x / 4)
-        };
-    }
-    let tf = TransferFunction::Table(t);
+    let tf = TransferFunction::Table(vfleet::demo::ramp_table(40, 160, 4));
     SampleVolume::build(&tf, &[&vol], &EvalRegion::whole(vol.dims())).unwrap()
 }
 

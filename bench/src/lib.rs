@@ -1,7 +1,6 @@
 //! Shared helpers for the VFleet benchmark binaries.
 
-use vfleet::color::Rgba8;
-use vfleet::tfun::{Table, TransferFunction};
+use vfleet::tfun::TransferFunction;
 
 /// CPU seconds (user + system) used by the whole process so far.
 pub fn cpu_seconds() -> f64 {
@@ -21,15 +20,7 @@ pub fn median(mut v: Vec<f64>) -> f64 {
 /// The transfer function of the synthetic benchmark volumes: a ramp table (values below
 /// 40 clear) plus a BoundBox.
 pub fn synthetic_tfun() -> TransferFunction {
-    let mut t = Table::new(0);
-    for (v, e) in t.entries.iter_mut().enumerate() {
-        let x = v as u8;
-        *e = if v < 40 {
-            Rgba8::CLEAR
-        } else {
-            Rgba8::new(x, 255 - x, 160, x / 4)
-        };
-    }
+    let t = vfleet::demo::ramp_table(40, 160, 4);
     TransferFunction::sum_of([TransferFunction::Table(t), TransferFunction::BoundBox])
 }
 

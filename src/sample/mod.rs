@@ -571,20 +571,11 @@ pub(crate) mod tests {
     /// table with many transparent entries.
     pub(crate) fn sparse_demo(dims: [usize; 3]) -> SampleVolume {
         use crate::demo::{DemoSpec, Kind};
-        use crate::tfun::{EvalRegion, Table, TransferFunction};
+        use crate::tfun::{EvalRegion, TransferFunction};
         let mut spec = DemoSpec::cube(dims[0], Kind::Mixed);
         spec.dims = dims;
         let vol = crate::demo::volume(&spec, crate::grid::BBox::UNIT).unwrap();
-        let mut t = Table::new(0);
-        for (v, e) in t.entries.iter_mut().enumerate() {
-            let x = v as u8;
-            *e = if v < 90 {
-                Rgba8::CLEAR
-            } else {
-                Rgba8::new(x, 255 - x, 90, x / 5)
-            };
-        }
-        let tf = TransferFunction::Table(t);
+        let tf = TransferFunction::Table(crate::demo::ramp_table(90, 90, 5));
         SampleVolume::build(&tf, &[&vol], &EvalRegion::whole(vol.dims())).unwrap()
     }
 

@@ -309,18 +309,7 @@ mod tests {
     use crate::sample::tests::sparse_demo;
 
     fn table_tf() -> TransferFunction {
-        use crate::color::Rgba8;
-        use crate::tfun::Table;
-        let mut t = Table::new(0);
-        for (v, e) in t.entries.iter_mut().enumerate() {
-            let x = v as u8;
-            *e = if v < 90 {
-                Rgba8::CLEAR
-            } else {
-                Rgba8::new(x, 255 - x, 90, x / 5)
-            };
-        }
-        TransferFunction::Table(t)
+        TransferFunction::Table(crate::demo::ramp_table(90, 90, 5))
     }
 
     #[test]

@@ -31,15 +31,10 @@ fn peak_rss() -> u64 {
     u.ru_maxrss as u64 * 1024 // kilobytes on Linux
 }
 
-/// A ramp table with no transparent entry (every voxel visible), plus BoundBox.
+/// The bench's ramp with no transparent entry (every voxel coloured), plus BoundBox.
 fn dense_tfun() -> vfleet::tfun::TransferFunction {
-    use vfleet::color::Rgba8;
-    use vfleet::tfun::{Table, TransferFunction};
-    let mut t = Table::new(0);
-    for (v, e) in t.entries.iter_mut().enumerate() {
-        let x = v as u8;
-        *e = Rgba8::new(x, 255 - x, 160, x / 4 + 1);
-    }
+    use vfleet::tfun::TransferFunction;
+    let t = vfleet::demo::ramp_table(0, 160, 4);
     TransferFunction::sum_of([TransferFunction::Table(t), TransferFunction::BoundBox])
 }
 
