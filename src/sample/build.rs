@@ -161,10 +161,11 @@ impl SampleVolume {
         vols: &[&DataVolume],
         region: &EvalRegion,
     ) -> Result<(), SampleError> {
-        validate(tf, vols, region)?;
+        let grid = validate(tf, vols, region)?;
         self.levels = Vec::new();
         self.halo = None;
-        *self = Self::build(tf, vols, region)?;
+        let leaves = build_leaves(tf, vols, region, grid.dims, gradient_scale(&grid));
+        *self = Self::from_leaves(grid, leaves, super::Placement::whole(grid));
         Ok(())
     }
 
