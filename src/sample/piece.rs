@@ -186,7 +186,8 @@ impl SampleVolume {
             let leaves = build_leaves(tf, vols, &region, full.dims, rho);
             return Ok(Self::from_leaves(full, leaves, whole));
         }
-        // Leaves over the ghosted data (x slowest), then cut to the brick.
+        // Leaves over the ghosted data in one dense array (x slowest; the piece's size, not
+        // the whole volume's), then cut to the brick and stored in bricks.
         let gd = data_grid.dims;
         let ghosted = dense_leaves(tf, vols, &region, gd, rho);
         let off = [0, 1, 2].map(|a| owned.origin[a] - data.origin[a]);
