@@ -180,12 +180,6 @@ impl Level {
             .expect("brick-sized")
     }
 
-    /// The cells of the brick at brick indices `b` (each below [`Level::bricks`]).
-    #[inline]
-    pub fn brick(&self, b: [usize; 3]) -> &BrickCells {
-        self.brick_cells((b[0] * self.bricks[1] + b[1]) * self.bricks[2] + b[2])
-    }
-
     /// Per stored cell, the largest alpha byte of the leaves below it (the ray caster's
     /// exact empty-space skip), or `None` when it has not been computed for this level (the
     /// leaves, or a level filled by hand without [`SampleVolume::update_max_alpha`]).
