@@ -159,19 +159,23 @@ mod over_mpi {
         ))
     }
 
+    /// What every case here needs: the legacy files (`vortices.hdf`, `sample.tfn`), an
+    /// `mpirun`, and a fresh folder holding `s.tcl`, the picture script (`load_data`, saving
+    /// `out.tiff`) followed by `extra`. `None` when the files or `mpirun` are missing (the
+    /// case then skips, with the note `files`/`mpirun` print).
+    fn case(extra: &str) -> Option<(String, String, tempfile::TempDir)> {
+        let (hdf, tfn) = files()?;
+        mpirun()?;
+        let dir = tempfile::tempdir().unwrap();
+        let script = picture_script("load_data", &hdf, &tfn, "out.tiff") + extra;
+        std::fs::write(dir.path().join("s.tcl"), script).unwrap();
+        Some((hdf, tfn, dir))
+    }
+
     #[test]
     fn k_ranks_give_the_in_process_picture_exactly() {
-        let Some((hdf, tfn)) = files() else { return };
-        if mpirun().is_none() {
-            return;
-        }
-        let dir = tempfile::tempdir().unwrap();
+        let Some((_, _, dir)) = case("") else { return };
         let d = dir.path();
-        std::fs::write(
-            d.join("s.tcl"),
-            picture_script("load_data", &hdf, &tfn, "out.tiff"),
-        )
-        .unwrap();
         for n in [4, 8] {
             let n_arg = n.to_string();
             let out = run_vfleet(d, &["-q", "-n", &n_arg, "s.tcl"]);
@@ -220,11 +224,9 @@ mod over_mpi {
 
     #[test]
     fn load_remote_data_renders_what_load_data_renders() {
-        let Some((hdf, tfn)) = files() else { return };
-        if mpirun().is_none() {
+        let Some((hdf, tfn, dir)) = case("") else {
             return;
-        }
-        let dir = tempfile::tempdir().unwrap();
+        };
         let d = dir.path();
         std::fs::write(
             d.join("local.tcl"),
@@ -282,17 +284,10 @@ mod over_mpi {
 
     #[test]
     fn a_failing_rank_gives_the_error_and_leaves_no_process() {
-        let Some((hdf, tfn)) = files() else { return };
-        if mpirun().is_none() {
+        let Some((hdf, tfn, dir)) = case("") else {
             return;
-        }
-        let dir = tempfile::tempdir().unwrap();
+        };
         let d = dir.path();
-        std::fs::write(
-            d.join("s.tcl"),
-            picture_script("load_data", &hdf, &tfn, "out.tiff"),
-        )
-        .unwrap();
         // Ray caster 1 of 4 runs on rank 2 of 3 (the low half of the low half).
         let t = Instant::now();
         let out = run_mpi(
@@ -375,17 +370,8 @@ mod over_mpi {
 
     #[test]
     fn a_killed_rank_ends_the_job_naming_it() {
-        let Some((hdf, tfn)) = files() else { return };
-        if mpirun().is_none() {
-            return;
-        }
-        let dir = tempfile::tempdir().unwrap();
+        let Some((_, _, dir)) = case("") else { return };
         let d = dir.path().to_path_buf();
-        std::fs::write(
-            d.join("s.tcl"),
-            picture_script("load_data", &hdf, &tfn, "out.tiff"),
-        )
-        .unwrap();
         // Ray caster 1 (rank 2) stalls the frame; meanwhile rank 2 is killed outright.
         let d2 = d.clone();
         let killer = std::thread::spawn(move || {
@@ -423,17 +409,10 @@ mod over_mpi {
 
     #[test]
     fn quit_vfleet_ends_every_rank_with_status_0() {
-        let Some((hdf, tfn)) = files() else { return };
-        if mpirun().is_none() {
+        let Some((_, _, dir)) = case("quit_vfleet\nputs unreachable\n") else {
             return;
-        }
-        let dir = tempfile::tempdir().unwrap();
+        };
         let d = dir.path();
-        let script = format!(
-            "{}quit_vfleet\nputs unreachable\n",
-            picture_script("load_data", &hdf, &tfn, "out.tiff")
-        );
-        std::fs::write(d.join("s.tcl"), script).unwrap();
         let out = run_mpi(d, 3, &["-q", "-n", "2", "s.tcl"], &[]).unwrap();
         ok("quit_vfleet", &out);
         assert!(!String::from_utf8_lossy(&out.stdout).contains("unreachable"));
