@@ -376,24 +376,9 @@ fn modes_are_deterministic_and_thread_independent() {
 
 fn demo_volume(n: usize) -> SampleVolume {
     let vol = vfleet::demo::volume(&DemoSpec::cube(n, Kind::Mixed), BBox::UNIT).unwrap();
-    let mut t = Table::new(0);
-    for (v, e) in t.entries.iter_mut().enumerate() {
-        let v = v as u8;
-        *e = if v < 60 {
-            Rgba8::CLEAR
-        } else {
-            Rgba8::new(v, 255 - v, 128, v / 3)
-        };
-    }
-    let tf = TransferFunction::Sum(vec![
-        vfleet::tfun::Weighted {
-            weight: 1.0,
-            tfun: TransferFunction::Table(t),
-        },
-        vfleet::tfun::Weighted {
-            weight: 1.0,
-            tfun: TransferFunction::BoundBox,
-        },
+    let tf = TransferFunction::sum_of([
+        TransferFunction::Table(vfleet::demo::ramp_table(60, 128, 3)),
+        TransferFunction::BoundBox,
     ]);
     SampleVolume::build(&tf, &[&vol], &EvalRegion::whole(vol.dims())).unwrap()
 }

@@ -185,20 +185,9 @@ fn opacity_minimum_skips_faint_cells() {
 
 fn demo_volume() -> SampleVolume {
     let vol = vfleet::demo::volume(&DemoSpec::cube(40, Kind::Mixed), BBox::UNIT).unwrap();
-    let mut t = Table::new(0);
-    for (v, e) in t.entries.iter_mut().enumerate() {
-        let v = v as u8;
-        *e = Rgba8::new(v, 255 - v, 128, v / 3);
-    }
-    let tf = TransferFunction::Sum(vec![
-        vfleet::tfun::Weighted {
-            weight: 1.0,
-            tfun: TransferFunction::Table(t),
-        },
-        vfleet::tfun::Weighted {
-            weight: 1.0,
-            tfun: TransferFunction::BoundBox,
-        },
+    let tf = TransferFunction::sum_of([
+        TransferFunction::Table(vfleet::demo::ramp_table(0, 128, 3)),
+        TransferFunction::BoundBox,
     ]);
     SampleVolume::build(&tf, &[&vol], &EvalRegion::whole(vol.dims())).unwrap()
 }
