@@ -37,7 +37,7 @@
 
 use super::light::{fast_bin, FastLight, Light};
 use super::settings::{AccuracyRule, FastLightCache, MipmapBlend, RenderSettings, View};
-use super::traverse::{Pyramid, Walker};
+use super::traverse::{Pyramid, WalkStack, Walker};
 use crate::camera::{CameraError, PixelRays};
 use crate::color::{b2f, trn8, Rgba8};
 use crate::image::Image;
@@ -802,15 +802,15 @@ impl<'a> Tracer<'a> {
     }
 
     /// The walker of a ray that met the box.
-    #[inline]
-    fn walker(&self, e: &Entry) -> Walker<'_, 'a> {
+    #[inline(always)]
+    fn walker<'s>(&self, e: &Entry, stack: &'s mut WalkStack) -> Walker<'_, 'a, 's> {
         let (o, d) = (e.start.to_array(), e.dv.to_array());
         if e.piece {
-            if let Some(w) = Walker::entering(&self.pyr, o, d, self.dims.to_array()) {
-                return w;
+            if let Some(t_in) = Walker::entry_t(o, d, self.dims.to_array()) {
+                return Walker::entering(&self.pyr, o, d, t_in, stack);
             }
         }
-        Walker::new(&self.pyr, o, d)
+        Walker::new(&self.pyr, o, d, stack)
     }
 
     /// The state of a ray that met the box when its walk ended.
@@ -854,7 +854,8 @@ impl<'a> Tracer<'a> {
     #[inline]
     fn walk_basic(&self, e: &Entry, init: Acc) -> (RayState, RayResult) {
         let (d, t0, yon) = (e.d, e.t0, self.yon);
-        let mut walker = self.walker(e);
+        let mut stack = WalkStack::new();
+        let mut walker = self.walker(e, &mut stack);
         if !self.loosen {
             // Under the original's rule `err ≤ (1 − A)·E` a cell with err > E always fails.
             walker.force_descent(self.tolerance as u8, self.opacity_min);
@@ -985,7 +986,8 @@ impl<'a> Tracer<'a> {
     /// The walk with trilinear interpolation and/or 3D mipmapping (§5.7, §5.9). `mip` is
     /// the ray's mipmap state, `None` when mipmapping is off or not needed for this ray.
     fn walk_modes(&self, e: &Entry, mut mip: Option<Mip>, init: Acc) -> (RayState, RayResult) {
-        let mut walker = self.walker(e);
+        let mut stack = WalkStack::new();
+        let mut walker = self.walker(e, &mut stack);
         if mip.is_none() && !self.loosen {
             // Cells with err > E fail at any opacity; without mipmapping nothing is kept
             // from them (trilinear corners come from the leaves), so the walker may descend

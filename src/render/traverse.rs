@@ -111,10 +111,25 @@ impl<'a> Pyramid<'a> {
 /// Levels the walker's per-level stack holds (a pyramid of up to `2^31` leaves per axis).
 const MAX_LEVELS: usize = 32;
 
+/// The exit parameters of the cells above a walk's current one: entry `ℓ` is that of the
+/// level-ℓ cell the walk descended from (restored when the walk returns to it).
+///
+/// Kept apart from [`Walker`] and lent to it: indexed by level, it has to live in memory,
+/// while the walker's own few fields can then stay in registers.
+pub(crate) struct WalkStack([[f32; 3]; MAX_LEVELS]);
+
+impl WalkStack {
+    /// A stack for one walk at a time.
+    #[inline(always)]
+    pub(crate) fn new() -> Self {
+        WalkStack([[0.0; 3]; MAX_LEVELS])
+    }
+}
+
 /// The state of one ray's walk. Protocol: call [`Walker::current`] to get the current
 /// existing cell and the length of the ray inside it from the current position; then
 /// either [`Walker::descend`] into its children or [`Walker::advance`] past it.
-pub(crate) struct Walker<'p, 'a> {
+pub(crate) struct Walker<'p, 'a, 's> {
     pyr: &'p Pyramid<'a>,
     /// Starting point (leaf-voxel units).
     o: [f32; 3],
@@ -136,9 +151,8 @@ pub(crate) struct Walker<'p, 'a> {
     /// Per axis, the parameter at which the ray crosses the exit face of the current cell,
     /// `(plane − o_exit)·inv` (+∞ for a zero direction component).
     texit: [f32; 3],
-    /// `texit` of the cells above the current one: entry `ℓ` is that of the level-ℓ cell
-    /// the walk descended from (restored when the walk returns to it).
-    stack: [[f32; 3]; MAX_LEVELS],
+    /// `texit` of the cells above the current one.
+    stack: &'s mut [[f32; 3]; MAX_LEVELS],
     /// Current level.
     level: usize,
     /// Current cell index at `level`.
@@ -157,14 +171,27 @@ pub(crate) struct Walker<'p, 'a> {
     force_om: u8,
     /// Whether cells were descended at once since the last cell yielded.
     forced_pending: bool,
+    /// The aimed descent set by [`Walker::aim`]: forced cells above `target_level` are
+    /// entered on the way to cell `target` of that level (0: none).
+    target_level: usize,
+    target: [i32; 3],
+    /// The exit parameters of the cell the walk left at `target_level`.
+    target_keep: [f32; 3],
+    /// The axis of the face crossed.
+    target_axis: usize,
 }
 
-impl<'p, 'a> Walker<'p, 'a> {
+impl<'p, 'a, 's> Walker<'p, 'a, 's> {
     /// A walk from `o` (leaf-voxel units, inside or on the extended box) along the
     /// object-space direction whose components in leaf-voxel units are `d`.
     #[inline(always)]
-    pub(crate) fn new(pyr: &'p Pyramid<'a>, o: [f32; 3], d: [f32; 3]) -> Self {
-        let mut w = Walker::new_at(pyr, o, d);
+    pub(crate) fn new(
+        pyr: &'p Pyramid<'a>,
+        o: [f32; 3],
+        d: [f32; 3],
+        stack: &'s mut WalkStack,
+    ) -> Self {
+        let mut w = Walker::new_at(pyr, o, d, stack);
         // Enter level 1 exactly as a descent from the (never visited) root would.
         if w.start == 1 {
             w.descend();
@@ -174,7 +201,7 @@ impl<'p, 'a> Walker<'p, 'a> {
 
     /// The walker at the root, before its first descent.
     #[inline(always)]
-    fn new_at(pyr: &'p Pyramid<'a>, o: [f32; 3], d: [f32; 3]) -> Self {
+    fn new_at(pyr: &'p Pyramid<'a>, o: [f32; 3], d: [f32; 3], stack: &'s mut WalkStack) -> Self {
         let mut inv = [f32::INFINITY; 3];
         let mut step = [0i32; 3];
         let mut o_exit = [-1e30f32; 3];
@@ -222,7 +249,7 @@ impl<'p, 'a> Walker<'p, 'a> {
             up,
             size,
             texit,
-            stack: [[0.0; 3]; MAX_LEVELS],
+            stack: &mut stack.0,
             level: 0,
             idx: [0; 3],
             t: 0.0,
@@ -233,28 +260,32 @@ impl<'p, 'a> Walker<'p, 'a> {
             force_err: 255,
             force_om: 0,
             forced_pending: false,
+            target_level: 0,
+            target: [0; 3],
+            target_keep: [0.0; 3],
+            target_axis: 0,
         }
     }
 
     /// The walk of a ray that starts at `o` (leaf-voxel units; it may lie outside this
     /// pyramid's box `[0, dims]`, as the start of an unsplit walk does for a piece of a
-    /// split volume), taken up where it enters that box; `None` when it misses it. The
-    /// entry parameter is computed exactly as the unsplit walk computes its exit from the
-    /// cell before, so both walks continue bit for bit alike.
-    #[inline]
+    /// split volume), taken up at `t_in`, where it enters that box
+    /// ([`Walker::entry_t`]). That entry parameter is computed exactly as the unsplit walk
+    /// computes its exit from the cell before, so both walks continue bit for bit alike.
+    #[inline(always)]
     pub(crate) fn entering(
         pyr: &'p Pyramid<'a>,
         o: [f32; 3],
         d: [f32; 3],
-        dims: [f32; 3],
-    ) -> Option<Self> {
-        let t_in = Self::entry_t(o, d, dims)?;
-        let mut w = Walker::new_at(pyr, o, d);
+        t_in: f32,
+        stack: &'s mut WalkStack,
+    ) -> Self {
+        let mut w = Walker::new_at(pyr, o, d, stack);
         w.t = t_in;
         if w.start == 1 {
             w.descend();
         }
-        Some(w)
+        w
     }
 
     /// Where [`Walker::entering`] takes the walk up (world units from `o`), or `None` when
@@ -366,19 +397,27 @@ impl<'p, 'a> Walker<'p, 'a> {
                     && max >= self.force_om
                     && cell.rgba.a() as u16 + cell.err as u16 >= self.force_om as u16
                 {
-                    self.descend_forced();
+                    // A forced cell: go on with its child (the loop checks that one).
+                    self.forced_pending = true;
+                    if self.level < self.target_level {
+                        self.descend_toward();
+                    } else {
+                        self.descend_at();
+                    }
                     continue;
                 }
                 found = Some((cell, leaf, max));
             }
-            let mut exit = f32::INFINITY;
-            let mut axis = 0;
-            for a in 0..3 {
-                let ta = self.texit[a];
-                if ta < exit {
-                    exit = ta;
-                    axis = a;
-                }
+            // The first axis of the smallest exit parameter (none is NaN: `o` is finite).
+            let [tx, ty, tz] = self.texit;
+            let (mut exit, mut axis) = (tx, 0);
+            if ty < exit {
+                exit = ty;
+                axis = 1;
+            }
+            if tz < exit {
+                exit = tz;
+                axis = 2;
             }
             self.exit = exit;
             self.exit_axis = axis;
@@ -395,89 +434,72 @@ impl<'p, 'a> Walker<'p, 'a> {
     /// levels when the children of a parent are exhausted.
     #[inline(always)]
     pub(crate) fn advance(&mut self) {
+        // One body per exit axis, so that the axis's index and exit parameter are known
+        // places rather than looked up per step.
+        match self.exit_axis {
+            0 => self.advance_on::<0>(),
+            1 => self.advance_on::<1>(),
+            _ => self.advance_on::<2>(),
+        }
+    }
+
+    /// [`Walker::advance`] through the exit face on axis `A`.
+    ///
+    /// Stepping from index `old` to `old ± 1` leaves the parent when `old` is odd (going
+    /// up) or even (going down), and the grandparent when the parent's index is too, and
+    /// so on: the levels left are the trailing one bits of `old` (or its trailing zero
+    /// bits), up to the start level, where a step out of the level's range ends the walk.
+    #[inline(always)]
+    fn advance_on<const A: usize>(&mut self) {
         if self.exit == f32::INFINITY {
             self.done = true;
             return;
         }
         let t_prev = self.t;
         self.t = self.t.max(self.exit);
-        let a = self.exit_axis;
-        let (from, old_idx, old_texit) = (self.level, self.idx, self.texit);
-        loop {
-            let old = self.idx[a];
-            let new = old + self.step[a];
-            if self.level <= self.start {
-                if new < 0 || new >= (1 << self.level) {
-                    self.done = true;
-                    return;
-                }
-                self.step_to(a, new);
-                break;
-            }
-            if (new >> 1) != (old >> 1) {
-                // Leaving the parent: continue with the parent's next cell.
-                self.level -= 1;
-                self.idx = self.idx.map(|x| x >> 1);
-                self.size *= 2.0;
-                self.texit = self.stack[self.level];
-                continue;
-            }
-            self.step_to(a, new);
-            break;
-        }
-        if self.level < from && self.force_err < 255 && self.exit >= t_prev {
-            let mut target = old_idx;
-            target[a] += self.step[a];
-            self.redescend(from, target, old_texit);
-        }
-    }
-
-    /// Descends into the current (forced) cell and on through every forced cell below it
-    /// in a loop of its own, stopping at a cell that is missing, not forced or a leaf;
-    /// [`Walker::current`] takes over from there (and checks that cell again).
-    #[inline(never)]
-    fn descend_forced(&mut self) {
-        self.forced_pending = true;
-        self.descend();
-        while self.level < self.pyr.depth {
-            // SAFETY: as in `current` (`level < depth`).
-            let lv = unsafe { self.pyr.levels.get_unchecked(self.level) };
-            let [i, j, k] = self.idx;
-            if !(i < lv.dims[0] && j < lv.dims[1] && k < lv.dims[2]) {
-                return;
-            }
-            let n = lv.slot(i, j, k);
-            // SAFETY: as in `current`.
-            let cell = unsafe { lv.cells.get_unchecked(n) };
-            if !self.forced(lv, cell, n) {
-                return;
-            }
-            self.descend();
-        }
-    }
-
-    /// Whether coarse cell `cell` (index `n` of level `lv`) is one the walker descends
-    /// into on its own ([`Walker::force_descent`]).
-    #[inline(always)]
-    fn forced(&self, lv: &LevelView<'_>, cell: &Cell, n: usize) -> bool {
-        if cell.err <= self.force_err {
-            return false;
-        }
-        let max = if lv.max.is_empty() {
-            255
+        self.target_level = 0;
+        let from = self.level;
+        let old = self.idx[A];
+        let s = self.step[A];
+        let needed = if s > 0 {
+            old.trailing_ones()
         } else {
-            // SAFETY: a non-empty summary has one byte per stored cell (a `Level` invariant).
-            unsafe { *lv.max.get_unchecked(n) }
-        };
-        max >= self.force_om && cell.rgba.a() as u16 + cell.err as u16 >= self.force_om as u16
+            old.trailing_zeros()
+        } as usize;
+        let room = from.saturating_sub(self.start);
+        let pops = needed.min(room);
+        if pops == 0 && from > self.start {
+            // A sibling.
+            self.step_to(A, old + s);
+            return;
+        }
+        let (old_idx, old_texit) = (self.idx, self.texit);
+        if pops > 0 {
+            self.level = from - pops;
+            self.idx = old_idx.map(|x| x >> pops);
+            // SAFETY: `level < from ≤ depth`, and `Pyramid::new` keeps `depth + 1` levels.
+            self.size = unsafe { self.pyr.levels.get_unchecked(self.level) }.size;
+            self.texit = self.stack[self.level];
+        }
+        let new = self.idx[A] + s;
+        if self.level <= self.start && (new < 0 || new >= (1 << self.level)) {
+            self.done = true;
+            return;
+        }
+        self.step_to(A, new);
+        if pops > 0 && self.force_err < 255 && self.exit >= t_prev {
+            self.aim::<A>(from, old_idx, old_texit);
+        }
     }
 
-    /// After `advance` stepped out of a cell of level `from` through a face of its parent
-    /// (now at a coarser level, on the neighbouring cell there), passes down again through
-    /// the forced cells ([`Walker::force_descent`]) on the way to `target`, the neighbour at
-    /// level `from` of the cell it left (whose exit parameters were `old_texit`), without
-    /// the mid-plane comparisons of [`Walker::descend`]. It stops at the first cell that is
-    /// missing or not forced, or at `target`; [`Walker::current`] takes over from there.
+    /// After `advance` stepped out of a cell of level `from` (index `old_idx`, exit
+    /// parameters `old_texit`) through a face of its parent on axis `A` (the walk is now at
+    /// a coarser level, on the neighbouring cell there), aims the forced descents that
+    /// follow ([`Walker::force_descent`]) at the left cell's neighbour at level `from`:
+    /// [`Walker::current`] then passes down through forced cells by
+    /// [`Walker::descend_toward`], without the mid-plane comparisons of
+    /// [`Walker::descend`], until it meets a cell that is missing or not forced, or
+    /// reaches level `from`.
     ///
     /// This is exactly the walk `descend` would make, because its comparisons are decided:
     /// `t` is the parameter of the crossed plane `p` (the caller checks that the step did
@@ -489,52 +511,55 @@ impl<'p, 'a> Walker<'p, 'a> {
     /// parameter there, checked here to be strictly above `t` (otherwise the ray leaves
     /// through an edge or corner, and the walk takes the general path). The exit
     /// parameters set are those the same planes give in `descend` or `step_to`.
-    #[inline(never)]
-    fn redescend(&mut self, from: usize, target: [i32; 3], old_texit: [f32; 3]) {
-        let a = self.exit_axis;
+    #[inline(always)]
+    fn aim<const A: usize>(&mut self, from: usize, old_idx: [i32; 3], old_texit: [f32; 3]) {
         for (b, &tb) in old_texit.iter().enumerate() {
             // Not strictly above `t` (a NaN included): a tie, take the general path.
-            if b != a && self.step[b] != 0 && tb.partial_cmp(&self.t) != Some(Ordering::Greater) {
+            if b != A && self.step[b] != 0 && tb.partial_cmp(&self.t) != Some(Ordering::Greater) {
                 return;
             }
         }
-        let mut forced = false;
-        while self.level < from {
-            // SAFETY: as in `current` (`level < from ≤ depth`).
-            let lv = unsafe { self.pyr.levels.get_unchecked(self.level) };
-            let [i, j, k] = self.idx;
-            if !(i < lv.dims[0] && j < lv.dims[1] && k < lv.dims[2]) {
-                break;
-            }
-            let n = lv.slot(i, j, k);
-            // SAFETY: as in `current`.
-            let cell = unsafe { lv.cells.get_unchecked(n) };
-            if !self.forced(lv, cell, n) {
-                break;
-            }
-            // A forced cell: enter the child on the way to `target`.
-            self.stack[self.level] = self.texit;
-            self.level += 1;
-            self.size *= 0.5;
-            let shift = from - self.level;
-            self.idx = target.map(|x| x >> shift);
-            let keep = if self.level == from {
-                old_texit
-            } else {
-                self.stack[self.level]
-            };
-            for (b, &kb) in keep.iter().enumerate() {
-                if b != a {
-                    self.texit[b] = kb;
-                }
-            }
-            let plane = (self.idx[a] + self.up[a]) as f32 * self.size;
-            self.texit[a] = (plane - self.o_exit[a]) * self.inv[a];
-            forced = true;
+        self.target_level = from;
+        self.target = old_idx;
+        self.target[A] += self.step[A];
+        self.target_keep = old_texit;
+        self.target_axis = A;
+    }
+
+    /// Enters the child of the current (forced) cell on the way to the target set by
+    /// [`Walker::aim`] (the current level is below the target's).
+    #[inline(always)]
+    fn descend_toward(&mut self) {
+        match self.target_axis {
+            0 => self.descend_toward_on::<0>(),
+            1 => self.descend_toward_on::<1>(),
+            _ => self.descend_toward_on::<2>(),
         }
-        if forced {
-            self.forced_pending = true;
+    }
+
+    /// [`Walker::descend_toward`] for a face crossed on axis `A`.
+    #[inline(always)]
+    fn descend_toward_on<const A: usize>(&mut self) {
+        let a = A;
+        self.stack[self.level] = self.texit;
+        self.level += 1;
+        self.size *= 0.5;
+        let shift = self.target_level - self.level;
+        self.idx = self.target.map(|x| x >> shift);
+        // On the other axes the exit planes are those of the cells the walk left: the
+        // target's own at its level, above it the ancestors' (still on the stack).
+        let keep = if shift == 0 {
+            self.target_keep
+        } else {
+            self.stack[self.level]
+        };
+        for (b, &kb) in keep.iter().enumerate() {
+            if b != a {
+                self.texit[b] = kb;
+            }
         }
+        let plane = (self.idx[a] + self.up[a]) as f32 * self.size;
+        self.texit[a] = (plane - self.o_exit[a]) * self.inv[a];
     }
 
     /// Moves to the sibling at index `new` along axis `a` (the direction of the ray on
@@ -553,6 +578,15 @@ impl<'p, 'a> Walker<'p, 'a> {
     /// parameter the choice of child has just computed.
     #[inline(always)]
     pub(crate) fn descend(&mut self) {
+        self.target_level = 0;
+        self.descend_at();
+    }
+
+    /// [`Walker::descend`] without ending an aimed descent (the walker's own forced
+    /// descents, which [`Walker::aim`] leaves to the mid-plane comparisons from the
+    /// target's level on).
+    #[inline(always)]
+    fn descend_at(&mut self) {
         if self.level >= self.pyr.depth {
             return;
         }
@@ -622,7 +656,8 @@ mod tests {
     /// Walks always descending to the leaves; returns (leaf index, length) pairs.
     fn leaves_along(sv: &SampleVolume, o: [f32; 3], d: [f32; 3]) -> Vec<([i32; 3], f32)> {
         let pyr = Pyramid::new(sv);
-        let mut w = Walker::new(&pyr, o, d);
+        let mut stack = WalkStack::new();
+        let mut w = Walker::new(&pyr, o, d, &mut stack);
         let mut out = Vec::new();
         while let Some((_, len, leaf, _)) = w.current() {
             if leaf {
@@ -680,7 +715,8 @@ mod tests {
         // Accepting at level 1: the cell spanning [4, 8) exists (width 2 at level 2 is
         // ceil(3/2)) and is integrated over its whole length, padding included.
         let pyr = Pyramid::new(&sv);
-        let mut w = Walker::new(&pyr, [0.5, 0.5, 0.0], [0.0, 0.0, 1.0]);
+        let mut stack = WalkStack::new();
+        let mut w = Walker::new(&pyr, [0.5, 0.5, 0.0], [0.0, 0.0, 1.0], &mut stack);
         let mut lens = Vec::new();
         while let Some((_, len, _, _)) = w.current() {
             assert_eq!(w.level(), 1);
