@@ -80,7 +80,41 @@ pub fn rnd8(x: f32) -> u8 {
 /// and fast-lighting table entries.
 #[inline]
 pub fn trn8(x: f32) -> u8 {
-    (255.0f32 * x.clamp(0.0, 1.0)) as u8
+    (255.0f32 * clamp01(x)) as u8
+}
+
+/// `x.min(1.0)`, NaN included (→ 1), as two plain instructions: the standard library's
+/// `min` spends several more on its NaN rule.
+#[inline(always)]
+pub fn min1(x: f32) -> f32 {
+    if x < 1.0 {
+        x
+    } else {
+        1.0
+    }
+}
+
+/// `x.max(0.0)`, NaN included (→ 0); a zero of either sign may come back as `+0` (as
+/// `f32::max` allows).
+#[inline(always)]
+pub fn max0(x: f32) -> f32 {
+    if x > 0.0 {
+        x
+    } else {
+        0.0
+    }
+}
+
+/// `x.clamp(0.0, 1.0)`, NaN included (stays NaN), without the standard library's checks.
+#[inline(always)]
+pub fn clamp01(x: f32) -> f32 {
+    if x > 1.0 {
+        1.0
+    } else if x < 0.0 {
+        0.0
+    } else {
+        x
+    }
 }
 
 /// Integer → byte colour component: values above 255 saturate at 255; negative values wrap
@@ -134,6 +168,38 @@ pub fn aweight(c: Rgba8) -> Rgba8 {
         ((c.0[2] as u32 * a) >> 8) as u8,
         c.0[3],
     ])
+}
+
+#[cfg(test)]
+mod fast_min_max_tests {
+    use super::*;
+
+    #[test]
+    fn fast_min_max_agree_with_the_library() {
+        let xs = [
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            -0.0,
+            0.0,
+            1.0,
+            -1.0,
+            0.5,
+            1.0 + f32::EPSILON,
+            -f32::MIN_POSITIVE,
+            f32::MIN_POSITIVE,
+            3e38,
+        ];
+        for x in xs {
+            assert_eq!(min1(x).to_bits(), x.min(1.0).to_bits(), "min1({x})");
+            assert_eq!(max0(x), x.max(0.0), "max0({x})");
+            let (a, b) = (clamp01(x), x.clamp(0.0, 1.0));
+            assert!(
+                a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                "clamp01({x})"
+            );
+        }
+    }
 }
 
 #[cfg(test)]

@@ -9,7 +9,7 @@
 //! The light is white, the ambient term grey, so a light "colour" is one factor applied
 //! to r, g and b alike.
 
-use crate::color::{b2f, trn8};
+use crate::color::{b2f, max0, min1, trn8};
 use glam::{Mat3, Vec3};
 
 /// The light's direction of travel in world space: `normalize(0, −10, −10)` (from above and
@@ -125,8 +125,8 @@ impl Light {
             OVER_127[g[1] as u8 as usize],
             OVER_127[g[2] as u8 as usize],
         );
-        let cos = (n.dot(self.dir) / 3f32.sqrt()).max(0.0);
-        (AMBIENT + cos).min(1.0)
+        let cos = max0(n.dot(self.dir) / 3f32.sqrt());
+        min1(AMBIENT + cos)
     }
 
     /// The specular term for gradient `n` seen along unit ray direction `v` (object space),

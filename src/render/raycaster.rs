@@ -39,7 +39,7 @@ use super::light::{fast_bin, FastLight, Light};
 use super::settings::{AccuracyRule, FastLightCache, MipmapBlend, RenderSettings, View};
 use super::traverse::{Pyramid, WalkStack, Walker};
 use crate::camera::{CameraError, PixelRays};
-use crate::color::{b2f, trn8, Rgba8};
+use crate::color::{b2f, clamp01, min1, trn8, Rgba8};
 use crate::image::Image;
 use crate::sample::{Cell, SampleVolume};
 use glam::{Mat3, Vec3};
@@ -911,11 +911,11 @@ impl<'a> Tracer<'a> {
                 let (c, alpha) = self.shade(cell, d);
                 let tau = self.size_scale * len;
                 let seg = 1.0 - (-alpha * tau).exp();
-                let seg = seg.clamp(0.0, 1.0);
+                let seg = clamp01(seg);
                 let wgt = 1.0 - ca;
-                cr += wgt * (c[0] * seg).min(1.0);
-                cg += wgt * (c[1] * seg).min(1.0);
-                cb += wgt * (c[2] * seg).min(1.0);
+                cr += wgt * min1(c[0] * seg);
+                cg += wgt * min1(c[1] * seg);
+                cb += wgt * min1(c[2] * seg);
                 ca = ca + seg - ca * seg;
                 integrated += 1;
             }
@@ -975,11 +975,11 @@ impl<'a> Tracer<'a> {
     /// (§5.6) into `acc`.
     #[inline(always)]
     fn splat(&self, acc: &mut Acc, c: [f32; 3], a: f32, len: f32) {
-        let seg = (1.0 - (-a * self.size_scale * len).exp()).clamp(0.0, 1.0);
+        let seg = clamp01(1.0 - (-a * self.size_scale * len).exp());
         let w = 1.0 - acc[3];
-        acc[0] += w * (c[0] * seg).min(1.0);
-        acc[1] += w * (c[1] * seg).min(1.0);
-        acc[2] += w * (c[2] * seg).min(1.0);
+        acc[0] += w * min1(c[0] * seg);
+        acc[1] += w * min1(c[1] * seg);
+        acc[2] += w * min1(c[2] * seg);
         acc[3] = acc[3] + seg - acc[3] * seg;
     }
 
@@ -1326,9 +1326,9 @@ impl<'a> Tracer<'a> {
                 (fast.diffuse[bin], s)
             }
         };
-        let c = [(fr * f).min(1.0), (fg * f).min(1.0), (fb * f).min(1.0)];
+        let c = [min1(fr * f), min1(fg * f), min1(fb * f)];
         if self.specular {
-            (c.map(|x| (x + s).min(1.0)), (fa + s).min(1.0))
+            (c.map(|x| min1(x + s)), min1(fa + s))
         } else {
             (c, fa)
         }

@@ -18,6 +18,7 @@
 //! value is the same expression of the same plane as a fresh computation would give, so
 //! the walk is bit for bit the one that recomputed all three planes at every cell.
 
+use crate::color::max0;
 use crate::sample::{brick_local, Cell, SampleVolume, BRICK_SHIFT};
 use std::cmp::Ordering;
 
@@ -85,7 +86,11 @@ impl<'a> Pyramid<'a> {
             .collect::<Vec<_>>();
         // A `Level` guarantees one table entry per brick, entries below its stored bricks
         // and a summary of one byte per stored cell or none.
-        let empty = levels.is_empty() || levels.iter().any(|l| l.dims.contains(&0));
+        // The walker's stack holds `MAX_LEVELS` levels (`2^31` leaves per axis, more than
+        // any volume's dimensions allow).
+        let empty = levels.is_empty()
+            || levels.len() > MAX_LEVELS
+            || levels.iter().any(|l| l.dims.contains(&0));
         Pyramid {
             levels,
             depth,
@@ -423,7 +428,7 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
             self.exit_axis = axis;
             if let Some((cell, leaf, max)) = found {
                 self.forced_pending = false;
-                return Some((cell, (exit - self.t).max(0.0), leaf, max));
+                return Some((cell, max0(exit - self.t), leaf, max));
             }
             // Padding: skip without length.
             self.advance();
@@ -456,7 +461,10 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
             return;
         }
         let t_prev = self.t;
-        self.t = self.t.max(self.exit);
+        // `max` of two numbers that are never NaN.
+        if self.exit > self.t {
+            self.t = self.exit;
+        }
         self.target_level = 0;
         let from = self.level;
         let old = self.idx[A];
@@ -479,7 +487,7 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
             self.idx = old_idx.map(|x| x >> pops);
             // SAFETY: `level < from ≤ depth`, and `Pyramid::new` keeps `depth + 1` levels.
             self.size = unsafe { self.pyr.levels.get_unchecked(self.level) }.size;
-            self.texit = self.stack[self.level];
+            self.texit = self.stacked(self.level);
         }
         let new = self.idx[A] + s;
         if self.level <= self.start && (new < 0 || new >= (1 << self.level)) {
@@ -541,7 +549,7 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
     #[inline(always)]
     fn descend_toward_on<const A: usize>(&mut self) {
         let a = A;
-        self.stack[self.level] = self.texit;
+        self.push();
         self.level += 1;
         self.size *= 0.5;
         let shift = self.target_level - self.level;
@@ -551,7 +559,7 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
         let keep = if shift == 0 {
             self.target_keep
         } else {
-            self.stack[self.level]
+            self.stacked(self.level)
         };
         for (b, &kb) in keep.iter().enumerate() {
             if b != a {
@@ -560,6 +568,22 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
         }
         let plane = (self.idx[a] + self.up[a]) as f32 * self.size;
         self.texit[a] = (plane - self.o_exit[a]) * self.inv[a];
+    }
+
+    /// Saves the current cell's exit parameters on the stack (before entering a child).
+    #[inline(always)]
+    fn push(&mut self) {
+        debug_assert!(self.level < MAX_LEVELS);
+        // SAFETY: `level ≤ depth < MAX_LEVELS` (`Pyramid::new`).
+        *unsafe { self.stack.get_unchecked_mut(self.level) } = self.texit;
+    }
+
+    /// The exit parameters saved for the level-`level` cell above the current one.
+    #[inline(always)]
+    fn stacked(&self, level: usize) -> [f32; 3] {
+        debug_assert!(level < MAX_LEVELS);
+        // SAFETY: as in `push`.
+        *unsafe { self.stack.get_unchecked(level) }
     }
 
     /// Moves to the sibling at index `new` along axis `a` (the direction of the ray on
@@ -590,7 +614,7 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
         if self.level >= self.pyr.depth {
             return;
         }
-        self.stack[self.level] = self.texit;
+        self.push();
         let half = self.size * 0.5;
         for a in 0..3 {
             let mid = (2 * self.idx[a] + 1) as f32 * half;
