@@ -928,6 +928,8 @@ impl<'a> Tracer<'a> {
         if !terminated && walker.forced_pending() && 255.0 * ca + 0.5 >= self.opacity_limit {
             terminated = true;
         }
+        // The empty cells the walker passed itself count as visited, as those skipped here.
+        let visited = visited + walker.skipped();
         Self::finish([cr, cg, cb, ca], terminated, visited, integrated)
     }
 

@@ -174,8 +174,11 @@ pub(crate) struct Walker<'p, 'a, 's> {
     force_err: u8,
     /// The Opacity Minimum used for the emptiness part of that test.
     force_om: u8,
-    /// Whether cells were descended at once since the last cell yielded.
+    /// Whether cells were descended at once or passed as empty since the last cell
+    /// yielded.
     forced_pending: bool,
+    /// Empty cells passed without being yielded ([`Walker::force_descent`]).
+    skipped: u32,
     /// The aimed descent set by [`Walker::aim`]: forced cells above `target_level` are
     /// entered on the way to cell `target` of that level (0: none).
     target_level: usize,
@@ -265,6 +268,7 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
             force_err: 255,
             force_om: 0,
             forced_pending: false,
+            skipped: 0,
             target_level: 0,
             target: [0; 3],
             target_keep: [0.0; 3],
@@ -327,10 +331,23 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
     /// above `err_above`, which fails the accuracy test `err ≤ (1 − A)·E` for every
     /// `A ≥ 0` when `err_above = E`. Such a cell contributes nothing and changes neither
     /// `t` nor the ray, so yielding it only costs its exit planes; the picture is the same.
+    ///
+    /// Cells that are **empty** for the ray caster (largest leaf alpha below, or
+    /// `alpha + error`, under `opacity_min`) are passed without being yielded too, and
+    /// counted ([`Walker::skipped`]): the caster would skip them, and the checks it makes
+    /// before each cell (the Opacity Limit, yon) see the same opacity at the next cell it
+    /// is given, and a distance no shorter; where the walk ends first,
+    /// [`Walker::forced_pending`] reports them. With `opacity_min = 0` none is empty.
     #[inline]
     pub(crate) fn force_descent(&mut self, err_above: u8, opacity_min: u8) {
         self.force_err = err_above;
         self.force_om = opacity_min;
+    }
+
+    /// The empty cells passed without being yielded ([`Walker::force_descent`]).
+    #[inline]
+    pub(crate) fn skipped(&self) -> u32 {
+        self.skipped
     }
 
     /// Whether the walk passed cells through [`Walker::force_descent`] after the last cell
@@ -427,6 +444,16 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
             self.exit = exit;
             self.exit_axis = axis;
             if let Some((cell, leaf, max)) = found {
+                if max < self.force_om
+                    || (cell.rgba.a() as u16 + cell.err as u16) < self.force_om as u16
+                {
+                    // Empty (see `force_descent`): passed here, as the ray caster would
+                    // pass it.
+                    self.forced_pending = true;
+                    self.skipped += 1;
+                    self.advance();
+                    continue;
+                }
                 self.forced_pending = false;
                 return Some((cell, max0(exit - self.t), leaf, max));
             }
