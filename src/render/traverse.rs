@@ -19,7 +19,7 @@
 //! the walk is bit for bit the one that recomputed all three planes at every cell.
 
 use crate::color::max0;
-use crate::sample::{brick_local, Cell, SampleVolume, BRICK_SHIFT};
+use crate::sample::{brick_local, Cell, SampleVolume, BRICK, BRICK_SHIFT};
 use std::cmp::Ordering;
 
 /// One level of the pyramid as the walker sees it.
@@ -27,9 +27,12 @@ use std::cmp::Ordering;
 pub(crate) struct LevelView<'a> {
     /// Cells per axis.
     dims: [i32; 3],
-    /// Bricks along y and z ([`crate::sample::Level::bricks`]).
-    by: i32,
-    bz: i32,
+    /// Per axis, a table over the level's indices (owned by the [`Pyramid`]): for index
+    /// `i` of axis `a`, its share of the brick number (`(i >> 3)` times the bricks of the
+    /// faster axes) in the high 32 bits, and its share of the place within the brick
+    /// (`(i & 7)` times the cells of the faster axes) in the low ones. The three sums add
+    /// without carries, so a cell's brick and place come from three loads and two adds.
+    axis: [*const u64; 3],
     /// Per brick, its slot in `cells` ([`crate::sample::Level::table`]).
     table: &'a [u32],
     /// The stored cells, 512 per brick.
@@ -47,19 +50,53 @@ impl LevelView<'_> {
     /// (`0 ≤ i < dims[0]`, …): its brick's slot times 512 plus its place in the brick.
     #[inline(always)]
     fn slot(&self, i: i32, j: i32, k: i32) -> usize {
-        const S: i32 = BRICK_SHIFT as i32;
-        let b = (((i >> S) * self.by + (j >> S)) * self.bz + (k >> S)) as usize;
+        // SAFETY: each axis table has one entry per index of the level (`Pyramid::new`),
+        // and the indices lie inside the level.
+        let sum = unsafe {
+            *self.axis[0].add(i as usize)
+                + *self.axis[1].add(j as usize)
+                + *self.axis[2].add(k as usize)
+        };
+        let b = (sum >> 32) as usize;
         debug_assert!(b < self.table.len());
+        debug_assert_eq!(
+            sum as u32 as usize,
+            brick_local(i as usize, j as usize, k as usize)
+        );
         // SAFETY: for a cell inside the level, `b` is below the number of bricks, which is
         // the table's length (a `Level` invariant).
         let base = (unsafe { *self.table.get_unchecked(b) } as usize) << (3 * BRICK_SHIFT);
-        base | brick_local(i as usize, j as usize, k as usize)
+        base | sum as u32 as usize
     }
+}
+
+// SAFETY: the `axis` pointers point into tables the `Pyramid` owns and never changes
+// while its views exist; reading them from any thread is as safe as reading the slices
+// beside them.
+unsafe impl Send for LevelView<'_> {}
+unsafe impl Sync for LevelView<'_> {}
+
+/// The axis tables of [`LevelView::axis`] for a level of `dims` cells in `bricks`
+/// bricks, one after another (x, then y, then z).
+fn axis_tables(dims: [usize; 3], bricks: [usize; 3]) -> Vec<u64> {
+    let brick_stride = [bricks[1] * bricks[2], bricks[2], 1];
+    let cell_stride = [BRICK * BRICK, BRICK, 1];
+    let mut out = Vec::with_capacity(dims.iter().sum());
+    for a in 0..3 {
+        out.extend((0..dims[a]).map(|i| {
+            let brick = ((i >> BRICK_SHIFT) * brick_stride[a]) as u64;
+            let place = ((i & (BRICK - 1)) * cell_stride[a]) as u64;
+            brick << 32 | place
+        }));
+    }
+    out
 }
 
 /// The levels of a sample volume, prepared once per render.
 pub(crate) struct Pyramid<'a> {
     levels: Vec<LevelView<'a>>,
+    /// The levels' axis tables ([`LevelView::axis`] points into them).
+    _axis: Vec<Vec<u64>>,
     /// `L`, the leaf level.
     depth: usize,
     /// See [`Pyramid::is_empty`].
@@ -69,6 +106,12 @@ pub(crate) struct Pyramid<'a> {
 impl<'a> Pyramid<'a> {
     pub(crate) fn new(sv: &'a SampleVolume) -> Self {
         let depth = sv.depth.min(sv.levels.len().saturating_sub(1));
+        let axis: Vec<Vec<u64>> = sv
+            .levels
+            .iter()
+            .take(depth + 1)
+            .map(|lv| axis_tables(lv.dims(), lv.bricks()))
+            .collect();
         let levels = sv
             .levels
             .iter()
@@ -76,8 +119,11 @@ impl<'a> Pyramid<'a> {
             .enumerate()
             .map(|(l, lv)| LevelView {
                 dims: lv.dims().map(|d| d as i32),
-                by: lv.bricks()[1] as i32,
-                bz: lv.bricks()[2] as i32,
+                axis: {
+                    let [nx, ny, _] = lv.dims();
+                    let t = axis[l].as_ptr();
+                    [t, t.wrapping_add(nx), t.wrapping_add(nx + ny)]
+                },
                 table: lv.table(),
                 cells: lv.cells(),
                 max: lv.max_alpha().unwrap_or(&[]),
@@ -93,6 +139,7 @@ impl<'a> Pyramid<'a> {
             || levels.iter().any(|l| l.dims.contains(&0));
         Pyramid {
             levels,
+            _axis: axis,
             depth,
             empty,
         }
