@@ -19,7 +19,7 @@
 //! the walk is bit for bit the one that recomputed all three planes at every cell.
 
 use crate::color::max0;
-use crate::sample::{brick_local, Cell, SampleVolume, BRICK, BRICK_SHIFT};
+use crate::sample::{Cell, SampleVolume, BRICK, BRICK_SHIFT};
 use std::cmp::Ordering;
 
 /// One level of the pyramid as the walker sees it.
@@ -46,23 +46,28 @@ pub(crate) struct LevelView<'a> {
 }
 
 impl LevelView<'_> {
-    /// Index in `cells` (and `max`) of cell `(i, j, k)`, which must lie inside the level
-    /// (`0 ≤ i < dims[0]`, …): its brick's slot times 512 plus its place in the brick.
+    /// The sum of the axis table entries of `(i, j, k)`, indices of the level's extended
+    /// box (`0 ≤ i < 2^ℓ`, …): [`OUTSIDE`] or more when the cell lies beyond the level's
+    /// cells (in the padding), else the cell's brick and place for [`LevelView::slot_of`].
     #[inline(always)]
-    fn slot(&self, i: i32, j: i32, k: i32) -> usize {
-        // SAFETY: each axis table has one entry per index of the level (`Pyramid::new`),
-        // and the indices lie inside the level.
-        let sum = unsafe {
+    fn place(&self, i: i32, j: i32, k: i32) -> u64 {
+        debug_assert!(i >= 0 && j >= 0 && k >= 0);
+        // SAFETY: each axis table has an entry per index of the extended box (`axis_tables`).
+        unsafe {
             *self.axis[0].add(i as usize)
                 + *self.axis[1].add(j as usize)
                 + *self.axis[2].add(k as usize)
-        };
+        }
+    }
+
+    /// The index in `cells` (and the alpha summary) of the cell whose
+    /// [`LevelView::place`] is `sum` (below [`OUTSIDE`]): its brick's slot times 512 plus
+    /// its place in the brick.
+    #[inline(always)]
+    fn slot_of(&self, sum: u64) -> usize {
+        debug_assert!(sum < OUTSIDE);
         let b = (sum >> 32) as usize;
         debug_assert!(b < self.table.len());
-        debug_assert_eq!(
-            sum as u32 as usize,
-            brick_local(i as usize, j as usize, k as usize)
-        );
         // SAFETY: for a cell inside the level, `b` is below the number of bricks, which is
         // the table's length (a `Level` invariant).
         let base = (unsafe { *self.table.get_unchecked(b) } as usize) << (3 * BRICK_SHIFT);
@@ -76,14 +81,23 @@ impl LevelView<'_> {
 unsafe impl Send for LevelView<'_> {}
 unsafe impl Sync for LevelView<'_> {}
 
+/// The entry of [`LevelView::axis`] for an index beyond the level's cells; a sum of
+/// three entries is at least this exactly when one of them is (brick numbers stay below
+/// `2^32`, so the real parts never reach it).
+const OUTSIDE: u64 = 1 << 60;
+
 /// The axis tables of [`LevelView::axis`] for a level of `dims` cells in `bricks`
-/// bricks, one after another (x, then y, then z).
-fn axis_tables(dims: [usize; 3], bricks: [usize; 3]) -> Vec<u64> {
+/// bricks, `extent` indices per axis at least (the extended box, `2^ℓ` at level ℓ), one
+/// after another (x, then y, then z).
+fn axis_tables(dims: [usize; 3], bricks: [usize; 3], extent: usize) -> Vec<u64> {
     let brick_stride = [bricks[1] * bricks[2], bricks[2], 1];
     let cell_stride = [BRICK * BRICK, BRICK, 1];
-    let mut out = Vec::with_capacity(dims.iter().sum());
+    let mut out = Vec::with_capacity(3 * extent);
     for a in 0..3 {
-        out.extend((0..dims[a]).map(|i| {
+        out.extend((0..extent.max(dims[a])).map(|i| {
+            if i >= dims[a] {
+                return OUTSIDE;
+            }
             let brick = ((i >> BRICK_SHIFT) * brick_stride[a]) as u64;
             let place = ((i & (BRICK - 1)) * cell_stride[a]) as u64;
             brick << 32 | place
@@ -110,7 +124,8 @@ impl<'a> Pyramid<'a> {
             .levels
             .iter()
             .take(depth + 1)
-            .map(|lv| axis_tables(lv.dims(), lv.bricks()))
+            .enumerate()
+            .map(|(l, lv)| axis_tables(lv.dims(), lv.bricks(), 1 << l))
             .collect();
         let levels = sv
             .levels
@@ -120,7 +135,7 @@ impl<'a> Pyramid<'a> {
             .map(|(l, lv)| LevelView {
                 dims: lv.dims().map(|d| d as i32),
                 axis: {
-                    let [nx, ny, _] = lv.dims();
+                    let [nx, ny, _] = lv.dims().map(|d| d.max(1 << l));
                     let t = axis[l].as_ptr();
                     [t, t.wrapping_add(nx), t.wrapping_add(nx + ny)]
                 },
@@ -444,10 +459,10 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
             let [i, j, k] = self.idx;
             // Indices below the start level are never negative (`advance` ends the walk
             // there), so these tests put the cell inside the level.
-            let exists = i < lv.dims[0] && j < lv.dims[1] && k < lv.dims[2];
+            let place = lv.place(i, j, k);
             let mut found = None;
-            if exists {
-                let n = lv.slot(i, j, k);
+            if place < OUTSIDE {
+                let n = lv.slot_of(place);
                 debug_assert!(n < lv.cells.len());
                 // SAFETY: `(i, j, k)` lies inside the level, so `n` is a stored cell (a
                 // `Level` invariant: table entries are below the stored bricks).
