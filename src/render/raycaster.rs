@@ -1280,8 +1280,14 @@ impl<'a> Tracer<'a> {
                 if t1 > t2 {
                     std::mem::swap(&mut t1, &mut t2);
                 }
-                tn = tn.max(t1);
-                tf = tf.min(t2);
+                // `tn.max(t1)` and `tf.min(t2)`, a NaN bound (a zero times an infinite
+                // reciprocal) ignored as those do, without their NaN fix-ups.
+                if t1 > tn {
+                    tn = t1;
+                }
+                if t2 < tf {
+                    tf = t2;
+                }
             } else if o[a] < bmin[a] || o[a] > bmax[a] {
                 return None;
             }

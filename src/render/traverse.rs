@@ -299,7 +299,11 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
                     } else {
                         0.0
                     };
-                    t_end = t_end.min((far - o_exit[a]) * inv[a]);
+                    // `min`, of values that are never NaN.
+                    let ta = (far - o_exit[a]) * inv[a];
+                    if ta < t_end {
+                        t_end = ta;
+                    }
                 }
             }
         }
