@@ -681,6 +681,23 @@ fn yon_is_checked_per_cell() {
 }
 
 #[test]
+fn yon_counts_the_empty_space_before_it() {
+    // The ray meets an empty half (alpha 0, passed whole) before a filled one. Yon inside
+    // the empty half: the walk reaches the filled voxels beyond yon, so nothing is added.
+    let sv = volume(8, Rgba8::new(255, 255, 255, 40), |_, _, k| (k < 4) as u8);
+    let before = ray_z(&sv, 0.01, 0.02, 4.9, &unlit());
+    assert_eq!(before.stats.rays_traced, 1);
+    assert_eq!(before.image.pixels[0], Rgba8::CLEAR);
+    // Yon inside the filled half: part of it is integrated.
+    let inside = ray_z(&sv, 0.01, 0.02, 5.2, &unlit());
+    assert!(
+        inside.image.pixels[0].a() > 0,
+        "{:?}",
+        inside.image.pixels[0]
+    );
+}
+
+#[test]
 fn view_from_inside_the_volume() {
     // The eye at the centre of a uniform cube, hither 0: every pixel is traced and each ray
     // integrates from the eye to where it leaves the box.

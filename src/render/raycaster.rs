@@ -300,6 +300,9 @@ struct Entry {
     dv: Vec3,
     /// Distance along the ray where this sample volume's walk starts (world units).
     t0: f32,
+    /// Distance along the ray where the walk's `t` is 0 (world units): where the ray
+    /// enters the (full) volume's box.
+    t_base: f32,
     /// The sample volume is a piece: the walk is taken up where the ray enters it.
     piece: bool,
 }
@@ -785,6 +788,7 @@ impl<'a> Tracer<'a> {
                 start: floored,
                 dv,
                 t0,
+                t_base: t0,
                 piece: false,
             });
         }
@@ -797,6 +801,7 @@ impl<'a> Tracer<'a> {
             start,
             dv,
             t0: t0 + t_in,
+            t_base: t0,
             piece: true,
         })
     }
@@ -853,14 +858,13 @@ impl<'a> Tracer<'a> {
     /// The basic walk (§5.5: no mipmap, no trilinear).
     #[inline]
     fn walk_basic(&self, e: &Entry, init: Acc) -> (RayState, RayResult) {
-        let (d, t0, yon) = (e.d, e.t0, self.yon);
+        let (d, t_base, yon) = (e.d, e.t_base, self.yon);
         let mut stack = WalkStack::new();
         let mut walker = self.walker(e, &mut stack);
         if !self.loosen {
             // Under the original's rule `err ≤ (1 − A)·E` a cell with err > E always fails.
             walker.force_descent(self.tolerance as u8, self.opacity_min);
         }
-        let mut t = t0;
         let [mut cr, mut cg, mut cb, mut ca] = init;
         let mut terminated = false;
         let mut visited = 0u32;
@@ -876,8 +880,10 @@ impl<'a> Tracer<'a> {
                 terminated = true;
                 break;
             }
-            // 2. Yon, checked per cell (quirk C-34 kept).
-            if t >= yon {
+            // 2. Yon, checked per cell (quirk C-34 kept), at the distance where the cell is
+            // entered: the walk's own position, which counts the empty cells the walker
+            // passed itself, and is the same for the pieces of a split volume.
+            if t_base + walker.t() >= yon {
                 break;
             }
             // Empty-space skip (a speed-up with the same result): the error byte bounds how
@@ -889,7 +895,6 @@ impl<'a> Tracer<'a> {
             if max_alpha < self.opacity_min
                 || (cell.rgba.a() as u16 + cell.err as u16) < self.opacity_min as u16
             {
-                t += len;
                 walker.advance();
                 continue;
             }
@@ -919,7 +924,6 @@ impl<'a> Tracer<'a> {
                 ca = ca + seg - ca * seg;
                 integrated += 1;
             }
-            t += len;
             walker.advance();
         }
         // Cells the walker descended into on its own were still cells the ray entered:
