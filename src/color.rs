@@ -107,6 +107,7 @@ pub fn max0(x: f32) -> f32 {
 
 /// `x.clamp(0.0, 1.0)`, NaN included (stays NaN), without the standard library's checks.
 #[inline(always)]
+#[allow(clippy::manual_clamp)] // the point: `clamp` adds checks this does not need
 pub fn clamp01(x: f32) -> f32 {
     if x > 1.0 {
         1.0

@@ -17,8 +17,8 @@ pub mod settings;
 mod traverse;
 
 pub use raycaster::{
-    render, PassOutput, RayCaster, RayState, RayStates, RenderError, RenderOutput, RenderStats,
-    ScreenRect, TILE_ROWS,
+    render, tracing_instruction_set, use_wide_instructions, PassOutput, RayCaster, RayState,
+    RayStates, RenderError, RenderOutput, RenderStats, ScreenRect, TILE_ROWS,
 };
 pub use settings::{
     AccuracyRule, FastLightCache, MipmapBlend, Quality, RenderOptions, RenderSettings, View,

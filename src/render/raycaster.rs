@@ -432,11 +432,7 @@ impl RayCaster {
         let tracer = self.tracer(sv, view, settings)?;
         let (w, h) = (view.width, view.height);
         let mut image = Image::new(w, h);
-        let (stats, rect, aborted) = tracer.render_tiles(&mut image.pixels, abort, |t, i, j, p| {
-            let (st, res) = t.trace(i, j, RayState::CLEAR);
-            *p = st.to_pixel();
-            res
-        });
+        let (stats, rect, aborted) = tracer.render_tiles(&mut image.pixels, abort);
         Ok(RenderOutput {
             image,
             rect,
@@ -470,15 +466,7 @@ impl RayCaster {
             });
         }
         let tracer = self.tracer(sv, view, settings)?;
-        let (stats, rect, aborted) =
-            tracer.render_tiles(&mut states.states, abort, |t, i, j, s| {
-                if s.terminated {
-                    return RayResult::MISS;
-                }
-                let (st, res) = t.trace(i, j, *s);
-                *s = st;
-                res
-            });
+        let (stats, rect, aborted) = tracer.render_tiles(&mut states.states, abort);
         Ok(PassOutput {
             rect,
             stats,
@@ -697,16 +685,16 @@ impl<'a> Tracer<'a> {
     /// Runs `per_pixel(tracer, column, row-from-bottom, output)` for every pixel of the
     /// view over tiles of [`TILE_ROWS`] rows in parallel; returns the summed counters, the
     /// rectangle of the rays that met the box and whether the abort flag stopped it.
-    fn render_tiles<T: Send>(
+    fn render_tiles<T: TracedPixel>(
         &self,
         out: &mut [T],
         abort: &AtomicBool,
-        per_pixel: impl Fn(&Self, usize, usize, &mut T) -> RayResult + Sync,
     ) -> (RenderStats, Option<ScreenRect>, bool) {
         let (w, h) = (self.rays.width, self.rays.height);
         if w == 0 || h == 0 {
             return (RenderStats::default(), None, false);
         }
+        let v3 = cpu::has_x86_64_v3();
         let results: Vec<(RenderStats, Option<ScreenRect>, bool)> = out
             .par_chunks_mut(w * TILE_ROWS)
             .enumerate()
@@ -714,42 +702,14 @@ impl<'a> Tracer<'a> {
                 if abort.load(Ordering::Relaxed) {
                     return (RenderStats::default(), None, true);
                 }
-                let mut stats = RenderStats::default();
-                let mut rect: Option<ScreenRect> = None;
-                let [i0, i1, j0, j1] = self.window.unwrap_or([0, w, 0, h]);
-                for (r, row) in px.chunks_mut(w).enumerate() {
-                    let y = tile * TILE_ROWS + r;
-                    let j = h - 1 - y;
-                    if j < j0 || j >= j1 {
-                        continue;
-                    }
-                    let mut xs: Option<(usize, usize)> = None;
-                    for (i, p) in row.iter_mut().enumerate().take(i1).skip(i0) {
-                        let res = per_pixel(self, i, j, p);
-                        if res.hit {
-                            stats.rays_traced += 1;
-                            stats.rays_terminated += res.terminated as u64;
-                            stats.cells_visited += res.visited as u64;
-                            stats.cells_integrated += res.integrated as u64;
-                            xs = Some(match xs {
-                                Some((a, _)) => (a, i + 1),
-                                None => (i, i + 1),
-                            });
-                        }
-                    }
-                    if let Some((x0, x1)) = xs {
-                        rect = ScreenRect::union(
-                            rect,
-                            Some(ScreenRect {
-                                x0,
-                                x1,
-                                y0: y,
-                                y1: y + 1,
-                            }),
-                        );
-                    }
+                if v3 {
+                    // SAFETY: the processor has the instructions `tile_v3` is compiled for.
+                    let (stats, rect) = unsafe { cpu::tile_v3(self, tile, px) };
+                    (stats, rect, false)
+                } else {
+                    let (stats, rect) = self.tile(tile, px);
+                    (stats, rect, false)
                 }
-                (stats, rect, false)
             })
             .collect();
         let mut stats = RenderStats::default();
@@ -761,6 +721,50 @@ impl<'a> Tracer<'a> {
             aborted |= *a;
         }
         (stats, rect, aborted)
+    }
+
+    /// Traces the pixels of tile `tile` (rows `tile·TILE_ROWS ..`, whose outputs are `px`)
+    /// that lie in the screen window; returns their counters and the rectangle of the rays
+    /// that met the box.
+    #[inline(always)]
+    fn tile<T: TracedPixel>(&self, tile: usize, px: &mut [T]) -> (RenderStats, Option<ScreenRect>) {
+        let (w, h) = (self.rays.width, self.rays.height);
+        let mut stats = RenderStats::default();
+        let mut rect: Option<ScreenRect> = None;
+        let [i0, i1, j0, j1] = self.window.unwrap_or([0, w, 0, h]);
+        for (r, row) in px.chunks_mut(w).enumerate() {
+            let y = tile * TILE_ROWS + r;
+            let j = h - 1 - y;
+            if j < j0 || j >= j1 {
+                continue;
+            }
+            let mut xs: Option<(usize, usize)> = None;
+            for (i, p) in row.iter_mut().enumerate().take(i1).skip(i0) {
+                let res = T::trace_into(self, i, j, p);
+                if res.hit {
+                    stats.rays_traced += 1;
+                    stats.rays_terminated += res.terminated as u64;
+                    stats.cells_visited += res.visited as u64;
+                    stats.cells_integrated += res.integrated as u64;
+                    xs = Some(match xs {
+                        Some((a, _)) => (a, i + 1),
+                        None => (i, i + 1),
+                    });
+                }
+            }
+            if let Some((x0, x1)) = xs {
+                rect = ScreenRect::union(
+                    rect,
+                    Some(ScreenRect {
+                        x0,
+                        x1,
+                        y0: y,
+                        y1: y + 1,
+                    }),
+                );
+            }
+        }
+        (stats, rect)
     }
 
     /// Clips the ray of pixel column `i`, row-from-bottom `j` to the box within
@@ -837,7 +841,7 @@ impl<'a> Tracer<'a> {
 
     /// Traces the ray of pixel column `i`, row-from-bottom `j`, continuing from `init`
     /// (a ray that misses the box keeps `init`).
-    #[inline]
+    #[inline(always)]
     fn trace(&self, i: usize, j: usize, init: RayState) -> (RayState, RayResult) {
         let Some(e) = self.enter(i, j) else {
             return (init, RayResult::MISS);
@@ -856,7 +860,7 @@ impl<'a> Tracer<'a> {
     }
 
     /// The basic walk (§5.5: no mipmap, no trilinear).
-    #[inline]
+    #[inline(always)]
     fn walk_basic(&self, e: &Entry, init: Acc) -> (RayState, RayResult) {
         let (d, t_base, yon) = (e.d, e.t_base, self.yon);
         let mut stack = WalkStack::new();
@@ -1347,6 +1351,118 @@ impl<'a> Tracer<'a> {
     }
 }
 
+/// Lets renders use the tracing loop compiled for the x86-64-v3 instruction set where the
+/// processor has it (`true`, the default), or keeps them to the baseline loop (`false`).
+/// Both give bit-identical pictures (the same IEEE operations); this is for tests and
+/// benchmarks that compare the two. Process-wide; renders already running are not changed.
+pub fn use_wide_instructions(allowed: bool) {
+    cpu::WIDE_ALLOWED.store(allowed, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// The instruction set renders trace with now: `"x86-64-v3"` or `"baseline"` (see
+/// [`use_wide_instructions`]).
+pub fn tracing_instruction_set() -> &'static str {
+    if cpu::has_x86_64_v3() {
+        "x86-64-v3"
+    } else {
+        "baseline"
+    }
+}
+
+/// What a render writes per pixel: an image pixel (each ray traced from nothing) or a
+/// ray state (each ray continued through this piece of a split volume).
+trait TracedPixel: Send {
+    /// Traces the ray of pixel column `i`, row-from-bottom `j` into `out`.
+    fn trace_into(tracer: &Tracer<'_>, i: usize, j: usize, out: &mut Self) -> RayResult;
+}
+
+impl TracedPixel for Rgba8 {
+    #[inline(always)]
+    fn trace_into(tracer: &Tracer<'_>, i: usize, j: usize, out: &mut Self) -> RayResult {
+        let (st, res) = tracer.trace(i, j, RayState::CLEAR);
+        *out = st.to_pixel();
+        res
+    }
+}
+
+impl TracedPixel for RayState {
+    /// Rays already stopped by the Opacity Limit are left as they are.
+    #[inline(always)]
+    fn trace_into(tracer: &Tracer<'_>, i: usize, j: usize, out: &mut Self) -> RayResult {
+        if out.terminated {
+            return RayResult::MISS;
+        }
+        let (st, res) = tracer.trace(i, j, *out);
+        *out = st;
+        res
+    }
+}
+
+/// The tracing loop compiled a second time for the x86-64-v3 instruction set (AVX2, BMI1/2,
+/// FMA, LZCNT, MOVBE), chosen at run time where the processor has it.
+///
+/// The floating-point operations are the same IEEE operations either way (Rust never fuses
+/// a multiply and an add on its own), so both give bit-identical pictures; the wider set
+/// only lets the compiler use three-operand instructions and shifts that need no fixed
+/// register, which the walk has many of. Portable: a processor without it runs the
+/// baseline code, and no build setting ties the binary to the machine that built it.
+mod cpu {
+    use super::{RenderStats, ScreenRect, TracedPixel, Tracer};
+    use std::sync::atomic::{AtomicBool, Ordering};
+
+    /// Cleared by [`super::use_wide_instructions`]`(false)`.
+    pub(super) static WIDE_ALLOWED: AtomicBool = AtomicBool::new(true);
+
+    /// Whether renders use the x86-64-v3 loop: allowed, and this processor has the set
+    /// (checked once, then cached by std).
+    #[inline]
+    pub(super) fn has_x86_64_v3() -> bool {
+        if !WIDE_ALLOWED.load(Ordering::Relaxed) {
+            return false;
+        }
+        #[cfg(target_arch = "x86_64")]
+        {
+            std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("bmi1")
+                && std::arch::is_x86_feature_detected!("bmi2")
+                && std::arch::is_x86_feature_detected!("fma")
+                && std::arch::is_x86_feature_detected!("lzcnt")
+                && std::arch::is_x86_feature_detected!("movbe")
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            false
+        }
+    }
+
+    /// [`Tracer::tile`] compiled for x86-64-v3.
+    ///
+    /// # Safety
+    /// Only where [`has_x86_64_v3`] is true.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx,avx2,bmi1,bmi2,fma,lzcnt,movbe,popcnt")]
+    pub(super) unsafe fn tile_v3<T: TracedPixel>(
+        tracer: &Tracer<'_>,
+        tile: usize,
+        px: &mut [T],
+    ) -> (RenderStats, Option<ScreenRect>) {
+        tracer.tile(tile, px)
+    }
+
+    /// Never called off x86-64 ([`has_x86_64_v3`] is false there).
+    ///
+    /// # Safety
+    /// None needed; `unsafe` for the same signature as on x86-64.
+    #[cfg(not(target_arch = "x86_64"))]
+    pub(super) unsafe fn tile_v3<T: TracedPixel>(
+        tracer: &Tracer<'_>,
+        tile: usize,
+        px: &mut [T],
+    ) -> (RenderStats, Option<ScreenRect>) {
+        tracer.tile(tile, px)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1361,6 +1477,29 @@ mod tests {
             assert_eq!(floor(x).to_bits(), x.floor().to_bits(), "{x}");
         }
         assert!(floor(f32::NAN).is_nan());
+    }
+
+    /// The x86-64-v3 loop and the baseline loop give the same pictures, bit for bit, in
+    /// the basic walk and in the modes' walk (where the processor has the wider set; on
+    /// others both renders take the baseline loop).
+    #[test]
+    fn wide_and_baseline_loops_agree() {
+        let sv = crate::sample::tests::sparse_demo([29, 24, 31]);
+        let mut view = View::new(Camera::for_bbox(&BBox::UNIT), 61, 53);
+        view.model = Orientation::rotation(35.0, Vec3::new(0.3, 1.0, 0.2)).0;
+        let abort = AtomicBool::new(false);
+        let mut modes = RenderSettings::default();
+        modes.options.trilinear = true;
+        for settings in [RenderSettings::default(), modes] {
+            use_wide_instructions(true);
+            let wide = render(&sv, &view, &settings, &abort).unwrap();
+            use_wide_instructions(false);
+            assert_eq!(tracing_instruction_set(), "baseline");
+            let base = render(&sv, &view, &settings, &abort).unwrap();
+            use_wide_instructions(true);
+            assert_eq!(wide, base);
+            assert!(wide.stats.cells_integrated > 0);
+        }
     }
 
     /// The max-alpha skip is exact: stripping the summary (the walker then bounds leaf

@@ -22,7 +22,9 @@
 //!   `none` for none);
 //! * `--image P` — the synthetic cases' image edge in pixels (default 512);
 //! * `--no-vortices` — skip the vortices cases;
-//! * `--threads T` — time with `T` threads only (default: 1, then all).
+//! * `--threads T` — time with `T` threads only (default: 1, then all);
+//! * `--baseline` — trace with the baseline x86-64 loop even where the processor has the
+//!   x86-64-v3 set (the pictures are the same; see `vfleet::render::use_wide_instructions`).
 
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
@@ -190,7 +192,7 @@ fn main() -> anyhow::Result<()> {
     let mut frames = 15usize;
     let (mut trilinear, mut mipmap, mut all, mut far) = (false, false, false, 1.0f32);
     let (mut sizes, mut image, mut vort, mut threads) = (vec![256usize, 512], 512usize, true, None);
-    let usage = "usage: render_bench [--trilinear] [--mipmap] [--modes] [--far K] [--sizes A,B,…|none] [--image P] [--no-vortices] [--threads T] [frames]";
+    let usage = "usage: render_bench [--trilinear] [--mipmap] [--modes] [--far K] [--sizes A,B,…|none] [--image P] [--no-vortices] [--threads T] [--baseline] [frames]";
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -198,6 +200,7 @@ fn main() -> anyhow::Result<()> {
             "--mipmap" => mipmap = true,
             "--modes" => all = true,
             "--no-vortices" => vort = false,
+            "--baseline" => vfleet::render::use_wide_instructions(false),
             "--sizes" => {
                 let v = args.next().unwrap_or_default();
                 sizes = if v == "none" {
@@ -254,7 +257,8 @@ fn main() -> anyhow::Result<()> {
         threads,
     };
     println!(
-        "render_bench: {frames} frames per case (median), lighting + fast lighting, eye at {far}× the default distance"
+        "render_bench: {frames} frames per case (median), lighting + fast lighting, eye at {far}× the default distance, tracing loop {}",
+        vfleet::render::tracing_instruction_set()
     );
     if vort {
         if let Some(sv) = vortices()? {
