@@ -695,6 +695,8 @@ impl<'a> Tracer<'a> {
             return (RenderStats::default(), None, false);
         }
         let v3 = cpu::has_x86_64_v3();
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = v3; // always false there
         let results: Vec<(RenderStats, Option<ScreenRect>, bool)> = out
             .par_chunks_mut(w * TILE_ROWS)
             .enumerate()
@@ -702,14 +704,14 @@ impl<'a> Tracer<'a> {
                 if abort.load(Ordering::Relaxed) {
                     return (RenderStats::default(), None, true);
                 }
+                #[cfg(target_arch = "x86_64")]
                 if v3 {
                     // SAFETY: the processor has the instructions `tile_v3` is compiled for.
                     let (stats, rect) = unsafe { cpu::tile_v3(self, tile, px) };
-                    (stats, rect, false)
-                } else {
-                    let (stats, rect) = self.tile(tile, px);
-                    (stats, rect, false)
+                    return (stats, rect, false);
                 }
+                let (stats, rect) = self.tile(tile, px);
+                (stats, rect, false)
             })
             .collect();
         let mut stats = RenderStats::default();
@@ -1407,6 +1409,7 @@ impl TracedPixel for RayState {
 /// register, which the walk has many of. Portable: a processor without it runs the
 /// baseline code, and no build setting ties the binary to the machine that built it.
 mod cpu {
+    #[cfg(target_arch = "x86_64")]
     use super::{RenderStats, ScreenRect, TracedPixel, Tracer};
     use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -1441,19 +1444,6 @@ mod cpu {
     /// Only where [`has_x86_64_v3`] is true.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx,avx2,bmi1,bmi2,fma,lzcnt,movbe,popcnt")]
-    pub(super) unsafe fn tile_v3<T: TracedPixel>(
-        tracer: &Tracer<'_>,
-        tile: usize,
-        px: &mut [T],
-    ) -> (RenderStats, Option<ScreenRect>) {
-        tracer.tile(tile, px)
-    }
-
-    /// Never called off x86-64 ([`has_x86_64_v3`] is false there).
-    ///
-    /// # Safety
-    /// None needed; `unsafe` for the same signature as on x86-64.
-    #[cfg(not(target_arch = "x86_64"))]
     pub(super) unsafe fn tile_v3<T: TracedPixel>(
         tracer: &Tracer<'_>,
         tile: usize,
