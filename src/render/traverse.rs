@@ -496,7 +496,9 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
                 }
                 found = Some((cell, leaf, max));
             }
-            // The first axis of the smallest exit parameter (none is NaN: `o` is finite).
+            // The first axis of the smallest exit parameter. None is NaN for a finite start
+            // and a direction without subnormal components (a subnormal one could give
+            // 0·∞ on a plane through the start; the walk assumes none).
             let [tx, ty, tz] = self.texit;
             let (mut exit, mut axis) = (tx, 0);
             if ty < exit {
