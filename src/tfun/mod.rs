@@ -9,10 +9,13 @@
 //!   byte-exact writer.
 //! * `eval` — evaluation over whole z-rows of voxels (what the sample volume uses) and per
 //!   voxel (slice views).
+//! * [`edit`] — editing a tree node by node (paths, default nodes, add, delete, set), what
+//!   the transfer-function editor and the Tcl `tfun` command do.
 
 use crate::color::Rgba8;
 use serde::{Deserialize, Serialize};
 
+pub mod edit;
 mod eval;
 pub mod tfn;
 pub use eval::{bound_box_color, EvalRegion};
