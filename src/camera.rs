@@ -310,7 +310,81 @@ impl Default for Orientation {
     }
 }
 
+/// Why a matrix cannot be a model orientation ([`Orientation::from_rows`]).
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum OrientationError {
+    /// An entry is NaN or infinite.
+    #[error("orientation entry M{row}{col} is not finite")]
+    NotFinite {
+        /// Row, 0-based.
+        row: usize,
+        /// Column, 0-based.
+        col: usize,
+    },
+    /// `M·Mᵀ` differs from the identity by more than [`Orientation::TOLERANCE`].
+    #[error("the orientation matrix is not orthonormal: M·Mᵀ differs from the identity by {0} (tolerance {tol})", tol = Orientation::TOLERANCE)]
+    NotOrthonormal(f64),
+    /// The matrix is orthonormal but a reflection (determinant −1), not a rotation.
+    #[error("the orientation matrix is a reflection (determinant {0}), not a rotation")]
+    Reflection(f64),
+}
+
 impl Orientation {
+    /// The largest difference of any entry of `M·Mᵀ` from the identity that
+    /// [`Orientation::from_rows`] accepts (computed in `f64`). Loose enough for matrices
+    /// typed with three decimals (`0.707`) and for the drift of many accumulated rotations,
+    /// tight enough to refuse a scaled or sheared matrix.
+    pub const TOLERANCE: f64 = 1e-3;
+
+    /// The orientation with row-major entries `rows` (`rows[r][c]` = `M_rc`, object →
+    /// world), stored exactly as given (not re-orthonormalised), so that
+    /// [`Orientation::rows`] gives back the same bits. Fails for a non-finite entry, a
+    /// matrix that is not orthonormal within [`Orientation::TOLERANCE`], or a reflection.
+    pub fn from_rows(rows: [[f32; 3]; 3]) -> Result<Orientation, OrientationError> {
+        for (r, row) in rows.iter().enumerate() {
+            for (c, v) in row.iter().enumerate() {
+                if !v.is_finite() {
+                    return Err(OrientationError::NotFinite { row: r, col: c });
+                }
+            }
+        }
+        let m = rows.map(|row| row.map(f64::from));
+        let mut worst = 0.0f64;
+        for i in 0..3 {
+            for j in 0..3 {
+                let dot: f64 = (0..3).map(|k| m[i][k] * m[j][k]).sum();
+                let want = if i == j { 1.0 } else { 0.0 };
+                worst = worst.max((dot - want).abs());
+            }
+        }
+        if worst > Self::TOLERANCE {
+            return Err(OrientationError::NotOrthonormal(worst));
+        }
+        let det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+        if det < 0.0 {
+            return Err(OrientationError::Reflection(det));
+        }
+        Ok(Orientation {
+            matrix: Mat3::from_cols(
+                Vec3::new(rows[0][0], rows[1][0], rows[2][0]),
+                Vec3::new(rows[0][1], rows[1][1], rows[2][1]),
+                Vec3::new(rows[0][2], rows[1][2], rows[2][2]),
+            ),
+        })
+    }
+
+    /// The matrix's entries, row-major (`rows()[r][c]` = `M_rc`).
+    pub fn rows(&self) -> [[f32; 3]; 3] {
+        let t = self.matrix.transpose();
+        [
+            t.x_axis.to_array(),
+            t.y_axis.to_array(),
+            t.z_axis.to_array(),
+        ]
+    }
+
     /// The right-handed rotation by `angle_deg` degrees about `axis` (world space, any
     /// length): the standard Rodrigues matrix. A zero (or non-finite) axis is replaced by
     /// +z; the second value says whether that happened (the original printed a warning).
@@ -466,6 +540,42 @@ mod tests {
         assert!((o.matrix * Vec3::X - Vec3::Y).length() < 1e-6);
         let (r, _) = Orientation::rotation(40.0, Vec3::new(1.0, 2.0, 3.0));
         assert!((r * r.transpose() - Mat3::IDENTITY).abs_diff_eq(Mat3::ZERO, 1e-6));
+    }
+
+    #[test]
+    fn orientation_rows_round_trip_and_are_checked() {
+        let mut o = Orientation::default();
+        o.rotate(30.0, Vec3::new(1.0, 2.0, 3.0));
+        o.rotate(-75.0, Vec3::X);
+        let rows = o.rows();
+        assert_eq!(rows[0][1], o.matrix.y_axis.x, "row 0, column 1");
+        let back = Orientation::from_rows(rows).unwrap();
+        assert_eq!(back.matrix.to_cols_array(), o.matrix.to_cols_array());
+        assert_eq!(
+            Orientation::from_rows([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+                .unwrap()
+                .matrix
+                * Vec3::X,
+            Vec3::Y
+        );
+        let typed = [[0.707, 0.0, 0.707], [0.0, 1.0, 0.0], [-0.707, 0.0, 0.707]];
+        assert!(Orientation::from_rows(typed).is_ok());
+        let scaled = [[2.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        assert!(matches!(
+            Orientation::from_rows(scaled),
+            Err(OrientationError::NotOrthonormal(d)) if d == 3.0
+        ));
+        let mirror = [[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        assert!(matches!(
+            Orientation::from_rows(mirror),
+            Err(OrientationError::Reflection(_))
+        ));
+        let mut nan = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        nan[2][1] = f32::NAN;
+        assert_eq!(
+            Orientation::from_rows(nan).unwrap_err().to_string(),
+            "orientation entry M21 is not finite"
+        );
     }
 
     #[test]
