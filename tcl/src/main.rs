@@ -24,9 +24,27 @@ struct Cli {
     /// Quiet: no log lines on stderr.
     #[arg(short = 'q')]
     quiet: bool,
-    /// Start the interactive prompt after the script.
+    /// Start the interactive prompt after the script (with --gui: beside the GUI, on the
+    /// same session).
     #[arg(short = 'i')]
     interactive: bool,
+    /// Serve the GUI, the original's windows as a web page, and print its URL.
+    #[arg(long)]
+    gui: bool,
+    /// The GUI's port (0: any free port).
+    #[arg(long, value_name = "P", default_value_t = 8642, requires = "gui")]
+    port: u16,
+    /// The address the GUI listens on (only this machine unless told otherwise).
+    #[arg(
+        long,
+        value_name = "ADDR",
+        default_value = "127.0.0.1",
+        requires = "gui"
+    )]
+    bind: std::net::IpAddr,
+    /// The folder the GUI's file dialogs show; paths from the page stay inside it.
+    #[arg(long, value_name = "DIR", default_value = ".", requires = "gui")]
+    root: std::path::PathBuf,
     /// Script to run, followed by its arguments (`argv`).
     #[arg(value_name = "SCRIPT")]
     script: Option<String>,
@@ -96,6 +114,9 @@ fn fault_from_env() -> Option<Fault> {
 }
 
 fn run(cli: Cli) -> anyhow::Result<i32> {
+    if cli.gui {
+        return run_gui(cli);
+    }
     // On a terminal the log lines go through the progress module, which prints them
     // above a render's spinner instead of through it.
     let tap = if !cli.quiet && std::io::stderr().is_terminal() {
@@ -154,4 +175,127 @@ fn run(cli: Cli) -> anyhow::Result<i32> {
         }
     }
     Ok(status)
+}
+
+/// `vfleet --gui`: the GUI server beside the session, the script (if any) run first with
+/// its commands shown in the pages, then the interpreter serves the pages (and the REPL
+/// with `-i`) until Quit, the end of the REPL, or Ctrl-C while idle.
+fn run_gui(cli: Cli) -> anyhow::Result<i32> {
+    use std::sync::Arc;
+    use vfleet_tcl::gui_host::{GuiHost, RemoteInterp};
+    let hub = Arc::new(vfleet_gui::Hub::new());
+    // Every log line goes to the pages, and to stderr unless -q.
+    let (log_tx, log_rx) = crossbeam_channel::unbounded::<String>();
+    {
+        let hub = hub.clone();
+        let print = !cli.quiet;
+        std::thread::Builder::new()
+            .name("vfleet-gui-log".into())
+            .spawn(move || {
+                for line in log_rx.iter() {
+                    hub.log(&line);
+                    if print {
+                        progress::print_line(&line);
+                    }
+                }
+            })
+            .context("cannot start the log thread")?;
+    }
+    let session = Session::new(RendererConfig {
+        threads: cli.threads,
+        quiet: true,
+        log_tap: Some(log_tx),
+        procs: cli.workers,
+        fault: fault_from_env(),
+    })
+    .context("cannot start the renderer")?;
+    let (mut interp, ctx) = vfleet_tcl::interpreter_with_context(session);
+    interrupt::install();
+    let (req_tx, req_rx) = crossbeam_channel::unbounded();
+    let server = vfleet_gui::start(
+        vfleet_gui::GuiConfig {
+            bind: cli.bind,
+            port: cli.port,
+            root: cli.root.clone(),
+        },
+        hub.clone(),
+        req_tx.clone(),
+        Arc::new(interrupt::abort),
+    )
+    .with_context(|| {
+        format!(
+            "cannot serve the GUI on {}:{} (another program may hold the port; --port 0 takes any free one)",
+            cli.bind, cli.port
+        )
+    })?;
+    let root = std::path::absolute(&cli.root).unwrap_or(cli.root.clone());
+    let mut host = GuiHost::new(hub, ctx, &root.canonicalize().unwrap_or(root));
+    host.publish(&mut interp);
+    {
+        use std::io::Write;
+        let mut out = std::io::stdout().lock();
+        let _ = writeln!(out, "{}", server.url);
+        let _ = out.flush();
+    }
+    if !cli.quiet {
+        eprintln!(
+            "vfleet: open the URL above in a browser; from another machine: ssh -L {port}:127.0.0.1:{port} THIS_HOST, then the same URL",
+            port = server.addr.port()
+        );
+    }
+    let script_path = cli.startup.clone().or(cli.script.clone());
+    set_argv(&mut interp, &cli, script_path.as_deref());
+    let mut status = 0;
+    if let Some(path) = &script_path {
+        let text =
+            std::fs::read_to_string(path).with_context(|| format!("cannot read script {path}"))?;
+        let outcome = script::run_observed(&mut interp, &text, path, &mut |interp, cmd, step| {
+            host.script_step(interp, cmd, step)
+        });
+        if let Err(e) = outcome {
+            eprintln!(
+                "Tcl error: {}\n    (file \"{}\" line {})",
+                e.message, e.file, e.line
+            );
+            status = 1;
+        }
+    }
+    let repl_thread = if cli.interactive {
+        let mut remote = RemoteInterp::new(req_tx.clone());
+        Some(
+            std::thread::Builder::new()
+                .name("vfleet-repl".into())
+                .spawn(move || {
+                    let r = repl::run(&mut remote);
+                    remote.quit();
+                    r
+                })
+                .context("cannot start the prompt")?,
+        )
+    } else {
+        None
+    };
+    drop(req_tx);
+    host.serve(&mut interp, &req_rx, !cli.interactive);
+    if let Some(t) = repl_thread {
+        if let Ok(Err(e)) = t.join() {
+            eprintln!("vfleet: the interactive prompt failed: {e}");
+        }
+    }
+    interp.context::<Session>(ctx).shutdown();
+    server.stop();
+    Ok(status)
+}
+
+/// Sets `argv0`, `argc` and `argv` as tclsh does.
+fn set_argv(interp: &mut molt::Interp, cli: &Cli, script: Option<&str>) {
+    let argv0 = script.unwrap_or("vfleet");
+    let _ = interp.set_scalar("argv0", molt::types::Value::from(argv0));
+    let argv: Vec<molt::types::Value> = cli
+        .args
+        .iter()
+        .map(|a| molt::types::Value::from(a.as_str()))
+        .collect();
+    let _ = interp.set_scalar("argc", molt::types::Value::from(argv.len() as i64));
+    let _ = interp.set_scalar("argv", molt::types::Value::from(argv));
 }

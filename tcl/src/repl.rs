@@ -91,12 +91,32 @@ pub fn history_path() -> Option<PathBuf> {
     Some(base.join("vfleet").join("history"))
 }
 
-fn command_names(interp: &Interp) -> Vec<String> {
-    interp
-        .command_names()
-        .iter()
-        .map(|v| v.as_str().to_string())
-        .collect()
+/// What the prompt needs of an interpreter: the interpreter itself on this thread, or
+/// one on another thread that the prompt sends its lines to
+/// ([`crate::gui_host::RemoteInterp`], under `--gui -i`).
+pub trait Evaluator {
+    /// Evaluates one complete command and shows the outcome as tclsh does: a non-empty
+    /// result on stdout, an error message on stderr.
+    fn eval_and_show(&mut self, cmd: &str);
+    /// The command names known (for completion).
+    fn command_names(&mut self) -> Vec<String>;
+    /// Whether `text` is a complete command by Tcl's rule.
+    fn is_complete(&mut self, text: &str) -> bool;
+}
+
+impl Evaluator for Interp {
+    fn eval_and_show(&mut self, cmd: &str) {
+        eval_and_show(self, cmd)
+    }
+    fn command_names(&mut self) -> Vec<String> {
+        Interp::command_names(self)
+            .iter()
+            .map(|v| v.as_str().to_string())
+            .collect()
+    }
+    fn is_complete(&mut self, text: &str) -> bool {
+        crate::script::is_complete(self, text)
+    }
 }
 
 /// What Ctrl-C at the prompt does: the first one drops the input being typed (or, on an
@@ -158,10 +178,10 @@ pub fn eval_and_show(interp: &mut Interp, cmd: &str) {
 /// Runs the prompt until end of input, `exit`, `quit_vfleet`, or two Ctrl-C in a row at
 /// the prompt. A Ctrl-C while a command runs interrupts that command instead (a render
 /// aborts; a script stops at its next VFleet command).
-pub fn run(interp: &mut Interp) -> rustyline::Result<()> {
+pub fn run(interp: &mut impl Evaluator) -> rustyline::Result<()> {
     let mut rl: Editor<TclHelper, rustyline::history::DefaultHistory> = Editor::new()?;
     rl.set_helper(Some(TclHelper {
-        commands: command_names(interp),
+        commands: interp.command_names(),
     }));
     let history = history_path();
     if let Some(h) = &history {
@@ -178,7 +198,7 @@ pub fn run(interp: &mut Interp) -> rustyline::Result<()> {
     let mut ctrl_c = InterruptAtPrompt::default();
     let result = loop {
         if let Some(h) = rl.helper_mut() {
-            h.commands = command_names(interp);
+            h.commands = interp.command_names();
         }
         let prompt = if pending.is_empty() { "vfleet> " } else { "> " };
         match rl.readline(prompt) {
@@ -186,7 +206,7 @@ pub fn run(interp: &mut Interp) -> rustyline::Result<()> {
                 ctrl_c.reset();
                 pending.push_str(&line);
                 pending.push('\n');
-                if !crate::script::is_complete(interp, &pending) {
+                if !interp.is_complete(&pending) {
                     continue;
                 }
                 let cmd = std::mem::take(&mut pending);
@@ -196,7 +216,7 @@ pub fn run(interp: &mut Interp) -> rustyline::Result<()> {
                 let _ = rl.add_history_entry(cmd.trim_end());
                 // Saved now, so that a script's `exit` keeps the history too.
                 save_history(&mut rl, history.as_deref());
-                eval_and_show(interp, &cmd);
+                interp.eval_and_show(&cmd);
             }
             Err(ReadlineError::Interrupted) => {
                 let had_text = typed.swap(false, Ordering::SeqCst);

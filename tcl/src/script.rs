@@ -48,13 +48,33 @@ pub fn is_complete(interp: &mut Interp, text: &str) -> bool {
 /// Evaluates `text` (named `file` in errors and in `info script`) command by command;
 /// stops at the first error.
 pub fn run(interp: &mut Interp, text: &str, file: &str) -> Result<Value, ScriptError> {
+    run_observed(interp, text, file, &mut |_, _, _| {})
+}
+
+/// What [`run_observed`] tells its observer: a top-level command is about to run
+/// (`None`), or ran with this outcome.
+pub type Step<'a> = Option<&'a Result<Value, molt::types::Exception>>;
+
+/// [`run`], telling `observer` before and after each top-level command (the GUI shows a
+/// script's commands and the state after each).
+pub fn run_observed(
+    interp: &mut Interp,
+    text: &str,
+    file: &str,
+    observer: &mut dyn FnMut(&mut Interp, &str, Step<'_>),
+) -> Result<Value, ScriptError> {
     crate::stdlib::control::push_script(file);
-    let result = run_commands(interp, text, file);
+    let result = run_commands(interp, text, file, observer);
     crate::stdlib::io::flush_all();
     result
 }
 
-fn run_commands(interp: &mut Interp, text: &str, file: &str) -> Result<Value, ScriptError> {
+fn run_commands(
+    interp: &mut Interp,
+    text: &str,
+    file: &str,
+    observer: &mut dyn FnMut(&mut Interp, &str, Step<'_>),
+) -> Result<Value, ScriptError> {
     let mut last = Value::empty();
     for (line, cmd) in commands(interp, text) {
         if crate::interrupt::take() {
@@ -64,7 +84,10 @@ fn run_commands(interp: &mut Interp, text: &str, file: &str) -> Result<Value, Sc
                 message: "script aborted".into(),
             });
         }
-        match interp.eval(&crate::stdlib::prepare_script(&cmd)) {
+        observer(interp, &cmd, None);
+        let outcome = interp.eval(&crate::stdlib::prepare_script(&cmd));
+        observer(interp, &cmd, Some(&outcome));
+        match outcome {
             Ok(v) => last = v,
             Err(e) if e.is_error() => {
                 return Err(ScriptError {

@@ -110,6 +110,17 @@ pub struct Session {
     /// `-n N` with N > 0 (distributed mode); without it, local mode.
     #[cfg_attr(not(feature = "mpi"), allow(dead_code))]
     distributed: bool,
+    /// `-n N` as given (0: local mode).
+    procs: usize,
+    /// Counts the images made by `render` (aborted ones too), so that a client can tell
+    /// a new last image from the one it has.
+    image_serial: u64,
+    /// How long the last `render` took, from the request to the image.
+    render_time: Option<Duration>,
+    /// Whether the last `render` was aborted (its partial image is the last image).
+    last_aborted: bool,
+    /// The last drag preview (`render_preview`), until a client takes it.
+    preview: Option<Image>,
 }
 
 impl Session {
@@ -118,6 +129,11 @@ impl Session {
         let distributed = config.procs > 0;
         Ok(Session {
             distributed,
+            procs: config.procs,
+            image_serial: 0,
+            render_time: None,
+            last_aborted: false,
+            preview: None,
             renderer: LocalRenderer::start(config)?,
             volumes: Vec::new(),
             infos: Vec::new(),
@@ -191,6 +207,26 @@ impl Session {
     /// The current transfer function, if any.
     pub fn tfun(&self) -> Option<&TransferFunction> {
         self.tfun.as_ref()
+    }
+
+    /// The transfer function for editing (the editor's *Set*, *Add*, *Delete*): any
+    /// access through here sets the "transfer function changed" flag (semantics §10.1), so
+    /// the next render rebuilds the sample volume from the edited tree.
+    pub fn tfun_mut(&mut self) -> Option<&mut TransferFunction> {
+        self.tfun_dirty = true;
+        self.tfun.as_mut()
+    }
+
+    /// Replaces the whole transfer function (`None` discards it), setting the "changed"
+    /// flag. Fails when no data volume is loaded: a transfer function is only possible
+    /// after a data volume (semantics §10.2).
+    pub fn set_tfun(&mut self, tfun: Option<TransferFunction>) -> Result<(), SessionError> {
+        if tfun.is_some() && self.volumes.is_empty() {
+            return Err(SessionError::NotReady("no data volume loaded"));
+        }
+        self.tfun = tfun;
+        self.tfun_dirty = true;
+        Ok(())
     }
 
     /// The most recent image.
@@ -372,6 +408,90 @@ impl Session {
     /// Renders the current state and waits for the image. `poll` is called while waiting;
     /// returning true aborts the render.
     pub fn render(&mut self, poll: impl FnMut() -> bool) -> Result<&Image, SessionError> {
+        let start = std::time::Instant::now();
+        let (image, aborted) = self.render_view(self.view(), poll)?;
+        self.last_image = Some(image);
+        self.image_serial += 1;
+        self.render_time = Some(start.elapsed());
+        self.last_aborted = aborted;
+        if aborted {
+            return Err(SessionError::Aborted);
+        }
+        Ok(self.last_image.as_ref().expect("just set"))
+    }
+
+    /// The drag preview: the current state rendered at `width × height` with the model
+    /// rotation `R(axis, angle_deg)·M`, as `rotate` would make it, without changing the
+    /// orientation, the image size or the last image. An aborted preview is an error.
+    pub fn render_preview(
+        &mut self,
+        width: usize,
+        height: usize,
+        angle_deg: f32,
+        axis: Vec3,
+        poll: impl FnMut() -> bool,
+    ) -> Result<Image, SessionError> {
+        let mut turned = self.orientation;
+        turned.rotate(angle_deg, axis);
+        let view = View {
+            model: turned.matrix,
+            width,
+            height,
+            ..self.view()
+        };
+        match self.render_view(view, poll)? {
+            (_, true) => Err(SessionError::Aborted),
+            (image, false) => Ok(image),
+        }
+    }
+
+    /// Keeps `image` as the latest drag preview, for [`Session::take_preview`].
+    pub fn keep_preview(&mut self, image: Image) {
+        self.preview = Some(image);
+    }
+
+    /// The latest drag preview, taken (the next call gives `None` until another).
+    pub fn take_preview(&mut self) -> Option<Image> {
+        self.preview.take()
+    }
+
+    /// `-n N` as the session was started with (0: local mode, one ray caster).
+    pub fn procs(&self) -> usize {
+        self.procs
+    }
+
+    /// How many images `render` has made (aborted ones too).
+    pub fn image_serial(&self) -> u64 {
+        self.image_serial
+    }
+
+    /// How long the last `render` took, and whether it was aborted.
+    pub fn last_render(&self) -> Option<(Duration, bool)> {
+        self.render_time.map(|t| (t, self.last_aborted))
+    }
+
+    /// Whether `load_remote_data` can work: renderers on other MPI ranks.
+    pub fn remote_available(&self) -> bool {
+        self.open_remote_possible()
+    }
+
+    #[cfg(feature = "mpi")]
+    fn open_remote_possible(&self) -> bool {
+        self.distributed && vfleet_actors::mpi::transport().is_some_and(|t| t.size() > 1)
+    }
+
+    #[cfg(not(feature = "mpi"))]
+    fn open_remote_possible(&self) -> bool {
+        false
+    }
+
+    /// Sends what changed to the renderer and renders `view`: the image, and whether it
+    /// was aborted.
+    fn render_view(
+        &mut self,
+        view: View,
+        poll: impl FnMut() -> bool,
+    ) -> Result<(Image, bool), SessionError> {
         if self.volumes.is_empty() {
             return Err(SessionError::NotReady("no data volume loaded"));
         }
@@ -383,14 +503,9 @@ impl Session {
             self.tfun_dirty = false;
         }
         self.renderer.set_settings(self.settings);
-        self.renderer.set_view(self.view());
+        self.renderer.set_view(view);
         let r = self.renderer.render(render_timeout(), poll)?;
-        let aborted = r.aborted;
-        self.last_image = Some(r.image);
-        if aborted {
-            return Err(SessionError::Aborted);
-        }
-        Ok(self.last_image.as_ref().expect("just set"))
+        Ok((r.image, r.aborted))
     }
 
     /// The format `save_image` and `save_slice` write `file` in, and whether that
