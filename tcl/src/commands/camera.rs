@@ -3,7 +3,7 @@
 //! C-38 kept).
 
 use super::session;
-use crate::args::{float, tcl_error, wrong_args};
+use crate::args::{float, int, tcl_error, wrong_args};
 use glam::Vec3;
 use molt::types::{ContextID, MoltResult, Value};
 use molt::Interp;
@@ -23,6 +23,10 @@ pub const SUBCOMMANDS: &[(&str, &str)] = &[
     ("twist", "degrees"),
     ("save_list", "filename"),
     ("list_size", ""),
+    ("choose", "index"),
+    ("clear_list", ""),
+    ("load_list", "filename"),
+    ("shift", "dx dy at|both"),
 ];
 
 fn sub_usage(sub: &str) -> String {
@@ -64,6 +68,9 @@ pub fn cmd_camera(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltRe
         return Err(wrong_args(&sub_usage(sub)));
     }
     let rest = &argv[2..];
+    if sub == "load_list" {
+        return load_list(interp, ctx, rest[0].as_str());
+    }
     let s = session(interp, ctx)?;
     let mut cam = s.camera;
     match sub {
@@ -87,6 +94,37 @@ pub fn cmd_camera(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltRe
         }
         "get" => return Ok(Value::from(describe(&s.camera))),
         "list_size" => return Ok(Value::from(s.camera_list.len() as i64)),
+        "clear_list" => {
+            s.camera_list.clear();
+            return Ok(Value::empty());
+        }
+        "choose" => {
+            let index = int(&rest[0])?;
+            let n = s.camera_list.len();
+            if index < 1 || index as usize > n {
+                return Err(tcl_error(match n {
+                    0 => format!("camera choose: no camera {index}: the camera list is empty"),
+                    1 => format!("camera choose: no camera {index}: the camera list has 1 camera"),
+                    n => {
+                        format!("camera choose: no camera {index}: the camera list has {n} cameras")
+                    }
+                }));
+            }
+            cam = s.camera_list[index as usize - 1];
+        }
+        "shift" => {
+            let (dx, dy) = (float(&rest[0])?, float(&rest[1])?);
+            let both = match rest[2].as_str() {
+                "at" => false,
+                "both" => true,
+                other => {
+                    return Err(tcl_error(format!(
+                        "bad mode \"{other}\": must be at or both"
+                    )))
+                }
+            };
+            cam = shift(&cam, dx, dy, both).map_err(|e| tcl_error(format!("camera shift: {e}")))?;
+        }
         _ => {
             // save_list
             let text: String = s.camera_list.iter().map(list_entry).collect();
@@ -99,6 +137,53 @@ pub fn cmd_camera(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltRe
     s.set_camera(cam)
         .map_err(|e| tcl_error(format!("camera {sub}: {e}")))?;
     Ok(Value::empty())
+}
+
+/// `camera load_list FILE`: empties the camera list, then evaluates the camera-list file
+/// (a Tcl script of `camera` commands, semantics §6.5, such as `camera save_list` writes)
+/// in this interpreter, which rebuilds the list. Like the original's *Load Tcl Script* of
+/// such a file, it also leaves the current camera at the last camera the file set. A file
+/// that cannot be read is an error naming it, and the list is then left as it was.
+fn load_list(interp: &mut Interp, ctx: ContextID, file: &str) -> MoltResult {
+    let text = std::fs::read_to_string(file)
+        .map_err(|e| tcl_error(format!("camera load_list: cannot read {file}: {e}")))?;
+    session(interp, ctx)?.camera_list.clear();
+    match interp.eval(&crate::stdlib::prepare_script(&text)) {
+        Err(e) if e.is_error() => Err(tcl_error(format!(
+            "camera load_list: error in {file}: {}",
+            e.value()
+        ))),
+        // `return`, `break` or `continue` at the file's top level end it quietly.
+        _ => Ok(Value::empty()),
+    }
+}
+
+/// *Drag shift* (the middle-button drag of the original's image window, semantics §6.5):
+/// `shift = −D·sin(φ/2)·(Δx·(L × u⊥) + Δy·u⊥)`, with `D` the from–at distance, `φ` the
+/// fovea, `L` the viewing direction and `u⊥` the unit part of up perpendicular to `L`
+/// (the screen basis of [`vfleet::camera::Camera::basis`]); `dx`, `dy` are fractions of
+/// the larger window dimension, y upward. The shift is added to `at`, and to `from` too
+/// when `both`.
+///
+/// A parallel camera uses the same formula: its view is `2D·tan(φ/2)` wide across the
+/// smaller window dimension (semantics §6.2), set by the same `D` and `φ` as a
+/// perspective view through `at`, so a drag moves the scene by the same fraction of the
+/// view in either projection.
+pub fn shift(
+    c: &vfleet::camera::Camera,
+    dx: f32,
+    dy: f32,
+    both: bool,
+) -> Result<vfleet::camera::Camera, vfleet::camera::CameraError> {
+    let b = c.basis()?;
+    let k = -b.distance * (c.fovea_deg.to_radians() / 2.0).sin();
+    let step = (b.right * dx + b.up * dy) * k;
+    let mut out = *c;
+    out.at += step;
+    if both {
+        out.from += step;
+    }
+    Ok(out)
 }
 
 /// A real as Tcl prints it, from the `f32` the camera stores (shortest form of the `f32`,
@@ -207,6 +292,33 @@ mod tests {
         let t = twist(&c, 90.0);
         // L = -z, up = +y: L × up = +x.
         assert!((t.up - Vec3::X).length() < 1e-6, "{}", t.up);
+    }
+
+    #[test]
+    fn shift_moves_against_the_drag_in_screen_axes() {
+        let c = Camera::for_bbox(&vfleet::grid::BBox::UNIT);
+        // D = 5, φ = 15°: a drag of the whole window width moves by 5·sin(7.5°).
+        let k = 5.0 * 7.5f32.to_radians().sin();
+        let s = shift(&c, 1.0, 0.0, false).unwrap();
+        assert!((s.at - Vec3::new(-k, 0.0, 0.0)).length() < 1e-6, "{}", s.at);
+        assert_eq!(s.from, c.from);
+        let s = shift(&c, 0.0, 0.5, true).unwrap();
+        assert!((s.at - Vec3::new(0.0, -0.5 * k, 0.0)).length() < 1e-6);
+        assert!((s.from - Vec3::new(0.0, -0.5 * k, 5.0)).length() < 1e-6);
+        // Screen axes follow the camera: looking along −x with up tilted towards the view
+        // (u⊥ = +z), right is L × u⊥ = +y.
+        let side = Camera {
+            from: Vec3::new(4.0, 0.0, 0.0),
+            at: Vec3::ZERO,
+            up: Vec3::new(0.3, 0.0, 2.0),
+            ..c
+        };
+        let s = shift(&side, 1.0, 1.0, false).unwrap();
+        let d = 4.0 * 7.5f32.to_radians().sin();
+        assert!((s.at - Vec3::new(0.0, -d, -d)).length() < 1e-5, "{}", s.at);
+        let mut bad = c;
+        bad.at = bad.from;
+        assert!(shift(&bad, 1.0, 0.0, false).is_err());
     }
 
     #[test]

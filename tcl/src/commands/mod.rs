@@ -27,6 +27,12 @@ pub const USAGE: &[(&str, &str)] = &[
     ("resize_image", "resize_image width height"),
     ("set_control", "set_control key value"),
     ("camera", "camera subcommand ?arg ...?"),
+    ("tfun", "tfun subcommand ?arg ...?"),
+    (
+        "set_orientation",
+        "set_orientation m00 m01 m02 m10 m11 m12 m20 m21 m22",
+    ),
+    ("get_orientation", "get_orientation"),
     ("quit_vfleet", "quit_vfleet"),
     ("get_control", "get_control key"),
     ("set_quality", "set_quality key value"),
@@ -64,6 +70,9 @@ pub fn install(interp: &mut Interp, session: Session) -> ContextID {
     interp.add_context_command("orient", render::cmd_orient, ctx);
     interp.add_context_command("set_control", control::cmd_set_control, ctx);
     interp.add_context_command("camera", camera::cmd_camera, ctx);
+    interp.add_context_command("tfun", tfun::cmd_tfun, ctx);
+    interp.add_context_command("set_orientation", render::cmd_set_orientation, ctx);
+    interp.add_context_command("get_orientation", render::cmd_get_orientation, ctx);
     interp.add_context_command("quit_vfleet", control::cmd_quit_vfleet, ctx);
     interp.add_context_command("help", cmd_help, ctx);
     interp.add_context_command("get_control", control::cmd_get_control, ctx);
@@ -111,6 +120,10 @@ pub fn cmd_help(
             for (n, a) in camera::SUBCOMMANDS {
                 text.push_str(&format!("  camera {n} {a}\n"));
             }
+            text.push_str("tfun subcommands:\n");
+            for (n, a) in tfun::SUBCOMMANDS {
+                text.push_str(&format!("  tfun {n} {a}\n"));
+            }
             text.push_str(&format!(
                 "set_control keys: {}",
                 control::CONTROL_KEYS.join(" ")
@@ -123,6 +136,13 @@ pub fn cmd_help(
                 let subs: Vec<String> = camera::SUBCOMMANDS
                     .iter()
                     .map(|(n, a)| format!("camera {n} {a}"))
+                    .collect();
+                return Ok(Value::from(subs.join("\n")));
+            }
+            if name == "tfun" {
+                let subs: Vec<String> = tfun::SUBCOMMANDS
+                    .iter()
+                    .map(|(n, a)| format!("tfun {n} {a}"))
                     .collect();
                 return Ok(Value::from(subs.join("\n")));
             }
