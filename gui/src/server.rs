@@ -215,20 +215,16 @@ async fn events(req: HttpRequest, st: Shared) -> Result<HttpResponse, GuiError> 
     );
     let tail = futures_util::stream::unfold((rx, hub), |(mut rx, hub)| async move {
         use tokio::sync::broadcast::error::RecvError;
-        let frame = loop {
-            match tokio::time::timeout(Duration::from_secs(15), rx.recv()).await {
-                Ok(Ok(ev)) => break sse_frame(&ev),
-                // A listener that fell behind gets the whole state again.
-                Ok(Err(RecvError::Lagged(_))) => {
-                    break sse_frame(&Event {
-                        name: "state",
-                        data: hub.state().to_string(),
-                    })
-                }
-                Ok(Err(RecvError::Closed)) => return None,
-                // A comment now and then keeps proxies and tunnels from closing the stream.
-                Err(_) => break web::Bytes::from_static(b": keep-alive\n\n"),
-            }
+        let frame = match tokio::time::timeout(Duration::from_secs(15), rx.recv()).await {
+            Ok(Ok(ev)) => sse_frame(&ev),
+            // A listener that fell behind gets the whole state again.
+            Ok(Err(RecvError::Lagged(_))) => sse_frame(&Event {
+                name: "state",
+                data: hub.state().to_string(),
+            }),
+            Ok(Err(RecvError::Closed)) => return None,
+            // A comment now and then keeps proxies and tunnels from closing the stream.
+            Err(_) => web::Bytes::from_static(b": keep-alive\n\n"),
         };
         Some((Ok::<_, actix_web::Error>(frame), (rx, hub)))
     });

@@ -235,11 +235,11 @@ impl GuiHost {
             }
             Command::Quit => return Reply::default(),
         };
+        // A Ctrl-C or Abort pressed before this command must not abort it.
+        crate::interrupt::take();
         if !quiet {
             self.hub.busy(Some((source, text.trim_end())));
         }
-        // A Ctrl-C or Abort pressed before this command must not abort it.
-        crate::interrupt::take();
         let result = interp.eval(&crate::stdlib::prepare_script(&text));
         crate::stdlib::io::flush_all();
         let (ok, out) = outcome(result);

@@ -9,6 +9,7 @@ use molt::Interp;
 pub mod camera;
 pub mod control;
 pub mod data;
+pub mod gui;
 pub mod image;
 pub mod render;
 pub mod tfun;
@@ -45,6 +46,11 @@ pub const USAGE: &[(&str, &str)] = &[
         "save_slice",
         "save_slice axis index filename ?-alpha_scaled?",
     ),
+    (
+        "render_preview",
+        "render_preview width height angle axis_x axis_y axis_z",
+    ),
+    ("save_session", "save_session filename"),
 ];
 
 /// The usage line of a VFleet command.
@@ -83,6 +89,8 @@ pub fn install(interp: &mut Interp, session: Session) -> ContextID {
     interp.add_context_command("save_tfun", tfun::cmd_save_tfun, ctx);
     interp.add_context_command("set_image_type", image::cmd_set_image_type, ctx);
     interp.add_context_command("save_slice", image::cmd_save_slice, ctx);
+    interp.add_context_command("render_preview", gui::cmd_render_preview, ctx);
+    interp.add_context_command("save_session", gui::cmd_save_session, ctx);
     ctx
 }
 
