@@ -500,3 +500,53 @@ fn the_renderer_tree_under_the_gui() {
     );
     assert_eq!(tree_png, std::fs::read(root.join("out/local.png")).unwrap());
 }
+
+#[test]
+fn open_data_file_options() {
+    // The Open Data File dialog's choices, as `load_data` options.
+    let (_d, root) = demo_root(8);
+    let raw: Vec<u8> = (0..16 * 16 * 16u32).map(|i| (i % 251) as u8).collect();
+    std::fs::write(root.join("cube.raw"), &raw).unwrap();
+    let script = "\
+puts [catch {load_data -format raw cube.raw} m]:$m
+puts [catch {load_data -format hdf4 demo.h5} m]:$m
+puts [catch {load_data -format gif demo.h5} m]:$m
+puts [catch {load_data -size 1 2 demo.h5} m]:$m
+puts [catch {load_data -size 1 0 1 demo.h5} m]:$m
+puts [catch {load_data -dims 16 16 16 cube.raw} m]:$m
+load_data -format raw -dims 16 16 16 -type u8 -size 2 1 1 cube.raw
+puts [dict get [data_info 1] box]
+puts [catch {load_data -format raw -dims 16 16 16 -type u8 -size 1 1 1 cube.raw} m]:$m
+load_data -format raw -dims 16 16 16 -type u8 cube.raw
+puts [dict get [data_info 2] box]
+";
+    let out = common::run_script(&root, "open.tcl", script);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(
+        lines[0],
+        "1:a raw file needs -dims nx ny nz and -type u8|u16|f32"
+    );
+    assert_eq!(
+        lines[1],
+        "1:Data load failed on demo.h5: not an HDF4 file (it is HDF5)"
+    );
+    assert_eq!(
+        lines[2],
+        "1:bad format \"gif\": must be auto, hdf4, hdf5, or raw"
+    );
+    assert_eq!(lines[3], "1:option \"-size\" needs x y z");
+    assert_eq!(
+        lines[4],
+        "1:bad size \"1 0 1\": must be three positive lengths"
+    );
+    assert_eq!(lines[5], "1:-dims and -type go with -format raw");
+    assert_eq!(lines[6], "-1.0 -0.5 -0.5 1.0 0.5 0.5");
+    assert!(lines[7].contains("incommensurate"), "{}", lines[7]);
+    assert_eq!(lines[8], "-1.0 -0.5 -0.5 1.0 0.5 0.5");
+}

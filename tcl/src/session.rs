@@ -84,6 +84,44 @@ pub enum SessionError {
     Slice(String),
 }
 
+/// The file format chosen in *Open Data File* (`load_data -format`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum DataFormat {
+    /// Whatever the file's signature says (HDF4 or HDF5): the scripted default.
+    #[default]
+    Auto,
+    /// HDF4 only.
+    Hdf4,
+    /// HDF5 only.
+    Hdf5,
+    /// A headerless array, laid out as [`LoadOptions::raw`] says.
+    Raw,
+}
+
+impl DataFormat {
+    /// The container an explicit HDF choice requires.
+    fn container(self) -> Option<vfleet::volume::FileFormat> {
+        match self {
+            DataFormat::Hdf4 => Some(vfleet::volume::FileFormat::Hdf4),
+            DataFormat::Hdf5 => Some(vfleet::volume::FileFormat::Hdf5),
+            _ => None,
+        }
+    }
+}
+
+/// The choices of the *Open Data File* dialog beyond the file name.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LoadOptions {
+    /// The format (default: by signature).
+    pub format: DataFormat,
+    /// The raw layout, for [`DataFormat::Raw`].
+    pub raw: Option<vfleet::volume::raw::RawSpec>,
+    /// Physical X, Y, Z lengths (world units): the box `[−X/2, X/2] × …` (semantics §3.4).
+    /// Only the first volume may choose them; a later one must give the first one's.
+    /// `None`: the unit cube for the first volume, the first one's box for the others.
+    pub lengths: Option<Vec3>,
+}
+
 /// The state of one VFleet session.
 pub struct Session {
     renderer: LocalRenderer,
@@ -239,6 +277,17 @@ impl Session {
     /// the box rule of semantics §3.4: the first volume gets the unit cube, every later one
     /// the first one's box, and all must share dims.
     pub fn load_data(&mut self, file: &str, which: Option<usize>) -> Result<(), SessionError> {
+        self.load_data_with(file, which, &LoadOptions::default())
+    }
+
+    /// [`Session::load_data`] with the choices of the original's *Open Data File* dialog
+    /// ([`LoadOptions`]): the file format, the raw layout, and the physical lengths.
+    pub fn load_data_with(
+        &mut self,
+        file: &str,
+        which: Option<usize>,
+        options: &LoadOptions,
+    ) -> Result<(), SessionError> {
         let fail = |reason: String| SessionError::DataLoad {
             name: file.to_string(),
             reason,
@@ -251,9 +300,55 @@ impl Session {
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
         self.log(format!("Loading {name}..."));
-        let bbox = self.volumes.first().map_or(BBox::UNIT, |v| v.grid.bbox);
-        let (vol, info) = vfleet::volume::load_with_bbox(Path::new(file), bbox)
-            .map_err(|e| fail(e.to_string()))?;
+        let first = match which {
+            Some(0) if self.volumes.len() == 1 => None,
+            _ => self.volumes.first(),
+        };
+        let bbox = match (options.lengths, first) {
+            (None, Some(v)) => v.grid.bbox,
+            (None, None) => BBox::UNIT,
+            (Some(l), _) => {
+                if !(l.is_finite() && l.min_element() > 0.0) {
+                    return Err(fail(format!(
+                        "physical lengths must be positive numbers, not {} {} {}",
+                        l.x, l.y, l.z
+                    )));
+                }
+                BBox::new(-l / 2.0, l / 2.0)
+            }
+        };
+        if let (Some(f), Some(l)) = (first, options.lengths) {
+            if f.grid.bbox != bbox {
+                let e = f.grid.bbox.max - f.grid.bbox.min;
+                return Err(fail(format!(
+                    "incommensurate with the loaded data: physical lengths {} {} {}, the first volume has {} {} {}",
+                    l.x, l.y, l.z, e.x, e.y, e.z
+                )));
+            }
+        }
+        let path = Path::new(file);
+        let loaded = match (&options.format, &options.raw) {
+            (DataFormat::Raw, Some(spec)) => vfleet::volume::load_raw(path, spec, bbox),
+            (DataFormat::Raw, None) => {
+                return Err(fail("a raw file needs its dimensions and number type".into()))
+            }
+            (_, _) => vfleet::volume::load_with_bbox(path, bbox),
+        };
+        let (vol, info) = loaded.map_err(|e| fail(e.to_string()))?;
+        if let Some(want) = options.format.container() {
+            if want != info.format {
+                let name = |f| match f {
+                    vfleet::volume::FileFormat::Hdf4 => "HDF4",
+                    vfleet::volume::FileFormat::Hdf5 => "HDF5",
+                    vfleet::volume::FileFormat::Raw => "raw",
+                };
+                return Err(fail(format!(
+                    "not an {} file (it is {})",
+                    name(want),
+                    name(info.format)
+                )));
+            }
+        }
         let replacing = which.filter(|&w| w < self.volumes.len());
         self.check_commensurate(&vol, replacing).map_err(fail)?;
         self.store_volume(Arc::new(vol), info, replacing, &name);

@@ -2,8 +2,8 @@
 //! and `data_info`.
 
 use super::{session, to_tcl, usage};
-use crate::args::{expect_args, int, tcl_error};
-use molt::types::{ContextID, MoltResult, Value};
+use crate::args::{expect_args, float, int, tcl_error};
+use molt::types::{ContextID, Exception, MoltResult, Value};
 use molt::Interp;
 
 /// The 0-based volume a `replace_data`-style INDEX (1-based) names: `None` (append) for an
@@ -25,11 +25,135 @@ fn replace_index(
     }
 }
 
-/// `load_data filename`: appends a data volume read from an HDF4 or HDF5 file.
+/// The options of `load_data`, with their arguments, for errors and `help`.
+pub const LOAD_OPTIONS: &[(&str, &str)] = &[
+    ("-format", "auto|hdf4|hdf5|raw"),
+    ("-size", "x y z"),
+    ("-dims", "nx ny nz"),
+    ("-type", "u8|u16|f32"),
+    ("-order", "native|little|big"),
+    ("-header", "bytes"),
+];
+
+/// Reads the options of `load_data ?-option value ...? filename`: what the original's
+/// *Open Data File* dialog chose (semantics §3.4). `-format` picks the container (by
+/// default the file's signature decides); a raw file needs `-dims` and `-type`, and may
+/// give `-order` and `-header`; `-size` gives the physical X, Y, Z lengths, so the box is
+/// `[−X/2, X/2] × …` (only for the first volume; a later one must match it).
+pub fn load_options(words: &[Value]) -> Result<crate::session::LoadOptions, Exception> {
+    use crate::session::{DataFormat, LoadOptions};
+    use vfleet::volume::raw::{ByteOrder, RawSpec, RawType};
+    let mut o = LoadOptions::default();
+    let (mut dims, mut ty, mut order, mut header) = (None, None, ByteOrder::Native, 0u64);
+    let mut i = 0;
+    while i < words.len() {
+        let opt = words[i].as_str();
+        let Some((name, sig)) = LOAD_OPTIONS.iter().find(|(n, _)| *n == opt) else {
+            let names: Vec<&str> = LOAD_OPTIONS.iter().map(|(n, _)| *n).collect();
+            return Err(tcl_error(format!(
+                "bad option \"{opt}\": must be {}",
+                names.join(", ")
+            )));
+        };
+        let n = sig.split_whitespace().count();
+        let args = words
+            .get(i + 1..i + 1 + n)
+            .ok_or_else(|| tcl_error(format!("option \"{name}\" needs {sig}")))?;
+        let bad = |what: &str| {
+            tcl_error(format!(
+                "bad {} \"{}\": must be {what}",
+                &name[1..],
+                args[0].as_str()
+            ))
+        };
+        match *name {
+            "-format" => {
+                o.format = match args[0].as_str() {
+                    "auto" => DataFormat::Auto,
+                    "hdf4" => DataFormat::Hdf4,
+                    "hdf5" => DataFormat::Hdf5,
+                    "raw" => DataFormat::Raw,
+                    _ => return Err(bad("auto, hdf4, hdf5, or raw")),
+                }
+            }
+            "-size" => {
+                let l = glam::Vec3::new(float(&args[0])?, float(&args[1])?, float(&args[2])?);
+                if !(l.is_finite() && l.min_element() > 0.0) {
+                    return Err(tcl_error(format!(
+                        "bad size \"{} {} {}\": must be three positive lengths",
+                        args[0].as_str(),
+                        args[1].as_str(),
+                        args[2].as_str()
+                    )));
+                }
+                o.lengths = Some(l);
+            }
+            "-dims" => {
+                let mut d = [0usize; 3];
+                for (k, a) in args.iter().enumerate() {
+                    let v = int(a)?;
+                    if v < 1 {
+                        return Err(tcl_error(format!(
+                            "bad dims \"{}\": must be positive integers",
+                            a.as_str()
+                        )));
+                    }
+                    d[k] = v as usize;
+                }
+                dims = Some(d);
+            }
+            "-type" => {
+                ty = Some(match args[0].as_str() {
+                    "u8" => RawType::U8,
+                    "u16" => RawType::U16,
+                    "f32" => RawType::F32,
+                    _ => return Err(bad("u8, u16, or f32")),
+                })
+            }
+            "-order" => {
+                order = match args[0].as_str() {
+                    "native" => ByteOrder::Native,
+                    "little" => ByteOrder::Little,
+                    "big" => ByteOrder::Big,
+                    _ => return Err(bad("native, little, or big")),
+                }
+            }
+            _ => {
+                let v = int(&args[0])?;
+                if v < 0 {
+                    return Err(bad("a byte count of 0 or more"));
+                }
+                header = v as u64;
+            }
+        }
+        i += 1 + n;
+    }
+    match (o.format, dims, ty) {
+        (DataFormat::Raw, Some(d), Some(t)) => {
+            let mut spec = RawSpec::new(d, t);
+            spec.order = order;
+            spec.header = header;
+            o.raw = Some(spec);
+        }
+        (DataFormat::Raw, _, _) => {
+            return Err(tcl_error("a raw file needs -dims nx ny nz and -type u8|u16|f32"))
+        }
+        (_, None, None) => {}
+        _ => return Err(tcl_error("-dims and -type go with -format raw")),
+    }
+    Ok(o)
+}
+
+/// `load_data ?-option value ...? filename`: appends a data volume read from an HDF4,
+/// HDF5 or raw file; the options are those of [`load_options`] (a legacy script gives the
+/// file name alone).
 pub fn cmd_load_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
-    expect_args(argv, 2, usage("load_data"))?;
+    if argv.len() < 2 {
+        return Err(crate::args::wrong_args(usage("load_data")));
+    }
+    let options = load_options(&argv[1..argv.len() - 1])?;
     session(interp, ctx)?
-        .load_data(argv[1].as_str(), None)
+        .load_data_with(argv[argv.len() - 1].as_str(), None, &options)
         .map_err(to_tcl)?;
     Ok(Value::empty())
 }

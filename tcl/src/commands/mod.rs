@@ -16,7 +16,7 @@ pub mod tfun;
 
 /// The VFleet commands with their usage lines (used for `wrong # args` and `help`).
 pub const USAGE: &[(&str, &str)] = &[
-    ("load_data", "load_data filename"),
+    ("load_data", "load_data ?-option value ...? filename"),
     ("replace_data", "replace_data index filename"),
     ("load_remote_data", "load_remote_data path"),
     ("replace_remote_data", "replace_remote_data index path"),
