@@ -419,4 +419,110 @@ mod over_mpi {
         assert!(d.join("out.tiff").exists());
         no_process_left(d);
     }
+
+    /// `vfleet --gui` under mpirun: the page's commands render on the other ranks, the
+    /// picture is the in-process one, remote loads are offered and work, and Quit ends
+    /// every rank with status 0.
+    #[test]
+    fn the_gui_drives_renderers_on_other_ranks() {
+        use std::io::{BufRead, BufReader, Read};
+        let Some((hdf, tfn, dir)) = case("") else {
+            return;
+        };
+        let d = dir.path();
+        std::fs::copy(&hdf, d.join("v.hdf")).unwrap();
+        std::fs::copy(&tfn, d.join("s.tfn")).unwrap();
+        std::fs::write(
+            d.join("s.tcl"),
+            picture_script("load_data", "v.hdf", "s.tfn", "want.png"),
+        )
+        .unwrap();
+        ok(
+            "in-process -n 2",
+            &run_vfleet(d, &["-q", "-n", "2", "s.tcl"]),
+        );
+        let mut c = mpirun().unwrap();
+        c.args(["-np", "3"])
+            .arg(vfleet_bin())
+            .args(["--gui", "--port", "0", "-q", "-n", "2", "--root", "."])
+            .current_dir(d)
+            .stdin(std::process::Stdio::null())
+            .stdout(std::process::Stdio::piped());
+        let mut child = c.spawn().expect("mpirun");
+        let mut reader = BufReader::new(child.stdout.take().unwrap());
+        let mut url = String::new();
+        reader.read_line(&mut url).unwrap();
+        let (base, token) = url.trim().split_once("/?token=").expect("a URL");
+        let agent = ureq::AgentBuilder::new()
+            .timeout(Duration::from_secs(120))
+            .build();
+        let tcl = |words: serde_json::Value| -> serde_json::Value {
+            let body = serde_json::json!({ "words": words }).to_string();
+            let r = agent
+                .post(&format!("{base}/api/tcl"))
+                .set("X-VFleet-Token", token)
+                .send_string(&body)
+                .unwrap();
+            serde_json::from_str(&r.into_string().unwrap()).unwrap()
+        };
+        let get = |path: &str| -> Vec<u8> {
+            let r = agent
+                .get(&format!("{base}{path}"))
+                .set("X-VFleet-Token", token)
+                .call()
+                .unwrap();
+            let mut out = Vec::new();
+            r.into_reader().read_to_end(&mut out).unwrap();
+            out
+        };
+        let state: serde_json::Value = serde_json::from_slice(&get("/api/state")).unwrap();
+        assert_eq!(state["mode"]["remote"], true, "{state}");
+        for words in [
+            serde_json::json!(["load_data", {"path": "v.hdf"}]),
+            serde_json::json!(["load_tfun", {"path": "s.tfn"}]),
+            serde_json::json!(["resize_image", "160", "140"]),
+            serde_json::json!(["rotate", "25", "1", "1", "0"]),
+            serde_json::json!(["render"]),
+        ] {
+            let r = tcl(words.clone());
+            assert_eq!(r["ok"], true, "{words}: {r}");
+        }
+        let png = get("/api/image.png");
+        let got = image::load_from_memory(&png).unwrap().to_rgba8();
+        let want = image::open(d.join("want.png")).unwrap().to_rgba8();
+        assert!(
+            got == want,
+            "the GUI's picture over MPI differs from in-process -n 2"
+        );
+        // Open Remote Data File: the volume is read on rank 1.
+        let r = tcl(serde_json::json!(["replace_remote_data", "1", {"path": "v.hdf"}]));
+        assert_eq!(r["ok"], true, "{r}");
+        let r = tcl(serde_json::json!(["render"]));
+        assert_eq!(r["ok"], true, "{r}");
+        let again = image::load_from_memory(&get("/api/image.png"))
+            .unwrap()
+            .to_rgba8();
+        assert!(
+            again == want,
+            "the remotely read volume renders differently"
+        );
+        // Quit ends every rank.
+        let _ = agent
+            .post(&format!("{base}/api/tcl"))
+            .set("X-VFleet-Token", token)
+            .send_string(r#"{"script": "quit_vfleet"}"#);
+        let until = Instant::now() + Duration::from_secs(30);
+        let status = loop {
+            if let Some(s) = child.try_wait().unwrap() {
+                break s;
+            }
+            assert!(
+                Instant::now() < until,
+                "mpirun did not end after quit_vfleet"
+            );
+            std::thread::sleep(Duration::from_millis(100));
+        };
+        assert!(status.success(), "{status:?}");
+        no_process_left(d);
+    }
 }

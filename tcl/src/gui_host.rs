@@ -240,9 +240,26 @@ impl GuiHost {
         if !quiet {
             self.hub.busy(Some((source, text.trim_end())));
         }
-        let result = interp.eval(&crate::stdlib::prepare_script(&text));
+        // A command that panics (a bug) must not take the session with it: the pages get
+        // an error, and the session goes on.
+        let script = crate::stdlib::prepare_script(&text);
+        let result =
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| interp.eval(&script)));
         crate::stdlib::io::flush_all();
-        let (ok, out) = outcome(result);
+        let (ok, out) = match result {
+            Ok(r) => outcome(r),
+            Err(panic) => {
+                let what = panic
+                    .downcast_ref::<String>()
+                    .map(String::as_str)
+                    .or_else(|| panic.downcast_ref::<&str>().copied())
+                    .unwrap_or("unknown");
+                (
+                    false,
+                    format!("internal error in \"{}\": {what}", text.trim_end()),
+                )
+            }
+        };
         let png = if quiet {
             interp
                 .context::<Session>(self.ctx)
