@@ -23,6 +23,10 @@ pub enum CameraError {
     /// The fovea is not strictly between 0 and 180 degrees.
     #[error("camera fovea {0} degrees is outside (0, 180)")]
     BadFovea(f32),
+    /// The fields are finite but the view made of them is not: the from–at distance, the
+    /// pixel pitch or a ray overflows `f32` (a camera placed near `f32::MAX`).
+    #[error("camera view is not finite: {0} overflows")]
+    ViewOverflow(&'static str),
 }
 
 /// The viewer, in world space.
@@ -128,6 +132,9 @@ impl Camera {
         self.validate()?;
         let d = self.at - self.from;
         let distance = d.length();
+        if !distance.is_finite() {
+            return Err(CameraError::ViewOverflow("the from-at distance"));
+        }
         let look = d / distance;
         let mut ex = look.cross(self.up);
         if ex.length_squared() == 0.0 {
@@ -250,6 +257,20 @@ impl PixelRays {
         let corner = (screen_x * w + screen_y * h) / 2.0;
         let half = (screen_x + screen_y) / 2.0;
         let first_ray = basis.look * d - corner + half;
+        let parallel_origin = camera.from - corner + half;
+        if !(xmag.is_finite() && ymag.is_finite()) {
+            return Err(CameraError::ViewOverflow("the pixel pitch"));
+        }
+        // The rays of the first and the last pixel span the others (a ray that still
+        // overflowed would end its walk at once: the walker refuses non-finite rays).
+        let span = screen_x * (w - 1.0) + screen_y * (h - 1.0);
+        if !(first_ray.is_finite()
+            && (first_ray + span).is_finite()
+            && parallel_origin.is_finite()
+            && (parallel_origin + span).is_finite())
+        {
+            return Err(CameraError::ViewOverflow("a pixel's ray"));
+        }
         let (initial_separation, divergence) = if camera.parallel {
             ((xmag + ymag) / 2.0, 0.0)
         } else {
@@ -263,7 +284,7 @@ impl PixelRays {
             screen_y,
             first_ray,
             from: camera.from,
-            parallel_origin: camera.from - corner + half,
+            parallel_origin,
             parallel: camera.parallel,
             initial_separation,
             divergence,

@@ -110,3 +110,105 @@ fn uncaught_error_fails_the_run_with_the_line() {
     );
     assert_eq!(String::from_utf8_lossy(&out.stdout), "one\n");
 }
+
+/// Runs `vfleet -q NAME` on `script` in `dir`, killing it after `limit`; returns its
+/// stdout and stderr, or panics when it had to be killed (a render that never ended).
+fn run_within(
+    dir: &std::path::Path,
+    name: &str,
+    script: &str,
+    limit: std::time::Duration,
+) -> (String, String) {
+    use std::io::Read;
+    std::fs::write(dir.join(name), script).unwrap();
+    let mut child = std::process::Command::new(vfleet_bin())
+        .args(["-q", "-T", "2", name])
+        .current_dir(dir)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > limit {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("vfleet {name} did not end within {limit:?}");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let (mut out, mut err) = (String::new(), String::new());
+    child
+        .stdout
+        .take()
+        .unwrap()
+        .read_to_string(&mut out)
+        .unwrap();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    (out, err)
+}
+
+/// NaN, infinities and numbers beyond `f32` (`1e300`) are refused by every command that
+/// would put them into the camera, the orientation or the opacity scale, with an error
+/// naming the word; the session is unchanged, and the render after them ends with a
+/// picture (a `rotate nan 0 1 0` once made the next render spin for ever).
+#[test]
+fn non_finite_numbers_are_refused_and_the_render_ends() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let vol = d.join("v.h5");
+    vfleet::demo::write(
+        &vfleet::demo::DemoSpec::cube(16, vfleet::demo::Kind::Mixed),
+        &vol,
+    )
+    .unwrap();
+    let tfn = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/data/vortex.tfn");
+    let cases = [
+        ("rotate nan 0 1 0", "nan"),
+        ("rotate inf 0 1 0", "inf"),
+        ("rotate 1e300 0 1 0", "1e300"),
+        ("rotate 30 0 -inf 0", "-inf"),
+        ("orient nan 1 0 0", "nan"),
+        ("orient 10 0 0 NaN", "NaN"),
+        ("camera set_from 0 nan 5", "nan"),
+        ("camera set_at 1e39 0 0", "1e39"),
+        ("camera set_up 0 inf 0", "inf"),
+        ("camera set_fovea nan", "nan"),
+        ("camera set_hither_yon 0.1 inf", "inf"),
+        ("camera dolly 1e300", "1e300"),
+        ("camera twist nan", "nan"),
+        ("camera shift nan 0 at", "nan"),
+        ("set_control opacity nan", "nan"),
+        ("set_control opacity inf", "inf"),
+        ("render_preview 8 8 nan 0 1 0", "nan"),
+    ];
+    let mut script = format!(
+        "load_data {}\nload_tfun {}\nresize_image 24 24\n",
+        vol.display(),
+        tfn.display()
+    );
+    for (cmd, _) in &cases {
+        script += &format!(
+            "if {{[catch {{{cmd}}} msg]}} {{ puts \"ERR: $msg\" }} else {{ puts \"OK: {cmd}\" }}\n"
+        );
+    }
+    script += "puts [get_orientation]\nrender\nsave_image out.png\nputs rendered\n";
+    let (out, err) = run_within(d, "t.tcl", &script, std::time::Duration::from_secs(120));
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), cases.len() + 2, "{out}\n{err}");
+    for ((cmd, word), line) in cases.iter().zip(&lines) {
+        assert_eq!(
+            *line,
+            format!("ERR: expected finite floating-point number but got \"{word}\""),
+            "{cmd}"
+        );
+    }
+    assert_eq!(lines[cases.len()], "1 0 0 0 1 0 0 0 1");
+    assert_eq!(lines[cases.len() + 1], "rendered", "{err}");
+    assert!(d.join("out.png").exists());
+}

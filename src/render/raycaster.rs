@@ -56,6 +56,9 @@ pub enum RenderError {
     /// The camera cannot produce rays.
     #[error("invalid camera: {0}")]
     Camera(#[from] CameraError),
+    /// The model rotation has an entry that is NaN or infinite.
+    #[error("the model orientation is not finite")]
+    NotFiniteModel,
     /// The sample volume has no cells, or its levels do not match its depth.
     #[error("the sample volume is empty or malformed")]
     EmptyVolume,
@@ -482,6 +485,9 @@ impl RayCaster {
         settings: &RenderSettings,
     ) -> Result<Tracer<'a>, RenderError> {
         let rays = view.camera.rays(view.width, view.height)?;
+        if !view.model.is_finite() {
+            return Err(RenderError::NotFiniteModel);
+        }
         if sv.levels.len() != sv.depth + 1 || sv.levels.iter().any(|l| l.dims().contains(&0)) {
             return Err(RenderError::EmptyVolume);
         }
@@ -1519,5 +1525,42 @@ mod tests {
             assert!(a.stats.cells_visited < b.stats.cells_visited);
             assert!(a.stats.cells_integrated > 0);
         }
+    }
+
+    /// A view that is not finite is refused before any ray is cast (a NaN rotation once
+    /// made every walk spin for ever), and a render always ends: run on a thread with a
+    /// deadline, so that a walk that does not end fails the test instead of hanging it.
+    #[test]
+    fn non_finite_views_are_refused_and_renders_end() {
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let sv = crate::sample::tests::sparse_demo([13, 11, 9]);
+            let abort = AtomicBool::new(false);
+            let settings = RenderSettings::default();
+            let cam = Camera::for_bbox(&BBox::UNIT);
+            let mut results = Vec::new();
+            for bad in [f32::NAN, f32::INFINITY] {
+                let mut view = View::new(cam, 17, 13);
+                view.model = Orientation::rotation(bad, Vec3::Y).0;
+                results.push(render(&sv, &view, &settings, &abort).map(|_| ()));
+            }
+            let mut far = cam;
+            far.from = Vec3::new(3e38, -3e38, 3e38);
+            results.push(render(&sv, &View::new(far, 17, 13), &settings, &abort).map(|_| ()));
+            tx.send(results).unwrap();
+        });
+        let results = rx
+            .recv_timeout(std::time::Duration::from_secs(60))
+            .expect("a render of a non-finite view did not end");
+        assert_eq!(results[0], Err(RenderError::NotFiniteModel));
+        assert_eq!(results[1], Err(RenderError::NotFiniteModel));
+        assert!(
+            matches!(
+                results[2],
+                Err(RenderError::Camera(CameraError::ViewOverflow(_)))
+            ),
+            "{:?}",
+            results[2]
+        );
     }
 }

@@ -329,7 +329,11 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
             t: 0.0,
             exit: 0.0,
             exit_axis: 0,
-            done: pyr.is_empty(),
+            // A NaN or infinite start or direction could make no progress (a NaN
+            // component has no sign to step by): such a walk ends before it begins. With
+            // both finite, every step crosses a face of a cell in the box, so the walk
+            // ends after at most the cells the ray can cross.
+            done: pyr.is_empty() || !(o.iter().chain(d.iter()).all(|x| x.is_finite())),
             start,
             force_err: 255,
             force_om: 0,
@@ -367,6 +371,9 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
     /// the ray misses the box `[0, dims]`; no walker is made.
     #[inline]
     pub(crate) fn entry_t(o: [f32; 3], d: [f32; 3], dims: [f32; 3]) -> Option<f32> {
+        if !(o.iter().chain(d.iter()).all(|x| x.is_finite())) {
+            return None;
+        }
         let (mut t_in, mut t_out) = (0.0f32, f32::INFINITY);
         for a in 0..3 {
             if d[a] == 0.0 {
@@ -787,6 +794,34 @@ mod tests {
             }
         }
         out
+    }
+
+    /// A ray with a NaN or infinite start or direction ends at once (a NaN direction
+    /// component has no sign to step by, so such a walk once stayed in its first cell
+    /// for ever); checked on a thread with a deadline, so that a regression fails.
+    #[test]
+    fn non_finite_rays_end_at_once() {
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let sv = pyramid_of([8, 8, 8]);
+            let (n, i) = (f32::NAN, f32::INFINITY);
+            let mut counts = Vec::new();
+            for (o, d) in [
+                ([4.0, 4.0, 4.0], [n, n, n]),
+                ([4.0, 4.0, 4.0], [n, 0.5, 0.5]),
+                ([4.0, 4.0, 4.0], [i, 0.0, 0.0]),
+                ([n, 4.0, 4.0], [0.5, 0.5, 0.5]),
+                ([-i, 4.0, 4.0], [1.0, 0.0, 0.0]),
+            ] {
+                counts.push(leaves_along(&sv, o, d).len());
+                assert_eq!(Walker::entry_t(o, d, [8.0; 3]), None, "{o:?} {d:?}");
+            }
+            tx.send(counts).unwrap();
+        });
+        let counts = rx
+            .recv_timeout(std::time::Duration::from_secs(30))
+            .expect("a walk along a non-finite ray did not end");
+        assert_eq!(counts, vec![0; 5]);
     }
 
     #[test]

@@ -37,6 +37,22 @@ pub fn float(v: &Value) -> Result<f32, Exception> {
     }
 }
 
+/// A real number that is finite once stored as `f32`, or `expected finite
+/// floating-point number but got "x"` (for `nan`, `inf`, and numbers beyond `f32`'s range
+/// such as `1e300`). Every command that puts a number into the camera, the orientation or
+/// the opacity scale reads it with this: a non-finite view has no picture.
+pub fn finite_float(v: &Value) -> Result<f32, Exception> {
+    let f = float(v)?;
+    if f.is_finite() {
+        Ok(f)
+    } else {
+        Err(tcl_error(format!(
+            "expected finite floating-point number but got \"{}\"",
+            v.as_str()
+        )))
+    }
+}
+
 /// An integer (decimal, `0x` hex, `0o`/`0b`), or `expected integer but got "x"`.
 pub fn int(v: &Value) -> Result<i64, Exception> {
     parse_tcl_int(v.as_str().trim())
@@ -115,5 +131,26 @@ mod tests {
         assert!(boolean(&Value::from("on")).unwrap());
         assert!(boolean(&Value::from("o")).is_err());
         assert!(!boolean(&Value::from("0")).unwrap());
+    }
+
+    #[test]
+    fn finite_float_refuses_nan_inf_and_overflow() {
+        assert_eq!(finite_float(&Value::from("-2.5")).unwrap(), -2.5);
+        for bad in ["nan", "NaN", "inf", "-Inf", "1e300", "-1e39"] {
+            assert_eq!(
+                finite_float(&Value::from(bad))
+                    .unwrap_err()
+                    .value()
+                    .as_str(),
+                format!("expected finite floating-point number but got \"{bad}\"")
+            );
+        }
+        assert_eq!(
+            finite_float(&Value::from("x"))
+                .unwrap_err()
+                .value()
+                .as_str(),
+            "expected floating-point number but got \"x\""
+        );
     }
 }

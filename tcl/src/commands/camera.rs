@@ -3,7 +3,7 @@
 //! C-38 kept).
 
 use super::session;
-use crate::args::{float, int, tcl_error, wrong_args};
+use crate::args::{finite_float, int, tcl_error, wrong_args};
 use glam::Vec3;
 use molt::types::{ContextID, MoltResult, Value};
 use molt::Interp;
@@ -43,9 +43,9 @@ fn sub_usage(sub: &str) -> String {
 
 fn vec3(argv: &[Value]) -> Result<Vec3, molt::types::Exception> {
     Ok(Vec3::new(
-        float(&argv[0])?,
-        float(&argv[1])?,
-        float(&argv[2])?,
+        finite_float(&argv[0])?,
+        finite_float(&argv[1])?,
+        finite_float(&argv[2])?,
     ))
 }
 
@@ -77,15 +77,15 @@ pub fn cmd_camera(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltRe
         "set_from" => cam.from = vec3(rest)?,
         "set_at" => cam.at = vec3(rest)?,
         "set_up" => cam.up = vec3(rest)?,
-        "set_fovea" => cam.fovea_deg = float(&rest[0])?,
+        "set_fovea" => cam.fovea_deg = finite_float(&rest[0])?,
         "set_hither_yon" => {
-            cam.hither = float(&rest[0])?;
-            cam.yon = float(&rest[1])?;
+            cam.hither = finite_float(&rest[0])?;
+            cam.yon = finite_float(&rest[1])?;
         }
         "parallel" => cam.parallel = true,
         "perspective" => cam.parallel = false,
-        "dolly" => cam = dolly(&cam, float(&rest[0])?),
-        "twist" => cam = twist(&cam, float(&rest[0])?),
+        "dolly" => cam = dolly(&cam, finite_float(&rest[0])?),
+        "twist" => cam = twist(&cam, finite_float(&rest[0])?),
         "add_cam_to_list" => {
             // The camera as the dialog shows it.
             let c = s.camera;
@@ -113,7 +113,7 @@ pub fn cmd_camera(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltRe
             cam = s.camera_list[index as usize - 1];
         }
         "shift" => {
-            let (dx, dy) = (float(&rest[0])?, float(&rest[1])?);
+            let (dx, dy) = (finite_float(&rest[0])?, finite_float(&rest[1])?);
             let both = match rest[2].as_str() {
                 "at" => false,
                 "both" => true,

@@ -1,7 +1,7 @@
 //! `set_control`, `get_control`, `set_quality`, `get_quality` and `quit_vfleet`.
 
 use super::{session, usage};
-use crate::args::{boolean, expect_args, float, tcl_error};
+use crate::args::{boolean, expect_args, finite_float, float, tcl_error};
 use molt::types::{ContextID, MoltResult, Value};
 use molt::Interp;
 
@@ -43,8 +43,8 @@ pub fn cmd_set_control(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> M
             }
         },
         _ => {
-            let v = float(&argv[2])?;
-            if !v.is_finite() || v < 0.0 {
+            let v = finite_float(&argv[2])?;
+            if v < 0.0 {
                 return Err(tcl_error(format!(
                     "bad opacity scale \"{}\": must be a non-negative number",
                     argv[2].as_str()

@@ -3,7 +3,7 @@
 //! session as script*.
 
 use super::{session, to_tcl, usage};
-use crate::args::{expect_args, float, int, tcl_error};
+use crate::args::{expect_args, finite_float, int, tcl_error};
 use glam::Vec3;
 use molt::types::{ContextID, MoltResult, Value};
 use molt::Interp;
@@ -30,8 +30,12 @@ pub fn cmd_render_preview(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -
         Ok(n as usize)
     };
     let (w, h) = (side(&argv[1])?, side(&argv[2])?);
-    let angle = float(&argv[3])?;
-    let axis = Vec3::new(float(&argv[4])?, float(&argv[5])?, float(&argv[6])?);
+    let angle = finite_float(&argv[3])?;
+    let axis = Vec3::new(
+        finite_float(&argv[4])?,
+        finite_float(&argv[5])?,
+        finite_float(&argv[6])?,
+    );
     if !angle.is_finite() || !axis.is_finite() {
         return Err(tcl_error(
             "render_preview: angle and axis must be finite numbers",

@@ -1,7 +1,7 @@
 //! `render`, `rotate`, `orient`, `set_orientation` and `get_orientation`.
 
 use super::{session, to_tcl, usage};
-use crate::args::{expect_args, float};
+use crate::args::{expect_args, finite_float, float};
 use crate::progress::RenderSpinner;
 use glam::Vec3;
 use molt::types::{ContextID, MoltResult, Value};
@@ -26,8 +26,12 @@ pub fn cmd_render(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltRe
 
 fn angle_axis(argv: &[Value], name: &str) -> Result<(f32, Vec3), molt::types::Exception> {
     expect_args(argv, 5, usage(name))?;
-    let angle = float(&argv[1])?;
-    let axis = Vec3::new(float(&argv[2])?, float(&argv[3])?, float(&argv[4])?);
+    let angle = finite_float(&argv[1])?;
+    let axis = Vec3::new(
+        finite_float(&argv[2])?,
+        finite_float(&argv[3])?,
+        finite_float(&argv[4])?,
+    );
     Ok((angle, axis))
 }
 
