@@ -378,11 +378,18 @@
       case 'open-data':
         return fileDialog({
           title: 'Open Data File', ok: 'Open', kind: 'data', filter: 'data',
-          run: (p) => tcl(['load_data', { path: p }], { errorEl: '#file-error' }),
+          run: (p) => {
+            const opts = loadOptions();
+            if (opts.error) {
+              showError('#file-error', opts.error);
+              return Promise.resolve({ ok: false });
+            }
+            return tcl(['load_data', ...opts.words, { path: p }], { errorEl: '#file-error' });
+          },
         });
       case 'open-remote':
         return fileDialog({
-          title: 'Open Remote Data File', ok: 'Open', kind: 'data', filter: 'data', allowNew: true,
+          title: 'Open Remote Data File', ok: 'Open', filter: 'data', allowNew: true,
           run: (p) => tcl(['load_remote_data', { path: p }], { errorEl: '#file-error' }),
         });
       case 'free-data':
@@ -570,10 +577,7 @@
         li.classList.add('selected');
         if (!isDir) {
           $('#file-name').value = e.name;
-          if (fileState.opts && fileState.opts.kind === 'data') {
-            if (FILTERS.hdf5.re.test(e.name)) $('#file-format').value = 'hdf5';
-            else if (FILTERS.hdf4.re.test(e.name)) $('#file-format').value = 'hdf4';
-          }
+
         }
       });
       li.addEventListener('dblclick', () => {
@@ -625,14 +629,35 @@
     input.value = base + IMAGE_EXT[fmtName];
   }
   $('#file-image-format').addEventListener('change', syncImageExt);
-  // The data format chooses which files are listed (the loader tells HDF4 and HDF5 apart by content).
+  // The data format chooses which files are listed (auto: the loader tells HDF4 and HDF5
+  // apart by their content) and whether the raw layout is asked for.
   $('#file-format').addEventListener('change', () => {
     const v = $('#file-format').value;
-    if (FILTERS[v]) {
-      $('#file-filter').value = v;
-      renderFileList();
-    }
+    $('#file-raw').hidden = v !== 'raw';
+    $('#file-filter').value = FILTERS[v] ? v : v === 'raw' ? '' : 'data';
+    renderFileList();
   });
+
+  /** The options of load_data the Open Data File dialog's fields stand for. */
+  function loadOptions() {
+    const words = [];
+    const fmtName = $('#file-format').value;
+    if (fmtName !== 'auto') words.push('-format', fmtName);
+    const size = ['#file-dim-x', '#file-dim-y', '#file-dim-z'].map((s) => $(s).value.trim());
+    if (size.some((v) => v !== '')) {
+      if (size.some((v) => v === '')) return { error: 'give all three physical lengths, or none' };
+      words.push('-size', ...size);
+    }
+    if (fmtName === 'raw') {
+      const dims = ['#file-raw-nx', '#file-raw-ny', '#file-raw-nz'].map((s) => $(s).value.trim());
+      if (dims.some((v) => v === '')) return { error: 'a raw file needs its dims nx ny nz' };
+      words.push('-dims', ...dims, '-type', $('#file-raw-type').value);
+      if ($('#file-raw-order').value !== 'native') words.push('-order', $('#file-raw-order').value);
+      const header = $('#file-raw-header').value.trim();
+      if (header && header !== '0') words.push('-header', header);
+    }
+    return { words };
+  }
   $('#file-name').addEventListener('change', () => {
     if (fileState.opts && fileState.opts.kind === 'image') {
       const m = /\.(tif|tiff|png|ppm|ps|eps|jpg|jpeg)$/i.exec($('#file-name').value);
@@ -750,6 +775,7 @@
         mainImg.src = url;
         mainImg.hidden = false;
         mainImg.dataset.serial = String(serial);
+        applyZoom();
         if (hidePreviewOnImage && !trackballDragging) {
           previewImg.hidden = true;
           hidePreviewOnImage = false;
@@ -760,6 +786,25 @@
     }
     $('#image-caption').textContent = `image ${im.serial} · ${im.width} × ${im.height} · ${fmt(im.render_ms, 4)} ms${im.aborted ? ' · aborted' : ''}`;
   });
+
+  /** Shows the image at the zoom chosen (1×, 2×, 3×, or fitted to the area). */
+  function applyZoom() {
+    const z = $('#image-zoom').value;
+    const w = mainImg.naturalWidth || (S && S.image && S.image.width) || 0;
+    const h = mainImg.naturalHeight || (S && S.image && S.image.height) || 0;
+    if (!w || !h) return;
+    let k = Number(z);
+    if (z === 'fit') {
+      const area = $('#image-area');
+      k = Math.max(0.05, Math.min((area.clientWidth - 24) / w, (area.clientHeight - 44) / h));
+    }
+    mainImg.style.width = `${Math.round(w * k)}px`;
+    mainImg.style.height = `${Math.round(h * k)}px`;
+    mainImg.classList.toggle('pixelated', k >= 2 && Number.isInteger(k));
+    previewImg.classList.toggle('pixelated', false);
+  }
+  $('#image-zoom').addEventListener('change', applyZoom);
+  window.addEventListener('resize', () => { if ($('#image-zoom').value === 'fit') applyZoom(); });
 
   // The main window's own error line (Go!, the trackball, image sizes).
   const mainErr = el('div', { id: 'main-error', class: 'win-error' });
@@ -1177,7 +1222,10 @@
     setCamDirty(true);
   });
   $('#cam-dolly-amount').addEventListener('input', () => { dollyEdited = true; });
-  $('#cam-revert').addEventListener('click', () => fillCamera(true));
+  $('#cam-revert').addEventListener('click', () => {
+    showError('#cam-error', '');
+    fillCamera(true);
+  });
   $('#cam-set').addEventListener('click', async () => {
     if (!camShown) return;
     const vals = (k) => camFields[k].map((s) => $(s).value.trim());
@@ -1793,6 +1841,7 @@
       fetchSlice(view);
     });
     num.addEventListener('change', () => {
+      if (num.value.trim() === '') return;
       const c = axisCount(view.axis);
       view.index = clamp(Math.round(Number(num.value)) || 1, 1, Math.max(1, c));
       syncSlice(view);

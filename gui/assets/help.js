@@ -71,11 +71,14 @@ not change the session. With <b>Render on release</b> on, <code>render</code> fo
 (the working directory by default); the page cannot reach anything outside it. Double-click
 a folder to enter it, ↑ to go up; double-click a file (or pick it and press the button) to
 use it. For saving, type a new name.</p>
-<p><b>Format</b>: HDF4 and HDF5 files are told apart by their content
-(<code>load_data</code>); an HDF5 file with several datasets takes <code>file.h5:/dataset</code>
-as its name. Raw files cannot be read from Tcl yet. <b>Physical dimensions</b> are not
-settable either: <code>load_data</code> gives every volume the box [−0.5, 0.5]³ (or the first
-volume's box), so the fields are shown disabled.</p>
+<p><b>Open Data File</b> runs <code>load_data ?options? FILE</code>. <b>Format</b>: <i>auto</i> tells
+HDF4 and HDF5 apart by the file's content; an HDF5 file with several datasets takes
+<code>file.h5:/dataset</code> as its name; <i>raw</i> reads a headerless array and needs its
+layout: dims (x slowest, z fastest), number type, byte order and bytes to skip
+(<code>-format raw -dims NX NY NZ -type u8|u16|f32 -order … -header …</code>).
+<b>Physical dimensions</b> (<code>-size X Y Z</code>) give the volume's lengths, so the box is
+[−X/2, X/2] × [−Y/2, Y/2] × [−Z/2, Z/2]: only the aspect ratio matters to the picture. Only the
+first volume sets the box; later volumes must match it. Empty fields: a unit cube.</p>
 <p>For <b>Save Image</b> the format chooser sets the file's extension, and the extension
 chooses the format (<code>save_image FILE</code>): TIFF, PNG, PPM, PostScript or JPEG.</p>
 <p>The commands: <code>load_data</code>, <code>load_remote_data</code>, <code>load_tfun</code>,
