@@ -6,6 +6,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
+# Chromium and chromedriver for the GUI's end-to-end test (skipped, with a note, without).
+source scripts/browser_setup.sh
 cargo build --workspace --bins
 log="$(mktemp)"
 trap 'rm -f "$log"' EXIT
