@@ -1519,19 +1519,22 @@
     head.append(el('span', { class: 'label', text: 'weight' }), weight);
     head.append(el('span', { class: 'fill' }));
     if (node.kind === 'Sum' || node.kind === 'SSum' || (node.kind === 'Mask' && (!node.mask || !node.input))) {
-      const kindSel = el('select', { class: 'tf-add-kind', title: 'Kind of the new child' }, KINDS.map((x) => el('option', { value: x, text: x })));
+      const kindSel = el('select', { class: 'tf-add-kind', title: 'Kind of the new child (or a .tfn file)' },
+        KINDS.map((x) => el('option', { value: x, text: x })), el('option', { value: 'file', text: 'from file…' }));
       kindSel.value = 'Table';
       head.append(kindSel);
       head.append(el('button', {
-        type: 'button', class: 'mini tf-add', text: 'Add', title: 'Append a default child of this kind',
-        onclick: () => tcl(['tfun', 'add', k, kindSel.value], { errorEl: errLine }),
-      }));
-      head.append(el('button', {
-        type: 'button', class: 'mini tf-add-file', text: 'File…', title: 'Append a child read from a .tfn file',
-        onclick: () => fileDialog({
-          title: 'Add Transfer Function from File', ok: 'Add', filter: 'tfn',
-          run: (f) => tcl(['tfun', 'add_file', k, { path: f }], { errorEl: '#file-error' }),
-        }),
+        type: 'button', class: 'mini tf-add', text: 'Add', title: 'Append a default child of this kind, or one read from a .tfn file',
+        onclick: () => {
+          if (kindSel.value !== 'file') {
+            tcl(['tfun', 'add', k, kindSel.value], { errorEl: errLine });
+            return;
+          }
+          fileDialog({
+            title: 'Add Transfer Function from File', ok: 'Add', filter: 'tfn',
+            run: (f) => tcl(['tfun', 'add_file', k, { path: f }], { errorEl: '#file-error' }),
+          });
+        },
       }));
     }
     head.append(el('span', { class: 'tf-gap' }));
