@@ -393,3 +393,58 @@ fn save_tfun_round_trips_through_the_parser() {
     );
     assert!(!d.join("m.tfn").exists());
 }
+
+/// `save_image` (and `save_tfun`, through the same writer) respects what the name points
+/// at: a symbolic link is followed and its target written (the link stays), an existing
+/// file keeps its mode, `/dev/stdout` is written as a stream (here a pipe), and a socket
+/// is refused by name.
+#[test]
+fn save_image_writes_through_links_keeps_modes_and_streams() {
+    use std::os::unix::fs::{MetadataExt, PermissionsExt};
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::create_dir(d.join("out")).unwrap();
+    std::fs::write(d.join("out/real.png"), b"old").unwrap();
+    std::os::unix::fs::symlink("out/real.png", d.join("link.png")).unwrap();
+    std::fs::write(d.join("kept.png"), b"old").unwrap();
+    std::fs::set_permissions(d.join("kept.png"), std::fs::Permissions::from_mode(0o640)).unwrap();
+    std::fs::write(d.join("kept.tfn"), b"old").unwrap();
+    std::fs::set_permissions(d.join("kept.tfn"), std::fs::Permissions::from_mode(0o600)).unwrap();
+    let _sock = std::os::unix::net::UnixListener::bind(d.join("sock.png")).unwrap();
+    let script = rendered(d)
+        + "save_image link.png\nsave_image kept.png\nsave_tfun kept.tfn\n\
+           puts stderr [catch {save_image sock.png} m]:$m\n\
+           set_image_type ppm\nsave_image /dev/stdout\n";
+    let out = run_script(d, "t.tcl", &script);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    // The link's target holds the picture; the link is still a link.
+    assert!(std::fs::symlink_metadata(d.join("link.png"))
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    let png = std::fs::read(d.join("out/real.png")).unwrap();
+    assert!(
+        png.starts_with(b"\x89PNG"),
+        "the link's target was not written"
+    );
+    assert_eq!(names(&d.join("out")), ["real.png"]);
+    // Modes kept.
+    for (f, mode) in [("kept.png", 0o640), ("kept.tfn", 0o600)] {
+        let m = std::fs::metadata(d.join(f)).unwrap();
+        assert_eq!(m.mode() & 0o7777, mode, "{f}: {:o}", m.mode());
+        assert_ne!(std::fs::read(d.join(f)).unwrap(), b"old");
+    }
+    // The socket refused, by name, and left as it was.
+    assert!(
+        err.contains("1:cannot write image sock.png: is a socket, not a file to write to"),
+        "{err}"
+    );
+    // /dev/stdout: the PPM on the pipe.
+    assert!(
+        out.stdout.starts_with(b"P6"),
+        "{:?}",
+        &out.stdout[..out.stdout.len().min(20)]
+    );
+    assert_eq!(out.stdout.len(), b"P6\n16 12\n255\n".len() + 16 * 12 * 3);
+}
