@@ -132,3 +132,45 @@ fn frame_progress_only_when_asked_and_only_on_stderr() {
     );
     assert_eq!(err, "frame 1: a.png\nframe 2: b.png\n");
 }
+
+/// `vfleet -s PRELUDE SCRIPT ARGS…` runs the prelude, then the script with `argv0` the
+/// script's name and `argv` the words after it; what the prelude set is there for the
+/// script. An error in the prelude ends the run (status 1) before the script.
+#[test]
+fn startup_script_then_script_with_its_arguments() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(
+        d.join("prelude.tcl"),
+        "set from_prelude yes\nproc twice {x} {expr {2 * $x}}\nputs \"prelude argv0=$argv0\"\n",
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("rotate.tcl"),
+        "puts \"script argv0=$argv0 argc=$argc argv=$argv\"\nputs \"$from_prelude [twice 21]\"\n",
+    )
+    .unwrap();
+    let out = run_vfleet(d, &["-q", "-s", "prelude.tcl", "rotate.tcl", "a", "b c"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        String::from_utf8_lossy(&out.stdout),
+        "prelude argv0=rotate.tcl\nscript argv0=rotate.tcl argc=2 argv=a {b c}\nyes 42\n"
+    );
+    // The prelude alone: argv0 is its name.
+    let out = run_vfleet(d, &["-q", "-s", "prelude.tcl"]);
+    assert!(out.status.success());
+    assert_eq!(
+        String::from_utf8_lossy(&out.stdout),
+        "prelude argv0=prelude.tcl\n"
+    );
+    // A failing prelude: the script does not run.
+    std::fs::write(d.join("bad.tcl"), "puts before\nerror oops\n").unwrap();
+    let out = run_vfleet(d, &["-q", "-s", "bad.tcl", "rotate.tcl", "a"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(String::from_utf8_lossy(&out.stdout), "before\n");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("oops"));
+}

@@ -135,19 +135,20 @@ fn run(cli: Cli) -> anyhow::Result<i32> {
     let mut interp = vfleet_tcl::interpreter(session);
     interrupt::install();
 
+    // `-s PRELUDE` runs first; then SCRIPT, with `argv0` its name and `argv` the words
+    // after it (with `-s` alone, `argv0` is the prelude's name).
     let script_path = cli.startup.clone().or(cli.script.clone());
-    let argv0 = script_path.clone().unwrap_or_else(|| "vfleet".into());
-    let _ = interp.set_scalar("argv0", molt::types::Value::from(argv0.as_str()));
-    let argv: Vec<molt::types::Value> = cli
-        .args
-        .iter()
-        .map(|a| molt::types::Value::from(a.as_str()))
-        .collect();
-    let _ = interp.set_scalar("argc", molt::types::Value::from(argv.len() as i64));
-    let _ = interp.set_scalar("argv", molt::types::Value::from(argv));
+    set_argv(
+        &mut interp,
+        &cli,
+        cli.script.as_deref().or(cli.startup.as_deref()),
+    );
 
     let mut status = 0;
-    if let Some(path) = &script_path {
+    for path in [cli.startup.as_deref(), cli.script.as_deref()]
+        .into_iter()
+        .flatten()
+    {
         let text =
             std::fs::read_to_string(path).with_context(|| format!("cannot read script {path}"))?;
         if let Err(e) = script::run(&mut interp, &text, path) {
@@ -155,7 +156,9 @@ fn run(cli: Cli) -> anyhow::Result<i32> {
                 "Tcl error: {}\n    (file \"{}\" line {})",
                 e.message, e.file, e.line
             );
+            // An error in the prelude ends the run: the script may rely on it.
             status = 1;
+            break;
         }
     }
     let tty = std::io::stdin().is_terminal();
