@@ -987,6 +987,29 @@ fn the_page_drives_the_session_like_a_script() {
     window_shot(&page, &shots, "console", "win-console");
     page.click("#win-console .win-close");
 
+    // ---- Load Tcl Script runs `source FILE`; Abort Script stops it at its next command
+    std::fs::write(root.join("loop.tcl"), "while 1 { get_control opacity }\n").unwrap();
+    page.menu("menu-file", "mi-load-script");
+    page.click("#file-list li[data-name='loop.tcl']");
+    page.click("#file-ok");
+    page.wait_js(
+        "the script to run",
+        Duration::from_secs(10),
+        "return document.getElementById('busy-indicator').dataset.busy === '1';",
+    );
+    page.menu("menu-file", "mi-abort-script");
+    page.wait_js(
+        "script aborted in the load dialog",
+        Duration::from_secs(10),
+        "return document.getElementById('file-error').textContent.includes('script aborted');",
+    );
+    page.wait_js(
+        "script aborted in the messages",
+        Duration::from_secs(10),
+        "return Array.from(document.querySelectorAll('#messages .msg.error')).some(e => e.textContent.includes('script aborted'));",
+    );
+    page.click("#win-file .win-close");
+
     // ---- camera controls: fovea 20, Set, add to the list; a middle-drag shift
     page.menu("menu-render", "mi-camera");
     assert_eq!(
