@@ -86,3 +86,95 @@ fn sigint_stops_a_running_script_at_the_next_vfleet_command() {
     assert!(status.success(), "vfleet died: {status:?}");
     assert_eq!(out, "caught: script aborted\nafter\n");
 }
+
+/// As [`interrupt_when`], also returning all of stderr (the lines before `ready` too).
+fn interrupt_collecting(
+    dir: &std::path::Path,
+    args: &[&str],
+    ready: &str,
+) -> (std::process::ExitStatus, String, String) {
+    let mut child = Command::new(common::vfleet_bin())
+        .args(args)
+        .current_dir(dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut err = BufReader::new(child.stderr.take().unwrap());
+    let start = Instant::now();
+    let mut all = String::new();
+    let mut line = String::new();
+    loop {
+        line.clear();
+        assert!(
+            err.read_line(&mut line).unwrap() > 0,
+            "vfleet ended before {ready:?}: {all}"
+        );
+        all += &line;
+        if line.contains(ready) {
+            break;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "no {ready:?} on stderr"
+        );
+    }
+    std::thread::sleep(Duration::from_millis(200));
+    // SAFETY: kill(2) on our own child's pid.
+    assert_eq!(unsafe { libc::kill(child.id() as i32, libc::SIGINT) }, 0);
+    err.read_to_string(&mut all).unwrap();
+    let status = child.wait().unwrap();
+    let mut out = String::new();
+    child
+        .stdout
+        .take()
+        .unwrap()
+        .read_to_string(&mut out)
+        .unwrap();
+    (status, out, all)
+}
+
+/// After `render aborted`, the picture is partial: `save_image` refuses it with an error
+/// that says so and names `-partial`, and writes nothing; `save_image FILE -partial`
+/// saves it; the log says `render aborted`, never `render complete`, for that frame.
+#[test]
+fn an_aborted_render_is_marked_and_saved_only_when_asked() {
+    let dir = tempfile::tempdir().unwrap();
+    let vol = dir.path().join("v.h5");
+    vfleet::demo::write(
+        &vfleet::demo::DemoSpec::cube(64, vfleet::demo::Kind::Mixed),
+        &vol,
+    )
+    .unwrap();
+    let script = format!(
+        "load_data {}\nload_tfun {}\nresize_image 6000 6000\n\
+         if {{[catch render msg]}} {{ puts \"caught: $msg\" }}\n\
+         puts [catch {{save_image out.png}} msg]:$msg\n\
+         puts [catch {{save_image part.png -partial}} msg]:$msg\n\
+         puts [catch {{save_image part.png -parshal}} msg]:$msg\n",
+        vol.display(),
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../examples/data/vortex.tfn")
+            .display()
+    );
+    std::fs::write(dir.path().join("s.tcl"), script).unwrap();
+    let (status, out, err) =
+        interrupt_collecting(dir.path(), &["-T", "1", "s.tcl"], "render started");
+    assert!(status.success(), "vfleet died: {status:?}\n{err}");
+    assert_eq!(
+        out,
+        "caught: render aborted\n\
+         1:cannot save out.png: the last render was aborted and its picture is partial \
+         (render again, or save it anyway with \"save_image out.png -partial\")\n\
+         0:\n\
+         1:bad option \"-parshal\": must be -partial\n"
+    );
+    assert!(!dir.path().join("out.png").exists());
+    assert!(dir.path().join("part.png").exists());
+    assert!(err.contains("render aborted: "), "{err}");
+    assert!(!err.contains("render complete"), "{err}");
+    assert!(
+        err.contains("part.png holds a partial picture: its render was aborted"),
+        "{err}"
+    );
+}

@@ -350,10 +350,12 @@ impl Engine {
     }
 
     /// Runs `f` on the prepared sample volume and view, logging its CPU time as the
-    /// original's `render complete: …u …s` line.
+    /// original's `render complete: …u …s` line, or as `render aborted: …u …s` when
+    /// `aborted` says the render was cut short (its picture is partial).
     fn timed<T>(
         &mut self,
         frame: u64,
+        aborted: impl FnOnce(&T) -> bool,
         f: impl FnOnce(
             &mut vfleet::render::RayCaster,
             &SampleVolume,
@@ -374,8 +376,9 @@ impl Engine {
         )
         .map_err(|e| e.to_string())?;
         let t1 = cpu_times();
+        let how = if aborted(&out) { "aborted" } else { "complete" };
         self.log(format!(
-            "render complete: {}u   {}s",
+            "render {how}: {}u   {}s",
             seconds_text(t1.0 - t0.0),
             seconds_text(t1.1 - t0.1)
         ));
@@ -384,9 +387,13 @@ impl Engine {
 
     fn trace(&mut self, msg: Trace) -> Result<Traced, String> {
         let Trace { frame, mut states } = msg;
-        let out = self.timed(frame, |rc, sv, view, settings, abort| {
-            rc.render_continue(sv, view, settings, abort, &mut states)
-        })?;
+        let out = self.timed(
+            frame,
+            |o: &vfleet::render::PassOutput| o.aborted,
+            |rc, sv, view, settings, abort| {
+                rc.render_continue(sv, view, settings, abort, &mut states)
+            },
+        )?;
         Ok(Traced {
             frame,
             from: self.id.clone(),
@@ -397,9 +404,11 @@ impl Engine {
     }
 
     fn render(&mut self, frame: u64) -> Result<Rendered, String> {
-        let out = self.timed(frame, |rc, sv, view, settings, abort| {
-            rc.render(sv, view, settings, abort)
-        })?;
+        let out = self.timed(
+            frame,
+            |o: &vfleet::render::RenderOutput| o.aborted,
+            |rc, sv, view, settings, abort| rc.render(sv, view, settings, abort),
+        )?;
         Ok(Rendered {
             frame,
             from: self.id.clone(),

@@ -17,13 +17,45 @@ use molt::Interp;
 use vfleet::image::ImageFormat;
 use vfleet::slice::{SliceAxis, SliceMode};
 
-/// `save_image filename`: writes the last image (format: see the module doc). With
-/// `set_control progress` on, reports `frame N/M: FILE` on stderr.
+/// The option word of `save_image` that saves the picture of an aborted render.
+pub const PARTIAL: &str = "-partial";
+
+/// `save_image filename ?-partial?`: writes the last image (format: see the module doc).
+/// With `set_control progress` on, reports `frame N/M: FILE` on stderr.
+///
+/// After a render that was aborted (`render aborted`) the last image is partial: tiles
+/// the render did not reach are empty. `save_image` then refuses, unless told
+/// `-partial`, and the log says the file saved is partial. A legacy script that never
+/// aborts a render never sees the difference.
 pub fn cmd_save_image(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
-    expect_args(argv, 2, usage("save_image"))?;
+    if !(2..=3).contains(&argv.len()) {
+        return Err(wrong_args(usage("save_image")));
+    }
+    let partial = match argv.get(2).map(|v| v.as_str()) {
+        None => false,
+        Some(PARTIAL) => true,
+        Some(other) => {
+            return Err(tcl_error(format!(
+                "bad option \"{other}\": must be {PARTIAL}"
+            )))
+        }
+    };
+    let file = argv[1].as_str();
     let s = session(interp, ctx)?;
-    s.save_image(argv[1].as_str()).map_err(to_tcl)?;
-    s.progress.frame_saved(argv[1].as_str());
+    let aborted = s.last_image().is_some() && s.last_render().is_some_and(|(_, a)| a);
+    if aborted && !partial {
+        return Err(tcl_error(format!(
+            "cannot save {file}: the last render was aborted and its picture is partial \
+             (render again, or save it anyway with \"save_image {file} {PARTIAL}\")"
+        )));
+    }
+    s.save_image(file).map_err(to_tcl)?;
+    if aborted {
+        s.log(format!(
+            "{file} holds a partial picture: its render was aborted"
+        ));
+    }
+    s.progress.frame_saved(file);
     Ok(Value::empty())
 }
 

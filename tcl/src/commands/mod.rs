@@ -22,7 +22,7 @@ pub const USAGE: &[(&str, &str)] = &[
     ("replace_remote_data", "replace_remote_data index path"),
     ("load_tfun", "load_tfun filename"),
     ("render", "render"),
-    ("save_image", "save_image filename"),
+    ("save_image", "save_image filename ?-partial?"),
     ("rotate", "rotate angle axis_x axis_y axis_z"),
     ("orient", "orient angle axis_x axis_y axis_z"),
     ("resize_image", "resize_image width height"),
