@@ -383,10 +383,12 @@ fn every_listener_sees_every_client() {
     let mut gui = start(&root, &["-i", "setup.tcl"], &[]);
     let a = gui.events();
     let b = gui.events();
-    // The first event is the state, after the script's command.
+    // The script's command shows in the state (the URL is printed before the script
+    // runs, so a listener may see the state before it too).
     for rx in [&a, &b] {
-        let v = wait_for(rx, "the first state", |n, _| n == "state");
-        assert_eq!(v["size"], json!([50, 40]));
+        wait_for(rx, "the script's state", |n, v| {
+            n == "state" && v["size"] == json!([50, 40])
+        });
     }
     // A page's command reaches both listeners, as a command and as state.
     load_demo(&gui);
@@ -404,16 +406,36 @@ fn every_listener_sees_every_client() {
     writeln!(stdin, "render").unwrap();
     stdin.flush().unwrap();
     for rx in [&a, &b] {
-        wait_for(rx, "the REPL's command", |n, v| {
-            n == "command" && v["source"] == "repl" && v["command"] == "resize_image 33 22"
-        });
-        wait_for(rx, "a render complete log line", |n, v| {
-            n == "log" && v["line"].as_str().unwrap().contains("render complete")
-        });
-        wait_for(rx, "the REPL's image", |n, v| {
-            n == "state" && v["image"]["width"] == 33
+        // The three come in any order (log lines travel on their own thread).
+        let mut seen = [false; 3];
+        wait_for(rx, "the REPL's command, its image and the log", |n, v| {
+            seen[0] |=
+                n == "command" && v["source"] == "repl" && v["command"] == "resize_image 33 22";
+            seen[1] |= n == "log" && v["line"].as_str().unwrap().contains("render complete");
+            seen[2] |= n == "state" && v["image"]["width"] == 33;
+            seen.iter().all(|s| *s)
         });
     }
+    // Load Tcl Script: an animation's frames reach the pages as they are made, before
+    // the `source` command ends.
+    std::fs::write(
+        root.join("anim.tcl"),
+        "foreach a {10 20 30} { rotate $a 0 1 0; render }\n",
+    )
+    .unwrap();
+    let serial = gui.state()["image"]["serial"].as_u64().unwrap();
+    let r = gui.words(json!(["source", {"path": "anim.tcl"}]));
+    assert_eq!(r["ok"], true, "{r}");
+    let mut frames = Vec::new();
+    wait_for(&a, "the source command's end", |n, v| {
+        match v["image"]["serial"].as_u64() {
+            Some(f) if n == "state" && f > serial => frames.push(f),
+            _ => {}
+        }
+        n == "command" && v["command"].as_str().unwrap().starts_with("source ")
+    });
+    frames.dedup();
+    assert_eq!(frames, [serial + 1, serial + 2, serial + 3]);
     // End of the REPL's input ends the program, with status 0.
     drop(gui.stdin.take());
     let deadline = Instant::now() + Duration::from_secs(30);

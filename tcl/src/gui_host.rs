@@ -22,8 +22,37 @@ use vfleet_gui::{Command, Hub, Reply, Request, Scene, Source};
 pub struct GuiHost {
     hub: Arc<Hub>,
     ctx: ContextID,
+    publisher: Arc<Publisher>,
+}
+
+/// Publishes a session's state to the hub: shared by the host (after each command) and
+/// the session's render observer (after each render, also inside a long command such as
+/// a `source`d animation script, so the pages follow it frame by frame).
+struct Publisher {
+    hub: Arc<Hub>,
     root: String,
-    published_image: u64,
+    published_image: std::sync::atomic::AtomicU64,
+}
+
+impl Publisher {
+    fn publish(&self, s: &Session) {
+        use std::sync::atomic::Ordering;
+        if s.image_serial() != self.published_image.load(Ordering::SeqCst) {
+            if let Some(png) = s.last_image().and_then(|img| img.to_png_bytes().ok()) {
+                self.hub.publish_image(png);
+            }
+            self.published_image
+                .store(s.image_serial(), Ordering::SeqCst);
+        }
+        let state = state_json(s, &self.root);
+        let scene = Scene {
+            volumes: s.volumes().to_vec(),
+            tfun: s.tfun().cloned(),
+        };
+        if self.hub.publish_state(state) {
+            self.hub.publish_scene(scene);
+        }
+    }
 }
 
 /// A 32-bit float as JSON, written with the fewest digits that read back as the same
@@ -172,32 +201,27 @@ fn outcome(result: Result<Value, Exception>) -> (bool, String) {
 impl GuiHost {
     /// A host publishing to `hub` for the session behind `ctx`; `root` is shown to the
     /// pages (the file browser's top).
-    pub fn new(hub: Arc<Hub>, ctx: ContextID, root: &std::path::Path) -> Self {
+    /// Also makes the session tell the pages of every render as it happens.
+    pub fn new(hub: Arc<Hub>, interp: &mut Interp, ctx: ContextID, root: &std::path::Path) -> Self {
+        let publisher = Arc::new(Publisher {
+            hub: hub.clone(),
+            root: root.to_string_lossy().into_owned(),
+            published_image: Default::default(),
+        });
+        let p = publisher.clone();
+        interp
+            .context::<Session>(ctx)
+            .set_render_observer(Box::new(move |s| p.publish(s)));
         GuiHost {
             hub,
             ctx,
-            root: root.to_string_lossy().into_owned(),
-            published_image: 0,
+            publisher,
         }
     }
 
     /// Publishes the session's state, and the last image and the scene when they changed.
     pub fn publish(&mut self, interp: &mut Interp) {
-        let s = interp.context::<Session>(self.ctx);
-        if s.image_serial() != self.published_image {
-            if let Some(png) = s.last_image().and_then(|img| img.to_png_bytes().ok()) {
-                self.hub.publish_image(png);
-            }
-            self.published_image = s.image_serial();
-        }
-        let state = state_json(s, &self.root);
-        let scene = Scene {
-            volumes: s.volumes().to_vec(),
-            tfun: s.tfun().cloned(),
-        };
-        if self.hub.publish_state(state) {
-            self.hub.publish_scene(scene);
-        }
+        self.publisher.publish(interp.context::<Session>(self.ctx));
     }
 
     /// Runs one command for a client: evaluates it, tells the pages (busy, the command

@@ -232,7 +232,7 @@ fn run_gui(cli: Cli) -> anyhow::Result<i32> {
         )
     })?;
     let root = std::path::absolute(&cli.root).unwrap_or(cli.root.clone());
-    let mut host = GuiHost::new(hub, ctx, &root.canonicalize().unwrap_or(root));
+    let mut host = GuiHost::new(hub, &mut interp, ctx, &root.canonicalize().unwrap_or(root));
     host.publish(&mut interp);
     {
         use std::io::Write;

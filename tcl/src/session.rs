@@ -159,7 +159,12 @@ pub struct Session {
     last_aborted: bool,
     /// The last drag preview (`render_preview`), until a client takes it.
     preview: Option<Image>,
+    /// Told after every `render` (see [`Session::set_render_observer`]).
+    render_observer: Option<RenderObserver>,
 }
+
+/// What [`Session::set_render_observer`] takes: called with the session after a render.
+pub type RenderObserver = Box<dyn Fn(&Session)>;
 
 impl Session {
     /// A session with the start-up defaults (semantics Appendix B) and its renderer.
@@ -172,6 +177,7 @@ impl Session {
             render_time: None,
             last_aborted: false,
             preview: None,
+            render_observer: None,
             renderer: LocalRenderer::start(config)?,
             volumes: Vec::new(),
             infos: Vec::new(),
@@ -509,6 +515,10 @@ impl Session {
         self.image_serial += 1;
         self.render_time = Some(start.elapsed());
         self.last_aborted = aborted;
+        if let Some(observe) = self.render_observer.take() {
+            observe(self);
+            self.render_observer = Some(observe);
+        }
         if aborted {
             return Err(SessionError::Aborted);
         }
@@ -538,6 +548,13 @@ impl Session {
             (_, true) => Err(SessionError::Aborted),
             (image, false) => Ok(image),
         }
+    }
+
+    /// Calls `observer` after every `render`, finished or aborted, with the session as it
+    /// then is (the GUI publishes the new picture from it, even in the middle of a long
+    /// command).
+    pub fn set_render_observer(&mut self, observer: RenderObserver) {
+        self.render_observer = Some(observer);
     }
 
     /// Keeps `image` as the latest drag preview, for [`Session::take_preview`].
