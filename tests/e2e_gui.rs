@@ -138,17 +138,6 @@ impl Server {
     fn state(&self) -> Value {
         serde_json::from_str(&self.get("/api/state").into_string().unwrap()).unwrap()
     }
-
-    /// Runs one command as words through the API (set-up only, not a page action).
-    fn tcl(&self, words: Value) -> Value {
-        let r = ureq::post(&format!("{}/api/tcl?token={}", self.base, self.token))
-            .set("Content-Type", "application/json")
-            .send_string(&json!({ "words": words }).to_string())
-            .unwrap_or_else(|e| panic!("POST /api/tcl {words}: {e}"));
-        let v: Value = serde_json::from_str(&r.into_string().unwrap()).unwrap();
-        assert_eq!(v["ok"], true, "{words}: {v}");
-        v
-    }
 }
 
 /// A GET whose status is returned, not turned into an error.
@@ -1096,6 +1085,30 @@ fn the_page_drives_the_session_like_a_script() {
         &png_d,
         &root.join("replay.png"),
     );
+
+    // ---- Save Image with the format chooser: the extension follows the format
+    page.menu("menu-file", "mi-save-image");
+    page.js(
+        "const f = document.getElementById('file-image-format'); f.value = 'png'; f.dispatchEvent(new Event('change'));",
+        json!([]),
+    );
+    assert_eq!(
+        page.js(
+            "return document.getElementById('file-name').value;",
+            json!([])
+        ),
+        "image.png"
+    );
+    page.click("#file-ok");
+    wait_for("image.png", Duration::from_secs(20), || {
+        root.join("image.png").exists().then_some(())
+    });
+    page.wait_js(
+        "the save dialog to close",
+        Duration::from_secs(10),
+        "return document.getElementById('win-file').hidden;",
+    );
+    assert_same_picture("Save Image", &png_d, &root.join("image.png"));
 
     // ---- tear off, image sizes seen by a second page, and back
     page.click("#btn-tearoff");

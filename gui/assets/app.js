@@ -229,6 +229,8 @@
     const bi = $('#busy-indicator');
     bi.dataset.busy = busy ? '1' : '0';
     $('#busy-text').textContent = busy ? `running: ${shorten(b.command || '…', 1, 80)}` : 'idle';
+    $('#running-text').textContent = busy ? shorten(b.command || '…', 1, 200) : '—';
+    $('#running-text').title = busy ? b.command || '' : '';
     document.body.classList.toggle('is-busy', busy);
   }
 
@@ -407,9 +409,18 @@
           run: (p) => tcl(['save_tfun', { path: p }], { errorEl: '#file-error' }),
         });
       case 'save-image':
+        // The chooser is the session's image type once a script or this dialog set one
+        // (set_image_type); until then the file's extension picks the format.
+        if (S && S.image_type) $('#file-image-format').value = S.image_type;
         return fileDialog({
           title: 'Save Image', ok: 'Save', filter: 'image', save: true, kind: 'image', name: 'image.tiff',
-          run: (p) => tcl(['save_image', { path: p }], { errorEl: '#file-error' }),
+          run: (p) => {
+            const chosen = $('#file-image-format').value;
+            const cmds = [];
+            if (S && S.image_type && S.image_type !== chosen) cmds.push(['set_image_type', chosen]);
+            cmds.push(['save_image', { path: p }]);
+            return tclSeq(cmds, { errorEl: '#file-error' });
+          },
         });
       case 'load-script':
         return fileDialog({
@@ -733,8 +744,10 @@
     $('#size-text').textContent = s.size ? `${s.size[0]} × ${s.size[1]}` : '—';
     const im = s.image;
     $('#render-time').textContent = im ? `${fmt(im.render_ms, 4)} ms${im.aborted ? ' (aborted)' : ''}` : '—';
-    $('#running-text').textContent = s.running || '—';
-    $('#running-text').title = s.running || '';
+    if ('running' in s) {
+      $('#running-text').textContent = s.running || '—';
+      $('#running-text').title = s.running || '';
+    }
     if (typeof s.busy === 'boolean' && s.busy !== busy) onBusy({ busy: s.busy, command: s.running });
   });
 
