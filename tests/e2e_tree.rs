@@ -81,3 +81,54 @@ fn the_logger_names_every_renderer_and_q_silences_it() {
     let (_, quiet) = run(&script, &["-q", "-n", "3"]);
     assert!(!quiet.contains("render complete"), "{quiet}");
 }
+
+/// `-n` past what the machine can run is refused before any ray caster starts, with the
+/// largest count it can run and the limit that sets it, and status 2 (a thread the kernel
+/// refused once panicked in the actor system, status 134).
+#[test]
+fn a_tree_too_large_for_the_machine_is_refused() {
+    use std::os::unix::process::CommandExt;
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("s.tcl"), "puts ran\n").unwrap();
+    let refused = |out: &std::process::Output| -> usize {
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!err.contains("panicked"), "{err}");
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(out.stdout.is_empty());
+        let at_most = err
+            .split("can run at most ")
+            .nth(1)
+            .unwrap_or_else(|| panic!("no limit given: {err}"));
+        at_most.split(' ').next().unwrap().parse().unwrap()
+    };
+    // Far past any machine.
+    let max = refused(&run_vfleet(dir.path(), &["-q", "-n", "10000000", "s.tcl"]));
+    assert!((1..=65536).contains(&max));
+    // 20000: refused where it does not fit (as on a default vm.max_map_count), and never
+    // a panic.
+    let out = run_vfleet(dir.path(), &["-q", "-T", "1", "-n", "20000", "s.tcl"]);
+    if !out.status.success() {
+        assert!(refused(&out) < 20000);
+    }
+    // Under a process limit of 4096 (ulimit -u), 5000 ray casters cannot start.
+    let mut cmd = std::process::Command::new(vfleet_bin());
+    cmd.args(["-q", "-T", "1", "-n", "5000", "s.tcl"])
+        .current_dir(dir.path());
+    // SAFETY: setrlimit(2) only, between fork and exec.
+    unsafe {
+        cmd.pre_exec(|| {
+            let r = libc::rlimit {
+                rlim_cur: 4096,
+                rlim_max: 4096,
+            };
+            if libc::setrlimit(libc::RLIMIT_NPROC, &r) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            Ok(())
+        });
+    }
+    let out = cmd.output().unwrap();
+    let max = refused(&out);
+    assert!(max < 4096, "{max}");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("ulimit -u"));
+}

@@ -13,6 +13,7 @@
 //! * [`service`] — the service manager: builds the tree of `-n N` renderers.
 //! * [`handle`] — the address of any renderer, for every message.
 //! * [`fault`] — fault injection for tests.
+//! * [`limits`] — how many ray casters (`-n`) this machine can run.
 //! * [`logger`] — collects log lines from every renderer, tagged with who sent them.
 //! * [`placement`] — which MPI rank each renderer of a tree runs on.
 //! * `mpi` (cargo feature `mpi`) — the MPI transport: subtrees on other ranks behind
@@ -23,6 +24,7 @@
 pub mod compositor;
 pub mod fault;
 pub mod handle;
+pub mod limits;
 pub mod local;
 pub mod logger;
 pub mod messages;

@@ -59,6 +59,18 @@ struct Cli {
 
 fn main() {
     let cli = Cli::parse();
+    // Every ray caster keeps a thread: refuse a tree the machine cannot start (a thread
+    // that the kernel refused once panicked deep in the actor system).
+    if cli.workers > 1 {
+        let limit = vfleet_actors::limits::max_ray_casters(cli.threads);
+        if cli.workers > limit.max {
+            eprintln!(
+                "vfleet: -n {}: this machine can run at most {} ray casters, one thread each ({})",
+                cli.workers, limit.max, limit.reason
+            );
+            std::process::exit(2);
+        }
+    }
     // Under mpirun every rank but 0 serves renderers here until rank 0 ends the run.
     #[cfg(feature = "mpi")]
     if let Err(e) = vfleet_actors::mpi::start(cli.quiet) {
