@@ -334,7 +334,8 @@ fn pictures_slices_preview_and_session_script() {
     assert_eq!(r["ok"], true, "{r}");
     assert_eq!(slice, std::fs::read(root.join("out/s.png")).unwrap());
     // The preview is a picture of the asked size; it changes neither the orientation nor
-    // the last image.
+    // the last image, and its frames leave no renderer lines in the log.
+    let rx = gui.events();
     let req = agent()
         .post(&gui.url("/api/preview"))
         .set("X-VFleet-Token", &gui.token)
@@ -347,6 +348,16 @@ fn pictures_slices_preview_and_session_script() {
     let st2 = gui.state();
     assert_eq!(st["orientation"], st2["orientation"]);
     assert_eq!(st["image"], st2["image"]);
+    let r = gui.tcl("resize_image 97 81; render; resize_image 96 80");
+    assert_eq!(r["ok"], true, "{r}");
+    wait_for(&rx, "the next render's log", |n, v| {
+        let line = v["line"].as_str().unwrap_or("");
+        assert!(
+            !(n == "log" && line.contains("  40   30")),
+            "a preview frame was logged: {line}"
+        );
+        n == "log" && line.contains("render started:   97   81")
+    });
     // The preview is the picture `rotate` then `render` gives at that size.
     let r = gui.tcl("set keep [get_orientation]; rotate 15 0 1 0; resize_image 40 30; render");
     assert_eq!(r["ok"], true, "{r}");

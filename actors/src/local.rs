@@ -170,6 +170,12 @@ impl LocalRenderer {
         })
     }
 
+    /// Drops the renderers' log lines from now on (`true`), or passes them again
+    /// (`false`): see [`crate::logger::Mute`].
+    pub fn mute_log(&self, muted: bool) {
+        self.logger.do_send(crate::logger::Mute(muted));
+    }
+
     /// Sends a line to the logger (untagged: from the user interface).
     pub fn log(&self, text: impl Into<String>) {
         self.logger.do_send(Log {

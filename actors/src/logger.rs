@@ -2,20 +2,35 @@
 //! prints them to stderr, tagged with who sent them (`[raycaster 1/1] render complete: …`).
 
 use crate::messages::Log;
-use actix::{Actor, Context, Handler};
+use actix::{Actor, Context, Handler, Message};
 use crossbeam_channel::Sender;
 
 /// Prints log lines to stderr (unless quiet) and optionally copies them to a channel.
 pub struct Logger {
     quiet: bool,
     tap: Option<Sender<String>>,
+    muted: bool,
 }
+
+/// Drops (`true`) or again passes (`false`) the renderers' lines; lines from the user
+/// interface always pass. The GUI's drag preview renders a dozen frames a second, and
+/// their `render started` / `render complete` lines would bury the log. A renderer's line
+/// follows the `Render` that caused it, so a `Mute(true)` sent before a frame's `Render`
+/// and a `Mute(false)` sent once its image is back cover exactly that frame's lines
+/// (lines relayed from other MPI ranks may still arrive after it).
+#[derive(Clone, Copy, Debug, Message)]
+#[rtype(result = "()")]
+pub struct Mute(pub bool);
 
 impl Logger {
     /// A logger that prints to stderr unless `quiet`, and sends every formatted line to
     /// `tap` if given (used by tests and by the Tcl host to show the latest line).
     pub fn new(quiet: bool, tap: Option<Sender<String>>) -> Self {
-        Logger { quiet, tap }
+        Logger {
+            quiet,
+            tap,
+            muted: false,
+        }
     }
 
     /// The printed form of a line: `[who] text`, or just `text` from the user interface.
@@ -34,6 +49,9 @@ impl Actor for Logger {
 impl Handler<Log> for Logger {
     type Result = ();
     fn handle(&mut self, msg: Log, _: &mut Context<Self>) {
+        if self.muted && msg.from.is_some() {
+            return;
+        }
         let line = Logger::format(&msg);
         if !self.quiet {
             eprintln!("{line}");
@@ -41,5 +59,12 @@ impl Handler<Log> for Logger {
         if let Some(tap) = &self.tap {
             let _ = tap.send(line);
         }
+    }
+}
+
+impl Handler<Mute> for Logger {
+    type Result = ();
+    fn handle(&mut self, msg: Mute, _: &mut Context<Self>) {
+        self.muted = msg.0;
     }
 }

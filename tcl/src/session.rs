@@ -528,6 +528,7 @@ impl Session {
     /// The drag preview: the current state rendered at `width × height` with the model
     /// rotation `R(axis, angle_deg)·M`, as `rotate` would make it, without changing the
     /// orientation, the image size or the last image. An aborted preview is an error.
+    /// The renderers' log lines of a preview frame are dropped (a drag makes many).
     pub fn render_preview(
         &mut self,
         width: usize,
@@ -544,7 +545,10 @@ impl Session {
             height,
             ..self.view()
         };
-        match self.render_view(view, poll)? {
+        self.renderer.mute_log(true);
+        let r = self.render_view(view, poll);
+        self.renderer.mute_log(false);
+        match r? {
             (_, true) => Err(SessionError::Aborted),
             (image, false) => Ok(image),
         }
