@@ -178,3 +178,22 @@ fn an_aborted_render_is_marked_and_saved_only_when_asked() {
         "{err}"
     );
 }
+
+/// Ctrl-C stops plain Tcl too, at its next command: a loop of `incr`, an empty loop, and
+/// a long `after`, each caught as `script aborted`, after which the script carries on.
+#[test]
+fn sigint_stops_tcl_loops_and_waits() {
+    for body in ["while 1 {incr n}", "while 1 {}", "after 600000"] {
+        let dir = tempfile::tempdir().unwrap();
+        let script = format!(
+            "set n 0\nputs stderr ready\n\
+             if {{[catch {{{body}}} msg]}} {{ puts \"caught: $msg\" }}\nputs after\n"
+        );
+        std::fs::write(dir.path().join("s.tcl"), script).unwrap();
+        let start = Instant::now();
+        let (status, out) = interrupt_when(dir.path(), &["-q", "s.tcl"], "ready");
+        assert!(status.success(), "{body}: vfleet died: {status:?}");
+        assert_eq!(out, "caught: script aborted\nafter\n", "{body}");
+        assert!(start.elapsed() < Duration::from_secs(60), "{body}");
+    }
+}

@@ -139,6 +139,40 @@ fn prompt_edits_recalls_completes_reports_and_leaves() {
     assert!(!history.contains("puts never"), "{history}");
 }
 
+/// Ctrl-C while plain Tcl runs at the prompt (`while 1 {incr n}`) stops it at its next
+/// command, as tclsh stops; the prompt carries on with the variables as they were, and
+/// that Ctrl-C does not count towards leaving.
+#[test]
+fn ctrl_c_stops_a_tcl_loop_at_the_prompt() {
+    let dir = tempfile::tempdir().unwrap();
+    let home = tempfile::tempdir().unwrap();
+    let mut p = spawn_repl(dir.path(), home.path(), &["-q"]);
+    expect(&mut p, PROMPT);
+    command(&mut p, "set n 0", None);
+    enter(&mut p, "while 1 {incr n}");
+    // The loop is running once the typed line has been echoed and taken; give it time.
+    expect(&mut p, "while 1 {incr n}");
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    p.send_control('c').unwrap();
+    expect(&mut p, "script aborted");
+    expect(&mut p, PROMPT);
+    command(
+        &mut p,
+        "puts [expr {$n > 0 ? \"COUNTED\" : \"none\"}]",
+        Some("COUNTED"),
+    );
+    p.send_control('c').unwrap();
+    expect(&mut p, "Ctrl-C again");
+    expect(&mut p, PROMPT);
+    enter(&mut p, "exit 4");
+    p.exp_eof().expect("exit did not end the REPL");
+    let status = p.process.wait().unwrap();
+    assert!(
+        matches!(status, rexpect::process::wait::WaitStatus::Exited(_, 4)),
+        "{status:?}"
+    );
+}
+
 #[test]
 fn ctrl_c_during_a_render_aborts_it_and_keeps_the_prompt() {
     let dir = tempfile::tempdir().unwrap();

@@ -23,6 +23,12 @@ pub fn take() -> bool {
     INTERRUPTED.swap(false, Ordering::SeqCst)
 }
 
+/// Whether Ctrl-C (or an abort) came and has not been taken yet; leaves the flag as it
+/// is. Cheap enough to ask before every Tcl command (then [`take`] clears it).
+pub fn pending() -> bool {
+    INTERRUPTED.load(Ordering::Relaxed)
+}
+
 /// Asks the running render or script to stop, as Ctrl-C does, without the program
 /// seeing a Ctrl-C (the GUI's Abort Render and Abort Script).
 pub fn abort() {

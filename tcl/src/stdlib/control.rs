@@ -983,6 +983,38 @@ pub fn cmd_switch(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
     Ok(Value::empty())
 }
 
+/// Implements Tcl's `time command ?count?`: evaluates `command` `count` times (once by
+/// default) and returns the mean wall-clock time as `N microseconds per iteration`, as
+/// Tcl 8.6 does: a whole number for a count of one (zero for a count of zero or less), a
+/// real for more. An error (or `break`, `continue`, `return`) in the command ends the
+/// timing and is the result.
+pub fn cmd_time(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    let count = match argv.len() {
+        2 => 1,
+        3 => match parse_int(argv[2].as_str()) {
+            Some(n) if i32::try_from(n).is_ok() => n as i64,
+            _ => {
+                return err(&format!(
+                    "expected integer but got \"{}\"",
+                    argv[2].as_str()
+                ))
+            }
+        },
+        _ => return wrong_args("time command ?count?"),
+    };
+    let start = std::time::Instant::now();
+    for _ in 0..count.max(0) {
+        interp.eval_value(&argv[1])?;
+    }
+    let micros = start.elapsed().as_secs_f64() * 1e6;
+    let per = if count <= 1 {
+        ((count > 0) as i64 * micros as i64).to_string()
+    } else {
+        super::format::tcl_double(micros / count as f64)
+    };
+    Ok(Value::from(format!("{per} microseconds per iteration")))
+}
+
 /// Implements Tcl's `source fileName`.
 pub fn cmd_source(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     if argv.len() != 2 {
@@ -1719,5 +1751,31 @@ mod tests {
             run("set s {}; foreach {a b} {1 2 3} {append s <$a$b>}; set s"),
             "<12><3>"
         );
+    }
+
+    /// `time` reports microseconds as tclsh 8.6 does: a whole number for one iteration
+    /// (`10133 microseconds per iteration` for `time {after 10}`), 0 for none, a real
+    /// mean for more; errors and usage as Tcl's.
+    #[test]
+    fn time_reports_microseconds_per_iteration() {
+        let one = run("time {after 10}");
+        let words: Vec<&str> = one.split(' ').collect();
+        assert_eq!(words[1..], ["microseconds", "per", "iteration"], "{one}");
+        let us: u64 = words[0].parse().expect(&one);
+        assert!((10_000..5_000_000).contains(&us), "{one}");
+        assert_eq!(run("time {set a 1} 0"), "0 microseconds per iteration");
+        assert_eq!(run("time {set a 1} -5"), "0 microseconds per iteration");
+        let many = run("set n 0; time {incr n} 100");
+        let mean: f64 = many.split(' ').next().unwrap().parse().expect(&many);
+        assert!(mean > 0.0 && mean < 1e6, "{many}");
+        assert!(many.ends_with(" microseconds per iteration"), "{many}");
+        assert_eq!(run("set n 0; time {incr n} 7; set n"), "7");
+        assert_eq!(run("time {set a 1} 100; llength [time {set a 1} 3]"), "4");
+        assert_eq!(run("time {error boom} 3"), "ERR boom");
+        assert_eq!(
+            run("time"),
+            "ERR wrong # args: should be \"time command ?count?\""
+        );
+        assert_eq!(run("time {} x"), "ERR expected integer but got \"x\"");
     }
 }

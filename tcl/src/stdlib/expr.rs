@@ -1072,6 +1072,8 @@ pub fn cmd_if(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
 
 /// Runs a loop body, mapping break/continue; `Ok(true)` means break.
 pub fn loop_body(interp: &mut Interp, body: &Value) -> Result<bool, Exception> {
+    // Every turn, so that even an empty body (`while 1 {}`) stops on Ctrl-C.
+    super::check_interrupt()?;
     match interp.eval_value(body) {
         Ok(_) => Ok(false),
         Err(e) => match e.code() {

@@ -764,7 +764,21 @@ pub fn cmd_after(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     match super::num::parse_int(argv[1].as_str()) {
         Some(ms) => {
             if argv.len() == 2 {
-                std::thread::sleep(std::time::Duration::from_millis(ms.max(0) as u64));
+                // In slices, so that Ctrl-C ends the wait (with `script aborted`).
+                let slice = std::time::Duration::from_millis(20);
+                let wait = std::time::Duration::from_millis(ms.clamp(0, u64::MAX as i128) as u64);
+                // `None`: past the clock's range, a wait only Ctrl-C ends.
+                let end = std::time::Instant::now().checked_add(wait);
+                loop {
+                    super::check_interrupt()?;
+                    let left = end.map_or(slice, |e| {
+                        e.saturating_duration_since(std::time::Instant::now())
+                    });
+                    if left.is_zero() {
+                        break;
+                    }
+                    std::thread::sleep(left.min(slice));
+                }
             }
             Ok(Value::empty())
         }

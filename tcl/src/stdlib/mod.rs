@@ -27,10 +27,12 @@ pub mod strings;
 use molt::{Exception, Interp, Value};
 
 /// Wraps a command function so that a Rust panic inside it becomes a Tcl error instead of
-/// taking the whole interpreter down.
+/// taking the whole interpreter down, and so that a Ctrl-C stops the script at the next
+/// command ([`check_interrupt`]).
 macro_rules! guarded {
     ($f:path) => {{
         fn wrapped(interp: &mut Interp, ctx: molt::ContextID, argv: &[Value]) -> molt::MoltResult {
+            check_interrupt()?;
             match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| $f(interp, ctx, argv))) {
                 Ok(r) => r,
                 Err(_) => err(&format!(
@@ -113,6 +115,7 @@ pub fn install(interp: &mut Interp) {
         ("regexp", guarded!(strings::cmd_regexp)),
         ("regsub", guarded!(strings::cmd_regsub)),
         ("scan", guarded!(strings::cmd_scan)),
+        ("time", guarded!(control::cmd_time)),
     ];
     if interp.has_command("dict") && !interp.has_command("::molt_dict") {
         interp.rename_command("dict", "::molt_dict");
@@ -131,6 +134,17 @@ pub fn install(interp: &mut Interp) {
     let _ = interp.set_scalar("errorCode", Value::from("NONE"));
     let _ = interp.set_element("tcl_platform", "platform", Value::from("unix"));
     let _ = interp.set_element("tcl_platform", "os", Value::from(std::env::consts::OS));
+}
+
+/// The Tcl error `script aborted` if Ctrl-C (or the GUI's Abort) came since the flag was
+/// last taken, taking it; checked before every command of this library and at every turn
+/// of a loop, so that `while 1 {incr n}` stops at its next command as a script stops at
+/// its next VFleet command.
+pub fn check_interrupt() -> Result<(), Exception> {
+    if crate::interrupt::pending() && crate::interrupt::take() {
+        return err("script aborted");
+    }
+    Ok(())
 }
 
 /// Returns a Tcl error with the given message.
