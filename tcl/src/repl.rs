@@ -19,7 +19,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 /// Completes the word under the cursor: command names in command position, subcommands
-/// after `camera`, keys after `set_control`, command names after `help`.
+/// after `camera` and `tfun`, keys after `set_control`, command names after `help`.
 pub struct TclHelper {
     /// Command names known to the interpreter (refreshed before every prompt).
     pub commands: Vec<String>,
@@ -41,6 +41,10 @@ pub fn candidates(commands: &[String], line: &str, pos: usize) -> (usize, Vec<St
         Some("camera") if before.len() == 1 => {
             SUBCOMMANDS.iter().map(|(n, _)| n.to_string()).collect()
         }
+        Some("tfun") if before.len() == 1 => crate::commands::tfun::SUBCOMMANDS
+            .iter()
+            .map(|(n, _)| n.to_string())
+            .collect(),
         Some("set_control") if before.len() == 1 => {
             CONTROL_KEYS.iter().map(|k| k.to_string()).collect()
         }
@@ -289,6 +293,10 @@ mod tests {
             (6, vec!["render".to_string()])
         );
         assert!(candidates(&cmds, "rotate 3", 8).1.is_empty());
+        assert_eq!(
+            candidates(&cmds, "tfun set_w", 10),
+            (5, vec!["set_weight".to_string()])
+        );
     }
 
     #[test]
