@@ -1,7 +1,7 @@
 //! The HTTP side: routes, the guards on every request, and the server's start on a
 //! thread of its own (an actix-web system beside the renderer's actix system).
 //!
-//! The routes are those of `docs/gui.md`. Every request passes [`AppState::guard`] first
+//! The routes are those of `docs/gui.md`. Every request passes `AppState::guard` first
 //! (token, then same origin), so an unknown path without the token is a 403, not a 404.
 
 use crate::hub::{Event, Hub};
@@ -473,6 +473,18 @@ pub fn start(
                         .app_data(data.clone())
                         .app_data(web::PayloadConfig::new(1 << 20))
                         .route("/", web::get().to(index))
+                        .route("/core.js", web::get().to(asset))
+                        .route("/windows.js", web::get().to(asset))
+                        .route("/menus.js", web::get().to(asset))
+                        .route("/files.js", web::get().to(asset))
+                        .route("/mainwindow.js", web::get().to(asset))
+                        .route("/trackball.js", web::get().to(asset))
+                        .route("/camera.js", web::get().to(asset))
+                        .route("/settings.js", web::get().to(asset))
+                        .route("/editor.js", web::get().to(asset))
+                        .route("/slices.js", web::get().to(asset))
+                        .route("/logger.js", web::get().to(asset))
+                        .route("/console.js", web::get().to(asset))
                         .route("/app.js", web::get().to(asset))
                         .route("/help.js", web::get().to(asset))
                         .route("/style.css", web::get().to(asset))
