@@ -174,3 +174,59 @@ fn startup_script_then_script_with_its_arguments() {
     assert_eq!(String::from_utf8_lossy(&out.stdout), "before\n");
     assert!(String::from_utf8_lossy(&out.stderr).contains("oops"));
 }
+
+/// A legacy script with Latin-1 bytes (`360°` with `°` as the byte 0xB0) runs as tclsh
+/// runs it: bytes that are not UTF-8 read as Latin-1, valid UTF-8 as UTF-8, whether the
+/// script is named on the command line, comes on stdin, or is `source`d (also with
+/// `-encoding iso8859-1`).
+#[test]
+fn latin1_scripts_run_as_tclsh_runs_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let latin1: &[u8] =
+        b"# rotate by 360\xb0 in 36 steps\nputs \"360\xb0 [string length \xb0] caf\xc3\xa9\"\n";
+    std::fs::write(d.join("legacy.tcl"), latin1).unwrap();
+    let want = "360° 1 café\n";
+    let out = run_vfleet(d, &["-q", "legacy.tcl"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(String::from_utf8_lossy(&out.stdout), want);
+    // Through `source`, and with an explicit Latin-1 encoding (then é is two characters).
+    std::fs::write(
+        d.join("pure.tcl"),
+        b"puts [string length \"\xc3\xa9\xb0\"]\n",
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("main.tcl"),
+        "source legacy.tcl\nsource -encoding iso8859-1 pure.tcl\nsource pure.tcl\n\
+         puts [catch {source -encoding koi9 pure.tcl} m]:$m\n",
+    )
+    .unwrap();
+    let out = run_vfleet(d, &["-q", "main.tcl"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        String::from_utf8_lossy(&out.stdout),
+        format!("{want}3\n2\n1:unknown encoding \"koi9\"\n")
+    );
+    // On stdin.
+    use std::io::Write;
+    let mut child = std::process::Command::new(vfleet_bin())
+        .arg("-q")
+        .current_dir(d)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(latin1).unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success());
+    assert_eq!(String::from_utf8_lossy(&out.stdout), want);
+}

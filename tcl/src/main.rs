@@ -161,8 +161,9 @@ fn run(cli: Cli) -> anyhow::Result<i32> {
         .into_iter()
         .flatten()
     {
-        let text =
-            std::fs::read_to_string(path).with_context(|| format!("cannot read script {path}"))?;
+        // As tclsh reads it: UTF-8, with bytes that are not as Latin-1.
+        let text = vfleet_tcl::stdlib::io::read_script_file(path)
+            .with_context(|| format!("cannot read script {path}"))?;
         if let Err(e) = script::run(&mut interp, &text, path) {
             eprintln!(
                 "Tcl error: {}\n    (file \"{}\" line {})",
@@ -177,10 +178,11 @@ fn run(cli: Cli) -> anyhow::Result<i32> {
     if (script_path.is_none() && tty) || cli.interactive {
         repl::run(&mut interp).context("the interactive prompt failed")?;
     } else if script_path.is_none() {
-        let mut text = String::new();
+        let mut bytes = Vec::new();
         std::io::stdin()
-            .read_to_string(&mut text)
+            .read_to_end(&mut bytes)
             .context("cannot read the script from stdin")?;
+        let text = vfleet_tcl::stdlib::io::decode_system(&bytes);
         if let Err(e) = script::run(&mut interp, &text, "stdin") {
             eprintln!(
                 "Tcl error: {}\n    (file \"{}\" line {})",

@@ -25,7 +25,7 @@ fn run() -> i32 {
     let _ = interp.set_scalar("argv0", Value::from(script.as_str()));
     let _ = interp.set_scalar("argc", Value::from(rest.len() as i64));
     let _ = interp.set_scalar("argv", vfleet_tcl::stdlib::tcl_list(rest));
-    let text = match std::fs::read_to_string(script) {
+    let text = match vfleet_tcl::stdlib::io::read_script_file(script) {
         Ok(t) => t,
         Err(e) => {
             eprintln!(

@@ -1015,13 +1015,23 @@ pub fn cmd_time(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
     Ok(Value::from(format!("{per} microseconds per iteration")))
 }
 
-/// Implements Tcl's `source fileName`.
+/// Implements Tcl's `source ?-encoding name? fileName`.
+///
+/// The file is read as tclsh reads it: UTF-8, with every byte that is not part of a valid
+/// sequence read as Latin-1 ([`super::io::decode_system`]); `-encoding iso8859-1` reads
+/// it all as Latin-1, `-encoding utf-8` as the default does.
 pub fn cmd_source(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
-    if argv.len() != 2 {
-        return wrong_args("source ?-encoding name? fileName");
+    let (encoding, path) = match argv {
+        [_, path] => ("utf-8", path.as_str()),
+        [_, opt, name, path] if opt.as_str() == "-encoding" => (name.as_str(), path.as_str()),
+        _ => return wrong_args("source ?-encoding name? fileName"),
+    };
+    if super::io::decode_in(encoding, b"").is_none() {
+        return err(&format!("unknown encoding \"{encoding}\""));
     }
-    let path = argv[1].as_str();
-    let text = match std::fs::read_to_string(path) {
+    let read = std::fs::read(path)
+        .map(|bytes| super::io::decode_in(encoding, &bytes).expect("a known encoding"));
+    let text = match read {
         Ok(t) => t,
         Err(e) => {
             return err(&format!(

@@ -26,6 +26,49 @@ thread_local! {
     static CHANS: RefCell<Chans> = RefCell::new(Chans { map: HashMap::new(), next: 3 });
 }
 
+/// Decodes a script's bytes as tclsh 8.6 does in a UTF-8 system encoding: valid UTF-8 as
+/// such, and each byte that is not part of a valid sequence as the Latin-1 character of
+/// that byte. A legacy Latin-1 file (`360°` written as the byte `0xB0`) so reads as
+/// Latin-1, and a UTF-8 file as UTF-8.
+pub fn decode_system(bytes: &[u8]) -> String {
+    let mut out = String::with_capacity(bytes.len());
+    let mut rest = bytes;
+    loop {
+        match std::str::from_utf8(rest) {
+            Ok(s) => {
+                out.push_str(s);
+                return out;
+            }
+            Err(e) => {
+                let (good, bad) = rest.split_at(e.valid_up_to());
+                // The bytes before `valid_up_to` are valid UTF-8.
+                out.push_str(std::str::from_utf8(good).unwrap_or_default());
+                // The offending bytes (all that is left, for a sequence cut short at the
+                // end), one Latin-1 character each.
+                let n = e.error_len().unwrap_or(bad.len());
+                out.extend(bad[..n].iter().map(|&b| char::from(b)));
+                rest = &bad[n..];
+            }
+        }
+    }
+}
+
+/// Decodes `bytes` in the Tcl encoding `name` (`utf-8`, as [`decode_system`], or
+/// `iso8859-1`); `None` for another name.
+pub fn decode_in(name: &str, bytes: &[u8]) -> Option<String> {
+    match name {
+        "utf-8" => Some(decode_system(bytes)),
+        "iso8859-1" => Some(bytes.iter().map(|&b| char::from(b)).collect()),
+        _ => None,
+    }
+}
+
+/// Reads a script file as tclsh does ([`decode_system`]): a file that is not valid UTF-8
+/// is read, not refused.
+pub fn read_script_file(path: impl AsRef<Path>) -> std::io::Result<String> {
+    Ok(decode_system(&std::fs::read(path)?))
+}
+
 /// The POSIX-style message Tcl uses for an I/O error.
 pub fn posix_msg(e: &std::io::Error) -> String {
     match e.kind() {
@@ -961,6 +1004,20 @@ pub fn cmd_exec(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn scripts_decode_as_utf8_with_latin1_for_bad_bytes() {
+        assert_eq!(decode_system("360° é".as_bytes()), "360° é");
+        assert_eq!(decode_system(b"# 360\xb0\nputs ok\n"), "# 360°\nputs ok\n");
+        // Mixed: valid UTF-8 kept, a stray byte as Latin-1, a cut sequence at the end too.
+        assert_eq!(decode_system(b"\xc3\xa9 \xe9 \xc3"), "\u{e9} \u{e9} \u{c3}");
+        assert_eq!(
+            decode_in("iso8859-1", "é".as_bytes()).unwrap(),
+            "\u{c3}\u{a9}"
+        );
+        assert_eq!(decode_in("utf-8", "é".as_bytes()).unwrap(), "é");
+        assert_eq!(decode_in("koi8-r", b"x"), None);
+    }
 
     #[test]
     fn paths_and_clock() {
