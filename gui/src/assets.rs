@@ -24,6 +24,66 @@ pub const INDEX: Asset = Asset {
 /// The other files of the page.
 pub const FILES: &[Asset] = &[
     Asset {
+        path: "/core.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_str!("../assets/core.js"),
+    },
+    Asset {
+        path: "/windows.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_str!("../assets/windows.js"),
+    },
+    Asset {
+        path: "/menus.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_str!("../assets/menus.js"),
+    },
+    Asset {
+        path: "/files.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_str!("../assets/files.js"),
+    },
+    Asset {
+        path: "/mainwindow.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_str!("../assets/mainwindow.js"),
+    },
+    Asset {
+        path: "/trackball.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_str!("../assets/trackball.js"),
+    },
+    Asset {
+        path: "/camera.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_str!("../assets/camera.js"),
+    },
+    Asset {
+        path: "/settings.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_str!("../assets/settings.js"),
+    },
+    Asset {
+        path: "/editor.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_str!("../assets/editor.js"),
+    },
+    Asset {
+        path: "/slices.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_str!("../assets/slices.js"),
+    },
+    Asset {
+        path: "/logger.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_str!("../assets/logger.js"),
+    },
+    Asset {
+        path: "/console.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_str!("../assets/console.js"),
+    },
+    Asset {
         path: "/app.js",
         content_type: "text/javascript; charset=utf-8",
         body: include_str!("../assets/app.js"),
