@@ -212,3 +212,47 @@ fn non_finite_numbers_are_refused_and_the_render_ends() {
     assert_eq!(lines[cases.len() + 1], "rendered", "{err}");
     assert!(d.join("out.png").exists());
 }
+
+/// `load_tfun` loads a file with a colour value out of range and a misspelled type name
+/// as the original did (300 read as 255), and logs a warning for each, with its line and
+/// column.
+#[test]
+fn load_tfun_logs_each_value_it_clamps() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let vol = d.join("v.h5");
+    vfleet::demo::write(
+        &vfleet::demo::DemoSpec::cube(8, vfleet::demo::Kind::Mixed),
+        &vol,
+    )
+    .unwrap();
+    let rows: Vec<String> = (0..256)
+        .map(|i| match i {
+            5 => "5: 10 300 0 0".to_string(),
+            9 => "9: -2 0 0 0".to_string(),
+            _ => format!("{i}: 0 0 0 0"),
+        })
+        .collect();
+    let text = format!("3 1 TableTransferFuntion\n0\n{}\n", rows.join("\n"));
+    std::fs::write(d.join("odd.tfn"), text).unwrap();
+    std::fs::write(
+        d.join("t.tcl"),
+        format!(
+            "load_data {}\nload_tfun odd.tfn\nputs [lindex [split [tfun get] \\n] 7]\n",
+            vol.display()
+        ),
+    )
+    .unwrap();
+    let out = run_vfleet(d, &["t.tcl"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert_eq!(String::from_utf8_lossy(&out.stdout), "5: 10 255 0 0 \n");
+    for want in [
+        "Tfun odd.tfn:1:5: warning: type code 3 is TableTransferFunction, but the type name is \"TableTransferFuntion\"",
+        "Tfun odd.tfn:8:7: warning: the green value of Table row 5 is 300, outside 0..=255 (read as 255)",
+        "Tfun odd.tfn:12:4: warning: the red value of Table row 9 is -2, outside 0..=255 (read as 254)",
+        "Tfun odd.tfn loaded",
+    ] {
+        assert!(err.contains(want), "no {want:?} in:\n{err}");
+    }
+}

@@ -77,7 +77,7 @@ fn errors_and_usage() {
     std::fs::write(&bad, "2 1 SumTransferFunction\n2 \n1.0 x\n").unwrap();
     let b = bad.to_str().unwrap();
     let good = dir.path().join("good.tfn");
-    std::fs::write(&good, "1 0 BoundBox").unwrap();
+    std::fs::write(&good, "1 0 BoundBoxTransferFunction").unwrap();
     let g = good.to_str().unwrap();
 
     let (rc, out, err) = tool(&["check", g, b]);
@@ -89,7 +89,7 @@ fn errors_and_usage() {
     );
 
     let odd = dir.path().join("odd.tfn");
-    std::fs::write(&odd, "1 3 BoundBox").unwrap();
+    std::fs::write(&odd, "1 3 BoundBoxTransferFunction").unwrap();
     let o = odd.to_str().unwrap();
     let (rc, out, err) = tool(&["check", o]);
     assert_eq!(rc, 0);
@@ -119,4 +119,79 @@ fn errors_and_usage() {
     assert!(err.contains("unrecognized subcommand"), "{err}");
     let (rc, _, _) = tool(&["check"]);
     assert_eq!(rc, 2);
+}
+
+/// A table of 256 rows `i: 0 0 0 0`, with `row` giving the text of chosen rows.
+fn table_rows(row: impl Fn(usize) -> Option<String>) -> String {
+    (0..256)
+        .map(|i| row(i).unwrap_or_else(|| format!("{i}: 0 0 0 0")))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// `check` is strict: every colour value outside 0..=255 and every type name that is not
+/// its type code's is reported as FILE:LINE:COL, the file fails (no "ok"), and every
+/// problem of a file is listed, not only the first; `fmt` still writes what VFleet reads
+/// (300 as 255) but says so on stderr.
+#[test]
+fn check_rejects_out_of_range_values_and_misspelled_type_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    // (file text, the problems expected on stderr, after "FILE:")
+    let table = |rows: &str| format!("3 1 TableTransferFunction\n0\n{rows}\n");
+    let corpus: Vec<(String, Vec<String>)> = vec![
+        (
+            // Row 5 (line 8): "5: 10 300 0 0", the 300 at column 7.
+            table(&table_rows(|i| (i == 5).then(|| "5: 10 300 0 0".into()))),
+            vec![
+                "8:7: the green value of Table row 5 is 300, outside 0..=255 (read as 255)".into(),
+            ],
+        ),
+        (
+            "3 1 TableTransferFuntion\n0\n".to_string() + &table_rows(|_| None),
+            vec![
+                "1:5: type code 3 is TableTransferFunction, but the type name is \
+                 \"TableTransferFuntion\" (read as TableTransferFunction)"
+                    .into(),
+            ],
+        ),
+        (
+            // A Sum whose Table child has a negative alpha in row 255 and whose Block has a
+            // red of 256; the child names are misspelled too.
+            "2 1 SumTransferFunction\n3\n1.0 1.0 1.0\n".to_string()
+                + "3 1 Table\n0\n"
+                + &table_rows(|i| (i == 255).then(|| "255: 0 0 0 -1".into()))
+                + "\n10 0 BlockTransferFunction\n0 0 0 1 1 1\n256 0 0 0 1\n"
+                + "1 0 BoundBoxTransferFunction\n",
+            vec![
+                "4:5: type code 3 is TableTransferFunction, but the type name is \"Table\" \
+                 (read as TableTransferFunction)"
+                    .into(),
+                "261:12: the alpha value of Table row 255 is -1, outside 0..=255 (read as 255)"
+                    .into(),
+                "264:1: the Block red value is 256, outside 0..=255 (read as 255)".into(),
+            ],
+        ),
+    ];
+    for (n, (text, want)) in corpus.iter().enumerate() {
+        let f = write(&format!("bad{n}.tfn"), text);
+        let (rc, out, err) = tool(&["check", &f]);
+        assert_eq!(rc, 1, "{f}: {out}{err}");
+        assert!(out.is_empty(), "{f}: {out}");
+        let want: String = want.iter().map(|w| format!("{f}:{w}\n")).collect();
+        assert_eq!(err, want, "{f}");
+    }
+    // fmt writes what VFleet loads, and warns.
+    let f = dir.path().join("bad0.tfn");
+    let (rc, out, err) = tool(&["fmt", f.to_str().unwrap()]);
+    assert_eq!(rc, 0);
+    assert!(out.contains("\n5: 10 255 0 0 \n"), "{out}");
+    assert!(
+        err.contains(":8:7: warning: the green value of Table row 5 is 300"),
+        "{err}"
+    );
 }

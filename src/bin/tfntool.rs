@@ -1,10 +1,13 @@
 //! `tfntool` — check, inspect and reformat VFleet `.tfn` transfer-function files.
 //!
 //! ```text
-//! tfntool check FILE...   parse strictly; "FILE: ok (Sum of 2, ndata 1)" or the error (exit 1);
-//!                         a wrong NDATA (accepted and recomputed) is warned about on stderr
+//! tfntool check FILE...   parse strictly; "FILE: ok (Sum of 2, ndata 1)", or the syntax error,
+//!                         or every colour value outside 0..=255 and every type name that is
+//!                         not its type code's (exit 1); a wrong NDATA (accepted and
+//!                         recomputed) is warned about on stderr
 //! tfntool tree FILE       an indented outline of the tree
 //! tfntool fmt FILE        the canonical text, byte for byte as VFleet writes it, on stdout
+//!                         (what it corrected, as `check` reports it, is warned about on stderr)
 //! ```
 //!
 //! Errors name the file, line and column, e.g.
@@ -15,7 +18,7 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use vfleet::tfun::tfn::c_fmt_f;
-use vfleet::tfun::{read_tfn, read_tfn_with_warnings, write_tfn, Table, TransferFunction};
+use vfleet::tfun::{read_tfn, read_tfn_checked, write_tfn, Table, TransferFunction};
 
 /// Check, inspect and reformat VFleet `.tfn` transfer-function files.
 #[derive(Parser)]
@@ -31,8 +34,9 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Cmd {
-    /// Parse each file strictly and report "ok" or the first error (exit status 1 if any
-    /// file fails).
+    /// Parse each file strictly and report "ok", the first syntax error, or every colour
+    /// value out of range and every misspelled type name, as FILE:LINE:COL (exit status 1
+    /// if any file fails).
     Check {
         /// The `.tfn` files.
         #[arg(required = true)]
@@ -150,12 +154,20 @@ fn main() -> ExitCode {
         Cmd::Check { files } => {
             let mut failed = false;
             for f in files {
-                match read_tfn_with_warnings(&f) {
-                    Ok((tf, warnings)) => {
-                        for w in warnings {
+                match read_tfn_checked(&f) {
+                    Ok(c) => {
+                        for w in &c.warnings {
                             eprintln!("{}:{w}", f.display());
                         }
-                        println!("{}: ok ({}, ndata {})", f.display(), short(&tf), tf.ndata())
+                        for p in &c.problems {
+                            eprintln!("{}:{}:{}: {}", f.display(), p.line, p.column, p.message);
+                        }
+                        if c.problems.is_empty() {
+                            let tf = &c.tfun;
+                            println!("{}: ok ({}, ndata {})", f.display(), short(tf), tf.ndata())
+                        } else {
+                            failed = true;
+                        }
                     }
                     Err(e) => {
                         eprintln!("{e}");
@@ -181,7 +193,12 @@ fn main() -> ExitCode {
                 ExitCode::FAILURE
             }
         },
-        Cmd::Fmt { file } => match read_tfn(&file).and_then(|tf| write_tfn(&tf)) {
+        Cmd::Fmt { file } => match read_tfn_checked(&file).and_then(|c| {
+            for p in &c.problems {
+                eprintln!("{}:{p}", file.display());
+            }
+            write_tfn(&c.tfun)
+        }) {
             Ok(text) => {
                 let mut so = std::io::stdout().lock();
                 if so

@@ -20,8 +20,8 @@ mod eval;
 pub mod tfn;
 pub use eval::{bound_box_color, EvalRegion};
 pub use tfn::{
-    parse_tfn, parse_tfn_with_warnings, read_tfn, read_tfn_with_warnings, save_tfn, write_tfn,
-    TfnError, TfnWarning,
+    parse_tfn, parse_tfn_checked, parse_tfn_with_warnings, read_tfn, read_tfn_checked,
+    read_tfn_with_warnings, save_tfn, write_tfn, TfnChecked, TfnError, TfnWarning,
 };
 
 /// The integer type codes of the `.tfn` format and the wire (semantics §0.3).

@@ -8,7 +8,8 @@
 //! `%f` (C floating-point syntax, including exponents, hexadecimal floats and the
 //! `inf`/`infinity`/`nan` spellings glibc accepts (any case); stored as `f32`), and the
 //! type-name word after the two leading integers is any run of non-whitespace characters,
-//! which is skipped unchecked. Table rows are `IDX:R G B A` with the colon immediately
+//! which is skipped (the type code decides; a name that is not the code's is reported, see
+//! below). Table rows are `IDX:R G B A` with the colon immediately
 //! after the index digits. Text after the last token of the top-level function is never
 //! read.
 //!
@@ -23,6 +24,9 @@
 //!   tree's [`TransferFunction::ndata`] is what the writer emits.
 //! * Table and Block colour components go through [`sat8`]: values above 255 saturate to
 //!   255, negative values wrap modulo 256 (`-1` → 255), exactly as the original did.
+//!   Each such value, and each misspelled type name, is reported with its line and column
+//!   by [`read_tfn_checked`] ([`TfnChecked::problems`]): `tfntool check` rejects the file,
+//!   VFleet's `load_tfun` loads it and logs a warning for each.
 //! * Integers must fit a C `int` (32 bits); larger ones are an error (overflow was
 //!   undefined in the original).
 //! * An exponent marker without digits (`1e`, `2.5e+`) is an error, as in glibc's `scanf`
@@ -161,11 +165,27 @@ impl std::fmt::Display for TfnWarning {
     }
 }
 
+/// A `.tfn` file read with everything the reader noticed ([`read_tfn_checked`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TfnChecked {
+    /// The transfer function, as [`read_tfn`] gives it.
+    pub tfun: TransferFunction,
+    /// The irregularities corrected as the original corrected them ([`TfnWarning`]: a
+    /// wrong NDATA).
+    pub warnings: Vec<TfnWarning>,
+    /// What the original accepted without a word but a strict check rejects, in file
+    /// order: a colour value outside 0..=255 (read as the original read it: above 255
+    /// as 255, below 0 modulo 256), and a type name that is not the one of its type code
+    /// (`TableTransferFuntion` for code 3; the code decides, the name is read past).
+    pub problems: Vec<TfnWarning>,
+}
+
 struct Parser<'a> {
     src: &'a str,
     b: &'a [u8],
     pos: usize,
     warnings: Vec<TfnWarning>,
+    problems: Vec<TfnWarning>,
 }
 
 type PResult<T> = Result<T, TfnError>;
@@ -177,7 +197,32 @@ impl<'a> Parser<'a> {
             b: src.as_bytes(),
             pos: 0,
             warnings: Vec::new(),
+            problems: Vec::new(),
         }
+    }
+
+    /// Records a [`TfnChecked::problems`] entry at byte offset `pos`.
+    fn problem(&mut self, pos: usize, message: String) {
+        let (line, column) = self.loc(pos);
+        self.problems.push(TfnWarning {
+            line,
+            column,
+            message,
+        });
+    }
+
+    /// A colour component (`%d`, then [`sat8`] as the original did), recording a problem
+    /// when it lies outside 0..=255; `what` names it for both messages.
+    fn color(&mut self, what: &dyn Fn() -> String) -> PResult<u8> {
+        let (v, pos) = self.int(what)?;
+        let byte = sat8(v as i64);
+        if !(0..=255).contains(&v) {
+            self.problem(
+                pos,
+                format!("{} is {v}, outside 0..=255 (read as {byte})", what()),
+            );
+        }
+        Ok(byte)
     }
 
     fn skip_ws(&mut self) {
@@ -429,8 +474,9 @@ impl<'a> Parser<'a> {
         Some((v as f32, p))
     }
 
-    /// `%*s`: one run of non-whitespace characters, discarded.
-    fn name(&mut self) -> PResult<()> {
+    /// `%*s`: one run of non-whitespace characters, discarded; a problem is recorded
+    /// when it is not `want`, the name of the type code read before it.
+    fn name(&mut self, want: &str, code: i32) -> PResult<()> {
         self.skip_ws();
         if self.pos >= self.b.len() {
             return Err(self.err(
@@ -438,8 +484,17 @@ impl<'a> Parser<'a> {
                 "the type name (any word, e.g. TableTransferFunction)",
             ));
         }
+        let start = self.pos;
         while self.pos < self.b.len() && !is_space(self.b[self.pos]) {
             self.pos += 1;
+        }
+        let word = &self.src[start..self.pos];
+        if word != want {
+            let word = format!("{word:?}");
+            self.problem(
+                start,
+                format!("type code {code} is {want}, but the type name is {word} (read as {want})"),
+            );
         }
         Ok(())
     }
@@ -462,7 +517,16 @@ impl<'a> Parser<'a> {
         }
         let (ndata, npos) =
             self.int(&|| "NDATA (the data-volume count) after the type code".into())?;
-        self.name()?;
+        let kind = match ty {
+            code::BOUND_BOX => "BoundBox",
+            code::SUM => "Sum",
+            code::SSUM => "SSum",
+            code::TABLE => "Table",
+            code::GRAD_TABLE => "GradTable",
+            code::BLOCK => "Block",
+            _ => "Mask",
+        };
+        self.name(&format!("{kind}TransferFunction"), ty)?;
         let tf = match ty {
             code::BOUND_BOX => TransferFunction::BoundBox,
             code::SUM => TransferFunction::Sum(self.weighted("Sum", depth)?),
@@ -536,10 +600,7 @@ impl<'a> Parser<'a> {
             self.pos += 1;
             let mut c = [0u8; 4];
             for (ch, name) in c.iter_mut().zip(["red", "green", "blue", "alpha"]) {
-                *ch = sat8(
-                    self.int(&|| format!("the {name} value of {kind} row {idx}"))?
-                        .0 as i64,
-                );
+                *ch = self.color(&|| format!("the {name} value of {kind} row {idx}"))?;
             }
             t.entries[idx as usize] = Rgba8(c);
         }
@@ -556,7 +617,7 @@ impl<'a> Parser<'a> {
         }
         let mut c = [0u8; 4];
         for (ch, name) in c.iter_mut().zip(["red", "green", "blue", "alpha"]) {
-            *ch = sat8(self.int(&|| format!("the Block {name} value"))?.0 as i64);
+            *ch = self.color(&|| format!("the Block {name} value"))?;
         }
         let (inside, _) = self.int(&|| "the Block INSIDE flag".into())?;
         Ok(Block {
@@ -603,9 +664,19 @@ pub fn parse_tfn(text: &str) -> Result<TransferFunction, TfnError> {
 pub fn parse_tfn_with_warnings(
     text: &str,
 ) -> Result<(TransferFunction, Vec<TfnWarning>), TfnError> {
+    parse_tfn_checked(text).map(|c| (c.tfun, c.warnings))
+}
+
+/// [`parse_tfn`], also returning the irregularities corrected and the problems a strict
+/// check rejects ([`TfnChecked`]).
+pub fn parse_tfn_checked(text: &str) -> Result<TfnChecked, TfnError> {
     let mut p = Parser::new(text);
-    let tf = p.tfun(1)?;
-    Ok((tf, p.warnings))
+    let tfun = p.tfun(1)?;
+    Ok(TfnChecked {
+        tfun,
+        warnings: p.warnings,
+        problems: p.problems,
+    })
 }
 
 /// Reads and parses a `.tfn` file. I/O failures and non-UTF-8 bytes are errors naming the
@@ -618,6 +689,12 @@ pub fn read_tfn(path: &Path) -> Result<TransferFunction, TfnError> {
 pub fn read_tfn_with_warnings(
     path: &Path,
 ) -> Result<(TransferFunction, Vec<TfnWarning>), TfnError> {
+    read_tfn_checked(path).map(|c| (c.tfun, c.warnings))
+}
+
+/// [`read_tfn`], also returning the irregularities corrected and the problems a strict
+/// check rejects ([`TfnChecked`]).
+pub fn read_tfn_checked(path: &Path) -> Result<TfnChecked, TfnError> {
     let bytes = std::fs::read(path).map_err(|source| TfnError::Io {
         file: path.to_path_buf(),
         source,
@@ -639,7 +716,7 @@ pub fn read_tfn_with_warnings(
             });
         }
     };
-    parse_tfn_with_warnings(text).map_err(|e| e.with_file(path))
+    parse_tfn_checked(text).map_err(|e| e.with_file(path))
 }
 
 /// C `printf("%f")` of a float: six decimals of the exact binary value; `inf`, `-inf`,

@@ -161,7 +161,7 @@ fn run(cli: Cli) -> anyhow::Result<i32> {
         .into_iter()
         .flatten()
     {
-        // As tclsh reads it: UTF-8, with bytes that are not as Latin-1.
+        // As tclsh reads it: UTF-8, and any byte that is not UTF-8 as Latin-1.
         let text = vfleet_tcl::stdlib::io::read_script_file(path)
             .with_context(|| format!("cannot read script {path}"))?;
         if let Err(e) = script::run(&mut interp, &text, path) {

@@ -472,7 +472,9 @@ impl Session {
         Err(None)
     }
 
-    /// Loads a `.tfn` file as the transfer function (a data volume must be loaded).
+    /// Loads a `.tfn` file as the transfer function (a data volume must be loaded). What
+    /// the reader corrects as the original did (a colour value outside 0..=255, a type
+    /// name that is not its code's, a wrong NDATA) is logged, one warning each.
     pub fn load_tfun(&mut self, file: &str) -> Result<(), SessionError> {
         let fail = |reason: String| SessionError::TfunLoad {
             name: file.to_string(),
@@ -482,9 +484,14 @@ impl Session {
             self.log(format!("Datavol not loaded; Tfun load of {file} failed!"));
             return Err(fail("no data volume loaded".into()));
         }
-        match vfleet::tfun::read_tfn(Path::new(file)) {
-            Ok(tf) => {
-                self.tfun = Some(tf);
+        match vfleet::tfun::read_tfn_checked(Path::new(file)) {
+            Ok(checked) => {
+                // Loaded as the original loaded it; what it changed without a word (a
+                // colour value clamped, a misspelled type name) is said in the log.
+                for p in checked.warnings.iter().chain(&checked.problems) {
+                    self.log(format!("Tfun {file}:{p}"));
+                }
+                self.tfun = Some(checked.tfun);
                 self.tfun_dirty = true;
                 self.log(format!("Tfun {file} loaded"));
                 Ok(())
