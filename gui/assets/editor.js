@@ -310,7 +310,8 @@
         inp.dataset.i = String(i);
         grid.append(inp);
       });
-      if (names.length < 4) grid.append(field === 'color' ? swatch : el('span'));
+      // The grid has four columns: a three-field row gets a filler.
+      if (names.length < 4) grid.append(el('span'));
     };
     const frac = (v) => (v !== '' && isFinite(Number(v)) && Number(v) >= 0 && Number(v) <= 1 ? Number(v) : null);
     const byte = (v) => (/^\d+$/.test(v) && Number(v) <= 255 ? Number(v) : null);
@@ -324,7 +325,7 @@
       editFor(path, 'Block').inside = inside.checked;
       updatePendingNote();
     });
-    box.append(el('div', { class: 'field-row' }, swatch.parentNode ? '' : swatch,
+    box.append(el('div', { class: 'field-row' }, swatch,
       el('label', { class: 'check small' }, inside, 'colour the inside of the block (off: the outside)')));
     const dims = V.state.volumes && V.state.volumes[0] ? V.state.volumes[0].dims : null;
     if (dims) {

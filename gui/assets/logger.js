@@ -33,7 +33,10 @@
   function rebuildLog() {
     logEl.textContent = '';
     const frag = document.createDocumentFragment();
-    for (const l of logLines) if (logMatches(l)) frag.append(logNode(l));
+    for (const l of logLines) {
+      l.node = logMatches(l) ? logNode(l) : null;
+      if (l.node) frag.append(l.node);
+    }
     logEl.append(frag);
     logCount();
     if ($('#log-follow').checked) logEl.scrollTop = logEl.scrollHeight;
@@ -55,14 +58,17 @@
       for (const t of opts) sel.append(el('option', { value: t, text: t }));
       sel.value = cur;
     }
-    if (logLines.length > MAX_LOG) {
-      logLines.splice(0, logLines.length - MAX_LOG);
-      rebuildLog();
-    } else if (logMatches(l)) {
-      logEl.append(logNode(l));
-      logCount();
+    // Past MAX_LOG the oldest line goes, and its row with it (no rebuild of the list).
+    while (logLines.length > MAX_LOG) {
+      const old = logLines.shift();
+      if (old.node && old.node.parentNode === logEl) old.node.remove();
+    }
+    if (logMatches(l)) {
+      l.node = logNode(l);
+      logEl.append(l.node);
       if ($('#log-follow').checked) logEl.scrollTop = logEl.scrollHeight;
-    } else logCount();
+    }
+    logCount();
     message('log', '', line);
   }
   $('#log-filter').addEventListener('change', rebuildLog);

@@ -4,7 +4,7 @@
   'use strict';
 
   const V = window.vfleet;
-  const { $, $$, el, api, HEADERS, fmt, onState, onBusy, message, tcl, go } = V;
+  const { $, $$, el, api, HEADERS, fmt, onState, message, tcl, go } = V;
 
   // ------------------------------------------------------------------ main window: volumes, session
   V.selectedVolume = null; // 1-based: the volume clicked in the list (Free DataVolume's choice)
@@ -31,11 +31,6 @@
     $('#size-text').textContent = s.size ? `${s.size[0]} × ${s.size[1]}` : '—';
     const im = s.image;
     $('#render-time').textContent = im ? `${fmt(im.render_ms, 4)} ms${im.aborted ? ' (aborted)' : ''}` : '—';
-    if ('running' in s) {
-      $('#running-text').textContent = s.running || '—';
-      $('#running-text').title = s.running || '';
-    }
-    if (typeof s.busy === 'boolean' && s.busy !== V.busy) onBusy({ busy: s.busy, command: s.running });
   });
 
   function tfunSummary(t) {
