@@ -583,3 +583,22 @@ puts [dict get [data_info 2] box]
     assert!(lines[7].contains("incommensurate"), "{}", lines[7]);
     assert_eq!(lines[8], "-1.0 -0.5 -0.5 1.0 0.5 0.5");
 }
+
+#[test]
+fn a_prelude_and_a_script_with_arguments_run_before_serving() {
+    let (_d, root) = demo_root(8);
+    std::fs::write(root.join("pre.tcl"), "set height 13\n").unwrap();
+    // A Latin-1 byte in a comment, as legacy scripts have.
+    std::fs::write(
+        root.join("main.tcl"),
+        b"# turn 360\xb0\nresize_image [lindex $argv 0] $height\n",
+    )
+    .unwrap();
+    let gui = start(&root, &["-s", "pre.tcl", "main.tcl", "21"], &[]);
+    let rx = gui.events();
+    wait_for(&rx, "the script's size", |n, v| {
+        n == "state" && v["size"] == json!([21, 13])
+    });
+    let r = gui.tcl("list $argv0 $argv");
+    assert_eq!(r["result"], "main.tcl 21");
+}

@@ -94,7 +94,13 @@
             const chosen = $('#file-image-format').value;
             const cmds = [];
             if (V.state && V.state.image_type && V.state.image_type !== chosen) cmds.push(['set_image_type', chosen]);
-            cmds.push(['save_image', { path: p }]);
+            // After an aborted render save_image refuses the partial picture unless told
+            // -partial: ask, as the command would.
+            const img = V.state && V.state.image;
+            if (img && img.aborted) {
+              if (!window.confirm('The last render was aborted: its picture is partial. Save it anyway?')) return Promise.resolve(false);
+              cmds.push(['save_image', { path: p }, '-partial']);
+            } else cmds.push(['save_image', { path: p }]);
             return tclSeq(cmds, { errorEl: '#file-error' });
           },
         });

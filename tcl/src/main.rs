@@ -260,12 +260,20 @@ fn run_gui(cli: Cli) -> anyhow::Result<i32> {
             port = server.addr.port()
         );
     }
-    let script_path = cli.startup.clone().or(cli.script.clone());
-    set_argv(&mut interp, &cli, script_path.as_deref());
+    // As without the GUI: `-s PRELUDE` first, then SCRIPT with its arguments; each read
+    // as tclsh reads it.
+    set_argv(
+        &mut interp,
+        &cli,
+        cli.script.as_deref().or(cli.startup.as_deref()),
+    );
     let mut status = 0;
-    if let Some(path) = &script_path {
-        let text =
-            std::fs::read_to_string(path).with_context(|| format!("cannot read script {path}"))?;
+    for path in [cli.startup.as_deref(), cli.script.as_deref()]
+        .into_iter()
+        .flatten()
+    {
+        let text = vfleet_tcl::stdlib::io::read_script_file(path)
+            .with_context(|| format!("cannot read script {path}"))?;
         let outcome = script::run_observed(&mut interp, &text, path, &mut |interp, cmd, step| {
             host.script_step(interp, cmd, step)
         });
@@ -275,6 +283,7 @@ fn run_gui(cli: Cli) -> anyhow::Result<i32> {
                 e.message, e.file, e.line
             );
             status = 1;
+            break;
         }
     }
     let repl_thread = if cli.interactive {
