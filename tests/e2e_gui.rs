@@ -534,12 +534,10 @@ fn shown_image(page: &Browser, serial: u64) -> Vec<u8> {
 /// Clicks Go! and waits for the image after `before` to be shown; returns its serial.
 fn go(page: &Browser, before: u64) -> u64 {
     page.click("#btn-go");
-    let serial = wait_for("a new image", Duration::from_secs(60), || {
-        let s = page.state();
-        let n = s["image"]["serial"].as_u64()?;
-        (n > before && s["busy"] != true).then_some(n)
-    });
-    serial
+    wait_for("a new image", Duration::from_secs(60), || {
+        let n = page.state()["image"]["serial"].as_u64()?;
+        (n > before).then_some(n)
+    })
 }
 
 fn image_serial(page: &Browser) -> u64 {

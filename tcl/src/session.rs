@@ -336,7 +336,9 @@ impl Session {
         let loaded = match (&options.format, &options.raw) {
             (DataFormat::Raw, Some(spec)) => vfleet::volume::load_raw(path, spec, bbox),
             (DataFormat::Raw, None) => {
-                return Err(fail("a raw file needs its dimensions and number type".into()))
+                return Err(fail(
+                    "a raw file needs its dimensions and number type".into(),
+                ))
             }
             (_, _) => vfleet::volume::load_with_bbox(path, bbox),
         };

@@ -136,7 +136,9 @@ pub fn load_options(words: &[Value]) -> Result<crate::session::LoadOptions, Exce
             o.raw = Some(spec);
         }
         (DataFormat::Raw, _, _) => {
-            return Err(tcl_error("a raw file needs -dims nx ny nz and -type u8|u16|f32"))
+            return Err(tcl_error(
+                "a raw file needs -dims nx ny nz and -type u8|u16|f32",
+            ))
         }
         (_, None, None) => {}
         _ => return Err(tcl_error("-dims and -type go with -format raw")),
