@@ -90,7 +90,7 @@ pub fn node_path(v: &Value) -> Result<NodePath, Exception> {
             v.as_str()
         ))
     };
-    let list = v.as_list().map_err(|_| bad())?;
+    let list = crate::stdlib::lists::as_list(v).map_err(|_| bad())?;
     list.iter()
         .map(|e| {
             int(e)
@@ -367,6 +367,8 @@ mod tests {
         assert!(node_path(&Value::from("0 -1")).is_err());
         assert!(node_path(&Value::from("x")).is_err());
         assert!(node_path(&Value::from("{")).is_err());
+        // molt's list parser panicked on an unterminated quote (the command fuzzer).
+        assert!(node_path(&Value::from("0 \"1")).is_err());
         assert_eq!(path_value(&NodePath(vec![0, 2])).as_str(), "0 2");
         assert_eq!(path_value(&NodePath::root()).as_str(), "");
         assert_eq!(byte(&Value::from("255")).unwrap(), 255);

@@ -195,8 +195,8 @@ fn restore(interp: &mut Interp, name: &str, s: Snap, relink: Option<usize>) {
 /// The parameter specs of an argument list: names with optional defaults.
 fn parse_params(arglist: &Value) -> Result<Vec<(String, Option<Value>)>, Exception> {
     let mut params = Vec::new();
-    for spec in arglist.as_list()?.iter() {
-        let v = spec.as_list()?;
+    for spec in super::lists::as_list(arglist)?.iter() {
+        let v = super::lists::as_list(spec)?;
         match v.len() {
             1 => params.push((v[0].as_str().to_string(), None)),
             2 => params.push((v[0].as_str().to_string(), Some(v[1].clone()))),
@@ -271,7 +271,7 @@ pub fn cmd_apply(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     if argv.len() < 2 {
         return wrong_args("apply lambdaExpr ?arg ...?");
     }
-    let lambda = argv[1].as_list()?;
+    let lambda = super::lists::as_list(&argv[1])?;
     if !(2..=3).contains(&lambda.len()) {
         return err(&format!(
             "can't interpret \"{}\" as a lambda expression",
@@ -526,7 +526,7 @@ pub fn cmd_return(_interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
     let mut expanded = Vec::new();
     for (k, v) in opts {
         if k == "-options" {
-            let l = v.as_list()?;
+            let l = super::lists::as_list(&v)?;
             for pair in l.chunks(2) {
                 if pair.len() == 2 {
                     expanded.push((pair[0].as_str().to_string(), pair[1].clone()));
@@ -917,7 +917,9 @@ pub fn cmd_switch(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
             _ => {
                 if argv.len() - i > 2
                     || (argv.len() - i == 2
-                        && argv[i + 1].as_list().map(|l| l.len() > 1).unwrap_or(false))
+                        && super::lists::as_list(&argv[i + 1])
+                            .map(|l| l.len() > 1)
+                            .unwrap_or(false))
                 {
                     return err(&format!(
                         "bad option \"{}\": must be -exact, -glob, -indexvar, -matchvar, -nocase, -regexp, or --",

@@ -19,6 +19,35 @@ pub fn index_of(s: &str, len: usize) -> Result<i64, Exception> {
     parse_index(s, len).ok_or_else(|| bad_index(s))
 }
 
+thread_local! {
+    /// Set while [`as_list`] parses, so that the panic hook stays quiet about molt's
+    /// list parser (see there).
+    static PARSING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// `v` as a Tcl list, as [`Value::as_list`] gives it, except that a list with an
+/// unterminated quoted element (`"abc`, `a "b`), on which molt 0.3.1's parser panics, is
+/// Tcl's error `unmatched open quote in list`. Every list argument is read through this.
+pub fn as_list(v: &Value) -> Result<std::rc::Rc<molt::types::MoltList>, Exception> {
+    static QUIET: std::sync::Once = std::sync::Once::new();
+    QUIET.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !PARSING.with(|p| p.get()) {
+                previous(info)
+            }
+        }));
+    });
+    PARSING.with(|p| p.set(true));
+    let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| v.as_list()));
+    PARSING.with(|p| p.set(false));
+    r.unwrap_or_else(|_| {
+        Err(Exception::molt_err(Value::from(
+            "unmatched open quote in list",
+        )))
+    })
+}
+
 /// Concatenates values as `concat` does.
 pub fn concat_values(args: &[Value]) -> Value {
     let parts: Vec<&str> = args
@@ -39,13 +68,13 @@ pub fn cmd_llength(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     if argv.len() != 2 {
         return wrong_args("llength list");
     }
-    Ok(Value::from(argv[1].as_list()?.len() as i64))
+    Ok(Value::from(as_list(&argv[1])?.len() as i64))
 }
 
 fn lindex_path(list: &Value, indices: &[Value]) -> MoltResult {
     let mut cur = list.clone();
     for idx in indices {
-        let l = cur.as_list()?;
+        let l = as_list(&cur)?;
         let i = index_of(idx.as_str(), l.len())?;
         if i < 0 || i as usize >= l.len() {
             return Ok(Value::empty());
@@ -78,7 +107,7 @@ pub fn cmd_lrange(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     if argv.len() != 4 {
         return wrong_args("lrange list first last");
     }
-    let l = argv[1].as_list()?;
+    let l = as_list(&argv[1])?;
     let first = index_of(argv[2].as_str(), l.len())?.max(0);
     let last = index_of(argv[3].as_str(), l.len())?.min(l.len() as i64 - 1);
     if first > last {
@@ -253,7 +282,7 @@ pub fn cmd_lsort(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     for it in items {
         let key = match &index {
             Some(ix) => {
-                let sub = it.as_list()?;
+                let sub = as_list(&it)?;
                 let k = index_of(ix.as_str(), sub.len())?;
                 if k < 0 || k as usize >= sub.len() {
                     return err(&format!(
@@ -394,7 +423,7 @@ pub fn cmd_lsearch(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
             }
             "-start" => {
                 i += 1;
-                start = index_of(argv[i].as_str(), argv[argv.len() - 2].as_list()?.len())?.max(0);
+                start = index_of(argv[i].as_str(), as_list(&argv[argv.len() - 2])?.len())?.max(0);
             }
             o => {
                 return err(&format!(
@@ -405,7 +434,7 @@ pub fn cmd_lsearch(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
         }
         i += 1;
     }
-    let list = argv[argv.len() - 2].as_list()?;
+    let list = as_list(&argv[argv.len() - 2])?;
     let pat = argv[argv.len() - 1].as_str();
     let re = if mode == "regexp" {
         Some(build_regex(pat, nocase)?)
@@ -549,7 +578,7 @@ pub fn cmd_join(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
         return wrong_args("join list ?joinString?");
     }
     let sep = argv.get(2).map(|v| v.as_str()).unwrap_or(" ");
-    let l = argv[1].as_list()?;
+    let l = as_list(&argv[1])?;
     Ok(Value::from(
         l.iter().map(|v| v.as_str()).collect::<Vec<_>>().join(sep),
     ))
@@ -582,6 +611,27 @@ pub fn cmd_split(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
 mod tests {
     fn run(script: &str) -> String {
         super::super::run_for_test(script)
+    }
+
+    #[test]
+    fn an_unterminated_quote_is_an_error_not_a_panic() {
+        // molt's parser panicked on these (found by tests/e2e_fuzz_commands.rs); tclsh 8.6
+        // says "unmatched open quote in list".
+        for list in [r#"{"abc}"#, r#"{a "b}"#, r#"{"a\"b}"#] {
+            assert_eq!(
+                run(&format!("list [catch {{llength {list}}} m] $m")),
+                "1 {unmatched open quote in list}",
+                "{list}"
+            );
+        }
+        assert_eq!(run(r#"llength {"a b" c}"#), "2");
+        assert_eq!(
+            super::as_list(&molt::Value::from("x \"y"))
+                .unwrap_err()
+                .value()
+                .as_str(),
+            "unmatched open quote in list"
+        );
     }
 
     #[test]

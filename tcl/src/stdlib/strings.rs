@@ -150,7 +150,7 @@ fn is_class(class: &str, s: &str, strict: bool) -> Result<bool, Exception> {
         "control" => all(|c| c.is_control()),
         "print" => all(|c| !c.is_control()),
         "graph" => all(|c| !c.is_control() && !c.is_whitespace()),
-        "list" => Value::from(s).as_list().is_ok(),
+        "list" => super::lists::as_list(&Value::from(s)).is_ok(),
         _ => {
             return err(&format!(
                 "bad class \"{}\": must be alnum, alpha, ascii, control, boolean, digit, double, entier, false, graph, integer, list, lower, print, punct, space, true, upper, wideinteger, wordchar, or xdigit",
