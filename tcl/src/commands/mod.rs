@@ -10,6 +10,7 @@ pub mod camera;
 pub mod control;
 pub mod data;
 pub mod gui;
+pub mod help;
 pub mod image;
 pub mod render;
 pub mod tfun;
@@ -109,7 +110,8 @@ pub(crate) fn to_tcl(e: impl std::fmt::Display) -> Exception {
     crate::args::tcl_error(e.to_string())
 }
 
-/// `help ?command?`: lists the VFleet commands, or shows one command's usage.
+/// `help ?command? ?subcommand?`: lists the VFleet commands, or describes one command
+/// (or a `camera`/`tfun` subcommand) with every key, range and default ([`help`]).
 pub fn cmd_help(
     _: &mut Interp,
     _: ContextID,
@@ -117,50 +119,19 @@ pub fn cmd_help(
 ) -> molt::types::MoltResult {
     use molt::types::Value;
     match argv.len() {
-        1 => {
-            let mut text = String::from("VFleet commands (help COMMAND for one):\n");
-            for (_, u) in USAGE {
-                text.push_str("  ");
-                text.push_str(u);
-                text.push('\n');
-            }
-            text.push_str("camera subcommands:\n");
-            for (n, a) in camera::SUBCOMMANDS {
-                text.push_str(&format!("  camera {n} {a}\n"));
-            }
-            text.push_str("tfun subcommands:\n");
-            for (n, a) in tfun::SUBCOMMANDS {
-                text.push_str(&format!("  tfun {n} {a}\n"));
-            }
-            text.push_str(&format!(
-                "set_control keys: {}",
-                control::CONTROL_KEYS.join(" ")
-            ));
-            Ok(Value::from(text))
-        }
-        2 => {
+        1 => Ok(Value::from(help::overview())),
+        2 | 3 => {
             let name = argv[1].as_str();
-            if name == "camera" {
-                let subs: Vec<String> = camera::SUBCOMMANDS
-                    .iter()
-                    .map(|(n, a)| format!("camera {n} {a}"))
-                    .collect();
-                return Ok(Value::from(subs.join("\n")));
-            }
-            if name == "tfun" {
-                let subs: Vec<String> = tfun::SUBCOMMANDS
-                    .iter()
-                    .map(|(n, a)| format!("tfun {n} {a}"))
-                    .collect();
-                return Ok(Value::from(subs.join("\n")));
-            }
-            match USAGE.iter().find(|(n, _)| *n == name) {
-                Some((_, u)) => Ok(Value::from(*u)),
-                None => Err(crate::args::tcl_error(format!(
-                    "no help for \"{name}\": not a VFleet command"
-                ))),
-            }
+            let sub = argv.get(2).map(|v| v.as_str());
+            help::text(name, sub).map(Value::from).ok_or_else(|| {
+                crate::args::tcl_error(match sub {
+                    Some(sub) if USAGE.iter().any(|(n, _)| *n == name) => format!(
+                        "no help for \"{name} {sub}\": not a subcommand of {name} (help {name} lists them)"
+                    ),
+                    _ => format!("no help for \"{name}\": not a VFleet command (help lists them)"),
+                })
+            })
         }
-        _ => Err(crate::args::wrong_args("help ?command?")),
+        _ => Err(crate::args::wrong_args("help ?command? ?subcommand?")),
     }
 }
