@@ -89,6 +89,17 @@ impl Gui {
     }
 }
 
+/// A PNG's pixels as a VFleet image (for timing its encoders; the colours are taken as
+/// they are).
+fn image_from_png(png: &[u8]) -> anyhow::Result<vfleet::image::Image> {
+    let dec = image::load_from_memory(png)?.to_rgba8();
+    let mut img = vfleet::image::Image::new(dec.width() as usize, dec.height() as usize);
+    for (x, y, p) in dec.enumerate_pixels() {
+        img.set(x as usize, y as usize, vfleet::color::Rgba8(p.0));
+    }
+    Ok(img)
+}
+
 fn case(
     vfleet: &Path,
     root: &Path,
@@ -131,6 +142,20 @@ fn case(
             median(go)
         );
     }
+    // What the PNG costs of that: the last 512² picture encoded again.
+    let png = gui.get("/api/image.png")?;
+    let rgba = image_from_png(&png)?;
+    let mut encode = Vec::new();
+    for _ in 0..frames {
+        let t = Instant::now();
+        let _ = rgba.to_png_bytes()?;
+        encode.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+    println!(
+        "{name:<14} of which PNG encoding 512²: median {:6.2} ms ({} kB)",
+        median(encode),
+        png.len() / 1000
+    );
     Ok(())
 }
 
