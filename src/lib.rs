@@ -24,6 +24,7 @@
 
 pub mod atomic;
 pub mod camera;
+pub mod cli;
 pub mod color;
 pub mod composite;
 pub mod demo;

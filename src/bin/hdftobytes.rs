@@ -11,6 +11,9 @@ use std::path::Path;
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
+    if vfleet::cli::help_or_version(command(), &args) {
+        std::process::exit(0);
+    }
     if args.len() != 1 || args[0].starts_with('-') && args[0].len() > 1 {
         eprintln!("usage: hdftobytes file");
         std::process::exit(255);
@@ -19,6 +22,24 @@ fn main() {
         eprintln!("hdftobytes: {e:#}");
         std::process::exit(1);
     }
+}
+
+/// The program described for `--help` and `--version`.
+fn command() -> clap::Command {
+    clap::Command::new("hdftobytes")
+        .version(env!("CARGO_PKG_VERSION"))
+        .about("Writes the bytes VFleet loads from an HDF4 or HDF5 volume file")
+        .after_help(
+            "Writes to standard output exactly the bytes VFleet loads from the file, one per \
+             voxel, x slowest, z fastest, and describes the file on standard error: valid \
+             flag, label, units, coordinate system, format, dimensions, number type and \
+             range.",
+        )
+        .override_usage("hdftobytes file")
+        .arg(vfleet::cli::operand(
+            "file",
+            "The volume file; FILE.h5:/group/dataset names one HDF5 dataset",
+        ))
 }
 
 fn run(path: &Path) -> anyhow::Result<()> {

@@ -54,6 +54,91 @@ impl Tool {
         }
     }
 
+    /// The program described for `--help` and `--version` (see [`crate::cli`]); the
+    /// command line itself is read by [`run`], getopt style.
+    pub fn command(self) -> clap::Command {
+        use crate::cli::{operand, option};
+        let (about, input) = match self {
+            Tool::Bytes => (
+                "Converts raw bytes to a VFleet volume file (uint8)",
+                "Standard input: nx·ny·nz bytes, x slowest, z fastest. The stored range is the \
+                 bytes' own minimum and maximum. Input after the last voxel is not read.",
+            ),
+            Tool::Shorts => (
+                "Converts native-endian 16-bit integers to a VFleet volume file (uint16)",
+                "Standard input: 2·nx·ny·nz bytes of native-endian uint16, x slowest, z \
+                 fastest. Every value is rescaled to 0..65535 over the data's range, which is \
+                 stored as the original minimum and maximum.",
+            ),
+            Tool::Floats => (
+                "Converts floating-point numbers to a VFleet volume file (float32)",
+                "Standard input: nx·ny·nz numbers, x slowest, z fastest: ASCII text separated \
+                 by any white space, or with -b native-endian float32. The stored range is the \
+                 data's minimum and maximum unless -M or -m gives an end.",
+            ),
+        };
+        let mut cmd = clap::Command::new(self.name())
+            .version(env!("CARGO_PKG_VERSION"))
+            .about(about)
+            .override_usage(self.usage().trim_start_matches("usage: ").to_string())
+            .disable_help_flag(true)
+            .disable_version_flag(true)
+            .arg(option('l', "LABEL", "The dataset's label"))
+            .arg(option('u', "UNITS", "The dataset's units"))
+            .arg(option('f', "FORMAT", "The dataset's format string"))
+            .arg(option('c', "COORDSYS", "The dataset's coordinate system"))
+            .arg(option(
+                'o',
+                "OUTFILE",
+                match self {
+                    Tool::Bytes => "The file to write (default bytes.hdf; .h5 or .hdf5: HDF5)",
+                    Tool::Shorts => "The file to write (default shorts.hdf; .h5 or .hdf5: HDF5)",
+                    Tool::Floats => "The file to write (default floats.hdf; .h5 or .hdf5: HDF5)",
+                },
+            ));
+        match self {
+            Tool::Bytes => cmd = cmd.arg(option('s', "SKIP", "Header bytes to skip first")),
+            Tool::Shorts => {}
+            Tool::Floats => {
+                cmd = cmd
+                    .arg(
+                        option(
+                            'b',
+                            "F",
+                            "Binary float32 input; -bF: Fortran (one 4-byte record marker \
+                             skipped, dimensions written reversed)",
+                        )
+                        .num_args(0..=1),
+                    )
+                    .arg(option(
+                        's',
+                        "SKIP",
+                        "Header bytes to skip first (binary C input)",
+                    ))
+                    .arg(option('M', "MAX", "The top of the stored range"))
+                    .arg(option('m', "MIN", "The bottom of the stored range"))
+            }
+        }
+        cmd.arg(operand("nx", "Voxels along x (positive)"))
+            .arg(operand("ny", "Voxels along y (positive)"))
+            .arg(operand("nz", "Voxels along z (positive)"))
+            .arg(
+                clap::Arg::new("help")
+                    .short('h')
+                    .long("help")
+                    .action(clap::ArgAction::Help)
+                    .help("Print help"),
+            )
+            .arg(
+                clap::Arg::new("version")
+                    .short('V')
+                    .long("version")
+                    .action(clap::ArgAction::Version)
+                    .help("Print version"),
+            )
+            .after_help(input)
+    }
+
     /// The default output file.
     pub fn default_output(self) -> &'static str {
         match self {
@@ -381,6 +466,9 @@ fn floats(
 /// prints the usage line (exit 255) or the error (exit 1).
 pub fn main_for(tool: Tool) -> ! {
     let args: Vec<String> = std::env::args().skip(1).collect();
+    if crate::cli::help_or_version(tool.command(), &args) {
+        std::process::exit(0);
+    }
     let stdin = std::io::stdin();
     let mut lock = stdin.lock();
     match run(tool, &args, &mut lock) {
