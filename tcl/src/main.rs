@@ -7,9 +7,17 @@ use vfleet_actors::fault::{Fault, FaultKind};
 use vfleet_actors::RendererConfig;
 use vfleet_tcl::{interrupt, progress, repl, script, Session};
 
-/// VFleet: a volume renderer driven by Tcl scripts.
+/// VFleet: a parallel volume renderer driven by Tcl scripts.
+///
+/// Runs SCRIPT, a Tcl script that loads data and a transfer function, turns the model or
+/// the camera, renders and saves images (load_data, load_tfun, rotate, render,
+/// save_image...), with ARG... in argv; with no script (or after it, with -i) it reads
+/// commands at an interactive prompt. At the prompt "help" lists the VFleet commands and "help COMMAND"
+/// describes one with its keys, ranges and defaults. --gui serves the original's windows
+/// (image, camera, settings, transfer-function editor, slices, log) as a web page. The
+/// manual page is vfleet(1).
 #[derive(Parser, Debug)]
-#[command(name = "vfleet", version, about)]
+#[command(name = "vfleet", version)]
 struct Cli {
     /// Number of ray casters (the actor tree of compositors and ray casters, each caster
     /// with its own part of the volume); 0 or absent: local mode, one ray caster.
