@@ -28,3 +28,5 @@ if ! command -v cargo >/dev/null 2>&1; then
         exit 1
     fi
 fi
+# The manual page: `man vfleet`.
+source "$(dirname "${BASH_SOURCE[0]}")/man_setup.sh"
