@@ -485,7 +485,8 @@ fn bad_table_rows() {
         &table_with_row(17, ":5 1 2 3 4"),
         20,
         1,
-        "Table row 18 of 256",
+        // The row after the one labelled 16 (the 18th): named by the file's labels.
+        "the Table row after the one labelled 16 (of 256)",
     );
     // Only 255 rows.
     let short = format!(
@@ -494,7 +495,12 @@ fn bad_table_rows() {
             .map(|i| format!("{i}: 0 0 0 0 \n"))
             .collect::<String>()
     );
-    let e = fails(&short, 259, 1, "GradTable row 256 of 256");
+    let e = fails(
+        &short,
+        259,
+        1,
+        "the GradTable row after the one labelled 254 (of 256)",
+    );
     assert!(e.to_string().ends_with("found end of file"));
     let e = fails("3 1 T\n0\n7", 3, 1, "':' after table index");
     assert!(
@@ -522,7 +528,7 @@ fn missing_dvol() {
         "7 1 GradTableTransferFunction\n0: 0 0 0 0",
         2,
         2,
-        "Table row 1 of 256",
+        "the first GradTable row (of 256, labelled 0..=255)",
     );
     fails("3 1 TableTransferFunction x", 1, 27, "DVOL");
 }
@@ -777,4 +783,39 @@ fn crlf_and_tab_separated_files_parse_the_same() {
     );
     // A table row may put the colon's values on the next line.
     assert_eq!(parse_tfn(&text.replace(": ", ":\n")).unwrap(), tf);
+}
+
+/// Errors name a table row by the file's own labels (`IDX:`), not by a count of rows: the
+/// row after a skipped label, or after rows out of order, is named by the label before it.
+#[test]
+fn row_errors_follow_the_files_labels() {
+    // Labels 0..=9, then 11 (10 skipped), then a row whose label is unreadable: the 12th
+    // row, after the one labelled 11 (a count would say row 12, or row 11 from 0).
+    let text = format!(
+        "3 1 TableTransferFunction\n0\n{}11: 0 0 0 0\nx: 0 0 0 0\n",
+        (0..10)
+            .map(|i| format!("{i}: 0 0 0 0\n"))
+            .collect::<String>()
+    );
+    fails(
+        &text,
+        14,
+        1,
+        "the Table row after the one labelled 11 (of 256)",
+    );
+    // Out of order: 5 then 3; the row after the one labelled 3 has an index of 300.
+    let e = fails(
+        "3 1 TableTransferFunction\n0\n5: 0 0 0 0\n3: 1 1 1 1\n300: 0 0 0 0\n",
+        5,
+        1,
+        "the Table row after the one labelled 3 (of 256): an index 0..=255",
+    );
+    assert!(e.to_string().ends_with("found \"300\""), "{e}");
+    // A bad value inside a row names that row's label.
+    fails(
+        "3 1 TableTransferFunction\n0\n0: 0 0 0 0\n7: 1 1 x 1\n",
+        4,
+        8,
+        "the blue value of Table row 7",
+    );
 }

@@ -195,3 +195,48 @@ fn check_rejects_out_of_range_values_and_misspelled_type_names() {
         "{err}"
     );
 }
+
+/// `check` rejects every negative weight (a Sum's or SSum's child weights, a Mask's two
+/// weights) as FILE:LINE:COL, with every other problem of the file; VFleet still reads
+/// such a file as the original did.
+#[test]
+fn check_rejects_negative_weights() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = "2 0 SumTransferFunction\n\
+                2\n\
+                1.0 -0.5\n\
+                1 0 BoundBoxTransferFunction\n\
+                8 0 SSumTransferFunction\n\
+                1\n  -2e0\n\
+                9 0 MaskTransferFunction\n\
+                0 -1.0 0 0.25\n";
+    let f = dir.path().join("neg.tfn");
+    std::fs::write(&f, text).unwrap();
+    let f = f.to_str().unwrap();
+    let (rc, out, err) = tool(&["check", f]);
+    assert_eq!(rc, 1, "{out}{err}");
+    assert!(out.is_empty(), "{out}");
+    assert_eq!(
+        err,
+        format!(
+            "{f}:3:5: Sum weight 2 of 2 is -0.5, a negative weight (read as it is)\n\
+             {f}:7:3: SSum weight 1 of 1 is -2e0, a negative weight (read as it is)\n\
+             {f}:9:3: the Mask weight MASKW is -1.0, a negative weight (read as it is)\n"
+        )
+    );
+    // Positive and zero weights pass.
+    let ok = dir.path().join("ok.tfn");
+    std::fs::write(
+        &ok,
+        "2 0 SumTransferFunction\n1\n0.0\n1 0 BoundBoxTransferFunction\n",
+    )
+    .unwrap();
+    let (rc, out, err) = tool(&["check", ok.to_str().unwrap()]);
+    assert_eq!(rc, 0, "{out}{err}");
+    // The reader keeps the weights as written.
+    let tf = vfleet::tfun::read_tfn(std::path::Path::new(f)).unwrap();
+    let vfleet::tfun::TransferFunction::Sum(children) = tf else {
+        panic!("a Sum")
+    };
+    assert_eq!(children[1].weight, -0.5);
+}

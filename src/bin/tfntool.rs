@@ -2,9 +2,9 @@
 //!
 //! ```text
 //! tfntool check FILE...   parse strictly; "FILE: ok (Sum of 2, ndata 1)", or the syntax error,
-//!                         or every colour value outside 0..=255 and every type name that is
-//!                         not its type code's (exit 1); a wrong NDATA (accepted and
-//!                         recomputed) is warned about on stderr
+//!                         or every colour value outside 0..=255, every type name that is
+//!                         not its type code's and every negative weight (exit 1); a wrong
+//!                         NDATA (accepted and recomputed) is warned about on stderr
 //! tfntool tree FILE       an indented outline of the tree
 //! tfntool fmt FILE        the canonical text, byte for byte as VFleet writes it, on stdout
 //!                         (what it corrected, as `check` reports it, is warned about on stderr)
@@ -35,8 +35,8 @@ struct Cli {
 #[derive(Subcommand)]
 enum Cmd {
     /// Parse each file strictly and report "ok", the first syntax error, or every colour
-    /// value out of range and every misspelled type name, as FILE:LINE:COL (exit status 1
-    /// if any file fails).
+    /// value out of range, every misspelled type name and every negative weight, as
+    /// FILE:LINE:COL (exit status 1 if any file fails).
     Check {
         /// The `.tfn` files.
         #[arg(required = true)]

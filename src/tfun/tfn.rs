@@ -24,9 +24,12 @@
 //!   tree's [`TransferFunction::ndata`] is what the writer emits.
 //! * Table and Block colour components go through [`sat8`]: values above 255 saturate to
 //!   255, negative values wrap modulo 256 (`-1` → 255), exactly as the original did.
-//!   Each such value, and each misspelled type name, is reported with its line and column
-//!   by [`read_tfn_checked`] ([`TfnChecked::problems`]): `tfntool check` rejects the file,
-//!   VFleet's `load_tfun` loads it and logs a warning for each.
+//!   Each such value, each misspelled type name, and each negative weight (of a Sum's or
+//!   SSum's child, or a Mask's MASKW and INPUTW; read as it is) is reported with its line
+//!   and column by [`read_tfn_checked`] ([`TfnChecked::problems`]): `tfntool check`
+//!   rejects the file, VFleet's `load_tfun` loads it and logs a warning for each.
+//! * A table row is named in errors by the file's own label (`IDX:`); a row whose label
+//!   cannot be read is "the row after the one labelled N".
 //! * Integers must fit a C `int` (32 bits); larger ones are an error (overflow was
 //!   undefined in the original).
 //! * An exponent marker without digits (`1e`, `2.5e+`) is an error, as in glibc's `scanf`
@@ -327,6 +330,25 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// A weight (`%f`), recording a problem when it is negative (read as it is, as the
+    /// original did); `what` names it for both messages, its words before " (" for the
+    /// problem.
+    fn weight(&mut self, what: &dyn Fn() -> String) -> PResult<f32> {
+        self.skip_ws();
+        let start = self.pos;
+        let v = self.real(what)?;
+        if v < 0.0 {
+            let text = &self.src[start..self.pos];
+            let name = what();
+            let name = name.split(" (").next().unwrap_or_default().to_string();
+            self.problem(
+                start,
+                format!("{name} is {text}, a negative weight (read as it is)"),
+            );
+        }
+        Ok(v)
+    }
+
     fn starts_with_ci(&self, at: usize, word: &str) -> bool {
         self.b
             .get(at..at + word.len())
@@ -560,7 +582,8 @@ impl<'a> Parser<'a> {
         let n = n as usize;
         let mut weights = Vec::new();
         for i in 0..n {
-            weights.push(self.real(&|| format!("{kind} weight {} of {n} (a real number)", i + 1))?);
+            weights
+                .push(self.weight(&|| format!("{kind} weight {} of {n} (a real number)", i + 1))?);
         }
         let mut out = Vec::with_capacity(n);
         for weight in weights {
@@ -575,8 +598,15 @@ impl<'a> Parser<'a> {
     fn table(&mut self, kind: &str) -> PResult<Table> {
         let (dvol, _) = self.int(&|| format!("the {kind} data-volume index DVOL"))?;
         let mut t = Table::new(dvol);
-        for row in 1..=256 {
-            let (idx, ipos) = self.int(&|| format!("{kind} row {row} of 256: an index 0..=255"))?;
+        // Rows are named by the file's own labels (`IDX:`): a row whose label cannot be
+        // read is "the row after the one labelled N".
+        let mut previous: Option<i32> = None;
+        for _ in 0..256 {
+            let row = match previous {
+                None => format!("the first {kind} row (of 256, labelled 0..=255)"),
+                Some(p) => format!("the {kind} row after the one labelled {p} (of 256)"),
+            };
+            let (idx, ipos) = self.int(&|| format!("{row}: an index 0..=255"))?;
             if self.peek(self.pos) != Some(b':') {
                 let found = if self.pos >= self.b.len() {
                     format!("{:?} then end of file", &self.src[ipos..self.pos])
@@ -593,10 +623,11 @@ impl<'a> Parser<'a> {
             if !(0..=255).contains(&idx) {
                 return Err(self.err_found(
                     ipos,
-                    format!("{kind} row {row} of 256: an index 0..=255"),
+                    format!("{row}: an index 0..=255"),
                     format!("{:?}", idx.to_string()),
                 ));
             }
+            previous = Some(idx);
             self.pos += 1;
             let mut c = [0u8; 4];
             for (ch, name) in c.iter_mut().zip(["red", "green", "blue", "alpha"]) {
@@ -630,9 +661,10 @@ impl<'a> Parser<'a> {
 
     fn mask(&mut self, depth: usize) -> PResult<Mask> {
         let (maskp, _) = self.int(&|| "the Mask presence flag MASKP".into())?;
-        let mask_weight = self.real(&|| "the Mask weight MASKW (a real number)".into())?;
+        let mask_weight = self.weight(&|| "the Mask weight MASKW (a real number)".into())?;
         let (inputp, _) = self.int(&|| "the Mask presence flag INPUTP".into())?;
-        let input_weight = self.real(&|| "the Mask input weight INPUTW (a real number)".into())?;
+        let input_weight =
+            self.weight(&|| "the Mask input weight INPUTW (a real number)".into())?;
         let mask = if maskp != 0 {
             Some(Box::new(self.tfun(depth + 1)?))
         } else {
