@@ -7,13 +7,15 @@
 //!
 //! How it runs:
 //!
-//! * A *case* is one fuzzed command. A proptest case is a run of [`RUN`] commands; after
-//!   each run the session renders a 24×24 picture in whatever state the commands left it
-//!   (every fuzzed `render` and `render_preview` is timed as well), then it is put back in
-//!   a known state with commands only (data freed and loaded again, the transfer
-//!   function, camera, orientation, every `set_control`/`set_quality` key, image size and
-//!   type), and it must render the reference picture it rendered at the start, bit for
-//!   bit. So renders come every [`RUN`] cases, plus the fuzzed ones.
+//! * A *case* is one fuzzed command: called through its function, or (one in four) as a
+//!   Tcl command through the interpreter, its words quoted as a list. A proptest case is
+//!   a run of [`RUN`] commands; after each run the session renders a 24×24 picture in
+//!   whatever state the commands left it (every fuzzed `render` and `render_preview` is
+//!   timed as well), then it is put back in a known state with commands only (data
+//!   freed and loaded again, the transfer function, camera, orientation, every
+//!   `set_control`/`set_quality` key, image size and type), and it must render the
+//!   reference picture it rendered at the start, bit for bit. So renders come every
+//!   [`RUN`] cases, plus the fuzzed ones.
 //! * Properties: no command panics; no render takes longer than [`DEADLINE`]; the
 //!   reference picture comes back; `camera get` and `get_orientation` read as at the start.
 //! * [`RUNS`] runs of [`RUN`] commands: 40 000 cases by default (`VFLEET_FUZZ_RUNS`
@@ -38,7 +40,7 @@ use vfleet_tcl::Session;
 
 /// Fuzzed commands per proptest case (between two checks of the reference picture).
 const RUN: usize = 80;
-/// Proptest cases by default: `RUNS × RUN` = 40 000 fuzzed commands (about 7 s on two
+/// Proptest cases by default: `RUNS × RUN` = 40 000 fuzzed commands (about 10 s on two
 /// cores in the dev profile).
 const RUNS: u32 = 500;
 /// The longest any render may take.
@@ -548,6 +550,25 @@ impl Fuzz {
             })
     }
 
+    /// Evaluates `words` as one Tcl command, quoted as a list, through the interpreter
+    /// (its parser and substitutions, and the commands' registration).
+    fn eval_words(&mut self, words: &[String]) -> Result<Result<String, String>, String> {
+        let argv: Vec<Value> = words.iter().map(|w| Value::from(w.as_str())).collect();
+        let script = vfleet_tcl::stdlib::tcl_list(argv).as_str().to_string();
+        let interp = &mut self.interp;
+        catch_unwind(AssertUnwindSafe(|| interp.eval(&script)))
+            .map(|r| {
+                r.map(|v| v.as_str().to_string())
+                    .map_err(|e| e.value().to_string())
+            })
+            .map_err(|p| {
+                p.downcast_ref::<String>()
+                    .cloned()
+                    .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+                    .unwrap_or_else(|| "a panic".into())
+            })
+    }
+
     /// Notes how long a render took and checks the deadline.
     fn timed(&mut self, what: &str, took: Duration) -> Result<(), TestCaseError> {
         self.renders += 1;
@@ -614,7 +635,13 @@ impl Fuzz {
             confine(&mut words, &self.tmp);
             self.cases += 1;
             let start = Instant::now();
-            let r = self.call(&words);
+            // One command in four goes through the interpreter, the others straight to
+            // the command's function.
+            let r = if self.cases % 4 == 0 {
+                self.eval_words(&words)
+            } else {
+                self.call(&words)
+            };
             let took = start.elapsed();
             match r {
                 Err(p) => return Err(TestCaseError::fail(format!("{words:?} panicked: {p}"))),
