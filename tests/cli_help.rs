@@ -79,3 +79,29 @@ fn the_converters_command_lines_are_unchanged() {
     assert_eq!(code, 255);
     assert_eq!(out, "");
 }
+
+/// `vfleet-demo-data --dims` takes the form its help shows, `NX,NY,NZ`, and three words.
+#[test]
+fn demo_data_dims_take_commas_or_three_words() {
+    let dir = tempfile::tempdir().unwrap();
+    let bin = env!("CARGO_BIN_EXE_vfleet-demo-data");
+    for (i, dims) in [
+        &["--dims", "3,4,5"][..],
+        &["--dims", "3", "4", "5"],
+        &["--dims=3,4,5"],
+    ]
+    .iter()
+    .enumerate()
+    {
+        let out = dir.path().join(format!("d{i}.hdf"));
+        let mut args: Vec<&str> = dims.to_vec();
+        args.push(out.to_str().unwrap());
+        let (code, _, err) = run(bin, &args);
+        assert_eq!(code, 0, "{dims:?}: {err}");
+        assert!(err.contains("(3x4x5, frame 0)"), "{dims:?}: {err}");
+    }
+    let (code, _, _) = run(bin, &["--dims", "3,4", "x.hdf"]);
+    assert_eq!(code, 2);
+    let (_, help, _) = run(bin, &["--help"]);
+    assert!(help.contains("NX,NY,NZ"), "{help}");
+}

@@ -14,8 +14,8 @@ struct Args {
     /// Edge length in voxels of the cubic volume (1 … 1024).
     #[arg(long, default_value_t = 64)]
     size: usize,
-    /// Explicit dimensions `NX,NY,NZ` (overrides --size).
-    #[arg(long, value_delimiter = ',', num_args = 3)]
+    /// Explicit dimensions, as three words or one `NX,NY,NZ` (overrides --size).
+    #[arg(long, num_args = 3, value_names = ["NX", "NY", "NZ"])]
     dims: Option<Vec<usize>>,
     /// Number of frames of a time series.
     #[arg(long, default_value_t = 1)]
@@ -31,7 +31,7 @@ struct Args {
 }
 
 fn main() -> anyhow::Result<()> {
-    let a = Args::parse();
+    let a = Args::parse_from(split_dims(std::env::args()));
     let dims = match &a.dims {
         Some(d) => [d[0], d[1], d[2]],
         None => [a.size; 3],
@@ -55,4 +55,48 @@ fn main() -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// `--dims NX,NY,NZ` and `--dims=NX,NY,NZ` as `--dims NX NY NZ`, the form clap reads.
+fn split_dims(args: impl Iterator<Item = String>) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut after_dims = false;
+    for a in args {
+        let value = match a.strip_prefix("--dims=") {
+            Some(v) => {
+                out.push("--dims".to_string());
+                Some(v.to_string())
+            }
+            None if after_dims => Some(a.clone()),
+            None => None,
+        };
+        after_dims = a == "--dims";
+        match value {
+            Some(v) if v.contains(',') => out.extend(v.split(',').map(String::from)),
+            Some(v) => out.push(v),
+            None => out.push(a),
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn dims_with_commas_become_three_words() {
+        let s = |v: &[&str]| super::split_dims(v.iter().map(|s| s.to_string()));
+        assert_eq!(
+            s(&["p", "--dims", "4,5,6", "o"]),
+            ["p", "--dims", "4", "5", "6", "o"]
+        );
+        assert_eq!(
+            s(&["p", "--dims=4,5,6", "o"]),
+            ["p", "--dims", "4", "5", "6", "o"]
+        );
+        assert_eq!(
+            s(&["p", "--dims", "4", "5", "6", "o"]),
+            ["p", "--dims", "4", "5", "6", "o"]
+        );
+        assert_eq!(s(&["p", "a,b"]), ["p", "a,b"]);
+    }
 }
