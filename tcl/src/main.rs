@@ -12,10 +12,10 @@ use vfleet_tcl::{interrupt, progress, repl, script, Session};
 /// Runs SCRIPT, a Tcl script that loads data and a transfer function, turns the model or
 /// the camera, renders and saves images (load_data, load_tfun, rotate, render,
 /// save_image...), with ARG... in argv; with no script (or after it, with -i) it reads
-/// commands at an interactive prompt. At the prompt "help" lists the VFleet commands and "help COMMAND"
-/// describes one with its keys, ranges and defaults. --gui serves the original's windows
-/// (image, camera, settings, transfer-function editor, slices, log) as a web page. The
-/// manual page is vfleet(1).
+/// commands at an interactive prompt. At the prompt "help" lists the VFleet commands and
+/// "help COMMAND" describes one with its keys, ranges and defaults. --gui serves the
+/// original's windows (image, camera, settings, transfer-function editor, slices, log) as
+/// a web page. The manual page is vfleet(1).
 #[derive(Parser, Debug)]
 #[command(name = "vfleet", version)]
 struct Cli {
