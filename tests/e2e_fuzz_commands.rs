@@ -297,7 +297,15 @@ fn node_path_word() -> BoxedStrategy<String> {
             .map(|i| i.to_string())
             .collect::<Vec<_>>()
             .join(" ")),
-        1 => prop::sample::select(vec!["-1", "x", "{", "0 -1", "{0 1}", "99999999999999999999", "0 1 2 3 4 5 6"])
+        1 => prop::sample::select(vec![
+            "-1",
+            "x",
+            "{",
+            "0 -1",
+            "{0 1}",
+            "99999999999999999999",
+            "0 1 2 3 4 5 6",
+        ])
             .prop_map(String::from),
     ]
     .boxed()
@@ -815,7 +823,8 @@ fn every_command_with_random_arguments_leaves_the_session_rendering_its_referenc
     let result = runner.run(&strategy, |commands| fuzz.borrow_mut().run(&commands));
     let fuzz = fuzz.into_inner();
     println!(
-        "command fuzzer: {} cases ({} accepted; {} runs of {RUN}), {} renders, longest render {:?} ({}), {:?} in all",
+        "command fuzzer: {} cases ({} accepted; {} runs of {RUN}), {} renders, \
+         longest render {:?} ({}), {:?} in all",
         fuzz.cases,
         fuzz.accepted,
         runs,

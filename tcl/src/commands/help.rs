@@ -230,7 +230,8 @@ integer and clamped to 1..90, as the dialog's slider did (default 15).",
     (
         "set_hither_yon",
         "Sets the near and far clipping distances along the ray, from the eye (perspective) \
-or from the image plane through the eye (parallel): rounded to 3 decimals, YON ≥ 0 and HITHER from 0 to YON. \
+or from the image plane through the eye (parallel): rounded to 3 decimals, YON ≥ 0 and \
+HITHER from 0 to YON. \
 The camera placed for a volume uses 0.01 and 1.5 times the eye's distance.",
     ),
     (
@@ -260,10 +261,7 @@ look-at point moves too when AMOUNT is not less than their distance.",
         "save_list",
         "Writes the camera list to FILENAME as a Tcl script of camera commands.",
     ),
-    (
-        "list_size",
-        "Returns the number of cameras in the list.",
-    ),
+    ("list_size", "Returns the number of cameras in the list."),
     (
         "choose",
         "Makes camera INDEX of the list (1-based) the current camera.",
