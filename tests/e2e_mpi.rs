@@ -448,7 +448,16 @@ mod over_mpi {
             .current_dir(d)
             .stdin(std::process::Stdio::null())
             .stdout(std::process::Stdio::piped());
-        let mut child = c.spawn().expect("mpirun");
+        /// mpirun, killed if the test fails before Quit ends it.
+        struct Job(std::process::Child);
+        impl Drop for Job {
+            fn drop(&mut self) {
+                let _ = self.0.kill();
+                let _ = self.0.wait();
+            }
+        }
+        let mut job = Job(c.spawn().expect("mpirun"));
+        let child = &mut job.0;
         let mut reader = BufReader::new(child.stdout.take().unwrap());
         let mut url = String::new();
         reader.read_line(&mut url).unwrap();
