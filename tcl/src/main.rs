@@ -155,33 +155,8 @@ fn run(cli: Cli) -> anyhow::Result<i32> {
     let mut interp = vfleet_tcl::interpreter(session);
     interrupt::install();
 
-    // `-s PRELUDE` runs first; then SCRIPT, with `argv0` its name and `argv` the words
-    // after it (with `-s` alone, `argv0` is the prelude's name).
     let script_path = cli.startup.clone().or(cli.script.clone());
-    set_argv(
-        &mut interp,
-        &cli,
-        cli.script.as_deref().or(cli.startup.as_deref()),
-    );
-
-    let mut status = 0;
-    for path in [cli.startup.as_deref(), cli.script.as_deref()]
-        .into_iter()
-        .flatten()
-    {
-        // As tclsh reads it: UTF-8, and any byte that is not UTF-8 as Latin-1.
-        let text = vfleet_tcl::stdlib::io::read_script_file(path)
-            .with_context(|| format!("cannot read script {path}"))?;
-        if let Err(e) = script::run(&mut interp, &text, path) {
-            eprintln!(
-                "Tcl error: {}\n    (file \"{}\" line {})",
-                e.message, e.file, e.line
-            );
-            // An error in the prelude ends the run: the script may rely on it.
-            status = 1;
-            break;
-        }
-    }
+    let mut status = run_scripts(&mut interp, &cli, &mut |_, _, _| {})?;
     let tty = std::io::stdin().is_terminal();
     if (script_path.is_none() && tty) || cli.interactive {
         repl::run(&mut interp).context("the interactive prompt failed")?;
@@ -268,32 +243,10 @@ fn run_gui(cli: Cli) -> anyhow::Result<i32> {
             port = server.addr.port()
         );
     }
-    // As without the GUI: `-s PRELUDE` first, then SCRIPT with its arguments; each read
-    // as tclsh reads it.
-    set_argv(
-        &mut interp,
-        &cli,
-        cli.script.as_deref().or(cli.startup.as_deref()),
-    );
-    let mut status = 0;
-    for path in [cli.startup.as_deref(), cli.script.as_deref()]
-        .into_iter()
-        .flatten()
-    {
-        let text = vfleet_tcl::stdlib::io::read_script_file(path)
-            .with_context(|| format!("cannot read script {path}"))?;
-        let outcome = script::run_observed(&mut interp, &text, path, &mut |interp, cmd, step| {
-            host.script_step(interp, cmd, step)
-        });
-        if let Err(e) = outcome {
-            eprintln!(
-                "Tcl error: {}\n    (file \"{}\" line {})",
-                e.message, e.file, e.line
-            );
-            status = 1;
-            break;
-        }
-    }
+    // As without the GUI, each command shown in the pages.
+    let status = run_scripts(&mut interp, &cli, &mut |interp, cmd, step| {
+        host.script_step(interp, cmd, step)
+    })?;
     let repl_thread = if cli.interactive {
         let mut remote = RemoteInterp::new(req_tx.clone());
         Some(
@@ -319,6 +272,38 @@ fn run_gui(cli: Cli) -> anyhow::Result<i32> {
     interp.context::<Session>(ctx).shutdown();
     server.stop();
     Ok(status)
+}
+
+/// Runs `-s PRELUDE`, then SCRIPT, with `argv0` the script's name and `argv` the words
+/// after it (with `-s` alone, `argv0` is the prelude's name); each file read as tclsh
+/// reads it (UTF-8, any byte that is not UTF-8 as Latin-1), `observer` told of each
+/// top-level command. An error prints tclsh's message and ends the run (the script may
+/// rely on the prelude): the exit status, 0 or 1.
+fn run_scripts(
+    interp: &mut molt::Interp,
+    cli: &Cli,
+    observer: &mut dyn FnMut(&mut molt::Interp, &str, script::Step<'_>),
+) -> anyhow::Result<i32> {
+    set_argv(
+        interp,
+        cli,
+        cli.script.as_deref().or(cli.startup.as_deref()),
+    );
+    for path in [cli.startup.as_deref(), cli.script.as_deref()]
+        .into_iter()
+        .flatten()
+    {
+        let text = vfleet_tcl::stdlib::io::read_script_file(path)
+            .with_context(|| format!("cannot read script {path}"))?;
+        if let Err(e) = script::run_observed(interp, &text, path, observer) {
+            eprintln!(
+                "Tcl error: {}\n    (file \"{}\" line {})",
+                e.message, e.file, e.line
+            );
+            return Ok(1);
+        }
+    }
+    Ok(0)
 }
 
 /// Sets `argv0`, `argc` and `argv` as tclsh does.
