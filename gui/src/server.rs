@@ -469,26 +469,15 @@ pub fn start(
             let sys = actix_web::rt::System::new();
             sys.block_on(async move {
                 let server = HttpServer::new(move || {
-                    App::new()
-                        .app_data(data.clone())
-                        .app_data(web::PayloadConfig::new(1 << 20))
-                        .route("/", web::get().to(index))
-                        .route("/core.js", web::get().to(asset))
-                        .route("/windows.js", web::get().to(asset))
-                        .route("/menus.js", web::get().to(asset))
-                        .route("/files.js", web::get().to(asset))
-                        .route("/mainwindow.js", web::get().to(asset))
-                        .route("/trackball.js", web::get().to(asset))
-                        .route("/camera.js", web::get().to(asset))
-                        .route("/settings.js", web::get().to(asset))
-                        .route("/editor.js", web::get().to(asset))
-                        .route("/slices.js", web::get().to(asset))
-                        .route("/logger.js", web::get().to(asset))
-                        .route("/console.js", web::get().to(asset))
-                        .route("/app.js", web::get().to(asset))
-                        .route("/help.js", web::get().to(asset))
-                        .route("/style.css", web::get().to(asset))
-                        .route("/api/state", web::get().to(state))
+                    // Every built-in file of the page is served by `asset`.
+                    let app = crate::assets::FILES.iter().fold(
+                        App::new()
+                            .app_data(data.clone())
+                            .app_data(web::PayloadConfig::new(1 << 20))
+                            .route("/", web::get().to(index)),
+                        |app, a| app.route(a.path, web::get().to(asset)),
+                    );
+                    app.route("/api/state", web::get().to(state))
                         .route("/api/events", web::get().to(events))
                         .route("/api/tcl", web::post().to(tcl))
                         .route("/api/preview", web::post().to(preview))
