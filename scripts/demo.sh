@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job: builds VFleet, generates the built-in demo data and renders the
-# guide's 360-degree rotation of it. Frames land in out/demo/.
+# guide's 360-degree rotation of it. Frames land in out/demo/, with an animated PNG of
+# them (rotate.png) and a contact sheet (rotate_sheet.png) beside them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
@@ -15,3 +16,5 @@ echo "demo data: $out/data/vortex.hdf ($(grep -i dims "$out/data/vortex.info" | 
 (cd "$out" && "../../$bin/vfleet" -q ../../examples/rotate.tcl)
 n=$(ls "$out"/rotate*.tiff | wc -l)
 echo "rendered $n frames of a 360-degree rotation: $out/rotate000.tiff ... $(ls "$out"/rotate*.tiff | tail -1)"
+"$bin/vfleet-montage" --animation "$out/rotate.png" --sheet "$out/rotate_sheet.png" "$out"/rotate[0-9]*.tiff
+echo "to look at: $out/rotate.png (animated PNG: open it in a web browser) and $out/rotate_sheet.png (every frame in a grid)"
