@@ -19,6 +19,7 @@ const PROGRAMS: &[(&str, &str)] = &[
     ("hdftobytes", env!("CARGO_BIN_EXE_hdftobytes")),
     ("tfntool", env!("CARGO_BIN_EXE_tfntool")),
     ("vfleet-demo-data", env!("CARGO_BIN_EXE_vfleet-demo-data")),
+    ("vfleet-montage", env!("CARGO_BIN_EXE_vfleet-montage")),
 ];
 
 #[test]
