@@ -139,6 +139,45 @@ fn prompt_edits_recalls_completes_reports_and_leaves() {
     assert!(!history.contains("puts never"), "{history}");
 }
 
+/// Tab twice lists the candidates; file names complete after the commands that take
+/// files; `history` lists what was entered, as tclsh lists it.
+#[test]
+fn tab_lists_candidates_completes_file_names_and_history_lists() {
+    let dir = tempfile::tempdir().unwrap();
+    let home = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("scene_script.tcl"),
+        "puts [string toupper sourced_ok]\n",
+    )
+    .unwrap();
+    let mut p = spawn_repl(dir.path(), home.path(), &["-q"]);
+    expect(&mut p, PROMPT);
+
+    // `camera set_` has several candidates: the second Tab lists them, the line stays.
+    keys(&mut p, "camera set_");
+    keys(&mut p, "\t\t");
+    expect(&mut p, "set_fovea");
+    expect(&mut p, "set_hither_yon");
+    keys(&mut p, "hi\t 1\r");
+    expect(&mut p, "should be \"camera set_hither_yon hither yon\"");
+    expect(&mut p, PROMPT);
+
+    // A file name after `source`.
+    keys(&mut p, "source scene_s");
+    keys(&mut p, "\t");
+    keys(&mut p, "\r");
+    expect(&mut p, "SOURCED_OK");
+    expect(&mut p, PROMPT);
+
+    // `history`: the events of this session, numbered, `history` itself the last.
+    command(&mut p, "set h 1", None);
+    let shown = command(&mut p, "history", Some("     4  history"));
+    assert!(shown.contains("     3  set h 1"), "{shown}");
+    assert!(shown.contains("     2  source scene_script.tcl"), "{shown}");
+    enter(&mut p, "exit");
+    p.exp_eof().expect("exit did not end the REPL");
+}
+
 /// Ctrl-C while plain Tcl runs at the prompt (`while 1 {incr n}`) stops it at its next
 /// command, as tclsh stops; the prompt carries on with the variables as they were, and
 /// that Ctrl-C does not count towards leaving.

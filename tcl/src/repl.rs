@@ -1,28 +1,75 @@
 //! The interactive prompt: line editing and history (rustyline; the history is kept in
 //! `$XDG_DATA_HOME/vfleet/history`, else `~/.local/share/vfleet/history`), multi-line input
 //! completed by Tcl's completeness rule, tab completion of command names and of VFleet
-//! subcommands and keys, results and errors shown as tclsh shows them.
+//! subcommands and keys and of file names after the commands that take files (Tab lists
+//! the candidates when there are several), Tcl's `history` listing, results and errors
+//! shown as tclsh shows them.
 
 use crate::commands::{camera::SUBCOMMANDS, control::CONTROL_KEYS};
 use molt::Interp;
-use rustyline::completion::{Completer, Pair};
+use rustyline::completion::{Completer, FilenameCompleter, Pair};
 use rustyline::error::ReadlineError;
 use rustyline::highlight::Highlighter;
 use rustyline::hint::Hinter;
 use rustyline::validate::Validator;
 use rustyline::{
-    Cmd, ConditionalEventHandler, Context, Editor, Event, EventContext, EventHandler, Helper,
-    KeyEvent, RepeatCount,
+    Cmd, CompletionType, ConditionalEventHandler, Config, Context, Editor, Event, EventContext,
+    EventHandler, Helper, KeyEvent, RepeatCount,
 };
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 /// Completes the word under the cursor: command names in command position, subcommands
-/// after `camera` and `tfun`, keys after `set_control`, command names after `help`.
+/// after `camera` and `tfun`, keys after `set_control`, command names after `help`, file
+/// names where a command takes a file ([`is_file_argument`]).
 pub struct TclHelper {
     /// Command names known to the interpreter (refreshed before every prompt).
     pub commands: Vec<String>,
+    files: FilenameCompleter,
+}
+
+impl TclHelper {
+    /// A helper that knows `commands`.
+    pub fn new(commands: Vec<String>) -> Self {
+        TclHelper {
+            commands,
+            files: FilenameCompleter::new(),
+        }
+    }
+}
+
+/// Whether the word being typed at the end of `head` (the line up to the cursor) is a
+/// file name argument: any argument of `load_data`, `replace_data`, `load_tfun`,
+/// `save_image`, `save_tfun`, `save_session` and `source`, the third of `save_slice`, the
+/// argument of `camera save_list`/`load_list`, the file of `tfun add_file`/`save`.
+pub fn is_file_argument(head: &str) -> bool {
+    // The words of the command the cursor is in (after the last `[` or `;`).
+    let cmd_start = head.rfind(['[', ';']).map_or(0, |i| i + 1);
+    let head = &head[cmd_start..];
+    let start = head.rfind(char::is_whitespace).map_or(0, |i| i + 1);
+    let before: Vec<&str> = head[..start].split_whitespace().collect();
+    match before.as_slice() {
+        [] => false,
+        [cmd, ..]
+            if matches!(
+                *cmd,
+                "load_data"
+                    | "replace_data"
+                    | "load_tfun"
+                    | "save_image"
+                    | "save_tfun"
+                    | "save_session"
+                    | "source"
+            ) =>
+        {
+            true
+        }
+        ["save_slice", _, _] => true,
+        ["camera", "save_list" | "load_list"] => true,
+        ["tfun", "add_file" | "save", _] => true,
+        _ => false,
+    }
 }
 
 /// The candidates for the word before `pos` in `line`: `(start of word, matches)`.
@@ -63,8 +110,11 @@ impl Completer for TclHelper {
         &self,
         line: &str,
         pos: usize,
-        _: &Context<'_>,
+        ctx: &Context<'_>,
     ) -> rustyline::Result<(usize, Vec<Pair>)> {
+        if is_file_argument(&line[..pos]) {
+            return self.files.complete(line, pos, ctx);
+        }
         let (start, c) = candidates(&self.commands, line, pos);
         Ok((
             start,
@@ -165,6 +215,33 @@ impl InterruptAtPrompt {
     }
 }
 
+/// How many events the `history` listing shows (tclsh's default `history keep`).
+pub const HISTORY_KEEP: usize = 20;
+
+/// Whether `cmd` asks for the history listing (`history`, or `history info ?count?`);
+/// `Some(count)` if so. Other forms of `history` go to the interpreter.
+pub fn history_request(cmd: &str) -> Option<usize> {
+    let words: Vec<&str> = cmd.split_whitespace().collect();
+    match words.as_slice() {
+        ["history"] | ["history", "info"] => Some(HISTORY_KEEP),
+        ["history", "info", n] => n.parse().ok(),
+        _ => None,
+    }
+}
+
+/// The listing of the last `count` of `entries` (the oldest first) as tclsh's `history`
+/// shows it: the event number right-aligned in six columns, two spaces, the command; the
+/// further lines of a multi-line command indented with a tab.
+pub fn history_listing(entries: &[String], count: usize) -> String {
+    let first = entries.len().saturating_sub(count);
+    entries[first..]
+        .iter()
+        .enumerate()
+        .map(|(i, e)| format!("{:6}  {}", first + i + 1, e.replace('\n', "\n\t")))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
 /// Evaluates one complete command as the REPL does and prints the outcome as tclsh does:
 /// a non-empty result on stdout, an error message on stderr.
 pub fn eval_and_show(interp: &mut Interp, cmd: &str) {
@@ -183,10 +260,13 @@ pub fn eval_and_show(interp: &mut Interp, cmd: &str) {
 /// the prompt. A Ctrl-C while a command runs interrupts that command instead (a render
 /// aborts; a script stops at its next VFleet command).
 pub fn run(interp: &mut impl Evaluator) -> rustyline::Result<()> {
-    let mut rl: Editor<TclHelper, rustyline::history::DefaultHistory> = Editor::new()?;
-    rl.set_helper(Some(TclHelper {
-        commands: interp.command_names(),
-    }));
+    // Tab completes as far as the candidates agree; a second Tab lists them.
+    let config = Config::builder()
+        .completion_type(CompletionType::List)
+        .build();
+    let mut rl: Editor<TclHelper, rustyline::history::DefaultHistory> =
+        Editor::with_config(config)?;
+    rl.set_helper(Some(TclHelper::new(interp.command_names())));
     let history = history_path();
     if let Some(h) = &history {
         let _ = rl.load_history(h);
@@ -220,6 +300,11 @@ pub fn run(interp: &mut impl Evaluator) -> rustyline::Result<()> {
                 let _ = rl.add_history_entry(cmd.trim_end());
                 // Saved now, so that a script's `exit` keeps the history too.
                 save_history(&mut rl, history.as_deref());
+                if let Some(count) = history_request(&cmd) {
+                    let entries: Vec<String> = rl.history().iter().cloned().collect();
+                    println!("{}", history_listing(&entries, count));
+                    continue;
+                }
                 interp.eval_and_show(&cmd);
             }
             Err(ReadlineError::Interrupted) => {
@@ -297,6 +382,75 @@ mod tests {
             candidates(&cmds, "tfun set_w", 10),
             (5, vec!["set_weight".to_string()])
         );
+    }
+
+    #[test]
+    fn file_names_are_completed_where_commands_take_files() {
+        for head in [
+            "load_data ",
+            "load_data -level 2 vol",
+            "replace_data 1 x",
+            "load_tfun ex",
+            "save_image out",
+            "save_tfun t",
+            "save_session s",
+            "source ",
+            "save_slice z 3 sl",
+            "camera save_list ",
+            "camera load_list c",
+            "tfun add_file 0 f",
+            "tfun save 0 ",
+            "puts [load_tfun ",
+            "set a 1; source ",
+        ] {
+            assert!(is_file_argument(head), "{head:?}");
+        }
+        for head in [
+            "",
+            "load_da",
+            "sour",
+            "save_slice z",
+            "save_slice z 3",
+            "camera save_",
+            "tfun add_file ",
+            "tfun set_weight 0 ",
+            "rotate 30 ",
+            "source x; rot",
+        ] {
+            assert!(!is_file_argument(head), "{head:?}");
+        }
+        // The candidates are the files there.
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("scene_one.tcl"), "").unwrap();
+        std::fs::write(dir.path().join("scene_two.tcl"), "").unwrap();
+        std::fs::write(dir.path().join("other.tfn"), "").unwrap();
+        let helper = TclHelper::new(vec!["source".to_string()]);
+        let history = rustyline::history::DefaultHistory::new();
+        let line = format!("source {}/sc", dir.path().display());
+        let (start, found) = helper
+            .complete(&line, line.len(), &Context::new(&history))
+            .unwrap();
+        assert_eq!(start, "source ".len());
+        let mut names: Vec<&str> = found.iter().map(|p| p.display.as_str()).collect();
+        names.sort();
+        assert_eq!(names, ["scene_one.tcl", "scene_two.tcl"]);
+    }
+
+    #[test]
+    fn history_lists_as_tclsh_does() {
+        let entries: Vec<String> = ["set a 1", "proc p {} {\n  return 1\n}", "history"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        assert_eq!(
+            history_listing(&entries, 20),
+            "     1  set a 1\n     2  proc p {} {\n\t  return 1\n\t}\n     3  history"
+        );
+        assert_eq!(history_listing(&entries, 1), "     3  history");
+        assert_eq!(history_request("history\n"), Some(HISTORY_KEEP));
+        assert_eq!(history_request(" history info 5"), Some(5));
+        assert_eq!(history_request("history redo"), None);
+        assert_eq!(history_request("puts history"), None);
     }
 
     #[test]
