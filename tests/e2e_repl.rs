@@ -14,12 +14,14 @@ use std::process::Command;
 /// How long any one expected output may take (the machine may be busy).
 const PATIENCE_MS: u64 = 180_000;
 
-/// `vfleet ARGS` on a fresh pseudo-terminal, with its history under `data_home`.
+/// `vfleet ARGS` on a fresh pseudo-terminal, with its history under `data_home` (also its
+/// `$HOME`).
 fn spawn_repl(dir: &Path, data_home: &Path, args: &[&str]) -> PtySession {
     let mut cmd = Command::new(common::vfleet_bin());
     cmd.args(args)
         .current_dir(dir)
         .env("XDG_DATA_HOME", data_home)
+        .env("HOME", data_home)
         .env("TERM", "xterm")
         .env_remove("NO_COLOR");
     spawn_command(cmd, Some(PATIENCE_MS)).expect("cannot start vfleet on a pty")
@@ -176,6 +178,41 @@ fn tab_lists_candidates_completes_file_names_and_history_lists() {
     assert!(shown.contains("     2  source scene_script.tcl"), "{shown}");
     enter(&mut p, "exit");
     p.exp_eof().expect("exit did not end the REPL");
+}
+
+/// `~` stands for `$HOME` in the file names the commands take, and completes there.
+#[test]
+fn a_tilde_in_a_file_name_is_the_home_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let home = tempfile::tempdir().unwrap();
+    std::fs::write(
+        home.path().join("home_script.tcl"),
+        "puts [string toupper from_home]\n",
+    )
+    .unwrap();
+    let tfn = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/data/vortex.tfn");
+    std::fs::copy(tfn, home.path().join("tf.tfn")).unwrap();
+    vfleet::demo::write(
+        &vfleet::demo::DemoSpec::cube(8, vfleet::demo::Kind::Mixed),
+        &home.path().join("v.h5"),
+    )
+    .unwrap();
+    let mut p = spawn_repl(dir.path(), home.path(), &["-q"]);
+    expect(&mut p, PROMPT);
+    keys(&mut p, "source ~/home_sc");
+    keys(&mut p, "\t");
+    keys(&mut p, "\r");
+    expect(&mut p, "FROM_HOME");
+    expect(&mut p, PROMPT);
+    command(
+        &mut p,
+        "load_data ~/v.h5; load_tfun ~/tf.tfn; save_tfun ~/copy.tfn; camera save_list ~/cams.txt; puts [string toupper saved]",
+        Some("SAVED"),
+    );
+    enter(&mut p, "exit");
+    p.exp_eof().expect("exit did not end the REPL");
+    assert!(home.path().join("copy.tfn").is_file());
+    assert!(home.path().join("cams.txt").is_file());
 }
 
 /// Ctrl-C while plain Tcl runs at the prompt (`while 1 {incr n}`) stops it at its next

@@ -108,6 +108,27 @@ pub fn boolean(v: &Value) -> Result<bool, Exception> {
     )))
 }
 
+/// A file name argument as Tcl 8.6 reads one: `~` or `~/...` at its start stands for
+/// `$HOME` (left as typed when `HOME` is not set). Every VFleet command that takes a file
+/// name reads it through this.
+pub fn file_name(v: &Value) -> String {
+    home_path(v.as_str())
+}
+
+/// [`file_name`] for a word already taken as text.
+pub fn home_path(word: &str) -> String {
+    expand_tilde(word, std::env::var("HOME").ok().as_deref())
+}
+
+fn expand_tilde(word: &str, home: Option<&str>) -> String {
+    match (word.strip_prefix('~'), home) {
+        (Some(rest), Some(home)) if rest.is_empty() || rest.starts_with('/') => {
+            format!("{}{rest}", home.trim_end_matches('/'))
+        }
+        _ => word.to_string(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -152,5 +173,16 @@ mod tests {
                 .as_str(),
             "expected floating-point number but got \"x\""
         );
+    }
+
+    #[test]
+    fn a_tilde_stands_for_home() {
+        let h = Some("/home/u");
+        assert_eq!(expand_tilde("~/v.h5", h), "/home/u/v.h5");
+        assert_eq!(expand_tilde("~", h), "/home/u");
+        assert_eq!(expand_tilde("~/a", Some("/home/u/")), "/home/u/a");
+        assert_eq!(expand_tilde("~other/a", h), "~other/a");
+        assert_eq!(expand_tilde("a/~/b", h), "a/~/b");
+        assert_eq!(expand_tilde("~/a", None), "~/a");
     }
 }

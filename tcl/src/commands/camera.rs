@@ -69,7 +69,7 @@ pub fn cmd_camera(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltRe
     }
     let rest = &argv[2..];
     if sub == "load_list" {
-        return load_list(interp, ctx, rest[0].as_str());
+        return load_list(interp, ctx, &crate::args::file_name(&rest[0]));
     }
     let s = session(interp, ctx)?;
     let mut cam = s.camera;
@@ -128,7 +128,7 @@ pub fn cmd_camera(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltRe
         _ => {
             // save_list
             let text: String = s.camera_list.iter().map(list_entry).collect();
-            let file = rest[0].as_str();
+            let file = &crate::args::file_name(&rest[0]);
             vfleet::image::write_atomically(std::path::Path::new(file), text.as_bytes())
                 .map_err(|e| tcl_error(format!("camera save_list: cannot write {file}: {e}")))?;
             return Ok(Value::empty());

@@ -155,7 +155,11 @@ pub fn cmd_load_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> Mol
     }
     let options = load_options(&argv[1..argv.len() - 1])?;
     session(interp, ctx)?
-        .load_data_with(argv[argv.len() - 1].as_str(), None, &options)
+        .load_data_with(
+            &crate::args::file_name(&argv[argv.len() - 1]),
+            None,
+            &options,
+        )
         .map_err(to_tcl)?;
     Ok(Value::empty())
 }
@@ -167,7 +171,8 @@ pub fn cmd_replace_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> 
     expect_args(argv, 3, usage("replace_data"))?;
     let s = session(interp, ctx)?;
     let which = replace_index(&argv[1], s.volumes().len(), "replace_data")?;
-    s.load_data(argv[2].as_str(), which).map_err(to_tcl)?;
+    s.load_data(&crate::args::file_name(&argv[2]), which)
+        .map_err(to_tcl)?;
     Ok(Value::empty())
 }
 
@@ -176,7 +181,7 @@ pub fn cmd_replace_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> 
 pub fn cmd_load_remote_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 2, usage("load_remote_data"))?;
     session(interp, ctx)?
-        .load_remote_data(argv[1].as_str(), None)
+        .load_remote_data(&crate::args::file_name(&argv[1]), None)
         .map_err(to_tcl)?;
     Ok(Value::empty())
 }
@@ -187,8 +192,11 @@ pub fn cmd_replace_remote_data(interp: &mut Interp, ctx: ContextID, argv: &[Valu
     let s = session(interp, ctx)?;
     let which = replace_index(&argv[1], s.volumes().len(), "replace_remote_data")?;
     // `Some(past the end)` appends but is still a replace for the message.
-    s.load_remote_data(argv[2].as_str(), Some(which.unwrap_or(usize::MAX)))
-        .map_err(to_tcl)?;
+    s.load_remote_data(
+        &crate::args::file_name(&argv[2]),
+        Some(which.unwrap_or(usize::MAX)),
+    )
+    .map_err(to_tcl)?;
     Ok(Value::empty())
 }
 

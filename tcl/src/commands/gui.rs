@@ -55,7 +55,7 @@ pub fn cmd_render_preview(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -
 /// written to temporary names and renamed.
 pub fn cmd_save_session(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 2, usage("save_session"))?;
-    let file = argv[1].as_str();
+    let file = &crate::args::file_name(&argv[1]);
     let path = Path::new(file);
     let s = session(interp, ctx)?;
     let stem = path

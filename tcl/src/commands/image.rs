@@ -40,7 +40,7 @@ pub fn cmd_save_image(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> Mo
             )))
         }
     };
-    let file = argv[1].as_str();
+    let file = &crate::args::file_name(&argv[1]);
     let s = session(interp, ctx)?;
     let aborted = s.last_image().is_some() && s.last_render().is_some_and(|(_, a)| a);
     if aborted && !partial {
@@ -121,8 +121,13 @@ pub fn cmd_save_slice(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> Mo
             argv[2].as_str()
         )));
     }
-    s.save_slice(axis, index as usize - 1, mode, argv[3].as_str())
-        .map_err(to_tcl)?;
+    s.save_slice(
+        axis,
+        index as usize - 1,
+        mode,
+        &crate::args::file_name(&argv[3]),
+    )
+    .map_err(to_tcl)?;
     Ok(Value::empty())
 }
 

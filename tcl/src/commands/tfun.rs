@@ -21,7 +21,7 @@ use vfleet::tfun::TransferFunction;
 pub fn cmd_load_tfun(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 2, usage("load_tfun"))?;
     session(interp, ctx)?
-        .load_tfun(argv[1].as_str())
+        .load_tfun(&crate::args::file_name(&argv[1]))
         .map_err(to_tcl)?;
     Ok(Value::empty())
 }
@@ -31,7 +31,7 @@ pub fn cmd_load_tfun(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> Mol
 pub fn cmd_save_tfun(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 2, usage("save_tfun"))?;
     session(interp, ctx)?
-        .save_tfun(argv[1].as_str())
+        .save_tfun(&crate::args::file_name(&argv[1]))
         .map_err(|e| tcl_error(format!("save_tfun: {e}")))?;
     Ok(Value::empty())
 }
@@ -208,7 +208,7 @@ pub fn cmd_tfun(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResu
         }
         "add_file" => {
             let path = node_path(&rest[0])?;
-            let file = rest[1].as_str();
+            let file = &crate::args::file_name(&rest[1]);
             current(s, sub)?;
             let child = vfleet::tfun::read_tfn(Path::new(file))
                 .map_err(|e| tcl_error(format!("tfun add_file: {e}")))?;
@@ -277,7 +277,7 @@ pub fn cmd_tfun(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResu
         _ => {
             // save
             let path = node_path(&rest[0])?;
-            let file = rest[1].as_str();
+            let file = &crate::args::file_name(&rest[1]);
             vfleet::tfun::save_tfn(Path::new(file), node(s, sub, &path)?)
                 .map_err(|e| tcl_error(format!("tfun save: {e}")))?;
             s.log(format!("Tfun {path} saved to {file}"));

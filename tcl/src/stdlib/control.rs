@@ -1031,6 +1031,7 @@ pub fn cmd_source(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
     if super::io::decode_in(encoding, b"").is_none() {
         return err(&format!("unknown encoding \"{encoding}\""));
     }
+    let path = &crate::args::home_path(path);
     let read = std::fs::read(path)
         .map(|bytes| super::io::decode_in(encoding, &bytes).expect("a known encoding"));
     let text = match read {
