@@ -30,8 +30,7 @@ fn spawn_repl(dir: &Path, data_home: &Path, args: &[&str]) -> PtySession {
 /// The main prompt.
 const PROMPT: &str = "vfleet> ";
 
-/// Types `line` and Enter, as a user does: only once a prompt is showing (input typed
-/// ahead while a command runs may be lost, as with any line editor).
+/// Types `line` and Enter, as a user does.
 fn enter(p: &mut PtySession, line: &str) {
     p.send_line(line).expect("cannot write to the pty");
 }
@@ -213,6 +212,30 @@ fn a_tilde_in_a_file_name_is_the_home_folder() {
     p.exp_eof().expect("exit did not end the REPL");
     assert!(home.path().join("copy.tfn").is_file());
     assert!(home.path().join("cams.txt").is_file());
+}
+
+/// Lines typed while a command runs, and several lines sent at once, are all read in
+/// turn, as tclsh reads them.
+#[test]
+fn input_typed_ahead_is_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    let home = tempfile::tempdir().unwrap();
+    let mut p = spawn_repl(dir.path(), home.path(), &["-q"]);
+    expect(&mut p, PROMPT);
+    enter(&mut p, "after 1000; puts [string toupper first]");
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    keys(
+        &mut p,
+        "puts [string toupper second]\rputs [string toupper third]\r",
+    );
+    expect(&mut p, "FIRST");
+    expect(&mut p, "SECOND");
+    expect(&mut p, "THIRD");
+    expect(&mut p, PROMPT);
+    keys(&mut p, "set a 1\rputs [string toupper burst]\r");
+    expect(&mut p, "BURST");
+    enter(&mut p, "exit");
+    p.exp_eof().expect("exit did not end the REPL");
 }
 
 /// Ctrl-C while plain Tcl runs at the prompt (`while 1 {incr n}`) stops it at its next
