@@ -30,15 +30,7 @@ pub const SUBCOMMANDS: &[(&str, &str)] = &[
 ];
 
 fn sub_usage(sub: &str) -> String {
-    let args = SUBCOMMANDS
-        .iter()
-        .find(|(n, _)| *n == sub)
-        .map_or("", |(_, a)| a);
-    if args.is_empty() {
-        format!("camera {sub}")
-    } else {
-        format!("camera {sub} {args}")
-    }
+    super::sub_usage("camera", SUBCOMMANDS, sub)
 }
 
 fn vec3(argv: &[Value]) -> Result<Vec3, molt::types::Exception> {

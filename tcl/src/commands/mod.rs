@@ -54,6 +54,15 @@ pub const USAGE: &[(&str, &str)] = &[
     ("save_session", "save_session filename"),
 ];
 
+/// The usage line of subcommand `sub` of `command`, from its table of
+/// `(subcommand, arguments)`: `camera set_from x y z`, `tfun get ?path?`.
+pub(crate) fn sub_usage(command: &str, table: &[(&str, &str)], sub: &str) -> String {
+    match table.iter().find(|(n, _)| *n == sub) {
+        Some((_, args)) if !args.is_empty() => format!("{command} {sub} {args}"),
+        _ => format!("{command} {sub}"),
+    }
+}
+
 /// The usage line of a VFleet command.
 pub fn usage(name: &str) -> &'static str {
     USAGE

@@ -61,15 +61,7 @@ pub const PARAM_KEYS: &[(&str, &str)] = &[
 ];
 
 fn sub_usage(sub: &str) -> String {
-    let args = SUBCOMMANDS
-        .iter()
-        .find(|(n, _)| *n == sub)
-        .map_or("", |(_, a)| a);
-    if args.is_empty() {
-        format!("tfun {sub}")
-    } else {
-        format!("tfun {sub} {args}")
-    }
+    super::sub_usage("tfun", SUBCOMMANDS, sub)
 }
 
 /// Tcl's `bad WHAT "x": must be a, b, or c`.
