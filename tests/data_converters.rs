@@ -100,6 +100,60 @@ fn short_input_fails_and_leaves_no_file() {
     assert!(entries(dir.path()).is_empty(), "{:?}", entries(dir.path()));
 }
 
+/// Input after the data is ignored, as the original ignored it (the file is the same),
+/// and each converter says so on stderr; exactly the data, or trailing blanks after text
+/// values, gives no note.
+#[test]
+fn input_after_the_data_is_ignored_with_a_note() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let data: Vec<u8> = (0..64u8).collect();
+    let (rc, err) = run(BYTES, d, &["-o", "exact.hdf", "4", "4", "4"], &data);
+    assert_eq!((rc, err.as_str()), (0, ""));
+    let mut more = data.clone();
+    more.extend_from_slice(&[9u8; 10]);
+    let (rc, err) = run(BYTES, d, &["-o", "more.hdf", "4", "4", "4"], &more);
+    assert_eq!(rc, 0, "{err}");
+    assert_eq!(
+        err.trim_end(),
+        "bytestohdf: note: the input goes on after the 64 data bytes: 10 more bytes ignored, as the original did (are nx ny nz right?)"
+    );
+    let (a, _) = volume::load(&d.join("exact.hdf")).unwrap();
+    let (b, _) = volume::load(&d.join("more.hdf")).unwrap();
+    assert_eq!(a.data, b.data);
+
+    let (rc, err) = run(SHORTS, d, &["-o", "s.hdf", "2", "2", "2"], &[1u8; 17]);
+    assert_eq!(rc, 0, "{err}");
+    assert!(
+        err.contains("after the 8 uint16 values: 1 more byte ignored"),
+        "{err}"
+    );
+    let (rc, err) = run(
+        FLOATS,
+        d,
+        &["-o", "f.hdf", "2", "2", "2"],
+        b"1 2 3 4 5 6 7 8 \n\t\n",
+    );
+    assert_eq!((rc, err.as_str()), (0, ""));
+    let (rc, err) = run(
+        FLOATS,
+        d,
+        &["-o", "g.hdf", "2", "2", "2"],
+        b"1 2 3 4 5 6 7 8\n9 10e3 x\n",
+    );
+    assert_eq!(rc, 0, "{err}");
+    assert!(
+        err.contains("after the 8 values: 3 more values ignored"),
+        "{err}"
+    );
+    let (rc, err) = run(FLOATS, d, &["-b", "-o", "h.hdf", "2", "2", "2"], &[0u8; 36]);
+    assert_eq!(rc, 0, "{err}");
+    assert!(
+        err.contains("after the 8 float32 values: 4 more bytes ignored"),
+        "{err}"
+    );
+}
+
 #[test]
 fn usage_errors_exit_255() {
     let dir = tempfile::tempdir().unwrap();

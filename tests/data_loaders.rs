@@ -118,6 +118,8 @@ fn hdf5_search_order_named_dataset_and_range() {
     let (v, info) = volume::load(&p).unwrap();
     assert_eq!(info.format, FileFormat::Hdf5);
     assert_eq!(info.dataset, "/b/vol");
+    // The other volume (`/c_vol`) is counted, for the log; the plane is no volume.
+    assert_eq!(info.other_datasets, 1);
     assert_eq!(info.source_type, SourceType::I16);
     assert_eq!(v.dims(), [2, 3, 4]);
     assert_eq!(info.range, ValueRange::new(-1000.0, 1300.0));
@@ -129,6 +131,7 @@ fn hdf5_search_order_named_dataset_and_range() {
     let spec = format!("{}:/c_vol", p.display());
     let (v, info) = volume::load(Path::new(&spec)).unwrap();
     assert_eq!(info.dataset, "/c_vol");
+    assert_eq!(info.other_datasets, 0);
     assert_eq!(v.name, "multi.h5");
     assert_eq!(info.stored_range, Some(ValueRange::new(0.0, 2.0)));
     assert_eq!(v.data, vec![0, 63, 127, 191, 255, 255, 255, 255]);
@@ -225,9 +228,12 @@ fn raw_reader() {
 #[test]
 fn hdf4_named_dataset_and_size_limit() {
     let p = vfleet::shared_or_skip!("legacy/hdf4-fixtures/two_volumes_12cubed.hdf");
+    let (_, info) = volume::load(&p).unwrap();
+    assert_eq!((info.dataset.as_str(), info.other_datasets), ("first", 1));
     let spec = format!("{}:/second", p.display());
     let (v, info) = volume::load(Path::new(&spec)).unwrap();
     assert_eq!(info.dataset, "second");
+    assert_eq!(info.other_datasets, 0);
     assert_eq!(info.range, ValueRange::new(0.0, 1727.0));
     // Sample [6,4,3] = 915 → trunc(255·915/1727) = 135.
     assert_eq!(v.get(6, 4, 3), 135);

@@ -256,3 +256,58 @@ fn load_tfun_logs_each_value_it_clamps() {
         assert!(err.contains(want), "no {want:?} in:\n{err}");
     }
 }
+
+/// An uncaught error inside procedures prints the whole stack on stderr as tclsh does
+/// (the message, each procedure and call, the script's line), and the run fails.
+#[test]
+fn an_uncaught_error_in_a_proc_prints_the_stack() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = run_script(
+        dir.path(),
+        "stack.tcl",
+        "proc inner {x} {\n  error \"boom $x\"\n}\nproc outer {} { inner 3 }\nouter\n",
+    );
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    let at = err
+        .find("Tcl error: boom 3")
+        .unwrap_or_else(|| panic!("{err}"));
+    let stack: Vec<&str> = err[at..].lines().collect();
+    assert_eq!(stack[1], "    while executing", "{err}");
+    for want in [
+        "    (procedure \"inner\" line",
+        "\"inner 3\"",
+        "    (procedure \"outer\" line 1)",
+        "\"outer\"",
+        "    (file \"stack.tcl\" line 5)",
+    ] {
+        assert!(
+            stack.iter().any(|l| l.starts_with(want)),
+            "no {want:?} in:\n{err}"
+        );
+    }
+}
+
+/// A file with two volumes loads the first, as the original did, and the log says so;
+/// the log lines of the commands before a failing one are printed before its error.
+#[test]
+fn a_file_with_two_volumes_says_which_it_loads() {
+    let p = vfleet::shared_or_skip!("legacy/hdf4-fixtures/two_volumes_12cubed.hdf");
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("t.tcl"),
+        format!("load_data {}\ndata_info 7\n", p.display()),
+    )
+    .unwrap();
+    for _ in 0..3 {
+        let out = run_vfleet(dir.path(), &["t.tcl"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{err}");
+        let note = err
+            .find("two_volumes_12cubed.hdf holds 2 volumes; the first, \"first\", is loaded and the other 1 is ignored, as the original did")
+            .unwrap_or_else(|| panic!("{err}"));
+        let loaded = err.find("Dataset two_volumes_12cubed.hdf loaded").unwrap();
+        let error = err.find("Tcl error: data_info").unwrap();
+        assert!(note < loaded && loaded < error, "{err}");
+    }
+}

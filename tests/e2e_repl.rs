@@ -214,6 +214,46 @@ fn a_tilde_in_a_file_name_is_the_home_folder() {
     assert!(home.path().join("cams.txt").is_file());
 }
 
+/// A log line that arrives while the prompt waits (here from a page of `--gui -i`) is
+/// printed above the prompt, and the prompt is drawn again with what was typed.
+#[test]
+fn log_lines_print_above_the_prompt_which_redraws() {
+    let dir = tempfile::tempdir().unwrap();
+    let home = tempfile::tempdir().unwrap();
+    let tfn = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/data/vortex.tfn");
+    std::fs::copy(tfn, dir.path().join("v.tfn")).unwrap();
+    let mut p = spawn_repl(
+        dir.path(),
+        home.path(),
+        &["--gui", "--port", "0", "--root", ".", "-i"],
+    );
+    let (_, url) = p
+        .exp_regex(r"http://127\.0\.0\.1:[0-9]+/\?token=[0-9a-f]{32}")
+        .expect("no URL shown");
+    expect(&mut p, PROMPT);
+    keys(&mut p, "set half");
+    expect(&mut p, "set half");
+    let (base, token) = url.split_once("/?token=").unwrap();
+    // No volume yet: the load fails and the log says so, while the prompt waits.
+    let reply = ureq::post(&format!("{base}/api/tcl"))
+        .set("X-VFleet-Token", token)
+        .send_string(r#"{"script": "load_tfun v.tfn", "source": "console"}"#)
+        .expect("POST /api/tcl")
+        .into_string()
+        .unwrap();
+    assert!(reply.contains("no data volume loaded"), "{reply}");
+    let shown = expect(&mut p, "Tfun load of v.tfn failed!");
+    // The line was not appended to the prompt's line: the row was cleared first.
+    assert!(!shown.contains("set halfDatavol"), "{shown:?}");
+    // The prompt comes back below the line, with the typed text.
+    expect(&mut p, &format!("{PROMPT}set half"));
+    keys(&mut p, "way 1\r");
+    expect(&mut p, "way 1");
+    command(&mut p, "puts V=[expr {$halfway + 41}]", Some("V=42"));
+    enter(&mut p, "exit");
+    p.exp_eof().expect("exit did not end the REPL");
+}
+
 /// Lines typed while a command runs, and several lines sent at once, are all read in
 /// turn, as tclsh reads them.
 #[test]

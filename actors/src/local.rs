@@ -176,6 +176,22 @@ impl LocalRenderer {
         self.logger.do_send(crate::logger::Mute(muted));
     }
 
+    /// Returns once the logger has printed (or passed to its tap) every line sent to it
+    /// before this call, or after `timeout`.
+    pub fn flush_log(&self, timeout: Duration) {
+        self.log_flusher()(timeout)
+    }
+
+    /// A function that does [`LocalRenderer::flush_log`] from any thread.
+    pub fn log_flusher(&self) -> impl Fn(Duration) + Send + Sync + 'static {
+        let logger = self.logger.clone();
+        move |timeout| {
+            let (tx, rx) = bounded(1);
+            logger.do_send(crate::logger::Flush(tx));
+            let _ = rx.recv_timeout(timeout);
+        }
+    }
+
     /// Sends a line to the logger (untagged: from the user interface).
     pub fn log(&self, text: impl Into<String>) {
         self.logger.do_send(Log {

@@ -22,6 +22,13 @@ pub struct Logger {
 #[rtype(result = "()")]
 pub struct Mute(pub bool);
 
+/// Answers on its channel once every line sent to the logger before it has been printed
+/// (or passed to the tap): the Tcl host waits for it before printing an error, so that
+/// the log lines of the failing command come first.
+#[derive(Clone, Debug, Message)]
+#[rtype(result = "()")]
+pub struct Flush(pub Sender<()>);
+
 impl Logger {
     /// A logger that prints to stderr unless `quiet`, and sends every formatted line to
     /// `tap` if given (used by tests and by the Tcl host to show the latest line).
@@ -66,5 +73,12 @@ impl Handler<Mute> for Logger {
     type Result = ();
     fn handle(&mut self, msg: Mute, _: &mut Context<Self>) {
         self.muted = msg.0;
+    }
+}
+
+impl Handler<Flush> for Logger {
+    type Result = ();
+    fn handle(&mut self, msg: Flush, _: &mut Context<Self>) {
+        let _ = msg.0.send(());
     }
 }

@@ -14,6 +14,8 @@
 //! `-M` and `-m` each work alone (the other end is then taken from the data);
 //! `shortstohdf` rescales in 64-bit arithmetic, gives zeros for constant data and defaults
 //! to `shorts.hdf` instead of `bytes.hdf`. Output names ending in `.h5` / `.hdf5` give HDF5.
+//! Input after the data is ignored as the original ignored it, but no longer silently: a
+//! note on stderr says how much came after (counted up to [`LEFTOVER_CAP`]).
 
 use super::convert::{data_range, ValueRange};
 use super::error::LoadError;
@@ -272,9 +274,17 @@ fn parse_dims(ops: &[String]) -> Option<[usize; 3]> {
     Some(d)
 }
 
-/// Runs a converter on `args` (program name excluded), reading `input`. Returns the file
-/// written.
-pub fn run(tool: Tool, args: &[String], input: &mut dyn Read) -> Result<PathBuf, ToolError> {
+/// What a converter did.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Converted {
+    /// The file written.
+    pub path: PathBuf,
+    /// A note for the user, when input after the data was ignored ([`leftover_note`]).
+    pub note: Option<String>,
+}
+
+/// Runs a converter on `args` (program name excluded), reading `input`.
+pub fn run(tool: Tool, args: &[String], input: &mut dyn Read) -> Result<Converted, ToolError> {
     let usage = || ToolError::Usage(tool.usage());
     let p = getopt(args, tool.optstring())
         .map_err(|e| ToolError::Usage(format!("{}: {e}\n{}", tool.name(), tool.usage())))?;
@@ -320,8 +330,16 @@ pub fn run(tool: Tool, args: &[String], input: &mut dyn Read) -> Result<PathBuf,
             input,
         ),
     };
-    result.map(|()| out).map_err(ToolError::Failed)
+    result
+        .map(|leftover| Converted {
+            path: out,
+            note: leftover.map(|(l, data)| leftover_note(tool, l, &data)),
+        })
+        .map_err(ToolError::Failed)
 }
+
+/// What was ignored after the data, and how the data is named in the note.
+type Ignored = Option<(Leftover, String)>;
 
 fn bytes(
     out: &Path,
@@ -330,12 +348,13 @@ fn bytes(
     skip: usize,
     n: usize,
     input: &mut dyn Read,
-) -> anyhow::Result<()> {
+) -> anyhow::Result<Ignored> {
     read_exact_or_short(input, skip, "the header (-s)")?;
     let data = read_exact_or_short(input, n, &format!("{n} data bytes"))?;
+    let leftover = count_leftover_bytes(input);
     let range = data_range(&data).unwrap_or(ValueRange::new(0.0, 0.0));
     write_array(out, dims, s, Some(range), &data)?;
-    Ok(())
+    Ok(leftover.map(|l| (l, format!("{n} data bytes"))))
 }
 
 /// `65535·(v − min) div (max − min)` in 64-bit integers; zero when `max == min`.
@@ -353,8 +372,9 @@ fn shorts(
     s: &DataStrings,
     n: usize,
     input: &mut dyn Read,
-) -> anyhow::Result<()> {
+) -> anyhow::Result<Ignored> {
     let raw = read_exact_or_short(input, 2 * n, &format!("{n} native-endian uint16 values"))?;
+    let leftover = count_leftover_bytes(input);
     let vals: Vec<u16> = raw
         .chunks_exact(2)
         .map(|c| u16::from_ne_bytes([c[0], c[1]]))
@@ -363,7 +383,7 @@ fn shorts(
     let (lo, hi) = (range.min as u16, range.max as u16);
     let scaled: Vec<u16> = vals.iter().map(|&v| rescale_u16(v, lo, hi)).collect();
     write_array(out, dims, s, Some(range), &scaled)?;
-    Ok(())
+    Ok(leftover.map(|l| (l, format!("{n} uint16 values"))))
 }
 
 struct FloatMode {
@@ -376,6 +396,39 @@ struct FloatMode {
 
 /// Parses exactly `n` whitespace-separated floats from `r`, streaming.
 pub fn read_ascii_floats(r: &mut dyn Read, n: usize) -> anyhow::Result<Vec<f32>> {
+    read_ascii_floats_counting(r, n).map(|(v, _)| v)
+}
+
+/// What came after the data: how much, counted up to [`LEFTOVER_CAP`] bytes.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Leftover {
+    /// This many bytes (binary input).
+    Bytes(u64),
+    /// This many more values (text input), within the first [`LEFTOVER_CAP`] bytes.
+    Values(u64),
+    /// More than [`LEFTOVER_CAP`] bytes.
+    AtLeast(u64),
+}
+
+/// How far past the data the converters look to tell what they ignored.
+pub const LEFTOVER_CAP: u64 = 16 << 20;
+
+/// Counts the bytes left in `r` (up to [`LEFTOVER_CAP`]); `None` when there are none.
+pub fn count_leftover_bytes(r: &mut dyn Read) -> Option<Leftover> {
+    let k = std::io::copy(&mut r.take(LEFTOVER_CAP + 1), &mut std::io::sink()).unwrap_or(0);
+    match k {
+        0 => None,
+        k if k > LEFTOVER_CAP => Some(Leftover::AtLeast(LEFTOVER_CAP)),
+        k => Some(Leftover::Bytes(k)),
+    }
+}
+
+/// [`read_ascii_floats`], and how many further values the input holds (counted within
+/// the next [`LEFTOVER_CAP`] bytes).
+pub fn read_ascii_floats_counting(
+    r: &mut dyn Read,
+    n: usize,
+) -> anyhow::Result<(Vec<f32>, Option<Leftover>)> {
     let mut out = Vec::with_capacity(n.min(1 << 28));
     let mut br = std::io::BufReader::with_capacity(1 << 16, r);
     let mut tok: Vec<u8> = Vec::new();
@@ -392,19 +445,36 @@ pub fn read_ascii_floats(r: &mut dyn Read, n: usize) -> anyhow::Result<Vec<f32>>
         tok.clear();
         Ok(())
     };
-    'outer: loop {
+    // After the data: further tokens seen, bytes looked at, inside a token.
+    let (mut extra, mut looked, mut in_token) = (0u64, 0u64, false);
+    let mut done = n == 0;
+    loop {
         let k = br
             .read(&mut buf)
             .map_err(|e| anyhow::anyhow!("reading standard input: {e}"))?;
         if k == 0 {
-            push(&mut tok, &mut out)?;
+            if !done {
+                push(&mut tok, &mut out)?;
+            }
             break;
         }
         for &b in &buf[..k] {
+            if done {
+                looked += 1;
+                if looked > LEFTOVER_CAP {
+                    return Ok((out, Some(Leftover::AtLeast(LEFTOVER_CAP))));
+                }
+                let ws = b.is_ascii_whitespace();
+                if !ws && !in_token {
+                    extra += 1;
+                }
+                in_token = !ws;
+                continue;
+            }
             if b.is_ascii_whitespace() {
                 push(&mut tok, &mut out)?;
                 if out.len() == n {
-                    break 'outer;
+                    done = true;
                 }
             } else {
                 tok.push(b);
@@ -421,7 +491,21 @@ pub fn read_ascii_floats(r: &mut dyn Read, n: usize) -> anyhow::Result<Vec<f32>>
         .into());
     }
     out.truncate(n);
-    Ok(out)
+    Ok((out, (extra > 0).then_some(Leftover::Values(extra))))
+}
+
+/// The note a converter prints when it ignored input after the data (the original
+/// ignored it silently; the file written is the same).
+pub fn leftover_note(tool: Tool, leftover: Leftover, data: &str) -> String {
+    let what = match leftover {
+        Leftover::Bytes(k) => format!("{k} more byte{}", if k == 1 { "" } else { "s" }),
+        Leftover::Values(k) => format!("{k} more value{}", if k == 1 { "" } else { "s" }),
+        Leftover::AtLeast(k) => format!("more than {} MiB", k >> 20),
+    };
+    format!(
+        "{}: note: the input goes on after the {data}: {what} ignored, as the original did (are nx ny nz right?)",
+        tool.name()
+    )
 }
 
 fn floats(
@@ -431,7 +515,8 @@ fn floats(
     m: FloatMode,
     n: usize,
     input: &mut dyn Read,
-) -> anyhow::Result<()> {
+) -> anyhow::Result<Ignored> {
+    let leftover;
     let (vals, dims) = if m.binary {
         if m.fortran {
             read_exact_or_short(input, 4, "the Fortran record marker")?;
@@ -439,6 +524,7 @@ fn floats(
             read_exact_or_short(input, m.skip, "the header (-s)")?;
         }
         let raw = read_exact_or_short(input, 4 * n, &format!("{n} native-endian float32 values"))?;
+        leftover = count_leftover_bytes(input).map(|l| (l, format!("{n} float32 values")));
         let v: Vec<f32> = raw
             .chunks_exact(4)
             .map(|c| f32::from_ne_bytes([c[0], c[1], c[2], c[3]]))
@@ -453,13 +539,15 @@ fn floats(
             },
         )
     } else {
-        (read_ascii_floats(input, n)?, dims)
+        let (v, l) = read_ascii_floats_counting(input, n)?;
+        leftover = l.map(|l| (l, format!("{n} values")));
+        (v, dims)
     };
     let data = data_range(&vals);
     let min = m.min.map(f64::from).or(data.map(|r| r.min)).unwrap_or(0.0);
     let max = m.max.map(f64::from).or(data.map(|r| r.max)).unwrap_or(0.0);
     write_array(out, dims, s, Some(ValueRange::new(min, max)), &vals)?;
-    Ok(())
+    Ok(leftover)
 }
 
 /// The `main` of a converter binary: runs it on the process arguments and standard input,
@@ -472,7 +560,12 @@ pub fn main_for(tool: Tool) -> ! {
     let stdin = std::io::stdin();
     let mut lock = stdin.lock();
     match run(tool, &args, &mut lock) {
-        Ok(_) => std::process::exit(0),
+        Ok(done) => {
+            if let Some(note) = done.note {
+                eprintln!("{note}");
+            }
+            std::process::exit(0)
+        }
         Err(ToolError::Usage(u)) => {
             eprintln!("{u}");
             std::process::exit(255)

@@ -75,25 +75,32 @@ fn dataset_type(ds: &Dataset) -> Option<SourceType> {
 }
 
 /// Depth-first, name-ordered search for the first 3-D numeric dataset.
-fn find_first(g: &Group, depth: usize) -> Option<Dataset> {
-    if depth > 32 {
-        return None;
+/// The 3-D numeric datasets under `g`, in name order, depth first; stops once `out`
+/// holds `cap` of them.
+fn find_volumes(g: &Group, depth: usize, cap: usize, out: &mut Vec<Dataset>) {
+    if depth > 32 || out.len() >= cap {
+        return;
     }
-    let mut names = g.member_names().ok()?;
+    let Ok(mut names) = g.member_names() else {
+        return;
+    };
     names.sort();
     for n in names {
+        if out.len() >= cap {
+            return;
+        }
         if let Ok(ds) = g.dataset(&n) {
             if ds.ndim() == 3 && dataset_type(&ds).is_some() {
-                return Some(ds);
+                out.push(ds);
             }
         } else if let Ok(sub) = g.group(&n) {
-            if let Some(ds) = find_first(&sub, depth + 1) {
-                return Some(ds);
-            }
+            find_volumes(&sub, depth + 1, cap, out);
         }
     }
-    None
 }
+
+/// The most datasets counted when telling how many others a file holds.
+const COUNT_CAP: usize = 10_000;
 
 fn attr_f64(ds: &Dataset, name: &str) -> Option<Vec<f64>> {
     ds.attr(name).ok()?.read_raw::<f64>().ok()
@@ -143,6 +150,7 @@ pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo),
             path: path.to_path_buf(),
             detail: format!("libhdf5 cannot open it ({e})"),
         })?;
+    let mut others = 0;
     let ds = match dataset {
         Some(name) => {
             let ds = file.dataset(name).map_err(|_| LoadError::NoVolume {
@@ -161,10 +169,18 @@ pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo),
             }
             ds
         }
-        None => find_first(&file, 0).ok_or_else(|| LoadError::NoVolume {
-            path: path.to_path_buf(),
-            detail: "the file holds no 3-D numeric dataset".into(),
-        })?,
+        None => {
+            let mut found = Vec::new();
+            find_volumes(&file, 0, COUNT_CAP, &mut found);
+            others = found.len().saturating_sub(1);
+            found
+                .into_iter()
+                .next()
+                .ok_or_else(|| LoadError::NoVolume {
+                    path: path.to_path_buf(),
+                    detail: "the file holds no 3-D numeric dataset".into(),
+                })?
+        }
     };
     let name = ds.name();
     let ty = dataset_type(&ds).ok_or_else(|| LoadError::UnsupportedType {
@@ -212,6 +228,7 @@ pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo),
             units: nonempty(attr_string(&ds, "units")),
             format_string: nonempty(attr_string(&ds, "format")),
             coordsys: nonempty(attr_string(&ds, "coordsys")),
+            other_datasets: others,
         },
     ))
 }

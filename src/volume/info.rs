@@ -44,6 +44,10 @@ pub struct VolumeInfo {
     pub format_string: Option<String>,
     /// The coordinate-system string (e.g. `cartesian`), if present and non-empty.
     pub coordsys: Option<String>,
+    /// How many other volumes (3-D numeric datasets) the file holds beside the one read
+    /// when the dataset was not named: the original reads only the first and says
+    /// nothing of the rest (semantics §3.6), so callers should tell the user.
+    pub other_datasets: usize,
 }
 
 impl VolumeInfo {

@@ -160,5 +160,6 @@ fn info(path: &Path, ty: SourceType, spec: &RawSpec, range: ValueRange) -> Volum
         units: None,
         format_string: None,
         coordsys: None,
+        other_datasets: 0,
     }
 }

@@ -167,10 +167,8 @@ fn run(cli: Cli) -> anyhow::Result<i32> {
             .context("cannot read the script from stdin")?;
         let text = vfleet_tcl::stdlib::io::decode_system(&bytes);
         if let Err(e) = script::run(&mut interp, &text, "stdin") {
-            eprintln!(
-                "Tcl error: {}\n    (file \"{}\" line {})",
-                e.message, e.file, e.line
-            );
+            vfleet_tcl::progress::settle_log();
+            eprintln!("{}", e.report());
             status = 1;
         }
     }
@@ -296,10 +294,8 @@ fn run_scripts(
         let text = vfleet_tcl::stdlib::io::read_script_file(path)
             .with_context(|| format!("cannot read script {path}"))?;
         if let Err(e) = script::run_observed(interp, &text, path, observer) {
-            eprintln!(
-                "Tcl error: {}\n    (file \"{}\" line {})",
-                e.message, e.file, e.line
-            );
+            vfleet_tcl::progress::settle_log();
+            eprintln!("{}", e.report());
             return Ok(1);
         }
     }

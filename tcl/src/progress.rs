@@ -8,12 +8,17 @@
 //!   image, wherever stderr goes: the script asked for it.
 //! * Log lines printed while a spinner is up go above it instead of through it
 //!   ([`print_line`]); [`log_tap`] routes the renderer's log lines there.
+//! * Log lines printed while the prompt waits for a line go above the prompt, which is
+//!   redrawn with what was typed ([`set_prompt_printer`], [`PromptReading`]).
 //!
-//! Nothing is ever written to stdout, so redirected output carries no progress noise.
+//! Nothing is written to stdout unless stdout and stderr are both the terminal (the
+//! prompt's printer writes to the terminal the prompt is on), so redirected output
+//! carries no progress noise.
 
 use crossbeam_channel::{unbounded, Receiver, Sender};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Mutex, OnceLock};
 use std::time::{Duration, Instant};
 
@@ -138,13 +143,58 @@ fn active() -> &'static Mutex<Option<ProgressBar>> {
     ACTIVE.get_or_init(|| Mutex::new(None))
 }
 
-/// Prints `line` on stderr, above the render spinner if one is showing.
+/// Prints a line above the prompt and redraws the prompt; `Err` if it could not.
+pub type PromptPrinter = Box<dyn FnMut(String) -> Result<(), ()> + Send>;
+
+fn prompt_printer() -> &'static Mutex<Option<PromptPrinter>> {
+    static PRINTER: OnceLock<Mutex<Option<PromptPrinter>>> = OnceLock::new();
+    PRINTER.get_or_init(|| Mutex::new(None))
+}
+
+/// Whether the prompt is waiting for a line now.
+static AT_PROMPT: AtomicBool = AtomicBool::new(false);
+
+/// Installs (or with `None` removes) the printer [`print_line`] uses while the prompt
+/// waits for a line. The prompt installs one only when stdin, stdout and stderr are all
+/// the terminal.
+pub fn set_prompt_printer(printer: Option<PromptPrinter>) {
+    *prompt_printer().lock().unwrap_or_else(|e| e.into_inner()) = printer;
+}
+
+/// Marks the prompt as waiting for a line for as long as it lives.
+pub struct PromptReading(());
+
+impl PromptReading {
+    /// The prompt starts waiting for a line.
+    pub fn start() -> Self {
+        AT_PROMPT.store(true, Ordering::SeqCst);
+        PromptReading(())
+    }
+}
+
+impl Drop for PromptReading {
+    fn drop(&mut self) {
+        AT_PROMPT.store(false, Ordering::SeqCst);
+    }
+}
+
+/// Prints `line` on stderr: above the render spinner if one is showing, above the prompt
+/// (redrawing it) if the prompt is waiting for a line.
 pub fn print_line(line: &str) {
     let guard = active().lock().unwrap_or_else(|e| e.into_inner());
-    match guard.as_ref() {
-        Some(bar) => bar.println(line),
-        None => eprintln!("{line}"),
+    if let Some(bar) = guard.as_ref() {
+        bar.println(line);
+        return;
     }
+    if AT_PROMPT.load(Ordering::SeqCst) {
+        let mut printer = prompt_printer().lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(print) = printer.as_mut() {
+            if print(format!("{line}\n")).is_ok() {
+                return;
+            }
+        }
+    }
+    eprintln!("{line}");
 }
 
 /// The spinner of one render: call [`RenderSpinner::tick`] while waiting; it shows itself
@@ -203,16 +253,67 @@ fn log_receiver() -> &'static OnceLock<Receiver<String>> {
     &RX
 }
 
+fn log_sender() -> &'static OnceLock<Sender<String>> {
+    static TX: OnceLock<Sender<String>> = OnceLock::new();
+    &TX
+}
+
+/// Sent through the tap by [`settle_log`]; the printing thread answers on
+/// [`sync_answer`] instead of printing it.
+const SYNC_MARK: &str = "\u{0}vfleet-log-sync";
+
+fn sync_answer() -> &'static (Sender<()>, Receiver<()>) {
+    static ANSWER: OnceLock<(Sender<()>, Receiver<()>)> = OnceLock::new();
+    ANSWER.get_or_init(unbounded)
+}
+
+/// Waits for the logger: set by the session to its renderer's log flusher.
+type Flusher = Box<dyn Fn(Duration) + Send + Sync>;
+
+fn flusher() -> &'static Mutex<Option<Flusher>> {
+    static FLUSHER: OnceLock<Mutex<Option<Flusher>>> = OnceLock::new();
+    FLUSHER.get_or_init(|| Mutex::new(None))
+}
+
+/// Sets how [`settle_log`] waits for the logger (the session's renderer sets it).
+pub fn set_log_flusher(f: Flusher) {
+    *flusher().lock().unwrap_or_else(|e| e.into_inner()) = Some(f);
+}
+
+/// How long [`settle_log`] waits at most, for the logger and then for the printer.
+const SETTLE_LIMIT: Duration = Duration::from_secs(2);
+
+/// Returns once every log line sent before this call has been printed: call it before
+/// printing a command's result or error, so that the command's own log lines (`Loading
+/// …`, a warning) come first, as they happened.
+pub fn settle_log() {
+    if let Some(f) = flusher().lock().unwrap_or_else(|e| e.into_inner()).as_ref() {
+        f(SETTLE_LIMIT);
+    }
+    if let Some(tx) = log_sender().get() {
+        let answer = sync_answer();
+        while answer.1.try_recv().is_ok() {}
+        if tx.send(SYNC_MARK.to_string()).is_ok() {
+            let _ = answer.1.recv_timeout(SETTLE_LIMIT);
+        }
+    }
+}
+
 /// A channel for the renderer's log lines, printed on stderr by a thread of this module
 /// (above the spinner while one shows). Call once; later calls give `None`.
 pub fn log_tap() -> Option<Sender<String>> {
     let (tx, rx) = unbounded::<String>();
     log_receiver().set(rx.clone()).ok()?;
+    let _ = log_sender().set(tx.clone());
     std::thread::Builder::new()
         .name("vfleet-log".into())
         .spawn(move || {
             for line in rx.iter() {
-                print_line(&line);
+                if line == SYNC_MARK {
+                    let _ = sync_answer().0.send(());
+                } else {
+                    print_line(&line);
+                }
             }
         })
         .ok()?;
@@ -223,7 +324,11 @@ pub fn log_tap() -> Option<Sender<String>> {
 pub fn drain_log() {
     if let Some(rx) = log_receiver().get() {
         while let Ok(line) = rx.try_recv() {
-            print_line(&line);
+            if line == SYNC_MARK {
+                let _ = sync_answer().0.send(());
+            } else {
+                print_line(&line);
+            }
         }
     }
 }

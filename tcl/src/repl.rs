@@ -249,6 +249,8 @@ pub fn eval_and_show(interp: &mut Interp, cmd: &str) {
     crate::interrupt::take();
     let outcome = interp.eval(&crate::stdlib::prepare_script(cmd));
     crate::stdlib::io::flush_all();
+    // The command's own log lines first, then its result or error.
+    crate::progress::settle_log();
     match outcome {
         Ok(v) if !v.as_str().is_empty() => println!("{}", v.as_str()),
         Ok(_) => {}
@@ -278,6 +280,17 @@ pub fn run(interp: &mut impl Evaluator) -> rustyline::Result<()> {
         KeyEvent::ctrl('C'),
         EventHandler::Conditional(Box::new(NoteTyped(typed.clone()))),
     );
+    // Log lines that arrive while the prompt waits print above it (rustyline redraws the
+    // prompt and what was typed). Only when all three streams are the terminal: a
+    // redirected stderr keeps the log.
+    use std::io::IsTerminal;
+    if std::io::stderr().is_terminal() && std::io::stdout().is_terminal() {
+        if let Ok(mut printer) = rl.create_external_printer() {
+            crate::progress::set_prompt_printer(Some(Box::new(move |line| {
+                rustyline::ExternalPrinter::print(&mut printer, line).map_err(|_| ())
+            })));
+        }
+    }
     let mut pending = String::new();
     let mut ctrl_c = InterruptAtPrompt::default();
     let result = loop {
@@ -285,7 +298,10 @@ pub fn run(interp: &mut impl Evaluator) -> rustyline::Result<()> {
             h.commands = interp.command_names();
         }
         let prompt = if pending.is_empty() { "vfleet> " } else { "> " };
-        match rl.readline(prompt) {
+        let reading = crate::progress::PromptReading::start();
+        let line = rl.readline(prompt);
+        drop(reading);
+        match line {
             Ok(line) => {
                 ctrl_c.reset();
                 pending.push_str(&line);
@@ -320,6 +336,7 @@ pub fn run(interp: &mut impl Evaluator) -> rustyline::Result<()> {
             Err(e) => break Err(e),
         }
     };
+    crate::progress::set_prompt_printer(None);
     save_history(&mut rl, history.as_deref());
     result
 }

@@ -14,6 +14,21 @@ pub struct ScriptError {
     pub line: usize,
     /// The Tcl error message.
     pub message: String,
+    /// The stack as Tcl's `errorInfo` tells it: the message, then where it happened,
+    /// innermost first (`while executing`, `(procedure "f" line 3)`, `invoked from
+    /// within` …), without the script's own line.
+    pub info: String,
+}
+
+impl ScriptError {
+    /// What tclsh prints on stderr for an uncaught error in a script: the whole stack,
+    /// ending with the script's file and line. The first line is `Tcl error: MESSAGE`.
+    pub fn report(&self) -> String {
+        format!(
+            "Tcl error: {}\n    (file \"{}\" line {})",
+            self.info, self.file, self.line
+        )
+    }
 }
 
 /// Splits `text` into top-level commands, each with its 1-based starting line, using the
@@ -82,6 +97,7 @@ fn run_commands(
                 file: file.to_string(),
                 line,
                 message: "script aborted".into(),
+                info: "script aborted".into(),
             });
         }
         observer(interp, &cmd, None);
@@ -90,11 +106,23 @@ fn run_commands(
         match outcome {
             Ok(v) => last = v,
             Err(e) if e.is_error() => {
+                let message = e.value().to_string();
+                let info = e
+                    .error_data()
+                    .map(|d| d.error_info().to_string())
+                    .filter(|i| i.starts_with(message.as_str()))
+                    .unwrap_or_else(|| message.clone());
+                // As tclsh leaves them after an uncaught error.
+                if let Some(d) = e.error_data() {
+                    let _ = interp.set_var(&Value::from("::errorInfo"), Value::from(info.as_str()));
+                    let _ = interp.set_var(&Value::from("::errorCode"), d.error_code());
+                }
                 return Err(ScriptError {
                     file: file.to_string(),
                     line,
-                    message: e.value().to_string(),
-                })
+                    message,
+                    info,
+                });
             }
             Err(e) => {
                 // `return`, `break` or `continue` at top level end the script quietly.
@@ -123,6 +151,32 @@ mod tests {
         assert_eq!(err.line, 7);
         assert_eq!(err.message, "boom");
         assert_eq!(interp.eval("set b").unwrap().as_str(), "2");
+    }
+
+    #[test]
+    fn an_uncaught_error_reports_the_whole_stack() {
+        let mut interp = Interp::new();
+        crate::stdlib::install(&mut interp);
+        let text = "proc f {x} {\n  error \"boom $x\"\n}\nproc g {} { f 3 }\ng\n";
+        let err = run(&mut interp, text, "t.tcl").unwrap_err();
+        assert_eq!(err.message, "boom 3");
+        let report = err.report();
+        let lines: Vec<&str> = report.lines().collect();
+        assert_eq!(lines[0], "Tcl error: boom 3", "{report}");
+        assert_eq!(lines[1], "    while executing", "{report}");
+        for want in [
+            "    (procedure \"f\" line",
+            "    (procedure \"g\" line 1)",
+            "\"g\"",
+        ] {
+            assert!(
+                lines.iter().any(|l| l.starts_with(want)),
+                "{want}: {report}"
+            );
+        }
+        assert_eq!(*lines.last().unwrap(), "    (file \"t.tcl\" line 5)");
+        let info = interp.eval("set ::errorInfo").unwrap();
+        assert!(info.as_str().starts_with("boom 3\n"), "{info}");
     }
 
     #[test]

@@ -170,15 +170,19 @@ impl Session {
     /// A session with the start-up defaults (semantics Appendix B) and its renderer.
     pub fn new(config: RendererConfig) -> std::io::Result<Self> {
         let distributed = config.procs > 0;
+        let procs = config.procs;
+        let renderer = LocalRenderer::start(config)?;
+        // The prompt and the script runner wait for this logger before they print.
+        crate::progress::set_log_flusher(Box::new(renderer.log_flusher()));
         Ok(Session {
             distributed,
-            procs: config.procs,
+            procs,
             image_serial: 0,
             render_time: None,
             last_aborted: false,
             preview: None,
             render_observer: None,
-            renderer: LocalRenderer::start(config)?,
+            renderer,
             volumes: Vec::new(),
             infos: Vec::new(),
             tfun: None,
@@ -425,6 +429,17 @@ impl Session {
         replacing: Option<usize>,
         name: &str,
     ) {
+        if info.other_datasets > 0 {
+            // The original read the first volume and ignored the rest without a word
+            // (semantics §3.6): the same volume is loaded, and the user is told.
+            let n = info.other_datasets;
+            self.log(format!(
+                "{name} holds {} volumes; the first, \"{}\", is loaded and the other {n} {} ignored, as the original did",
+                n + 1,
+                info.dataset,
+                if n == 1 { "is" } else { "are" }
+            ));
+        }
         let slot = match replacing {
             Some(w) => {
                 self.volumes[w] = vol.clone();

@@ -131,6 +131,7 @@ pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo),
 
         // Find the dataset.
         let mut chosen = None;
+        let mut others = 0;
         if let Some(name) = dataset {
             let cname = CString::new(name).map_err(|_| LoadError::NoVolume {
                 path: path.to_path_buf(),
@@ -158,8 +159,12 @@ pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo),
                 if ffi::SDiscoordvar(sds) != 0 {
                     continue;
                 }
-                chosen = Some(g);
-                break;
+                // The first is read; the others are only counted, to be reported.
+                if chosen.is_none() {
+                    chosen = Some(g);
+                } else if is_volume(sds) {
+                    others += 1;
+                }
             }
         }
         let Some(sds) = chosen else {
@@ -284,12 +289,35 @@ pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo),
                 units,
                 format_string,
                 coordsys,
+                other_datasets: others,
             },
         ))
     }
 }
 
 /// One value of type `ty` from its native-endian bytes, as `f64`.
+/// Whether the selected SDS `sds` is one VFleet could read as a volume: rank 3, a
+/// number type it reads.
+///
+/// # Safety
+/// `sds` must be a valid SDS access id.
+unsafe fn is_volume(sds: Int32) -> bool {
+    let mut name = [0u8; ffi::MAX_NC_NAME + 1];
+    let mut rank: Int32 = 0;
+    let mut dimsizes = [0 as Int32; ffi::MAX_VAR_DIMS];
+    let (mut nt, mut nattr) = (0, 0);
+    ffi::SDgetinfo(
+        sds,
+        name.as_mut_ptr() as *mut c_char,
+        &mut rank,
+        dimsizes.as_mut_ptr(),
+        &mut nt,
+        &mut nattr,
+    ) != ffi::FAIL
+        && rank == 3
+        && source_type(nt).is_some()
+}
+
 fn native_value(ty: SourceType, b: &[u8; 8]) -> f64 {
     let a2 = [b[0], b[1]];
     let a4 = [b[0], b[1], b[2], b[3]];
