@@ -384,6 +384,65 @@ fn matches_naive_reference() {
     }
 }
 
+/// Mostly empty volumes (isolated voxels and small blobs in zero space, reaching the
+/// edges) against the naive reference: the empty-space skipping of the leaf pass must
+/// give every cell the full computation gives, next to empty segments, rows and planes.
+#[test]
+fn sparse_volumes_match_naive_reference() {
+    for (n, dims) in [
+        [9, 7, 30],
+        [20, 11, 17],
+        [4, 5, 3],
+        [33, 3, 41],
+        [12, 19, 8],
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let v = volume(dims, |i, j, k| {
+            let h = (i as u32).wrapping_mul(2654435761)
+                ^ (j as u32).wrapping_mul(40503)
+                ^ (k as u32).wrapping_mul(97)
+                ^ n as u32;
+            let blob = (i + 2 * j + k) % 29 < 2 && (i * 7 + k * 3) % 13 == 0;
+            let corner = i == dims[0] - 1 && k == 0;
+            if h % 61 == 0 || blob || corner {
+                (h % 250 + 5) as u8
+            } else {
+                0
+            }
+        });
+        // As `ident`, but value 0 is transparent black: empty space.
+        let mut table = ident();
+        table.entries[0] = Rgba8::new(0, 0, 0, 0);
+        let tf = TransferFunction::Table(table);
+        let got = build(&tf, &v);
+        let want = reference(&tf, &[&v]);
+        assert!(
+            got.leaves()
+                .cells()
+                .iter()
+                .any(|c| c.err > 0 && c.rgba.0 == [0; 4]),
+            "no gradient spreads into empty space in {dims:?}"
+        );
+        for (l, (g, w)) in got.levels.iter().zip(&want.levels).enumerate() {
+            let d = g.dims();
+            for i in 0..d[0] {
+                for j in 0..d[1] {
+                    for k in 0..d[2] {
+                        assert_eq!(
+                            g.get(i, j, k),
+                            w.get(i, j, k),
+                            "dims {dims:?} level {l} cell ({i},{j},{k})"
+                        );
+                    }
+                }
+            }
+        }
+        assert_eq!(got, want, "{dims:?}");
+    }
+}
+
 #[test]
 fn anisotropic_box_scales_gradients() {
     // dx = 2/8, dy = 1/8, dz = 0.5/8 → ρ = (1/4, 1/2, 1).

@@ -209,8 +209,11 @@ pub(super) fn build_leaves(
 ) -> Level {
     let [nx, ny, nz] = dims;
     let p = ny * nz;
+    // Empty-space flags per row segment, kept beside the window's planes.
+    let fp = ny * leaf::segments(nz);
     let mut builder = LevelBuilder::new(dims);
     let mut window = zeroed_cells((LEAF_SLAB + 4).min(nx) * p);
+    let mut flags = vec![false; (LEAF_SLAB + 4).min(nx) * fp];
     // The planes the window holds: `[w0, w1)`.
     let (mut w0, mut w1) = (0usize, 0usize);
     let mut a = 0;
@@ -220,21 +223,41 @@ pub(super) fn build_leaves(
         let keep = w1.saturating_sub(n0);
         if keep > 0 {
             window.copy_within((n0 - w0) * p..(w1 - w0) * p, 0);
+            flags.copy_within((n0 - w0) * fp..(w1 - w0) * fp, 0);
         }
         fill_leaf_colours(
             &mut window[keep * p..(n1 - n0) * p],
+            &mut flags[keep * fp..(n1 - n0) * fp],
             n0 + keep,
             dims,
             tf,
             vols,
             region,
         );
+        let empty = leaf::EmptySegments {
+            first: n0,
+            ny,
+            nseg: leaf::segments(nz),
+            flags: &flags[..(n1 - n0) * fp],
+        };
         let (before, rest) = window[..(n1 - n0) * p].split_at_mut((a - n0) * p);
         let (own, after) = rest.split_at_mut((b - a) * p);
-        leaf::gradients_and_errors_planes(own, a, before, after, dims, rho);
+        leaf::gradients_and_errors_planes(own, a, before, after, dims, rho, &empty);
         let own: &[Cell] = own;
+        // A brick is all zero where everything within two planes, two rows and one
+        // segment of it is empty (its gradients and errors were not even computed).
+        let known_empty = |first: [usize; 3]| {
+            let (i0, i1) = (first[0].saturating_sub(2), (first[0] + BRICK + 2).min(nx));
+            let (j0, j1) = (first[1].saturating_sub(2), (first[1] + BRICK + 2).min(ny));
+            let s = first[2] / leaf::SEG;
+            let (s0, s1) = (s.saturating_sub(1), (s + 2).min(empty.nseg));
+            (i0..i1).all(|i| (j0..j1).all(|j| empty.row(i, j)[s0..s1].iter().all(|&e| e)))
+        };
         while builder.next_plane() < b {
-            builder.push_slab(|first, out| copy_dense_brick(own, a, dims, first, out));
+            builder.push_slab(
+                |first, out| copy_dense_brick(own, a, dims, first, out),
+                known_empty,
+            );
         }
         (w0, w1) = (n0, n1);
         a = b;
@@ -252,8 +275,16 @@ pub(super) fn dense_leaves(
     rho: [f32; 3],
 ) -> Vec<Cell> {
     let mut cells = zeroed_cells(dims.iter().product());
-    fill_leaf_colours(&mut cells, 0, dims, tf, vols, region);
-    leaf::gradients_and_errors_planes(&mut cells, 0, &[], &[], dims, rho);
+    let nseg = leaf::segments(dims[2]);
+    let mut flags = vec![false; dims[0] * dims[1] * nseg];
+    fill_leaf_colours(&mut cells, &mut flags, 0, dims, tf, vols, region);
+    let empty = leaf::EmptySegments {
+        first: 0,
+        ny: dims[1],
+        nseg,
+        flags: &flags,
+    };
+    leaf::gradients_and_errors_planes(&mut cells, 0, &[], &[], dims, rho, &empty);
     cells
 }
 
@@ -363,10 +394,12 @@ pub(super) fn coarsen_max_alpha(child: &Level, child_is_leaf: bool, parent: &mut
 }
 
 /// Pass 1: the colours of x-planes `first..` of `dims` leaves into the dense `cells`
-/// (whole planes) from the transfer function's row evaluation, parallel over planes.
-/// Gradient and error fields are zeroed, for pass 2.
+/// (whole planes) from the transfer function's row evaluation, parallel over planes, and
+/// their empty-space flags into `flags` ([`leaf::EmptySegments`]). Gradient and error
+/// fields are zeroed, for pass 2.
 fn fill_leaf_colours(
     cells: &mut [Cell],
+    flags: &mut [bool],
     first: usize,
     dims: [usize; 3],
     tf: &TransferFunction,
@@ -374,21 +407,27 @@ fn fill_leaf_colours(
     region: &EvalRegion,
 ) {
     let [_, ny, nz] = dims;
-    cells.par_chunks_mut(ny * nz).enumerate().for_each_init(
-        || vec![Rgba8::CLEAR; nz],
-        |row, (n, plane)| {
-            for (j, cells) in plane.chunks_exact_mut(nz).enumerate() {
-                row.fill(Rgba8::CLEAR);
-                tf.eval_row(region, vols, first + n, j, row);
-                for (c, &colour) in cells.iter_mut().zip(row.iter()) {
-                    *c = Cell {
-                        rgba: colour,
-                        ..Cell::default()
-                    };
+    let fp = ny * leaf::segments(nz);
+    cells
+        .par_chunks_mut(ny * nz)
+        .zip(flags.par_chunks_mut(fp))
+        .enumerate()
+        .for_each_init(
+            || vec![Rgba8::CLEAR; nz],
+            |row, (n, (plane, flags))| {
+                for (j, cells) in plane.chunks_exact_mut(nz).enumerate() {
+                    row.fill(Rgba8::CLEAR);
+                    tf.eval_row(region, vols, first + n, j, row);
+                    for (c, &colour) in cells.iter_mut().zip(row.iter()) {
+                        *c = Cell {
+                            rgba: colour,
+                            ..Cell::default()
+                        };
+                    }
                 }
-            }
-        },
-    );
+                leaf::empty_segment_flags(plane, nz, flags);
+            },
+        );
 }
 
 /// One coarse level of `pdims` cells from the level below it (semantics §4.4): colour
@@ -397,13 +436,30 @@ fn fill_leaf_colours(
 /// `min(255, max over children (max_channel |c_child − c_parent| + err_child))`.
 fn coarsen(child: &Level, pdims: [usize; 3]) -> Level {
     let cdims = child.dims();
-    Level::from_bricks(pdims, |first, out| {
-        let cells = child.cells();
-        for_each_parent(child, pdims, first, |p, g, n| {
-            let upper = [0, 1, 2].map(|a| 2 * g[a] + 1 < cdims[a]);
-            out[brick_local(p[0], p[1], p[2])] = combine(cells, n, upper);
-        });
-    })
+    let cb = child.bricks();
+    // A parent brick whose child bricks all share the zero brick is all zero.
+    let known_empty = |first: [usize; 3]| {
+        let Some(zero) = child.zero_slot else {
+            return false;
+        };
+        (0..8).all(|o| {
+            let oct = [o >> 2, (o >> 1) & 1, o & 1];
+            let b: [usize; 3] = std::array::from_fn(|a| 2 * (first[a] >> BRICK_SHIFT) + oct[a]);
+            (0..3).any(|a| b[a] >= cb[a])
+                || child.table()[(b[0] * cb[1] + b[1]) * cb[2] + b[2]] == zero
+        })
+    };
+    Level::from_bricks_skipping(
+        pdims,
+        |first, out| {
+            let cells = child.cells();
+            for_each_parent(child, pdims, first, |p, g, n| {
+                let upper = [0, 1, 2].map(|a| 2 * g[a] + 1 < cdims[a]);
+                out[brick_local(p[0], p[1], p[2])] = combine(cells, n, upper);
+            });
+        },
+        known_empty,
+    )
 }
 
 /// The parent of the eight children `cells[n + o]`, `o = (a·64 + b·8 + d)` for `a, b, d`

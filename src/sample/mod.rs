@@ -134,9 +134,19 @@ impl Level {
     where
         F: Fn([usize; 3], &mut BrickCells) + Sync,
     {
+        Self::from_bricks_skipping(dims, fill, |_| false)
+    }
+
+    /// [`Level::from_bricks`], not calling `fill` for the bricks `known_empty(first)` says
+    /// `fill` would leave all zero.
+    pub(crate) fn from_bricks_skipping<F, E>(dims: [usize; 3], fill: F, known_empty: E) -> Self
+    where
+        F: Fn([usize; 3], &mut BrickCells) + Sync,
+        E: Fn([usize; 3]) -> bool + Sync,
+    {
         let mut b = LevelBuilder::new(dims);
         while !b.is_complete() {
-            b.push_slab(&fill);
+            b.push_slab(&fill, &known_empty);
         }
         b.finish()
     }
@@ -337,10 +347,13 @@ impl LevelBuilder {
         self.next >= self.bricks[0]
     }
 
-    /// Computes and stores the next slab: `fill(first, out)` as for [`Level::from_bricks`].
-    pub(crate) fn push_slab<F>(&mut self, fill: F)
+    /// Computes and stores the next slab: `fill(first, out)` as for [`Level::from_bricks`],
+    /// except for the bricks `known_empty(first)` says are all zero (it must only say so
+    /// of bricks that `fill` would leave all zero: the result is the same, found faster).
+    pub(crate) fn push_slab<F, E>(&mut self, fill: F, known_empty: E)
     where
         F: Fn([usize; 3], &mut BrickCells) + Sync,
+        E: Fn([usize; 3]) -> bool + Sync,
     {
         use rayon::prelude::*;
         assert!(
@@ -354,8 +367,12 @@ impl LevelBuilder {
             .enumerate()
             .for_each(|(n, (out, empty))| {
                 let out: &mut BrickCells = out.try_into().expect("brick-sized chunk");
-                out.fill(Cell::default());
                 let first = [bx, n / bz, n % bz].map(|b| b * BRICK);
+                if known_empty(first) {
+                    *empty = true;
+                    return;
+                }
+                out.fill(Cell::default());
                 fill(first, out);
                 zero_padding(out, first, dims);
                 *empty = out.iter().all(|c| *c == Cell::default());

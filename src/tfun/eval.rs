@@ -89,6 +89,17 @@ pub fn bound_box_color(p: [i64; 3], dims: [usize; 3]) -> Rgba8 {
     }
 }
 
+/// Whether every voxel of row `(i, j)` (local indices in `region`) is clear under
+/// [`bound_box_color`]: every coloured voxel has two of its three full-volume indices at
+/// the box's faces (0 or 1 below, the last index above), so a row with neither `i` nor
+/// `j` there has none.
+#[inline]
+pub fn bound_box_row_is_clear(region: &EvalRegion, i: usize, j: usize) -> bool {
+    let (fi, fj) = (region.origin[0] + i, region.origin[1] + j);
+    let face = |v: usize, n: usize| v <= 1 || v + 1 == n;
+    !face(fi, region.full_dims[0]) && !face(fj, region.full_dims[1])
+}
+
 fn grad_alpha(t: &Table, vol: &DataVolume, i: usize, j: usize, k: usize, v: u8) -> Rgba8 {
     let c = t.entries[v as usize];
     let a = if vol.max_gradient > 0.0 {
@@ -220,6 +231,10 @@ impl TransferFunction {
                 }
             }
             TransferFunction::BoundBox => {
+                if bound_box_row_is_clear(region, i, j) {
+                    out.fill(Rgba8::CLEAR);
+                    return;
+                }
                 let (fi, fj) = ((region.origin[0] + i) as i64, (region.origin[1] + j) as i64);
                 let k0 = region.origin[2] as i64;
                 for (k, o) in out.iter_mut().enumerate() {
@@ -247,8 +262,27 @@ impl TransferFunction {
                 out.fill(Rgba8::CLEAR);
                 with_scratch(nz, |scratch| {
                     let mut off = 0;
-                    for w in children {
+                    for (n_child, w) in children.iter().enumerate() {
                         let n = w.tfun.ndata();
+                        // Adding a clear row changes nothing: skip a BoundBox away from
+                        // the box's edges (most rows).
+                        if matches!(w.tfun, TransferFunction::BoundBox)
+                            && bound_box_row_is_clear(region, i, j)
+                        {
+                            off += n;
+                            continue;
+                        }
+                        // The first child lands on a clear row: `badd(CLEAR, c) = c`.
+                        if n_child == 0 {
+                            w.tfun.eval_row(region, &vols[off..off + n], i, j, out);
+                            if w.weight != 1.0 {
+                                for o in out.iter_mut() {
+                                    *o = bmul(*o, w.weight);
+                                }
+                            }
+                            off += n;
+                            continue;
+                        }
                         w.tfun.eval_row(region, &vols[off..off + n], i, j, scratch);
                         if w.weight == 1.0 {
                             for (o, &c) in out.iter_mut().zip(scratch.iter()) {
@@ -301,6 +335,34 @@ impl TransferFunction {
 mod tests {
     use super::*;
     use crate::grid::BBox;
+
+    #[test]
+    fn bound_box_rows_said_clear_are_clear() {
+        for full in [[3, 3, 3], [4, 7, 5], [9, 2, 6], [6, 6, 2]] {
+            for origin in [[0, 0, 0], [1, 2, 0], [2, 0, 1]] {
+                let region = EvalRegion {
+                    full_dims: full,
+                    origin,
+                };
+                let mut said_clear = 0;
+                for i in 0..full[0].saturating_sub(origin[0]) {
+                    for j in 0..full[1].saturating_sub(origin[1]) {
+                        let clear = (origin[2]..full[2]).all(|k| {
+                            bound_box_color(
+                                [(origin[0] + i) as i64, (origin[1] + j) as i64, k as i64],
+                                full,
+                            ) == Rgba8::CLEAR
+                        });
+                        if bound_box_row_is_clear(&region, i, j) {
+                            said_clear += 1;
+                            assert!(clear, "{full:?} {origin:?} row ({i}, {j})");
+                        }
+                    }
+                }
+                assert!(said_clear > 0 || full[0].min(full[1]) <= 4, "{full:?}");
+            }
+        }
+    }
 
     fn ramp(dims: [usize; 3]) -> DataVolume {
         let n = dims[0] * dims[1] * dims[2];
