@@ -116,9 +116,7 @@ fn need_mask<'r>(rows: impl Iterator<Item = &'r [bool]>, dilate: usize, need: &m
     for r in rows {
         for (s, &empty) in r.iter().enumerate() {
             if !empty {
-                for t in s.saturating_sub(dilate)..(s + dilate + 1).min(n) {
-                    need[t] = true;
-                }
+                need[s.saturating_sub(dilate)..(s + dilate + 1).min(n)].fill(true);
             }
         }
     }
