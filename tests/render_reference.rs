@@ -19,6 +19,8 @@ struct Match {
     within2: f64,
     within4: f64,
     worst: i32,
+    /// Mean over pixels of the largest channel difference, in levels.
+    mean: f64,
 }
 
 /// Compares `img` with `reference/<name>.png` (RGB) and `<name>_alpha.png`.
@@ -36,6 +38,7 @@ fn compare(img: &Image, name: &str) -> Option<Match> {
         (img.width, img.height)
     );
     let (mut exact, mut w1, mut w2, mut w4, mut worst) = (0usize, 0usize, 0usize, 0usize, 0i32);
+    let mut sum = 0i64;
     for y in 0..img.height {
         for x in 0..img.width {
             let p = img.get(x, y).0;
@@ -51,6 +54,7 @@ fn compare(img: &Image, name: &str) -> Option<Match> {
             w2 += (d <= 2) as usize;
             w4 += (d <= 4) as usize;
             worst = worst.max(d);
+            sum += d as i64;
         }
     }
     let n = (img.width * img.height) as f64;
@@ -60,31 +64,74 @@ fn compare(img: &Image, name: &str) -> Option<Match> {
         within2: 100.0 * w2 as f64 / n,
         within4: 100.0 * w4 as f64 / n,
         worst,
+        mean: sum as f64 / n,
     };
     Some(m)
 }
 
 fn render_case(tfn: &str, settings: &RenderSettings) -> Option<Image> {
     let hdf = vfleet::shared::shared_file("legacy/vortices.hdf")?;
-    let tfn = vfleet::shared::shared_file(&format!("legacy/{tfn}"))?;
     let (vol, _info) = vfleet::volume::load(&hdf).expect("load vortices.hdf");
+    render_volume(&vol, tfn, settings, 300)
+}
+
+/// `vol` under `legacy/TFN` at the default camera, `size`², with `settings`.
+fn render_volume(
+    vol: &vfleet::volume::DataVolume,
+    tfn: &str,
+    settings: &RenderSettings,
+    size: usize,
+) -> Option<Image> {
+    let tfn = vfleet::shared::shared_file(&format!("legacy/{tfn}"))?;
     let tf = read_tfn(&tfn).expect("read .tfn");
-    let sv = SampleVolume::build(&tf, &[&vol], &EvalRegion::whole(vol.dims()))
+    let sv = SampleVolume::build(&tf, &[vol], &EvalRegion::whole(vol.dims()))
         .expect("build sample volume");
-    let view = View::new(Camera::for_bbox(&BBox::UNIT), 300, 300);
+    let view = View::new(Camera::for_bbox(&BBox::UNIT), size, size);
     let out = render(&sv, &view, settings, &AtomicBool::new(false)).expect("render");
     assert!(!out.aborted);
     Some(out.image)
+}
+
+/// The reference's synthetic 256³ float volume (`reference/make_synth256.py`: three
+/// Gaussian tubes, float32, valid range [0, 1]), computed here from its formula and
+/// converted to bytes as the loaders convert a float dataset with that stored range.
+fn synth256() -> vfleet::volume::DataVolume {
+    const N: usize = 256;
+    let c = |i: usize| ((i as f64 + 0.5) / N as f64) * 2.0 - 1.0;
+    let mut vals = Vec::with_capacity(N * N * N);
+    for i in 0..N {
+        let u = c(i);
+        for j in 0..N {
+            let v = c(j);
+            for k in 0..N {
+                let w = c(k);
+                let d1 = (((u * u + v * v).sqrt() - 0.55).powi(2) + w * w).sqrt();
+                let d2 = ((((v - 0.1).powi(2) + w * w).sqrt() - 0.35).powi(2) + (u - 0.2).powi(2))
+                    .sqrt();
+                let d3 = ((v - 0.3 * (3.0 * u).sin()).powi(2) + (w + 0.3).powi(2)).sqrt();
+                let f = (1.0 * (-d1 * d1 / (2.0 * 0.06 * 0.06)).exp())
+                    .max(0.8 * (-d2 * d2 / (2.0 * 0.05 * 0.05)).exp())
+                    .max(0.6 * (-d3 * d3 / (2.0 * 0.04 * 0.04)).exp());
+                vals.push(f.clamp(0.0, 1.0) as f32);
+            }
+        }
+    }
+    let bytes = vfleet::volume::convert::convert(&vals, vfleet::volume::ValueRange::new(0.0, 1.0));
+    vfleet::volume::DataVolume::from_bytes("synth256", [N; 3], BBox::UNIT, bytes).unwrap()
 }
 
 fn check(tfn: &str, name: &str, label: &str, settings: &RenderSettings, min_within2: f64) {
     let Some(img) = render_case(tfn, settings) else {
         return;
     };
-    let Some(m) = compare(&img, name) else { return };
+    check_image(&img, name, label, min_within2);
+}
+
+fn check_image(img: &Image, name: &str, label: &str, min_within2: f64) {
+    let Some(m) = compare(img, name) else { return };
     println!(
-        "{name} [{label}]: exact {:.2}%  ≤1 {:.2}%  ≤2 {:.2}%  ≤4 {:.2}%  worst {}",
-        m.exact, m.within1, m.within2, m.within4, m.worst
+        "{name} [{label}]: exact {:.2}%  ≤1 {:.2}%  ≤2 {:.2}%  ≤4 {:.2}%  worst {}  mean {:.3}",
+        m.exact, m.within1, m.within2, m.within4, m.worst, m.mean
     );
     assert!(
         m.within2 >= min_within2,
@@ -162,4 +209,55 @@ fn sample_default_matches_the_original() {
         &exact,
         0.0,
     );
+}
+
+/// Trilinear mode with the GUI's other defaults (lighting, fast lighting).
+#[test]
+fn sample_trilinear_matches_the_original() {
+    let s = RenderSettings {
+        options: RenderOptions {
+            trilinear: true,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    check(
+        "sample.tfn",
+        "vortices_sample_trilinear_default_300",
+        "trilinear, lit, fast",
+        &s,
+        0.0,
+    );
+}
+
+/// Specular lighting with the GUI's other defaults.
+#[test]
+fn sample_specular_matches_the_original() {
+    let s = RenderSettings {
+        options: RenderOptions {
+            specular: true,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    check(
+        "sample.tfn",
+        "vortices_sample_lit_specular_300",
+        "specular, lit, fast",
+        &s,
+        0.0,
+    );
+}
+
+/// The 256³ float volume at 512², GUI defaults.
+#[test]
+fn synth256_default_matches_the_original() {
+    if vfleet::shared::shared_file("reference/synth256_sample_default_512.png").is_none() {
+        return;
+    }
+    let vol = synth256();
+    let Some(img) = render_volume(&vol, "sample.tfn", &RenderSettings::default(), 512) else {
+        return;
+    };
+    check_image(&img, "synth256_sample_default_512", "default", 0.0);
 }
