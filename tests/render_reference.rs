@@ -211,7 +211,9 @@ fn sample_default_matches_the_original() {
     );
 }
 
-/// Trilinear mode with the GUI's other defaults (lighting, fast lighting).
+/// Trilinear mode with the GUI's other defaults (lighting, fast lighting). Issue 14 is
+/// open: 93.9 % within 2 levels today, most of the rest on the bounding box's front edges
+/// (ours more opaque there, by up to 25 levels of alpha); held here so it cannot get worse.
 #[test]
 fn sample_trilinear_matches_the_original() {
     let s = RenderSettings {
@@ -226,11 +228,11 @@ fn sample_trilinear_matches_the_original() {
         "vortices_sample_trilinear_default_300",
         "trilinear, lit, fast",
         &s,
-        0.0,
+        93.5,
     );
 }
 
-/// Specular lighting with the GUI's other defaults.
+/// Specular lighting with the GUI's other defaults (98.5 % within 2 levels today, issue 14).
 #[test]
 fn sample_specular_matches_the_original() {
     let s = RenderSettings {
@@ -245,11 +247,13 @@ fn sample_specular_matches_the_original() {
         "vortices_sample_lit_specular_300",
         "specular, lit, fast",
         &s,
-        0.0,
+        98.0,
     );
 }
 
-/// The 256³ float volume at 512², GUI defaults.
+/// The 256³ float volume at 512², GUI defaults (95.7 % today, issue 14: alpha matches on
+/// 99 % of the pixels; green and blue are higher than the original's inside the tubes,
+/// with lighting exact or fast alike, and not from the float-to-byte rule).
 #[test]
 fn synth256_default_matches_the_original() {
     if vfleet::shared::shared_file("reference/synth256_sample_default_512.png").is_none() {
@@ -259,5 +263,5 @@ fn synth256_default_matches_the_original() {
     let Some(img) = render_volume(&vol, "sample.tfn", &RenderSettings::default(), 512) else {
         return;
     };
-    check_image(&img, "synth256_sample_default_512", "default", 0.0);
+    check_image(&img, "synth256_sample_default_512", "default", 95.0);
 }
