@@ -364,23 +364,29 @@ fn matches_naive_reference() {
         let tf = rich_tf();
         let got = build(&tf, &v);
         let want = reference(&tf, &[&v]);
-        assert_eq!(got.depth, want.depth);
-        for (l, (g, w)) in got.levels.iter().zip(&want.levels).enumerate() {
-            assert_eq!(g.dims(), w.dims());
-            let d = g.dims();
-            for i in 0..d[0] {
-                for j in 0..d[1] {
-                    for k in 0..d[2] {
-                        assert_eq!(
-                            g.get(i, j, k),
-                            w.get(i, j, k),
-                            "dims {dims:?} level {l} cell ({i},{j},{k})"
-                        );
-                    }
+        assert_same_cells(&got, &want, dims);
+    }
+}
+
+/// Every cell of every level of `got` equals `want`'s (the first difference named), and
+/// so do the levels' storage.
+fn assert_same_cells(got: &SampleVolume, want: &SampleVolume, dims: [usize; 3]) {
+    assert_eq!(got.depth, want.depth);
+    for (l, (g, w)) in got.levels.iter().zip(&want.levels).enumerate() {
+        assert_eq!(g.dims(), w.dims());
+        let d = g.dims();
+        for i in 0..d[0] {
+            for j in 0..d[1] {
+                for k in 0..d[2] {
+                    assert_eq!(
+                        g.get(i, j, k),
+                        w.get(i, j, k),
+                        "dims {dims:?} level {l} cell ({i},{j},{k})"
+                    );
                 }
             }
-            assert_eq!(g, w);
         }
+        assert_eq!(g, w);
     }
 }
 
@@ -425,20 +431,7 @@ fn sparse_volumes_match_naive_reference() {
                 .any(|c| c.err > 0 && c.rgba.0 == [0; 4]),
             "no gradient spreads into empty space in {dims:?}"
         );
-        for (l, (g, w)) in got.levels.iter().zip(&want.levels).enumerate() {
-            let d = g.dims();
-            for i in 0..d[0] {
-                for j in 0..d[1] {
-                    for k in 0..d[2] {
-                        assert_eq!(
-                            g.get(i, j, k),
-                            w.get(i, j, k),
-                            "dims {dims:?} level {l} cell ({i},{j},{k})"
-                        );
-                    }
-                }
-            }
-        }
+        assert_same_cells(&got, &want, dims);
         assert_eq!(got, want, "{dims:?}");
     }
 }
