@@ -127,8 +127,22 @@ fn check(tfn: &str, name: &str, label: &str, settings: &RenderSettings, min_with
     check_image(&img, name, label, min_within2);
 }
 
-fn check_image(img: &Image, name: &str, label: &str, min_within2: f64) {
-    let Some(m) = compare(img, name) else { return };
+/// [`check`], and the mean error at most 0.3 levels (issue 14's bar).
+fn check_close(tfn: &str, name: &str, label: &str, settings: &RenderSettings) {
+    let Some(img) = render_case(tfn, settings) else {
+        return;
+    };
+    check_image_close(&img, name, label);
+}
+
+fn check_image_close(img: &Image, name: &str, label: &str) {
+    if let Some(m) = check_image(img, name, label, 99.0) {
+        assert!(m.mean <= 0.3, "{name} [{label}]: mean error {:.3}", m.mean);
+    }
+}
+
+fn check_image(img: &Image, name: &str, label: &str, min_within2: f64) -> Option<Match> {
+    let m = compare(img, name)?;
     println!(
         "{name} [{label}]: exact {:.2}%  ≤1 {:.2}%  ≤2 {:.2}%  ≤4 {:.2}%  worst {}  mean {:.3}",
         m.exact, m.within1, m.within2, m.within4, m.worst, m.mean
@@ -138,6 +152,7 @@ fn check_image(img: &Image, name: &str, label: &str, min_within2: f64) {
         "{name} [{label}]: only {:.2}% of pixels within 2 levels",
         m.within2
     );
+    Some(m)
 }
 
 #[test]
@@ -195,6 +210,16 @@ fn sample_default_matches_the_original() {
         &bins,
         0.0,
     );
+    let first = RenderSettings {
+        fast_light_cache: FastLightCache::FirstCome,
+        ..Default::default()
+    };
+    check_close(
+        "sample.tfn",
+        "vortices_sample_default_300",
+        "fast, first-come bins in the original's order",
+        &first,
+    );
     let exact = RenderSettings {
         options: RenderOptions {
             fast_light: false,
@@ -232,7 +257,8 @@ fn sample_trilinear_matches_the_original() {
     );
 }
 
-/// Specular lighting with the GUI's other defaults (98.5 % within 2 levels today, issue 14).
+/// Specular lighting with the GUI's other defaults: 98.5 % with the default per-gradient
+/// cache, 99.8 % with the first-come bins.
 #[test]
 fn sample_specular_matches_the_original() {
     let s = RenderSettings {
@@ -249,11 +275,21 @@ fn sample_specular_matches_the_original() {
         &s,
         98.0,
     );
+    let first = RenderSettings {
+        fast_light_cache: FastLightCache::FirstCome,
+        ..s
+    };
+    check_close(
+        "sample.tfn",
+        "vortices_sample_lit_specular_300",
+        "specular, first-come bins",
+        &first,
+    );
 }
 
-/// The 256³ float volume at 512², GUI defaults (95.7 % today, issue 14: alpha matches on
-/// 99 % of the pixels; green and blue are higher than the original's inside the tubes,
-/// with lighting exact or fast alike, and not from the float-to-byte rule).
+/// The 256³ float volume at 512², GUI defaults: 95.7 % with the default per-gradient
+/// cache, 99.4 % with the first-come bins (the difference is the fast-lighting table,
+/// which on a large volume holds many gradients per bin).
 #[test]
 fn synth256_default_matches_the_original() {
     if vfleet::shared::shared_file("reference/synth256_sample_default_512.png").is_none() {
@@ -264,4 +300,12 @@ fn synth256_default_matches_the_original() {
         return;
     };
     check_image(&img, "synth256_sample_default_512", "default", 95.0);
+    let first = RenderSettings {
+        fast_light_cache: FastLightCache::FirstCome,
+        ..Default::default()
+    };
+    let Some(img) = render_volume(&vol, "sample.tfn", &first, 512) else {
+        return;
+    };
+    check_image_close(&img, "synth256_sample_default_512", "first-come bins");
 }

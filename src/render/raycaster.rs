@@ -44,7 +44,7 @@ use crate::image::Image;
 use crate::sample::{Cell, SampleVolume};
 use glam::{Mat3, Vec3};
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
 use std::sync::Arc;
 
 /// Image rows per unit of parallel work (a "tile"); the abort flag is checked before each.
@@ -396,6 +396,113 @@ enum Lighting {
     FastPerGradient(Light, Vec3),
     /// Fast lighting, [`FastLightCache::BinCentre`].
     FastBins(Arc<FastLight>),
+    /// Fast lighting, [`FastLightCache::FirstCome`]: bins filled by their first gradient,
+    /// during a render traced in the original's order on one thread.
+    FastFirstCome(Light, Vec3, FirstComeTable),
+}
+
+/// The bins of [`FastLightCache::FirstCome`], filled in the original's order.
+///
+/// The original traced one ray at a time, rows from the bottom, and each bin kept the
+/// light of the first gradient shaded into it. Without specular lighting, which cells a
+/// ray shades does not depend on the light (diffuse light changes colour, never opacity),
+/// so the sequence of gradients meeting each bin is fixed by the view alone, and the
+/// render can run in parallel by *bands* of [`TILE_ROWS`] rows, each traced in the
+/// original's order, speculatively:
+///
+/// * a bin holds its value and the band that filled it, the earliest band (in the
+///   original's order) that has used it so far: a band that meets a bin filled by a later
+///   band replaces the value with its own;
+/// * every band notes which bins it read (a bit per bin, set before reading); a band that
+///   read a value later replaced is marked for a second pass;
+/// * after the pass every bin holds the value of its first gradient in the original's
+///   order, and the marked bands are traced again with those final values.
+///
+/// The picture is the one a serial render in the original's order gives. With specular
+/// lighting, which adds to opacity (quirk C-6), the cells shaded depend on the table
+/// itself, and the render runs serially in that order.
+struct FirstComeTable {
+    /// Per bin: 0 while empty, else `(band + 1) << 16 | 0x100 | byte` of the diffuse
+    /// factor.
+    diffuse: Vec<AtomicU32>,
+    /// Per bin, the specular term: the same layout (a zero result is not kept).
+    specular: Vec<AtomicU32>,
+    /// Per band, a bit per bin: the band read that bin.
+    read: Vec<Vec<AtomicU64>>,
+    /// Per band: it read a value that was later replaced (traced again).
+    stale: Vec<AtomicBool>,
+}
+
+thread_local! {
+    /// The band (in the original's order) the current thread is tracing.
+    static BAND: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+impl FirstComeTable {
+    fn new(bands: usize) -> Self {
+        let empty = || {
+            (0..super::light::FAST_BINS)
+                .map(|_| AtomicU32::new(0))
+                .collect()
+        };
+        FirstComeTable {
+            diffuse: empty(),
+            specular: empty(),
+            read: (0..bands)
+                .map(|_| {
+                    (0..super::light::FAST_BINS / 64)
+                        .map(|_| AtomicU64::new(0))
+                        .collect()
+                })
+                .collect(),
+            stale: (0..bands).map(|_| AtomicBool::new(false)).collect(),
+        }
+    }
+
+    /// The byte of `bins[bin]` for the current band: the value of the earliest band that
+    /// used the bin, or `compute()` when this band is the earliest so far (kept when
+    /// `keep` allows; bands that read a value it replaces are marked stale).
+    #[inline]
+    fn get(
+        &self,
+        bins: &[AtomicU32],
+        bin: usize,
+        compute: impl Fn() -> u8,
+        keep: impl Fn(u8) -> bool,
+    ) -> u8 {
+        let band = BAND.with(|b| b.get());
+        let word = &self.read[band][bin / 64];
+        let bit = 1u64 << (bin % 64);
+        if word.load(Ordering::Relaxed) & bit == 0 {
+            word.fetch_or(bit, Ordering::SeqCst);
+        }
+        loop {
+            let v = bins[bin].load(Ordering::SeqCst);
+            if v != 0 && (v >> 16) as usize <= band + 1 {
+                return v as u8;
+            }
+            let b = compute();
+            if !keep(b) {
+                return b;
+            }
+            let new = ((band as u32 + 1) << 16) | 0x100 | b as u32;
+            if bins[bin]
+                .compare_exchange(v, new, Ordering::SeqCst, Ordering::SeqCst)
+                .is_ok()
+            {
+                if v != 0 && v as u8 != b {
+                    // A later band's different value replaced: every later band that read
+                    // this bin may have used it.
+                    for (q, read) in self.read.iter().enumerate().skip(band + 1) {
+                        if read[bin / 64].load(Ordering::SeqCst) & bit != 0 {
+                            self.stale[q].store(true, Ordering::SeqCst);
+                        }
+                    }
+                }
+                return b;
+            }
+        }
+    }
 }
 
 /// The outcome of one ray.
@@ -504,6 +611,11 @@ impl RayCaster {
             match (opts.fast_light, settings.fast_light_cache) {
                 (false, _) => Lighting::Exact(light),
                 (true, FastLightCache::PerGradient) => Lighting::FastPerGradient(light, view_dir),
+                (true, FastLightCache::FirstCome) => Lighting::FastFirstCome(
+                    light,
+                    view_dir,
+                    FirstComeTable::new(view.height.div_ceil(TILE_ROWS).max(1)),
+                ),
                 (true, FastLightCache::BinCentre) => {
                     let key = FastKey {
                         dir: light.dir,
@@ -700,6 +812,12 @@ impl<'a> Tracer<'a> {
         if w == 0 || h == 0 {
             return (RenderStats::default(), None, false);
         }
+        if let Lighting::FastFirstCome(_, _, table) = &self.lighting {
+            if self.specular || !T::RESTARTABLE {
+                return self.render_in_original_order(out, abort);
+            }
+            return self.render_bands_first_come(table, out, abort);
+        }
         let v3 = cpu::has_x86_64_v3();
         #[cfg(not(target_arch = "x86_64"))]
         let _ = v3; // always false there
@@ -731,47 +849,172 @@ impl<'a> Tracer<'a> {
         (stats, rect, aborted)
     }
 
+    /// [`FastLightCache::FirstCome`] without specular: bands of [`TILE_ROWS`] rows in
+    /// parallel, each in the original's order, then the bands that read a replaced value
+    /// again (see [`FirstComeTable`]).
+    fn render_bands_first_come<T: TracedPixel>(
+        &self,
+        table: &FirstComeTable,
+        out: &mut [T],
+        abort: &AtomicBool,
+    ) -> (RenderStats, Option<ScreenRect>, bool) {
+        let (w, h) = (self.rays.width, self.rays.height);
+        let bands = h.div_ceil(TILE_ROWS);
+        // Band `b` (0 = the bottom rows, first in the original's order) is tile
+        // `bands − 1 − b`; its rows are traced from the bottom.
+        let pass = |tile: usize, px: &mut [T]| -> (RenderStats, Option<ScreenRect>) {
+            BAND.with(|b| b.set(bands - 1 - tile));
+            let (mut stats, mut rect) = (RenderStats::default(), None);
+            for (r, row) in px.chunks_mut(w).enumerate().rev() {
+                let (s, rr) = self.tile_row(tile * TILE_ROWS + r, row);
+                stats.add(&s);
+                rect = ScreenRect::union(rect, rr);
+            }
+            (stats, rect)
+        };
+        // Bands are handed out strictly in the original's order (bottom first), so the
+        // bands running at one time are neighbours and seldom fill a bin first that an
+        // earlier band then needs.
+        let tiles: Vec<std::sync::Mutex<&mut [T]>> = out
+            .chunks_mut(w * TILE_ROWS)
+            .map(std::sync::Mutex::new)
+            .collect();
+        let next = std::sync::atomic::AtomicUsize::new(0);
+        let done: Vec<std::sync::Mutex<(RenderStats, Option<ScreenRect>, bool)>> = (0..bands)
+            .map(|_| std::sync::Mutex::new((RenderStats::default(), None, false)))
+            .collect();
+        let workers = rayon::current_num_threads().clamp(1, bands);
+        (0..workers).into_par_iter().for_each(|_| loop {
+            let band = next.fetch_add(1, Ordering::Relaxed);
+            if band >= bands {
+                break;
+            }
+            let tile = bands - 1 - band;
+            let result = if abort.load(Ordering::Relaxed) {
+                (RenderStats::default(), None, true)
+            } else {
+                let mut px = tiles[tile].lock().unwrap_or_else(|e| e.into_inner());
+                let (s, r) = pass(tile, &mut px);
+                (s, r, false)
+            };
+            *done[band].lock().unwrap_or_else(|e| e.into_inner()) = result;
+        });
+        drop(tiles);
+        let results: Vec<(RenderStats, Option<ScreenRect>, bool)> = done
+            .into_iter()
+            .map(|m| m.into_inner().unwrap_or_else(|e| e.into_inner()))
+            .collect();
+        let aborted = results.iter().any(|r| r.2);
+        if !aborted {
+            // Every bin now holds its first gradient's value: the stale bands again. Their
+            // counters replace the first pass's.
+            let again: Vec<(usize, RenderStats)> = out
+                .par_chunks_mut(w * TILE_ROWS)
+                .enumerate()
+                .filter(|(tile, _)| table.stale[bands - 1 - tile].load(Ordering::SeqCst))
+                .map(|(tile, px)| (tile, pass(tile, px).0))
+                .collect();
+            if std::env::var("VF_DBG").is_ok() {
+                eprintln!("stale {} of {}", again.len(), bands);
+            }
+            let mut results = results;
+            let n = results.len();
+            for (tile, s) in again {
+                // `results` is in band order.
+                results[n - 1 - tile].0 = s;
+            }
+            let mut stats = RenderStats::default();
+            let mut rect = None;
+            for (s, r, _) in &results {
+                stats.add(s);
+                rect = ScreenRect::union(rect, *r);
+            }
+            return (stats, rect, false);
+        }
+        let mut stats = RenderStats::default();
+        let mut rect = None;
+        for (s, r, _) in &results {
+            stats.add(s);
+            rect = ScreenRect::union(rect, *r);
+        }
+        (stats, rect, true)
+    }
+
+    /// Traces every pixel one at a time in the original's order (rows from the bottom,
+    /// each left to right), for [`FastLightCache::FirstCome`], whose bins depend on it.
+    /// `abort` is checked before each row.
+    fn render_in_original_order<T: TracedPixel>(
+        &self,
+        out: &mut [T],
+        abort: &AtomicBool,
+    ) -> (RenderStats, Option<ScreenRect>, bool) {
+        let (w, h) = (self.rays.width, self.rays.height);
+        let (mut stats, mut rect) = (RenderStats::default(), None);
+        // One band: every bin is first come, first served.
+        BAND.with(|b| b.set(0));
+        for j in 0..h {
+            if abort.load(Ordering::Relaxed) {
+                return (stats, rect, true);
+            }
+            let y = h - 1 - j;
+            let (s, r) = self.tile_row(y, &mut out[y * w..(y + 1) * w]);
+            stats.add(&s);
+            rect = ScreenRect::union(rect, r);
+        }
+        (stats, rect, false)
+    }
+
     /// Traces the pixels of tile `tile` (rows `tile·TILE_ROWS ..`, whose outputs are `px`)
     /// that lie in the screen window; returns their counters and the rectangle of the rays
     /// that met the box.
     #[inline(always)]
     fn tile<T: TracedPixel>(&self, tile: usize, px: &mut [T]) -> (RenderStats, Option<ScreenRect>) {
-        let (w, h) = (self.rays.width, self.rays.height);
+        let w = self.rays.width;
         let mut stats = RenderStats::default();
         let mut rect: Option<ScreenRect> = None;
-        let [i0, i1, j0, j1] = self.window.unwrap_or([0, w, 0, h]);
         for (r, row) in px.chunks_mut(w).enumerate() {
-            let y = tile * TILE_ROWS + r;
-            let j = h - 1 - y;
-            if j < j0 || j >= j1 {
-                continue;
-            }
-            let mut xs: Option<(usize, usize)> = None;
-            for (i, p) in row.iter_mut().enumerate().take(i1).skip(i0) {
-                let res = T::trace_into(self, i, j, p);
-                if res.hit {
-                    stats.rays_traced += 1;
-                    stats.rays_terminated += res.terminated as u64;
-                    stats.cells_visited += res.visited as u64;
-                    stats.cells_integrated += res.integrated as u64;
-                    xs = Some(match xs {
-                        Some((a, _)) => (a, i + 1),
-                        None => (i, i + 1),
-                    });
-                }
-            }
-            if let Some((x0, x1)) = xs {
-                rect = ScreenRect::union(
-                    rect,
-                    Some(ScreenRect {
-                        x0,
-                        x1,
-                        y0: y,
-                        y1: y + 1,
-                    }),
-                );
+            let (s, rr) = self.tile_row(tile * TILE_ROWS + r, row);
+            stats.add(&s);
+            rect = ScreenRect::union(rect, rr);
+        }
+        (stats, rect)
+    }
+
+    /// Traces the pixels of image row `y` (row 0 at the top; outputs `row`) that lie in
+    /// the screen window.
+    #[inline(always)]
+    fn tile_row<T: TracedPixel>(
+        &self,
+        y: usize,
+        row: &mut [T],
+    ) -> (RenderStats, Option<ScreenRect>) {
+        let (w, h) = (self.rays.width, self.rays.height);
+        let mut stats = RenderStats::default();
+        let [i0, i1, j0, j1] = self.window.unwrap_or([0, w, 0, h]);
+        let j = h - 1 - y;
+        if j < j0 || j >= j1 {
+            return (stats, None);
+        }
+        let mut xs: Option<(usize, usize)> = None;
+        for (i, p) in row.iter_mut().enumerate().take(i1).skip(i0) {
+            let res = T::trace_into(self, i, j, p);
+            if res.hit {
+                stats.rays_traced += 1;
+                stats.rays_terminated += res.terminated as u64;
+                stats.cells_visited += res.visited as u64;
+                stats.cells_integrated += res.integrated as u64;
+                xs = Some(match xs {
+                    Some((a, _)) => (a, i + 1),
+                    None => (i, i + 1),
+                });
             }
         }
+        let rect = xs.map(|(x0, x1)| ScreenRect {
+            x0,
+            x1,
+            y0: y,
+            y1: y + 1,
+        });
         (stats, rect)
     }
 
@@ -1340,6 +1583,26 @@ impl<'a> Tracer<'a> {
                 };
                 (b2f(trn8(light.diffuse_grad(grad))), s)
             }
+            Lighting::FastFirstCome(light, view, table) => {
+                let bin = fast_bin(grad);
+                let s = if self.specular {
+                    b2f(table.get(
+                        &table.specular,
+                        bin,
+                        || trn8(light.specular(n(), *view)),
+                        |b| b != 0,
+                    ))
+                } else {
+                    0.0
+                };
+                let f = table.get(
+                    &table.diffuse,
+                    bin,
+                    || trn8(light.diffuse_grad(grad)),
+                    |_| true,
+                );
+                (b2f(f), s)
+            }
             Lighting::FastBins(fast) => {
                 let bin = fast_bin(grad);
                 let s = if self.specular {
@@ -1380,11 +1643,17 @@ pub fn tracing_instruction_set() -> &'static str {
 /// What a render writes per pixel: an image pixel (each ray traced from nothing) or a
 /// ray state (each ray continued through this piece of a split volume).
 trait TracedPixel: Send {
+    /// Whether tracing a pixel again gives its value afresh (an image pixel), rather than
+    /// continuing from what the pixel holds (a ray state).
+    const RESTARTABLE: bool;
+
     /// Traces the ray of pixel column `i`, row-from-bottom `j` into `out`.
     fn trace_into(tracer: &Tracer<'_>, i: usize, j: usize, out: &mut Self) -> RayResult;
 }
 
 impl TracedPixel for Rgba8 {
+    const RESTARTABLE: bool = true;
+
     #[inline(always)]
     fn trace_into(tracer: &Tracer<'_>, i: usize, j: usize, out: &mut Self) -> RayResult {
         let (st, res) = tracer.trace(i, j, RayState::CLEAR);
@@ -1394,6 +1663,8 @@ impl TracedPixel for Rgba8 {
 }
 
 impl TracedPixel for RayState {
+    const RESTARTABLE: bool = false;
+
     /// Rays already stopped by the Opacity Limit are left as they are.
     #[inline(always)]
     fn trace_into(tracer: &Tracer<'_>, i: usize, j: usize, out: &mut Self) -> RayResult {
@@ -1524,6 +1795,72 @@ mod tests {
             assert_eq!(a.stats.cells_integrated, b.stats.cells_integrated);
             assert!(a.stats.cells_visited < b.stats.cells_visited);
             assert!(a.stats.cells_integrated > 0);
+        }
+    }
+
+    /// The first-come bins filled by bands in parallel give the picture of one serial
+    /// render in the original's order, whatever the number of threads (more threads than
+    /// cores make more bands race for the same bins), in every mode without specular.
+    #[test]
+    fn first_come_bands_equal_the_serial_render() {
+        let sv = crate::sample::tests::sparse_demo([29, 24, 31]);
+        for (n, opts) in [
+            super::super::RenderOptions::default(),
+            super::super::RenderOptions {
+                trilinear: true,
+                ..Default::default()
+            },
+            super::super::RenderOptions {
+                mipmap: true,
+                ..Default::default()
+            },
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let settings = RenderSettings {
+                options: opts,
+                fast_light_cache: FastLightCache::FirstCome,
+                ..Default::default()
+            };
+            let mut view = View::new(Camera::for_bbox(&BBox::UNIT), 71, 58);
+            view.model = Orientation::rotation(20.0 + 35.0 * n as f32, Vec3::new(1.0, 0.4, 0.2)).0;
+            let abort = AtomicBool::new(false);
+            let serial = {
+                let mut rc = RayCaster::new();
+                let tracer = rc.tracer(&sv, &view, &settings).unwrap();
+                let mut img = Image::new(view.width, view.height);
+                let (_, _, aborted) = tracer.render_in_original_order(&mut img.pixels, &abort);
+                assert!(!aborted);
+                img
+            };
+            let per_gradient = render(
+                &sv,
+                &view,
+                &RenderSettings {
+                    options: opts,
+                    ..Default::default()
+                },
+                &abort,
+            )
+            .unwrap()
+            .image;
+            assert_ne!(
+                serial, per_gradient,
+                "the bins make no difference here: a weak test"
+            );
+            for threads in [1, 2, 5] {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap();
+                for _ in 0..3 {
+                    let out = pool
+                        .install(|| render(&sv, &view, &settings, &abort))
+                        .unwrap();
+                    assert_eq!(out.image, serial, "{threads} threads, options {opts:?}");
+                }
+            }
         }
     }
 

@@ -102,13 +102,30 @@ pub enum AccuracyRule {
     Loosen,
 }
 
-/// How fast lighting (`fast_light`) caches its light factors (quirk C-12 fixed: the
-/// original filled each of 32768 gradient bins with the first gradient traced into it,
-/// which depends on trace order and thread timing). Both choices are deterministic.
+/// How fast lighting (`fast_light`) caches its light factors. The original filled each of
+/// 32768 gradient bins with the first gradient traced into it (quirk C-12: it depends on
+/// the trace order); its renderer was single-threaded and traced rows from the bottom,
+/// each left to right, so that order is a fact of its pictures, and [`FirstCome`]
+/// reproduces it. Every choice is deterministic.
 ///
-/// Measured against `vortices_sample_default_300` (the original's default picture), share
-/// of pixels within 2 levels in every channel: `PerGradient` 96.5 %, `BinCentre` 93.8 %
-/// (exact lighting, `fast_light` off: 95.9 %).
+/// Measured against the original's pictures (`shared/reference/`, share of pixels within
+/// 2 levels in every channel, mean of the largest channel difference):
+///
+/// | reference | `PerGradient` | `FirstCome` | `BinCentre` |
+/// |---|---|---|---|
+/// | vortices, default | 99.55 %, 0.18 | 99.92 %, 0.07 | 97.08 %, 0.28 |
+/// | vortices, specular | 98.50 %, 0.28 | 99.83 %, 0.08 | 95.59 %, 0.43 |
+/// | synthetic 256³, default, 512² | 95.69 %, 0.26 | 99.42 %, 0.08 | — |
+///
+/// `PerGradient` stays the default because its picture is independent of how the volume
+/// is split: `FirstCome`'s bins depend on the order of every shaded cell of the frame,
+/// which a renderer tree (`-n N`) changes (each piece of a split volume fills its own
+/// table in the original's order, as each of the original's processes did), so only
+/// local mode gives the original's picture with it. Its speed in local mode without
+/// specular equals `PerGradient`'s (`render_bench --cache first`); with specular it
+/// renders on one thread.
+///
+/// [`FirstCome`]: FastLightCache::FirstCome
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum FastLightCache {
     /// A perfect cache: every gradient's own exact light factor, stored as the original's
@@ -120,6 +137,12 @@ pub enum FastLightCache {
     /// The original's 32768-bin table, each bin evaluated once per render at its centre
     /// gradient.
     BinCentre,
+    /// The original's 32768-bin table filled as the original filled it: each bin holds
+    /// the light of the first gradient shaded into it during the render (a specular
+    /// result of zero is not kept), with the rays traced one at a time in the original's
+    /// order — rows from the bottom, each left to right. Deterministic, but a render in
+    /// this mode runs on one thread.
+    FirstCome,
 }
 
 /// How 3D mipmapping starts its blend factor `φ` (the weight of the coarser level's

@@ -24,7 +24,9 @@
 //! * `--no-vortices` — skip the vortices cases;
 //! * `--threads T` — time with `T` threads only (default: 1, then all);
 //! * `--baseline` — trace with the baseline x86-64 loop even where the processor has the
-//!   x86-64-v3 set (the pictures are the same; see `vfleet::render::use_wide_instructions`).
+//!   x86-64-v3 set (the pictures are the same; see `vfleet::render::use_wide_instructions`);
+//! * `--cache first|gradient|centre` — the fast-lighting cache
+//!   (`vfleet::render::FastLightCache`; default: the renderer's default).
 
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
@@ -47,6 +49,8 @@ struct Config {
     modes: &'static [(&'static str, bool, bool)],
     /// Thread counts timed.
     threads: Option<usize>,
+    /// The fast-lighting cache (`--cache`; default: the renderer's default).
+    cache: Option<vfleet::render::FastLightCache>,
 }
 
 /// The default camera for `sv`, moved `far` times as far from the volume centre.
@@ -69,6 +73,9 @@ fn bench(label: &str, sv: &SampleVolume, size: usize, cfg: Config) -> anyhow::Re
     let voxel = (s.x + s.y + s.z) / 3.0;
     for &(mode, trilinear, mipmap) in cfg.modes {
         let mut settings = RenderSettings::default();
+        if let Some(c) = cfg.cache {
+            settings.fast_light_cache = c;
+        }
         settings.options.trilinear = trilinear;
         settings.options.mipmap = mipmap;
         let note = if mipmap {
@@ -192,7 +199,8 @@ fn main() -> anyhow::Result<()> {
     let mut frames = 15usize;
     let (mut trilinear, mut mipmap, mut all, mut far) = (false, false, false, 1.0f32);
     let (mut sizes, mut image, mut vort, mut threads) = (vec![256usize, 512], 512usize, true, None);
-    let usage = "usage: render_bench [--trilinear] [--mipmap] [--modes] [--far K] [--sizes A,B,…|none] [--image P] [--no-vortices] [--threads T] [--baseline] [frames]";
+    let mut cache = None;
+    let usage = "usage: render_bench [--trilinear] [--mipmap] [--modes] [--far K] [--sizes A,B,…|none] [--image P] [--no-vortices] [--threads T] [--baseline] [--cache first|gradient|centre] [frames]";
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -201,6 +209,15 @@ fn main() -> anyhow::Result<()> {
             "--modes" => all = true,
             "--no-vortices" => vort = false,
             "--baseline" => vfleet::render::use_wide_instructions(false),
+            "--cache" => {
+                use vfleet::render::FastLightCache as C;
+                cache = Some(match args.next().as_deref() {
+                    Some("first") => C::FirstCome,
+                    Some("gradient") => C::PerGradient,
+                    Some("centre") => C::BinCentre,
+                    _ => anyhow::bail!("--cache needs first, gradient or centre"),
+                })
+            }
             "--sizes" => {
                 let v = args.next().unwrap_or_default();
                 sizes = if v == "none" {
@@ -255,6 +272,7 @@ fn main() -> anyhow::Result<()> {
         far,
         modes,
         threads,
+        cache,
     };
     println!(
         "render_bench: {frames} frames per case (median), lighting + fast lighting, eye at {far}× the default distance, tracing loop {}",
