@@ -111,3 +111,35 @@ fn data_info_free_data_and_save_tfun() {
     );
     assert!(!dir.path().join("x.tfn").exists());
 }
+
+/// `set_control light_cache NAME` picks the fast-lighting cache; `get_control` reads it
+/// back; a wrong name is a Tcl error listing the right ones. The original's first-come
+/// bins give another picture than the default per-gradient cache, the same one each time.
+#[test]
+fn light_cache_is_chosen_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let vol = dir.path().join("v.h5");
+    vfleet::demo::write(
+        &vfleet::demo::DemoSpec::cube(40, vfleet::demo::Kind::Mixed),
+        &vol,
+    )
+    .unwrap();
+    let tfn = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/data/vortex.tfn");
+    let script = format!(
+        "puts [get_control light_cache]\nload_data {}\nload_tfun {}\nresize_image 64 64\n\
+         render\nsave_image gradient.png\n\
+         set_control light_cache first\nputs [get_control light_cache]\n\
+         render\nsave_image first.png\nrender\nsave_image first2.png\n\
+         puts [catch {{set_control light_cache best}} m]:$m\nputs [get_control light_cache]\n",
+        vol.display(),
+        tfn.display()
+    );
+    let out = stdout_of(dir.path(), &script);
+    assert_eq!(
+        out,
+        "gradient\nfirst\n1:bad light cache \"best\": must be gradient, first, or centre\nfirst\n"
+    );
+    let read = |n: &str| std::fs::read(dir.path().join(n)).unwrap();
+    assert_ne!(read("gradient.png"), read("first.png"));
+    assert_eq!(read("first.png"), read("first2.png"));
+}

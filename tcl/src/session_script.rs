@@ -78,6 +78,12 @@ pub fn session_script(session: &Session, tfn_name: &str) -> String {
         "set_control opacity {}",
         session.settings.opacity_scale
     );
+    if let Some((name, _)) = crate::commands::control::LIGHT_CACHES
+        .iter()
+        .find(|(_, c)| *c == session.settings.fast_light_cache)
+    {
+        let _ = writeln!(out, "set_control light_cache {name}");
+    }
     let q = session.settings.quality;
     let slider =
         |b: u8| crate::stdlib::format::tcl_double((b as f64 / 255.0 * 100.0).round() / 100.0);

@@ -15,12 +15,22 @@ pub const CONTROL_KEYS: &[&str] = &[
     "mipmap",
     "opacity",
     "progress",
+    "light_cache",
+];
+
+/// The names `set_control light_cache` takes, with the cache each means.
+pub const LIGHT_CACHES: &[(&str, vfleet::render::FastLightCache)] = &[
+    ("gradient", vfleet::render::FastLightCache::PerGradient),
+    ("first", vfleet::render::FastLightCache::FirstCome),
+    ("centre", vfleet::render::FastLightCache::BinCentre),
 ];
 
 /// `set_control key value`: a rendering option (Tcl boolean) or the opacity scale (real).
 /// The opacity scale is remembered for sample volumes built later (quirk C-16 fixed).
 /// `progress` (not in the original) takes a boolean or a frame count: see
-/// [`crate::progress::ProgressMode::parse`].
+/// [`crate::progress::ProgressMode::parse`]. `light_cache` (not in the original) picks
+/// the fast-lighting cache by a name of [`LIGHT_CACHES`]
+/// ([`vfleet::render::FastLightCache`]).
 pub fn cmd_set_control(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 3, usage("set_control"))?;
     let key = argv[1].as_str();
@@ -33,6 +43,18 @@ pub fn cmd_set_control(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> M
         "trilin" => o.trilinear = boolean(&argv[2])?,
         "specular" => o.specular = boolean(&argv[2])?,
         "mipmap" => o.mipmap = boolean(&argv[2])?,
+        "light_cache" => {
+            let name = argv[2].as_str();
+            s.settings.fast_light_cache = LIGHT_CACHES
+                .iter()
+                .find(|(n, _)| *n == name)
+                .map(|(_, c)| *c)
+                .ok_or_else(|| {
+                    tcl_error(format!(
+                        "bad light cache \"{name}\": must be gradient, first, or centre"
+                    ))
+                })?;
+        }
         "progress" => match crate::progress::ProgressMode::parse(&argv[2]) {
             Some(mode) => s.progress.set_mode(mode),
             None => {
@@ -70,7 +92,7 @@ fn control_key(key: &str) -> Result<&'static str, molt::types::Exception> {
         .find(|k| key.starts_with(*k))
         .ok_or_else(|| {
             tcl_error(format!(
-            "bad key \"{key}\": must be use_light, fast_light, trilin, specular, mipmap, opacity, or progress"
+            "bad key \"{key}\": must be use_light, fast_light, trilin, specular, mipmap, opacity, progress, or light_cache"
         ))
         })
 }
@@ -90,6 +112,12 @@ pub fn cmd_get_control(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> M
         "specular" => flag(o.specular),
         "mipmap" => flag(o.mipmap),
         "progress" => Ok(Value::from(s.progress.mode.value())),
+        "light_cache" => Ok(Value::from(
+            LIGHT_CACHES
+                .iter()
+                .find(|(_, c)| *c == s.settings.fast_light_cache)
+                .map_or("gradient", |(n, _)| *n),
+        )),
         _ => Ok(Value::from(crate::stdlib::format::tcl_double(
             format!("{}", s.settings.opacity_scale)
                 .parse()

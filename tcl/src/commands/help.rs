@@ -101,7 +101,12 @@ keys:\n\
 \x20                      later (default 1.0)\n\
 \x20 progress VALUE       a spinner on the terminal during long renders and a line per saved\n\
 \x20                      image: a boolean, or the number of frames a script will save, to\n\
-\x20                      show N/TOTAL (default 0)",
+\x20                      show N/TOTAL (default 0)\n\
+\x20 light_cache NAME     how fast lighting caches its light: gradient (each gradient's own,\n\
+\x20                      the default: the same picture for every -n), first (the original's\n\
+\x20                      32768 bins, each filled by its first gradient in the original's\n\
+\x20                      trace order: its pictures in local mode; with specular, one\n\
+\x20                      thread), or centre (each bin at its centre gradient)",
     ),
     (
         "camera",
