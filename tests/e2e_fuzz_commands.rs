@@ -562,7 +562,7 @@ impl Fuzz {
     /// (its parser and substitutions, and the commands' registration).
     fn eval_words(&mut self, words: &[String]) -> Result<Result<String, String>, String> {
         let argv: Vec<Value> = words.iter().map(|w| Value::from(w.as_str())).collect();
-        let script = vfleet_tcl::stdlib::tcl_list(argv).as_str().to_string();
+        let script = tcl86::tcl_list(argv).as_str().to_string();
         let interp = &mut self.interp;
         catch_unwind(AssertUnwindSafe(|| interp.eval(&script)))
             .map(|r| {

@@ -115,18 +115,10 @@ pub fn file_name(v: &Value) -> String {
     home_path(v.as_str())
 }
 
-/// [`file_name`] for a word already taken as text.
+/// [`file_name`] for a word already taken as text (Tcl's own rule,
+/// [`tcl86::io::home_path`]).
 pub fn home_path(word: &str) -> String {
-    expand_tilde(word, std::env::var("HOME").ok().as_deref())
-}
-
-fn expand_tilde(word: &str, home: Option<&str>) -> String {
-    match (word.strip_prefix('~'), home) {
-        (Some(rest), Some(home)) if rest.is_empty() || rest.starts_with('/') => {
-            format!("{}{rest}", home.trim_end_matches('/'))
-        }
-        _ => word.to_string(),
-    }
+    tcl86::io::home_path(word)
 }
 
 #[cfg(test)]
@@ -173,16 +165,5 @@ mod tests {
                 .as_str(),
             "expected floating-point number but got \"x\""
         );
-    }
-
-    #[test]
-    fn a_tilde_stands_for_home() {
-        let h = Some("/home/u");
-        assert_eq!(expand_tilde("~/v.h5", h), "/home/u/v.h5");
-        assert_eq!(expand_tilde("~", h), "/home/u");
-        assert_eq!(expand_tilde("~/a", Some("/home/u/")), "/home/u/a");
-        assert_eq!(expand_tilde("~other/a", h), "~other/a");
-        assert_eq!(expand_tilde("a/~/b", h), "a/~/b");
-        assert_eq!(expand_tilde("~/a", None), "~/a");
     }
 }

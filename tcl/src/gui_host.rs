@@ -266,10 +266,10 @@ impl GuiHost {
         }
         // A command that panics (a bug) must not take the session with it: the pages get
         // an error, and the session goes on.
-        let script = crate::stdlib::prepare_script(&text);
+        let script = tcl86::prepare_script(&text);
         let result =
             std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| interp.eval(&script)));
-        crate::stdlib::io::flush_all();
+        tcl86::io::flush_all();
         let (ok, out) = match result {
             Ok(r) => outcome(r),
             Err(panic) => {

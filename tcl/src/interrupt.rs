@@ -10,6 +10,12 @@ use std::sync::atomic::{AtomicBool, Ordering};
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 static SIGNALLED: AtomicBool = AtomicBool::new(false);
 
+/// The *interrupted* flag itself, for the Tcl library to check before every command
+/// ([`tcl86::set_interrupt_flag`]).
+pub fn flag() -> &'static AtomicBool {
+    &INTERRUPTED
+}
+
 /// Installs the SIGINT handler (once). Without it Ctrl-C keeps its default meaning.
 pub fn install() {
     let _ = ctrlc::set_handler(|| {

@@ -165,7 +165,7 @@ fn run(cli: Cli) -> anyhow::Result<i32> {
         std::io::stdin()
             .read_to_end(&mut bytes)
             .context("cannot read the script from stdin")?;
-        let text = vfleet_tcl::stdlib::io::decode_system(&bytes);
+        let text = tcl86::io::decode_system(&bytes);
         if let Err(e) = script::run(&mut interp, &text, "stdin") {
             vfleet_tcl::progress::settle_log();
             eprintln!("{}", e.report());
@@ -291,7 +291,7 @@ fn run_scripts(
         .into_iter()
         .flatten()
     {
-        let text = vfleet_tcl::stdlib::io::read_script_file(path)
+        let text = tcl86::io::read_script_file(path)
             .with_context(|| format!("cannot read script {path}"))?;
         if let Err(e) = script::run_observed(interp, &text, path, observer) {
             vfleet_tcl::progress::settle_log();

@@ -247,8 +247,8 @@ pub fn history_listing(entries: &[String], count: usize) -> String {
 pub fn eval_and_show(interp: &mut Interp, cmd: &str) {
     // A Ctrl-C pressed before this command must not abort it.
     crate::interrupt::take();
-    let outcome = interp.eval(&crate::stdlib::prepare_script(cmd));
-    crate::stdlib::io::flush_all();
+    let outcome = interp.eval(&tcl86::prepare_script(cmd));
+    tcl86::io::flush_all();
     // The command's own log lines first, then its result or error.
     crate::progress::settle_log();
     match outcome {

@@ -78,9 +78,9 @@ pub fn run_observed(
     file: &str,
     observer: &mut dyn FnMut(&mut Interp, &str, Step<'_>),
 ) -> Result<Value, ScriptError> {
-    crate::stdlib::control::push_script(file);
+    tcl86::control::push_script(file);
     let result = run_commands(interp, text, file, observer);
-    crate::stdlib::io::flush_all();
+    tcl86::io::flush_all();
     result
 }
 
@@ -101,7 +101,7 @@ fn run_commands(
             });
         }
         observer(interp, &cmd, None);
-        let outcome = interp.eval(&crate::stdlib::prepare_script(&cmd));
+        let outcome = interp.eval(&tcl86::prepare_script(&cmd));
         observer(interp, &cmd, Some(&outcome));
         match outcome {
             Ok(v) => last = v,
@@ -156,7 +156,7 @@ mod tests {
     #[test]
     fn an_uncaught_error_reports_the_whole_stack() {
         let mut interp = Interp::new();
-        crate::stdlib::install(&mut interp);
+        crate::install_tcl86(&mut interp);
         let text = "proc f {x} {\n  error \"boom $x\"\n}\nproc g {} { f 3 }\ng\n";
         let err = run(&mut interp, text, "t.tcl").unwrap_err();
         assert_eq!(err.message, "boom 3");

@@ -79,8 +79,7 @@ pub fn session_script(session: &Session, tfn_name: &str) -> String {
         session.settings.opacity_scale
     );
     let q = session.settings.quality;
-    let slider =
-        |b: u8| crate::stdlib::format::tcl_double((b as f64 / 255.0 * 100.0).round() / 100.0);
+    let slider = |b: u8| tcl86::format::tcl_double((b as f64 / 255.0 * 100.0).round() / 100.0);
     let _ = writeln!(out, "set_quality opacity_limit {}", slider(q.opacity_limit));
     let _ = writeln!(
         out,

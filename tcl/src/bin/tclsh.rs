@@ -1,4 +1,4 @@
-//! `vfleet-tclsh`: a minimal `tclsh` look-alike for testing the Tcl 8.6 stdlib layer.
+//! `vfleet-tclsh`: a minimal `tclsh` look-alike for testing the Tcl 8.6 library (`tcl86`).
 //! Usage: `vfleet-tclsh script.tcl ?arg ...?`.
 
 use molt::{Interp, ResultCode, Value};
@@ -36,7 +36,7 @@ fn run() -> i32 {
         return 0;
     }
     let mut interp = Interp::new();
-    vfleet_tcl::stdlib::install(&mut interp);
+    vfleet_tcl::install_tcl86(&mut interp);
     let Some(script) = args.get(1) else {
         eprintln!("usage: vfleet-tclsh script.tcl ?arg ...?");
         return 2;
@@ -44,21 +44,21 @@ fn run() -> i32 {
     let rest: Vec<Value> = args[2..].iter().map(|s| Value::from(s.as_str())).collect();
     let _ = interp.set_scalar("argv0", Value::from(script.as_str()));
     let _ = interp.set_scalar("argc", Value::from(rest.len() as i64));
-    let _ = interp.set_scalar("argv", vfleet_tcl::stdlib::tcl_list(rest));
-    let text = match vfleet_tcl::stdlib::io::read_script_file(script) {
+    let _ = interp.set_scalar("argv", tcl86::tcl_list(rest));
+    let text = match tcl86::io::read_script_file(script) {
         Ok(t) => t,
         Err(e) => {
             eprintln!(
                 "couldn't read file \"{}\": {}",
                 script,
-                vfleet_tcl::stdlib::io::posix_msg(&e)
+                tcl86::io::posix_msg(&e)
             );
             std::process::exit(1);
         }
     };
-    vfleet_tcl::stdlib::control::push_script(script);
-    let result = vfleet_tcl::stdlib::eval_file_text(&mut interp, &text);
-    vfleet_tcl::stdlib::io::flush_all();
+    tcl86::control::push_script(script);
+    let result = tcl86::eval_file_text(&mut interp, &text);
+    tcl86::io::flush_all();
     if let Err(e) = result {
         if e.code() == ResultCode::Error {
             let info = e.error_info();

@@ -140,7 +140,7 @@ fn load_list(interp: &mut Interp, ctx: ContextID, file: &str) -> MoltResult {
     let text = std::fs::read_to_string(file)
         .map_err(|e| tcl_error(format!("camera load_list: cannot read {file}: {e}")))?;
     session(interp, ctx)?.camera_list.clear();
-    match interp.eval(&crate::stdlib::prepare_script(&text)) {
+    match interp.eval(&tcl86::prepare_script(&text)) {
         Err(e) if e.is_error() => Err(tcl_error(format!(
             "camera load_list: error in {file}: {}",
             e.value()
@@ -183,7 +183,7 @@ pub fn shift(
 fn real(x: f32) -> String {
     let x = x + 0.0; // -0.0 → 0.0
     let shortest: f64 = format!("{x}").parse().unwrap_or(x as f64);
-    crate::stdlib::format::tcl_double(shortest)
+    tcl86::format::tcl_double(shortest)
 }
 
 fn triple(v: Vec3) -> String {

@@ -90,7 +90,7 @@ pub fn cmd_get_control(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> M
         "specular" => flag(o.specular),
         "mipmap" => flag(o.mipmap),
         "progress" => Ok(Value::from(s.progress.mode.value())),
-        _ => Ok(Value::from(crate::stdlib::format::tcl_double(
+        _ => Ok(Value::from(tcl86::format::tcl_double(
             format!("{}", s.settings.opacity_scale)
                 .parse()
                 .unwrap_or(0.0),
@@ -157,7 +157,7 @@ pub fn cmd_get_quality(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> M
     let q = session(interp, ctx)?.settings.quality;
     let slider = |b: u8| {
         let v = (b as f64 / 255.0 * 100.0).round() / 100.0;
-        Value::from(crate::stdlib::format::tcl_double(v))
+        Value::from(tcl86::format::tcl_double(v))
     };
     Ok(match key {
         "opacity_limit" => slider(q.opacity_limit),

@@ -220,7 +220,7 @@ pub fn cmd_free_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> Mol
 /// dims, source type, the range used for the conversion to bytes, whether it was stored in
 /// the file, and the world box `{xmin ymin zmin xmax ymax zmax}`.
 pub fn cmd_data_info(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
-    use crate::stdlib::format::tcl_double;
+    use tcl86::format::tcl_double;
     expect_args(argv, 2, usage("data_info"))?;
     let index = int(&argv[1])?;
     let s = session(interp, ctx)?;

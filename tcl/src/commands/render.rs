@@ -71,7 +71,7 @@ pub fn cmd_set_orientation(interp: &mut Interp, ctx: ContextID, argv: &[Value]) 
     let words: Vec<Value> = match argv.len() {
         10 => argv[1..].to_vec(),
         2 => {
-            let list = crate::stdlib::lists::as_list(&argv[1])?;
+            let list = tcl86::lists::as_list(&argv[1])?;
             if list.len() != 9 {
                 return Err(crate::args::tcl_error(format!(
                     "set_orientation: expected 9 matrix entries but got {}",

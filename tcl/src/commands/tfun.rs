@@ -82,7 +82,7 @@ pub fn node_path(v: &Value) -> Result<NodePath, Exception> {
             v.as_str()
         ))
     };
-    let list = crate::stdlib::lists::as_list(v).map_err(|_| bad())?;
+    let list = tcl86::lists::as_list(v).map_err(|_| bad())?;
     list.iter()
         .map(|e| {
             int(e)

@@ -1,9 +1,12 @@
-//! # Tcl 8.6 standard library for molt
+//! # tcl86: Tcl 8.6 behaviour for molt
 //!
 //! molt 0.3.1 implements a subset of Tcl with several differences from Tcl 8.6 (number
 //! formatting, `expr` rules, missing commands).  [`install`] registers replacement and
 //! additional commands so that legacy scripts written for `tclsh` 8.6 run unchanged.
-//! Nothing here is VFleet-specific.
+//! Nothing here is specific to one host: any molt host can call [`install`].
+//!
+//! Hooks a host may install: [`set_interrupt_flag`] (stop a running script, e.g. on
+//! Ctrl-C) and [`control::push_script`] (the file name `info script` reports).
 //!
 //! Runners should evaluate script files with [`eval_file_text`] (or at least pass the text
 //! through [`prepare_script`]) so that backslash-newline continuations and `$::name`
@@ -16,6 +19,8 @@
 //! * `errorInfo` quotes the substituted words, not the source text, of a failing command;
 //! * no namespaces; integers beyond 128 bits become doubles instead of bignums.
 
+#![warn(missing_docs)]
+
 pub mod control;
 pub mod expr;
 pub mod format;
@@ -25,6 +30,8 @@ pub mod num;
 pub mod strings;
 
 use molt::{Exception, Interp, Value};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::OnceLock;
 
 /// Wraps a command function so that a Rust panic inside it becomes a Tcl error instead of
 /// taking the whole interpreter down, and so that a Ctrl-C stops the script at the next
@@ -136,15 +143,29 @@ pub fn install(interp: &mut Interp) {
     let _ = interp.set_element("tcl_platform", "os", Value::from(std::env::consts::OS));
 }
 
-/// The Tcl error `script aborted` if Ctrl-C (or the GUI's Abort) came since the flag was
-/// last taken, taking it; checked before every command of this library and at every turn
+/// The Tcl error `script aborted` if the host's interrupt flag ([`set_interrupt_flag`]) is
+/// set, clearing it; checked before every command of this library and at every turn
 /// of a loop, so that `while 1 {incr n}` stops at its next command as a script stops at
-/// its next VFleet command.
+/// its next host command.
 pub fn check_interrupt() -> Result<(), Exception> {
-    if crate::interrupt::pending() && crate::interrupt::take() {
-        return err("script aborted");
+    if let Some(flag) = INTERRUPT_FLAG.get() {
+        if flag.load(Ordering::Relaxed) && flag.swap(false, Ordering::SeqCst) {
+            return err("script aborted");
+        }
     }
     Ok(())
+}
+
+/// The host's interrupt flag, once [`set_interrupt_flag`] installed it.
+static INTERRUPT_FLAG: OnceLock<&'static AtomicBool> = OnceLock::new();
+
+/// Installs the host's interrupt flag: whenever it is found set (by a Ctrl-C handler, an
+/// Abort button, ...) before a command of this library or at a turn of a loop, the flag is
+/// cleared and the script stops with the Tcl error `script aborted`
+/// ([`check_interrupt`]). The first flag installed in the process stays; later calls are
+/// ignored and return `false`. Without a flag, scripts are never interrupted.
+pub fn set_interrupt_flag(flag: &'static AtomicBool) -> bool {
+    INTERRUPT_FLAG.set(flag).is_ok()
 }
 
 /// Returns a Tcl error with the given message.
@@ -631,7 +652,7 @@ pub fn eval_file_text(interp: &mut Interp, text: &str) -> molt::MoltResult {
     result
 }
 
-/// Test support: evaluates `script` in a fresh interpreter with the stdlib installed and
+/// Test support: evaluates `script` in a fresh interpreter with the library installed and
 /// returns the result, or `ERR message`.
 #[cfg(test)]
 pub(crate) fn run_for_test(script: &str) -> String {

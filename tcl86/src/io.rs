@@ -1032,3 +1032,35 @@ mod tests {
         );
     }
 }
+
+/// A file name with a leading `~` or `~/` replaced by `$HOME`, as tclsh 8.6 reads file
+/// names (`~user` forms are left as they are).
+pub fn home_path(word: &str) -> String {
+    expand_tilde(word, std::env::var("HOME").ok().as_deref())
+}
+
+/// [`home_path`] with the home directory given.
+pub fn expand_tilde(word: &str, home: Option<&str>) -> String {
+    match (word.strip_prefix('~'), home) {
+        (Some(rest), Some(home)) if rest.is_empty() || rest.starts_with('/') => {
+            format!("{}{rest}", home.trim_end_matches('/'))
+        }
+        _ => word.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod home_tests {
+    use super::expand_tilde;
+
+    #[test]
+    fn a_leading_tilde_is_the_home_directory() {
+        let h = Some("/home/u");
+        assert_eq!(expand_tilde("~/v.h5", h), "/home/u/v.h5");
+        assert_eq!(expand_tilde("~", h), "/home/u");
+        assert_eq!(expand_tilde("~/a", Some("/home/u/")), "/home/u/a");
+        assert_eq!(expand_tilde("~other/a", h), "~other/a");
+        assert_eq!(expand_tilde("a/~/b", h), "a/~/b");
+        assert_eq!(expand_tilde("~/a", None), "~/a");
+    }
+}

@@ -610,7 +610,7 @@ pub fn cmd_split(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
 #[cfg(test)]
 mod tests {
     fn run(script: &str) -> String {
-        super::super::run_for_test(script)
+        crate::run_for_test(script)
     }
 
     #[test]

@@ -788,7 +788,7 @@ mod tests {
     use super::*;
 
     fn run(script: &str) -> String {
-        super::super::run_for_test(script)
+        crate::run_for_test(script)
     }
 
     #[test]

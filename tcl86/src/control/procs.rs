@@ -1,0 +1,271 @@
+//! Procedures: `proc`, `apply`, `rename`, and the call of a procedure body (argument
+//! binding, frames, `errorInfo` lines).
+
+use super::*;
+
+/// The parameter specs of an argument list: names with optional defaults.
+pub(super) fn parse_params(arglist: &Value) -> Result<Vec<(String, Option<Value>)>, Exception> {
+    let mut params = Vec::new();
+    for spec in crate::lists::as_list(arglist)?.iter() {
+        let v = crate::lists::as_list(spec)?;
+        match v.len() {
+            1 => params.push((v[0].as_str().to_string(), None)),
+            2 => params.push((v[0].as_str().to_string(), Some(v[1].clone()))),
+            0 => return Err(Exception::molt_err(Value::from("argument with no name"))),
+            _ => {
+                return Err(Exception::molt_err(Value::from(format!(
+                    "too many fields in argument specifier \"{}\"",
+                    spec.as_str()
+                ))))
+            }
+        }
+    }
+    Ok(params)
+}
+
+/// Implements Tcl's `proc name args body`.
+pub fn cmd_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() != 4 {
+        return wrong_args("proc name args body");
+    }
+    let name = argv[1].as_str().trim_start_matches("::").to_string();
+    let params = parse_params(&argv[2])?;
+    let def = ProcDef {
+        params,
+        arglist: argv[2].clone(),
+        body: Value::from(crate::rewrite_globals(argv[3].as_str())),
+        text: argv[3].clone(),
+    };
+    STATE.with(|s| s.borrow_mut().procs.insert(name.clone(), Rc::new(def)));
+    interp.add_command(&name, call_proc);
+    Ok(Value::empty())
+}
+
+pub(super) fn proc_usage(name: &str, def: &ProcDef) -> String {
+    let mut msg = format!("wrong # args: should be \"{}", name);
+    let n = def.params.len();
+    for (i, (p, d)) in def.params.iter().enumerate() {
+        msg.push(' ');
+        if p == "args" && i == n - 1 {
+            msg.push_str("?arg ...?");
+        } else if d.is_some() {
+            msg.push_str(&format!("?{}?", p));
+        } else {
+            msg.push_str(p);
+        }
+    }
+    msg.push('"');
+    msg
+}
+
+/// Invokes a procedure defined by our `proc` (the command function of every proc).
+pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    let name = argv[0].as_str().trim_start_matches("::").to_string();
+    let def = match STATE.with(|s| s.borrow().procs.get(&name).cloned()) {
+        Some(d) => d,
+        None => return err(&format!("invalid command name \"{}\"", name)),
+    };
+    let usage_name = argv[0].as_str().to_string();
+    run_body(
+        interp,
+        &def,
+        argv,
+        1,
+        &usage_name,
+        &format!("procedure \"{}\"", name),
+    )
+}
+
+/// Implements Tcl's `apply lambdaExpr ?arg ...?`: calls an anonymous procedure
+/// `{args body}` (a third element, a namespace, is accepted and ignored: no namespaces).
+pub fn cmd_apply(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 {
+        return wrong_args("apply lambdaExpr ?arg ...?");
+    }
+    let lambda = crate::lists::as_list(&argv[1])?;
+    if !(2..=3).contains(&lambda.len()) {
+        return err(&format!(
+            "can't interpret \"{}\" as a lambda expression",
+            argv[1].as_str()
+        ));
+    }
+    let def = ProcDef {
+        params: parse_params(&lambda[0])?,
+        arglist: lambda[0].clone(),
+        body: Value::from(crate::rewrite_globals(lambda[1].as_str())),
+        text: lambda[1].clone(),
+    };
+    run_body(
+        interp,
+        &def,
+        argv,
+        2,
+        "apply lambdaExpr",
+        &format!("lambda term \"{}\"", argv[1].as_str()),
+    )
+}
+
+/// Binds `argv[first..]` to the parameters of `def`, runs its body in a new frame and
+/// turns `return`/`break`/`continue` and errors into what a procedure call gives.
+/// `usage_name` starts the `wrong # args` message; `what` names the body in `errorInfo`.
+pub(super) fn run_body(
+    interp: &mut Interp,
+    def: &ProcDef,
+    argv: &[Value],
+    first: usize,
+    usage_name: &str,
+    what: &str,
+) -> MoltResult {
+    // Bind the arguments before pushing anything.
+    let mut bindings: Vec<(String, Value)> = Vec::new();
+    let mut argi = first;
+    let n = def.params.len();
+    for (i, (p, d)) in def.params.iter().enumerate() {
+        if p == "args" && i == n - 1 {
+            let rest = if argi < argv.len() {
+                &argv[argi..]
+            } else {
+                &[]
+            };
+            bindings.push((p.clone(), crate::tcl_list(rest)));
+            argi = argv.len();
+            break;
+        }
+        if argi < argv.len() {
+            bindings.push((p.clone(), argv[argi].clone()));
+            argi += 1;
+        } else if let Some(d) = d {
+            bindings.push((p.clone(), d.clone()));
+        } else {
+            return err(&proc_usage(usage_name, def));
+        }
+    }
+    if argi < argv.len() {
+        return err(&proc_usage(usage_name, def));
+    }
+    // Make the caller's renamed `upvar` aliases visible to the callee.
+    let caller_links = STATE.with(|s| {
+        s.borrow()
+            .frames
+            .last()
+            .map(|f| f.links.clone())
+            .unwrap_or_default()
+    });
+    copy_out_links(interp, &caller_links);
+    let written: Vec<String> = caller_links
+        .iter()
+        .map(|(local, _, _)| snap_repr(&snap(interp, local)))
+        .collect();
+    let caller_vars: Vec<String> = interp
+        .vars_in_scope()
+        .iter()
+        .map(|v| v.as_str().to_string())
+        .collect();
+    let logical = logical_level() + 1;
+    interp.push_scope();
+    let real = interp.scope_level();
+    STATE.with(|s| {
+        s.borrow_mut().frames.push(Frame {
+            real,
+            logical,
+            call: argv.to_vec(),
+            links: Vec::new(),
+            caller_vars,
+        })
+    });
+    for (p, v) in bindings {
+        let _ = interp.set_scalar(&p, v);
+    }
+    let result = interp.eval_value(&def.body);
+    let frame = STATE.with(|s| s.borrow_mut().frames.pop());
+    if let Some(frame) = frame {
+        copy_out_links(interp, &frame.links);
+    }
+    interp.pop_scope();
+    // And pick up whatever the callee changed through them.
+    for ((local, level, target), w) in caller_links.iter().zip(&written) {
+        let sn = target_snap(interp, *level, target);
+        if snap_repr(&sn) != *w {
+            restore(interp, local, sn, None);
+        }
+    }
+    match result {
+        Ok(v) => Ok(v),
+        Err(e) => match e.code() {
+            ResultCode::Return => finish_return(e),
+            ResultCode::Break => err("invoked \"break\" outside of a loop"),
+            ResultCode::Continue => err("invoked \"continue\" outside of a loop"),
+            ResultCode::Error
+                if e.value()
+                    .as_str()
+                    .starts_with("too many nested calls to Interp::eval") =>
+            {
+                err("too many nested evaluations (infinite loop?)")
+            }
+            ResultCode::Error => {
+                let mut e = e;
+                let line = error_line(e.error_info().as_str(), def.text.as_str());
+                e.add_error_info(&format!("    ({what} line {line})"));
+                e.add_error_info("    invoked from within");
+                e.add_error_info(&format!("\"{}\"", crate::tcl_list(argv).as_str()));
+                Err(e)
+            }
+            _ => Err(e),
+        },
+    }
+}
+
+/// Implements Tcl's `rename oldName newName`.
+pub fn cmd_rename(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() != 3 {
+        return wrong_args("rename oldName newName");
+    }
+    let old = argv[1].as_str().trim_start_matches("::");
+    let new = argv[2].as_str().trim_start_matches("::");
+    if !interp.has_command(old) {
+        let what = if new.is_empty() { "delete" } else { "rename" };
+        return err(&format!(
+            "can't {} \"{}\": command doesn't exist",
+            what, old
+        ));
+    }
+    if !new.is_empty() && interp.has_command(new) {
+        return err(&format!(
+            "can't rename to \"{}\": command already exists",
+            new
+        ));
+    }
+    let def = STATE.with(|s| s.borrow_mut().procs.remove(old));
+    if new.is_empty() {
+        interp.remove_command(old);
+    } else {
+        interp.rename_command(old, new);
+        if let Some(d) = def {
+            STATE.with(|s| s.borrow_mut().procs.insert(new.to_string(), d));
+        }
+    }
+    Ok(Value::empty())
+}
+
+/// The original argument list of a procedure (for introspection by other modules).
+pub fn proc_arglist(name: &str) -> Option<Value> {
+    STATE.with(|s| s.borrow().procs.get(name).map(|d| d.arglist.clone()))
+}
+
+/// Guesses the body line of the failing command from the error trace so far: the last
+/// quoted command in `info`, located in `body`.
+pub(super) fn error_line(info: &str, body: &str) -> usize {
+    let tail = match info.rfind("\n\"") {
+        Some(p) => &info[p + 2..],
+        None => return 1,
+    };
+    let cmd = tail.strip_suffix('"').unwrap_or(tail);
+    let first = cmd.lines().next().unwrap_or("");
+    if first.is_empty() {
+        return 1;
+    }
+    match body.find(first) {
+        Some(p) => 1 + body[..p].matches('\n').count(),
+        None => 1,
+    }
+}
