@@ -481,7 +481,7 @@ pub fn cmd_file(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
             Some(
                 s @ ("tail" | "dirname" | "rootname" | "extension" | "split" | "normalize"
                 | "exists" | "isfile" | "isdirectory" | "readable" | "writable" | "executable"
-                | "size" | "mtime" | "type"),
+                | "size" | "mtime" | "type" | "pathtype"),
             ) => {
                 format!("file {} name", s)
             }
@@ -526,6 +526,13 @@ pub fn cmd_file(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
         "normalize" => {
             one(sub)?;
             Ok(Value::from(normalize(a)))
+        }
+        "pathtype" => {
+            // On Unix a name is absolute when it starts with `/` or with `~` (a home
+            // directory); there are no volume-relative names.
+            one(sub)?;
+            let absolute = a.starts_with('/') || a.starts_with('~');
+            Ok(Value::from(if absolute { "absolute" } else { "relative" }))
         }
         "exists" => b(Path::new(a).exists()),
         "isfile" => b(Path::new(a).is_file()),
@@ -578,17 +585,28 @@ pub fn cmd_file(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     }
 }
 
-/// Implements Tcl's `glob ?-nocomplain? ?-directory dir? ?--? pattern ?pattern ...?` for
-/// patterns whose wildcards are in the last path component(s).
+/// Implements Tcl's `glob ?-nocomplain? ?-directory dir? ?-path pathPrefix? ?-tails?
+/// ?-types t? ?--? pattern ?pattern ...?`.
+///
+/// `-path p` searches for names that start with `p` (its characters taken literally) and
+/// go on as the pattern says; `-tails` returns the names relative to the `-directory`, or
+/// to the folder of the `-path` prefix.
 pub fn cmd_glob(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     let mut i = 1;
     let mut nocomplain = false;
+    let mut tails = false;
+    let mut path_prefix: Option<String> = None;
     let mut dir: Option<String> = None;
     let mut types_d = false;
     let mut types_f = false;
     while i < argv.len() && argv[i].as_str().starts_with('-') {
         match argv[i].as_str() {
             "-nocomplain" => nocomplain = true,
+            "-tails" => tails = true,
+            "-path" => {
+                i += 1;
+                path_prefix = argv.get(i).map(|v| v.as_str().to_string());
+            }
             "-directory" => {
                 i += 1;
                 dir = argv.get(i).map(|v| v.as_str().to_string());
@@ -607,11 +625,41 @@ pub fn cmd_glob(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
         }
         i += 1;
     }
+    if dir.is_some() && path_prefix.is_some() {
+        // (Tcl 8.6's own wording.)
+        return err("\"-path\" cannot be used with \"-dictionary\"");
+    }
+    if tails && dir.is_none() && path_prefix.is_none() {
+        return err("\"-tails\" must be used with either \"-directory\" or \"-path\"");
+    }
+    // `-path`: the folder of the prefix is searched, for names starting with the rest of
+    // it (escaped: its characters are no wildcards).
+    let mut literal = String::new();
+    if let Some(p) = &path_prefix {
+        if p.ends_with('/') {
+            dir = Some(p.clone());
+        } else {
+            let d = dirname(p);
+            for c in tail(p).chars() {
+                if matches!(c, '*' | '?' | '[' | ']' | '\\') {
+                    literal.push('\\');
+                }
+                literal.push(c);
+            }
+            dir = Some(d);
+        }
+    }
+    // What `-tails` takes off the front of each name: the folder and a separator.
+    let strip = dir.as_ref().map(|d| {
+        let joined = join_paths(&[d, "x"]);
+        joined[..joined.len() - 1].to_string()
+    });
     let mut out = Vec::new();
     for pat in &argv[i..] {
+        let pattern = format!("{literal}{}", pat.as_str());
         let full = match &dir {
-            Some(d) => join_paths(&[d, pat.as_str()]),
-            None => pat.as_str().to_string(),
+            Some(d) => join_paths(&[d, &pattern]),
+            None => pattern.clone(),
         };
         let comps = split_path(&full);
         let mut cur: Vec<String> = vec![String::new()];
@@ -665,7 +713,11 @@ pub fn cmd_glob(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
             if (types_d && !path.is_dir()) || (types_f && !path.is_file()) {
                 continue;
             }
-            out.push(Value::from(p));
+            let name = match (&strip, tails) {
+                (Some(s), true) => p.strip_prefix(s.as_str()).unwrap_or(&p).to_string(),
+                _ => p,
+            };
+            out.push(Value::from(name));
         }
     }
     if out.is_empty() && !nocomplain {
@@ -1046,6 +1098,48 @@ pub fn expand_tilde(word: &str, home: Option<&str>) -> String {
             format!("{}{rest}", home.trim_end_matches('/'))
         }
         _ => word.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod path_tests {
+    fn run(script: &str) -> String {
+        crate::run_for_test(script)
+    }
+
+    /// `file pathtype` and `glob -tails`, as tclsh 8.6.13 answers them.
+    #[test]
+    fn pathtype_and_glob_tails_match_tclsh() {
+        let types = run("lmap p {/ a/b ~ ~u/x {} //s/x C:/x} {file pathtype $p}");
+        assert_eq!(
+            types,
+            "absolute relative absolute absolute relative absolute relative"
+        );
+        assert_eq!(
+            run("file pathtype"),
+            "ERR wrong # args: should be \"file pathtype name\""
+        );
+        assert_eq!(
+            run("glob -tails *.txt"),
+            "ERR \"-tails\" must be used with either \"-directory\" or \"-path\""
+        );
+        let dir = std::env::temp_dir().join(format!("tcl86-glob-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("sub")).unwrap();
+        for f in ["a.txt", "b.dat", "sub/c.txt"] {
+            std::fs::write(dir.join(f), "").unwrap();
+        }
+        let d = dir.display();
+        assert_eq!(
+            run(&format!("lsort [glob -tails -directory {d} *]")),
+            "a.txt b.dat sub"
+        );
+        assert_eq!(
+            run(&format!("glob -tails -directory {d} sub/*")),
+            "sub/c.txt"
+        );
+        assert_eq!(run(&format!("glob -tails -path {d}/a *")), "a.txt");
+        assert_eq!(run(&format!("glob -path {d}/a *")), format!("{d}/a.txt"));
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
 

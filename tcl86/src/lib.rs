@@ -85,6 +85,7 @@ pub fn install(interp: &mut Interp) {
         ("set", guarded!(control::cmd_set)),
         ("unset", guarded!(control::cmd_unset)),
         ("array", guarded!(control::cmd_array)),
+        ("parray", guarded!(control::cmd_parray)),
         ("after", guarded!(io::cmd_after)),
         ("puts", guarded!(io::cmd_puts)),
         ("open", guarded!(io::cmd_open)),
@@ -393,6 +394,33 @@ pub fn subst_opts(
     vars: bool,
     cmds: bool,
 ) -> Result<String, Exception> {
+    subst_with(interp, text, bs, vars, cmds, false)
+}
+
+/// The `subst` command's substitution: as [`subst_opts`], and a command substitution that
+/// ends with `break` stops the substitution (the text so far is the result), one that
+/// ends with `continue` substitutes nothing, one that ends with `return` substitutes the
+/// returned value (as Tcl 8.6 does).
+pub fn subst_command(
+    interp: &mut Interp,
+    text: &str,
+    bs: bool,
+    vars: bool,
+    cmds: bool,
+) -> Result<String, Exception> {
+    subst_with(interp, text, bs, vars, cmds, true)
+}
+
+/// [`subst_opts`], with the `subst` command's handling of `break`, `continue` and
+/// `return` when `loop_codes` is set.
+fn subst_with(
+    interp: &mut Interp,
+    text: &str,
+    bs: bool,
+    vars: bool,
+    cmds: bool,
+    loop_codes: bool,
+) -> Result<String, Exception> {
     let s: Vec<char> = text.chars().collect();
     let mut out = String::new();
     let mut i = 0;
@@ -419,8 +447,18 @@ pub fn subst_opts(
                     None => return err("missing close-bracket"),
                 };
                 let script: String = s[i + 1..end].iter().collect();
-                out.push_str(interp.eval(&script)?.as_str());
                 i = end + 1;
+                match interp.eval(&script) {
+                    Ok(v) => out.push_str(v.as_str()),
+                    Err(e) if loop_codes => match e.code() {
+                        molt::ResultCode::Break => return Ok(out),
+                        molt::ResultCode::Continue => {}
+                        // Whatever its `-code`, a `return` substitutes its value.
+                        molt::ResultCode::Return => out.push_str(e.value().as_str()),
+                        _ => return Err(e),
+                    },
+                    Err(e) => return Err(e),
+                }
             }
             c => {
                 out.push(c);

@@ -223,6 +223,7 @@ pub fn cmd_lsort(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     let mut mode = "ascii";
     let mut decreasing = false;
     let mut unique = false;
+    let mut indices = false;
     let mut nocase = false;
     let mut index: Option<Value> = None;
     let mut command: Option<Value> = None;
@@ -237,6 +238,7 @@ pub fn cmd_lsort(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
             "-increasing" => decreasing = false,
             "-decreasing" => decreasing = true,
             "-unique" => unique = true,
+            "-indices" => indices = true,
             "-nocase" => nocase = true,
             "-index" => {
                 i += 1;
@@ -278,8 +280,8 @@ pub fn cmd_lsort(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     if stride > 1 && index.is_none() {
         index = Some(Value::from("0"));
     }
-    let mut keyed: Vec<(Value, Value)> = Vec::new();
-    for it in items {
+    let mut keyed: Vec<(Value, Value, usize)> = Vec::new();
+    for (pos, it) in items.into_iter().enumerate() {
         let key = match &index {
             Some(ix) => {
                 let sub = as_list(&it)?;
@@ -295,10 +297,10 @@ pub fn cmd_lsort(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
             }
             None => it.clone(),
         };
-        keyed.push((key, it));
+        keyed.push((key, it, pos));
     }
     // Validate numeric keys up front.
-    for (k, _) in &keyed {
+    for (k, _, _) in &keyed {
         match mode {
             "integer" if parse_int(k.as_str()).is_none() => {
                 return err(&format!("expected integer but got \"{}\"", k.as_str()))
@@ -367,7 +369,7 @@ pub fn cmd_lsort(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         }
     });
     if unique {
-        let mut out: Vec<(Value, Value)> = Vec::new();
+        let mut out: Vec<(Value, Value, usize)> = Vec::new();
         for kv in keyed {
             if let Some(last) = out.last() {
                 if cmp(&last.0, &kv.0) == Ordering::Equal {
@@ -383,7 +385,17 @@ pub fn cmd_lsort(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     if let Some(e) = error {
         return Err(e);
     }
-    let sorted: Vec<Value> = keyed.into_iter().map(|(_, v)| v).collect();
+    if indices {
+        // The positions in the original list, of every element of each group.
+        let positions: Vec<Value> = keyed
+            .iter()
+            .flat_map(|(_, _, pos)| {
+                (pos * stride..(pos + 1) * stride).map(|p| Value::from(p as i64))
+            })
+            .collect();
+        return Ok(super::tcl_list(positions));
+    }
+    let sorted: Vec<Value> = keyed.into_iter().map(|(_, v, _)| v).collect();
     if stride > 1 {
         let mut flat = Vec::new();
         for group in sorted {
@@ -401,6 +413,7 @@ pub fn cmd_lsearch(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     }
     let mut mode = "glob";
     let (mut all, mut inline, mut not, mut nocase) = (false, false, false, false);
+    let mut subindices = false;
     let mut start = 0i64;
     let mut numeric = "";
     let mut index: Option<Value> = None;
@@ -414,6 +427,7 @@ pub fn cmd_lsearch(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
             "-inline" => inline = true,
             "-not" => not = true,
             "-nocase" => nocase = true,
+            "-subindices" => subindices = true,
             "-integer" => numeric = "integer",
             "-real" => numeric = "real",
             "-ascii" | "-dictionary" | "-sorted" | "-increasing" | "-decreasing" => {}
@@ -434,7 +448,30 @@ pub fn cmd_lsearch(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
         }
         i += 1;
     }
+    if subindices && index.is_none() {
+        return err("-subindices cannot be used without -index option");
+    }
+    // `-index` takes a list of indices, a path into nested elements.
+    let path: Vec<Value> = match &index {
+        Some(ix) => ix.to_list()?,
+        None => Vec::new(),
+    };
     let list = as_list(&argv[argv.len() - 2])?;
+    // With `-subindices`, the index path as Tcl 8.6 reports it: `end` counts from the
+    // length of the searched list, not of the sublist.
+    let resolved: Vec<Value> = path
+        .iter()
+        .map(|ix| {
+            parse_index(ix.as_str(), list.len() + 1)
+                .map(Value::from)
+                .ok_or_else(|| bad_index(ix.as_str()))
+        })
+        .collect::<Result<_, _>>()?;
+    let with_path = |k: i64| {
+        let mut v = vec![Value::from(k)];
+        v.extend(resolved.iter().cloned());
+        super::tcl_list(v)
+    };
     let pat = argv[argv.len() - 1].as_str();
     let re = if mode == "regexp" {
         Some(build_regex(pat, nocase)?)
@@ -443,9 +480,10 @@ pub fn cmd_lsearch(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     };
     let mut hits = Vec::new();
     for (k, item) in list.iter().enumerate().skip(start as usize) {
-        let keyv = match &index {
-            Some(ix) => lindex_path(item, std::slice::from_ref(ix))?,
-            None => item.clone(),
+        let keyv = if path.is_empty() {
+            item.clone()
+        } else {
+            lindex_path(item, &path)?
         };
         let s = keyv.as_str();
         let m = match mode {
@@ -464,10 +502,11 @@ pub fn cmd_lsearch(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
             _ => glob_match(pat, s, nocase),
         };
         if m != not {
-            hits.push(if inline {
-                item.clone()
-            } else {
-                Value::from(k as i64)
+            hits.push(match (inline, subindices) {
+                (true, true) if all => keyv.clone(),
+                (true, _) => item.clone(),
+                (false, true) => with_path(k as i64),
+                (false, false) => Value::from(k as i64),
             });
             if !all {
                 break;
@@ -480,6 +519,8 @@ pub fn cmd_lsearch(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
         Ok(h)
     } else if inline {
         Ok(Value::empty())
+    } else if subindices {
+        Ok(with_path(-1))
     } else {
         Ok(Value::from(-1i64))
     }
@@ -668,6 +709,32 @@ mod tests {
         assert_eq!(
             run("lrange"),
             "ERR wrong # args: should be \"lrange list first last\""
+        );
+    }
+
+    /// `lsort -indices` and `lsearch -subindices`, as tclsh 8.6.13 answers them.
+    #[test]
+    fn sort_indices_and_search_subindices_match_tclsh() {
+        assert_eq!(run("lsort -indices {c a b}"), "1 2 0");
+        assert_eq!(run("lsort -indices -unique {b a b c a}"), "4 2 3");
+        assert_eq!(run("lsort -indices -stride 2 {b 1 a 2 c 3}"), "2 3 0 1 4 5");
+        let l = "{{a 1} {b 2} {c 3} {b 4}}";
+        assert_eq!(run(&format!("lsearch -index 0 -subindices {l} b")), "1 0");
+        assert_eq!(
+            run(&format!("lsearch -index 0 -subindices -all {l} b")),
+            "{1 0} {3 0}"
+        );
+        assert_eq!(
+            run(&format!(
+                "lsearch -index 1 -subindices -all -inline {l} {{[24]}}"
+            )),
+            "2 4"
+        );
+        assert_eq!(run(&format!("lsearch -index end -subindices {l} 3")), "2 4");
+        assert_eq!(run(&format!("lsearch -index 0 -subindices {l} z")), "-1 0");
+        assert_eq!(
+            run(&format!("lsearch -subindices {l} b")),
+            "ERR -subindices cannot be used without -index option"
         );
     }
 }

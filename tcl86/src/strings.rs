@@ -431,10 +431,18 @@ pub fn cmd_append(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
 pub fn cmd_regexp(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     let usage = "regexp ?-option ...? exp string ?matchVar? ?subMatchVar ...?";
     let (mut nocase, mut all, mut inline, mut indices) = (false, false, false, false);
+    let mut start: Option<Value> = None;
     let mut i = 1;
     while i < argv.len() && argv[i].as_str().starts_with('-') {
         match argv[i].as_str() {
             "-nocase" => nocase = true,
+            "-start" => {
+                i += 1;
+                match argv.get(i) {
+                    Some(v) => start = Some(v.clone()),
+                    None => return wrong_args(usage),
+                }
+            }
             "-all" => all = true,
             "-inline" => inline = true,
             "-indices" => indices = true,
@@ -453,6 +461,24 @@ pub fn cmd_regexp(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
     let re = build_regex(argv[i].as_str(), nocase)?;
     let s = argv[i + 1].as_str();
     let vars = &argv[i + 2..];
+    // `-start`: a character index (negative: 0, past the end: the end); `^` does not match
+    // there (the text before it still counts as text).
+    let from = match &start {
+        Some(v) => {
+            let len = s.chars().count();
+            // As in Tcl 8.6, `end` here is the length, not the last index.
+            let k = crate::num::parse_index(v.as_str(), len + 1).ok_or_else(|| {
+                Exception::molt_err(Value::from(format!(
+                    "bad index \"{}\": must be integer?[+-]integer? or end?[+-]integer?",
+                    v.as_str()
+                )))
+            })?;
+            let k = k.clamp(0, len as i64) as usize;
+            s.char_indices().nth(k).map(|(b, _)| b).unwrap_or(s.len())
+        }
+        None => 0,
+    };
+    let matches = captures_from(&re, s, from, all);
     let cvt = |m: Option<regex::Match>| -> Value {
         match m {
             Some(m) => {
@@ -475,31 +501,67 @@ pub fn cmd_regexp(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
     };
     if inline {
         let mut out = Vec::new();
-        for caps in re.captures_iter(s) {
+        for caps in &matches {
             for k in 0..caps.len() {
                 out.push(cvt(caps.get(k)));
-            }
-            if !all {
-                break;
             }
         }
         return Ok(super::tcl_list(out));
     }
-    let mut count = 0i64;
-    let mut last = None;
-    for caps in re.captures_iter(s) {
-        count += 1;
-        last = Some(caps);
-        if !all {
-            break;
-        }
-    }
-    if let Some(caps) = last {
+    let count = matches.len() as i64;
+    if let Some(caps) = matches.last() {
         for (k, v) in vars.iter().enumerate() {
             interp.set_var(v, cvt(caps.get(k)))?;
         }
     }
     Ok(Value::from(count))
+}
+
+/// The number of conversions in a `scan` format that store a value: every `%` specifier
+/// but `%%` and the suppressed `%*...` ones (`%n` included).
+fn count_conversions(f: &[char]) -> usize {
+    let mut n = 0;
+    let mut i = 0;
+    while i < f.len() {
+        if f[i] == '%' {
+            match f.get(i + 1) {
+                Some('%') => i += 1,
+                Some('*') | None => {}
+                Some(_) => n += 1,
+            }
+        }
+        i += 1;
+    }
+    n
+}
+
+/// The matches of `re` in `s` from byte offset `from` on (all of them, or the first).
+fn captures_from<'h>(
+    re: &regex::Regex,
+    s: &'h str,
+    from: usize,
+    all: bool,
+) -> Vec<regex::Captures<'h>> {
+    let limit = if all { usize::MAX } else { 1 };
+    if from == 0 {
+        return re.captures_iter(s).take(limit).collect();
+    }
+    let mut out = Vec::new();
+    let mut pos = from;
+    while out.len() < limit && pos <= s.len() {
+        let Some(caps) = re.captures_at(s, pos) else {
+            break;
+        };
+        let m = caps.get(0).expect("group 0");
+        pos = if m.end() > m.start() {
+            m.end()
+        } else {
+            // An empty match: go on from the next character.
+            m.end() + s[m.end()..].chars().next().map_or(1, char::len_utf8)
+        };
+        out.push(caps);
+    }
+    out
 }
 
 /// Implements Tcl's `regsub ?-all? ?-nocase? ?--? exp string subSpec ?varName?`.
@@ -574,6 +636,10 @@ pub fn cmd_scan(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
     }
     let s: Vec<char> = argv[1].as_str().chars().collect();
     let f: Vec<char> = argv[2].as_str().chars().collect();
+    let conversions = count_conversions(&f);
+    if argv.len() > 3 && argv.len() - 3 != conversions {
+        return err("different numbers of variable names and field specifiers");
+    }
     let mut results: Vec<Option<Value>> = Vec::new();
     let (mut si, mut fi) = (0, 0);
     let mut failed_input = false;
@@ -620,6 +686,14 @@ pub fn cmd_scan(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
         }
         let conv = f[fi];
         fi += 1;
+        if conv == 'n' {
+            // `%n`: the number of characters read so far; reads nothing, counts as a
+            // conversion.
+            if !suppress {
+                results.push(Some(Value::from(si as i64)));
+            }
+            continue;
+        }
         if conv != 'c' {
             while si < s.len() && s[si].is_whitespace() {
                 si += 1;
@@ -759,11 +833,7 @@ pub fn cmd_scan(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
             .map(|v| v.unwrap_or_else(Value::empty))
             .collect();
         // Missing conversions are empty strings in inline mode.
-        let total = f
-            .windows(2)
-            .filter(|w| w[0] == '%' && w[1] != '%' && w[1] != '*')
-            .count();
-        while out.len() < total {
+        while out.len() < conversions {
             out.push(Value::empty());
         }
         if failed_input && out.iter().all(|v| v.as_str().is_empty()) {
@@ -812,5 +882,22 @@ mod tests {
         );
         assert_eq!(run("scan {12 3.5 abc} {%d %f %s}"), "12 3.5 abc");
         assert_eq!(run("expr {\"10\" eq \"10.0\"}"), "0");
+    }
+
+    /// `scan` with `%n` and `regexp -start`, as tclsh 8.6.13 answers them.
+    #[test]
+    fn scan_count_and_regexp_start_match_tclsh() {
+        assert_eq!(run("list [scan {hello world} %s%n w n] $n"), "2 5");
+        assert_eq!(run("scan {3.5 go} {%f %n%s}"), "3.5 4 go");
+        assert_eq!(run("list [scan {} %n e] $e"), "1 0");
+        assert_eq!(run("regexp -start 3 -inline {a} abcabc"), "a");
+        assert_eq!(run("regexp -start 3 -indices {a} abcabc m; set m"), "3 3");
+        assert_eq!(run("regexp -start 1 {^b} abc"), "0");
+        assert_eq!(run("regexp -start end {c} abc"), "0");
+        assert_eq!(run("regexp -start end-1 -inline {.*} abcd"), "d");
+        assert_eq!(
+            run("regexp -start x a abc"),
+            "ERR bad index \"x\": must be integer?[+-]integer? or end?[+-]integer?"
+        );
     }
 }

@@ -11,7 +11,7 @@
 use crate::expr::loop_body;
 use crate::num::parse_int;
 use crate::strings::glob_match;
-use crate::{err, subst_opts, wrong_args};
+use crate::{err, wrong_args};
 use molt::{ContextID, Exception, Interp, MoltList, MoltResult, ResultCode, Value};
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -219,6 +219,19 @@ fn restore(interp: &mut Interp, name: &str, s: Snap, relink: Option<usize>) {
 /// Completes a `return` exception at a procedure boundary.
 fn finish_return(e: Exception) -> MoltResult {
     if e.level() > 1 {
+        if e.next_code() == ResultCode::Error {
+            // Keep `-errorcode` and `-errorinfo` on the way out.
+            let (code, info) = match e.error_data() {
+                Some(d) => (Some(d.error_code()), Some(d.error_info())),
+                None => (None, None),
+            };
+            return Err(Exception::molt_return_err(
+                e.value(),
+                e.level() - 1,
+                code,
+                info,
+            ));
+        }
         return Err(Exception::molt_return_ext(
             e.value(),
             e.level() - 1,

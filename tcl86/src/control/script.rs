@@ -121,7 +121,7 @@ pub fn cmd_subst(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
             }
         }
     }
-    Ok(Value::from(subst_opts(
+    Ok(Value::from(crate::subst_command(
         interp,
         argv[argv.len() - 1].as_str(),
         bs,

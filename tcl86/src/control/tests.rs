@@ -58,3 +58,60 @@ fn time_reports_microseconds_per_iteration() {
     );
     assert_eq!(run("time {} x"), "ERR expected integer but got \"x\"");
 }
+
+/// The `dict` subcommands beyond molt's, as tclsh 8.6.13 answers them (the
+/// differential cases in `tests/differential/` compare many more with a real tclsh).
+#[test]
+fn dict_scripted_subcommands_match_tclsh() {
+    assert_eq!(
+        run("dict keys {apple 1 banana 2 avocado 3} a*"),
+        "apple avocado"
+    );
+    assert_eq!(run("dict values {a 1 b 22 c 3} ?"), "1 3");
+    assert_eq!(run("dict merge {a 1 a 2}"), "a 1 a 2");
+    assert_eq!(run("dict merge {a 1 b 2} {b 3 c 4}"), "a 1 b 3 c 4");
+    assert_eq!(run("dict filter {ab 1 b 2 ac 3} key a*"), "ab 1 ac 3");
+    assert_eq!(
+        run("dict filter {a 1 b 22} script {k v} {expr {$v > 5}}"),
+        "b 22"
+    );
+    assert_eq!(
+        run("dict filter {a 1} bogus"),
+        "ERR bad filterType \"bogus\": must be key, script, or value"
+    );
+    assert_eq!(run("dict map {k v} {a 1 b 2} {incr v}"), "a 2 b 3");
+    assert_eq!(run("dict map {k v} {a 1 b 2} {break}"), "");
+    assert_eq!(
+        run("set d {a 1 b 2}; dict update d a x b y {incr x; unset y}; set d"),
+        "a 2"
+    );
+    assert_eq!(
+        run("set d {p {q 1}}; dict with d p {incr q}; set d"),
+        "p {q 2}"
+    );
+    assert_eq!(
+        run("dict with"),
+        "ERR wrong # args: should be \"dict with dictVarName ?key ...? script\""
+    );
+}
+
+/// `parray` and `subst` with `break`/`continue`, and `return -level` keeping the error
+/// code, as tclsh 8.6.13 answers them.
+#[test]
+fn parray_subst_and_return_levels_match_tclsh() {
+    assert_eq!(run("parray nosuch"), "ERR \"nosuch\" isn't an array");
+    assert_eq!(
+        run("parray"),
+        "ERR wrong # args: should be \"parray a ?pattern?\""
+    );
+    assert_eq!(run("subst {a[break]b}"), "a");
+    assert_eq!(run("subst {a[continue]b}"), "ab");
+    assert_eq!(run("subst {p[return r]q}"), "prq");
+    assert_eq!(
+        run(
+            "proc e2 {} {return -level 2 -code error -errorcode {MY X} m}; \
+             proc mid {} {e2; return no}; catch mid m o; dict get $o -errorcode"
+        ),
+        "MY X"
+    );
+}

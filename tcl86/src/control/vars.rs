@@ -204,3 +204,52 @@ pub(super) fn tcl_key_order(name: &str, present: Vec<String>) -> Vec<String> {
     }
     buckets.into_iter().flatten().collect()
 }
+
+/// Implements Tcl's `parray arrayName ?pattern?`: prints the elements of an array (those
+/// whose names match the glob `pattern`), sorted by name, one `name(key) = value` line
+/// each on stdout, the names padded to one width.
+pub fn cmd_parray(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
+    if !(2..=3).contains(&argv.len()) {
+        return wrong_args("parray a ?pattern?");
+    }
+    let name = argv[1].as_str();
+    let entries = crate::with_qualified(interp, &argv[1], |interp, n| {
+        let n = n.as_str();
+        if !interp.array_exists(n) {
+            return None;
+        }
+        let mut keys: Vec<String> = interp
+            .array_names(n)
+            .iter()
+            .map(|k| k.as_str().to_string())
+            .filter(|k| argv.get(2).is_none_or(|p| glob_match(p.as_str(), k, false)))
+            .collect();
+        keys.sort();
+        let entries: Vec<(String, Value)> = keys
+            .into_iter()
+            .filter_map(|k| interp.element(n, &k).ok().map(|v| (k, v)))
+            .collect();
+        Some(entries)
+    });
+    let Some(entries) = entries else {
+        return err(&format!("\"{name}\" isn't an array"));
+    };
+    let labels: Vec<String> = entries
+        .iter()
+        .map(|(k, _)| format!("{name}({k})"))
+        .collect();
+    let width = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0);
+    for (label, (_, value)) in labels.iter().zip(&entries) {
+        let line = format!("{label:<width$} = {}", value.as_str());
+        crate::io::cmd_puts(
+            interp,
+            ctx,
+            &[
+                Value::from("puts"),
+                Value::from("stdout"),
+                Value::from(line),
+            ],
+        )?;
+    }
+    Ok(Value::empty())
+}
