@@ -281,22 +281,25 @@ pub fn cmd_lsort(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         index = Some(Value::from("0"));
     }
     let mut keyed: Vec<(Value, Value, usize)> = Vec::new();
+    // `-index` takes a list of indices, a path into nested elements.
+    let path: Vec<Value> = match &index {
+        Some(ix) => ix.to_list()?,
+        None => Vec::new(),
+    };
     for (pos, it) in items.into_iter().enumerate() {
-        let key = match &index {
-            Some(ix) => {
-                let sub = as_list(&it)?;
-                let k = index_of(ix.as_str(), sub.len())?;
-                if k < 0 || k as usize >= sub.len() {
-                    return err(&format!(
-                        "element {} missing from sublist \"{}\"",
-                        k,
-                        it.as_str()
-                    ));
-                }
-                sub[k as usize].clone()
+        let mut key = it.clone();
+        for ix in &path {
+            let sub = as_list(&key)?;
+            let k = index_of(ix.as_str(), sub.len())?;
+            if k < 0 || k as usize >= sub.len() {
+                return err(&format!(
+                    "element {} missing from sublist \"{}\"",
+                    k,
+                    key.as_str()
+                ));
             }
-            None => it.clone(),
-        };
+            key = sub[k as usize].clone();
+        }
         keyed.push((key, it, pos));
     }
     // Validate numeric keys up front.
@@ -414,6 +417,7 @@ pub fn cmd_lsearch(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     let mut mode = "glob";
     let (mut all, mut inline, mut not, mut nocase) = (false, false, false, false);
     let mut subindices = false;
+    let (mut bisect, mut decreasing, mut dictionary) = (false, false, false);
     let mut start = 0i64;
     let mut numeric = "";
     let mut index: Option<Value> = None;
@@ -430,7 +434,11 @@ pub fn cmd_lsearch(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
             "-subindices" => subindices = true,
             "-integer" => numeric = "integer",
             "-real" => numeric = "real",
-            "-ascii" | "-dictionary" | "-sorted" | "-increasing" | "-decreasing" => {}
+            "-bisect" => bisect = true,
+            "-dictionary" => dictionary = true,
+            "-decreasing" => decreasing = true,
+            "-increasing" => decreasing = false,
+            "-ascii" | "-sorted" => {}
             "-index" => {
                 i += 1;
                 index = argv.get(i).cloned();
@@ -478,6 +486,63 @@ pub fn cmd_lsearch(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     } else {
         None
     };
+    if bisect {
+        // The last element not after the pattern in the list's (sorted) order, -1 if
+        // the pattern comes before them all.
+        let order = |x: &str| -> Result<Ordering, Exception> {
+            Ok(match numeric {
+                "integer" => {
+                    let n = |s: &str| {
+                        parse_int(s).ok_or_else(|| {
+                            Exception::molt_err(Value::from(format!(
+                                "expected integer but got \"{s}\""
+                            )))
+                        })
+                    };
+                    n(x)?.cmp(&n(pat)?)
+                }
+                "real" => {
+                    let n = |s: &str| {
+                        parse_double(s).ok_or_else(|| {
+                            Exception::molt_err(Value::from(format!(
+                                "expected floating-point number but got \"{s}\""
+                            )))
+                        })
+                    };
+                    n(x)?.partial_cmp(&n(pat)?).unwrap_or(Ordering::Equal)
+                }
+                _ if dictionary => dict_cmp(x, pat),
+                _ if nocase => x.to_lowercase().cmp(&pat.to_lowercase()),
+                _ => x.cmp(pat),
+            })
+        };
+        let mut at = -1i64;
+        for (k, item) in list.iter().enumerate() {
+            let keyv = if path.is_empty() {
+                item.clone()
+            } else {
+                lindex_path(item, &path)?
+            };
+            let o = order(keyv.as_str())?;
+            let before = if decreasing {
+                o != Ordering::Less
+            } else {
+                o != Ordering::Greater
+            };
+            if !before {
+                break;
+            }
+            at = k as i64;
+        }
+        return Ok(if inline {
+            list.get(at.max(0) as usize)
+                .filter(|_| at >= 0)
+                .cloned()
+                .unwrap_or_else(Value::empty)
+        } else {
+            Value::from(at)
+        });
+    }
     let mut hits = Vec::new();
     for (k, item) in list.iter().enumerate().skip(start as usize) {
         let keyv = if path.is_empty() {
