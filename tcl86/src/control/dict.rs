@@ -2,8 +2,8 @@
 
 use super::*;
 
-/// Implements the `dict` subcommands molt lacks or gets wrong (`for`, `incr`, `append`,
-/// `lappend`, `merge`, `replace`, `keys`/`values` with a pattern, `filter`, `map`,
+/// Implements the `dict` subcommands molt lacks or gets wrong (`create`, `for`, `incr`,
+/// `append`, `lappend`, `merge`, `replace`, `keys`/`values` with a pattern, `filter`, `map`,
 /// `update`, `with`) and forwards the rest to molt's `dict`.
 pub fn cmd_dict(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     if argv.len() < 2 {
@@ -118,6 +118,16 @@ pub fn cmd_dict(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
                 }
             }
             Ok(build(&kv))
+        }
+        "create" => {
+            if argv.len() % 2 != 0 {
+                return wrong_args("dict create ?key value ...?");
+            }
+            let mut kv = Vec::new();
+            for c in argv[2..].chunks(2) {
+                dict_put(&mut kv, &c[0], c[1].clone());
+            }
+            Ok(dict_value(&kv))
         }
         "keys" | "values" => dict_keys_values(sub, argv),
         "filter" => dict_filter(interp, argv),
