@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Installs what building VFleet needs on Debian (12 or later), when it is missing:
-# a C compiler, pkg-config, the HDF5 and HDF4 development libraries. Run as root
+# a C compiler, pkg-config, the HDF5 and HDF4 development libraries, and tclsh 8.6
+# (the reference the Tcl layer's differential tests compare against). Run as root
 # (or with sudo available). The Rust toolchain itself comes from rustup.
 set -euo pipefail
 
 need=()
 have_pkg() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
-for p in gcc pkg-config libhdf5-dev; do
+for p in gcc pkg-config libhdf5-dev tcl; do
     have_pkg "$p" || need+=("$p")
 done
 # HDF4: the "alt" build (no netCDF clash) or the plain one.
