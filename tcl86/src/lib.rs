@@ -690,6 +690,40 @@ pub fn eval_file_text(interp: &mut Interp, text: &str) -> molt::MoltResult {
     result
 }
 
+/// Runs the script file `script` in `interp` as `tclsh script ?arg ...?` does: sets
+/// `argv0`, `argc` and `argv` (from `args`), reads the file (UTF-8, Latin-1 for other
+/// bytes), evaluates it, flushes the channels, and prints an uncaught error's `errorInfo`
+/// (or its message) on stderr. Returns the exit status: 0, or 1 after an error or when
+/// the file cannot be read.
+pub fn run_script_file(interp: &mut Interp, script: &str, args: &[String]) -> i32 {
+    let rest: Vec<Value> = args.iter().map(|s| Value::from(s.as_str())).collect();
+    let _ = interp.set_scalar("argv0", Value::from(script));
+    let _ = interp.set_scalar("argc", Value::from(rest.len() as i64));
+    let _ = interp.set_scalar("argv", tcl_list(rest));
+    let text = match io::read_script_file(script) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("couldn't read file \"{}\": {}", script, io::posix_msg(&e));
+            return 1;
+        }
+    };
+    control::push_script(script);
+    let result = eval_file_text(interp, &text);
+    io::flush_all();
+    match result {
+        Err(e) if e.code() == molt::ResultCode::Error => {
+            let info = e.error_info();
+            if info.as_str().is_empty() {
+                eprintln!("{}", e.value().as_str());
+            } else {
+                eprintln!("{}", info.as_str());
+            }
+            1
+        }
+        _ => 0,
+    }
+}
+
 /// Test support: evaluates `script` in a fresh interpreter with the library installed and
 /// returns the result, or `ERR message`.
 #[cfg(test)]

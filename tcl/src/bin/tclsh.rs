@@ -1,7 +1,7 @@
 //! `vfleet-tclsh`: a minimal `tclsh` look-alike for testing the Tcl 8.6 library (`tcl86`).
 //! Usage: `vfleet-tclsh script.tcl ?arg ...?`.
 
-use molt::{Interp, ResultCode, Value};
+use molt::Interp;
 
 fn main() {
     // Deep Tcl recursion needs a deep Rust stack.
@@ -41,35 +41,5 @@ fn run() -> i32 {
         eprintln!("usage: vfleet-tclsh script.tcl ?arg ...?");
         return 2;
     };
-    let rest: Vec<Value> = args[2..].iter().map(|s| Value::from(s.as_str())).collect();
-    let _ = interp.set_scalar("argv0", Value::from(script.as_str()));
-    let _ = interp.set_scalar("argc", Value::from(rest.len() as i64));
-    let _ = interp.set_scalar("argv", tcl86::tcl_list(rest));
-    let text = match tcl86::io::read_script_file(script) {
-        Ok(t) => t,
-        Err(e) => {
-            eprintln!(
-                "couldn't read file \"{}\": {}",
-                script,
-                tcl86::io::posix_msg(&e)
-            );
-            std::process::exit(1);
-        }
-    };
-    tcl86::control::push_script(script);
-    let result = tcl86::eval_file_text(&mut interp, &text);
-    tcl86::io::flush_all();
-    if let Err(e) = result {
-        if e.code() == ResultCode::Error {
-            let info = e.error_info();
-            let info = info.as_str();
-            if info.is_empty() {
-                eprintln!("{}", e.value().as_str());
-            } else {
-                eprintln!("{}", info);
-            }
-            return 1;
-        }
-    }
-    0
+    tcl86::run_script_file(&mut interp, script, &args[2..])
 }

@@ -5,7 +5,7 @@
 
 #![allow(dead_code)]
 
-use molt::{Interp, ResultCode, Value};
+use molt::Interp;
 use std::path::PathBuf;
 
 /// The argument that turns a test binary into the script runner.
@@ -35,37 +35,7 @@ fn run_script(args: &[String]) -> i32 {
     };
     let mut interp = Interp::new();
     tcl86::install(&mut interp);
-    let rest: Vec<Value> = args[1..].iter().map(|s| Value::from(s.as_str())).collect();
-    let _ = interp.set_scalar("argv0", Value::from(script.as_str()));
-    let _ = interp.set_scalar("argc", Value::from(rest.len() as i64));
-    let _ = interp.set_scalar("argv", tcl86::tcl_list(rest));
-    let text = match tcl86::io::read_script_file(script) {
-        Ok(t) => t,
-        Err(e) => {
-            eprintln!(
-                "couldn't read file \"{}\": {}",
-                script,
-                tcl86::io::posix_msg(&e)
-            );
-            return 1;
-        }
-    };
-    tcl86::control::push_script(script);
-    let result = tcl86::eval_file_text(&mut interp, &text);
-    tcl86::io::flush_all();
-    if let Err(e) = result {
-        if e.code() == ResultCode::Error {
-            let info = e.error_info();
-            let info = info.as_str();
-            if info.is_empty() {
-                eprintln!("{}", e.value().as_str());
-            } else {
-                eprintln!("{}", info);
-            }
-            return 1;
-        }
-    }
-    0
+    tcl86::run_script_file(&mut interp, script, &args[1..])
 }
 
 /// The shell command line that runs a script through this library (the script's path is
