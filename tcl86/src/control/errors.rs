@@ -107,14 +107,7 @@ pub fn cmd_catch(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         Ok(v) => (0, v.clone(), 0, None),
         Err(e) => {
             let ed = e.error_data().map(|d| (d.error_code(), d.error_info()));
-            let c = match e.code() {
-                ResultCode::Okay => 0,
-                ResultCode::Error => 1,
-                ResultCode::Return => 2,
-                ResultCode::Break => 3,
-                ResultCode::Continue => 4,
-                ResultCode::Other(n) => n,
-            };
+            let c = code_number(e.code());
             (c, e.value(), e.level(), ed)
         }
     };
@@ -131,14 +124,7 @@ pub fn cmd_catch(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         let mut opts = vec![Value::from("-code"), Value::from(code.to_string())];
         if code == 2 {
             let nc = match &result {
-                Err(e) => match e.next_code() {
-                    ResultCode::Okay => 0,
-                    ResultCode::Error => 1,
-                    ResultCode::Return => 2,
-                    ResultCode::Break => 3,
-                    ResultCode::Continue => 4,
-                    ResultCode::Other(n) => n,
-                },
+                Err(e) => code_number(e.next_code()),
                 _ => 0,
             };
             opts[1] = Value::from(nc.to_string());
@@ -164,14 +150,7 @@ pub fn cmd_try(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult 
     let result = interp.eval_value(&argv[1]);
     let code = match &result {
         Ok(_) => 0,
-        Err(e) => match e.code() {
-            ResultCode::Okay => 0,
-            ResultCode::Error => 1,
-            ResultCode::Return => 2,
-            ResultCode::Break => 3,
-            ResultCode::Continue => 4,
-            ResultCode::Other(n) => n,
-        },
+        Err(e) => code_number(e.code()),
     };
     let value = match &result {
         Ok(v) => v.clone(),
@@ -191,14 +170,7 @@ pub fn cmd_try(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult 
                 let matched = outcome.is_none()
                     && if argv[i].as_str() == "on" {
                         code_of(argv[i + 1].as_str()).map(|c| {
-                            let n = match c {
-                                ResultCode::Okay => 0,
-                                ResultCode::Error => 1,
-                                ResultCode::Return => 2,
-                                ResultCode::Break => 3,
-                                ResultCode::Continue => 4,
-                                ResultCode::Other(n) => n,
-                            };
+                            let n = code_number(c);
                             n == code
                         }) == Some(true)
                     } else {
@@ -248,4 +220,17 @@ pub fn cmd_try(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult 
         interp.eval_value(&f)?;
     }
     r
+}
+
+/// The number Tcl gives a completion code (`catch`'s result, `-code` in options): ok 0,
+/// error 1, return 2, break 3, continue 4, others as they are.
+fn code_number(c: ResultCode) -> i64 {
+    match c {
+        ResultCode::Okay => 0,
+        ResultCode::Error => 1,
+        ResultCode::Return => 2,
+        ResultCode::Break => 3,
+        ResultCode::Continue => 4,
+        ResultCode::Other(n) => n,
+    }
 }
