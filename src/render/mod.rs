@@ -3,6 +3,7 @@
 //!
 //! * [`settings`] — [`RenderOptions`], [`Quality`], [`RenderSettings`], [`View`];
 //! * [`light`] — the fixed directional light, diffuse/specular shading, fast lighting;
+//! * `first_come` — the original's fast-lighting bins, filled in its trace order;
 //! * `traverse` — the hierarchical walk through the pyramid;
 //! * [`raycaster`] — [`RayCaster`] and [`render`]: rays, clipping, the walk's acceptance
 //!   rules, ray splatting and the final pixel, multithreaded over image tiles.
@@ -11,6 +12,7 @@
 //! with `Mᵀ` (the model rotation's transpose), where the sample volume's grid box is.
 //! Images are premultiplied RGBA, row 0 at the top.
 
+mod first_come;
 pub mod light;
 pub mod raycaster;
 pub mod settings;
