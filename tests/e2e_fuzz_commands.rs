@@ -545,17 +545,7 @@ impl Fuzz {
         let argv: Vec<Value> = words.iter().map(|w| Value::from(w.as_str())).collect();
         let ctx = self.ctx;
         let interp = &mut self.interp;
-        catch_unwind(AssertUnwindSafe(|| func(interp, ctx, &argv)))
-            .map(|r| {
-                r.map(|v| v.as_str().to_string())
-                    .map_err(|e| e.value().to_string())
-            })
-            .map_err(|p| {
-                p.downcast_ref::<String>()
-                    .cloned()
-                    .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
-                    .unwrap_or_else(|| "a panic".into())
-            })
+        outcome(catch_unwind(AssertUnwindSafe(|| func(interp, ctx, &argv))))
     }
 
     /// Evaluates `words` as one Tcl command, quoted as a list, through the interpreter
@@ -564,17 +554,7 @@ impl Fuzz {
         let argv: Vec<Value> = words.iter().map(|w| Value::from(w.as_str())).collect();
         let script = tcl86::tcl_list(argv).as_str().to_string();
         let interp = &mut self.interp;
-        catch_unwind(AssertUnwindSafe(|| interp.eval(&script)))
-            .map(|r| {
-                r.map(|v| v.as_str().to_string())
-                    .map_err(|e| e.value().to_string())
-            })
-            .map_err(|p| {
-                p.downcast_ref::<String>()
-                    .cloned()
-                    .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
-                    .unwrap_or_else(|| "a panic".into())
-            })
+        outcome(catch_unwind(AssertUnwindSafe(|| interp.eval(&script))))
     }
 
     /// Notes how long a render took and checks the deadline.
@@ -839,4 +819,19 @@ fn every_command_with_random_arguments_leaves_the_session_rendering_its_referenc
     assert!(fuzz.cases >= runs as usize * RUN);
     std::env::set_current_dir(env!("CARGO_MANIFEST_DIR")).unwrap();
     drop(dir);
+}
+
+/// A command's outcome as the fuzzer records it: `Ok(Ok(result))`, `Ok(Err(Tcl error))`,
+/// or `Err(panic message)`.
+fn outcome(r: std::thread::Result<molt::MoltResult>) -> Result<Result<String, String>, String> {
+    r.map(|r| {
+        r.map(|v| v.as_str().to_string())
+            .map_err(|e| e.value().to_string())
+    })
+    .map_err(|p| {
+        p.downcast_ref::<String>()
+            .cloned()
+            .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+            .unwrap_or_else(|| "a panic".into())
+    })
 }
