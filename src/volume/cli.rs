@@ -449,9 +449,12 @@ pub fn read_ascii_floats_counting(
     let (mut extra, mut looked, mut in_token) = (0u64, 0u64, false);
     let mut done = n == 0;
     loop {
-        let k = br
-            .read(&mut buf)
-            .map_err(|e| anyhow::anyhow!("reading standard input: {e}"))?;
+        let k = match br.read(&mut buf) {
+            Ok(k) => k,
+            // Past the data, a read error only ends the count of what was left over.
+            Err(_) if done => 0,
+            Err(e) => return Err(anyhow::anyhow!("reading standard input: {e}")),
+        };
         if k == 0 {
             if !done {
                 push(&mut tok, &mut out)?;
