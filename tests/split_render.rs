@@ -8,7 +8,7 @@ use vfleet::camera::Camera;
 use vfleet::composite::{high_half_in_front, low_half_first, over_in_place};
 use vfleet::grid::{BBox, Grid};
 use vfleet::image::Image;
-use vfleet::partition::{split_axis, split_procs, Brick, GHOST};
+use vfleet::partition::{leaf_bricks, split_axis, split_procs, Brick, GHOST};
 use vfleet::render::{render, RayCaster, RayStates, RenderSettings, ScreenRect, View};
 use vfleet::sample::SampleVolume;
 use vfleet::tfun::{read_tfn, EvalRegion, TransferFunction};
@@ -83,35 +83,68 @@ fn render_tree(
     }
 }
 
-/// Front to back through the tree: each piece continues the rays where the pieces in
-/// front of it left them.
-fn continue_tree(
+/// The leaves of a tree of `procs` over `brick`, in the order the rays of `view` meet them.
+fn front_to_back(
     s: &Scene,
     brick: Brick,
     procs: usize,
     depth: usize,
     view: &View,
-    settings: &RenderSettings,
-    states: &mut RayStates,
+    out: &mut Vec<Brick>,
 ) {
     if procs <= 1 {
-        let sv = piece(s, brick);
-        RayCaster::new()
-            .render_continue(&sv, view, settings, &AtomicBool::new(false), states)
-            .expect("render");
+        out.push(brick);
         return;
     }
     let axis = split_axis(depth);
     let (lo, hi) = brick.split(axis);
     let (pl, ph) = split_procs(procs);
     let plane = lo.bbox(&s.full).max[axis];
-    if low_half_first(view, axis, plane) {
-        continue_tree(s, lo, pl, depth + 1, view, settings, states);
-        continue_tree(s, hi, ph, depth + 1, view, settings, states);
+    let halves = if low_half_first(view, axis, plane) {
+        [(lo, pl), (hi, ph)]
     } else {
-        continue_tree(s, hi, ph, depth + 1, view, settings, states);
-        continue_tree(s, lo, pl, depth + 1, view, settings, states);
+        [(hi, ph), (lo, pl)]
+    };
+    for (b, p) in halves {
+        front_to_back(s, b, p, depth + 1, view, out);
     }
+}
+
+/// The pieces of a tree of `n` leaves, with their straddling cells exchanged.
+fn pieces(s: &Scene, n: usize) -> Vec<(Brick, SampleVolume)> {
+    let bricks = leaf_bricks(Brick::whole(s.full.dims), n).expect("split");
+    let mut svs: Vec<SampleVolume> = bricks.iter().map(|&b| piece(s, b)).collect();
+    if std::env::var_os("NO_SHARE").is_none() {
+        SampleVolume::share_straddling(&mut svs).expect("straddling cells");
+    }
+    bricks.into_iter().zip(svs).collect()
+}
+
+/// Front to back through the tree: each piece continues the rays where the pieces in
+/// front of it left them.
+fn continue_pieces(
+    s: &Scene,
+    pieces: &[(Brick, SampleVolume)],
+    view: &View,
+    settings: &RenderSettings,
+) -> RayStates {
+    let mut order = Vec::new();
+    front_to_back(
+        s,
+        Brick::whole(s.full.dims),
+        pieces.len(),
+        0,
+        view,
+        &mut order,
+    );
+    let mut states = RayStates::new(view.width, view.height);
+    for b in order {
+        let sv = &pieces.iter().find(|(p, _)| *p == b).expect("piece").1;
+        RayCaster::new()
+            .render_continue(sv, view, settings, &AtomicBool::new(false), &mut states)
+            .expect("render");
+    }
+    states
 }
 
 /// The largest channel difference, the pixels off by more than one level, and how many of
@@ -134,96 +167,119 @@ fn differences(a: &Image, b: &Image) -> (i32, usize, usize) {
     (worst, off, rescaled)
 }
 
-fn check(label: &str, view: &View, settings: &RenderSettings) {
-    // `shared_file` has printed the skip note.
-    let Some(s) = scene() else { return };
-    check_scene(&s, label, view, settings);
+/// The views every split is checked at: the default, two rotations, parallel projection,
+/// trilinear mode and a view from inside the volume.
+fn views(size: usize) -> Vec<(String, View, RenderSettings)> {
+    let mut out = Vec::new();
+    let cam = Camera::for_bbox(&BBox::UNIT);
+    let plain = RenderSettings::default();
+    out.push(("default".into(), View::new(cam, size, size), plain));
+    for (axis, angle) in [
+        (Vec3::new(1.0, 2.0, 0.5), 0.7f32),
+        (Vec3::new(0.3, 1.0, 0.2), 2.3),
+    ] {
+        let mut v = View::new(cam, size, size);
+        v.model = Mat3::from_axis_angle(axis.normalize(), angle);
+        out.push((format!("rotated {angle}"), v, plain));
+    }
+    let mut par = cam;
+    par.parallel = true;
+    out.push(("parallel".into(), View::new(par, size, size), plain));
+    let mut tri = plain;
+    tri.options.trilinear = true;
+    let mut v = View::new(cam, size, size);
+    v.model = Mat3::from_axis_angle(Vec3::new(0.0, 1.0, 0.0), 0.5);
+    out.push(("trilinear".into(), v, tri));
+    let mut inside = cam;
+    inside.from = Vec3::new(0.45, 0.55, 0.6);
+    inside.at = Vec3::new(0.2, 0.3, -0.4);
+    inside.hither = 0.0;
+    out.push(("inside".into(), View::new(inside, size, size), plain));
+    out
 }
 
-/// Checks every N of the tree against the whole volume: once the rays are continued front
-/// to back, no pixel may be off by more than one level.
-fn check_scene(s: &Scene, label: &str, view: &View, settings: &RenderSettings) {
-    check_scene_within(s, label, view, settings, 0)
-}
-
-fn check_scene_within(s: &Scene, label: &str, view: &View, settings: &RenderSettings, per: usize) {
+/// Every N of the tree against the whole volume, at every view of [`views`]: the rays
+/// continued front to back give the whole volume's picture, 0 channel values apart.
+fn check_exact(s: &Scene, label: &str, size: usize) {
     let sv = SampleVolume::build(&s.tf, &[&s.vol], &EvalRegion::whole(s.vol.dims())).unwrap();
-    let whole = render(&sv, view, settings, &AtomicBool::new(false)).unwrap();
-    let npix = whole.image.pixels.len();
-    for n in [1, 2, 3, 4, 5, 8, 16] {
-        let whole_brick = Brick::whole(s.full.dims);
-        // The original's way: every piece on its own, composited with "over".
-        let (img, _) = render_tree(s, whole_brick, n, 0, view, settings);
-        let (worst, off, _) = differences(&img, &whole.image);
-        eprintln!("{label} N={n} over: worst {worst}, {off} of {npix} pixels off by more than 1");
-        assert!(
-            off * 100 <= npix * 3,
-            "{label} N={n}: composited with over, {off} pixels off"
-        );
-        // Front to back, each piece continuing the rays of the pieces in front.
-        let mut states = RayStates::new(view.width, view.height);
-        continue_tree(s, whole_brick, n, 0, view, settings, &mut states);
-        let (worst, off, rescaled) = differences(&states.to_image(), &whole.image);
-        eprintln!(
-            "{label} N={n} continued: worst {worst}, {off} pixels off by more than 1 \
-             ({rescaled} by the Opacity-Limit rescale)"
-        );
-        // `per == 0`: within one level on every pixel. Otherwise at most one pixel in
-        // `per` may differ more: a ray that meets a coarse cell across a split face, which
-        // the unsplit walk may accept whole while a piece, lacking the far side, descends.
-        if per == 0 {
-            assert_eq!(off, 0, "{label} N={n}: {off} pixels off by more than 1");
-        } else {
-            assert!(off * per <= npix, "{label} N={n}: {off} pixels differ");
+    let views = views(size);
+    let wholes: Vec<Image> = views
+        .iter()
+        .map(|(_, v, st)| render(&sv, v, st, &AtomicBool::new(false)).unwrap().image)
+        .collect();
+    for n in [1, 2, 3, 5, 8, 16] {
+        let ps = pieces(s, n);
+        for ((name, view, st), whole) in views.iter().zip(&wholes) {
+            let img = continue_pieces(s, &ps, view, st).to_image();
+            let differing = img
+                .pixels
+                .iter()
+                .zip(&whole.pixels)
+                .filter(|(a, b)| a != b)
+                .count();
+            let (worst, _, _) = differences(&img, whole);
+            assert_eq!(
+                differing, 0,
+                "{label} {name} N={n}: {differing} pixels differ (by up to {worst} levels)"
+            );
         }
     }
 }
 
-#[test]
-fn split_default() {
-    let view = View::new(Camera::for_bbox(&BBox::UNIT), 300, 300);
-    check("default", &view, &RenderSettings::default());
+/// A volume of odd dims (so splits cut coarse cells) under a table that makes every voxel
+/// the same colour, plus the bounding box: its coarse cells are uniform, so the whole
+/// volume's walk accepts cells that straddle the split faces whole.
+fn uniform_scene() -> Scene {
+    let dims = [61, 50, 47];
+    let mut spec = vfleet::demo::DemoSpec::cube(61, vfleet::demo::Kind::Mixed);
+    spec.dims = dims;
+    let vol = vfleet::demo::volume(&spec, BBox::UNIT).expect("demo volume");
+    let mut table = vfleet::tfun::Table::new(0);
+    table
+        .entries
+        .fill(vfleet::color::Rgba8::new(200, 120, 60, 3));
+    let tf = TransferFunction::sum_of(vec![
+        TransferFunction::Table(table),
+        TransferFunction::BoundBox,
+    ]);
+    let full = Grid::new(vol.dims(), BBox::UNIT);
+    Scene { vol, tf, full }
 }
 
 #[test]
-fn split_unlit() {
-    let view = View::new(Camera::for_bbox(&BBox::UNIT), 300, 300);
-    let mut st = RenderSettings::default();
-    st.options.use_light = false;
-    check("unlit", &view, &st);
+fn split_uniform_volume_is_exact() {
+    check_exact(&uniform_scene(), "uniform", 120);
 }
 
 #[test]
-fn split_rotated() {
-    let mut view = View::new(Camera::for_bbox(&BBox::UNIT), 300, 300);
-    view.model = Mat3::from_axis_angle(Vec3::new(1.0, 2.0, 0.5).normalize(), 0.7);
-    check("rotated", &view, &RenderSettings::default());
+fn split_vortices_is_exact() {
+    // `shared_file` has printed the skip note.
+    let Some(s) = scene() else { return };
+    check_exact(&s, "vortices", 160);
 }
 
 #[test]
-fn split_parallel() {
-    let mut cam = Camera::for_bbox(&BBox::UNIT);
-    cam.parallel = true;
-    let view = View::new(cam, 300, 300);
-    check("parallel", &view, &RenderSettings::default());
+fn split_demo_volume_is_exact() {
+    check_exact(&demo_scene(), "demo", 160);
 }
 
+/// The original's way, every piece rendered on its own and composited with "over", is
+/// close to the whole picture but not equal to it (it loses the opacity in front).
 #[test]
-fn split_trilinear() {
-    let view = View::new(Camera::for_bbox(&BBox::UNIT), 300, 300);
-    let mut st = RenderSettings::default();
-    st.options.trilinear = true;
-    check("trilinear", &view, &st);
-}
-
-#[test]
-fn split_demo_volume_rotated() {
-    let s = demo_scene();
-    for deg in [0.0f32, 50.0, 130.0] {
-        let mut view = View::new(Camera::for_bbox(&BBox::UNIT), 240, 240);
-        view.model = Mat3::from_axis_angle(Vec3::new(0.3, 1.0, 0.2).normalize(), deg.to_radians());
-        // Denser than vortices, so more rays meet a coarse cell across a split face.
-        let label = format!("demo {deg}°");
-        check_scene_within(&s, &label, &view, &RenderSettings::default(), 1_000);
+fn split_composited_with_over_is_close() {
+    let Some(s) = scene() else { return };
+    let view = View::new(Camera::for_bbox(&BBox::UNIT), 200, 200);
+    let settings = RenderSettings::default();
+    let sv = SampleVolume::build(&s.tf, &[&s.vol], &EvalRegion::whole(s.vol.dims())).unwrap();
+    let whole = render(&sv, &view, &settings, &AtomicBool::new(false)).unwrap();
+    let npix = whole.image.pixels.len();
+    for n in [2, 3, 8] {
+        let (img, _) = render_tree(&s, Brick::whole(s.full.dims), n, 0, &view, &settings);
+        let (worst, off, _) = differences(&img, &whole.image);
+        eprintln!("N={n} over: worst {worst}, {off} of {npix} pixels off by more than 1");
+        assert!(
+            off * 100 <= npix * 3,
+            "N={n}: composited with over, {off} pixels off"
+        );
     }
 }

@@ -20,7 +20,7 @@ mod traverse;
 
 pub use raycaster::{
     render, tracing_instruction_set, use_wide_instructions, PassOutput, RayCaster, RayState,
-    RayStates, RenderError, RenderOutput, RenderStats, ScreenRect, TILE_ROWS,
+    RayStates, RenderError, RenderOutput, RenderStats, ScreenRect, WalkPhase, WalkPoint, TILE_ROWS,
 };
 pub use settings::{
     AccuracyRule, FastLightCache, MipmapBlend, Quality, RenderOptions, RenderSettings, View,

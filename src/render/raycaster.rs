@@ -25,12 +25,15 @@
 //!   the walk is the basic one and its pictures are unchanged. No reference pictures of the
 //!   original exist for these modes; they are held to the analytic cases of
 //!   `tests/render_modes.rs`.
-//! * In a split renderer, trilinear corners beyond a piece's faces come from its halo
-//!   ([`SampleVolume::interp_leaf`]), so leaves interpolate as in the whole volume; corners of
-//!   coarse levels (trilinear + mipmap only) are clamped to the piece. Mipmapping accepts
-//!   cells at `m_max` whatever their error byte, so a piece's coarse cells that straddle a
-//!   split face (which the basic walk never accepts) can be blended: with mipmapping a
-//!   split volume's picture is close to, not equal to, the whole one's.
+//! * In a split renderer each piece walks the full volume's pyramid (a piece keeps the
+//!   full lattice's cells that meet its brick, [`SampleVolume::level_origin`]) and hands
+//!   each ray's walk to the piece behind where it pauses ([`RayState::walk`]), so the pieces
+//!   continued front to back give the unsplit picture bit for bit once their straddling
+//!   cells are installed ([`SampleVolume::install_straddling`]): basic walk and trilinear
+//!   mode alike (trilinear corners beyond a piece's faces come from its halo,
+//!   [`SampleVolume::interp_leaf`]). With 3D mipmapping the blend factor grows along the
+//!   ray and is not handed on, and coarse corners are clamped to the piece: a split
+//!   volume's mipmapped picture is close to, not equal to, the whole one's.
 //! * The mode walks skip no empty space beyond what the accuracy test accepts (a
 //!   trilinear leaf next to an empty cell interpolates into it, and mipmapping blends
 //!   coarse colours into empty cells), so they visit more cells than the basic walk.
@@ -143,10 +146,11 @@ pub struct RenderOutput {
 }
 
 /// The state of one ray where it leaves a piece of a split volume: the premultiplied
-/// colour and opacity accumulated so far (each in `[0, 1]`, not yet rounded to bytes) and
-/// whether the Opacity Limit has stopped it. A ray continued through the next piece from
-/// this state takes exactly the steps the unsplit ray would take there, so the pieces of
-/// a split volume rendered front to back give the unsplit picture.
+/// colour and opacity accumulated so far (each in `[0, 1]`, not yet rounded to bytes),
+/// whether the Opacity Limit has stopped it, and where its walk stands. A ray continued
+/// through the next piece from this state takes up the walk where it paused, and so takes
+/// exactly the steps the unsplit ray would take there: the pieces of a split volume
+/// rendered front to back give the unsplit picture, bit for bit.
 #[derive(Copy, Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RayState {
     /// Accumulated premultiplied red, green, blue and opacity.
@@ -154,6 +158,46 @@ pub struct RayState {
     /// The ray was stopped by the Opacity Limit (it is rescaled to full opacity when it
     /// becomes a pixel).
     pub terminated: bool,
+    /// Where the ray's walk through the full volume's pyramid stands.
+    pub walk: WalkPoint,
+}
+
+/// How far a ray's walk has come ([`RayState::walk`]).
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum WalkPhase {
+    /// Not started: the first piece the ray meets starts it where the ray enters the full
+    /// volume's box.
+    #[default]
+    Fresh,
+    /// Paused where the ray left a piece: the piece holding that point takes it up.
+    Paused,
+    /// Ended: the ray left the volume, passed yon or was stopped by the Opacity Limit.
+    Ended,
+}
+
+/// Where a paused walk stands: the cell it was about to enter and the ray parameter there,
+/// in the full volume's lattice (so any piece can take it up).
+#[derive(Copy, Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct WalkPoint {
+    /// Fresh, paused or ended.
+    pub phase: WalkPhase,
+    /// Pyramid level of the cell (0 = root).
+    pub level: u8,
+    /// Index of the cell at that level, in the full volume's lattice.
+    pub idx: [u32; 3],
+    /// World units along the ray from where it enters the full volume's box (the walk's
+    /// start, on the fixed-point lattice).
+    pub t: f32,
+}
+
+impl WalkPoint {
+    /// A walk not yet started.
+    pub const FRESH: WalkPoint = WalkPoint {
+        phase: WalkPhase::Fresh,
+        level: 0,
+        idx: [0; 3],
+        t: 0.0,
+    };
 }
 
 impl RayState {
@@ -161,6 +205,7 @@ impl RayState {
     pub const CLEAR: RayState = RayState {
         rgba: [0.0; 4],
         terminated: false,
+        walk: WalkPoint::FRESH,
     };
 
     /// The pixel of a finished ray: a ray stopped by the Opacity Limit is divided by its
@@ -266,10 +311,14 @@ struct Tracer<'a> {
     lattice_min: Vec3,
     /// The full volume's box when this sample volume is a piece of it (object space).
     full_box: Option<(Vec3, Vec3)>,
+    /// For a piece: its brick `[lo, hi)` in the full volume's leaf-voxel units, and the
+    /// full volume's leaf counts (the walk runs in the full volume's lattice).
+    brick: Option<([f32; 3], [f32; 3], [f32; 3])>,
     /// Full-volume voxel index of this sample volume's leaf `(0, 0, 0)`.
-    origin: Vec3,
-    /// Leaf counts of this sample volume.
-    dims: Vec3,
+    origin: [i32; 3],
+    /// A piece rendered on its own ([`RayCaster::render`]): rays start where they enter
+    /// it, not where they enter the full volume.
+    alone: bool,
     /// For a piece: the pixels its box can cover, `[i0, i1, j0, j1]` (columns `i0..i1`,
     /// rows-from-bottom `j0..j1`, with a margin); the rays outside it miss the piece.
     window: Option<[usize; 4]>,
@@ -297,8 +346,8 @@ struct Tracer<'a> {
 struct Entry {
     /// Unit direction (object space).
     d: Vec3,
-    /// The walk's starting point (leaf-voxel units of this sample volume): for a piece of
-    /// a split volume, the unsplit walk's start, which may lie outside the piece.
+    /// The walk's starting point (leaf-voxel units of the full volume): for a piece of a
+    /// split volume, the unsplit walk's start, which may lie outside the piece.
     start: Vec3,
     /// The direction in leaf-voxel units per world unit.
     dv: Vec3,
@@ -307,8 +356,22 @@ struct Entry {
     /// Distance along the ray where the walk's `t` is 0 (world units): where the ray
     /// enters the (full) volume's box.
     t_base: f32,
-    /// The sample volume is a piece: the walk is taken up where the ray enters it.
-    piece: bool,
+    /// Where a walk paused in the piece in front is taken up: `(t, level, index)`.
+    resume: Option<(f32, usize, [i32; 3])>,
+    /// Where a piece rendered on its own starts the walk (`None`: at 0).
+    start_t: Option<f32>,
+    /// Where the walk pauses: the ray leaves this piece (+∞ for a whole volume).
+    t_stop: f32,
+}
+
+/// Where a piece's walk of one ray starts and stops ([`Tracer::claim`]).
+struct Claim {
+    /// A paused walk taken up: `(t, level, index)`.
+    resume: Option<(f32, usize, [i32; 3])>,
+    /// A piece rendered on its own starts the walk here, descending from the root.
+    start_t: Option<f32>,
+    /// Where the walk leaves the piece.
+    t_stop: f32,
 }
 
 /// A ray's accumulated colour: premultiplied `(r, g, b)` and alpha `A`.
@@ -436,7 +499,8 @@ impl RayCaster {
         settings: &RenderSettings,
         abort: &AtomicBool,
     ) -> Result<RenderOutput, RenderError> {
-        let tracer = self.tracer(sv, view, settings)?;
+        let mut tracer = self.tracer(sv, view, settings)?;
+        tracer.alone = true;
         let (w, h) = (view.width, view.height);
         let mut image = Image::new(w, h);
         let (stats, rect, aborted) = tracer.render_tiles(&mut image.pixels, abort);
@@ -555,16 +619,16 @@ impl RayCaster {
             lattice_min: full.bbox.min,
             full_box: (!sv.placement.is_whole(sv.grid.dims))
                 .then_some((full.bbox.min, full.bbox.max)),
-            origin: Vec3::new(
-                sv.placement.origin[0] as f32,
-                sv.placement.origin[1] as f32,
-                sv.placement.origin[2] as f32,
-            ),
-            dims: Vec3::new(
-                sv.grid.dims[0] as f32,
-                sv.grid.dims[1] as f32,
-                sv.grid.dims[2] as f32,
-            ),
+            brick: (!sv.placement.is_whole(sv.grid.dims)).then(|| {
+                let o = sv.placement.origin;
+                (
+                    o.map(|x| x as f32),
+                    [0, 1, 2].map(|a| (o[a] + sv.grid.dims[a]) as f32),
+                    full.dims.map(|x| x as f32),
+                )
+            }),
+            origin: sv.placement.origin.map(|x| x as i32),
+            alone: false,
             window: if sv.placement.is_whole(sv.grid.dims) {
                 None
             } else {
@@ -916,9 +980,11 @@ impl<'a> Tracer<'a> {
     }
 
     /// Clips the ray of pixel column `i`, row-from-bottom `j` to the box within
-    /// `[hither, yon]` (semantics §5.3) and places the walk's start; `None` if it misses.
+    /// `[hither, yon]` (semantics §5.3) and places the walk's start; `None` if it misses,
+    /// or, in a piece of a split volume, when the walk of `walk` is not this piece's to
+    /// start or take up (see [`Tracer::claim`]).
     #[inline]
-    fn enter(&self, i: usize, j: usize) -> Option<Entry> {
+    fn enter(&self, i: usize, j: usize, walk: &WalkPoint) -> Option<Entry> {
         let (ow, dw) = self.rays.ray(i, j);
         let o = self.to_object * ow;
         let d = self.to_object * dw;
@@ -930,53 +996,168 @@ impl<'a> Tracer<'a> {
         // box (truncated); flooring the start point to that grid reproduces its pictures
         // measurably better (see the module docs). Flooring moves the point by less than one
         // grid step (1/512 voxel for N = 64) towards the box's minimum corner.
-        let floored = ((o + d * t0 - self.lattice_min) * self.inv_spacing * self.fixed_scale)
+        let start = ((o + d * t0 - self.lattice_min) * self.inv_spacing * self.fixed_scale)
             .map(floor)
             / self.fixed_scale;
         let dv = d * self.inv_spacing;
-        if self.full_box.is_none() {
-            return Some(Entry {
-                d,
-                start: floored,
-                dv,
-                t0,
-                t_base: t0,
-                piece: false,
-            });
-        }
-        // A piece takes the unsplit walk up where it enters the piece, in the piece's own
-        // voxel coordinates (exact: the start lies on the fixed-point lattice).
-        let start = floored - self.origin;
-        let t_in = Walker::entry_t(start.to_array(), dv.to_array(), self.dims.to_array())?;
-        Some(Entry {
+        let mut e = Entry {
             d,
             start,
             dv,
-            t0: t0 + t_in,
+            t0,
             t_base: t0,
-            piece: true,
-        })
-    }
-
-    /// The walker of a ray that met the box.
-    #[inline(always)]
-    fn walker<'s>(&self, e: &Entry, stack: &'s mut WalkStack) -> Walker<'_, 'a, 's> {
-        let (o, d) = (e.start.to_array(), e.dv.to_array());
-        if e.piece {
-            if let Some(t_in) = Walker::entry_t(o, d, self.dims.to_array()) {
-                return Walker::entering(&self.pyr, o, d, t_in, stack);
+            resume: None,
+            start_t: None,
+            t_stop: f32::INFINITY,
+        };
+        if self.brick.is_some() {
+            let c = self.claim(start.to_array(), dv.to_array(), walk)?;
+            e.resume = c.resume;
+            e.start_t = c.start_t;
+            e.t_stop = c.t_stop;
+            if let Some(t) = c.resume.map(|r| r.0).or(c.start_t) {
+                e.t0 = t0 + t;
             }
         }
-        Walker::new(&self.pyr, o, d, stack)
+        Some(e)
     }
 
-    /// The state of a ray that met the box when its walk ended.
+    /// Whether this piece starts or takes up the walk `walk` of the ray from `o` along `d`
+    /// (the full volume's leaf-voxel units), and where the walk leaves the piece:
+    /// `Some((resume point, t_stop))`, `None` when the walk is another piece's.
+    ///
+    /// The pieces of a split volume agree on this exactly, with the arithmetic of the walk
+    /// itself: a walk not yet started belongs to the piece holding the leaf the walk
+    /// descends to at its start (per axis the leaf below the start, or above it on a plane
+    /// when the ray heads up), and a paused walk at `t` to the piece whose stretch of the
+    /// ray `[t_in, t_out)` holds `t`, both ends being crossing parameters of the piece's
+    /// faces computed as the walker computes a cell's exit. Neighbouring pieces compute
+    /// the same parameter for the face they share, so the stretches of all pieces tile the
+    /// ray without gap or overlap.
     #[inline]
-    fn finish(acc: Acc, terminated: bool, visited: u32, integrated: u32) -> (RayState, RayResult) {
+    fn claim(&self, o: [f32; 3], d: [f32; 3], walk: &WalkPoint) -> Option<Claim> {
+        let (lo, hi, full) = self.brick?;
+        let (mut t_in, mut t_out) = (f32::NEG_INFINITY, f32::INFINITY);
+        for a in 0..3 {
+            if d[a] == 0.0 {
+                if !(o[a].is_finite() && floor(o[a]) >= lo[a] && floor(o[a]) < hi[a]) {
+                    return None;
+                }
+                continue;
+            }
+            // The walker's reciprocal and exit arithmetic (`Walker::new_at`, `step_to`).
+            let inv = 1.0 / d[a];
+            let (near, far) = if d[a] > 0.0 {
+                (lo[a], hi[a])
+            } else {
+                (hi[a], lo[a])
+            };
+            let (tn, tf) = ((near - o[a]) * inv, (far - o[a]) * inv);
+            if tn > t_in {
+                t_in = tn;
+            }
+            if tf < t_out {
+                t_out = tf;
+            }
+        }
+        match walk.phase {
+            WalkPhase::Ended => None,
+            WalkPhase::Fresh if self.alone => {
+                // On its own: from where the ray enters the piece (the original's way).
+                (t_in <= t_out && t_out > 0.0).then_some(Claim {
+                    resume: None,
+                    start_t: Some(t_in.max(0.0)),
+                    t_stop: t_out,
+                })
+            }
+            WalkPhase::Fresh => {
+                for a in 0..3 {
+                    let leaf = if d[a] >= 0.0 {
+                        floor(o[a])
+                    } else {
+                        -floor(-o[a]) - 1.0
+                    };
+                    let leaf = leaf.clamp(0.0, full[a] - 1.0);
+                    if !(leaf >= lo[a] && leaf < hi[a]) {
+                        return None;
+                    }
+                }
+                Some(Claim {
+                    resume: None,
+                    start_t: None,
+                    t_stop: t_out,
+                })
+            }
+            WalkPhase::Paused => {
+                let t = walk.t;
+                if !(t >= t_in && t < t_out) {
+                    return None;
+                }
+                let idx = walk.idx.map(|x| x.min(i32::MAX as u32) as i32);
+                Some(Claim {
+                    resume: Some((t, walk.level as usize, idx)),
+                    start_t: None,
+                    t_stop: t_out,
+                })
+            }
+        }
+    }
+
+    /// The walker of a ray that met the box: started, or taken up where it paused.
+    #[inline(always)]
+    fn walker<'s>(&self, e: &Entry, stack: &'s mut WalkStack) -> Option<Walker<'_, 'a, 's>> {
+        let (o, d) = (e.start.to_array(), e.dv.to_array());
+        let mut w = match (e.resume, e.start_t) {
+            (Some((t, level, idx)), _) => Walker::resume(&self.pyr, o, d, t, level, idx, stack)?,
+            (None, Some(t)) => Walker::starting_at(&self.pyr, o, d, t, stack),
+            (None, None) => Walker::new(&self.pyr, o, d, stack),
+        };
+        w.stop_at(e.t_stop);
+        Some(w)
+    }
+
+    /// The state of a ray whose paused walk could not be taken up (a state that no walk
+    /// leaves): ended where it stands.
+    #[cold]
+    fn unwalked(acc: Acc) -> (RayState, RayResult) {
+        let st = RayState {
+            rgba: acc,
+            terminated: false,
+            walk: WalkPoint {
+                phase: WalkPhase::Ended,
+                ..WalkPoint::FRESH
+            },
+        };
+        (st, RayResult::MISS)
+    }
+
+    /// The state of a ray that met the box when its walk ended or paused.
+    #[inline]
+    fn finish(
+        acc: Acc,
+        terminated: bool,
+        walker: &Walker<'_, '_, '_>,
+        visited: u32,
+        integrated: u32,
+    ) -> (RayState, RayResult) {
+        let walk = if walker.paused() && !terminated {
+            WalkPoint {
+                phase: WalkPhase::Paused,
+                level: walker.level() as u8,
+                idx: walker.index().map(|x| x as u32),
+                t: walker.t(),
+            }
+        } else {
+            WalkPoint {
+                phase: WalkPhase::Ended,
+                ..WalkPoint::FRESH
+            }
+        };
         (
             RayState {
                 rgba: acc,
                 terminated,
+                walk,
             },
             RayResult {
                 hit: true,
@@ -991,7 +1172,7 @@ impl<'a> Tracer<'a> {
     /// (a ray that misses the box keeps `init`).
     #[inline(always)]
     fn trace(&self, i: usize, j: usize, init: RayState) -> (RayState, RayResult) {
-        let Some(e) = self.enter(i, j) else {
+        let Some(e) = self.enter(i, j, &init.walk) else {
             return (init, RayResult::MISS);
         };
         if self.trilinear || self.mipmap {
@@ -1012,7 +1193,9 @@ impl<'a> Tracer<'a> {
     fn walk_basic(&self, e: &Entry, init: Acc) -> (RayState, RayResult) {
         let (d, t_base, yon) = (e.d, e.t_base, self.yon);
         let mut stack = WalkStack::new();
-        let mut walker = self.walker(e, &mut stack);
+        let Some(mut walker) = self.walker(e, &mut stack) else {
+            return Self::unwalked(init);
+        };
         if !self.loosen {
             // Under the original's rule `err ≤ (1 − A)·E` a cell with err > E always fails.
             walker.force_descent(self.tolerance as u8, self.opacity_min);
@@ -1086,7 +1269,7 @@ impl<'a> Tracer<'a> {
         }
         // The empty cells the walker passed itself count as visited, as those skipped here.
         let visited = visited + walker.skipped();
-        Self::finish([cr, cg, cb, ca], terminated, visited, integrated)
+        Self::finish([cr, cg, cb, ca], terminated, &walker, visited, integrated)
     }
 
     /// Whether a cell with error byte `err` passes the accuracy test at ray opacity `a`.
@@ -1145,14 +1328,15 @@ impl<'a> Tracer<'a> {
     /// the ray's mipmap state, `None` when mipmapping is off or not needed for this ray.
     fn walk_modes(&self, e: &Entry, mut mip: Option<Mip>, init: Acc) -> (RayState, RayResult) {
         let mut stack = WalkStack::new();
-        let mut walker = self.walker(e, &mut stack);
+        let Some(mut walker) = self.walker(e, &mut stack) else {
+            return Self::unwalked(init);
+        };
         if mip.is_none() && !self.loosen {
             // Cells with err > E fail at any opacity; without mipmapping nothing is kept
             // from them (trilinear corners come from the leaves), so the walker may descend
             // them at once, empty or not.
             walker.force_descent(self.tolerance as u8, 0);
         }
-        let mut t = e.t0;
         let mut acc: Acc = init;
         // The coarser level's lit straight colour, and its trilinear increment with the
         // length it was taken over (trilinear + mipmap).
@@ -1170,7 +1354,8 @@ impl<'a> Tracer<'a> {
                 terminated = true;
                 break;
             }
-            if t >= self.yon {
+            // Yon at the distance where the cell is entered, as in the basic walk.
+            if e.t_base + walker.t() >= self.yon {
                 break;
             }
             let level = walker.level();
@@ -1258,7 +1443,6 @@ impl<'a> Tracer<'a> {
                     }
                 }
             }
-            t += len;
             walker.advance();
             if let Some(m) = mip.as_mut() {
                 if m.phi > 1.0 && walker.level() != m.max {
@@ -1277,7 +1461,7 @@ impl<'a> Tracer<'a> {
         if !terminated && walker.forced_pending() && 255.0 * acc[3] + 0.5 >= self.opacity_limit {
             terminated = true;
         }
-        Self::finish(acc, terminated, visited, integrated)
+        Self::finish(acc, terminated, &walker, visited, integrated)
     }
 
     /// Trilinear integration (§5.9) of the ray from walk position `u0` to `u1` (world units
@@ -1408,11 +1592,19 @@ impl<'a> Tracer<'a> {
     #[inline]
     fn corner_cell(&self, level: usize, idx: [i32; 3]) -> &'a Cell {
         let sv = self.sv;
+        // `idx` is in the full volume's lattice, the levels hold the piece's cells.
         if level == sv.depth {
-            sv.interp_leaf(idx[0] as isize, idx[1] as isize, idx[2] as isize)
+            let o = self.origin;
+            sv.interp_leaf(
+                (idx[0] - o[0]) as isize,
+                (idx[1] - o[1]) as isize,
+                (idx[2] - o[2]) as isize,
+            )
         } else {
             let lv = &sv.levels[level];
-            let c = [0, 1, 2].map(|a| (idx[a].max(0) as usize).min(lv.dims()[a] - 1));
+            let lo = sv.level_origin(level);
+            let c =
+                [0, 1, 2].map(|a| ((idx[a] - lo[a] as i32).max(0) as usize).min(lv.dims()[a] - 1));
             &lv.cells()[lv.index(c[0], c[1], c[2])]
         }
     }

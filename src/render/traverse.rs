@@ -87,23 +87,31 @@ unsafe impl Sync for LevelView<'_> {}
 const OUTSIDE: u64 = 1 << 60;
 
 /// The axis tables of [`LevelView::axis`] for a level of `dims` cells in `bricks`
-/// bricks, `extent` indices per axis at least (the extended box, `2^ℓ` at level ℓ), one
-/// after another (x, then y, then z).
-fn axis_tables(dims: [usize; 3], bricks: [usize; 3], extent: usize) -> Vec<u64> {
+/// bricks whose cell `(0, 0, 0)` is cell `lo` of the full lattice
+/// ([`SampleVolume::level_origin`]), indexed by full-lattice index: per axis
+/// `table_len(dims, lo, extent)` entries (the extended box, `2^ℓ` at level ℓ, at least),
+/// one axis after another (x, then y, then z). Indices outside `lo .. lo + dims` are
+/// [`OUTSIDE`].
+fn axis_tables(dims: [usize; 3], bricks: [usize; 3], lo: [usize; 3], extent: usize) -> Vec<u64> {
     let brick_stride = [bricks[1] * bricks[2], bricks[2], 1];
     let cell_stride = [BRICK * BRICK, BRICK, 1];
     let mut out = Vec::with_capacity(3 * extent);
     for a in 0..3 {
-        out.extend((0..extent.max(dims[a])).map(|i| {
-            if i >= dims[a] {
+        out.extend((0..table_len(dims[a], lo[a], extent)).map(|g| {
+            let Some(i) = g.checked_sub(lo[a]).filter(|&i| i < dims[a]) else {
                 return OUTSIDE;
-            }
+            };
             let brick = ((i >> BRICK_SHIFT) * brick_stride[a]) as u64;
             let place = ((i & (BRICK - 1)) * cell_stride[a]) as u64;
             brick << 32 | place
         }));
     }
     out
+}
+
+/// Entries of one axis table ([`axis_tables`]).
+fn table_len(dims: usize, lo: usize, extent: usize) -> usize {
+    extent.max(lo + dims)
 }
 
 /// The levels of a sample volume, prepared once per render.
@@ -115,6 +123,8 @@ pub(crate) struct Pyramid<'a> {
     depth: usize,
     /// See [`Pyramid::is_empty`].
     empty: bool,
+    /// Leaves of the full volume per axis (the box of real voxels every walk ends at).
+    full_dims: [i32; 3],
 }
 
 impl<'a> Pyramid<'a> {
@@ -125,7 +135,7 @@ impl<'a> Pyramid<'a> {
             .iter()
             .take(depth + 1)
             .enumerate()
-            .map(|(l, lv)| axis_tables(lv.dims(), lv.bricks(), 1 << l))
+            .map(|(l, lv)| axis_tables(lv.dims(), lv.bricks(), sv.level_origin(l), 1 << l))
             .collect();
         let levels = sv
             .levels
@@ -135,7 +145,9 @@ impl<'a> Pyramid<'a> {
             .map(|(l, lv)| LevelView {
                 dims: lv.dims().map(|d| d as i32),
                 axis: {
-                    let [nx, ny, _] = lv.dims().map(|d| d.max(1 << l));
+                    let lo = sv.level_origin(l);
+                    let nx = table_len(lv.dims()[0], lo[0], 1 << l);
+                    let ny = table_len(lv.dims()[1], lo[1], 1 << l);
                     let t = axis[l].as_ptr();
                     [t, t.wrapping_add(nx), t.wrapping_add(nx + ny)]
                 },
@@ -157,6 +169,7 @@ impl<'a> Pyramid<'a> {
             _axis: axis,
             depth,
             empty,
+            full_dims: sv.placement.full.dims.map(|d| d as i32),
         }
     }
 
@@ -208,6 +221,11 @@ pub(crate) struct Walker<'p, 'a, 's> {
     /// Where the ray leaves the box of real voxels (world units from the start): cells
     /// entered from there on lie in the padding beyond the +faces and end the walk.
     t_end: f32,
+    /// Where the walk pauses ([`Walker::stop_at`]): a piece of a split volume hands the
+    /// walk on to the piece behind it from there.
+    t_stop: f32,
+    /// Whether the walk ended by pausing at `t_stop` (see [`Walker::paused`]).
+    paused: bool,
     /// Sign of each direction component: +1, −1, or 0.
     step: [i32; 3],
     /// `1` where the direction component is positive (the exit face of a cell is then its
@@ -291,11 +309,11 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
         // Where the ray leaves the box of real voxels `[0, dims]` (the same arithmetic as a
         // cell's exit through that face, so a walk leaving by it ends bit-exactly there).
         let mut t_end = f32::INFINITY;
-        if let Some(leaves) = pyr.levels.get(pyr.depth) {
+        if !pyr.levels.is_empty() {
             for a in 0..3 {
                 if step[a] != 0 {
                     let far = if step[a] > 0 {
-                        leaves.dims[a] as f32
+                        pyr.full_dims[a] as f32
                     } else {
                         0.0
                     };
@@ -317,6 +335,8 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
             pyr,
             o,
             t_end,
+            t_stop: f32::INFINITY,
+            paused: false,
             inv,
             o_exit,
             step,
@@ -346,56 +366,86 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
         }
     }
 
-    /// The walk of a ray that starts at `o` (leaf-voxel units; it may lie outside this
-    /// pyramid's box `[0, dims]`, as the start of an unsplit walk does for a piece of a
-    /// split volume), taken up at `t_in`, where it enters that box
-    /// ([`Walker::entry_t`]). That entry parameter is computed exactly as the unsplit walk
-    /// computes its exit from the cell before, so both walks continue bit for bit alike.
-    #[inline(always)]
-    pub(crate) fn entering(
+    /// The walk of a ray from `o` along `d` (as for [`Walker::new`]) started at parameter
+    /// `t` instead of 0, descending from the root there: a piece of a split volume rendered
+    /// on its own, from where the ray enters it.
+    #[inline]
+    pub(crate) fn starting_at(
         pyr: &'p Pyramid<'a>,
         o: [f32; 3],
         d: [f32; 3],
-        t_in: f32,
+        t: f32,
         stack: &'s mut WalkStack,
     ) -> Self {
         let mut w = Walker::new_at(pyr, o, d, stack);
-        w.t = t_in;
+        w.t = t;
         if w.start == 1 {
             w.descend();
         }
         w
     }
 
-    /// Where [`Walker::entering`] takes the walk up (world units from `o`), or `None` when
-    /// the ray misses the box `[0, dims]`; no walker is made.
+    /// The walk of a ray from `o` along `d` (as for [`Walker::new`]) taken up where another
+    /// walk of the same ray paused ([`Walker::paused`]): at parameter `t`, on cell `idx`
+    /// (full-lattice index) of `level`. Every exit parameter is recomputed from the cell
+    /// indices with the same expressions the walk itself uses, so the resumed walk goes on
+    /// bit for bit as the paused one would have. `None` when the point is not a walk's
+    /// (a level below the start level or beyond the pyramid, a negative index).
     #[inline]
-    pub(crate) fn entry_t(o: [f32; 3], d: [f32; 3], dims: [f32; 3]) -> Option<f32> {
-        if !(o.iter().chain(d.iter()).all(|x| x.is_finite())) {
+    pub(crate) fn resume(
+        pyr: &'p Pyramid<'a>,
+        o: [f32; 3],
+        d: [f32; 3],
+        t: f32,
+        level: usize,
+        idx: [i32; 3],
+        stack: &'s mut WalkStack,
+    ) -> Option<Self> {
+        let mut w = Walker::new_at(pyr, o, d, stack);
+        if w.done {
+            return Some(w);
+        }
+        if level < w.start || level > pyr.depth || idx.iter().any(|&i| i < 0) || !t.is_finite() {
             return None;
         }
-        let (mut t_in, mut t_out) = (0.0f32, f32::INFINITY);
-        for a in 0..3 {
-            if d[a] == 0.0 {
-                if o[a] < 0.0 || o[a] > dims[a] {
-                    return None;
-                }
-                continue;
-            }
-            // The same reciprocal as the walker's (`new_at`).
-            let inv = 1.0 / d[a];
-            let near = if d[a] > 0.0 { 0.0 } else { dims[a] };
-            let far = dims[a] - near;
-            t_in = t_in.max((near - o[a]) * inv);
-            t_out = t_out.min((far - o[a]) * inv);
+        for l in w.start..level {
+            let size = pyr.levels[l].size;
+            let at = idx.map(|i| i >> (level - l));
+            let texit = w.exits_of(at, size);
+            w.stack[l] = texit;
         }
-        // A ray grazing an edge of the box may enter after it leaves by a rounding error;
-        // the unsplit walk steps into that edge cell (for no length), so this one does too.
-        let slack = (t_in.abs() + t_out.abs()) * 4.0 * f32::EPSILON;
-        if t_in > t_out + slack || t_in.is_nan() {
-            return None;
-        }
-        Some(t_in)
+        w.level = level;
+        w.idx = idx;
+        w.size = pyr.levels[level].size;
+        w.texit = w.exits_of(idx, w.size);
+        w.t = t;
+        Some(w)
+    }
+
+    /// The exit parameters of cell `idx` of edge `size` (leaf-voxel units): per axis
+    /// `(plane − o_exit)·inv` of the face the ray leaves by, as `step_to` computes them.
+    #[inline]
+    fn exits_of(&self, idx: [i32; 3], size: f32) -> [f32; 3] {
+        [0, 1, 2].map(|a| {
+            let plane = (idx[a] + self.up[a]) as f32 * size;
+            (plane - self.o_exit[a]) * self.inv[a]
+        })
+    }
+
+    /// Pauses the walk where the ray reaches parameter `t_stop` (world units from the
+    /// start): [`Walker::current`] then returns `None` at the first cell entered at or
+    /// beyond it, and [`Walker::paused`] says so.
+    #[inline]
+    pub(crate) fn stop_at(&mut self, t_stop: f32) {
+        self.t_stop = t_stop;
+    }
+
+    /// Whether the walk ended by pausing ([`Walker::stop_at`]) rather than by leaving the
+    /// volume: [`Walker::level`], [`Walker::index`] and [`Walker::t`] are then where
+    /// [`Walker::resume`] takes it up.
+    #[inline]
+    pub(crate) fn paused(&self) -> bool {
+        self.paused
     }
 
     /// Lets the walker itself descend into every coarse cell that the ray caster would
@@ -460,6 +510,12 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
                 // Past the real voxels: what is left is padding. Ending here also gives
                 // every piece of a split volume the unsplit walk's end (a piece's own
                 // padding lies over its neighbours' voxels).
+                self.done = true;
+                return None;
+            }
+            if self.t >= self.t_stop {
+                // The cell entered here belongs to the piece behind this one.
+                self.paused = true;
                 self.done = true;
                 return None;
             }
@@ -814,7 +870,6 @@ mod tests {
                 ([-i, 4.0, 4.0], [1.0, 0.0, 0.0]),
             ] {
                 counts.push(leaves_along(&sv, o, d).len());
-                assert_eq!(Walker::entry_t(o, d, [8.0; 3]), None, "{o:?} {d:?}");
             }
             tx.send(counts).unwrap();
         });

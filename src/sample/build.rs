@@ -186,6 +186,7 @@ impl SampleVolume {
             levels,
             placement,
             halo: None,
+            straddling_known: true,
         };
         sv.update_max_alpha();
         sv
@@ -471,6 +472,20 @@ fn combine(cells: &[Cell], n: usize, upper: [bool; 3]) -> Cell {
     let kids = &cells[n..n + CHILDREN[7] + 1];
     let at =
         |a: usize, b: usize, d: usize| &kids[(a << (2 * BRICK_SHIFT)) + (b << BRICK_SHIFT) + d];
+    combine_with(at, upper)
+}
+
+/// The parent of eight children given as `kids[a·4 + b·2 + d]` (`a`, `b`, `d` the child's
+/// offset along x, y, z), of which the upper one along axis `x` exists where `upper[x]`;
+/// children that do not exist must be zero cells. The same cell as the level build makes.
+#[inline]
+pub(super) fn combine8(kids: &[Cell; 8], upper: [bool; 3]) -> Cell {
+    combine_with(|a, b, d| &kids[a * 4 + b * 2 + d], upper)
+}
+
+/// [`combine`] over children read by `at(a, b, d)`.
+#[inline(always)]
+fn combine_with<'c>(at: impl Fn(usize, usize, usize) -> &'c Cell, upper: [bool; 3]) -> Cell {
     let mut sum = [0u32; 4];
     let mut gsum = [0i32; 3];
     for a in 0..2 {

@@ -24,13 +24,15 @@ use crate::color::Rgba8;
 use crate::grid::Grid;
 
 mod build;
+mod lattice;
 mod leaf;
 mod piece;
 pub use build::{gradient_scale, SampleError};
+pub use lattice::{Border, LatticeCell, LatticeError, Straddling};
 pub use piece::{Halo, Placement};
 
 /// One cell of the oct-pyramid: 8 bytes.
-#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[repr(C, align(8))]
 pub struct Cell {
     /// Straight (not premultiplied) colour and opacity.
@@ -499,6 +501,9 @@ pub struct SampleVolume {
     pub placement: Placement,
     /// A piece's ghost leaves one voxel around it (trilinear corners at split faces).
     pub halo: Option<Halo>,
+    /// For a piece: whether its straddling cells have been installed
+    /// ([`SampleVolume::install_straddling`]); unused for a whole volume.
+    straddling_known: bool,
 }
 
 impl SampleVolume {
@@ -512,6 +517,7 @@ impl SampleVolume {
             levels,
             placement: Placement::whole(grid),
             halo: None,
+            straddling_known: true,
         }
     }
 

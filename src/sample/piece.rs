@@ -8,14 +8,12 @@
 //! * the leaves are computed over the ghosted data and then cut to the brick, so colours,
 //!   opacity gradients (with smoothing) and leaf errors at the split faces are exactly the
 //!   whole volume's;
-//! * the coarse levels are built over the brick alone. A coarse cell that is also a cell
-//!   of the whole volume's pyramid (its corner on that pyramid's lattice and all its voxels
-//!   inside the brick, or cut only by the full volume's own far faces) is identical to it.
-//!   Any other coarse cell would mix in voxels of the neighbour or leave them out, so its
-//!   error byte is set to 255: the walker never accepts it whole and descends to cells the
-//!   two pictures share. (Where the whole volume's walk accepted such a straddling cell,
-//!   the split picture can differ by that cell's error; with the default colour error it
-//!   rarely does.)
+//! * the coarse levels are the full volume's levels cut to the cells that meet the brick
+//!   (see [`super::lattice`]): the cells inside the brick are computed from its leaves and
+//!   equal the whole volume's; the cells that straddle a split face are exchanged between
+//!   the pieces ([`SampleVolume::border`], [`super::Straddling`]) and, once installed,
+//!   equal the whole volume's too. So a walk through the pieces, handed from one to the
+//!   next where the ray leaves each, is the whole volume's walk, bit for bit;
 //! * the ghost leaves next to the brick are kept as a [`Halo`], the trilinear corners
 //!   beyond the brick's faces.
 
@@ -210,44 +208,9 @@ impl SampleVolume {
             full,
             origin: owned.origin,
         };
-        let mut sv = Self::from_leaves(owned.grid(&full), leaves, placement);
+        let mut sv = Self::from_piece_leaves(owned.grid(&full), leaves, placement);
         sv.halo = Some(halo);
-        sv.mark_unshared_cells();
         Ok(sv)
-    }
-
-    /// Sets the error byte of every coarse cell that is not a cell of the full volume's
-    /// pyramid to 255 (see the module docs). Alpha bytes are unchanged, so the max-alpha
-    /// summaries stay valid.
-    fn mark_unshared_cells(&mut self) {
-        let origin = self.placement.origin;
-        let full = self.placement.full.dims;
-        let dims = self.grid.dims;
-        for l in 0..self.depth {
-            let size = 1usize << (self.depth - l);
-            let level = &mut self.levels[l];
-            let ld = level.dims();
-            // Per axis, which cell indices are shared.
-            let shared: Vec<Vec<bool>> = (0..3)
-                .map(|a| {
-                    (0..ld[a])
-                        .map(|m| {
-                            origin[a] % size == 0
-                                && ((m + 1) * size <= dims[a] || origin[a] + dims[a] == full[a])
-                        })
-                        .collect()
-                })
-                .collect();
-            for i in 0..ld[0] {
-                for j in 0..ld[1] {
-                    for k in 0..ld[2] {
-                        if !(shared[0][i] && shared[1][j] && shared[2][k]) {
-                            level.cell_mut(i, j, k).err = 255;
-                        }
-                    }
-                }
-            }
-        }
     }
 }
 
@@ -322,6 +285,7 @@ mod tests {
         let vol = crate::demo::volume(&spec, BBox::UNIT).unwrap();
         let tf = table_tf();
         for procs in [2, 3, 5, 8] {
+            let mut pieces = Vec::new();
             for owned in leaf_bricks(Brick::whole(dims), procs).unwrap() {
                 let data = owned.grow(GHOST, dims);
                 let part = vol.crop(&data).unwrap();
@@ -350,28 +314,51 @@ mod tests {
                         "corner ({i},{j},{k}) of {owned:?}"
                     );
                 }
-                // Coarse cells are either the whole volume's or marked for descent.
-                for l in 1..sv.depth {
-                    let size = 1usize << (sv.depth - l);
-                    let wlev = &whole.levels[whole.depth - (sv.depth - l)];
-                    let lev = &sv.levels[l];
-                    for i in 0..lev.dims[0] {
-                        for j in 0..lev.dims[1] {
-                            for k in 0..lev.dims[2] {
-                                let c = lev.get(i, j, k).unwrap();
-                                if c.err == 255 {
-                                    continue;
-                                }
-                                let o = owned.origin;
-                                let w = wlev
-                                    .get(
-                                        (o[0] + i * size) / size,
-                                        (o[1] + j * size) / size,
-                                        (o[2] + k * size) / size,
-                                    )
-                                    .unwrap();
-                                assert_eq!(c, w, "level {l} cell ({i},{j},{k}) of {owned:?}");
+                // Coarse cells: the piece's own are the whole volume's, the others unknown.
+                assert_eq!(sv.depth, whole.depth);
+                let compare = |sv: &SampleVolume, all: bool| {
+                    for l in 1..sv.depth {
+                        let lo = sv.level_origin(l);
+                        let lev = &sv.levels[l];
+                        for (c, cell) in lev.iter() {
+                            if !all && cell.err == 255 {
+                                continue;
                             }
+                            let p = [0, 1, 2].map(|a| lo[a] + c[a]);
+                            let w = whole.levels[l].get(p[0], p[1], p[2]).unwrap();
+                            assert_eq!(cell, w, "level {l} cell {p:?} of {owned:?}");
+                        }
+                    }
+                };
+                compare(&sv, false);
+                pieces.push(sv);
+            }
+            // With the straddling cells exchanged, every cell is the whole volume's.
+            assert!(pieces.iter().all(|p| p.straddling_pending()));
+            SampleVolume::share_straddling(&mut pieces).unwrap();
+            for sv in &pieces {
+                assert!(!sv.straddling_pending());
+                for l in 1..sv.depth {
+                    let lo = sv.level_origin(l);
+                    for (c, cell) in sv.levels[l].iter() {
+                        let p = [0, 1, 2].map(|a| lo[a] + c[a]);
+                        assert_eq!(
+                            Some(cell),
+                            whole.levels[l].get(p[0], p[1], p[2]),
+                            "{l} {p:?}"
+                        );
+                    }
+                    if let (Some(m), Some(wm)) =
+                        (sv.levels[l].max_alpha(), whole.levels[l].max_alpha())
+                    {
+                        for (c, _) in sv.levels[l].iter() {
+                            let p = [0, 1, 2].map(|a| lo[a] + c[a]);
+                            let wl = &whole.levels[l];
+                            assert_eq!(
+                                m[sv.levels[l].index(c[0], c[1], c[2])],
+                                wm[wl.index(p[0], p[1], p[2])],
+                                "max alpha {l} {p:?}"
+                            );
                         }
                     }
                 }
