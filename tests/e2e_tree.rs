@@ -44,23 +44,62 @@ fn vortices_script(extra: &str) -> Option<String> {
     ))
 }
 
+/// Renders vortices.hdf at six views (default, two rotations, parallel, trilinear, from
+/// inside), saving `v0.tiff` … `v5.tiff`.
+fn six_views_script() -> Option<String> {
+    let hdf = shared_file("legacy/vortices.hdf")?;
+    let tfn = shared_file("legacy/sample.tfn")?;
+    Some(format!(
+        "load_data {}\nload_tfun {}\nresize_image 200 200\n\
+         render\nsave_image v0.tiff\n\
+         rotate 40 1 2 0.5\nrender\nsave_image v1.tiff\n\
+         orient 0 0 1 0\nrotate 30 0 1 0\nrender\nsave_image v2.tiff\n\
+         camera parallel\nrender\nsave_image v3.tiff\ncamera perspective\n\
+         set_control trilin 1\nrender\nsave_image v4.tiff\nset_control trilin 0\n\
+         camera set_from 0.55 0.45 0.6\ncamera set_at 0.1 0.2 -0.5\n\
+         camera set_hither_yon 0 10\nrender\nsave_image v5.tiff\n",
+        hdf.display(),
+        tfn.display()
+    ))
+}
+
+/// Runs `script` with `args` in a fresh folder; returns the six saved images.
+fn run_views(script: &str, args: &[&str]) -> Vec<Vec<u8>> {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("s.tcl"), script).unwrap();
+    let mut all: Vec<&str> = args.to_vec();
+    all.extend(["-s", "s.tcl"]);
+    let out = run_vfleet(dir.path(), &all);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "vfleet {args:?} failed: {err}");
+    (0..6)
+        .map(|v| read_rgba(&dir.path().join(format!("v{v}.tiff"))).0)
+        .collect()
+}
+
+/// The tree's pictures are local mode's bit for bit, for every N and view: each leaf
+/// takes up the walk of every ray where the leaf in front paused it, and the root
+/// compositor shares the cells that straddle the split faces before the first frame.
 #[test]
 fn tree_pictures_are_local_modes() {
-    let Some(script) = vortices_script("rotate 40 1 2 0.5") else {
+    let Some(script) = six_views_script() else {
         return;
     };
-    let (local, _) = run(&script, &["-q"]);
-    for n in ["2", "3", "8"] {
-        let (img, _) = run(&script, &["-q", "-n", n]);
-        let (worst, off) = max_diff(&img, &local);
-        eprintln!("-n {n}: worst {worst}, {off} pixels off by more than 1");
-        // Within one level but for a ray that meets a coarse cell across a split face,
-        // which the unsplit walk may accept whole while a piece, lacking the far side,
-        // descends (see tests/split_render.rs): a few pixels at some views.
-        assert!(
-            off * 5_000 <= img.len() / 4,
-            "-n {n}: {off} pixels off by more than 1"
-        );
+    let local = run_views(&script, &["-q"]);
+    assert!(
+        local.iter().all(|v| v.chunks(4).any(|p| p[3] > 0)),
+        "blank views"
+    );
+    for n in ["1", "2", "3", "5", "8", "16"] {
+        let imgs = run_views(&script, &["-q", "-n", n]);
+        for (v, (img, want)) in imgs.iter().zip(&local).enumerate() {
+            let (worst, off) = max_diff(img, want);
+            let differing = img.iter().zip(want).filter(|(a, b)| a != b).count();
+            assert_eq!(
+                differing, 0,
+                "-n {n} view {v}: {differing} channel values differ (worst {worst}, {off} pixels by more than 1)"
+            );
+        }
     }
 }
 

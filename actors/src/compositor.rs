@@ -70,6 +70,24 @@ pub struct Compositor {
     /// The root's ray states of the last frame, kept for the next (a fresh 5 MB buffer
     /// per frame costs its page faults every time).
     spare: Option<RayStates>,
+    /// Data or transfer function changed since the last straddling-cell exchange: the
+    /// root runs one before the next frame (see [`Exchange`]).
+    dirty: bool,
+    /// The exchange in progress, if any.
+    exchange: Option<Exchange>,
+}
+
+/// A straddling-cell exchange in progress (`vfleet::sample::Straddling`): every leaf makes
+/// its sample volume current and sends its border up ([`Prepare`] / [`Prepared`]); the
+/// root computes every straddling cell from all borders and sends them down
+/// ([`Straddle`]), then starts the frame that waited. Without it a split tree's picture is
+/// close to, not equal to, local mode's.
+struct Exchange {
+    frame: u64,
+    /// Whether this compositor is the root (it computes the cells and then renders).
+    root: bool,
+    /// The borders from each child (low half, high half), once answered.
+    borders: [Option<Vec<vfleet::sample::Border>>; 2],
 }
 
 impl Compositor {
@@ -86,6 +104,20 @@ impl Compositor {
             view: None,
             current: None,
             spare: None,
+            dirty: true,
+            exchange: None,
+        }
+    }
+
+    /// Starts an exchange for `frame` ([`Exchange`]): asks both children to prepare.
+    fn begin_exchange(&mut self, frame: u64, root: bool) {
+        self.exchange = Some(Exchange {
+            frame,
+            root,
+            borders: [None, None],
+        });
+        for c in &self.children {
+            c.prepare.do_send(Prepare { frame });
         }
     }
 
@@ -197,6 +229,7 @@ impl Handler<SetVolume> for Compositor {
         });
         self.part = Some(part);
         self.volume_error = None;
+        self.dirty = true;
         self.share_volume(msg.slot, msg.volume, part);
     }
 }
@@ -215,8 +248,8 @@ macro_rules! fan_out {
     };
 }
 
-fan_out!(FreeVolume, free_volume);
-fan_out!(SetTransferFunction, set_tfun);
+fan_out!(FreeVolume, free_volume, |s, _m| s.dirty = true);
+fan_out!(SetTransferFunction, set_tfun, |s, _m| s.dirty = true);
 fan_out!(SetView, set_view, |s, m| s.view = Some(m.view));
 fan_out!(SetSettings, set_settings);
 fan_out!(Abort, abort);
@@ -224,8 +257,21 @@ fan_out!(Abort, abort);
 impl Handler<Render> for Compositor {
     type Result = ();
     fn handle(&mut self, msg: Render, _: &mut Context<Self>) {
-        let Some(view) = self.view else {
+        if self.view.is_none() {
             return self.fail(msg.frame, self.id.clone(), "no view set".into(), false);
+        }
+        if self.dirty && self.part.is_some() && self.volume_error.is_none() {
+            return self.begin_exchange(msg.frame, true);
+        }
+        self.start_root(msg.frame);
+    }
+}
+
+impl Compositor {
+    /// Starts frame `frame` asked for by the user interface.
+    fn start_root(&mut self, frame: u64) {
+        let Some(view) = self.view else {
+            return self.fail(frame, self.id.clone(), "no view set".into(), false);
         };
         let states = match self.spare.take() {
             Some(mut s) if (s.width, s.height) == (view.width, view.height) => {
@@ -234,7 +280,68 @@ impl Handler<Render> for Compositor {
             }
             _ => RayStates::new(view.width, view.height),
         };
-        self.start(msg.frame, states, Asker::Root);
+        self.start(frame, states, Asker::Root);
+    }
+}
+
+impl Handler<Prepare> for Compositor {
+    type Result = ();
+    fn handle(&mut self, msg: Prepare, _: &mut Context<Self>) {
+        self.begin_exchange(msg.frame, false);
+    }
+}
+
+impl Handler<Prepared> for Compositor {
+    type Result = ();
+    fn handle(&mut self, msg: Prepared, _: &mut Context<Self>) {
+        let Some(x) = self.exchange.as_mut() else {
+            return;
+        };
+        let Some(i) = self.children.iter().position(|c| c.id == msg.from) else {
+            return;
+        };
+        if x.frame != msg.frame {
+            return;
+        }
+        x.borders[i] = Some(msg.borders);
+        if x.borders.iter().any(Option::is_none) {
+            return;
+        }
+        let x = self.exchange.take().expect("an exchange");
+        let borders: Vec<vfleet::sample::Border> =
+            x.borders.into_iter().flatten().flatten().collect();
+        if !x.root {
+            self.out.prepared.do_send(Prepared {
+                frame: x.frame,
+                from: self.id.clone(),
+                borders,
+            });
+            return;
+        }
+        match vfleet::sample::Straddling::resolve(&borders) {
+            Ok(cells) => {
+                let cells = Arc::new(cells);
+                for c in &self.children {
+                    c.straddle.do_send(Straddle {
+                        frame: x.frame,
+                        cells: cells.clone(),
+                    });
+                }
+                self.dirty = false;
+            }
+            // The frame still renders, as the pieces know their cells (close, not exact).
+            Err(e) => self.log(format!("straddling cells not shared: {e}")),
+        }
+        self.start_root(x.frame);
+    }
+}
+
+impl Handler<Straddle> for Compositor {
+    type Result = ();
+    fn handle(&mut self, msg: Straddle, _: &mut Context<Self>) {
+        for c in &self.children {
+            c.straddle.do_send(msg.clone());
+        }
     }
 }
 
@@ -298,6 +405,10 @@ impl Handler<Traced> for Compositor {
 impl Handler<RenderFailed> for Compositor {
     type Result = ();
     fn handle(&mut self, msg: RenderFailed, _: &mut Context<Self>) {
+        if self.exchange.as_ref().is_some_and(|x| x.frame == msg.frame) {
+            self.exchange = None;
+            return self.fail(msg.frame, msg.from, msg.text, msg.fatal);
+        }
         if self.current.as_ref().is_some_and(|f| f.frame == msg.frame) {
             self.fail(msg.frame, msg.from, msg.text, msg.fatal);
         }

@@ -27,6 +27,10 @@ pub struct RendererHandle {
     pub trace: Recipient<Trace>,
     /// `Abort`.
     pub abort: Recipient<Abort>,
+    /// `Prepare` (answered with `Prepared`).
+    pub prepare: Recipient<Prepare>,
+    /// `Straddle`.
+    pub straddle: Recipient<Straddle>,
 }
 
 impl RendererHandle {
@@ -41,7 +45,9 @@ impl RendererHandle {
             + Handler<SetSettings>
             + Handler<Render>
             + Handler<Trace>
-            + Handler<Abort>,
+            + Handler<Abort>
+            + Handler<Prepare>
+            + Handler<Straddle>,
     {
         RendererHandle {
             id,
@@ -53,6 +59,8 @@ impl RendererHandle {
             render: addr.clone().recipient(),
             trace: addr.clone().recipient(),
             abort: addr.clone().recipient(),
+            prepare: addr.clone().recipient(),
+            straddle: addr.clone().recipient(),
         }
     }
 }

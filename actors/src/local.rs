@@ -87,6 +87,13 @@ impl Handler<RenderFailed> for ReplySink {
     }
 }
 
+impl Handler<Prepared> for ReplySink {
+    type Result = ();
+    fn handle(&mut self, _: Prepared, _: &mut Context<Self>) {
+        // The root never asks its parent to prepare: it runs the exchange itself.
+    }
+}
+
 impl Handler<Traced> for ReplySink {
     type Result = ();
     fn handle(&mut self, _: Traced, _: &mut Context<Self>) {
@@ -138,7 +145,8 @@ impl LocalRenderer {
                     let outputs = Outputs {
                         rendered: sink.clone().recipient(),
                         traced: sink.clone().recipient(),
-                        failed: sink.recipient(),
+                        failed: sink.clone().recipient(),
+                        prepared: sink.recipient(),
                         logger: logger.clone(),
                     };
                     let service = ServiceManager::new(logger.clone()).start();

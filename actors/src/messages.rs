@@ -12,6 +12,7 @@ use vfleet::grid::Grid;
 use vfleet::image::Image;
 use vfleet::partition::Brick;
 use vfleet::render::{RayStates, RenderSettings, ScreenRect, View};
+use vfleet::sample::{Border, Straddling};
 use vfleet::tfun::TransferFunction;
 use vfleet::volume::DataVolume;
 
@@ -96,6 +97,40 @@ pub struct Traced {
     pub rect: Option<ScreenRect>,
     /// Whether an [`Abort`] stopped the tracing (the states hold what was finished).
     pub aborted: bool,
+}
+
+/// Make the sample volume current and report its border (the straddling-cell exchange
+/// of a split tree, `vfleet::sample::Straddling`): sent down the tree by the root
+/// compositor before the first frame after a change of data or transfer function.
+/// Answered with [`Prepared`] (or [`RenderFailed`] for `frame`).
+#[derive(Clone, Debug, Serialize, Deserialize, Message)]
+#[rtype(result = "()")]
+pub struct Prepare {
+    /// The frame waiting for the exchange.
+    pub frame: u64,
+}
+
+/// The answer to [`Prepare`]: the borders of every leaf of the answering subtree.
+#[derive(Clone, Debug, Serialize, Deserialize, Message)]
+#[rtype(result = "()")]
+pub struct Prepared {
+    /// The frame waiting for the exchange.
+    pub frame: u64,
+    /// Who answers.
+    pub from: RendererId,
+    /// One border per leaf of the subtree.
+    pub borders: Vec<Border>,
+}
+
+/// The straddling cells of the whole tree, computed by the root compositor from every
+/// leaf's border; each leaf installs the ones its piece needs.
+#[derive(Clone, Debug, Serialize, Deserialize, Message)]
+#[rtype(result = "()")]
+pub struct Straddle {
+    /// The frame waiting for the exchange.
+    pub frame: u64,
+    /// Every straddling cell.
+    pub cells: Arc<Straddling>,
 }
 
 /// Remove the data volume at `slot` (0-based).

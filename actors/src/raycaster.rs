@@ -25,6 +25,8 @@ enum Job {
     Settings(RenderSettings),
     Render(u64),
     Trace(Trace),
+    Prepare(u64),
+    Straddle(Arc<vfleet::sample::Straddling>),
 }
 
 /// Abort bookkeeping shared by the actor and its engine thread.
@@ -53,6 +55,8 @@ pub struct Outputs {
     pub traced: Recipient<Traced>,
     /// Receives failures.
     pub failed: Recipient<RenderFailed>,
+    /// Where [`Prepared`] answers go (the parent compositor of a split tree).
+    pub prepared: Recipient<Prepared>,
     /// The logger.
     pub logger: Addr<Logger>,
 }
@@ -138,6 +142,8 @@ forward!(SetView, |m| Job::View(m.view));
 forward!(SetSettings, |m| Job::Settings(m.settings));
 forward!(Render, |m| Job::Render(m.frame));
 forward!(Trace, |m| Job::Trace(m));
+forward!(Prepare, |m| Job::Prepare(m.frame));
+forward!(Straddle, |m| Job::Straddle(m.cells));
 
 impl Handler<Abort> for RayCaster {
     type Result = ();
@@ -227,6 +233,27 @@ impl Engine {
                 Ok(r) => self.out.rendered.do_send(r),
                 Err((text, fatal)) => self.fail(frame, text, fatal),
             },
+            Job::Prepare(frame) => match self.guarded(|e| {
+                if e.volumes.is_empty() {
+                    return Err("no data volume loaded".to_string());
+                }
+                e.prepare()
+            }) {
+                Ok(()) => {
+                    let borders = self.sample.iter().map(|s| s.border()).collect();
+                    self.out.prepared.do_send(Prepared {
+                        frame,
+                        from: self.id.clone(),
+                        borders,
+                    });
+                }
+                Err((text, fatal)) => self.fail(frame, text, fatal),
+            },
+            Job::Straddle(cells) => {
+                if let Some(sv) = self.sample.as_mut() {
+                    sv.install_straddling(&cells);
+                }
+            }
             Job::Trace(t) => {
                 let frame = t.frame;
                 match self.guarded(|e| e.trace(t)) {

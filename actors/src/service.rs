@@ -118,7 +118,8 @@ impl Builder<'_> {
             let child_out = Outputs {
                 rendered: me.clone().recipient(),
                 traced: me.clone().recipient(),
-                failed: me.recipient(),
+                failed: me.clone().recipient(),
+                prepared: me.recipient(),
                 logger,
             };
             let share = crate::placement::share(&ranks, pl, ph);

@@ -78,6 +78,12 @@ pub enum LatticeError {
     },
 }
 
+/// The offset `(x, y, z)`, each 0 or 1, of child `b` (`0..8`, x slowest) of a cell.
+#[inline]
+fn octant(b: usize) -> [usize; 3] {
+    [b >> 2 & 1, b >> 1 & 1, b & 1]
+}
+
 /// The voxel range `[lo, hi)` of cell `p` of a level whose cells are `2^shift` voxels,
 /// clipped to `full` voxels (one axis).
 #[inline]
@@ -149,8 +155,8 @@ impl SampleVolume {
                                     if (0..3).any(|a| c[a] >= cfull[a]) {
                                         continue; // padding
                                     }
-                                    for a in 0..3 {
-                                        upper[a] |= b >> (2 - a) & 1 == 1;
+                                    for (u, o) in upper.iter_mut().zip(octant(b)) {
+                                        *u |= o == 1;
                                     }
                                     *kid = *child
                                         .get(c[0] - clo[0], c[1] - clo[1], c[2] - clo[2])
@@ -406,8 +412,8 @@ impl Straddling {
                     if (0..3).any(|a| c[a] as usize >= cfull[a]) {
                         continue;
                     }
-                    for a in 0..3 {
-                        upper[a] |= b >> (2 - a) & 1 == 1;
+                    for (u, o) in upper.iter_mut().zip(octant(b)) {
+                        *u |= o == 1;
                     }
                     let Some(&(cell, m)) = known.get(&((l + 1) as u8, c)) else {
                         return Err(LatticeError::MissingChild {

@@ -98,6 +98,8 @@ pass_down!(SetView, SetView);
 pass_down!(SetSettings, SetSettings);
 pass_down!(Render, Render);
 pass_down!(Abort, Abort);
+pass_down!(Prepare, Prepare);
+pass_down!(Straddle, Straddle);
 
 impl Handler<Trace> for RemoteRenderer {
     type Result = ();
@@ -160,6 +162,7 @@ impl Handler<Incoming> for RemoteRenderer {
                 Err(e) => self.fail(frame, format!("rank {}: {e}", self.rank)),
             },
             UpMsg::Failed(f) => self.out.failed.do_send(f),
+            UpMsg::Prepared(p) => self.out.prepared.do_send(p),
         }
     }
 }

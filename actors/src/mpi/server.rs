@@ -137,7 +137,8 @@ impl Host {
         let outputs = Outputs {
             rendered: sink.clone().recipient(),
             traced: sink.clone().recipient(),
-            failed: sink.recipient(),
+            failed: sink.clone().recipient(),
+            prepared: sink.recipient(),
             logger: self.logger.clone(),
         };
         let root = crate::service::build_subtree(&spec, self.logger.clone(), outputs);
@@ -237,6 +238,8 @@ impl Host {
             DownMsg::SetSettings(m) => root.set_settings.do_send(m),
             DownMsg::Render(m) => root.render.do_send(m),
             DownMsg::Abort(m) => root.abort.do_send(m),
+            DownMsg::Prepare(m) => root.prepare.do_send(m),
+            DownMsg::Straddle(m) => root.straddle.do_send(m),
             DownMsg::Trace { frame, states } => match states.apply(None) {
                 Ok(states) => {
                     *self.input.lock().expect("input") = Some((frame, states.clone()));
@@ -316,6 +319,13 @@ impl Handler<Rendered> for UpSink {
             rect: msg.rect,
             aborted: msg.aborted,
         });
+    }
+}
+
+impl Handler<Prepared> for UpSink {
+    type Result = ();
+    fn handle(&mut self, msg: Prepared, _: &mut Context<Self>) {
+        self.up(UpMsg::Prepared(msg));
     }
 }
 

@@ -170,6 +170,10 @@ pub enum DownMsg {
     },
     /// [`Abort`].
     Abort(Abort),
+    /// [`Prepare`].
+    Prepare(Prepare),
+    /// [`Straddle`].
+    Straddle(Straddle),
 }
 
 /// An answer coming up from a remote subtree.
@@ -203,6 +207,8 @@ pub enum UpMsg {
     },
     /// [`RenderFailed`].
     Failed(RenderFailed),
+    /// [`Prepared`].
+    Prepared(Prepared),
 }
 
 /// A data file to read on the top renderer's rank (`load_remote_data`).

@@ -6,8 +6,9 @@
 //! module), so the same T is the same total threads busy. The overhead column is the
 //! tree's extra time over local mode; the line under each tree is the same pieces traced
 //! front to back without actors, so the difference between the two lines is what the
-//! messages and compositors cost, and the rest is the split itself (every ray restarting
-//! its walk in every piece it crosses).
+//! messages and compositors cost, and the rest is the split itself (each ray's walk is
+//! handed from piece to piece where it pauses; see `vfleet::render::WalkPoint`). The view
+//! turns 5° between frames, as in an animation.
 //!
 //! CPU time (all threads of the process) is printed beside the wall time: on a shared
 //! machine it is the steadier figure.
@@ -66,28 +67,36 @@ fn core_chain(
 ) -> anyhow::Result<(f64, f64)> {
     let full = Grid::new(vol.dims(), BBox::UNIT);
     let tf = synthetic_tfun();
-    let mut order = Vec::new();
-    front_to_back(Brick::whole(full.dims), procs, 0, view, &full, &mut order);
+    let bricks = vfleet::partition::leaf_bricks(Brick::whole(full.dims), procs)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()?;
     pool.install(|| -> anyhow::Result<(f64, f64)> {
-        let mut leaves = Vec::new();
-        for b in &order {
+        let mut svs = Vec::new();
+        for b in &bricks {
             let data = b.grow(GHOST, full.dims);
             let part = vol.crop(&data)?;
-            let sv = SampleVolume::build_piece(&tf, &[&part], data, *b, full)?;
-            leaves.push((sv, RayCaster::new()));
+            svs.push(SampleVolume::build_piece(&tf, &[&part], data, *b, full)?);
         }
+        SampleVolume::share_straddling(&mut svs)?;
+        let mut leaves: Vec<(Brick, SampleVolume, RayCaster)> = bricks
+            .iter()
+            .zip(svs)
+            .map(|(b, sv)| (*b, sv, RayCaster::new()))
+            .collect();
         let settings = RenderSettings::default();
         let abort = AtomicBool::new(false);
         let (mut wall, mut cpu) = (Vec::new(), Vec::new());
-        for _ in 0..frames + 1 {
+        for f in 0..frames + 1 {
+            let view = turned(view, f);
+            let mut order = Vec::new();
+            front_to_back(Brick::whole(full.dims), procs, 0, &view, &full, &mut order);
             let t = Instant::now();
             let c = cpu_seconds();
             let mut states = RayStates::new(view.width, view.height);
-            for (sv, rc) in &mut leaves {
-                rc.render_continue(sv, view, &settings, &abort, &mut states)?;
+            for b in &order {
+                let (_, sv, rc) = leaves.iter_mut().find(|l| l.0 == *b).expect("a leaf");
+                rc.render_continue(sv, &view, &settings, &abort, &mut states)?;
             }
             std::hint::black_box(states.to_image());
             wall.push(t.elapsed().as_secs_f64() * 1e3);
@@ -99,6 +108,16 @@ fn core_chain(
     })
 }
 
+/// `view` turned by [`TURN_DEG`] per frame about the vertical axis, as an animation would.
+fn turned(view: &View, frame: usize) -> View {
+    let mut v = *view;
+    v.model = glam::Mat3::from_rotation_y((TURN_DEG * frame as f32).to_radians());
+    v
+}
+
+/// Degrees the view turns between frames.
+const TURN_DEG: f32 = 5.0;
+
 fn main() -> anyhow::Result<()> {
     let mut args = std::env::args().skip(1);
     let frames: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(15);
@@ -109,7 +128,7 @@ fn main() -> anyhow::Result<()> {
         vfleet::demo::volume(&DemoSpec::cube(n, Kind::Mixed), BBox::UNIT)
             .map_err(anyhow::Error::msg)?,
     );
-    println!("tree_bench: synthetic {n}³ at {size}², {frames} frames per case (median), T = {threads} threads per ray caster");
+    println!("tree_bench: synthetic {n}³ at {size}², {frames} frames per case (median), turning {TURN_DEG}° a frame, T = {threads} threads per ray caster");
     let mut local_ms = None;
     let mut local_image = None;
     for procs in [0, 1, 2, 4, 8] {
@@ -120,7 +139,9 @@ fn main() -> anyhow::Result<()> {
         let build_ms = t.elapsed().as_secs_f64() * 1e3;
         let mut times = Vec::with_capacity(frames);
         let mut cpu = Vec::with_capacity(frames);
-        for _ in 0..frames {
+        let base = View::new(Camera::for_bbox(&BBox::UNIT), size, size);
+        for f in 0..frames {
+            r.set_view(turned(&base, f + 1));
             let t = Instant::now();
             let c = cpu_seconds();
             r.render(wait, || false)?;
