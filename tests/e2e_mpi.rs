@@ -1,5 +1,5 @@
 //! The renderer tree over MPI (`mpirun -np K vfleet -n N`, cargo feature `mpi`): the same
-//! picture as the in-process `-n N` tree, bit for bit; `load_remote_data` against
+//! pictures as local mode, bit for bit; `load_remote_data` against
 //! `load_data`; a failing or stuck rank giving a clear error and leaving no process
 //! behind; a clean shutdown. Without the feature (or without `mpirun` on the PATH, unless
 //! `VFLEET_REQUIRE_MPI=1`) only the local-mode check runs.
@@ -172,18 +172,41 @@ mod over_mpi {
         Some((hdf, tfn, dir))
     }
 
+    /// After the picture script: five more views (another rotation, the rotation of the
+    /// issue's bounding-box case, parallel, trilinear, from inside), `v1.tiff` … `v5.tiff`.
+    const MORE_VIEWS: &str = "rotate 40 1 2 0.5\nrender\nsave_image v1.tiff\n\
+        orient 0 0 1 0\nrotate 30 0 1 0\nrender\nsave_image v2.tiff\n\
+        camera parallel\nrender\nsave_image v3.tiff\ncamera perspective\n\
+        set_control trilin 1\nrender\nsave_image v4.tiff\nset_control trilin 0\n\
+        camera set_from 0.55 0.45 0.6\ncamera set_at 0.1 0.2 -0.5\n\
+        camera set_hither_yon 0 10\nrender\nsave_image v5.tiff\n";
+
+    /// The six pictures the script of [`MORE_VIEWS`] saved in `d` (then removed).
+    fn six_views(d: &Path) -> Vec<Vec<u8>> {
+        ["out.tiff", "v1.tiff", "v2.tiff", "v3.tiff", "v4.tiff", "v5.tiff"]
+            .iter()
+            .map(|f| {
+                let px = read_rgba(&d.join(f)).0;
+                std::fs::remove_file(d.join(f)).unwrap();
+                px
+            })
+            .collect()
+    }
+
+    /// Every N and K gives local mode's pictures bit for bit, at six views.
     #[test]
-    fn k_ranks_give_the_in_process_picture_exactly() {
-        let Some((_, _, dir)) = case("") else { return };
+    fn k_ranks_give_the_local_pictures_exactly() {
+        let Some((_, _, dir)) = case(MORE_VIEWS) else {
+            return;
+        };
         let d = dir.path();
-        for n in [4, 8] {
+        let out = run_vfleet(d, &["-q", "s.tcl"]);
+        ok("local mode", &out);
+        let want = six_views(d);
+        assert!(want.iter().all(|v| v.chunks(4).any(|p| p[3] > 0)), "empty pictures");
+        for n in [1, 2, 3, 5, 8, 16] {
             let n_arg = n.to_string();
-            let out = run_vfleet(d, &["-q", "-n", &n_arg, "s.tcl"]);
-            ok(&format!("in-process -n {n}"), &out);
-            let (want, w, h) = read_rgba(&d.join("out.tiff"));
-            assert!(want.chunks(4).any(|p| p[3] > 0), "-n {n}: empty picture");
             for k in [2, 3, 5] {
-                std::fs::remove_file(d.join("out.tiff")).unwrap();
                 // With 5 ranks the log is kept, to check every rank's lines arrive.
                 let mut args = vec!["-q", "-n", &n_arg, "s.tcl"];
                 if k == 5 {
@@ -191,12 +214,11 @@ mod over_mpi {
                 }
                 let out = run_mpi(d, k, &args, &[]).unwrap();
                 ok(&format!("mpirun -np {k} -n {n}"), &out);
-                let (got, gw, gh) = read_rgba(&d.join("out.tiff"));
-                assert_eq!((gw, gh), (w, h));
-                let off = got.iter().zip(&want).filter(|(a, b)| a != b).count();
-                eprintln!("-np {k} -n {n}: {off} channel values differ from in-process");
-                assert_eq!(off, 0, "-np {k} -n {n}: the picture differs");
-                if k == 5 {
+                for (v, (got, want)) in six_views(d).iter().zip(&want).enumerate() {
+                    let off = got.iter().zip(want).filter(|(a, b)| a != b).count();
+                    assert_eq!(off, 0, "-np {k} -n {n} view {v}: {off} channel values differ");
+                }
+                if k == 5 && n >= 4 {
                     // Logged on every rank, shown on rank 0 tagged with rank and renderer.
                     let err = String::from_utf8_lossy(&out.stderr);
                     for r in 1..k {

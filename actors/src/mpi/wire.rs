@@ -244,9 +244,15 @@ pub struct Patch {
     pub states: Vec<RayState>,
 }
 
-/// Bit for bit the same ray (so that `-0.0` and NaNs are carried exactly).
+/// Bit for bit the same ray (so that `-0.0` and NaNs are carried exactly), walk included:
+/// a ray that gathered nothing in a part still moved on in its walk.
 fn same(a: &RayState, b: &RayState) -> bool {
-    a.terminated == b.terminated && a.rgba.map(f32::to_bits) == b.rgba.map(f32::to_bits)
+    a.terminated == b.terminated
+        && a.rgba.map(f32::to_bits) == b.rgba.map(f32::to_bits)
+        && a.walk.phase == b.walk.phase
+        && a.walk.level == b.walk.level
+        && a.walk.idx == b.walk.idx
+        && a.walk.t.to_bits() == b.walk.t.to_bits()
 }
 
 /// The bounding rectangle of the pixels `differs(i)` is true for.
