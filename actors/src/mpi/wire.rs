@@ -426,6 +426,7 @@ mod tests {
             s.states[y * 7 + i] = RayState {
                 rgba: [0.1, 0.2, 0.3, 0.4 + i as f32 / 100.0],
                 terminated: i == 5,
+                walk: vfleet::render::WalkPoint::FRESH,
             };
         }
         s
@@ -446,6 +447,17 @@ mod tests {
         let none = Patch::diff(&s, Some(&s));
         assert!(none.rect.is_none() && none.states.is_empty());
         assert_eq!(none.apply(Some(s.clone())).unwrap(), s);
+        // A ray that only moved on in its walk differs too.
+        let mut walked = s.clone();
+        walked.states[0].walk = vfleet::render::WalkPoint {
+            phase: vfleet::render::WalkPhase::Paused,
+            level: 3,
+            idx: [1, 2, 3],
+            t: 0.5,
+        };
+        let p = Patch::diff(&walked, Some(&s));
+        assert_eq!(p.states.len(), 1);
+        assert_eq!(p.apply(Some(s.clone())).unwrap(), walked);
     }
 
     #[test]
