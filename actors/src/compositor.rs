@@ -14,7 +14,12 @@
 //! the compositor hands the rays of the view ([`vfleet::render::RayStates`]) to the child
 //! the rays meet first, then what comes back to the other child, and pushes the result up
 //! (as an image at the root). Each leaf continues the unsplit ray exactly, so the picture
-//! is the local mode's. Leaves of one frame then trace one after the other, each on all the
+//! is the local mode's, bit for bit: each ray's state carries where its walk paused
+//! ([`vfleet::render::WalkPoint`]), the next leaf takes the walk up there, and before the
+//! first frame after a change of data or transfer function the root compositor has every
+//! leaf report the cells at its faces and sends back the coarse cells that straddle the
+//! split faces ([`Prepare`], [`Prepared`], [`Straddle`]; `vfleet::sample::Straddling`).
+//! Leaves of one frame then trace one after the other, each on all the
 //! threads of the tree's shared pool (see the service module); across machines (the MPI
 //! transport) the same protocol holds, and more ranks buy memory rather than frame time
 //! until several frames are kept in flight.
