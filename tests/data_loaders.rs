@@ -363,3 +363,260 @@ fn cut_files_never_crash() {
         assert!(errors > 0, "{ext}: no cut was detected");
     }
 }
+
+/// Bricks to read of a volume of `dims`: the whole, the eight corners, middles, single
+/// voxels (first, last, centre) and thin slabs along each axis.
+fn bricks_for(dims: [usize; 3]) -> Vec<vfleet::partition::Brick> {
+    use vfleet::partition::Brick;
+    let half = dims.map(|d| d.div_ceil(2));
+    let mut out = vec![Brick::whole(dims)];
+    for corner in 0..8 {
+        let origin = [0, 1, 2].map(|a| {
+            if (corner >> a) & 1 == 1 {
+                dims[a] - half[a]
+            } else {
+                0
+            }
+        });
+        out.push(Brick { origin, dims: half });
+    }
+    let mid = dims.map(|d| d / 4);
+    out.push(Brick {
+        origin: mid,
+        dims: [0, 1, 2].map(|a| (dims[a] / 2).max(1)),
+    });
+    for at in [[0; 3], dims.map(|d| d - 1), dims.map(|d| d / 2)] {
+        out.push(Brick {
+            origin: at,
+            dims: [1, 1, 1],
+        });
+    }
+    for a in 0..3 {
+        let mut d = dims;
+        d[a] = 1;
+        let mut o = [0; 3];
+        o[a] = dims[a] / 2;
+        out.push(Brick { origin: o, dims: d });
+    }
+    out
+}
+
+/// Every brick of `spec` read alone equals the whole read cropped, with the range from the
+/// header read and without it; bricks outside the volume are errors naming the file.
+fn check_bricks(spec: &Path) {
+    use vfleet::partition::Brick;
+    let (whole, info) = volume::load(spec).unwrap();
+    let header = volume::read_info(spec).unwrap();
+    assert_eq!(header, info, "{}", spec.display());
+    for b in bricks_for(info.dims) {
+        let want = whole.crop(&b).unwrap().data;
+        let (got, binfo) = volume::read_brick(spec, &b, Some(header.range)).unwrap();
+        assert!(got == want, "{}: brick {b:?} differs", spec.display());
+        assert_eq!(binfo.dims, info.dims);
+        let (alone, _) = volume::read_brick(spec, &b, None).unwrap();
+        assert!(
+            alone == want,
+            "{}: brick {b:?} (own range) differs",
+            spec.display()
+        );
+    }
+    let file = volume::split_dataset(spec).0;
+    let name = file.file_name().unwrap().to_string_lossy().into_owned();
+    let d = info.dims;
+    for bad in [
+        Brick {
+            origin: [d[0] - 1, 0, 0],
+            dims: [2, 1, 1],
+        },
+        Brick {
+            origin: [0, 0, d[2]],
+            dims: [1, 1, 1],
+        },
+        Brick {
+            origin: [0, 0, 0],
+            dims: [1, 0, 1],
+        },
+        Brick {
+            origin: [usize::MAX, 0, 0],
+            dims: [2, 1, 1],
+        },
+    ] {
+        let e = volume::read_brick(spec, &bad, None).unwrap_err();
+        assert!(matches!(e, LoadError::BrickOutside { .. }), "{e:?}");
+        assert!(e.to_string().contains(&name), "{e}");
+    }
+}
+
+#[test]
+fn bricks_of_the_legacy_files_equal_the_cropped_whole() {
+    let mut any = false;
+    for rel in [
+        "legacy/vortices.hdf",
+        "legacy/hdf4-fixtures/f32_32cubed_deflate.hdf",
+        "legacy/hdf4-fixtures/f64_8cubed.hdf",
+        "legacy/hdf4-fixtures/i16_16cubed.hdf",
+        "legacy/hdf4-fixtures/u8_20x30x40.hdf",
+        "legacy/hdf4-fixtures/two_volumes_12cubed.hdf",
+    ] {
+        let p = vfleet::shared_or_skip!(rel);
+        check_bricks(&p);
+        any = true;
+    }
+    assert!(any);
+}
+
+#[test]
+fn bricks_of_generated_files_equal_the_cropped_whole() {
+    let dir = tempfile::tempdir().unwrap();
+    // Demo data (float32 with a stored range) in both HDF formats, odd dimensions.
+    let spec = vfleet::demo::DemoSpec {
+        dims: [13, 10, 7],
+        kind: vfleet::demo::Kind::Mixed,
+        frame: 0,
+    };
+    for ext in ["hdf", "h5"] {
+        let p = dir.path().join(format!("demo.{ext}"));
+        vfleet::demo::write(&spec, &p).unwrap();
+        check_bricks(&p);
+    }
+    // No stored range: the range is the whole data's, found by a scan.
+    let dims = [6, 5, 9];
+    let n = 6 * 5 * 9;
+    let f: Vec<f32> = (0..n)
+        .map(|v| ((v * 29) % 97) as f32 * 0.25 - 3.0)
+        .collect();
+    let i: Vec<i16> = (0..n).map(|v| ((v * 31) % 211) as i16 - 90).collect();
+    let u: Vec<u16> = (0..n).map(|v| ((v * 977) % 65_521) as u16).collect();
+    for ext in ["hdf", "h5"] {
+        let at = |k: &str| dir.path().join(format!("{k}.{ext}"));
+        let none = DataStrings::default();
+        write_array(&at("f32"), dims, &none, None, &f).unwrap();
+        write_array(&at("i16"), dims, &none, None, &i).unwrap();
+        write_array(&at("u16"), dims, &none, None, &u).unwrap();
+        for k in ["f32", "i16", "u16"] {
+            check_bricks(&at(k));
+        }
+    }
+    // A named HDF5 dataset.
+    let p = dir.path().join("demo.h5");
+    check_bricks(&p.with_file_name("demo.h5:/data"));
+}
+
+#[test]
+fn bricks_of_raw_files_equal_the_cropped_whole() {
+    use vfleet::partition::Brick;
+    let dir = tempfile::tempdir().unwrap();
+    let dims = [5, 4, 6];
+    let n = 5 * 4 * 6;
+    let p = dir.path().join("v.raw");
+    let cases: Vec<(RawType, ByteOrder, Vec<u8>)> = vec![
+        (
+            RawType::U8,
+            ByteOrder::Native,
+            (0..n).map(|v| (v * 13 % 256) as u8).collect(),
+        ),
+        (
+            RawType::U16,
+            ByteOrder::Little,
+            (0..n)
+                .flat_map(|v| ((v * 2011 % 65_536) as u16).to_le_bytes())
+                .collect(),
+        ),
+        (
+            RawType::F32,
+            ByteOrder::Big,
+            (0..n)
+                .flat_map(|v| (((v * 7) % 23) as f32 - 4.5).to_be_bytes())
+                .collect(),
+        ),
+    ];
+    for (ty, order, body) in cases {
+        for range in [None, Some(ValueRange::new(-2.0, 9.0))] {
+            let mut bytes = vec![1u8, 2, 3];
+            bytes.extend_from_slice(&body);
+            std::fs::write(&p, &bytes).unwrap();
+            let spec = RawSpec {
+                dims,
+                ty,
+                order,
+                header: 3,
+                range,
+            };
+            let (whole, info) = volume::load_raw(&p, &spec, BBox::UNIT).unwrap();
+            for b in bricks_for(dims) {
+                let want = whole.crop(&b).unwrap().data;
+                let (got, _) = volume::raw::read_brick(&p, &spec, &b, Some(info.range)).unwrap();
+                assert_eq!(got, want, "{ty:?} {range:?} {b:?}");
+                let (alone, _) = volume::raw::read_brick(&p, &spec, &b, None).unwrap();
+                assert_eq!(alone, want, "{ty:?} {range:?} {b:?} (own range)");
+            }
+            let e = volume::raw::read_brick(
+                &p,
+                &spec,
+                &Brick {
+                    origin: [4, 0, 0],
+                    dims: [2, 1, 1],
+                },
+                None,
+            )
+            .unwrap_err();
+            assert!(matches!(e, LoadError::BrickOutside { .. }), "{e}");
+            assert!(e.to_string().contains("v.raw"), "{e}");
+            // Cut short: an error naming the file.
+            std::fs::write(&p, &bytes[..bytes.len() - 1]).unwrap();
+            let e = volume::raw::read_brick(&p, &spec, &Brick::whole([1, 1, 1]), None).unwrap_err();
+            assert!(matches!(e, LoadError::Short { .. }), "{e}");
+            assert!(e.to_string().contains("v.raw"), "{e}");
+        }
+    }
+}
+
+/// Bricks of cut files give an error naming the file (or, where the cut spares what the
+/// brick needs, the right bytes), never a crash.
+#[test]
+fn bricks_of_cut_files_never_crash() {
+    use vfleet::partition::Brick;
+    let dir = tempfile::tempdir().unwrap();
+    let spec = vfleet::demo::DemoSpec::cube(16, vfleet::demo::Kind::Rings);
+    let whole = vfleet::demo::volume(&spec, BBox::UNIT).unwrap();
+    let last = Brick {
+        origin: [12, 12, 12],
+        dims: [4, 4, 4],
+    };
+    let want = whole.crop(&last).unwrap().data;
+    for ext in ["hdf", "h5"] {
+        let full = dir.path().join(format!("whole.{ext}"));
+        vfleet::demo::write(&spec, &full).unwrap();
+        let bytes = std::fs::read(&full).unwrap();
+        let cut = dir.path().join(format!("cut.{ext}"));
+        let mut errors = 0;
+        for k in 1..32 {
+            std::fs::write(&cut, &bytes[..bytes.len() * k / 32]).unwrap();
+            for r in [volume::read_info(&cut).map(|_| want.clone()), {
+                volume::read_brick(&cut, &last, None).map(|(b, _)| b)
+            }] {
+                match r {
+                    Ok(b) => assert_eq!(b, want, "{ext} cut {k}/32"),
+                    Err(e) => {
+                        assert!(e.to_string().contains("cut."), "{e}");
+                        errors += 1;
+                    }
+                }
+            }
+        }
+        assert!(errors > 0, "{ext}: no cut was detected");
+    }
+    // The fixture cut in half: its header, or else its last voxel, is missing.
+    let p = vfleet::shared_or_skip!("legacy/hdf4-fixtures/truncated.hdf");
+    let e = match volume::read_info(&p) {
+        Err(e) => e,
+        Ok(info) => {
+            let last = Brick {
+                origin: info.dims.map(|d| d - 1),
+                dims: [1, 1, 1],
+            };
+            volume::read_brick(&p, &last, Some(info.range)).unwrap_err()
+        }
+    };
+    assert!(e.to_string().contains("truncated.hdf"), "{e}");
+}

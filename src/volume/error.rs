@@ -116,6 +116,18 @@ pub enum LoadError {
         /// The most the format holds.
         limit: u64,
     },
+    /// A brick asked of a partial read is empty or does not lie inside the file's volume.
+    #[error("{}: voxels {brick_dims:?} at {origin:?} do not lie inside its volume of {dims:?}", path.display())]
+    BrickOutside {
+        /// The file.
+        path: PathBuf,
+        /// The brick's first voxel (full-volume indices, x first).
+        origin: [usize; 3],
+        /// The brick's voxel counts.
+        brick_dims: [usize; 3],
+        /// The file's volume dimensions `(nx, ny, nz)`.
+        dims: [usize; 3],
+    },
     /// A writer was asked for a type it cannot store.
     #[error("{}: cannot write number type {ty}", path.display())]
     CannotWrite {
@@ -150,6 +162,7 @@ impl LoadError {
             | LoadError::Short { path, .. }
             | LoadError::Shape { path, .. }
             | LoadError::TooLarge { path, .. }
+            | LoadError::BrickOutside { path, .. }
             | LoadError::CannotWrite { path, .. } => path.clone(),
         }
     }
@@ -169,6 +182,7 @@ impl LoadError {
             | LoadError::Short { path, .. }
             | LoadError::Shape { path, .. }
             | LoadError::TooLarge { path, .. }
+            | LoadError::BrickOutside { path, .. }
             | LoadError::CannotWrite { path, .. } => *path = new,
         }
         self
@@ -205,6 +219,30 @@ pub fn check_voxel_count(path: &std::path::Path, dims: [usize; 3]) -> Result<(),
         });
     }
     Ok(())
+}
+
+/// Checks that `brick` is non-empty and lies inside a volume of `dims` voxels.
+pub fn check_brick(
+    path: &std::path::Path,
+    dims: [usize; 3],
+    brick: &crate::partition::Brick,
+) -> Result<(), LoadError> {
+    let inside = (0..3).all(|a| {
+        brick.dims[a] > 0
+            && brick.origin[a]
+                .checked_add(brick.dims[a])
+                .is_some_and(|end| end <= dims[a])
+    });
+    if inside {
+        Ok(())
+    } else {
+        Err(LoadError::BrickOutside {
+            path: path.to_path_buf(),
+            origin: brick.origin,
+            brick_dims: brick.dims,
+            dims,
+        })
+    }
 }
 
 #[cfg(test)]

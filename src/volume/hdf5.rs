@@ -16,7 +16,7 @@
 use super::convert::{Sample, SourceType, ValueRange};
 use super::error::LoadError;
 use super::info::{nonempty, FileFormat, VolumeInfo};
-use super::planes::read_converted;
+use super::planes::{read_wanted, Want};
 use super::write::{DataStrings, Filler, WriteSample};
 use hdf5::types::{FloatSize, IntSize, TypeDescriptor, VarLenAscii, VarLenUnicode};
 use hdf5::{Dataset, Group};
@@ -138,6 +138,16 @@ fn stored_range(ds: &Dataset) -> Option<ValueRange> {
 /// Reads the volume of an HDF5 file: the dataset at `dataset` (an object path such as
 /// `/group/data`), or the first 3-D numeric one. Returns the bytes and the metadata.
 pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo), LoadError> {
+    read_with(path, dataset, Want::Whole)
+}
+
+/// Reads what `want` asks of the volume [`read`] would read: all of it, or one brick (a
+/// hyperslab selection, slab by slab of x-planes), or only the metadata and range.
+pub(crate) fn read_with(
+    path: &Path,
+    dataset: Option<&str>,
+    want: Want<'_>,
+) -> Result<(Vec<u8>, VolumeInfo), LoadError> {
     if !has_signature(path)? {
         return Err(LoadError::NotHdf {
             path: path.to_path_buf(),
@@ -201,18 +211,21 @@ pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo),
         });
     }
     super::error::check_voxel_count(path, dims)?;
+    if let Want::Part { brick: Some(b), .. } = want {
+        super::error::check_brick(path, dims, b)?;
+    }
     let stored = stored_range(&ds);
     let (bytes, range) = match ty {
-        SourceType::F32 => read_typed::<f32>(path, &ds, dims, stored)?,
-        SourceType::F64 => read_typed::<f64>(path, &ds, dims, stored)?,
-        SourceType::I8 => read_typed::<i8>(path, &ds, dims, stored)?,
-        SourceType::U8 => read_typed::<u8>(path, &ds, dims, stored)?,
-        SourceType::I16 => read_typed::<i16>(path, &ds, dims, stored)?,
-        SourceType::U16 => read_typed::<u16>(path, &ds, dims, stored)?,
-        SourceType::I32 => read_typed::<i32>(path, &ds, dims, stored)?,
-        SourceType::U32 => read_typed::<u32>(path, &ds, dims, stored)?,
-        SourceType::I64 => read_typed::<i64>(path, &ds, dims, stored)?,
-        SourceType::U64 => read_typed::<u64>(path, &ds, dims, stored)?,
+        SourceType::F32 => read_typed::<f32>(path, &ds, dims, stored, want)?,
+        SourceType::F64 => read_typed::<f64>(path, &ds, dims, stored, want)?,
+        SourceType::I8 => read_typed::<i8>(path, &ds, dims, stored, want)?,
+        SourceType::U8 => read_typed::<u8>(path, &ds, dims, stored, want)?,
+        SourceType::I16 => read_typed::<i16>(path, &ds, dims, stored, want)?,
+        SourceType::U16 => read_typed::<u16>(path, &ds, dims, stored, want)?,
+        SourceType::I32 => read_typed::<i32>(path, &ds, dims, stored, want)?,
+        SourceType::U32 => read_typed::<u32>(path, &ds, dims, stored, want)?,
+        SourceType::I64 => read_typed::<i64>(path, &ds, dims, stored, want)?,
+        SourceType::U64 => read_typed::<u64>(path, &ds, dims, stored, want)?,
     };
     Ok((
         bytes,
@@ -238,17 +251,26 @@ fn read_typed<T: Sample + hdf5::H5Type>(
     ds: &Dataset,
     dims: [usize; 3],
     stored: Option<ValueRange>,
+    want: Want<'_>,
 ) -> Result<(Vec<u8>, ValueRange), LoadError> {
-    read_converted::<T, LoadError>(dims, stored, |i0, n, buf| {
+    read_wanted::<T, LoadError>(dims, stored, want, |o, e, buf| {
         let a = ds
-            .read_slice::<T, _, Ix3>(s![i0..i0 + n, .., ..])
-            .map_err(|e| LoadError::Truncated {
+            .read_slice::<T, _, Ix3>(s![o[0]..o[0] + e[0], o[1]..o[1] + e[1], o[2]..o[2] + e[2]])
+            .map_err(|err| LoadError::Truncated {
                 path: path.to_path_buf(),
-                detail: format!(
-                    "reading x-planes {i0}..{} of {} failed ({e})",
-                    i0 + n,
-                    ds.name()
-                ),
+                detail: if e[1..] == dims[1..] {
+                    format!(
+                        "reading x-planes {}..{} of {} failed ({err})",
+                        o[0],
+                        o[0] + e[0],
+                        ds.name()
+                    )
+                } else {
+                    format!(
+                        "reading voxels {e:?} at {o:?} of {} failed ({err})",
+                        ds.name()
+                    )
+                },
             })?;
         match a.as_slice() {
             Some(v) => buf.copy_from_slice(v),

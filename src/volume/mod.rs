@@ -10,6 +10,7 @@
 //! `file.h5:/group/dataset` suffix naming the dataset, and returns the volume with its
 //! [`VolumeInfo`].
 
+mod brick;
 pub mod cli;
 pub mod convert;
 pub mod error;
@@ -20,6 +21,7 @@ mod planes;
 pub mod raw;
 pub mod write;
 
+pub use brick::{max_gradient_over, read_brick, read_info};
 pub use convert::{SourceType, ValueRange};
 pub use error::LoadError;
 pub use info::{FileFormat, VolumeInfo};
@@ -52,6 +54,11 @@ pub fn split_dataset(spec: &Path) -> (PathBuf, Option<String>) {
 /// and metadata, detecting HDF4 / HDF5 by content. `spec` may carry a `:/dataset` suffix.
 /// Does not compute `G_max` (see [`load`]).
 pub fn read_bytes(spec: &Path) -> Result<(Vec<u8>, VolumeInfo), LoadError> {
+    read_spec(spec, planes::Want::Whole)
+}
+
+/// [`read_bytes`], reading what `want` asks of the volume.
+fn read_spec(spec: &Path, want: planes::Want<'_>) -> Result<(Vec<u8>, VolumeInfo), LoadError> {
     let text = spec.to_string_lossy();
     if text.ends_with('/') || text.is_empty() {
         return Err(LoadError::NotADataFile {
@@ -80,9 +87,13 @@ pub fn read_bytes(spec: &Path) -> Result<(Vec<u8>, VolumeInfo), LoadError> {
         }
     }
     if hdf4::is_hdf4_signature(&head) {
-        hdf4::read(&path, dataset.as_deref().map(|d| d.trim_start_matches('/')))
+        hdf4::read_with(
+            &path,
+            dataset.as_deref().map(|d| d.trim_start_matches('/')),
+            want,
+        )
     } else if hdf5::has_signature(&path)? {
-        hdf5::read(&path, dataset.as_deref())
+        hdf5::read_with(&path, dataset.as_deref(), want)
     } else {
         Err(LoadError::NotHdf { path })
     }
@@ -122,6 +133,40 @@ fn volume_from(info: &VolumeInfo, bytes: Vec<u8>, bbox: BBox) -> Result<DataVolu
         path: info.path.clone(),
         source,
     })
+}
+
+/// Gradient of `fval = byte/255` at voxel `(i, j, k)` of `grid` (indices and spacing of
+/// that grid), reading bytes with `get(i, j, k)` in the same indices; the finite
+/// differences of [`DataVolume::gradient`] (which is this over the volume's own bytes).
+pub(crate) fn gradient_in(
+    grid: &Grid,
+    i: usize,
+    j: usize,
+    k: usize,
+    get: impl Fn(usize, usize, usize) -> u8,
+) -> Vec3 {
+    let d = grid.spacing();
+    let [nx, ny, nz] = grid.dims;
+    let f = |a: usize, b: usize, c: usize| get(a, b, c) as f32 / 255.0;
+    let axis = |n: usize, p: usize, h: f32, at: &dyn Fn(usize) -> f32| -> f32 {
+        if n < 3 {
+            0.0
+        } else if p == 0 {
+            // −1.5·f0 + 2·f1 − 0.5·f2, written as differences so that constant data
+            // gives exactly 0 (in f32 the direct form leaves rounding noise, which
+            // G_max then normalises into spurious GradTable opacity on the faces).
+            (2.0 * (at(1) - at(0)) - 0.5 * (at(2) - at(0))) / h
+        } else if p == n - 1 {
+            (2.0 * (at(n - 2) - at(n - 1)) - 0.5 * (at(n - 3) - at(n - 1))) / -h
+        } else {
+            (at(p + 1) - at(p - 1)) / (2.0 * h)
+        }
+    };
+    Vec3::new(
+        axis(nx, i, d.x, &|a| f(a, j, k)),
+        axis(ny, j, d.y, &|b| f(i, b, k)),
+        axis(nz, k, d.z, &|c| f(i, j, c)),
+    )
 }
 
 /// A volume of bytes on a grid, x slowest and z fastest.
@@ -219,28 +264,7 @@ impl DataVolume {
     /// second-order one-sided differences on the faces. A dimension below 3 gives a zero
     /// component on that axis (the original read out of bounds there).
     pub fn gradient(&self, i: usize, j: usize, k: usize) -> Vec3 {
-        let d = self.grid.spacing();
-        let [nx, ny, nz] = self.grid.dims;
-        let f = |a: usize, b: usize, c: usize| self.get(a, b, c) as f32 / 255.0;
-        let axis = |n: usize, p: usize, h: f32, at: &dyn Fn(usize) -> f32| -> f32 {
-            if n < 3 {
-                0.0
-            } else if p == 0 {
-                // −1.5·f0 + 2·f1 − 0.5·f2, written as differences so that constant data
-                // gives exactly 0 (in f32 the direct form leaves rounding noise, which
-                // G_max then normalises into spurious GradTable opacity on the faces).
-                (2.0 * (at(1) - at(0)) - 0.5 * (at(2) - at(0))) / h
-            } else if p == n - 1 {
-                (2.0 * (at(n - 2) - at(n - 1)) - 0.5 * (at(n - 3) - at(n - 1))) / -h
-            } else {
-                (at(p + 1) - at(p - 1)) / (2.0 * h)
-            }
-        };
-        Vec3::new(
-            axis(nx, i, d.x, &|a| f(a, j, k)),
-            axis(ny, j, d.y, &|b| f(i, b, k)),
-            axis(nz, k, d.z, &|c| f(i, j, c)),
-        )
+        gradient_in(&self.grid, i, j, k, |a, b, c| self.get(a, b, c))
     }
 
     /// The voxels of `part` (a brick in this volume's own index space) as a volume of

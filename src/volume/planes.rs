@@ -6,6 +6,7 @@
 //! the data is read twice: once for the range, once for the conversion.
 
 use super::convert::{convert_into, data_range, union_range, Sample, SourceType, ValueRange};
+use crate::partition::Brick;
 
 /// The most bytes of source values read at once.
 pub const SLAB_BYTES: usize = 64 << 20;
@@ -83,6 +84,90 @@ fn read_converted_slab<T: Sample, E>(
         Ok(())
     })?;
     Ok((out, r))
+}
+
+/// What a loader reads of a dataset.
+#[derive(Copy, Clone, Debug)]
+pub(crate) enum Want<'a> {
+    /// Every voxel.
+    Whole,
+    /// Only the voxels of `brick` (`None`: no voxel, only the range), converted with
+    /// `range` when given (the whole file's conversion range, e.g. from an earlier
+    /// header read), else with the stored range, else with the whole data's range (found
+    /// by a scan of the file, slab by slab).
+    Part {
+        /// The voxels to read (already checked to lie inside the volume).
+        brick: Option<&'a Brick>,
+        /// The range to convert with, if known.
+        range: Option<ValueRange>,
+    },
+}
+
+/// Reads what `want` asks of a dataset of `dims` values with
+/// `read(origin, edge, buffer)`, which fills `buffer` with the box of `edge` values at
+/// `origin` (x slowest, z fastest), and converts it by the §3.2 rule.
+///
+/// Returns the bytes (the whole volume's, the brick's, or none) and the range the
+/// conversion uses. A brick's bytes are exactly the whole volume's bytes at its voxels:
+/// the conversion is per value and the range is the whole file's.
+pub(crate) fn read_wanted<T: Sample, E>(
+    dims: [usize; 3],
+    stored: Option<ValueRange>,
+    want: Want<'_>,
+    mut read: impl FnMut([usize; 3], [usize; 3], &mut [T]) -> Result<(), E>,
+) -> Result<(Vec<u8>, ValueRange), E> {
+    let [_, ny, nz] = dims;
+    let (brick, known) = match want {
+        Want::Whole => {
+            return read_converted(dims, stored, |i0, n, b| read([i0, 0, 0], [n, ny, nz], b))
+        }
+        Want::Part { brick, range } => (brick, range),
+    };
+    let range = match known.or(stored.filter(ValueRange::is_finite)) {
+        Some(r) => r,
+        None => scan_range::<T, E>(dims, &mut read)?,
+    };
+    let Some(b) = brick else {
+        return Ok((Vec::new(), range));
+    };
+    let [bx, by, bz] = b.dims;
+    let plane = by * bz;
+    let per = (SLAB_BYTES / (plane * std::mem::size_of::<T>()).max(1)).clamp(1, bx.max(1));
+    let mut out = vec![0u8; b.len()];
+    let mut buf = vec![T::from_f64(0.0); per * plane];
+    let zero = ValueRange::new(0.0, 0.0);
+    let used = if matches!(T::TYPE, SourceType::U8 | SourceType::U16) {
+        zero // the conversion ignores the range (as the whole read does)
+    } else {
+        range
+    };
+    each_slab(bx, per, |i0, n| {
+        let s = &mut buf[..n * plane];
+        read([b.origin[0] + i0, b.origin[1], b.origin[2]], [n, by, bz], s)?;
+        convert_into(s, used, &mut out[i0 * plane..(i0 + n) * plane]);
+        Ok(())
+    })?;
+    Ok((out, range))
+}
+
+/// The finite range of all `dims` values, read slab by slab (`(0, 0)` when none is
+/// finite).
+fn scan_range<T: Sample, E>(
+    dims: [usize; 3],
+    read: &mut impl FnMut([usize; 3], [usize; 3], &mut [T]) -> Result<(), E>,
+) -> Result<ValueRange, E> {
+    let [nx, ny, nz] = dims;
+    let plane = ny * nz;
+    let per = (SLAB_BYTES / (plane * std::mem::size_of::<T>()).max(1)).clamp(1, nx.max(1));
+    let mut buf = vec![T::from_f64(0.0); per * plane];
+    let mut range = None;
+    each_slab(nx, per, |i0, n| {
+        let s = &mut buf[..n * plane];
+        read([i0, 0, 0], [n, ny, nz], s)?;
+        range = union_range(range, data_range(s));
+        Ok(())
+    })?;
+    Ok(range.unwrap_or(ValueRange::new(0.0, 0.0)))
 }
 
 fn each_slab<E>(

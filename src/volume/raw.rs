@@ -9,7 +9,8 @@
 use super::convert::{SourceType, ValueRange};
 use super::error::LoadError;
 use super::info::{FileFormat, VolumeInfo};
-use super::planes::read_converted;
+use super::planes::{read_wanted, Want};
+use crate::partition::Brick;
 use std::io::{Read, Seek, SeekFrom};
 use std::path::Path;
 
@@ -82,6 +83,39 @@ fn decode<const N: usize, T>(
 
 /// Reads a raw volume. Returns the bytes and the metadata (format [`FileFormat::Raw`]).
 pub fn read(path: &Path, spec: &RawSpec) -> Result<(Vec<u8>, VolumeInfo), LoadError> {
+    read_with(path, spec, Want::Whole)
+}
+
+/// Reads the voxels of `brick` (full-volume indices, x slowest) of a raw volume, seeking
+/// to each z-row of it, and converts them exactly as [`read`] converts the whole file: with
+/// `range` when given (the whole file's conversion range, e.g. [`VolumeInfo::range`] of an
+/// earlier read), else the spec's, else the whole data's (found by a scan of the file,
+/// slab by slab). Returns the brick's bytes, x slowest, and the metadata.
+///
+/// Errors (naming the file) when the brick is empty or not inside `spec.dims`, or the file
+/// is shorter than the dimensions need.
+pub fn read_brick(
+    path: &Path,
+    spec: &RawSpec,
+    brick: &Brick,
+    range: Option<ValueRange>,
+) -> Result<(Vec<u8>, VolumeInfo), LoadError> {
+    super::error::check_brick(path, spec.dims, brick)?;
+    read_with(
+        path,
+        spec,
+        Want::Part {
+            brick: Some(brick),
+            range,
+        },
+    )
+}
+
+fn read_with(
+    path: &Path,
+    spec: &RawSpec,
+    want: Want<'_>,
+) -> Result<(Vec<u8>, VolumeInfo), LoadError> {
     let dims = spec.dims;
     if dims.contains(&0) {
         return Err(LoadError::Shape {
@@ -98,33 +132,51 @@ pub fn read(path: &Path, spec: &RawSpec) -> Result<(Vec<u8>, VolumeInfo), LoadEr
     let n = dims.iter().product::<usize>() as u64;
     let mut f = std::fs::File::open(path).map_err(|e| LoadError::io(path, e))?;
     let len = f.metadata().map_err(|e| LoadError::io(path, e))?.len();
-    let want = spec.header + n * size as u64;
-    if len < want {
+    let want_len = spec.header + n * size as u64;
+    if len < want_len {
         return Err(LoadError::Short {
             path: path.to_path_buf(),
-            want,
+            want: want_len,
             got: len,
             unit: "bytes",
         });
     }
-    let plane = dims[1] * dims[2];
+    let [_, ny, nz] = dims;
     let order = spec.order;
     let mut raw = Vec::new();
-    // Reads planes i0..i0+k by position, so a two-pass conversion can start over.
-    let mut slab = |i0: usize, k: usize, out: &mut dyn FnMut(&[u8])| -> Result<(), LoadError> {
-        raw.resize(k * plane * size, 0);
-        f.seek(SeekFrom::Start(spec.header + (i0 * plane * size) as u64))
-            .map_err(|e| LoadError::io(path, e))?;
-        f.read_exact(&mut raw).map_err(|e| LoadError::io(path, e))?;
-        out(&raw);
-        Ok(())
-    };
+    // Reads the box of `e` values at `o` by position (whole planes in one go, else z-row
+    // by z-row), so a two-pass conversion can start over.
+    let mut boxed =
+        |o: [usize; 3], e: [usize; 3], out: &mut dyn FnMut(&[u8])| -> Result<(), LoadError> {
+            raw.resize(e[0] * e[1] * e[2] * size, 0);
+            let at = |i: usize, j: usize| spec.header + (((i * ny + j) * nz + o[2]) * size) as u64;
+            if e[1] == ny && e[2] == nz {
+                f.seek(SeekFrom::Start(at(o[0], 0)))
+                    .map_err(|err| LoadError::io(path, err))?;
+                f.read_exact(&mut raw)
+                    .map_err(|err| LoadError::io(path, err))?;
+            } else {
+                let row = e[2] * size;
+                for (r, (i, j)) in (o[0]..o[0] + e[0])
+                    .flat_map(|i| (o[1]..o[1] + e[1]).map(move |j| (i, j)))
+                    .enumerate()
+                {
+                    f.seek(SeekFrom::Start(at(i, j)))
+                        .map_err(|err| LoadError::io(path, err))?;
+                    f.read_exact(&mut raw[r * row..(r + 1) * row])
+                        .map_err(|err| LoadError::io(path, err))?;
+                }
+            }
+            out(&raw);
+            Ok(())
+        };
+    let stored = spec.range;
     let (bytes, range) = match spec.ty {
-        RawType::U8 => read_converted::<u8, LoadError>(dims, spec.range, |i0, k, b| {
-            slab(i0, k, &mut |r| b.copy_from_slice(r))
+        RawType::U8 => read_wanted::<u8, LoadError>(dims, stored, want, |o, e, b| {
+            boxed(o, e, &mut |r| b.copy_from_slice(r))
         })?,
-        RawType::U16 => read_converted::<u16, LoadError>(dims, spec.range, |i0, k, b| {
-            slab(i0, k, &mut |r| {
+        RawType::U16 => read_wanted::<u16, LoadError>(dims, stored, want, |o, e, b| {
+            boxed(o, e, &mut |r| {
                 decode(
                     r,
                     b,
@@ -133,8 +185,8 @@ pub fn read(path: &Path, spec: &RawSpec) -> Result<(Vec<u8>, VolumeInfo), LoadEr
                 )
             })
         })?,
-        RawType::F32 => read_converted::<f32, LoadError>(dims, spec.range, |i0, k, b| {
-            slab(i0, k, &mut |r| {
+        RawType::F32 => read_wanted::<f32, LoadError>(dims, stored, want, |o, e, b| {
+            boxed(o, e, &mut |r| {
                 decode(
                     r,
                     b,

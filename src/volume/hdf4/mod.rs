@@ -17,7 +17,7 @@ pub use write::{write_sds, HDF4_DATA_LIMIT};
 use super::convert::{Sample, SourceType, ValueRange};
 use super::error::LoadError;
 use super::info::{nonempty, FileFormat, VolumeInfo};
-use super::planes::read_converted;
+use super::planes::{read_wanted, Want};
 use ffi::Int32;
 use std::ffi::CString;
 use std::os::raw::{c_char, c_void};
@@ -94,6 +94,17 @@ fn cbuf_to_string(b: &[u8]) -> String {
 /// Reads the volume of an HDF4 file: the first non-coordinate dataset, or the one called
 /// `dataset`. Returns the bytes (x slowest, z fastest) and the file's metadata.
 pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo), LoadError> {
+    read_with(path, dataset, Want::Whole)
+}
+
+/// Reads what `want` asks of the volume [`read`] would read: all of it, or one brick
+/// (`SDreaddata` with the brick's start and edge, slab by slab of x-planes), or only the
+/// metadata and range.
+pub(crate) fn read_with(
+    path: &Path,
+    dataset: Option<&str>,
+    want: Want<'_>,
+) -> Result<(Vec<u8>, VolumeInfo), LoadError> {
     let mut head = [0u8; 4];
     {
         use std::io::Read;
@@ -216,6 +227,9 @@ pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo),
         }
         let udims = dims.map(|d| d as usize);
         super::error::check_voxel_count(path, udims)?;
+        if let Want::Part { brick: Some(b), .. } = want {
+            super::error::check_brick(path, udims, b)?;
+        }
 
         // Stored range (in the dataset's own number type).
         let mut pmax = [0u8; 8];
@@ -262,14 +276,14 @@ pub fn read(path: &Path, dataset: Option<&str>) -> Result<(Vec<u8>, VolumeInfo),
             ),
         };
         let (bytes, range) = match ty {
-            SourceType::F32 => read_typed::<f32>(sds_id, dims, stored, &read_err)?,
-            SourceType::F64 => read_typed::<f64>(sds_id, dims, stored, &read_err)?,
-            SourceType::I8 => read_typed::<i8>(sds_id, dims, stored, &read_err)?,
-            SourceType::U8 => read_typed::<u8>(sds_id, dims, stored, &read_err)?,
-            SourceType::I16 => read_typed::<i16>(sds_id, dims, stored, &read_err)?,
-            SourceType::U16 => read_typed::<u16>(sds_id, dims, stored, &read_err)?,
-            SourceType::I32 => read_typed::<i32>(sds_id, dims, stored, &read_err)?,
-            SourceType::U32 => read_typed::<u32>(sds_id, dims, stored, &read_err)?,
+            SourceType::F32 => read_typed::<f32>(sds_id, dims, stored, want, &read_err)?,
+            SourceType::F64 => read_typed::<f64>(sds_id, dims, stored, want, &read_err)?,
+            SourceType::I8 => read_typed::<i8>(sds_id, dims, stored, want, &read_err)?,
+            SourceType::U8 => read_typed::<u8>(sds_id, dims, stored, want, &read_err)?,
+            SourceType::I16 => read_typed::<i16>(sds_id, dims, stored, want, &read_err)?,
+            SourceType::U16 => read_typed::<u16>(sds_id, dims, stored, want, &read_err)?,
+            SourceType::I32 => read_typed::<i32>(sds_id, dims, stored, want, &read_err)?,
+            SourceType::U32 => read_typed::<u32>(sds_id, dims, stored, want, &read_err)?,
             SourceType::I64 | SourceType::U64 => {
                 unreachable!("HDF4 has no 64-bit integer SDS types here")
             }
@@ -335,17 +349,20 @@ fn native_value(ty: SourceType, b: &[u8; 8]) -> f64 {
     }
 }
 
-/// Reads slabs of x-planes with `SDreaddata` and converts them. Lock held by the caller.
+/// Reads boxes of values with `SDreaddata` (start and edge per axis) as `want` asks and
+/// converts them. Lock held by the caller.
 unsafe fn read_typed<T: Sample>(
     sds: Int32,
     dims: [Int32; 3],
     stored: Option<ValueRange>,
+    want: Want<'_>,
     err: &dyn Fn(String) -> LoadError,
 ) -> Result<(Vec<u8>, ValueRange), LoadError> {
     let udims = dims.map(|d| d as usize);
-    read_converted::<T, LoadError>(udims, stored, |i0, n, buf| {
-        let mut start = [i0 as Int32, 0, 0];
-        let mut edge = [n as Int32, dims[1], dims[2]];
+    read_wanted::<T, LoadError>(udims, stored, want, |origin, size, buf| {
+        // Every index fits: the box lies inside dimensions that came as Int32.
+        let mut start = origin.map(|v| v as Int32);
+        let mut edge = size.map(|v| v as Int32);
         // SAFETY: `buf` holds exactly n·ny·nz values of the dataset's type.
         let rc = unsafe {
             ffi::SDreaddata(
@@ -357,7 +374,11 @@ unsafe fn read_typed<T: Sample>(
             )
         };
         if rc == ffi::FAIL {
-            Err(err(format!("x-planes {i0}..{}", i0 + n)))
+            Err(err(if size[1..] == udims[1..] {
+                format!("x-planes {}..{}", origin[0], origin[0] + size[0])
+            } else {
+                format!("voxels {size:?} at {origin:?}")
+            }))
         } else {
             Ok(())
         }
