@@ -244,7 +244,12 @@ mod over_mpi {
         ok("load_remote_data", &out);
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(&format!("Loading {hdf} remotely...")), "{err}");
-        assert!(err.contains(&format!("[rank 1] read {hdf} here")), "{err}");
+        assert!(
+            err.contains(&format!("[rank 1] read the description of {hdf} here")),
+            "{err}"
+        );
+        // No rank sent voxels: every ray caster read its own part.
+        assert!(!err.contains("volume 1 received: "), "{err}");
         let stdout = String::from_utf8_lossy(&out.stdout);
         assert!(stdout.contains("dims {"), "{stdout}");
         let (want, ..) = read_rgba(&d.join("local.tiff"));
@@ -280,6 +285,155 @@ mod over_mpi {
             "{stdout}"
         );
         no_process_left(d);
+    }
+
+    /// The `[rank R] [raycaster I/N] volume 1 read: A of the full volume's B voxels` lines:
+    /// `(rank, leaf index, A, B)`.
+    fn part_reads(err: &str) -> Vec<(usize, usize, usize, usize)> {
+        err.lines()
+            .filter_map(|l| {
+                let rest = l.strip_prefix("[rank ")?;
+                let (rank, rest) = rest.split_once("] [raycaster ")?;
+                let (leaf, rest) = rest.split_once('/')?;
+                let rest = rest.split_once("] volume 1 read: ")?.1;
+                let n: Vec<usize> = rest.split(' ').filter_map(|w| w.parse().ok()).collect();
+                Some((rank.parse().ok()?, leaf.parse().ok()?, n[0], n[1]))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn each_rank_reads_only_its_own_part() {
+        use vfleet::partition::{leaf_bricks, Brick, GHOST};
+        let Some((_, tfn)) = files() else { return };
+        if mpirun().is_none() {
+            return;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let dims = [40, 64, 48];
+        let spec = vfleet::demo::DemoSpec {
+            dims,
+            kind: vfleet::demo::Kind::Mixed,
+            frame: 0,
+        };
+        let h5 = d.join("demo.h5").display().to_string();
+        vfleet::demo::write(&spec, Path::new(&h5)).unwrap();
+        let whole: usize = dims.iter().product();
+        for (name, load) in [("local", "load_data"), ("remote", "load_remote_data")] {
+            std::fs::write(
+                d.join(format!("{name}.tcl")),
+                picture_script(load, &h5, &tfn, &format!("{name}.tiff")),
+            )
+            .unwrap();
+        }
+        let out = run_vfleet(d, &["-q", "-n", "6", "local.tcl"]);
+        ok("load_data", &out);
+        // Small MPI messages: every large packet (rays, images) travels in pieces.
+        let out = run_mpi(
+            d,
+            4,
+            &["-n", "6", "remote.tcl"],
+            &[("VFLEET_MPI_CHUNK_BYTES", "4096")],
+        )
+        .unwrap();
+        ok("load_remote_data", &out);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !err.contains("volume 1 received: "),
+            "voxels were sent: {err}"
+        );
+        let leaves = leaf_bricks(Brick::whole(dims), 6).unwrap();
+        let reads = part_reads(&err);
+        assert_eq!(reads.len(), 6, "{err}");
+        let mut per_rank = std::collections::BTreeMap::new();
+        for &(rank, leaf, held, full) in &reads {
+            assert_eq!(full, whole);
+            assert_eq!(
+                held,
+                leaves[leaf - 1].grow(GHOST, dims).len(),
+                "leaf {leaf}"
+            );
+            assert!(
+                held * 2 < whole,
+                "raycaster {leaf} holds {held} of {whole} voxels"
+            );
+            *per_rank.entry(rank).or_insert(0) += held;
+        }
+        assert!(per_rank.len() >= 3, "{per_rank:?}");
+        for (rank, held) in &per_rank {
+            eprintln!("rank {rank}: {held} of {whole} voxels");
+            let line = format!(
+                "rank {rank} read {held} bytes of demo.h5 for {} ray caster(s); the whole volume is {whole} bytes",
+                reads.iter().filter(|r| r.0 == *rank).count()
+            );
+            assert!(err.contains(&line), "no `{line}`: {err}");
+            assert!(held * 10 < whole * 9, "rank {rank} holds {held} of {whole}");
+        }
+        let (want, ..) = read_rgba(&d.join("local.tiff"));
+        assert!(want.chunks(4).any(|p| p[3] > 0), "empty picture");
+        let (got, ..) = read_rgba(&d.join("remote.tiff"));
+        let off = got.iter().zip(&want).filter(|(a, b)| a != b).count();
+        assert_eq!(
+            off, 0,
+            "the load_remote_data picture differs from load_data's"
+        );
+        no_process_left(d);
+    }
+
+    #[test]
+    fn a_rank_that_cannot_read_the_file_is_named_and_the_run_goes_on() {
+        let Some((hdf, tfn, dir)) = case("") else {
+            return;
+        };
+        let d = dir.path();
+        let out = run_vfleet(d, &["-q", "-n", "4", "s.tcl"]);
+        ok("in-process", &out);
+        let (want, ..) = read_rgba(&d.join("out.tiff"));
+        // Ranks 0 and 1 work in `d`, which holds v.hdf; rank 2 works in `other`, which
+        // does not: the file is on some machines only.
+        std::fs::copy(&hdf, d.join("v.hdf")).unwrap();
+        let other = tempfile::tempdir().unwrap();
+        let script = d.join("part.tcl");
+        std::fs::write(
+            &script,
+            format!(
+                "if {{[catch {{load_remote_data v.hdf}} m]}} {{ puts \"caught: $m\" }}\n{}",
+                picture_script("load_data", &hdf, &tfn, "after.tiff")
+            ),
+        )
+        .unwrap();
+        let script = script.display().to_string();
+        let mut c = mpirun().unwrap();
+        c.args(["-np", "2", "--wdir"])
+            .arg(d)
+            .arg(vfleet_bin())
+            .args(["-n", "4", &script])
+            .args([":", "-np", "1", "--wdir"])
+            .arg(other.path())
+            .arg(vfleet_bin())
+            .args(["-n", "4", &script])
+            .current_dir(d);
+        let out = c.output().expect("mpirun");
+        ok("a rank without the file", &out);
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            stdout.contains(
+                "caught: Remote data load failed on v.hdf: rank 2: v.hdf does not exist or is not readable"
+            ),
+            "{stdout}"
+        );
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.lines().any(|l| l.starts_with("[rank 2] [raycaster ")
+                && l.ends_with("File does not exist or is not readable.")),
+            "{err}"
+        );
+        // The next commands work, on a tree put back as it was.
+        let (got, ..) = read_rgba(&d.join("after.tiff"));
+        assert!(got == want, "the picture after the failed load differs");
+        no_process_left(d);
+        no_process_left(other.path());
     }
 
     #[test]

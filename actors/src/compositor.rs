@@ -201,6 +201,48 @@ impl Handler<SetVolume> for Compositor {
     }
 }
 
+impl Handler<ReadVolume> for Compositor {
+    type Result = ();
+    /// As [`SetVolume`], but nothing is cut here: each child is told its own part (its
+    /// half of this part, with the ghost layer) and the grid [`vfleet::volume::DataVolume::crop`]
+    /// would give it, and reads the voxels itself.
+    fn handle(&mut self, msg: ReadVolume, _: &mut Context<Self>) {
+        let part = msg.part;
+        self.part = Some(part);
+        self.volume_error = None;
+        let (lo, hi) = part.owned.split(self.axis);
+        for (child, owned) in self.children.iter().zip([lo, hi]) {
+            if owned.is_empty() {
+                let text = format!(
+                    "the volume is too thin to split among the renderers of {}",
+                    self.id
+                );
+                crate::part_read::report(PartRead {
+                    ticket: msg.ticket,
+                    from: self.id.clone(),
+                    result: Err(text.clone()),
+                });
+                self.volume_error = Some(text);
+                return;
+            }
+            let data = owned.grow(GHOST, part.full.dims);
+            let local = Brick {
+                origin: [0, 1, 2].map(|a| data.origin[a] - part.data.origin[a]),
+                dims: data.dims,
+            };
+            child.read_volume.do_send(ReadVolume {
+                part: Part {
+                    data,
+                    owned,
+                    full: part.full,
+                },
+                grid: local.grid(&msg.grid),
+                ..msg.clone()
+            });
+        }
+    }
+}
+
 macro_rules! fan_out {
     ($msg:ty, $field:ident $(, |$s:ident, $m:ident| $keep:expr)?) => {
         impl Handler<$msg> for Compositor {
@@ -216,6 +258,7 @@ macro_rules! fan_out {
 }
 
 fan_out!(FreeVolume, free_volume);
+fan_out!(SetMaxGradient, set_max_gradient);
 fan_out!(SetTransferFunction, set_tfun);
 fan_out!(SetView, set_view, |s, m| s.view = Some(m.view));
 fan_out!(SetSettings, set_settings);

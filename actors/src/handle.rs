@@ -13,6 +13,10 @@ pub struct RendererHandle {
     pub id: RendererId,
     /// `SetVolume`.
     pub set_volume: Recipient<SetVolume>,
+    /// `ReadVolume`.
+    pub read_volume: Recipient<ReadVolume>,
+    /// `SetMaxGradient`.
+    pub set_max_gradient: Recipient<SetMaxGradient>,
     /// `FreeVolume`.
     pub free_volume: Recipient<FreeVolume>,
     /// `SetTransferFunction`.
@@ -35,6 +39,8 @@ impl RendererHandle {
     where
         A: Actor<Context = actix::Context<A>>
             + Handler<SetVolume>
+            + Handler<ReadVolume>
+            + Handler<SetMaxGradient>
             + Handler<FreeVolume>
             + Handler<SetTransferFunction>
             + Handler<SetView>
@@ -46,6 +52,8 @@ impl RendererHandle {
         RendererHandle {
             id,
             set_volume: addr.clone().recipient(),
+            read_volume: addr.clone().recipient(),
+            set_max_gradient: addr.clone().recipient(),
             free_volume: addr.clone().recipient(),
             set_tfun: addr.clone().recipient(),
             set_view: addr.clone().recipient(),

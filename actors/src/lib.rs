@@ -30,6 +30,7 @@ pub mod logger;
 pub mod messages;
 #[cfg(feature = "mpi")]
 pub mod mpi;
+pub mod part_read;
 pub mod placement;
 pub mod raycaster;
 pub mod service;

@@ -216,6 +216,15 @@ impl LocalRenderer {
         });
     }
 
+    /// Sets `G_max` (per unit world length) of the data volume at `slot` in every ray
+    /// caster: the whole volume's, after each read only its own part of it
+    /// (`load_remote_data`).
+    pub fn set_max_gradient(&mut self, slot: usize, max_gradient: f32) {
+        self.root
+            .set_max_gradient
+            .do_send(SetMaxGradient { slot, max_gradient });
+    }
+
     /// Frees the data volume at `slot`.
     pub fn free_volume(&mut self, slot: usize) {
         if slot < self.state.volumes.len() {

@@ -13,7 +13,7 @@ use vfleet::image::Image;
 use vfleet::partition::Brick;
 use vfleet::render::{RayStates, RenderSettings, ScreenRect, View};
 use vfleet::tfun::TransferFunction;
-use vfleet::volume::DataVolume;
+use vfleet::volume::{DataVolume, ValueRange};
 
 /// Who sent a message: the renderer's kind and its position in the renderer tree
 /// (`index` of `count` leaves, 1-based), printed as `raycaster 3/8`.
@@ -68,6 +68,79 @@ pub struct Part {
     pub owned: Brick,
     /// The full volume's grid (dimensions and box).
     pub full: Grid,
+}
+
+/// A data file on the renderers' machines, for each renderer of a tree to read its own
+/// part of (`load_remote_data`, semantics §8.1).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct VolumeSource {
+    /// The file (an optional `:/dataset` suffix names an HDF5 dataset), as the renderers'
+    /// processes open it.
+    pub path: String,
+    /// The volume's name (the file's basename).
+    pub name: String,
+    /// The range the whole file's values convert to bytes with (semantics §3.2), from the
+    /// header read, so that every part converts exactly as the whole would.
+    pub range: ValueRange,
+    /// The whole volume's `G_max` (per unit world length) when already known (the file
+    /// read again); else each ray caster starts with its own part's until a
+    /// [`SetMaxGradient`] comes.
+    pub max_gradient: Option<f32>,
+}
+
+/// Read this renderer's part of a data file and put it at `slot` (0-based) of the list,
+/// as a [`SetVolume`] with that part would: a compositor forwards it to each child with the
+/// child's part, a ray caster reads the voxels `part.data` (its brick and the ghost layer)
+/// from the file itself. Each ray caster answers with a [`PartRead`] (see
+/// `crate::part_read`).
+#[derive(Clone, Debug, Serialize, Deserialize, Message)]
+#[rtype(result = "()")]
+pub struct ReadVolume {
+    /// 0-based position in the data-volume list.
+    pub slot: usize,
+    /// Names the load (the answers carry it).
+    pub ticket: u64,
+    /// The file.
+    pub source: VolumeSource,
+    /// Where this renderer's part lies in the full volume.
+    pub part: Part,
+    /// The grid of the voxels `part.data`, exactly as [`DataVolume::crop`] gives it along
+    /// the tree (the full grid at the root; each compositor crops its own).
+    pub grid: Grid,
+}
+
+/// What a ray caster read for a [`ReadVolume`], or why it could not.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PartRead {
+    /// The load's ticket.
+    pub ticket: u64,
+    /// The ray caster.
+    pub from: RendererId,
+    /// The voxels it read and holds, or the error text (which names the file).
+    pub result: Result<PartFacts, String>,
+}
+
+/// What one ray caster holds of a volume read in part.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PartFacts {
+    /// The voxels read (its brick and the ghost layer), in full-volume indices.
+    pub held: Brick,
+    /// Bytes of voxel data read and held (one per voxel).
+    pub bytes: u64,
+    /// `G_max` over the voxels it owns (per unit world length): the largest over every ray
+    /// caster is the whole volume's.
+    pub max_gradient: f32,
+}
+
+/// Set `G_max` of the volume at `slot` (the whole volume's, per unit world length) in
+/// every ray caster: after a [`ReadVolume`], each knew only its own part's.
+#[derive(Clone, Debug, Serialize, Deserialize, Message)]
+#[rtype(result = "()")]
+pub struct SetMaxGradient {
+    /// 0-based position in the data-volume list.
+    pub slot: usize,
+    /// The whole volume's `G_max`.
+    pub max_gradient: f32,
 }
 
 /// Continue the rays of a view through this renderer's part of the volume, front to

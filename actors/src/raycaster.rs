@@ -19,6 +19,8 @@ use vfleet::volume::DataVolume;
 /// Work for the engine thread, in mailbox order.
 enum Job {
     Volume(SetVolume),
+    Read(ReadVolume),
+    MaxGradient(SetMaxGradient),
     Free(FreeVolume),
     Tfun(TransferFunction),
     View(View),
@@ -132,6 +134,8 @@ macro_rules! forward {
 }
 
 forward!(SetVolume, |m| Job::Volume(m));
+forward!(ReadVolume, |m| Job::Read(m));
+forward!(SetMaxGradient, |m| Job::MaxGradient(m));
 forward!(FreeVolume, |m| Job::Free(m));
 forward!(SetTransferFunction, |m| Job::Tfun(m.tfun));
 forward!(SetView, |m| Job::View(m.view));
@@ -207,6 +211,41 @@ impl Engine {
                     self.volumes.push(volume);
                 }
                 self.sample_stale = true;
+            }
+            Job::Read(m) => match crate::part_read::read(&m, &self.id) {
+                Ok((volume, answer)) => {
+                    self.log(format!(
+                        "volume {} read: {} of the full volume's {} voxels",
+                        m.slot + 1,
+                        volume.data.len(),
+                        m.part.full.dims.iter().product::<usize>()
+                    ));
+                    self.handle(Job::Volume(SetVolume {
+                        slot: m.slot,
+                        volume: Arc::new(volume),
+                        part: Some(m.part),
+                    }));
+                    crate::part_read::report(answer);
+                }
+                Err(text) => {
+                    if text.ends_with("does not exist or is not readable") {
+                        self.log(crate::part_read::UNREADABLE_LINE);
+                    }
+                    self.log(format!("cannot read volume {}: {text}", m.slot + 1));
+                    crate::part_read::report(PartRead {
+                        ticket: m.ticket,
+                        from: self.id.clone(),
+                        result: Err(text),
+                    });
+                }
+            },
+            Job::MaxGradient(SetMaxGradient { slot, max_gradient }) => {
+                if let Some(v) = self.volumes.get_mut(slot) {
+                    if v.max_gradient.to_bits() != max_gradient.to_bits() {
+                        Arc::make_mut(v).max_gradient = max_gradient;
+                        self.sample_stale = true;
+                    }
+                }
             }
             Job::Free(FreeVolume { slot }) => {
                 if slot < self.volumes.len() {

@@ -20,6 +20,8 @@ use vfleet::volume::{DataVolume, VolumeInfo};
 use vfleet_actors::local::RenderError;
 use vfleet_actors::{LocalRenderer, RendererConfig};
 
+mod remote;
+
 /// How long `render` waits for the renderer before giving up, unless
 /// `VFLEET_RENDER_TIMEOUT` (seconds) says otherwise (see [`render_timeout`]).
 pub const RENDER_TIMEOUT: Duration = Duration::from_secs(600);
@@ -367,44 +369,13 @@ impl Session {
         Ok(())
     }
 
-    /// `load_remote_data` / `replace_remote_data` (semantics §8.1): the top renderer's
-    /// MPI rank reads `file` and shares it out to its subtree, so the voxels never pass
-    /// through this process; the session keeps the volume's shape (dims, box, name) for
-    /// its list, the box rule and `data_info`. Only with renderers on other ranks
-    /// (`mpirun -np K`, K ≥ 2, in a build with the `mpi` feature); otherwise it fails
-    /// with the original's message.
-    pub fn load_remote_data(
-        &mut self,
-        file: &str,
-        which: Option<usize>,
-    ) -> Result<(), SessionError> {
-        let verb = if which.is_some() { "replace" } else { "load" };
-        let fail = |reason: Option<String>| SessionError::RemoteLoad {
-            verb,
-            name: file.to_string(),
-            reason,
-        };
-        self.log(format!("Loading {file} remotely..."));
-        let bbox = self.volumes.first().map_or(BBox::UNIT, |v| v.grid.bbox);
-        let (vol, info) = self.open_remote(file, bbox).map_err(|e| {
-            if let Some(e) = &e {
-                self.log(e.clone());
-            } else {
-                self.log("No remote renderer: the renderers run in this process.");
-            }
-            fail(e)
-        })?;
-        let replacing = which.filter(|&w| w < self.volumes.len());
-        self.check_commensurate(&vol, replacing)
-            .map_err(|e| fail(Some(e)))?;
-        let name = vol.name.clone();
-        self.store_volume(vol, info, replacing, &name);
-        Ok(())
-    }
-
     /// Whether `vol` may join the loaded volumes (at `replacing`, or appended): every
     /// volume must share the first one's grid, unless it replaces the only one.
-    fn check_commensurate(&self, vol: &DataVolume, replacing: Option<usize>) -> Result<(), String> {
+    pub(crate) fn check_commensurate(
+        &self,
+        vol: &DataVolume,
+        replacing: Option<usize>,
+    ) -> Result<(), String> {
         let reference = match replacing {
             Some(0) if self.volumes.len() == 1 => None,
             _ => self.volumes.first(),
@@ -429,6 +400,19 @@ impl Session {
         replacing: Option<usize>,
         name: &str,
     ) {
+        let slot = replacing.unwrap_or(self.volumes.len());
+        self.renderer.set_volume(slot, vol.clone());
+        self.record_volume(vol, info, replacing, name);
+    }
+
+    /// [`Session::store_volume`] of a volume the renderer already has at its slot.
+    pub(crate) fn record_volume(
+        &mut self,
+        vol: Arc<DataVolume>,
+        info: VolumeInfo,
+        replacing: Option<usize>,
+        name: &str,
+    ) {
         if info.other_datasets > 0 {
             // The original read the first volume and ignored the rest without a word
             // (semantics §3.6): the same volume is loaded, and the user is told.
@@ -440,19 +424,16 @@ impl Session {
                 if n == 1 { "is" } else { "are" }
             ));
         }
-        let slot = match replacing {
+        match replacing {
             Some(w) => {
                 self.volumes[w] = vol.clone();
                 self.infos[w] = info;
-                w
             }
             None => {
                 self.volumes.push(vol.clone());
                 self.infos.push(info);
-                self.volumes.len() - 1
             }
-        };
-        self.renderer.set_volume(slot, vol.clone());
+        }
         if !self.camera_from_data {
             self.camera = Camera::for_bbox(&vol.grid.bbox);
             self.camera_from_data = true;
@@ -462,31 +443,6 @@ impl Session {
         }
         self.tfun_dirty = true;
         self.log(format!("Dataset {name} loaded"));
-    }
-
-    /// Asks the top renderer's rank to read `file`: the volume's shape (no voxels) and
-    /// description. `Err(None)`: there is no renderer on another rank.
-    #[cfg(feature = "mpi")]
-    fn open_remote(
-        &self,
-        file: &str,
-        bbox: BBox,
-    ) -> Result<(Arc<DataVolume>, VolumeInfo), Option<String>> {
-        let t = vfleet_actors::mpi::transport()
-            .filter(|t| t.size() > 1 && self.distributed)
-            .ok_or(None)?;
-        t.open_remote(file, bbox, render_timeout())
-            .map_err(|e| Some(e.to_string()))
-    }
-
-    /// Without the `mpi` feature there is never a renderer on another rank.
-    #[cfg(not(feature = "mpi"))]
-    fn open_remote(
-        &self,
-        _file: &str,
-        _bbox: BBox,
-    ) -> Result<(Arc<DataVolume>, VolumeInfo), Option<String>> {
-        Err(None)
     }
 
     /// Loads a `.tfn` file as the transfer function (a data volume must be loaded). What

@@ -15,12 +15,15 @@
 //!   no call blocks, so two ranks sending each other large messages cannot deadlock.
 //! * Messages are the actor messages serialised with postcard ([`wire`]); ray states and
 //!   images travel as the rectangle that changed; a data volume travels as the receiving
-//!   subtree's own part.
+//!   subtree's own part, and a volume loaded remotely travels not at all: each ray caster
+//!   reads its own part of the file ([`crate::part_read`]). A packet longer than the chunk
+//!   limit goes in pieces ([`chunk`]), as MPI counts a message's bytes in a C `int`.
 //! * Every log line of every rank goes to rank 0's Logger tagged `[rank r]`.
 //! * Every wait has a bound: rank 0's render waits are bounded by the user interface;
 //!   each server rank gives up (and ends the job) when rank 0 has not been heard from for
 //!   [`liveness_timeout`]; shutting down waits at most [`QUIT_TIMEOUT`] for every rank.
 
+pub mod chunk;
 pub mod proxy;
 pub mod server;
 pub mod wire;
@@ -281,16 +284,23 @@ fn comm_loop(
     let mut finishing = false;
     let mut last_ping = Instant::now();
     let mut last_busy = Instant::now();
+    let limit = chunk::chunk_limit();
+    let mut joining = chunk::Reassembly::default();
     let post = |pending: &mut Vec<_>, dest: i32, data: Vec<u8>, renderer: bool| {
         let at = if renderer { 0 } else { 2 };
         counts[at].fetch_add(data.len() as u64, Ordering::Relaxed);
         counts[at + 1].fetch_add(1, Ordering::Relaxed);
-        let raw: *mut [u8] = Box::into_raw(data.into_boxed_slice());
-        // SAFETY: `raw` came from `Box::into_raw` just above and is freed only after the
-        // request completed (below), so the buffer outlives the send that reads it.
-        let buf: &'static [u8] = unsafe { &*raw };
-        let req = world.process_at_rank(dest).immediate_send(StaticScope, buf);
-        pending.push((req, raw));
+        // In pieces of at most `limit` bytes (MPI counts in a C int; see `chunk`).
+        for (piece, tag) in chunk::split(data, limit) {
+            let raw: *mut [u8] = Box::into_raw(piece.into_boxed_slice());
+            // SAFETY: `raw` came from `Box::into_raw` just above and is freed only after
+            // the request completed (below), so the buffer outlives the send that reads it.
+            let buf: &'static [u8] = unsafe { &*raw };
+            let req = world
+                .process_at_rank(dest)
+                .immediate_send_with_tag(StaticScope, buf, tag);
+            pending.push((req, raw));
+        }
     };
     loop {
         let mut busy = false;
@@ -320,8 +330,11 @@ fn comm_loop(
         pending = still;
         while let Some(probed) = world.any_process().immediate_matched_probe() {
             busy = true;
-            let (data, status) = probed.matched_receive_vec::<u8>();
+            let (piece, status) = probed.matched_receive_vec::<u8>();
             let from = status.source_rank();
+            let Some(data) = joining.push(from, status.tag(), piece) else {
+                continue; // more pieces of this packet follow
+            };
             match wire::decode(&data) {
                 Ok(Packet::StatsRequest) => {
                     let p = Packet::Stats(Traffic::of(&counts));
@@ -407,6 +420,7 @@ impl Transport {
                 | Packet::Up { .. }
                 | Packet::Open(_)
                 | Packet::Opened { .. }
+                | Packet::PartRead(_)
         );
         let _ = self
             .out
@@ -477,10 +491,14 @@ impl Transport {
         Ok(all)
     }
 
-    /// Reads a data file on the top renderer's rank (rank 1): `load_remote_data`. Returns
-    /// a shape-only volume (dims, box and name; no voxels) for the user interface's list and
-    /// the file's description; handing that volume to the tree (`SetVolume`) makes the top
-    /// renderer use the volume it read. The voxels never come to this rank.
+    /// Describes a data file on the top renderer's rank (rank 1): `load_remote_data`.
+    /// Rank 1 reads the file's header (and its values only when it stores no range, to
+    /// find it), not its voxels. Returns a shape-only volume (dims, box and name; no
+    /// voxels) for the user interface's list and the file's description; handing that
+    /// volume to the tree (`SetVolume`) makes every ray caster read its own part of the
+    /// file ([`crate::messages::ReadVolume`]), whose answers
+    /// [`Transport::await_parts`] collects. The voxels never come to this rank, and no
+    /// rank holds more of them than its ray casters' parts.
     pub fn open_remote(
         &self,
         path: &str,
@@ -495,6 +513,7 @@ impl Transport {
             ticket,
             path: path.to_string(),
             bbox,
+            max_gradient: None,
         };
         self.send(1, &Packet::Open(req.clone()));
         let meta = self.wait_for(1, timeout, |_, p| match p {
@@ -507,6 +526,50 @@ impl Transport {
         list.retain(|(w, _)| w.strong_count() > 0);
         list.push((Arc::downgrade(&shape), req));
         Ok((shape, meta.info))
+    }
+
+    /// Waits at most `timeout` for the answers of the `leaves` ray casters told to read
+    /// `volume` (the shape-only volume of [`Transport::open_remote`], handed to the tree).
+    /// On success the whole volume's `G_max` (the largest of the parts') is kept for later
+    /// reads of the file and returned with every answer. The first failure is returned as
+    /// `rank R: TEXT`, naming the rank whose ray caster could not read its part.
+    pub fn await_parts(
+        &self,
+        volume: &Arc<DataVolume>,
+        leaves: usize,
+        timeout: Duration,
+    ) -> Result<RemoteParts, MpiError> {
+        let request = self.remote_request(volume).ok_or(MpiError::NoRemote)?;
+        let ticket = request.ticket;
+        let mut parts: Vec<(i32, crate::messages::RendererId, crate::messages::PartFacts)> =
+            Vec::new();
+        while parts.len() < leaves.max(1) {
+            let (from, answer) = self.wait_for(1, timeout, |from, p| match p {
+                Packet::PartRead(a) if a.ticket == ticket => Some((from, a)),
+                _ => None,
+            })?;
+            match answer.result {
+                Ok(facts) => {
+                    parts.retain(|(_, id, _)| *id != answer.from);
+                    parts.push((from, answer.from, facts));
+                }
+                Err(text) => return Err(MpiError::Remote(format!("rank {from}: {text}"))),
+            }
+        }
+        let max_gradient = parts
+            .iter()
+            .map(|(_, _, f)| f.max_gradient)
+            .fold(0.0f32, f32::max);
+        let mut list = self.remote_shapes.lock().expect("remote shapes");
+        for (w, r) in list.iter_mut() {
+            if std::ptr::eq(w.as_ptr(), Arc::as_ptr(volume)) {
+                r.max_gradient = Some(max_gradient);
+            }
+        }
+        Ok(RemoteParts {
+            max_gradient,
+            parts,
+        })
     }
 
     /// The request that read `volume` remotely, if it is the shape-only volume
@@ -558,6 +621,15 @@ impl Transport {
         std::thread::sleep(Duration::from_secs(5));
         std::process::exit(code);
     }
+}
+
+/// What the ray casters read of a volume loaded remotely ([`Transport::await_parts`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RemoteParts {
+    /// The whole volume's `G_max` (per unit world length).
+    pub max_gradient: f32,
+    /// Every ray caster's answer: its rank, its id and what it read and holds.
+    pub parts: Vec<(i32, crate::messages::RendererId, crate::messages::PartFacts)>,
 }
 
 /// Shuts every rank down if MPI was started (see [`Transport::shutdown`]); nothing

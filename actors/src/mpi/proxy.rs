@@ -92,6 +92,8 @@ macro_rules! pass_down {
     };
 }
 
+pass_down!(ReadVolume, ReadVolume);
+pass_down!(SetMaxGradient, SetMaxGradient);
 pass_down!(FreeVolume, FreeVolume);
 pass_down!(SetTransferFunction, SetTfun);
 pass_down!(SetView, SetView);

@@ -15,12 +15,14 @@ use crossbeam_channel::{bounded, unbounded, RecvTimeoutError};
 use std::path::Path;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
+use vfleet::grid::Grid;
+use vfleet::partition::Brick;
 use vfleet::render::RayStates;
-use vfleet::volume::DataVolume;
+use vfleet::volume::{DataVolume, VolumeInfo};
 
-/// How many volumes read for `load_remote_data` a rank keeps (older ones are read again
-/// from their file if the tree needs them, e.g. after a rebuild).
-const KEEP_OPENED: usize = 4;
+/// How many file descriptions read for `load_remote_data` a rank keeps (older ones are
+/// read again from their file if the tree needs them, e.g. after a rebuild).
+const KEEP_OPENED: usize = 16;
 
 /// Serves until `Quit`; returns the process's exit status.
 pub(crate) fn serve(t: &'static Transport, _quiet: bool) -> i32 {
@@ -103,8 +105,9 @@ struct Host {
     root: Option<RendererHandle>,
     /// The rays last sent down, shared with the [`UpSink`] that patches the answer.
     input: Arc<Mutex<Option<(u64, RayStates)>>>,
-    /// Volumes read here for `load_remote_data`, newest last.
-    opened: Vec<(u64, Arc<DataVolume>)>,
+    /// Descriptions of the files of `load_remote_data` read here, newest last (no
+    /// voxels: the ray casters read their own parts).
+    opened: Vec<(u64, VolumeInfo)>,
 }
 
 impl Actor for Host {
@@ -148,51 +151,41 @@ impl Host {
         self.root = Some(root);
     }
 
-    /// Reads the file of a `load_remote_data` request.
-    fn read(&mut self, req: &OpenRequest) -> Result<Arc<DataVolume>, String> {
-        if let Some((_, v)) = self.opened.iter().find(|(t, _)| *t == req.ticket) {
-            return Ok(v.clone());
+    /// The description of the file of a `load_remote_data` request (its header; the
+    /// values only when it stores no range), read here.
+    fn describe(&mut self, req: &OpenRequest) -> Result<VolumeInfo, String> {
+        if let Some((_, info)) = self.opened.iter().find(|(t, _)| *t == req.ticket) {
+            return Ok(info.clone());
         }
         let path = Path::new(&req.path);
-        if std::fs::File::open(path).is_err() {
-            self.log("File does not exist or is not readable.".into());
+        let (file, _) = vfleet::volume::split_dataset(path);
+        if std::fs::File::open(&file).is_err() {
+            self.log(crate::part_read::UNREADABLE_LINE.into());
             return Err(format!("{} does not exist or is not readable", req.path));
         }
-        let (vol, _) = vfleet::volume::load_with_bbox(path, req.bbox).map_err(|e| e.to_string())?;
-        let vol = Arc::new(vol);
-        self.keep(req.ticket, vol.clone());
-        Ok(vol)
-    }
-
-    fn keep(&mut self, ticket: u64, vol: Arc<DataVolume>) {
-        self.opened.retain(|(t, _)| *t != ticket);
-        self.opened.push((ticket, vol));
+        let info = vfleet::volume::read_info(path).map_err(|e| e.to_string())?;
+        self.opened.retain(|(t, _)| *t != req.ticket);
+        self.opened.push((req.ticket, info.clone()));
         if self.opened.len() > KEEP_OPENED {
             self.opened.remove(0);
         }
+        Ok(info)
     }
 
     fn open(&mut self, from: i32, req: OpenRequest) {
-        let path = Path::new(&req.path);
-        let result = if std::fs::File::open(path).is_err() {
-            self.log("File does not exist or is not readable.".into());
-            Err(format!("{} does not exist or is not readable", req.path))
-        } else {
-            match vfleet::volume::load_with_bbox(path, req.bbox) {
-                Ok((vol, info)) => {
-                    let shape = DataVolume {
-                        name: vol.name.clone(),
-                        grid: vol.grid,
-                        data: Vec::new(),
-                        max_gradient: vol.max_gradient,
-                    };
-                    self.log(format!("read {} here", req.path));
-                    self.keep(req.ticket, Arc::new(vol));
-                    Ok(RemoteMeta { shape, info })
-                }
-                Err(e) => Err(e.to_string()),
-            }
-        };
+        let result = self.describe(&req).map(|info| {
+            let shape = DataVolume {
+                name: volume_name(&info),
+                grid: Grid::new(info.dims, req.bbox),
+                data: Vec::new(),
+                max_gradient: 0.0,
+            };
+            self.log(format!(
+                "read the description of {} here; each ray caster reads its own part",
+                req.path
+            ));
+            RemoteMeta { shape, info }
+        });
         self.t.send(
             from,
             &Packet::Opened {
@@ -200,6 +193,44 @@ impl Host {
                 result,
             },
         );
+    }
+
+    /// Has the subtree read the volume of `request` (described here), each ray caster
+    /// its own part; a failure is answered to rank 0 as the ray casters' would be.
+    fn read_opened(&mut self, root: &RendererHandle, slot: usize, request: &OpenRequest) {
+        match self.describe(request) {
+            Ok(info) => {
+                let full = Grid::new(info.dims, request.bbox);
+                let whole = Brick::whole(info.dims);
+                root.read_volume.do_send(ReadVolume {
+                    slot,
+                    ticket: request.ticket,
+                    source: VolumeSource {
+                        path: request.path.clone(),
+                        name: volume_name(&info),
+                        range: info.range,
+                        max_gradient: request.max_gradient,
+                    },
+                    part: Part {
+                        data: whole,
+                        owned: whole,
+                        full,
+                    },
+                    grid: full,
+                });
+            }
+            Err(e) => {
+                self.log(format!("cannot use {}: {e}", request.path));
+                self.t.send(
+                    0,
+                    &Packet::PartRead(PartRead {
+                        ticket: request.ticket,
+                        from: root.id.clone(),
+                        result: Err(e),
+                    }),
+                );
+            }
+        }
     }
 
     fn down(&mut self, msg: DownMsg) {
@@ -223,14 +254,9 @@ impl Host {
                 slot,
                 ticket: _,
                 request,
-            } => match self.read(&request) {
-                Ok(volume) => root.set_volume.do_send(SetVolume {
-                    slot,
-                    volume,
-                    part: None,
-                }),
-                Err(e) => self.log(format!("cannot use {}: {e}", request.path)),
-            },
+            } => self.read_opened(&root, slot, &request),
+            DownMsg::ReadVolume(m) => root.read_volume.do_send(m),
+            DownMsg::SetMaxGradient(m) => root.set_max_gradient.do_send(m),
             DownMsg::FreeVolume(m) => root.free_volume.do_send(m),
             DownMsg::SetTfun(m) => root.set_tfun.do_send(m),
             DownMsg::SetView(m) => root.set_view.do_send(m),
@@ -264,6 +290,15 @@ impl Handler<Incoming> for Host {
             _ => {}
         }
     }
+}
+
+/// The name a volume read from the file `info` describes gets: the file's basename (as
+/// [`vfleet::volume::load`] names it).
+fn volume_name(info: &VolumeInfo) -> String {
+    info.path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default()
 }
 
 /// Where the hosted root answers: sends each answer up to the parent's rank.

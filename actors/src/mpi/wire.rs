@@ -8,7 +8,12 @@
 //! * images ([`ImagePatch`]): only the bounding rectangle of the non-transparent pixels.
 //!
 //! A data volume in a `SetVolume` is already the receiving subtree's own part (the parent
-//! compositor cut it), so nothing more is trimmed there.
+//! compositor cut it), so nothing more is trimmed there. A volume read remotely
+//! (`load_remote_data`) travels as no voxel at all: a [`ReadVolume`] names the file and
+//! each ray caster reads its own part there.
+//!
+//! A packet longer than the chunk limit travels in several MPI messages (see
+//! [`super::chunk`]).
 
 use crate::fault::{Fault, FaultKind};
 use crate::messages::*;
@@ -65,6 +70,9 @@ pub enum Packet {
         /// What was read, or why not.
         result: Result<RemoteMeta, String>,
     },
+    /// A ray caster's rank → rank 0: what it read for a [`ReadVolume`], or why it could
+    /// not.
+    PartRead(PartRead),
     /// Rank 0 → every rank: how much have you sent so far?
     StatsRequest,
     /// The answer to [`Packet::StatsRequest`]: what this rank sent.
@@ -142,15 +150,20 @@ impl From<WireFault> for Fault {
 pub enum DownMsg {
     /// [`SetVolume`].
     SetVolume(SetVolume),
-    /// A volume read on the receiving rank by [`Packet::Open`], put at `slot`.
+    /// The volume described by [`Packet::Open`] on the receiving rank, put at `slot`:
+    /// the rank's subtree reads it there, each ray caster its own part.
     SetOpenedVolume {
         /// 0-based slot.
         slot: usize,
         /// The ticket of the [`Packet::Open`] that read it.
         ticket: u64,
-        /// The request, to read the file again if the volume is no longer held.
+        /// The request, to read the file's description again if it is no longer held.
         request: OpenRequest,
     },
+    /// [`ReadVolume`].
+    ReadVolume(ReadVolume),
+    /// [`SetMaxGradient`].
+    SetMaxGradient(SetMaxGradient),
     /// [`FreeVolume`].
     FreeVolume(FreeVolume),
     /// [`SetTransferFunction`].
@@ -214,12 +227,16 @@ pub struct OpenRequest {
     pub path: String,
     /// The world box the volume gets (semantics §3.4).
     pub bbox: BBox,
+    /// The whole volume's `G_max` (per unit world length), once the ray casters that read
+    /// it have told it; passed down when the file is read again (a rebuilt tree).
+    pub max_gradient: Option<f32>,
 }
 
 /// What rank 0 learns of a volume read remotely: everything but the voxels.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct RemoteMeta {
-    /// The volume, with no voxels (`data` is empty).
+    /// The volume, with no voxels (`data` is empty; `max_gradient` is 0 until the ray
+    /// casters have read their parts).
     pub shape: vfleet::volume::DataVolume,
     /// The file's description.
     pub info: vfleet::volume::VolumeInfo,

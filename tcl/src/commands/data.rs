@@ -176,8 +176,8 @@ pub fn cmd_replace_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> 
     Ok(Value::empty())
 }
 
-/// `load_remote_data path`: appends a data volume read on the top renderer's MPI rank
-/// (semantics §8.1; fails in local mode).
+/// `load_remote_data path`: appends a data volume read on the renderers' MPI ranks, each
+/// ray caster reading its own part (semantics §8.1; fails in local mode).
 pub fn cmd_load_remote_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 2, usage("load_remote_data"))?;
     session(interp, ctx)?
@@ -186,7 +186,7 @@ pub fn cmd_load_remote_data(interp: &mut Interp, ctx: ContextID, argv: &[Value])
     Ok(Value::empty())
 }
 
-/// `replace_remote_data index path`: as `replace_data`, read on the top renderer's rank.
+/// `replace_remote_data index path`: as `replace_data`, read on the renderers' ranks.
 pub fn cmd_replace_remote_data(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 3, usage("replace_remote_data"))?;
     let s = session(interp, ctx)?;

@@ -31,14 +31,16 @@ original did); an INDEX past the last volume is an error.",
     ),
     (
         "load_remote_data",
-        "Appends a data volume that the top renderer reads on its own MPI rank, so that the \
-voxels never pass through this process. Only under mpirun with renderers on other ranks \
-(a build with the mpi feature); otherwise it fails. PATH is a path on that rank's machine.",
+        "Appends a data volume read on the renderers' MPI ranks: each ray caster reads only \
+its own part of the file, so that the voxels never pass through this process and no rank \
+holds the whole volume. Only under mpirun with renderers on other ranks (a build with the \
+mpi feature); otherwise it fails. PATH is a path on the renderers' machines; a rank that \
+cannot read it fails the load, naming the rank.",
     ),
     (
         "replace_remote_data",
-        "As replace_data, with the volume read on the top renderer's MPI rank \
-(see load_remote_data).",
+        "As replace_data, with the volume read on the renderers' MPI ranks, each ray caster \
+its own part (see load_remote_data).",
     ),
     (
         "load_tfun",
