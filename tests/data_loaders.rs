@@ -592,9 +592,9 @@ fn bricks_of_cut_files_never_crash() {
         let mut errors = 0;
         for k in 1..32 {
             std::fs::write(&cut, &bytes[..bytes.len() * k / 32]).unwrap();
-            for r in [volume::read_info(&cut).map(|_| want.clone()), {
-                volume::read_brick(&cut, &last, None).map(|(b, _)| b)
-            }] {
+            let info = volume::read_info(&cut).map(|_| want.clone());
+            let brick = volume::read_brick(&cut, &last, None).map(|(b, _)| b);
+            for r in [info, brick] {
                 match r {
                     Ok(b) => assert_eq!(b, want, "{ext} cut {k}/32"),
                     Err(e) => {
