@@ -320,10 +320,19 @@ mod over_mpi {
         let h5 = d.join("demo.h5").display().to_string();
         vfleet::demo::write(&spec, Path::new(&h5)).unwrap();
         let whole: usize = dims.iter().product();
+        // A second picture with a GradTable, which divides by the whole volume's G_max
+        // (each ray caster first knows only its own part's).
+        let Some(grad) = shared_file("legacy/default_grad_tfun.tfn") else {
+            return;
+        };
         for (name, load) in [("local", "load_data"), ("remote", "load_remote_data")] {
             std::fs::write(
                 d.join(format!("{name}.tcl")),
-                picture_script(load, &h5, &tfn, &format!("{name}.tiff")),
+                format!(
+                    "{}load_tfun {}\nrender\nsave_image {name}-grad.tiff\n",
+                    picture_script(load, &h5, &tfn, &format!("{name}.tiff")),
+                    grad.display()
+                ),
             )
             .unwrap();
         }
@@ -372,12 +381,12 @@ mod over_mpi {
         }
         let (want, ..) = read_rgba(&d.join("local.tiff"));
         assert!(want.chunks(4).any(|p| p[3] > 0), "empty picture");
-        let (got, ..) = read_rgba(&d.join("remote.tiff"));
-        let off = got.iter().zip(&want).filter(|(a, b)| a != b).count();
-        assert_eq!(
-            off, 0,
-            "the load_remote_data picture differs from load_data's"
-        );
+        for f in ["", "-grad"] {
+            let (want, ..) = read_rgba(&d.join(format!("local{f}.tiff")));
+            let (got, ..) = read_rgba(&d.join(format!("remote{f}.tiff")));
+            let off = got.iter().zip(&want).filter(|(a, b)| a != b).count();
+            assert_eq!(off, 0, "remote{f}.tiff differs from load_data's picture");
+        }
         no_process_left(d);
     }
 
