@@ -9,7 +9,7 @@
 //! its part, the load fails naming that rank (`rank R: …`) and the tree is put back as it
 //! was.
 
-use super::{render_timeout, Session, SessionError};
+use super::{Session, SessionError};
 use std::sync::Arc;
 use vfleet::grid::BBox;
 use vfleet::volume::{DataVolume, VolumeInfo};
@@ -77,7 +77,7 @@ impl Session {
         let t = vfleet_actors::mpi::transport()
             .filter(|t| t.size() > 1 && self.distributed)
             .ok_or(None)?;
-        t.open_remote(file, bbox, render_timeout())
+        t.open_remote(file, bbox, super::render_timeout())
             .map_err(|e| Some(e.to_string()))
     }
 
@@ -97,7 +97,7 @@ impl Session {
     fn await_remote_parts(&mut self, vol: &Arc<DataVolume>, slot: usize) -> Result<(), String> {
         let t = vfleet_actors::mpi::transport().ok_or("no MPI transport")?;
         let got = t
-            .await_parts(vol, self.renderer.ray_casters(), render_timeout())
+            .await_parts(vol, self.renderer.ray_casters(), super::render_timeout())
             .map_err(|e| e.to_string())?;
         self.renderer.set_max_gradient(slot, got.max_gradient);
         let whole = vol.grid.len() as u64;
