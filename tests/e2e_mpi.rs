@@ -222,6 +222,36 @@ mod over_mpi {
         }
     }
 
+    /// The pipelined tree (tiles passed part to part, across ranks) with its parts spread
+    /// over K = 2 and 3 ranks gives the in-process picture exactly, and every compositor
+    /// reports its tiles.
+    #[test]
+    fn pipelined_tiles_across_ranks_give_the_in_process_picture() {
+        let Some((_, _, dir)) = case("") else { return };
+        let d = dir.path();
+        for n in [2, 3] {
+            let n_arg = n.to_string();
+            let out = run_vfleet(d, &["-q", "-n", &n_arg, "s.tcl"]);
+            ok(&format!("in-process -n {n}"), &out);
+            let (want, _, _) = read_rgba(&d.join("out.tiff"));
+            for k in [2, 3] {
+                std::fs::remove_file(d.join("out.tiff")).unwrap();
+                let out = run_mpi(d, k, &["-n", &n_arg, "s.tcl"], &[]).unwrap();
+                ok(&format!("mpirun -np {k} -n {n}"), &out);
+                let (got, _, _) = read_rgba(&d.join("out.tiff"));
+                let off = got.iter().zip(&want).filter(|(a, b)| a != b).count();
+                eprintln!("-np {k} -n {n}: {off} channel values differ from in-process");
+                assert_eq!(off, 0, "-np {k} -n {n}: the picture differs");
+                let err = String::from_utf8_lossy(&out.stderr);
+                for c in 1..n {
+                    let tag = format!("[compositor {c}/{}] pipeline: ", n - 1);
+                    assert!(err.contains(&tag), "{tag}: {err}");
+                }
+                no_process_left(d);
+            }
+        }
+    }
+
     #[test]
     fn load_remote_data_renders_what_load_data_renders() {
         let Some((hdf, tfn, dir)) = case("") else {

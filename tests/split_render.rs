@@ -227,3 +227,52 @@ fn split_demo_volume_rotated() {
         check_scene_within(&s, &label, &view, &RenderSettings::default(), 1_000);
     }
 }
+
+/// [`RayCaster::render_continue_rows`]: continuing a piece's rays band by band (bands of
+/// 8 rows, aligned with the engine's tiles, and of 5, not aligned; in reverse order) leaves
+/// bit for bit the states one `render_continue` of the whole view leaves, for every
+/// lighting-cache mode but first-come (whose bins depend on the whole image's order).
+#[test]
+fn continuing_rows_band_by_band_equals_the_whole_view() {
+    use vfleet::render::FastLightCache;
+    let s = demo_scene();
+    let mut view = View::new(Camera::for_bbox(&BBox::UNIT), 123, 97);
+    view.model = Mat3::from_axis_angle(Vec3::new(0.3, 1.0, 0.2).normalize(), 0.9);
+    let (front, back) = Brick::whole(s.full.dims).split(0);
+    let pieces = [piece(&s, front), piece(&s, back)];
+    for cache in [FastLightCache::PerGradient, FastLightCache::BinCentre] {
+        let mut settings = RenderSettings::default();
+        settings.fast_light_cache = cache;
+        let abort = AtomicBool::new(false);
+        let mut whole = RayStates::new(view.width, view.height);
+        for sv in &pieces {
+            RayCaster::new()
+                .render_continue(sv, &view, &settings, &abort, &mut whole)
+                .unwrap();
+        }
+        for rows in [8usize, 5] {
+            let mut banded = RayStates::new(view.width, view.height);
+            let w = view.width;
+            for sv in &pieces {
+                let bands: Vec<(usize, &mut [vfleet::render::RayState])> = banded
+                    .states
+                    .chunks_mut(w * rows)
+                    .enumerate()
+                    .map(|(b, st)| (b * rows, st))
+                    .collect();
+                for (y0, st) in bands.into_iter().rev() {
+                    RayCaster::new()
+                        .render_continue_rows(sv, &view, &settings, &abort, y0, st)
+                        .unwrap();
+                }
+            }
+            assert!(banded == whole, "{cache:?}, bands of {rows} rows");
+            assert_eq!(banded.to_image(), whole.to_image());
+        }
+        // A band that is not whole rows of the view is refused.
+        let mut odd = vec![vfleet::render::RayState::CLEAR; view.width + 1];
+        assert!(RayCaster::new()
+            .render_continue_rows(&pieces[0], &view, &settings, &abort, 0, &mut odd)
+            .is_err());
+    }
+}

@@ -10,17 +10,36 @@
 //! every compositor with "over", nearer half first. That cannot give the unsplit picture:
 //! a ray's Opacity-Limit stop and its accuracy test depend on the opacity gathered in front
 //! of it, which a leaf rendering alone does not know (measured on vortices.hdf: about 2 %
-//! of the pixels differ, by up to 26 levels). So here the children are run front to back:
-//! the compositor hands the rays of the view ([`vfleet::render::RayStates`]) to the child
-//! the rays meet first, then what comes back to the other child, and pushes the result up
-//! (as an image at the root). Each leaf continues the unsplit ray exactly, so the picture
-//! is the local mode's. Leaves of one frame then trace one after the other, each on all the
-//! threads of the tree's shared pool (see the service module); across machines (the MPI
-//! transport) the same protocol holds, and more ranks buy memory rather than frame time
-//! until several frames are kept in flight.
+//! of the pixels differ, by up to 26 levels). So here the rays are passed front to back:
+//! every ray ([`vfleet::render::RayState`]) goes through the child the rays meet first,
+//! then through the other, and each leaf continues the unsplit ray exactly
+//! ([`vfleet::render::RayCaster::render_continue_rows`]), so the picture is the local
+//! mode's, bit for bit.
+//!
+//! # Pipelined tiles
+//!
+//! The rays do not travel as one image but as [`Tile`]s, bands of [`PIPELINE_ROWS`] image
+//! rows, so that the parts of a frame work at the same time: while the back part continues
+//! tile t − 1, the front part continues tile t. The root cuts the view into tiles, top to
+//! bottom, sends them all to its first child at once, then the frame's end ([`Trace`]
+//! without a tile). Each compositor keeps, per tile, how many of its two children the
+//! tile has been through: a tile back from the first child goes on to the second, one back
+//! from the second goes up (at the root: into the image). A tile whose rays have all
+//! ended (every ray stopped by the Opacity Limit) goes no further back: it is returned up
+//! at once and counted as stopped early. A child's end answer ([`Traced`] without a tile)
+//! comes after all its tiles; the first child's sends the end on to the second, the
+//! second's completes the compositor's frame (`Compositing done`, and a `pipeline:` line
+//! with the tiles that passed and those stopped early). A leaf traces its tiles in arrival
+//! order on its engine thread; the ray casters of one process share one pool (see the
+//! service module), across ranks (the MPI transport) each has its own.
+//!
+//! The frame's time then approaches the busiest part's tracing time plus one tile's,
+//! instead of the parts' sum. With the first-come fast-lighting cache, whose bins depend
+//! on the order of the whole image, a frame is one tile (the parts take turns, as before
+//! tiles, and the picture stays the one the whole-view pass gives).
 //!
 //! Nobody polls: every step is a pushed message. A child's failure is passed up at once
-//! naming that child, and the frame is given up.
+//! naming that child, and the frame is given up (its later tiles are dropped).
 
 use crate::handle::RendererHandle;
 use crate::messages::*;
@@ -30,7 +49,24 @@ use std::sync::Arc;
 use std::time::Instant;
 use vfleet::composite::low_half_first;
 use vfleet::partition::{Brick, GHOST};
-use vfleet::render::{RayStates, ScreenRect, View};
+use vfleet::render::{FastLightCache, RayState, RayStates, RenderSettings, ScreenRect, View};
+
+/// Image rows per tile of the pipeline (see the module docs), chosen by measurement
+/// (`bench/mpi_bench.sh`, 256³ demo volume at 512², `-T 1`, on a 2-core VM): a tile has
+/// to be long enough that its message, its `Tracer` set-up and the hand-over between parts
+/// stay small against its tracing (at 4 rows the messages of two parts on one rank cost
+/// about a tenth of the frame), and short enough that the back part does not wait long for
+/// the first tile nor the front one idle while the back one finishes the last (with 64
+/// rows, an eighth of the image, the fill and drain cost about a tile's time each). Tiles
+/// go top to bottom: the view's first and last rows mostly miss the volume, so the first
+/// and last tiles, which one part traces while the other waits, are the cheap ones; the
+/// first part gets them all at once and queues them, which costs nothing in the parts
+/// behind (each traces in arrival order). `VFLEET_TILE_ROWS` overrides it (measurements).
+pub const PIPELINE_ROWS: usize = 16;
+
+/// The most bytes of ray states one tile may carry, so that it travels well under MPI's
+/// 32-bit message count (2³¹ − 1) whatever the view's width.
+const MAX_TILE_BYTES: usize = 1 << 28;
 
 /// Who asked for the frame in flight.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -46,8 +82,16 @@ struct Frame {
     asker: Asker,
     /// The children in the order the rays meet them.
     order: [usize; 2],
-    /// How many children have answered.
-    done: usize,
+    /// Per tile (by index): how many of the two children it has been through (2: done).
+    progress: Vec<u8>,
+    /// Tiles received (from the parent, or cut at the root).
+    tiles: usize,
+    /// Tiles returned up before the second child, all their rays ended.
+    stopped: usize,
+    /// Which children (by position in `order`) answered the frame's end.
+    ended: [bool; 2],
+    /// The root's image being assembled from the returned tiles.
+    image: Option<RayStates>,
     rect: Option<ScreenRect>,
     aborted: bool,
     wall: Instant,
@@ -66,7 +110,11 @@ pub struct Compositor {
     /// Why the volume could not be shared out, reported at the next frame.
     volume_error: Option<String>,
     view: Option<View>,
+    /// The settings last set (the first-come lighting cache asks for one tile).
+    settings: Option<RenderSettings>,
     current: Option<Frame>,
+    /// The last frame given up after a failure: its late messages are dropped.
+    failed_upto: u64,
     /// The root's ray states of the last frame, kept for the next (a fresh 5 MB buffer
     /// per frame costs its page faults every time).
     spare: Option<RayStates>,
@@ -84,7 +132,9 @@ impl Compositor {
             part: None,
             volume_error: None,
             view: None,
+            settings: None,
             current: None,
+            failed_upto: 0,
             spare: None,
         }
     }
@@ -99,6 +149,7 @@ impl Compositor {
 
     fn fail(&mut self, frame: u64, from: RendererId, text: String, fatal: bool) {
         self.current = None;
+        self.failed_upto = self.failed_upto.max(frame);
         self.out.failed.do_send(RenderFailed {
             frame,
             from,
@@ -141,9 +192,12 @@ impl Compositor {
         }
     }
 
-    fn start(&mut self, frame: u64, states: RayStates, asker: Asker) {
+    /// Starts frame `frame` for `asker` (the root assembles into `image`); false when it
+    /// cannot be rendered (the failure is reported).
+    fn start(&mut self, frame: u64, asker: Asker, image: Option<RayStates>) -> bool {
         if let Some(e) = self.volume_error.clone() {
-            return self.fail(frame, self.id.clone(), e, false);
+            self.fail(frame, self.id.clone(), e, false);
+            return false;
         }
         let (Some(part), Some(view)) = (self.part, self.view) else {
             let what = if self.part.is_none() {
@@ -151,7 +205,8 @@ impl Compositor {
             } else {
                 "no view set"
             };
-            return self.fail(frame, self.id.clone(), what.into(), false);
+            self.fail(frame, self.id.clone(), what.into(), false);
+            return false;
         };
         let (lo, _) = part.owned.split(self.axis);
         let plane = lo.bbox(&part.full).max[self.axis];
@@ -168,15 +223,130 @@ impl Compositor {
             frame,
             asker,
             order,
-            done: 0,
+            progress: Vec::new(),
+            tiles: 0,
+            stopped: 0,
+            ended: [false; 2],
+            image,
             rect: None,
             aborted: false,
             wall: Instant::now(),
             cpu: cpu_times(),
         });
-        self.children[order[0]]
+        true
+    }
+
+    /// Whether a frame's message belongs to the frame in flight, starting it (for the
+    /// parent) when it is the first of a new frame.
+    fn in_flight(&mut self, frame: u64) -> bool {
+        if self.current.as_ref().is_some_and(|f| f.frame == frame) {
+            return true;
+        }
+        frame > self.failed_upto && self.start(frame, Asker::Parent, None)
+    }
+
+    /// A tile entering this compositor: sent to the child the rays meet first.
+    fn enter(&mut self, frame: u64, tile: Tile) {
+        let f = self.current.as_mut().expect("frame in flight");
+        if f.progress.len() <= tile.index {
+            f.progress.resize(tile.index + 1, 2);
+        }
+        f.progress[tile.index] = 0;
+        f.tiles += 1;
+        let first = f.order[0];
+        self.children[first].trace.do_send(Trace {
+            frame,
+            tile: Some(tile),
+        });
+    }
+
+    /// The parent's end of the frame: passed to the first child, behind its tiles.
+    fn end_of_tiles(&mut self, frame: u64) {
+        let first = self.current.as_ref().expect("frame in flight").order[0];
+        self.children[first]
             .trace
-            .do_send(Trace { frame, states });
+            .do_send(Trace { frame, tile: None });
+    }
+
+    /// A tile done here (through both children, or stopped early): up to the parent, or
+    /// into the root's image.
+    fn leave(&mut self, tile: Tile, rect: Option<ScreenRect>, aborted: bool) {
+        let f = self.current.as_mut().expect("frame in flight");
+        match f.asker {
+            Asker::Root => {
+                if let Some(img) = f.image.as_mut() {
+                    let at = tile.y0 * img.width;
+                    let n = tile.rays.states.len();
+                    if img.width == tile.rays.width && at + n <= img.states.len() {
+                        img.states[at..at + n].copy_from_slice(&tile.rays.states);
+                    }
+                }
+            }
+            Asker::Parent => self.out.traced.do_send(Traced {
+                frame: f.frame,
+                from: self.id.clone(),
+                tile: Some(tile),
+                rect,
+                aborted,
+            }),
+        }
+    }
+
+    /// Both children answered the frame's end: every tile is done.
+    fn finish(&mut self) {
+        let f = self.current.take().expect("frame in flight");
+        let cpu = cpu_times();
+        self.log(format!(
+            "Compositing done; {}u {}s {:5.3}WC",
+            seconds_text(cpu.0 - f.cpu.0),
+            seconds_text(cpu.1 - f.cpu.1),
+            f.wall.elapsed().as_secs_f64()
+        ));
+        self.log(format!(
+            "pipeline: {} tiles, {} stopped early",
+            f.tiles, f.stopped
+        ));
+        match f.asker {
+            Asker::Root => {
+                let image = f.image.expect("the root assembles an image");
+                self.out.rendered.do_send(Rendered {
+                    frame: f.frame,
+                    from: self.id.clone(),
+                    image: image.to_image(),
+                    rect: f.rect,
+                    aborted: f.aborted,
+                });
+                self.spare = Some(image);
+            }
+            Asker::Parent => self.out.traced.do_send(Traced {
+                frame: f.frame,
+                from: self.id.clone(),
+                tile: None,
+                rect: f.rect,
+                aborted: f.aborted,
+            }),
+        }
+    }
+
+    /// Rows per tile for a `width`-pixel view: [`PIPELINE_ROWS`] (or `VFLEET_TILE_ROWS`),
+    /// the whole view with the first-come lighting cache, and never more than
+    /// [`MAX_TILE_BYTES`] of states.
+    fn tile_rows(&self, width: usize, height: usize) -> usize {
+        let first_come = self.settings.is_some_and(|s| {
+            s.options.use_light
+                && s.options.fast_light
+                && s.fast_light_cache == FastLightCache::FirstCome
+        });
+        let wanted = if first_come {
+            height
+        } else {
+            std::env::var("VFLEET_TILE_ROWS")
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(PIPELINE_ROWS)
+        };
+        let most = MAX_TILE_BYTES / (width.max(1) * std::mem::size_of::<RayState>().max(1));
+        wanted.min(most).max(1)
     }
 }
 
@@ -218,7 +388,8 @@ macro_rules! fan_out {
 fan_out!(FreeVolume, free_volume);
 fan_out!(SetTransferFunction, set_tfun);
 fan_out!(SetView, set_view, |s, m| s.view = Some(m.view));
-fan_out!(SetSettings, set_settings);
+fan_out!(SetSettings, set_settings, |s, m| s.settings =
+    Some(m.settings));
 fan_out!(Abort, abort);
 
 impl Handler<Render> for Compositor {
@@ -227,21 +398,41 @@ impl Handler<Render> for Compositor {
         let Some(view) = self.view else {
             return self.fail(msg.frame, self.id.clone(), "no view set".into(), false);
         };
-        let states = match self.spare.take() {
-            Some(mut s) if (s.width, s.height) == (view.width, view.height) => {
+        let (w, h) = (view.width, view.height);
+        let image = match self.spare.take() {
+            Some(mut s) if (s.width, s.height) == (w, h) => {
                 s.clear();
                 s
             }
-            _ => RayStates::new(view.width, view.height),
+            _ => RayStates::new(w, h),
         };
-        self.start(msg.frame, states, Asker::Root);
+        let frame = msg.frame;
+        if !self.start(frame, Asker::Root, Some(image)) {
+            return;
+        }
+        let rows = self.tile_rows(w, h);
+        for (index, y0) in (0..h).step_by(rows).enumerate() {
+            let tile = Tile {
+                index,
+                y0,
+                rays: RayStates::new(w, rows.min(h - y0)),
+            };
+            self.enter(frame, tile);
+        }
+        self.end_of_tiles(frame);
     }
 }
 
 impl Handler<Trace> for Compositor {
     type Result = ();
     fn handle(&mut self, msg: Trace, _: &mut Context<Self>) {
-        self.start(msg.frame, msg.states, Asker::Parent);
+        if !self.in_flight(msg.frame) {
+            return;
+        }
+        match msg.tile {
+            Some(tile) => self.enter(msg.frame, tile),
+            None => self.end_of_tiles(msg.frame),
+        }
     }
 }
 
@@ -251,47 +442,44 @@ impl Handler<Traced> for Compositor {
         let Some(f) = self.current.as_mut() else {
             return; // a frame given up after a failure
         };
-        if f.frame != msg.frame || msg.from != self.children[f.order[f.done]].id {
+        if f.frame != msg.frame {
             return;
         }
+        let Some(pos) = (0..2).find(|&p| self.children[f.order[p]].id == msg.from) else {
+            return;
+        };
         f.rect = ScreenRect::union(f.rect, msg.rect);
         f.aborted |= msg.aborted;
-        f.done += 1;
-        if f.done == 1 {
-            let next = f.order[1];
-            self.children[next].trace.do_send(Trace {
+        let Some(tile) = msg.tile else {
+            f.ended[pos] = true;
+            if pos == 0 {
+                let second = f.order[1];
+                self.children[second].trace.do_send(Trace {
+                    frame: msg.frame,
+                    tile: None,
+                });
+            } else if f.ended[0] {
+                self.finish();
+            }
+            return;
+        };
+        if f.progress.get(tile.index) != Some(&(pos as u8)) {
+            return; // not a tile this child was given
+        }
+        if pos == 0 && !tile.all_ended() {
+            f.progress[tile.index] = 1;
+            let second = f.order[1];
+            self.children[second].trace.do_send(Trace {
                 frame: msg.frame,
-                states: msg.states,
+                tile: Some(tile),
             });
             return;
         }
-        let f = self.current.take().expect("frame in flight");
-        let cpu = cpu_times();
-        self.log(format!(
-            "Compositing done; {}u {}s {:5.3}WC",
-            seconds_text(cpu.0 - f.cpu.0),
-            seconds_text(cpu.1 - f.cpu.1),
-            f.wall.elapsed().as_secs_f64()
-        ));
-        match f.asker {
-            Asker::Root => {
-                self.out.rendered.do_send(Rendered {
-                    frame: f.frame,
-                    from: self.id.clone(),
-                    image: msg.states.to_image(),
-                    rect: f.rect,
-                    aborted: f.aborted,
-                });
-                self.spare = Some(msg.states);
-            }
-            Asker::Parent => self.out.traced.do_send(Traced {
-                frame: f.frame,
-                from: self.id.clone(),
-                states: msg.states,
-                rect: f.rect,
-                aborted: f.aborted,
-            }),
+        if pos == 0 {
+            f.stopped += 1;
         }
+        f.progress[tile.index] = 2;
+        self.leave(tile, msg.rect, msg.aborted);
     }
 }
 

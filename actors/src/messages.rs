@@ -70,19 +70,45 @@ pub struct Part {
     pub full: Grid,
 }
 
-/// Continue the rays of a view through this renderer's part of the volume, front to
-/// back, starting from `states` (what the parts in front of it left): the way a split tree
-/// renders (see the compositor module). Answered with [`Traced`].
+/// A band of whole image rows of a frame's view, on its way through the parts of a split
+/// tree front to back (see the compositor module): the rays of rows `y0 .. y0 +
+/// rays.height` (row 0 at the top), as the parts they have been through left them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Tile {
+    /// The tile's number in its frame (0-based; tiles are numbered from the top).
+    pub index: usize,
+    /// The tile's first image row (row 0 at the top of the view).
+    pub y0: usize,
+    /// The rays of its rows: `rays.width` is the view's width in pixels, `rays.height`
+    /// the number of rows.
+    pub rays: RayStates,
+}
+
+impl Tile {
+    /// Whether every ray of the tile has ended (been stopped by the Opacity Limit): the
+    /// parts behind would change none of them.
+    pub fn all_ended(&self) -> bool {
+        self.rays.states.iter().all(|s| s.terminated)
+    }
+}
+
+/// Continue the rays of one tile of a view through this renderer's part of the volume,
+/// front to back, starting from what the parts in front of it left; `tile: None` says
+/// that no more tiles of `frame` will come to this renderer. A split tree's renderers get
+/// the tiles of a frame one by one, in order, then the end (see the compositor module).
+/// Each tile is answered with a [`Traced`] carrying it, the end with a [`Traced`] without
+/// one once every tile has been answered.
 #[derive(Clone, Debug, Serialize, Deserialize, Message)]
 #[rtype(result = "()")]
 pub struct Trace {
     /// Frame number.
     pub frame: u64,
-    /// The rays as they enter this part.
-    pub states: RayStates,
+    /// The tile's rays as they enter this part; `None`: the frame's end.
+    pub tile: Option<Tile>,
 }
 
-/// The answer to [`Trace`]: the rays as they leave this renderer's part.
+/// The answer to [`Trace`]: a tile's rays as they leave this renderer's part, or (`tile:
+/// None`) the answer to the frame's end, sent after every tile of the frame.
 #[derive(Clone, Debug, Serialize, Deserialize, Message)]
 #[rtype(result = "()")]
 pub struct Traced {
@@ -90,11 +116,12 @@ pub struct Traced {
     pub frame: u64,
     /// Who traced.
     pub from: RendererId,
-    /// The rays as they leave.
-    pub states: RayStates,
-    /// The pixels whose rays met this part (and the parts before it in this subtree).
+    /// The tile's rays as they leave; `None`: this renderer is done with the frame.
+    pub tile: Option<Tile>,
+    /// The pixels (whole-view coordinates) whose rays met this part (and the parts before
+    /// it in this subtree): of this tile, or of the whole frame with the end answer.
     pub rect: Option<ScreenRect>,
-    /// Whether an [`Abort`] stopped the tracing (the states hold what was finished).
+    /// Whether an [`Abort`] stopped the tracing (the rays hold what was finished).
     pub aborted: bool,
 }
 

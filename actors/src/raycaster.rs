@@ -11,6 +11,7 @@ use actix::{Actor, Addr, Context, Handler, Recipient};
 use crossbeam_channel::{unbounded, Sender};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Arc;
+use std::time::{Duration, Instant};
 use vfleet::render::{RenderSettings, View};
 use vfleet::sample::SampleVolume;
 use vfleet::tfun::{EvalRegion, TransferFunction};
@@ -76,7 +77,8 @@ impl RayCaster {
     }
 
     /// A ray caster whose tracing and sample-volume builds run on `pool` (shared, for
-    /// instance, by every ray caster of a tree, which trace one after another), or on the
+    /// instance, by every ray caster of a tree in one process, which trace their tiles at
+    /// the same time: each job is one `install` on it), or on the
     /// global rayon pool when `None`. Its engine — state and message order — keeps a
     /// thread of its own either way.
     pub fn with_pool(
@@ -164,6 +166,23 @@ struct Engine {
     view: Option<View>,
     settings: RenderSettings,
     caster: vfleet::render::RayCaster,
+    /// The frame whose tiles are being traced (a split tree's pass), if any.
+    pass: Option<Pass>,
+}
+
+/// A leaf's share of one frame of a split tree: the tiles it traced so far.
+struct Pass {
+    frame: u64,
+    /// The frame failed here (already reported): its remaining tiles are dropped.
+    failed: bool,
+    /// Tiles traced.
+    tiles: usize,
+    /// Wall time spent tracing them (the engine's busy time in this frame).
+    busy: Duration,
+    /// User and system CPU seconds of the process while tracing them.
+    cpu: (f64, f64),
+    rect: Option<vfleet::render::ScreenRect>,
+    aborted: bool,
 }
 
 impl Engine {
@@ -186,6 +205,7 @@ impl Engine {
             view: None,
             settings: RenderSettings::default(),
             caster: vfleet::render::RayCaster::new(),
+            pass: None,
         }
     }
 
@@ -227,17 +247,11 @@ impl Engine {
                 Ok(r) => self.out.rendered.do_send(r),
                 Err((text, fatal)) => self.fail(frame, text, fatal),
             },
-            Job::Trace(t) => {
-                let frame = t.frame;
-                match self.guarded(|e| e.trace(t)) {
-                    Ok(r) => self.out.traced.do_send(r),
-                    Err((text, fatal)) => self.fail(frame, text, fatal),
-                }
-            }
+            Job::Trace(t) => self.trace_step(t),
         }
     }
 
-    /// Rebuilds the sample volume if the data or the transfer function changed.
+    /// Reports a failure of `frame` up (an injected hang stays silent).
     fn fail(&self, frame: u64, text: String, fatal: bool) {
         if text.ends_with(crate::fault::HANG_MARK) {
             // An injected hang: the frame is dropped without any answer.
@@ -385,22 +399,107 @@ impl Engine {
         Ok(out)
     }
 
-    fn trace(&mut self, msg: Trace) -> Result<Traced, String> {
-        let Trace { frame, mut states } = msg;
-        let out = self.timed(
-            frame,
-            |o: &vfleet::render::PassOutput| o.aborted,
-            |rc, sv, view, settings, abort| {
-                rc.render_continue(sv, view, settings, abort, &mut states)
-            },
-        )?;
-        Ok(Traced {
-            frame,
-            from: self.id.clone(),
-            states,
-            rect: out.rect,
-            aborted: out.aborted,
-        })
+    /// One step of a split tree's frame: the first message of a frame starts it (the
+    /// abort flag, the sample volume, the `render started` line, a planted fault); each
+    /// tile is traced at once, in arrival order, and sent on; the end logs the frame's
+    /// `render complete` (or `render aborted`) line with the CPU time spent tracing, a
+    /// `pipeline:` line with the tiles traced and the busy (tracing) wall time, and is
+    /// answered. After a failure the frame's remaining messages are dropped.
+    fn trace_step(&mut self, msg: Trace) {
+        let Trace { frame, tile } = msg;
+        if self.pass.as_ref().map(|p| p.frame) != Some(frame) {
+            let failed = match self.guarded(|e| e.begin(frame).map(|_| ())) {
+                Ok(()) => false,
+                Err((text, fatal)) => {
+                    self.fail(frame, text, fatal);
+                    true
+                }
+            };
+            self.pass = Some(Pass {
+                frame,
+                failed,
+                tiles: 0,
+                busy: Duration::ZERO,
+                cpu: (0.0, 0.0),
+                rect: None,
+                aborted: false,
+            });
+        }
+        if self.pass.as_ref().is_some_and(|p| p.failed) {
+            if tile.is_none() {
+                self.pass = None;
+            }
+            return;
+        }
+        let Some(mut tile) = tile else {
+            let p = self.pass.take().expect("a pass in progress");
+            let how = if p.aborted { "aborted" } else { "complete" };
+            self.log(format!(
+                "render {how}: {}u   {}s",
+                seconds_text(p.cpu.0),
+                seconds_text(p.cpu.1)
+            ));
+            self.log(format!(
+                "pipeline: {} tiles traced, busy {:5.3}WC",
+                p.tiles,
+                p.busy.as_secs_f64()
+            ));
+            self.out.traced.do_send(Traced {
+                frame,
+                from: self.id.clone(),
+                tile: None,
+                rect: p.rect,
+                aborted: p.aborted,
+            });
+            return;
+        };
+        let (wall, c0) = (Instant::now(), cpu_times());
+        match self.guarded(|e| e.trace_rows(&mut tile)) {
+            Ok(out) => {
+                let c1 = cpu_times();
+                let p = self.pass.as_mut().expect("a pass in progress");
+                p.tiles += 1;
+                p.busy += wall.elapsed();
+                p.cpu = (p.cpu.0 + c1.0 - c0.0, p.cpu.1 + c1.1 - c0.1);
+                p.rect = vfleet::render::ScreenRect::union(p.rect, out.rect);
+                p.aborted |= out.aborted;
+                self.out.traced.do_send(Traced {
+                    frame,
+                    from: self.id.clone(),
+                    tile: Some(tile),
+                    rect: out.rect,
+                    aborted: out.aborted,
+                });
+            }
+            Err((text, fatal)) => {
+                if let Some(p) = self.pass.as_mut() {
+                    p.failed = true;
+                }
+                self.fail(frame, text, fatal);
+            }
+        }
+    }
+
+    /// Continues the rays of `tile` through this leaf's part.
+    fn trace_rows(&mut self, tile: &mut Tile) -> Result<vfleet::render::PassOutput, String> {
+        let view = self.view.ok_or("no view set")?;
+        let sv = self.sample.as_ref().ok_or("no sample volume")?;
+        if tile.rays.width != view.width {
+            return Err(format!(
+                "a tile {} pixels wide does not fit the view's {}",
+                tile.rays.width, view.width
+            ));
+        }
+        self.caster
+            .render_continue_rows(
+                sv,
+                &view,
+                &self.settings,
+                &self.abort.flag,
+                tile.y0,
+                &mut tile.rays.states,
+            )
+            .map_err(|e| e.to_string())
     }
 
     fn render(&mut self, frame: u64) -> Result<Rendered, String> {

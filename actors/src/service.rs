@@ -3,9 +3,12 @@
 //! children granted `⌊p/2⌋` and `p − ⌊p/2⌋`; `p = 1` is a [`RayCaster`]. Ray casters are
 //! numbered `raycaster 1/N … N/N` and compositors `compositor 1/(N−1) …` in tree order.
 //!
-//! The ray casters of one tree share one pool of `-T` threads: they trace one after
-//! another (see the compositor module), so a pool each would only leave idle workers
-//! spinning against the one at work. Each keeps its own engine thread for its state.
+//! The ray casters of one tree in one process share one pool of `-T` threads: they trace
+//! their tiles at the same time (see the compositor module), each tile one `install` on
+//! the pool from the leaf's own engine thread, so `-T` stays the threads the tree keeps
+//! busy, and a pool each would only add workers fighting for the same cores. The tiles of
+//! the leaves are interleaved on the pool's threads, but every ray is continued by the
+//! same code from the same state, so the picture does not depend on that interleaving.
 
 use crate::compositor::Compositor;
 use crate::fault::Fault;
@@ -67,8 +70,8 @@ struct Builder<'a> {
     /// Threads per ray caster (`-T`; 0: all cores), passed on to other ranks.
     #[cfg_attr(not(feature = "mpi"), allow(dead_code))]
     threads: usize,
-    /// The threads every ray caster of the tree in this process traces on (they take
-    /// turns).
+    /// The threads every ray caster of the tree in this process traces on (their tiles
+    /// share them).
     pool: Option<Arc<rayon::ThreadPool>>,
     fault: Option<Fault>,
     logger: Addr<Logger>,

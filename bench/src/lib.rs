@@ -43,10 +43,22 @@ pub fn synthetic_renderer(
     threads: usize,
     size: usize,
 ) -> std::io::Result<vfleet_actors::LocalRenderer> {
+    synthetic_renderer_logged(vol, procs, threads, size, None)
+}
+
+/// [`synthetic_renderer`], copying every log line (those of other MPI ranks too) to `tap`.
+pub fn synthetic_renderer_logged(
+    vol: &std::sync::Arc<vfleet::volume::DataVolume>,
+    procs: usize,
+    threads: usize,
+    size: usize,
+    tap: Option<crossbeam_channel::Sender<String>>,
+) -> std::io::Result<vfleet_actors::LocalRenderer> {
     let mut r = vfleet_actors::LocalRenderer::start(vfleet_actors::RendererConfig {
         threads,
         quiet: true,
         procs,
+        log_tap: tap,
         ..Default::default()
     })?;
     r.set_volume(0, vol.clone());
@@ -55,4 +67,54 @@ pub fn synthetic_renderer(
     let camera = vfleet::camera::Camera::for_bbox(&vfleet::grid::BBox::UNIT);
     r.set_view(vfleet::render::View::new(camera, size, size));
     Ok(r)
+}
+
+/// What the `pipeline:` log lines of a split tree's frames say (see the compositor module
+/// of vfleet-actors): per ray caster (`raycaster i/N`, in order) its busy (tracing) wall
+/// time in each frame, in seconds, and over all compositors the tiles that passed them and
+/// those stopped early by occlusion.
+#[derive(Clone, Debug, Default)]
+pub struct PipelineLog {
+    /// `(ray caster, busy seconds of each frame, in order)`.
+    pub busy: Vec<(String, Vec<f64>)>,
+    /// Tiles that entered a compositor, over all compositors and frames.
+    pub tiles: usize,
+    /// Of those, the tiles stopped early (not sent to the part behind).
+    pub stopped: usize,
+}
+
+impl PipelineLog {
+    /// Reads the `pipeline:` lines among `lines` (with or without a `[rank r] ` prefix).
+    pub fn read<'a>(lines: impl IntoIterator<Item = &'a str>) -> PipelineLog {
+        let mut out = PipelineLog::default();
+        for line in lines {
+            let Some(at) = line.find("] pipeline: ") else {
+                continue;
+            };
+            let who = line[..at].rsplit('[').next().unwrap_or("").to_string();
+            let rest = &line[at + "] pipeline: ".len()..];
+            let word = |i: usize| rest.split([' ', ',']).filter(|s| !s.is_empty()).nth(i);
+            if who.starts_with("raycaster") {
+                // `T tiles traced, busy 0.123WC`
+                let busy = word(4)
+                    .and_then(|w| w.trim_end_matches("WC").parse::<f64>().ok())
+                    .unwrap_or(0.0);
+                match out.busy.iter_mut().find(|(w, _)| *w == who) {
+                    Some((_, v)) => v.push(busy),
+                    None => out.busy.push((who, vec![busy])),
+                }
+            } else {
+                // `T tiles, S stopped early`
+                out.tiles += word(0).and_then(|w| w.parse::<usize>().ok()).unwrap_or(0);
+                out.stopped += word(2).and_then(|w| w.parse::<usize>().ok()).unwrap_or(0);
+            }
+        }
+        out.busy.sort_by_key(|(w, _)| {
+            w.split([' ', '/'])
+                .nth(1)
+                .and_then(|i| i.parse::<usize>().ok())
+                .unwrap_or(0)
+        });
+        out
+    }
 }

@@ -481,6 +481,46 @@ impl RayCaster {
         })
     }
 
+    /// Continues only image rows `y0 .. y0 + states.len() / view.width` (row 0 at the
+    /// top) of `view`: `states` holds those rows' rays, row-major, as they left the pieces
+    /// in front of this one. Every ray takes exactly the steps [`RayCaster::render_continue`]
+    /// gives it (rays stopped by the Opacity Limit are skipped at the cost of one flag
+    /// test), so continuing the bands of an image one by one, in any order, leaves the
+    /// same states as one call for the whole view. The one exception is
+    /// [`FastLightCache::FirstCome`], whose bins depend on the order of the whole image:
+    /// a band is then traced on its own in the original's order (rows from the bottom)
+    /// with bins of its own, the whole view as [`RayCaster::render_continue`]. The
+    /// returned rectangle is in whole-image pixels; `abort` is checked before every
+    /// [`TILE_ROWS`] rows.
+    ///
+    /// Errors as [`RayCaster::render_continue`]; [`RenderError::StatesSize`] (with the
+    /// band's width and height) when `states` is not whole rows inside the view.
+    pub fn render_continue_rows(
+        &mut self,
+        sv: &SampleVolume,
+        view: &View,
+        settings: &RenderSettings,
+        abort: &AtomicBool,
+        y0: usize,
+        states: &mut [RayState],
+    ) -> Result<PassOutput, RenderError> {
+        let w = view.width;
+        let rows = if w == 0 { 0 } else { states.len() / w };
+        if w == 0 || rows * w != states.len() || y0 + rows > view.height {
+            return Err(RenderError::StatesSize {
+                width: w,
+                height: rows,
+            });
+        }
+        let tracer = self.tracer(sv, view, settings)?;
+        let (stats, rect, aborted) = tracer.render_rows(y0, states, abort);
+        Ok(PassOutput {
+            rect,
+            stats,
+            aborted,
+        })
+    }
+
     /// Everything a render of `sv` by `view` needs, checked.
     fn tracer<'a>(
         &mut self,
@@ -725,6 +765,71 @@ impl<'a> Tracer<'a> {
                 if abort.load(Ordering::Relaxed) {
                     return (RenderStats::default(), None, true);
                 }
+                #[cfg(target_arch = "x86_64")]
+                if v3 {
+                    // SAFETY: the processor has the instructions `tile_v3` is compiled for.
+                    let (stats, rect) = unsafe { cpu::tile_v3(self, tile, px) };
+                    return (stats, rect, false);
+                }
+                let (stats, rect) = self.tile(tile, px);
+                (stats, rect, false)
+            })
+            .collect();
+        let mut stats = RenderStats::default();
+        let mut rect = None;
+        let mut aborted = false;
+        for (s, r, a) in &results {
+            stats.add(s);
+            rect = ScreenRect::union(rect, *r);
+            aborted |= *a;
+        }
+        (stats, rect, aborted)
+    }
+
+    /// [`RayCaster::render_continue_rows`]: rows `y0 ..` of the view, whose states are
+    /// `out`, over units of [`TILE_ROWS`] rows in parallel (the same per-tile code as
+    /// [`Tracer::render_tiles`] when `y0` is a multiple of [`TILE_ROWS`], row by row
+    /// otherwise). The whole view goes to [`Tracer::render_tiles`] itself.
+    fn render_rows(
+        &self,
+        y0: usize,
+        out: &mut [RayState],
+        abort: &AtomicBool,
+    ) -> (RenderStats, Option<ScreenRect>, bool) {
+        let w = self.rays.width;
+        if y0 == 0 && out.len() == w * self.rays.height {
+            return self.render_tiles(out, abort);
+        }
+        if matches!(self.lighting, Lighting::FastFirstCome(..)) {
+            first_come::set_band(0);
+            let (mut stats, mut rect) = (RenderStats::default(), None);
+            for (r, row) in out.chunks_mut(w).enumerate().rev() {
+                if abort.load(Ordering::Relaxed) {
+                    return (stats, rect, true);
+                }
+                let (s, rr) = self.tile_row(y0 + r, row);
+                stats.add(&s);
+                rect = ScreenRect::union(rect, rr);
+            }
+            return (stats, rect, false);
+        }
+        let v3 = cpu::has_x86_64_v3();
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = v3; // always false there
+        let aligned = y0 % TILE_ROWS == 0;
+        let unit = if aligned { TILE_ROWS } else { 1 };
+        let results: Vec<(RenderStats, Option<ScreenRect>, bool)> = out
+            .par_chunks_mut(w * unit)
+            .enumerate()
+            .map(|(k, px)| {
+                if abort.load(Ordering::Relaxed) {
+                    return (RenderStats::default(), None, true);
+                }
+                if !aligned {
+                    let (stats, rect) = self.tile_row(y0 + k, px);
+                    return (stats, rect, false);
+                }
+                let tile = y0 / TILE_ROWS + k;
                 #[cfg(target_arch = "x86_64")]
                 if v3 {
                     // SAFETY: the processor has the instructions `tile_v3` is compiled for.

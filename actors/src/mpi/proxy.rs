@@ -4,13 +4,12 @@
 //! rank as a packet, and the subtree's answers come back to it and go on to the parent
 //! exactly as a local child's would.
 
-use super::wire::{BuildSpec, DownMsg, ImagePatch, Packet, Patch, UpMsg};
+use super::wire::{BuildSpec, DownMsg, ImagePatch, Packet, UpMsg, WireTile};
 use super::{transport, Incoming, Transport};
 use crate::handle::RendererHandle;
 use crate::messages::*;
 use crate::raycaster::Outputs;
 use actix::{Actor, AsyncContext, Context, Handler};
-use vfleet::render::RayStates;
 
 /// The proxy of a subtree on rank `rank` (see the module docs).
 pub struct RemoteRenderer {
@@ -19,8 +18,6 @@ pub struct RemoteRenderer {
     gen: u64,
     id: RendererId,
     out: Outputs,
-    /// The rays last sent down, the base of the patch that comes back.
-    sent: Option<(u64, RayStates)>,
 }
 
 /// Starts a proxy for a subtree built on `rank` as `spec` says, whose root is `id` and
@@ -38,7 +35,6 @@ pub(crate) fn spawn(rank: i32, spec: BuildSpec, id: RendererId, out: Outputs) ->
         gen,
         id: id.clone(),
         out,
-        sent: None,
     }
     .start();
     RendererHandle::of(id, &addr)
@@ -102,11 +98,9 @@ pass_down!(Abort, Abort);
 impl Handler<Trace> for RemoteRenderer {
     type Result = ();
     fn handle(&mut self, msg: Trace, _: &mut Context<Self>) {
-        let states = Patch::diff(&msg.states, None);
-        self.sent = Some((msg.frame, msg.states));
         self.down(DownMsg::Trace {
             frame: msg.frame,
-            states,
+            tile: msg.tile.as_ref().map(WireTile::of),
         });
     }
 }
@@ -124,25 +118,19 @@ impl Handler<Incoming> for RemoteRenderer {
             UpMsg::Traced {
                 frame,
                 from,
-                states,
+                tile,
                 rect,
                 aborted,
-            } => {
-                let base = match self.sent.take() {
-                    Some((f, s)) if f == frame => Some(s),
-                    _ => None,
-                };
-                match states.apply(base) {
-                    Ok(states) => self.out.traced.do_send(Traced {
-                        frame,
-                        from,
-                        states,
-                        rect,
-                        aborted,
-                    }),
-                    Err(e) => self.fail(frame, format!("rank {}: {e}", self.rank)),
-                }
-            }
+            } => match tile.as_ref().map(WireTile::to_tile).transpose() {
+                Ok(tile) => self.out.traced.do_send(Traced {
+                    frame,
+                    from,
+                    tile,
+                    rect,
+                    aborted,
+                }),
+                Err(e) => self.fail(frame, format!("rank {}: {e}", self.rank)),
+            },
             UpMsg::Rendered {
                 frame,
                 from,

@@ -4,7 +4,9 @@
 //! Its log lines go to rank 0. It ends when rank 0 says `Quit`, or ends the job when rank 0
 //! has not been heard from for [`super::liveness_timeout`].
 
-use super::wire::{BuildSpec, DownMsg, ImagePatch, OpenRequest, Packet, Patch, RemoteMeta, UpMsg};
+use super::wire::{
+    BuildSpec, DownMsg, ImagePatch, OpenRequest, Packet, RemoteMeta, UpMsg, WireTile,
+};
 use super::{liveness_timeout, Incoming, Transport};
 use crate::handle::RendererHandle;
 use crate::logger::Logger;
@@ -13,9 +15,8 @@ use crate::raycaster::Outputs;
 use actix::{Actor, Addr, Context, Handler, System};
 use crossbeam_channel::{bounded, unbounded, RecvTimeoutError};
 use std::path::Path;
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
-use vfleet::render::RayStates;
 use vfleet::volume::DataVolume;
 
 /// How many volumes read for `load_remote_data` a rank keeps (older ones are read again
@@ -47,7 +48,6 @@ pub(crate) fn serve(t: &'static Transport, _quiet: bool) -> i32 {
                     logger,
                     gen: 0,
                     root: None,
-                    input: Arc::new(Mutex::new(None)),
                     opened: Vec::new(),
                 }
                 .start();
@@ -101,8 +101,6 @@ struct Host {
     logger: Addr<Logger>,
     gen: u64,
     root: Option<RendererHandle>,
-    /// The rays last sent down, shared with the [`UpSink`] that patches the answer.
-    input: Arc<Mutex<Option<(u64, RayStates)>>>,
     /// Volumes read here for `load_remote_data`, newest last.
     opened: Vec<(u64, Arc<DataVolume>)>,
 }
@@ -126,12 +124,10 @@ impl Host {
 
     fn build(&mut self, from: i32, spec: BuildSpec) {
         self.gen = spec.gen;
-        *self.input.lock().expect("input") = None;
         let sink = UpSink {
             t: self.t,
             parent: from,
             gen: spec.gen,
-            input: self.input.clone(),
         }
         .start();
         let outputs = Outputs {
@@ -237,19 +233,18 @@ impl Host {
             DownMsg::SetSettings(m) => root.set_settings.do_send(m),
             DownMsg::Render(m) => root.render.do_send(m),
             DownMsg::Abort(m) => root.abort.do_send(m),
-            DownMsg::Trace { frame, states } => match states.apply(None) {
-                Ok(states) => {
-                    *self.input.lock().expect("input") = Some((frame, states.clone()));
-                    root.trace.do_send(Trace { frame, states });
+            DownMsg::Trace { frame, tile } => {
+                match tile.as_ref().map(WireTile::to_tile).transpose() {
+                    Ok(tile) => root.trace.do_send(Trace { frame, tile }),
+                    Err(e) => self.t.send(
+                        0,
+                        &Packet::Log {
+                            rank: self.t.rank(),
+                            line: format!("dropped a frame: {e}"),
+                        },
+                    ),
                 }
-                Err(e) => self.t.send(
-                    0,
-                    &Packet::Log {
-                        rank: self.t.rank(),
-                        line: format!("dropped a frame: {e}"),
-                    },
-                ),
-            },
+            }
         }
     }
 }
@@ -271,7 +266,6 @@ struct UpSink {
     t: &'static Transport,
     parent: i32,
     gen: u64,
-    input: Arc<Mutex<Option<(u64, RayStates)>>>,
 }
 
 impl Actor for UpSink {
@@ -287,19 +281,10 @@ impl UpSink {
 impl Handler<Traced> for UpSink {
     type Result = ();
     fn handle(&mut self, msg: Traced, _: &mut Context<Self>) {
-        let base = match self.input.lock().expect("input").take() {
-            Some((f, s)) if f == msg.frame => Some(s),
-            _ => None,
-        };
-        // Without the base the parent would patch other rays than these: send them all.
-        let states = match &base {
-            Some(b) => Patch::diff(&msg.states, Some(b)),
-            None => Patch::whole(&msg.states),
-        };
         self.up(UpMsg::Traced {
             frame: msg.frame,
             from: msg.from,
-            states,
+            tile: msg.tile.as_ref().map(WireTile::of),
             rect: msg.rect,
             aborted: msg.aborted,
         });

@@ -3,8 +3,11 @@
 //! The renderer messages are carried as they are (the same serde types as in process),
 //! except the two big ones, which travel in part:
 //!
-//! * ray states ([`Patch`]): only the bounding rectangle of the rays that differ from a
-//!   base both sides know — clear rays going down, the rays the parent sent coming back up;
+//! * the tiles of the pipeline ([`WireTile`]): a tile travels as its own rows only, and of
+//!   those only the bounding rectangle of the rays that are not clear ([`Patch`]; a tile's
+//!   rays that met nothing yet, like every ray going down to the first part, cost
+//!   nothing). A tile is at most a few MB (see the compositor's tile size), far under
+//!   MPI's 32-bit message count;
 //! * images ([`ImagePatch`]): only the bounding rectangle of the non-transparent pixels.
 //!
 //! A data volume in a `SetVolume` is already the receiving subtree's own part (the parent
@@ -161,12 +164,12 @@ pub enum DownMsg {
     SetSettings(SetSettings),
     /// [`Render`].
     Render(Render),
-    /// [`Trace`], with the entering rays as a patch over clear rays.
+    /// [`Trace`]: one tile, or the frame's end (`None`).
     Trace {
         /// Frame number.
         frame: u64,
-        /// The rays.
-        states: Patch,
+        /// The tile's entering rays.
+        tile: Option<WireTile>,
     },
     /// [`Abort`].
     Abort(Abort),
@@ -175,14 +178,14 @@ pub enum DownMsg {
 /// An answer coming up from a remote subtree.
 #[derive(Debug, Serialize, Deserialize)]
 pub enum UpMsg {
-    /// [`Traced`], the leaving rays as a patch over the rays that were sent down.
+    /// [`Traced`]: one tile's leaving rays, or the end answer (`None`).
     Traced {
         /// Frame number.
         frame: u64,
         /// Who traced.
         from: RendererId,
-        /// The rays that changed.
-        states: Patch,
+        /// The tile.
+        tile: Option<WireTile>,
         /// The pixels the subtree's parts met.
         rect: Option<ScreenRect>,
         /// Whether the frame was aborted.
@@ -225,7 +228,39 @@ pub struct RemoteMeta {
     pub info: vfleet::volume::VolumeInfo,
 }
 
-/// The rays of a view that differ from a base, as their bounding rectangle.
+/// A [`Tile`] on the wire: its rows' rays as a [`Patch`] over clear rays.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WireTile {
+    /// [`Tile::index`].
+    pub index: usize,
+    /// [`Tile::y0`] (image row, row 0 at the top).
+    pub y0: usize,
+    /// The tile's rays (`width` × rows) that are not clear.
+    pub rays: Patch,
+}
+
+impl WireTile {
+    /// `tile` for the wire.
+    pub fn of(tile: &Tile) -> WireTile {
+        WireTile {
+            index: tile.index,
+            y0: tile.y0,
+            rays: Patch::diff(&tile.rays, None),
+        }
+    }
+
+    /// The tile again.
+    pub fn to_tile(&self) -> Result<Tile, WireError> {
+        Ok(Tile {
+            index: self.index,
+            y0: self.y0,
+            rays: self.rays.apply(None)?,
+        })
+    }
+}
+
+/// The rays of a view (or of a tile's rows) that differ from a base, as their bounding
+/// rectangle.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Patch {
     /// Image width.
@@ -458,6 +493,38 @@ mod tests {
             } => assert_eq!(image, p),
             other => panic!("{other:?}"),
         }
+    }
+
+    #[test]
+    fn tiles_travel_as_their_rows_exactly() {
+        let tile = Tile {
+            index: 3,
+            y0: 12,
+            rays: some_rays(),
+        };
+        let w = WireTile::of(&tile);
+        assert_eq!(w.rays.states.len(), 4 * 3);
+        let bytes = encode(&Packet::Down {
+            gen: 1,
+            msg: DownMsg::Trace {
+                frame: 2,
+                tile: Some(w),
+            },
+        });
+        match decode(&bytes).unwrap() {
+            Packet::Down {
+                msg: DownMsg::Trace { tile: Some(w), .. },
+                ..
+            } => assert_eq!(w.to_tile().unwrap(), tile),
+            other => panic!("{other:?}"),
+        }
+        let clear = Tile {
+            index: 0,
+            y0: 0,
+            rays: RayStates::new(512, 16),
+        };
+        assert!(WireTile::of(&clear).rays.states.is_empty());
+        assert_eq!(WireTile::of(&clear).to_tile().unwrap(), clear);
     }
 
     #[test]

@@ -6,7 +6,15 @@
 //! and summed: the renderer messages apart from the log lines, pings and statistics;
 //! setting up (volume, transfer function, the first frame) is not counted.
 //!
-//! Run with `bench/mpi_bench.sh` (all of K = 1, 2, 3), or by hand:
+//! For a split tree it also prints each ray caster's busy time (the wall time its engine
+//! spent tracing tiles, median per frame, from the `pipeline:` log lines) and the share of
+//! tiles the compositors stopped early by occlusion (not sent to the part behind). With
+//! the pipeline (see the compositor module of vfleet-actors) the parts of a frame trace at
+//! the same time, so with one part per rank the frame time approaches the busier part's
+//! busy time.
+//!
+//! Run with `bench/mpi_bench.sh` (by default `-n 2`, T = 1, 256³ at 512², for K = 2 —
+//! both parts on one rank — and K = 3 — one part per rank — and their ratio), or by hand:
 //! `mpirun -np K target/release/mpi_bench [N [frames [T [sizes [image]]]]]`, sizes like
 //! `256,512`, image the width and height in pixels (512).
 
@@ -15,7 +23,7 @@ use std::time::{Duration, Instant};
 use vfleet::demo::{DemoSpec, Kind};
 use vfleet::grid::BBox;
 use vfleet_actors::mpi::{self, Role, Traffic};
-use vfleet_bench::{median, synthetic_renderer};
+use vfleet_bench::{median, synthetic_renderer_logged, PipelineLog};
 
 fn main() -> anyhow::Result<()> {
     let role = mpi::start(true)?;
@@ -49,10 +57,15 @@ fn main() -> anyhow::Result<()> {
             vfleet::demo::volume(&DemoSpec::cube(n, Kind::Mixed), BBox::UNIT)
                 .map_err(anyhow::Error::msg)?,
         );
-        let mut r = synthetic_renderer(&vol, procs, threads, image)?;
+        let (tap, log) = crossbeam_channel::unbounded();
+        let mut r = synthetic_renderer_logged(&vol, procs, threads, image, Some(tap))?;
         let t = Instant::now();
         r.render(wait, || false)?; // ships the parts and builds the sample volumes
         let first_ms = t.elapsed().as_secs_f64() * 1e3;
+        // The lines of the first frame (other ranks' may still be on their way).
+        std::thread::sleep(Duration::from_millis(300));
+        r.flush_log(Duration::from_secs(5));
+        let _: Vec<String> = log.try_iter().collect();
         let before = traffic()?;
         let mut times = Vec::with_capacity(frames);
         for _ in 0..frames {
@@ -61,6 +74,10 @@ fn main() -> anyhow::Result<()> {
             times.push(t.elapsed().as_secs_f64() * 1e3);
         }
         let d = traffic()? - before;
+        std::thread::sleep(Duration::from_millis(500));
+        r.flush_log(Duration::from_secs(5));
+        let lines: Vec<String> = log.try_iter().collect();
+        let pipe = PipelineLog::read(lines.iter().map(String::as_str));
         let f = frames.max(1) as f64;
         println!(
             "mpi_bench: K = {k}, -n {procs}, T = {threads}, {n}³ at {image}²: median {:7.1} ms/frame; per frame {:9.0} bytes in {:4.1} renderer messages, {:6.0} bytes in {:4.1} log/ping messages (first frame {first_ms:6.0} ms)",
@@ -70,6 +87,25 @@ fn main() -> anyhow::Result<()> {
             d.other_bytes as f64 / f,
             d.other_messages as f64 / f
         );
+        if procs > 1 {
+            let parts: Vec<String> = pipe
+                .busy
+                .iter()
+                .map(|(who, v)| format!("{who} {:7.1} ms", median(v.clone()) * 1e3))
+                .collect();
+            let busiest = pipe
+                .busy
+                .iter()
+                .map(|(_, v)| median(v.clone()) * 1e3)
+                .fold(0.0, f64::max);
+            println!(
+                "mpi_bench: K = {k}, -n {procs}: busy per frame: {}; busiest {busiest:7.1} ms; tiles stopped early by occlusion: {} of {} ({:.1} %)",
+                parts.join(", "),
+                pipe.stopped,
+                pipe.tiles,
+                100.0 * pipe.stopped as f64 / pipe.tiles.max(1) as f64
+            );
+        }
         drop(r);
     }
     mpi::finish();

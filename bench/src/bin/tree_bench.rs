@@ -2,12 +2,13 @@
 //! casters on the 256³ synthetic volume (the demo generator's mixed vortices) at 512²,
 //! default options, the tree's ray casters sharing one pool of T threads; local mode (one
 //! ray caster, no compositor, no ray states passed) with the same T, measured in the same
-//! run. A leaf of a tree traces after the leaves in front of it (see the compositor
-//! module), so the same T is the same total threads busy. The overhead column is the
-//! tree's extra time over local mode; the line under each tree is the same pieces traced
-//! front to back without actors, so the difference between the two lines is what the
-//! messages and compositors cost, and the rest is the split itself (every ray restarting
-//! its walk in every piece it crosses).
+//! run. The leaves of a tree trace their tiles at the same time (the pipeline of the
+//! compositor module) on the one shared pool, so the same T is the same total threads
+//! busy. The overhead column is the tree's extra time over local mode; the line under
+//! each tree is the same pieces traced one after another, each over the whole view,
+//! without actors, so the difference between the two lines is what the tiles, messages
+//! and compositors cost, and the rest is the split itself (every ray restarting its walk
+//! in every piece it crosses).
 //!
 //! CPU time (all threads of the process) is printed beside the wall time: on a shared
 //! machine it is the steadier figure.
@@ -167,5 +168,46 @@ fn main() -> anyhow::Result<()> {
             );
         }
     }
+    let skip = skip_ended(&vol, threads, size, frames)?;
+    println!(
+        "skipping ended rays: a piece continues {size}² rays that have all ended in {skip:6.3} ms (median)"
+    );
     Ok(())
+}
+
+/// What a part behind pays for rays that have ended: the median milliseconds to continue
+/// a whole view of rays, all stopped by the Opacity Limit, through the front half of the
+/// volume (each is one flag test: nothing is traced).
+fn skip_ended(
+    vol: &vfleet::volume::DataVolume,
+    threads: usize,
+    size: usize,
+    frames: usize,
+) -> anyhow::Result<f64> {
+    let full = Grid::new(vol.dims(), BBox::UNIT);
+    let view = View::new(Camera::for_bbox(&BBox::UNIT), size, size);
+    let (lo, _) = Brick::whole(full.dims).split(split_axis(0));
+    let data = lo.grow(GHOST, full.dims);
+    let part = vol.crop(&data)?;
+    let sv = SampleVolume::build_piece(&synthetic_tfun(), &[&part], data, lo, full)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()?;
+    let settings = RenderSettings::default();
+    let abort = AtomicBool::new(false);
+    let mut rc = RayCaster::new();
+    let mut times = Vec::new();
+    for _ in 0..frames.max(1) {
+        let mut states = RayStates::new(size, size);
+        for s in &mut states.states {
+            s.rgba = [0.5, 0.5, 0.5, 1.0];
+            s.terminated = true;
+        }
+        let t = Instant::now();
+        pool.install(|| {
+            rc.render_continue_rows(&sv, &view, &settings, &abort, 0, &mut states.states[..])
+        })?;
+        times.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+    Ok(median(times))
 }
