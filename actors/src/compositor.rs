@@ -20,11 +20,14 @@
 //!
 //! The rays do not travel as one image but as [`Tile`]s, bands of [`PIPELINE_ROWS`] image
 //! rows, so that the parts of a frame work at the same time: while the back part continues
-//! tile t − 1, the front part continues tile t. The root cuts the view into tiles, top to
-//! bottom, sends them all to its first child at once, then the frame's end ([`Trace`]
-//! without a tile). Each compositor keeps, per tile, how many of its two children the
-//! tile has been through: a tile back from the first child goes on to the second, one back
-//! from the second goes up (at the root: into the image). A tile whose rays have all
+//! tile t − 1, the front part continues tile t. The root cuts the view into tiles, sends
+//! them all to its first child at once, in an order spread over the image (see
+//! `tile_order`), then the frame's end ([`Trace`] without a tile): the first part
+//! queues them on its engine thread and works through them at its pace, the parts behind
+//! get each as soon as the part in front is done with it. Each compositor keeps, per
+//! tile, how many of its two children the tile has been through: a tile back from the
+//! first child goes on to the second, one back from the second goes up (at the root:
+//! into the image). A tile whose rays have all
 //! ended (every ray stopped by the Opacity Limit) goes no further back: it is returned up
 //! at once and counted as stopped early. A child's end answer ([`Traced`] without a tile)
 //! comes after all its tiles; the first child's sends the end on to the second, the
@@ -52,21 +55,42 @@ use vfleet::partition::{Brick, GHOST};
 use vfleet::render::{FastLightCache, RayState, RayStates, RenderSettings, ScreenRect, View};
 
 /// Image rows per tile of the pipeline (see the module docs), chosen by measurement
-/// (`bench/mpi_bench.sh`, 256³ demo volume at 512², `-T 1`, on a 2-core VM): a tile has
-/// to be long enough that its message, its `Tracer` set-up and the hand-over between parts
-/// stay small against its tracing (at 4 rows the messages of two parts on one rank cost
-/// about a tenth of the frame), and short enough that the back part does not wait long for
-/// the first tile nor the front one idle while the back one finishes the last (with 64
-/// rows, an eighth of the image, the fill and drain cost about a tile's time each). Tiles
-/// go top to bottom: the view's first and last rows mostly miss the volume, so the first
-/// and last tiles, which one part traces while the other waits, are the cheap ones; the
-/// first part gets them all at once and queues them, which costs nothing in the parts
-/// behind (each traces in arrival order). `VFLEET_TILE_ROWS` overrides it (measurements).
-pub const PIPELINE_ROWS: usize = 16;
+/// (`bench/mpi_bench.sh`, `-n 2` over `-np 3`, 256³ demo volume at 512², `-T 1`, on this
+/// 2-core VM while other builds loaded it; `VFLEET_TILE_ROWS` overrides the choice, for
+/// such measurements): frame times 227 / 163 / 192 / 298 / 227 ms for tiles of 4 / 8 /
+/// 16 / 32 / 64 rows in one series, the parts' CPU while tracing about the same (≈ 100 ms)
+/// throughout. Small tiles pay per tile a message each way (260 messages a frame at 4
+/// rows), a hop through the communication threads and a `Tracer` set-up; large ones
+/// leave the part behind idle longer while the front one does the first tile, and the
+/// front one idle while the part behind finishes the last (at 64 rows, 8 tiles, each is
+/// an eighth of the frame). 8 rows (64 tiles at 512²) was the fastest; the machine's noise
+/// (±30 %) makes 8 and 16 hard to tell apart, 4 and ≥ 32 were clearly slower.
+pub const PIPELINE_ROWS: usize = 8;
 
 /// The most bytes of ray states one tile may carry, so that it travels well under MPI's
 /// 32-bit message count (2³¹ − 1) whatever the view's width.
 const MAX_TILE_BYTES: usize = 1 << 28;
+
+/// The order the root sends the `n` tiles of a frame in (tile `i` holds rows `i·rows ..`
+/// from the top): bit-reversed tile numbers (0, n/2, n/4, 3n/4, …), so that every stretch
+/// of the sequence draws on the whole image. A split seen edge-on gives each part one
+/// band of the image (the rays of the top half meet only the top part): sent top to
+/// bottom, the part behind would find work only once the front one had passed its whole
+/// band, and the parts would again trace one after the other (measured: −n 2 over two
+/// ranks no faster than on one). Spread like this, both parts get work from the start
+/// whatever band each owns, and a part that owns no rays of a tile passes it on at once.
+fn tile_order(n: usize) -> impl Iterator<Item = usize> {
+    let bits = n.next_power_of_two().trailing_zeros();
+    (0..n.next_power_of_two())
+        .map(move |k| {
+            if bits == 0 {
+                k
+            } else {
+                k.reverse_bits() >> (usize::BITS - bits)
+            }
+        })
+        .filter(move |&i| i < n)
+}
 
 /// Who asked for the frame in flight.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -411,7 +435,8 @@ impl Handler<Render> for Compositor {
             return;
         }
         let rows = self.tile_rows(w, h);
-        for (index, y0) in (0..h).step_by(rows).enumerate() {
+        for index in tile_order(h.div_ceil(rows)) {
+            let y0 = index * rows;
             let tile = Tile {
                 index,
                 y0,
@@ -497,5 +522,20 @@ impl Handler<Rendered> for Compositor {
     fn handle(&mut self, msg: Rendered, _: &mut Context<Self>) {
         // Children are only ever asked to trace; an image from one is a protocol error.
         self.log(format!("ignored an image from {}", msg.from));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tile_order;
+
+    #[test]
+    fn tiles_go_in_bit_reversed_order_each_once() {
+        assert_eq!(tile_order(8).collect::<Vec<_>>(), [0, 4, 2, 6, 1, 5, 3, 7]);
+        for n in [0, 1, 2, 5, 32, 33] {
+            let mut got: Vec<usize> = tile_order(n).collect();
+            got.sort();
+            assert_eq!(got, (0..n).collect::<Vec<_>>());
+        }
     }
 }

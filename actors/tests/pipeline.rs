@@ -24,6 +24,7 @@ use vfleet::render::{RayCaster, RayStates, RenderSettings, View};
 use vfleet::sample::SampleVolume;
 use vfleet::tfun::{read_tfn, Block, TransferFunction};
 use vfleet::volume::DataVolume;
+use vfleet_actors::compositor::PIPELINE_ROWS;
 use vfleet_actors::{LocalRenderer, RendererConfig};
 
 const WAIT: Duration = Duration::from_secs(120);
@@ -140,7 +141,7 @@ fn pipeline_numbers(lines: &[String], who: &str) -> Vec<(usize, usize)> {
         .collect()
 }
 
-/// A view (101 × 70: tiles of 16 rows, the last one short) that the demo volume does not
+/// A view (101 × 70: the last tile is short) that the demo volume does not
 /// fill, at an angle, so that the parts' shares differ.
 fn odd_view() -> View {
     let mut v = View::new(Camera::for_bbox(&BBox::UNIT), 101, 70);
@@ -168,10 +169,10 @@ fn a_pipelined_tree_renders_the_continued_rays_picture_bit_for_bit() {
             assert_eq!(split, 0, "one ray caster is local mode");
         }
         if n > 1 {
-            // The root cut 5 tiles (70 rows of 16) each frame.
+            // The root cut the 70 rows into tiles each frame.
             let root = pipeline_numbers(&lines, &format!("compositor 1/{}", n - 1));
             assert_eq!(root.len(), 2, "{lines:#?}");
-            assert_eq!(root[0].0, 5, "{root:?}");
+            assert_eq!(root[0].0, 70usize.div_ceil(PIPELINE_ROWS), "{root:?}");
         }
     }
 }
@@ -209,14 +210,14 @@ fn tiles_stopped_by_occlusion_are_not_sent_to_the_part_behind() {
     );
     let (img, lines) = render(2, 2, &vol, &opaque, view, 2);
     assert_eq!(differing_channels(&img, &chain(2, &vol, &opaque, &view)), 0);
-    // 64 rows: 4 tiles a frame. The split is across y, the view along z: the rows of one
+    // 64 rows a frame, in tiles. The split is across y, the view along z: the rows of one
     // half of the image meet the front part only (they end there, opaque: stopped early),
     // the others go through it without meeting anything (on to the part behind).
     let root = pipeline_numbers(&lines, "compositor 1/1");
     assert_eq!(root.len(), 2, "{lines:#?}");
     assert_eq!(root[0], root[1]);
     let (tiles, stopped) = root[0];
-    assert_eq!(tiles, 4);
+    assert_eq!(tiles, 64usize.div_ceil(PIPELINE_ROWS));
     assert!(stopped >= 1, "{root:?}");
     let mut traced: Vec<usize> = ["raycaster 1/2", "raycaster 2/2"]
         .iter()

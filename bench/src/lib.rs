@@ -77,6 +77,10 @@ pub fn synthetic_renderer_logged(
 pub struct PipelineLog {
     /// `(ray caster, busy seconds of each frame, in order)`.
     pub busy: Vec<(String, Vec<f64>)>,
+    /// `(ray caster, CPU seconds (user + system) of its process while it traced, each
+    /// frame)`, from the `render complete` lines: with one ray caster per rank, what it
+    /// got of the processor in its busy time.
+    pub cpu: Vec<(String, Vec<f64>)>,
     /// Tiles that entered a compositor, over all compositors and frames.
     pub tiles: usize,
     /// Of those, the tiles stopped early (not sent to the part behind).
@@ -88,6 +92,18 @@ impl PipelineLog {
     pub fn read<'a>(lines: impl IntoIterator<Item = &'a str>) -> PipelineLog {
         let mut out = PipelineLog::default();
         for line in lines {
+            if let Some(at) = line.find("] render complete: ") {
+                let who = line[..at].rsplit('[').next().unwrap_or("").to_string();
+                let secs: f64 = line[at + "] render complete: ".len()..]
+                    .split_whitespace()
+                    .filter_map(|w| w.trim_end_matches(['u', 's']).parse::<f64>().ok())
+                    .sum();
+                match out.cpu.iter_mut().find(|(w, _)| *w == who) {
+                    Some((_, v)) => v.push(secs),
+                    None => out.cpu.push((who, vec![secs])),
+                }
+                continue;
+            }
             let Some(at) = line.find("] pipeline: ") else {
                 continue;
             };
@@ -109,12 +125,14 @@ impl PipelineLog {
                 out.stopped += word(2).and_then(|w| w.parse::<usize>().ok()).unwrap_or(0);
             }
         }
-        out.busy.sort_by_key(|(w, _)| {
+        let leaf = |w: &String| {
             w.split([' ', '/'])
                 .nth(1)
                 .and_then(|i| i.parse::<usize>().ok())
                 .unwrap_or(0)
-        });
+        };
+        out.busy.sort_by_key(|(w, _)| leaf(w));
+        out.cpu.sort_by_key(|(w, _)| leaf(w));
         out
     }
 }

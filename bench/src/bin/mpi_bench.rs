@@ -98,9 +98,15 @@ fn main() -> anyhow::Result<()> {
                 .iter()
                 .map(|(_, v)| median(v.clone()) * 1e3)
                 .fold(0.0, f64::max);
+            let cpu: Vec<String> = pipe
+                .cpu
+                .iter()
+                .map(|(who, v)| format!("{who} {:7.1} ms", median(v.clone()) * 1e3))
+                .collect();
             println!(
-                "mpi_bench: K = {k}, -n {procs}: busy per frame: {}; busiest {busiest:7.1} ms; tiles stopped early by occlusion: {} of {} ({:.1} %)",
+                "mpi_bench: K = {k}, -n {procs}: busy per frame: {}; busiest {busiest:7.1} ms; its process's CPU while tracing: {}; tiles stopped early by occlusion: {} of {} ({:.1} %)",
                 parts.join(", "),
+                cpu.join(", "),
                 pipe.stopped,
                 pipe.tiles,
                 100.0 * pipe.stopped as f64 / pipe.tiles.max(1) as f64
