@@ -505,7 +505,7 @@ impl RayCaster {
         states: &mut [RayState],
     ) -> Result<PassOutput, RenderError> {
         let w = view.width;
-        let rows = if w == 0 { 0 } else { states.len() / w };
+        let rows = states.len().checked_div(w).unwrap_or(0);
         if w == 0 || rows * w != states.len() || y0 + rows > view.height {
             return Err(RenderError::StatesSize {
                 width: w,
