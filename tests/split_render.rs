@@ -241,8 +241,10 @@ fn continuing_rows_band_by_band_equals_the_whole_view() {
     let (front, back) = Brick::whole(s.full.dims).split(0);
     let pieces = [piece(&s, front), piece(&s, back)];
     for cache in [FastLightCache::PerGradient, FastLightCache::BinCentre] {
-        let mut settings = RenderSettings::default();
-        settings.fast_light_cache = cache;
+        let settings = RenderSettings {
+            fast_light_cache: cache,
+            ..Default::default()
+        };
         let abort = AtomicBool::new(false);
         let mut whole = RayStates::new(view.width, view.height);
         for sv in &pieces {
