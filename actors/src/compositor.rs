@@ -10,22 +10,43 @@
 //! every compositor with "over", nearer half first. That cannot give the unsplit picture:
 //! a ray's Opacity-Limit stop and its accuracy test depend on the opacity gathered in front
 //! of it, which a leaf rendering alone does not know (measured on vortices.hdf: about 2 %
-//! of the pixels differ, by up to 26 levels). So here the children are run front to back:
-//! the compositor hands the rays of the view ([`vfleet::render::RayStates`]) to the child
-//! the rays meet first, then what comes back to the other child, and pushes the result up
-//! (as an image at the root). Each leaf continues the unsplit ray exactly, so the picture
-//! is the local mode's, bit for bit: each ray's state carries where its walk paused
-//! ([`vfleet::render::WalkPoint`]), the next leaf takes the walk up there, and before the
-//! first frame after a change of data or transfer function the root compositor has every
-//! leaf report the cells at its faces and sends back the coarse cells that straddle the
-//! split faces ([`Prepare`], [`Prepared`], [`Straddle`]; `vfleet::sample::Straddling`).
-//! Leaves of one frame then trace one after the other, each on all the
-//! threads of the tree's shared pool (see the service module); across machines (the MPI
-//! transport) the same protocol holds, and more ranks buy memory rather than frame time
-//! until several frames are kept in flight.
+//! of the pixels differ, by up to 26 levels). So here the rays are passed front to back:
+//! every ray ([`vfleet::render::RayState`]) goes through the child the rays meet first,
+//! then through the other, and each leaf continues the unsplit ray exactly
+//! ([`vfleet::render::RayCaster::render_continue_rows`]), so the picture is the local
+//! mode's, bit for bit: each ray's state carries where its walk paused
+//! ([`vfleet::render::WalkPoint`]) and the next leaf takes the walk up there, and before
+//! the first frame after a change of data or transfer function the root compositor has
+//! every leaf report the cells at its faces and sends back the coarse cells that straddle
+//! the split faces ([`Prepare`], [`Prepared`], [`Straddle`]; `vfleet::sample::Straddling`).
+//!
+//! # Pipelined tiles
+//!
+//! The rays do not travel as one image but as [`Tile`]s, bands of [`PIPELINE_ROWS`] image
+//! rows, so that the parts of a frame work at the same time: while the back part continues
+//! tile t − 1, the front part continues tile t. The root cuts the view into tiles, sends
+//! them all to its first child at once, in an order spread over the image (see
+//! `tile_order`), then the frame's end ([`Trace`] without a tile): the first part
+//! queues them on its engine thread and works through them at its pace, the parts behind
+//! get each as soon as the part in front is done with it. Each compositor keeps, per
+//! tile, how many of its two children the tile has been through: a tile back from the
+//! first child goes on to the second, one back from the second goes up (at the root:
+//! into the image). A tile whose rays have all
+//! ended (stopped by the Opacity Limit, or out of the volume) goes no further back: it is returned up
+//! at once and counted as stopped early. A child's end answer ([`Traced`] without a tile)
+//! comes after all its tiles; the first child's sends the end on to the second, the
+//! second's completes the compositor's frame (`Compositing done`, and a `pipeline:` line
+//! with the tiles that passed and those stopped early). A leaf traces its tiles in arrival
+//! order on its engine thread; the ray casters of one process share one pool (see the
+//! service module), across ranks (the MPI transport) each has its own.
+//!
+//! The frame's time then approaches the busiest part's tracing time plus one tile's,
+//! instead of the parts' sum. With the first-come fast-lighting cache, whose bins depend
+//! on the order of the whole image, a frame is one tile (the parts take turns, as before
+//! tiles, and the picture stays the one the whole-view pass gives).
 //!
 //! Nobody polls: every step is a pushed message. A child's failure is passed up at once
-//! naming that child, and the frame is given up.
+//! naming that child, and the frame is given up (its later tiles are dropped).
 
 use crate::handle::RendererHandle;
 use crate::messages::*;
@@ -35,7 +56,45 @@ use std::sync::Arc;
 use std::time::Instant;
 use vfleet::composite::low_half_first;
 use vfleet::partition::{Brick, GHOST};
-use vfleet::render::{RayStates, ScreenRect, View};
+use vfleet::render::{FastLightCache, RayState, RayStates, RenderSettings, ScreenRect, View};
+
+/// Image rows per tile of the pipeline (see the module docs), chosen by measurement
+/// (`bench/mpi_bench.sh`, `-n 2` over `-np 3`, 256³ demo volume at 512², `-T 1`, on this
+/// 2-core VM while other builds loaded it; `VFLEET_TILE_ROWS` overrides the choice, for
+/// such measurements): frame times 227 / 163 / 192 / 298 / 227 ms for tiles of 4 / 8 /
+/// 16 / 32 / 64 rows in one series, the parts' CPU while tracing about the same (≈ 100 ms)
+/// throughout. Small tiles pay per tile a message each way (260 messages a frame at 4
+/// rows), a hop through the communication threads and a `Tracer` set-up; large ones
+/// leave the part behind idle longer while the front one does the first tile, and the
+/// front one idle while the part behind finishes the last (at 64 rows, 8 tiles, each is
+/// an eighth of the frame). 8 rows (64 tiles at 512²) was the fastest; the machine's noise
+/// (±30 %) makes 8 and 16 hard to tell apart, 4 and ≥ 32 were clearly slower.
+pub const PIPELINE_ROWS: usize = 8;
+
+/// The most bytes of ray states one tile may carry, so that it travels well under MPI's
+/// 32-bit message count (2³¹ − 1) whatever the view's width.
+const MAX_TILE_BYTES: usize = 1 << 28;
+
+/// The order the root sends the `n` tiles of a frame in (tile `i` holds rows `i·rows ..`
+/// from the top): bit-reversed tile numbers (0, n/2, n/4, 3n/4, …), so that every stretch
+/// of the sequence draws on the whole image. A split seen edge-on gives each part one
+/// band of the image (the rays of the top half meet only the top part): sent top to
+/// bottom, the part behind would find work only once the front one had passed its whole
+/// band, and the parts would again trace one after the other (measured: −n 2 over two
+/// ranks no faster than on one). Spread like this, both parts get work from the start
+/// whatever band each owns, and a part that owns no rays of a tile passes it on at once.
+fn tile_order(n: usize) -> impl Iterator<Item = usize> {
+    let bits = n.next_power_of_two().trailing_zeros();
+    (0..n.next_power_of_two())
+        .map(move |k| {
+            if bits == 0 {
+                k
+            } else {
+                k.reverse_bits() >> (usize::BITS - bits)
+            }
+        })
+        .filter(move |&i| i < n)
+}
 
 /// Who asked for the frame in flight.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -51,8 +110,16 @@ struct Frame {
     asker: Asker,
     /// The children in the order the rays meet them.
     order: [usize; 2],
-    /// How many children have answered.
-    done: usize,
+    /// Per tile (by index): how many of the two children it has been through (2: done).
+    progress: Vec<u8>,
+    /// Tiles received (from the parent, or cut at the root).
+    tiles: usize,
+    /// Tiles returned up before the second child, all their rays ended.
+    stopped: usize,
+    /// Which children (by position in `order`) answered the frame's end.
+    ended: [bool; 2],
+    /// The root's image being assembled from the returned tiles.
+    image: Option<RayStates>,
     rect: Option<ScreenRect>,
     aborted: bool,
     wall: Instant,
@@ -71,7 +138,11 @@ pub struct Compositor {
     /// Why the volume could not be shared out, reported at the next frame.
     volume_error: Option<String>,
     view: Option<View>,
+    /// The settings last set (the first-come lighting cache asks for one tile).
+    settings: Option<RenderSettings>,
     current: Option<Frame>,
+    /// The last frame given up after a failure: its late messages are dropped.
+    failed_upto: u64,
     /// The root's ray states of the last frame, kept for the next (a fresh 5 MB buffer
     /// per frame costs its page faults every time).
     spare: Option<RayStates>,
@@ -107,7 +178,9 @@ impl Compositor {
             part: None,
             volume_error: None,
             view: None,
+            settings: None,
             current: None,
+            failed_upto: 0,
             spare: None,
             dirty: true,
             exchange: None,
@@ -136,6 +209,7 @@ impl Compositor {
 
     fn fail(&mut self, frame: u64, from: RendererId, text: String, fatal: bool) {
         self.current = None;
+        self.failed_upto = self.failed_upto.max(frame);
         self.out.failed.do_send(RenderFailed {
             frame,
             from,
@@ -178,9 +252,12 @@ impl Compositor {
         }
     }
 
-    fn start(&mut self, frame: u64, states: RayStates, asker: Asker) {
+    /// Starts frame `frame` for `asker` (the root assembles into `image`); false when it
+    /// cannot be rendered (the failure is reported).
+    fn start(&mut self, frame: u64, asker: Asker, image: Option<RayStates>) -> bool {
         if let Some(e) = self.volume_error.clone() {
-            return self.fail(frame, self.id.clone(), e, false);
+            self.fail(frame, self.id.clone(), e, false);
+            return false;
         }
         let (Some(part), Some(view)) = (self.part, self.view) else {
             let what = if self.part.is_none() {
@@ -188,7 +265,8 @@ impl Compositor {
             } else {
                 "no view set"
             };
-            return self.fail(frame, self.id.clone(), what.into(), false);
+            self.fail(frame, self.id.clone(), what.into(), false);
+            return false;
         };
         let (lo, _) = part.owned.split(self.axis);
         let plane = lo.bbox(&part.full).max[self.axis];
@@ -205,15 +283,130 @@ impl Compositor {
             frame,
             asker,
             order,
-            done: 0,
+            progress: Vec::new(),
+            tiles: 0,
+            stopped: 0,
+            ended: [false; 2],
+            image,
             rect: None,
             aborted: false,
             wall: Instant::now(),
             cpu: cpu_times(),
         });
-        self.children[order[0]]
+        true
+    }
+
+    /// Whether a frame's message belongs to the frame in flight, starting it (for the
+    /// parent) when it is the first of a new frame.
+    fn in_flight(&mut self, frame: u64) -> bool {
+        if self.current.as_ref().is_some_and(|f| f.frame == frame) {
+            return true;
+        }
+        frame > self.failed_upto && self.start(frame, Asker::Parent, None)
+    }
+
+    /// A tile entering this compositor: sent to the child the rays meet first.
+    fn enter(&mut self, frame: u64, tile: Tile) {
+        let f = self.current.as_mut().expect("frame in flight");
+        if f.progress.len() <= tile.index {
+            f.progress.resize(tile.index + 1, 2);
+        }
+        f.progress[tile.index] = 0;
+        f.tiles += 1;
+        let first = f.order[0];
+        self.children[first].trace.do_send(Trace {
+            frame,
+            tile: Some(tile),
+        });
+    }
+
+    /// The parent's end of the frame: passed to the first child, behind its tiles.
+    fn end_of_tiles(&mut self, frame: u64) {
+        let first = self.current.as_ref().expect("frame in flight").order[0];
+        self.children[first]
             .trace
-            .do_send(Trace { frame, states });
+            .do_send(Trace { frame, tile: None });
+    }
+
+    /// A tile done here (through both children, or stopped early): up to the parent, or
+    /// into the root's image.
+    fn leave(&mut self, tile: Tile, rect: Option<ScreenRect>, aborted: bool) {
+        let f = self.current.as_mut().expect("frame in flight");
+        match f.asker {
+            Asker::Root => {
+                if let Some(img) = f.image.as_mut() {
+                    let at = tile.y0 * img.width;
+                    let n = tile.rays.states.len();
+                    if img.width == tile.rays.width && at + n <= img.states.len() {
+                        img.states[at..at + n].copy_from_slice(&tile.rays.states);
+                    }
+                }
+            }
+            Asker::Parent => self.out.traced.do_send(Traced {
+                frame: f.frame,
+                from: self.id.clone(),
+                tile: Some(tile),
+                rect,
+                aborted,
+            }),
+        }
+    }
+
+    /// Both children answered the frame's end: every tile is done.
+    fn finish(&mut self) {
+        let f = self.current.take().expect("frame in flight");
+        let cpu = cpu_times();
+        self.log(format!(
+            "Compositing done; {}u {}s {:5.3}WC",
+            seconds_text(cpu.0 - f.cpu.0),
+            seconds_text(cpu.1 - f.cpu.1),
+            f.wall.elapsed().as_secs_f64()
+        ));
+        self.log(format!(
+            "pipeline: {} tiles, {} stopped early",
+            f.tiles, f.stopped
+        ));
+        match f.asker {
+            Asker::Root => {
+                let image = f.image.expect("the root assembles an image");
+                self.out.rendered.do_send(Rendered {
+                    frame: f.frame,
+                    from: self.id.clone(),
+                    image: image.to_image(),
+                    rect: f.rect,
+                    aborted: f.aborted,
+                });
+                self.spare = Some(image);
+            }
+            Asker::Parent => self.out.traced.do_send(Traced {
+                frame: f.frame,
+                from: self.id.clone(),
+                tile: None,
+                rect: f.rect,
+                aborted: f.aborted,
+            }),
+        }
+    }
+
+    /// Rows per tile for a `width`-pixel view: [`PIPELINE_ROWS`] (or `VFLEET_TILE_ROWS`),
+    /// the whole view with the first-come lighting cache, and never more than
+    /// [`MAX_TILE_BYTES`] of states.
+    fn tile_rows(&self, width: usize, height: usize) -> usize {
+        let first_come = self.settings.is_some_and(|s| {
+            s.options.use_light
+                && s.options.fast_light
+                && s.fast_light_cache == FastLightCache::FirstCome
+        });
+        let wanted = if first_come {
+            height
+        } else {
+            std::env::var("VFLEET_TILE_ROWS")
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(PIPELINE_ROWS)
+        };
+        let most = MAX_TILE_BYTES / (width.max(1) * std::mem::size_of::<RayState>().max(1));
+        wanted.min(most).max(1)
     }
 }
 
@@ -300,7 +493,8 @@ fan_out!(FreeVolume, free_volume, |s, _m| s.dirty = true);
 fan_out!(SetMaxGradient, set_max_gradient, |s, _m| s.dirty = true);
 fan_out!(SetTransferFunction, set_tfun, |s, _m| s.dirty = true);
 fan_out!(SetView, set_view, |s, m| s.view = Some(m.view));
-fan_out!(SetSettings, set_settings);
+fan_out!(SetSettings, set_settings, |s, m| s.settings =
+    Some(m.settings));
 fan_out!(Abort, abort);
 
 impl Handler<Render> for Compositor {
@@ -322,14 +516,28 @@ impl Compositor {
         let Some(view) = self.view else {
             return self.fail(frame, self.id.clone(), "no view set".into(), false);
         };
-        let states = match self.spare.take() {
-            Some(mut s) if (s.width, s.height) == (view.width, view.height) => {
+        let (w, h) = (view.width, view.height);
+        let image = match self.spare.take() {
+            Some(mut s) if (s.width, s.height) == (w, h) => {
                 s.clear();
                 s
             }
-            _ => RayStates::new(view.width, view.height),
+            _ => RayStates::new(w, h),
         };
-        self.start(frame, states, Asker::Root);
+        if !self.start(frame, Asker::Root, Some(image)) {
+            return;
+        }
+        let rows = self.tile_rows(w, h);
+        for index in tile_order(h.div_ceil(rows)) {
+            let y0 = index * rows;
+            let tile = Tile {
+                index,
+                y0,
+                rays: RayStates::new(w, rows.min(h - y0)),
+            };
+            self.enter(frame, tile);
+        }
+        self.end_of_tiles(frame);
     }
 }
 
@@ -397,7 +605,13 @@ impl Handler<Straddle> for Compositor {
 impl Handler<Trace> for Compositor {
     type Result = ();
     fn handle(&mut self, msg: Trace, _: &mut Context<Self>) {
-        self.start(msg.frame, msg.states, Asker::Parent);
+        if !self.in_flight(msg.frame) {
+            return;
+        }
+        match msg.tile {
+            Some(tile) => self.enter(msg.frame, tile),
+            None => self.end_of_tiles(msg.frame),
+        }
     }
 }
 
@@ -407,47 +621,44 @@ impl Handler<Traced> for Compositor {
         let Some(f) = self.current.as_mut() else {
             return; // a frame given up after a failure
         };
-        if f.frame != msg.frame || msg.from != self.children[f.order[f.done]].id {
+        if f.frame != msg.frame {
             return;
         }
+        let Some(pos) = (0..2).find(|&p| self.children[f.order[p]].id == msg.from) else {
+            return;
+        };
         f.rect = ScreenRect::union(f.rect, msg.rect);
         f.aborted |= msg.aborted;
-        f.done += 1;
-        if f.done == 1 {
-            let next = f.order[1];
-            self.children[next].trace.do_send(Trace {
+        let Some(tile) = msg.tile else {
+            f.ended[pos] = true;
+            if pos == 0 {
+                let second = f.order[1];
+                self.children[second].trace.do_send(Trace {
+                    frame: msg.frame,
+                    tile: None,
+                });
+            } else if f.ended[0] {
+                self.finish();
+            }
+            return;
+        };
+        if f.progress.get(tile.index) != Some(&(pos as u8)) {
+            return; // not a tile this child was given
+        }
+        if pos == 0 && !tile.all_ended() {
+            f.progress[tile.index] = 1;
+            let second = f.order[1];
+            self.children[second].trace.do_send(Trace {
                 frame: msg.frame,
-                states: msg.states,
+                tile: Some(tile),
             });
             return;
         }
-        let f = self.current.take().expect("frame in flight");
-        let cpu = cpu_times();
-        self.log(format!(
-            "Compositing done; {}u {}s {:5.3}WC",
-            seconds_text(cpu.0 - f.cpu.0),
-            seconds_text(cpu.1 - f.cpu.1),
-            f.wall.elapsed().as_secs_f64()
-        ));
-        match f.asker {
-            Asker::Root => {
-                self.out.rendered.do_send(Rendered {
-                    frame: f.frame,
-                    from: self.id.clone(),
-                    image: msg.states.to_image(),
-                    rect: f.rect,
-                    aborted: f.aborted,
-                });
-                self.spare = Some(msg.states);
-            }
-            Asker::Parent => self.out.traced.do_send(Traced {
-                frame: f.frame,
-                from: self.id.clone(),
-                states: msg.states,
-                rect: f.rect,
-                aborted: f.aborted,
-            }),
+        if pos == 0 {
+            f.stopped += 1;
         }
+        f.progress[tile.index] = 2;
+        self.leave(tile, msg.rect, msg.aborted);
     }
 }
 
@@ -469,5 +680,20 @@ impl Handler<Rendered> for Compositor {
     fn handle(&mut self, msg: Rendered, _: &mut Context<Self>) {
         // Children are only ever asked to trace; an image from one is a protocol error.
         self.log(format!("ignored an image from {}", msg.from));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tile_order;
+
+    #[test]
+    fn tiles_go_in_bit_reversed_order_each_once() {
+        assert_eq!(tile_order(8).collect::<Vec<_>>(), [0, 4, 2, 6, 1, 5, 3, 7]);
+        for n in [0, 1, 2, 5, 32, 33] {
+            let mut got: Vec<usize> = tile_order(n).collect();
+            got.sort();
+            assert_eq!(got, (0..n).collect::<Vec<_>>());
+        }
     }
 }
