@@ -1,0 +1,1036 @@
+//! The RayCaster: one ray per pixel through the sample volume's oct-pyramid, front to back
+//! (semantics §5.1–5.6, §5.8), multithreaded over bands of image rows with rayon.
+//!
+//! Every pixel is independent and no lighting state is filled while tracing, so the image
+//! is bit-identical for any number of threads.
+//!
+//! # Fidelity notes (measured against `shared/reference/`, share of pixels within 2 levels
+//! in every channel)
+//!
+//! * The walk is an exact floating-point traversal, but its **start point is floored to a
+//!   grid of `N/32768` leaf voxels** (the original's walker holds positions in 15-bit fixed
+//!   point over the extended box and truncates). Without it the pictures show one-pixel
+//!   lines along projected voxel faces: sample.tfn unlit 97.9 % → 99.2 % with it, test.tfn
+//!   unlit 97.8 % → 99.0 % (a grid of `N/32767` gave 98.4 %, rounding instead of flooring
+//!   worse).
+//! * Fast lighting: see [`FastLightCache`]; the default picture matches 96.5 %.
+//! * Every pixel whose ray meets the box is traced (quirk C-11 fixed), the background is
+//!   transparent black (C-30), yon is tested per cell (C-34), the Opacity-Limit rescale
+//!   happens only before a further cell (C-40); a walk ends where its ray leaves the real
+//!   voxels (coarse cells entered in the +face padding are not visited: §5.5's "if the ray
+//!   leaves the volume right after crossing the limit, no rescale happens"; the reference
+//!   matches did not change).
+//! * 3D mipmapping (§5.7) and trilinear mode (§5.9, the accuracy test still applies:
+//!   quirk C-35 kept) have a walk of their own; with both options off (the default)
+//!   the walk is the basic one and its pictures are unchanged. No reference pictures of the
+//!   original exist for these modes; they are held to the analytic cases of
+//!   `tests/render_modes.rs`.
+//! * In a split renderer each piece walks the full volume's pyramid (a piece keeps the
+//!   full lattice's cells that meet its brick, [`SampleVolume::level_origin`]) and hands
+//!   each ray's walk to the piece behind where it pauses ([`RayState::walk`]), so the pieces
+//!   continued front to back give the unsplit picture bit for bit once their straddling
+//!   cells are installed ([`SampleVolume::install_straddling`]): basic walk and trilinear
+//!   mode alike (trilinear corners beyond a piece's faces come from its halo,
+//!   [`SampleVolume::interp_leaf`]). With 3D mipmapping the blend factor grows along the
+//!   ray and is not handed on, and coarse corners are clamped to the piece: a split
+//!   volume's mipmapped picture is close to, not equal to, the whole one's.
+//! * The mode walks skip no empty space beyond what the accuracy test accepts (a
+//!   trilinear leaf next to an empty cell interpolates into it, and mipmapping blends
+//!   coarse colours into empty cells), so they visit more cells than the basic walk.
+
+use super::first_come::{self, FirstComeTable};
+use super::light::{fast_bin, FastLight, Light};
+use super::settings::{AccuracyRule, FastLightCache, MipmapBlend, RenderSettings, View};
+use super::traverse::{Pyramid, WalkStack, Walker};
+use crate::camera::{CameraError, PixelRays};
+use crate::color::{b2f, clamp01, min1, trn8, Rgba8};
+use crate::image::Image;
+use crate::sample::{Cell, SampleVolume};
+use glam::{Mat3, Vec3};
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+mod modes;
+mod split;
+mod state;
+#[cfg(test)]
+mod tests;
+mod tiles;
+
+pub use state::{RayState, RayStates, WalkPhase, WalkPoint};
+
+/// Image rows per unit of parallel work (a "tile"); the abort flag is checked before each.
+pub const TILE_ROWS: usize = 4;
+
+/// Why a render could not start.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RenderError {
+    /// The camera cannot produce rays.
+    #[error("invalid camera: {0}")]
+    Camera(#[from] CameraError),
+    /// The model rotation has an entry that is NaN or infinite.
+    #[error("the model orientation is not finite")]
+    NotFiniteModel,
+    /// The sample volume has no cells, or its levels do not match its depth.
+    #[error("the sample volume is empty or malformed")]
+    EmptyVolume,
+    /// The opacity scale is negative or not finite.
+    #[error("opacity scale {0} must be a finite number ≥ 0")]
+    BadOpacityScale(f32),
+    /// The ray states passed on are not of the view's size.
+    #[error("ray states of {width}×{height} do not fit the view")]
+    StatesSize {
+        /// Their width.
+        width: usize,
+        /// Their height.
+        height: usize,
+    },
+}
+
+/// A rectangle of image pixels: columns `x0..x1`, rows `y0..y1` (half-open, row 0 = top).
+#[derive(Copy, Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct ScreenRect {
+    /// First column.
+    pub x0: usize,
+    /// First row (from the top).
+    pub y0: usize,
+    /// One past the last column.
+    pub x1: usize,
+    /// One past the last row.
+    pub y1: usize,
+}
+
+impl ScreenRect {
+    /// The smallest rectangle holding both (either may be absent).
+    pub fn union(a: Option<ScreenRect>, b: Option<ScreenRect>) -> Option<ScreenRect> {
+        match (a, b) {
+            (Some(a), Some(b)) => Some(ScreenRect {
+                x0: a.x0.min(b.x0),
+                y0: a.y0.min(b.y0),
+                x1: a.x1.max(b.x1),
+                y1: a.y1.max(b.y1),
+            }),
+            (a, None) => a,
+            (None, b) => b,
+        }
+    }
+}
+
+/// Counters of one render (sums over all threads; deterministic).
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct RenderStats {
+    /// Rays that met the volume box within `[hither, yon]` and were walked.
+    pub rays_traced: u64,
+    /// Rays stopped by the Opacity Limit (and rescaled to full opacity).
+    pub rays_terminated: u64,
+    /// Cells yielded by the walker (accepted or descended).
+    pub cells_visited: u64,
+    /// Accepted cells integrated into a ray (the Opacity-Minimum skips excluded).
+    pub cells_integrated: u64,
+}
+
+impl RenderStats {
+    fn add(&mut self, o: &RenderStats) {
+        self.rays_traced += o.rays_traced;
+        self.rays_terminated += o.rays_terminated;
+        self.cells_visited += o.cells_visited;
+        self.cells_integrated += o.cells_integrated;
+    }
+}
+
+/// The result of a render.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderOutput {
+    /// The full-view image (premultiplied, row 0 at the top); untouched pixels are
+    /// transparent black.
+    pub image: Image,
+    /// The pixels whose rays met the volume box, or `None` if none did.
+    pub rect: Option<ScreenRect>,
+    /// Counters.
+    pub stats: RenderStats,
+    /// Whether the abort flag stopped the render; the image then holds what was finished
+    /// (quirk C-37: partial images are still delivered).
+    pub aborted: bool,
+}
+
+/// The result of continuing rays through one piece ([`RayCaster::render_continue`]).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct PassOutput {
+    /// The pixels whose rays met this piece's box, or `None` if none did.
+    pub rect: Option<ScreenRect>,
+    /// Counters.
+    pub stats: RenderStats,
+    /// Whether the abort flag stopped the pass (the states then hold what was finished).
+    pub aborted: bool,
+}
+
+/// The ray caster. It keeps the fast-lighting tables between renders while the light and
+/// view direction in object space stay the same.
+#[derive(Default)]
+pub struct RayCaster {
+    cache: Option<(FastKey, Arc<FastLight>)>,
+}
+
+#[derive(Copy, Clone, Debug, PartialEq)]
+struct FastKey {
+    dir: Vec3,
+    view: Vec3,
+    specular: bool,
+}
+
+/// Everything a ray needs, prepared once per render (all object space).
+struct Tracer<'a> {
+    pyr: Pyramid<'a>,
+    /// The sample volume (for trilinear corners).
+    sv: &'a SampleVolume,
+    rays: PixelRays,
+    /// `Mᵀ`: world → object.
+    to_object: Mat3,
+    bmin: Vec3,
+    bmax: Vec3,
+    /// `1/spacing` per axis: object units → leaf-voxel units.
+    inv_spacing: Vec3,
+    size_scale: f32,
+    opacity_limit: f32,
+    tolerance: f32,
+    loosen: bool,
+    opacity_min: u8,
+    lighting: Lighting,
+    specular: bool,
+    /// Fixed-point grid of the start position: cells of `N/32768` leaf voxels of the full
+    /// volume (whose pyramid has `N` voxels per axis).
+    fixed_scale: f32,
+    /// The full volume's minimum corner (object space), where that lattice starts.
+    lattice_min: Vec3,
+    /// The full volume's box when this sample volume is a piece of it (object space).
+    full_box: Option<(Vec3, Vec3)>,
+    /// For a piece: its brick `[lo, hi)` in the full volume's leaf-voxel units, and the
+    /// full volume's leaf counts (the walk runs in the full volume's lattice).
+    brick: Option<([f32; 3], [f32; 3], [f32; 3])>,
+    /// Full-volume voxel index of this sample volume's leaf `(0, 0, 0)`.
+    origin: [i32; 3],
+    /// A piece rendered on its own ([`RayCaster::render`]): rays start where they enter
+    /// it, not where they enter the full volume.
+    alone: bool,
+    /// For a piece: the pixels its box can cover, `[i0, i1, j0, j1]` (columns `i0..i1`,
+    /// rows-from-bottom `j0..j1`, with a margin); the rays outside it miss the piece.
+    window: Option<[usize; 4]>,
+    hither: f32,
+    yon: f32,
+    /// Trilinear mode (§5.9).
+    trilinear: bool,
+    /// 3D mipmapping (§5.7).
+    mipmap: bool,
+    /// Mean leaf-voxel edge `S₀ = (dx + dy + dz)/3` of the full volume (world units).
+    mip_s0: f32,
+    /// Pyramid depth `L` of the full volume (the levels mipmapping counts in).
+    full_depth: usize,
+    /// Start value of the mipmap blend factor (quirk C-2).
+    mip_blend: MipmapBlend,
+    /// Trilinear refinement tolerance `E/255 + 0.001`.
+    tri_tol: f32,
+    /// Offset in leaf cells from a leaf to the one the next ray of the same image row most
+    /// likely meets at the same depth: one cell along the object axis closest to the
+    /// image's column direction ([`prefetch_next_ray`]).
+    next_ray_stride: isize,
+}
+
+/// A ray that met the box, ready to walk.
+struct Entry {
+    /// Unit direction (object space).
+    d: Vec3,
+    /// The walk's starting point (leaf-voxel units of the full volume): for a piece of a
+    /// split volume, the unsplit walk's start, which may lie outside the piece.
+    start: Vec3,
+    /// The direction in leaf-voxel units per world unit.
+    dv: Vec3,
+    /// Distance along the ray where this sample volume's walk starts (world units).
+    t0: f32,
+    /// Distance along the ray where the walk's `t` is 0 (world units): where the ray
+    /// enters the (full) volume's box.
+    t_base: f32,
+    /// Where a walk paused in the piece in front is taken up: `(t, level, index)`.
+    resume: Option<(f32, usize, [i32; 3])>,
+    /// Where a piece rendered on its own starts the walk (`None`: at 0).
+    start_t: Option<f32>,
+    /// Where the walk pauses: the ray leaves this piece (+∞ for a whole volume).
+    t_stop: f32,
+}
+
+/// A ray's accumulated colour: premultiplied `(r, g, b)` and alpha `A`.
+type Acc = [f32; 4];
+
+/// How cells are shaded in one render.
+enum Lighting {
+    /// Cell colours used unchanged.
+    Off,
+    /// Exact diffuse (and specular with each ray's direction).
+    Exact(Light),
+    /// Fast lighting, [`FastLightCache::PerGradient`]: exact factors stored as bytes;
+    /// specular with one object-space view direction.
+    FastPerGradient(Light, Vec3),
+    /// Fast lighting, [`FastLightCache::BinCentre`].
+    FastBins(Arc<FastLight>),
+    /// Fast lighting, [`FastLightCache::FirstCome`]: bins filled by their first gradient,
+    /// during a render traced in the original's order on one thread.
+    FastFirstCome(Light, Vec3, FirstComeTable),
+}
+
+/// The outcome of one ray.
+struct RayResult {
+    hit: bool,
+    terminated: bool,
+    visited: u32,
+    integrated: u32,
+}
+
+impl RayResult {
+    /// A ray that did not meet the box.
+    const MISS: RayResult = RayResult {
+        hit: false,
+        terminated: false,
+        visited: 0,
+        integrated: 0,
+    };
+}
+
+impl RayCaster {
+    /// A ray caster with an empty lighting cache.
+    pub fn new() -> Self {
+        RayCaster { cache: None }
+    }
+
+    /// Renders `sv` (whose grid box is in object space) as seen by `view` into a
+    /// full-view `view.width × view.height` image, using the current rayon thread pool.
+    /// `abort` is checked before each tile of [`TILE_ROWS`] rows.
+    pub fn render(
+        &mut self,
+        sv: &SampleVolume,
+        view: &View,
+        settings: &RenderSettings,
+        abort: &AtomicBool,
+    ) -> Result<RenderOutput, RenderError> {
+        let mut tracer = self.tracer(sv, view, settings)?;
+        tracer.alone = true;
+        let (w, h) = (view.width, view.height);
+        let mut image = Image::new(w, h);
+        let (stats, rect, aborted) = tracer.render_tiles(&mut image.pixels, abort);
+        Ok(RenderOutput {
+            image,
+            rect,
+            stats,
+            aborted,
+        })
+    }
+
+    /// Continues every ray of `states` (the rays of `view`, as they left the pieces in
+    /// front of this one) through `sv`, a piece of a split volume, updating them in place.
+    /// Rays already stopped by the Opacity Limit, and rays that miss the piece, are left
+    /// as they are. Continuing [`RayStates::new`] through the whole volume and converting
+    /// with [`RayStates::to_image`] gives [`RayCaster::render`]'s image.
+    ///
+    /// Errors as [`RayCaster::render`], and [`RenderError::StatesSize`] when `states` is not
+    /// of the view's size.
+    pub fn render_continue(
+        &mut self,
+        sv: &SampleVolume,
+        view: &View,
+        settings: &RenderSettings,
+        abort: &AtomicBool,
+        states: &mut RayStates,
+    ) -> Result<PassOutput, RenderError> {
+        if (states.width, states.height) != (view.width, view.height)
+            || states.states.len() != view.width * view.height
+        {
+            return Err(RenderError::StatesSize {
+                width: states.width,
+                height: states.height,
+            });
+        }
+        let tracer = self.tracer(sv, view, settings)?;
+        let (stats, rect, aborted) = tracer.render_tiles(&mut states.states, abort);
+        Ok(PassOutput {
+            rect,
+            stats,
+            aborted,
+        })
+    }
+
+    /// Continues only image rows `y0 .. y0 + states.len() / view.width` (row 0 at the
+    /// top) of `view`: `states` holds those rows' rays, row-major, as they left the pieces
+    /// in front of this one. Every ray takes exactly the steps [`RayCaster::render_continue`]
+    /// gives it (rays stopped by the Opacity Limit are skipped at the cost of one flag
+    /// test), so continuing the bands of an image one by one, in any order, leaves the
+    /// same states as one call for the whole view. The one exception is
+    /// [`FastLightCache::FirstCome`], whose bins depend on the order of the whole image:
+    /// a band is then traced on its own in the original's order (rows from the bottom)
+    /// with bins of its own, the whole view as [`RayCaster::render_continue`]. The
+    /// returned rectangle is in whole-image pixels; `abort` is checked before every
+    /// [`TILE_ROWS`] rows.
+    ///
+    /// Errors as [`RayCaster::render_continue`]; [`RenderError::StatesSize`] (with the
+    /// band's width and height) when `states` is not whole rows inside the view.
+    pub fn render_continue_rows(
+        &mut self,
+        sv: &SampleVolume,
+        view: &View,
+        settings: &RenderSettings,
+        abort: &AtomicBool,
+        y0: usize,
+        states: &mut [RayState],
+    ) -> Result<PassOutput, RenderError> {
+        let w = view.width;
+        let rows = states.len().checked_div(w).unwrap_or(0);
+        if w == 0 || rows * w != states.len() || y0 + rows > view.height {
+            return Err(RenderError::StatesSize {
+                width: w,
+                height: rows,
+            });
+        }
+        let tracer = self.tracer(sv, view, settings)?;
+        let (stats, rect, aborted) = tracer.render_rows(y0, states, abort);
+        Ok(PassOutput {
+            rect,
+            stats,
+            aborted,
+        })
+    }
+
+    /// Everything a render of `sv` by `view` needs, checked.
+    fn tracer<'a>(
+        &mut self,
+        sv: &'a SampleVolume,
+        view: &View,
+        settings: &RenderSettings,
+    ) -> Result<Tracer<'a>, RenderError> {
+        let rays = view.camera.rays(view.width, view.height)?;
+        if !view.model.is_finite() {
+            return Err(RenderError::NotFiniteModel);
+        }
+        if sv.levels.len() != sv.depth + 1 || sv.levels.iter().any(|l| l.dims().contains(&0)) {
+            return Err(RenderError::EmptyVolume);
+        }
+        if !(settings.opacity_scale.is_finite() && settings.opacity_scale >= 0.0) {
+            return Err(RenderError::BadOpacityScale(settings.opacity_scale));
+        }
+        let to_object = view.model.transpose();
+        let opts = settings.options;
+        let view_dir = (to_object * rays.basis.look).normalize();
+        let lighting = if !opts.use_light {
+            Lighting::Off
+        } else {
+            let light = Light::for_model(&view.model);
+            match (opts.fast_light, settings.fast_light_cache) {
+                (false, _) => Lighting::Exact(light),
+                (true, FastLightCache::PerGradient) => Lighting::FastPerGradient(light, view_dir),
+                (true, FastLightCache::FirstCome) => Lighting::FastFirstCome(
+                    light,
+                    view_dir,
+                    FirstComeTable::new(view.height.div_ceil(TILE_ROWS).max(1)),
+                ),
+                (true, FastLightCache::BinCentre) => {
+                    let key = FastKey {
+                        dir: light.dir,
+                        view: view_dir,
+                        specular: opts.specular,
+                    };
+                    match &self.cache {
+                        Some((k, f)) if *k == key => Lighting::FastBins(f.clone()),
+                        _ => {
+                            let f = Arc::new(FastLight::new(&light, view_dir, opts.specular));
+                            self.cache = Some((key, f.clone()));
+                            Lighting::FastBins(f)
+                        }
+                    }
+                }
+            }
+        };
+        // A piece of a split volume renders with the full volume's spacing and on its
+        // fixed-point lattice, so that the pieces' pictures composite to the whole's.
+        let full = sv.placement.full;
+        let spacing = full.spacing();
+        let inv_spacing = Vec3::ONE / spacing;
+        let full_depth = SampleVolume::level_dims(full.dims).0;
+        let tracer = Tracer {
+            pyr: Pyramid::new(sv),
+            sv,
+            rays,
+            to_object,
+            bmin: sv.grid.bbox.min,
+            bmax: sv.grid.bbox.max,
+            inv_spacing,
+            size_scale: settings.opacity_scale * inv_spacing.max_element(),
+            opacity_limit: settings.quality.opacity_limit as f32,
+            tolerance: settings.quality.color_comp_error as f32,
+            loosen: settings.accuracy == AccuracyRule::Loosen,
+            opacity_min: settings.quality.opacity_min.max(1),
+            lighting,
+            specular: opts.specular,
+            fixed_scale: 32768.0 / (1u64 << full_depth.min(62)) as f32,
+            lattice_min: full.bbox.min,
+            full_box: (!sv.placement.is_whole(sv.grid.dims))
+                .then_some((full.bbox.min, full.bbox.max)),
+            brick: (!sv.placement.is_whole(sv.grid.dims)).then(|| {
+                let o = sv.placement.origin;
+                (
+                    o.map(|x| x as f32),
+                    [0, 1, 2].map(|a| (o[a] + sv.grid.dims[a]) as f32),
+                    full.dims.map(|x| x as f32),
+                )
+            }),
+            origin: sv.placement.origin.map(|x| x as i32),
+            alone: false,
+            window: if sv.placement.is_whole(sv.grid.dims) {
+                None
+            } else {
+                screen_window(&rays, &view.model, &sv.grid.bbox)
+            },
+            hither: view.camera.hither,
+            yon: view.camera.yon,
+            trilinear: opts.trilinear,
+            mipmap: opts.mipmap,
+            mip_s0: (spacing.x + spacing.y + spacing.z) / 3.0,
+            full_depth,
+            mip_blend: settings.mipmap_blend,
+            tri_tol: settings.quality.color_comp_error as f32 / 255.0 + 0.001,
+            next_ray_stride: next_ray_stride(&rays, &to_object, inv_spacing),
+        };
+        Ok(tracer)
+    }
+}
+
+/// The leaf-cell offset of [`Tracer::next_ray_stride`]: the image's column step turned
+/// into object space and leaf-voxel units; its largest component picks the axis, its sign
+/// the direction. The offset is that of the neighbouring cell along that axis within an
+/// 8³ brick (cells of a brick are x slowest, z fastest), right for seven cells in eight;
+/// across a brick face it points into the same brick's other side, a harmless miss.
+fn next_ray_stride(rays: &PixelRays, to_object: &Mat3, inv_spacing: Vec3) -> isize {
+    let step = (*to_object * rays.screen_x) * inv_spacing;
+    let abs = step.abs();
+    let b = crate::sample::BRICK as isize;
+    let strides = [b * b, b, 1];
+    let a = if abs.x >= abs.y && abs.x >= abs.z {
+        0
+    } else if abs.y >= abs.z {
+        1
+    } else {
+        2
+    };
+    if step[a] < 0.0 {
+        -strides[a]
+    } else {
+        strides[a]
+    }
+}
+
+/// Asks the processor to bring the leaf cell at `offset` cells from `cell` into cache: the
+/// cell the next ray of the row will probably read. Neighbouring rays of a large volume are
+/// a whole slab of cells apart, so each ray's leaves are otherwise a fresh miss to memory
+/// on every cache line, taken one at a time along the ray. A hint only: the address is
+/// never dereferenced (it may lie outside the level) and nothing else changes.
+#[inline(always)]
+fn prefetch_next_ray(cell: &Cell, offset: isize) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let p = (cell as *const Cell).wrapping_offset(offset);
+        // SAFETY: prefetching never faults and never touches memory as far as the program
+        // can observe, whatever the address.
+        unsafe { std::arch::x86_64::_mm_prefetch(p.cast::<i8>(), std::arch::x86_64::_MM_HINT_T0) };
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (cell, offset);
+}
+
+/// `⌊x⌋`, exactly, for `|x| < 2³¹` (the start points of walks, in lattice steps) and NaN;
+/// inline, where `f32::floor` is a library call on baseline x86-64.
+#[inline(always)]
+fn floor(x: f32) -> f32 {
+    if x.is_nan() || x.abs() >= 2_147_483_648.0 {
+        return x.floor();
+    }
+    let t = x as i32 as f32; // truncation toward zero
+    if t > x {
+        t - 1.0
+    } else if t == 0.0 {
+        t.copysign(x) // −0 stays −0
+    } else {
+        t
+    }
+}
+
+/// Renders with a fresh [`RayCaster`] (no lighting cache kept); see [`RayCaster::render`].
+pub fn render(
+    sv: &SampleVolume,
+    view: &View,
+    settings: &RenderSettings,
+    abort: &AtomicBool,
+) -> Result<RenderOutput, RenderError> {
+    RayCaster::new().render(sv, view, settings, abort)
+}
+
+/// The pixels (columns `i0..i1`, rows-from-bottom `j0..j1`) that the projection of the
+/// object-space box `bbox` under the model rotation `model` can cover, two pixels wider on
+/// every side; `None` (every pixel) when part of the box is not in front of the eye.
+fn screen_window(rays: &PixelRays, model: &Mat3, bbox: &crate::grid::BBox) -> Option<[usize; 4]> {
+    let (w, h) = (rays.width as f32, rays.height as f32);
+    let (sx, sy) = (rays.screen_x, rays.screen_y);
+    let (kx, ky) = (1.0 / sx.length_squared(), 1.0 / sy.length_squared());
+    let (mut lo, mut hi) = ([f32::INFINITY; 2], [f32::NEG_INFINITY; 2]);
+    for c in 0..8 {
+        let pick = |bit: usize, a: usize| {
+            if c & bit != 0 {
+                bbox.max[a]
+            } else {
+                bbox.min[a]
+            }
+        };
+        let p = *model * Vec3::new(pick(1, 0), pick(2, 1), pick(4, 2));
+        let q = if rays.parallel {
+            p - rays.parallel_origin
+        } else {
+            let v = p - rays.from;
+            let depth = v.dot(rays.basis.look);
+            if depth < 1e-3 * rays.basis.distance {
+                return None;
+            }
+            v * (rays.basis.distance / depth) - rays.first_ray
+        };
+        let (i, j) = (q.dot(sx) * kx, q.dot(sy) * ky);
+        if !(i.is_finite() && j.is_finite()) {
+            return None;
+        }
+        lo = [lo[0].min(i), lo[1].min(j)];
+        hi = [hi[0].max(i), hi[1].max(j)];
+    }
+    let clamp = |v: f32, n: f32| v.clamp(0.0, n) as usize;
+    Some([
+        clamp(lo[0].floor() - 2.0, w),
+        clamp(hi[0].ceil() + 3.0, w),
+        clamp(lo[1].floor() - 2.0, h),
+        clamp(hi[1].ceil() + 3.0, h),
+    ])
+}
+
+impl<'a> Tracer<'a> {
+    /// Clips the ray of pixel column `i`, row-from-bottom `j` to the box within
+    /// `[hither, yon]` (semantics §5.3) and places the walk's start; `None` if it misses,
+    /// or, in a piece of a split volume, when the walk of `walk` is not this piece's to
+    /// start or take up (see [`Tracer::claim`]).
+    #[inline]
+    fn enter(&self, i: usize, j: usize, walk: &WalkPoint) -> Option<Entry> {
+        let (ow, dw) = self.rays.ray(i, j);
+        let o = self.to_object * ow;
+        let d = self.to_object * dw;
+        // A piece of a split volume clips to the full volume's box, as the unsplit walk
+        // does.
+        let (bmin, bmax) = self.full_box.unwrap_or((self.bmin, self.bmax));
+        let t0 = self.enter_box(o, d, bmin, bmax)?;
+        // The original's walker holds positions in 15-bit fixed point over the extended
+        // box (truncated); flooring the start point to that grid reproduces its pictures
+        // measurably better (see the module docs). Flooring moves the point by less than one
+        // grid step (1/512 voxel for N = 64) towards the box's minimum corner.
+        let start = ((o + d * t0 - self.lattice_min) * self.inv_spacing * self.fixed_scale)
+            .map(floor)
+            / self.fixed_scale;
+        let dv = d * self.inv_spacing;
+        let mut e = Entry {
+            d,
+            start,
+            dv,
+            t0,
+            t_base: t0,
+            resume: None,
+            start_t: None,
+            t_stop: f32::INFINITY,
+        };
+        if self.brick.is_some() {
+            let c = self.claim(start.to_array(), dv.to_array(), walk)?;
+            e.resume = c.resume;
+            e.start_t = c.start_t;
+            e.t_stop = c.t_stop;
+            if let Some(t) = c.resume.map(|r| r.0).or(c.start_t) {
+                e.t0 = t0 + t;
+            }
+        }
+        Some(e)
+    }
+
+    /// The walker of a ray that met the box: started, or taken up where it paused.
+    #[inline(always)]
+    fn walker<'s>(&self, e: &Entry, stack: &'s mut WalkStack) -> Option<Walker<'_, 'a, 's>> {
+        let (o, d) = (e.start.to_array(), e.dv.to_array());
+        let mut w = match (e.resume, e.start_t) {
+            (Some((t, level, idx)), _) => Walker::resume(&self.pyr, o, d, t, level, idx, stack)?,
+            (None, Some(t)) => Walker::starting_at(&self.pyr, o, d, t, stack),
+            (None, None) => Walker::new(&self.pyr, o, d, stack),
+        };
+        w.stop_at(e.t_stop);
+        Some(w)
+    }
+
+    /// The state of a ray whose paused walk could not be taken up (a state that no walk
+    /// leaves): ended where it stands.
+    #[cold]
+    fn unwalked(acc: Acc) -> (RayState, RayResult) {
+        let st = RayState {
+            rgba: acc,
+            terminated: false,
+            walk: WalkPoint {
+                phase: WalkPhase::Ended,
+                ..WalkPoint::FRESH
+            },
+        };
+        (st, RayResult::MISS)
+    }
+
+    /// The state of a ray that met the box when its walk ended or paused.
+    #[inline]
+    fn finish(
+        acc: Acc,
+        terminated: bool,
+        walker: &Walker<'_, '_, '_>,
+        visited: u32,
+        integrated: u32,
+    ) -> (RayState, RayResult) {
+        let walk = if walker.paused() && !terminated {
+            WalkPoint {
+                phase: WalkPhase::Paused,
+                level: walker.level() as u8,
+                idx: walker.index().map(|x| x as u32),
+                t: walker.t(),
+            }
+        } else {
+            WalkPoint {
+                phase: WalkPhase::Ended,
+                ..WalkPoint::FRESH
+            }
+        };
+        (
+            RayState {
+                rgba: acc,
+                terminated,
+                walk,
+            },
+            RayResult {
+                hit: true,
+                terminated,
+                visited,
+                integrated,
+            },
+        )
+    }
+
+    /// Traces the ray of pixel column `i`, row-from-bottom `j`, continuing from `init`
+    /// (a ray that misses the box keeps `init`).
+    #[inline(always)]
+    fn trace(&self, i: usize, j: usize, init: RayState) -> (RayState, RayResult) {
+        let Some(e) = self.enter(i, j, &init.walk) else {
+            return (init, RayResult::MISS);
+        };
+        if self.trilinear || self.mipmap {
+            let mip = if self.mipmap {
+                self.mip_setup(e.t0)
+            } else {
+                None
+            };
+            if self.trilinear || mip.is_some() {
+                return self.walk_modes(&e, mip, init.rgba);
+            }
+        }
+        self.walk_basic(&e, init.rgba)
+    }
+
+    /// The basic walk (§5.5: no mipmap, no trilinear).
+    #[inline(always)]
+    fn walk_basic(&self, e: &Entry, init: Acc) -> (RayState, RayResult) {
+        let (d, t_base, yon) = (e.d, e.t_base, self.yon);
+        let mut stack = WalkStack::new();
+        let Some(mut walker) = self.walker(e, &mut stack) else {
+            return Self::unwalked(init);
+        };
+        if !self.loosen {
+            // Under the original's rule `err ≤ (1 − A)·E` a cell with err > E always fails.
+            walker.force_descent(self.tolerance as u8, self.opacity_min);
+        }
+        let [mut cr, mut cg, mut cb, mut ca] = init;
+        let mut terminated = false;
+        let mut visited = 0u32;
+        let mut integrated = 0u32;
+        while let Some((cell, len, leaf, max_alpha)) = walker.current() {
+            visited += 1;
+            if leaf {
+                prefetch_next_ray(cell, self.next_ray_stride);
+            }
+            // 1. Opacity Limit, before each cell.
+            // `trunc(255·A + 0.5) ≥ OL` ⇔ `255·A + 0.5 ≥ OL` for an integer OL and A ≥ 0.
+            if 255.0 * ca + 0.5 >= self.opacity_limit {
+                terminated = true;
+                break;
+            }
+            // 2. Yon, checked per cell (quirk C-34 kept), at the distance where the cell is
+            // entered: the walk's own position, which counts the empty cells the walker
+            // passed itself, and is the same for the pieces of a split volume.
+            if t_base + walker.t() >= yon {
+                break;
+            }
+            // Empty-space skip (a speed-up with the same result): the error byte bounds how
+            // far every cell below differs from this one in every channel, alpha included,
+            // so if `alpha + error` is below the Opacity Minimum every cell the walk could
+            // reach inside it would be skipped. Pass over it whole.
+            // Exact skip: no leaf below has alpha ≥ the Opacity Minimum, and a coarse alpha
+            // (a sum over children / 8) never exceeds the largest leaf alpha below it.
+            if max_alpha < self.opacity_min
+                || (cell.rgba.a() as u16 + cell.err as u16) < self.opacity_min as u16
+            {
+                walker.advance();
+                continue;
+            }
+            // 3. Accuracy test; leaves are always accepted.
+            if !leaf {
+                let err = cell.err as f32;
+                let ok = if self.loosen {
+                    err * (1.0 - ca) <= self.tolerance
+                } else {
+                    err <= (1.0 - ca) * self.tolerance
+                };
+                if !ok {
+                    walker.descend();
+                    continue;
+                }
+            }
+            // 4. Integrate unless below the Opacity Minimum.
+            if cell.rgba.a() >= self.opacity_min {
+                let (c, alpha) = self.shade(cell, d);
+                let tau = self.size_scale * len;
+                let seg = 1.0 - (-alpha * tau).exp();
+                let seg = clamp01(seg);
+                let wgt = 1.0 - ca;
+                cr += wgt * min1(c[0] * seg);
+                cg += wgt * min1(c[1] * seg);
+                cb += wgt * min1(c[2] * seg);
+                ca = ca + seg - ca * seg;
+                integrated += 1;
+            }
+            walker.advance();
+        }
+        // Cells the walker descended into on its own were still cells the ray entered:
+        // if the walk ended right after them, the Opacity Limit check they would have
+        // made is made now (same opacity, so the same decision).
+        if !terminated && walker.forced_pending() && 255.0 * ca + 0.5 >= self.opacity_limit {
+            terminated = true;
+        }
+        // The empty cells the walker passed itself count as visited, as those skipped here.
+        let visited = visited + walker.skipped();
+        Self::finish([cr, cg, cb, ca], terminated, &walker, visited, integrated)
+    }
+
+    /// Where the ray `o + t·d` (object space) enters the box `[bmin, bmax]` within
+    /// `[hither, yon]`: `hither` itself when that point is inside, `None` when the ray
+    /// misses.
+    #[inline]
+    fn enter_box(&self, o: Vec3, d: Vec3, bmin: Vec3, bmax: Vec3) -> Option<f32> {
+        let (h, yon) = (self.hither, self.yon);
+        let ph = o + d * h;
+        if ph.cmpge(bmin).all() && ph.cmple(bmax).all() {
+            return Some(h);
+        }
+        let mut tn = h;
+        let mut tf = yon;
+        for a in 0..3 {
+            if d[a] != 0.0 {
+                let inv = 1.0 / d[a];
+                let (mut t1, mut t2) = ((bmin[a] - o[a]) * inv, (bmax[a] - o[a]) * inv);
+                if t1 > t2 {
+                    std::mem::swap(&mut t1, &mut t2);
+                }
+                // `tn.max(t1)` and `tf.min(t2)`, a NaN bound (a zero times an infinite
+                // reciprocal) ignored as those do, without their NaN fix-ups.
+                if t1 > tn {
+                    tn = t1;
+                }
+                if t2 < tf {
+                    tf = t2;
+                }
+            } else if o[a] < bmin[a] || o[a] > bmax[a] {
+                return None;
+            }
+        }
+        if tn > tf || tn.is_nan() {
+            return None;
+        }
+        Some(tn)
+    }
+
+    /// The lit straight colour `(rgb clamped to [0, 1], alpha extinction)` of a cell seen
+    /// along object-space direction `v`.
+    #[inline(always)]
+    fn shade(&self, cell: &Cell, v: Vec3) -> ([f32; 3], f32) {
+        let [r, g, b, a] = cell.rgba.0;
+        let grad = cell.grad;
+        let (fr, fg, fb, fa) = (b2f(r), b2f(g), b2f(b), b2f(a));
+        let n = || Vec3::new(grad[0] as f32, grad[1] as f32, grad[2] as f32);
+        let (f, s) = match &self.lighting {
+            Lighting::Off => return ([fr, fg, fb], fa),
+            Lighting::Exact(light) => {
+                let s = if self.specular {
+                    light.specular(n(), v)
+                } else {
+                    0.0
+                };
+                (light.diffuse_grad(grad), s)
+            }
+            Lighting::FastPerGradient(light, view) => {
+                let s = if self.specular {
+                    b2f(trn8(light.specular(n(), *view)))
+                } else {
+                    0.0
+                };
+                (b2f(trn8(light.diffuse_grad(grad))), s)
+            }
+            Lighting::FastFirstCome(light, view, table) => {
+                let bin = fast_bin(grad);
+                let s = if self.specular {
+                    b2f(table.get(
+                        &table.specular,
+                        bin,
+                        || trn8(light.specular(n(), *view)),
+                        |b| b != 0,
+                    ))
+                } else {
+                    0.0
+                };
+                let f = table.get(
+                    &table.diffuse,
+                    bin,
+                    || trn8(light.diffuse_grad(grad)),
+                    |_| true,
+                );
+                (b2f(f), s)
+            }
+            Lighting::FastBins(fast) => {
+                let bin = fast_bin(grad);
+                let s = if self.specular {
+                    fast.specular[bin]
+                } else {
+                    0.0
+                };
+                (fast.diffuse[bin], s)
+            }
+        };
+        let c = [min1(fr * f), min1(fg * f), min1(fb * f)];
+        if self.specular {
+            (c.map(|x| min1(x + s)), min1(fa + s))
+        } else {
+            (c, fa)
+        }
+    }
+}
+
+/// Lets renders use the tracing loop compiled for the x86-64-v3 instruction set where the
+/// processor has it (`true`, the default), or keeps them to the baseline loop (`false`).
+/// Both give bit-identical pictures (the same IEEE operations); this is for tests and
+/// benchmarks that compare the two. Process-wide; renders already running are not changed.
+pub fn use_wide_instructions(allowed: bool) {
+    cpu::WIDE_ALLOWED.store(allowed, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// The instruction set renders trace with now: `"x86-64-v3"` or `"baseline"` (see
+/// [`use_wide_instructions`]).
+pub fn tracing_instruction_set() -> &'static str {
+    if cpu::has_x86_64_v3() {
+        "x86-64-v3"
+    } else {
+        "baseline"
+    }
+}
+
+/// What a render writes per pixel: an image pixel (each ray traced from nothing) or a
+/// ray state (each ray continued through this piece of a split volume).
+trait TracedPixel: Send {
+    /// Whether tracing a pixel again gives its value afresh (an image pixel), rather than
+    /// continuing from what the pixel holds (a ray state).
+    const RESTARTABLE: bool;
+
+    /// Traces the ray of pixel column `i`, row-from-bottom `j` into `out`.
+    fn trace_into(tracer: &Tracer<'_>, i: usize, j: usize, out: &mut Self) -> RayResult;
+}
+
+impl TracedPixel for Rgba8 {
+    const RESTARTABLE: bool = true;
+
+    #[inline(always)]
+    fn trace_into(tracer: &Tracer<'_>, i: usize, j: usize, out: &mut Self) -> RayResult {
+        let (st, res) = tracer.trace(i, j, RayState::CLEAR);
+        *out = st.to_pixel();
+        res
+    }
+}
+
+impl TracedPixel for RayState {
+    const RESTARTABLE: bool = false;
+
+    /// Rays already stopped by the Opacity Limit are left as they are.
+    #[inline(always)]
+    fn trace_into(tracer: &Tracer<'_>, i: usize, j: usize, out: &mut Self) -> RayResult {
+        if out.terminated {
+            return RayResult::MISS;
+        }
+        let (st, res) = tracer.trace(i, j, *out);
+        *out = st;
+        res
+    }
+}
+
+/// The tracing loop compiled a second time for the x86-64-v3 instruction set (AVX2, BMI1/2,
+/// FMA, LZCNT, MOVBE), chosen at run time where the processor has it.
+///
+/// The floating-point operations are the same IEEE operations either way (Rust never fuses
+/// a multiply and an add on its own), so both give bit-identical pictures; the wider set
+/// only lets the compiler use three-operand instructions and shifts that need no fixed
+/// register, which the walk has many of. Portable: a processor without it runs the
+/// baseline code, and no build setting ties the binary to the machine that built it.
+mod cpu {
+    #[cfg(target_arch = "x86_64")]
+    use super::{RenderStats, ScreenRect, TracedPixel, Tracer};
+    use std::sync::atomic::{AtomicBool, Ordering};
+
+    /// Cleared by [`super::use_wide_instructions`]`(false)`.
+    pub(super) static WIDE_ALLOWED: AtomicBool = AtomicBool::new(true);
+
+    /// Whether renders use the x86-64-v3 loop: allowed, and this processor has the set
+    /// (checked once, then cached by std).
+    #[inline]
+    pub(super) fn has_x86_64_v3() -> bool {
+        if !WIDE_ALLOWED.load(Ordering::Relaxed) {
+            return false;
+        }
+        #[cfg(target_arch = "x86_64")]
+        {
+            std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("bmi1")
+                && std::arch::is_x86_feature_detected!("bmi2")
+                && std::arch::is_x86_feature_detected!("fma")
+                && std::arch::is_x86_feature_detected!("lzcnt")
+                && std::arch::is_x86_feature_detected!("movbe")
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            false
+        }
+    }
+
+    /// [`Tracer::tile`] compiled for x86-64-v3.
+    ///
+    /// # Safety
+    /// Only where [`has_x86_64_v3`] is true.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx,avx2,bmi1,bmi2,fma,lzcnt,movbe,popcnt")]
+    pub(super) unsafe fn tile_v3<T: TracedPixel>(
+        tracer: &Tracer<'_>,
+        tile: usize,
+        px: &mut [T],
+    ) -> (RenderStats, Option<ScreenRect>) {
+        tracer.tile(tile, px)
+    }
+}

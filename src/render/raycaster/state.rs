@@ -1,0 +1,119 @@
+//! The state of a ray between the pieces of a split volume, and of every ray of a view.
+
+use crate::color::{trn8, Rgba8};
+use crate::image::Image;
+
+/// The state of one ray where it leaves a piece of a split volume: the premultiplied
+/// colour and opacity accumulated so far (each in `[0, 1]`, not yet rounded to bytes),
+/// whether the Opacity Limit has stopped it, and where its walk stands. A ray continued
+/// through the next piece from this state takes up the walk where it paused, and so takes
+/// exactly the steps the unsplit ray would take there: the pieces of a split volume
+/// rendered front to back give the unsplit picture, bit for bit.
+#[derive(Copy, Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RayState {
+    /// Accumulated premultiplied red, green, blue and opacity.
+    pub rgba: [f32; 4],
+    /// The ray was stopped by the Opacity Limit (it is rescaled to full opacity when it
+    /// becomes a pixel).
+    pub terminated: bool,
+    /// Where the ray's walk through the full volume's pyramid stands.
+    pub walk: WalkPoint,
+}
+
+/// How far a ray's walk has come ([`RayState::walk`]).
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum WalkPhase {
+    /// Not started: the first piece the ray meets starts it where the ray enters the full
+    /// volume's box.
+    #[default]
+    Fresh,
+    /// Paused where the ray left a piece: the piece holding that point takes it up.
+    Paused,
+    /// Ended: the ray left the volume, passed yon or was stopped by the Opacity Limit.
+    Ended,
+}
+
+/// Where a paused walk stands: the cell it was about to enter and the ray parameter there,
+/// in the full volume's lattice (so any piece can take it up).
+#[derive(Copy, Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct WalkPoint {
+    /// Fresh, paused or ended.
+    pub phase: WalkPhase,
+    /// Pyramid level of the cell (0 = root).
+    pub level: u8,
+    /// Index of the cell at that level, in the full volume's lattice.
+    pub idx: [u32; 3],
+    /// World units along the ray from where it enters the full volume's box (the walk's
+    /// start, on the fixed-point lattice).
+    pub t: f32,
+}
+
+impl WalkPoint {
+    /// A walk not yet started.
+    pub const FRESH: WalkPoint = WalkPoint {
+        phase: WalkPhase::Fresh,
+        level: 0,
+        idx: [0; 3],
+        t: 0.0,
+    };
+}
+
+impl RayState {
+    /// A ray that has met nothing yet.
+    pub const CLEAR: RayState = RayState {
+        rgba: [0.0; 4],
+        terminated: false,
+        walk: WalkPoint::FRESH,
+    };
+
+    /// The pixel of a finished ray: a ray stopped by the Opacity Limit is divided by its
+    /// opacity and made opaque (semantics §5.6), then every channel is truncated to a byte.
+    pub fn to_pixel(self) -> Rgba8 {
+        let [mut r, mut g, mut b, mut a] = self.rgba;
+        if self.terminated {
+            let inv = 1.0 / a;
+            r = (r * inv).clamp(0.0, 1.0);
+            g = (g * inv).clamp(0.0, 1.0);
+            b = (b * inv).clamp(0.0, 1.0);
+            a = 1.0;
+        }
+        Rgba8([trn8(r), trn8(g), trn8(b), trn8(a)])
+    }
+}
+
+/// The state of every ray of a view (row 0 at the top, as in [`Image`]), passed from each
+/// piece of a split volume to the piece behind it.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RayStates {
+    /// Image width in pixels.
+    pub width: usize,
+    /// Image height in pixels.
+    pub height: usize,
+    /// One state per pixel, row-major.
+    pub states: Vec<RayState>,
+}
+
+impl RayStates {
+    /// Rays that have met nothing yet.
+    pub fn new(width: usize, height: usize) -> Self {
+        RayStates {
+            width,
+            height,
+            states: vec![RayState::CLEAR; width * height],
+        }
+    }
+
+    /// Makes every ray one that has met nothing yet (keeping the allocation).
+    pub fn clear(&mut self) {
+        self.states.fill(RayState::CLEAR);
+    }
+
+    /// The finished image.
+    pub fn to_image(&self) -> Image {
+        let mut img = Image::new(self.width, self.height);
+        for (p, s) in img.pixels.iter_mut().zip(&self.states) {
+            *p = s.to_pixel();
+        }
+        img
+    }
+}

@@ -1,0 +1,293 @@
+//! The loops over a view's pixels: tiles of rows in parallel, bands for the first-come
+//! lighting cache, the original's order, one band of rows of a split tree's pipeline.
+
+use super::*;
+
+impl<'a> Tracer<'a> {
+    /// Runs `per_pixel(tracer, column, row-from-bottom, output)` for every pixel of the
+    /// view over tiles of [`TILE_ROWS`] rows in parallel; returns the summed counters, the
+    /// rectangle of the rays that met the box and whether the abort flag stopped it.
+    pub(super) fn render_tiles<T: TracedPixel>(
+        &self,
+        out: &mut [T],
+        abort: &AtomicBool,
+    ) -> (RenderStats, Option<ScreenRect>, bool) {
+        let (w, h) = (self.rays.width, self.rays.height);
+        if w == 0 || h == 0 {
+            return (RenderStats::default(), None, false);
+        }
+        if let Lighting::FastFirstCome(_, _, table) = &self.lighting {
+            if self.specular || !T::RESTARTABLE {
+                return self.render_in_original_order(out, abort);
+            }
+            return self.render_bands_first_come(table, out, abort);
+        }
+        let v3 = cpu::has_x86_64_v3();
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = v3; // always false there
+        let results: Vec<(RenderStats, Option<ScreenRect>, bool)> = out
+            .par_chunks_mut(w * TILE_ROWS)
+            .enumerate()
+            .map(|(tile, px)| {
+                if abort.load(Ordering::Relaxed) {
+                    return (RenderStats::default(), None, true);
+                }
+                #[cfg(target_arch = "x86_64")]
+                if v3 {
+                    // SAFETY: the processor has the instructions `tile_v3` is compiled for.
+                    let (stats, rect) = unsafe { cpu::tile_v3(self, tile, px) };
+                    return (stats, rect, false);
+                }
+                let (stats, rect) = self.tile(tile, px);
+                (stats, rect, false)
+            })
+            .collect();
+        let mut stats = RenderStats::default();
+        let mut rect = None;
+        let mut aborted = false;
+        for (s, r, a) in &results {
+            stats.add(s);
+            rect = ScreenRect::union(rect, *r);
+            aborted |= *a;
+        }
+        (stats, rect, aborted)
+    }
+
+    /// [`RayCaster::render_continue_rows`]: rows `y0 ..` of the view, whose states are
+    /// `out`, over units of [`TILE_ROWS`] rows in parallel (the same per-tile code as
+    /// [`Tracer::render_tiles`] when `y0` is a multiple of [`TILE_ROWS`], row by row
+    /// otherwise). The whole view goes to [`Tracer::render_tiles`] itself.
+    pub(super) fn render_rows(
+        &self,
+        y0: usize,
+        out: &mut [RayState],
+        abort: &AtomicBool,
+    ) -> (RenderStats, Option<ScreenRect>, bool) {
+        let w = self.rays.width;
+        if y0 == 0 && out.len() == w * self.rays.height {
+            return self.render_tiles(out, abort);
+        }
+        if matches!(self.lighting, Lighting::FastFirstCome(..)) {
+            first_come::set_band(0);
+            let (mut stats, mut rect) = (RenderStats::default(), None);
+            for (r, row) in out.chunks_mut(w).enumerate().rev() {
+                if abort.load(Ordering::Relaxed) {
+                    return (stats, rect, true);
+                }
+                let (s, rr) = self.tile_row(y0 + r, row);
+                stats.add(&s);
+                rect = ScreenRect::union(rect, rr);
+            }
+            return (stats, rect, false);
+        }
+        let v3 = cpu::has_x86_64_v3();
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = v3; // always false there
+        let aligned = y0 % TILE_ROWS == 0;
+        let unit = if aligned { TILE_ROWS } else { 1 };
+        let results: Vec<(RenderStats, Option<ScreenRect>, bool)> = out
+            .par_chunks_mut(w * unit)
+            .enumerate()
+            .map(|(k, px)| {
+                if abort.load(Ordering::Relaxed) {
+                    return (RenderStats::default(), None, true);
+                }
+                if !aligned {
+                    let (stats, rect) = self.tile_row(y0 + k, px);
+                    return (stats, rect, false);
+                }
+                let tile = y0 / TILE_ROWS + k;
+                #[cfg(target_arch = "x86_64")]
+                if v3 {
+                    // SAFETY: the processor has the instructions `tile_v3` is compiled for.
+                    let (stats, rect) = unsafe { cpu::tile_v3(self, tile, px) };
+                    return (stats, rect, false);
+                }
+                let (stats, rect) = self.tile(tile, px);
+                (stats, rect, false)
+            })
+            .collect();
+        let mut stats = RenderStats::default();
+        let mut rect = None;
+        let mut aborted = false;
+        for (s, r, a) in &results {
+            stats.add(s);
+            rect = ScreenRect::union(rect, *r);
+            aborted |= *a;
+        }
+        (stats, rect, aborted)
+    }
+
+    /// [`FastLightCache::FirstCome`] without specular: bands of [`TILE_ROWS`] rows in
+    /// parallel, each in the original's order, then the bands that read a replaced value
+    /// again (see [`FirstComeTable`]).
+    fn render_bands_first_come<T: TracedPixel>(
+        &self,
+        table: &FirstComeTable,
+        out: &mut [T],
+        abort: &AtomicBool,
+    ) -> (RenderStats, Option<ScreenRect>, bool) {
+        let (w, h) = (self.rays.width, self.rays.height);
+        let bands = h.div_ceil(TILE_ROWS);
+        // Band `b` (0 = the bottom rows, first in the original's order) is tile
+        // `bands − 1 − b`; its rows are traced from the bottom.
+        let pass = |tile: usize, px: &mut [T]| -> (RenderStats, Option<ScreenRect>) {
+            first_come::set_band(bands - 1 - tile);
+            let (mut stats, mut rect) = (RenderStats::default(), None);
+            for (r, row) in px.chunks_mut(w).enumerate().rev() {
+                let (s, rr) = self.tile_row(tile * TILE_ROWS + r, row);
+                stats.add(&s);
+                rect = ScreenRect::union(rect, rr);
+            }
+            (stats, rect)
+        };
+        // Bands are handed out strictly in the original's order (bottom first), so the
+        // bands running at one time are neighbours and seldom fill a bin first that an
+        // earlier band then needs.
+        let tiles: Vec<std::sync::Mutex<&mut [T]>> = out
+            .chunks_mut(w * TILE_ROWS)
+            .map(std::sync::Mutex::new)
+            .collect();
+        let next = std::sync::atomic::AtomicUsize::new(0);
+        let done: Vec<std::sync::Mutex<(RenderStats, Option<ScreenRect>, bool)>> = (0..bands)
+            .map(|_| std::sync::Mutex::new((RenderStats::default(), None, false)))
+            .collect();
+        let workers = rayon::current_num_threads().clamp(1, bands);
+        (0..workers).into_par_iter().for_each(|_| loop {
+            let band = next.fetch_add(1, Ordering::Relaxed);
+            if band >= bands {
+                break;
+            }
+            let tile = bands - 1 - band;
+            let result = if abort.load(Ordering::Relaxed) {
+                (RenderStats::default(), None, true)
+            } else {
+                let mut px = tiles[tile].lock().unwrap_or_else(|e| e.into_inner());
+                let (s, r) = pass(tile, &mut px);
+                (s, r, false)
+            };
+            *done[band].lock().unwrap_or_else(|e| e.into_inner()) = result;
+        });
+        drop(tiles);
+        let results: Vec<(RenderStats, Option<ScreenRect>, bool)> = done
+            .into_iter()
+            .map(|m| m.into_inner().unwrap_or_else(|e| e.into_inner()))
+            .collect();
+        let aborted = results.iter().any(|r| r.2);
+        if !aborted {
+            // Every bin now holds its first gradient's value: the stale bands again. Their
+            // counters replace the first pass's.
+            let again: Vec<(usize, RenderStats)> = out
+                .par_chunks_mut(w * TILE_ROWS)
+                .enumerate()
+                .filter(|(tile, _)| table.is_stale(bands - 1 - tile))
+                .map(|(tile, px)| (tile, pass(tile, px).0))
+                .collect();
+            if std::env::var("VF_DBG").is_ok() {
+                eprintln!("stale {} of {}", again.len(), bands);
+            }
+            let mut results = results;
+            let n = results.len();
+            for (tile, s) in again {
+                // `results` is in band order.
+                results[n - 1 - tile].0 = s;
+            }
+            let mut stats = RenderStats::default();
+            let mut rect = None;
+            for (s, r, _) in &results {
+                stats.add(s);
+                rect = ScreenRect::union(rect, *r);
+            }
+            return (stats, rect, false);
+        }
+        let mut stats = RenderStats::default();
+        let mut rect = None;
+        for (s, r, _) in &results {
+            stats.add(s);
+            rect = ScreenRect::union(rect, *r);
+        }
+        (stats, rect, true)
+    }
+
+    /// Traces every pixel one at a time in the original's order (rows from the bottom,
+    /// each left to right), for [`FastLightCache::FirstCome`], whose bins depend on it.
+    /// `abort` is checked before each row.
+    pub(super) fn render_in_original_order<T: TracedPixel>(
+        &self,
+        out: &mut [T],
+        abort: &AtomicBool,
+    ) -> (RenderStats, Option<ScreenRect>, bool) {
+        let (w, h) = (self.rays.width, self.rays.height);
+        let (mut stats, mut rect) = (RenderStats::default(), None);
+        // One band: every bin is first come, first served.
+        first_come::set_band(0);
+        for j in 0..h {
+            if abort.load(Ordering::Relaxed) {
+                return (stats, rect, true);
+            }
+            let y = h - 1 - j;
+            let (s, r) = self.tile_row(y, &mut out[y * w..(y + 1) * w]);
+            stats.add(&s);
+            rect = ScreenRect::union(rect, r);
+        }
+        (stats, rect, false)
+    }
+
+    /// Traces the pixels of tile `tile` (rows `tile·TILE_ROWS ..`, whose outputs are `px`)
+    /// that lie in the screen window; returns their counters and the rectangle of the rays
+    /// that met the box.
+    #[inline(always)]
+    pub(super) fn tile<T: TracedPixel>(
+        &self,
+        tile: usize,
+        px: &mut [T],
+    ) -> (RenderStats, Option<ScreenRect>) {
+        let w = self.rays.width;
+        let mut stats = RenderStats::default();
+        let mut rect: Option<ScreenRect> = None;
+        for (r, row) in px.chunks_mut(w).enumerate() {
+            let (s, rr) = self.tile_row(tile * TILE_ROWS + r, row);
+            stats.add(&s);
+            rect = ScreenRect::union(rect, rr);
+        }
+        (stats, rect)
+    }
+
+    /// Traces the pixels of image row `y` (row 0 at the top; outputs `row`) that lie in
+    /// the screen window.
+    #[inline(always)]
+    pub(super) fn tile_row<T: TracedPixel>(
+        &self,
+        y: usize,
+        row: &mut [T],
+    ) -> (RenderStats, Option<ScreenRect>) {
+        let (w, h) = (self.rays.width, self.rays.height);
+        let mut stats = RenderStats::default();
+        let [i0, i1, j0, j1] = self.window.unwrap_or([0, w, 0, h]);
+        let j = h - 1 - y;
+        if j < j0 || j >= j1 {
+            return (stats, None);
+        }
+        let mut xs: Option<(usize, usize)> = None;
+        for (i, p) in row.iter_mut().enumerate().take(i1).skip(i0) {
+            let res = T::trace_into(self, i, j, p);
+            if res.hit {
+                stats.rays_traced += 1;
+                stats.rays_terminated += res.terminated as u64;
+                stats.cells_visited += res.visited as u64;
+                stats.cells_integrated += res.integrated as u64;
+                xs = Some(match xs {
+                    Some((a, _)) => (a, i + 1),
+                    None => (i, i + 1),
+                });
+            }
+        }
+        let rect = xs.map(|(x0, x1)| ScreenRect {
+            x0,
+            x1,
+            y0: y,
+            y1: y + 1,
+        });
+        (stats, rect)
+    }
+}
