@@ -258,6 +258,14 @@ struct Entry {
     t_stop: f32,
 }
 
+/// Why a ray has no walk in this sample volume ([`Tracer::enter`]).
+enum Miss {
+    /// It misses the (full) volume's box within `[hither, yon]`.
+    Volume,
+    /// Its walk is another piece's ([`Tracer::claim`]).
+    Piece,
+}
+
 /// A ray's accumulated colour: premultiplied `(r, g, b)` and alpha `A`.
 type Acc = [f32; 4];
 
@@ -618,14 +626,14 @@ impl<'a> Tracer<'a> {
     /// or, in a piece of a split volume, when the walk of `walk` is not this piece's to
     /// start or take up (see [`Tracer::claim`]).
     #[inline]
-    fn enter(&self, i: usize, j: usize, walk: &WalkPoint) -> Option<Entry> {
+    fn enter(&self, i: usize, j: usize, walk: &WalkPoint) -> Result<Entry, Miss> {
         let (ow, dw) = self.rays.ray(i, j);
         let o = self.to_object * ow;
         let d = self.to_object * dw;
         // A piece of a split volume clips to the full volume's box, as the unsplit walk
         // does.
         let (bmin, bmax) = self.full_box.unwrap_or((self.bmin, self.bmax));
-        let t0 = self.enter_box(o, d, bmin, bmax)?;
+        let t0 = self.enter_box(o, d, bmin, bmax).ok_or(Miss::Volume)?;
         // The original's walker holds positions in 15-bit fixed point over the extended
         // box (truncated); flooring the start point to that grid reproduces its pictures
         // measurably better (see the module docs). Flooring moves the point by less than one
@@ -645,7 +653,9 @@ impl<'a> Tracer<'a> {
             t_stop: f32::INFINITY,
         };
         if self.brick.is_some() {
-            let c = self.claim(start.to_array(), dv.to_array(), walk)?;
+            let c = self
+                .claim(start.to_array(), dv.to_array(), walk)
+                .ok_or(Miss::Piece)?;
             e.resume = c.resume;
             e.start_t = c.start_t;
             e.t_stop = c.t_stop;
@@ -653,7 +663,7 @@ impl<'a> Tracer<'a> {
                 e.t0 = t0 + t;
             }
         }
-        Some(e)
+        Ok(e)
     }
 
     /// The walker of a ray that met the box: started, or taken up where it paused.
@@ -725,8 +735,15 @@ impl<'a> Tracer<'a> {
     /// (a ray that misses the box keeps `init`).
     #[inline(always)]
     fn trace(&self, i: usize, j: usize, init: RayState) -> (RayState, RayResult) {
-        let Some(e) = self.enter(i, j, &init.walk) else {
-            return (init, RayResult::MISS);
+        let e = match self.enter(i, j, &init.walk) {
+            Ok(e) => e,
+            // A ray that misses the full volume misses every piece: ended for all of them.
+            Err(Miss::Volume) if self.brick.is_some() => {
+                let mut st = init;
+                st.walk.phase = WalkPhase::Ended;
+                return (st, RayResult::MISS);
+            }
+            Err(_) => return (init, RayResult::MISS),
         };
         if self.trilinear || self.mipmap {
             let mip = if self.mipmap {
@@ -970,10 +987,11 @@ impl TracedPixel for Rgba8 {
 impl TracedPixel for RayState {
     const RESTARTABLE: bool = false;
 
-    /// Rays already stopped by the Opacity Limit are left as they are.
+    /// Rays already stopped by the Opacity Limit, or whose walk has ended, are left as
+    /// they are.
     #[inline(always)]
     fn trace_into(tracer: &Tracer<'_>, i: usize, j: usize, out: &mut Self) -> RayResult {
-        if out.terminated {
+        if out.terminated || out.walk.phase == WalkPhase::Ended {
             return RayResult::MISS;
         }
         let (st, res) = tracer.trace(i, j, *out);
