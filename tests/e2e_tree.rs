@@ -6,8 +6,9 @@ mod common;
 use common::*;
 use vfleet::shared::shared_file;
 
-/// Runs `script` (in a fresh folder) with `args`, returning the saved image and stderr.
-fn run(script: &str, args: &[&str]) -> (Vec<u8>, String) {
+/// Runs `script` (in a fresh folder) with `args`, returning the images it saved as
+/// `images` and stderr.
+fn run_saving(script: &str, args: &[&str], images: &[&str]) -> (Vec<Vec<u8>>, String) {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("s.tcl"), script).unwrap();
     let mut all: Vec<&str> = args.to_vec();
@@ -15,7 +16,10 @@ fn run(script: &str, args: &[&str]) -> (Vec<u8>, String) {
     let out = run_vfleet(dir.path(), &all);
     let err = String::from_utf8_lossy(&out.stderr).into_owned();
     assert!(out.status.success(), "vfleet {args:?} failed: {err}");
-    let (px, _, _) = read_rgba(&dir.path().join("out.tiff"));
+    let px = images
+        .iter()
+        .map(|f| read_rgba(&dir.path().join(f)).0)
+        .collect();
     (px, err)
 }
 
@@ -65,16 +69,10 @@ fn six_views_script() -> Option<String> {
 
 /// Runs `script` with `args` in a fresh folder; returns the six saved images.
 fn run_views(script: &str, args: &[&str]) -> Vec<Vec<u8>> {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("s.tcl"), script).unwrap();
-    let mut all: Vec<&str> = args.to_vec();
-    all.extend(["-s", "s.tcl"]);
-    let out = run_vfleet(dir.path(), &all);
-    let err = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert!(out.status.success(), "vfleet {args:?} failed: {err}");
-    (0..6)
-        .map(|v| read_rgba(&dir.path().join(format!("v{v}.tiff"))).0)
-        .collect()
+    let names = [
+        "v0.tiff", "v1.tiff", "v2.tiff", "v3.tiff", "v4.tiff", "v5.tiff",
+    ];
+    run_saving(script, args, &names).0
 }
 
 /// The tree's pictures are local mode's bit for bit, for every N and view: each leaf
@@ -108,7 +106,7 @@ fn the_logger_names_every_renderer_and_q_silences_it() {
     let Some(script) = vortices_script("") else {
         return;
     };
-    let (_, err) = run(&script, &["-n", "3"]);
+    let (_, err) = run_saving(&script, &["-n", "3"], &[]);
     for id in ["raycaster 1/3", "raycaster 2/3", "raycaster 3/3"] {
         let tag = format!("[{id}] render complete: ");
         assert_eq!(err.matches(&tag).count(), 1, "{tag}\n{err}");
@@ -117,7 +115,7 @@ fn the_logger_names_every_renderer_and_q_silences_it() {
         let tag = format!("[{id}] Compositing done; ");
         assert_eq!(err.matches(&tag).count(), 1, "{tag}\n{err}");
     }
-    let (_, quiet) = run(&script, &["-q", "-n", "3"]);
+    let (_, quiet) = run_saving(&script, &["-q", "-n", "3"], &[]);
     assert!(!quiet.contains("render complete"), "{quiet}");
 }
 

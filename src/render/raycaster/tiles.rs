@@ -22,16 +22,30 @@ impl<'a> Tracer<'a> {
             }
             return self.render_bands_first_come(table, out, abort);
         }
+        self.tiles_from(0, out, abort)
+    }
+
+    /// The tiles of [`TILE_ROWS`] rows whose outputs are `out`, the first being tile
+    /// `first` of the view, in parallel; the summed counters, the rectangle of the rays
+    /// that met the box and whether the abort flag stopped it.
+    fn tiles_from<T: TracedPixel>(
+        &self,
+        first: usize,
+        out: &mut [T],
+        abort: &AtomicBool,
+    ) -> (RenderStats, Option<ScreenRect>, bool) {
+        let w = self.rays.width;
         let v3 = cpu::has_x86_64_v3();
         #[cfg(not(target_arch = "x86_64"))]
         let _ = v3; // always false there
         let results: Vec<(RenderStats, Option<ScreenRect>, bool)> = out
             .par_chunks_mut(w * TILE_ROWS)
             .enumerate()
-            .map(|(tile, px)| {
+            .map(|(k, px)| {
                 if abort.load(Ordering::Relaxed) {
                     return (RenderStats::default(), None, true);
                 }
+                let tile = first + k;
                 #[cfg(target_arch = "x86_64")]
                 if v3 {
                     // SAFETY: the processor has the instructions `tile_v3` is compiled for.
@@ -42,15 +56,7 @@ impl<'a> Tracer<'a> {
                 (stats, rect, false)
             })
             .collect();
-        let mut stats = RenderStats::default();
-        let mut rect = None;
-        let mut aborted = false;
-        for (s, r, a) in &results {
-            stats.add(s);
-            rect = ScreenRect::union(rect, *r);
-            aborted |= *a;
-        }
-        (stats, rect, aborted)
+        summed(&results)
     }
 
     /// [`RayCaster::render_continue_rows`]: rows `y0 ..` of the view, whose states are
@@ -80,42 +86,21 @@ impl<'a> Tracer<'a> {
             }
             return (stats, rect, false);
         }
-        let v3 = cpu::has_x86_64_v3();
-        #[cfg(not(target_arch = "x86_64"))]
-        let _ = v3; // always false there
-        let aligned = y0 % TILE_ROWS == 0;
-        let unit = if aligned { TILE_ROWS } else { 1 };
+        if y0 % TILE_ROWS == 0 {
+            return self.tiles_from(y0 / TILE_ROWS, out, abort);
+        }
         let results: Vec<(RenderStats, Option<ScreenRect>, bool)> = out
-            .par_chunks_mut(w * unit)
+            .par_chunks_mut(w)
             .enumerate()
             .map(|(k, px)| {
                 if abort.load(Ordering::Relaxed) {
                     return (RenderStats::default(), None, true);
                 }
-                if !aligned {
-                    let (stats, rect) = self.tile_row(y0 + k, px);
-                    return (stats, rect, false);
-                }
-                let tile = y0 / TILE_ROWS + k;
-                #[cfg(target_arch = "x86_64")]
-                if v3 {
-                    // SAFETY: the processor has the instructions `tile_v3` is compiled for.
-                    let (stats, rect) = unsafe { cpu::tile_v3(self, tile, px) };
-                    return (stats, rect, false);
-                }
-                let (stats, rect) = self.tile(tile, px);
+                let (stats, rect) = self.tile_row(y0 + k, px);
                 (stats, rect, false)
             })
             .collect();
-        let mut stats = RenderStats::default();
-        let mut rect = None;
-        let mut aborted = false;
-        for (s, r, a) in &results {
-            stats.add(s);
-            rect = ScreenRect::union(rect, *r);
-            aborted |= *a;
-        }
-        (stats, rect, aborted)
+        summed(&results)
     }
 
     /// [`FastLightCache::FirstCome`] without specular: bands of [`TILE_ROWS`] rows in
@@ -192,21 +177,9 @@ impl<'a> Tracer<'a> {
                 // `results` is in band order.
                 results[n - 1 - tile].0 = s;
             }
-            let mut stats = RenderStats::default();
-            let mut rect = None;
-            for (s, r, _) in &results {
-                stats.add(s);
-                rect = ScreenRect::union(rect, *r);
-            }
-            return (stats, rect, false);
+            return summed(&results);
         }
-        let mut stats = RenderStats::default();
-        let mut rect = None;
-        for (s, r, _) in &results {
-            stats.add(s);
-            rect = ScreenRect::union(rect, *r);
-        }
-        (stats, rect, true)
+        summed(&results)
     }
 
     /// Traces every pixel one at a time in the original's order (rows from the bottom,
@@ -290,4 +263,20 @@ impl<'a> Tracer<'a> {
         });
         (stats, rect)
     }
+}
+
+/// The counters summed, the rectangles united and the abort marks or-ed of per-unit
+/// results.
+fn summed(
+    results: &[(RenderStats, Option<ScreenRect>, bool)],
+) -> (RenderStats, Option<ScreenRect>, bool) {
+    let mut stats = RenderStats::default();
+    let mut rect = None;
+    let mut aborted = false;
+    for (s, r, a) in results {
+        stats.add(s);
+        rect = ScreenRect::union(rect, *r);
+        aborted |= *a;
+    }
+    (stats, rect, aborted)
 }
