@@ -1,16 +1,17 @@
 //! The RayCaster actor: the leaf renderer.
 //!
 //! It owns its data volumes, transfer function, sample volume, view and settings, and
-//! renders on a dedicated engine thread of its own. The actor's mailbox only forwards
-//! state messages to that thread, in order, so that an [`Abort`] is handled at once even
-//! while a frame is being traced: it raises a flag the ray caster checks between tiles.
+//! renders in an engine of its own that runs on the ray caster's thread pool, one message
+//! after another (`EngineQueue`). The actor's mailbox only forwards state messages to
+//! the engine, in order, so that an [`Abort`] is handled at once even while a frame is
+//! being traced: it raises a flag the ray caster checks between tiles.
 
 use crate::logger::Logger;
 use crate::messages::*;
 use actix::{Actor, Addr, Context, Handler, Recipient};
-use crossbeam_channel::{unbounded, Sender};
+use crossbeam_channel::{unbounded, Receiver, Sender};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 use vfleet::render::{RenderSettings, View};
 use vfleet::sample::SampleVolume;
@@ -45,8 +46,70 @@ struct AbortState {
 
 /// The leaf renderer actor.
 pub struct RayCaster {
-    jobs: Sender<Job>,
+    engine: Arc<EngineQueue>,
     abort: Arc<AbortState>,
+}
+
+/// A ray caster's engine and the jobs waiting for it, run as tasks on its pool: one task
+/// at a time drains the queue in order ([`EngineQueue::drain`]), so the engine sees its
+/// messages strictly in mailbox order, as on a thread of its own, but a job costs one
+/// wake-up of a pool thread instead of a thread hand-off each way (the engine thread
+/// waking, then waiting for the pool and being woken again): with pipelined tiles that
+/// is several hundred jobs a frame per ray caster.
+struct EngineQueue {
+    jobs: Sender<Job>,
+    pending: Receiver<Job>,
+    /// Whether a drain task is queued or running (at most one is).
+    scheduled: AtomicBool,
+    engine: Mutex<Engine>,
+    /// Where the drain tasks run (`None`: rayon's global pool).
+    pool: Option<Arc<rayon::ThreadPool>>,
+}
+
+impl EngineQueue {
+    /// Queues `job` and makes sure a drain task will see it.
+    fn push(self: &Arc<Self>, job: Job) {
+        let _ = self.jobs.send(job);
+        self.schedule();
+    }
+
+    /// Starts a drain task unless one is queued or running.
+    fn schedule(self: &Arc<Self>) {
+        if self.scheduled.swap(true, Ordering::AcqRel) {
+            return;
+        }
+        let me = self.clone();
+        match &self.pool {
+            Some(p) => p.spawn(move || me.drain()),
+            None => rayon::spawn(move || me.drain()),
+        }
+    }
+
+    /// Handles every queued job in order, then (with nothing queued) builds the sample
+    /// volume ahead when it is due; returns once the queue is empty. A job that arrives
+    /// while the task is finishing is taken by this task or by one it starts, never
+    /// dropped. A panic in a job is caught here (the renderer reports it and goes on),
+    /// not left to abort the pool.
+    fn drain(self: Arc<Self>) {
+        loop {
+            {
+                let mut engine = self.engine.lock().unwrap_or_else(|e| e.into_inner());
+                while let Ok(job) = self.pending.try_recv() {
+                    let run = std::panic::AssertUnwindSafe(|| engine.handle(job));
+                    if let Err(p) = std::panic::catch_unwind(run) {
+                        engine.crashed(p);
+                    }
+                }
+                engine.prepare_ahead();
+            }
+            self.scheduled.store(false, Ordering::Release);
+            // A job queued after the last `try_recv` saw `scheduled` still set and
+            // started nothing: take it up here unless another task already did.
+            if self.pending.is_empty() || self.scheduled.swap(true, Ordering::AcqRel) {
+                return;
+            }
+        }
+    }
 }
 
 /// Where a RayCaster sends its results and log lines.
@@ -84,43 +147,29 @@ impl RayCaster {
 
     /// A ray caster whose tracing and sample-volume builds run on `pool` (shared, for
     /// instance, by every ray caster of a tree in one process, which trace their tiles at
-    /// the same time: each job is one `install` on it), or on the
-    /// global rayon pool when `None`. Its engine — state and message order — keeps a
-    /// thread of its own either way.
+    /// the same time), or on the global rayon pool when `None`. Its engine — state and
+    /// message order — is run there too, one job after another ([`EngineQueue`]).
     pub fn with_pool(
         id: RendererId,
         pool: Option<Arc<rayon::ThreadPool>>,
         outputs: Outputs,
         fault: Option<crate::fault::Fault>,
     ) -> Self {
-        let (jobs, rx) = unbounded::<Job>();
+        let (jobs, pending) = unbounded::<Job>();
         let abort = Arc::new(AbortState::default());
-        let engine_abort = abort.clone();
-        std::thread::Builder::new()
-            .name(format!("{id}"))
-            .spawn(move || {
-                let mut engine = Engine::new(id, outputs, engine_abort, fault);
-                for job in rx.iter() {
-                    in_pool(&pool, || engine.handle(job));
-                    if rx.is_empty() {
-                        in_pool(&pool, || engine.prepare_ahead());
-                    }
-                }
-            })
-            .expect("cannot start a ray-caster thread");
-        RayCaster { jobs, abort }
+        let engine = Engine::new(id, outputs, abort.clone(), fault);
+        let engine = Arc::new(EngineQueue {
+            jobs,
+            pending,
+            scheduled: AtomicBool::new(false),
+            engine: Mutex::new(engine),
+            pool,
+        });
+        RayCaster { engine, abort }
     }
 
     fn send(&self, job: Job) {
-        let _ = self.jobs.send(job);
-    }
-}
-
-/// Runs `f` on `pool` (waiting for it), or right here without one.
-fn in_pool(pool: &Option<Arc<rayon::ThreadPool>>, f: impl FnOnce() + Send) {
-    match pool {
-        Some(p) => p.install(f),
-        None => f(),
+        self.engine.push(job);
     }
 }
 
@@ -397,13 +446,24 @@ impl Engine {
             Err(p) => {
                 self.sample = None;
                 self.sample_stale = true;
-                let what = p
-                    .downcast_ref::<&str>()
-                    .map(|s| s.to_string())
-                    .or_else(|| p.downcast_ref::<String>().cloned())
-                    .unwrap_or_else(|| "unknown cause".into());
-                Err((format!("the ray caster crashed: {what}"), true))
+                Err((
+                    format!("the ray caster crashed: {}", panic_text(p.as_ref())),
+                    true,
+                ))
             }
+        }
+    }
+
+    /// A panic out of a job outside [`Engine::guarded`] (caught by the queue's drain):
+    /// the sample volume is dropped as after a crash in a render, and the frame in
+    /// progress, if any, fails naming this ray caster.
+    fn crashed(&mut self, p: Box<dyn std::any::Any + Send>) {
+        self.sample = None;
+        self.sample_stale = true;
+        let text = format!("the ray caster crashed: {}", panic_text(p.as_ref()));
+        match self.abort.current.load(Ordering::SeqCst) {
+            0 => self.log(text),
+            frame => self.fail(frame, text, true),
         }
     }
 
@@ -582,6 +642,14 @@ impl Engine {
             aborted: out.aborted,
         })
     }
+}
+
+/// The message a panic carried, or "unknown cause".
+fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
+    p.downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| p.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown cause".into())
 }
 
 /// User and system CPU seconds of this process so far.
