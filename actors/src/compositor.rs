@@ -27,7 +27,7 @@
 //! tile t − 1, the front part continues tile t. The root cuts the view into tiles, sends
 //! them all to its first child at once, in an order spread over the image (see
 //! `tile_order`), then the frame's end ([`Trace`] without a tile): the first part
-//! queues them on its engine thread and works through them at its pace, the parts behind
+//! queues them for its engine and works through them at its pace, the parts behind
 //! get each as soon as the part in front is done with it. Each compositor keeps, per
 //! tile, how many of its two children the tile has been through: a tile back from the
 //! first child goes on to the second, one back from the second goes up (at the root:
@@ -37,7 +37,7 @@
 //! comes after all its tiles; the first child's sends the end on to the second, the
 //! second's completes the compositor's frame (`Compositing done`, and a `pipeline:` line
 //! with the tiles that passed and those stopped early). A leaf traces its tiles in arrival
-//! order on its engine thread; the ray casters of one process share one pool (see the
+//! order in its engine; the ray casters of one process share one pool (see the
 //! service module), across ranks (the MPI transport) each has its own.
 //!
 //! The frame's time then approaches the busiest part's tracing time plus one tile's,
@@ -118,8 +118,9 @@ struct Frame {
     stopped: usize,
     /// Which children (by position in `order`) answered the frame's end.
     ended: [bool; 2],
-    /// The root's image being assembled from the returned tiles.
-    image: Option<RayStates>,
+    /// The root's image being assembled from the returned tiles (each written as pixels
+    /// when it comes back).
+    image: Option<vfleet::image::Image>,
     rect: Option<ScreenRect>,
     aborted: bool,
     wall: Instant,
@@ -143,9 +144,6 @@ pub struct Compositor {
     current: Option<Frame>,
     /// The last frame given up after a failure: its late messages are dropped.
     failed_upto: u64,
-    /// The root's ray states of the last frame, kept for the next (a fresh 5 MB buffer
-    /// per frame costs its page faults every time).
-    spare: Option<RayStates>,
     /// Data or transfer function changed since the last straddling-cell exchange: the
     /// root runs one before the next frame (see [`Exchange`]).
     dirty: bool,
@@ -181,7 +179,6 @@ impl Compositor {
             settings: None,
             current: None,
             failed_upto: 0,
-            spare: None,
             dirty: true,
             exchange: None,
         }
@@ -254,7 +251,7 @@ impl Compositor {
 
     /// Starts frame `frame` for `asker` (the root assembles into `image`); false when it
     /// cannot be rendered (the failure is reported).
-    fn start(&mut self, frame: u64, asker: Asker, image: Option<RayStates>) -> bool {
+    fn start(&mut self, frame: u64, asker: Asker, image: Option<vfleet::image::Image>) -> bool {
         if let Some(e) = self.volume_error.clone() {
             self.fail(frame, self.id.clone(), e, false);
             return false;
@@ -335,11 +332,7 @@ impl Compositor {
         match f.asker {
             Asker::Root => {
                 if let Some(img) = f.image.as_mut() {
-                    let at = tile.y0 * img.width;
-                    let n = tile.rays.states.len();
-                    if img.width == tile.rays.width && at + n <= img.states.len() {
-                        img.states[at..at + n].copy_from_slice(&tile.rays.states);
-                    }
+                    tile.rays.write_rows(img, tile.y0);
                 }
             }
             Asker::Parent => self.out.traced.do_send(Traced {
@@ -372,11 +365,10 @@ impl Compositor {
                 self.out.rendered.do_send(Rendered {
                     frame: f.frame,
                     from: self.id.clone(),
-                    image: image.to_image(),
+                    image,
                     rect: f.rect,
                     aborted: f.aborted,
                 });
-                self.spare = Some(image);
             }
             Asker::Parent => self.out.traced.do_send(Traced {
                 frame: f.frame,
@@ -517,13 +509,9 @@ impl Compositor {
             return self.fail(frame, self.id.clone(), "no view set".into(), false);
         };
         let (w, h) = (view.width, view.height);
-        let image = match self.spare.take() {
-            Some(mut s) if (s.width, s.height) == (w, h) => {
-                s.clear();
-                s
-            }
-            _ => RayStates::new(w, h),
-        };
+        // Rays that meet nothing stay clear: a pixel of a tile never written is the
+        // clear state's pixel, transparent black, as the image starts.
+        let image = vfleet::image::Image::new(w, h);
         if !self.start(frame, Asker::Root, Some(image)) {
             return;
         }

@@ -18,7 +18,7 @@ use vfleet::sample::SampleVolume;
 use vfleet::tfun::{EvalRegion, TransferFunction};
 use vfleet::volume::DataVolume;
 
-/// Work for the engine thread, in mailbox order.
+/// Work for the engine, in mailbox order.
 enum Job {
     Volume(SetVolume),
     Read(ReadVolume),
@@ -33,7 +33,7 @@ enum Job {
     Straddle(Arc<vfleet::sample::Straddling>),
 }
 
-/// Abort bookkeeping shared by the actor and its engine thread.
+/// Abort bookkeeping shared by the actor and its engine.
 #[derive(Default)]
 struct AbortState {
     /// Raised to stop the frame being traced.
@@ -210,7 +210,7 @@ impl Handler<Abort> for RayCaster {
     }
 }
 
-/// The state a ray caster owns, on its engine thread.
+/// The state a ray caster owns, run one job at a time by its [`EngineQueue`].
 struct Engine {
     id: RendererId,
     out: Outputs,

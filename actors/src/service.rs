@@ -4,8 +4,8 @@
 //! numbered `raycaster 1/N … N/N` and compositors `compositor 1/(N−1) …` in tree order.
 //!
 //! The ray casters of one tree in one process share one pool of `-T` threads: they trace
-//! their tiles at the same time (see the compositor module), each tile one `install` on
-//! the pool from the leaf's own engine thread, so `-T` stays the threads the tree keeps
+//! their tiles at the same time (see the compositor module), each tile one task of the
+//! leaf's engine on the pool (see the raycaster module), so `-T` stays the threads the tree keeps
 //! busy, and a pool each would only add workers fighting for the same cores. The tiles of
 //! the leaves are interleaved on the pool's threads, but every ray is continued by the
 //! same code from the same state, so the picture does not depend on that interleaving.

@@ -111,9 +111,20 @@ impl RayStates {
     /// The finished image.
     pub fn to_image(&self) -> Image {
         let mut img = Image::new(self.width, self.height);
-        for (p, s) in img.pixels.iter_mut().zip(&self.states) {
+        self.write_rows(&mut img, 0);
+        img
+    }
+
+    /// Writes these finished rays, a band of the view whose top row is image row `y0`,
+    /// as pixels into rows `y0 ..` of `img` (clipped to the image; nothing is written when
+    /// the widths differ).
+    pub fn write_rows(&self, img: &mut Image, y0: usize) {
+        if img.width != self.width {
+            return;
+        }
+        let at = (y0 * img.width).min(img.pixels.len());
+        for (p, s) in img.pixels[at..].iter_mut().zip(&self.states) {
             *p = s.to_pixel();
         }
-        img
     }
 }
