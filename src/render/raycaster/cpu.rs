@@ -1,0 +1,69 @@
+//! The tracing loop compiled a second time for the x86-64-v3 instruction set (AVX2, BMI1/2,
+//! FMA, LZCNT, MOVBE), chosen at run time where the processor has it.
+//!
+//! The floating-point operations are the same IEEE operations either way (Rust never fuses
+//! a multiply and an add on its own), so both give bit-identical pictures; the wider set
+//! only lets the compiler use three-operand instructions and shifts that need no fixed
+//! register, which the walk has many of. Portable: a processor without it runs the
+//! baseline code, and no build setting ties the binary to the machine that built it.
+
+#[cfg(target_arch = "x86_64")]
+use super::{RenderStats, ScreenRect, TracedPixel, Tracer};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Cleared by [`use_wide_instructions`]`(false)`.
+pub(super) static WIDE_ALLOWED: AtomicBool = AtomicBool::new(true);
+
+/// Whether renders use the x86-64-v3 loop: allowed, and this processor has the set
+/// (checked once, then cached by std).
+#[inline]
+pub(super) fn has_x86_64_v3() -> bool {
+    if !WIDE_ALLOWED.load(Ordering::Relaxed) {
+        return false;
+    }
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("bmi1")
+            && std::arch::is_x86_feature_detected!("bmi2")
+            && std::arch::is_x86_feature_detected!("fma")
+            && std::arch::is_x86_feature_detected!("lzcnt")
+            && std::arch::is_x86_feature_detected!("movbe")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// [`Tracer::tile`] compiled for x86-64-v3.
+///
+/// # Safety
+/// Only where [`has_x86_64_v3`] is true.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx,avx2,bmi1,bmi2,fma,lzcnt,movbe,popcnt")]
+pub(super) unsafe fn tile_v3<T: TracedPixel>(
+    tracer: &Tracer<'_>,
+    tile: usize,
+    px: &mut [T],
+) -> (RenderStats, Option<ScreenRect>) {
+    tracer.tile(tile, px)
+}
+
+/// Lets renders use the tracing loop compiled for the x86-64-v3 instruction set where the
+/// processor has it (`true`, the default), or keeps them to the baseline loop (`false`).
+/// Both give bit-identical pictures (the same IEEE operations); this is for tests and
+/// benchmarks that compare the two. Process-wide; renders already running are not changed.
+pub fn use_wide_instructions(allowed: bool) {
+    WIDE_ALLOWED.store(allowed, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// The instruction set renders trace with now: `"x86-64-v3"` or `"baseline"` (see
+/// [`use_wide_instructions`]).
+pub fn tracing_instruction_set() -> &'static str {
+    if has_x86_64_v3() {
+        "x86-64-v3"
+    } else {
+        "baseline"
+    }
+}

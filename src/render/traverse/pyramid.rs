@@ -1,0 +1,176 @@
+//! The pyramid as the walker addresses it: per level, tables that turn a cell index into
+//! its brick's slot and its place in the brick, so that a cell is found with additions.
+
+use super::MAX_LEVELS;
+use crate::sample::{Cell, SampleVolume, BRICK, BRICK_SHIFT};
+
+/// One level of the pyramid as the walker sees it.
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct LevelView<'a> {
+    /// Cells per axis.
+    pub(super) dims: [i32; 3],
+    /// Per axis, a table over the level's indices (owned by the [`Pyramid`]): for index
+    /// `i` of axis `a`, its share of the brick number (`(i >> 3)` times the bricks of the
+    /// faster axes) in the high 32 bits, and its share of the place within the brick
+    /// (`(i & 7)` times the cells of the faster axes) in the low ones. The three sums add
+    /// without carries, so a cell's brick and place come from three loads and two adds.
+    pub(super) axis: [*const u64; 3],
+    /// Per brick, its slot in `cells` ([`crate::sample::Level::table`]).
+    pub(super) table: &'a [u32],
+    /// The stored cells, 512 per brick.
+    pub(super) cells: &'a [Cell],
+    /// Per stored cell, the largest leaf alpha below it
+    /// ([`crate::sample::Level::max_alpha`]); empty for the leaves or when not computed
+    /// (then no cell is known to be empty).
+    pub(super) max: &'a [u8],
+    /// Cell edge in leaf-voxel units.
+    pub(super) size: f32,
+}
+
+impl LevelView<'_> {
+    /// The sum of the axis table entries of `(i, j, k)`, indices of the level's extended
+    /// box (`0 ≤ i < 2^ℓ`, …): [`OUTSIDE`] or more when the cell lies beyond the level's
+    /// cells (in the padding), else the cell's brick and place for [`LevelView::slot_of`].
+    #[inline(always)]
+    pub(super) fn place(&self, i: i32, j: i32, k: i32) -> u64 {
+        debug_assert!(i >= 0 && j >= 0 && k >= 0);
+        // SAFETY: each axis table has an entry per index of the extended box (`axis_tables`).
+        unsafe {
+            *self.axis[0].add(i as usize)
+                + *self.axis[1].add(j as usize)
+                + *self.axis[2].add(k as usize)
+        }
+    }
+
+    /// The index in `cells` (and the alpha summary) of the cell whose
+    /// [`LevelView::place`] is `sum` (below [`OUTSIDE`]): its brick's slot times 512 plus
+    /// its place in the brick.
+    #[inline(always)]
+    pub(super) fn slot_of(&self, sum: u64) -> usize {
+        debug_assert!(sum < OUTSIDE);
+        let b = (sum >> 32) as usize;
+        debug_assert!(b < self.table.len());
+        // SAFETY: for a cell inside the level, `b` is below the number of bricks, which is
+        // the table's length (a `Level` invariant).
+        let base = (unsafe { *self.table.get_unchecked(b) } as usize) << (3 * BRICK_SHIFT);
+        base | sum as u32 as usize
+    }
+}
+
+// SAFETY: the `axis` pointers point into tables the `Pyramid` owns and never changes
+// while its views exist; reading them from any thread is as safe as reading the slices
+// beside them.
+unsafe impl Send for LevelView<'_> {}
+unsafe impl Sync for LevelView<'_> {}
+
+/// The entry of [`LevelView::axis`] for an index beyond the level's cells; a sum of
+/// three entries is at least this exactly when one of them is (brick numbers stay below
+/// `2^32`, so the real parts never reach it).
+pub(super) const OUTSIDE: u64 = 1 << 60;
+
+/// The axis tables of [`LevelView::axis`] for a level of `dims` cells in `bricks`
+/// bricks whose cell `(0, 0, 0)` is cell `lo` of the full lattice
+/// ([`SampleVolume::level_origin`]), indexed by full-lattice index: per axis
+/// `table_len(dims, lo, extent)` entries (the extended box, `2^ℓ` at level ℓ, at least),
+/// one axis after another (x, then y, then z). Indices outside `lo .. lo + dims` are
+/// [`OUTSIDE`].
+pub(super) fn axis_tables(
+    dims: [usize; 3],
+    bricks: [usize; 3],
+    lo: [usize; 3],
+    extent: usize,
+) -> Vec<u64> {
+    let brick_stride = [bricks[1] * bricks[2], bricks[2], 1];
+    let cell_stride = [BRICK * BRICK, BRICK, 1];
+    let mut out = Vec::with_capacity(3 * extent);
+    for a in 0..3 {
+        out.extend((0..table_len(dims[a], lo[a], extent)).map(|g| {
+            let Some(i) = g.checked_sub(lo[a]).filter(|&i| i < dims[a]) else {
+                return OUTSIDE;
+            };
+            let brick = ((i >> BRICK_SHIFT) * brick_stride[a]) as u64;
+            let place = ((i & (BRICK - 1)) * cell_stride[a]) as u64;
+            brick << 32 | place
+        }));
+    }
+    out
+}
+
+/// Entries of one axis table ([`axis_tables`]).
+pub(super) fn table_len(dims: usize, lo: usize, extent: usize) -> usize {
+    extent.max(lo + dims)
+}
+
+/// The levels of a sample volume, prepared once per render.
+pub(crate) struct Pyramid<'a> {
+    pub(super) levels: Vec<LevelView<'a>>,
+    /// The levels' axis tables ([`LevelView::axis`] points into them).
+    pub(super) _axis: Vec<Vec<u64>>,
+    /// `L`, the leaf level.
+    pub(super) depth: usize,
+    /// See [`Pyramid::is_empty`].
+    pub(super) empty: bool,
+    /// Leaves of the full volume per axis (the box of real voxels every walk ends at).
+    pub(super) full_dims: [i32; 3],
+}
+
+impl<'a> Pyramid<'a> {
+    pub(crate) fn new(sv: &'a SampleVolume) -> Self {
+        let depth = sv.depth.min(sv.levels.len().saturating_sub(1));
+        let axis: Vec<Vec<u64>> = sv
+            .levels
+            .iter()
+            .take(depth + 1)
+            .enumerate()
+            .map(|(l, lv)| axis_tables(lv.dims(), lv.bricks(), sv.level_origin(l), 1 << l))
+            .collect();
+        let levels = sv
+            .levels
+            .iter()
+            .take(depth + 1)
+            .enumerate()
+            .map(|(l, lv)| LevelView {
+                dims: lv.dims().map(|d| d as i32),
+                axis: {
+                    let lo = sv.level_origin(l);
+                    let nx = table_len(lv.dims()[0], lo[0], 1 << l);
+                    let ny = table_len(lv.dims()[1], lo[1], 1 << l);
+                    let t = axis[l].as_ptr();
+                    [t, t.wrapping_add(nx), t.wrapping_add(nx + ny)]
+                },
+                table: lv.table(),
+                cells: lv.cells(),
+                max: lv.max_alpha().unwrap_or(&[]),
+                size: (1u64 << (depth - l)) as f32,
+            })
+            .collect::<Vec<_>>();
+        // A `Level` guarantees one table entry per brick, entries below its stored bricks
+        // and a summary of one byte per stored cell or none.
+        // The walker's stack holds `MAX_LEVELS` levels (`2^31` leaves per axis, more than
+        // any volume's dimensions allow).
+        let empty = levels.is_empty()
+            || levels.len() > MAX_LEVELS
+            || levels.iter().any(|l| l.dims.contains(&0));
+        Pyramid {
+            levels,
+            _axis: axis,
+            depth,
+            empty,
+            full_dims: sv.placement.full.dims.map(|d| d as i32),
+        }
+    }
+
+    /// The level a walk starts at: 1 (the root is never visited), or 0 for a one-voxel
+    /// pyramid.
+    #[inline]
+    pub(crate) fn start_level(&self) -> usize {
+        self.depth.min(1)
+    }
+
+    /// Whether the pyramid has no cell to walk: no level, or a level without cells.
+    /// The walker's unchecked cell reads rely on this being false for every walk it makes.
+    #[inline]
+    pub(crate) fn is_empty(&self) -> bool {
+        self.empty
+    }
+}
