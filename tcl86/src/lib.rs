@@ -124,6 +124,9 @@ pub fn install(interp: &mut Interp) {
         ("regsub", guarded!(strings::cmd_regsub)),
         ("scan", guarded!(strings::cmd_scan)),
         ("time", guarded!(control::cmd_time)),
+        ("tailcall", guarded!(control::cmd_tailcall)),
+        ("coroutine", guarded!(control::cmd_coroutine)),
+        ("yield", guarded!(control::cmd_yield)),
     ];
     if interp.has_command("dict") && !interp.has_command("::molt_dict") {
         interp.rename_command("dict", "::molt_dict");

@@ -60,6 +60,12 @@ pub fn cmd_info(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
             })
         }
         "script" => Ok(Value::from(current_script())),
+        "coroutine" => {
+            if argv.len() != 2 {
+                return wrong_args("info coroutine");
+            }
+            Ok(Value::from(current_coroutine()))
+        }
         "commands" => {
             let names = interp.command_names();
             Ok(filter(names.iter().map(|v| v.as_str().to_string()), argv.get(2)))

@@ -17,6 +17,7 @@ use std::cell::RefCell;
 use std::collections::HashMap;
 use std::rc::Rc;
 
+mod coroutine;
 mod dict;
 mod errors;
 mod info;
@@ -26,6 +27,7 @@ mod scope;
 mod script;
 mod vars;
 
+pub use coroutine::*;
 pub use dict::*;
 pub use errors::*;
 pub use info::*;

@@ -108,6 +108,8 @@ pub fn cmd_apply(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
 /// Binds `argv[first..]` to the parameters of `def`, runs its body in a new frame and
 /// turns `return`/`break`/`continue` and errors into what a procedure call gives.
 /// `usage_name` starts the `wrong # args` message; `what` names the body in `errorInfo`.
+/// A `tailcall` in the body replaces the frame: its command runs after the frame is gone
+/// (a procedure of ours in a loop here, so tail recursion does not nest).
 pub(super) fn run_body(
     interp: &mut Interp,
     def: &ProcDef,
@@ -116,6 +118,36 @@ pub(super) fn run_body(
     usage_name: &str,
     what: &str,
 ) -> MoltResult {
+    let (mut result, mut tail) = run_body_once(interp, def, argv, first, usage_name, what);
+    while let Some(words) = tail.take() {
+        match super::coroutine::tailcall_proc(interp, &words) {
+            Some(def) => {
+                let name = words[0].as_str().trim_start_matches("::").to_string();
+                (result, tail) = run_body_once(
+                    interp,
+                    &def,
+                    &words,
+                    1,
+                    words[0].as_str(),
+                    &format!("procedure \"{}\"", name),
+                );
+            }
+            None if words.is_empty() => return Ok(Value::empty()),
+            None => return interp.eval_value(&crate::tcl_list(&words)),
+        }
+    }
+    result
+}
+
+/// One call of a body (see [`run_body`]); also returns the words of a `tailcall` it made.
+fn run_body_once(
+    interp: &mut Interp,
+    def: &ProcDef,
+    argv: &[Value],
+    first: usize,
+    usage_name: &str,
+    what: &str,
+) -> (MoltResult, Option<Vec<Value>>) {
     // Bind the arguments before pushing anything.
     let mut bindings: Vec<(String, Value)> = Vec::new();
     let mut argi = first;
@@ -137,11 +169,11 @@ pub(super) fn run_body(
         } else if let Some(d) = d {
             bindings.push((p.clone(), d.clone()));
         } else {
-            return err(&proc_usage(usage_name, def));
+            return (err(&proc_usage(usage_name, def)), None);
         }
     }
     if argi < argv.len() {
-        return err(&proc_usage(usage_name, def));
+        return (err(&proc_usage(usage_name, def)), None);
     }
     // Make the caller's renamed `upvar` aliases visible to the callee.
     let caller_links = STATE.with(|s| {
@@ -177,6 +209,7 @@ pub(super) fn run_body(
         let _ = interp.set_scalar(&p, v);
     }
     let result = interp.eval_value(&def.body);
+    let tail = super::coroutine::take_tailcall();
     let frame = STATE.with(|s| s.borrow_mut().frames.pop());
     if let Some(frame) = frame {
         copy_out_links(interp, &frame.links);
@@ -189,7 +222,10 @@ pub(super) fn run_body(
             restore(interp, local, sn, None);
         }
     }
-    match result {
+    if tail.is_some() {
+        return (Ok(Value::empty()), tail);
+    }
+    let result = match result {
         Ok(v) => Ok(v),
         Err(e) => match e.code() {
             ResultCode::Return => finish_return(e),
@@ -212,7 +248,8 @@ pub(super) fn run_body(
             }
             _ => Err(e),
         },
-    }
+    };
+    (result, None)
 }
 
 /// Implements Tcl's `rename oldName newName`.
@@ -235,6 +272,7 @@ pub fn cmd_rename(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
             new
         ));
     }
+    super::coroutine::command_deleted(interp, old, (!new.is_empty()).then_some(new));
     let def = STATE.with(|s| s.borrow_mut().procs.remove(old));
     if new.is_empty() {
         interp.remove_command(old);

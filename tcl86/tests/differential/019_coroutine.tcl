@@ -1,0 +1,105 @@
+# coroutine / yield / info coroutine
+proc gen {n} {
+    yield [info coroutine]
+    for {set i 1} {$i <= $n} {incr i} { yield [expr {$i * $i}] }
+    return "end"
+}
+puts [coroutine squares gen 4]
+set out {}
+while {[set v [squares]] ne "end"} { lappend out $v }
+puts $out
+puts [info commands squares]
+puts [catch {squares} msg]
+puts $msg
+puts "outside: <[info coroutine]>"
+# values passed into resume come back from yield
+proc summer {} {
+    set total 0
+    while {1} {
+        set x [yield $total]
+        if {$x eq ""} { return "total $total" }
+        incr total $x
+    }
+}
+coroutine sum summer
+foreach v {5 10 20} { puts "sum $v -> [sum $v]" }
+puts [sum]
+# info level inside a coroutine, whoever resumes it
+proc lv {} { while 1 { yield [info level] } }
+proc resumer {} { return "[lv_c] at caller level [info level]" }
+coroutine lv_c lv
+puts [resumer]
+puts [lv_c]
+# two independent generators interleaved; locals survive across yields
+proc counter {start step} {
+    set n $start
+    while 1 { yield $n; incr n $step }
+}
+coroutine c1 counter 0 1
+coroutine c2 counter 100 10
+set l {}
+for {set i 0} {$i < 4} {incr i} { lappend l [c1] [c2] }
+puts $l
+# yield deep inside nested procedure calls
+proc leaf {x} { return "leaf [yield "in leaf $x"]" }
+proc mid {x} { return "mid([leaf $x])" }
+proc top {} { return "top([mid 7])" }
+puts [coroutine deepc top]
+puts [deepc resumed]
+puts [llength [info commands deepc]]
+# a coroutine resuming another one
+proc producer {} { foreach w {alpha beta gamma} { yield $w }; return {} }
+proc consumer {} {
+    set got {}
+    while {[set w [prod]] ne ""} { lappend got [string toupper $w] }
+    return $got
+}
+coroutine prod producer
+puts [coroutine cons consumer]
+# globals and upvar in a coroutine
+set hits 0
+proc tick {} { global hits; while 1 { incr hits; yield $hits } }
+coroutine ticker tick
+ticker; ticker
+proc ticklocal {} { set mine 1; ticker; return "$mine $::hits" }
+puts [ticklocal]
+puts $hits
+proc upv {} { upvar 1 shared s; set s [yield "s=$s"]; return "now $s" }
+set shared old
+puts [coroutine up_c upv]
+puts [up_c new]
+puts $shared
+# apply as the coroutine command
+puts [coroutine lam apply {{a} { set b [yield [expr {$a + 1}]]; return [expr {$a * $b}] }} 5]
+puts [lam 3]
+# errors
+puts [catch {yield} msg]
+puts $msg
+puts [catch {coroutine onlyname} msg]
+puts $msg
+proc twice {} { yield 1; yield 2; yield 3 }
+coroutine tw twice
+puts [catch {tw a b} msg]
+puts $msg
+proc selfcall {} { yield; self_c }
+coroutine self_c selfcall
+puts [catch {self_c} msg]
+puts $msg
+proc failer {} { set x [yield ready]; error "failed with $x" }
+coroutine fl failer
+puts [catch {fl boom} msg]
+puts $msg
+puts [llength [info commands fl]]
+puts [catch {info coroutine extra} msg]
+puts $msg
+# a coroutine that finishes at once; deleting a suspended one
+puts [coroutine quick list a b]
+puts [llength [info commands quick]]
+coroutine del_me twice
+rename del_me ""
+puts [llength [info commands del_me]]
+# re-creating a coroutine under an existing name replaces it
+coroutine again counter 1 1
+again; again
+coroutine again counter 50 5
+puts [again]
