@@ -21,7 +21,9 @@
 
 #![warn(missing_docs)]
 
+pub mod clock;
 pub mod control;
+pub mod events;
 pub mod expr;
 pub mod format;
 pub mod io;
@@ -80,13 +82,14 @@ pub fn install(interp: &mut Interp) {
         ("rename", guarded!(control::cmd_rename)),
         ("subst", guarded!(control::cmd_subst)),
         ("lmap", guarded!(control::cmd_lmap)),
-        ("update", guarded!(control::cmd_update)),
+        ("update", guarded!(events::cmd_update)),
+        ("vwait", guarded!(events::cmd_vwait)),
         ("try", guarded!(control::cmd_try)),
         ("set", guarded!(control::cmd_set)),
         ("unset", guarded!(control::cmd_unset)),
         ("array", guarded!(control::cmd_array)),
         ("parray", guarded!(control::cmd_parray)),
-        ("after", guarded!(io::cmd_after)),
+        ("after", guarded!(events::cmd_after)),
         ("puts", guarded!(io::cmd_puts)),
         ("open", guarded!(io::cmd_open)),
         ("close", guarded!(io::cmd_close)),
@@ -96,7 +99,7 @@ pub fn install(interp: &mut Interp) {
         ("flush", guarded!(io::cmd_flush)),
         ("file", guarded!(io::cmd_file)),
         ("glob", guarded!(io::cmd_glob)),
-        ("clock", guarded!(io::cmd_clock)),
+        ("clock", guarded!(clock::cmd_clock)),
         ("pwd", guarded!(io::cmd_pwd)),
         ("exec", guarded!(io::cmd_exec)),
         ("fconfigure", guarded!(io::cmd_fconfigure)),

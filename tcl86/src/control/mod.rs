@@ -1,7 +1,7 @@
 //! Control-flow, procedure and variable-scope commands, one concept to a file:
 //! [`procs`](self) (`proc`, `apply`, `rename`), scopes (`global`, `upvar`, `uplevel`),
 //! exceptions (`return`, `error`, `catch`, `try`), script evaluation (`eval`, `subst`,
-//! `source`, `time`, `exit`, `update`), loops (`foreach`, `lmap`, `switch`), `info`,
+//! `source`, `time`, `exit`), loops (`foreach`, `lmap`, `switch`), `info`,
 //! variables and arrays (`set`, `unset`, `array`) and `dict`.
 //!
 //! This file holds what they share: the call-frame stack that emulates Tcl's levels on

@@ -1,4 +1,4 @@
-//! Evaluating scripts: `eval`, `subst`, `source`, `time`, `exit`, `update`.
+//! Evaluating scripts: `eval`, `subst`, `source`, `time`, `exit`.
 
 use super::*;
 
@@ -128,9 +128,4 @@ pub fn cmd_subst(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         vars,
         cmds,
     )?))
-}
-
-/// Implements Tcl's `update ?idletasks?` (there is no event loop: a no-op).
-pub fn cmd_update(_: &mut Interp, _: ContextID, _argv: &[Value]) -> MoltResult {
-    Ok(Value::empty())
 }
