@@ -212,7 +212,13 @@ impl Zone {
 
     /// Parses a `-timezone` value.
     pub fn parse(spec: &str) -> Result<Zone, String> {
-        let not_found = || format!("time zone {} not found", spec);
+        let not_found = || {
+            if spec.starts_with(':') {
+                format!("time zone \"{}\" not found", spec)
+            } else {
+                format!("time zone {} not found", spec)
+            }
+        };
         if spec.is_empty() || spec == ":localtime" {
             return Ok(local_zone());
         }
@@ -599,7 +605,10 @@ fn clock_add_cmd(argv: &[Value]) -> MoltResult {
             "clock add clockval ?number units?... ?-gmt boolean? ?-locale LOCALE? ?-timezone ZONE?",
         );
     }
-    let mut t = expect_int(argv[2].as_str())?;
+    let mut t = match parse_int(argv[2].as_str().trim()) {
+        Some(n) if n >= i64::MIN as i128 && n <= i64::MAX as i128 => n as i64,
+        _ => return err(&format!("expected number but got \"{}\"", argv[2].as_str())),
+    };
     let rest = &argv[3..];
     if rest.len() % 2 != 0 {
         return wrong_args(
@@ -676,7 +685,7 @@ fn clock_scan_cmd(argv: &[Value]) -> MoltResult {
         &["-base", "-format", "-gmt", "-locale", "-timezone"],
         &|k| {
             format!(
-                "bad option \"{}\": must be -base, -format, -gmt, -locale, or -timezone",
+                "bad option \"{}\", must be -base, -format, -gmt, -locale or -timezone",
                 k
             )
         },
@@ -1270,6 +1279,11 @@ fn free_scan(text: &str, base: i64, zone: &Zone) -> Result<i64, String> {
                         p.zone = Some(sign * (n / 100 * 3600 + n % 100 * 60));
                         i += 2;
                         continue;
+                    }
+                    if i + 2 == toks.len() {
+                        // A signed number with no unit: the input ended too soon.
+                        let n = text.chars().count();
+                        return Err(format!("syntax error (characters {n}-{n})"));
                     }
                 }
                 return Err(syntax(t));
