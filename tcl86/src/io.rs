@@ -9,9 +9,12 @@ use std::path::Path;
 
 enum Chan {
     Reader {
+        /// The file's characters (decoded from `raw`), read from `pos` on.
         data: Vec<char>,
         pos: usize,
         eof: bool,
+        /// The file's bytes (for `tell`, `seek` and binary translation).
+        raw: Vec<u8>,
     },
     Writer(std::io::BufWriter<std::fs::File>),
 }
@@ -20,10 +23,12 @@ enum Chan {
 struct Chans {
     map: HashMap<String, Chan>,
     next: usize,
+    /// Channels configured `-translation binary` (or `-encoding binary`).
+    binary: std::collections::HashSet<String>,
 }
 
 thread_local! {
-    static CHANS: RefCell<Chans> = RefCell::new(Chans { map: HashMap::new(), next: 3 });
+    static CHANS: RefCell<Chans> = RefCell::new(Chans { map: HashMap::new(), next: 3, binary: Default::default() });
 }
 
 /// Decodes a script's bytes as tclsh 8.6 does in a UTF-8 system encoding: valid UTF-8 as
@@ -127,10 +132,19 @@ pub fn cmd_puts(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
             let _ = std::io::stderr().write_all(s.as_bytes());
         }
         name => {
-            let r = CHANS.with(|c| match c.borrow_mut().map.get_mut(name) {
-                Some(Chan::Writer(w)) => Some(w.write_all(s.as_bytes()).is_ok()),
-                Some(Chan::Reader { .. }) => Some(false),
-                None => None,
+            let r = CHANS.with(|c| {
+                let mut c = c.borrow_mut();
+                let bin = c.binary.contains(name);
+                match c.map.get_mut(name) {
+                    Some(Chan::Writer(w)) if bin => {
+                        // A binary channel writes each character's low byte.
+                        let bytes: Vec<u8> = s.chars().map(|ch| ch as u32 as u8).collect();
+                        Some(w.write_all(&bytes).is_ok())
+                    }
+                    Some(Chan::Writer(w)) => Some(w.write_all(s.as_bytes()).is_ok()),
+                    Some(Chan::Reader { .. }) => Some(false),
+                    None => None,
+                }
             });
             match r {
                 None => return no_channel(name),
@@ -177,8 +191,13 @@ pub fn cmd_open(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     };
     let name = CHANS.with(|c| {
         let mut c = c.borrow_mut();
-        let name = format!("file{}", c.next);
-        c.next += 1;
+        // Tcl names a file channel after its descriptor: the lowest one free (from 3).
+        let mut n = 3;
+        while c.map.contains_key(&format!("file{}", n)) {
+            n += 1;
+        }
+        let name = format!("file{}", n);
+        c.next = n + 1;
         let ch = if reading {
             let mut bytes = Vec::new();
             let _ = BufReader::new(f).read_to_end(&mut bytes);
@@ -187,6 +206,7 @@ pub fn cmd_open(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
                 data: text.chars().collect(),
                 pos: 0,
                 eof: false,
+                raw: bytes,
             }
         } else {
             Chan::Writer(std::io::BufWriter::new(f))
@@ -205,10 +225,14 @@ pub fn cmd_close(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     let name = argv[1].as_str();
     match CHANS.with(|c| c.borrow_mut().map.remove(name)) {
         Some(Chan::Writer(mut w)) => {
+            CHANS.with(|c| c.borrow_mut().binary.remove(name));
             let _ = w.flush();
             Ok(Value::empty())
         }
-        Some(_) => Ok(Value::empty()),
+        Some(_) => {
+            CHANS.with(|c| c.borrow_mut().binary.remove(name));
+            Ok(Value::empty())
+        }
         None if name == "stdout" || name == "stderr" || name == "stdin" => Ok(Value::empty()),
         None => no_channel(name),
     }
@@ -228,7 +252,7 @@ fn read_line(name: &str) -> Result<Option<String>, molt::Exception> {
         return Ok(Some(s));
     }
     let r = CHANS.with(|c| match c.borrow_mut().map.get_mut(name) {
-        Some(Chan::Reader { data, pos, eof }) => {
+        Some(Chan::Reader { data, pos, eof, .. }) => {
             if *pos >= data.len() {
                 *eof = true;
                 return Some(None);
@@ -300,7 +324,7 @@ pub fn cmd_read(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
         STDIN_EOF.with(|e| e.set(true));
     } else {
         let ok = CHANS.with(|c| match c.borrow_mut().map.get_mut(name) {
-            Some(Chan::Reader { data, pos, eof }) => {
+            Some(Chan::Reader { data, pos, eof, .. }) => {
                 let avail = data.len() - *pos;
                 let n = limit.unwrap_or(avail).min(avail);
                 s = data[*pos..*pos + n].iter().collect();
@@ -761,13 +785,188 @@ pub fn cmd_cd(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     }
 }
 
-/// Implements Tcl's `fconfigure channelId ?option value ...?` (options are accepted and
-/// ignored; querying returns an empty list).
+/// Implements Tcl's `fconfigure channelId ?option value ...?`: `-translation binary` and
+/// `-encoding binary` make a file channel read and write bytes as characters U+0000-U+00FF
+/// (other values turn that off); other options are accepted and ignored, and a query
+/// returns an empty list.
 pub fn cmd_fconfigure(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     if argv.len() < 2 {
         return wrong_args("fconfigure channelId ?-option value ...?");
     }
+    let name = argv[1].as_str();
+    for pair in argv[2..].chunks(2) {
+        if pair.len() != 2 {
+            break;
+        }
+        let (opt, val) = (pair[0].as_str(), pair[1].as_str());
+        if opt != "-translation" && opt != "-encoding" {
+            continue;
+        }
+        let binary = val == "binary";
+        CHANS.with(|c| {
+            let mut c = c.borrow_mut();
+            let was = c.binary.contains(name);
+            if binary {
+                c.binary.insert(name.to_string());
+            } else if opt == "-encoding" {
+                // `-translation lf` and the like leave a binary encoding as it is.
+                c.binary.remove(name);
+            }
+            let now = c.binary.contains(name);
+            if was != now {
+                if let Some(Chan::Reader { data, pos, raw, .. }) = c.map.get_mut(name) {
+                    // Re-read the rest of the file the new way.
+                    let at = byte_offset(data, *pos, was);
+                    let rest = &raw[at.min(raw.len())..];
+                    let mut v: Vec<char> = if now {
+                        raw[..at.min(raw.len())]
+                            .iter()
+                            .map(|&b| b as char)
+                            .collect()
+                    } else {
+                        String::from_utf8_lossy(&raw[..at.min(raw.len())])
+                            .chars()
+                            .collect()
+                    };
+                    *pos = v.len();
+                    if now {
+                        v.extend(rest.iter().map(|&b| b as char));
+                    } else {
+                        v.extend(String::from_utf8_lossy(rest).chars());
+                    }
+                    *data = v;
+                }
+            }
+        });
+    }
     Ok(Value::empty())
+}
+
+/// The byte offset of character `pos` of a reader's characters.
+fn byte_offset(data: &[char], pos: usize, binary: bool) -> usize {
+    let pos = pos.min(data.len());
+    if binary {
+        pos
+    } else {
+        data[..pos].iter().map(|c| c.len_utf8()).sum()
+    }
+}
+
+/// Implements Tcl's `tell channelId`.
+pub fn cmd_tell(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() != 2 {
+        return wrong_args("tell channelId");
+    }
+    let name = argv[1].as_str();
+    if matches!(name, "stdin" | "stdout" | "stderr") {
+        return Ok(Value::from(-1));
+    }
+    let r = CHANS.with(|c| {
+        let mut c = c.borrow_mut();
+        let bin = c.binary.contains(name);
+        match c.map.get_mut(name) {
+            Some(Chan::Reader { data, pos, .. }) => Some(byte_offset(data, *pos, bin) as i64),
+            Some(Chan::Writer(w)) => {
+                use std::io::Seek;
+                Some(w.stream_position().map(|p| p as i64).unwrap_or(-1))
+            }
+            None => None,
+        }
+    });
+    match r {
+        Some(p) => Ok(Value::from(p)),
+        None => no_channel(name),
+    }
+}
+
+/// Implements Tcl's `seek channelId offset ?origin?`.
+pub fn cmd_seek(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 3 || argv.len() > 4 {
+        return wrong_args("seek channelId offset ?origin?");
+    }
+    let name = argv[1].as_str();
+    let off = match super::num::parse_int(argv[2].as_str()) {
+        Some(n) => n as i64,
+        None => {
+            return err(&format!(
+                "expected integer but got \"{}\"",
+                argv[2].as_str()
+            ))
+        }
+    };
+    let origin = argv.get(3).map(|v| v.as_str()).unwrap_or("start");
+    if !matches!(origin, "start" | "current" | "end") {
+        return err(&format!(
+            "bad origin \"{}\": must be start, current, or end",
+            origin
+        ));
+    }
+    if matches!(name, "stdin" | "stdout" | "stderr") {
+        return err(&format!("error during seek on \"{}\": illegal seek", name));
+    }
+    let r: Option<Result<(), String>> =
+        CHANS.with(|c| {
+            let mut c = c.borrow_mut();
+            let bin = c.binary.contains(name);
+            match c.map.get_mut(name) {
+                Some(Chan::Reader {
+                    data,
+                    pos,
+                    eof,
+                    raw,
+                }) => {
+                    let cur = byte_offset(data, *pos, bin) as i64;
+                    let target = match origin {
+                        "start" => off,
+                        "current" => cur + off,
+                        _ => raw.len() as i64 + off,
+                    };
+                    if target < 0 {
+                        return Some(Err(format!(
+                            "error during seek on \"{}\": invalid argument",
+                            name
+                        )));
+                    }
+                    let target = target as usize;
+                    *pos = if bin {
+                        target.min(data.len())
+                    } else {
+                        let mut bytes = 0;
+                        let mut i = 0;
+                        while i < data.len() && bytes < target {
+                            bytes += data[i].len_utf8();
+                            i += 1;
+                        }
+                        i
+                    };
+                    *eof = false;
+                    Some(Ok(()))
+                }
+                Some(Chan::Writer(w)) => {
+                    use std::io::{Seek, SeekFrom};
+                    let from = match origin {
+                        "start" if off < 0 => {
+                            return Some(Err(format!(
+                                "error during seek on \"{}\": invalid argument",
+                                name
+                            )))
+                        }
+                        "start" => SeekFrom::Start(off as u64),
+                        "current" => SeekFrom::Current(off),
+                        _ => SeekFrom::End(off),
+                    };
+                    Some(w.seek(from).map(|_| ()).map_err(|e| {
+                        format!("error during seek on \"{}\": {}", name, posix_msg(&e))
+                    }))
+                }
+                None => None,
+            }
+        });
+    match r {
+        Some(Ok(())) => Ok(Value::empty()),
+        Some(Err(m)) => err(&m),
+        None => no_channel(name),
+    }
 }
 
 /// Implements Tcl's `pid`.

@@ -21,6 +21,7 @@
 
 #![warn(missing_docs)]
 
+pub mod binary;
 pub mod clock;
 pub mod control;
 pub mod events;
@@ -103,6 +104,8 @@ pub fn install(interp: &mut Interp) {
         ("pwd", guarded!(io::cmd_pwd)),
         ("exec", guarded!(io::cmd_exec)),
         ("fconfigure", guarded!(io::cmd_fconfigure)),
+        ("tell", guarded!(io::cmd_tell)),
+        ("seek", guarded!(io::cmd_seek)),
         ("pid", guarded!(io::cmd_pid)),
         ("cd", guarded!(io::cmd_cd)),
         ("list", guarded!(lists::cmd_list)),
@@ -127,6 +130,7 @@ pub fn install(interp: &mut Interp) {
         ("regsub", guarded!(strings::cmd_regsub)),
         ("scan", guarded!(strings::cmd_scan)),
         ("time", guarded!(control::cmd_time)),
+        ("binary", guarded!(binary::cmd_binary)),
         ("tailcall", guarded!(control::cmd_tailcall)),
         ("coroutine", guarded!(control::cmd_coroutine)),
         ("yield", guarded!(control::cmd_yield)),
