@@ -448,17 +448,20 @@ fn decode(argv: &[Value]) -> MoltResult {
     let text = argv[argv.len() - 1].as_str();
     match argv[2].as_str() {
         "hex" => {
-            let digits: Vec<u32> = text
-                .chars()
-                .filter(|c| !c.is_whitespace())
-                .map(|c| c.to_digit(16))
-                .collect::<Option<Vec<_>>>()
-                .map_or_else(Vec::new, |v| v);
-            if digits.len() != text.chars().filter(|c| !c.is_whitespace()).count() {
-                return err(&format!(
-                    "invalid hexadecimal digit \"{}\" at position 0",
-                    text
-                ));
+            let mut digits = Vec::new();
+            for (i, c) in text.chars().enumerate() {
+                if c.is_whitespace() {
+                    continue;
+                }
+                match c.to_digit(16) {
+                    Some(d) => digits.push(d),
+                    None => {
+                        return err(&format!(
+                            "invalid hexadecimal digit \"{}\" at position {}",
+                            c, i
+                        ))
+                    }
+                }
             }
             let bytes: Vec<u8> = digits
                 .chunks(2)
@@ -478,11 +481,9 @@ fn decode(argv: &[Value]) -> MoltResult {
                 if c.is_whitespace() {
                     continue;
                 }
+                // Without -strict, characters outside the alphabet are skipped.
                 let Some(v) = B64.iter().position(|&b| b as char == c) else {
-                    return err(&format!(
-                        "invalid base64 character \"{}\" in \"{}\"",
-                        c, text
-                    ));
+                    continue;
                 };
                 bits = bits << 6 | v as u32;
                 nbits += 6;

@@ -65,3 +65,6 @@ foreach s {"" a ab abc abcd "hello world!?"} {
 }
 puts [catch {binary bogus} m]; puts $m
 puts [catch {binary} m]; puts $m
+puts [catch {binary decode hex 41x2} m]; puts $m
+puts "[hex [binary decode hex "41 42\n43"]] [hex [binary decode hex 414]]"
+puts [hex [binary decode base64 "ab!c"]]
