@@ -1,6 +1,7 @@
 //! A Tcl 8.6 expression evaluator, and the commands that evaluate expressions: `expr`,
 //! `if`, `while`, `for`, and `incr` (which shares the integer rules).
 
+use super::bignum::{self, Big};
 use super::format::tcl_double_interp;
 use super::num::{parse_bool, parse_int, parse_num, Num};
 use super::{err, find_close_brace, find_close_bracket, subst_str, wrong_args};
@@ -15,6 +16,8 @@ pub enum V {
     Dbl(f64),
     /// A string (from a variable, command, or quoted word).
     Str(String),
+    /// An integer beyond 128 bits.
+    Big(Big),
 }
 
 type R = Result<V, Exception>;
@@ -25,6 +28,7 @@ impl V {
             V::Int(i) => Some(Num::Int(*i)),
             V::Dbl(d) => Some(Num::Dbl(*d)),
             V::Str(s) => parse_num(s),
+            V::Big(b) => Some(Num::Dbl(bignum::to_f64(b))),
         }
     }
     fn string(&self, interp: &mut Interp) -> String {
@@ -32,6 +36,7 @@ impl V {
             V::Int(i) => i.to_string(),
             V::Dbl(d) => tcl_double_interp(interp, *d),
             V::Str(s) => s.clone(),
+            V::Big(b) => b.to_string(),
         }
     }
     fn plain_string(&self) -> String {
@@ -39,6 +44,7 @@ impl V {
             V::Int(i) => i.to_string(),
             V::Dbl(d) => super::format::tcl_double(*d),
             V::Str(s) => s.clone(),
+            V::Big(b) => b.to_string(),
         }
     }
 }
@@ -48,6 +54,56 @@ fn from_num(n: Num) -> V {
         Num::Int(i) => V::Int(i),
         Num::Dbl(d) => V::Dbl(d),
     }
+}
+
+/// The value as an integer of any size, if it is an integer.
+fn big_of(v: &V) -> Option<Big> {
+    match v {
+        V::Int(i) => Some(Big::from(*i)),
+        V::Big(b) => Some(b.clone()),
+        V::Str(s) => bignum::parse_big(s),
+        V::Dbl(_) => None,
+    }
+}
+
+/// Whether the value is an integer beyond 128 bits.
+fn is_big(v: &V) -> bool {
+    match v {
+        V::Big(_) => true,
+        V::Str(s) => parse_int(s).is_none() && bignum::parse_big(s).is_some(),
+        _ => false,
+    }
+}
+
+/// An integer result: an `Int` when it fits.
+fn from_big(b: Big) -> V {
+    match bignum::to_i128(&b) {
+        Some(i) => V::Int(i),
+        None => V::Big(b),
+    }
+}
+
+/// Both operands as big integers when either is beyond 128 bits and both are integers.
+fn big_pair(l: &V, r: &V) -> Option<(Big, Big)> {
+    if is_big(l) || is_big(r) {
+        Some((big_of(l)?, big_of(r)?))
+    } else {
+        None
+    }
+}
+
+/// `l op r` for `& | ^`.
+fn bit_op(op: char, l: &V, r: &V) -> R {
+    if let Some((x, y)) = big_pair(l, r) {
+        return Ok(from_big(bignum::bitop(op, &x, &y)));
+    }
+    let ops = op.to_string();
+    let (a, b) = (int_or_err(l, &ops)?, int_or_err(r, &ops)?);
+    Ok(V::Int(match op {
+        '&' => a & b,
+        '|' => a | b,
+        _ => a ^ b,
+    }))
 }
 
 fn operand_err(v: &V, op: &str) -> Exception {
@@ -95,6 +151,7 @@ fn bool_of(v: &V) -> Result<bool, Exception> {
     match v {
         V::Int(i) => Ok(*i != 0),
         V::Dbl(d) => Ok(*d != 0.0),
+        V::Big(_) => Ok(true),
         V::Str(s) => match parse_bool(s) {
             Some(b) => Ok(b),
             None => err(&format!("expected boolean value but got \"{}\"", s)),
@@ -229,7 +286,7 @@ impl Parser<'_> {
             }
             let r = self.bitxor(live)?;
             l = if live {
-                V::Int(int_or_err(&l, "|")? | int_or_err(&r, "|")?)
+                bit_op('|', &l, &r)?
             } else {
                 V::Int(0)
             };
@@ -240,7 +297,7 @@ impl Parser<'_> {
         while self.eat("^") {
             let r = self.bitand(live)?;
             l = if live {
-                V::Int(int_or_err(&l, "^")? ^ int_or_err(&r, "^")?)
+                bit_op('^', &l, &r)?
             } else {
                 V::Int(0)
             };
@@ -255,7 +312,7 @@ impl Parser<'_> {
             }
             let r = self.inni(live)?;
             l = if live {
-                V::Int(int_or_err(&l, "&")? & int_or_err(&r, "&")?)
+                bit_op('&', &l, &r)?
             } else {
                 V::Int(0)
             };
@@ -355,6 +412,22 @@ impl Parser<'_> {
                 return Ok(l);
             };
             let r = self.additive(live)?;
+            if live && (is_big(&l) || matches!(int_or_err(&l, op), Ok(a) if op == "<<" && a != 0)) {
+                if let (Some(a), Ok(b)) = (big_of(&l), int_or_err(&r, op)) {
+                    if b < 0 {
+                        return err("negative shift argument");
+                    }
+                    if op == "<<" && (a.bits() as i128 + b) > 1 << 24 {
+                        return err("integer value too large to represent");
+                    }
+                    l = from_big(bignum::shift(
+                        &a,
+                        b.min(u64::MAX as i128) as u64,
+                        op == ">>",
+                    ));
+                    continue;
+                }
+            }
             if live {
                 let a = int_or_err(&l, op)?;
                 let b = int_or_err(&r, op)?;
@@ -434,6 +507,11 @@ impl Parser<'_> {
                 let v = self.unary(live)?;
                 if !live {
                     return Ok(v);
+                }
+                if is_big(&v) || matches!(v.num(), Some(Num::Int(i128::MIN))) {
+                    if let Some(b) = big_of(&v) {
+                        return Ok(from_big(-b));
+                    }
                 }
                 match num_or_err(&v, "-")? {
                     Num::Int(i) => Ok(V::Int(-i)),
@@ -650,6 +728,7 @@ impl Parser<'_> {
         match parse_num(&lit) {
             // Keep the literal text: Tcl compares literals such as 0x10 by their text in eq/ne.
             Some(_) if end == i => Ok(V::Str(lit)),
+            None if end == i && bignum::parse_big(&lit).is_some() => Ok(V::Str(lit)),
             _ => {
                 let hint = if super::num::looks_like_bad_octal(&word) {
                     " (invalid octal number?)"
@@ -668,6 +747,36 @@ impl Parser<'_> {
 
 /// Compares two values: numerically when both are numbers, else as strings.
 fn compare(a: &V, b: &V) -> Option<std::cmp::Ordering> {
+    if let Some((x, y)) = big_pair(a, b) {
+        return Some(x.cmp(&y));
+    }
+    // A big integer against a double: an infinity is beyond every integer.
+    let big_vs_dbl = |big: &V, d: &V| -> Option<Option<std::cmp::Ordering>> {
+        if !is_big(big) {
+            return None;
+        }
+        let x = big_of(big)?;
+        let Some(Num::Dbl(d)) = d.num() else {
+            return None;
+        };
+        let xf = bignum::to_f64(&x);
+        use std::cmp::Ordering::{Greater, Less};
+        Some(if d.is_nan() {
+            None
+        } else if d.is_infinite() {
+            Some(if d > 0.0 { Less } else { Greater })
+        } else if xf.is_infinite() {
+            Some(if xf > 0.0 { Greater } else { Less })
+        } else {
+            xf.partial_cmp(&d)
+        })
+    };
+    if let Some(o) = big_vs_dbl(a, b) {
+        return o;
+    }
+    if let Some(o) = big_vs_dbl(b, a) {
+        return o.map(|o| o.reverse());
+    }
     match (a.num(), b.num()) {
         (Some(Num::Int(x)), Some(Num::Int(y))) => Some(x.cmp(&y)),
         (Some(x), Some(y)) => dbl(x).partial_cmp(&dbl(y)),
@@ -676,6 +785,9 @@ fn compare(a: &V, b: &V) -> Option<std::cmp::Ordering> {
 }
 
 fn arith(op: char, l: &V, r: &V) -> R {
+    if let Some((x, y)) = big_pair(l, r) {
+        return big_arith(op, &x, &y);
+    }
     let ops = op.to_string();
     if op == '%' {
         int_or_err(l, "%")?;
@@ -714,7 +826,7 @@ fn arith(op: char, l: &V, r: &V) -> R {
             };
             match res {
                 Some(v) => Ok(V::Int(v)),
-                None => check_dbl(float_op(op, x as f64, y as f64)),
+                None => big_arith(op, &Big::from(x), &Big::from(y)),
             }
         }
         _ => {
@@ -733,6 +845,16 @@ fn arith(op: char, l: &V, r: &V) -> R {
     }
 }
 
+fn big_arith(op: char, x: &Big, y: &Big) -> R {
+    match bignum::arith(op, x, y) {
+        Some(v) => Ok(from_big(v)),
+        None => err("divide by zero"),
+    }
+}
+
+/// The most bits a `**` result may have (Tcl's limit is memory; this keeps it quick).
+const MAX_POW_BITS: u64 = 1 << 24;
+
 fn float_op(op: char, x: f64, y: f64) -> f64 {
     match op {
         '+' => x + y,
@@ -743,6 +865,22 @@ fn float_op(op: char, x: f64, y: f64) -> f64 {
 }
 
 fn pow(b: &V, e: &V) -> R {
+    if let Some((x, y)) = big_pair(b, e) {
+        if y.sign() == num_bigint::Sign::Minus {
+            return Ok(V::Int(if x == Big::from(1) {
+                1
+            } else if x == Big::from(-1) {
+                if (&y % 2u32) == Big::from(0) {
+                    1
+                } else {
+                    -1
+                }
+            } else {
+                0
+            }));
+        }
+        return big_pow(&x, &y);
+    }
     let x = num_or_err(b, "**")?;
     let y = num_or_err(e, "**")?;
     match (x, y) {
@@ -759,7 +897,7 @@ fn pow(b: &V, e: &V) -> R {
             for _ in 0..y.min(100_000) {
                 match acc.checked_mul(x) {
                     Some(v) => acc = v,
-                    None => return Ok(V::Dbl((x as f64).powf(y as f64))),
+                    None => return big_pow(&Big::from(x), &Big::from(y)),
                 }
                 if acc == 0 || acc == 1 {
                     break;
@@ -771,6 +909,14 @@ fn pow(b: &V, e: &V) -> R {
             Ok(V::Int(acc))
         }
         (x, y) => check_dbl(dbl(x).powf(dbl(y))),
+    }
+}
+
+fn big_pow(x: &Big, y: &Big) -> R {
+    let y = num_traits::ToPrimitive::to_u64(y).unwrap_or(u64::MAX);
+    match bignum::pow(x, y, MAX_POW_BITS) {
+        Some(v) => Ok(from_big(v)),
+        None => err("exponent too large"),
     }
 }
 
@@ -863,6 +1009,11 @@ fn call_func(interp: &mut Interp, name: &str, args: &[V]) -> R {
         }
         "abs" => {
             arity(1)?;
+            if is_big(&args[0]) {
+                if let Some(b) = big_of(&args[0]) {
+                    return Ok(from_big(bignum::abs(&b)));
+                }
+            }
             match number_arg(&args[0])? {
                 Num::Int(i) => Ok(V::Int(i.abs())),
                 Num::Dbl(d) => Ok(V::Dbl(d.abs())),
@@ -992,6 +1143,9 @@ pub fn expr_value(interp: &mut Interp, text: &str) -> MoltResult {
         }
     }
     let v = match v {
+        V::Str(s) if is_big(&V::Str(s.clone())) => {
+            from_big(bignum::parse_big(&s).unwrap_or_default())
+        }
         V::Str(s) => match parse_num(&s) {
             Some(n) => from_num(n),
             None => V::Str(s),
@@ -1121,6 +1275,22 @@ pub fn cmd_incr(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
     let by = if argv.len() == 3 {
         match parse_int(argv[2].as_str()) {
             Some(i) => i,
+            None if bignum::parse_big(argv[2].as_str()).is_some() => {
+                let name = argv[1].clone();
+                let by = bignum::parse_big(argv[2].as_str()).unwrap_or_default();
+                return super::with_qualified(interp, &name, |interp, name| {
+                    let cur = match interp.var(name) {
+                        Ok(v) => match bignum::parse_big(v.as_str()) {
+                            Some(b) => b,
+                            None => {
+                                return err(&format!("expected integer but got \"{}\"", v.as_str()))
+                            }
+                        },
+                        Err(_) => Big::from(0),
+                    };
+                    interp.set_var_return(name, Value::from((cur + by).to_string()))
+                });
+            }
             None => {
                 return err(&format!(
                     "expected integer but got \"{}\"",
@@ -1139,7 +1309,10 @@ fn incr_var(interp: &mut Interp, name: &Value, by: i128) -> MoltResult {
     let cur = match interp.var(name) {
         Ok(v) => match parse_int(v.as_str()) {
             Some(i) => i,
-            None => return err(&format!("expected integer but got \"{}\"", v.as_str())),
+            None => match bignum::parse_big(v.as_str()) {
+                Some(b) => return interp.set_var_return(name, Value::from((b + by).to_string())),
+                None => return err(&format!("expected integer but got \"{}\"", v.as_str())),
+            },
         },
         Err(e) => {
             if interp.var_exists(name) {
@@ -1148,7 +1321,11 @@ fn incr_var(interp: &mut Interp, name: &Value, by: i128) -> MoltResult {
             0
         }
     };
-    interp.set_var_return(name, Value::from((cur + by).to_string()))
+    let sum = match cur.checked_add(by) {
+        Some(v) => v.to_string(),
+        None => (Big::from(cur) + by).to_string(),
+    };
+    interp.set_var_return(name, Value::from(sum))
 }
 
 #[cfg(test)]

@@ -17,10 +17,13 @@
 //!   calls, `uplevel` and `::name` access), not a true alias;
 //! * `$::name` is rewritten textually, so it also changes inside never-evaluated braced text;
 //! * `errorInfo` quotes the substituted words, not the source text, of a failing command;
-//! * no namespaces; integers beyond 128 bits become doubles instead of bignums.
+//! * no namespaces; integers beyond 128 bits (bignums) are exact in `expr` arithmetic,
+//!   comparisons, shifts, bit operations, `abs` and `incr`, but other functions read them
+//!   as doubles.
 
 #![warn(missing_docs)]
 
+pub mod bignum;
 pub mod binary;
 pub mod clock;
 pub mod control;
