@@ -77,8 +77,19 @@ struct Active {
     base: usize,
     /// The number of our call frames that belong to the resumer.
     frames_at: usize,
-    /// Being unwound: every `yield` fails at once.
+    /// Being unwound: every `yield` fails at once, and `catch`/`try` let errors through.
     kill: bool,
+    /// The `yield`s tried while being unwound.
+    kill_yields: u32,
+}
+
+/// After this many `yield`s tried while being unwound a deleted coroutine is given up.
+const KILL_YIELDS: u32 = 100;
+
+/// Whether the coroutine running now is being unwound because it was deleted: `catch` and
+/// `try` then pass errors on instead of handling them.
+pub fn unwinding() -> bool {
+    ACTIVE.with(|a| a.borrow().last().is_some_and(|a| a.kill))
 }
 
 thread_local! {
@@ -238,7 +249,16 @@ pub fn cmd_yield(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         return err("yield can only be called in a coroutine");
     };
     if kill {
-        return Err(killed());
+        let tries = ACTIVE.with(|a| {
+            let mut a = a.borrow_mut();
+            let last = a.last_mut().expect("active coroutine");
+            last.kill_yields += 1;
+            last.kill_yields
+        });
+        // A body that keeps yielding while it is unwound is left suspended (leaked).
+        if tries < KILL_YIELDS {
+            return Err(killed());
+        }
     }
     let yielder = COROS.with(|c| c.borrow().get(&id).map(|e| e.yielder));
     let Some(yielder) = yielder.filter(|y| !y.is_null()) else {
@@ -384,6 +404,7 @@ fn resume(interp: &mut Interp, id: u64, kill: bool, value: Value) -> MoltResult 
             base: interp.scope_level(),
             frames_at,
             kill,
+            kill_yields: 0,
         })
     });
     let r = body.resume(Msg {

@@ -101,6 +101,9 @@ pub fn cmd_catch(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     }
     let depth = STATE.with(|s| s.borrow().frames.len());
     let result = interp.eval_value(&argv[1]);
+    if super::coroutine::unwinding() {
+        return result;
+    }
     // Defensive: drop frames a failed command left behind.
     STATE.with(|s| s.borrow_mut().frames.truncate(depth));
     let (code, value, level, edata): (i64, Value, usize, Option<(Value, Value)>) = match &result {
@@ -148,6 +151,9 @@ pub fn cmd_try(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult 
         return wrong_args("try body ?handler ...? ?finally script?");
     }
     let result = interp.eval_value(&argv[1]);
+    if super::coroutine::unwinding() {
+        return result;
+    }
     let code = match &result {
         Ok(_) => 0,
         Err(e) => code_number(e.code()),

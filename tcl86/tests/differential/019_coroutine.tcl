@@ -103,3 +103,34 @@ coroutine again counter 1 1
 again; again
 coroutine again counter 50 5
 puts [again]
+# recursion inside a coroutine, many resumes, many coroutines created and deleted
+proc rec {n} { if {$n == 0} { return [yield bottom] }; return [expr {[rec [expr {$n-1}]] + 1}] }
+puts [coroutine r1 rec 300]
+puts [r1 5]
+proc loop {} { set i 0; while 1 { incr i; yield $i } }
+coroutine lp loop
+for {set k 0} {$k < 20000} {incr k} { set v [lp] }
+puts $v
+for {set k 0} {$k < 300} {incr k} { coroutine tmp$k loop; tmp$k; rename tmp$k "" }
+puts [llength [info commands tmp*]]
+# deleting a suspended coroutine runs none of its catch handlers
+proc catcher {} { while 1 { if {[catch {yield x} m]} { puts "caught: $m" } } }
+coroutine cc catcher
+rename cc ""
+puts [llength [info commands cc]]
+proc deep {n} { if {$n == 0} { return 0 }; return [expr {[deep [expr {$n - 1}]] + 1}] }
+puts [deep 900]
+# tailcall inside a coroutine
+proc tcy {} { yield a; tailcall tcy2 }
+proc tcy2 {} { yield b; return "c at [info level]" }
+coroutine t1 tcy
+puts "[t1] [t1]"
+puts [llength [info commands t1]]
+# a coroutine created inside another one
+proc mk {} { coroutine inner loop; return [inner] }
+puts [coroutine outer mk]
+puts [inner]
+# errors inside a coroutine reach the resumer
+proc errc {} { yield; error "inside" }
+coroutine ec errc
+puts "[catch {ec} m] $m [llength [info commands ec]]"
