@@ -137,6 +137,7 @@ pub fn install(interp: &mut Interp) {
         ("tailcall", guarded!(control::cmd_tailcall)),
         ("coroutine", guarded!(control::cmd_coroutine)),
         ("yield", guarded!(control::cmd_yield)),
+        ("yieldto", guarded!(control::cmd_yieldto)),
     ];
     if interp.has_command("dict") && !interp.has_command("::molt_dict") {
         interp.rename_command("dict", "::molt_dict");

@@ -1,4 +1,4 @@
-//! `tailcall`, `coroutine`, `yield` and `info coroutine`.
+//! `tailcall`, `coroutine`, `yield`, `yieldto` and `info coroutine`.
 //!
 //! **tailcall** records the command words and ends the procedure body like `return`;
 //! [`run_body`](super::procs) then drops the frame and runs the command in the caller's
@@ -56,6 +56,10 @@ struct Entry {
     interp: *mut Interp,
     /// Its `Yielder`, once started.
     yielder: *const Yielder<Msg, Value>,
+    /// The command a `yieldto` handed over, for the resumer to run.
+    yieldto: Option<Vec<Value>>,
+    /// Suspended in `yieldto`: a resume takes any number of arguments.
+    multi: bool,
 }
 
 impl Drop for Entry {
@@ -241,12 +245,37 @@ pub fn cmd_yield(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     if argv.len() > 2 {
         return wrong_args("yield ?value?");
     }
+    suspend(
+        interp,
+        argv.get(1).cloned().unwrap_or_else(Value::empty),
+        None,
+    )
+}
+
+/// Implements Tcl's `yieldto command ?arg ...?`: suspends the coroutine and runs the
+/// command in the resumer's place (its result is the resume's); the next resume's
+/// arguments, as a list, are the result of `yieldto`.
+pub fn cmd_yieldto(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 2 {
+        return wrong_args("yieldto command ?arg ...?");
+    }
+    suspend(interp, Value::empty(), Some(argv[1..].to_vec()))
+}
+
+/// Suspends the running coroutine, handing `value` (or the `yieldto` command) to the
+/// resumer; returns the value it is resumed with.
+fn suspend(interp: &mut Interp, value: Value, yieldto: Option<Vec<Value>>) -> MoltResult {
     let Some((id, base, frames_at, kill)) = ACTIVE.with(|a| {
         a.borrow()
             .last()
             .map(|a| (a.id, a.base, a.frames_at, a.kill))
     }) else {
-        return err("yield can only be called in a coroutine");
+        let what = if yieldto.is_some() {
+            "yieldto"
+        } else {
+            "yield"
+        };
+        return err(&format!("{what} can only be called in a coroutine"));
     };
     if kill {
         let tries = ACTIVE.with(|a| {
@@ -264,7 +293,11 @@ pub fn cmd_yield(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     let Some(yielder) = yielder.filter(|y| !y.is_null()) else {
         return err("yield can only be called in a coroutine");
     };
-    let value = argv.get(1).cloned().unwrap_or_else(Value::empty);
+    COROS.with(|c| {
+        if let Some(e) = c.borrow_mut().get_mut(&id) {
+            e.yieldto = yieldto;
+        }
+    });
     let (scopes, frames) = save(interp, base, frames_at);
     // The interpreter's address escapes into the switch (see the safety invariant).
     let here: *mut Interp = interp;
@@ -352,6 +385,8 @@ pub fn cmd_coroutine(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltR
                 body: Some(ManuallyDrop::new(body)),
                 interp,
                 yielder: std::ptr::null(),
+                yieldto: None,
+                multi: false,
             },
         )
     });
@@ -363,16 +398,16 @@ pub fn cmd_coroutine(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltR
 /// The command of a coroutine: `name ?value?` resumes it.
 fn cmd_resume(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     let id = *interp.context::<u64>(ctx);
-    if argv.len() > 2 {
+    let multi = COROS.with(|c| c.borrow().get(&id).is_some_and(|e| e.multi));
+    let value = if multi {
+        crate::tcl_list(&argv[1..])
+    } else if argv.len() > 2 {
         return wrong_args(&format!("{} ?arg?", argv[0].as_str()));
-    }
+    } else {
+        argv.get(1).cloned().unwrap_or_else(Value::empty)
+    };
     crate::check_interrupt()?;
-    resume(
-        interp,
-        id,
-        false,
-        argv.get(1).cloned().unwrap_or_else(Value::empty),
-    )
+    resume(interp, id, false, value)
 }
 
 /// Resumes coroutine `id` with `value` for its `yield` (or unwinds it when `kill`).
@@ -415,12 +450,18 @@ fn resume(interp: &mut Interp, id: u64, kill: bool, value: Value) -> MoltResult 
     ACTIVE.with(|a| a.borrow_mut().pop());
     match r {
         CoroutineResult::Yield(v) => {
-            COROS.with(|c| {
-                if let Some(e) = c.borrow_mut().get_mut(&id) {
-                    e.body = Some(body);
-                }
+            let yieldto = COROS.with(|c| {
+                let mut c = c.borrow_mut();
+                let e = c.get_mut(&id)?;
+                e.body = Some(body);
+                let t = e.yieldto.take();
+                e.multi = t.is_some();
+                t
             });
-            Ok(v)
+            match yieldto {
+                Some(words) => interp.eval_value(&crate::tcl_list(&words)),
+                None => Ok(v),
+            }
         }
         CoroutineResult::Return(result) => {
             drop(ManuallyDrop::into_inner(body));

@@ -134,3 +134,53 @@ puts [inner]
 proc errc {} { yield; error "inside" }
 coroutine ec errc
 puts "[catch {ec} m] $m [llength [info commands ec]]"
+# upvar links, globals and arrays of coroutine frames survive yields; levels and uplevel
+proc helper {} { upvar 1 acc a; lappend a [yield "helper sees $a"]; return [llength $a] }
+proc body {} {
+    set acc {start}
+    set n [helper]
+    set n2 [helper]
+    global gl
+    set gl "set by coroutine"
+    yield "acc=$acc n=$n n2=$n2"
+    array set arr {k1 v1 k2 v2}
+    yield [lsort [array names arr]]
+    set arr(k3) v3
+    return [lsort [array get arr]]
+}
+puts [coroutine b1 body]
+puts [b1 one]
+puts [b1 two]
+puts $gl
+puts [b1]
+puts [b1]
+proc lvl2 {} { return [list [info level] [info level 0] [info level -1]] }
+proc lvlc {} { yield [lvl2]; yield [uplevel 1 {info level}]; return done }
+proc wrap {} { coroutine lc lvlc }
+puts [wrap]
+proc wrap2 {} { return [lc] }
+puts [wrap2]
+puts [lc]
+set ::v 1
+proc upl {} { yield [uplevel #0 {set v}]; uplevel 1 {set v 2}; yield ok }
+coroutine u upl
+puts [u]
+puts $v
+# yieldto
+proc gen {} {
+    set got [yieldto list hello world]
+    puts "gen got: $got"
+    set got [yieldto string toupper abc]
+    puts "gen got: $got"
+    set x [yield plain]
+    return "end $x"
+}
+puts [coroutine g gen]
+puts [g a b c]
+puts [g]
+puts [catch {g 1 2} m]; puts $m
+puts [g last]
+puts [catch {yieldto list} m]; puts $m
+proc r {} { yieldto return -level 0 "via return" ; return fin }
+puts [coroutine rr r]
+puts [rr]
