@@ -500,3 +500,64 @@ pub fn command_deleted(interp: &mut Interp, name: &str, new: Option<&str>) {
     }
     COROS.with(|c| c.borrow_mut().remove(&id));
 }
+
+#[cfg(test)]
+mod tests {
+    use molt::Interp;
+
+    fn interp() -> Interp {
+        let mut i = Interp::new();
+        crate::install(&mut i);
+        i
+    }
+
+    #[test]
+    fn an_interpreter_dropped_with_suspended_coroutines_leaves_no_harm() {
+        let mut a = interp();
+        a.eval("proc g {} { set n 0; while 1 { yield [incr n] } }; coroutine c1 g; c1")
+            .unwrap();
+        drop(a);
+        let mut b = interp();
+        let v = b
+            .eval("proc g {} { yield 1; return 2 }; coroutine c1 g; c1")
+            .unwrap();
+        assert_eq!(v.as_str(), "2");
+        assert!(b.eval("c1").is_err());
+    }
+
+    #[test]
+    fn a_moved_interpreter_refuses_to_resume() {
+        let mut a = interp();
+        a.eval("proc g {} { yield 1; yield 2 }; coroutine c g")
+            .unwrap();
+        let mut moved = vec![a];
+        let e = moved[0].eval("c").unwrap_err();
+        assert!(
+            e.value().as_str().contains("another interpreter"),
+            "{}",
+            e.value()
+        );
+        // In a Box it can move freely.
+        let mut boxed = Box::new(interp());
+        boxed
+            .eval("proc g {} { yield 1; yield 2 }; coroutine c g")
+            .unwrap();
+        let mut v = vec![boxed];
+        assert_eq!(v[0].eval("c").unwrap().as_str(), "2");
+    }
+
+    #[test]
+    fn scopes_and_levels_are_restored_around_yields() {
+        let mut a = interp();
+        let v = a
+            .eval(
+                "proc g {} { set x 1; yield [info level]; incr x; yield $x }
+                 proc caller {} { set mine 5; set r [c]; return \"$r $mine [info level]\" }
+                 coroutine c g
+                 caller",
+            )
+            .unwrap();
+        assert_eq!(v.as_str(), "2 5 1");
+        assert_eq!(a.scope_level(), 0);
+    }
+}
