@@ -530,7 +530,7 @@ mod tests {
         let mut a = interp();
         a.eval("proc g {} { yield 1; yield 2 }; coroutine c g")
             .unwrap();
-        let mut moved = vec![a];
+        let mut moved: Vec<Interp> = std::iter::once(a).collect();
         let e = moved[0].eval("c").unwrap_err();
         assert!(
             e.value().as_str().contains("another interpreter"),
@@ -542,7 +542,7 @@ mod tests {
         boxed
             .eval("proc g {} { yield 1; yield 2 }; coroutine c g")
             .unwrap();
-        let mut v = vec![boxed];
+        let mut v: Vec<Box<Interp>> = std::iter::once(boxed).collect();
         assert_eq!(v[0].eval("c").unwrap().as_str(), "2");
     }
 
