@@ -123,6 +123,10 @@ pub fn cmd_puts(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
         s.push('\n');
     }
     match chan {
+        "stdout" if CHANS.with(|c| c.borrow().binary.contains("stdout")) => {
+            let bytes: Vec<u8> = s.chars().map(|ch| ch as u32 as u8).collect();
+            let _ = std::io::stdout().lock().write_all(&bytes);
+        }
         "stdout" => {
             let mut o = std::io::stdout().lock();
             let _ = o.write_all(s.as_bytes());

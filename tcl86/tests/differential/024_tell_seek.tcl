@@ -60,3 +60,6 @@ binary scan [read $f 8] d v
 puts "last: $v [eof $f]"
 close $f
 file delete $fn
+# binary output on stdout
+fconfigure stdout -translation binary
+puts [binary format a3c "ab\xe9" 65]
