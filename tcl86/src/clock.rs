@@ -94,6 +94,191 @@ pub struct Tzif {
     trans: Vec<(i64, usize)>,
     /// Local time types: offset and abbreviation.
     types: Vec<(i64, String)>,
+    /// The POSIX TZ rule of the file's footer, for instants after the last transition.
+    rule: Option<PosixTz>,
+}
+
+/// A POSIX TZ rule such as `EST5EDT,M3.2.0,M11.1.0`.
+#[derive(Clone, Debug)]
+struct PosixTz {
+    std: (String, i64),
+    /// The daylight-saving name and offset with its start and end rules.
+    dst: Option<(String, i64, DstRule, DstRule)>,
+}
+
+/// When a daylight-saving period starts or ends: a day rule and seconds of local time.
+#[derive(Clone, Copy, Debug)]
+enum DstRule {
+    /// `Mm.w.d`: day `d` (0 = Sunday) of week `w` (5 = last) of month `m`.
+    Month(i64, i64, i64, i64),
+    /// `Jn`: day `n` (1-365) not counting February 29th.
+    Julian(i64, i64),
+    /// `n`: day `n` (0-365) counting February 29th.
+    Day(i64, i64),
+}
+
+impl DstRule {
+    /// The local seconds (from 1970) at which the rule fires in year `y`.
+    fn local_at(self, y: i64) -> i64 {
+        let (days, secs) = match self {
+            DstRule::Month(m, w, d, secs) => {
+                let first = days_from_civil(y, m, 1);
+                let wd_first = (first + 4).rem_euclid(7);
+                let mut day = first + (d - wd_first).rem_euclid(7) + (w - 1) * 7;
+                while w == 5 && day >= first + month_days(y, m) {
+                    day -= 7;
+                }
+                while day >= first + month_days(y, m) {
+                    day -= 7;
+                }
+                (day, secs)
+            }
+            DstRule::Julian(n, secs) => {
+                let jan1 = days_from_civil(y, 1, 1);
+                let leap_skip = if is_leap(y) && n >= 60 { 1 } else { 0 };
+                (jan1 + n - 1 + leap_skip, secs)
+            }
+            DstRule::Day(n, secs) => (days_from_civil(y, 1, 1) + n, secs),
+        };
+        days * 86400 + secs
+    }
+}
+
+impl PosixTz {
+    fn parse(s: &str) -> Option<PosixTz> {
+        let b: Vec<char> = s.chars().collect();
+        let mut i = 0;
+        let name = |i: &mut usize| -> Option<String> {
+            let start = *i;
+            if b.get(*i) == Some(&'<') {
+                while *i < b.len() && b[*i] != '>' {
+                    *i += 1;
+                }
+                *i += 1;
+                return Some(b[start + 1..*i - 1].iter().collect());
+            }
+            while *i < b.len() && b[*i].is_ascii_alphabetic() {
+                *i += 1;
+            }
+            (*i - start >= 3).then(|| b[start..*i].iter().collect())
+        };
+        // `[+-]hh[:mm[:ss]]` as seconds.
+        let time = |i: &mut usize| -> Option<i64> {
+            let mut sign = 1;
+            if b.get(*i) == Some(&'+') || b.get(*i) == Some(&'-') {
+                if b[*i] == '-' {
+                    sign = -1;
+                }
+                *i += 1;
+            }
+            let mut parts = [0i64; 3];
+            for (k, part) in parts.iter_mut().enumerate() {
+                if k > 0 {
+                    if b.get(*i) != Some(&':') {
+                        break;
+                    }
+                    *i += 1;
+                }
+                let start = *i;
+                while *i < b.len() && b[*i].is_ascii_digit() {
+                    *i += 1;
+                }
+                *part = b[start..*i].iter().collect::<String>().parse().ok()?;
+            }
+            Some(sign * (parts[0] * 3600 + parts[1] * 60 + parts[2]))
+        };
+        let std_name = name(&mut i)?;
+        let std_off = -time(&mut i)?;
+        if i >= b.len() {
+            return Some(PosixTz {
+                std: (std_name, std_off),
+                dst: None,
+            });
+        }
+        let dst_name = name(&mut i)?;
+        let dst_off = if i < b.len() && b[i] != ',' {
+            -time(&mut i)?
+        } else {
+            std_off + 3600
+        };
+        let mut rules = Vec::new();
+        while i < b.len() && b[i] == ',' {
+            i += 1;
+            let num = |i: &mut usize| -> Option<i64> {
+                let start = *i;
+                while *i < b.len() && b[*i].is_ascii_digit() {
+                    *i += 1;
+                }
+                b[start..*i].iter().collect::<String>().parse().ok()
+            };
+            let kind = b.get(i).copied();
+            let day = match kind {
+                Some('M') => {
+                    i += 1;
+                    let m = num(&mut i)?;
+                    i += 1;
+                    let w = num(&mut i)?;
+                    i += 1;
+                    let d = num(&mut i)?;
+                    (0, m, w, d)
+                }
+                Some('J') => {
+                    i += 1;
+                    (1, num(&mut i)?, 0, 0)
+                }
+                _ => (2, num(&mut i)?, 0, 0),
+            };
+            let secs = if b.get(i) == Some(&'/') {
+                i += 1;
+                time(&mut i)?
+            } else {
+                7200
+            };
+            rules.push(match day.0 {
+                0 => DstRule::Month(day.1, day.2, day.3, secs),
+                1 => DstRule::Julian(day.1, secs),
+                _ => DstRule::Day(day.1, secs),
+            });
+        }
+        let (start, end) = match rules.as_slice() {
+            [a, b] => (*a, *b),
+            _ => (
+                DstRule::Month(3, 2, 0, 7200),
+                DstRule::Month(11, 1, 0, 7200),
+            ),
+        };
+        Some(PosixTz {
+            std: (std_name, std_off),
+            dst: Some((dst_name, dst_off, start, end)),
+        })
+    }
+
+    fn at(&self, t: i64) -> (i64, String) {
+        let std = (self.std.1, self.std.0.clone());
+        let Some((dname, doff, start, end)) = &self.dst else {
+            return std;
+        };
+        let soff = self.std.1;
+        let (y, _, _) = civil_from_days((t + soff).div_euclid(86400));
+        // Tcl applies the rule up to the year 2099 and keeps the state it ends in.
+        let (y, t) = if y >= 2100 {
+            (2099, days_from_civil(2100, 1, 1) * 86400 - soff - 1)
+        } else {
+            (y, t)
+        };
+        let s = start.local_at(y) - soff;
+        let e = end.local_at(y) - doff;
+        let in_dst = if s < e {
+            t >= s && t < e
+        } else {
+            !(t >= e && t < s)
+        };
+        if in_dst {
+            (*doff, dname.clone())
+        } else {
+            std
+        }
+    }
 }
 
 impl Tzif {
@@ -156,13 +341,34 @@ impl Tzif {
         if types.is_empty() {
             return None;
         }
+        // The footer of a version 2+ file: a POSIX TZ rule between the last two newlines.
+        let rule = if data[4] >= b'2' && data.ends_with(b"\n") {
+            let body = &data[..data.len() - 1];
+            body.iter()
+                .rposition(|&c| c == b'\n')
+                .and_then(|p| std::str::from_utf8(&body[p + 1..]).ok())
+                .and_then(PosixTz::parse)
+        } else {
+            None
+        };
         Some(Tzif {
             trans: times.into_iter().zip(idx).collect(),
             types,
+            rule,
         })
     }
 
-    fn at(&self, t: i64) -> &(i64, String) {
+    fn at(&self, t: i64) -> (i64, String) {
+        if let (Some(rule), Some(&(last, _))) = (&self.rule, self.trans.last()) {
+            if t >= last {
+                return rule.at(t);
+            }
+        }
+        if self.trans.is_empty() {
+            if let Some(rule) = &self.rule {
+                return rule.at(t);
+            }
+        }
         let i = self.trans.partition_point(|&(tt, _)| tt <= t);
         let ty = if i == 0 {
             // Before the first transition: the first standard type (or the first type).
@@ -170,7 +376,7 @@ impl Tzif {
         } else {
             self.trans[i - 1].1
         };
-        self.types.get(ty).unwrap_or(&self.types[0])
+        self.types.get(ty).unwrap_or(&self.types[0]).clone()
     }
 }
 
@@ -184,7 +390,7 @@ impl Zone {
     pub fn offset_at(&self, t: i64) -> (i64, String) {
         match self {
             Zone::Fixed(o, n) => (*o, n.clone()),
-            Zone::Rules(r) => r.at(t).clone(),
+            Zone::Rules(r) => r.at(t),
         }
     }
 

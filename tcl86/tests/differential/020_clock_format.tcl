@@ -41,3 +41,12 @@ foreach cmd {
 }
 puts [string is integer [clock seconds]]
 puts [expr {[clock milliseconds] / 1000 - [clock seconds] <= 1}]
+# named zones beyond the last transition of the zone file (POSIX rule), up to and past 2099
+foreach z {:America/New_York :Europe/Berlin :Australia/Sydney :America/Sao_Paulo :Asia/Kolkata :Europe/London :America/Los_Angeles} {
+  foreach t {4102444800 4118083200 4133980800 4149619200 2240524800 2246572800 2256000000 1700000000 3000000000 2500000000} {
+    lappend o [clock format $t -format "%Y-%m-%d %H:%M %Z" -timezone $z]
+  }
+  puts "$z: [join $o {, }]"; set o {}
+}
+puts [clock scan "2100-07-04 12:00" -format "%Y-%m-%d %H:%M" -timezone :America/New_York]
+puts [clock add 4102444800 6 months -timezone :Europe/Berlin]
