@@ -132,8 +132,11 @@ fn is_class(class: &str, s: &str, strict: bool) -> Result<bool, Exception> {
     }
     let all = |f: fn(char) -> bool| s.chars().all(f);
     Ok(match class {
-        "integer" | "entier" | "wide" => parse_int(s).is_some(),
-        "double" => parse_int(s).is_some() || parse_double(s).is_some(),
+        // Tcl 8.6: `integer` fits 32 bits and `wide` 64 (either signed or unsigned).
+        "integer" => parse_int(s).is_some_and(|v| v.unsigned_abs() < 1 << 32),
+        "wide" => parse_int(s).is_some_and(|v| v.unsigned_abs() < 1 << 64),
+        "entier" => crate::bignum::parse_big(s).is_some(),
+        "double" => crate::bignum::parse_big(s).is_some() || parse_double(s).is_some(),
         "boolean" => parse_bool(s).is_some() && parse_int(s).is_none() && parse_double(s).is_none() || matches!(s, "0" | "1"),
         "true" => (parse_int(s).is_none() && parse_double(s).is_none() && parse_bool(s) == Some(true)) || s == "1",
         "false" => (parse_int(s).is_none() && parse_double(s).is_none() && parse_bool(s) == Some(false)) || s == "0",

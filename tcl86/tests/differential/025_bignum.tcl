@@ -59,3 +59,15 @@ puts "[catch {expr {1 / (2**200 - 2**200)}} msg] $msg"
 puts "[expr {1e400 > 2**2000}] [expr {2**2000 == 2**2000.0}] [expr {-(2**2000) < -1e300}] [expr {2**70 > 1.5}]"
 puts "[expr {170141183460469231731687303715884105728}] [expr {int(2**70)}] [expr {max(2**70, 3)}] [expr {isqrt(2**100)}]"
 puts [expr {(2**64) eq "18446744073709551616"}]
+# string is integer/wide/entier ranges and bignums in other commands
+foreach v {2147483647 2147483648 -2147483649 4294967295 4294967296 9223372036854775807 9223372036854775808 18446744073709551615 0xffffffff 0x100000000} { puts "$v [string is integer $v] [string is wide $v] [string is entier $v]" }
+puts "[string is integer -4294967295] [string is integer -4294967296] [string is wide -18446744073709551615] [string is wide -18446744073709551616] [string is entier [expr 2**300]] [string is double [expr 2**300]] [string is integer " 12 "] [string is entier 0x[string repeat f 40]]"
+set b [expr {2**70}]
+puts "[string is integer $b] [string is wide $b] [string is entier $b] [string is double $b]"
+puts [format %s $b]
+puts [expr {$b eq 1180591620717411303424}]
+puts [lsort -decreasing [list $b 3 [expr {2**69}]]]
+puts [expr {max($b, 2**71)}]
+puts [expr {!$b}]
+puts [expr {$b ? "yes" : "no"}]
+puts [expr {$b && 1}]
