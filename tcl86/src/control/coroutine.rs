@@ -26,6 +26,15 @@
 //! suspended coroutine is never unwound from outside (that would run its stack with no
 //! interpreter): deleting it resumes it with an error that its own frames propagate to the
 //! end, and one that is still suspended when its table goes away is leaked, not dropped.
+//! While a deleted coroutine unwinds, `catch` and `try` inside it pass errors on (Tcl runs
+//! none of its code), and one that still manages to keep yielding is given up (leaked)
+//! after [`KILL_YIELDS`] tries.
+//!
+//! molt's count of nested evaluations (checked against its recursion limit) goes on
+//! across switches: a suspended coroutine holds the levels it had entered until it is
+//! resumed and returns. So that suspended coroutines do not use up the resumer's
+//! nesting, a `yield` measures the levels its coroutine holds ([`nesting`]) and raises the
+//! limit by as much until the coroutine is resumed.
 
 use super::*;
 use corosensei::stack::DefaultStack;
@@ -60,6 +69,8 @@ struct Entry {
     yieldto: Option<Vec<Value>>,
     /// Suspended in `yieldto`: a resume takes any number of arguments.
     multi: bool,
+    /// The evaluation levels it holds while suspended (added to the recursion limit).
+    held: usize,
 }
 
 impl Drop for Entry {
@@ -85,6 +96,27 @@ struct Active {
     kill: bool,
     /// The `yield`s tried while being unwound.
     kill_yields: u32,
+    /// molt's evaluation nesting when it was resumed.
+    levels_at: usize,
+}
+
+/// molt's current evaluation nesting (its count is private: found by trying an empty
+/// script under lower recursion limits).
+fn nesting(interp: &mut Interp) -> usize {
+    let limit = interp.recursion_limit();
+    // The smallest limit under which one more level is allowed: the nesting plus one.
+    let (mut lo, mut hi) = (1usize, limit + 1);
+    while lo < hi {
+        let mid = lo + (hi - lo) / 2;
+        interp.set_recursion_limit(mid);
+        if interp.eval("").is_ok() {
+            hi = mid;
+        } else {
+            lo = mid + 1;
+        }
+    }
+    interp.set_recursion_limit(limit);
+    lo - 1
 }
 
 /// After this many `yield`s tried while being unwound a deleted coroutine is given up.
@@ -293,11 +325,15 @@ fn suspend(interp: &mut Interp, value: Value, yieldto: Option<Vec<Value>>) -> Mo
     let Some(yielder) = yielder.filter(|y| !y.is_null()) else {
         return err("yield can only be called in a coroutine");
     };
+    let levels_at = ACTIVE.with(|a| a.borrow().last().map_or(0, |a| a.levels_at));
+    let held = nesting(interp).saturating_sub(levels_at);
     COROS.with(|c| {
         if let Some(e) = c.borrow_mut().get_mut(&id) {
             e.yieldto = yieldto;
+            e.held = held;
         }
     });
+    interp.set_recursion_limit(interp.recursion_limit() + held);
     let (scopes, frames) = save(interp, base, frames_at);
     // The interpreter's address escapes into the switch (see the safety invariant).
     let here: *mut Interp = interp;
@@ -387,6 +423,7 @@ pub fn cmd_coroutine(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltR
                 yielder: std::ptr::null(),
                 yieldto: None,
                 multi: false,
+                held: 0,
             },
         )
     });
@@ -433,6 +470,14 @@ fn resume(interp: &mut Interp, id: u64, kill: bool, value: Value) -> MoltResult 
         None => return err("invalid command name"),
     };
     let frames_at = STATE.with(|s| s.borrow().frames.len());
+    // The levels it held come back into play.
+    let held = COROS.with(|c| {
+        c.borrow_mut()
+            .get_mut(&id)
+            .map_or(0, |e| std::mem::take(&mut e.held))
+    });
+    interp.set_recursion_limit(interp.recursion_limit().saturating_sub(held));
+    let levels_at = nesting(interp);
     ACTIVE.with(|a| {
         a.borrow_mut().push(Active {
             id,
@@ -440,6 +485,7 @@ fn resume(interp: &mut Interp, id: u64, kill: bool, value: Value) -> MoltResult 
             frames_at,
             kill,
             kill_yields: 0,
+            levels_at,
         })
     });
     let r = body.resume(Msg {

@@ -184,3 +184,10 @@ puts [catch {yieldto list} m]; puts $m
 proc r {} { yieldto return -level 0 "via return" ; return fin }
 puts [coroutine rr r]
 puts [rr]
+# a thousand suspended coroutines do not use up the nesting limit
+proc loop2 {} { set i 0; while 1 { incr i; yield [list [incr i] [info level]] } }
+for {set k 0} {$k < 1000} {incr k} { coroutine many$k loop2 }
+puts [many999]
+puts [deep 500]
+for {set k 0} {$k < 1000} {incr k} { rename many$k "" }
+puts [llength [info commands many*]]
