@@ -52,7 +52,8 @@ struct Msg {
 
 type Body = Coroutine<Msg, Value, MoltResult, DefaultStack>;
 
-/// The machine stack of one coroutine (reserved, committed as used).
+/// The machine stack of one coroutine (reserved, committed as used): twice a stack that
+/// held the deepest nesting molt allows (its recursion limit) in a `dev` build.
 const STACK_BYTES: usize = 64 << 20;
 
 /// A coroutine known to the interpreter.
