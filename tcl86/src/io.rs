@@ -25,10 +25,14 @@ struct Chans {
     next: usize,
     /// Channels configured `-translation binary` (or `-encoding binary`).
     binary: std::collections::HashSet<String>,
+    /// Writers opened for reading too (`r+`, `w+`, `a+`, `RDWR`).
+    readable: std::collections::HashSet<String>,
+    /// Read-write channels whose last read reached the end of the file.
+    at_eof: std::collections::HashSet<String>,
 }
 
 thread_local! {
-    static CHANS: RefCell<Chans> = RefCell::new(Chans { map: HashMap::new(), next: 3, binary: Default::default() });
+    static CHANS: RefCell<Chans> = RefCell::new(Chans { map: HashMap::new(), next: 3, ..Default::default() });
 }
 
 /// Decodes a script's bytes as tclsh 8.6 does in a UTF-8 system encoding: valid UTF-8 as
@@ -162,33 +166,180 @@ pub fn cmd_puts(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     Ok(Value::empty())
 }
 
-/// Implements Tcl's `open fileName ?access? ?permissions?` (modes r r+ w w+ a a+).
+/// An `open` access mode.
+#[derive(Default)]
+struct Access {
+    read: bool,
+    write: bool,
+    append: bool,
+    create: bool,
+    truncate: bool,
+    excl: bool,
+    binary: bool,
+}
+
+/// Parses `r w a r+ w+ a+` (each with an optional `b`) or a list of POSIX flags.
+fn parse_access(mode: &str) -> Result<Access, String> {
+    let mut m = Access::default();
+    let simple: String = mode.chars().filter(|&c| c != 'b').collect();
+    if mode.len() <= 3 && mode.chars().filter(|&c| c == 'b').count() <= 1 {
+        let (base, plus) = match simple.as_str() {
+            "r" => ('r', false),
+            "r+" => ('r', true),
+            "w" => ('w', false),
+            "w+" => ('w', true),
+            "a" => ('a', false),
+            "a+" => ('a', true),
+            _ => return Err(format!("illegal access mode \"{}\"", mode)),
+        };
+        m.binary = mode.contains('b');
+        match base {
+            'r' => {
+                m.read = true;
+                m.write = plus;
+            }
+            'w' => {
+                m.write = true;
+                m.read = plus;
+                m.create = true;
+                m.truncate = true;
+            }
+            _ => {
+                m.write = true;
+                m.read = plus;
+                m.create = true;
+                m.append = true;
+            }
+        }
+        return Ok(m);
+    }
+    let mut base = false;
+    for flag in mode.split_whitespace() {
+        match flag {
+            "RDONLY" => {
+                m.read = true;
+                base = true;
+            }
+            "WRONLY" => {
+                m.write = true;
+                base = true;
+            }
+            "RDWR" => {
+                m.read = true;
+                m.write = true;
+                base = true;
+            }
+            "APPEND" => m.append = true,
+            "BINARY" => m.binary = true,
+            "CREAT" => m.create = true,
+            "EXCL" => m.excl = true,
+            "TRUNC" => m.truncate = true,
+            "NOCTTY" | "NONBLOCK" => {}
+            o => {
+                return Err(format!(
+                    "invalid access mode \"{}\": must be RDONLY, WRONLY, RDWR, APPEND, BINARY, CREAT, EXCL, NOCTTY, NONBLOCK, or TRUNC",
+                    o
+                ))
+            }
+        }
+    }
+    if !base {
+        return Err("access mode must include either RDONLY, WRONLY, or RDWR".into());
+    }
+    if m.append {
+        m.write = true;
+    }
+    Ok(m)
+}
+
+/// Reads from a read-write channel (a writer opened for reading too): a line without its
+/// newline when `line`, else up to `n` characters (all when `None`). Returns the text and
+/// whether the end of the file was reached; `None` if `name` is no such channel.
+fn rw_read(name: &str, line: bool, n: Option<usize>) -> Option<(String, bool)> {
+    CHANS.with(|c| {
+        let mut c = c.borrow_mut();
+        if !c.readable.contains(name) {
+            return None;
+        }
+        let bin = c.binary.contains(name);
+        let Some(Chan::Writer(w)) = c.map.get_mut(name) else {
+            return None;
+        };
+        let _ = w.flush();
+        let f = w.get_mut();
+        let mut bytes = Vec::new();
+        let mut eof = false;
+        let mut chars = 0;
+        let mut b = [0u8; 1];
+        let mut next = |f: &mut std::fs::File| -> Option<u8> {
+            match f.read(&mut b) {
+                Ok(1) => Some(b[0]),
+                _ => None,
+            }
+        };
+        while n.is_none_or(|n| chars < n) {
+            let Some(byte) = next(f) else {
+                eof = true;
+                break;
+            };
+            if line && byte == b'\n' {
+                break;
+            }
+            bytes.push(byte);
+            chars += 1;
+            if !bin && byte >= 0xC0 {
+                // The rest of a UTF-8 sequence belongs to the same character.
+                let more = if byte >= 0xF0 {
+                    3
+                } else if byte >= 0xE0 {
+                    2
+                } else {
+                    1
+                };
+                for _ in 0..more {
+                    match next(f) {
+                        Some(x) => bytes.push(x),
+                        None => break,
+                    }
+                }
+            }
+        }
+        if eof {
+            c.at_eof.insert(name.to_string());
+        } else {
+            c.at_eof.remove(name);
+        }
+        let text = if bin {
+            bytes.iter().map(|&b| b as char).collect()
+        } else {
+            String::from_utf8_lossy(&bytes).into_owned()
+        };
+        Some((text, eof))
+    })
+}
+
+/// Implements Tcl's `open fileName ?access? ?permissions?`: modes `r w a r+ w+ a+` with
+/// an optional `b` (binary), or a list of POSIX flags (`RDWR CREAT TRUNC BINARY` ...).
 pub fn cmd_open(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     if argv.len() < 2 || argv.len() > 4 {
         return wrong_args("open fileName ?access? ?permissions?");
     }
     let path = argv[1].as_str();
     let mode = argv.get(2).map(|v| v.as_str()).unwrap_or("r");
-    let mut o = std::fs::OpenOptions::new();
-    let reading = match mode {
-        "r" | "RDONLY" => {
-            o.read(true);
-            true
-        }
-        "r+" => {
-            o.read(true).write(true);
-            true
-        }
-        "w" | "w+" => {
-            o.write(true).create(true).truncate(true);
-            false
-        }
-        "a" | "a+" => {
-            o.append(true).create(true);
-            false
-        }
-        _ => return err(&format!("illegal access mode \"{}\"", mode)),
+    let m = match parse_access(mode) {
+        Ok(m) => m,
+        Err(e) => return err(&e),
     };
+    let mut o = std::fs::OpenOptions::new();
+    o.read(m.read)
+        .write(m.write && !m.append)
+        .append(m.append)
+        .create(m.create)
+        .truncate(m.truncate);
+    if m.excl {
+        o.create_new(true);
+    }
+    let reading = m.read && !m.write;
     let f = match o.open(path) {
         Ok(f) => f,
         Err(e) => return err(&format!("couldn't open \"{}\": {}", path, posix_msg(&e))),
@@ -215,6 +366,12 @@ pub fn cmd_open(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
         } else {
             Chan::Writer(std::io::BufWriter::new(f))
         };
+        if m.read && m.write {
+            c.readable.insert(name.clone());
+        }
+        if m.binary {
+            c.binary.insert(name.clone());
+        }
         c.map.insert(name.clone(), ch);
         name
     });
@@ -229,12 +386,22 @@ pub fn cmd_close(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     let name = argv[1].as_str();
     match CHANS.with(|c| c.borrow_mut().map.remove(name)) {
         Some(Chan::Writer(mut w)) => {
-            CHANS.with(|c| c.borrow_mut().binary.remove(name));
+            CHANS.with(|c| {
+                let mut c = c.borrow_mut();
+                c.binary.remove(name);
+                c.readable.remove(name);
+                c.at_eof.remove(name);
+            });
             let _ = w.flush();
             Ok(Value::empty())
         }
         Some(_) => {
-            CHANS.with(|c| c.borrow_mut().binary.remove(name));
+            CHANS.with(|c| {
+                let mut c = c.borrow_mut();
+                c.binary.remove(name);
+                c.readable.remove(name);
+                c.at_eof.remove(name);
+            });
             Ok(Value::empty())
         }
         None if name == "stdout" || name == "stderr" || name == "stdin" => Ok(Value::empty()),
@@ -255,31 +422,40 @@ fn read_line(name: &str) -> Result<Option<String>, molt::Exception> {
         }
         return Ok(Some(s));
     }
+    if let Some((text, eof)) = rw_read(name, true, None) {
+        return Ok(if eof && text.is_empty() {
+            None
+        } else {
+            Some(text)
+        });
+    }
     let r = CHANS.with(|c| match c.borrow_mut().map.get_mut(name) {
         Some(Chan::Reader { data, pos, eof, .. }) => {
             if *pos >= data.len() {
                 *eof = true;
-                return Some(None);
+                return Some(Ok(None));
             }
             let rest = &data[*pos..];
             match rest.iter().position(|&ch| ch == '\n') {
                 Some(k) => {
                     let line: String = rest[..k].iter().collect();
                     *pos += k + 1;
-                    Some(Some(line))
+                    Some(Ok(Some(line)))
                 }
                 None => {
                     let line: String = rest.iter().collect();
                     *pos = data.len();
                     *eof = true;
-                    Some(Some(line))
+                    Some(Ok(Some(line)))
                 }
             }
         }
+        Some(Chan::Writer(_)) => Some(Err(())),
         _ => None,
     });
     match r {
-        Some(v) => Ok(v),
+        Some(Ok(v)) => Ok(v),
+        Some(Err(())) => err(&format!("channel \"{}\" wasn't opened for reading", name)),
         None => err(&format!("can not find channel named \"{}\"", name)),
     }
 }
@@ -326,6 +502,8 @@ pub fn cmd_read(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     if name == "stdin" {
         let _ = std::io::stdin().lock().read_to_string(&mut s);
         STDIN_EOF.with(|e| e.set(true));
+    } else if let Some((text, _)) = rw_read(name, false, limit) {
+        s = text;
     } else {
         let ok = CHANS.with(|c| match c.borrow_mut().map.get_mut(name) {
             Some(Chan::Reader { data, pos, eof, .. }) => {
@@ -368,7 +546,7 @@ pub fn cmd_eof(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     }
     let r = CHANS.with(|c| match c.borrow().map.get(name) {
         Some(Chan::Reader { eof, .. }) => Some(*eof),
-        Some(_) => Some(false),
+        Some(_) => Some(c.borrow().at_eof.contains(name)),
         None => None,
     });
     match r {
@@ -798,6 +976,36 @@ pub fn cmd_fconfigure(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         return wrong_args("fconfigure channelId ?-option value ...?");
     }
     let name = argv[1].as_str();
+    if argv.len() == 3 {
+        // A query: `-translation` and `-encoding` as Tcl reports them.
+        let (kind, bin) = CHANS.with(|c| {
+            let c = c.borrow();
+            let kind = match c.map.get(name) {
+                Some(Chan::Reader { .. }) => Some((true, false)),
+                Some(Chan::Writer(_)) => Some((c.readable.contains(name), true)),
+                None => match name {
+                    "stdin" => Some((true, false)),
+                    "stdout" | "stderr" => Some((false, true)),
+                    _ => None,
+                },
+            };
+            (kind, c.binary.contains(name))
+        });
+        let Some((read, write)) = kind else {
+            return no_channel(name);
+        };
+        let one = |r: &str, w: &str| match (read, write) {
+            (true, true) => format!("{r} {w}"),
+            (true, false) => r.to_string(),
+            _ => w.to_string(),
+        };
+        return match argv[2].as_str() {
+            "-translation" if bin => Ok(Value::from(one("lf", "lf"))),
+            "-translation" => Ok(Value::from(one("auto", "lf"))),
+            "-encoding" => Ok(Value::from(if bin { "binary" } else { "utf-8" })),
+            _ => Ok(Value::empty()),
+        };
+    }
     for pair in argv[2..].chunks(2) {
         if pair.len() != 2 {
             break;
@@ -912,6 +1120,7 @@ pub fn cmd_seek(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
         CHANS.with(|c| {
             let mut c = c.borrow_mut();
             let bin = c.binary.contains(name);
+            c.at_eof.remove(name);
             match c.map.get_mut(name) {
                 Some(Chan::Reader {
                     data,
