@@ -1021,7 +1021,26 @@ fn call_func(interp: &mut Interp, name: &str, args: &[V]) -> R {
         }
         "int" | "entier" | "wide" | "round" => {
             arity(1)?;
+            if is_big(&args[0]) {
+                let b = big_of(&args[0]).unwrap_or_default();
+                return Ok(match name {
+                    "entier" | "round" => from_big(b),
+                    // The low 64 bits, as Tcl 8.6 does.
+                    _ => {
+                        let low: Big = b & Big::from(u64::MAX);
+                        V::Int(num_traits::ToPrimitive::to_u64(&low).unwrap_or(0) as i64 as i128)
+                    }
+                });
+            }
             let n = number_arg(&args[0])?;
+            if let Num::Dbl(d) = n {
+                // Doubles beyond 128 bits keep their exact value in entier() and round().
+                if d.is_finite() && d.abs() >= 1.7e38 && (name == "entier" || name == "round") {
+                    if let Some(b) = num_traits::FromPrimitive::from_f64(d.trunc()) {
+                        return Ok(from_big(b));
+                    }
+                }
+            }
             let i = match n {
                 Num::Int(i) => i,
                 Num::Dbl(d) => {

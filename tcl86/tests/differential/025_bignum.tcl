@@ -71,3 +71,5 @@ puts [expr {max($b, 2**71)}]
 puts [expr {!$b}]
 puts [expr {$b ? "yes" : "no"}]
 puts [expr {$b && 1}]
+# int/wide/entier/round/double on bignums and huge doubles
+puts "[expr {entier(1e50)}] [expr {round(1e50)}] [expr {int(1e50)}] [expr {wide(1e50)}] [expr {entier(-1.5e40)}] [expr {round(2.5e38)}] [expr {entier(2**200)}] [expr {round(2**200)}] [expr {double(2**1100)}] [expr {int(2**70+5)}] [expr {wide(-(2**70)-3)}]"
