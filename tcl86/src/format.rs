@@ -182,6 +182,12 @@ fn float_arg(s: &str) -> Result<f64, molt::Exception> {
 fn int_arg(s: &str) -> Result<i128, molt::Exception> {
     match parse_int(s) {
         Some(i) => Ok(i),
+        // A bignum: its low 128 bits (conversions keep at most 64 of them).
+        None if crate::bignum::parse_big(s).is_some() => {
+            let b = crate::bignum::parse_big(s).unwrap_or_default();
+            let low = b & crate::bignum::Big::from(u128::MAX);
+            Ok(num_traits::ToPrimitive::to_u128(&low).unwrap_or(0) as i128)
+        }
         None => err(&format!("expected integer but got \"{}\"", s)),
     }
 }

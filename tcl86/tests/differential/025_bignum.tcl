@@ -73,3 +73,6 @@ puts [expr {$b ? "yes" : "no"}]
 puts [expr {$b && 1}]
 # int/wide/entier/round/double on bignums and huge doubles
 puts "[expr {entier(1e50)}] [expr {round(1e50)}] [expr {int(1e50)}] [expr {wide(1e50)}] [expr {entier(-1.5e40)}] [expr {round(2.5e38)}] [expr {entier(2**200)}] [expr {round(2**200)}] [expr {double(2**1100)}] [expr {int(2**70+5)}] [expr {wide(-(2**70)-3)}]"
+# format conversions of bignums
+set b [expr {2**70+5}]; foreach f {%d %x %lld %llx %ld %5d %o %u %e %f %g} { puts "$f [catch {format $f $b} m] $m" }; puts [format %d 170141183460469231731687303715884105728]
+puts [format "%d %x %ld" 170141183460469231731687303715884105728 [expr {2**200+17}] [expr {-(2**150)-1}]]
