@@ -210,6 +210,11 @@ fn run_body_once(
     }
     let result = interp.eval_value(&def.body);
     let tail = super::coroutine::take_tailcall();
+    // An error (or break, continue) ending the body wins over a tailcall made before it.
+    let tail = tail.filter(|_| match &result {
+        Ok(_) => true,
+        Err(e) => e.code() == ResultCode::Return && e.next_code() == ResultCode::Okay,
+    });
     let frame = STATE.with(|s| s.borrow_mut().frames.pop());
     if let Some(frame) = frame {
         copy_out_links(interp, &frame.links);
