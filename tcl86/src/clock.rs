@@ -1046,7 +1046,8 @@ fn scan_format(text: &str, fmt: &str, base: i64, zone: &Zone) -> Option<i64> {
             }
             'b' | 'B' | 'h' => m = Some(month_of(&word(&mut p))?),
             'a' | 'A' => {
-                weekday_of(&word(&mut p))?;
+                let wd = weekday_of(&word(&mut p))?;
+                iso_u = Some(if wd == 0 { 7 } else { wd });
             }
             'p' | 'P' => {
                 let w = word(&mut p).to_ascii_lowercase().replace('.', "");
@@ -1108,21 +1109,27 @@ fn scan_format(text: &str, fmt: &str, base: i64, zone: &Zone) -> Option<i64> {
     }
     let base_local = base + zone.offset_at(base).0;
     let bf = fields(base_local);
-    let days = if let Some(j) = julian {
-        j - 2440588
-    } else if let (Some(gy), Some(w)) = (iso_y, iso_w) {
-        // Monday of ISO week 1 is the Monday on or before January 4th.
+    // Monday of ISO week 1 of year `gy` is the Monday on or before January 4th.
+    let iso_day = |gy: i64, w: i64, u: i64| {
         let jan4 = days_from_civil(gy, 1, 4);
-        let wd = (jan4 + 3).rem_euclid(7); // 0 = Monday
-        jan4 - wd + (w - 1) * 7 + iso_u.unwrap_or(1) - 1
-    } else if let (Some(y), Some(doy)) = (y, doy) {
-        days_from_civil(y, 1, 1) + doy - 1
-    } else if y.is_none() && m.is_none() && d.is_none() {
-        bf.days
-    } else {
-        let y = y.unwrap_or(bf.y);
-        let m = m.unwrap_or(if d.is_some() { bf.m } else { 1 });
-        days_from_civil(y, m, d.unwrap_or(1))
+        jan4 - (jan4 + 3).rem_euclid(7) + (w - 1) * 7 + u - 1
+    };
+    // The first complete set of fields, in Tcl's order, makes the date; fields outside
+    // it are ignored, and missing ones come from the base time.
+    let days = match (julian, y, m, d, doy, iso_y, iso_w, iso_u) {
+        (Some(j), ..) => j - 2440588,
+        (_, Some(y), Some(m), Some(d), ..) => days_from_civil(y, m, d),
+        (_, Some(y), _, _, Some(doy), ..) => days_from_civil(y, 1, 1) + doy - 1,
+        (_, _, _, _, _, Some(gy), Some(w), Some(u)) => iso_day(gy, w, u),
+        (_, _, Some(m), Some(d), ..) => days_from_civil(bf.y, m, d),
+        (_, _, _, _, Some(doy), ..) => days_from_civil(bf.y, 1, 1) + doy - 1,
+        (_, _, _, _, _, _, Some(w), Some(u)) => iso_day(iso_week(&bf).0, w, u),
+        (_, _, _, Some(d), ..) => days_from_civil(bf.y, bf.m, d),
+        (_, _, _, _, _, _, _, Some(u)) => {
+            let bu = if bf.wday == 0 { 7 } else { bf.wday };
+            bf.days - bu + u
+        }
+        _ => bf.days,
     };
     let local = days * 86400 + secs_of_day;
     Some(match off {
