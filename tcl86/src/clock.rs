@@ -1363,17 +1363,8 @@ fn free_scan(text: &str, base: i64, zone: &Zone) -> Result<i64, String> {
                         return Err(syntax(&toks[i + 1]));
                     };
                     if punct_at(i + 3, '/') {
-                        let Some((y, yl)) = num_at(i + 4) else {
+                        let Some((y, _)) = num_at(i + 4) else {
                             return Err(syntax(&toks[i + 3]));
-                        };
-                        let y = if yl <= 2 {
-                            if y < 38 {
-                                2000 + y
-                            } else {
-                                1900 + y
-                            }
-                        } else {
-                            y
                         };
                         p.date = Some((Some(y), n, d));
                         i += 5;
@@ -1388,16 +1379,7 @@ fn free_scan(text: &str, base: i64, zone: &Zone) -> Result<i64, String> {
                 if punct_at(i + 1, '-') {
                     if let Some(mo) = word_at(i + 2).and_then(|w| month_of(&w)) {
                         if punct_at(i + 3, '-') {
-                            if let Some((y, yl)) = num_at(i + 4) {
-                                let y = if yl <= 2 {
-                                    if y < 38 {
-                                        2000 + y
-                                    } else {
-                                        1900 + y
-                                    }
-                                } else {
-                                    y
-                                };
+                            if let Some((y, _)) = num_at(i + 4) {
                                 p.date = Some((Some(y), mo, n));
                                 p.dates += 1;
                                 i += 5;
@@ -1586,11 +1568,20 @@ fn free_scan(text: &str, base: i64, zone: &Zone) -> Result<i64, String> {
     if p.dates > 1 {
         return Err("more than one date in string".into());
     }
+    // A weekday only counts without a date (`Fri Mar 15 2024` is just the date).
+    if p.dates > 0 {
+        p.weekday = None;
+    }
     let base_local = base + zone.offset_at(base).0;
     let bf = fields(base_local);
     let mut days = bf.days;
     let mut sod = base_local.rem_euclid(86400);
     if let Some((y, m, d)) = p.date {
+        // A year below 100 is 1939-2038.
+        let y = match y {
+            Some(y) if y < 100 => Some(if y <= 38 { 2000 + y } else { 1900 + y }),
+            y => y,
+        };
         days = days_from_civil(y.unwrap_or(bf.y), m, d);
         if p.time.is_none() {
             sod = 0;
