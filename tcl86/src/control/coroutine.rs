@@ -16,8 +16,14 @@
 //!
 //! The coroutine body uses the interpreter through `&mut Interp` references held in its
 //! own (suspended) stack frames while the resumer uses the interpreter too. This is sound
-//! in practice because control is strictly handed over: only one of the two stacks runs at
-//! any time (same thread, [`Interp`] is not `Send`), every switch passes the interpreter's
+//! in practice because control is strictly handed over, and only from inside a command
+//! call: the resumer's side is always inside `cmd_resume` when the coroutine runs, and the
+//! coroutine's side is always inside `yield` when the resumer runs. molt calls a command
+//! with its `&mut Interp` and, by the borrow checker, keeps no reference into the
+//! interpreter across that call (only its own locals), so to either side the other one
+//! running looks exactly like a nested evaluation made by the command it is in. Only one
+//! of the two stacks runs at any time (same thread, [`Interp`] is not `Send`), every
+//! switch passes the interpreter's
 //! address through the opaque switch (the resumer's `&mut Interp` goes in with the resume
 //! value, the yielding command's `&mut Interp` escapes into the suspend call), so the
 //! compiler cannot keep interpreter state cached across a switch on either side, and a
