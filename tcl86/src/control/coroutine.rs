@@ -370,7 +370,7 @@ pub fn current_coroutine() -> String {
 }
 
 /// Implements Tcl's `coroutine name cmd ?arg ...?`.
-pub fn cmd_coroutine(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+pub fn cmd_coroutine(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     if argv.len() < 3 {
         return wrong_args("coroutine name cmd ?arg ...?");
     }
@@ -390,6 +390,7 @@ pub fn cmd_coroutine(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltR
         id
     });
     let words = crate::tcl_list(&argv[2..]);
+    let argv_words: Vec<Value> = argv[2..].to_vec();
     let body: Body =
         Coroutine::with_stack(stack, move |yielder: &Yielder<Msg, Value>, msg: Msg| {
             COROS.with(|c| {
@@ -399,7 +400,20 @@ pub fn cmd_coroutine(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltR
             });
             // SAFETY: the resumer handed over its interpreter (see the safety invariant).
             let interp = unsafe { &mut *msg.interp };
-            // The coroutine's command runs as if called from the global level.
+            if msg.kill {
+                return Err(killed());
+            }
+            // The coroutine's command runs as if called from the global level: a procedure
+            // of ours under a frame of level 0, anything else as `uplevel #0` would.
+            let first = argv_words
+                .first()
+                .map(|w| w.as_str().trim_start_matches("::"));
+            let is_proc = first.is_some_and(|n| STATE.with(|s| s.borrow().procs.contains_key(n)));
+            if !is_proc && logical_level() > 0 {
+                let up = [Value::from("uplevel"), Value::from("#0"), words.clone()];
+                // A `return` at its top ends the resume with that code, as in Tcl.
+                return super::cmd_uplevel(interp, ctx, &up);
+            }
             STATE.with(|s| {
                 s.borrow_mut().frames.push(Frame {
                     real: interp.scope_level(),
@@ -409,16 +423,9 @@ pub fn cmd_coroutine(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltR
                     caller_vars: Vec::new(),
                 })
             });
-            let r = if msg.kill {
-                Err(killed())
-            } else {
-                interp.eval_value(&words)
-            };
+            let r = interp.eval_value(&words);
             STATE.with(|s| s.borrow_mut().frames.pop());
-            match r {
-                Err(e) if e.code() == ResultCode::Return => finish_return(e),
-                r => r,
-            }
+            r
         });
     COROS.with(|c| {
         c.borrow_mut().insert(

@@ -191,3 +191,9 @@ puts [many999]
 puts [deep 500]
 for {set k 0} {$k < 1000} {incr k} { rename many$k "" }
 puts [llength [info commands many*]]
+# a command that is no procedure runs at the global level, wherever the coroutine is made
+set x global
+proc mk {} { set x local; coroutine cev eval {set r [yield $x]; set ::evgot $r; yield "again [info level]"; return done} }
+puts [mk]
+puts [cev val]
+puts $evgot
