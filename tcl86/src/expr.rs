@@ -70,6 +70,8 @@ fn big_of(v: &V) -> Option<Big> {
 fn is_big(v: &V) -> bool {
     match v {
         V::Big(_) => true,
+        // Fewer than 33 characters always fit in 128 bits (32 decimal or 30 hex digits).
+        V::Str(s) if s.len() < 33 => false,
         V::Str(s) => parse_int(s).is_none() && bignum::parse_big(s).is_some(),
         _ => false,
     }
