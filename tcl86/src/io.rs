@@ -1,4 +1,4 @@
-//! I/O and OS commands: `puts open close gets read eof flush file glob clock after pwd cd`.
+//! I/O and OS commands: `puts open close gets read eof flush file glob pwd cd`.
 
 use super::{err, wrong_args};
 use molt::{ContextID, Interp, MoltResult, Value};
@@ -9,9 +9,12 @@ use std::path::Path;
 
 enum Chan {
     Reader {
+        /// The file's characters (decoded from `raw`), read from `pos` on.
         data: Vec<char>,
         pos: usize,
         eof: bool,
+        /// The file's bytes (for `tell`, `seek` and binary translation).
+        raw: Vec<u8>,
     },
     Writer(std::io::BufWriter<std::fs::File>),
 }
@@ -20,10 +23,16 @@ enum Chan {
 struct Chans {
     map: HashMap<String, Chan>,
     next: usize,
+    /// Channels configured `-translation binary` (or `-encoding binary`).
+    binary: std::collections::HashSet<String>,
+    /// Writers opened for reading too (`r+`, `w+`, `a+`, `RDWR`).
+    readable: std::collections::HashSet<String>,
+    /// Read-write channels whose last read reached the end of the file.
+    at_eof: std::collections::HashSet<String>,
 }
 
 thread_local! {
-    static CHANS: RefCell<Chans> = RefCell::new(Chans { map: HashMap::new(), next: 3 });
+    static CHANS: RefCell<Chans> = RefCell::new(Chans { map: HashMap::new(), next: 3, ..Default::default() });
 }
 
 /// Decodes a script's bytes as tclsh 8.6 does in a UTF-8 system encoding: valid UTF-8 as
@@ -118,6 +127,10 @@ pub fn cmd_puts(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
         s.push('\n');
     }
     match chan {
+        "stdout" if CHANS.with(|c| c.borrow().binary.contains("stdout")) => {
+            let bytes: Vec<u8> = s.chars().map(|ch| ch as u32 as u8).collect();
+            let _ = std::io::stdout().lock().write_all(&bytes);
+        }
         "stdout" => {
             let mut o = std::io::stdout().lock();
             let _ = o.write_all(s.as_bytes());
@@ -127,10 +140,19 @@ pub fn cmd_puts(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
             let _ = std::io::stderr().write_all(s.as_bytes());
         }
         name => {
-            let r = CHANS.with(|c| match c.borrow_mut().map.get_mut(name) {
-                Some(Chan::Writer(w)) => Some(w.write_all(s.as_bytes()).is_ok()),
-                Some(Chan::Reader { .. }) => Some(false),
-                None => None,
+            let r = CHANS.with(|c| {
+                let mut c = c.borrow_mut();
+                let bin = c.binary.contains(name);
+                match c.map.get_mut(name) {
+                    Some(Chan::Writer(w)) if bin => {
+                        // A binary channel writes each character's low byte.
+                        let bytes: Vec<u8> = s.chars().map(|ch| ch as u32 as u8).collect();
+                        Some(w.write_all(&bytes).is_ok())
+                    }
+                    Some(Chan::Writer(w)) => Some(w.write_all(s.as_bytes()).is_ok()),
+                    Some(Chan::Reader { .. }) => Some(false),
+                    None => None,
+                }
             });
             match r {
                 None => return no_channel(name),
@@ -144,41 +166,193 @@ pub fn cmd_puts(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     Ok(Value::empty())
 }
 
-/// Implements Tcl's `open fileName ?access? ?permissions?` (modes r r+ w w+ a a+).
+/// An `open` access mode.
+#[derive(Default)]
+struct Access {
+    read: bool,
+    write: bool,
+    append: bool,
+    create: bool,
+    truncate: bool,
+    excl: bool,
+    binary: bool,
+}
+
+/// Parses `r w a r+ w+ a+` (each with an optional `b`) or a list of POSIX flags.
+fn parse_access(mode: &str) -> Result<Access, String> {
+    let mut m = Access::default();
+    let simple: String = mode.chars().filter(|&c| c != 'b').collect();
+    if mode.len() <= 3 && mode.chars().filter(|&c| c == 'b').count() <= 1 {
+        let (base, plus) = match simple.as_str() {
+            "r" => ('r', false),
+            "r+" => ('r', true),
+            "w" => ('w', false),
+            "w+" => ('w', true),
+            "a" => ('a', false),
+            "a+" => ('a', true),
+            _ => return Err(format!("illegal access mode \"{}\"", mode)),
+        };
+        m.binary = mode.contains('b');
+        match base {
+            'r' => {
+                m.read = true;
+                m.write = plus;
+            }
+            'w' => {
+                m.write = true;
+                m.read = plus;
+                m.create = true;
+                m.truncate = true;
+            }
+            _ => {
+                m.write = true;
+                m.read = plus;
+                m.create = true;
+                m.append = true;
+            }
+        }
+        return Ok(m);
+    }
+    let mut base = false;
+    for flag in mode.split_whitespace() {
+        match flag {
+            "RDONLY" => {
+                m.read = true;
+                base = true;
+            }
+            "WRONLY" => {
+                m.write = true;
+                base = true;
+            }
+            "RDWR" => {
+                m.read = true;
+                m.write = true;
+                base = true;
+            }
+            "APPEND" => m.append = true,
+            "BINARY" => m.binary = true,
+            "CREAT" => m.create = true,
+            "EXCL" => m.excl = true,
+            "TRUNC" => m.truncate = true,
+            "NOCTTY" | "NONBLOCK" => {}
+            o => {
+                return Err(format!(
+                    "invalid access mode \"{}\": must be RDONLY, WRONLY, RDWR, APPEND, BINARY, CREAT, EXCL, NOCTTY, NONBLOCK, or TRUNC",
+                    o
+                ))
+            }
+        }
+    }
+    if !base {
+        return Err("access mode must include either RDONLY, WRONLY, or RDWR".into());
+    }
+    if m.append {
+        m.write = true;
+    }
+    Ok(m)
+}
+
+/// Reads from a read-write channel (a writer opened for reading too): a line without its
+/// newline when `line`, else up to `n` characters (all when `None`). Returns the text and
+/// whether the end of the file was reached; `None` if `name` is no such channel.
+fn rw_read(name: &str, line: bool, n: Option<usize>) -> Option<(String, bool)> {
+    CHANS.with(|c| {
+        let mut c = c.borrow_mut();
+        if !c.readable.contains(name) {
+            return None;
+        }
+        let bin = c.binary.contains(name);
+        let Some(Chan::Writer(w)) = c.map.get_mut(name) else {
+            return None;
+        };
+        let _ = w.flush();
+        let f = w.get_mut();
+        let mut bytes = Vec::new();
+        let mut eof = false;
+        let mut chars = 0;
+        let mut b = [0u8; 1];
+        let mut next = |f: &mut std::fs::File| -> Option<u8> {
+            match f.read(&mut b) {
+                Ok(1) => Some(b[0]),
+                _ => None,
+            }
+        };
+        while n.is_none_or(|n| chars < n) {
+            let Some(byte) = next(f) else {
+                eof = true;
+                break;
+            };
+            if line && byte == b'\n' {
+                break;
+            }
+            bytes.push(byte);
+            chars += 1;
+            if !bin && byte >= 0xC0 {
+                // The rest of a UTF-8 sequence belongs to the same character.
+                let more = if byte >= 0xF0 {
+                    3
+                } else if byte >= 0xE0 {
+                    2
+                } else {
+                    1
+                };
+                for _ in 0..more {
+                    match next(f) {
+                        Some(x) => bytes.push(x),
+                        None => break,
+                    }
+                }
+            }
+        }
+        if eof {
+            c.at_eof.insert(name.to_string());
+        } else {
+            c.at_eof.remove(name);
+        }
+        let text = if bin {
+            bytes.iter().map(|&b| b as char).collect()
+        } else {
+            String::from_utf8_lossy(&bytes).into_owned()
+        };
+        Some((text, eof))
+    })
+}
+
+/// Implements Tcl's `open fileName ?access? ?permissions?`: modes `r w a r+ w+ a+` with
+/// an optional `b` (binary), or a list of POSIX flags (`RDWR CREAT TRUNC BINARY` ...).
 pub fn cmd_open(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     if argv.len() < 2 || argv.len() > 4 {
         return wrong_args("open fileName ?access? ?permissions?");
     }
     let path = argv[1].as_str();
     let mode = argv.get(2).map(|v| v.as_str()).unwrap_or("r");
-    let mut o = std::fs::OpenOptions::new();
-    let reading = match mode {
-        "r" | "RDONLY" => {
-            o.read(true);
-            true
-        }
-        "r+" => {
-            o.read(true).write(true);
-            true
-        }
-        "w" | "w+" => {
-            o.write(true).create(true).truncate(true);
-            false
-        }
-        "a" | "a+" => {
-            o.append(true).create(true);
-            false
-        }
-        _ => return err(&format!("illegal access mode \"{}\"", mode)),
+    let m = match parse_access(mode) {
+        Ok(m) => m,
+        Err(e) => return err(&e),
     };
+    let mut o = std::fs::OpenOptions::new();
+    o.read(m.read)
+        .write(m.write && !m.append)
+        .append(m.append)
+        .create(m.create)
+        .truncate(m.truncate);
+    if m.excl {
+        o.create_new(true);
+    }
+    let reading = m.read && !m.write;
     let f = match o.open(path) {
         Ok(f) => f,
         Err(e) => return err(&format!("couldn't open \"{}\": {}", path, posix_msg(&e))),
     };
     let name = CHANS.with(|c| {
         let mut c = c.borrow_mut();
-        let name = format!("file{}", c.next);
-        c.next += 1;
+        // Tcl names a file channel after its descriptor: the lowest one free (from 3).
+        let mut n = 3;
+        while c.map.contains_key(&format!("file{}", n)) {
+            n += 1;
+        }
+        let name = format!("file{}", n);
+        c.next = n + 1;
         let ch = if reading {
             let mut bytes = Vec::new();
             let _ = BufReader::new(f).read_to_end(&mut bytes);
@@ -187,10 +361,17 @@ pub fn cmd_open(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
                 data: text.chars().collect(),
                 pos: 0,
                 eof: false,
+                raw: bytes,
             }
         } else {
             Chan::Writer(std::io::BufWriter::new(f))
         };
+        if m.read && m.write {
+            c.readable.insert(name.clone());
+        }
+        if m.binary {
+            c.binary.insert(name.clone());
+        }
         c.map.insert(name.clone(), ch);
         name
     });
@@ -205,10 +386,24 @@ pub fn cmd_close(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     let name = argv[1].as_str();
     match CHANS.with(|c| c.borrow_mut().map.remove(name)) {
         Some(Chan::Writer(mut w)) => {
+            CHANS.with(|c| {
+                let mut c = c.borrow_mut();
+                c.binary.remove(name);
+                c.readable.remove(name);
+                c.at_eof.remove(name);
+            });
             let _ = w.flush();
             Ok(Value::empty())
         }
-        Some(_) => Ok(Value::empty()),
+        Some(_) => {
+            CHANS.with(|c| {
+                let mut c = c.borrow_mut();
+                c.binary.remove(name);
+                c.readable.remove(name);
+                c.at_eof.remove(name);
+            });
+            Ok(Value::empty())
+        }
         None if name == "stdout" || name == "stderr" || name == "stdin" => Ok(Value::empty()),
         None => no_channel(name),
     }
@@ -227,31 +422,40 @@ fn read_line(name: &str) -> Result<Option<String>, molt::Exception> {
         }
         return Ok(Some(s));
     }
+    if let Some((text, eof)) = rw_read(name, true, None) {
+        return Ok(if eof && text.is_empty() {
+            None
+        } else {
+            Some(text)
+        });
+    }
     let r = CHANS.with(|c| match c.borrow_mut().map.get_mut(name) {
-        Some(Chan::Reader { data, pos, eof }) => {
+        Some(Chan::Reader { data, pos, eof, .. }) => {
             if *pos >= data.len() {
                 *eof = true;
-                return Some(None);
+                return Some(Ok(None));
             }
             let rest = &data[*pos..];
             match rest.iter().position(|&ch| ch == '\n') {
                 Some(k) => {
                     let line: String = rest[..k].iter().collect();
                     *pos += k + 1;
-                    Some(Some(line))
+                    Some(Ok(Some(line)))
                 }
                 None => {
                     let line: String = rest.iter().collect();
                     *pos = data.len();
                     *eof = true;
-                    Some(Some(line))
+                    Some(Ok(Some(line)))
                 }
             }
         }
+        Some(Chan::Writer(_)) => Some(Err(())),
         _ => None,
     });
     match r {
-        Some(v) => Ok(v),
+        Some(Ok(v)) => Ok(v),
+        Some(Err(())) => err(&format!("channel \"{}\" wasn't opened for reading", name)),
         None => err(&format!("can not find channel named \"{}\"", name)),
     }
 }
@@ -298,9 +502,11 @@ pub fn cmd_read(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     if name == "stdin" {
         let _ = std::io::stdin().lock().read_to_string(&mut s);
         STDIN_EOF.with(|e| e.set(true));
+    } else if let Some((text, _)) = rw_read(name, false, limit) {
+        s = text;
     } else {
         let ok = CHANS.with(|c| match c.borrow_mut().map.get_mut(name) {
-            Some(Chan::Reader { data, pos, eof }) => {
+            Some(Chan::Reader { data, pos, eof, .. }) => {
                 let avail = data.len() - *pos;
                 let n = limit.unwrap_or(avail).min(avail);
                 s = data[*pos..*pos + n].iter().collect();
@@ -340,7 +546,7 @@ pub fn cmd_eof(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     }
     let r = CHANS.with(|c| match c.borrow().map.get(name) {
         Some(Chan::Reader { eof, .. }) => Some(*eof),
-        Some(_) => Some(false),
+        Some(_) => Some(c.borrow().at_eof.contains(name)),
         None => None,
     });
     match r {
@@ -731,160 +937,9 @@ pub fn cmd_glob(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     Ok(super::tcl_list(out))
 }
 
-fn civil(days: i64) -> (i64, u32, u32) {
-    let z = days + 719468;
-    let era = z.div_euclid(146097);
-    let doe = z.rem_euclid(146097);
-    let yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
-    let y = yoe + era * 400;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = (doy - (153 * mp + 2) / 5 + 1) as u32;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 } as u32;
-    (if m <= 2 { y + 1 } else { y }, m, d)
-}
-
-/// Formats epoch seconds with a strftime-like format (UTC; `%Y %m %d %H %M %S %y %j %e %a %b %A %B %%`).
+/// Formats epoch seconds in UTC with `clock format` codes (see [`crate::clock`]).
 pub fn clock_format(secs: i64, fmt: &str) -> String {
-    let days = secs.div_euclid(86400);
-    let rem = secs.rem_euclid(86400);
-    let (y, m, d) = civil(days);
-    let (hh, mm, ss) = (rem / 3600, (rem % 3600) / 60, rem % 60);
-    let wd = (days + 4).rem_euclid(7) as usize;
-    let wdays = [
-        "Sunday",
-        "Monday",
-        "Tuesday",
-        "Wednesday",
-        "Thursday",
-        "Friday",
-        "Saturday",
-    ];
-    let months = [
-        "January",
-        "February",
-        "March",
-        "April",
-        "May",
-        "June",
-        "July",
-        "August",
-        "September",
-        "October",
-        "November",
-        "December",
-    ];
-    let jan1 = {
-        let mut dd = days;
-        while civil(dd).0 == y {
-            dd -= 1;
-        }
-        dd + 1
-    };
-    let mut out = String::new();
-    let mut it = fmt.chars();
-    while let Some(c) = it.next() {
-        if c != '%' {
-            out.push(c);
-            continue;
-        }
-        match it.next() {
-            Some('Y') => out.push_str(&format!("{:04}", y)),
-            Some('y') => out.push_str(&format!("{:02}", y.rem_euclid(100))),
-            Some('m') => out.push_str(&format!("{:02}", m)),
-            Some('d') => out.push_str(&format!("{:02}", d)),
-            Some('e') => out.push_str(&format!("{:2}", d)),
-            Some('H') => out.push_str(&format!("{:02}", hh)),
-            Some('M') => out.push_str(&format!("{:02}", mm)),
-            Some('S') => out.push_str(&format!("{:02}", ss)),
-            Some('j') => out.push_str(&format!("{:03}", days - jan1 + 1)),
-            Some('a') => out.push_str(&wdays[wd][..3]),
-            Some('A') => out.push_str(wdays[wd]),
-            Some('b') | Some('h') => out.push_str(&months[m as usize - 1][..3]),
-            Some('B') => out.push_str(months[m as usize - 1]),
-            Some('s') => out.push_str(&secs.to_string()),
-            Some('%') => out.push('%'),
-            Some(o) => {
-                out.push('%');
-                out.push(o);
-            }
-            None => out.push('%'),
-        }
-    }
-    out
-}
-
-/// Implements Tcl's `clock seconds|milliseconds|microseconds|clicks|format`.
-pub fn cmd_clock(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
-    if argv.len() < 2 {
-        return wrong_args("clock subcommand ?arg ...?");
-    }
-    let now = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .unwrap_or_default();
-    match argv[1].as_str() {
-        "seconds" => Ok(Value::from(now.as_secs() as i64)),
-        "milliseconds" => Ok(Value::from(now.as_millis() as i64)),
-        "microseconds" | "clicks" => Ok(Value::from(now.as_micros() as i64)),
-        "format" => {
-            if argv.len() < 3 {
-                return wrong_args("clock format clockval ?-format string? ?-gmt boolean?");
-            }
-            let secs = match super::num::parse_int(argv[2].as_str()) {
-                Some(s) => s as i64,
-                None => return err(&format!("expected integer but got \"{}\"", argv[2].as_str())),
-            };
-            let mut fmt = "%a %b %d %H:%M:%S UTC %Y".to_string();
-            let mut k = 3;
-            while k + 1 < argv.len() {
-                if argv[k].as_str() == "-format" {
-                    fmt = argv[k + 1].as_str().to_string();
-                }
-                k += 2;
-            }
-            Ok(Value::from(clock_format(secs, &fmt)))
-        }
-        o => err(&format!(
-            "unknown or ambiguous subcommand \"{}\": must be add, clicks, format, microseconds, milliseconds, scan, or seconds",
-            o
-        )),
-    }
-}
-
-/// Implements Tcl's `after ms` (sleep; scripts are not scheduled).
-pub fn cmd_after(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
-    if argv.len() < 2 {
-        return wrong_args("after option ?arg ...?");
-    }
-    match super::num::parse_int(argv[1].as_str()) {
-        Some(ms) => {
-            if argv.len() == 2 {
-                // In slices, so that Ctrl-C ends the wait (with `script aborted`).
-                let slice = std::time::Duration::from_millis(20);
-                let wait = std::time::Duration::from_millis(ms.clamp(0, u64::MAX as i128) as u64);
-                // `None`: past the clock's range, a wait only Ctrl-C ends.
-                let end = std::time::Instant::now().checked_add(wait);
-                loop {
-                    super::check_interrupt()?;
-                    let left = end.map_or(slice, |e| {
-                        e.saturating_duration_since(std::time::Instant::now())
-                    });
-                    if left.is_zero() {
-                        break;
-                    }
-                    std::thread::sleep(left.min(slice));
-                }
-            }
-            Ok(Value::empty())
-        }
-        None => match argv[1].as_str() {
-            "cancel" | "idle" | "info" => Ok(Value::empty()),
-            o => err(&format!(
-                "bad argument \"{}\": must be cancel, idle, info, or an integer",
-                o
-            )),
-        },
-    }
+    crate::clock::format_time(secs, fmt, &crate::clock::Zone::Fixed(0, "UTC".into()))
 }
 
 /// Implements Tcl's `pwd`.
@@ -912,13 +967,219 @@ pub fn cmd_cd(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     }
 }
 
-/// Implements Tcl's `fconfigure channelId ?option value ...?` (options are accepted and
-/// ignored; querying returns an empty list).
+/// Implements Tcl's `fconfigure channelId ?option value ...?`: `-translation binary` and
+/// `-encoding binary` make a file channel read and write bytes as characters U+0000-U+00FF
+/// (other values turn that off); other options are accepted and ignored, and a query
+/// returns an empty list.
 pub fn cmd_fconfigure(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     if argv.len() < 2 {
         return wrong_args("fconfigure channelId ?-option value ...?");
     }
+    let name = argv[1].as_str();
+    if argv.len() == 3 {
+        // A query: `-translation` and `-encoding` as Tcl reports them.
+        let (kind, bin) = CHANS.with(|c| {
+            let c = c.borrow();
+            let kind = match c.map.get(name) {
+                Some(Chan::Reader { .. }) => Some((true, false)),
+                Some(Chan::Writer(_)) => Some((c.readable.contains(name), true)),
+                None => match name {
+                    "stdin" => Some((true, false)),
+                    "stdout" | "stderr" => Some((false, true)),
+                    _ => None,
+                },
+            };
+            (kind, c.binary.contains(name))
+        });
+        let Some((read, write)) = kind else {
+            return no_channel(name);
+        };
+        let one = |r: &str, w: &str| match (read, write) {
+            (true, true) => format!("{r} {w}"),
+            (true, false) => r.to_string(),
+            _ => w.to_string(),
+        };
+        return match argv[2].as_str() {
+            "-translation" if bin => Ok(Value::from(one("lf", "lf"))),
+            "-translation" => Ok(Value::from(one("auto", "lf"))),
+            "-encoding" => Ok(Value::from(if bin { "binary" } else { "utf-8" })),
+            _ => Ok(Value::empty()),
+        };
+    }
+    for pair in argv[2..].chunks(2) {
+        if pair.len() != 2 {
+            break;
+        }
+        let (opt, val) = (pair[0].as_str(), pair[1].as_str());
+        if opt != "-translation" && opt != "-encoding" {
+            continue;
+        }
+        let binary = val == "binary";
+        CHANS.with(|c| {
+            let mut c = c.borrow_mut();
+            let was = c.binary.contains(name);
+            if binary {
+                c.binary.insert(name.to_string());
+            } else if opt == "-encoding" {
+                // `-translation lf` and the like leave a binary encoding as it is.
+                c.binary.remove(name);
+            }
+            let now = c.binary.contains(name);
+            if was != now {
+                if let Some(Chan::Reader { data, pos, raw, .. }) = c.map.get_mut(name) {
+                    // Re-read the rest of the file the new way.
+                    let at = byte_offset(data, *pos, was);
+                    let rest = &raw[at.min(raw.len())..];
+                    let mut v: Vec<char> = if now {
+                        raw[..at.min(raw.len())]
+                            .iter()
+                            .map(|&b| b as char)
+                            .collect()
+                    } else {
+                        String::from_utf8_lossy(&raw[..at.min(raw.len())])
+                            .chars()
+                            .collect()
+                    };
+                    *pos = v.len();
+                    if now {
+                        v.extend(rest.iter().map(|&b| b as char));
+                    } else {
+                        v.extend(String::from_utf8_lossy(rest).chars());
+                    }
+                    *data = v;
+                }
+            }
+        });
+    }
     Ok(Value::empty())
+}
+
+/// The byte offset of character `pos` of a reader's characters.
+fn byte_offset(data: &[char], pos: usize, binary: bool) -> usize {
+    let pos = pos.min(data.len());
+    if binary {
+        pos
+    } else {
+        data[..pos].iter().map(|c| c.len_utf8()).sum()
+    }
+}
+
+/// Implements Tcl's `tell channelId`.
+pub fn cmd_tell(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() != 2 {
+        return wrong_args("tell channelId");
+    }
+    let name = argv[1].as_str();
+    if matches!(name, "stdin" | "stdout" | "stderr") {
+        return Ok(Value::from(-1));
+    }
+    let r = CHANS.with(|c| {
+        let mut c = c.borrow_mut();
+        let bin = c.binary.contains(name);
+        match c.map.get_mut(name) {
+            Some(Chan::Reader { data, pos, .. }) => Some(byte_offset(data, *pos, bin) as i64),
+            Some(Chan::Writer(w)) => {
+                use std::io::Seek;
+                Some(w.stream_position().map(|p| p as i64).unwrap_or(-1))
+            }
+            None => None,
+        }
+    });
+    match r {
+        Some(p) => Ok(Value::from(p)),
+        None => no_channel(name),
+    }
+}
+
+/// Implements Tcl's `seek channelId offset ?origin?`.
+pub fn cmd_seek(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    if argv.len() < 3 || argv.len() > 4 {
+        return wrong_args("seek channelId offset ?origin?");
+    }
+    let name = argv[1].as_str();
+    let off = match super::num::parse_int(argv[2].as_str()) {
+        Some(n) => n as i64,
+        None => {
+            return err(&format!(
+                "expected integer but got \"{}\"",
+                argv[2].as_str()
+            ))
+        }
+    };
+    let origin = argv.get(3).map(|v| v.as_str()).unwrap_or("start");
+    if !matches!(origin, "start" | "current" | "end") {
+        return err(&format!(
+            "bad origin \"{}\": must be start, current, or end",
+            origin
+        ));
+    }
+    if matches!(name, "stdin" | "stdout" | "stderr") {
+        return err(&format!("error during seek on \"{}\": illegal seek", name));
+    }
+    let r: Option<Result<(), String>> =
+        CHANS.with(|c| {
+            let mut c = c.borrow_mut();
+            let bin = c.binary.contains(name);
+            c.at_eof.remove(name);
+            match c.map.get_mut(name) {
+                Some(Chan::Reader {
+                    data,
+                    pos,
+                    eof,
+                    raw,
+                }) => {
+                    let cur = byte_offset(data, *pos, bin) as i64;
+                    let target = match origin {
+                        "start" => off,
+                        "current" => cur + off,
+                        _ => raw.len() as i64 + off,
+                    };
+                    if target < 0 {
+                        return Some(Err(format!(
+                            "error during seek on \"{}\": invalid argument",
+                            name
+                        )));
+                    }
+                    let target = target as usize;
+                    *pos = if bin {
+                        target.min(data.len())
+                    } else {
+                        let mut bytes = 0;
+                        let mut i = 0;
+                        while i < data.len() && bytes < target {
+                            bytes += data[i].len_utf8();
+                            i += 1;
+                        }
+                        i
+                    };
+                    *eof = false;
+                    Some(Ok(()))
+                }
+                Some(Chan::Writer(w)) => {
+                    use std::io::{Seek, SeekFrom};
+                    let from = match origin {
+                        "start" if off < 0 => {
+                            return Some(Err(format!(
+                                "error during seek on \"{}\": invalid argument",
+                                name
+                            )))
+                        }
+                        "start" => SeekFrom::Start(off as u64),
+                        "current" => SeekFrom::Current(off),
+                        _ => SeekFrom::End(off),
+                    };
+                    Some(w.seek(from).map(|_| ()).map_err(|e| {
+                        format!("error during seek on \"{}\": {}", name, posix_msg(&e))
+                    }))
+                }
+                None => None,
+            }
+        });
+    match r {
+        Some(Ok(())) => Ok(Value::empty()),
+        Some(Err(m)) => err(&m),
+        None => no_channel(name),
+    }
 }
 
 /// Implements Tcl's `pid`.

@@ -17,11 +17,17 @@
 //!   calls, `uplevel` and `::name` access), not a true alias;
 //! * `$::name` is rewritten textually, so it also changes inside never-evaluated braced text;
 //! * `errorInfo` quotes the substituted words, not the source text, of a failing command;
-//! * no namespaces; integers beyond 128 bits become doubles instead of bignums.
+//! * no namespaces; integers beyond 128 bits (bignums) are exact in `expr` arithmetic,
+//!   comparisons, shifts, bit operations, `abs` and `incr`, but other functions read them
+//!   as doubles.
 
 #![warn(missing_docs)]
 
+pub mod bignum;
+pub mod binary;
+pub mod clock;
 pub mod control;
+pub mod events;
 pub mod expr;
 pub mod format;
 pub mod io;
@@ -80,13 +86,14 @@ pub fn install(interp: &mut Interp) {
         ("rename", guarded!(control::cmd_rename)),
         ("subst", guarded!(control::cmd_subst)),
         ("lmap", guarded!(control::cmd_lmap)),
-        ("update", guarded!(control::cmd_update)),
+        ("update", guarded!(events::cmd_update)),
+        ("vwait", guarded!(events::cmd_vwait)),
         ("try", guarded!(control::cmd_try)),
         ("set", guarded!(control::cmd_set)),
         ("unset", guarded!(control::cmd_unset)),
         ("array", guarded!(control::cmd_array)),
         ("parray", guarded!(control::cmd_parray)),
-        ("after", guarded!(io::cmd_after)),
+        ("after", guarded!(events::cmd_after)),
         ("puts", guarded!(io::cmd_puts)),
         ("open", guarded!(io::cmd_open)),
         ("close", guarded!(io::cmd_close)),
@@ -96,10 +103,12 @@ pub fn install(interp: &mut Interp) {
         ("flush", guarded!(io::cmd_flush)),
         ("file", guarded!(io::cmd_file)),
         ("glob", guarded!(io::cmd_glob)),
-        ("clock", guarded!(io::cmd_clock)),
+        ("clock", guarded!(clock::cmd_clock)),
         ("pwd", guarded!(io::cmd_pwd)),
         ("exec", guarded!(io::cmd_exec)),
         ("fconfigure", guarded!(io::cmd_fconfigure)),
+        ("tell", guarded!(io::cmd_tell)),
+        ("seek", guarded!(io::cmd_seek)),
         ("pid", guarded!(io::cmd_pid)),
         ("cd", guarded!(io::cmd_cd)),
         ("list", guarded!(lists::cmd_list)),
@@ -124,6 +133,11 @@ pub fn install(interp: &mut Interp) {
         ("regsub", guarded!(strings::cmd_regsub)),
         ("scan", guarded!(strings::cmd_scan)),
         ("time", guarded!(control::cmd_time)),
+        ("binary", guarded!(binary::cmd_binary)),
+        ("tailcall", guarded!(control::cmd_tailcall)),
+        ("coroutine", guarded!(control::cmd_coroutine)),
+        ("yield", guarded!(control::cmd_yield)),
+        ("yieldto", guarded!(control::cmd_yieldto)),
     ];
     if interp.has_command("dict") && !interp.has_command("::molt_dict") {
         interp.rename_command("dict", "::molt_dict");
