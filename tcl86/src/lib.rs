@@ -124,6 +124,9 @@ pub fn install(interp: &mut Interp) {
         ("regsub", guarded!(strings::cmd_regsub)),
         ("scan", guarded!(strings::cmd_scan)),
         ("time", guarded!(control::cmd_time)),
+        ("namespace", guarded!(control::cmd_namespace)),
+        ("::namespace", guarded!(control::cmd_namespace)),
+        ("variable", guarded!(control::cmd_variable)),
     ];
     if interp.has_command("dict") && !interp.has_command("::molt_dict") {
         interp.rename_command("dict", "::molt_dict");
@@ -557,7 +560,13 @@ pub fn with_qualified<T>(
     f: impl FnOnce(&mut Interp, &Value) -> T,
 ) -> T {
     let s = name.as_str();
-    match s.strip_prefix("::") {
+    let base_part = s.split('(').next().unwrap_or(s);
+    let key = if base_part.contains("::") {
+        Some(control::var_key(s))
+    } else {
+        None
+    };
+    match key.as_deref() {
         Some(rest) if !rest.is_empty() => {
             control::flush_links(interp);
             let plain = Value::from(rest);
@@ -595,7 +604,7 @@ pub fn rewrite_globals(script: &str) -> String {
     } else {
         script
     };
-    if !script.contains("$::") {
+    if !script.contains("::") {
         return script.to_string();
     }
     let s: Vec<char> = script.chars().collect();
@@ -608,12 +617,25 @@ pub fn rewrite_globals(script: &str) -> String {
             i += 2;
             continue;
         }
-        if s[i] == '$' && i + 2 < s.len() && s[i + 1] == ':' && s[i + 2] == ':' {
-            let mut j = i + 3;
-            while j < s.len() && (s[j].is_alphanumeric() || s[j] == '_') {
-                j += 1;
+        if s[i] == '$' && i + 1 < s.len() {
+            // A name with a `::` in it: `$::x`, `$a::x`, `$::a::b::x`.
+            let mut j = i + 1;
+            let mut qualified = false;
+            loop {
+                if j < s.len() && (s[j].is_alphanumeric() || s[j] == '_') {
+                    j += 1;
+                } else if j + 1 < s.len() && s[j] == ':' && s[j + 1] == ':' {
+                    qualified = true;
+                    j += 2;
+                    while j < s.len() && s[j] == ':' {
+                        j += 1;
+                    }
+                } else {
+                    break;
+                }
             }
-            if j > i + 3 {
+            let named = j > i + 1 && (s[j - 1].is_alphanumeric() || s[j - 1] == '_');
+            if qualified && named {
                 let mut end = j;
                 if j < s.len() && s[j] == '(' {
                     if let Some(k) = (j + 1..s.len()).find(|&k| s[k] == ')' || s[k].is_whitespace())
@@ -709,6 +731,7 @@ pub fn run_script_file(interp: &mut Interp, script: &str, args: &[String]) -> i3
     };
     control::push_script(script);
     let result = eval_file_text(interp, &text);
+    let result = control::errorinfo::annotate(result, &text, &format!("file \"{script}\""), None);
     io::flush_all();
     match result {
         Err(e) if e.code() == molt::ResultCode::Error => {

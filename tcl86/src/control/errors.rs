@@ -100,7 +100,7 @@ pub fn cmd_catch(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         return wrong_args("catch script ?resultVarName? ?optionVarName?");
     }
     let depth = STATE.with(|s| s.borrow().frames.len());
-    let result = interp.eval_value(&argv[1]);
+    let result = errorinfo::fix(interp.eval_value(&argv[1]), argv[1].as_str());
     // Defensive: drop frames a failed command left behind.
     STATE.with(|s| s.borrow_mut().frames.truncate(depth));
     let (code, value, level, edata): (i64, Value, usize, Option<(Value, Value)>) = match &result {

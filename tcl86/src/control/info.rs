@@ -22,8 +22,8 @@ pub fn cmd_info(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
     }
     let sub = argv[1].as_str();
     let proc_def = |name: &Value| -> Result<Rc<ProcDef>, Exception> {
-        let n = name.as_str().trim_start_matches("::");
-        match STATE.with(|s| s.borrow().procs.get(n).cloned()) {
+        let n = proc_key(interp, name.as_str());
+        match STATE.with(|s| s.borrow().procs.get(&n).cloned()) {
             Some(d) => Ok(d),
             None => err(&format!("\"{}\" isn't a procedure", name.as_str())),
         }
@@ -60,21 +60,22 @@ pub fn cmd_info(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
             })
         }
         "script" => Ok(Value::from(current_script())),
-        "commands" => {
-            let names = interp.command_names();
-            Ok(filter(names.iter().map(|v| v.as_str().to_string()), argv.get(2)))
-        }
-        "procs" => {
-            let names: Vec<String> = STATE.with(|s| s.borrow().procs.keys().cloned().collect());
-            Ok(filter(names.into_iter(), argv.get(2)))
-        }
+        "commands" => Ok(info_commands(interp, argv.get(2), false)),
+        "procs" => Ok(info_commands(interp, argv.get(2), true)),
         "vars" | "locals" => {
+            if sub == "vars" {
+                if let Some(v) = info_vars_qualified(interp, argv.get(2)) {
+                    return Ok(v);
+                }
+            }
             let names = if sub == "vars" { interp.vars_in_scope() } else { interp.vars_in_local_scope() };
-            Ok(filter(names.iter().map(|v| v.as_str().to_string()), argv.get(2)))
+            let names = names.iter().map(|v| v.as_str().to_string()).filter(|n| !n.contains("::"));
+            Ok(filter(names, argv.get(2)))
         }
         "globals" => {
             let names = interp.vars_in_global_scope();
-            Ok(filter(names.iter().map(|v| v.as_str().to_string()), argv.get(2)))
+            let names = names.iter().map(|v| v.as_str().to_string()).filter(|n| !n.contains("::"));
+            Ok(filter(names, argv.get(2)))
         }
         "body" => {
             if argv.len() != 3 {

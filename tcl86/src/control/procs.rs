@@ -28,7 +28,7 @@ pub fn cmd_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
     if argv.len() != 4 {
         return wrong_args("proc name args body");
     }
-    let name = argv[1].as_str().trim_start_matches("::").to_string();
+    let name = proc_definition_key(argv[1].as_str())?;
     let params = parse_params(&argv[2])?;
     let def = ProcDef {
         params,
@@ -37,7 +37,7 @@ pub fn cmd_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
         text: argv[3].clone(),
     };
     STATE.with(|s| s.borrow_mut().procs.insert(name.clone(), Rc::new(def)));
-    interp.add_command(&name, call_proc);
+    add_command_key(interp, &name, call_proc);
     Ok(Value::empty())
 }
 
@@ -60,20 +60,18 @@ pub(super) fn proc_usage(name: &str, def: &ProcDef) -> String {
 
 /// Invokes a procedure defined by our `proc` (the command function of every proc).
 pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
-    let name = argv[0].as_str().trim_start_matches("::").to_string();
+    let name = proc_key(interp, argv[0].as_str());
     let def = match STATE.with(|s| s.borrow().procs.get(&name).cloned()) {
         Some(d) => d,
-        None => return err(&format!("invalid command name \"{}\"", name)),
+        None => return err(&format!("invalid command name \"{}\"", argv[0].as_str())),
     };
     let usage_name = argv[0].as_str().to_string();
-    run_body(
-        interp,
-        &def,
-        argv,
-        1,
-        &usage_name,
-        &format!("procedure \"{}\"", name),
-    )
+    let what = format!("procedure \"{}\"", argv[0].as_str());
+    let ns = ns_of_key(&name);
+    let level = logical_level() + 1;
+    in_namespace(interp, &ns, level, |interp| {
+        run_body(interp, &def, argv, 1, &usage_name, &what)
+    })
 }
 
 /// Implements Tcl's `apply lambdaExpr ?arg ...?`: calls an anonymous procedure
@@ -203,8 +201,7 @@ pub(super) fn run_body(
                 err("too many nested evaluations (infinite loop?)")
             }
             ResultCode::Error => {
-                let mut e = e;
-                let line = error_line(e.error_info().as_str(), def.text.as_str());
+                let (mut e, line) = errorinfo::locate(e, def.text.as_str());
                 e.add_error_info(&format!("    ({what} line {line})"));
                 e.add_error_info("    invoked from within");
                 e.add_error_info(&format!("\"{}\"", crate::tcl_list(argv).as_str()));
@@ -220,9 +217,15 @@ pub fn cmd_rename(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
     if argv.len() != 3 {
         return wrong_args("rename oldName newName");
     }
-    let old = argv[1].as_str().trim_start_matches("::");
-    let new = argv[2].as_str().trim_start_matches("::");
-    if !interp.has_command(old) {
+    let old_key = resolve_command(interp, argv[1].as_str());
+    let old = old_key.as_deref().unwrap_or(argv[1].as_str());
+    let new_key = if argv[2].as_str().is_empty() {
+        String::new()
+    } else {
+        proc_definition_key(argv[2].as_str()).unwrap_or_else(|_| argv[2].as_str().trim_start_matches("::").to_string())
+    };
+    let new = new_key.as_str();
+    if old_key.is_none() {
         let what = if new.is_empty() { "delete" } else { "rename" };
         return err(&format!(
             "can't {} \"{}\": command doesn't exist",
@@ -236,12 +239,24 @@ pub fn cmd_rename(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
         ));
     }
     let def = STATE.with(|s| s.borrow_mut().procs.remove(old));
+    let namespaced = def.is_some() || old.contains("::");
     if new.is_empty() {
-        interp.remove_command(old);
+        if namespaced {
+            remove_command_key(interp, old);
+        } else {
+            with_plain_commands(interp, |interp| interp.remove_command(old));
+        }
     } else {
-        interp.rename_command(old, new);
+        with_plain_commands(interp, |interp| {
+            interp.rename_command(old, new);
+            let q = format!("::{old}");
+            if interp.has_command(&q) {
+                interp.remove_command(&q);
+            }
+        });
         if let Some(d) = def {
             STATE.with(|s| s.borrow_mut().procs.insert(new.to_string(), d));
+            add_command_key(interp, new, call_proc);
         }
     }
     Ok(Value::empty())
@@ -250,22 +265,4 @@ pub fn cmd_rename(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
 /// The original argument list of a procedure (for introspection by other modules).
 pub fn proc_arglist(name: &str) -> Option<Value> {
     STATE.with(|s| s.borrow().procs.get(name).map(|d| d.arglist.clone()))
-}
-
-/// Guesses the body line of the failing command from the error trace so far: the last
-/// quoted command in `info`, located in `body`.
-pub(super) fn error_line(info: &str, body: &str) -> usize {
-    let tail = match info.rfind("\n\"") {
-        Some(p) => &info[p + 2..],
-        None => return 1,
-    };
-    let cmd = tail.strip_suffix('"').unwrap_or(tail);
-    let first = cmd.lines().next().unwrap_or("");
-    if first.is_empty() {
-        return 1;
-    }
-    match body.find(first) {
-        Some(p) => 1 + body[..p].matches('\n').count(),
-        None => 1,
-    }
 }

@@ -107,7 +107,7 @@ pub fn cmd_upvar(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     }
     let real = real_of_logical(target);
     while i + 1 < argv.len() {
-        let other = argv[i].as_str().trim_start_matches("::").to_string();
+        let other = var_key(argv[i].as_str());
         let local = argv[i + 1].as_str().to_string();
         i += 2;
         if other == local && real < interp.scope_level() && !other.contains('(') {
@@ -157,8 +157,10 @@ pub fn cmd_uplevel(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
         crate::lists::concat_values(&argv[first..])
     };
     let cur = logical_level();
+    let what = "\"uplevel\" body";
     if target == cur {
-        return interp.eval_value(&script);
+        let r = interp.eval_value(&script);
+        return errorinfo::annotate(r, script.as_str(), what, Some(argv));
     }
     flush_links(interp);
     let real = real_of_logical(target);
@@ -192,7 +194,9 @@ pub fn cmd_uplevel(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
             caller_vars: Vec::new(),
         })
     });
-    let result = interp.eval_value(&script);
+    let ns = namespace_at_level(target);
+    let result = in_namespace(interp, &ns, target, |interp| interp.eval_value(&script));
+    let result = errorinfo::annotate(result, script.as_str(), what, Some(argv));
     let frame = STATE.with(|s| s.borrow_mut().frames.pop());
     if let Some(frame) = frame {
         copy_out_links(interp, &frame.links);

@@ -12,10 +12,12 @@ pub fn cmd_eval(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
     } else {
         crate::lists::concat_values(&argv[1..])
     };
-    if script.as_str().contains("\\\n") {
-        return interp.eval(&crate::join_continuations(script.as_str()));
-    }
-    interp.eval_value(&script)
+    let r = if script.as_str().contains("\\\n") {
+        interp.eval(&crate::join_continuations(script.as_str()))
+    } else {
+        interp.eval_value(&script)
+    };
+    errorinfo::annotate(r, script.as_str(), "\"eval\" body", Some(argv))
 }
 
 /// Implements Tcl's `time command ?count?`: evaluates `command` `count` times (once by
@@ -79,6 +81,7 @@ pub fn cmd_source(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
     };
     push_script(path);
     let r = crate::eval_file_text(interp, &text);
+    let r = errorinfo::annotate(r, &text, &format!("file \"{path}\""), Some(argv));
     STATE.with(|s| s.borrow_mut().scripts.pop());
     match r {
         Err(e) if e.code() == ResultCode::Return => finish_return(e),

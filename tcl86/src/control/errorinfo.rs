@@ -1,0 +1,396 @@
+//! `errorInfo` as `tclsh` builds it: the source text of the failing command and its line.
+//!
+//! molt's trace quotes the *substituted* words of the failing command
+//! (`"error {bad value 7}"`), and knows nothing of lines. Wherever a script of known text
+//! fails — a procedure body, a `catch` body, `namespace eval`, `source`, `uplevel`,
+//! `eval` — [`locate`] finds the command of that script that the last quoted command of
+//! the trace is (splitting the script into commands, braced words included, and matching
+//! each word's source pattern against the substituted words), replaces the quoted text by
+//! the command's source (cut at 150 characters with `...`, as Tcl does) and returns its
+//! line within the script. A quoted command that is already source text (found verbatim
+//! in the script, or fixed before) is left as it is. When two commands of a script fit
+//! equally, the first is taken.
+
+use super::*;
+
+/// One command of a script, as written.
+struct SrcCmd {
+    /// Line of its first character within the script (1-based).
+    line: usize,
+    /// Its text, from its first word to its terminator.
+    text: String,
+    /// Its words, as written.
+    words: Vec<String>,
+    /// How deep in braced or bracketed words of the script it is (0: a command of the
+    /// script itself).
+    depth: usize,
+}
+
+thread_local! {
+    /// The trace as last fixed (so that an outer script does not fix it again).
+    static FIXED: RefCell<String> = const { RefCell::new(String::new()) };
+}
+
+/// Splits `s[start..end]` into commands (recursing into braced and bracketed words).
+fn split(
+    s: &[char],
+    start: usize,
+    end: usize,
+    lines: &[usize],
+    depth: usize,
+    out: &mut Vec<SrcCmd>,
+) {
+    let mut i = start;
+    let is_space = |c: char| c == ' ' || c == '\t' || c == '\r' || c == '\x0b' || c == '\x0c';
+    while i < end {
+        // Between commands.
+        if is_space(s[i]) || s[i] == '\n' || s[i] == ';' {
+            i += 1;
+            continue;
+        }
+        if s[i] == '\\' && i + 1 < end && s[i + 1] == '\n' {
+            i += 2;
+            continue;
+        }
+        if s[i] == '#' {
+            while i < end && s[i] != '\n' {
+                if s[i] == '\\' {
+                    i += 1;
+                }
+                i += 1;
+            }
+            continue;
+        }
+        let cmd_start = i;
+        let mut words = Vec::new();
+        loop {
+            while i < end && (is_space(s[i]) || (s[i] == '\\' && i + 1 < end && s[i + 1] == '\n'))
+            {
+                i += if s[i] == '\\' { 2 } else { 1 };
+            }
+            if i >= end || s[i] == '\n' || s[i] == ';' {
+                break;
+            }
+            let ws = i;
+            if s[i] == '{' && i + 2 < end && s[i + 1] == '*' && s[i + 2] == '}' {
+                if i + 3 < end && !is_space(s[i + 3]) && s[i + 3] != '\n' {
+                    i += 3;
+                }
+            }
+            if i < end && s[i] == '{' {
+                let close = crate::find_close_brace(&s[..end], i).unwrap_or(end - 1);
+                split(s, i + 1, close, lines, depth + 1, out);
+                i = close + 1;
+            } else if i < end && s[i] == '"' {
+                i += 1;
+                while i < end && s[i] != '"' {
+                    if s[i] == '\\' {
+                        i += 1;
+                    } else if s[i] == '[' {
+                        let close = crate::find_close_bracket(&s[..end], i).unwrap_or(end - 1);
+                        split(s, i + 1, close, lines, depth + 1, out);
+                        i = close;
+                    }
+                    i += 1;
+                }
+                i += 1;
+            } else {
+                while i < end && !is_space(s[i]) && s[i] != '\n' && s[i] != ';' {
+                    match s[i] {
+                        '\\' => i += 1,
+                        '[' => {
+                            let close =
+                                crate::find_close_bracket(&s[..end], i).unwrap_or(end - 1);
+                            split(s, i + 1, close, lines, depth + 1, out);
+                            i = close;
+                        }
+                        '$' if i + 1 < end && s[i + 1] == '{' => {
+                            while i < end && s[i] != '}' {
+                                i += 1;
+                            }
+                        }
+                        _ => {}
+                    }
+                    i += 1;
+                }
+            }
+            let we = i.min(end);
+            words.push(s[ws..we].iter().collect::<String>());
+        }
+        // The text runs to the terminator, trailing blanks included (as Tcl logs it).
+        let te = i.min(end);
+        out.push(SrcCmd {
+            line: lines[cmd_start],
+            text: s[cmd_start..te].iter().collect(),
+            words,
+            depth,
+        });
+    }
+}
+
+/// The commands of a script, with their lines.
+fn commands(script: &str) -> Vec<SrcCmd> {
+    let s: Vec<char> = script.chars().collect();
+    let mut lines = Vec::with_capacity(s.len() + 1);
+    let mut l = 1;
+    for c in &s {
+        lines.push(l);
+        if *c == '\n' {
+            l += 1;
+        }
+    }
+    lines.push(l);
+    let mut out = Vec::new();
+    split(&s, 0, s.len(), &lines, 0, &mut out);
+    out
+}
+
+/// The regular expression a word as written matches when substituted, and the number of
+/// its literal characters; `None` for an expanded word (`{*}...`).
+fn word_pattern(w: &str) -> Option<(String, usize)> {
+    if w.starts_with("{*}") && w.len() > 3 {
+        return None;
+    }
+    let c: Vec<char> = w.chars().collect();
+    if c.first() == Some(&'{') && c.last() == Some(&'}') && c.len() >= 2 {
+        let inner: String = c[1..c.len() - 1].iter().collect();
+        let inner = inner.replace("\\\n", "\n");
+        return Some((format!("(?s)^{}$", regex::escape(&inner)), inner.len()));
+    }
+    let body: &[char] = if c.len() >= 2 && c[0] == '"' && c[c.len() - 1] == '"' {
+        &c[1..c.len() - 1]
+    } else {
+        &c[..]
+    };
+    let mut re = String::from("(?s)^");
+    let mut lit = 0;
+    let mut i = 0;
+    while i < body.len() {
+        match body[i] {
+            '\\' => {
+                let (t, j) = crate::backslash(body, i);
+                re.push_str(&regex::escape(&t));
+                lit += 1;
+                i = j;
+            }
+            '$' => match crate::scan_var_ref(body, i) {
+                Some((_, j)) => {
+                    re.push_str(".*");
+                    i = j;
+                }
+                None => {
+                    re.push_str("\\$");
+                    lit += 1;
+                    i += 1;
+                }
+            },
+            '[' => match crate::find_close_bracket(body, i) {
+                Some(j) => {
+                    re.push_str(".*");
+                    i = j + 1;
+                }
+                None => {
+                    re.push_str("\\[");
+                    i += 1;
+                }
+            },
+            ch => {
+                re.push_str(&regex::escape(&ch.to_string()));
+                lit += 1;
+                i += 1;
+            }
+        }
+    }
+    re.push('$');
+    Some((re, lit))
+}
+
+/// How well a command as written fits substituted words: `None` if it cannot have
+/// produced them, else the number of literal characters that matched.
+fn fit(cmd: &SrcCmd, words: &[Value]) -> Option<usize> {
+    let pats: Vec<Option<(String, usize)>> = cmd.words.iter().map(|w| word_pattern(w)).collect();
+    let expanded = pats.iter().any(|p| p.is_none());
+    if expanded {
+        // Only the words before the first expansion are compared.
+        let mut score = 0;
+        for (p, w) in pats.iter().zip(words) {
+            let (re, lit) = p.as_ref()?;
+            if !regex::Regex::new(re).ok()?.is_match(w.as_str()) {
+                return None;
+            }
+            score += lit;
+        }
+        return Some(score);
+    }
+    if pats.len() != words.len() {
+        return None;
+    }
+    let mut score = 0;
+    for (p, w) in pats.iter().zip(words) {
+        let (re, lit) = p.as_ref()?;
+        if !regex::Regex::new(re).ok()?.is_match(w.as_str()) {
+            return None;
+        }
+        score += lit;
+    }
+    Some(score)
+}
+
+/// The command text as Tcl logs it: at most 150 characters, then `...`; the
+/// `[set ::name]` that [`crate::rewrite_globals`] made of `$::name` is undone.
+fn logged(text: &str) -> String {
+    let text = &unrewrite(text);
+    if text.chars().count() > 150 {
+        let cut: String = text.chars().take(150).collect();
+        format!("{cut}...")
+    } else {
+        text.to_string()
+    }
+}
+
+/// Finds the command of `script` that failed with error `e` (the last quoted command of
+/// its trace); returns the error with that quote replaced by the command's source text,
+/// and the command's line within `script` (1 when it is not found).
+pub fn locate(e: Exception, script: &str) -> (Exception, usize) {
+    if e.code() != ResultCode::Error {
+        return (e, 1);
+    }
+    let info = e.error_info().as_str().to_string();
+    let Some(q) = info.rfind("\n\"") else {
+        return untraced(e, script);
+    };
+    if !info.ends_with('"') || info.len() < q + 3 {
+        return (e, 1);
+    }
+    let quoted = &info[q + 2..info.len() - 1];
+    let cmds = commands(script);
+    // Already source text?
+    let plain = quoted.strip_suffix("...").unwrap_or(quoted);
+    if let Some(c) = cmds
+        .iter()
+        .find(|c| c.text == quoted || (plain.len() < quoted.len() && c.text.starts_with(plain)))
+    {
+        let line = c.line;
+        FIXED.with(|f| *f.borrow_mut() = info.clone());
+        return (e, line);
+    }
+    if FIXED.with(|f| *f.borrow() == info) {
+        return (e, 1);
+    }
+    let words = match crate::lists::as_list(&Value::from(quoted)) {
+        Ok(w) => w.to_vec(),
+        Err(_) => return (e, 1),
+    };
+    let mut best: Option<(&SrcCmd, usize)> = None;
+    for c in &cmds {
+        if let Some(score) = fit(c, &words) {
+            if best.map(|(_, s)| score > s).unwrap_or(true) {
+                best = Some((c, score));
+            }
+        }
+    }
+    let Some((cmd, _)) = best else {
+        return (e, 1);
+    };
+    let fixed = format!("{}\n\"{}\"", &info[..q], logged(&cmd.text));
+    FIXED.with(|f| *f.borrow_mut() = fixed.clone());
+    let code = e.error_data().map(|d| d.error_code());
+    let e = Exception::molt_return_err(e.value(), 0, code, Some(Value::from(fixed)));
+    (e, cmd.line)
+}
+
+/// [`locate`] and the annotation Tcl adds for a script of kind `what` (`"eval" body`,
+/// `"uplevel" body`, `file "x.tcl"`): `    (WHAT line N)`. Other results pass unchanged.
+/// With `argv`, the command that ran the script is logged after it
+/// (`invoked from within "uplevel 1 {...}"`).
+pub fn annotate(r: MoltResult, script: &str, what: &str, argv: Option<&[Value]>) -> MoltResult {
+    match r {
+        Err(e) if e.code() == ResultCode::Error => {
+            let (mut e, line) = locate(e, script);
+            e.add_error_info(&format!("    ({what} line {line})"));
+            if let Some(argv) = argv {
+                e.add_error_info("    invoked from within");
+                e.add_error_info(&format!("\"{}\"", crate::tcl_list(argv).as_str()));
+            }
+            Err(e)
+        }
+        r => r,
+    }
+}
+
+/// [`locate`] only: fixes the quoted command of an error in `script`.
+pub fn fix(r: MoltResult, script: &str) -> MoltResult {
+    match r {
+        Err(e) if e.code() == ResultCode::Error => Err(locate(e, script).0),
+        r => r,
+    }
+}
+
+/// Undoes [`crate::rewrite_globals`]: `[set a::b]` back to `$a::b`.
+fn unrewrite(text: &str) -> String {
+    if !text.contains("[set ") {
+        return text.to_string();
+    }
+    thread_local! {
+        static RE: regex::Regex = regex::Regex::new(
+            r"\[set ((?:[A-Za-z0-9_]*::)+[A-Za-z0-9_]*(?:\([^)\s]*\))?)\]"
+        ).expect("a valid pattern");
+    }
+    RE.with(|re| re.replace_all(text, "$$$1").into_owned())
+}
+
+/// The words (as written) of the commands of `script` itself, not of nested scripts.
+pub(super) fn top_level_commands(script: &str) -> Vec<Vec<String>> {
+    commands(script)
+        .into_iter()
+        .filter(|c| c.depth == 0)
+        .map(|c| c.words)
+        .collect()
+}
+
+/// An error that molt raised without a trace (an unknown command, a variable that could
+/// not be read during substitution): the first command of `script` that can have raised
+/// it is logged as `while executing`.
+fn untraced(e: Exception, script: &str) -> (Exception, usize) {
+    let msg = e.value().as_str().to_string();
+    if e.error_info().as_str() != msg {
+        return (e, 1);
+    }
+    let quoted_name = |prefix: &str, suffix: &str| -> Option<String> {
+        msg.strip_prefix(prefix)?.strip_suffix(suffix).map(str::to_string)
+    };
+    let cmds = commands(script);
+    let found = if let Some(name) = quoted_name("invalid command name \"", "\"") {
+        cmds.iter().find(|c| {
+            c.words.first().and_then(|w| word_pattern(w)).is_some_and(|(re, _)| {
+                regex::Regex::new(&re).is_ok_and(|re| re.is_match(&name))
+            })
+        })
+    } else if let Some(name) = quoted_name("can't read \"", "\": no such variable") {
+        let plain = format!("${name}");
+        let braced = format!("${{{name}}}");
+        let base = name.split('(').next().unwrap_or(&name).to_string();
+        let elem = format!("${base}(");
+        cmds.iter().find(|c| {
+            c.words.iter().any(|w| {
+                !w.starts_with('{')
+                    && (w.contains(&braced) || w.contains(&elem) || {
+                        w.match_indices(&plain).any(|(p, _)| {
+                            !w[p + plain.len()..]
+                                .starts_with(|ch: char| ch.is_alphanumeric() || ch == '_')
+                        })
+                    })
+            })
+        })
+    } else {
+        None
+    };
+    let Some(cmd) = found else {
+        return (e, 1);
+    };
+    let fixed = format!("{msg}\n    while executing\n\"{}\"", logged(&cmd.text));
+    FIXED.with(|f| *f.borrow_mut() = fixed.clone());
+    let code = e.error_data().map(|d| d.error_code());
+    let line = cmd.line;
+    (Exception::molt_return_err(e.value(), 0, code, Some(Value::from(fixed))), line)
+}
