@@ -248,6 +248,12 @@ fn finish_return(e: Exception) -> MoltResult {
                 Some(d) => (Some(d.error_code()), Some(d.error_info())),
                 None => (None, None),
             };
+            if info.as_ref().is_none_or(|i| i.as_str().is_empty()) {
+                // No `-errorinfo`: a new error at the call, which the caller logs as
+                // `while executing "the call"`, as Tcl does.
+                let code = code.unwrap_or_else(|| Value::from("NONE"));
+                return Err(Exception::molt_err2(code, e.value()));
+            }
             Err(Exception::molt_return_err(e.value(), 0, code, info))
         }
         ResultCode::Return => Err(Exception::molt_return(e.value())),

@@ -398,6 +398,8 @@ pub(super) fn proc_definition_key(name: &str) -> Result<String, Exception> {
             "can't create procedure \"{name}\": unknown namespace"
         ));
     }
+    // The new command replaces an imported one of that name.
+    with_ns_state(|s| s.imports.remove(&key));
     Ok(key)
 }
 
@@ -659,7 +661,7 @@ pub fn call_ensemble(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> Mol
         return err(&format!("invalid command name \"{}\"", argv[0].as_str()));
     };
     if argv.len() < 2 {
-        return wrong_args(&format!("{} subcommand ?argument ...?", argv[0].as_str()));
+        return wrong_args(&format!("{} subcommand ?arg ...?", argv[0].as_str()));
     }
     let subs: Vec<String> = match &map {
         Some(m) => m.keys().cloned().collect(),
@@ -928,7 +930,7 @@ fn import(interp: &mut Interp, argv: &[Value]) -> MoltResult {
         let q = tcl_qualifiers(p);
         if q.is_empty() && !p.starts_with("::") {
             return err(&format!(
-                "unknown namespace in import pattern \"{p}\""
+                "no namespace specified in import pattern \"{p}\""
             ));
         }
         let Some(ns) = (if q.is_empty() { Some("::".to_string()) } else { find_ns(&q) }) else {
@@ -1026,11 +1028,14 @@ fn ensemble(interp: &mut Interp, argv: &[Value]) -> MoltResult {
                 return wrong_args("namespace ensemble exists cmdname");
             };
             let k = resolve_command(interp, n.as_str());
-            let yes = k.map(|k| with_ns_state(|s| s.ensembles.contains_key(&original_key(&k)))).unwrap_or(false);
+            let yes = k
+                .map(|k| original_key(&k))
+                .map(|k| with_ns_state(|s| s.ensembles.contains_key(&k)))
+                .unwrap_or(false);
             Ok(Value::from(if yes { "1" } else { "0" }))
         }
         other => err(&format!(
-            "unknown or ambiguous subcommand \"{other}\": must be configure, create, or exists"
+            "bad subcommand \"{other}\": must be configure, create, or exists"
         )),
     }
 }
@@ -1191,9 +1196,7 @@ pub fn cmd_namespace(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltR
                         .unwrap_or_default(),
                 )),
                 "-variable" => Ok(Value::from(which_variable(interp, name))),
-                _ => err(&format!(
-                    "bad option \"{kind}\": must be -command or -variable"
-                )),
+                _ => wrong_args("namespace which ?-command? ?-variable? name"),
             }
         }
         "origin" => {
