@@ -122,13 +122,15 @@ pub fn cmd_lappend(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
         return wrong_args("lappend varName ?value ...?");
     }
     super::control::note_var(argv[1].as_str());
-    let mut l = if interp.var_exists(&argv[1]) {
-        interp.var(&argv[1])?.to_list()?
-    } else {
-        Vec::new()
-    };
-    l.extend_from_slice(&argv[2..]);
-    interp.set_var_return(&argv[1], super::tcl_list(l))
+    super::with_qualified(interp, &argv[1], |interp, name| {
+        let mut l = if interp.var_exists(name) {
+            interp.var(name)?.to_list()?
+        } else {
+            Vec::new()
+        };
+        l.extend_from_slice(&argv[2..]);
+        interp.set_var_return(name, super::tcl_list(l))
+    })
 }
 
 /// Implements Tcl's `linsert list index ?element ...?`.

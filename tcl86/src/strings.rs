@@ -416,15 +416,17 @@ pub fn cmd_append(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
         return wrong_args("append varName ?value ...?");
     }
     super::control::note_var(argv[1].as_str());
-    let mut s = if interp.var_exists(&argv[1]) {
-        interp.var(&argv[1])?.as_str().to_string()
-    } else {
-        String::new()
-    };
-    for v in &argv[2..] {
-        s.push_str(v.as_str());
-    }
-    interp.set_var_return(&argv[1], Value::from(s))
+    super::with_qualified(interp, &argv[1], |interp, name| {
+        let mut s = if interp.var_exists(name) {
+            interp.var(name)?.as_str().to_string()
+        } else {
+            String::new()
+        };
+        for v in &argv[2..] {
+            s.push_str(v.as_str());
+        }
+        interp.set_var_return(name, Value::from(s))
+    })
 }
 
 /// Implements Tcl's `regexp ?-nocase? ?-all? ?-inline? ?-indices? ?--? exp string ?matchVar? ?subMatchVar ...?`.

@@ -1155,14 +1155,18 @@ pub fn cmd_namespace(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltR
                     format!("{ns}::{p}")
                 }
             });
-            let kids: Vec<Value> = with_ns_state(|s| {
+            let kids: Vec<String> = with_ns_state(|s| {
                 s.spaces
                     .iter()
                     .filter(|c| normalize(&tcl_qualifiers(c)) == ns && c.as_str() != "::")
-                    .filter(|c| pat.as_ref().map(|p| glob_match(p, c, false)).unwrap_or(true))
-                    .map(|c| Value::from(c.as_str()))
+                    .cloned()
                     .collect()
             });
+            let kids: Vec<Value> = hash_order(kids)
+                .into_iter()
+                .filter(|c| pat.as_ref().map(|p| glob_match(p, c, false)).unwrap_or(true))
+                .map(Value::from)
+                .collect();
             Ok(crate::tcl_list(kids))
         }
         "delete" => {
@@ -1353,4 +1357,28 @@ fn which_variable(interp: &mut Interp, name: &str) -> String {
         return qualify_key(name);
     }
     String::new()
+}
+
+/// Names (created in this order) in the order a Tcl hash table keyed by their tails
+/// lists them: new entries go to the head of their bucket, and the table grows four
+/// times when it holds three entries a bucket (as for array keys).
+fn hash_order(names: Vec<String>) -> Vec<String> {
+    let mut buckets: Vec<Vec<String>> = vec![Vec::new(); 4];
+    let mut count = 0;
+    for k in names {
+        let n = buckets.len();
+        buckets[(tcl_hash(&tcl_tail(&k)) as usize) & (n - 1)].insert(0, k);
+        count += 1;
+        if count >= buckets.len() * 3 {
+            let mut nb: Vec<Vec<String>> = vec![Vec::new(); buckets.len() * 4];
+            let m = nb.len() - 1;
+            for chain in &buckets {
+                for k in chain {
+                    nb[(tcl_hash(&tcl_tail(k)) as usize) & m].insert(0, k.clone());
+                }
+            }
+            buckets = nb;
+        }
+    }
+    buckets.into_iter().flatten().collect()
 }

@@ -4,6 +4,20 @@ use super::*;
 
 /// Implements Tcl's `array exists|get|names|size|set|unset arrayName ?arg ...?`.
 pub fn cmd_array(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    match argv.get(2) {
+        Some(name) if name.as_str().contains("::") => {
+            crate::with_qualified(interp, name, |interp, key| {
+                let mut a = argv.to_vec();
+                a[2] = key.clone();
+                array_cmd(interp, &a)
+            })
+        }
+        _ => array_cmd(interp, argv),
+    }
+}
+
+/// `array`, its array name resolved.
+fn array_cmd(interp: &mut Interp, argv: &[Value]) -> MoltResult {
     if argv.len() < 3 {
         let usage = match argv.get(1).map(|v| v.as_str()) {
             Some("get") | Some("names") | Some("unset") => {
@@ -102,6 +116,20 @@ pub fn cmd_unset(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         i += 1;
     }
     for name in &argv[i..] {
+        if name.as_str().contains("::") {
+            let gone = crate::with_qualified(interp, name, |interp, n| {
+                let exists = interp.var_exists(n);
+                interp.unset_var(n);
+                exists
+            });
+            if !gone && complain {
+                return err(&format!(
+                    "can't unset \"{}\": no such variable",
+                    name.as_str()
+                ));
+            }
+            continue;
+        }
         if !interp.var_exists(name) {
             if complain {
                 let n = name.as_str();
