@@ -60,6 +60,10 @@ struct NsState {
     ensembles: HashMap<String, (String, Option<BTreeMap<String, Value>>)>,
     /// Variables declared with `variable name` (no value): molt keys.
     declared: BTreeSet<String>,
+    /// Bumped whenever commands are created, renamed or deleted through this module.
+    generation: u64,
+    /// The aliases of a namespace, as of a generation: (alias, command function).
+    alias_cache: HashMap<String, (u64, Vec<(String, molt::CommandFunc)>)>,
 }
 
 impl Default for NsState {
@@ -74,6 +78,8 @@ impl Default for NsState {
             paths: HashMap::new(),
             ensembles: HashMap::new(),
             declared: BTreeSet::new(),
+            generation: 0,
+            alias_cache: HashMap::new(),
         }
     }
 }
@@ -301,6 +307,30 @@ fn activate(interp: &mut Interp, ns: &str) {
     if ns == "::" {
         return;
     }
+    let wanted = aliases_of(interp, ns);
+    let mut aliases = Vec::new();
+    for (rel, f) in wanted {
+        let stashed = interp.has_command(&rel);
+        if stashed {
+            interp.rename_command(&rel, &format!("{STASH}{rel}"));
+        }
+        interp.add_command(&rel, f);
+        aliases.push((rel, stashed));
+    }
+    with_ns_state(|s| s.active = Some((ns.to_string(), aliases)));
+}
+
+/// The aliases namespace `ns` needs (cached until commands change).
+fn aliases_of(interp: &Interp, ns: &str) -> Vec<(String, molt::CommandFunc)> {
+    let cached = with_ns_state(|s| {
+        s.alias_cache
+            .get(ns)
+            .filter(|(g, _)| *g == s.generation)
+            .map(|(_, v)| v.clone())
+    });
+    if let Some(v) = cached {
+        return v;
+    }
     let names: Vec<String> = interp
         .command_names()
         .iter()
@@ -325,21 +355,25 @@ fn activate(interp: &mut Interp, ns: &str) {
             }
         }
     }
-    let mut aliases = Vec::new();
-    for (rel, key) in wanted {
-        let Some(f) = alias_fn(&key) else { continue };
-        let stashed = interp.has_command(&rel);
-        if stashed {
-            interp.rename_command(&rel, &format!("{STASH}{rel}"));
-        }
-        interp.add_command(&rel, f);
-        aliases.push((rel, stashed));
-    }
-    with_ns_state(|s| s.active = Some((ns.to_string(), aliases)));
+    let v: Vec<(String, molt::CommandFunc)> = wanted
+        .into_iter()
+        .filter_map(|(rel, key)| alias_fn(&key).map(|f| (rel, f)))
+        .collect();
+    with_ns_state(|s| {
+        let g = s.generation;
+        s.alias_cache.insert(ns.to_string(), (g, v.clone()))
+    });
+    v
+}
+
+/// Notes that commands were created, renamed or deleted (the alias cache is stale).
+fn commands_changed() {
+    with_ns_state(|s| s.generation += 1);
 }
 
 /// Re-registers the aliases after commands were created, renamed or deleted.
 pub(super) fn refresh(interp: &mut Interp) {
+    commands_changed();
     deactivate(interp);
     let cur = current_namespace();
     activate(interp, &cur);
@@ -350,6 +384,7 @@ pub(super) fn refresh(interp: &mut Interp) {
 pub(super) fn with_plain_commands<T>(interp: &mut Interp, f: impl FnOnce(&mut Interp) -> T) -> T {
     deactivate(interp);
     let r = f(interp);
+    commands_changed();
     let cur = current_namespace();
     activate(interp, &cur);
     r
@@ -425,6 +460,7 @@ pub(super) fn remove_command_key(interp: &mut Interp, key: &str) {
     with_ns_state(|s| {
         s.imports.remove(key);
         s.ensembles.remove(key);
+        s.generation += 1;
     });
 }
 
@@ -868,12 +904,23 @@ fn delete_ns(interp: &mut Interp, ns: &str) {
             .cloned()
             .collect()
     });
-    let cmds: Vec<String> = interp
+    let dangling: Vec<String> = with_ns_state(|s| {
+        s.imports
+            .iter()
+            .filter(|(_, v)| v.starts_with(&prefix))
+            .map(|(k, _)| k.clone())
+            .collect()
+    });
+    let mut cmds: Vec<String> = interp
         .command_names()
         .iter()
         .map(|v| v.as_str().to_string())
         .filter(|n| n.starts_with(&prefix) || n.starts_with(&format!("::{prefix}")))
         .collect();
+    for d in dangling {
+        cmds.push(format!("::{d}"));
+        cmds.push(d);
+    }
     with_plain_commands(interp, |interp| {
         for c in &cmds {
             if interp.has_command(c) {
@@ -900,7 +947,9 @@ fn delete_ns(interp: &mut Interp, ns: &str) {
             s.exports.remove(c);
             s.paths.remove(c);
         }
+        s.generation += 1;
     });
+    refresh(interp);
 }
 
 /// `namespace import ?-force? ?pattern ...?`.
