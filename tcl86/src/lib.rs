@@ -15,9 +15,15 @@
 //! Known gaps that live in molt's private core (parser, scope stack, error trace):
 //! * `upvar` with differing names is emulated by copying (synchronised around procedure
 //!   calls, `uplevel` and `::name` access), not a true alias;
-//! * `$::name` is rewritten textually, so it also changes inside never-evaluated braced text;
-//! * `errorInfo` quotes the substituted words, not the source text, of a failing command;
-//! * no namespaces; integers beyond 128 bits become doubles instead of bignums.
+//! * `$::name` and `$ns::name` are rewritten textually, so they also change inside
+//!   never-evaluated braced text;
+//! * namespaces are emulated on molt's flat command table and scopes (see
+//!   [`control::namespace`] for how, and for the limits);
+//! * `errorInfo` gets the source text and line of a failing command by matching the
+//!   substituted words against the script's text ([`control::errorinfo`]); two commands
+//!   that fit equally are told apart by order only, and lines after a backslash-newline
+//!   in a procedure body count as Tcl counts them only by accident;
+//! * integers beyond 128 bits become doubles instead of bignums.
 
 #![warn(missing_docs)]
 

@@ -64,18 +64,21 @@ fn split(
         let cmd_start = i;
         let mut words = Vec::new();
         loop {
-            while i < end && (is_space(s[i]) || (s[i] == '\\' && i + 1 < end && s[i + 1] == '\n'))
-            {
+            while i < end && (is_space(s[i]) || (s[i] == '\\' && i + 1 < end && s[i + 1] == '\n')) {
                 i += if s[i] == '\\' { 2 } else { 1 };
             }
             if i >= end || s[i] == '\n' || s[i] == ';' {
                 break;
             }
             let ws = i;
-            if s[i] == '{' && i + 2 < end && s[i + 1] == '*' && s[i + 2] == '}' {
-                if i + 3 < end && !is_space(s[i + 3]) && s[i + 3] != '\n' {
-                    i += 3;
-                }
+            if s[i] == '{'
+                && i + 3 < end
+                && s[i + 1] == '*'
+                && s[i + 2] == '}'
+                && !is_space(s[i + 3])
+                && s[i + 3] != '\n'
+            {
+                i += 3;
             }
             if i < end && s[i] == '{' {
                 let close = crate::find_close_brace(&s[..end], i).unwrap_or(end - 1);
@@ -99,8 +102,7 @@ fn split(
                     match s[i] {
                         '\\' => i += 1,
                         '[' => {
-                            let close =
-                                crate::find_close_bracket(&s[..end], i).unwrap_or(end - 1);
+                            let close = crate::find_close_bracket(&s[..end], i).unwrap_or(end - 1);
                             split(s, i + 1, close, lines, depth + 1, out);
                             i = close;
                         }
@@ -357,14 +359,17 @@ fn untraced(e: Exception, script: &str) -> (Exception, usize) {
         return (e, 1);
     }
     let quoted_name = |prefix: &str, suffix: &str| -> Option<String> {
-        msg.strip_prefix(prefix)?.strip_suffix(suffix).map(str::to_string)
+        msg.strip_prefix(prefix)?
+            .strip_suffix(suffix)
+            .map(str::to_string)
     };
     let cmds = commands(script);
     let found = if let Some(name) = quoted_name("invalid command name \"", "\"") {
         cmds.iter().find(|c| {
-            c.words.first().and_then(|w| word_pattern(w)).is_some_and(|(re, _)| {
-                regex::Regex::new(&re).is_ok_and(|re| re.is_match(&name))
-            })
+            c.words
+                .first()
+                .and_then(|w| word_pattern(w))
+                .is_some_and(|(re, _)| regex::Regex::new(&re).is_ok_and(|re| re.is_match(&name)))
         })
     } else if let Some(name) = quoted_name("can't read \"", "\": no such variable") {
         let plain = format!("${name}");
@@ -392,5 +397,8 @@ fn untraced(e: Exception, script: &str) -> (Exception, usize) {
     FIXED.with(|f| *f.borrow_mut() = fixed.clone());
     let code = e.error_data().map(|d| d.error_code());
     let line = cmd.line;
-    (Exception::molt_return_err(e.value(), 0, code, Some(Value::from(fixed))), line)
+    (
+        Exception::molt_return_err(e.value(), 0, code, Some(Value::from(fixed))),
+        line,
+    )
 }

@@ -22,7 +22,7 @@ pub mod errorinfo;
 mod errors;
 mod info;
 mod loops;
-mod namespace;
+pub mod namespace;
 mod procs;
 mod scope;
 mod script;

@@ -250,7 +250,8 @@ pub fn resolve_command(interp: &Interp, name: &str) -> Option<String> {
 
 /// The key of the procedure definition a call of `name` runs (following imports).
 pub(super) fn proc_key(interp: &Interp, name: &str) -> String {
-    let key = resolve_command(interp, name).unwrap_or_else(|| name.trim_start_matches("::").to_string());
+    let key =
+        resolve_command(interp, name).unwrap_or_else(|| name.trim_start_matches("::").to_string());
     original_key(&key)
 }
 
@@ -300,7 +301,12 @@ fn deactivate(interp: &mut Interp) {
 
 /// Registers the aliases of namespace `ns` (see the module documentation).
 fn activate(interp: &mut Interp, ns: &str) {
-    if with_ns_state(|s| s.active.as_ref().map(|(n, _)| n == ns).unwrap_or(ns == "::")) {
+    if with_ns_state(|s| {
+        s.active
+            .as_ref()
+            .map(|(n, _)| n == ns)
+            .unwrap_or(ns == "::")
+    }) {
         return;
     }
     deactivate(interp);
@@ -426,7 +432,11 @@ pub(super) fn namespace_at_level(level: usize) -> String {
 /// The molt key of the procedure a `proc` command defines, or its error.
 pub(super) fn proc_definition_key(name: &str) -> Result<String, Exception> {
     let full = target_ns(name);
-    let key = if full == "::" { String::new() } else { full[2..].to_string() };
+    let key = if full == "::" {
+        String::new()
+    } else {
+        full[2..].to_string()
+    };
     let ns = normalize(&tcl_qualifiers(&full));
     if !ns_exists(&ns) || key.is_empty() {
         return err(&format!(
@@ -487,7 +497,11 @@ pub fn var_key(name: &str) -> String {
         n[2..].to_string()
     } else {
         let cur = current_namespace();
-        let local = normalize_var(&format!("{}::{}", if cur == "::" { "" } else { &cur }, base));
+        let local = normalize_var(&format!(
+            "{}::{}",
+            if cur == "::" { "" } else { &cur },
+            base
+        ));
         let ns = normalize(&tcl_qualifiers(&local));
         if cur != "::" && ns_exists(&ns) {
             local[2..].to_string()
@@ -542,7 +556,10 @@ fn link_local(interp: &mut Interp, local: &str, key: &str) {
         return;
     }
     let linked_elsewhere = interp.vars_in_scope().iter().any(|v| v.as_str() == local)
-        && !interp.vars_in_local_scope().iter().any(|v| v.as_str() == local);
+        && !interp
+            .vars_in_local_scope()
+            .iter()
+            .any(|v| v.as_str() == local);
     if linked_elsewhere {
         // An `upvar`/`global` alias that molt cannot unlink: left as it is.
         return;
@@ -592,12 +609,6 @@ pub fn cmd_variable(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRe
     Ok(Value::empty())
 }
 
-/// The variable keys of the links of the current frame (locals that are namespace
-/// variables).
-fn frame_link_locals(interp: &Interp) -> Vec<String> {
-    current_links(interp).into_iter().map(|(l, _, _)| l).collect()
-}
-
 /// Runs `script` as the body of `namespace eval` (or `namespace inscope`) in `ns`.
 fn eval_in_namespace(interp: &mut Interp, ns: &str, script: &Value, argv: &[Value]) -> MoltResult {
     create_ns(ns);
@@ -611,7 +622,11 @@ fn eval_in_namespace(interp: &mut Interp, ns: &str, script: &Value, argv: &[Valu
     let logical = logical_level() + 1;
     // Globals are visible, except those that a namespace variable shadows or will
     // shadow (declared by a `variable` command of the script itself).
-    let mut shadowed: Vec<String> = if ns == "::" { Vec::new() } else { ns_var_tails(interp, ns) };
+    let mut shadowed: Vec<String> = if ns == "::" {
+        Vec::new()
+    } else {
+        ns_var_tails(interp, ns)
+    };
     if ns != "::" {
         for words in errorinfo::top_level_commands(script.as_str()) {
             if words.first().map(String::as_str) == Some("variable") {
@@ -673,7 +688,6 @@ fn eval_in_namespace(interp: &mut Interp, ns: &str, script: &Value, argv: &[Valu
         let sn = target_snap(interp, *level, target);
         restore(interp, local, sn, None);
     }
-    let _ = frame_link_locals;
     match result {
         Err(e) if e.code() == ResultCode::Error => {
             let (mut e, line) = crate::control::errorinfo::locate(e, script.as_str());
@@ -707,7 +721,10 @@ pub fn call_ensemble(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> Mol
     let chosen = if subs.iter().any(|s| s == sub) {
         Some(sub.to_string())
     } else {
-        let m: Vec<&String> = subs.iter().filter(|s| s.starts_with(sub) && !sub.is_empty()).collect();
+        let m: Vec<&String> = subs
+            .iter()
+            .filter(|s| s.starts_with(sub) && !sub.is_empty())
+            .collect();
         (m.len() == 1).then(|| m[0].clone())
     };
     let Some(chosen) = chosen else {
@@ -722,7 +739,11 @@ pub fn call_ensemble(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> Mol
     };
     let mut words: Vec<Value> = match map.as_ref().and_then(|m| m.get(&chosen)) {
         Some(target) => crate::lists::as_list(target)?.to_vec(),
-        None => vec![Value::from(format!("{}::{}", if ns == "::" { "" } else { &ns }, chosen))],
+        None => vec![Value::from(format!(
+            "{}::{}",
+            if ns == "::" { "" } else { &ns },
+            chosen
+        ))],
     };
     words.extend(argv[2..].iter().cloned());
     let target = words[0].as_str().to_string();
@@ -756,7 +777,9 @@ pub fn call_ensemble(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> Mol
         }
         _ => {
             let list = crate::tcl_list(&words[..]);
-            in_namespace(interp, &ns, logical_level(), |interp| interp.eval_value(&list))
+            in_namespace(interp, &ns, logical_level(), |interp| {
+                interp.eval_value(&list)
+            })
         }
     }
 }
@@ -825,7 +848,9 @@ pub(super) fn info_commands(interp: &Interp, pattern: Option<&Value>, procs_only
             if let Some(ns) = ns {
                 let prefix = member_prefix(&ns);
                 for t in direct_commands(interp, &ns) {
-                    if glob_match(&tail, &t, false) && (!procs_only || is_proc(&format!("{prefix}{t}"))) {
+                    if glob_match(&tail, &t, false)
+                        && (!procs_only || is_proc(&format!("{prefix}{t}")))
+                    {
                         out.push(format!("{}::{}", if ns == "::" { "" } else { &ns }, t));
                     }
                 }
@@ -848,7 +873,12 @@ pub(super) fn info_commands(interp: &Interp, pattern: Option<&Value>, procs_only
                 }
             }
             for t in names {
-                if pat.as_deref().map(|p| glob_match(p, &t, false)).unwrap_or(true) && !out.contains(&t) {
+                if pat
+                    .as_deref()
+                    .map(|p| glob_match(p, &t, false))
+                    .unwrap_or(true)
+                    && !out.contains(&t)
+                {
                     out.push(t);
                 }
             }
@@ -887,7 +917,11 @@ pub(super) fn info_vars_qualified(interp: &Interp, pattern: Option<&Value>) -> O
         };
         for t in names {
             if glob_match(&tail, &t, false) {
-                out.push(Value::from(format!("{}::{}", if ns == "::" { "" } else { &ns }, t)));
+                out.push(Value::from(format!(
+                    "{}::{}",
+                    if ns == "::" { "" } else { &ns },
+                    t
+                )));
             }
         }
     }
@@ -941,7 +975,8 @@ fn delete_ns(interp: &mut Interp, ns: &str) {
     with_ns_state(|s| {
         s.spaces.retain(|n| !children.contains(n));
         s.declared.retain(|k| !k.starts_with(&prefix));
-        s.imports.retain(|k, v| !k.starts_with(&prefix) && !v.starts_with(&prefix));
+        s.imports
+            .retain(|k, v| !k.starts_with(&prefix) && !v.starts_with(&prefix));
         s.ensembles.retain(|k, _| !k.starts_with(&prefix));
         for c in &children {
             s.exports.remove(c);
@@ -978,22 +1013,21 @@ fn import(interp: &mut Interp, argv: &[Value]) -> MoltResult {
         let p = pat.as_str();
         let q = tcl_qualifiers(p);
         if q.is_empty() && !p.starts_with("::") {
-            return err(&format!(
-                "no namespace specified in import pattern \"{p}\""
-            ));
+            return err(&format!("no namespace specified in import pattern \"{p}\""));
         }
-        let Some(ns) = (if q.is_empty() { Some("::".to_string()) } else { find_ns(&q) }) else {
+        let Some(ns) = (if q.is_empty() {
+            Some("::".to_string())
+        } else {
+            find_ns(&q)
+        }) else {
             return err(&format!("unknown namespace in import pattern \"{p}\""));
         };
         let tail = tcl_tail(p);
-        let has_glob = tail.contains(['*', '?', '[']);
         let exported = exported_commands(interp, &ns);
-        let mut matched = false;
         for t in direct_commands(interp, &ns) {
             if !glob_match(&tail, &t, false) || !exported.contains(&t) {
                 continue;
             }
-            matched = true;
             let orig = format!("{}{}", member_prefix(&ns), t);
             let key = format!("{}{}", member_prefix(&cur), t);
             if key == orig {
@@ -1002,15 +1036,12 @@ fn import(interp: &mut Interp, argv: &[Value]) -> MoltResult {
             let exists = with_plain_commands(interp, |interp| interp.has_command(&key));
             let is_import = with_ns_state(|s| s.imports.contains_key(&key));
             if exists && !force && !is_import {
-                return err(&format!(
-                    "can't import command \"{t}\": already exists"
-                ));
+                return err(&format!("can't import command \"{t}\": already exists"));
             }
             let Some(f) = alias_fn(&orig) else { continue };
             with_ns_state(|s| s.imports.insert(key.clone(), orig.clone()));
             add_command_key(interp, &key, f);
         }
-        let _ = (matched, has_glob);
     }
     Ok(Value::empty())
 }
@@ -1023,7 +1054,11 @@ fn ensemble(interp: &mut Interp, argv: &[Value]) -> MoltResult {
     match sub.as_str() {
         "create" => {
             let cur = current_namespace();
-            let mut name = if cur == "::" { "::".to_string() } else { cur.clone() };
+            let mut name = if cur == "::" {
+                "::".to_string()
+            } else {
+                cur.clone()
+            };
             let mut map: Option<BTreeMap<String, Value>> = None;
             let mut subs: Option<Vec<Value>> = None;
             let mut i = 3;
@@ -1056,13 +1091,15 @@ fn ensemble(interp: &mut Interp, argv: &[Value]) -> MoltResult {
             }
             if let Some(subs) = subs {
                 let m = map.get_or_insert_with(BTreeMap::new);
-                let prefix = if cur == "::" { String::new() } else { cur.clone() };
+                let prefix = if cur == "::" {
+                    String::new()
+                } else {
+                    cur.clone()
+                };
                 for s in subs {
                     m.entry(s.as_str().to_string())
                         .or_insert_with(|| Value::from(format!("{prefix}::{}", s.as_str())));
                 }
-                let keep: Vec<String> = m.keys().cloned().collect();
-                let _ = keep;
             }
             if name == "::" {
                 return err("cannot create an ensemble for the global namespace");
@@ -1394,7 +1431,11 @@ fn which_variable(interp: &mut Interp, name: &str) -> String {
     };
     if name.contains("::") {
         let key = var_key(name);
-        return if exists(interp, &key) { qualify_key(&key) } else { String::new() };
+        return if exists(interp, &key) {
+            qualify_key(&key)
+        } else {
+            String::new()
+        };
     }
     flush_links(interp);
     let cur = current_namespace();
