@@ -319,12 +319,15 @@ pub fn scan_var_ref(s: &[char], start: usize) -> Option<(VarRef, usize)> {
 /// Reads the variable a [`VarRef`] names, substituting the array index.
 pub fn read_var_ref(interp: &mut Interp, r: &VarRef) -> Result<String, Exception> {
     match r {
-        VarRef::Scalar(n) => with_qualified(interp, &Value::from(n.as_str()), |i, n| i.var(n))
-            .map(|v| v.as_str().to_string()),
+        VarRef::Scalar(n) => {
+            control::with_qualified_named(interp, &Value::from(n.as_str()), |i, n| i.var(n))
+                .map(|v| v.as_str().to_string())
+        }
         VarRef::Elem(n, idx) => {
             let idx = subst_str(interp, idx)?;
             let full = Value::from(format!("{}({})", n, idx));
-            with_qualified(interp, &full, |i, n| i.var(n)).map(|v| v.as_str().to_string())
+            control::with_qualified_named(interp, &full, |i, n| i.var(n))
+                .map(|v| v.as_str().to_string())
         }
     }
 }

@@ -1472,3 +1472,57 @@ fn hash_order(names: Vec<String>) -> Vec<String> {
     }
     buckets.into_iter().flatten().collect()
 }
+
+/// The namespace of a lambda term (`apply`): its third element, relative to the global
+/// namespace; it is created if need be.
+pub(super) fn lambda_namespace(ns: Option<&str>) -> Result<String, Exception> {
+    let ns = match ns {
+        None | Some("") => return Ok("::".into()),
+        Some(n) if n.starts_with("::") => normalize(n),
+        Some(n) => join("::", n),
+    };
+    create_ns(&ns);
+    Ok(ns)
+}
+
+/// The error of setting a qualified variable whose namespace does not exist (Tcl's
+/// `can't set "a::x": parent namespace doesn't exist`), if it is one.
+pub fn check_var_namespace(name: &str) -> Result<(), Exception> {
+    let base = name.split('(').next().unwrap_or(name);
+    if !base.contains("::") {
+        return Ok(());
+    }
+    let key = var_key(base);
+    let ns = ns_of_key(&key);
+    if ns_exists(&ns) {
+        return Ok(());
+    }
+    err(&format!(
+        "can't set \"{name}\": parent namespace doesn't exist"
+    ))
+}
+
+/// Runs [`crate::with_qualified`] for a variable access that may fail, so that the error
+/// message names the variable as written (`can't read "::a::x": ...`), not its molt key.
+pub fn with_qualified_named(
+    interp: &mut Interp,
+    name: &Value,
+    f: impl FnOnce(&mut Interp, &Value) -> MoltResult,
+) -> MoltResult {
+    crate::with_qualified(interp, name, f).map_err(|e| {
+        let written = name.as_str();
+        let key = var_key(written);
+        let msg = e.value().as_str().to_string();
+        let from = format!("\"{key}\"");
+        if key == written || e.code() != ResultCode::Error || !msg.contains(&from) {
+            return e;
+        }
+        let msg = msg.replacen(&from, &format!("\"{written}\""), 1);
+        Exception::molt_err2(
+            e.error_data()
+                .map(|d| d.error_code())
+                .unwrap_or_else(|| Value::from("NONE")),
+            Value::from(msg),
+        )
+    })
+}

@@ -75,7 +75,7 @@ pub fn call_proc(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
 }
 
 /// Implements Tcl's `apply lambdaExpr ?arg ...?`: calls an anonymous procedure
-/// `{args body}` (a third element, a namespace, is accepted and ignored: no namespaces).
+/// `{args body ?namespace?}` (the body runs in the namespace, global by default).
 pub fn cmd_apply(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     if argv.len() < 2 {
         return wrong_args("apply lambdaExpr ?arg ...?");
@@ -93,14 +93,12 @@ pub fn cmd_apply(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         body: Value::from(crate::rewrite_globals(lambda[1].as_str())),
         text: lambda[1].clone(),
     };
-    run_body(
-        interp,
-        &def,
-        argv,
-        2,
-        "apply lambdaExpr",
-        &format!("lambda term \"{}\"", argv[1].as_str()),
-    )
+    let what = format!("lambda term \"{}\"", argv[1].as_str());
+    let ns = lambda_namespace(lambda.get(2).map(|v| v.as_str()))?;
+    let level = logical_level() + 1;
+    in_namespace(interp, &ns, level, |interp| {
+        run_body(interp, &def, argv, 2, "apply lambdaExpr", &what)
+    })
 }
 
 /// Binds `argv[first..]` to the parameters of `def`, runs its body in a new frame and

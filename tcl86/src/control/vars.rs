@@ -151,8 +151,9 @@ pub fn cmd_unset(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
 /// Implements Tcl's `set varName ?newValue?` (accepting `::name` for globals).
 pub fn cmd_set(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     match argv.len() {
-        2 => crate::with_qualified(interp, &argv[1], |i, n| i.var(n)),
+        2 => with_qualified_named(interp, &argv[1], |i, n| i.var(n)),
         3 => {
+            check_var_namespace(argv[1].as_str())?;
             let s = argv[1].as_str().trim_start_matches("::");
             if let Some(p) = s.find('(') {
                 if s.ends_with(')') {
@@ -160,7 +161,7 @@ pub fn cmd_set(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult 
                 }
             }
             let v = argv[2].clone();
-            crate::with_qualified(interp, &argv[1], |i, n| i.set_var_return(n, v))
+            with_qualified_named(interp, &argv[1], |i, n| i.set_var_return(n, v))
         }
         _ => wrong_args("set varName ?newValue?"),
     }
