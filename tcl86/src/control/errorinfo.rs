@@ -216,7 +216,7 @@ fn fit(cmd: &SrcCmd, words: &[Value]) -> Option<usize> {
         // Only the words before the first expansion are compared.
         let mut score = 0;
         for (p, w) in pats.iter().zip(words) {
-            let (re, lit) = p.as_ref()?;
+            let Some((re, lit)) = p.as_ref() else { break };
             if !regex::Regex::new(re).ok()?.is_match(w.as_str()) {
                 return None;
             }
@@ -257,6 +257,7 @@ pub fn locate(e: Exception, script: &str) -> (Exception, usize) {
     if e.code() != ResultCode::Error {
         return (e, 1);
     }
+    let e = relabel(e);
     let info = e.error_info().as_str().to_string();
     let Some(q) = info.rfind("\n\"") else {
         return untraced(e, script);
@@ -401,4 +402,37 @@ fn untraced(e: Exception, script: &str) -> (Exception, usize) {
         Exception::molt_return_err(e.value(), 0, code, Some(Value::from(fixed))),
         line,
     )
+}
+
+/// Tcl logs the command of an error that its bytecode raised with some trace already
+/// there as `invoked from within`, not `while executing`: arithmetic errors of `expr`
+/// (and of `if`/`while` conditions), and syntax errors, after `(parsing expression ...)`.
+fn relabel(e: Exception) -> Exception {
+    let msg = e.value().as_str().to_string();
+    let info = e.error_info().as_str().to_string();
+    let head = format!("{msg}\n    while executing\n\"");
+    if !info.starts_with(&head) {
+        return e;
+    }
+    let arithmetic = msg == "divide by zero"
+        || msg.starts_with("can't use non-numeric string as operand of")
+        || msg.starts_with("can't use empty string as operand of")
+        || msg.starts_with("can't use floating-point value as operand of");
+    let parse_line = msg.find("\nin expression \"").map(|p| {
+        let expr = msg[p + 16..].strip_suffix('"').unwrap_or(&msg[p + 16..]);
+        format!(
+            "\n    (parsing expression \"{}\")",
+            expr.replacen("_@_", "", 1)
+        )
+    });
+    if !arithmetic && parse_line.is_none() {
+        return e;
+    }
+    let rest = &info[head.len() - 1..];
+    let fixed = format!(
+        "{msg}{}\n    invoked from within\n{rest}",
+        parse_line.unwrap_or_default()
+    );
+    let code = e.error_data().map(|d| d.error_code());
+    Exception::molt_return_err(e.value(), 0, code, Some(Value::from(fixed)))
 }

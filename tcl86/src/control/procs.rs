@@ -188,7 +188,14 @@ pub(super) fn run_body(
     match result {
         Ok(v) => Ok(v),
         Err(e) => match e.code() {
-            ResultCode::Return => finish_return(e),
+            ResultCode::Return => finish_return(e).map_err(|mut e| {
+                // `return -code error -errorinfo ...`: Tcl logs the call after it.
+                if e.code() == ResultCode::Error && e.error_info().as_str() != e.value().as_str() {
+                    e.add_error_info("    invoked from within");
+                    e.add_error_info(&format!("\"{}\"", crate::tcl_list(argv).as_str()));
+                }
+                e
+            }),
             ResultCode::Break => err("invoked \"break\" outside of a loop"),
             ResultCode::Continue => err("invoked \"continue\" outside of a loop"),
             ResultCode::Error
