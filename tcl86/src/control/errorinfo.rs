@@ -405,8 +405,9 @@ fn untraced(e: Exception, script: &str) -> (Exception, usize) {
 }
 
 /// Tcl logs the command of an error that its bytecode raised with some trace already
-/// there as `invoked from within`, not `while executing`: arithmetic errors of `expr`
-/// (and of `if`/`while` conditions), and syntax errors, after `(parsing expression ...)`.
+/// there as `invoked from within`, not `while executing`: arithmetic errors of constant
+/// expressions (of `expr`, `if`, `while`: folded when compiled), and syntax errors, after
+/// `(parsing expression ...)`.
 fn relabel(e: Exception) -> Exception {
     let msg = e.value().as_str().to_string();
     let info = e.error_info().as_str().to_string();
@@ -414,10 +415,13 @@ fn relabel(e: Exception) -> Exception {
     if !info.starts_with(&head) {
         return e;
     }
-    let arithmetic = msg == "divide by zero"
-        || msg.starts_with("can't use non-numeric string as operand of")
-        || msg.starts_with("can't use empty string as operand of")
-        || msg.starts_with("can't use floating-point value as operand of");
+    // Only a constant expression fails while it is compiled (Tcl folds constants).
+    let constant = !info[head.len()..].contains(['$', '[']);
+    let arithmetic = constant
+        && (msg == "divide by zero"
+            || msg.starts_with("can't use non-numeric string as operand of")
+            || msg.starts_with("can't use empty string as operand of")
+            || msg.starts_with("can't use floating-point value as operand of"));
     let parse_line = msg.find("\nin expression \"").map(|p| {
         let expr = msg[p + 16..].strip_suffix('"').unwrap_or(&msg[p + 16..]);
         format!(
