@@ -68,7 +68,10 @@ pub fn cmd_info(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
                     return Ok(v);
                 }
             }
-            let names = if sub == "vars" { interp.vars_in_scope() } else { interp.vars_in_local_scope() };
+            if sub == "locals" {
+                return Ok(filter(local_names(interp).into_iter(), argv.get(2)));
+            }
+            let names = interp.vars_in_scope();
             let names = names.iter().map(|v| v.as_str().to_string()).filter(|n| !n.contains("::"));
             Ok(filter(names, argv.get(2)))
         }

@@ -60,6 +60,8 @@ struct NsState {
     ensembles: HashMap<String, (String, Option<BTreeMap<String, Value>>)>,
     /// Variables declared with `variable name` (no value): molt keys.
     declared: BTreeSet<String>,
+    /// The molt scope levels of the `namespace eval` frames in progress.
+    eval_levels: Vec<usize>,
     /// Bumped whenever commands are created, renamed or deleted through this module.
     generation: u64,
     /// The aliases of a namespace, as of a generation: (alias, command function).
@@ -78,6 +80,7 @@ impl Default for NsState {
             paths: HashMap::new(),
             ensembles: HashMap::new(),
             declared: BTreeSet::new(),
+            eval_levels: Vec::new(),
             generation: 0,
             alias_cache: HashMap::new(),
         }
@@ -664,7 +667,9 @@ fn eval_in_namespace(interp: &mut Interp, ns: &str, script: &Value, argv: &[Valu
             caller_vars,
         })
     });
+    with_ns_state(|s| s.eval_levels.push(real));
     let result = in_namespace(interp, ns, logical, |interp| interp.eval_value(script));
+    with_ns_state(|s| s.eval_levels.pop());
     let frame = STATE.with(|s| s.borrow_mut().frames.pop());
     let mut linked = Vec::new();
     if let Some(frame) = frame {
@@ -1525,4 +1530,29 @@ pub fn with_qualified_named(
             Value::from(msg),
         )
     })
+}
+
+/// Whether the current scope is the frame of a `namespace eval` body (where `global` does
+/// nothing and there are no local variables, as in Tcl).
+pub fn in_namespace_eval_frame(interp: &Interp) -> bool {
+    let level = interp.scope_level();
+    with_ns_state(|s| s.eval_levels.last() == Some(&level))
+}
+
+/// `info locals`: the local variables of the current frame, less those linked to other
+/// variables (`variable`, `upvar` with another name); none in a `namespace eval` body.
+pub(super) fn local_names(interp: &Interp) -> Vec<String> {
+    if in_namespace_eval_frame(interp) {
+        return Vec::new();
+    }
+    let linked: Vec<String> = current_links(interp)
+        .into_iter()
+        .map(|(l, _, _)| l)
+        .collect();
+    interp
+        .vars_in_local_scope()
+        .iter()
+        .map(|v| v.as_str().to_string())
+        .filter(|n| !n.contains("::") && !linked.contains(n))
+        .collect()
 }

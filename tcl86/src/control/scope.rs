@@ -73,7 +73,7 @@ pub(super) fn target_write(interp: &mut Interp, level: usize, target: &str, s: S
 
 /// Implements Tcl's `global ?varName ...?`.
 pub fn cmd_global(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
-    if interp.scope_level() == 0 {
+    if interp.scope_level() == 0 || in_namespace_eval_frame(interp) {
         return Ok(Value::empty());
     }
     flush_links(interp);
