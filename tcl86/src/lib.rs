@@ -600,9 +600,10 @@ pub fn prepare_script(script: &str) -> String {
     rewrite_globals(script)
 }
 
-/// Joins continuations (see [`join_continuations`]) and rewrites `$::name` and `$::name(index)` references into `[set ::name]` so that they
-/// reach the global variable: molt's own parser (private to molt) treats `$::name` as the
-/// literal text.  Applied to procedure bodies and to sourced scripts; runners should apply
+/// Joins continuations (see [`join_continuations`]) and rewrites references to qualified
+/// variables — `$::name`, `$ns::name`, `$::ns::name(index)`, `${::ns::name}` — into
+/// `[set ::name]` etc. so that they reach the namespace or global variable (see
+/// [`control::namespace`]): molt's own parser (private to molt) stops a name at `:`.  Applied to procedure bodies and to sourced scripts; runners should apply
 /// it to the top-level script too.  (A `$::name` inside a braced literal that is never
 /// evaluated is rewritten as well, a known limitation.)
 pub fn rewrite_globals(script: &str) -> String {
@@ -625,6 +626,19 @@ pub fn rewrite_globals(script: &str) -> String {
             out.push(s[i + 1]);
             i += 2;
             continue;
+        }
+        if s[i] == '$' && i + 1 < s.len() && s[i + 1] == '{' {
+            // `${::a::x}`: molt would look the literal name up in the local scope.
+            if let Some(k) = (i + 2..s.len()).find(|&k| s[k] == '}') {
+                let name: String = s[i + 2..k].iter().collect();
+                if name.contains("::") && !name.contains(['{', '\\']) {
+                    out.push_str("[set {");
+                    out.push_str(&name);
+                    out.push_str("}]");
+                    i = k + 1;
+                    continue;
+                }
+            }
         }
         if s[i] == '$' && i + 1 < s.len() {
             // A name with a `::` in it: `$::x`, `$a::x`, `$::a::b::x`.

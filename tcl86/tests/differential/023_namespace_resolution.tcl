@@ -74,3 +74,10 @@ puts [back]
 puts [info procs tmp*]|
 rename mod::helper {}
 puts [mod::run]
+# braced qualified variable names
+namespace eval bq { variable x 5; variable arr; set arr(k) 9 }
+puts ${::bq::x}
+puts ${bq::x}
+puts ${bq::arr(k)}
+proc bqp {} { return "${::bq::x} [set ::bq::arr(k)]" }
+puts [bqp]
