@@ -100,7 +100,15 @@ pub fn cmd_catch(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         return wrong_args("catch script ?resultVarName? ?optionVarName?");
     }
     let depth = STATE.with(|s| s.borrow().frames.len());
-    let result = errorinfo::fix(interp.eval_value(&argv[1]), argv[1].as_str());
+    let mut error_line = 1;
+    let result = match interp.eval_value(&argv[1]) {
+        Err(e) if e.code() == ResultCode::Error => {
+            let (e, line) = errorinfo::locate(e, argv[1].as_str());
+            error_line = line;
+            Err(e)
+        }
+        r => r,
+    };
     // Defensive: drop frames a failed command left behind.
     STATE.with(|s| s.borrow_mut().frames.truncate(depth));
     let (code, value, level, edata): (i64, Value, usize, Option<(Value, Value)>) = match &result {
@@ -136,6 +144,10 @@ pub fn cmd_catch(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
             opts.push(c);
             opts.push(Value::from("-errorinfo"));
             opts.push(i);
+            if code == 1 {
+                opts.push(Value::from("-errorline"));
+                opts.push(Value::from(error_line.to_string()));
+            }
         }
         interp.set_var(&argv[3], crate::tcl_list(opts))?;
     }
@@ -147,7 +159,26 @@ pub fn cmd_try(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult 
     if argv.len() < 2 {
         return wrong_args("try body ?handler ...? ?finally script?");
     }
-    let result = interp.eval_value(&argv[1]);
+    let mut error_line = 1;
+    let result = match interp.eval_value(&argv[1]) {
+        Err(e) if e.code() == ResultCode::Error => {
+            let (mut e, line) = errorinfo::locate(e, argv[1].as_str());
+            // Tcl logs the body's line when the `try` has handlers.
+            if argv[2..]
+                .iter()
+                .any(|a| matches!(a.as_str(), "on" | "trap"))
+            {
+                e.add_error_info(&format!("    (\"try\" body line {line})"));
+            }
+            error_line = line;
+            if let Some(d) = e.error_data() {
+                set_global(interp, "errorCode", d.error_code());
+                set_global(interp, "errorInfo", d.error_info());
+            }
+            Err(e)
+        }
+        r => r,
+    };
     let code = match &result {
         Ok(_) => 0,
         Err(e) => code_number(e.code()),
@@ -193,12 +224,27 @@ pub fn cmd_try(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult 
                         interp.set_var(v, value.clone())?;
                     }
                     if let Some(v) = vars.get(1) {
-                        let opts = vec![
+                        let mut opts = vec![
                             Value::from("-code"),
                             Value::from(code.to_string()),
-                            Value::from("-errorcode"),
-                            ecode.clone(),
+                            Value::from("-level"),
+                            Value::from("0"),
                         ];
+                        if code == 1 {
+                            let info = result
+                                .as_ref()
+                                .err()
+                                .map(|e| e.error_info())
+                                .unwrap_or_else(Value::empty);
+                            opts.extend([
+                                Value::from("-errorcode"),
+                                ecode.clone(),
+                                Value::from("-errorinfo"),
+                                info,
+                                Value::from("-errorline"),
+                                Value::from(error_line.to_string()),
+                            ]);
+                        }
                         interp.set_var(v, crate::tcl_list(opts))?;
                     }
                     outcome = Some(match argv.get(body) {
