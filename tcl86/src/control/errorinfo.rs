@@ -280,10 +280,14 @@ pub fn locate(e: Exception, script: &str) -> (Exception, usize) {
     if FIXED.with(|f| *f.borrow() == info) {
         return (e, 1);
     }
-    let words = match crate::lists::as_list(&Value::from(quoted)) {
+    let mut words = match crate::lists::as_list(&Value::from(quoted)) {
         Ok(w) => w.to_vec(),
         Err(_) => return (e, 1),
     };
+    // Our `dict` hands most subcommands to molt's, renamed.
+    if words.first().map(|w| w.as_str()) == Some("::molt_dict") {
+        words[0] = Value::from("dict");
+    }
     let mut best: Option<(&SrcCmd, usize)> = None;
     for c in &cmds {
         if let Some(score) = fit(c, &words) {

@@ -614,6 +614,11 @@ pub fn cmd_variable(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRe
 
 /// Runs `script` as the body of `namespace eval` (or `namespace inscope`) in `ns`.
 fn eval_in_namespace(interp: &mut Interp, ns: &str, script: &Value, argv: &[Value]) -> MoltResult {
+    let what = if argv.get(1).map(|v| v.as_str()) == Some("inscope") {
+        "inscope"
+    } else {
+        "eval"
+    };
     create_ns(ns);
     flush_links(interp);
     let caller_links = current_links(interp);
@@ -697,7 +702,7 @@ fn eval_in_namespace(interp: &mut Interp, ns: &str, script: &Value, argv: &[Valu
         Err(e) if e.code() == ResultCode::Error => {
             let (mut e, line) = crate::control::errorinfo::locate(e, script.as_str());
             e.add_error_info(&format!(
-                "    (in namespace eval \"{ns}\" script line {line})"
+                "    (in namespace {what} \"{ns}\" script line {line})"
             ));
             e.add_error_info("    invoked from within");
             e.add_error_info(&format!("\"{}\"", crate::tcl_list(argv).as_str()));

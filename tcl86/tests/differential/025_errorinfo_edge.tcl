@@ -38,3 +38,12 @@ catch pw; puts [lrange [split $::errorInfo \n] 0 2]
 catch {expr {1/0}}; puts [lrange [split $::errorInfo \n] 0 2]
 set zz abc
 catch {incr zz}; puts [lrange [split $::errorInfo \n] 0 2]
+catch {dict get {a 1} b}; puts $::errorInfo
+proc pd {} {
+  set d {a 1}
+  dict get $d zz
+}
+catch pd; puts $::errorInfo
+namespace eval ic {}
+catch {namespace inscope ::ic {error boom}}; puts $::errorInfo
+catch {namespace inscope ::ic {error} boom2}; puts $::errorInfo
