@@ -71,9 +71,7 @@ pub fn cmd_info(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
             if sub == "locals" {
                 return Ok(filter(local_names(interp).into_iter(), argv.get(2)));
             }
-            let names = interp.vars_in_scope();
-            let names = names.iter().map(|v| v.as_str().to_string()).filter(|n| !n.contains("::"));
-            Ok(filter(names, argv.get(2)))
+            Ok(filter(visible_var_names(interp).into_iter(), argv.get(2)))
         }
         "globals" => {
             let names = interp.vars_in_global_scope();

@@ -26,16 +26,22 @@
 //!   global variable is visible and every variable of the namespace shadows the global of
 //!   the same name; a variable that it creates which is neither becomes a namespace
 //!   variable (Tcl 8.6's rules).
+//! * **Frames.** A `namespace eval` body is one Tcl level up (`info level`, `uplevel`),
+//!   `global` does nothing in it and it has no `info locals`, as in Tcl.
+//! * **Introspection.** `info commands`/`procs`/`vars` with a qualified pattern list that
+//!   namespace's members fully qualified; unqualified, those of the current namespace and
+//!   the global ones. `namespace children` lists in Tcl's hash-table order.
 //!
 //! Limits: the shadowing aliases work for procedures, imported procedures and ensembles
-//! (a builtin renamed into a namespace is only reachable by its qualified name); a global
-//! command created after a namespace was entered is not seen through a namespace's
-//! `namespace path`; `info commands`/`info procs` list in name order, not Tcl's hash order;
-//! `variable` links are copies (as renamed `upvar` aliases are), so a command that reaches
-//! the namespace variable by another route in the middle of a procedure sees the value as
-//! of the last call or `::name` access; traces, `namespace unknown`, `namespace forget` of
-//! patterns and ensemble options beyond `-map`, `-subcommands`, `-command` and `-prefixes`
-//! are not implemented.
+//! (a builtin renamed into a namespace is only reachable by its qualified name); `variable`
+//! and `namespace upvar` links are copies (as renamed `upvar` aliases are), so a command
+//! that reaches the namespace variable by another route in the middle of a procedure sees
+//! the value as of the last procedure call or `::name` access; in a `namespace eval` body,
+//! a global that a later `variable` (one not written literally in the body) declares
+//! stays the global; `$ns::name` in a braced text that is never evaluated is rewritten
+//! too; `info commands`/`procs`/`vars` list in name order, not Tcl's hash order; traces,
+//! `namespace unknown`, `namespace ensemble configure`, ensemble options beyond `-map`,
+//! `-subcommands` and `-command`, and `-errorstack` are not implemented.
 
 use super::*;
 use std::collections::{BTreeMap, BTreeSet};
@@ -1560,4 +1566,23 @@ pub(super) fn local_names(interp: &Interp) -> Vec<String> {
         .map(|v| v.as_str().to_string())
         .filter(|n| !n.contains("::") && !linked.contains(n))
         .collect()
+}
+
+/// `info vars`: the names visible in the current frame — in a `namespace eval` body those
+/// of the namespace's variables too (declared ones included), as in Tcl.
+pub(super) fn visible_var_names(interp: &Interp) -> Vec<String> {
+    let mut names: Vec<String> = interp
+        .vars_in_scope()
+        .iter()
+        .map(|v| v.as_str().to_string())
+        .filter(|n| !n.contains("::"))
+        .collect();
+    if in_namespace_eval_frame(interp) {
+        for t in ns_var_tails(interp, &current_namespace()) {
+            if !names.contains(&t) {
+                names.push(t);
+            }
+        }
+    }
+    names
 }
