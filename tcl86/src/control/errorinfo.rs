@@ -444,3 +444,35 @@ fn relabel(e: Exception) -> Exception {
     let code = e.error_data().map(|d| d.error_code());
     Exception::molt_return_err(e.value(), 0, code, Some(Value::from(fixed)))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn commands_are_found_by_their_substituted_words() {
+        let body =
+            "\n    set y [expr {$x * 2}]\n    if {$y} {\n        error \"bad value $y\"\n    }\n";
+        let cmds = commands(body);
+        let words = [Value::from("error"), Value::from("bad value 6")];
+        let hit = cmds
+            .iter()
+            .find(|c| fit(c, &words).is_some())
+            .expect("a fit");
+        assert_eq!(hit.text, "error \"bad value $y\"");
+        assert_eq!(hit.line, 4);
+        assert!(cmds
+            .iter()
+            .any(|c| c.text == "set y [expr {$x * 2}]" && c.line == 2));
+    }
+
+    #[test]
+    fn long_commands_are_cut_and_rewritten_names_restored() {
+        let long = "x".repeat(200);
+        assert_eq!(logged(&long).len(), 153);
+        assert_eq!(
+            unrewrite("puts [set ::a::b] [set x]"),
+            "puts $::a::b [set x]"
+        );
+    }
+}
