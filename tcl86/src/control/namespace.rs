@@ -501,6 +501,12 @@ pub fn var_key(name: &str) -> String {
     if !base.contains("::") {
         return name.to_string();
     }
+    // The common `::name` of a global.
+    if let Some(rest) = name.strip_prefix("::") {
+        if !rest.is_empty() && !rest.split('(').next().unwrap_or(rest).contains(':') {
+            return rest.to_string();
+        }
+    }
     let key = if base.starts_with("::") {
         let n = normalize_var(base);
         n[2..].to_string()
