@@ -376,7 +376,11 @@ fn untraced(e: Exception, script: &str) -> (Exception, usize) {
                 .and_then(|w| word_pattern(w))
                 .is_some_and(|(re, _)| regex::Regex::new(&re).is_ok_and(|re| re.is_match(&name)))
         })
-    } else if let Some(name) = quoted_name("can't read \"", "\": no such variable") {
+    } else if let Some(name) = msg
+        .strip_prefix("can't read \"")
+        .and_then(|r| r.split_once("\": "))
+        .map(|(n, _)| n.to_string())
+    {
         let plain = format!("${name}");
         let braced = format!("${{{name}}}");
         let base = name.split('(').next().unwrap_or(&name).to_string();

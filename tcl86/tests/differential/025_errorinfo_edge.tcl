@@ -47,3 +47,15 @@ catch pd; puts $::errorInfo
 namespace eval ic {}
 catch {namespace inscope ::ic {error boom}}; puts $::errorInfo
 catch {namespace inscope ::ic {error} boom2}; puts $::errorInfo
+array set arr {a 1}
+proc p {} {
+  global arr
+  puts "x $arr(zz)"
+}
+catch p; puts $::errorInfo
+proc q {} {
+  global arr
+  set y $arr
+}
+catch q; puts $::errorInfo
+catch {puts [format %s $undefined_top]}; puts $::errorInfo
