@@ -39,15 +39,31 @@
 //! the value as of the last procedure call or `::name` access; in a `namespace eval` body,
 //! a global that a later `variable` (one not written literally in the body) declares
 //! stays the global; `$ns::name` in a braced text that is never evaluated is rewritten
-//! too; `info commands`/`procs`/`vars` list in name order, not Tcl's hash order; traces,
-//! `namespace unknown`, `namespace ensemble configure`, ensemble options beyond `-map`,
-//! `-subcommands` and `-command`, and `-errorstack` are not implemented.
+//! too; `info commands`/`procs`/`vars` list in name order, not Tcl's hash order;
+//! ensembles' `-parameters` and `-unknown` are kept but not used; traces,
+//! `namespace unknown` and `-errorstack` are not implemented.
 
 use super::*;
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeSet;
 
 /// The prefix of the molt name under which a shadowed global command waits.
 const STASH: &str = "\u{1}ns-shadowed\u{1}";
+
+/// An ensemble's configuration (`namespace ensemble create|configure`).
+#[derive(Clone)]
+struct Ensemble {
+    /// Its namespace.
+    ns: String,
+    /// `-map`: subcommand → command prefix.
+    map: Option<Vec<(String, Value)>>,
+    /// `-subcommands`: the subcommands, if not the map's keys or the exports.
+    subcommands: Option<Vec<String>>,
+    /// `-prefixes`: whether unique prefixes are accepted.
+    prefixes: bool,
+    /// `-parameters` and `-unknown`, kept for `configure` only.
+    parameters: Value,
+    unknown: Value,
+}
 
 struct NsState {
     /// Existing namespaces (`::a::b`), in creation order.
@@ -62,8 +78,8 @@ struct NsState {
     exports: HashMap<String, Vec<String>>,
     /// `namespace path` per namespace.
     paths: HashMap<String, Vec<String>>,
-    /// Ensembles: molt key of the command → (namespace, map of subcommand → command).
-    ensembles: HashMap<String, (String, Option<BTreeMap<String, Value>>)>,
+    /// Ensembles: molt key of the command → its configuration.
+    ensembles: HashMap<String, Ensemble>,
     /// Variables declared with `variable name` (no value): molt keys.
     declared: BTreeSet<String>,
     /// The molt scope levels of the `namespace eval` frames in progress.
@@ -729,19 +745,26 @@ pub fn call_ensemble(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> Mol
     let key = resolve_command(interp, argv[0].as_str())
         .unwrap_or_else(|| argv[0].as_str().trim_start_matches("::").to_string());
     let key = original_key(&key);
-    let Some((ns, map)) = with_ns_state(|s| s.ensembles.get(&key).cloned()) else {
+    let Some(ens) = with_ns_state(|s| s.ensembles.get(&key).cloned()) else {
         return err(&format!("invalid command name \"{}\"", argv[0].as_str()));
     };
+    let ns = ens.ns.clone();
+    let map = ens.map.clone();
     if argv.len() < 2 {
         return wrong_args(&format!("{} subcommand ?arg ...?", argv[0].as_str()));
     }
-    let subs: Vec<String> = match &map {
-        Some(m) => m.keys().cloned().collect(),
-        None => exported_commands(interp, &ns),
+    let mut subs: Vec<String> = match (&ens.subcommands, &map) {
+        (Some(sc), _) => sc.clone(),
+        (None, Some(m)) => m.iter().map(|(k, _)| k.clone()).collect(),
+        (None, None) => exported_commands(interp, &ns),
     };
+    subs.sort();
+    subs.dedup();
     let sub = argv[1].as_str();
     let chosen = if subs.iter().any(|s| s == sub) {
         Some(sub.to_string())
+    } else if !ens.prefixes {
+        None
     } else {
         let m: Vec<&String> = subs
             .iter()
@@ -755,12 +778,18 @@ pub fn call_ensemble(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> Mol
             1 => subs[0].clone(),
             n => format!("{}, or {}", subs[..n - 1].join(", "), subs[n - 1]),
         };
-        return err(&format!(
-            "unknown or ambiguous subcommand \"{sub}\": must be {list}"
-        ));
+        let what = if ens.prefixes {
+            "unknown or ambiguous"
+        } else {
+            "unknown"
+        };
+        return err(&format!("{what} subcommand \"{sub}\": must be {list}"));
     };
-    let mut words: Vec<Value> = match map.as_ref().and_then(|m| m.get(&chosen)) {
-        Some(target) => crate::lists::as_list(target)?.to_vec(),
+    let target = map
+        .as_ref()
+        .and_then(|m| m.iter().find(|(k, _)| *k == chosen).map(|(_, v)| v.clone()));
+    let mut words: Vec<Value> = match target {
+        Some(target) => crate::lists::as_list(&target)?.to_vec(),
         None => vec![Value::from(format!(
             "{}::{}",
             if ns == "::" { "" } else { &ns },
@@ -1076,60 +1105,111 @@ fn ensemble(interp: &mut Interp, argv: &[Value]) -> MoltResult {
     match sub.as_str() {
         "create" => {
             let cur = current_namespace();
-            let mut name = if cur == "::" {
-                "::".to_string()
-            } else {
-                cur.clone()
+            let mut name = cur.clone();
+            let mut ens = Ensemble {
+                ns: cur.clone(),
+                map: None,
+                subcommands: None,
+                prefixes: true,
+                parameters: Value::empty(),
+                unknown: Value::empty(),
             };
-            let mut map: Option<BTreeMap<String, Value>> = None;
-            let mut subs: Option<Vec<Value>> = None;
             let mut i = 3;
             while i < argv.len() {
                 let opt = argv[i].as_str();
                 let Some(v) = argv.get(i + 1) else {
                     return err(&format!("value for \"{opt}\" missing"));
                 };
-                match opt {
-                    "-command" => name = target_ns(v.as_str()),
-                    "-map" => {
-                        let l = crate::lists::as_list(v)?;
-                        let mut m = BTreeMap::new();
-                        for pair in l.chunks(2) {
-                            if pair.len() == 2 {
-                                m.insert(pair[0].as_str().to_string(), pair[1].clone());
-                            }
-                        }
-                        map = Some(m);
-                    }
-                    "-subcommands" => subs = Some(crate::lists::as_list(v)?.to_vec()),
-                    "-prefixes" | "-unknown" | "-parameters" => {}
-                    _ => {
-                        return err(&format!(
-                            "bad option \"{opt}\": must be -command, -map, -parameters, -prefixes, -subcommands, or -unknown"
-                        ))
-                    }
+                if opt == "-command" {
+                    name = target_ns(v.as_str());
+                } else {
+                    ensemble_option(&mut ens, opt, v)?;
                 }
                 i += 2;
-            }
-            if let Some(subs) = subs {
-                let m = map.get_or_insert_with(BTreeMap::new);
-                let prefix = if cur == "::" {
-                    String::new()
-                } else {
-                    cur.clone()
-                };
-                for s in subs {
-                    m.entry(s.as_str().to_string())
-                        .or_insert_with(|| Value::from(format!("{prefix}::{}", s.as_str())));
-                }
             }
             if name == "::" {
                 return err("cannot create an ensemble for the global namespace");
             }
             let key = name[2..].to_string();
-            with_ns_state(|s| s.ensembles.insert(key.clone(), (cur.clone(), map)));
+            with_ns_state(|s| s.ensembles.insert(key.clone(), ens));
             add_command_key(interp, &key, call_ensemble);
             Ok(Value::from(name))
+        }
+        "configure" => {
+            let Some(n) = argv.get(3) else {
+                return wrong_args(
+                    "namespace ensemble configure cmdname ?-option value ...? ?arg ...?",
+                );
+            };
+            let key = resolve_command(interp, n.as_str()).map(|k| original_key(&k));
+            if key.is_none() {
+                return err(&format!("unknown command \"{}\"", n.as_str()));
+            }
+            let Some((key, mut ens)) =
+                key.and_then(|k| with_ns_state(|s| s.ensembles.get(&k).cloned()).map(|e| (k, e)))
+            else {
+                return err(&format!("\"{}\" is not an ensemble command", n.as_str()));
+            };
+            let list = |v: &Option<Vec<String>>| {
+                crate::tcl_list(
+                    v.iter()
+                        .flatten()
+                        .map(|s| Value::from(s.as_str()))
+                        .collect::<Vec<_>>(),
+                )
+            };
+            let map_value = |m: &Option<Vec<(String, Value)>>| {
+                let mut kv = Vec::new();
+                for (k, v) in m.iter().flatten() {
+                    kv.push(Value::from(k.as_str()));
+                    kv.push(v.clone());
+                }
+                crate::tcl_list(kv)
+            };
+            let get = |ens: &Ensemble, opt: &str| -> MoltResult {
+                Ok(match opt {
+                    "-map" => map_value(&ens.map),
+                    "-namespace" => Value::from(ens.ns.as_str()),
+                    "-parameters" => ens.parameters.clone(),
+                    "-prefixes" => Value::from(if ens.prefixes { "1" } else { "0" }),
+                    "-subcommands" => list(&ens.subcommands),
+                    "-unknown" => ens.unknown.clone(),
+                    _ => return err(&format!(
+                        "bad option \"{opt}\": must be -map, -namespace, -parameters, -prefixes, -subcommands, or -unknown"
+                    )),
+                })
+            };
+            match argv.len() {
+                4 => {
+                    let mut out = Vec::new();
+                    for o in [
+                        "-map",
+                        "-namespace",
+                        "-parameters",
+                        "-prefixes",
+                        "-subcommands",
+                        "-unknown",
+                    ] {
+                        out.push(Value::from(o));
+                        out.push(get(&ens, o)?);
+                    }
+                    Ok(crate::tcl_list(out))
+                }
+                5 => get(&ens, argv[4].as_str()),
+                _ => {
+                    for pair in argv[4..].chunks(2) {
+                        let Some(v) = pair.get(1) else {
+                            return err(&format!("value for \"{}\" missing", pair[0].as_str()));
+                        };
+                        if pair[0].as_str() == "-namespace" {
+                            return err("option -namespace is read-only");
+                        }
+                        ensemble_option(&mut ens, pair[0].as_str(), v)?;
+                    }
+                    with_ns_state(|s| s.ensembles.insert(key, ens));
+                    Ok(Value::empty())
+                }
+            }
         }
         "exists" => {
             let Some(n) = argv.get(3) else {
@@ -1636,4 +1716,59 @@ mod tests {
             "ERR unknown namespace \"nosuch\" in namespace delete command"
         );
     }
+}
+
+/// Sets one option of an ensemble (`-map`, `-subcommands`, `-prefixes`, `-parameters`,
+/// `-unknown`).
+fn ensemble_option(ens: &mut Ensemble, opt: &str, v: &Value) -> Result<(), Exception> {
+    match opt {
+        "-map" => {
+            let l = crate::lists::as_list(v)?;
+            if l.len() % 2 != 0 {
+                return err("missing value to go with key");
+            }
+            // A target's command is qualified with the namespace current now, as Tcl does.
+            let cur = current_namespace();
+            let mut m: Vec<(String, Value)> = Vec::new();
+            for pair in l.chunks(2) {
+                let mut words = crate::lists::as_list(&pair[1])?.to_vec();
+                if let Some(w) = words.first_mut() {
+                    if !w.as_str().starts_with("::") {
+                        *w = Value::from(join(&cur, w.as_str()));
+                    }
+                }
+                let k = pair[0].as_str().to_string();
+                let v = crate::tcl_list(words);
+                match m.iter_mut().find(|(mk, _)| *mk == k) {
+                    Some(e) => e.1 = v,
+                    None => m.push((k, v)),
+                }
+            }
+            ens.map = (!m.is_empty()).then_some(m);
+        }
+        "-subcommands" => {
+            let l = crate::lists::as_list(v)?;
+            ens.subcommands =
+                (!l.is_empty()).then(|| l.iter().map(|s| s.as_str().to_string()).collect());
+        }
+        "-prefixes" => {
+            ens.prefixes = match v.as_str() {
+                "1" | "true" | "yes" | "on" => true,
+                "0" | "false" | "no" | "off" => false,
+                other => {
+                    return err(&format!(
+                        "expected boolean value but got \"{other}\""
+                    ))
+                }
+            }
+        }
+        "-parameters" => ens.parameters = v.clone(),
+        "-unknown" => ens.unknown = v.clone(),
+        _ => {
+            return err(&format!(
+                "bad option \"{opt}\": must be -command, -map, -parameters, -prefixes, -subcommands, or -unknown"
+            ))
+        }
+    }
+    Ok(())
 }

@@ -1,0 +1,25 @@
+# namespace ensemble configure
+namespace eval en {
+    namespace export one two
+    proc one {} { return 1 }
+    proc two {} { return 2 }
+    proc three {} { return 3 }
+    namespace ensemble create
+}
+puts [namespace ensemble configure en]
+puts [namespace ensemble configure en -namespace]
+puts [en o]
+namespace ensemble configure en -prefixes 0
+puts [catch {en o} m]; puts $m
+namespace ensemble configure en -subcommands {one three}
+puts [en three]
+puts [catch {en two} m]; puts $m
+namespace ensemble configure en -map {uno ::en::one tres en::three} -subcommands {}
+puts [en uno][en tres]
+puts [namespace ensemble configure en -map]
+puts [catch {namespace ensemble configure nosuch} m]; puts $m
+puts [catch {namespace ensemble configure en -bogus} m]; puts $m
+puts [catch {namespace ensemble configure en -namespace ::x} m]; puts $m
+namespace eval en { namespace ensemble configure ::en -map {eins one} }
+puts [en eins]
+puts [namespace ensemble configure en -map]
