@@ -131,7 +131,6 @@ pub fn install(interp: &mut Interp) {
         ("scan", guarded!(strings::cmd_scan)),
         ("time", guarded!(control::cmd_time)),
         ("namespace", guarded!(control::cmd_namespace)),
-        ("::namespace", guarded!(control::cmd_namespace)),
         ("variable", guarded!(control::cmd_variable)),
     ];
     if interp.has_command("dict") && !interp.has_command("::molt_dict") {
@@ -140,7 +139,12 @@ pub fn install(interp: &mut Interp) {
     }
     for (name, f) in cmds {
         interp.add_command(name, *f);
+        // `::name` reaches the global command from any namespace.
+        if !name.starts_with("::") {
+            interp.add_command(&format!("::{name}"), *f);
+        }
     }
+    control::install_qualified_builtins(interp);
     // molt counts every nested script evaluation; Tcl allows 1000 nested procedure calls,
     // each of which costs molt about three evaluations.
     if interp.recursion_limit() < 3000 {

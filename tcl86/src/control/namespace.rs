@@ -1728,6 +1728,36 @@ fn ensemble_option(ens: &mut Ensemble, opt: &str, v: &Value) -> Result<(), Excep
     Ok(())
 }
 
+/// Registers `::dict`, `::break`, `::continue` and `::throw`, the global commands that
+/// [`crate::install`] does not register itself under their `::` names (molt's own
+/// `break`, `continue` and `throw` are private to molt, so these are equivalents).
+pub fn install_qualified_builtins(interp: &mut Interp) {
+    fn brk(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+        if argv.len() != 1 {
+            return wrong_args("break");
+        }
+        Err(Exception::molt_break())
+    }
+    fn cont(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+        if argv.len() != 1 {
+            return wrong_args("continue");
+        }
+        Err(Exception::molt_continue())
+    }
+    fn throw(_: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+        if argv.len() != 3 {
+            return wrong_args("throw type message");
+        }
+        Err(Exception::molt_err2(argv[1].clone(), argv[2].clone()))
+    }
+    interp.add_command("::break", brk);
+    interp.add_command("::continue", cont);
+    interp.add_command("::throw", throw);
+    if interp.has_command("dict") {
+        interp.add_command("::dict", cmd_dict);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::{normalize, tcl_qualifiers, tcl_tail};

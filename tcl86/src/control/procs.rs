@@ -245,19 +245,14 @@ pub fn cmd_rename(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
         ));
     }
     let def = STATE.with(|s| s.borrow_mut().procs.remove(old));
-    let namespaced = def.is_some() || old.contains("::");
     if new.is_empty() {
-        if namespaced {
-            remove_command_key(interp, old);
-        } else {
-            with_plain_commands(interp, |interp| interp.remove_command(old));
-        }
+        remove_command_key(interp, old);
     } else {
         with_plain_commands(interp, |interp| {
             interp.rename_command(old, new);
             let q = format!("::{old}");
             if interp.has_command(&q) {
-                interp.remove_command(&q);
+                interp.rename_command(&q, &format!("::{new}"));
             }
         });
         if let Some(d) = def {

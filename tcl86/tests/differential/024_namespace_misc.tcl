@@ -69,3 +69,20 @@ puts $m
 rename gen::hello gen::hi
 puts [lsort [info commands ::gen::*]]
 puts [gen::hi]
+# global commands called by their qualified names from inside namespaces
+namespace eval qb {
+    proc set {args} { return "qb set" }
+    proc run {} {
+        ::set x 1
+        ::incr x
+        ::lappend l a b
+        ::foreach i {1 2 3} { if {$i == 2} { ::continue }; if {$i == 3} { ::break }; ::lappend l $i }
+        ::append s [::string toupper $l]
+        return "[set x] $x [::dict get {k v} k] $s [::llength [::info commands ::qb::*]]"
+    }
+}
+puts [qb::run]
+puts [catch {::throw {MY CODE} "thrown"} m]
+puts "$m $::errorCode"
+rename ::qb::set {}
+puts [namespace eval qb { set y 3 }]
