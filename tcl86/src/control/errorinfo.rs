@@ -266,6 +266,24 @@ pub fn locate(e: Exception, script: &str) -> (Exception, usize) {
         return (e, 1);
     }
     let quoted = &info[q + 2..info.len() - 1];
+    // `$ns::x` became `[set ns::x]` (see `crate::rewrite_globals`): a read that failed
+    // there is the failure of the command that holds the reference.
+    if quoted.starts_with("set ")
+        && quoted.contains("::")
+        && e.value().as_str().starts_with("can't read \"")
+        && info == format!("{}\n    while executing\n\"{quoted}\"", e.value().as_str())
+    {
+        let bare = Exception::molt_err2(
+            e.error_data()
+                .map(|d| d.error_code())
+                .unwrap_or_else(|| Value::from("NONE")),
+            e.value(),
+        );
+        let (found, line) = untraced(bare, script);
+        if found.error_info().as_str() != found.value().as_str() {
+            return (found, line);
+        }
+    }
     let cmds = commands(script);
     // Already source text?
     let plain = quoted.strip_suffix("...").unwrap_or(quoted);
@@ -385,16 +403,19 @@ fn untraced(e: Exception, script: &str) -> (Exception, usize) {
         let braced = format!("${{{name}}}");
         let base = name.split('(').next().unwrap_or(&name).to_string();
         let elem = format!("${base}(");
+        // (A braced expression parsed as a script starts with a substitution: skipped.)
         cmds.iter().find(|c| {
-            c.words.iter().any(|w| {
-                !w.starts_with('{')
-                    && (w.contains(&braced) || w.contains(&elem) || {
-                        w.match_indices(&plain).any(|(p, _)| {
+            !c.words.first().is_some_and(|w| w.starts_with(['[', '$']))
+                && c.words.iter().any(|w| {
+                    w.contains(&braced)
+                        || w.contains(&elem)
+                        || w.contains(&format!("[set {name}]"))
+                        || w.contains(&format!("[set {{{name}}}]"))
+                        || w.match_indices(&plain).any(|(p, _)| {
                             !w[p + plain.len()..]
                                 .starts_with(|ch: char| ch.is_alphanumeric() || ch == '_')
                         })
-                    })
-            })
+                })
         })
     } else {
         None

@@ -59,3 +59,14 @@ proc q {} {
 }
 catch q; puts $::errorInfo
 catch {puts [format %s $undefined_top]}; puts $::errorInfo
+namespace eval ns {}
+proc p {} {
+  set a 1
+  puts "value $ns::nosuch"
+}
+catch p; puts $::errorInfo
+catch {puts $::nosuch_global}; puts $::errorInfo
+proc r {} {
+  return [expr {$::ns::nope + 1}]
+}
+catch r; puts $::errorInfo
