@@ -30,7 +30,8 @@
 //!   `global` does nothing in it and it has no `info locals`, as in Tcl.
 //! * **Introspection.** `info commands`/`procs`/`vars` with a qualified pattern list that
 //!   namespace's members fully qualified; unqualified, those of the current namespace and
-//!   the global ones. `namespace children` lists in Tcl's hash-table order.
+//!   the global ones (`info procs`: the current namespace's only). `namespace children`
+//!   and a namespace's commands are listed in Tcl's hash-table order.
 //!
 //! Limits: the shadowing aliases work for procedures, imported procedures and ensembles
 //! (a builtin renamed into a namespace is only reachable by its qualified name); `variable`
@@ -39,7 +40,8 @@
 //! the value as of the last procedure call or `::name` access; in a `namespace eval` body,
 //! a global that a later `variable` (one not written literally in the body) declares
 //! stays the global; `$ns::name` in a braced text that is never evaluated is rewritten
-//! too; `info commands`/`procs`/`vars` list in name order, not Tcl's hash order;
+//! too; `info vars` and the global namespace's `info commands`/`procs` list in name
+//! order, not Tcl's hash order (a namespace's commands are in Tcl's order);
 //! ensembles' `-parameters` and `-unknown` are kept but not used; traces,
 //! `namespace unknown` and `-errorstack` are not implemented.
 
@@ -82,6 +84,9 @@ struct NsState {
     ensembles: HashMap<String, Ensemble>,
     /// Variables declared with `variable name` (no value): molt keys.
     declared: BTreeSet<String>,
+    /// The molt keys of the commands created through this module, in creation order (for
+    /// Tcl's hash-table order of a namespace's commands).
+    cmd_order: Vec<String>,
     /// The molt scope levels of the `namespace eval` frames in progress.
     eval_levels: Vec<usize>,
     /// Bumped whenever commands are created, renamed or deleted through this module.
@@ -102,6 +107,7 @@ impl Default for NsState {
             paths: HashMap::new(),
             ensembles: HashMap::new(),
             declared: BTreeSet::new(),
+            cmd_order: Vec::new(),
             eval_levels: Vec::new(),
             generation: 0,
             alias_cache: HashMap::new(),
@@ -475,6 +481,11 @@ pub(super) fn proc_definition_key(name: &str) -> Result<String, Exception> {
 
 /// Registers a command under its molt key and its `::`-qualified name.
 pub(super) fn add_command_key(interp: &mut Interp, key: &str, f: molt::CommandFunc) {
+    with_ns_state(|s| {
+        if !s.cmd_order.iter().any(|k| k == key) {
+            s.cmd_order.push(key.to_string());
+        }
+    });
     with_plain_commands(interp, |interp| {
         interp.add_command(key, f);
         interp.add_command(&qualify_key(key), f);
@@ -495,6 +506,7 @@ pub(super) fn remove_command_key(interp: &mut Interp, key: &str) {
     with_ns_state(|s| {
         s.imports.remove(key);
         s.ensembles.remove(key);
+        s.cmd_order.retain(|k| k != key);
         s.generation += 1;
     });
 }
@@ -846,6 +858,30 @@ fn exported_commands(interp: &Interp, ns: &str) -> Vec<String> {
     v
 }
 
+/// [`direct_commands`] in the order Tcl's hash table of the namespace lists them (for a
+/// namespace other than the global one, whose builtins' order is unknown: name order).
+fn ordered_direct_commands(interp: &Interp, ns: &str) -> Vec<String> {
+    let present = direct_commands(interp, ns);
+    if ns == "::" {
+        return present;
+    }
+    let prefix = member_prefix(ns);
+    let mut order: Vec<String> = with_ns_state(|s| {
+        s.cmd_order
+            .iter()
+            .filter_map(|k| k.strip_prefix(&prefix))
+            .filter(|t| !t.contains("::") && present.iter().any(|p| p == t))
+            .map(str::to_string)
+            .collect()
+    });
+    for t in &present {
+        if !order.contains(t) {
+            order.push(t.clone());
+        }
+    }
+    hash_order(order)
+}
+
 /// The commands directly in `ns` (tails).
 fn direct_commands(interp: &Interp, ns: &str) -> Vec<String> {
     let prefix = member_prefix(ns);
@@ -898,7 +934,7 @@ pub(super) fn info_commands(interp: &Interp, pattern: Option<&Value>, procs_only
             let tail = tcl_tail(p);
             if let Some(ns) = ns {
                 let prefix = member_prefix(&ns);
-                for t in direct_commands(interp, &ns) {
+                for t in ordered_direct_commands(interp, &ns) {
                     if glob_match(&tail, &t, false)
                         && (!procs_only || is_proc(&format!("{prefix}{t}")))
                     {
@@ -912,15 +948,18 @@ pub(super) fn info_commands(interp: &Interp, pattern: Option<&Value>, procs_only
             let mut names = Vec::new();
             if cur != "::" {
                 let prefix = member_prefix(&cur);
-                for t in direct_commands(interp, &cur) {
+                for t in ordered_direct_commands(interp, &cur) {
                     if !procs_only || is_proc(&format!("{prefix}{t}")) {
                         names.push(t);
                     }
                 }
             }
-            for t in direct_commands(interp, "::") {
-                if !procs_only || is_proc(&t) {
-                    names.push(t);
+            // `info procs` lists the current namespace's procedures only.
+            if cur == "::" || !procs_only {
+                for t in direct_commands(interp, "::") {
+                    if !procs_only || is_proc(&t) {
+                        names.push(t);
+                    }
                 }
             }
             for t in names {
@@ -1029,6 +1068,7 @@ fn delete_ns(interp: &mut Interp, ns: &str) {
         s.imports
             .retain(|k, v| !k.starts_with(&prefix) && !v.starts_with(&prefix));
         s.ensembles.retain(|k, _| !k.starts_with(&prefix));
+        s.cmd_order.retain(|k| !k.starts_with(&prefix));
         for c in &children {
             s.exports.remove(c);
             s.paths.remove(c);
