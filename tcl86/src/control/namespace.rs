@@ -31,7 +31,7 @@
 //! * **Introspection.** `info commands`/`procs`/`vars` with a qualified pattern list that
 //!   namespace's members fully qualified; unqualified, those of the current namespace and
 //!   the global ones (`info procs`: the current namespace's only). `namespace children`
-//!   and a namespace's commands are listed in Tcl's hash-table order.
+//!   and a namespace's commands and variables are listed in Tcl's hash-table order.
 //!
 //! Limits: the shadowing aliases work for procedures, imported procedures and ensembles
 //! (a builtin renamed into a namespace is only reachable by its qualified name); `variable`
@@ -40,8 +40,10 @@
 //! the value as of the last procedure call or `::name` access; in a `namespace eval` body,
 //! a global that a later `variable` (one not written literally in the body) declares
 //! stays the global; `$ns::name` in a braced text that is never evaluated is rewritten
-//! too; `info vars` and the global namespace's `info commands`/`procs` list in name
-//! order, not Tcl's hash order (a namespace's commands are in Tcl's order);
+//! too; the global namespace's `info commands`/`procs`/`vars` list in name order, not
+//! Tcl's hash order (a namespace's commands and variables follow Tcl's order, as far as
+//! their creation order is known: variables made by a `namespace eval` body count as
+//! created in name order);
 //! ensembles' `-parameters` and `-unknown` are kept but not used; traces,
 //! `namespace unknown` and `-errorstack` are not implemented.
 
@@ -87,6 +89,8 @@ struct NsState {
     /// The molt keys of the commands created through this module, in creation order (for
     /// Tcl's hash-table order of a namespace's commands).
     cmd_order: Vec<String>,
+    /// The molt keys of namespace variables, in creation order (as far as seen here).
+    var_order: Vec<String>,
     /// The molt scope levels of the `namespace eval` frames in progress.
     eval_levels: Vec<usize>,
     /// Bumped whenever commands are created, renamed or deleted through this module.
@@ -108,6 +112,7 @@ impl Default for NsState {
             ensembles: HashMap::new(),
             declared: BTreeSet::new(),
             cmd_order: Vec::new(),
+            var_order: Vec::new(),
             eval_levels: Vec::new(),
             generation: 0,
             alias_cache: HashMap::new(),
@@ -639,6 +644,7 @@ pub fn cmd_variable(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRe
         } else {
             format!("{}{}", member_prefix(&cur), name)
         };
+        note_ns_var(&key);
         if let Some(v) = argv.get(i + 1) {
             flush_links(interp);
             let v = v.clone();
@@ -728,8 +734,11 @@ fn eval_in_namespace(interp: &mut Interp, ns: &str, script: &Value, argv: &[Valu
         .map(|v| v.as_str().to_string())
         .filter(|n| !linked.contains(n))
         .collect();
+    let mut created = created;
+    created.sort();
     for n in &created {
         let key = format!("{}{}", member_prefix(ns), n);
+        note_ns_var(&key);
         let s = snap(interp, n);
         with_var_at(interp, 0, &key, |interp| restore(interp, &key, s, None));
     }
@@ -1003,7 +1012,22 @@ pub(super) fn info_vars_qualified(interp: &Interp, pattern: Option<&Value>) -> O
             v.sort();
             v
         } else {
-            ns_var_tails(interp, &ns)
+            let tails = ns_var_tails(interp, &ns);
+            let prefix = member_prefix(&ns);
+            let mut order: Vec<String> = with_ns_state(|s| {
+                s.var_order
+                    .iter()
+                    .filter_map(|k| k.strip_prefix(&prefix))
+                    .filter(|t| tails.iter().any(|x| x == t))
+                    .map(str::to_string)
+                    .collect()
+            });
+            for t in tails {
+                if !order.contains(&t) {
+                    order.push(t);
+                }
+            }
+            hash_order(order)
         };
         for t in names {
             if glob_match(&tail, &t, false) {
@@ -1069,6 +1093,7 @@ fn delete_ns(interp: &mut Interp, ns: &str) {
             .retain(|k, v| !k.starts_with(&prefix) && !v.starts_with(&prefix));
         s.ensembles.retain(|k, _| !k.starts_with(&prefix));
         s.cmd_order.retain(|k| !k.starts_with(&prefix));
+        s.var_order.retain(|k| !k.starts_with(&prefix));
         for c in &children {
             s.exports.remove(c);
             s.paths.remove(c);
@@ -1796,6 +1821,31 @@ pub fn install_qualified_builtins(interp: &mut Interp) {
     if interp.has_command("dict") {
         interp.add_command("::dict", cmd_dict);
     }
+}
+
+/// Records that the namespace variable `key` (a molt key, array index dropped) exists now,
+/// for the order `info vars` lists a namespace's variables in.
+pub fn note_ns_var(key: &str) {
+    let base = key.split('(').next().unwrap_or(key);
+    if !base.contains("::") {
+        return;
+    }
+    with_ns_state(|s| {
+        if !s.var_order.iter().any(|k| k == base) {
+            s.var_order.push(base.to_string());
+        }
+    });
+}
+
+/// Records that the namespace variable `key` was unset.
+pub fn forget_ns_var(key: &str) {
+    if !key.contains("::") || key.contains('(') {
+        return;
+    }
+    with_ns_state(|s| {
+        s.var_order.retain(|k| k != key);
+        s.declared.remove(key);
+    });
 }
 
 #[cfg(test)]

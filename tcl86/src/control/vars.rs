@@ -117,6 +117,7 @@ pub fn cmd_unset(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     }
     for name in &argv[i..] {
         if name.as_str().contains("::") {
+            forget_ns_var(&var_key(name.as_str()));
             let gone = crate::with_qualified(interp, name, |interp, n| {
                 let exists = interp.var_exists(n);
                 interp.unset_var(n);
@@ -161,6 +162,9 @@ pub fn cmd_set(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult 
                 }
             }
             let v = argv[2].clone();
+            if argv[1].as_str().contains("::") {
+                note_ns_var(&var_key(argv[1].as_str()));
+            }
             with_qualified_named(interp, &argv[1], |i, n| i.set_var_return(n, v))
         }
         _ => wrong_args("set varName ?newValue?"),
