@@ -828,6 +828,21 @@ pub fn call_ensemble(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> Mol
             let r = call_proc(interp, ctx, &w);
             // Tcl reports the ensemble call as it was written.
             r.map_err(|mut e| {
+                let usage = format!("wrong # args: should be \"{}", w[0].as_str());
+                let msg = e.value().as_str().to_string();
+                if e.code() == ResultCode::Error
+                    && msg.starts_with(&usage)
+                    && e.error_info().as_str() == msg
+                {
+                    let called = format!("{} {}", argv[0].as_str(), argv[1].as_str());
+                    let msg = msg.replacen(w[0].as_str(), &called, 1);
+                    return Exception::molt_err2(
+                        e.error_data()
+                            .map(|d| d.error_code())
+                            .unwrap_or_else(|| Value::from("NONE")),
+                        Value::from(msg),
+                    );
+                }
                 if e.code() == ResultCode::Error {
                     let info = e.error_info().as_str().to_string();
                     let written = crate::tcl_list(&w[..]).as_str().to_string();

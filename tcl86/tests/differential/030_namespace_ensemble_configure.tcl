@@ -23,3 +23,11 @@ puts [catch {namespace ensemble configure en -namespace ::x} m]; puts $m
 namespace eval en { namespace ensemble configure ::en -map {eins one} }
 puts [en eins]
 puts [namespace ensemble configure en -map]
+namespace eval e { namespace export a; proc a {x} { return [info level 0] }; namespace ensemble create }
+puts [e a 1]
+puts [catch {e a} m]; puts $m
+namespace eval e { proc b {} { return [info level 0] }; namespace export b }
+puts [e b]
+namespace eval e { puts [b] }
+puts [e::b]
+catch {e a}; puts $::errorInfo
