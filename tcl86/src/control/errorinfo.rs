@@ -210,6 +210,20 @@ fn word_pattern(w: &str) -> Option<(String, usize)> {
 /// How well a command as written fits substituted words: `None` if it cannot have
 /// produced them, else the number of literal characters that matched.
 fn fit(cmd: &SrcCmd, words: &[Value]) -> Option<usize> {
+    // Cheap tests first: the word count, a literal command name.
+    let expanded = cmd
+        .words
+        .iter()
+        .any(|w| w.starts_with("{*}") && w.len() > 3);
+    if !expanded && cmd.words.len() != words.len() {
+        return None;
+    }
+    let first = cmd.words.first()?;
+    if !first.contains(['$', '[', '\\', '{', '"'])
+        && Some(first.as_str()) != words.first().map(|w| w.as_str())
+    {
+        return None;
+    }
     let pats: Vec<Option<(String, usize)>> = cmd.words.iter().map(|w| word_pattern(w)).collect();
     let expanded = pats.iter().any(|p| p.is_none());
     if expanded {
