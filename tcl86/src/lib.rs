@@ -606,8 +606,9 @@ pub fn prepare_script(script: &str) -> String {
 
 /// Joins continuations (see [`join_continuations`]) and rewrites references to qualified
 /// variables — `$::name`, `$ns::name`, `$::ns::name(index)`, `${::ns::name}` — into
-/// `[set ::name]` etc. so that they reach the namespace or global variable (see
-/// [`control::namespace`]): molt's own parser (private to molt) stops a name at `:`.  Applied to procedure bodies and to sourced scripts; runners should apply
+/// `[::set ::name]` etc. so that they reach the namespace or global variable (see
+/// [`control::namespace`]): molt's own parser (private to molt) stops a name at `:`.
+/// (`::set`: a namespace's own `set` command does not get in the way.)  Applied to procedure bodies and to sourced scripts; runners should apply
 /// it to the top-level script too.  (A `$::name` inside a braced literal that is never
 /// evaluated is rewritten as well, a known limitation.)
 pub fn rewrite_globals(script: &str) -> String {
@@ -636,7 +637,7 @@ pub fn rewrite_globals(script: &str) -> String {
             if let Some(k) = (i + 2..s.len()).find(|&k| s[k] == '}') {
                 let name: String = s[i + 2..k].iter().collect();
                 if name.contains("::") && !name.contains(['{', '\\']) {
-                    out.push_str("[set {");
+                    out.push_str("[::set {");
                     out.push_str(&name);
                     out.push_str("}]");
                     i = k + 1;
@@ -673,7 +674,7 @@ pub fn rewrite_globals(script: &str) -> String {
                     }
                 }
                 let name: String = s[i + 1..end].iter().collect();
-                out.push_str("[set ");
+                out.push_str("[::set ");
                 out.push_str(&name);
                 out.push(']');
                 i = end;

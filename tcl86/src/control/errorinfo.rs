@@ -253,7 +253,7 @@ fn fit(cmd: &SrcCmd, words: &[Value]) -> Option<usize> {
 }
 
 /// The command text as Tcl logs it: at most 150 characters, then `...`; the
-/// `[set ::name]` that [`crate::rewrite_globals`] made of `$::name` is undone.
+/// `[::set ::name]` that [`crate::rewrite_globals`] made of `$::name` is undone.
 fn logged(text: &str) -> String {
     let text = &unrewrite(text);
     if text.chars().count() > 150 {
@@ -280,9 +280,9 @@ pub fn locate(e: Exception, script: &str) -> (Exception, usize) {
         return (e, 1);
     }
     let quoted = &info[q + 2..info.len() - 1];
-    // `$ns::x` became `[set ns::x]` (see `crate::rewrite_globals`): a read that failed
+    // `$ns::x` became `[::set ns::x]` (see `crate::rewrite_globals`): a read that failed
     // there is the failure of the command that holds the reference.
-    if quoted.starts_with("set ")
+    if quoted.starts_with("::set ")
         && quoted.contains("::")
         && e.value().as_str().starts_with("can't read \"")
         && info == format!("{}\n    while executing\n\"{quoted}\"", e.value().as_str())
@@ -365,17 +365,21 @@ pub fn fix(r: MoltResult, script: &str) -> MoltResult {
     }
 }
 
-/// Undoes [`crate::rewrite_globals`]: `[set a::b]` back to `$a::b`.
+/// Undoes [`crate::rewrite_globals`]: `[::set a::b]` back to `$a::b`, `[::set {a::b}]`
+/// back to `${a::b}`.
 fn unrewrite(text: &str) -> String {
-    if !text.contains("[set ") {
+    if !text.contains("[::set ") {
         return text.to_string();
     }
     thread_local! {
         static RE: regex::Regex = regex::Regex::new(
-            r"\[set ((?:[A-Za-z0-9_]*::)+[A-Za-z0-9_]*(?:\([^)\s]*\))?)\]"
+            r"\[::set ((?:[A-Za-z0-9_]*::)+[A-Za-z0-9_]*(?:\([^)\s]*\))?)\]"
         ).expect("a valid pattern");
+        static BRACED: regex::Regex = regex::Regex::new(r"\[::set (\{[^{}\\]*\})\]")
+            .expect("a valid pattern");
     }
-    RE.with(|re| re.replace_all(text, "$$$1").into_owned())
+    let t = RE.with(|re| re.replace_all(text, "$$$1").into_owned());
+    BRACED.with(|re| re.replace_all(&t, "$$$1").into_owned())
 }
 
 /// The words (as written) of the commands of `script` itself, not of nested scripts.
@@ -423,8 +427,8 @@ fn untraced(e: Exception, script: &str) -> (Exception, usize) {
                 && c.words.iter().any(|w| {
                     w.contains(&braced)
                         || w.contains(&elem)
-                        || w.contains(&format!("[set {name}]"))
-                        || w.contains(&format!("[set {{{name}}}]"))
+                        || w.contains(&format!("[::set {name}]"))
+                        || w.contains(&format!("[::set {{{name}}}]"))
                         || w.match_indices(&plain).any(|(p, _)| {
                             !w[p + plain.len()..]
                                 .starts_with(|ch: char| ch.is_alphanumeric() || ch == '_')
@@ -510,8 +514,8 @@ mod tests {
         let long = "x".repeat(200);
         assert_eq!(logged(&long).len(), 153);
         assert_eq!(
-            unrewrite("puts [set ::a::b] [set x]"),
-            "puts $::a::b [set x]"
+            unrewrite("puts [::set ::a::b] [set x] [::set {::c::d}]"),
+            "puts $::a::b [set x] ${::c::d}"
         );
     }
 }

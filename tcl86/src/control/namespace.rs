@@ -8,7 +8,7 @@
 //!   `::cmd` is just `cmd`); procedures are also registered under their `::`-qualified
 //!   name so that `::a::b::cmd` can be called. The variable `::a::x` is the molt global
 //!   variable `a::x`. molt's parser does not read `$a::x`, so script text is rewritten to
-//!   `[set a::x]` ([`crate::rewrite_globals`]), and `set`, `info exists`, `expr` etc. resolve
+//!   `[::set a::x]` ([`crate::rewrite_globals`]), and `set`, `info exists`, `expr` etc. resolve
 //!   qualified names (relative ones first in the current namespace, as Tcl does).
 //! * **Current namespace.** A stack of namespaces, pushed by `namespace eval`, the call of
 //!   a procedure defined in a namespace, `namespace inscope` and `uplevel` (to the
