@@ -248,11 +248,14 @@ pub fn cmd_rename(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
     if new.is_empty() {
         remove_command_key(interp, old);
     } else {
+        let is_proc = def.is_some();
         with_plain_commands(interp, |interp| {
             interp.rename_command(old, new);
+            // A procedure's `::name` goes with it; a builtin's stays (the rewritten
+            // `$::name` references call `::set`).
             let q = format!("::{old}");
-            if interp.has_command(&q) {
-                interp.rename_command(&q, &format!("::{new}"));
+            if is_proc && interp.has_command(&q) {
+                interp.remove_command(&q);
             }
         });
         if let Some(d) = def {
