@@ -367,7 +367,7 @@ pub fn fix(r: MoltResult, script: &str) -> MoltResult {
 
 /// Undoes [`crate::rewrite_globals`]: `[::set a::b]` back to `$a::b`, `[::set {a::b}]`
 /// back to `${a::b}`.
-fn unrewrite(text: &str) -> String {
+pub(super) fn unrewrite(text: &str) -> String {
     if !text.contains("[::set ") {
         return text.to_string();
     }

@@ -82,7 +82,9 @@ pub fn cmd_info(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
             if argv.len() != 3 {
                 return wrong_args("info body procname");
             }
-            Ok(proc_def(&argv[2])?.text.clone())
+            // The body as written: the `$::name` rewriting undone.
+            let text = proc_def(&argv[2])?.text.clone();
+            Ok(Value::from(errorinfo::unrewrite(text.as_str())))
         }
         "args" => {
             if argv.len() != 3 {

@@ -81,3 +81,9 @@ puts ${bq::x}
 puts ${bq::arr(k)}
 proc bqp {} { return "${::bq::x} [set ::bq::arr(k)]" }
 puts [bqp]
+namespace eval nb { variable v 1 }
+proc pbody {} {
+  return "$::nb::v $nb::v ${::nb::v} [set ::nb::v]"
+}
+puts [info body pbody]
+puts [pbody]
