@@ -719,7 +719,8 @@ fn eval_in_namespace(interp: &mut Interp, ns: &str, script: &Value, argv: &[Valu
         })
     });
     with_ns_state(|s| s.eval_levels.push(real));
-    let result = in_namespace(interp, ns, logical, |interp| interp.eval_value(script));
+    let prepared = runtime_script(script);
+    let result = in_namespace(interp, ns, logical, |interp| interp.eval_value(&prepared));
     with_ns_state(|s| s.eval_levels.pop());
     let frame = STATE.with(|s| s.borrow_mut().frames.pop());
     let mut linked = Vec::new();

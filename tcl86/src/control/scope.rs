@@ -156,6 +156,7 @@ pub fn cmd_uplevel(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
     } else {
         crate::lists::concat_values(&argv[first..])
     };
+    let script = runtime_script(&script);
     let cur = logical_level();
     let what = "\"uplevel\" body";
     if target == cur {

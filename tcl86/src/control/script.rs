@@ -12,12 +12,24 @@ pub fn cmd_eval(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
     } else {
         crate::lists::concat_values(&argv[1..])
     };
-    let r = if script.as_str().contains("\\\n") {
-        interp.eval(&crate::join_continuations(script.as_str()))
-    } else {
-        interp.eval_value(&script)
-    };
+    let r = interp.eval_value(&runtime_script(&script));
     errorinfo::annotate(r, script.as_str(), "\"eval\" body", Some(argv))
+}
+
+/// A script built at run time, prepared as script files are ([`crate::rewrite_globals`]:
+/// continuations joined, `$ns::name` references rewritten); the value itself (and molt's
+/// parse of it) when there is nothing to change.
+pub(super) fn runtime_script(script: &Value) -> Value {
+    let s = script.as_str();
+    if !s.contains("\\\n") && !(s.contains('$') && s.contains("::")) {
+        return script.clone();
+    }
+    let r = crate::rewrite_globals(s);
+    if r == s {
+        script.clone()
+    } else {
+        Value::from(r)
+    }
 }
 
 /// Implements Tcl's `time command ?count?`: evaluates `command` `count` times (once by

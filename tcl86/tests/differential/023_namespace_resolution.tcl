@@ -87,3 +87,14 @@ proc pbody {} {
 }
 puts [info body pbody]
 puts [pbody]
+# qualified references in scripts built at run time (eval, uplevel, namespace eval)
+namespace eval rt { variable v 42 }
+set s "puts \$::rt::v"
+eval $s
+uplevel #0 $s
+namespace eval rt {puts "$v $rt::v"}
+namespace eval rt "puts \"\$v \$rt::v\""
+set t "puts \${::rt::v}"
+eval $t
+proc prt {} { set c "return \$::rt::v"; eval $c }
+puts [prt]
