@@ -21,7 +21,8 @@ pub fn cmd_eval(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
 /// parse of it) when there is nothing to change.
 pub(super) fn runtime_script(script: &Value) -> Value {
     let s = script.as_str();
-    if !s.contains("\\\n") && !(s.contains('$') && s.contains("::")) {
+    let qualified = s.contains('$') && s.contains("::");
+    if !qualified && !s.contains("\\\n") {
         return script.clone();
     }
     let r = crate::rewrite_globals(s);
