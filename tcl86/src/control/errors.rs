@@ -126,7 +126,7 @@ pub fn cmd_catch(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         }
     }
     if argv.len() >= 3 {
-        interp.set_var(&argv[2], value)?;
+        crate::with_qualified(interp, &argv[2], |i, n| i.set_var(n, value))?;
     }
     if argv.len() == 4 {
         let mut opts = vec![Value::from("-code"), Value::from(code.to_string())];
@@ -149,7 +149,8 @@ pub fn cmd_catch(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
                 opts.push(Value::from(error_line.to_string()));
             }
         }
-        interp.set_var(&argv[3], crate::tcl_list(opts))?;
+        let opts = crate::tcl_list(opts);
+        crate::with_qualified(interp, &argv[3], |i, n| i.set_var(n, opts))?;
     }
     Ok(Value::from(code.to_string()))
 }

@@ -21,3 +21,9 @@ puts $::errorInfo
 try { expr {1 + 1} } on ok {r o} { puts "$r [dict get $o -code] [dict get $o -level]" }
 catch {try { error inner } on break {} {}}; puts $::errorInfo
 catch {try { error inner2 } trap {FOO} {} {} finally {}}; puts $::errorInfo
+# catch into qualified variables
+namespace eval r {}
+catch {error boom} ::r::msg ::r::opts
+puts "$::r::msg [dict get $r::opts -code]"
+proc p {} { catch {expr {1/0}} ::r::m2; return $::r::m2 }
+puts [p]
