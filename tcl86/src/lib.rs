@@ -597,6 +597,16 @@ pub fn with_qualified<T>(
     }
 }
 
+/// Sets the variable `name` (qualified names reach namespace and global variables, see
+/// [`with_qualified`]).
+pub fn set_var_q(interp: &mut Interp, name: &Value, value: Value) -> Result<(), Exception> {
+    if name.as_str().contains("::") {
+        with_qualified(interp, name, |i, n| i.set_var(n, value))
+    } else {
+        interp.set_var(name, value)
+    }
+}
+
 /// Prepares script text for molt: joins backslash-newline continuations and rewrites
 /// `$::name` global references (see [`rewrite_globals`]).  Runners should pass top-level
 /// scripts through this before `Interp::eval`.

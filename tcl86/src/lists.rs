@@ -600,7 +600,7 @@ pub fn cmd_lassign(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
     }
     let l = argv[1].to_list()?;
     for (k, name) in argv[2..].iter().enumerate() {
-        interp.set_var(name, l.get(k).cloned().unwrap_or_else(Value::empty))?;
+        super::set_var_q(interp, name, l.get(k).cloned().unwrap_or_else(Value::empty))?;
     }
     let n = argv.len() - 2;
     Ok(Value::from(if n < l.len() { &l[n..] } else { &[] }))

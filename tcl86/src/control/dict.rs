@@ -6,6 +6,26 @@ use super::*;
 /// `append`, `lappend`, `merge`, `replace`, `keys`/`values` with a pattern, `filter`, `map`,
 /// `update`, `with`) and forwards the rest to molt's `dict`.
 pub fn cmd_dict(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    // The subcommands that take a variable: a qualified name reaches the namespace or
+    // global variable.
+    let takes_var = matches!(
+        argv.get(1).map(|v| v.as_str()),
+        Some("set" | "unset" | "append" | "lappend" | "incr" | "update" | "with")
+    );
+    match argv.get(2) {
+        Some(name) if takes_var && name.as_str().contains("::") => {
+            crate::with_qualified(interp, name, |interp, key| {
+                let mut a = argv.to_vec();
+                a[2] = key.clone();
+                dict_cmd(interp, &a)
+            })
+        }
+        _ => dict_cmd(interp, argv),
+    }
+}
+
+/// `dict`, its variable name resolved.
+fn dict_cmd(interp: &mut Interp, argv: &[Value]) -> MoltResult {
     if argv.len() < 2 {
         return wrong_args("dict subcommand ?arg ...?");
     }

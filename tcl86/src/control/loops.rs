@@ -37,7 +37,7 @@ pub(super) fn set_iteration(
                 .get(k * vars.len() + j)
                 .cloned()
                 .unwrap_or_else(Value::empty);
-            interp.set_var(v, val)?;
+            crate::set_var_q(interp, v, val)?;
         }
     }
     Ok(())
