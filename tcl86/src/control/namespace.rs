@@ -484,6 +484,15 @@ pub(super) fn proc_definition_key(name: &str) -> Result<String, Exception> {
     Ok(key)
 }
 
+/// The molt key a command renamed to `name` gets; its namespace is created if need be
+/// (as Tcl's `rename` does).
+pub(super) fn rename_target_key(name: &str) -> String {
+    let full = target_ns(name);
+    create_ns(&normalize(&tcl_qualifiers(&full)));
+    with_ns_state(|s| s.imports.remove(full.trim_start_matches("::")));
+    full.trim_start_matches("::").to_string()
+}
+
 /// Registers a command under its molt key and its `::`-qualified name.
 pub(super) fn add_command_key(interp: &mut Interp, key: &str, f: molt::CommandFunc) {
     with_ns_state(|s| {
@@ -627,9 +636,6 @@ fn link_local(interp: &mut Interp, local: &str, key: &str) {
 
 /// Implements Tcl's `variable ?name value ...? name ?value?`.
 pub fn cmd_variable(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
-    if argv.len() < 2 {
-        return wrong_args("variable ?name value...? name ?value?");
-    }
     let cur = current_namespace();
     let mut i = 1;
     while i < argv.len() {
@@ -1199,7 +1205,7 @@ fn ensemble(interp: &mut Interp, argv: &[Value]) -> MoltResult {
             while i < argv.len() {
                 let opt = argv[i].as_str();
                 let Some(v) = argv.get(i + 1) else {
-                    return err(&format!("value for \"{opt}\" missing"));
+                    return wrong_args("namespace ensemble create ?option value ...?");
                 };
                 if opt == "-command" {
                     name = target_ns(v.as_str());

@@ -227,8 +227,7 @@ pub fn cmd_rename(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
     let new_key = if argv[2].as_str().is_empty() {
         String::new()
     } else {
-        proc_definition_key(argv[2].as_str())
-            .unwrap_or_else(|_| argv[2].as_str().trim_start_matches("::").to_string())
+        rename_target_key(argv[2].as_str())
     };
     let new = new_key.as_str();
     if old_key.is_none() {
