@@ -2,7 +2,9 @@
 //! [`procs`](self) (`proc`, `apply`, `rename`), scopes (`global`, `upvar`, `uplevel`),
 //! exceptions (`return`, `error`, `catch`, `try`), script evaluation (`eval`, `subst`,
 //! `source`, `time`, `exit`, `update`), loops (`foreach`, `lmap`, `switch`), `info`,
-//! variables and arrays (`set`, `unset`, `array`) and `dict`.
+//! variables and arrays (`set`, `unset`, `array`), `dict`, [`namespace`] (`namespace`,
+//! `variable`, qualified names) and [`errorinfo`] (the source text and line of a failing
+//! command in `errorInfo`).
 //!
 //! This file holds what they share: the call-frame stack that emulates Tcl's levels on
 //! top of molt's scopes, variable snapshots, and the completion of `return` at a
