@@ -1870,6 +1870,46 @@ pub fn forget_ns_var(key: &str) {
     });
 }
 
+/// In a `namespace eval` body, the variables created since the body began (neither
+/// globals nor known namespace variables) are namespace variables: links to them are
+/// added so that the namespace variable is up to date before a procedure call or a
+/// qualified access (see [`flush_links`]).
+pub fn adopt_namespace_locals(interp: &mut Interp) {
+    if !in_namespace_eval_frame(interp) {
+        return;
+    }
+    let ns = current_namespace();
+    let linked: Vec<String> = current_links(interp)
+        .into_iter()
+        .map(|(l, _, _)| l)
+        .collect();
+    let created: Vec<String> = interp
+        .vars_in_local_scope()
+        .iter()
+        .map(|v| v.as_str().to_string())
+        .filter(|n| !linked.contains(n))
+        .collect();
+    if created.is_empty() {
+        return;
+    }
+    let level = interp.scope_level();
+    let mut created = created;
+    created.sort();
+    for n in &created {
+        note_ns_var(&format!("{}{}", member_prefix(&ns), n));
+    }
+    STATE.with(|st| {
+        if let Some(f) = st.borrow_mut().frames.last_mut() {
+            if f.real == level {
+                for n in created {
+                    let key = format!("{}{}", member_prefix(&ns), n);
+                    f.links.push((n, 0, key));
+                }
+            }
+        }
+    });
+}
+
 #[cfg(test)]
 mod tests {
     use super::{normalize, tcl_qualifiers, tcl_tail};

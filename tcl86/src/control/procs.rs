@@ -140,6 +140,7 @@ pub(super) fn run_body(
         return err(&proc_usage(usage_name, def));
     }
     // Make the caller's renamed `upvar` aliases visible to the callee.
+    adopt_namespace_locals(interp);
     let caller_links = STATE.with(|s| {
         s.borrow()
             .frames

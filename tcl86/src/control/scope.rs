@@ -19,6 +19,7 @@ pub(super) fn current_links(interp: &Interp) -> Vec<(String, usize, String)> {
 /// Writes the current frame's renamed `upvar` aliases back to their targets (so that a
 /// direct access to a target sees the alias's latest value).
 pub fn flush_links(interp: &mut Interp) {
+    adopt_namespace_locals(interp);
     let links = current_links(interp);
     if !links.is_empty() {
         copy_out_links(interp, &links);

@@ -24,3 +24,19 @@ puts [up3]
 proc vv::bump {} { variable a; incr a 100 }
 namespace eval vv { bump; puts $a; set a 7 }
 puts $vv::a
+# variables a namespace eval body creates are namespace variables at once
+namespace eval cfg {
+    set width 640
+    proc w {} { return $::cfg::width }
+    proc w2 {} { variable width; incr width; return $width }
+    puts [w]
+    puts [info exists ::cfg::width]
+    puts [w2]
+    puts $width
+    set width 5
+    puts [w]
+    lappend items a b
+    puts [llength $::cfg::items]
+}
+puts $cfg::width
+puts [lsort [info vars ::cfg::*]]
