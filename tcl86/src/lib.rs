@@ -769,7 +769,7 @@ pub fn run_script_file(interp: &mut Interp, script: &str, args: &[String]) -> i3
     };
     control::push_script(script);
     let result = eval_file_text(interp, &text);
-    let result = control::errorinfo::annotate(result, &text, &format!("file \"{script}\""), None);
+    let result = control::errorinfo::annotate_main(result, &text, script);
     io::flush_all();
     match result {
         Err(e) if e.code() == molt::ResultCode::Error => {

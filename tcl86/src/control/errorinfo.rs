@@ -24,6 +24,11 @@ struct SrcCmd {
     /// How deep in braced or bracketed words of the script it is (0: a command of the
     /// script itself).
     depth: usize,
+    /// Where it starts and ends in the script (characters).
+    start: usize,
+    end: usize,
+    /// The start of the command in whose bracketed word it is, if it is in one.
+    bracket_parent: Option<usize>,
 }
 
 thread_local! {
@@ -38,6 +43,7 @@ fn split(
     end: usize,
     lines: &[usize],
     depth: usize,
+    parent: Option<usize>,
     out: &mut Vec<SrcCmd>,
 ) {
     let mut i = start;
@@ -82,7 +88,7 @@ fn split(
             }
             if i < end && s[i] == '{' {
                 let close = crate::find_close_brace(&s[..end], i).unwrap_or(end - 1);
-                split(s, i + 1, close, lines, depth + 1, out);
+                split(s, i + 1, close, lines, depth + 1, None, out);
                 i = close + 1;
             } else if i < end && s[i] == '"' {
                 i += 1;
@@ -91,7 +97,7 @@ fn split(
                         i += 1;
                     } else if s[i] == '[' {
                         let close = crate::find_close_bracket(&s[..end], i).unwrap_or(end - 1);
-                        split(s, i + 1, close, lines, depth + 1, out);
+                        split(s, i + 1, close, lines, depth + 1, Some(cmd_start), out);
                         i = close;
                     }
                     i += 1;
@@ -103,7 +109,7 @@ fn split(
                         '\\' => i += 1,
                         '[' => {
                             let close = crate::find_close_bracket(&s[..end], i).unwrap_or(end - 1);
-                            split(s, i + 1, close, lines, depth + 1, out);
+                            split(s, i + 1, close, lines, depth + 1, Some(cmd_start), out);
                             i = close;
                         }
                         '$' if i + 1 < end && s[i + 1] == '{' => {
@@ -126,6 +132,9 @@ fn split(
             text: s[cmd_start..te].iter().collect(),
             words,
             depth,
+            start: cmd_start,
+            end: te,
+            bracket_parent: parent,
         });
     }
 }
@@ -143,7 +152,7 @@ fn commands(script: &str) -> Vec<SrcCmd> {
     }
     lines.push(l);
     let mut out = Vec::new();
-    split(&s, 0, s.len(), &lines, 0, &mut out);
+    split(&s, 0, s.len(), &lines, 0, None, &mut out);
     out
 }
 
@@ -357,6 +366,85 @@ pub fn annotate(r: MoltResult, script: &str, what: &str, argv: Option<&[Value]>)
     }
 }
 
+/// [`annotate`] for the main script of a run (`tclsh script.tcl`), which Tcl evaluates
+/// without compiling it: a failing command in a bracketed word is followed by the commands
+/// around it (`invoked from within "puts [p]"`) before the `(file "x.tcl" line N)`.
+pub fn annotate_main(r: MoltResult, script: &str, file: &str) -> MoltResult {
+    match r {
+        Err(e) if e.code() == ResultCode::Error => {
+            let (mut e, mut line) = locate(e, script);
+            let info = e.error_info().as_str().to_string();
+            if let Some(q) = info.rfind("\n\"") {
+                let quoted = info[q + 2..].strip_suffix('"').unwrap_or(&info[q + 2..]);
+                let cmds = commands(script);
+                // The error reached the top level: its command is one of the script's own,
+                // or in brackets of one (not in a braced body).
+                let top = |c: &SrcCmd| {
+                    let mut c = c;
+                    loop {
+                        if c.depth == 0 {
+                            return true;
+                        }
+                        let Some(p) = c.bracket_parent else {
+                            return false;
+                        };
+                        match cmds.iter().find(|o| o.start == p) {
+                            Some(o) => c = o,
+                            None => return false,
+                        }
+                    }
+                };
+                let c0 = cmds
+                    .iter()
+                    .find(|c| logged(&c.text) == quoted && top(c))
+                    .or_else(|| {
+                        cmds.iter()
+                            .find(|c| logged(&c.text) == quoted && c.line == line)
+                    });
+                if let Some(c0) = c0 {
+                    // The commands around it that the uncompiled main script evaluates.
+                    let mut outer: Vec<&SrcCmd> = cmds
+                        .iter()
+                        .filter(|o| {
+                            top(o)
+                                && o.start <= c0.start
+                                && o.end >= c0.end
+                                && (o.start, o.end) != (c0.start, c0.end)
+                        })
+                        .collect();
+                    outer.sort_by_key(|o| o.end - o.start);
+                    line = if top(c0) {
+                        c0.line
+                    } else {
+                        // In the body of a loop run from the main script: Tcl names it.
+                        if let Some(o) = outer.first() {
+                            let loops = ["foreach", "while", "for", "lmap"];
+                            if let (Some(w), Some(body)) = (o.words.first(), o.words.last()) {
+                                if loops.contains(&w.as_str()) && body.starts_with('{') {
+                                    let at = o.text.rfind(body.as_str()).unwrap_or(0);
+                                    let first = o.line + o.text[..at].matches('\n').count();
+                                    e.add_error_info(&format!(
+                                        "    (\"{w}\" body line {})",
+                                        c0.line + 1 - first.min(c0.line)
+                                    ));
+                                }
+                            }
+                        }
+                        outer.first().map(|o| o.line).unwrap_or(line)
+                    };
+                    for o in outer {
+                        e.add_error_info("    invoked from within");
+                        e.add_error_info(&format!("\"{}\"", logged(&o.text)));
+                    }
+                }
+            }
+            e.add_error_info(&format!("    (file \"{file}\" line {line})"));
+            Err(e)
+        }
+        r => r,
+    }
+}
+
 /// [`locate`] only: fixes the quoted command of an error in `script`.
 pub fn fix(r: MoltResult, script: &str) -> MoltResult {
     match r {
@@ -507,6 +595,30 @@ mod tests {
         assert!(cmds
             .iter()
             .any(|c| c.text == "set y [expr {$x * 2}]" && c.line == 2));
+    }
+
+    /// The trace of an uncaught error in a main script, as `run_script_file` prints it.
+    fn main_trace(script: &str) -> String {
+        let mut interp = molt::Interp::new();
+        crate::install(&mut interp);
+        let r = crate::eval_file_text(&mut interp, script);
+        match annotate_main(r, script, "m.tcl") {
+            Err(e) => e.error_info().as_str().to_string(),
+            Ok(_) => "no error".into(),
+        }
+    }
+
+    #[test]
+    fn main_script_traces_match_tclsh() {
+        // Verified with tclsh 8.6.13.
+        assert_eq!(
+            main_trace("proc p {} { error boom }\nputs [p]\n"),
+            "boom\n    while executing\n\"error boom \"\n    (procedure \"p\" line 1)\n    invoked from within\n\"p\"\n    invoked from within\n\"puts [p]\"\n    (file \"m.tcl\" line 2)"
+        );
+        assert_eq!(
+            main_trace("foreach i {1 2} {\n  if {$i == 2} {\n    puts [expr {$i / 0}]\n  }\n}\n"),
+            "divide by zero\n    while executing\n\"expr {$i / 0}\"\n    (\"foreach\" body line 3)\n    invoked from within\n\"foreach i {1 2} {\n  if {$i == 2} {\n    puts [expr {$i / 0}]\n  }\n}\"\n    (file \"m.tcl\" line 1)"
+        );
     }
 
     #[test]
