@@ -60,7 +60,9 @@ macro_rules! guarded {
 
 /// Registers the Tcl 8.6 compatibility commands in `interp`, replacing molt's own versions
 /// where they differ from Tcl, and sets `tcl_version`, `tcl_patchLevel`, `tcl_platform` and
-/// `errorCode`/`errorInfo`.
+/// `errorCode`/`errorInfo`. Each command is also registered as `::name` (the global
+/// command reached from any namespace, see [`control::namespace`]); a host that replaces
+/// one of them afterwards should replace its `::name` too.
 pub fn install(interp: &mut Interp) {
     let cmds: &[(&str, molt::CommandFunc)] = &[
         ("expr", guarded!(expr::cmd_expr)),
