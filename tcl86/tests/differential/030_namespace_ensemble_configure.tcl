@@ -31,3 +31,17 @@ puts [e b]
 namespace eval e { puts [b] }
 puts [e::b]
 catch {e a}; puts $::errorInfo
+# nested ensembles
+namespace eval na {
+  namespace eval b { namespace export x; proc x {} {return x}; namespace ensemble create }
+  namespace export b y
+  proc y {args} { return "y $args" }
+  namespace ensemble create
+}
+puts [na b x]
+puts [na y 1 2]
+puts [catch {na b z} m]; puts $m
+puts [namespace ensemble exists na::b]
+namespace eval c { namespace import ::na::y }
+puts [c::y 3]
+puts [info commands ::na::*]
