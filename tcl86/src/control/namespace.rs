@@ -53,6 +53,28 @@ use std::collections::BTreeSet;
 /// The prefix of the molt name under which a shadowed global command waits.
 const STASH: &str = "\u{1}ns-shadowed\u{1}";
 
+/// The creations and deletions of a kind of hash-table entry (see [`hash_order`]).
+#[derive(Default)]
+struct HashLog {
+    /// (name, created?) in order.
+    events: Vec<(String, bool)>,
+    /// The names that exist now.
+    alive: BTreeSet<String>,
+}
+
+impl HashLog {
+    fn created(&mut self, name: &str) {
+        if self.alive.insert(name.to_string()) {
+            self.events.push((name.to_string(), true));
+        }
+    }
+    fn deleted(&mut self, name: &str) {
+        if self.alive.remove(name) {
+            self.events.push((name.to_string(), false));
+        }
+    }
+}
+
 /// An ensemble's configuration (`namespace ensemble create|configure`).
 #[derive(Clone)]
 struct Ensemble {
@@ -86,11 +108,12 @@ struct NsState {
     ensembles: HashMap<String, Ensemble>,
     /// Variables declared with `variable name` (no value): molt keys.
     declared: BTreeSet<String>,
-    /// The molt keys of the commands created through this module, in creation order (for
-    /// Tcl's hash-table order of a namespace's commands).
-    cmd_order: Vec<String>,
-    /// The molt keys of namespace variables, in creation order (as far as seen here).
-    var_order: Vec<String>,
+    /// Creations (`true`) and deletions of namespaces, of the commands made through this
+    /// module and of namespace variables (as far as seen here), in order: replayed into a
+    /// simulated Tcl hash table for the order Tcl lists them in.
+    ns_events: HashLog,
+    cmd_events: HashLog,
+    var_events: HashLog,
     /// The molt scope levels of the `namespace eval` frames in progress.
     eval_levels: Vec<usize>,
     /// Bumped whenever commands are created, renamed or deleted through this module.
@@ -111,8 +134,15 @@ impl Default for NsState {
             paths: HashMap::new(),
             ensembles: HashMap::new(),
             declared: BTreeSet::new(),
-            cmd_order: Vec::new(),
-            var_order: Vec::new(),
+            ns_events: {
+                let mut log = HashLog::default();
+                for n in ["::tcl", "::oo", "::zlib"] {
+                    log.created(n);
+                }
+                log
+            },
+            cmd_events: HashLog::default(),
+            var_events: HashLog::default(),
             eval_levels: Vec::new(),
             generation: 0,
             alias_cache: HashMap::new(),
@@ -189,6 +219,7 @@ fn create_ns(ns: &str) {
     with_ns_state(|s| {
         if !s.spaces.iter().any(|n| n == ns) {
             s.spaces.push(ns.to_string());
+            s.ns_events.created(ns);
         }
     });
 }
@@ -495,15 +526,16 @@ pub(super) fn rename_target_key(name: &str) -> String {
 
 /// Registers a command under its molt key and its `::`-qualified name.
 pub(super) fn add_command_key(interp: &mut Interp, key: &str, f: molt::CommandFunc) {
-    with_ns_state(|s| {
-        if !s.cmd_order.iter().any(|k| k == key) {
-            s.cmd_order.push(key.to_string());
-        }
-    });
+    with_ns_state(|s| s.cmd_events.created(key));
     with_plain_commands(interp, |interp| {
         interp.add_command(key, f);
         interp.add_command(&qualify_key(key), f);
     });
+}
+
+/// Notes that the command `key` went away by a rename (for the listing order).
+pub(super) fn command_gone(key: &str) {
+    with_ns_state(|s| s.cmd_events.deleted(key));
 }
 
 /// Removes a command registered with [`add_command_key`] (and its `::` name).
@@ -520,7 +552,7 @@ pub(super) fn remove_command_key(interp: &mut Interp, key: &str) {
     with_ns_state(|s| {
         s.imports.remove(key);
         s.ensembles.remove(key);
-        s.cmd_order.retain(|k| k != key);
+        s.cmd_events.deleted(key);
         s.generation += 1;
     });
 }
@@ -897,20 +929,7 @@ fn ordered_direct_commands(interp: &Interp, ns: &str) -> Vec<String> {
         return present;
     }
     let prefix = member_prefix(ns);
-    let mut order: Vec<String> = with_ns_state(|s| {
-        s.cmd_order
-            .iter()
-            .filter_map(|k| k.strip_prefix(&prefix))
-            .filter(|t| !t.contains("::") && present.iter().any(|p| p == t))
-            .map(str::to_string)
-            .collect()
-    });
-    for t in &present {
-        if !order.contains(t) {
-            order.push(t.clone());
-        }
-    }
-    hash_order(order)
+    with_ns_state(|s| hash_order(&s.cmd_events, &prefix, present))
 }
 
 /// The commands directly in `ns` (tails).
@@ -1036,20 +1055,7 @@ pub(super) fn info_vars_qualified(interp: &Interp, pattern: Option<&Value>) -> O
         } else {
             let tails = ns_var_tails(interp, &ns);
             let prefix = member_prefix(&ns);
-            let mut order: Vec<String> = with_ns_state(|s| {
-                s.var_order
-                    .iter()
-                    .filter_map(|k| k.strip_prefix(&prefix))
-                    .filter(|t| tails.iter().any(|x| x == t))
-                    .map(str::to_string)
-                    .collect()
-            });
-            for t in tails {
-                if !order.contains(&t) {
-                    order.push(t);
-                }
-            }
-            hash_order(order)
+            with_ns_state(|s| hash_order(&s.var_events, &prefix, tails))
         };
         for t in names {
             if glob_match(&tail, &t, false) {
@@ -1114,8 +1120,29 @@ fn delete_ns(interp: &mut Interp, ns: &str) {
         s.imports
             .retain(|k, v| !k.starts_with(&prefix) && !v.starts_with(&prefix));
         s.ensembles.retain(|k, _| !k.starts_with(&prefix));
-        s.cmd_order.retain(|k| !k.starts_with(&prefix));
-        s.var_order.retain(|k| !k.starts_with(&prefix));
+        let gone: Vec<String> = s
+            .cmd_events
+            .alive
+            .iter()
+            .filter(|k| k.starts_with(&prefix))
+            .cloned()
+            .collect();
+        for k in gone {
+            s.cmd_events.deleted(&k);
+        }
+        let gone: Vec<String> = s
+            .var_events
+            .alive
+            .iter()
+            .filter(|k| k.starts_with(&prefix))
+            .cloned()
+            .collect();
+        for k in gone {
+            s.var_events.deleted(&k);
+        }
+        for c in &children {
+            s.ns_events.deleted(c);
+        }
         for c in &children {
             s.exports.remove(c);
             s.paths.remove(c);
@@ -1437,8 +1464,14 @@ pub fn cmd_namespace(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltR
                     .cloned()
                     .collect()
             });
-            let kids: Vec<Value> = hash_order(kids)
-                .into_iter()
+            let prefix = if ns == "::" { "::".to_string() } else { format!("{ns}::") };
+            let kids: Vec<Value> = with_ns_state(|s| {
+                let tails: Vec<String> =
+                    kids.iter().map(|k| k[prefix.len()..].to_string()).collect();
+                hash_order(&s.ns_events, &prefix, tails)
+            })
+            .into_iter()
+            .map(|t| format!("{prefix}{t}"))
                 .filter(|c| pat.as_ref().map(|p| glob_match(p, c, false)).unwrap_or(true))
                 .map(Value::from)
                 .collect();
@@ -1638,28 +1671,53 @@ fn which_variable(interp: &mut Interp, name: &str) -> String {
     String::new()
 }
 
-/// Names (created in this order) in the order a Tcl hash table keyed by their tails
-/// lists them: new entries go to the head of their bucket, and the table grows four
-/// times when it holds three entries a bucket (as for array keys).
-fn hash_order(names: Vec<String>) -> Vec<String> {
+/// The members `present` (tails) of the table of names starting with `prefix` (a
+/// namespace's children, commands or variables) in the order Tcl's hash table lists them:
+/// the logged creations and deletions are replayed — a new entry goes to the head of its
+/// bucket, the table grows four times when it holds three entries a bucket and never
+/// shrinks (as for array keys). Members the log does not know come last, in name order.
+fn hash_order(log: &HashLog, prefix: &str, present: Vec<String>) -> Vec<String> {
     let mut buckets: Vec<Vec<String>> = vec![Vec::new(); 4];
     let mut count = 0;
-    for k in names {
+    for (name, created) in &log.events {
+        let Some(t) = name.strip_prefix(prefix) else {
+            continue;
+        };
+        if t.contains("::") || t.is_empty() {
+            continue;
+        }
         let n = buckets.len();
-        buckets[(tcl_hash(&tcl_tail(&k)) as usize) & (n - 1)].insert(0, k);
-        count += 1;
-        if count >= buckets.len() * 3 {
-            let mut nb: Vec<Vec<String>> = vec![Vec::new(); buckets.len() * 4];
-            let m = nb.len() - 1;
-            for chain in &buckets {
-                for k in chain {
-                    nb[(tcl_hash(&tcl_tail(k)) as usize) & m].insert(0, k.clone());
-                }
+        let b = (tcl_hash(t) as usize) & (n - 1);
+        if *created {
+            if buckets[b].iter().any(|x| x == t) {
+                continue;
             }
-            buckets = nb;
+            buckets[b].insert(0, t.to_string());
+            count += 1;
+            if count >= buckets.len() * 3 {
+                let mut nb: Vec<Vec<String>> = vec![Vec::new(); buckets.len() * 4];
+                let m = nb.len() - 1;
+                for chain in &buckets {
+                    for k in chain {
+                        nb[(tcl_hash(k) as usize) & m].insert(0, k.clone());
+                    }
+                }
+                buckets = nb;
+            }
+        } else if let Some(p) = buckets[b].iter().position(|x| x == t) {
+            buckets[b].remove(p);
+            count -= 1;
         }
     }
-    buckets.into_iter().flatten().collect()
+    let mut out: Vec<String> = buckets
+        .into_iter()
+        .flatten()
+        .filter(|t| present.contains(t))
+        .collect();
+    let mut rest: Vec<String> = present.into_iter().filter(|t| !out.contains(t)).collect();
+    rest.sort();
+    out.extend(rest);
+    out
 }
 
 /// The namespace of a lambda term (`apply`): its third element, relative to the global
@@ -1852,11 +1910,7 @@ pub fn note_ns_var(key: &str) {
     if !base.contains("::") {
         return;
     }
-    with_ns_state(|s| {
-        if !s.var_order.iter().any(|k| k == base) {
-            s.var_order.push(base.to_string());
-        }
-    });
+    with_ns_state(|s| s.var_events.created(base));
 }
 
 /// Records that the namespace variable `key` was unset.
@@ -1865,7 +1919,7 @@ pub fn forget_ns_var(key: &str) {
         return;
     }
     with_ns_state(|s| {
-        s.var_order.retain(|k| k != key);
+        s.var_events.deleted(key);
         s.declared.remove(key);
     });
 }

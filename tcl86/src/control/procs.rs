@@ -258,6 +258,7 @@ pub fn cmd_rename(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
                 interp.remove_command(&q);
             }
         });
+        command_gone(old);
         if let Some(d) = def {
             STATE.with(|s| s.borrow_mut().procs.insert(new.to_string(), d));
             add_command_key(interp, new, call_proc);
