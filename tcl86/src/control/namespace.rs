@@ -64,7 +64,8 @@ struct HashLog {
 
 impl HashLog {
     fn created(&mut self, name: &str) {
-        if self.alive.insert(name.to_string()) {
+        if !self.alive.contains(name) {
+            self.alive.insert(name.to_string());
             self.events.push((name.to_string(), true));
         }
     }
