@@ -53,25 +53,65 @@ use std::collections::BTreeSet;
 /// The prefix of the molt name under which a shadowed global command waits.
 const STASH: &str = "\u{1}ns-shadowed\u{1}";
 
-/// The creations and deletions of a kind of hash-table entry (see [`hash_order`]).
+/// Simulated Tcl hash tables of one kind of entry (namespaces' children, commands or
+/// variables), one per namespace, for the order Tcl lists them in (see [`hash_order`]).
 #[derive(Default)]
 struct HashLog {
-    /// (name, created?) in order.
-    events: Vec<(String, bool)>,
+    /// Per table (the members' common prefix, `::a::` or `a::`): its buckets of tails
+    /// (each chain from its head) and its number of entries.
+    tables: HashMap<String, (Vec<Vec<String>>, usize)>,
     /// The names that exist now.
     alive: BTreeSet<String>,
 }
 
 impl HashLog {
-    fn created(&mut self, name: &str) {
-        if !self.alive.contains(name) {
-            self.alive.insert(name.to_string());
-            self.events.push((name.to_string(), true));
+    /// Splits a name into its table's prefix and its tail.
+    fn split(name: &str) -> (&str, &str) {
+        match name.rfind("::") {
+            Some(p) => (&name[..p + 2], &name[p + 2..]),
+            None => ("", name),
         }
     }
+
+    /// A new entry goes to the head of its bucket; the table grows four times when it
+    /// holds three entries a bucket, and never shrinks (Tcl's rules).
+    fn created(&mut self, name: &str) {
+        if self.alive.contains(name) {
+            return;
+        }
+        self.alive.insert(name.to_string());
+        let (prefix, tail) = Self::split(name);
+        let (buckets, count) = self
+            .tables
+            .entry(prefix.to_string())
+            .or_insert_with(|| (vec![Vec::new(); 4], 0));
+        let n = buckets.len();
+        buckets[(tcl_hash(tail) as usize) & (n - 1)].insert(0, tail.to_string());
+        *count += 1;
+        if *count >= buckets.len() * 3 {
+            let mut nb: Vec<Vec<String>> = vec![Vec::new(); buckets.len() * 4];
+            let m = nb.len() - 1;
+            for chain in buckets.iter() {
+                for k in chain {
+                    nb[(tcl_hash(k) as usize) & m].insert(0, k.clone());
+                }
+            }
+            *buckets = nb;
+        }
+    }
+
     fn deleted(&mut self, name: &str) {
-        if self.alive.remove(name) {
-            self.events.push((name.to_string(), false));
+        if !self.alive.remove(name) {
+            return;
+        }
+        let (prefix, tail) = Self::split(name);
+        if let Some((buckets, count)) = self.tables.get_mut(prefix) {
+            let n = buckets.len();
+            let b = &mut buckets[(tcl_hash(tail) as usize) & (n - 1)];
+            if let Some(p) = b.iter().position(|x| x == tail) {
+                b.remove(p);
+                *count -= 1;
+            }
         }
     }
 }
@@ -109,12 +149,11 @@ struct NsState {
     ensembles: HashMap<String, Ensemble>,
     /// Variables declared with `variable name` (no value): molt keys.
     declared: BTreeSet<String>,
-    /// Creations (`true`) and deletions of namespaces, of the commands made through this
-    /// module and of namespace variables (as far as seen here), in order: replayed into a
-    /// simulated Tcl hash table for the order Tcl lists them in.
-    ns_events: HashLog,
-    cmd_events: HashLog,
-    var_events: HashLog,
+    /// Simulated hash tables of namespaces, of the commands made through this module and
+    /// of namespace variables (as far as seen here), for the order Tcl lists them in.
+    ns_table: HashLog,
+    cmd_table: HashLog,
+    var_table: HashLog,
     /// The molt scope levels of the `namespace eval` frames in progress.
     eval_levels: Vec<usize>,
     /// Bumped whenever commands are created, renamed or deleted through this module.
@@ -135,15 +174,15 @@ impl Default for NsState {
             paths: HashMap::new(),
             ensembles: HashMap::new(),
             declared: BTreeSet::new(),
-            ns_events: {
+            ns_table: {
                 let mut log = HashLog::default();
                 for n in ["::tcl", "::oo", "::zlib"] {
                     log.created(n);
                 }
                 log
             },
-            cmd_events: HashLog::default(),
-            var_events: HashLog::default(),
+            cmd_table: HashLog::default(),
+            var_table: HashLog::default(),
             eval_levels: Vec::new(),
             generation: 0,
             alias_cache: HashMap::new(),
@@ -220,7 +259,7 @@ fn create_ns(ns: &str) {
     with_ns_state(|s| {
         if !s.spaces.iter().any(|n| n == ns) {
             s.spaces.push(ns.to_string());
-            s.ns_events.created(ns);
+            s.ns_table.created(ns);
         }
     });
 }
@@ -527,7 +566,7 @@ pub(super) fn rename_target_key(name: &str) -> String {
 
 /// Registers a command under its molt key and its `::`-qualified name.
 pub(super) fn add_command_key(interp: &mut Interp, key: &str, f: molt::CommandFunc) {
-    with_ns_state(|s| s.cmd_events.created(key));
+    with_ns_state(|s| s.cmd_table.created(key));
     with_plain_commands(interp, |interp| {
         interp.add_command(key, f);
         interp.add_command(&qualify_key(key), f);
@@ -536,7 +575,7 @@ pub(super) fn add_command_key(interp: &mut Interp, key: &str, f: molt::CommandFu
 
 /// Notes that the command `key` went away by a rename (for the listing order).
 pub(super) fn command_gone(key: &str) {
-    with_ns_state(|s| s.cmd_events.deleted(key));
+    with_ns_state(|s| s.cmd_table.deleted(key));
 }
 
 /// Removes a command registered with [`add_command_key`] (and its `::` name).
@@ -553,7 +592,7 @@ pub(super) fn remove_command_key(interp: &mut Interp, key: &str) {
     with_ns_state(|s| {
         s.imports.remove(key);
         s.ensembles.remove(key);
-        s.cmd_events.deleted(key);
+        s.cmd_table.deleted(key);
         s.generation += 1;
     });
 }
@@ -930,7 +969,7 @@ fn ordered_direct_commands(interp: &Interp, ns: &str) -> Vec<String> {
         return present;
     }
     let prefix = member_prefix(ns);
-    with_ns_state(|s| hash_order(&s.cmd_events, &prefix, present))
+    with_ns_state(|s| hash_order(&s.cmd_table, &prefix, present))
 }
 
 /// The commands directly in `ns` (tails).
@@ -1056,7 +1095,7 @@ pub(super) fn info_vars_qualified(interp: &Interp, pattern: Option<&Value>) -> O
         } else {
             let tails = ns_var_tails(interp, &ns);
             let prefix = member_prefix(&ns);
-            with_ns_state(|s| hash_order(&s.var_events, &prefix, tails))
+            with_ns_state(|s| hash_order(&s.var_table, &prefix, tails))
         };
         for t in names {
             if glob_match(&tail, &t, false) {
@@ -1122,27 +1161,27 @@ fn delete_ns(interp: &mut Interp, ns: &str) {
             .retain(|k, v| !k.starts_with(&prefix) && !v.starts_with(&prefix));
         s.ensembles.retain(|k, _| !k.starts_with(&prefix));
         let gone: Vec<String> = s
-            .cmd_events
+            .cmd_table
             .alive
             .iter()
             .filter(|k| k.starts_with(&prefix))
             .cloned()
             .collect();
         for k in gone {
-            s.cmd_events.deleted(&k);
+            s.cmd_table.deleted(&k);
         }
         let gone: Vec<String> = s
-            .var_events
+            .var_table
             .alive
             .iter()
             .filter(|k| k.starts_with(&prefix))
             .cloned()
             .collect();
         for k in gone {
-            s.var_events.deleted(&k);
+            s.var_table.deleted(&k);
         }
         for c in &children {
-            s.ns_events.deleted(c);
+            s.ns_table.deleted(c);
         }
         for c in &children {
             s.exports.remove(c);
@@ -1469,7 +1508,7 @@ pub fn cmd_namespace(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltR
             let kids: Vec<Value> = with_ns_state(|s| {
                 let tails: Vec<String> =
                     kids.iter().map(|k| k[prefix.len()..].to_string()).collect();
-                hash_order(&s.ns_events, &prefix, tails)
+                hash_order(&s.ns_table, &prefix, tails)
             })
             .into_iter()
             .map(|t| format!("{prefix}{t}"))
@@ -1672,49 +1711,19 @@ fn which_variable(interp: &mut Interp, name: &str) -> String {
     String::new()
 }
 
-/// The members `present` (tails) of the table of names starting with `prefix` (a
-/// namespace's children, commands or variables) in the order Tcl's hash table lists them:
-/// the logged creations and deletions are replayed — a new entry goes to the head of its
-/// bucket, the table grows four times when it holds three entries a bucket and never
-/// shrinks (as for array keys). Members the log does not know come last, in name order.
+/// The members `present` (tails) of the table `prefix` (a namespace's children, commands
+/// or variables) in the order Tcl's hash table lists them (see [`HashLog`]); members it
+/// does not know come last, in name order.
 fn hash_order(log: &HashLog, prefix: &str, present: Vec<String>) -> Vec<String> {
-    let mut buckets: Vec<Vec<String>> = vec![Vec::new(); 4];
-    let mut count = 0;
-    for (name, created) in &log.events {
-        let Some(t) = name.strip_prefix(prefix) else {
-            continue;
-        };
-        if t.contains("::") || t.is_empty() {
-            continue;
-        }
-        let n = buckets.len();
-        let b = (tcl_hash(t) as usize) & (n - 1);
-        if *created {
-            if buckets[b].iter().any(|x| x == t) {
-                continue;
-            }
-            buckets[b].insert(0, t.to_string());
-            count += 1;
-            if count >= buckets.len() * 3 {
-                let mut nb: Vec<Vec<String>> = vec![Vec::new(); buckets.len() * 4];
-                let m = nb.len() - 1;
-                for chain in &buckets {
-                    for k in chain {
-                        nb[(tcl_hash(k) as usize) & m].insert(0, k.clone());
-                    }
-                }
-                buckets = nb;
-            }
-        } else if let Some(p) = buckets[b].iter().position(|x| x == t) {
-            buckets[b].remove(p);
-            count -= 1;
-        }
-    }
-    let mut out: Vec<String> = buckets
-        .into_iter()
-        .flatten()
-        .filter(|t| present.contains(t))
-        .collect();
+    let mut out: Vec<String> = match log.tables.get(prefix) {
+        Some((buckets, _)) => buckets
+            .iter()
+            .flatten()
+            .filter(|t| present.contains(t))
+            .cloned()
+            .collect(),
+        None => Vec::new(),
+    };
     let mut rest: Vec<String> = present.into_iter().filter(|t| !out.contains(t)).collect();
     rest.sort();
     out.extend(rest);
@@ -1911,7 +1920,7 @@ pub fn note_ns_var(key: &str) {
     if !base.contains("::") {
         return;
     }
-    with_ns_state(|s| s.var_events.created(base));
+    with_ns_state(|s| s.var_table.created(base));
 }
 
 /// Records that the namespace variable `key` was unset.
@@ -1920,7 +1929,7 @@ pub fn forget_ns_var(key: &str) {
         return;
     }
     with_ns_state(|s| {
-        s.var_events.deleted(key);
+        s.var_table.deleted(key);
         s.declared.remove(key);
     });
 }
