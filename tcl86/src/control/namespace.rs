@@ -5,8 +5,8 @@
 //! variable scopes:
 //!
 //! * **Names.** The command `::a::b::cmd` is the molt command `a::b::cmd` (a global command
-//!   `::cmd` is just `cmd`); procedures are also registered under their `::`-qualified
-//!   name so that `::a::b::cmd` can be called. The variable `::a::x` is the molt global
+//!   `::cmd` is just `cmd`); every procedure and builtin is also registered under its
+//!   `::`-qualified name so that `::a::b::cmd` and `::set` can be called. The variable `::a::x` is the molt global
 //!   variable `a::x`. molt's parser does not read `$a::x`, so script text is rewritten to
 //!   `[::set a::x]` ([`crate::rewrite_globals`]), and `set`, `info exists`, `expr` etc. resolve
 //!   qualified names (relative ones first in the current namespace, as Tcl does).
@@ -25,7 +25,7 @@
 //!   `namespace eval` runs in a frame of its own (one level up, as in Tcl) in which every
 //!   global variable is visible and every variable of the namespace shadows the global of
 //!   the same name; a variable that it creates which is neither becomes a namespace
-//!   variable (Tcl 8.6's rules).
+//!   variable (Tcl 8.6's rules) — before the next procedure call or qualified access.
 //! * **Frames.** A `namespace eval` body is one Tcl level up (`info level`, `uplevel`),
 //!   `global` does nothing in it and it has no `info locals`, as in Tcl.
 //! * **Introspection.** `info commands`/`procs`/`vars` with a qualified pattern list that
@@ -43,8 +43,8 @@
 //! too; the global namespace's `info commands`/`procs`/`vars` list in name order, not
 //! Tcl's hash order (a namespace's commands and variables follow Tcl's order, as far as
 //! their creation order is known: variables made by a `namespace eval` body count as
-//! created in name order);
-//! ensembles' `-parameters` and `-unknown` are kept but not used; traces,
+//! created in name order); `upvar` into a `namespace eval` frame is allowed where Tcl
+//! refuses it; ensembles' `-parameters` and `-unknown` are kept but not used; traces,
 //! `namespace unknown` and `-errorstack` are not implemented.
 
 use super::*;
