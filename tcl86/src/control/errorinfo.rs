@@ -10,6 +10,14 @@
 //! line within the script. A quoted command that is already source text (found verbatim
 //! in the script, or fixed before) is left as it is. When two commands of a script fit
 //! equally, the first is taken.
+//!
+//! Also: errors molt raises without any trace (an unknown command, a variable that cannot
+//! be read while substituting) get the `while executing` of the command that raised them;
+//! errors of constant expressions are logged `invoked from within`, after `(parsing
+//! expression ...)` for syntax errors, as Tcl's compiler logs them; `catch` and `try`
+//! give `-errorline`; and the main script of a run ([`annotate_main`]) is traced as tclsh
+//! traces its uncompiled top level (the commands around a failing bracketed one, a loop's
+//! `("foreach" body line N)`).
 
 use super::*;
 
