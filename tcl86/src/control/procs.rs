@@ -251,11 +251,13 @@ pub fn cmd_rename(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
         let is_proc = def.is_some();
         with_plain_commands(interp, |interp| {
             interp.rename_command(old, new);
-            // A procedure's `::name` goes with it; a builtin's stays (the rewritten
-            // `$::name` references call `::set`).
+            // A procedure's `::name` goes with it (it gets a new one below); a builtin's
+            // is renamed too, but `::set` stays (the rewritten `$::name` references call it).
             let q = format!("::{old}");
             if is_proc && interp.has_command(&q) {
                 interp.remove_command(&q);
+            } else if old != "set" && interp.has_command(&q) {
+                interp.rename_command(&q, &format!("::{new}"));
             }
         });
         command_gone(old);
