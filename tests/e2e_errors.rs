@@ -276,7 +276,8 @@ fn an_uncaught_error_in_a_proc_prints_the_stack() {
     assert_eq!(stack[1], "    while executing", "{err}");
     for want in [
         "    (procedure \"inner\" line",
-        "\"inner 3\"",
+        // As tclsh quotes it: the body `{ inner 3 }` ends with a blank.
+        "\"inner 3 \"",
         "    (procedure \"outer\" line 1)",
         "\"outer\"",
         "    (file \"stack.tcl\" line 5)",
@@ -309,5 +310,59 @@ fn a_file_with_two_volumes_says_which_it_loads() {
         let loaded = err.find("Dataset two_volumes_12cubed.hdf loaded").unwrap();
         let error = err.find("Tcl error: data_info").unwrap();
         assert!(note < loaded && loaded < error, "{err}");
+    }
+}
+
+/// The trace of an uncaught error is tclsh's, line for line, after the `Tcl error: `
+/// label of its first line (and without the renderer's own log lines): the failing
+/// command as written, the line within each procedure, the commands around a bracketed
+/// call, a loop body's line, `source` and `uplevel`. Checked against the installed
+/// `tclsh` (skipped with a note without one, unless `VFLEET_REQUIRE_TCLSH=1`).
+#[test]
+fn an_uncaught_errors_trace_is_tclshs() {
+    let have = std::process::Command::new("sh")
+        .args(["-c", "command -v tclsh"])
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false);
+    if !have {
+        assert!(
+            std::env::var("VFLEET_REQUIRE_TCLSH").as_deref() != Ok("1"),
+            "VFLEET_REQUIRE_TCLSH=1 but tclsh is not installed"
+        );
+        eprintln!("note: skipping: tclsh is not installed");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("helper.tcl"),
+        "proc deep {n} {\n    set m [expr {$n * 2}]\n    uplevel 1 [list error \"deep $m\"]\n}\n",
+    )
+    .unwrap();
+    let cases = [
+        "proc inner {x} {\n    set y [expr {$x + 1}]\n    error \"bad value $y\"\n}\nproc outer {} {\n    inner 6\n}\nputs start\nouter\n",
+        "proc g {b} {\n    set q [string repeat x $b]\n    llength $nosuch\n}\nputs \"r: [g 2]\"\n",
+        "set total 0\nforeach x {1 2 3} {\n    incr total $x\n    if {$x == 2} {\n        error \"stop at $x\"\n    }\n}\n",
+        "source helper.tcl\nproc caller {} {\n    deep 4\n}\ncaller\n",
+        "namespace eval ::job {\n    proc run {f} {\n        return [frame $f]\n    }\n    proc frame {f} {\n        lindex {a b} $f oops\n        error \"frame $f failed\"\n    }\n}\njob::run 1\n",
+    ];
+    for (k, text) in cases.iter().enumerate() {
+        let name = format!("trace{k}.tcl");
+        std::fs::write(dir.path().join(&name), text).unwrap();
+        let want = std::process::Command::new("tclsh")
+            .arg(&name)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        let out = run_script(dir.path(), &name, text);
+        assert_eq!(out.status.code(), Some(1), "case {k}");
+        assert_eq!(out.stdout, want.stdout, "case {k}: stdout");
+        let err = String::from_utf8_lossy(&out.stderr);
+        let at = err
+            .find("Tcl error: ")
+            .unwrap_or_else(|| panic!("case {k}: no error in:\n{err}"));
+        let ours = err[at + "Tcl error: ".len()..].trim_end();
+        let theirs = String::from_utf8_lossy(&want.stderr);
+        assert_eq!(ours, theirs.trim_end(), "case {k}:\n{text}");
     }
 }

@@ -240,11 +240,7 @@ impl GuiHost {
                 Value::from(list).as_str().to_string()
             }
             Command::CommandNames => {
-                let names = interp
-                    .command_names()
-                    .iter()
-                    .map(|v| v.as_str().to_string())
-                    .collect();
+                let names = crate::repl::completion_names(&interp.command_names());
                 return Reply {
                     ok: true,
                     names,

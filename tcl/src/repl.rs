@@ -158,15 +158,23 @@ pub trait Evaluator {
     fn is_complete(&mut self, text: &str) -> bool;
 }
 
+/// The command names to offer for completion: the interpreter's, without the `::name`
+/// twin `tcl86` registers for every global command (so that `::set` works inside a
+/// namespace); namespaced commands (`::a::b`) stay.
+pub fn completion_names(names: &[molt::types::Value]) -> Vec<String> {
+    names
+        .iter()
+        .map(|v| v.as_str().to_string())
+        .filter(|n| !(n.starts_with("::") && !n[2..].contains("::")))
+        .collect()
+}
+
 impl Evaluator for Interp {
     fn eval_and_show(&mut self, cmd: &str) {
         eval_and_show(self, cmd)
     }
     fn command_names(&mut self) -> Vec<String> {
-        Interp::command_names(self)
-            .iter()
-            .map(|v| v.as_str().to_string())
-            .collect()
+        completion_names(&Interp::command_names(self))
     }
     fn is_complete(&mut self, text: &str) -> bool {
         crate::script::is_complete(self, text)
@@ -366,6 +374,19 @@ fn save_history(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn completion_leaves_out_the_global_twins_only() {
+        let mut interp = Interp::new();
+        tcl86::install(&mut interp);
+        interp
+            .eval("namespace eval ::job { proc run {} {} }")
+            .unwrap();
+        let names = completion_names(&interp.command_names());
+        assert!(names.iter().any(|n| n == "set"));
+        assert!(!names.iter().any(|n| n == "::set"));
+        assert!(names.iter().any(|n| n.ends_with("job::run")), "{names:?}");
+    }
 
     #[test]
     fn completes_commands_subcommands_and_keys() {

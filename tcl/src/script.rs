@@ -31,6 +31,14 @@ impl ScriptError {
     }
 }
 
+/// `info` without its last line when that is `    (file "FILE" line N)`, and N.
+fn split_file_line<'a>(info: &'a str, file: &str) -> Option<(&'a str, usize)> {
+    let at = info.rfind('\n')?;
+    let rest = info[at + 1..].strip_prefix(&format!("    (file \"{file}\" line "))?;
+    let n = rest.strip_suffix(')')?.parse().ok()?;
+    Some((&info[..at], n))
+}
+
 /// Splits `text` into top-level commands, each with its 1-based starting line, using the
 /// interpreter's completeness rule (braces, quotes, brackets, backslash-newline).
 pub fn commands(interp: &mut Interp, text: &str) -> Vec<(usize, String)> {
@@ -101,7 +109,14 @@ fn run_commands(
             });
         }
         observer(interp, &cmd, None);
-        let outcome = interp.eval(&tcl86::prepare_script(&cmd));
+        // errorInfo quotes the failing command as written, with its line in procedure
+        // bodies and the commands around it, as tclsh's does for a main script
+        // (`tcl86::control::errorinfo`); the file line it appends is made ours below.
+        let outcome = tcl86::control::errorinfo::annotate_main(
+            interp.eval(&tcl86::prepare_script(&cmd)),
+            &cmd,
+            file,
+        );
         observer(interp, &cmd, Some(&outcome));
         match outcome {
             Ok(v) => last = v,
@@ -112,6 +127,12 @@ fn run_commands(
                     .map(|d| d.error_info().to_string())
                     .filter(|i| i.starts_with(message.as_str()))
                     .unwrap_or_else(|| message.clone());
+                // `(file "F" line N)` with N counted in this command's text: the script's
+                // line is the command's first line plus N − 1.
+                let (info, line) = match split_file_line(&info, file) {
+                    Some((head, n)) => (head.to_string(), line + n.max(1) - 1),
+                    None => (info, line),
+                };
                 // As tclsh leaves them after an uncaught error.
                 if let Some(d) = e.error_data() {
                     let _ = interp.set_var(&Value::from("::errorInfo"), Value::from(info.as_str()));

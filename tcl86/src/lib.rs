@@ -15,11 +15,16 @@
 //! Known gaps that live in molt's private core (parser, scope stack, error trace):
 //! * `upvar` with differing names is emulated by copying (synchronised around procedure
 //!   calls, `uplevel` and `::name` access), not a true alias;
-//! * `$::name` is rewritten textually, so it also changes inside never-evaluated braced text;
-//! * `errorInfo` quotes the substituted words, not the source text, of a failing command;
-//! * no namespaces; integers beyond 128 bits (bignums) are exact in `expr` arithmetic,
-//!   comparisons, shifts, bit operations, `abs` and `incr`, but other functions read them
-//!   as doubles.
+//! * `$::name` and `$ns::name` are rewritten textually, so they also change inside
+//!   never-evaluated braced text;
+//! * namespaces are emulated on molt's flat command table and scopes (see
+//!   [`control::namespace`] for how, and for the limits);
+//! * `errorInfo` gets the source text and line of a failing command by matching the
+//!   substituted words against the script's text ([`control::errorinfo`]); two commands
+//!   that fit equally are told apart by order only, and lines after a backslash-newline
+//!   in a procedure body count as Tcl counts them only by accident;
+//! * integers beyond 128 bits (bignums) are exact in `expr` arithmetic, comparisons,
+//!   shifts, bit operations, `abs` and `incr`, but other functions read them as doubles.
 
 #![warn(missing_docs)]
 
@@ -60,7 +65,9 @@ macro_rules! guarded {
 
 /// Registers the Tcl 8.6 compatibility commands in `interp`, replacing molt's own versions
 /// where they differ from Tcl, and sets `tcl_version`, `tcl_patchLevel`, `tcl_platform` and
-/// `errorCode`/`errorInfo`.
+/// `errorCode`/`errorInfo`. Each command is also registered as `::name` (the global
+/// command reached from any namespace, see [`control::namespace`]); a host that replaces
+/// one of them afterwards should replace its `::name` too.
 pub fn install(interp: &mut Interp) {
     let cmds: &[(&str, molt::CommandFunc)] = &[
         ("expr", guarded!(expr::cmd_expr)),
@@ -138,6 +145,8 @@ pub fn install(interp: &mut Interp) {
         ("coroutine", guarded!(control::cmd_coroutine)),
         ("yield", guarded!(control::cmd_yield)),
         ("yieldto", guarded!(control::cmd_yieldto)),
+        ("namespace", guarded!(control::cmd_namespace)),
+        ("variable", guarded!(control::cmd_variable)),
     ];
     if interp.has_command("dict") && !interp.has_command("::molt_dict") {
         interp.rename_command("dict", "::molt_dict");
@@ -145,7 +154,12 @@ pub fn install(interp: &mut Interp) {
     }
     for (name, f) in cmds {
         interp.add_command(name, *f);
+        // `::name` reaches the global command from any namespace.
+        if !name.starts_with("::") {
+            interp.add_command(&format!("::{name}"), *f);
+        }
     }
+    control::install_qualified_builtins(interp);
     // molt counts every nested script evaluation; Tcl allows 1000 nested procedure calls,
     // each of which costs molt about three evaluations.
     if interp.recursion_limit() < 3000 {
@@ -324,12 +338,15 @@ pub fn scan_var_ref(s: &[char], start: usize) -> Option<(VarRef, usize)> {
 /// Reads the variable a [`VarRef`] names, substituting the array index.
 pub fn read_var_ref(interp: &mut Interp, r: &VarRef) -> Result<String, Exception> {
     match r {
-        VarRef::Scalar(n) => with_qualified(interp, &Value::from(n.as_str()), |i, n| i.var(n))
-            .map(|v| v.as_str().to_string()),
+        VarRef::Scalar(n) => {
+            control::with_qualified_named(interp, &Value::from(n.as_str()), |i, n| i.var(n))
+                .map(|v| v.as_str().to_string())
+        }
         VarRef::Elem(n, idx) => {
             let idx = subst_str(interp, idx)?;
             let full = Value::from(format!("{}({})", n, idx));
-            with_qualified(interp, &full, |i, n| i.var(n)).map(|v| v.as_str().to_string())
+            control::with_qualified_named(interp, &full, |i, n| i.var(n))
+                .map(|v| v.as_str().to_string())
         }
     }
 }
@@ -571,7 +588,13 @@ pub fn with_qualified<T>(
     f: impl FnOnce(&mut Interp, &Value) -> T,
 ) -> T {
     let s = name.as_str();
-    match s.strip_prefix("::") {
+    let base_part = s.split('(').next().unwrap_or(s);
+    let key = if base_part.contains("::") {
+        Some(control::var_key(s))
+    } else {
+        None
+    };
+    match key.as_deref() {
         Some(rest) if !rest.is_empty() => {
             control::flush_links(interp);
             let plain = Value::from(rest);
@@ -589,6 +612,16 @@ pub fn with_qualified<T>(
     }
 }
 
+/// Sets the variable `name` (qualified names reach namespace and global variables, see
+/// [`with_qualified`]).
+pub fn set_var_q(interp: &mut Interp, name: &Value, value: Value) -> Result<(), Exception> {
+    if name.as_str().contains("::") {
+        with_qualified(interp, name, |i, n| i.set_var(n, value))
+    } else {
+        interp.set_var(name, value)
+    }
+}
+
 /// Prepares script text for molt: joins backslash-newline continuations and rewrites
 /// `$::name` global references (see [`rewrite_globals`]).  Runners should pass top-level
 /// scripts through this before `Interp::eval`.
@@ -596,9 +629,11 @@ pub fn prepare_script(script: &str) -> String {
     rewrite_globals(script)
 }
 
-/// Joins continuations (see [`join_continuations`]) and rewrites `$::name` and `$::name(index)` references into `[set ::name]` so that they
-/// reach the global variable: molt's own parser (private to molt) treats `$::name` as the
-/// literal text.  Applied to procedure bodies and to sourced scripts; runners should apply
+/// Joins continuations (see [`join_continuations`]) and rewrites references to qualified
+/// variables — `$::name`, `$ns::name`, `$::ns::name(index)`, `${::ns::name}` — into
+/// `[::set ::name]` etc. so that they reach the namespace or global variable (see
+/// [`control::namespace`]): molt's own parser (private to molt) stops a name at `:`.
+/// (`::set`: a namespace's own `set` command does not get in the way.)  Applied to procedure bodies and to sourced scripts; runners should apply
 /// it to the top-level script too.  (A `$::name` inside a braced literal that is never
 /// evaluated is rewritten as well, a known limitation.)
 pub fn rewrite_globals(script: &str) -> String {
@@ -609,7 +644,7 @@ pub fn rewrite_globals(script: &str) -> String {
     } else {
         script
     };
-    if !script.contains("$::") {
+    if !script.contains("::") {
         return script.to_string();
     }
     let s: Vec<char> = script.chars().collect();
@@ -622,12 +657,38 @@ pub fn rewrite_globals(script: &str) -> String {
             i += 2;
             continue;
         }
-        if s[i] == '$' && i + 2 < s.len() && s[i + 1] == ':' && s[i + 2] == ':' {
-            let mut j = i + 3;
-            while j < s.len() && (s[j].is_alphanumeric() || s[j] == '_') {
-                j += 1;
+        if s[i] == '$' && i + 1 < s.len() && s[i + 1] == '{' {
+            // `${::a::x}`: molt would look the literal name up in the local scope.
+            if let Some(k) = (i + 2..s.len()).find(|&k| s[k] == '}') {
+                let name: String = s[i + 2..k].iter().collect();
+                if name.contains("::") && !name.contains(['{', '\\']) {
+                    out.push_str("[::set {");
+                    out.push_str(&name);
+                    out.push_str("}]");
+                    i = k + 1;
+                    continue;
+                }
             }
-            if j > i + 3 {
+        }
+        if s[i] == '$' && i + 1 < s.len() {
+            // A name with a `::` in it: `$::x`, `$a::x`, `$::a::b::x`.
+            let mut j = i + 1;
+            let mut qualified = false;
+            loop {
+                if j < s.len() && (s[j].is_alphanumeric() || s[j] == '_') {
+                    j += 1;
+                } else if j + 1 < s.len() && s[j] == ':' && s[j + 1] == ':' {
+                    qualified = true;
+                    j += 2;
+                    while j < s.len() && s[j] == ':' {
+                        j += 1;
+                    }
+                } else {
+                    break;
+                }
+            }
+            let named = j > i + 1 && (s[j - 1].is_alphanumeric() || s[j - 1] == '_');
+            if qualified && named {
                 let mut end = j;
                 if j < s.len() && s[j] == '(' {
                     if let Some(k) = (j + 1..s.len()).find(|&k| s[k] == ')' || s[k].is_whitespace())
@@ -638,7 +699,7 @@ pub fn rewrite_globals(script: &str) -> String {
                     }
                 }
                 let name: String = s[i + 1..end].iter().collect();
-                out.push_str("[set ");
+                out.push_str("[::set ");
                 out.push_str(&name);
                 out.push(']');
                 i = end;
@@ -723,6 +784,7 @@ pub fn run_script_file(interp: &mut Interp, script: &str, args: &[String]) -> i3
     };
     control::push_script(script);
     let result = eval_file_text(interp, &text);
+    let result = control::errorinfo::annotate_main(result, &text, script);
     io::flush_all();
     match result {
         Err(e) if e.code() == molt::ResultCode::Error => {

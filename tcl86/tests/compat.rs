@@ -1,5 +1,5 @@
 //! Runs the shared Tcl 8.6 compatibility suite (`compat/run_compat.sh` of the project's
-//! shared folder) and this crate's own cases (`tests/compat_cases/`, expected output made
+//! shared folder, its `cases/` and its deeper `more/`) and this crate's own cases (`tests/compat_cases/`, expected output made
 //! with real `tclsh` 8.6) through the library, and asserts that every case passes. The
 //! test binary is its own script runner (see `support`).
 
@@ -49,6 +49,16 @@ fn shared_compat_cases_all_pass() {
     assert_eq!(fail, 0, "compat failures:\n{text}");
 }
 
+/// The deeper cases of the shared suite (`compat/more/`: dicts, namespaces, coroutines,
+/// `clock`, more list and string options).
+fn shared_more_cases_all_pass() {
+    let Some(script) = suite_script() else { return };
+    let more = script.with_file_name("more");
+    let (pass, fail, text) = run_suite(&script, Some(&more));
+    assert!(pass > 0, "no cases ran:\n{text}");
+    assert_eq!(fail, 0, "compat failures:\n{text}");
+}
+
 fn own_compat_cases_all_pass() {
     let Some(script) = suite_script() else { return };
     let dir = support::crate_dir().join("tests/compat_cases");
@@ -61,6 +71,7 @@ fn main() {
     support::run_script_if_asked();
     support::run_checks(&[
         ("shared_compat_cases_all_pass", shared_compat_cases_all_pass),
+        ("shared_more_cases_all_pass", shared_more_cases_all_pass),
         ("own_compat_cases_all_pass", own_compat_cases_all_pass),
     ]);
 }

@@ -100,10 +100,19 @@ pub fn cmd_catch(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         return wrong_args("catch script ?resultVarName? ?optionVarName?");
     }
     let depth = STATE.with(|s| s.borrow().frames.len());
+    let mut error_line = 1;
     let result = interp.eval_value(&argv[1]);
     if super::coroutine::unwinding() {
         return result;
     }
+    let result = match result {
+        Err(e) if e.code() == ResultCode::Error => {
+            let (e, line) = errorinfo::locate(e, argv[1].as_str());
+            error_line = line;
+            Err(e)
+        }
+        r => r,
+    };
     // Defensive: drop frames a failed command left behind.
     STATE.with(|s| s.borrow_mut().frames.truncate(depth));
     let (code, value, level, edata): (i64, Value, usize, Option<(Value, Value)>) = match &result {
@@ -121,7 +130,7 @@ pub fn cmd_catch(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         }
     }
     if argv.len() >= 3 {
-        interp.set_var(&argv[2], value)?;
+        crate::with_qualified(interp, &argv[2], |i, n| i.set_var(n, value))?;
     }
     if argv.len() == 4 {
         let mut opts = vec![Value::from("-code"), Value::from(code.to_string())];
@@ -139,8 +148,13 @@ pub fn cmd_catch(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
             opts.push(c);
             opts.push(Value::from("-errorinfo"));
             opts.push(i);
+            if code == 1 {
+                opts.push(Value::from("-errorline"));
+                opts.push(Value::from(error_line.to_string()));
+            }
         }
-        interp.set_var(&argv[3], crate::tcl_list(opts))?;
+        let opts = crate::tcl_list(opts);
+        crate::with_qualified(interp, &argv[3], |i, n| i.set_var(n, opts))?;
     }
     Ok(Value::from(code.to_string()))
 }
@@ -150,10 +164,30 @@ pub fn cmd_try(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult 
     if argv.len() < 2 {
         return wrong_args("try body ?handler ...? ?finally script?");
     }
+    let mut error_line = 1;
     let result = interp.eval_value(&argv[1]);
     if super::coroutine::unwinding() {
         return result;
     }
+    let result = match result {
+        Err(e) if e.code() == ResultCode::Error => {
+            let (mut e, line) = errorinfo::locate(e, argv[1].as_str());
+            // Tcl logs the body's line when the `try` has handlers.
+            if argv[2..]
+                .iter()
+                .any(|a| matches!(a.as_str(), "on" | "trap"))
+            {
+                e.add_error_info(&format!("    (\"try\" body line {line})"));
+            }
+            error_line = line;
+            if let Some(d) = e.error_data() {
+                set_global(interp, "errorCode", d.error_code());
+                set_global(interp, "errorInfo", d.error_info());
+            }
+            Err(e)
+        }
+        r => r,
+    };
     let code = match &result {
         Ok(_) => 0,
         Err(e) => code_number(e.code()),
@@ -199,12 +233,27 @@ pub fn cmd_try(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult 
                         interp.set_var(v, value.clone())?;
                     }
                     if let Some(v) = vars.get(1) {
-                        let opts = vec![
+                        let mut opts = vec![
                             Value::from("-code"),
                             Value::from(code.to_string()),
-                            Value::from("-errorcode"),
-                            ecode.clone(),
+                            Value::from("-level"),
+                            Value::from("0"),
                         ];
+                        if code == 1 {
+                            let info = result
+                                .as_ref()
+                                .err()
+                                .map(|e| e.error_info())
+                                .unwrap_or_else(Value::empty);
+                            opts.extend([
+                                Value::from("-errorcode"),
+                                ecode.clone(),
+                                Value::from("-errorinfo"),
+                                info,
+                                Value::from("-errorline"),
+                                Value::from(error_line.to_string()),
+                            ]);
+                        }
                         interp.set_var(v, crate::tcl_list(opts))?;
                     }
                     outcome = Some(match argv.get(body) {

@@ -2,7 +2,9 @@
 //! [`procs`](self) (`proc`, `apply`, `rename`), scopes (`global`, `upvar`, `uplevel`),
 //! exceptions (`return`, `error`, `catch`, `try`), script evaluation (`eval`, `subst`,
 //! `source`, `time`, `exit`), loops (`foreach`, `lmap`, `switch`), `info`,
-//! variables and arrays (`set`, `unset`, `array`) and `dict`.
+//! variables and arrays (`set`, `unset`, `array`), `dict`, [`namespace`] (`namespace`,
+//! `variable`, qualified names), [`errorinfo`] (the source text and line of a failing
+//! command in `errorInfo`) and coroutines (`coroutine`, `yield`, `yieldto`, `tailcall`).
 //!
 //! This file holds what they share: the call-frame stack that emulates Tcl's levels on
 //! top of molt's scopes, variable snapshots, and the completion of `return` at a
@@ -19,9 +21,11 @@ use std::rc::Rc;
 
 mod coroutine;
 mod dict;
+pub mod errorinfo;
 mod errors;
 mod info;
 mod loops;
+pub mod namespace;
 mod procs;
 mod scope;
 mod script;
@@ -32,6 +36,7 @@ pub use dict::*;
 pub use errors::*;
 pub use info::*;
 pub use loops::*;
+pub use namespace::*;
 pub use procs::*;
 pub use scope::*;
 pub use script::*;
@@ -247,6 +252,12 @@ fn finish_return(e: Exception) -> MoltResult {
                 Some(d) => (Some(d.error_code()), Some(d.error_info())),
                 None => (None, None),
             };
+            if info.as_ref().is_none_or(|i| i.as_str().is_empty()) {
+                // No `-errorinfo`: a new error at the call, which the caller logs as
+                // `while executing "the call"`, as Tcl does.
+                let code = code.unwrap_or_else(|| Value::from("NONE"));
+                return Err(Exception::molt_err2(code, e.value()));
+            }
             Err(Exception::molt_return_err(e.value(), 0, code, info))
         }
         ResultCode::Return => Err(Exception::molt_return(e.value())),

@@ -19,6 +19,7 @@ pub(super) fn current_links(interp: &Interp) -> Vec<(String, usize, String)> {
 /// Writes the current frame's renamed `upvar` aliases back to their targets (so that a
 /// direct access to a target sees the alias's latest value).
 pub fn flush_links(interp: &mut Interp) {
+    adopt_namespace_locals(interp);
     let links = current_links(interp);
     if !links.is_empty() {
         copy_out_links(interp, &links);
@@ -73,7 +74,7 @@ pub(super) fn target_write(interp: &mut Interp, level: usize, target: &str, s: S
 
 /// Implements Tcl's `global ?varName ...?`.
 pub fn cmd_global(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
-    if interp.scope_level() == 0 {
+    if interp.scope_level() == 0 || in_namespace_eval_frame(interp) {
         return Ok(Value::empty());
     }
     flush_links(interp);
@@ -107,7 +108,7 @@ pub fn cmd_upvar(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
     }
     let real = real_of_logical(target);
     while i + 1 < argv.len() {
-        let other = argv[i].as_str().trim_start_matches("::").to_string();
+        let other = var_key(argv[i].as_str());
         let local = argv[i + 1].as_str().to_string();
         i += 2;
         if other == local && real < interp.scope_level() && !other.contains('(') {
@@ -156,9 +157,12 @@ pub fn cmd_uplevel(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
     } else {
         crate::lists::concat_values(&argv[first..])
     };
+    let script = runtime_script(&script);
     let cur = logical_level();
+    let what = "\"uplevel\" body";
     if target == cur {
-        return interp.eval_value(&script);
+        let r = interp.eval_value(&script);
+        return errorinfo::annotate(r, script.as_str(), what, Some(argv));
     }
     flush_links(interp);
     let real = real_of_logical(target);
@@ -192,7 +196,9 @@ pub fn cmd_uplevel(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltRes
             caller_vars: Vec::new(),
         })
     });
-    let result = interp.eval_value(&script);
+    let ns = namespace_at_level(target);
+    let result = in_namespace(interp, &ns, target, |interp| interp.eval_value(&script));
+    let result = errorinfo::annotate(result, script.as_str(), what, Some(argv));
     let frame = STATE.with(|s| s.borrow_mut().frames.pop());
     if let Some(frame) = frame {
         copy_out_links(interp, &frame.links);

@@ -12,10 +12,25 @@ pub fn cmd_eval(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult
     } else {
         crate::lists::concat_values(&argv[1..])
     };
-    if script.as_str().contains("\\\n") {
-        return interp.eval(&crate::join_continuations(script.as_str()));
+    let r = interp.eval_value(&runtime_script(&script));
+    errorinfo::annotate(r, script.as_str(), "\"eval\" body", Some(argv))
+}
+
+/// A script built at run time, prepared as script files are ([`crate::rewrite_globals`]:
+/// continuations joined, `$ns::name` references rewritten); the value itself (and molt's
+/// parse of it) when there is nothing to change.
+pub(super) fn runtime_script(script: &Value) -> Value {
+    let s = script.as_str();
+    let qualified = s.contains('$') && s.contains("::");
+    if !qualified && !s.contains("\\\n") {
+        return script.clone();
     }
-    interp.eval_value(&script)
+    let r = crate::rewrite_globals(s);
+    if r == s {
+        script.clone()
+    } else {
+        Value::from(r)
+    }
 }
 
 /// Implements Tcl's `time command ?count?`: evaluates `command` `count` times (once by
@@ -79,6 +94,7 @@ pub fn cmd_source(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResu
     };
     push_script(path);
     let r = crate::eval_file_text(interp, &text);
+    let r = errorinfo::annotate(r, &text, &format!("file \"{path}\""), Some(argv));
     STATE.with(|s| s.borrow_mut().scripts.pop());
     match r {
         Err(e) if e.code() == ResultCode::Return => finish_return(e),

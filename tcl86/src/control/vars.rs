@@ -4,6 +4,20 @@ use super::*;
 
 /// Implements Tcl's `array exists|get|names|size|set|unset arrayName ?arg ...?`.
 pub fn cmd_array(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
+    match argv.get(2) {
+        Some(name) if name.as_str().contains("::") => {
+            crate::with_qualified(interp, name, |interp, key| {
+                let mut a = argv.to_vec();
+                a[2] = key.clone();
+                array_cmd(interp, &a)
+            })
+        }
+        _ => array_cmd(interp, argv),
+    }
+}
+
+/// `array`, its array name resolved.
+fn array_cmd(interp: &mut Interp, argv: &[Value]) -> MoltResult {
     if argv.len() < 3 {
         let usage = match argv.get(1).map(|v| v.as_str()) {
             Some("get") | Some("names") | Some("unset") => {
@@ -102,6 +116,21 @@ pub fn cmd_unset(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
         i += 1;
     }
     for name in &argv[i..] {
+        if name.as_str().contains("::") {
+            forget_ns_var(&var_key(name.as_str()));
+            let gone = crate::with_qualified(interp, name, |interp, n| {
+                let exists = interp.var_exists(n);
+                interp.unset_var(n);
+                exists
+            });
+            if !gone && complain {
+                return err(&format!(
+                    "can't unset \"{}\": no such variable",
+                    name.as_str()
+                ));
+            }
+            continue;
+        }
         if !interp.var_exists(name) {
             if complain {
                 let n = name.as_str();
@@ -123,8 +152,9 @@ pub fn cmd_unset(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResul
 /// Implements Tcl's `set varName ?newValue?` (accepting `::name` for globals).
 pub fn cmd_set(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult {
     match argv.len() {
-        2 => crate::with_qualified(interp, &argv[1], |i, n| i.var(n)),
+        2 => with_qualified_named(interp, &argv[1], |i, n| i.var(n)),
         3 => {
+            check_var_namespace(argv[1].as_str())?;
             let s = argv[1].as_str().trim_start_matches("::");
             if let Some(p) = s.find('(') {
                 if s.ends_with(')') {
@@ -132,7 +162,10 @@ pub fn cmd_set(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltResult 
                 }
             }
             let v = argv[2].clone();
-            crate::with_qualified(interp, &argv[1], |i, n| i.set_var_return(n, v))
+            if argv[1].as_str().contains("::") {
+                note_ns_var(&var_key(argv[1].as_str()));
+            }
+            with_qualified_named(interp, &argv[1], |i, n| i.set_var_return(n, v))
         }
         _ => wrong_args("set varName ?newValue?"),
     }
