@@ -165,7 +165,7 @@ pub fn completion_names(names: &[molt::types::Value]) -> Vec<String> {
     names
         .iter()
         .map(|v| v.as_str().to_string())
-        .filter(|n| !(n.starts_with("::") && !n[2..].contains("::")))
+        .filter(|n| !n.starts_with("::") || n[2..].contains("::"))
         .collect()
 }
 
