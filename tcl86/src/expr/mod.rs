@@ -2,9 +2,9 @@
 //! `if`, `while`, `for`, and `incr` (which shares the integer rules).
 //!
 //! This file holds the expression value ([`V`]), its conversions and checks, and the
-//! evaluation of an expression to a Tcl value or a condition; [`parser`] parses and
-//! evaluates, [`operators`] computes the binary operators, [`functions`] the math
-//! functions and [`commands`] implements the commands.
+//! evaluation of an expression to a Tcl value or a condition; `parser` parses and
+//! evaluates, `operators` computes the binary operators, `functions` the math
+//! functions and `commands` implements the commands.
 
 use super::bignum::{self, Big};
 use super::format::tcl_double_interp;

@@ -49,9 +49,9 @@
 //!
 //! This file holds the namespace table (the namespaces, the current-namespace stack,
 //! imports, exports, paths, ensembles and the simulated hash tables that give Tcl's
-//! listing order) and the resolution of namespace names; [`commands`] resolves and
-//! activates commands, [`variables`] handles namespace variables, [`ensembles`] the
-//! ensembles and [`subcommands`] the `namespace` command itself.
+//! listing order) and the resolution of namespace names; `commands` resolves and
+//! activates commands, `variables` handles namespace variables, `ensembles` the
+//! ensembles and `subcommands` the `namespace` command itself.
 
 use super::*;
 use std::collections::BTreeSet;
