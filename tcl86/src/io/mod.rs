@@ -1,4 +1,5 @@
-//! I/O and OS commands: `puts open close gets read eof flush file glob pwd cd`.
+//! I/O and OS commands: `puts open close gets read eof flush fconfigure tell seek file glob
+//! pwd cd pid exec`.
 
 mod chan_config;
 mod channels;
