@@ -443,7 +443,7 @@ pub fn cmd_coroutine(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> Mol
     });
     let ctx = interp.save_context(id);
     interp.add_context_command(&name, cmd_resume, ctx);
-    resume(interp, id, false, Value::empty())
+    with_call_logged(resume(interp, id, false, Value::empty()), argv)
 }
 
 /// The command of a coroutine: `name ?value?` resumes it.
@@ -458,7 +458,19 @@ fn cmd_resume(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult
         argv.get(1).cloned().unwrap_or_else(Value::empty)
     };
     crate::check_interrupt()?;
-    resume(interp, id, false, value)
+    with_call_logged(resume(interp, id, false, value), argv)
+}
+
+/// An error out of a coroutine's body, as Tcl logs it: the command that resumed (or
+/// created) the coroutine is the call after the body's own.
+fn with_call_logged(r: MoltResult, argv: &[Value]) -> MoltResult {
+    r.map_err(|mut e| {
+        if e.code() == ResultCode::Error {
+            e.add_error_info("    invoked from within");
+            e.add_error_info(&format!("\"{}\"", crate::tcl_list(argv).as_str()));
+        }
+        e
+    })
 }
 
 /// Resumes coroutine `id` with `value` for its `yield` (or unwinds it when `kill`).
