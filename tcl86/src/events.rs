@@ -176,18 +176,7 @@ fn run_event(interp: &mut Interp, ctx: ContextID, script: Value) -> Result<(), m
 
 /// Takes the first due timer (earliest due, then oldest).
 fn take_due_timer() -> Option<Value> {
-    let now = Instant::now();
-    QUEUE.with(|q| {
-        let mut q = q.borrow_mut();
-        let pos = q
-            .events
-            .iter()
-            .enumerate()
-            .filter(|(_, e)| e.due.is_some_and(|d| d <= now))
-            .min_by_key(|(_, e)| (e.due, e.id))
-            .map(|(i, _)| i)?;
-        Some(q.events.remove(pos).script)
-    })
+    take_due_timer_before(u64::MAX)
 }
 
 /// Takes the oldest idle callback created before `limit`.
@@ -226,6 +215,7 @@ fn run_once(interp: &mut Interp, ctx: ContextID, idle_only: bool) -> Result<bool
     Ok(ran)
 }
 
+/// [`take_due_timer`] among the timers made before id `limit`.
 fn take_due_timer_before(limit: u64) -> Option<Value> {
     let now = Instant::now();
     QUEUE.with(|q| {

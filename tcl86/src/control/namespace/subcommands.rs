@@ -275,13 +275,7 @@ pub fn cmd_namespace(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltR
             if n < 4 {
                 return wrong_args("namespace inscope name arg ?arg...?");
             }
-            let Some(ns) = find_ns(arg(2)) else {
-                return err(&format!(
-                    "namespace \"{}\" not found in \"{}\"",
-                    arg(2),
-                    current_namespace()
-                ));
-            };
+            let ns = existing_ns(arg(2))?;
             let script = if n == 4 {
                 argv[3].clone()
             } else {
@@ -320,16 +314,7 @@ pub fn cmd_namespace(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltR
                 return wrong_args("namespace parent ?name?");
             }
             let ns = if n == 3 {
-                match find_ns(arg(2)) {
-                    Some(ns) => ns,
-                    None => {
-                        return err(&format!(
-                            "namespace \"{}\" not found in \"{}\"",
-                            arg(2),
-                            current_namespace()
-                        ))
-                    }
-                }
+                existing_ns(arg(2))?
             } else {
                 current_namespace()
             };
@@ -343,16 +328,7 @@ pub fn cmd_namespace(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltR
                 return wrong_args("namespace children ?name? ?pattern?");
             }
             let ns = if n >= 3 {
-                match find_ns(arg(2)) {
-                    Some(ns) => ns,
-                    None => {
-                        return err(&format!(
-                            "namespace \"{}\" not found in \"{}\"",
-                            arg(2),
-                            current_namespace()
-                        ))
-                    }
-                }
+                existing_ns(arg(2))?
             } else {
                 current_namespace()
             };
@@ -500,13 +476,7 @@ pub fn cmd_namespace(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltR
             if n < 3 || n % 2 == 0 {
                 return wrong_args("namespace upvar ns ?otherVar myVar ...?");
             }
-            let Some(ns) = find_ns(arg(2)) else {
-                return err(&format!(
-                    "namespace \"{}\" not found in \"{}\"",
-                    arg(2),
-                    current_namespace()
-                ));
-            };
+            let ns = existing_ns(arg(2))?;
             let mut i = 3;
             while i + 1 < n {
                 let other = arg(i);
@@ -532,16 +502,7 @@ pub fn cmd_namespace(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltR
             }
             let mut list = Vec::new();
             for p in crate::lists::as_list(&argv[2])?.iter() {
-                match find_ns(p.as_str()) {
-                    Some(ns) => list.push(ns),
-                    None => {
-                        return err(&format!(
-                            "namespace \"{}\" not found in \"{}\"",
-                            p.as_str(),
-                            cur
-                        ))
-                    }
-                }
+                list.push(existing_ns(p.as_str())?);
             }
             with_ns_state(|s| s.paths.insert(cur.clone(), list));
             refresh(interp);
@@ -551,4 +512,16 @@ pub fn cmd_namespace(interp: &mut Interp, _: ContextID, argv: &[Value]) -> MoltR
             "unknown or ambiguous subcommand \"{other}\": must be children, code, current, delete, ensemble, eval, exists, export, forget, import, inscope, origin, parent, path, qualifiers, tail, unknown, upvar, or which"
         )),
     }
+}
+
+/// The namespace `name` names (resolved from the current one), or Tcl's error for one
+/// that does not exist: `namespace "x" not found in "::cur"`.
+fn existing_ns(name: &str) -> Result<String, Exception> {
+    find_ns(name).ok_or_else(|| {
+        Exception::molt_err(Value::from(format!(
+            "namespace \"{}\" not found in \"{}\"",
+            name,
+            current_namespace()
+        )))
+    })
 }
