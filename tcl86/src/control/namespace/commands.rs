@@ -364,13 +364,7 @@ pub(in crate::control) fn info_commands(
     let mut out: Vec<String> = Vec::new();
     match &pat {
         Some(p) if p.contains("::") => {
-            let q = tcl_qualifiers(p);
-            let ns = if q.is_empty() && p.starts_with("::") {
-                Some("::".to_string())
-            } else {
-                find_ns(&q)
-            };
-            let tail = tcl_tail(p);
+            let (ns, tail) = pattern_namespace(p);
             if let Some(ns) = ns {
                 let prefix = member_prefix(&ns);
                 for t in ordered_direct_commands(interp, &ns) {

@@ -349,3 +349,15 @@ pub(super) fn lambda_namespace(ns: Option<&str>) -> Result<String, Exception> {
     create_ns(&ns);
     Ok(ns)
 }
+
+/// A qualified `info` pattern split into the namespace it names (`None` when that does
+/// not exist; `::x*` names the global one) and its last part, the pattern proper.
+fn pattern_namespace(p: &str) -> (Option<String>, String) {
+    let q = tcl_qualifiers(p);
+    let ns = if q.is_empty() && p.starts_with("::") {
+        Some("::".to_string())
+    } else {
+        find_ns(&q)
+    };
+    (ns, tcl_tail(p).to_string())
+}

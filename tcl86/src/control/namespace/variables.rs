@@ -146,13 +146,7 @@ pub(in crate::control) fn info_vars_qualified(
     if !p.contains("::") {
         return None;
     }
-    let q = tcl_qualifiers(p);
-    let ns = if q.is_empty() && p.starts_with("::") {
-        Some("::".to_string())
-    } else {
-        find_ns(&q)
-    };
-    let tail = tcl_tail(p);
+    let (ns, tail) = pattern_namespace(p);
     let mut out = Vec::new();
     if let Some(ns) = ns {
         let names = if ns == "::" {
