@@ -9,7 +9,9 @@ use std::sync::atomic::AtomicBool;
 use vfleet::camera::Camera;
 use vfleet::grid::BBox;
 use vfleet::image::Image;
-use vfleet::render::{render, FastLightCache, RenderOptions, RenderSettings, View};
+use vfleet::render::{
+    render, FastLightCache, RenderOptions, RenderSettings, TrilinearCorners, View,
+};
 use vfleet::sample::SampleVolume;
 use vfleet::tfun::{read_tfn, EvalRegion};
 
@@ -236,9 +238,10 @@ fn sample_default_matches_the_original() {
     );
 }
 
-/// Trilinear mode with the GUI's other defaults (lighting, fast lighting). Issue 14 is
-/// open: 93.9 % within 2 levels today, most of the rest on the bounding box's front edges
-/// (ours more opaque there, by up to 25 levels of alpha); held here so it cannot get worse.
+/// Trilinear mode with the GUI's other defaults (lighting, fast lighting). The original's
+/// corner cache keeps stale corners in the volume's low faces (quirk T-1, reproduced by
+/// default): 99.6 % within 2 levels with it, 93.9 % with the exact corners (the bounding
+/// box's low-face lines, brighter by up to 67 levels).
 #[test]
 fn sample_trilinear_matches_the_original() {
     let s = RenderSettings {
@@ -248,11 +251,31 @@ fn sample_trilinear_matches_the_original() {
         },
         ..Default::default()
     };
-    check(
+    check_close(
         "sample.tfn",
         "vortices_sample_trilinear_default_300",
         "trilinear, lit, fast",
         &s,
+    );
+    let first = RenderSettings {
+        fast_light_cache: FastLightCache::FirstCome,
+        ..s
+    };
+    check_close(
+        "sample.tfn",
+        "vortices_sample_trilinear_default_300",
+        "trilinear, first-come bins",
+        &first,
+    );
+    let exact = RenderSettings {
+        trilinear_corners: TrilinearCorners::Exact,
+        ..s
+    };
+    check(
+        "sample.tfn",
+        "vortices_sample_trilinear_default_300",
+        "trilinear, exact corners",
+        &exact,
         93.5,
     );
 }

@@ -23,5 +23,6 @@ pub use raycaster::{
     RayStates, RenderError, RenderOutput, RenderStats, ScreenRect, WalkPhase, WalkPoint, TILE_ROWS,
 };
 pub use settings::{
-    AccuracyRule, FastLightCache, MipmapBlend, Quality, RenderOptions, RenderSettings, View,
+    AccuracyRule, FastLightCache, MipmapBlend, Quality, RenderOptions, RenderSettings,
+    TrilinearCorners, View,
 };

@@ -145,6 +145,22 @@ pub enum FastLightCache {
     FirstCome,
 }
 
+/// Which cells trilinear interpolation (§5.9) blends at a sample. Quirk T-1 (see
+/// the ray caster's `corners` module): the original's per-ray corner cache keeps stale
+/// upper corners where a ray crosses the first cell centre in a low face layer of the
+/// volume (index 0 on an axis), which dims the bounding box's lines in the low faces.
+/// Registered as Either; the original's picture is the default.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum TrilinearCorners {
+    /// The original's cache, stale corners included (99.6 % of the original's trilinear
+    /// picture within 2 levels, against 93.9 % with [`TrilinearCorners::Exact`]).
+    #[default]
+    Original,
+    /// The eight cells around every sample, read right (constant extrapolation at every
+    /// face).
+    Exact,
+}
+
 /// How 3D mipmapping starts its blend factor `φ` (the weight of the coarser level's
 /// colour) for a ray whose spacing at its entry point is `s`, with `S` the cell size of the
 /// coarser of the two levels blended (`S/2 < s ≤ S`, world units). Quirk C-2.
@@ -174,6 +190,8 @@ pub struct RenderSettings {
     pub fast_light_cache: FastLightCache,
     /// The start value of the mipmap blend factor (quirk C-2); the original's by default.
     pub mipmap_blend: MipmapBlend,
+    /// The corners trilinear interpolation blends (quirk T-1); the original's by default.
+    pub trilinear_corners: TrilinearCorners,
 }
 
 impl Default for RenderSettings {
@@ -185,6 +203,7 @@ impl Default for RenderSettings {
             accuracy: AccuracyRule::Tighten,
             fast_light_cache: FastLightCache::PerGradient,
             mipmap_blend: MipmapBlend::Original,
+            trilinear_corners: TrilinearCorners::Original,
         }
     }
 }

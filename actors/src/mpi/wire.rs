@@ -305,6 +305,7 @@ fn same(a: &RayState, b: &RayState) -> bool {
         && a.walk.level == b.walk.level
         && a.walk.idx == b.walk.idx
         && a.walk.t.to_bits() == b.walk.t.to_bits()
+        && a.corners == b.corners
 }
 
 /// The bounding rectangle of the pixels `differs(i)` is true for.
@@ -479,6 +480,7 @@ mod tests {
                 rgba: [0.1, 0.2, 0.3, 0.4 + i as f32 / 100.0],
                 terminated: i == 5,
                 walk: vfleet::render::WalkPoint::FRESH,
+                corners: None,
             };
         }
         s

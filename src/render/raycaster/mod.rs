@@ -22,8 +22,10 @@
 //!   matches did not change).
 //! * 3D mipmapping (§5.7) and trilinear mode (§5.9, the accuracy test still applies:
 //!   quirk C-35 kept) have a walk of their own; with both options off (the default)
-//!   the walk is the basic one and its pictures are unchanged. No reference pictures of the
-//!   original exist for these modes; they are held to the analytic cases of
+//!   the walk is the basic one and its pictures are unchanged. Trilinear corners come from
+//!   the original's per-ray corner cache, stale corners in the low faces included (quirk
+//!   T-1, see `corners`): the trilinear reference matches 99.6 % with it, 93.9 % without.
+//!   Mipmapping has no reference picture; it is held to the analytic cases of
 //!   `tests/render_modes.rs`.
 //! * In a split renderer each piece walks the full volume's pyramid (a piece keeps the
 //!   full lattice's cells that meet its brick, [`SampleVolume::level_origin`]) and hands
@@ -40,7 +42,9 @@
 
 use super::first_come::{self, FirstComeTable};
 use super::light::{fast_bin, FastLight, Light};
-use super::settings::{AccuracyRule, FastLightCache, MipmapBlend, RenderSettings, View};
+use super::settings::{
+    AccuracyRule, FastLightCache, MipmapBlend, RenderSettings, TrilinearCorners, View,
+};
 use super::traverse::{Pyramid, WalkStack, Walker};
 use crate::camera::{CameraError, PixelRays};
 use crate::color::{b2f, clamp01, min1, trn8, Rgba8};
@@ -51,6 +55,7 @@ use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
+mod corners;
 mod cpu;
 mod entry;
 mod modes;
@@ -60,6 +65,7 @@ mod state;
 mod tests;
 mod tiles;
 
+pub use corners::CornerCache;
 pub use cpu::{tracing_instruction_set, use_wide_instructions};
 use entry::{floor, screen_window, Entry, Miss};
 pub use state::{RayState, RayStates, WalkPhase, WalkPoint};
@@ -224,6 +230,10 @@ struct Tracer<'a> {
     yon: f32,
     /// Trilinear mode (§5.9).
     trilinear: bool,
+    /// Trilinear corners from the original's cache (quirk T-1).
+    original_corners: bool,
+    /// The full volume's level dimensions (cells per axis, level 0 = root).
+    full_level_dims: Vec<[usize; 3]>,
     /// 3D mipmapping (§5.7).
     mipmap: bool,
     /// Mean leaf-voxel edge `S₀ = (dx + dy + dz)/3` of the full volume (world units).
@@ -471,6 +481,8 @@ impl RayCaster {
             hither: view.camera.hither,
             yon: view.camera.yon,
             trilinear: opts.trilinear,
+            original_corners: settings.trilinear_corners == TrilinearCorners::Original,
+            full_level_dims: SampleVolume::level_dims(full.dims).1,
             mipmap: opts.mipmap,
             mip_s0: (spacing.x + spacing.y + spacing.z) / 3.0,
             full_depth,
@@ -559,6 +571,7 @@ impl<'a> Tracer<'a> {
                 phase: WalkPhase::Ended,
                 ..WalkPoint::FRESH
             },
+            corners: None,
         };
         (st, RayResult::MISS)
     }
@@ -590,6 +603,7 @@ impl<'a> Tracer<'a> {
                 rgba: acc,
                 terminated,
                 walk,
+                corners: None,
             },
             RayResult {
                 hit: true,
@@ -621,7 +635,7 @@ impl<'a> Tracer<'a> {
                 None
             };
             if self.trilinear || mip.is_some() {
-                return self.walk_modes(&e, mip, init.rgba);
+                return self.walk_modes(&e, mip, init.rgba, init.corners);
             }
         }
         self.walk_basic(&e, init.rgba)

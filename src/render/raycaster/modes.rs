@@ -1,6 +1,7 @@
 //! The walk of the rendering modes: trilinear interpolation (semantics §5.9) and 3D
 //! mipmapping (§5.7), with the accuracy test still applied (quirk C-35 kept).
 
+use super::corners::{blend, CornerCache, CornerColours};
 use super::*;
 
 /// The mipmap state of one ray (§5.7), in this sample volume's levels.
@@ -16,8 +17,10 @@ pub(super) struct Mip {
     dphi: f32,
 }
 
-/// The lit premultiplied colours of the up to 27 cells around one cell of one level (the
-/// trilinear corners of positions inside it), computed when first needed.
+/// The cell a ray's trilinear samples lie in, and where their corners come from: the lit
+/// premultiplied colours of the up to 27 cells around it, computed when first needed
+/// ([`TrilinearCorners::Exact`]), or the original's per-ray corner cache
+/// ([`TrilinearCorners::Original`], quirk T-1).
 struct Neighbourhood {
     level: usize,
     idx: [i32; 3],
@@ -25,17 +28,20 @@ struct Neighbourhood {
     size: f32,
     vals: [[f32; 4]; 27],
     have: u32,
+    /// The original's corner cache and its colours, when it is used.
+    original: Option<(CornerCache, CornerColours)>,
 }
 
 impl Neighbourhood {
-    /// An empty cache.
-    fn new() -> Self {
+    /// An empty cache; `original`: the original's corner cache in that state instead.
+    fn new(original: Option<CornerCache>) -> Self {
         Neighbourhood {
             level: usize::MAX,
             idx: [0; 3],
             size: 1.0,
             vals: [[0.0; 4]; 27],
             have: 0,
+            original: original.map(|c| (c, CornerColours::new())),
         }
     }
 
@@ -129,12 +135,14 @@ impl<'a> Tracer<'a> {
     }
 
     /// The walk with trilinear interpolation and/or 3D mipmapping (§5.7, §5.9). `mip` is
-    /// the ray's mipmap state, `None` when mipmapping is off or not needed for this ray.
+    /// the ray's mipmap state, `None` when mipmapping is off or not needed for this ray;
+    /// `corners` the ray's trilinear corner cache so far (quirk T-1; `None`: fresh).
     pub(super) fn walk_modes(
         &self,
         e: &Entry,
         mut mip: Option<Mip>,
         init: Acc,
+        corners: Option<CornerCache>,
     ) -> (RayState, RayResult) {
         let mut stack = WalkStack::new();
         let Some(mut walker) = self.walker(e, &mut stack) else {
@@ -154,8 +162,12 @@ impl<'a> Tracer<'a> {
         let mut up_len = 0.0f32;
         // Lit trilinear corners, kept from one interpolated cell to the next along the ray
         // (one cache for the finest cells, one for the mipmap parents).
-        let mut nb = Neighbourhood::new();
-        let mut nb_up = Neighbourhood::new();
+        // The original's cache of the finest cells travels with the ray from piece to
+        // piece; the mipmap parents' (as the mipmapped walk, not exact across pieces)
+        // starts afresh in each.
+        let original = self.original_corners.then(|| corners.unwrap_or_default());
+        let mut nb = Neighbourhood::new(original);
+        let mut nb_up = Neighbourhood::new(self.original_corners.then(CornerCache::default));
         let (mut terminated, mut visited, mut integrated) = (false, 0u32, 0u32);
         while let Some((cell, len, leaf, _)) = walker.current() {
             visited += 1;
@@ -270,7 +282,11 @@ impl<'a> Tracer<'a> {
         if !terminated && walker.forced_pending() && 255.0 * acc[3] + 0.5 >= self.opacity_limit {
             terminated = true;
         }
-        Self::finish(acc, terminated, &walker, visited, integrated)
+        let (mut state, result) = Self::finish(acc, terminated, &walker, visited, integrated);
+        if state.walk.phase == WalkPhase::Paused {
+            state.corners = nb.original.map(|(c, _)| c);
+        }
+        (state, result)
     }
 
     /// Trilinear integration (§5.9) of the ray from walk position `u0` to `u1` (world units
@@ -355,6 +371,9 @@ impl<'a> Tracer<'a> {
     #[inline]
     fn interpolate(&self, nb: &mut Neighbourhood, p: Vec3, d: Vec3) -> [f32; 4] {
         let q = p / nb.size;
+        if nb.original.is_some() {
+            return self.interpolate_original(nb, q, d);
+        }
         let mut lo = [0i32; 3];
         let mut w = [0.0f32; 3];
         for a in 0..3 {
@@ -393,6 +412,39 @@ impl<'a> Tracer<'a> {
             }
         }
         out.map(|x| x.clamp(0.0, 1.0))
+    }
+
+    /// [`Tracer::interpolate`] with the original's corner cache (quirk T-1): the frame of
+    /// the sample at `q` (cell units of `nb`'s level) as the original forms it (per axis,
+    /// the cells below and above the sample's position, both the face cell beyond the
+    /// first or last centre), its weights, and the corners the cache holds for it.
+    fn interpolate_original(&self, nb: &mut Neighbourhood, q: Vec3, d: Vec3) -> [f32; 4] {
+        // Levels in the full volume's numbering (the cache's state is piece-independent).
+        let shallower = self.full_depth - self.sv.depth;
+        let full_level = nb.level + shallower;
+        let dims = self.full_level_dims[full_level];
+        let (mut llf, mut trb, mut w) = ([0i32; 3], [0i32; 3], [0f32; 3]);
+        for a in 0..3 {
+            let i = nb.idx[a];
+            let o = (q[a] - i as f32 - 0.5).clamp(-0.5, 0.5);
+            if o < 0.0 {
+                w[a] = 1.0 + o;
+                (llf[a], trb[a]) = if i > 0 { (i - 1, i) } else { (i, i) };
+            } else {
+                w[a] = o;
+                (llf[a], trb[a]) = if i + 1 < dims[a] as i32 {
+                    (i, i + 1)
+                } else {
+                    (i, i)
+                };
+            }
+        }
+        let (cache, colours) = nb.original.as_mut().expect("the original's cache");
+        let c = cache.corners(colours, full_level, llf, trb, |level, cell| {
+            let (c, a) = self.shade(self.corner_cell(level - shallower, cell), d);
+            [c[0] * a, c[1] * a, c[2] * a, a]
+        });
+        blend(c, w)
     }
 
     /// The cell used as trilinear corner `idx` of `level` (which may lie one step outside

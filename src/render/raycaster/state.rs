@@ -1,5 +1,6 @@
 //! The state of a ray between the pieces of a split volume, and of every ray of a view.
 
+use super::corners::CornerCache;
 use crate::color::{trn8, Rgba8};
 use crate::image::Image;
 
@@ -18,6 +19,9 @@ pub struct RayState {
     pub terminated: bool,
     /// Where the ray's walk through the full volume's pyramid stands.
     pub walk: WalkPoint,
+    /// Trilinear mode with the original's corners (quirk T-1): the ray's corner cache,
+    /// which the next piece takes up (`None`: a fresh ray's, or another mode).
+    pub corners: Option<CornerCache>,
 }
 
 /// How far a ray's walk has come ([`RayState::walk`]).
@@ -64,6 +68,7 @@ impl RayState {
         rgba: [0.0; 4],
         terminated: false,
         walk: WalkPoint::FRESH,
+        corners: None,
     };
 
     /// The pixel of a finished ray: a ray stopped by the Opacity Limit is divided by its
