@@ -46,8 +46,10 @@ pub struct CornerFrame {
     /// Bit `a` set: the upper index on axis `a` is `llf + 1`; clear: equal to `llf` (a
     /// clamped face, or no frame yet).
     span: u8,
-    /// Per corner and axis, two bits: the held cell's index minus `llf`, plus 1 (0 ..= 2).
-    held: u64,
+    /// Per corner and axis, two bits: the held cell's index minus `llf`, plus 1 (0 ..= 2);
+    /// 48 bits, little-endian (six bytes keep the state small: it travels with every ray
+    /// of a split trilinear render).
+    held: [u8; 6],
 }
 
 impl CornerFrame {
@@ -56,7 +58,7 @@ impl CornerFrame {
         level: 0,
         llf: [-1; 3],
         span: 0,
-        held: 0,
+        held: [0; 6],
     };
 
     /// The frame of lower indices `llf`, upper indices `trb` (each `llf` or `llf + 1`) at
@@ -66,7 +68,7 @@ impl CornerFrame {
             level: level as u8,
             llf: llf.map(|x| x as i16),
             span: 0,
-            held: 0,
+            held: [0; 6],
         };
         for a in 0..3 {
             if trb[a] != llf[a] {
@@ -100,12 +102,19 @@ impl CornerFrame {
 
     /// The held cell's offset from `llf` on axis `a` for corner `s` (−1 ..= 1).
     fn held(&self, s: usize, a: usize) -> i32 {
-        ((self.held >> (6 * s + 2 * a)) & 3) as i32 - 1
+        ((self.held_bits() >> (6 * s + 2 * a)) & 3) as i32 - 1
     }
 
     fn set_held(&mut self, s: usize, a: usize, off: i32) {
         let sh = 6 * s + 2 * a;
-        self.held = (self.held & !(3 << sh)) | (((off + 1) as u64 & 3) << sh);
+        let bits = (self.held_bits() & !(3 << sh)) | (((off + 1) as u64 & 3) << sh);
+        self.held.copy_from_slice(&bits.to_le_bytes()[..6]);
+    }
+
+    fn held_bits(&self) -> u64 {
+        let mut b = [0u8; 8];
+        b[..6].copy_from_slice(&self.held);
+        u64::from_le_bytes(b)
     }
 
     /// The cell (at [`CornerFrame::level`]) corner `s` holds.
@@ -368,6 +377,11 @@ mod tests {
                 at(&mut handed, &mut fresh, llf, trb)
             );
         }
+    }
+
+    #[test]
+    fn the_state_is_small() {
+        assert_eq!(std::mem::size_of::<CornerCache>(), 28);
     }
 
     #[test]
