@@ -6,7 +6,9 @@
 //! * `first_come` — the original's fast-lighting bins, filled in its trace order;
 //! * `traverse` — the hierarchical walk through the pyramid;
 //! * [`raycaster`] — [`RayCaster`] and [`render`]: rays, clipping, the walk's acceptance
-//!   rules, ray splatting and the final pixel, multithreaded over image tiles.
+//!   rules, ray splatting and the final pixel, multithreaded over image tiles;
+//! * [`shearwarp`] — the alternative renderer, [`ShearWarp`]: shear-warp factorization,
+//!   run-length encoded slices composited front to back, the 2-D warp.
 //!
 //! Spaces: the camera lives in world space; rays are mapped into the volume's object space
 //! with `Mᵀ` (the model rotation's transpose), where the sample volume's grid box is.
@@ -16,6 +18,7 @@ mod first_come;
 pub mod light;
 pub mod raycaster;
 pub mod settings;
+pub mod shearwarp;
 mod traverse;
 
 pub use raycaster::{
@@ -25,3 +28,4 @@ pub use raycaster::{
 pub use settings::{
     AccuracyRule, FastLightCache, MipmapBlend, Quality, RenderOptions, RenderSettings, View,
 };
+pub use shearwarp::{ShearWarp, ShearWarpError};

@@ -1,0 +1,211 @@
+//! The run-length encoding of the classified leaf voxels along one principal axis.
+//!
+//! The volume is read as slices across the principal axis `c`, each slice as scanlines
+//! along `a` (see [`super::factor`] for the axis names). In every scanline, the voxels
+//! below the Opacity Minimum are *transparent*: they are not stored, only the runs of
+//! the others are ([`Span`]s), with their voxels one after another.
+//!
+//! Cost, for a grid of `N` voxels of which `N'` are not transparent and `S` scanlines
+//! hold `R` runs: `8·N'` bytes of voxels ([`EncodedVoxel`]), `4·R` bytes of runs and
+//! `16·S` bytes of scanline offsets. A dense volume thus costs about 8 bytes per voxel per
+//! encoding, against its sample volume's 9.2; a mostly transparent one costs far less.
+
+use crate::sample::SampleVolume;
+use rayon::prelude::*;
+
+/// One stored (not transparent) voxel: the sample volume's straight colour and opacity
+/// and its opacity gradient (object axes, integer units): 8 bytes.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+#[repr(C, align(8))]
+pub(crate) struct EncodedVoxel {
+    /// Straight RGBA.
+    pub rgba: [u8; 4],
+    /// Opacity gradient `(x, y, z)` of object space.
+    pub grad: [i8; 3],
+}
+
+/// A run of stored voxels in a scanline: `start .. start + len` along `a`.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub(crate) struct Span {
+    /// First voxel of the run.
+    pub start: u16,
+    /// Voxels in the run.
+    pub len: u16,
+}
+
+/// The leaf voxels run-length encoded for one principal axis.
+#[derive(Clone, Debug)]
+pub(crate) struct Encoding {
+    /// The principal axis (object axis 0, 1 or 2).
+    pub axis: usize,
+    /// Voxels below this alpha byte are transparent (not stored).
+    pub threshold: u8,
+    /// Voxel counts along `(a, b, c)`.
+    pub n: [usize; 3],
+    /// Per scanline `s = k·n_b + j` (slice `k`, scanline `j`), its first span in
+    /// `spans`; one more entry at the end.
+    span_at: Vec<u32>,
+    /// Per scanline, its first voxel in `voxels`; one more entry at the end.
+    voxel_at: Vec<u64>,
+    /// The runs, scanline after scanline.
+    spans: Vec<Span>,
+    /// The stored voxels, run after run.
+    voxels: Vec<EncodedVoxel>,
+}
+
+/// Why a volume cannot be encoded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct TooLong(pub usize);
+
+impl Encoding {
+    /// Encodes the leaves of `sv` along object axis `axis`, treating alpha bytes below
+    /// `threshold` (≥ 1) as transparent. Slices are encoded in parallel; the result does
+    /// not depend on the thread count.
+    pub(crate) fn new(sv: &SampleVolume, axis: usize, threshold: u8) -> Result<Self, TooLong> {
+        let perm = super::factor::permutation(axis);
+        let leaves = sv.leaves();
+        let dims = leaves.dims();
+        let n = perm.map(|a| dims[a]);
+        if n[0] > u16::MAX as usize {
+            return Err(TooLong(n[0]));
+        }
+        let threshold = threshold.max(1);
+        let cells = leaves.cells();
+        // One slice: its spans, voxels and per-scanline counts.
+        let slices: Vec<(Vec<Span>, Vec<EncodedVoxel>, Vec<(u32, u32)>)> = (0..n[2])
+            .into_par_iter()
+            .map(|k| {
+                let mut spans = Vec::new();
+                let mut voxels = Vec::new();
+                let mut counts = Vec::with_capacity(n[1]);
+                let mut p = [0usize; 3];
+                p[perm[2]] = k;
+                for j in 0..n[1] {
+                    p[perm[1]] = j;
+                    let (s0, v0) = (spans.len(), voxels.len());
+                    let mut run: Option<usize> = None;
+                    for i in 0..n[0] {
+                        p[perm[0]] = i;
+                        let c = &cells[leaves.index(p[0], p[1], p[2])];
+                        if c.rgba.a() >= threshold {
+                            voxels.push(EncodedVoxel {
+                                rgba: c.rgba.0,
+                                grad: c.grad,
+                            });
+                            run.get_or_insert(i);
+                        } else if let Some(s) = run.take() {
+                            spans.push(Span {
+                                start: s as u16,
+                                len: (i - s) as u16,
+                            });
+                        }
+                    }
+                    if let Some(s) = run {
+                        spans.push(Span {
+                            start: s as u16,
+                            len: (n[0] - s) as u16,
+                        });
+                    }
+                    counts.push(((spans.len() - s0) as u32, (voxels.len() - v0) as u32));
+                }
+                (spans, voxels, counts)
+            })
+            .collect();
+        let total_spans: usize = slices.iter().map(|s| s.0.len()).sum();
+        let total_voxels: usize = slices.iter().map(|s| s.1.len()).sum();
+        let lines = n[1] * n[2];
+        let mut enc = Encoding {
+            axis,
+            threshold,
+            n,
+            span_at: Vec::with_capacity(lines + 1),
+            voxel_at: Vec::with_capacity(lines + 1),
+            spans: Vec::with_capacity(total_spans),
+            voxels: Vec::with_capacity(total_voxels),
+        };
+        let (mut s_at, mut v_at) = (0u32, 0u64);
+        for (spans, voxels, counts) in slices {
+            for (ns, nv) in counts {
+                enc.span_at.push(s_at);
+                enc.voxel_at.push(v_at);
+                s_at += ns;
+                v_at += nv as u64;
+            }
+            enc.spans.extend_from_slice(&spans);
+            enc.voxels.extend_from_slice(&voxels);
+        }
+        enc.span_at.push(s_at);
+        enc.voxel_at.push(v_at);
+        Ok(enc)
+    }
+
+    /// The runs of scanline `j` of slice `k`, and its voxels (the runs' voxels one after
+    /// another).
+    #[inline]
+    pub(crate) fn scanline(&self, k: usize, j: usize) -> (&[Span], &[EncodedVoxel]) {
+        let s = k * self.n[1] + j;
+        let (a, b) = (self.span_at[s] as usize, self.span_at[s + 1] as usize);
+        let (c, d) = (self.voxel_at[s] as usize, self.voxel_at[s + 1] as usize);
+        (&self.spans[a..b], &self.voxels[c..d])
+    }
+
+    /// Bytes held: voxels, runs and the scanline offsets.
+    pub(crate) fn bytes(&self) -> usize {
+        std::mem::size_of_val(&self.voxels[..])
+            + std::mem::size_of_val(&self.spans[..])
+            + std::mem::size_of_val(&self.span_at[..])
+            + std::mem::size_of_val(&self.voxel_at[..])
+    }
+
+    /// Stored (not transparent) voxels.
+    #[cfg(test)]
+    pub(crate) fn stored(&self) -> usize {
+        self.voxels.len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_runs_hold_exactly_the_voxels_above_the_threshold() {
+        let sv = crate::sample::tests::sparse_demo([19, 12, 23]);
+        let leaves = sv.leaves();
+        for axis in 0..3 {
+            let enc = Encoding::new(&sv, axis, 20).unwrap();
+            let perm = crate::render::shearwarp::factor::permutation(axis);
+            let mut stored = 0;
+            for k in 0..enc.n[2] {
+                for j in 0..enc.n[1] {
+                    let (spans, voxels) = enc.scanline(k, j);
+                    let mut dense = vec![None; enc.n[0]];
+                    let mut at = 0;
+                    for s in spans {
+                        for i in s.start as usize..(s.start + s.len) as usize {
+                            dense[i] = Some(voxels[at]);
+                            at += 1;
+                        }
+                    }
+                    assert_eq!(at, voxels.len());
+                    for (i, d) in dense.iter().enumerate() {
+                        let mut p = [0; 3];
+                        p[perm[0]] = i;
+                        p[perm[1]] = j;
+                        p[perm[2]] = k;
+                        let c = leaves.get(p[0], p[1], p[2]).unwrap();
+                        if c.rgba.a() >= 20 {
+                            let v = d.expect("stored");
+                            assert_eq!((v.rgba, v.grad), (c.rgba.0, c.grad));
+                            stored += 1;
+                        } else {
+                            assert!(d.is_none());
+                        }
+                    }
+                }
+            }
+            assert_eq!(stored, enc.stored());
+            assert!(stored > 0 && stored < leaves.dims().iter().product::<usize>());
+        }
+    }
+}

@@ -1,0 +1,261 @@
+//! The shear-warp renderer (Lacroute & Levoy, SIGGRAPH 1994): the alternative to the ray
+//! caster, for fast previews. It works from the same classified sample volume — the
+//! leaves of the [`SampleVolume`] the ray caster walks — with the same transfer function,
+//! lighting ([`crate::render::light`]), opacity scale and extinction model.
+//!
+//! * `factor` — the view factored into a per-slice shear (and scale, in
+//!   perspective) onto the base plane and a 2-D warp to the final image;
+//! * `encode` — the run-length encoding of the voxels along one principal axis;
+//! * `shade` — lighting and the opacity correction of one slice step;
+//! * `composite` — front-to-back compositing of the slices into the intermediate image,
+//!   skipping transparent voxels and opaque pixels, in parallel bands of scanlines;
+//! * `warp` — the intermediate image resampled into the final one.
+//!
+//! # Encodings: built lazily, kept within a memory budget
+//!
+//! An encoding serves the views whose principal axis is its axis. [`ShearWarp`] builds
+//! the one a view needs when it first needs it and keeps it for later frames; it keeps
+//! the encodings of other axes too while their sum stays within **2× the sample volume's
+//! own cost** ([`SampleVolume::cell_bytes`]), dropping the least recently used first (the
+//! one in use is always kept). An encoding costs 8 bytes per stored voxel plus 4 per run
+//! and 16 per scanline ([`ShearWarp::encoding_bytes`]); for a dense volume that is about
+//! 8 bytes per voxel against the sample volume's 9.2, so two encodings fit; for a mostly
+//! transparent one all three do.
+//!
+//! # The quality settings
+//!
+//! * **Opacity Minimum**: voxels whose alpha byte is below it are transparent (left out of
+//!   the runs), as the ray caster skips such cells;
+//! * **Opacity Limit**: an intermediate pixel that reaches it takes no more samples and is
+//!   made opaque (divided by its opacity), as the ray caster's rays are;
+//! * **Color Comp Error** and the accuracy rule have no meaning here: there is no
+//!   hierarchy of cells to accept or descend. Mipmapping has none either (each slice is
+//!   resampled at intermediate-pixel spacing); trilinear is what the method does anyway
+//!   (bilinear within a slice, slices composited along the ray).
+//! * Fast lighting's `FirstCome` bins depend on the ray caster's trace order: here they
+//!   are the per-gradient factors (`PerGradient`).
+//!
+//! # Limits
+//!
+//! The opacity correction uses one slice-step length per image (the central ray's in
+//! perspective). In perspective, from inside the volume, only views whose rays all travel
+//! the same way along one of its axes can be factored; otherwise
+//! [`ShearWarpError::InsideView`] says to use the ray caster.
+
+mod composite;
+mod encode;
+mod factor;
+mod shade;
+mod warp;
+
+use crate::camera::CameraError;
+use crate::image::Image;
+use crate::render::light::{FastLight, Light};
+use crate::render::{FastLightCache, RenderOutput, RenderSettings, RenderStats, View};
+use crate::sample::SampleVolume;
+use encode::Encoding;
+use factor::{FactorError, Factorization};
+use shade::{Lighting, Shader};
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+/// Why the shear-warp renderer could not render a view.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ShearWarpError {
+    /// The camera cannot produce rays.
+    #[error("invalid camera: {0}")]
+    Camera(#[from] CameraError),
+    /// The model rotation has an entry that is NaN or infinite.
+    #[error("the model orientation is not finite")]
+    NotFiniteModel,
+    /// The sample volume has no cells.
+    #[error("the sample volume is empty or malformed")]
+    EmptyVolume,
+    /// The opacity scale is negative or not finite.
+    #[error("opacity scale {0} must be a finite number ≥ 0")]
+    BadOpacityScale(f32),
+    /// A perspective view from inside the volume that the method cannot factor.
+    #[error(
+        "the shear-warp renderer cannot draw this view: the eye is inside the volume and \
+         the image's rays do not all travel the same way along one of the volume's axes, \
+         so some slices would lie behind the eye (narrow the fovea or look along an axis, \
+         or use the ray caster: set_control renderer raycast)"
+    )]
+    InsideView,
+    /// A scanline is longer than the encoding's 16-bit run lengths.
+    #[error("the shear-warp renderer handles at most 65535 voxels per axis, not {0}")]
+    TooLong(usize),
+}
+
+/// The shear-warp renderer: the run-length encodings it has built (see the module
+/// documentation), kept between renders of the same sample volume.
+#[derive(Default)]
+pub struct ShearWarp {
+    /// The encodings, most recently used last.
+    encodings: Vec<Arc<Encoding>>,
+    /// Which sample volume they encode: its leaves' address, cell count and dims.
+    source: Option<(usize, usize, [usize; 3])>,
+}
+
+impl ShearWarp {
+    /// A renderer with no encodings yet.
+    pub fn new() -> Self {
+        ShearWarp::default()
+    }
+
+    /// Drops the encodings. Call it after changing a sample volume in place (a new or
+    /// regenerated sample volume at another address is noticed by itself).
+    pub fn forget(&mut self) {
+        self.encodings.clear();
+        self.source = None;
+    }
+
+    /// Bytes held by the encodings kept.
+    pub fn encoding_bytes(&self) -> usize {
+        self.encodings.iter().map(|e| e.bytes()).sum()
+    }
+
+    /// Principal axes (0 = x, 1 = y, 2 = z of object space) of the encodings kept, least
+    /// recently used first.
+    pub fn encoded_axes(&self) -> Vec<usize> {
+        self.encodings.iter().map(|e| e.axis).collect()
+    }
+
+    /// Renders `sv` (whose grid box is in object space) as seen by `view` into a full-view
+    /// `view.width × view.height` image (premultiplied, row 0 at the top), using the
+    /// current rayon thread pool; the image is the same for any thread count. `abort` is
+    /// checked before each band of intermediate scanlines.
+    ///
+    /// The output's counters mean: `rays_traced` intermediate pixels that took a sample,
+    /// `rays_terminated` those stopped by the Opacity Limit, `cells_visited` voxels
+    /// shaded, `cells_integrated` samples composited.
+    pub fn render(
+        &mut self,
+        sv: &SampleVolume,
+        view: &View,
+        settings: &RenderSettings,
+        abort: &AtomicBool,
+    ) -> Result<RenderOutput, ShearWarpError> {
+        let rays = view.camera.rays(view.width, view.height)?;
+        if !view.model.is_finite() {
+            return Err(ShearWarpError::NotFiniteModel);
+        }
+        if sv.levels.len() != sv.depth + 1 || sv.leaves().dims().contains(&0) {
+            return Err(ShearWarpError::EmptyVolume);
+        }
+        if !(settings.opacity_scale.is_finite() && settings.opacity_scale >= 0.0) {
+            return Err(ShearWarpError::BadOpacityScale(settings.opacity_scale));
+        }
+        // A piece of a split volume renders with the full volume's spacing.
+        let spacing = sv.placement.full.spacing();
+        let f = Factorization::new(
+            rays,
+            &view.model,
+            sv.leaves().dims(),
+            sv.grid.bbox.min,
+            spacing,
+            view.camera.hither,
+            view.camera.yon,
+        )
+        .map_err(|e| match e {
+            FactorError::InsideView => ShearWarpError::InsideView,
+        })?;
+        let mut image = Image::new(view.width, view.height);
+        if f.slices.is_empty() || f.width == 0 {
+            let rect = warp::warp(&f, &[], &mut image);
+            return Ok(RenderOutput {
+                image,
+                rect,
+                stats: RenderStats::default(),
+                aborted: false,
+            });
+        }
+        let enc = self.encoding(sv, f.axis, settings.quality.opacity_min.max(1))?;
+        let shader = shader(view, settings, spacing, f.step_len);
+        let (inter, counts, aborted) =
+            composite::composite(&enc, &f, &shader, settings.quality.opacity_limit, abort);
+        let rect = warp::warp(&f, &inter, &mut image);
+        Ok(RenderOutput {
+            image,
+            rect,
+            stats: RenderStats {
+                rays_traced: counts.pixels_hit,
+                rays_terminated: counts.pixels_terminated,
+                cells_visited: counts.voxels_shaded,
+                cells_integrated: counts.samples,
+            },
+            aborted,
+        })
+    }
+
+    /// The encoding of `sv` along `axis` with transparency threshold `threshold`: kept, or
+    /// built now (and kept within the budget).
+    fn encoding(
+        &mut self,
+        sv: &SampleVolume,
+        axis: usize,
+        threshold: u8,
+    ) -> Result<Arc<Encoding>, ShearWarpError> {
+        let leaves = sv.leaves();
+        let key = (
+            leaves.cells().as_ptr() as usize,
+            leaves.cells().len(),
+            leaves.dims(),
+        );
+        if self.source != Some(key) {
+            self.forget();
+            self.source = Some(key);
+        }
+        if let Some(at) = self
+            .encodings
+            .iter()
+            .position(|e| e.axis == axis && e.threshold == threshold)
+        {
+            let e = self.encodings.remove(at);
+            self.encodings.push(e.clone());
+            return Ok(e);
+        }
+        let e =
+            Arc::new(Encoding::new(sv, axis, threshold).map_err(|t| ShearWarpError::TooLong(t.0))?);
+        self.encodings.retain(|o| o.threshold == threshold);
+        self.encodings.push(e.clone());
+        let budget = 2 * sv.cell_bytes();
+        while self.encodings.len() > 1 && self.encoding_bytes() > budget {
+            self.encodings.remove(0);
+        }
+        Ok(e)
+    }
+}
+
+/// The shading of a render: the ray caster's lighting for the view's model rotation, its
+/// `size_scale` (opacity scale per leaf voxel of the largest inverse spacing) over one
+/// slice step of `step_len` world units.
+fn shader(view: &View, settings: &RenderSettings, spacing: glam::Vec3, step_len: f32) -> Shader {
+    let opts = settings.options;
+    let view_dir = (view.model.transpose() * view.camera.basis().map_or(glam::Vec3::Z, |b| b.look))
+        .normalize_or_zero();
+    let lighting = if !opts.use_light {
+        Lighting::Off
+    } else {
+        let light = Light::for_model(&view.model);
+        match (opts.fast_light, settings.fast_light_cache) {
+            (false, _) => Lighting::Exact(light),
+            (true, FastLightCache::BinCentre) => {
+                Lighting::FastBins(FastLight::new(&light, view_dir, opts.specular))
+            }
+            (true, _) => Lighting::FastPerGradient(light),
+        }
+    };
+    let size_scale = settings.opacity_scale * (glam::Vec3::ONE / spacing).max_element();
+    Shader::new(lighting, opts.specular, view_dir, size_scale * step_len)
+}
+
+/// Renders with a fresh [`ShearWarp`] (no encodings kept); see [`ShearWarp::render`].
+pub fn render(
+    sv: &SampleVolume,
+    view: &View,
+    settings: &RenderSettings,
+    abort: &AtomicBool,
+) -> Result<RenderOutput, ShearWarpError> {
+    ShearWarp::new().render(sv, view, settings, abort)
+}

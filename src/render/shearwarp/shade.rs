@@ -1,0 +1,110 @@
+//! Shading of encoded voxels for one render: the ray caster's lighting
+//! ([`crate::render::light`]) and its per-cell extinction, turned into the opacity of one
+//! slice step (the opacity correction of shear-warp).
+
+use super::encode::EncodedVoxel;
+use crate::color::{b2f, clamp01, min1, trn8};
+use crate::render::light::{fast_bin, FastLight, Light};
+use glam::Vec3;
+
+/// How voxels are lit in one render (as the ray caster's lighting modes).
+pub(crate) enum Lighting {
+    /// Colours unchanged.
+    Off,
+    /// Exact diffuse light, specular with the image's one viewing direction.
+    Exact(Light),
+    /// Fast lighting, per-gradient factors stored as bytes
+    /// ([`crate::render::FastLightCache::PerGradient`]; `FirstCome` too, whose trace-order
+    /// bins have no meaning without rays).
+    FastPerGradient(Light),
+    /// Fast lighting from the bin-centre table.
+    FastBins(FastLight),
+}
+
+/// The shading of one render.
+pub(crate) struct Shader {
+    /// Lighting mode.
+    pub lighting: Lighting,
+    /// Specular highlights (they add opacity too, as in the ray caster: quirk C-6).
+    pub specular: bool,
+    /// The viewing direction in object space (unit), for specular.
+    pub view: Vec3,
+    /// Optical depth of one slice step per unit of opacity: the ray caster's
+    /// `size_scale` (per world unit) times the world length of the step.
+    pub tau: f32,
+    /// `1 − exp(−(a/255)·tau)` per alpha byte `a`.
+    corr: [f32; 256],
+}
+
+impl Shader {
+    /// A shader for `lighting`, with optical depth `tau` per unit opacity and slice step.
+    pub(crate) fn new(lighting: Lighting, specular: bool, view: Vec3, tau: f32) -> Self {
+        let mut corr = [0.0f32; 256];
+        for (a, c) in corr.iter_mut().enumerate() {
+            *c = clamp01(1.0 - (-b2f(a as u8) * tau).exp());
+        }
+        Shader {
+            lighting,
+            specular,
+            view,
+            tau,
+            corr,
+        }
+    }
+
+    /// The premultiplied colour and opacity of a voxel over one slice step: the lit
+    /// straight colour `c` (clamped to 1) times the step's opacity `1 − exp(−a·tau)`, as
+    /// the ray caster integrates a constant cell.
+    #[inline(always)]
+    pub(crate) fn shade(&self, v: &EncodedVoxel) -> [f32; 4] {
+        let [r, g, b, a] = v.rgba;
+        let (fr, fg, fb) = (b2f(r), b2f(g), b2f(b));
+        let grad = v.grad;
+        let n = || Vec3::new(grad[0] as f32, grad[1] as f32, grad[2] as f32);
+        let (f, s) = match &self.lighting {
+            Lighting::Off => {
+                let o = self.corr[a as usize];
+                return [min1(fr) * o, min1(fg) * o, min1(fb) * o, o];
+            }
+            Lighting::Exact(light) => {
+                let s = if self.specular {
+                    light.specular(n(), self.view)
+                } else {
+                    0.0
+                };
+                (light.diffuse_grad(grad), s)
+            }
+            Lighting::FastPerGradient(light) => {
+                let s = if self.specular {
+                    b2f(trn8(light.specular(n(), self.view)))
+                } else {
+                    0.0
+                };
+                (b2f(trn8(light.diffuse_grad(grad))), s)
+            }
+            Lighting::FastBins(fast) => {
+                let bin = fast_bin(grad);
+                let s = if self.specular {
+                    fast.specular[bin]
+                } else {
+                    0.0
+                };
+                (fast.diffuse[bin], s)
+            }
+        };
+        let c = [min1(fr * f), min1(fg * f), min1(fb * f)];
+        if self.specular && s > 0.0 {
+            let alpha = min1(b2f(a) + s);
+            let o = clamp01(1.0 - (-alpha * self.tau).exp());
+            [
+                min1(c[0] + s) * o,
+                min1(c[1] + s) * o,
+                min1(c[2] + s) * o,
+                o,
+            ]
+        } else {
+            let o = self.corr[a as usize];
+            [c[0] * o, c[1] * o, c[2] * o, o]
+        }
+    }
+}
