@@ -225,6 +225,11 @@ struct Engine {
     view: Option<View>,
     settings: RenderSettings,
     caster: vfleet::render::RayCaster,
+    /// The shear-warp renderer (`set_control renderer shearwarp`) and its encodings.
+    shearwarp: vfleet::render::ShearWarp,
+    /// In a split tree with the shear-warp renderer: this part's picture of the frame
+    /// being traced, composited into each tile that passes.
+    piece_image: Option<(u64, vfleet::image::Image)>,
     /// The frame whose tiles are being traced (a split tree's pass), if any.
     pass: Option<Pass>,
 }
@@ -264,6 +269,8 @@ impl Engine {
             view: None,
             settings: RenderSettings::default(),
             caster: vfleet::render::RayCaster::new(),
+            shearwarp: vfleet::render::ShearWarp::new(),
+            piece_image: None,
             pass: None,
         }
     }
@@ -395,6 +402,9 @@ impl Engine {
         if !self.sample_stale && self.sample.is_some() {
             return Ok(());
         }
+        // The shear-warp encodings are of the sample volume about to change.
+        self.shearwarp.forget();
+        self.piece_image = None;
         let tf = self.tfun.as_ref().ok_or("no transfer function loaded")?;
         let first = self.volumes.first().ok_or("no data volume loaded")?;
         // The bound list of semantics §2.1; a function that reads no data (BoundBox,
@@ -498,23 +508,24 @@ impl Engine {
         aborted: impl FnOnce(&T) -> bool,
         f: impl FnOnce(
             &mut vfleet::render::RayCaster,
+            &mut vfleet::render::ShearWarp,
             &SampleVolume,
             &View,
             &RenderSettings,
             &AtomicBool,
-        ) -> Result<T, vfleet::render::RenderError>,
+        ) -> Result<T, String>,
     ) -> Result<T, String> {
         let view = self.begin(frame)?;
         let sv = self.sample.as_ref().ok_or("no sample volume")?;
         let t0 = cpu_times();
         let out = f(
             &mut self.caster,
+            &mut self.shearwarp,
             sv,
             &view,
             &self.settings,
             &self.abort.flag,
-        )
-        .map_err(|e| e.to_string())?;
+        )?;
         let t1 = cpu_times();
         let how = if aborted(&out) { "aborted" } else { "complete" };
         self.log(format!(
@@ -616,6 +627,9 @@ impl Engine {
                 tile.rays.width, view.width
             ));
         }
+        if self.settings.renderer == vfleet::render::Renderer::ShearWarp {
+            return self.composite_piece(&view, tile);
+        }
         self.caster
             .render_continue_rows(
                 sv,
@@ -628,11 +642,75 @@ impl Engine {
             .map_err(|e| e.to_string())
     }
 
+    /// The shear-warp renderer in a split tree. This path is **sort-last**, not the ray
+    /// caster's exact continued rays: this part renders its own brick to a full-view image
+    /// (once per frame), and each tile that passes, holding what the parts in front of it
+    /// left, gets it composited behind: `C ← C + (1 − A)·piece` per ray, front to back, as
+    /// [`vfleet::composite::over`] composites images. The picture is close to the unsplit
+    /// one's, not equal: each brick is resampled on its own, so the seams between bricks
+    /// are filtered differently, and the Opacity Limit ends a pixel within a brick only.
+    fn composite_piece(
+        &mut self,
+        view: &View,
+        tile: &mut Tile,
+    ) -> Result<vfleet::render::PassOutput, String> {
+        let frame = self.pass.as_ref().map_or(0, |p| p.frame);
+        let mut stats = vfleet::render::RenderStats::default();
+        let mut aborted = false;
+        if self.piece_image.as_ref().map(|(f, _)| *f) != Some(frame) {
+            let sv = self.sample.as_ref().ok_or("no sample volume")?;
+            let out = self
+                .shearwarp
+                .render(sv, view, &self.settings, &self.abort.flag)
+                .map_err(|e| e.to_string())?;
+            stats = out.stats;
+            aborted = out.aborted;
+            self.piece_image = Some((frame, out.image));
+        }
+        let image = &self.piece_image.as_ref().expect("rendered above").1;
+        let w = view.width;
+        let mut rect: Option<vfleet::render::ScreenRect> = None;
+        for (n, st) in tile.rays.states.iter_mut().enumerate() {
+            let (x, y) = (n % w, tile.y0 + n / w);
+            if y >= image.height {
+                break;
+            }
+            let p = image.get(x, y);
+            if p.a() == 0 && p == vfleet::color::Rgba8::CLEAR {
+                continue;
+            }
+            let f = p.to_f32();
+            let t = 1.0 - st.rgba[3];
+            for c in 0..4 {
+                st.rgba[c] = (st.rgba[c] + t * f[c]).clamp(0.0, 1.0);
+            }
+            let px = vfleet::render::ScreenRect {
+                x0: x,
+                y0: y,
+                x1: x + 1,
+                y1: y + 1,
+            };
+            rect = vfleet::render::ScreenRect::union(rect, Some(px));
+        }
+        Ok(vfleet::render::PassOutput {
+            rect,
+            stats,
+            aborted,
+        })
+    }
+
     fn render(&mut self, frame: u64) -> Result<Rendered, String> {
         let out = self.timed(
             frame,
             |o: &vfleet::render::RenderOutput| o.aborted,
-            |rc, sv, view, settings, abort| rc.render(sv, view, settings, abort),
+            |rc, sw, sv, view, settings, abort| match settings.renderer {
+                vfleet::render::Renderer::RayCast => rc
+                    .render(sv, view, settings, abort)
+                    .map_err(|e| e.to_string()),
+                vfleet::render::Renderer::ShearWarp => sw
+                    .render(sv, view, settings, abort)
+                    .map_err(|e| e.to_string()),
+            },
         )?;
         Ok(Rendered {
             frame,

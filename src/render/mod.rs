@@ -26,6 +26,7 @@ pub use raycaster::{
     RayStates, RenderError, RenderOutput, RenderStats, ScreenRect, WalkPhase, WalkPoint, TILE_ROWS,
 };
 pub use settings::{
-    AccuracyRule, FastLightCache, MipmapBlend, Quality, RenderOptions, RenderSettings, View,
+    AccuracyRule, FastLightCache, MipmapBlend, Quality, RenderOptions, RenderSettings, Renderer,
+    View,
 };
 pub use shearwarp::{ShearWarp, ShearWarpError};

@@ -159,9 +159,48 @@ pub enum MipmapBlend {
     Consistent,
 }
 
+/// Which renderer draws the frames (`set_control renderer raycast|shearwarp`).
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Renderer {
+    /// The ray caster ([`crate::render::RayCaster`]): the original's renderer, exact
+    /// continued rays through a split volume. The default.
+    #[default]
+    RayCast,
+    /// The shear-warp renderer ([`crate::render::ShearWarp`]): fast previews from the same
+    /// sample volume; see its module for what the quality settings mean there.
+    ShearWarp,
+}
+
+impl Renderer {
+    /// The names `set_control renderer` takes, with the renderer each means.
+    pub const NAMES: [(&'static str, Renderer); 2] = [
+        ("raycast", Renderer::RayCast),
+        ("shearwarp", Renderer::ShearWarp),
+    ];
+
+    /// The renderer's `set_control` name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Renderer::RayCast => "raycast",
+            Renderer::ShearWarp => "shearwarp",
+        }
+    }
+
+    /// The renderer named `name` (one of [`Renderer::NAMES`]).
+    pub fn from_name(name: &str) -> Option<Renderer> {
+        Self::NAMES
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, r)| *r)
+    }
+}
+
 /// Everything that controls a render except the view and the volume.
 #[derive(Copy, Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RenderSettings {
+    /// Which renderer draws the frames.
+    #[serde(default)]
+    pub renderer: Renderer,
     /// Option flags.
     pub options: RenderOptions,
     /// Quality bytes.
@@ -179,6 +218,7 @@ pub struct RenderSettings {
 impl Default for RenderSettings {
     fn default() -> Self {
         RenderSettings {
+            renderer: Renderer::RayCast,
             options: RenderOptions::default(),
             quality: Quality::default(),
             opacity_scale: 1.0,

@@ -84,6 +84,13 @@ pub fn session_script(session: &Session, tfn_name: &str) -> String {
     {
         let _ = writeln!(out, "set_control light_cache {name}");
     }
+    if session.settings.renderer != vfleet::render::Renderer::default() {
+        let _ = writeln!(
+            out,
+            "set_control renderer {}",
+            session.settings.renderer.name()
+        );
+    }
     let q = session.settings.quality;
     let slider = |b: u8| tcl86::format::tcl_double((b as f64 / 255.0 * 100.0).round() / 100.0);
     let _ = writeln!(out, "set_quality opacity_limit {}", slider(q.opacity_limit));

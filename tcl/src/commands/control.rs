@@ -16,6 +16,7 @@ pub const CONTROL_KEYS: &[&str] = &[
     "opacity",
     "progress",
     "light_cache",
+    "renderer",
 ];
 
 /// The names `set_control light_cache` takes, with the cache each means.
@@ -30,7 +31,8 @@ pub const LIGHT_CACHES: &[(&str, vfleet::render::FastLightCache)] = &[
 /// `progress` (not in the original) takes a boolean or a frame count: see
 /// [`crate::progress::ProgressMode::parse`]. `light_cache` (not in the original) picks
 /// the fast-lighting cache by a name of [`LIGHT_CACHES`]
-/// ([`vfleet::render::FastLightCache`]).
+/// ([`vfleet::render::FastLightCache`]). `renderer` (not in the original) picks the
+/// renderer: `raycast` (the default) or `shearwarp` ([`vfleet::render::Renderer`]).
 pub fn cmd_set_control(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 3, usage("set_control"))?;
     let key = argv[1].as_str();
@@ -54,6 +56,14 @@ pub fn cmd_set_control(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> M
                         "bad light cache \"{name}\": must be gradient, first, or centre"
                     ))
                 })?;
+        }
+        "renderer" => {
+            let name = argv[2].as_str();
+            s.settings.renderer = vfleet::render::Renderer::from_name(name).ok_or_else(|| {
+                tcl_error(format!(
+                    "bad renderer \"{name}\": must be raycast or shearwarp"
+                ))
+            })?;
         }
         "progress" => match crate::progress::ProgressMode::parse(&argv[2]) {
             Some(mode) => s.progress.set_mode(mode),
@@ -92,7 +102,7 @@ fn control_key(key: &str) -> Result<&'static str, molt::types::Exception> {
         .find(|k| key.starts_with(*k))
         .ok_or_else(|| {
             tcl_error(format!(
-            "bad key \"{key}\": must be use_light, fast_light, trilin, specular, mipmap, opacity, progress, or light_cache"
+            "bad key \"{key}\": must be use_light, fast_light, trilin, specular, mipmap, opacity, progress, light_cache, or renderer"
         ))
         })
 }
@@ -112,6 +122,7 @@ pub fn cmd_get_control(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> M
         "specular" => flag(o.specular),
         "mipmap" => flag(o.mipmap),
         "progress" => Ok(Value::from(s.progress.mode.value())),
+        "renderer" => Ok(Value::from(s.settings.renderer.name())),
         "light_cache" => Ok(Value::from(
             LIGHT_CACHES
                 .iter()

@@ -108,7 +108,11 @@ keys:\n\
 \x20                      the default: the same picture for every -n), first (the original's\n\
 \x20                      32768 bins, each filled by its first gradient in the original's\n\
 \x20                      trace order: its pictures in local mode; with specular, one\n\
-\x20                      thread), or centre (each bin at its centre gradient)",
+\x20                      thread), or centre (each bin at its centre gradient)\n\
+\x20 renderer NAME        raycast (the default: the original's ray caster) or shearwarp (the\n\
+\x20                      shear-warp renderer, for fast previews: same sample volume,\n\
+\x20                      lighting and opacity; not for views from inside the volume whose\n\
+\x20                      rays go every way)",
     ),
     (
         "camera",
