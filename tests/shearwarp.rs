@@ -171,7 +171,12 @@ fn any_thread_count_gives_the_same_picture() {
         }
         for o in &images[1..] {
             assert_eq!(o.image, images[0].image);
-            assert_eq!(o.stats, images[0].stats);
+            // Voxels shaded depend on the band size (so on the thread count); the rest not.
+            let (a, b) = (o.stats, images[0].stats);
+            assert_eq!(
+                (a.rays_traced, a.rays_terminated, a.cells_integrated),
+                (b.rays_traced, b.rays_terminated, b.cells_integrated)
+            );
         }
     }
 }

@@ -8,6 +8,10 @@
 //! parallel projection and in perspective (the start-up camera), default settings
 //! (lighting, fast lighting).
 //!
+//! Wall time is what counts; the process's CPU time per frame is printed beside it, as a
+//! check on a shared machine (on one thread it is the wall time the frame would take on
+//! an idle one).
+//!
 //! Timed: our shear-warp renderer on 1 and 2 threads (its encoding built before timing,
 //! as it is kept between frames), our ray caster on 1 and 2 threads, and — with
 //! `--features volpack` (Debian's `libvolpack1-dev`) — VolPack's classified-volume
@@ -28,7 +32,7 @@ use vfleet::image::Image;
 use vfleet::render::{RayCaster, RenderOptions, RenderSettings, ShearWarp, View};
 use vfleet::sample::SampleVolume;
 use vfleet::tfun::EvalRegion;
-use vfleet_bench::{median, synthetic_tfun};
+use vfleet_bench::{cpu_seconds, median, synthetic_tfun};
 
 /// Mean and 99th percentile of the per-pixel largest channel difference (levels).
 fn error(a: &Image, b: &Image) -> (f64, u8) {
@@ -125,27 +129,32 @@ fn case(label: &str, sv: &SampleVolume, size: usize, frames: usize) -> anyhow::R
             ));
         }
         let mut times = vec![Vec::new(); runners.len()];
+        let mut cpu = vec![Vec::new(); runners.len()];
         let mut last = vec![None; runners.len()];
         for _ in 0..frames + 1 {
             for (r, (_, run)) in runners.iter_mut().enumerate() {
                 let t = Instant::now();
+                let c = cpu_seconds();
                 let img = run()?;
                 times[r].push(t.elapsed().as_secs_f64() * 1e3);
+                cpu[r].push((cpu_seconds() - c) * 1e3);
                 last[r] = Some(img);
             }
         }
-        let ms: Vec<f64> = times
-            .into_iter()
-            .map(|mut t| {
-                t.remove(0); // warm-up
-                median(t)
-            })
-            .collect();
+        let med = |v: Vec<Vec<f64>>| -> Vec<f64> {
+            v.into_iter()
+                .map(|mut t| {
+                    t.remove(0); // warm-up
+                    median(t)
+                })
+                .collect()
+        };
+        let (ms, cpu_ms) = (med(times), med(cpu));
         for (r, (name, _)) in runners.iter().enumerate() {
             let (mean, p99) = error(&reference, last[r].as_ref().expect("rendered"));
             println!(
-                "  {name:<22} median {:8.2} ms/frame   error vs trilinear ray cast: mean {mean:6.3}, p99 {p99:3}",
-                ms[r]
+                "  {name:<22} median {:8.2} ms/frame (cpu {:8.2} ms)   error vs trilinear ray cast: mean {mean:6.3}, p99 {p99:3}",
+                ms[r], cpu_ms[r]
             );
         }
         let sw1 = ms[0];

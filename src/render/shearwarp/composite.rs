@@ -10,9 +10,11 @@
 //!   next pixel of its scanline (links followed with path compression), so later slices
 //!   pass over runs of opaque pixels in one step.
 //!
-//! Work is split into bands of [`BAND_ROWS`] intermediate scanlines, each composited
-//! through all slices by one thread. A scanline's arithmetic does not depend on the band
-//! it is in nor on the thread, so the image is the same bits for any thread count.
+//! Work is split into bands of intermediate scanlines (a few per thread, at least
+//! [`BAND_ROWS`] scanlines each), each composited through all slices by one thread, slice
+//! after slice, so that a band reads the encoding in its order. A scanline's arithmetic
+//! does not depend on the band it is in nor on the thread, so the image is the same bits
+//! for any thread count.
 
 use super::encode::Encoding;
 use super::factor::Factorization;
@@ -21,8 +23,11 @@ use glam::Vec3;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-/// Intermediate scanlines per unit of parallel work.
+/// The fewest intermediate scanlines per unit of parallel work.
 pub(crate) const BAND_ROWS: usize = 8;
+
+/// Bands per thread (a few, for balance).
+const BANDS_PER_THREAD: usize = 3;
 
 /// Counters of one compositing pass (sums over all bands; deterministic).
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
@@ -112,7 +117,8 @@ fn find(next: &mut [u32], u: usize) -> usize {
 /// premultiplied RGBA (row `v` along `b`, pixel `u` along `a`): pixels stopped by the
 /// Opacity Limit (`opacity_limit`, a byte) are divided by their opacity and made opaque,
 /// as the ray caster does. `abort` is checked before each band; returns whether it
-/// stopped the pass.
+/// stopped the pass. The counters' `voxels_shaded` depends on the band size, so on the
+/// thread count; the image does not.
 pub(crate) fn composite(
     enc: &Encoding,
     f: &Factorization,
@@ -126,15 +132,18 @@ pub(crate) fn composite(
         return (image, Counts::default(), false);
     }
     let aborted = AtomicBool::new(false);
+    let band = h
+        .div_ceil(BANDS_PER_THREAD * rayon::current_num_threads())
+        .max(BAND_ROWS);
     let counts = image
-        .par_chunks_mut(BAND_ROWS * w)
+        .par_chunks_mut(band * w)
         .enumerate()
-        .map(|(band, px)| {
+        .map(|(b, px)| {
             if abort.load(Ordering::Relaxed) {
                 aborted.store(true, Ordering::Relaxed);
                 return Counts::default();
             }
-            composite_band(enc, f, shader, opacity_limit as f32, band * BAND_ROWS, px)
+            composite_band(enc, f, shader, opacity_limit as f32, b * band, px)
         })
         .reduce(Counts::default, |a, b| Counts {
             pixels_hit: a.pixels_hit + b.pixels_hit,

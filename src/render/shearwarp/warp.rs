@@ -6,16 +6,14 @@ use super::factor::Factorization;
 use crate::color::{trn8, Rgba8};
 use crate::image::Image;
 use crate::render::ScreenRect;
-use glam::Vec3;
 use rayon::prelude::*;
 
 /// Writes the final `rays.width × rays.height` image (premultiplied, row 0 at the top)
-/// from the intermediate image `inter` of `f`; returns the pixels whose rays meet the
-/// grid box (permuted voxel space `[0, n]`), or `None` if none does.
+/// from the intermediate image `inter` of `f`; returns the rectangle of the pixels it
+/// drew (not transparent black), or `None` if none: everything outside it is clear.
 pub(crate) fn warp(f: &Factorization, inter: &[[f32; 4]], out: &mut Image) -> Option<ScreenRect> {
     let (w, h) = (out.width, out.height);
     let (iw, ih) = (f.width as isize, f.height as isize);
-    let nbox = Vec3::new(f.n[0] as f32, f.n[1] as f32, f.n[2] as f32);
     let fetch = |u: isize, v: isize| -> [f32; 4] {
         if u < 0 || v < 0 || u >= iw || v >= ih {
             [0.0; 4]
@@ -29,19 +27,22 @@ pub(crate) fn warp(f: &Factorization, inter: &[[f32; 4]], out: &mut Image) -> Op
         .enumerate()
         .map(|(y, line)| {
             let j = (h - 1 - y) as f32;
+            // The rays of a row are linear in the column.
+            let (o0, d0) = f.ray(0.0, j);
+            let (o1, d1) = f.ray(1.0, j);
+            let (od, dd) = (o1 - o0, d1 - d0);
             let mut span: Option<(usize, usize)> = None;
             for (x, p) in line.iter_mut().enumerate() {
-                let (o, d) = f.ray(x as f32, j);
-                if meets_box(o, d, nbox) {
-                    span = Some(span.map_or((x, x + 1), |(a, _)| (a, x + 1)));
+                *p = Rgba8::CLEAR;
+                if inter.is_empty() {
+                    continue;
                 }
-                let Some((uc, vc)) = f.to_intermediate(o, d) else {
-                    *p = Rgba8::CLEAR;
+                let xf = x as f32;
+                let Some((uc, vc)) = f.to_intermediate(o0 + od * xf, d0 + dd * xf) else {
                     continue;
                 };
                 let (xu, yv) = (uc - 0.5, vc - 0.5);
                 if !(xu > -1.0 && yv > -1.0 && xu < iw as f32 && yv < ih as f32) {
-                    *p = Rgba8::CLEAR;
                     continue;
                 }
                 let (fu, fv) = (xu.floor(), yv.floor());
@@ -58,6 +59,9 @@ pub(crate) fn warp(f: &Factorization, inter: &[[f32; 4]], out: &mut Image) -> Op
                     let top = (1.0 - wu) * a[ch] + wu * b[ch];
                     let bot = (1.0 - wu) * c[ch] + wu * e[ch];
                     px[ch] = trn8((1.0 - wv) * top + wv * bot);
+                }
+                if px != [0; 4] {
+                    span = Some(span.map_or((x, x + 1), |(a, _)| (a, x + 1)));
                 }
                 *p = Rgba8(px);
             }
@@ -77,23 +81,4 @@ pub(crate) fn warp(f: &Factorization, inter: &[[f32; 4]], out: &mut Image) -> Op
         }
     }
     rect
-}
-
-/// Whether the ray `o + t·d`, `t ≥ 0` in perspective (any `t` is allowed for a parallel
-/// ray's line, whose hither clip is the samples' business), meets the box `[0, n]`.
-#[inline]
-fn meets_box(o: Vec3, d: Vec3, n: Vec3) -> bool {
-    let (mut t0, mut t1) = (f32::NEG_INFINITY, f32::INFINITY);
-    for a in 0..3 {
-        if d[a] == 0.0 {
-            if o[a] < 0.0 || o[a] > n[a] {
-                return false;
-            }
-        } else {
-            let (p, q) = ((0.0 - o[a]) / d[a], (n[a] - o[a]) / d[a]);
-            t0 = t0.max(p.min(q));
-            t1 = t1.min(p.max(q));
-        }
-    }
-    t0 <= t1 && t1 >= 0.0
 }
