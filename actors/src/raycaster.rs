@@ -681,8 +681,8 @@ impl Engine {
             }
             let f = p.to_f32();
             let t = 1.0 - st.rgba[3];
-            for c in 0..4 {
-                st.rgba[c] = (st.rgba[c] + t * f[c]).clamp(0.0, 1.0);
+            for (acc, v) in st.rgba.iter_mut().zip(f) {
+                *acc = (*acc + t * v).clamp(0.0, 1.0);
             }
             let px = vfleet::render::ScreenRect {
                 x0: x,

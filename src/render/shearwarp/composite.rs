@@ -298,8 +298,8 @@ fn composite_band(
                 counts.pixels_terminated += 1;
                 let p = &mut px[n];
                 let inv = 1.0 / p[3];
-                for c in 0..3 {
-                    p[c] = (p[c] * inv).clamp(0.0, 1.0);
+                for c in p.iter_mut().take(3) {
+                    *c = (*c * inv).clamp(0.0, 1.0);
                 }
                 p[3] = 1.0;
             }

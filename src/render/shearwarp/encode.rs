@@ -53,6 +53,9 @@ pub(crate) struct Encoding {
     voxels: Vec<EncodedVoxel>,
 }
 
+/// One slice's runs, voxels and per-scanline `(runs, voxels)` counts.
+type SliceRuns = (Vec<Span>, Vec<EncodedVoxel>, Vec<(u32, u32)>);
+
 /// Why a volume cannot be encoded.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct TooLong(pub usize);
@@ -72,7 +75,7 @@ impl Encoding {
         let threshold = threshold.max(1);
         let cells = leaves.cells();
         // One slice: its spans, voxels and per-scanline counts.
-        let slices: Vec<(Vec<Span>, Vec<EncodedVoxel>, Vec<(u32, u32)>)> = (0..n[2])
+        let slices: Vec<SliceRuns> = (0..n[2])
             .into_par_iter()
             .map(|k| {
                 let mut spans = Vec::new();
@@ -182,8 +185,9 @@ mod tests {
                     let mut dense = vec![None; enc.n[0]];
                     let mut at = 0;
                     for s in spans {
-                        for i in s.start as usize..(s.start + s.len) as usize {
-                            dense[i] = Some(voxels[at]);
+                        let run = s.start as usize..(s.start + s.len) as usize;
+                        for d in &mut dense[run] {
+                            *d = Some(voxels[at]);
                             at += 1;
                         }
                     }

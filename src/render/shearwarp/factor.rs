@@ -335,7 +335,8 @@ impl Factorization {
     /// coordinates `(U, V)`; `None` when it does not travel forward to it.
     #[inline]
     pub(crate) fn to_intermediate(&self, o: Vec3, d: Vec3) -> Option<(f32, f32)> {
-        if !(d.z * self.forward > 0.0) {
+        // (NaN travels nowhere.)
+        if d.z * self.forward <= 0.0 || d.z.is_nan() {
             return None;
         }
         let t = (self.z_base - o.z) / d.z;

@@ -173,14 +173,9 @@ impl ShearWarp {
         }
         let enc = self.encoding(sv, f.axis, settings.quality.opacity_min.max(1))?;
         let shader = shader(view, settings, spacing, f.step_len);
-        let t0 = std::time::Instant::now();
         let (inter, counts, aborted) =
             composite::composite(&enc, &f, &shader, settings.quality.opacity_limit, abort);
-        let t1 = std::time::Instant::now();
         let rect = warp::warp(&f, &inter, &mut image);
-        if std::env::var("SW_TIME").is_ok() {
-            eprintln!("TIMING composite {:.2} ms warp {:.2} ms inter {}x{} slices {} samples {} shaded {}", (t1-t0).as_secs_f64()*1e3, t1.elapsed().as_secs_f64()*1e3, f.width, f.height, f.slices.len(), counts.samples, counts.voxels_shaded);
-        }
         Ok(RenderOutput {
             image,
             rect,

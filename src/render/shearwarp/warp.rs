@@ -32,13 +32,47 @@ pub(crate) fn warp(f: &Factorization, inter: &[[f32; 4]], out: &mut Image) -> Op
             let (o1, d1) = f.ray(1.0, j);
             let (od, dd) = (o1 - o0, d1 - d0);
             let mut span: Option<(usize, usize)> = None;
-            for (x, p) in line.iter_mut().enumerate() {
-                *p = Rgba8::CLEAR;
-                if inter.is_empty() {
-                    continue;
+            line.fill(Rgba8::CLEAR);
+            if inter.is_empty() {
+                return None;
+            }
+            // In parallel projection the row's points on the base plane are affine in the
+            // column: only the columns that land on the intermediate image are visited,
+            // and without a division each.
+            let affine = if f.parallel {
+                match (f.to_intermediate(o0, d0), f.to_intermediate(o1, d1)) {
+                    (Some(a), Some(b)) => Some((a, (b.0 - a.0, b.1 - a.1))),
+                    _ => None,
                 }
+            } else {
+                None
+            };
+            let (mut x0, mut x1) = (0usize, w);
+            if let Some(((u, v), (du, dv))) = affine {
+                let mut lo = 0.0f32;
+                let mut hi = w as f32;
+                for (p, dp, n) in [(u, du, iw as f32), (v, dv, ih as f32)] {
+                    // −0.5 < p + x·dp < n + 0.5
+                    if dp.abs() < 1e-12 {
+                        if !(p > -0.5 && p < n + 0.5) {
+                            hi = lo;
+                        }
+                    } else {
+                        let (a, b) = ((-0.5 - p) / dp, (n + 0.5 - p) / dp);
+                        lo = lo.max(a.min(b).floor() - 1.0);
+                        hi = hi.min(a.max(b).ceil() + 1.0);
+                    }
+                }
+                x0 = lo.clamp(0.0, w as f32) as usize;
+                x1 = hi.clamp(0.0, w as f32) as usize;
+            }
+            for (x, p) in line.iter_mut().enumerate().take(x1).skip(x0) {
                 let xf = x as f32;
-                let Some((uc, vc)) = f.to_intermediate(o0 + od * xf, d0 + dd * xf) else {
+                let uv = match affine {
+                    Some(((u, v), (du, dv))) => Some((u + du * xf, v + dv * xf)),
+                    None => f.to_intermediate(o0 + od * xf, d0 + dd * xf),
+                };
+                let Some((uc, vc)) = uv else {
                     continue;
                 };
                 let (xu, yv) = (uc - 0.5, vc - 0.5);
