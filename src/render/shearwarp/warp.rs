@@ -1,0 +1,118 @@
+//! The 2-D warp: every final pixel's ray meets the base plane at one point of the
+//! intermediate image, which is resampled there bilinearly. In parallel projection that
+//! map is affine, in perspective projective; both come from the pixel's own ray.
+
+use super::factor::Factorization;
+use crate::color::{trn8, Rgba8};
+use crate::image::Image;
+use crate::render::ScreenRect;
+use rayon::prelude::*;
+
+/// Writes the final `rays.width × rays.height` image (premultiplied, row 0 at the top)
+/// from the intermediate image `inter` of `f`; returns the rectangle of the pixels it
+/// drew (not transparent black), or `None` if none: everything outside it is clear.
+pub(crate) fn warp(f: &Factorization, inter: &[[f32; 4]], out: &mut Image) -> Option<ScreenRect> {
+    let (w, h) = (out.width, out.height);
+    let (iw, ih) = (f.width as isize, f.height as isize);
+    let fetch = |u: isize, v: isize| -> [f32; 4] {
+        if u < 0 || v < 0 || u >= iw || v >= ih {
+            [0.0; 4]
+        } else {
+            inter[(v * iw + u) as usize]
+        }
+    };
+    let rows: Vec<Option<(usize, usize)>> = out
+        .pixels
+        .par_chunks_mut(w.max(1))
+        .enumerate()
+        .map(|(y, line)| {
+            let j = (h - 1 - y) as f32;
+            // The rays of a row are linear in the column.
+            let (o0, d0) = f.ray(0.0, j);
+            let (o1, d1) = f.ray(1.0, j);
+            let (od, dd) = (o1 - o0, d1 - d0);
+            let mut span: Option<(usize, usize)> = None;
+            line.fill(Rgba8::CLEAR);
+            if inter.is_empty() {
+                return None;
+            }
+            // In parallel projection the row's points on the base plane are affine in the
+            // column: only the columns that land on the intermediate image are visited,
+            // and without a division each.
+            let affine = if f.parallel {
+                match (f.to_intermediate(o0, d0), f.to_intermediate(o1, d1)) {
+                    (Some(a), Some(b)) => Some((a, (b.0 - a.0, b.1 - a.1))),
+                    _ => None,
+                }
+            } else {
+                None
+            };
+            let (mut x0, mut x1) = (0usize, w);
+            if let Some(((u, v), (du, dv))) = affine {
+                let mut lo = 0.0f32;
+                let mut hi = w as f32;
+                for (p, dp, n) in [(u, du, iw as f32), (v, dv, ih as f32)] {
+                    // −0.5 < p + x·dp < n + 0.5
+                    if dp.abs() < 1e-12 {
+                        if !(p > -0.5 && p < n + 0.5) {
+                            hi = lo;
+                        }
+                    } else {
+                        let (a, b) = ((-0.5 - p) / dp, (n + 0.5 - p) / dp);
+                        lo = lo.max(a.min(b).floor() - 1.0);
+                        hi = hi.min(a.max(b).ceil() + 1.0);
+                    }
+                }
+                x0 = lo.clamp(0.0, w as f32) as usize;
+                x1 = hi.clamp(0.0, w as f32) as usize;
+            }
+            for (x, p) in line.iter_mut().enumerate().take(x1).skip(x0) {
+                let xf = x as f32;
+                let uv = match affine {
+                    Some(((u, v), (du, dv))) => Some((u + du * xf, v + dv * xf)),
+                    None => f.to_intermediate(o0 + od * xf, d0 + dd * xf),
+                };
+                let Some((uc, vc)) = uv else {
+                    continue;
+                };
+                let (xu, yv) = (uc - 0.5, vc - 0.5);
+                if !(xu > -1.0 && yv > -1.0 && xu < iw as f32 && yv < ih as f32) {
+                    continue;
+                }
+                let (fu, fv) = (xu.floor(), yv.floor());
+                let (wu, wv) = (xu - fu, yv - fv);
+                let (u0, v0) = (fu as isize, fv as isize);
+                let (a, b, c, e) = (
+                    fetch(u0, v0),
+                    fetch(u0 + 1, v0),
+                    fetch(u0, v0 + 1),
+                    fetch(u0 + 1, v0 + 1),
+                );
+                let mut px = [0u8; 4];
+                for ch in 0..4 {
+                    let top = (1.0 - wu) * a[ch] + wu * b[ch];
+                    let bot = (1.0 - wu) * c[ch] + wu * e[ch];
+                    px[ch] = trn8((1.0 - wv) * top + wv * bot);
+                }
+                if px != [0; 4] {
+                    span = Some(span.map_or((x, x + 1), |(a, _)| (a, x + 1)));
+                }
+                *p = Rgba8(px);
+            }
+            span
+        })
+        .collect();
+    let mut rect: Option<ScreenRect> = None;
+    for (y, r) in rows.iter().enumerate() {
+        if let Some((x0, x1)) = *r {
+            let row = ScreenRect {
+                x0,
+                y0: y,
+                x1,
+                y1: y + 1,
+            };
+            rect = ScreenRect::union(rect, Some(row));
+        }
+    }
+    rect
+}
