@@ -13,6 +13,11 @@
 //! field. Storage is x slowest, z fastest. Frame `t` of a time series advances the
 //! structures deterministically: rings travel along their normals and tilt, tube waves
 //! travel along their axes.
+//!
+//! [`velocity`] is a vector field for the vector transfer functions: three component
+//! volumes of a Burgers vortex whose curl is known in closed form.
+
+pub mod velocity;
 
 use crate::grid::BBox;
 use crate::volume::convert::{f32_to_byte, ValueRange};
@@ -234,10 +239,14 @@ fn structures(kind: Kind, frame: usize) -> Vec<Structure> {
 
 /// Checks the spec's dimensions.
 fn check(spec: &DemoSpec) -> Result<(), String> {
-    if spec.dims.iter().any(|&d| d == 0 || d > MAX_SIZE) {
+    check_dims(spec.dims)
+}
+
+/// Dimensions of 1 … [`MAX_SIZE`] voxels each, or the error saying so.
+fn check_dims(dims: [usize; 3]) -> Result<(), String> {
+    if dims.iter().any(|&d| d == 0 || d > MAX_SIZE) {
         return Err(format!(
-            "demo dimensions {:?} must each be 1 … {MAX_SIZE}",
-            spec.dims
+            "demo dimensions {dims:?} must each be 1 … {MAX_SIZE}"
         ));
     }
     Ok(())

@@ -19,12 +19,15 @@ use serde::{Deserialize, Serialize};
 
 /// Width, in voxels, of the ghost layer sent with each brick's data.
 ///
-/// Three voxels: one for the central differences of the opacity gradient at the brick's
+/// Four voxels: one for the central differences of the opacity gradient at the brick's
 /// faces, one more for the gradient smoothing pass (which reads the neighbours' gradients),
-/// and one more so that the lit colours of the ghost leaves used as trilinear corners are
-/// themselves exact. (The design asked for one voxel; with one, lighting at split faces
-/// would differ from the whole volume's.)
-pub const GHOST: usize = 3;
+/// one more so that the lit colours of the ghost leaves used as trilinear corners are
+/// themselves exact, and one more for the central differences of a curl-magnitude
+/// transfer function ([`crate::tfun::TransferFunction::CurlMagnitude`]), whose colour at
+/// a voxel reads the data one voxel beyond it: the colours three voxels out, which the
+/// three layers above need, are then the whole volume's too. (The design asked for one
+/// voxel; with one, lighting at split faces would differ from the whole volume's.)
+pub const GHOST: usize = 4;
 
 /// A box of whole voxels `[origin, origin + dims)` in a full volume's index space.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -265,8 +268,8 @@ mod tests {
             dims: [48, 24, 5],
         };
         let g = b.grow(GHOST, [48, 48, 48]);
-        assert_eq!(g.origin, [0, 21, 7]);
-        assert_eq!(g.dims, [48, 27, 11]);
+        assert_eq!(g.origin, [0, 20, 6]);
+        assert_eq!(g.dims, [48, 28, 13]);
         assert!(g.contains(&b));
     }
 }

@@ -160,6 +160,17 @@ pub fn slice_image(
         }
         bound.push(v);
     }
+    // The whole volumes are at hand: automatic magnitude ranges become theirs, as the
+    // session does for rendering (crate::tfun::vector).
+    let resolved;
+    let tf = if tf.has_auto_range() {
+        let mut r = tf.clone();
+        r.resolve_ranges(&bound);
+        resolved = r;
+        &resolved
+    } else {
+        tf
+    };
     let region = EvalRegion::whole(dims);
     let (width, height) = axis.image_size(dims);
     let mut img = Image::new(width, height);

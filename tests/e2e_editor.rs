@@ -283,7 +283,7 @@ fn errors_for_wrong_arity_and_bad_values() {
         ("tfun delete {}", "tfun delete: no transfer function loaded"),
         (
             "tfun new Cone",
-            "bad kind \"Cone\": must be Table, GradTable, Sum, SSum, Mask, Block, or BoundBox",
+            "bad kind \"Cone\": must be Table, GradTable, Sum, SSum, Mask, Block, BoundBox, VectorMagnitude, CurlMagnitude, or RgbDirect",
         ),
         ("tfun new table", ""),
         (
@@ -336,7 +336,7 @@ fn errors_for_wrong_arity_and_bad_values() {
         ),
         (
             "tfun set_param {} bogus 1",
-            "bad key \"bogus\": must be mask_weight, input_weight, min, max, color, or inside",
+            "bad key \"bogus\": must be mask_weight, input_weight, min, max, color, inside, volumes, range, or alpha_volume",
         ),
         ("tfun new Sum", ""),
         (

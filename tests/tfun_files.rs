@@ -433,7 +433,7 @@ fn bad_first_integer() {
 
 #[test]
 fn unknown_types() {
-    for t in ["0", "4", "5", "6", "11", "-1", "+12"] {
+    for t in ["0", "4", "5", "6", "14", "-1", "+99"] {
         let e = fails(
             &format!("\n  {t} 0 SomethingTransferFunction\n"),
             2,

@@ -9,7 +9,8 @@
 
 use vfleet::color::Rgba8;
 use vfleet::tfun::{
-    parse_tfn, write_tfn, Block, Mask, Table, TfnError, TransferFunction, Weighted,
+    parse_tfn, write_tfn, Block, Mask, RgbDirect, Table, TfnError, TransferFunction,
+    VectorTable, Weighted,
 };
 
 /// SplitMix64: small, fast, deterministic.
@@ -57,9 +58,46 @@ fn table(r: &mut Rng) -> Table {
     t
 }
 
+/// One of this VFleet's extension kinds (VectorMagnitude, CurlMagnitude, RgbDirect with
+/// or without an opacity volume), or a BoundBox half the time (their tables are long).
+fn extension(r: &mut Rng) -> TransferFunction {
+    if r.chance(50) {
+        return TransferFunction::BoundBox;
+    }
+    let dvols = [
+        r.below(5) as i32 - 1,
+        r.below(5) as i32 - 1,
+        r.below(5) as i32 - 1,
+    ];
+    match r.below(3) {
+        0 | 1 => {
+            let t = table(r);
+            let v = VectorTable {
+                dvols,
+                range: [weight(r), weight(r)],
+                entries: t.entries,
+            };
+            if r.chance(50) {
+                TransferFunction::VectorMagnitude(v)
+            } else {
+                TransferFunction::CurlMagnitude(v)
+            }
+        }
+        _ => {
+            let mut n = RgbDirect::new(dvols);
+            n.alpha_dvol = r.chance(50).then(|| r.below(5) as i32 - 1);
+            for _ in 0..r.below(4) {
+                let i = r.below(256);
+                n.alpha[i] = r.below(256) as u8;
+            }
+            TransferFunction::RgbDirect(n)
+        }
+    }
+}
+
 fn tree(r: &mut Rng, depth: usize) -> TransferFunction {
     let leaf = depth >= 3 || r.chance(45);
-    let kind = if leaf { r.below(4) } else { 4 + r.below(3) };
+    let kind = if leaf { r.below(5) } else { 5 + r.below(3) };
     match kind {
         0 => TransferFunction::BoundBox,
         // Tables are long (256 rows); keep them a minority so the test stays fast.
@@ -77,7 +115,8 @@ fn tree(r: &mut Rng, depth: usize) -> TransferFunction {
             ),
             inside: r.chance(50),
         }),
-        4 | 5 => {
+        4 => extension(r),
+        5 | 6 => {
             let n = r.below(4);
             let c = (0..n)
                 .map(|_| Weighted {
@@ -85,7 +124,7 @@ fn tree(r: &mut Rng, depth: usize) -> TransferFunction {
                     tfun: tree(r, depth + 1),
                 })
                 .collect();
-            if kind == 4 {
+            if kind == 5 {
                 TransferFunction::Sum(c)
             } else {
                 TransferFunction::SSum(c)
@@ -140,6 +179,9 @@ const INSERTS: &[&str] = &[
     "\u{0}",
     "99999999999",
     " 2 0 S 1 1 ",
+    "11",
+    "12",
+    "13",
 ];
 
 fn mutate(r: &mut Rng, text: &str) -> Vec<u8> {
@@ -279,7 +321,7 @@ fn random_token_soup_never_panics() {
     let mut r = Rng(42);
     const WORDS: &[&str] = &[
         "0", "1", "2", "3", "7", "8", "9", "10", "-1", "4", "1.0", "0.5", "nan", ":", "5:", "0:",
-        "255:", "S", "\n", "1e3", "x",
+        "255:", "S", "\n", "1e3", "x", "11", "12", "13",
     ];
     for case in 0..20_000 {
         let n = r.below(40);

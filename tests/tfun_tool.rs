@@ -240,3 +240,65 @@ fn check_rejects_negative_weights() {
     };
     assert_eq!(children[1].weight, -0.5);
 }
+
+/// The extension kinds: `check` knows them (and `--original` rejects them naming the
+/// kind), `tree` outlines them, `fmt` reproduces their canonical text byte for byte.
+#[test]
+fn the_extension_kinds() {
+    use vfleet::tfun::{write_tfn, RgbDirect, TransferFunction, VectorTable};
+    let mut curl = VectorTable::new([0, 1, 2]);
+    curl.range = [0.0, 6.5];
+    curl.entries[200] = vfleet::color::Rgba8::new(255, 0, 0, 90);
+    let mut rgb = RgbDirect::new([3, 4, 5]);
+    rgb.alpha_dvol = Some(6);
+    let tf = TransferFunction::sum_of([
+        TransferFunction::CurlMagnitude(curl),
+        TransferFunction::VectorMagnitude(VectorTable::new([0, 1, 2])),
+        TransferFunction::RgbDirect(rgb),
+    ]);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("vec.tfn");
+    let text = write_tfn(&tf).unwrap();
+    std::fs::write(&path, &text).unwrap();
+    let p = path.to_str().unwrap();
+
+    let (rc, out, err) = tool(&["check", p]);
+    assert_eq!((rc, err.as_str()), (0, ""));
+    assert_eq!(out, format!("{p}: ok (Sum of 3, ndata 10)\n"));
+
+    let (rc, out, err) = tool(&["check", "--original", p]);
+    assert_eq!(rc, 1);
+    assert_eq!(out, "");
+    assert!(
+        err.contains(&format!("{p}:4:1: expected a transfer-function type code the original VFleet reads"))
+            && err.contains("type code 12 is CurlMagnitude, an extension of this VFleet"),
+        "{err}"
+    );
+
+    let (rc, out, _) = tool(&["fmt", p]);
+    assert_eq!(rc, 0);
+    assert_eq!(out, text, "fmt reproduces the file byte for byte");
+
+    let (rc, out, _) = tool(&["tree", p]);
+    assert_eq!(rc, 0);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "Sum (type 2, ndata 10): 3 children");
+    assert!(
+        lines[1].starts_with(
+            "  [1] weight 1.000000 CurlMagnitude (type 12, ndata 3): dvols (0, 1, 2), range \
+             0.000000 to 6.500000, alpha > 0 in slots 200..=200 (1 slots), max alpha 90"
+        ),
+        "{out}"
+    );
+    assert!(
+        lines[2].starts_with(
+            "  [2] weight 1.000000 VectorMagnitude (type 11, ndata 3): dvols (0, 1, 2), range automatic"
+        ),
+        "{out}"
+    );
+    assert_eq!(
+        lines[3],
+        "  [3] weight 1.000000 RgbDirect (type 13, ndata 4): colour dvols (3, 4, 5), opacity \
+         indexed by dvol 6, alpha > 0 in slots 1..=255 (255 slots), max alpha 255"
+    );
+}

@@ -52,6 +52,7 @@ pub(crate) fn read(msg: &ReadVolume, from: &RendererId) -> Result<(DataVolume, P
         grid: msg.grid,
         data: bytes,
         max_gradient: msg.source.max_gradient.unwrap_or(max_gradient),
+        range: vfleet::volume::byte_range(&info),
     };
     Ok((
         volume,

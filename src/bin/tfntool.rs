@@ -4,7 +4,10 @@
 //! tfntool check FILE...   parse strictly; "FILE: ok (Sum of 2, ndata 1)", or the syntax error,
 //!                         or every colour value outside 0..=255, every type name that is
 //!                         not its type code's and every negative weight (exit 1); a wrong
-//!                         NDATA (accepted and recomputed) is warned about on stderr
+//!                         NDATA (accepted and recomputed) is warned about on stderr.
+//!                         With --original, also rejects this VFleet's extension kinds
+//!                         (VectorMagnitude, CurlMagnitude, RgbDirect), naming the kind:
+//!                         whether the original VFleet could read the file
 //! tfntool tree FILE       an indented outline of the tree
 //! tfntool fmt FILE        the canonical text, byte for byte as VFleet writes it, on stdout
 //!                         (what it corrected, as `check` reports it, is warned about on stderr)
@@ -18,7 +21,10 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use vfleet::tfun::tfn::c_fmt_f;
-use vfleet::tfun::{read_tfn, read_tfn_checked, write_tfn, Table, TransferFunction};
+use vfleet::color::Rgba8;
+use vfleet::tfun::{
+    read_tfn, read_tfn_checked, read_tfn_dialect, write_tfn, Table, TfnDialect, TransferFunction,
+};
 
 /// Check, inspect and reformat VFleet `.tfn` transfer-function files.
 #[derive(Parser)]
@@ -38,6 +44,10 @@ enum Cmd {
     /// value out of range, every misspelled type name and every negative weight, as
     /// FILE:LINE:COL (exit status 1 if any file fails).
     Check {
+        /// Accept only the original VFleet's seven kinds (reject this VFleet's extensions,
+        /// naming the kind).
+        #[arg(long)]
+        original: bool,
         /// The `.tfn` files.
         #[arg(required = true)]
         files: Vec<PathBuf>,
@@ -71,25 +81,34 @@ fn short(tf: &TransferFunction) -> String {
 }
 
 fn table_summary(t: &Table) -> String {
-    let nz: Vec<usize> = (0..t.entries.len())
-        .filter(|&i| t.entries[i].a() != 0)
-        .collect();
-    let alpha = match (nz.first(), nz.last()) {
-        (Some(lo), Some(hi)) => format!("alpha > 0 in slots {lo}..={hi} ({} slots)", nz.len()),
-        _ => "alpha 0 everywhere".into(),
-    };
-    let max_a = t.entries.iter().map(|e| e.a()).max().unwrap_or(0);
+    format!("dvol {}, {}", t.dvol, entries_summary(&t.entries))
+}
+
+/// "alpha > 0 in slots …, max alpha …, slot 0 (r,g,b,a), slot 128 …, slot 255 …".
+fn entries_summary(entries: &[Rgba8]) -> String {
+    let alphas: Vec<u8> = entries.iter().map(|e| e.a()).collect();
     let e = |i: usize| {
-        let c = t.entries[i];
+        let c = entries[i];
         format!("({},{},{},{})", c.r(), c.g(), c.b(), c.a())
     };
     format!(
-        "dvol {}, {alpha}, max alpha {max_a}, slot 0 {}, slot 128 {}, slot 255 {}",
-        t.dvol,
+        "{}, slot 0 {}, slot 128 {}, slot 255 {}",
+        alpha_summary(&alphas),
         e(0),
         e(128),
         e(255)
     )
+}
+
+/// "alpha > 0 in slots LO..=HI (N slots), max alpha M" of a table's opacities.
+fn alpha_summary(alphas: &[u8]) -> String {
+    let nz: Vec<usize> = (0..alphas.len()).filter(|&i| alphas[i] != 0).collect();
+    let alpha = match (nz.first(), nz.last()) {
+        (Some(lo), Some(hi)) => format!("alpha > 0 in slots {lo}..={hi} ({} slots)", nz.len()),
+        _ => "alpha 0 everywhere".into(),
+    };
+    let max_a = alphas.iter().copied().max().unwrap_or(0);
+    format!("{alpha}, max alpha {max_a}")
 }
 
 fn tree(tf: &TransferFunction, depth: usize, label: &str, out: &mut String) {
@@ -104,6 +123,29 @@ fn tree(tf: &TransferFunction, depth: usize, label: &str, out: &mut String) {
         TransferFunction::BoundBox => out.push_str(&format!("{head}\n")),
         TransferFunction::Table(t) | TransferFunction::GradTable(t) => {
             out.push_str(&format!("{head}: {}\n", table_summary(t)))
+        }
+        TransferFunction::VectorMagnitude(v) | TransferFunction::CurlMagnitude(v) => {
+            let [dx, dy, dz] = v.dvols;
+            let range = if v.is_auto() {
+                "automatic".to_string()
+            } else {
+                format!("{} to {}", c_fmt_f(v.range[0]), c_fmt_f(v.range[1]))
+            };
+            out.push_str(&format!(
+                "{head}: dvols ({dx}, {dy}, {dz}), range {range}, {}\n",
+                entries_summary(&v.entries)
+            ))
+        }
+        TransferFunction::RgbDirect(r) => {
+            let [dr, dg, db] = r.dvols;
+            let index = match r.alpha_dvol {
+                Some(da) => format!("opacity indexed by dvol {da}"),
+                None => "opacity indexed by the brightest channel".to_string(),
+            };
+            out.push_str(&format!(
+                "{head}: colour dvols ({dr}, {dg}, {db}), {index}, {}\n",
+                alpha_summary(&r.alpha)
+            ))
         }
         TransferFunction::Block(b) => {
             let f = |v: &[f32; 3]| v.map(c_fmt_f).join(", ");
@@ -151,10 +193,15 @@ fn tree(tf: &TransferFunction, depth: usize, label: &str, out: &mut String) {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.cmd {
-        Cmd::Check { files } => {
+        Cmd::Check { original, files } => {
+            let dialect = if original {
+                TfnDialect::Original
+            } else {
+                TfnDialect::Extended
+            };
             let mut failed = false;
             for f in files {
-                match read_tfn_checked(&f) {
+                match read_tfn_dialect(&f, dialect) {
                     Ok(c) => {
                         for w in &c.warnings {
                             eprintln!("{}:{w}", f.display());

@@ -1,6 +1,9 @@
 //! `vfleet-demo-data`: writes deterministic synthetic vortex data (see [`vfleet::demo`]) as
 //! float32 with `valid_range` 0 … 1: HDF4 by default, HDF5 for `.h5`/`.hdf5` names. With
-//! `--frames K > 1` it writes a time series `OUT_000.ext`, `OUT_001.ext`, ….
+//! `--frames K > 1` it writes a time series `OUT_000.ext`, `OUT_001.ext`, …. With
+//! `--velocity` it writes instead the three float32 components `OUT_vx.ext`,
+//! `OUT_vy.ext`, `OUT_vz.ext` of an analytic Burgers vortex (valid_range −1 … 1; see
+//! [`vfleet::demo::velocity`]), for the vector transfer functions.
 
 use anyhow::Context;
 use clap::Parser;
@@ -26,6 +29,10 @@ struct Args {
     /// Structures: tubes, rings or mixed.
     #[arg(long, default_value = "mixed")]
     kind: Kind,
+    /// Write the three velocity components of an analytic vortex (`OUT_vx.ext`,
+    /// `OUT_vy.ext`, `OUT_vz.ext`) instead of the scalar field.
+    #[arg(long, conflicts_with_all = ["frames", "first", "kind"])]
+    velocity: bool,
     /// Output file (`.hdf` → HDF4, `.h5`/`.hdf5` → HDF5).
     out: PathBuf,
 }
@@ -36,6 +43,20 @@ fn main() -> anyhow::Result<()> {
         Some(d) => [d[0], d[1], d[2]],
         None => [a.size; 3],
     };
+    if a.velocity {
+        let paths = vfleet::demo::velocity::write_velocity(dims, &a.out)
+            .context("writing the velocity components")?;
+        for p in paths {
+            eprintln!(
+                "wrote {} ({}x{}x{}, velocity)",
+                p.display(),
+                dims[0],
+                dims[1],
+                dims[2]
+            );
+        }
+        return Ok(());
+    }
     anyhow::ensure!(a.frames >= 1, "--frames must be at least 1");
     for t in 0..a.frames {
         let spec = DemoSpec {

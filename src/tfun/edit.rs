@@ -20,8 +20,10 @@
 //! | Mask | mask and input weights 1, both children absent |
 //! | Block | the middle half of the volume: fractions 0.25 to 0.75 on every axis, opaque white `(255, 255, 255, 255)`, colouring the inside |
 //! | BoundBox | (no parameters) |
+//! | VectorMagnitude, CurlMagnitude | components on data volumes 0, 1, 2; automatic range (`0 0`: see [`super::vector`]); the grey-ramp table of a Table |
+//! | RgbDirect | colour from data volumes 0, 1, 2; no opacity volume; opacity table the identity (`alpha[b] = b`, indexed by the brightest channel) |
 
-use super::{Block, Mask, Table, TransferFunction, Weighted};
+use super::{Block, Mask, RgbDirect, Table, TransferFunction, VectorTable, Weighted};
 use crate::color::Rgba8;
 use std::fmt;
 
@@ -97,11 +99,18 @@ pub enum NodeKind {
     Block,
     /// The coloured edges of the volume's box.
     BoundBox,
+    /// A colour table on the magnitude of three component volumes (extension).
+    VectorMagnitude,
+    /// A colour table on the curl magnitude of three velocity-component volumes
+    /// (extension).
+    CurlMagnitude,
+    /// Colour from three volumes, opacity from a table (extension).
+    RgbDirect,
 }
 
 impl NodeKind {
     /// Every kind, in the order the editor's *Add* menu lists them.
-    pub const ALL: [NodeKind; 7] = [
+    pub const ALL: [NodeKind; 10] = [
         NodeKind::Table,
         NodeKind::GradTable,
         NodeKind::Sum,
@@ -109,6 +118,9 @@ impl NodeKind {
         NodeKind::Mask,
         NodeKind::Block,
         NodeKind::BoundBox,
+        NodeKind::VectorMagnitude,
+        NodeKind::CurlMagnitude,
+        NodeKind::RgbDirect,
     ];
 
     /// The kind's name, as [`TransferFunction::kind_name`] spells it.
@@ -121,6 +133,9 @@ impl NodeKind {
             NodeKind::Mask => "Mask",
             NodeKind::Block => "Block",
             NodeKind::BoundBox => "BoundBox",
+            NodeKind::VectorMagnitude => "VectorMagnitude",
+            NodeKind::CurlMagnitude => "CurlMagnitude",
+            NodeKind::RgbDirect => "RgbDirect",
         }
     }
 
@@ -134,6 +149,9 @@ impl NodeKind {
             TransferFunction::Mask(_) => NodeKind::Mask,
             TransferFunction::Block(_) => NodeKind::Block,
             TransferFunction::BoundBox => NodeKind::BoundBox,
+            TransferFunction::VectorMagnitude(_) => NodeKind::VectorMagnitude,
+            TransferFunction::CurlMagnitude(_) => NodeKind::CurlMagnitude,
+            TransferFunction::RgbDirect(_) => NodeKind::RgbDirect,
         }
     }
 }
@@ -266,7 +284,7 @@ pub enum EditError {
         value: f32,
     },
     /// An unknown kind name.
-    #[error("bad kind \"{0}\": must be Table, GradTable, Sum, SSum, Mask, Block, or BoundBox")]
+    #[error("bad kind \"{0}\": must be Table, GradTable, Sum, SSum, Mask, Block, BoundBox, VectorMagnitude, CurlMagnitude, or RgbDirect")]
     BadKind(String),
     /// An unknown channel name.
     #[error("bad channel \"{0}\": must be r, g, b, or a")]
@@ -407,6 +425,27 @@ impl Block {
     }
 }
 
+impl VectorTable {
+    /// The default vector node: components on data volumes 0, 1, 2, automatic range,
+    /// the grey-ramp table of [`Table::grey_ramp`].
+    pub fn grey_ramp() -> VectorTable {
+        VectorTable {
+            dvols: [0, 1, 2],
+            range: [0.0, 0.0],
+            entries: Table::grey_ramp(0).entries,
+        }
+    }
+
+    /// Sets the magnitude range `[lo, hi]` (both finite; `hi ≤ lo` makes it automatic).
+    pub fn set_range(&mut self, lo: f32, hi: f32) -> Result<(), EditError> {
+        self.range = [
+            finite("a magnitude range end", lo)?,
+            finite("a magnitude range end", hi)?,
+        ];
+        Ok(())
+    }
+}
+
 impl Mask {
     /// The default Mask: both weights 1, both children absent.
     pub fn empty() -> Mask {
@@ -442,6 +481,9 @@ impl TransferFunction {
             NodeKind::Mask => TransferFunction::Mask(Mask::empty()),
             NodeKind::Block => TransferFunction::Block(Block::middle_half()),
             NodeKind::BoundBox => TransferFunction::BoundBox,
+            NodeKind::VectorMagnitude => TransferFunction::VectorMagnitude(VectorTable::grey_ramp()),
+            NodeKind::CurlMagnitude => TransferFunction::CurlMagnitude(VectorTable::grey_ramp()),
+            NodeKind::RgbDirect => TransferFunction::RgbDirect(RgbDirect::new([0, 1, 2])),
         }
     }
 
@@ -490,6 +532,61 @@ impl TransferFunction {
         match self.node_mut(path)? {
             TransferFunction::Table(t) | TransferFunction::GradTable(t) => Ok(t),
             other => Err(wrong_kind(path, other, "a Table or GradTable")),
+        }
+    }
+
+    /// The VectorMagnitude or CurlMagnitude at `path`.
+    pub fn vector_mut(&mut self, path: &[usize]) -> Result<&mut VectorTable, EditError> {
+        match self.node_mut(path)? {
+            TransferFunction::VectorMagnitude(v) | TransferFunction::CurlMagnitude(v) => Ok(v),
+            other => Err(wrong_kind(path, other, "a VectorMagnitude or CurlMagnitude")),
+        }
+    }
+
+    /// The RgbDirect at `path`.
+    pub fn rgb_mut(&mut self, path: &[usize]) -> Result<&mut RgbDirect, EditError> {
+        match self.node_mut(path)? {
+            TransferFunction::RgbDirect(r) => Ok(r),
+            other => Err(wrong_kind(path, other, "an RgbDirect")),
+        }
+    }
+
+    /// Sets channel `channel` of entries `first`, `first + 1`, … of the table of the node
+    /// at `path`: a Table, GradTable, VectorMagnitude or CurlMagnitude (any channel), or
+    /// the opacity table of an RgbDirect (channel `a` only: its colour is the data's).
+    pub fn set_table_entries(
+        &mut self,
+        path: &[usize],
+        channel: Channel,
+        first: usize,
+        values: &[u8],
+    ) -> Result<(), EditError> {
+        match self.node_mut(path)? {
+            TransferFunction::Table(t) | TransferFunction::GradTable(t) => {
+                t.set_entries(channel, first, values)
+            }
+            TransferFunction::VectorMagnitude(v) | TransferFunction::CurlMagnitude(v) => {
+                let mut t = Table {
+                    dvol: 0,
+                    entries: std::mem::take(&mut v.entries),
+                };
+                let r = t.set_entries(channel, first, values);
+                v.entries = t.entries;
+                r
+            }
+            TransferFunction::RgbDirect(r) if channel == Channel::A => {
+                let last = first + values.len().max(1) - 1;
+                if last >= r.alpha.len() {
+                    return Err(EditError::EntryRange { first, last });
+                }
+                r.alpha[first..first + values.len()].copy_from_slice(values);
+                Ok(())
+            }
+            other => Err(wrong_kind(
+                path,
+                other,
+                "a Table, GradTable, VectorMagnitude, CurlMagnitude or (channel a) RgbDirect",
+            )),
         }
     }
 
@@ -734,7 +831,7 @@ mod tests {
         assert_eq!("boundbox".parse::<NodeKind>().unwrap(), NodeKind::BoundBox);
         assert_eq!(
             "Cone".parse::<NodeKind>().unwrap_err().to_string(),
-            "bad kind \"Cone\": must be Table, GradTable, Sum, SSum, Mask, Block, or BoundBox"
+            "bad kind \"Cone\": must be Table, GradTable, Sum, SSum, Mask, Block, BoundBox, VectorMagnitude, CurlMagnitude, or RgbDirect"
         );
         assert_eq!("A".parse::<Channel>().unwrap(), Channel::A);
         assert_eq!("g".parse::<Channel>().unwrap().index(), 1);

@@ -9,6 +9,7 @@
 //! session positions): a node reads `vols[..self.ndata()]`, and children take consecutive
 //! slices of it in order.
 
+use super::vector::{self, Quantity};
 use super::{Block, Mask, Table, TransferFunction, Weighted};
 use crate::color::{ascale, b2f, badd, bmul, rnd8, Rgba8};
 use crate::volume::DataVolume;
@@ -171,6 +172,20 @@ impl TransferFunction {
             TransferFunction::GradTable(t) => grad_alpha(t, vols[0], i, j, k, vols[0].get(i, j, k)),
             TransferFunction::BoundBox => bound_box_color(full, region.full_dims),
             TransferFunction::Block(b) => b.color_at(full, region.full_dims),
+            TransferFunction::VectorMagnitude(t) => {
+                vector::eval_voxel(t, Quantity::Magnitude, vols, i, j, k)
+            }
+            TransferFunction::CurlMagnitude(t) => {
+                vector::eval_voxel(t, Quantity::Curl, vols, i, j, k)
+            }
+            TransferFunction::RgbDirect(r) => {
+                let a = if r.alpha_dvol.is_some() {
+                    vols[3].get(i, j, k)
+                } else {
+                    0
+                };
+                r.color(vols[0].get(i, j, k), vols[1].get(i, j, k), vols[2].get(i, j, k), a)
+            }
             TransferFunction::Sum(children) => {
                 let mut acc = Rgba8::CLEAR;
                 let mut off = 0;
@@ -228,6 +243,28 @@ impl TransferFunction {
                 let row = vols[0].row(i, j);
                 for (k, o) in out.iter_mut().enumerate() {
                     *o = grad_alpha(t, vols[0], i, j, k, row[k]);
+                }
+            }
+            TransferFunction::VectorMagnitude(t) => {
+                vector::eval_row(t, Quantity::Magnitude, region, vols, i, j, out)
+            }
+            TransferFunction::CurlMagnitude(t) => {
+                vector::eval_row(t, Quantity::Curl, region, vols, i, j, out)
+            }
+            TransferFunction::RgbDirect(r) => {
+                let (rr, gg, bb) = (vols[0].row(i, j), vols[1].row(i, j), vols[2].row(i, j));
+                match r.alpha_dvol {
+                    Some(_) => {
+                        let aa = vols[3].row(i, j);
+                        for (k, o) in out.iter_mut().enumerate() {
+                            *o = r.color(rr[k], gg[k], bb[k], aa[k]);
+                        }
+                    }
+                    None => {
+                        for (k, o) in out.iter_mut().enumerate() {
+                            *o = r.color(rr[k], gg[k], bb[k], 0);
+                        }
+                    }
                 }
             }
             TransferFunction::BoundBox => {

@@ -40,6 +40,36 @@
 //!   hostile file could exhaust the stack).
 //! * The Mask follows the GUI loader: a presence flag of 0 leaves that child absent.
 //!
+//! # This VFleet's extensions
+//!
+//! Three kinds beyond the original's seven ([`super::code`]: 11, 12, 13), each a leaf:
+//!
+//! ```text
+//! body(11) VectorMagnitude := NAME DX DY DZ  MIN MAX  row × 256      (3 ints, 2 reals)
+//! body(12) CurlMagnitude   := NAME DX DY DZ  MIN MAX  row × 256
+//! body(13) RgbDirect       := NAME DR DG DB  ALPHAP [DA]  arow × 256 (ALPHAP int; DA
+//!                                                                    present iff ALPHAP≠0)
+//! row  := IDX ':' R G B A        (as a Table's)
+//! arow := IDX ':' A
+//! ```
+//!
+//! `DX DY DZ` are the data-volume positions of the x, y, z components, `MIN MAX` the
+//! magnitude range mapped to bytes 0 … 255 (`MAX ≤ MIN`: automatic, see
+//! [`super::vector`]); `DR DG DB` the colour volumes, `DA` the opacity volume and the
+//! `arow`s the opacity table ([`super::rgb`]). NDATA is 3, or 4 for an RgbDirect with an
+//! opacity volume. They are written as
+//!
+//! ```text
+//! 11␠3␠VectorMagnitudeTransferFunction⏎ DX␠DY␠DZ␠⏎ %f␠%f⏎ then 256 rows as Table
+//! 12␠3␠CurlMagnitudeTransferFunction⏎   (the same)
+//! 13␠N␠RgbDirectTransferFunction⏎ DR␠DG␠DB␠ALPHAP[␠DA]␠⏎ then for i=0..255: i:␠A␠⏎
+//! ```
+//!
+//! Files of the seven kinds read and write exactly as before. [`TfnDialect::Original`]
+//! reads as the original VFleet would: a file using an extension is rejected with an error
+//! that names the kind (`type code 12 is CurlMagnitude, an extension of this VFleet that
+//! the original does not read`).
+//!
 //! # Writing
 //!
 //! [`write_tfn`] reproduces the original's `save` output byte for byte (semantics §1.5),
@@ -49,13 +79,24 @@
 //! writes through a temporary file in the target directory and renames it into place, so
 //! a failed save never leaves a half-written file.
 
-use super::{code, Block, Mask, Table, TransferFunction, Weighted};
+use super::{code, Block, Mask, RgbDirect, Table, TransferFunction, VectorTable, Weighted};
 use crate::color::{sat8, Rgba8};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// The deepest nesting of transfer functions the reader accepts (the top level is depth 1).
 pub const MAX_DEPTH: usize = 64;
+
+/// Which kinds a reader accepts.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, Default)]
+pub enum TfnDialect {
+    /// The original's seven kinds and this VFleet's extensions (what VFleet loads).
+    #[default]
+    Extended,
+    /// The original's seven kinds only: what the original VFleet could read. An
+    /// extension's type code is an error naming the kind.
+    Original,
+}
 
 /// Why a `.tfn` file could not be read or a transfer function could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -189,6 +230,7 @@ struct Parser<'a> {
     pos: usize,
     warnings: Vec<TfnWarning>,
     problems: Vec<TfnWarning>,
+    dialect: TfnDialect,
 }
 
 type PResult<T> = Result<T, TfnError>;
@@ -201,6 +243,7 @@ impl<'a> Parser<'a> {
             pos: 0,
             warnings: Vec::new(),
             problems: Vec::new(),
+            dialect: TfnDialect::Extended,
         }
     }
 
@@ -530,24 +573,29 @@ impl<'a> Parser<'a> {
                 "a deeper one".to_string(),
             ));
         }
-        if !matches!(ty, 1 | 2 | 3 | 7 | 8 | 9 | 10) {
+        let original = code::ORIGINAL.contains(&ty);
+        let extension = code::EXTENDED.contains(&ty);
+        if self.dialect == TfnDialect::Original && extension {
+            let kind = code::kind_name(ty).unwrap_or("?");
             return Err(self.err_found(
                 tpos,
-                "a loadable transfer-function type code (1, 2, 3, 7, 8, 9 or 10)",
+                "a transfer-function type code the original VFleet reads (1, 2, 3, 7, 8, 9 or 10)",
+                format!(
+                    "{:?}: type code {ty} is {kind}, an extension of this VFleet that the original does not read",
+                    ty.to_string()
+                ),
+            ));
+        }
+        if !original && !extension {
+            return Err(self.err_found(
+                tpos,
+                "a loadable transfer-function type code (1, 2, 3, 7, 8, 9 or 10, or this VFleet's 11, 12 or 13)",
                 format!("{:?}", ty.to_string()),
             ));
         }
         let (ndata, npos) =
             self.int(&|| "NDATA (the data-volume count) after the type code".into())?;
-        let kind = match ty {
-            code::BOUND_BOX => "BoundBox",
-            code::SUM => "Sum",
-            code::SSUM => "SSum",
-            code::TABLE => "Table",
-            code::GRAD_TABLE => "GradTable",
-            code::BLOCK => "Block",
-            _ => "Mask",
-        };
+        let kind = code::kind_name(ty).unwrap_or("Mask");
         self.name(&format!("{kind}TransferFunction"), ty)?;
         let tf = match ty {
             code::BOUND_BOX => TransferFunction::BoundBox,
@@ -556,6 +604,13 @@ impl<'a> Parser<'a> {
             code::TABLE => TransferFunction::Table(self.table("Table")?),
             code::GRAD_TABLE => TransferFunction::GradTable(self.table("GradTable")?),
             code::BLOCK => TransferFunction::Block(self.block()?),
+            code::VECTOR_MAGNITUDE => {
+                TransferFunction::VectorMagnitude(self.vector_table("VectorMagnitude")?)
+            }
+            code::CURL_MAGNITUDE => {
+                TransferFunction::CurlMagnitude(self.vector_table("CurlMagnitude")?)
+            }
+            code::RGB_DIRECT => TransferFunction::RgbDirect(self.rgb_direct()?),
             _ => TransferFunction::Mask(self.mask(depth)?),
         };
         let real = tf.ndata();
@@ -598,6 +653,20 @@ impl<'a> Parser<'a> {
     fn table(&mut self, kind: &str) -> PResult<Table> {
         let (dvol, _) = self.int(&|| format!("the {kind} data-volume index DVOL"))?;
         let mut t = Table::new(dvol);
+        self.rows(kind, &["red", "green", "blue", "alpha"], |idx, c| {
+            t.entries[idx] = Rgba8([c[0], c[1], c[2], c[3]])
+        })?;
+        Ok(t)
+    }
+
+    /// 256 rows `IDX: V…` of `channels.len()` colour values each, handing each row's
+    /// index and values to `set`.
+    fn rows(
+        &mut self,
+        kind: &str,
+        channels: &[&str],
+        mut set: impl FnMut(usize, &[u8]),
+    ) -> PResult<()> {
         // Rows are named by the file's own labels (`IDX:`): a row whose label cannot be
         // read is "the row after the one labelled N".
         let mut previous: Option<i32> = None;
@@ -630,12 +699,52 @@ impl<'a> Parser<'a> {
             previous = Some(idx);
             self.pos += 1;
             let mut c = [0u8; 4];
-            for (ch, name) in c.iter_mut().zip(["red", "green", "blue", "alpha"]) {
+            for (ch, name) in c.iter_mut().zip(channels) {
                 *ch = self.color(&|| format!("the {name} value of {kind} row {idx}"))?;
             }
-            t.entries[idx as usize] = Rgba8(c);
+            set(idx as usize, &c[..channels.len()]);
         }
+        Ok(())
+    }
+
+    fn vector_table(&mut self, kind: &str) -> PResult<VectorTable> {
+        let mut dvols = [0i32; 3];
+        for (d, name) in dvols.iter_mut().zip(["DX", "DY", "DZ"]) {
+            *d = self
+                .int(&|| format!("the {kind} component data-volume index {name}"))?
+                .0;
+        }
+        let lo = self.real(&|| format!("the {kind} range MIN (a real number)"))?;
+        let hi = self.real(&|| format!("the {kind} range MAX (a real number)"))?;
+        let mut t = VectorTable::new(dvols);
+        t.range = [lo, hi];
+        self.rows(kind, &["red", "green", "blue", "alpha"], |idx, c| {
+            t.entries[idx] = Rgba8([c[0], c[1], c[2], c[3]])
+        })?;
         Ok(t)
+    }
+
+    fn rgb_direct(&mut self) -> PResult<RgbDirect> {
+        let mut dvols = [0i32; 3];
+        for (d, name) in dvols.iter_mut().zip(["DR", "DG", "DB"]) {
+            *d = self
+                .int(&|| format!("the RgbDirect colour data-volume index {name}"))?
+                .0;
+        }
+        let (alphap, _) = self.int(&|| "the RgbDirect opacity-volume flag ALPHAP".into())?;
+        let alpha_dvol = if alphap != 0 {
+            Some(
+                self.int(&|| "the RgbDirect opacity data-volume index DA".into())?
+                    .0,
+            )
+        } else {
+            None
+        };
+        let mut r = RgbDirect::new(dvols);
+        r.alpha_dvol = alpha_dvol;
+        r.alpha = vec![0; 256];
+        self.rows("RgbDirect", &["alpha"], |idx, c| r.alpha[idx] = c[0])?;
+        Ok(r)
     }
 
     fn block(&mut self) -> PResult<Block> {
@@ -702,7 +811,13 @@ pub fn parse_tfn_with_warnings(
 /// [`parse_tfn`], also returning the irregularities corrected and the problems a strict
 /// check rejects ([`TfnChecked`]).
 pub fn parse_tfn_checked(text: &str) -> Result<TfnChecked, TfnError> {
+    parse_tfn_dialect(text, TfnDialect::Extended)
+}
+
+/// [`parse_tfn_checked`] accepting the kinds of `dialect` only.
+pub fn parse_tfn_dialect(text: &str, dialect: TfnDialect) -> Result<TfnChecked, TfnError> {
     let mut p = Parser::new(text);
+    p.dialect = dialect;
     let tfun = p.tfun(1)?;
     Ok(TfnChecked {
         tfun,
@@ -727,6 +842,11 @@ pub fn read_tfn_with_warnings(
 /// [`read_tfn`], also returning the irregularities corrected and the problems a strict
 /// check rejects ([`TfnChecked`]).
 pub fn read_tfn_checked(path: &Path) -> Result<TfnChecked, TfnError> {
+    read_tfn_dialect(path, TfnDialect::Extended)
+}
+
+/// [`read_tfn_checked`] accepting the kinds of `dialect` only.
+pub fn read_tfn_dialect(path: &Path, dialect: TfnDialect) -> Result<TfnChecked, TfnError> {
     let bytes = std::fs::read(path).map_err(|source| TfnError::Io {
         file: path.to_path_buf(),
         source,
@@ -748,7 +868,7 @@ pub fn read_tfn_checked(path: &Path) -> Result<TfnChecked, TfnError> {
             });
         }
     };
-    parse_tfn_checked(text).map_err(|e| e.with_file(path))
+    parse_tfn_dialect(text, dialect).map_err(|e| e.with_file(path))
 }
 
 /// C `printf("%f")` of a float: six decimals of the exact binary value; `inf`, `-inf`,
@@ -803,6 +923,42 @@ fn write_node(tf: &TransferFunction, path: &str, out: &mut String) -> Result<(),
             let _ = writeln!(out, "{} ", t.dvol);
             for (i, e) in t.entries.iter().enumerate() {
                 let _ = writeln!(out, "{i}: {} {} {} {} ", e.r(), e.g(), e.b(), e.a());
+            }
+        }
+        TransferFunction::VectorMagnitude(v) | TransferFunction::CurlMagnitude(v) => {
+            if v.entries.len() != 256 {
+                return Err(unwritable(&format!(
+                    "the table has {} entries, not 256",
+                    v.entries.len()
+                )));
+            }
+            let _ = writeln!(out, "{}TransferFunction", tf.kind_name());
+            let [dx, dy, dz] = v.dvols;
+            let _ = writeln!(out, "{dx} {dy} {dz} ");
+            let _ = writeln!(out, "{} {}", c_fmt_f(v.range[0]), c_fmt_f(v.range[1]));
+            for (i, e) in v.entries.iter().enumerate() {
+                let _ = writeln!(out, "{i}: {} {} {} {} ", e.r(), e.g(), e.b(), e.a());
+            }
+        }
+        TransferFunction::RgbDirect(r) => {
+            if r.alpha.len() != 256 {
+                return Err(unwritable(&format!(
+                    "the opacity table has {} entries, not 256",
+                    r.alpha.len()
+                )));
+            }
+            out.push_str("RgbDirectTransferFunction\n");
+            let [dr, dg, db] = r.dvols;
+            match r.alpha_dvol {
+                Some(da) => {
+                    let _ = writeln!(out, "{dr} {dg} {db} 1 {da} ");
+                }
+                None => {
+                    let _ = writeln!(out, "{dr} {dg} {db} 0 ");
+                }
+            }
+            for (i, a) in r.alpha.iter().enumerate() {
+                let _ = writeln!(out, "{i}: {a} ");
             }
         }
         TransferFunction::Block(b) => {

@@ -129,10 +129,63 @@ fn volume_from(info: &VolumeInfo, bytes: Vec<u8>, bbox: BBox) -> Result<DataVolu
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    DataVolume::from_bytes(name, info.dims, bbox, bytes).map_err(|source| LoadError::Shape {
-        path: info.path.clone(),
-        source,
-    })
+    DataVolume::from_bytes(name, info.dims, bbox, bytes)
+        .map(|v| v.with_range(byte_range(info)))
+        .map_err(|source| LoadError::Shape {
+            path: info.path.clone(),
+            source,
+        })
+}
+
+/// The decoding of a volume's bytes to source values ([`DataVolume::value_of`]), taken
+/// apart so that a loop over many bytes computes it once: `value(b) = min(lo + (b + half)·w, hi)`.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct ByteDecode {
+    lo: f32,
+    w: f32,
+    half: f32,
+    hi: f32,
+}
+
+impl ByteDecode {
+    /// The decoding of `vol`'s bytes.
+    pub fn of(vol: &DataVolume) -> Self {
+        match vol.range {
+            Some(r) => {
+                let r = r.ordered();
+                let (lo, hi) = (r.min as f32, r.max as f32);
+                ByteDecode {
+                    lo,
+                    w: (hi - lo) / 255.0,
+                    half: 0.5,
+                    hi,
+                }
+            }
+            None => ByteDecode {
+                lo: 0.0,
+                w: 1.0,
+                half: 0.0,
+                hi: 255.0,
+            },
+        }
+    }
+
+    /// The value byte `b` stands for.
+    #[inline]
+    pub fn value(&self, b: u8) -> f32 {
+        (self.lo + (b as f32 + self.half) * self.w).min(self.hi)
+    }
+
+    /// The largest absolute value any byte stands for.
+    pub fn max_abs(&self) -> f32 {
+        self.value(0).abs().max(self.value(255).abs())
+    }
+
+    /// The width of the range the bytes span (`value(255) − value(0)`, at least the
+    /// width of one bin).
+    pub fn span(&self) -> f32 {
+        (self.hi - self.lo).max(self.w)
+    }
 }
 
 /// Gradient of `fval = byte/255` at voxel `(i, j, k)` of `grid` (indices and spacing of
@@ -181,6 +234,25 @@ pub struct DataVolume {
     /// `G_max`: the largest gradient magnitude of `byte/255` over the volume, per unit
     /// world length (semantics §2.3). GradTable divides by it.
     pub max_gradient: f32,
+    /// What the bytes stand for in the source file's units ([`byte_range`]): byte `b`
+    /// covers the values `[min + b·w, min + (b + 1)·w)`, `w = (max − min)/255` (byte 255:
+    /// `max`). `None` (volumes made from bytes in memory, uint8 files): each byte is its
+    /// own value `0 … 255`. The vector transfer functions recover signed physical
+    /// components from it ([`DataVolume::value_of`]).
+    #[serde(default)]
+    pub range: Option<ValueRange>,
+}
+
+/// The range the bytes of a file described by `info` stand for (see
+/// [`DataVolume::range`]): the conversion range (ordered) for float and rescaled integer
+/// types; `0 … 65280` for uint16 (the byte is the high byte, so byte `b` covers
+/// `256·b … 256·b + 255`); `None` for uint8 (copied bytes).
+pub fn byte_range(info: &VolumeInfo) -> Option<ValueRange> {
+    match info.source_type {
+        SourceType::U8 => None,
+        SourceType::U16 => Some(ValueRange::new(0.0, 65280.0)),
+        _ => Some(info.range.ordered()),
+    }
 }
 
 /// Why a [`DataVolume`] could not be built from bytes in memory.
@@ -235,9 +307,26 @@ impl DataVolume {
             grid: Grid::new(dims, bbox),
             data,
             max_gradient: 0.0,
+            range: None,
         };
         v.max_gradient = v.compute_max_gradient();
         Ok(v)
+    }
+
+    /// This volume with [`DataVolume::range`] set to `range` (what a loader does with
+    /// [`byte_range`] of the file).
+    pub fn with_range(mut self, range: Option<ValueRange>) -> Self {
+        self.range = range;
+        self
+    }
+
+    /// The value, in source units, that byte `b` stands for: the middle of its bin,
+    /// `min + (b + ½)·w` capped at `max` (so a symmetric range's middle byte gives 0 to
+    /// within `w/2`), or `b` itself when the volume has no range. The error against the
+    /// file's value is at most `w/2` (`w` for byte 255).
+    #[inline]
+    pub fn value_of(&self, b: u8) -> f32 {
+        ByteDecode::of(self).value(b)
     }
 
     /// Voxel counts `(nx, ny, nz)`.
@@ -297,6 +386,7 @@ impl DataVolume {
             grid: part.grid(&self.grid),
             data,
             max_gradient: self.max_gradient,
+            range: self.range,
         })
     }
 

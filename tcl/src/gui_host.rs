@@ -119,6 +119,22 @@ pub fn tfun_json(tf: &TransferFunction) -> Json {
             "color": b.color.0,
             "inside": b.inside,
         }),
+        TransferFunction::VectorMagnitude(v) | TransferFunction::CurlMagnitude(v) => {
+            let channel = |i: usize| v.entries.iter().map(|e| e.0[i]).collect::<Vec<u8>>();
+            json!({
+                "kind": tf.kind_name(),
+                "volumes": v.dvols.map(|d| d + 1),
+                "range": nums(&v.range),
+                "auto_range": v.is_auto(),
+                "r": channel(0), "g": channel(1), "b": channel(2), "a": channel(3),
+            })
+        }
+        TransferFunction::RgbDirect(r) => json!({
+            "kind": "RgbDirect",
+            "volumes": r.dvols.map(|d| d + 1),
+            "alpha_volume": r.alpha_dvol.map(|d| d + 1),
+            "a": r.alpha,
+        }),
     }
 }
 

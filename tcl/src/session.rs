@@ -595,7 +595,18 @@ impl Session {
             return Err(SessionError::NotReady("no transfer function loaded"));
         };
         if self.tfun_dirty {
-            self.renderer.set_transfer_function(tf.clone());
+            let mut tf = tf.clone();
+            // A vector kind's automatic magnitude range becomes the whole volume's
+            // (vfleet::tfun::vector), so every renderer of a split tree uses the same one.
+            if tf.has_auto_range() && self.volumes.iter().all(|v| !v.data.is_empty()) {
+                let vols: Vec<&DataVolume> = tf
+                    .bind(self.volumes.len())
+                    .into_iter()
+                    .map(|p| &*self.volumes[p])
+                    .collect();
+                tf.resolve_ranges(&vols);
+            }
+            self.renderer.set_transfer_function(tf);
             self.tfun_dirty = false;
         }
         self.renderer.set_settings(self.settings);

@@ -175,6 +175,7 @@ impl Host {
                 grid: Grid::new(info.dims, req.bbox),
                 data: Vec::new(),
                 max_gradient: 0.0,
+                range: vfleet::volume::byte_range(&info),
             };
             self.log(format!(
                 "read the description of {} here; each ray caster reads its own part",

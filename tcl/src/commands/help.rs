@@ -316,7 +316,8 @@ function.",
     ),
     (
         "set_volume",
-        "Makes the Table or GradTable at PATH read data volume INDEX (1-based).",
+        "Makes the Table or GradTable at PATH read data volume INDEX (1-based) (the vector \
+kinds and RgbDirect: set_param volumes).",
     ),
     (
         "set_weight",
@@ -332,7 +333,13 @@ keys:\n\
 \x20 min FX FY FZ      Block: the low corner, fractions of the box, clamped to 0..1\n\
 \x20 max FX FY FZ      Block: the high corner, likewise (min and max swap if crossed)\n\
 \x20 color R G B A     Block: its colour, each 0..255\n\
-\x20 inside BOOLEAN    Block: 1 colours inside the block, 0 outside it",
+\x20 inside BOOLEAN    Block: 1 colours inside the block, 0 outside it\n\
+\x20 volumes X Y Z     VectorMagnitude, CurlMagnitude: the component data volumes (1-based);\n\
+\x20                   RgbDirect: the red, green and blue volumes\n\
+\x20 range LO HI       VectorMagnitude, CurlMagnitude: the magnitudes mapped to bytes 0 and\n\
+\x20                   255 (HI <= LO: automatic, 0 to the whole volume's largest)\n\
+\x20 alpha_volume I    RgbDirect: the opacity volume (1-based; 0: none, the opacity table\n\
+\x20                   is indexed by the brightest channel)",
     ),
     (
         "get",

@@ -58,6 +58,9 @@ pub const PARAM_KEYS: &[(&str, &str)] = &[
     ("max", "fx fy fz"),
     ("color", "r g b a"),
     ("inside", "boolean"),
+    ("volumes", "x y z"),
+    ("range", "lo hi"),
+    ("alpha_volume", "index"),
 ];
 
 fn sub_usage(sub: &str) -> String {
@@ -230,8 +233,7 @@ pub fn cmd_tfun(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResu
             let first = byte(&rest[2])? as usize;
             let values = rest[3..].iter().map(byte).collect::<Result<Vec<u8>, _>>()?;
             edit_tfun(s, sub, |tf| {
-                tf.table_mut(path.as_slice())?
-                    .set_entries(channel, first, &values)
+                tf.set_table_entries(path.as_slice(), channel, first, &values)
             })?;
             Ok(Value::empty())
         }
@@ -279,7 +281,11 @@ pub fn cmd_tfun(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResu
 }
 
 /// `tfun set_param path key value ...`: Mask `mask_weight W`, `input_weight W`; Block
-/// `min FX FY FZ`, `max FX FY FZ`, `color R G B A`, `inside BOOL`.
+/// `min FX FY FZ`, `max FX FY FZ`, `color R G B A`, `inside BOOL`; VectorMagnitude and
+/// CurlMagnitude `volumes X Y Z` (1-based data volumes of the components), `range LO HI`
+/// (the magnitudes mapped to bytes 0 and 255; `HI ≤ LO` automatic); RgbDirect `volumes R G
+/// B`, `alpha_volume INDEX` (1-based; 0: no opacity volume, the table is indexed by the
+/// brightest channel).
 fn set_param(s: &mut Session, rest: &[Value]) -> MoltResult {
     let path = node_path(&rest[0])?;
     let key = rest[1].as_str();
@@ -325,6 +331,37 @@ fn set_param(s: &mut Session, rest: &[Value]) -> MoltResult {
                 tf.block_mut(p)?.color = vfleet::color::Rgba8(c);
                 Ok(())
             })?;
+        }
+        "volumes" | "alpha_volume" => {
+            let n = s.volumes().len();
+            let mut idx = Vec::new();
+            for v in vals {
+                let i = int(v)?;
+                let none_ok = key == "alpha_volume" && i == 0;
+                if !none_ok && (i < 1 || i as usize > n) {
+                    return Err(tcl_error(format!(
+                        "tfun set_param: no data volume {i} ({n} loaded)"
+                    )));
+                }
+                idx.push(i as i32 - 1);
+            }
+            edit_tfun(s, "set_param", |tf| {
+                if key == "alpha_volume" {
+                    tf.rgb_mut(p)?.alpha_dvol = (idx[0] >= 0).then_some(idx[0]);
+                    return Ok(());
+                }
+                let d = [idx[0], idx[1], idx[2]];
+                if let TransferFunction::RgbDirect(r) = tf.node_mut(p)? {
+                    r.dvols = d;
+                    return Ok(());
+                }
+                tf.vector_mut(p)?.dvols = d;
+                Ok(())
+            })?;
+        }
+        "range" => {
+            let (lo, hi) = (float(&vals[0])?, float(&vals[1])?);
+            edit_tfun(s, "set_param", |tf| tf.vector_mut(p)?.set_range(lo, hi))?;
         }
         _ => {
             // inside
@@ -374,7 +411,7 @@ mod tests {
         assert_eq!(kind(&Value::from("ssum")).unwrap(), NodeKind::SSum);
         assert_eq!(
             kind(&Value::from("Cone")).unwrap_err().value().as_str(),
-            "bad kind \"Cone\": must be Table, GradTable, Sum, SSum, Mask, Block, or BoundBox"
+            "bad kind \"Cone\": must be Table, GradTable, Sum, SSum, Mask, Block, BoundBox, VectorMagnitude, CurlMagnitude, or RgbDirect"
         );
     }
 
