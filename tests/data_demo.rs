@@ -94,3 +94,36 @@ fn multi_slab_round_trip() {
         std::fs::remove_file(&p).unwrap();
     }
 }
+
+/// `vfleet-demo-data --velocity` writes the three components of the analytic vortex:
+/// loaded, each is the library's volume with its range (`−1 … 1`), in HDF4 and HDF5.
+#[test]
+fn velocity_components_through_the_binary() {
+    let dir = tempfile::tempdir().unwrap();
+    let want = demo::velocity::velocity_volumes([12, 10, 8]).unwrap();
+    for name in ["vel.hdf", "vel.h5"] {
+        let out = Command::new(env!("CARGO_BIN_EXE_vfleet-demo-data"))
+            .args(["--velocity", "--dims", "12,10,8", name])
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let paths = demo::velocity::component_paths(&dir.path().join(name));
+        for (p, w) in paths.iter().zip(&want) {
+            let (v, info) = volume::load(p).unwrap();
+            assert_eq!(info.stored_range, Some(demo::velocity::VELOCITY_RANGE));
+            assert_eq!(v.range, Some(demo::velocity::VELOCITY_RANGE));
+            assert_eq!(v.data, w.data, "{}", p.display());
+        }
+    }
+    let bad = Command::new(env!("CARGO_BIN_EXE_vfleet-demo-data"))
+        .args(["--velocity", "--frames", "3", "x.h5"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(!bad.status.success());
+}

@@ -78,7 +78,10 @@ fn setup(dir: &std::path::Path) -> String {
     std::fs::write(dir.join("mixed.tfn"), write_tfn(&mixed_tfn()).unwrap()).unwrap();
     let mut s = String::new();
     for p in &paths {
-        s.push_str(&format!("load_data {}\n", p.file_name().unwrap().to_str().unwrap()));
+        s.push_str(&format!(
+            "load_data {}\n",
+            p.file_name().unwrap().to_str().unwrap()
+        ));
     }
     s.push_str(
         "resize_image 120 120\nload_tfun curl.tfn\nrender\nsave_image curl.tiff\n\
@@ -111,7 +114,10 @@ fn the_tree_renders_the_new_kinds_as_local_mode_does() {
     let local = run(&[]);
     // The pictures show something: the vortex core in the curl render, more in the mix.
     for (name, px) in ["curl", "mixed", "slice"].iter().zip(&local) {
-        let lit = px.chunks(4).filter(|p| p[..3].iter().any(|&c| c > 20)).count();
+        let lit = px
+            .chunks(4)
+            .filter(|p| p[..3].iter().any(|&c| c > 20))
+            .count();
         assert!(lit > 500, "{name}: only {lit} pixels lit");
     }
     for n in ["1", "2", "5", "8"] {

@@ -9,8 +9,8 @@
 
 use vfleet::color::Rgba8;
 use vfleet::tfun::{
-    parse_tfn, write_tfn, Block, Mask, RgbDirect, Table, TfnError, TransferFunction,
-    VectorTable, Weighted,
+    parse_tfn, write_tfn, Block, Mask, RgbDirect, Table, TfnError, TransferFunction, VectorTable,
+    Weighted,
 };
 
 /// SplitMix64: small, fast, deterministic.

@@ -270,8 +270,9 @@ fn the_extension_kinds() {
     assert_eq!(rc, 1);
     assert_eq!(out, "");
     assert!(
-        err.contains(&format!("{p}:4:1: expected a transfer-function type code the original VFleet reads"))
-            && err.contains("type code 12 is CurlMagnitude, an extension of this VFleet"),
+        err.contains(&format!(
+            "{p}:4:1: expected a transfer-function type code the original VFleet reads"
+        )) && err.contains("type code 12 is CurlMagnitude, an extension of this VFleet"),
         "{err}"
     );
 

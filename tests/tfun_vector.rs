@@ -7,7 +7,7 @@ use std::sync::atomic::AtomicBool;
 use vfleet::camera::Camera;
 use vfleet::color::Rgba8;
 use vfleet::demo::velocity::{
-    max_vorticity, velocity, velocity_volumes, voxel_centre, vorticity, VELOCITY_RANGE,
+    max_vorticity, velocity, velocity_volumes, vorticity, voxel_centre, VELOCITY_RANGE,
 };
 use vfleet::partition::{leaf_bricks, Brick, GHOST};
 use vfleet::render::{render, RenderSettings, View};
@@ -112,7 +112,13 @@ fn sample_volume_leaves_hold_the_curl_bytes() {
     });
     let sv = SampleVolume::build(&tf, &vols, &EvalRegion::whole([N; 3])).unwrap();
     let mut worst = 0i32;
-    for (i, j, k) in [(32, 32, 32), (30, 35, 20), (36, 31, 40), (10, 50, 40), (1, 1, 1)] {
+    for (i, j, k) in [
+        (32, 32, 32),
+        (30, 35, 20),
+        (36, 31, 40),
+        (10, 50, 40),
+        (1, 1, 1),
+    ] {
         let got = sv.leaves().get(i, j, k).unwrap().rgba;
         let want = (255.0 * vorticity(voxel_centre([N; 3], i, j, k)).length() / peak)
             .clamp(0.0, 255.0) as i32;
@@ -170,8 +176,8 @@ fn new_kinds_compose_like_tables() {
     // table gives opacity (bytes above 100 here).
     let mut m = VectorTable::new([0, 1, 2]);
     m.range = [0.0, max_vorticity()];
-    for b in 101..256 {
-        m.entries[b] = Rgba8::new(0, 0, 0, 255);
+    for e in &mut m.entries[101..] {
+        *e = Rgba8::new(0, 0, 0, 255);
     }
     let mut input = Table::new(0);
     input.entries = byte_table();
@@ -228,7 +234,11 @@ fn pieces_build_the_whole_volumes_leaves() {
             for i in 0..owned.dims[0] {
                 for j in 0..owned.dims[1] {
                     for k in 0..owned.dims[2] {
-                        let g = [owned.origin[0] + i, owned.origin[1] + j, owned.origin[2] + k];
+                        let g = [
+                            owned.origin[0] + i,
+                            owned.origin[1] + j,
+                            owned.origin[2] + k,
+                        ];
                         assert_eq!(
                             piece.leaves().get(i, j, k),
                             whole.leaves().get(g[0], g[1], g[2]),
@@ -260,11 +270,18 @@ fn rgb_direct_renders_as_the_equivalent_table() {
     let spec = vfleet::demo::DemoSpec::cube(40, vfleet::demo::Kind::Mixed);
     let v = vfleet::demo::volume(&spec, vfleet::grid::BBox::UNIT).unwrap();
     let derived = |f: fn(u8) -> u8| {
-        DataVolume::from_bytes("c", v.dims(), v.grid.bbox, v.data.iter().map(|&b| f(b)).collect())
-            .unwrap()
+        DataVolume::from_bytes(
+            "c",
+            v.dims(),
+            v.grid.bbox,
+            v.data.iter().map(|&b| f(b)).collect(),
+        )
+        .unwrap()
     };
     let (r, g, b) = (derived(|x| x), derived(|x| 255 - x), derived(|x| x / 2));
-    let alpha: Vec<u8> = (0..=255u8).map(|x| if x < 60 { 0 } else { x / 3 }).collect();
+    let alpha: Vec<u8> = (0..=255u8)
+        .map(|x| if x < 60 { 0 } else { x / 3 })
+        .collect();
     let mut direct = RgbDirect::new([1, 2, 3]);
     direct.alpha_dvol = Some(0);
     direct.alpha = alpha.clone();
@@ -350,7 +367,10 @@ fn tfn_text_of_the_new_kinds_round_trips() {
     let (again, warnings) = parse_tfn_with_warnings(&loose).unwrap();
     assert_eq!(again, tf);
     assert_eq!(warnings.len(), 1, "{warnings:?}"); // the Sum's 13 is right
-    assert!(warnings[0].message.contains("RgbDirect consumes 4"), "{warnings:?}");
+    assert!(
+        warnings[0].message.contains("RgbDirect consumes 4"),
+        "{warnings:?}"
+    );
 }
 
 /// Errors in the new kinds name the field and the place; the original's dialect rejects
@@ -359,13 +379,21 @@ fn tfn_text_of_the_new_kinds_round_trips() {
 fn errors_name_the_kind_and_the_field() {
     let e = parse_tfn("11 3 VectorMagnitudeTransferFunction 0 1\n").unwrap_err();
     assert_eq!(e.location(), Some((2, 1)));
-    assert!(e.to_string().contains("VectorMagnitude component data-volume index DZ"), "{e}");
+    assert!(
+        e.to_string()
+            .contains("VectorMagnitude component data-volume index DZ"),
+        "{e}"
+    );
     let e = parse_tfn("12 3 CurlMagnitudeTransferFunction 0 1 2 0.0 x").unwrap_err();
     assert!(e.to_string().contains("CurlMagnitude range MAX"), "{e}");
     let e = parse_tfn("13 3 RgbDirectTransferFunction 0 1 2 0 0: 1 2").unwrap_err();
     assert!(e.to_string().contains("':' after table index"), "{e}");
     let e = parse_tfn("13 4 RgbDirectTransferFunction 0 1 2 1").unwrap_err();
-    assert!(e.to_string().contains("RgbDirect opacity data-volume index DA"), "{e}");
+    assert!(
+        e.to_string()
+            .contains("RgbDirect opacity data-volume index DA"),
+        "{e}"
+    );
     let e = parse_tfn("14 3 X").unwrap_err();
     assert!(e.to_string().contains("11, 12 or 13"), "{e}");
 

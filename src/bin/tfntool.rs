@@ -20,8 +20,8 @@ use clap::{Parser, Subcommand};
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use vfleet::tfun::tfn::c_fmt_f;
 use vfleet::color::Rgba8;
+use vfleet::tfun::tfn::c_fmt_f;
 use vfleet::tfun::{
     read_tfn, read_tfn_checked, read_tfn_dialect, write_tfn, Table, TfnDialect, TransferFunction,
 };

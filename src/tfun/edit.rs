@@ -481,7 +481,9 @@ impl TransferFunction {
             NodeKind::Mask => TransferFunction::Mask(Mask::empty()),
             NodeKind::Block => TransferFunction::Block(Block::middle_half()),
             NodeKind::BoundBox => TransferFunction::BoundBox,
-            NodeKind::VectorMagnitude => TransferFunction::VectorMagnitude(VectorTable::grey_ramp()),
+            NodeKind::VectorMagnitude => {
+                TransferFunction::VectorMagnitude(VectorTable::grey_ramp())
+            }
             NodeKind::CurlMagnitude => TransferFunction::CurlMagnitude(VectorTable::grey_ramp()),
             NodeKind::RgbDirect => TransferFunction::RgbDirect(RgbDirect::new([0, 1, 2])),
         }
@@ -539,7 +541,11 @@ impl TransferFunction {
     pub fn vector_mut(&mut self, path: &[usize]) -> Result<&mut VectorTable, EditError> {
         match self.node_mut(path)? {
             TransferFunction::VectorMagnitude(v) | TransferFunction::CurlMagnitude(v) => Ok(v),
-            other => Err(wrong_kind(path, other, "a VectorMagnitude or CurlMagnitude")),
+            other => Err(wrong_kind(
+                path,
+                other,
+                "a VectorMagnitude or CurlMagnitude",
+            )),
         }
     }
 

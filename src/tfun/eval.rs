@@ -184,7 +184,12 @@ impl TransferFunction {
                 } else {
                     0
                 };
-                r.color(vols[0].get(i, j, k), vols[1].get(i, j, k), vols[2].get(i, j, k), a)
+                r.color(
+                    vols[0].get(i, j, k),
+                    vols[1].get(i, j, k),
+                    vols[2].get(i, j, k),
+                    a,
+                )
             }
             TransferFunction::Sum(children) => {
                 let mut acc = Rgba8::CLEAR;

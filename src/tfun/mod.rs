@@ -30,8 +30,8 @@ pub use eval::{bound_box_color, EvalRegion};
 pub use rgb::RgbDirect;
 pub use tfn::{
     parse_tfn, parse_tfn_checked, parse_tfn_dialect, parse_tfn_with_warnings, read_tfn,
-    read_tfn_checked, read_tfn_dialect, read_tfn_with_warnings, save_tfn, write_tfn,
-    TfnChecked, TfnDialect, TfnError, TfnWarning,
+    read_tfn_checked, read_tfn_dialect, read_tfn_with_warnings, save_tfn, write_tfn, TfnChecked,
+    TfnDialect, TfnError, TfnWarning,
 };
 pub use vector::VectorTable;
 

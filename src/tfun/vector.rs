@@ -94,7 +94,7 @@ impl VectorTable {
 
     /// Whether the range is automatic (`hi ≤ lo`, or not a number).
     pub fn is_auto(&self) -> bool {
-        !(self.range[1] > self.range[0])
+        self.range[1].partial_cmp(&self.range[0]) != Some(std::cmp::Ordering::Greater)
     }
 
     /// The range the bytes are computed over for component volumes `vols`: the node's
@@ -110,7 +110,9 @@ impl VectorTable {
     /// Makes an automatic range `[0, max_magnitude(vols)]` (`[0, 1]` where every
     /// magnitude is 0); a given range is kept.
     pub(super) fn resolve(&mut self, vols: &[&DataVolume], q: Quantity) {
-        if !self.is_auto() || vols.len() < 3 || vols[1..3].iter().any(|v| v.dims() != vols[0].dims())
+        if !self.is_auto()
+            || vols.len() < 3
+            || vols[1..3].iter().any(|v| v.dims() != vols[0].dims())
         {
             return;
         }
@@ -141,7 +143,12 @@ impl<'a> Components<'a> {
 
     #[inline]
     fn magnitude(&self, i: usize, j: usize, k: usize) -> f32 {
-        Vec3::new(self.at(0, i, j, k), self.at(1, i, j, k), self.at(2, i, j, k)).length()
+        Vec3::new(
+            self.at(0, i, j, k),
+            self.at(1, i, j, k),
+            self.at(2, i, j, k),
+        )
+        .length()
     }
 
     /// `∂v_c/∂x_axis` at `(i, j, k)`, per unit world length.

@@ -109,11 +109,7 @@ fn main() -> anyhow::Result<()> {
     let base = median(times[0].clone()).as_secs_f64();
     for ((name, _), t) in kinds.iter().zip(times) {
         let m = median(t).as_secs_f64();
-        println!(
-            "  {name:<16} {:8.1} ms   {:5.2}× Table",
-            m * 1e3,
-            m / base
-        );
+        println!("  {name:<16} {:8.1} ms   {:5.2}× Table", m * 1e3, m / base);
     }
     Ok(())
 }
