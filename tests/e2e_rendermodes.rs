@@ -100,6 +100,37 @@ fn trilinear_and_mipmap_are_selected_with_set_control() {
     assert_eq!(pixels(d, "again.tiff"), base);
 }
 
+/// `set_control corners`: trilinear mode's corners from the original's cache (quirk T-1,
+/// the default) dim the bounding box's lines in the low faces, which `exact` draws whole.
+#[test]
+fn trilinear_corners_are_selected_with_set_control() {
+    let dir = setup();
+    let d = dir.path();
+    let out = run_ok(
+        d,
+        "load_data v.h5\nload_tfun t.tfn\nresize_image 64 64\nset_control trilin 1\n\
+         puts [get_control corners]\nrender\nsave_image o.tiff\n\
+         set_control corners exact\nputs [get_control corners]\nrender\nsave_image e.tiff\n\
+         set_control corners original\nrender\nsave_image o2.tiff\n\
+         puts [catch {set_control corners sideways} m]$m\n",
+    );
+    assert_eq!(
+        out.lines().collect::<Vec<_>>(),
+        [
+            "original",
+            "exact",
+            "1bad corners \"sideways\": must be original or exact"
+        ]
+    );
+    let (o, e) = (pixels(d, "o.tiff"), pixels(d, "e.tiff"));
+    assert_eq!(o, pixels(d, "o2.tiff"));
+    assert_ne!(o, e);
+    assert!(
+        alpha_sum(&e) > alpha_sum(&o),
+        "exact corners draw the low-face lines whole"
+    );
+}
+
 #[test]
 fn scripted_cameras_are_quantised_like_the_dialog() {
     let dir = setup();

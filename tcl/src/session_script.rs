@@ -91,6 +91,14 @@ pub fn session_script(session: &Session, tfn_name: &str) -> String {
             session.settings.renderer.name()
         );
     }
+    if session.settings.trilinear_corners != vfleet::render::TrilinearCorners::default() {
+        if let Some((name, _)) = crate::commands::control::CORNERS
+            .iter()
+            .find(|(_, c)| *c == session.settings.trilinear_corners)
+        {
+            let _ = writeln!(out, "set_control corners {name}");
+        }
+    }
     let q = session.settings.quality;
     let slider = |b: u8| tcl86::format::tcl_double((b as f64 / 255.0 * 100.0).round() / 100.0);
     let _ = writeln!(out, "set_quality opacity_limit {}", slider(q.opacity_limit));

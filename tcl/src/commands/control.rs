@@ -17,6 +17,13 @@ pub const CONTROL_KEYS: &[&str] = &[
     "progress",
     "light_cache",
     "renderer",
+    "corners",
+];
+
+/// The names `set_control corners` takes, with the trilinear corners each means.
+pub const CORNERS: &[(&str, vfleet::render::TrilinearCorners)] = &[
+    ("original", vfleet::render::TrilinearCorners::Original),
+    ("exact", vfleet::render::TrilinearCorners::Exact),
 ];
 
 /// The names `set_control light_cache` takes, with the cache each means.
@@ -33,6 +40,9 @@ pub const LIGHT_CACHES: &[(&str, vfleet::render::FastLightCache)] = &[
 /// the fast-lighting cache by a name of [`LIGHT_CACHES`]
 /// ([`vfleet::render::FastLightCache`]). `renderer` (not in the original) picks the
 /// renderer: `raycast` (the default) or `shearwarp` ([`vfleet::render::Renderer`]).
+/// `corners` (not in the original) picks trilinear mode's corners: `original` (the
+/// default, the original's cache with its stale low-face corners, quirk T-1) or `exact`
+/// ([`vfleet::render::TrilinearCorners`]).
 pub fn cmd_set_control(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> MoltResult {
     expect_args(argv, 3, usage("set_control"))?;
     let key = argv[1].as_str();
@@ -64,6 +74,16 @@ pub fn cmd_set_control(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> M
                     "bad renderer \"{name}\": must be raycast or shearwarp"
                 ))
             })?;
+        }
+        "corners" => {
+            let name = argv[2].as_str();
+            s.settings.trilinear_corners = CORNERS
+                .iter()
+                .find(|(n, _)| *n == name)
+                .map(|(_, c)| *c)
+                .ok_or_else(|| {
+                    tcl_error(format!("bad corners \"{name}\": must be original or exact"))
+                })?;
         }
         "progress" => match crate::progress::ProgressMode::parse(&argv[2]) {
             Some(mode) => s.progress.set_mode(mode),
@@ -102,7 +122,7 @@ fn control_key(key: &str) -> Result<&'static str, molt::types::Exception> {
         .find(|k| key.starts_with(*k))
         .ok_or_else(|| {
             tcl_error(format!(
-            "bad key \"{key}\": must be use_light, fast_light, trilin, specular, mipmap, opacity, progress, light_cache, or renderer"
+            "bad key \"{key}\": must be use_light, fast_light, trilin, specular, mipmap, opacity, progress, light_cache, renderer, or corners"
         ))
         })
 }
@@ -123,6 +143,12 @@ pub fn cmd_get_control(interp: &mut Interp, ctx: ContextID, argv: &[Value]) -> M
         "mipmap" => flag(o.mipmap),
         "progress" => Ok(Value::from(s.progress.mode.value())),
         "renderer" => Ok(Value::from(s.settings.renderer.name())),
+        "corners" => Ok(Value::from(
+            CORNERS
+                .iter()
+                .find(|(_, c)| *c == s.settings.trilinear_corners)
+                .map_or("original", |(n, _)| *n),
+        )),
         "light_cache" => Ok(Value::from(
             LIGHT_CACHES
                 .iter()

@@ -112,7 +112,10 @@ keys:\n\
 \x20 renderer NAME        raycast (the default: the original's ray caster) or shearwarp (the\n\
 \x20                      shear-warp renderer, for fast previews: same sample volume,\n\
 \x20                      lighting and opacity; not for views from inside the volume whose\n\
-\x20                      rays go every way)",
+\x20                      rays go every way)\n\
+\x20 corners NAME         trilinear mode's corners: original (the default: the original's\n\
+\x20                      cache, whose stale corners dim the box lines in the volume's low\n\
+\x20                      faces, quirk T-1) or exact (the eight cells around each sample)",
     ),
     (
         "camera",
