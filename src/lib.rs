@@ -14,6 +14,8 @@
 //! * [`render`] — the ray caster that walks the oct-pyramid;
 //! * [`partition`] — the recursive binary split of a volume among renderers;
 //! * [`composite`] — the over operator that joins sub-images;
+//! * [`primitives`] — spheres, polygons and lines drawn with the volume (the `geometry`
+//!   command);
 //! * [`image::Image`] — premultiplied RGBA pixels and their file formats;
 //! * [`slice`](mod@slice) — slice images of the transfer function on one plane of the data.
 //!
@@ -31,6 +33,7 @@ pub mod demo;
 pub mod grid;
 pub mod image;
 pub mod partition;
+pub mod primitives;
 pub mod render;
 pub mod sample;
 pub mod shared;

@@ -487,6 +487,7 @@ fan_out!(SetTransferFunction, set_tfun, |s, _m| s.dirty = true);
 fan_out!(SetView, set_view, |s, m| s.view = Some(m.view));
 fan_out!(SetSettings, set_settings, |s, m| s.settings =
     Some(m.settings));
+fan_out!(SetPrimitives, set_primitives);
 fan_out!(Abort, abort);
 
 impl Handler<Render> for Compositor {

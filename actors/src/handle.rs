@@ -25,6 +25,8 @@ pub struct RendererHandle {
     pub set_view: Recipient<SetView>,
     /// `SetSettings`.
     pub set_settings: Recipient<SetSettings>,
+    /// `SetPrimitives`.
+    pub set_primitives: Recipient<SetPrimitives>,
     /// `Render` (answered with `Rendered` to the renderer's outputs).
     pub render: Recipient<Render>,
     /// `Trace` (answered with `Traced`).
@@ -49,6 +51,7 @@ impl RendererHandle {
             + Handler<SetTransferFunction>
             + Handler<SetView>
             + Handler<SetSettings>
+            + Handler<SetPrimitives>
             + Handler<Render>
             + Handler<Trace>
             + Handler<Abort>
@@ -64,6 +67,7 @@ impl RendererHandle {
             set_tfun: addr.clone().recipient(),
             set_view: addr.clone().recipient(),
             set_settings: addr.clone().recipient(),
+            set_primitives: addr.clone().recipient(),
             render: addr.clone().recipient(),
             trace: addr.clone().recipient(),
             abort: addr.clone().recipient(),

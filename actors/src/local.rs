@@ -108,6 +108,7 @@ struct State {
     tfun: Option<TransferFunction>,
     view: Option<View>,
     settings: Option<RenderSettings>,
+    primitives: Option<Arc<vfleet::primitives::Primitives>>,
 }
 
 /// The renderer tree and its logger, driven synchronously.
@@ -266,6 +267,15 @@ impl LocalRenderer {
         self.root.set_settings.do_send(SetSettings { settings });
     }
 
+    /// Sets the geometric primitives (sent only when they changed).
+    pub fn set_primitives(&mut self, primitives: Arc<vfleet::primitives::Primitives>) {
+        if self.state.primitives.as_ref() == Some(&primitives) {
+            return;
+        }
+        self.state.primitives = Some(primitives.clone());
+        self.root.set_primitives.do_send(SetPrimitives { primitives });
+    }
+
     /// The number the next frame will have.
     pub fn next_frame(&self) -> u64 {
         self.frame + 1
@@ -304,6 +314,11 @@ impl LocalRenderer {
         }
         if let Some(s) = &self.state.settings {
             self.root.set_settings.do_send(SetSettings { settings: *s });
+        }
+        if let Some(p) = &self.state.primitives {
+            self.root.set_primitives.do_send(SetPrimitives {
+                primitives: p.clone(),
+            });
         }
         self.broken = false;
         Ok(())

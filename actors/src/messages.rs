@@ -11,6 +11,7 @@ use std::sync::Arc;
 use vfleet::grid::Grid;
 use vfleet::image::Image;
 use vfleet::partition::Brick;
+use vfleet::primitives::Primitives;
 use vfleet::render::{RayStates, RenderSettings, ScreenRect, View};
 use vfleet::sample::{Border, Straddling};
 use vfleet::tfun::TransferFunction;
@@ -268,6 +269,16 @@ pub struct SetView {
 pub struct SetSettings {
     /// The settings.
     pub settings: RenderSettings,
+}
+
+/// Set the geometric primitives drawn with the volume (object space) for the following
+/// renders: every ray caster of the tree gets the whole set and draws the hits that fall
+/// in its part (see `vfleet::primitives`).
+#[derive(Clone, Debug, Serialize, Deserialize, Message)]
+#[rtype(result = "()")]
+pub struct SetPrimitives {
+    /// The primitives (behind an `Arc` in process; serde serialises the contents).
+    pub primitives: Arc<Primitives>,
 }
 
 /// Render frame `frame` with the current state; the answer is pushed back as

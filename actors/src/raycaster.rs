@@ -27,6 +27,7 @@ enum Job {
     Tfun(TransferFunction),
     View(View),
     Settings(RenderSettings),
+    Primitives(Arc<vfleet::primitives::Primitives>),
     Render(u64),
     Trace(Trace),
     Prepare(u64),
@@ -195,6 +196,7 @@ forward!(FreeVolume, |m| Job::Free(m));
 forward!(SetTransferFunction, |m| Job::Tfun(m.tfun));
 forward!(SetView, |m| Job::View(m.view));
 forward!(SetSettings, |m| Job::Settings(m.settings));
+forward!(SetPrimitives, |m| Job::Primitives(m.primitives));
 forward!(Render, |m| Job::Render(m.frame));
 forward!(Trace, |m| Job::Trace(m));
 forward!(Prepare, |m| Job::Prepare(m.frame));
@@ -337,6 +339,7 @@ impl Engine {
             }
             Job::View(v) => self.view = Some(v),
             Job::Settings(s) => self.settings = s,
+            Job::Primitives(p) => self.caster.set_primitives(p),
             Job::Render(frame) => match self.guarded(|e| e.render(frame)) {
                 Ok(r) => self.out.rendered.do_send(r),
                 Err((text, fatal)) => self.fail(frame, text, fatal),

@@ -13,6 +13,7 @@ use std::time::Duration;
 use vfleet::camera::{Camera, Orientation};
 use vfleet::grid::BBox;
 use vfleet::image::{Image, ImageFormat};
+use vfleet::primitives::{Primitive, PrimitiveError, PrimitiveId, Primitives};
 use vfleet::render::{RenderSettings, View};
 use vfleet::slice::{SliceAxis, SliceMode};
 use vfleet::tfun::TransferFunction;
@@ -140,6 +141,8 @@ pub struct Session {
     pub orientation: Orientation,
     /// Options, quality and opacity scale.
     pub settings: RenderSettings,
+    /// The geometric primitives drawn with the volume (`geometry`).
+    primitives: Arc<Primitives>,
     /// Image size in pixels (width, height).
     pub size: (usize, usize),
     last_image: Option<Image>,
@@ -194,6 +197,7 @@ impl Session {
             camera_list: Vec::new(),
             orientation: Orientation::default(),
             settings: RenderSettings::default(),
+            primitives: Arc::new(Primitives::new()),
             size: (300, 300),
             last_image: None,
             image_type: None,
@@ -251,6 +255,38 @@ impl Session {
         let tf = self.tfun.as_ref().ok_or("no transfer function loaded")?;
         vfleet::tfun::save_tfn(Path::new(file), tf).map_err(|e| e.to_string())?;
         self.log(format!("Tfun saved to {file}"));
+        Ok(())
+    }
+
+    /// The geometric primitives, in order of creation.
+    pub fn primitives(&self) -> &Primitives {
+        &self.primitives
+    }
+
+    /// Adds a geometric primitive (checked); its id.
+    pub fn add_primitive(&mut self, p: Primitive) -> Result<PrimitiveId, PrimitiveError> {
+        Arc::make_mut(&mut self.primitives).add(p)
+    }
+
+    /// Removes primitive `id`; whether there was one.
+    pub fn delete_primitive(&mut self, id: PrimitiveId) -> bool {
+        self.primitives.get(id).is_some() && Arc::make_mut(&mut self.primitives).remove(id)
+    }
+
+    /// Removes every primitive.
+    pub fn clear_primitives(&mut self) {
+        if !self.primitives.is_empty() {
+            Arc::make_mut(&mut self.primitives).clear();
+        }
+    }
+
+    /// Writes the script that recreates the primitives to `file`, atomically (a temporary
+    /// file beside it, then a rename; an existing file keeps its mode).
+    pub fn save_primitives(&self, file: &str) -> Result<(), String> {
+        let text = vfleet::primitives::script(&self.primitives);
+        vfleet::atomic::write_atomically(Path::new(file), text.as_bytes())
+            .map_err(|e| format!("cannot write {file}: {e}"))?;
+        self.log(format!("Geometry saved to {file}"));
         Ok(())
     }
 
@@ -599,6 +635,7 @@ impl Session {
             self.tfun_dirty = false;
         }
         self.renderer.set_settings(self.settings);
+        self.renderer.set_primitives(self.primitives.clone());
         self.renderer.set_view(view);
         let r = self.renderer.render(render_timeout(), poll)?;
         Ok((r.image, r.aborted))

@@ -94,6 +94,7 @@ pass_down!(FreeVolume, FreeVolume);
 pass_down!(SetTransferFunction, SetTfun);
 pass_down!(SetView, SetView);
 pass_down!(SetSettings, SetSettings);
+pass_down!(SetPrimitives, SetPrimitives);
 pass_down!(Render, Render);
 pass_down!(Abort, Abort);
 pass_down!(Prepare, Prepare);

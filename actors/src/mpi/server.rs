@@ -257,6 +257,7 @@ impl Host {
             DownMsg::SetTfun(m) => root.set_tfun.do_send(m),
             DownMsg::SetView(m) => root.set_view.do_send(m),
             DownMsg::SetSettings(m) => root.set_settings.do_send(m),
+            DownMsg::SetPrimitives(m) => root.set_primitives.do_send(m),
             DownMsg::Render(m) => root.render.do_send(m),
             DownMsg::Abort(m) => root.abort.do_send(m),
             DownMsg::Prepare(m) => root.prepare.do_send(m),

@@ -175,6 +175,8 @@ pub enum DownMsg {
     SetView(SetView),
     /// [`SetSettings`].
     SetSettings(SetSettings),
+    /// [`SetPrimitives`].
+    SetPrimitives(SetPrimitives),
     /// [`Render`].
     Render(Render),
     /// [`Trace`]: one tile, or the frame's end (`None`).

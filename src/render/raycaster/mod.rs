@@ -45,6 +45,7 @@ use super::traverse::{Pyramid, WalkStack, Walker};
 use crate::camera::{CameraError, PixelRays};
 use crate::color::{b2f, clamp01, min1, trn8, Rgba8};
 use crate::image::Image;
+use crate::primitives::Primitives;
 use crate::sample::{Cell, SampleVolume};
 use glam::{Mat3, Vec3};
 use rayon::prelude::*;
@@ -54,6 +55,7 @@ use std::sync::Arc;
 mod cpu;
 mod entry;
 mod modes;
+mod prims;
 mod split;
 mod state;
 #[cfg(test)]
@@ -149,7 +151,7 @@ pub struct RenderOutput {
     /// The full-view image (premultiplied, row 0 at the top); untouched pixels are
     /// transparent black.
     pub image: Image,
-    /// The pixels whose rays met the volume box, or `None` if none did.
+    /// The pixels whose rays met the volume box or a primitive, or `None` if none did.
     pub rect: Option<ScreenRect>,
     /// Counters.
     pub stats: RenderStats,
@@ -161,7 +163,8 @@ pub struct RenderOutput {
 /// The result of continuing rays through one piece ([`RayCaster::render_continue`]).
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct PassOutput {
-    /// The pixels whose rays met this piece's box, or `None` if none did.
+    /// The pixels whose rays met this piece's box or a primitive drawn here, or `None`
+    /// if none did.
     pub rect: Option<ScreenRect>,
     /// Counters.
     pub stats: RenderStats,
@@ -174,6 +177,8 @@ pub struct PassOutput {
 #[derive(Default)]
 pub struct RayCaster {
     cache: Option<(FastKey, Arc<FastLight>)>,
+    /// The geometric primitives drawn with the volume ([`RayCaster::set_primitives`]).
+    primitives: Arc<Primitives>,
 }
 
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -234,6 +239,9 @@ struct Tracer<'a> {
     mip_blend: MipmapBlend,
     /// Trilinear refinement tolerance `E/255 + 0.001`.
     tri_tol: f32,
+    /// The geometric primitives, when there are any (and this is not a piece rendered on
+    /// its own, which draws none).
+    scene: Option<prims::Scene>,
     /// Offset in leaf cells from a leaf to the one the next ray of the same image row most
     /// likely meets at the same depth: one cell along the object axis closest to the
     /// image's column direction ([`prefetch_next_ray`]).
@@ -262,6 +270,8 @@ enum Lighting {
 /// The outcome of one ray.
 struct RayResult {
     hit: bool,
+    /// A primitive was composited into the ray (whether or not it met the box).
+    drawn: bool,
     terminated: bool,
     visited: u32,
     integrated: u32,
@@ -271,6 +281,7 @@ impl RayResult {
     /// A ray that did not meet the box.
     const MISS: RayResult = RayResult {
         hit: false,
+        drawn: false,
         terminated: false,
         visited: 0,
         integrated: 0,
@@ -280,7 +291,19 @@ impl RayResult {
 impl RayCaster {
     /// A ray caster with an empty lighting cache.
     pub fn new() -> Self {
-        RayCaster { cache: None }
+        RayCaster::default()
+    }
+
+    /// Sets the geometric primitives drawn with the volume from now on (object space;
+    /// see [`crate::primitives`]). An empty set (the default) leaves the renders as
+    /// without primitives, bit for bit and at the same speed.
+    pub fn set_primitives(&mut self, primitives: Arc<Primitives>) {
+        self.primitives = primitives;
+    }
+
+    /// The geometric primitives drawn with the volume.
+    pub fn primitives(&self) -> &Arc<Primitives> {
+        &self.primitives
     }
 
     /// Renders `sv` (whose grid box is in object space) as seen by `view` into a
@@ -295,6 +318,10 @@ impl RayCaster {
     ) -> Result<RenderOutput, RenderError> {
         let mut tracer = self.tracer(sv, view, settings)?;
         tracer.alone = true;
+        if tracer.brick.is_some() {
+            // A piece on its own cannot tell which of the pieces draws a hit.
+            tracer.scene = None;
+        }
         let (w, h) = (view.width, view.height);
         let mut image = Image::new(w, h);
         let (stats, rect, aborted) = tracer.render_tiles(&mut image.pixels, abort);
@@ -434,6 +461,13 @@ impl RayCaster {
         let spacing = full.spacing();
         let inv_spacing = Vec3::ONE / spacing;
         let full_depth = SampleVolume::level_dims(full.dims).0;
+        let scene = prims::Scene::new(
+            &self.primitives,
+            &rays,
+            &to_object,
+            opts.use_light.then(|| Light::for_model(&view.model)),
+            opts.specular,
+        );
         let tracer = Tracer {
             pyr: Pyramid::new(sv),
             sv,
@@ -463,7 +497,9 @@ impl RayCaster {
             }),
             origin: sv.placement.origin.map(|x| x as i32),
             alone: false,
-            window: if sv.placement.is_whole(sv.grid.dims) {
+            // With primitives every piece sees every ray: a ray that misses the volume
+            // gets its hits from the first piece it meets.
+            window: if sv.placement.is_whole(sv.grid.dims) || scene.is_some() {
                 None
             } else {
                 screen_window(&rays, &view.model, &sv.grid.bbox)
@@ -477,6 +513,7 @@ impl RayCaster {
             mip_blend: settings.mipmap_blend,
             tri_tol: settings.quality.color_comp_error as f32 / 255.0 + 0.001,
             next_ray_stride: next_ray_stride(&rays, &to_object, inv_spacing),
+            scene,
         };
         Ok(tracer)
     }
@@ -593,6 +630,7 @@ impl<'a> Tracer<'a> {
             },
             RayResult {
                 hit: true,
+                drawn: false,
                 terminated,
                 visited,
                 integrated,
@@ -604,6 +642,9 @@ impl<'a> Tracer<'a> {
     /// (a ray that misses the box keeps `init`).
     #[inline(always)]
     fn trace(&self, i: usize, j: usize, init: RayState) -> (RayState, RayResult) {
+        if let Some(scene) = &self.scene {
+            return self.trace_with(scene, i, j, init);
+        }
         let e = match self.enter(i, j, &init.walk) {
             Ok(e) => e,
             // A ray that misses the full volume misses every piece: ended for all of them.
@@ -614,22 +655,17 @@ impl<'a> Tracer<'a> {
             }
             Err(_) => return (init, RayResult::MISS),
         };
-        if self.trilinear || self.mipmap {
-            let mip = if self.mipmap {
-                self.mip_setup(e.t0)
-            } else {
-                None
-            };
-            if self.trilinear || mip.is_some() {
-                return self.walk_modes(&e, mip, init.rgba);
-            }
-        }
-        self.walk_basic(&e, init.rgba)
+        self.walk(&e, init.rgba, &mut prims::NoHits)
     }
 
     /// The basic walk (§5.5: no mipmap, no trilinear).
     #[inline(always)]
-    fn walk_basic(&self, e: &Entry, init: Acc) -> (RayState, RayResult) {
+    fn walk_basic<H: prims::HitSink>(
+        &self,
+        e: &Entry,
+        init: Acc,
+        hits: &mut H,
+    ) -> (RayState, RayResult) {
         let (d, t_base, yon) = (e.d, e.t_base, self.yon);
         let mut stack = WalkStack::new();
         let Some(mut walker) = self.walker(e, &mut stack) else {
@@ -647,6 +683,16 @@ impl<'a> Tracer<'a> {
             visited += 1;
             if leaf {
                 prefetch_next_ray(cell, self.next_ray_stride);
+            }
+            // 0. The primitives' hits in front of the cell.
+            if H::ACTIVE {
+                let mut acc = [cr, cg, cb, ca];
+                let opaque = hits.before(t_base + walker.t(), &mut acc);
+                [cr, cg, cb, ca] = acc;
+                if opaque {
+                    terminated = true;
+                    break;
+                }
             }
             // 1. Opacity Limit, before each cell.
             // `trunc(255·A + 0.5) ≥ OL` ⇔ `255·A + 0.5 ≥ OL` for an integer OL and A ≥ 0.
@@ -688,6 +734,22 @@ impl<'a> Tracer<'a> {
             // 4. Integrate unless below the Opacity Minimum.
             if cell.rgba.a() >= self.opacity_min {
                 let (c, alpha) = self.shade(cell, d);
+                let entry = t_base + walker.t();
+                if H::ACTIVE && hits.next_depth() < entry + len {
+                    // Hits inside the cell: the cell in stretches between them.
+                    let mut acc = [cr, cg, cb, ca];
+                    let opaque = prims::through_cell(hits, &mut acc, entry, len, |acc, _, l| {
+                        self.splat(acc, c, alpha, l)
+                    });
+                    [cr, cg, cb, ca] = acc;
+                    integrated += 1;
+                    if opaque {
+                        terminated = true;
+                        break;
+                    }
+                    walker.advance();
+                    continue;
+                }
                 let tau = self.size_scale * len;
                 let seg = 1.0 - (-alpha * tau).exp();
                 let seg = clamp01(seg);
@@ -703,6 +765,14 @@ impl<'a> Tracer<'a> {
         // Cells the walker descended into on its own were still cells the ray entered:
         // if the walk ended right after them, the Opacity Limit check they would have
         // made is made now (same opacity, so the same decision).
+        // The hits after the last cell come before that check: they lie in front of the
+        // cells the walker descended into on its own (or the piece behind would take them
+        // before its own check).
+        if H::ACTIVE && !terminated {
+            let mut acc = [cr, cg, cb, ca];
+            terminated = prims::after_walk(hits, &walker, t_base, &mut acc);
+            [cr, cg, cb, ca] = acc;
+        }
         if !terminated && walker.forced_pending() && 255.0 * ca + 0.5 >= self.opacity_limit {
             terminated = true;
         }

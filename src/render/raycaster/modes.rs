@@ -119,7 +119,7 @@ impl<'a> Tracer<'a> {
     /// Integrates a constant cell of lit straight colour `(c, a)` over `len` world units
     /// (§5.6) into `acc`.
     #[inline(always)]
-    fn splat(&self, acc: &mut Acc, c: [f32; 3], a: f32, len: f32) {
+    pub(super) fn splat(&self, acc: &mut Acc, c: [f32; 3], a: f32, len: f32) {
         let seg = clamp01(1.0 - (-a * self.size_scale * len).exp());
         let w = 1.0 - acc[3];
         acc[0] += w * min1(c[0] * seg);
@@ -130,11 +130,12 @@ impl<'a> Tracer<'a> {
 
     /// The walk with trilinear interpolation and/or 3D mipmapping (§5.7, §5.9). `mip` is
     /// the ray's mipmap state, `None` when mipmapping is off or not needed for this ray.
-    pub(super) fn walk_modes(
+    pub(super) fn walk_modes<H: prims::HitSink>(
         &self,
         e: &Entry,
         mut mip: Option<Mip>,
         init: Acc,
+        hits: &mut H,
     ) -> (RayState, RayResult) {
         let mut stack = WalkStack::new();
         let Some(mut walker) = self.walker(e, &mut stack) else {
@@ -159,6 +160,12 @@ impl<'a> Tracer<'a> {
         let (mut terminated, mut visited, mut integrated) = (false, 0u32, 0u32);
         while let Some((cell, len, leaf, _)) = walker.current() {
             visited += 1;
+            // The primitives' hits in front of the cell.
+            let entry = e.t_base + walker.t();
+            if H::ACTIVE && hits.before(entry, &mut acc) {
+                terminated = true;
+                break;
+            }
             if 255.0 * acc[3] + 0.5 >= self.opacity_limit {
                 terminated = true;
                 break;
@@ -202,15 +209,35 @@ impl<'a> Tracer<'a> {
                     // Constant cell with the Opacity-Minimum skip.
                     if cell.rgba.a() >= self.opacity_min {
                         let (c, a) = self.shade(cell, e.d);
-                        self.splat(&mut acc, c, a, len);
                         integrated += 1;
+                        if H::ACTIVE && hits.next_depth() < entry + len {
+                            if prims::through_cell(hits, &mut acc, entry, len, |acc, _, l| {
+                                self.splat(acc, c, a, l)
+                            }) {
+                                terminated = true;
+                                break;
+                            }
+                        } else {
+                            self.splat(&mut acc, c, a, len);
+                        }
                     }
                 }
                 None => {
                     // A failing leaf: trilinear, no Opacity-Minimum test.
                     let u0 = walker.t();
-                    acc = self.tri_segment(&mut nb, acc, e, level, walker.index(), u0, u0 + len);
+                    let idx = walker.index();
                     integrated += 1;
+                    if H::ACTIVE && hits.next_depth() < entry + len {
+                        let nb = &mut nb;
+                        if prims::through_cell(hits, &mut acc, entry, len, |acc, off, l| {
+                            *acc = self.tri_segment(nb, *acc, e, level, idx, u0 + off, u0 + off + l)
+                        }) {
+                            terminated = true;
+                            break;
+                        }
+                    } else {
+                        acc = self.tri_segment(&mut nb, acc, e, level, idx, u0, u0 + len);
+                    }
                 }
                 Some(m) if at_max => {
                     if passes || !self.trilinear {
@@ -246,8 +273,17 @@ impl<'a> Tracer<'a> {
                     if !self.trilinear || cell.rgba.a() >= self.opacity_min {
                         let (c, a) = self.shade(cell, e.d);
                         if a > 0.0 {
-                            self.splat(&mut acc, c, a, len);
                             integrated += 1;
+                            if H::ACTIVE && hits.next_depth() < entry + len {
+                                if prims::through_cell(hits, &mut acc, entry, len, |acc, _, l| {
+                                    self.splat(acc, c, a, l)
+                                }) {
+                                    terminated = true;
+                                    break;
+                                }
+                            } else {
+                                self.splat(&mut acc, c, a, len);
+                            }
                         }
                     }
                 }
@@ -266,6 +302,10 @@ impl<'a> Tracer<'a> {
                     }
                 }
             }
+        }
+        // The hits after the last cell before that check, as in the basic walk.
+        if H::ACTIVE && !terminated {
+            terminated = prims::after_walk(hits, &walker, e.t_base, &mut acc);
         }
         if !terminated && walker.forced_pending() && 255.0 * acc[3] + 0.5 >= self.opacity_limit {
             terminated = true;

@@ -249,6 +249,8 @@ impl<'a> Tracer<'a> {
                 stats.rays_terminated += res.terminated as u64;
                 stats.cells_visited += res.visited as u64;
                 stats.cells_integrated += res.integrated as u64;
+            }
+            if res.hit || res.drawn {
                 xs = Some(match xs {
                     Some((a, _)) => (a, i + 1),
                     None => (i, i + 1),

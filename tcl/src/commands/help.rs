@@ -2,7 +2,7 @@
 //! and default, written for this program (the usage lines come from [`super::USAGE`] and
 //! the subcommand tables, so they cannot drift from what the commands check).
 
-use super::{camera, control, data, tfun, USAGE};
+use super::{camera, control, data, geometry, tfun, USAGE};
 
 /// What each command of [`USAGE`] does (and `help`): a sentence, then its details.
 pub const COMMANDS: &[(&str, &str)] = &[
@@ -207,9 +207,49 @@ camera, orientation, settings, image size; run it with \"vfleet FILENAME ?IMAGE?
 transfer function goes beside it, named as the script with the extension .tfn.",
     ),
     (
+        "geometry",
+        "Draws geometric primitives with the volume: spheres, polygons and line segments, \
+each in an RGBA colour (0..1), in the data volume's model frame (-0.5 .. 0.5 on each axis \
+for a volume loaded with default dimensions), so they turn with it. Opaque ones hide what \
+lies behind them; translucent ones blend with the volume in depth order (a primitive inside \
+a cell lies behind that cell's sample). Surfaces are lit like the volume when lighting is \
+on. \"help geometry SUBCOMMAND\" for one.",
+    ),
+    (
         "help",
         "Lists the VFleet commands, or describes one: \"help COMMAND\", and \"help camera \
 SUBCOMMAND\" or \"help tfun SUBCOMMAND\" for a subcommand.",
+    ),
+];
+
+/// What each `geometry` subcommand does.
+pub const GEOMETRY: &[(&str, &str)] = &[
+    (
+        "sphere",
+        "Adds a sphere of centre (X, Y, Z) and RADIUS (> 0) in RGBA colour (each 0..1); \
+returns its id. Both its near and its far surface are drawn.",
+    ),
+    (
+        "polygon",
+        "Adds a planar polygon of three or more vertices (concave ones are filled by the \
+even-odd rule) in RGBA colour; returns its id.",
+    ),
+    (
+        "line",
+        "Adds the line segment from (X1, Y1, Z1) to (X2, Y2, Z2), WIDTH pixels wide at its \
+depth (> 0), unlit, in RGBA colour; returns its id.",
+    ),
+    ("delete", "Removes primitive ID."),
+    ("clear", "Removes every primitive."),
+    (
+        "list",
+        "Returns one element per primitive, in order of creation: ID KIND ARGS..., the \
+arguments as the creating subcommand takes them.",
+    ),
+    (
+        "save",
+        "Writes a Tcl script to FILENAME that recreates the primitives (one geometry command \
+each, with exact numbers), atomically.",
     ),
 ];
 
@@ -390,6 +430,7 @@ pub fn text(command: &str, sub: Option<&str>) -> Option<String> {
     let (subs, described): (Table, Table) = match command {
         "camera" => (camera::SUBCOMMANDS, CAMERA),
         "tfun" => (tfun::SUBCOMMANDS, TFUN),
+        "geometry" => (geometry::SUBCOMMANDS, GEOMETRY),
         _ => (&[], &[]),
     };
     if let Some(sub) = sub {
@@ -435,6 +476,10 @@ pub fn overview() -> String {
     for (n, a) in tfun::SUBCOMMANDS {
         text.push_str(&format!("  {}\n", sub_line("tfun", n, a)));
     }
+    text.push_str("geometry subcommands (help geometry SUBCOMMAND):\n");
+    for (n, a) in geometry::SUBCOMMANDS {
+        text.push_str(&format!("  {}\n", sub_line("geometry", n, a)));
+    }
     text.push_str(&format!(
         "set_control keys: {}\nset_quality keys: {}\nload_data options: {}",
         control::CONTROL_KEYS.join(" "),
@@ -465,6 +510,7 @@ mod tests {
         for (cmd, subs, described) in [
             ("camera", camera::SUBCOMMANDS, CAMERA),
             ("tfun", tfun::SUBCOMMANDS, TFUN),
+            ("geometry", geometry::SUBCOMMANDS, GEOMETRY),
         ] {
             assert_eq!(subs.len(), described.len(), "{cmd}");
             let whole = text(cmd, None).unwrap();

@@ -9,6 +9,7 @@ use molt::Interp;
 pub mod camera;
 pub mod control;
 pub mod data;
+pub mod geometry;
 pub mod gui;
 pub mod help;
 pub mod image;
@@ -52,6 +53,7 @@ pub const USAGE: &[(&str, &str)] = &[
         "render_preview width height angle axis_x axis_y axis_z",
     ),
     ("save_session", "save_session filename"),
+    ("geometry", "geometry subcommand ?arg ...?"),
 ];
 
 /// The usage line of subcommand `sub` of `command`, from its table of
@@ -101,6 +103,7 @@ pub fn install(interp: &mut Interp, session: Session) -> ContextID {
     interp.add_context_command("save_slice", image::cmd_save_slice, ctx);
     interp.add_context_command("render_preview", gui::cmd_render_preview, ctx);
     interp.add_context_command("save_session", gui::cmd_save_session, ctx);
+    interp.add_context_command("geometry", geometry::cmd_geometry, ctx);
     ctx
 }
 
