@@ -155,7 +155,7 @@ impl Primitive {
                     .iter()
                     .map(|v| (*v - vertices[0]).length())
                     .fold(0.0f32, f32::max);
-                if !(len > 1e-12 * size * size) || size == 0.0 {
+                if size == 0.0 || len.is_nan() || len <= 1e-12 * size * size {
                     return Err(PrimitiveError::Degenerate);
                 }
                 let n = n / len;

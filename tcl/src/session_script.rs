@@ -5,7 +5,9 @@
 //! scale, the quality settings, the image type, the data volumes (absolute paths, in list
 //! order), the transfer function (written beside the script as a `.tfn` file and loaded
 //! from there, found through `info script`), the camera list, the camera, the exact
-//! model orientation (`set_orientation` with shortest round-trip numbers), and ends with
+//! model orientation (`set_orientation` with shortest round-trip numbers), the geometric
+//! primitives when there are any (`geometry clear`, then one `geometry` command each; their
+//! ids are renumbered from where the replaying session stands), and ends with
 //! `render`; given an argument (`vfleet session.tcl out.tiff`) it also saves the image.
 //! Numbers are written so that they parse back to the same 32-bit floats, so the replayed
 //! render is bit for bit the session's.
@@ -121,6 +123,14 @@ pub fn session_script(session: &Session, tfn_name: &str) -> String {
     let rows = session.orientation.rows();
     let nums: Vec<String> = rows.iter().flatten().map(|x| x.to_string()).collect();
     let _ = writeln!(out, "set_orientation {}", nums.join(" "));
+    if !session.primitives().is_empty() {
+        out.push_str("geometry clear\n");
+        for line in vfleet::primitives::script(session.primitives()).lines() {
+            if !line.starts_with('#') {
+                let _ = writeln!(out, "{line}");
+            }
+        }
+    }
     if session.volumes().is_empty() || session.tfun().is_none() {
         out.push_str("# (nothing to render: no data or no transfer function when saved)\n");
     } else {

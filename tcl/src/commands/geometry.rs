@@ -12,7 +12,7 @@
 //! target, then a rename; an existing file keeps its mode).
 
 use super::session;
-use crate::args::{file_name, float, int, tcl_error, wrong_args};
+use crate::args::{file_name, finite_float, int, tcl_error, wrong_args};
 use glam::Vec3;
 use molt::types::{ContextID, Exception, MoltResult, Value};
 use molt::Interp;
@@ -36,9 +36,9 @@ fn sub_usage(sub: &str) -> String {
     super::sub_usage("geometry", SUBCOMMANDS, sub)
 }
 
-/// Every argument read as a real number.
+/// Every argument read as a finite real number.
 fn numbers(argv: &[Value]) -> Result<Vec<f32>, Exception> {
-    argv.iter().map(float).collect()
+    argv.iter().map(finite_float).collect()
 }
 
 fn v3(x: &[f32]) -> Vec3 {
