@@ -13,7 +13,8 @@
 //!   whatever state the commands left it (every fuzzed `render` and `render_preview` is
 //!   timed as well), then it is put back in a known state with commands only (data
 //!   freed and loaded again, the transfer function, camera, orientation, every
-//!   `set_control`/`set_quality` key, image size and type), and it must render the
+//!   `set_control`/`set_quality` key, image size and type, no geometric primitives), and
+//!   it must render the
 //!   reference picture it rendered at the start, bit for bit. So renders come every
 //!   [`RUN`] cases, plus the fuzzed ones.
 //! * Properties: no command panics; no render takes longer than [`DEADLINE`]; the
@@ -35,7 +36,7 @@ use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRu
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
-use vfleet_tcl::commands::{self, camera, control, data, gui, image, render, tfun};
+use vfleet_tcl::commands::{self, camera, control, data, geometry, gui, image, render, tfun};
 use vfleet_tcl::Session;
 
 /// Fuzzed commands per proptest case (between two checks of the reference picture).
@@ -75,6 +76,7 @@ fn command_table() -> Vec<(&'static str, CommandFunc)> {
         ("render_preview", gui::cmd_render_preview),
         ("save_session", gui::cmd_save_session),
         ("help", commands::cmd_help),
+        ("geometry", geometry::cmd_geometry),
     ]
 }
 
@@ -405,6 +407,12 @@ fn signatures() -> Vec<Signature> {
                 }
                 add(&[name], "?arg?");
             }
+            "geometry" => {
+                for (sub, a) in geometry::SUBCOMMANDS {
+                    add(&[name, sub], a);
+                }
+                add(&[name], "?arg?");
+            }
             "tfun" => {
                 for (sub, a) in tfun::SUBCOMMANDS {
                     if *sub == "set_param" {
@@ -588,7 +596,8 @@ impl Fuzz {
         assert!(self.interp.eval("data_info 1").is_err(), "free_data frees");
         let script = format!(
             "load_data pristine/cube.hdf\nload_tfun pristine/vortex.tfn\ncamera clear_list\n{}\n\
-             set_orientation 1 0 0 0 1 0 0 0 1\nresize_image 24 24\nset_image_type auto\n{}",
+             set_orientation 1 0 0 0 1 0 0 0 1\nresize_image 24 24\nset_image_type auto\n\
+             geometry clear\n{}",
             restore_camera(&self.camera),
             self.defaults.join("\n")
         );

@@ -133,7 +133,10 @@ fn pictures_with_geometry_are_the_same_for_every_n() {
             .zip(bare.chunks(4))
             .filter(|(a, b)| a != b)
             .count();
-        assert!(changed > 300, "-n {n:?}: the primitives changed {changed} pixels");
+        assert!(
+            changed > 300,
+            "-n {n:?}: the primitives changed {changed} pixels"
+        );
         pictures.push((n, geo));
     }
     for (n, p) in &pictures[1..] {

@@ -52,7 +52,9 @@ fn whole(vol: &DataVolume, tf: &TransferFunction) -> SampleVolume {
 fn render_with(sv: &SampleVolume, view: &View, s: &RenderSettings, set: &Primitives) -> Image {
     let mut rc = RayCaster::new();
     rc.set_primitives(Arc::new(set.clone()));
-    rc.render(sv, view, s, &AtomicBool::new(false)).unwrap().image
+    rc.render(sv, view, s, &AtomicBool::new(false))
+        .unwrap()
+        .image
 }
 
 fn unlit() -> RenderSettings {
@@ -164,7 +166,11 @@ fn a_translucent_polygon_inside_the_volume_blends_in_order() {
     let (vol, tf, full) = uniform(Rgba8::new(40, 60, 220, 6));
     let sv = whole(&vol, &tf);
     let cam = Camera::for_bbox(&BBox::UNIT);
-    assert_eq!((cam.from.x, cam.from.y), (0.0, 0.0), "the camera looks along −z");
+    assert_eq!(
+        (cam.from.x, cam.from.y),
+        (0.0, 0.0),
+        "the camera looks along −z"
+    );
     let view = View::new(cam, 31, 31);
     let square = |z: f32| {
         one(Primitive::Polygon {
@@ -267,10 +273,16 @@ fn scene_set() -> Primitives {
         Primitive::Polygon {
             rgba: [0.9, 0.1, 0.1, 0.35],
             // A concave pentagon in the plane z = 0.4·x + 0.1·y.
-            vertices: [(-0.6, -0.4), (0.5, -0.5), (0.55, 0.5), (-0.1, 0.1), (-0.55, 0.45)]
-                .iter()
-                .map(|&(x, y)| Vec3::new(x, y, 0.4 * x + 0.1 * y))
-                .collect(),
+            vertices: [
+                (-0.6, -0.4),
+                (0.5, -0.5),
+                (0.55, 0.5),
+                (-0.1, 0.1),
+                (-0.55, 0.45),
+            ]
+            .iter()
+            .map(|&(x, y)| Vec3::new(x, y, 0.4 * x + 0.1 * y))
+            .collect(),
         },
     );
     add(
@@ -315,13 +327,24 @@ fn split_pictures_with_primitives_are_exact() {
     let mut rc = RayCaster::new();
     rc.set_primitives(set.clone());
     for (name, view, st) in &views {
-        let want = rc.render(&sv, view, st, &AtomicBool::new(false)).unwrap().image;
+        let want = rc
+            .render(&sv, view, st, &AtomicBool::new(false))
+            .unwrap()
+            .image;
         let bare = RayCaster::new()
             .render(&sv, view, st, &AtomicBool::new(false))
             .unwrap()
             .image;
-        let changed = want.pixels.iter().zip(&bare.pixels).filter(|(a, b)| a != b).count();
-        assert!(changed > 300, "{name}: the primitives changed only {changed} pixels");
+        let changed = want
+            .pixels
+            .iter()
+            .zip(&bare.pixels)
+            .filter(|(a, b)| a != b)
+            .count();
+        assert!(
+            changed > 300,
+            "{name}: the primitives changed only {changed} pixels"
+        );
         for n in [1, 2, 5, 8] {
             let bricks = leaf_bricks(Brick::whole(full.dims), n).unwrap();
             let mut svs: Vec<SampleVolume> = bricks
@@ -340,7 +363,12 @@ fn split_pictures_with_primitives_are_exact() {
                     .unwrap();
             }
             let img = states.to_image();
-            let differing = img.pixels.iter().zip(&want.pixels).filter(|(a, b)| a != b).count();
+            let differing = img
+                .pixels
+                .iter()
+                .zip(&want.pixels)
+                .filter(|(a, b)| a != b)
+                .count();
             assert_eq!(differing, 0, "{name}, N={n}: {differing} pixels differ");
         }
     }

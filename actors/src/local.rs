@@ -273,7 +273,9 @@ impl LocalRenderer {
             return;
         }
         self.state.primitives = Some(primitives.clone());
-        self.root.set_primitives.do_send(SetPrimitives { primitives });
+        self.root
+            .set_primitives
+            .do_send(SetPrimitives { primitives });
     }
 
     /// The number the next frame will have.

@@ -188,7 +188,7 @@ fn line_hit(o: Vec3, d: Vec3, a: Vec3, b: Vec3, width: f32, px: &PixelSize) -> O
     let w0 = o - a;
     let (bu, cu, dw, ew) = (d.dot(u), u.dot(u), d.dot(w0), u.dot(w0));
     let den = cu - bu * bu; // |d| = 1
-    // The ray's closest point to a point of the segment, for segment parameter s.
+                            // The ray's closest point to a point of the segment, for segment parameter s.
     let t_of = |s: f32| (a + u * s - o).dot(d);
     let s = if den > 1e-9 * cu {
         // The distance after minimising over t is convex in s: clamp its minimiser.
@@ -270,7 +270,8 @@ mod tests {
             rgba: [1.0; 4],
             vertices: l.iter().map(|&(x, y)| Vec3::new(x, y, 0.0)).collect(),
         });
-        let at = |x: f32, y: f32| hits_of_ray(&s, Vec3::new(x, y, 1.0), Vec3::NEG_Z, 0.0, 9.0, &PAR);
+        let at =
+            |x: f32, y: f32| hits_of_ray(&s, Vec3::new(x, y, 1.0), Vec3::NEG_Z, 0.0, 9.0, &PAR);
         assert_eq!(at(0.5, 0.5).len(), 1);
         assert_eq!(at(1.5, 0.5).len(), 1);
         assert_eq!(at(0.5, 1.5).len(), 1);

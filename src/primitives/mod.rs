@@ -362,7 +362,12 @@ mod tests {
         }
         let skew = Primitive::Polygon {
             rgba: [1.0; 4],
-            vertices: vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::new(0.0, 1.0, 0.5)],
+            vertices: vec![
+                Vec3::ZERO,
+                Vec3::X,
+                Vec3::new(1.0, 1.0, 0.0),
+                Vec3::new(0.0, 1.0, 0.5),
+            ],
         };
         assert!(matches!(s.add(skew), Err(PrimitiveError::NotPlanar(_, _))));
         assert!(s.is_empty());

@@ -206,15 +206,24 @@ pub(super) fn through_cell<H: HitSink>(
     false
 }
 
+/// One ray's hits as found, and as composited: depth and lit straight colour with alpha.
+type Scratch = (Vec<Hit>, Vec<(f32, [f32; 4])>);
+
 thread_local! {
     /// Per-thread scratch for one ray's hits.
-    static SCRATCH: RefCell<(Vec<Hit>, Vec<(f32, [f32; 4])>)> = const { RefCell::new((Vec::new(), Vec::new())) };
+    static SCRATCH: RefCell<Scratch> = const { RefCell::new((Vec::new(), Vec::new())) };
 }
 
 impl Tracer<'_> {
     /// [`Tracer::trace`] with primitives: the ray of pixel column `i`, row-from-bottom
     /// `j`, continuing from `init`.
-    pub(super) fn trace_with(&self, scene: &Scene, i: usize, j: usize, init: RayState) -> (RayState, RayResult) {
+    pub(super) fn trace_with(
+        &self,
+        scene: &Scene,
+        i: usize,
+        j: usize,
+        init: RayState,
+    ) -> (RayState, RayResult) {
         let (ow, dw) = self.rays.ray(i, j);
         let (o, d) = (self.to_object * ow, self.to_object * dw);
         SCRATCH.with(|s| {
@@ -262,7 +271,12 @@ impl Tracer<'_> {
     /// The ray's walk (basic or a mode's) with `hits` composited along it, and the hits
     /// after it once it is over or paused.
     #[inline(always)]
-    pub(super) fn walk<H: HitSink>(&self, e: &Entry, init: Acc, hits: &mut H) -> (RayState, RayResult) {
+    pub(super) fn walk<H: HitSink>(
+        &self,
+        e: &Entry,
+        init: Acc,
+        hits: &mut H,
+    ) -> (RayState, RayResult) {
         if self.trilinear || self.mipmap {
             let mip = if self.mipmap {
                 self.mip_setup(e.t0)
