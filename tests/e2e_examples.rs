@@ -94,6 +94,39 @@ fn timeseries_script_replaces_the_data() {
     assert_frames(dir.path(), "series", 4);
 }
 
+/// `curl.tcl` renders the curl magnitude of the demo velocity field with a seed sphere and
+/// the axes drawn as lines: ten frames of a turn, the sphere's opaque yellow in the first
+/// and the x axis's red along the bottom.
+#[test]
+fn curl_script_draws_the_vorticity_with_geometry() {
+    let dir = demo_dir(8);
+    let data = dir.path().join("data");
+    vfleet::demo::velocity::write_velocity([48; 3], &data.join("velocity.hdf")).unwrap();
+    std::fs::copy(examples_dir().join("data/curl.tfn"), data.join("curl.tfn")).unwrap();
+    let pre = format!(
+        "resize_image 96 96\nsource {}\n",
+        examples_dir().join("curl.tcl").display()
+    );
+    let out = run_script(dir.path(), "pre.tcl", &pre);
+    assert!(
+        out.status.success(),
+        "curl.tcl failed:\n{}\n{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let f = frames(dir.path(), "curl");
+    assert_eq!(f.len(), 10, "{f:?}");
+    let (px, _, _) = read_rgba(&f[0]);
+    let count = |want: fn(&[u8]) -> bool| px.chunks(4).filter(|c| want(c)).count();
+    let yellow = count(|c| c[3] == 255 && c[0] > 170 && c[1] > 120 && c[2] < 90);
+    let red = count(|c| c[3] == 255 && c[0] > 170 && c[1] < 90 && c[2] < 90);
+    // The curl magnitude's colours: blue to red through the core, translucent.
+    let volume = count(|c| c[3] > 0 && c[3] < 255 && c[2] > c[0]);
+    assert!(yellow >= 4, "the seed sphere: {yellow} pixels");
+    assert!(red >= 20, "the x axis: {red} pixels");
+    assert!(volume >= 50, "the vortex core: {volume} pixels");
+}
+
 /// Mean over pixels of the largest channel difference of two RGBA images, in levels.
 fn mean_difference(a: &[u8], b: &[u8]) -> f64 {
     let n = a.len() / 4;
