@@ -163,12 +163,11 @@ fn sample_unlit_matches_the_original() {
         options: RenderOptions::NONE,
         ..Default::default()
     };
-    check(
+    check_close(
         "sample.tfn",
         "vortices_sample_unlit_300",
         "all options off",
         &s,
-        99.0,
     );
 }
 
@@ -178,28 +177,21 @@ fn test_tfn_unlit_matches_the_original() {
         options: RenderOptions::NONE,
         ..Default::default()
     };
-    check(
-        "test.tfn",
-        "vortices_test_unlit_300",
-        "all options off",
-        &s,
-        99.0,
-    );
+    check_close("test.tfn", "vortices_test_unlit_300", "all options off", &s);
 }
 
 /// The default picture (lighting + fast lighting). The original's fast-lighting bins held
-/// whichever gradient was traced into them first, which no deterministic renderer can
-/// reproduce; the per-gradient cache is the measured best choice (99.55 % within 2 levels),
-/// held to the same 99 % as the unlit pictures.
+/// whichever gradient was traced into them first in its trace order (quirk C-12, Fix: the
+/// default per-gradient cache keeps every `-n` bit-identical); both are held to 99 % within
+/// 2 levels and a mean of 0.3 (99.55 % and 99.92 %).
 #[test]
 fn sample_default_matches_the_original() {
     let s = RenderSettings::default();
-    check(
+    check_close(
         "sample.tfn",
         "vortices_sample_default_300",
         "default: fast, per-gradient cache",
         &s,
-        99.0,
     );
     let bins = RenderSettings {
         fast_light_cache: FastLightCache::BinCentre,
