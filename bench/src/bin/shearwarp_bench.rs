@@ -20,6 +20,10 @@
 //! percentile of the per-pixel largest channel difference) and the encodings' bytes per
 //! voxel against the sample volume's.
 //!
+//! `--profile`: only our shear-warp renderer, one thread, `--frames` frames per case and
+//! no comparison (for `valgrind --tool=callgrind`, whose instruction counts are steady
+//! on a shared machine, unlike its clocks).
+//!
 //! Run with `cargo run -p vfleet-bench --release [--features volpack] --bin
 //! shearwarp_bench [-- --frames N] [--sizes 256,512] [--no-synth] [--image P]`.
 
@@ -56,7 +60,43 @@ fn pool(threads: usize) -> anyhow::Result<rayon::ThreadPool> {
         .build()?)
 }
 
+/// `--profile`: `frames` frames of our shear-warp renderer on one thread, per projection.
+fn profile(label: &str, sv: &SampleVolume, size: usize, frames: usize) -> anyhow::Result<()> {
+    for parallel in [true, false] {
+        let mut cam = Camera::for_bbox(&sv.grid.bbox);
+        cam.parallel = parallel;
+        let view = View::new(cam, size, size);
+        let settings = RenderSettings::default();
+        let abort = AtomicBool::new(false);
+        let p = pool(1)?;
+        let mut sw = ShearWarp::new();
+        p.install(|| sw.render(sv, &view, &settings, &abort))?;
+        let mut ms = Vec::new();
+        let mut hash = 0xcbf2_9ce4_8422_2325u64;
+        for _ in 0..frames {
+            let t = Instant::now();
+            let out = p.install(|| sw.render(sv, &view, &settings, &abort))?;
+            ms.push(t.elapsed().as_secs_f64() * 1e3);
+            // FNV-1a of the last picture's bytes: the same picture, bit for bit, as
+            // another build's when equal.
+            hash = 0xcbf2_9ce4_8422_2325;
+            for b in out.image.pixels.iter().flat_map(|p| p.0) {
+                hash = (hash ^ b as u64).wrapping_mul(0x100_0000_01b3);
+            }
+        }
+        println!(
+            "{label}, {size}², {}: shear-warp 1 thread median {:.2} ms/frame, picture hash {hash:016x}",
+            if parallel { "parallel" } else { "perspective" },
+            median(ms)
+        );
+    }
+    Ok(())
+}
+
 fn case(label: &str, sv: &SampleVolume, size: usize, frames: usize) -> anyhow::Result<()> {
+    if PROFILE.load(std::sync::atomic::Ordering::Relaxed) {
+        return profile(label, sv, size, frames);
+    }
     let n = sv.grid.dims.iter().product::<usize>() as f64;
     for parallel in [true, false] {
         let mut cam = Camera::for_bbox(&sv.grid.bbox);
@@ -174,6 +214,9 @@ fn case(label: &str, sv: &SampleVolume, size: usize, frames: usize) -> anyhow::R
     Ok(())
 }
 
+/// Set by `--profile`.
+static PROFILE: AtomicBool = AtomicBool::new(false);
+
 fn synth256(size: usize, frames: usize) -> anyhow::Result<()> {
     let Some(tfn) = vfleet::shared::shared_file("legacy/sample.tfn") else {
         println!("synth256: skipped (shared files missing; set VFLEET_SHARED)");
@@ -208,6 +251,7 @@ fn main() -> anyhow::Result<()> {
             "--frames" => frames = value("--frames")?.parse()?,
             "--image" => image = value("--image")?.parse()?,
             "--no-synth" => synth = false,
+            "--profile" => PROFILE.store(true, std::sync::atomic::Ordering::Relaxed),
             "--sizes" => {
                 let v = value("--sizes")?;
                 sizes = if v == "none" {
@@ -217,7 +261,7 @@ fn main() -> anyhow::Result<()> {
                 };
             }
             other => anyhow::bail!(
-                "unknown argument {other:?} (--frames N, --image P, --sizes A,B, --no-synth)"
+                "unknown argument {other:?} (--frames N, --image P, --sizes A,B, --no-synth, --profile)"
             ),
         }
     }
