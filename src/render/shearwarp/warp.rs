@@ -6,7 +6,21 @@ use super::factor::Factorization;
 use crate::color::{trn8, Rgba8};
 use crate::image::Image;
 use crate::render::ScreenRect;
+use glam::Vec4;
 use rayon::prelude::*;
+
+/// `⌊x⌋` as a float and as an integer, for `x` within `(−2³¹, 2³¹)` (the same value as
+/// `f32::floor`, without its library call on CPUs lacking a rounding instruction).
+#[inline(always)]
+pub(crate) fn floor(x: f32) -> (f32, isize) {
+    let t = x as i32;
+    let tf = t as f32;
+    if tf > x {
+        (tf - 1.0, t as isize - 1)
+    } else {
+        (tf, t as isize)
+    }
+}
 
 /// Writes the final `rays.width × rays.height` image (premultiplied, row 0 at the top)
 /// from the intermediate image `inter` of `f`; returns the rectangle of the pixels it
@@ -79,21 +93,35 @@ pub(crate) fn warp(f: &Factorization, inter: &[[f32; 4]], out: &mut Image) -> Op
                 if !(xu > -1.0 && yv > -1.0 && xu < iw as f32 && yv < ih as f32) {
                     continue;
                 }
-                let (fu, fv) = (xu.floor(), yv.floor());
+                let (fu, u0) = floor(xu);
+                let (fv, v0) = floor(yv);
                 let (wu, wv) = (xu - fu, yv - fv);
-                let (u0, v0) = (fu as isize, fv as isize);
+                // Inside the image all four taps are two pairs of neighbours; at its
+                // border the taps outside are transparent.
+                let (a, b, c, e) = if u0 >= 0 && v0 >= 0 && u0 + 1 < iw && v0 + 1 < ih {
+                    let at = (v0 * iw + u0) as usize;
+                    let (r0, r1) = (&inter[at..at + 2], &inter[at + iw as usize..at + iw as usize + 2]);
+                    (r0[0], r0[1], r1[0], r1[1])
+                } else {
+                    (
+                        fetch(u0, v0),
+                        fetch(u0 + 1, v0),
+                        fetch(u0, v0 + 1),
+                        fetch(u0 + 1, v0 + 1),
+                    )
+                };
+                // Four channels at once, each the same arithmetic as one at a time.
                 let (a, b, c, e) = (
-                    fetch(u0, v0),
-                    fetch(u0 + 1, v0),
-                    fetch(u0, v0 + 1),
-                    fetch(u0 + 1, v0 + 1),
+                    Vec4::from_array(a),
+                    Vec4::from_array(b),
+                    Vec4::from_array(c),
+                    Vec4::from_array(e),
                 );
-                let mut px = [0u8; 4];
-                for ch in 0..4 {
-                    let top = (1.0 - wu) * a[ch] + wu * b[ch];
-                    let bot = (1.0 - wu) * c[ch] + wu * e[ch];
-                    px[ch] = trn8((1.0 - wv) * top + wv * bot);
-                }
+                let (wu, wv) = (Vec4::splat(wu), Vec4::splat(wv));
+                let top = (Vec4::ONE - wu) * a + wu * b;
+                let bot = (Vec4::ONE - wu) * c + wu * e;
+                let q = ((Vec4::ONE - wv) * top + wv * bot).to_array();
+                let px = q.map(trn8);
                 if px != [0; 4] {
                     span = Some(span.map_or((x, x + 1), |(a, _)| (a, x + 1)));
                 }
@@ -115,4 +143,21 @@ pub(crate) fn warp(f: &Factorization, inter: &[[f32; 4]], out: &mut Image) -> Op
         }
     }
     rect
+}
+
+#[cfg(test)]
+mod tests {
+    use super::floor;
+
+    #[test]
+    fn floor_is_the_library_floor() {
+        for x in [
+            -1.0f32, -0.999_999_9, -0.5, -0.0, 0.0, 1e-9, 0.5, 0.999_999_9, 1.0, 2.5, 511.999_97,
+            -7.25, 1e6 + 0.5,
+        ] {
+            let (f, i) = floor(x);
+            assert_eq!(f, x.floor(), "{x}");
+            assert_eq!(i as f32, x.floor(), "{x}");
+        }
+    }
 }
