@@ -19,7 +19,7 @@
 use super::encode::Encoding;
 use super::factor::Factorization;
 use super::shade::Shader;
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -186,7 +186,7 @@ fn composite_band(
                 continue;
             }
             let yc = y.clamp(0.0, nb as f32 - 1.0);
-            let yf = yc.floor();
+            let yf = (yc as usize) as f32; // `yc ≥ 0`: truncation is its floor
             let j0 = yf as isize;
             let wy = yc - yf;
             // The two voxel scanlines, shaded (kept from the previous scanline if shared).
@@ -252,34 +252,36 @@ fn composite_band(
             let links = &mut next[r * (w + 1)..(r + 1) * (w + 1)];
             let out = &mut px[r * w..(r + 1) * w];
             let hits = &mut hit[r * w..(r + 1) * w];
-            let (w0, w1) = (1.0 - wy, wy);
+            let (w0, w1) = (Vec4::splat(1.0 - wy), Vec4::splat(wy));
             for &(lo, hi) in &spans {
                 let mut u = find(links, lo);
                 while u < hi {
                     let x = u as f32 * inv + xb;
                     if x >= -0.5 && x <= na as f32 - 0.5 {
+                        // `xc ≥ 0`: truncation is its floor.
                         let xc = x.clamp(0.0, na as f32 - 1.0);
-                        let xf = xc.floor();
-                        let i = (xf + 1.0) as usize;
-                        let wx = xc - xf;
-                        let (a0, a1, b0, b1) = (da[i], da[i + 1], db[i], db[i + 1]);
-                        let mut smp = [0.0f32; 4];
-                        for c in 0..4 {
-                            smp[c] = w0 * ((1.0 - wx) * a0[c] + wx * a1[c])
-                                + w1 * ((1.0 - wx) * b0[c] + wx * b1[c]);
-                        }
-                        let keep = smp[3] > 0.0
+                        let xt = xc as usize;
+                        let i = xt + 1;
+                        let wx = xc - xt as f32;
+                        let (a0, a1, b0, b1) = (
+                            Vec4::from_array(da[i]),
+                            Vec4::from_array(da[i + 1]),
+                            Vec4::from_array(db[i]),
+                            Vec4::from_array(db[i + 1]),
+                        );
+                        // Four channels at once, each the same arithmetic as one at a time.
+                        let (vx, ux) = (Vec4::splat(wx), Vec4::splat(1.0 - wx));
+                        let smp = w0 * (ux * a0 + vx * a1) + w1 * (ux * b0 + vx * b1);
+                        let keep = smp.w > 0.0
                             && (!s.clipped
                                 || f.in_range(f.distance(Vec3::new(x + 0.5, y + 0.5, z))));
                         if keep {
-                            let acc = &mut out[u];
-                            let t = 1.0 - acc[3];
-                            for c in 0..4 {
-                                acc[c] += t * smp[c];
-                            }
+                            let acc = Vec4::from_array(out[u]);
+                            let acc = acc + Vec4::splat(1.0 - acc.w) * smp;
+                            out[u] = acc.to_array();
                             counts.samples += 1;
                             hits[u] = true;
-                            if 255.0 * acc[3] + 0.5 >= opacity_limit {
+                            if 255.0 * acc.w + 0.5 >= opacity_limit {
                                 links[u] = u as u32 + 1;
                             }
                         }
