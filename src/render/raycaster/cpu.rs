@@ -17,7 +17,7 @@ pub(super) static WIDE_ALLOWED: AtomicBool = AtomicBool::new(true);
 /// Whether renders use the x86-64-v3 loop: allowed, and this processor has the set
 /// (checked once, then cached by std).
 #[inline]
-pub(super) fn has_x86_64_v3() -> bool {
+pub(crate) fn has_x86_64_v3() -> bool {
     if !WIDE_ALLOWED.load(Ordering::Relaxed) {
         return false;
     }

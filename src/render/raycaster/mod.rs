@@ -67,6 +67,7 @@ mod tiles;
 
 pub use corners::CornerCache;
 pub use cpu::{tracing_instruction_set, use_wide_instructions};
+pub(crate) use cpu::has_x86_64_v3;
 use entry::{floor, screen_window, Entry, Miss};
 pub use state::{RayState, RayStates, WalkPhase, WalkPoint};
 

@@ -132,6 +132,7 @@ pub(crate) fn composite(
         return (image, Counts::default(), false);
     }
     let aborted = AtomicBool::new(false);
+    let v3 = crate::render::raycaster::has_x86_64_v3();
     let band = h
         .div_ceil(BANDS_PER_THREAD * rayon::current_num_threads())
         .max(BAND_ROWS);
@@ -143,7 +144,14 @@ pub(crate) fn composite(
                 aborted.store(true, Ordering::Relaxed);
                 return Counts::default();
             }
-            composite_band(enc, f, shader, opacity_limit as f32, b * band, px)
+            let limit = opacity_limit as f32;
+            #[cfg(target_arch = "x86_64")]
+            if v3 {
+                // SAFETY: the processor has the instructions `composite_band_v3` is
+                // compiled for.
+                return unsafe { composite_band_v3(enc, f, shader, limit, b * band, px) };
+            }
+            composite_band(enc, f, shader, limit, b * band, px)
         })
         .reduce(Counts::default, |a, b| Counts {
             pixels_hit: a.pixels_hit + b.pixels_hit,
@@ -154,7 +162,27 @@ pub(crate) fn composite(
     (image, counts, aborted.load(Ordering::Relaxed))
 }
 
+/// [`composite_band`] compiled for the x86-64-v3 instruction set, as the ray caster's
+/// tracing loop ([`crate::render::use_wide_instructions`]): the same IEEE operations, so
+/// the same bits.
+///
+/// # Safety
+/// Only where [`crate::render::raycaster::has_x86_64_v3`] is true.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx,avx2,bmi1,bmi2,fma,lzcnt,movbe,popcnt")]
+unsafe fn composite_band_v3(
+    enc: &Encoding,
+    f: &Factorization,
+    shader: &Shader,
+    opacity_limit: f32,
+    v0: usize,
+    px: &mut [[f32; 4]],
+) -> Counts {
+    composite_band(enc, f, shader, opacity_limit, v0, px)
+}
+
 /// Composites scanlines `v0 ..` (as many as `px` holds) through all slices.
+#[inline(always)]
 fn composite_band(
     enc: &Encoding,
     f: &Factorization,
