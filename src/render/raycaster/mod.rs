@@ -66,8 +66,8 @@ mod tests;
 mod tiles;
 
 pub use corners::CornerCache;
-pub use cpu::{tracing_instruction_set, use_wide_instructions};
 pub(crate) use cpu::has_x86_64_v3;
+pub use cpu::{tracing_instruction_set, use_wide_instructions};
 use entry::{floor, screen_window, Entry, Miss};
 pub use state::{RayState, RayStates, WalkPhase, WalkPoint};
 

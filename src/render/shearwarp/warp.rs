@@ -92,93 +92,96 @@ fn row(
             inter[(v * iw + u) as usize]
         }
     };
-        let j = (h - 1 - y) as f32;
-        // The rays of a row are linear in the column.
-        let (o0, d0) = f.ray(0.0, j);
-        let (o1, d1) = f.ray(1.0, j);
-        let (od, dd) = (o1 - o0, d1 - d0);
-        let mut span: Option<(usize, usize)> = None;
-        line.fill(Rgba8::CLEAR);
-        if inter.is_empty() {
-            return None;
+    let j = (h - 1 - y) as f32;
+    // The rays of a row are linear in the column.
+    let (o0, d0) = f.ray(0.0, j);
+    let (o1, d1) = f.ray(1.0, j);
+    let (od, dd) = (o1 - o0, d1 - d0);
+    let mut span: Option<(usize, usize)> = None;
+    line.fill(Rgba8::CLEAR);
+    if inter.is_empty() {
+        return None;
+    }
+    // In parallel projection the row's points on the base plane are affine in the
+    // column: only the columns that land on the intermediate image are visited,
+    // and without a division each.
+    let affine = if f.parallel {
+        match (f.to_intermediate(o0, d0), f.to_intermediate(o1, d1)) {
+            (Some(a), Some(b)) => Some((a, (b.0 - a.0, b.1 - a.1))),
+            _ => None,
         }
-        // In parallel projection the row's points on the base plane are affine in the
-        // column: only the columns that land on the intermediate image are visited,
-        // and without a division each.
-        let affine = if f.parallel {
-            match (f.to_intermediate(o0, d0), f.to_intermediate(o1, d1)) {
-                (Some(a), Some(b)) => Some((a, (b.0 - a.0, b.1 - a.1))),
-                _ => None,
-            }
-        } else {
-            None
-        };
-        let (mut x0, mut x1) = (0usize, w);
-        if let Some(((u, v), (du, dv))) = affine {
-            let mut lo = 0.0f32;
-            let mut hi = w as f32;
-            for (p, dp, n) in [(u, du, iw as f32), (v, dv, ih as f32)] {
-                // −0.5 < p + x·dp < n + 0.5
-                if dp.abs() < 1e-12 {
-                    if !(p > -0.5 && p < n + 0.5) {
-                        hi = lo;
-                    }
-                } else {
-                    let (a, b) = ((-0.5 - p) / dp, (n + 0.5 - p) / dp);
-                    lo = lo.max(a.min(b).floor() - 1.0);
-                    hi = hi.min(a.max(b).ceil() + 1.0);
+    } else {
+        None
+    };
+    let (mut x0, mut x1) = (0usize, w);
+    if let Some(((u, v), (du, dv))) = affine {
+        let mut lo = 0.0f32;
+        let mut hi = w as f32;
+        for (p, dp, n) in [(u, du, iw as f32), (v, dv, ih as f32)] {
+            // −0.5 < p + x·dp < n + 0.5
+            if dp.abs() < 1e-12 {
+                if !(p > -0.5 && p < n + 0.5) {
+                    hi = lo;
                 }
-            }
-            x0 = lo.clamp(0.0, w as f32) as usize;
-            x1 = hi.clamp(0.0, w as f32) as usize;
-        }
-        for (x, p) in line.iter_mut().enumerate().take(x1).skip(x0) {
-            let xf = x as f32;
-            let uv = match affine {
-                Some(((u, v), (du, dv))) => Some((u + du * xf, v + dv * xf)),
-                None => f.to_intermediate(o0 + od * xf, d0 + dd * xf),
-            };
-            let Some((uc, vc)) = uv else {
-                continue;
-            };
-            let (xu, yv) = (uc - 0.5, vc - 0.5);
-            if !(xu > -1.0 && yv > -1.0 && xu < iw as f32 && yv < ih as f32) {
-                continue;
-            }
-            let (fu, u0) = floor(xu);
-            let (fv, v0) = floor(yv);
-            let (wu, wv) = (xu - fu, yv - fv);
-            // Inside the image all four taps are two pairs of neighbours; at its
-            // border the taps outside are transparent.
-            let (a, b, c, e) = if u0 >= 0 && v0 >= 0 && u0 + 1 < iw && v0 + 1 < ih {
-                let at = (v0 * iw + u0) as usize;
-                let (r0, r1) = (&inter[at..at + 2], &inter[at + iw as usize..at + iw as usize + 2]);
-                (r0[0], r0[1], r1[0], r1[1])
             } else {
-                (
-                    fetch(u0, v0),
-                    fetch(u0 + 1, v0),
-                    fetch(u0, v0 + 1),
-                    fetch(u0 + 1, v0 + 1),
-                )
-            };
-            // Four channels at once, each the same arithmetic as one at a time.
-            let (a, b, c, e) = (
-                Vec4::from_array(a),
-                Vec4::from_array(b),
-                Vec4::from_array(c),
-                Vec4::from_array(e),
-            );
-            let (wu, wv) = (Vec4::splat(wu), Vec4::splat(wv));
-            let top = (Vec4::ONE - wu) * a + wu * b;
-            let bot = (Vec4::ONE - wu) * c + wu * e;
-            let q = ((Vec4::ONE - wv) * top + wv * bot).to_array();
-            let px = q.map(trn8);
-            if px != [0; 4] {
-                span = Some(span.map_or((x, x + 1), |(a, _)| (a, x + 1)));
+                let (a, b) = ((-0.5 - p) / dp, (n + 0.5 - p) / dp);
+                lo = lo.max(a.min(b).floor() - 1.0);
+                hi = hi.min(a.max(b).ceil() + 1.0);
             }
-            *p = Rgba8(px);
         }
+        x0 = lo.clamp(0.0, w as f32) as usize;
+        x1 = hi.clamp(0.0, w as f32) as usize;
+    }
+    for (x, p) in line.iter_mut().enumerate().take(x1).skip(x0) {
+        let xf = x as f32;
+        let uv = match affine {
+            Some(((u, v), (du, dv))) => Some((u + du * xf, v + dv * xf)),
+            None => f.to_intermediate(o0 + od * xf, d0 + dd * xf),
+        };
+        let Some((uc, vc)) = uv else {
+            continue;
+        };
+        let (xu, yv) = (uc - 0.5, vc - 0.5);
+        if !(xu > -1.0 && yv > -1.0 && xu < iw as f32 && yv < ih as f32) {
+            continue;
+        }
+        let (fu, u0) = floor(xu);
+        let (fv, v0) = floor(yv);
+        let (wu, wv) = (xu - fu, yv - fv);
+        // Inside the image all four taps are two pairs of neighbours; at its
+        // border the taps outside are transparent.
+        let (a, b, c, e) = if u0 >= 0 && v0 >= 0 && u0 + 1 < iw && v0 + 1 < ih {
+            let at = (v0 * iw + u0) as usize;
+            let (r0, r1) = (
+                &inter[at..at + 2],
+                &inter[at + iw as usize..at + iw as usize + 2],
+            );
+            (r0[0], r0[1], r1[0], r1[1])
+        } else {
+            (
+                fetch(u0, v0),
+                fetch(u0 + 1, v0),
+                fetch(u0, v0 + 1),
+                fetch(u0 + 1, v0 + 1),
+            )
+        };
+        // Four channels at once, each the same arithmetic as one at a time.
+        let (a, b, c, e) = (
+            Vec4::from_array(a),
+            Vec4::from_array(b),
+            Vec4::from_array(c),
+            Vec4::from_array(e),
+        );
+        let (wu, wv) = (Vec4::splat(wu), Vec4::splat(wv));
+        let top = (Vec4::ONE - wu) * a + wu * b;
+        let bot = (Vec4::ONE - wu) * c + wu * e;
+        let q = ((Vec4::ONE - wv) * top + wv * bot).to_array();
+        let px = q.map(trn8);
+        if px != [0; 4] {
+            span = Some(span.map_or((x, x + 1), |(a, _)| (a, x + 1)));
+        }
+        *p = Rgba8(px);
+    }
     span
 }
 
@@ -189,8 +192,19 @@ mod tests {
     #[test]
     fn floor_is_the_library_floor() {
         for x in [
-            -1.0f32, -0.999_999_9, -0.5, -0.0, 0.0, 1e-9, 0.5, 0.999_999_9, 1.0, 2.5, 511.999_97,
-            -7.25, 1e6 + 0.5,
+            -1.0f32,
+            -0.999_999_9,
+            -0.5,
+            -0.0,
+            0.0,
+            1e-9,
+            0.5,
+            0.999_999_9,
+            1.0,
+            2.5,
+            511.999_97,
+            -7.25,
+            1e6 + 0.5,
         ] {
             let (f, i) = floor(x);
             assert_eq!(f, x.floor(), "{x}");
