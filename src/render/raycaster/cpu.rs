@@ -54,6 +54,7 @@ pub(super) unsafe fn tile_v3<T: TracedPixel>(
 /// processor has it (`true`, the default), or keeps them to the baseline loop (`false`).
 /// Both give bit-identical pictures (the same IEEE operations); this is for tests and
 /// benchmarks that compare the two. Process-wide; renders already running are not changed.
+/// The shear-warp renderer's compositing and warp follow the same switch.
 pub fn use_wide_instructions(allowed: bool) {
     WIDE_ALLOWED.store(allowed, std::sync::atomic::Ordering::Relaxed);
 }
