@@ -17,7 +17,7 @@ pub(super) static WIDE_ALLOWED: AtomicBool = AtomicBool::new(true);
 /// Whether renders use the x86-64-v3 loop: allowed, and this processor has the set
 /// (checked once, then cached by std).
 #[inline]
-pub(super) fn has_x86_64_v3() -> bool {
+pub(crate) fn has_x86_64_v3() -> bool {
     if !WIDE_ALLOWED.load(Ordering::Relaxed) {
         return false;
     }
@@ -54,6 +54,7 @@ pub(super) unsafe fn tile_v3<T: TracedPixel>(
 /// processor has it (`true`, the default), or keeps them to the baseline loop (`false`).
 /// Both give bit-identical pictures (the same IEEE operations); this is for tests and
 /// benchmarks that compare the two. Process-wide; renders already running are not changed.
+/// The shear-warp renderer's compositing and warp follow the same switch.
 pub fn use_wide_instructions(allowed: bool) {
     WIDE_ALLOWED.store(allowed, std::sync::atomic::Ordering::Relaxed);
 }
