@@ -17,6 +17,7 @@
 //! [`velocity`] is a vector field for the vector transfer functions: three component
 //! volumes of a Burgers vortex whose curl is known in closed form.
 
+pub mod synth256;
 pub mod velocity;
 
 use crate::grid::BBox;

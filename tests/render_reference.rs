@@ -94,32 +94,9 @@ fn render_volume(
     Some(out.image)
 }
 
-/// The reference's synthetic 256³ float volume (`reference/make_synth256.py`: three
-/// Gaussian tubes, float32, valid range [0, 1]), computed here from its formula and
-/// converted to bytes as the loaders convert a float dataset with that stored range.
+/// The reference's synthetic 256³ float volume ([`vfleet::demo::synth256`]).
 fn synth256() -> vfleet::volume::DataVolume {
-    const N: usize = 256;
-    let c = |i: usize| ((i as f64 + 0.5) / N as f64) * 2.0 - 1.0;
-    let mut vals = Vec::with_capacity(N * N * N);
-    for i in 0..N {
-        let u = c(i);
-        for j in 0..N {
-            let v = c(j);
-            for k in 0..N {
-                let w = c(k);
-                let d1 = (((u * u + v * v).sqrt() - 0.55).powi(2) + w * w).sqrt();
-                let d2 = ((((v - 0.1).powi(2) + w * w).sqrt() - 0.35).powi(2) + (u - 0.2).powi(2))
-                    .sqrt();
-                let d3 = ((v - 0.3 * (3.0 * u).sin()).powi(2) + (w + 0.3).powi(2)).sqrt();
-                let f = (1.0 * (-d1 * d1 / (2.0 * 0.06 * 0.06)).exp())
-                    .max(0.8 * (-d2 * d2 / (2.0 * 0.05 * 0.05)).exp())
-                    .max(0.6 * (-d3 * d3 / (2.0 * 0.04 * 0.04)).exp());
-                vals.push(f.clamp(0.0, 1.0) as f32);
-            }
-        }
-    }
-    let bytes = vfleet::volume::convert::convert(&vals, vfleet::volume::ValueRange::new(0.0, 1.0));
-    vfleet::volume::DataVolume::from_bytes("synth256", [N; 3], BBox::UNIT, bytes).unwrap()
+    vfleet::demo::synth256::synth256()
 }
 
 fn check(tfn: &str, name: &str, label: &str, settings: &RenderSettings, min_within2: f64) {
