@@ -77,6 +77,27 @@ pub use state::{RayState, RayStates, WalkPhase, WalkPoint};
 /// Image rows per unit of parallel work (a "tile"); the abort flag is checked before each.
 pub const TILE_ROWS: usize = 4;
 
+/// The checks every renderer makes before a render (the ray caster's and the shear-warp
+/// renderer's): the camera's rays, a finite model rotation, a well-formed sample volume
+/// and a usable opacity scale. Returns the view's pixel rays.
+pub(crate) fn check_inputs(
+    sv: &SampleVolume,
+    view: &View,
+    settings: &RenderSettings,
+) -> Result<PixelRays, RenderError> {
+    let rays = view.camera.rays(view.width, view.height)?;
+    if !view.model.is_finite() {
+        return Err(RenderError::NotFiniteModel);
+    }
+    if sv.levels.len() != sv.depth + 1 || sv.levels.iter().any(|l| l.dims().contains(&0)) {
+        return Err(RenderError::EmptyVolume);
+    }
+    if !(settings.opacity_scale.is_finite() && settings.opacity_scale >= 0.0) {
+        return Err(RenderError::BadOpacityScale(settings.opacity_scale));
+    }
+    Ok(rays)
+}
+
 /// Why a render could not start.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RenderError {
@@ -425,16 +446,7 @@ impl RayCaster {
         view: &View,
         settings: &RenderSettings,
     ) -> Result<Tracer<'a>, RenderError> {
-        let rays = view.camera.rays(view.width, view.height)?;
-        if !view.model.is_finite() {
-            return Err(RenderError::NotFiniteModel);
-        }
-        if sv.levels.len() != sv.depth + 1 || sv.levels.iter().any(|l| l.dims().contains(&0)) {
-            return Err(RenderError::EmptyVolume);
-        }
-        if !(settings.opacity_scale.is_finite() && settings.opacity_scale >= 0.0) {
-            return Err(RenderError::BadOpacityScale(settings.opacity_scale));
-        }
+        let rays = check_inputs(sv, view, settings)?;
         let to_object = view.model.transpose();
         let opts = settings.options;
         let view_dir = (to_object * rays.basis.look).normalize();

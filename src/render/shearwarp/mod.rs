@@ -48,9 +48,9 @@ mod factor;
 mod shade;
 mod warp;
 
-use crate::camera::CameraError;
 use crate::image::Image;
 use crate::render::light::{FastLight, Light};
+use crate::render::RenderError;
 use crate::render::{FastLightCache, RenderOutput, RenderSettings, RenderStats, View};
 use crate::sample::SampleVolume;
 use encode::Encoding;
@@ -62,18 +62,10 @@ use std::sync::Arc;
 /// Why the shear-warp renderer could not render a view.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ShearWarpError {
-    /// The camera cannot produce rays.
-    #[error("invalid camera: {0}")]
-    Camera(#[from] CameraError),
-    /// The model rotation has an entry that is NaN or infinite.
-    #[error("the model orientation is not finite")]
-    NotFiniteModel,
-    /// The sample volume has no cells.
-    #[error("the sample volume is empty or malformed")]
-    EmptyVolume,
-    /// The opacity scale is negative or not finite.
-    #[error("opacity scale {0} must be a finite number ≥ 0")]
-    BadOpacityScale(f32),
+    /// A camera, model rotation, sample volume or opacity scale no renderer can use (the
+    /// ray caster's checks).
+    #[error(transparent)]
+    Inputs(#[from] RenderError),
     /// A perspective view from inside the volume that the method cannot factor.
     #[error(
         "the shear-warp renderer cannot draw this view: the eye is inside the volume and \
@@ -137,16 +129,7 @@ impl ShearWarp {
         settings: &RenderSettings,
         abort: &AtomicBool,
     ) -> Result<RenderOutput, ShearWarpError> {
-        let rays = view.camera.rays(view.width, view.height)?;
-        if !view.model.is_finite() {
-            return Err(ShearWarpError::NotFiniteModel);
-        }
-        if sv.levels.len() != sv.depth + 1 || sv.leaves().dims().contains(&0) {
-            return Err(ShearWarpError::EmptyVolume);
-        }
-        if !(settings.opacity_scale.is_finite() && settings.opacity_scale >= 0.0) {
-            return Err(ShearWarpError::BadOpacityScale(settings.opacity_scale));
-        }
+        let rays = crate::render::raycaster::check_inputs(sv, view, settings)?;
         // A piece of a split volume renders with the full volume's spacing.
         let spacing = sv.placement.full.spacing();
         let f = Factorization::new(
