@@ -73,10 +73,12 @@ fn profile(label: &str, sv: &SampleVolume, size: usize, frames: usize) -> anyhow
         p.install(|| sw.render(sv, &view, &settings, &abort))?;
         let mut ms = Vec::new();
         let mut hash = 0xcbf2_9ce4_8422_2325u64;
+        let mut stats = vfleet::render::RenderStats::default();
         for _ in 0..frames {
             let t = Instant::now();
             let out = p.install(|| sw.render(sv, &view, &settings, &abort))?;
             ms.push(t.elapsed().as_secs_f64() * 1e3);
+            stats = out.stats;
             // FNV-1a of the last picture's bytes: the same picture, bit for bit, as
             // another build's when equal.
             hash = 0xcbf2_9ce4_8422_2325;
@@ -88,6 +90,10 @@ fn profile(label: &str, sv: &SampleVolume, size: usize, frames: usize) -> anyhow
             "{label}, {size}², {}: shear-warp 1 thread median {:.2} ms/frame, picture hash {hash:016x}",
             if parallel { "parallel" } else { "perspective" },
             median(ms)
+        );
+        println!(
+            "  per frame: {} samples, {} voxels shaded, {} pixels hit, {} stopped by the Opacity Limit",
+            stats.cells_integrated, stats.cells_visited, stats.rays_traced, stats.rays_terminated
         );
     }
     Ok(())

@@ -4,11 +4,19 @@
 //! lies between two voxel scanlines: the sample of pixel `u` is the bilinear blend of the
 //! four voxels around `(x(u), y(v))`. Both skips of the method are taken:
 //!
-//! * **transparent voxels**: only the runs of stored voxels of the two scanlines are
-//!   shaded, and only the pixels those runs reach are visited;
+//! * **transparent voxels**: only the pixels the runs of stored voxels of the two
+//!   scanlines reach are visited;
 //! * **opaque pixels**: a pixel whose opacity reaches the Opacity Limit is linked to the
 //!   next pixel of its scanline (links followed with path compression), so later slices
-//!   pass over runs of opaque pixels in one step.
+//!   pass over runs of opaque pixels in one step; and voxels are shaded lazily, when a
+//!   segment of pixels that are not opaque first needs them, so the voxels hidden behind
+//!   opaque pixels are never shaded.
+//!
+//! A slice mapped onto the intermediate image at one pixel per voxel (parallel projection,
+//! [`SliceMap::scale`] 1) has the same pair of bilinear weights at every pixel: its
+//! interior pixels take them from the slice (Lacroute's constant per-slice weights), its
+//! edge pixels (within half a voxel of the slice's box, where the edge voxels are
+//! extended) and every pixel of the other slices compute theirs.
 //!
 //! Work is split into bands of intermediate scanlines (a few per thread, at least
 //! [`BAND_ROWS`] scanlines each), each composited through all slices by one thread, slice
@@ -16,9 +24,10 @@
 //! does not depend on the band it is in nor on the thread, so the image is the same bits
 //! for any thread count.
 
-use super::encode::Encoding;
-use super::factor::Factorization;
+use super::encode::{EncodedVoxel, Encoding};
+use super::factor::{Factorization, SliceMap};
 use super::shade::Shader;
+use crate::render::ScreenRect;
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -29,6 +38,19 @@ pub(crate) const BAND_ROWS: usize = 8;
 /// Bands per thread (a few, for balance).
 const BANDS_PER_THREAD: usize = 3;
 
+/// The intermediate image a compositing pass made.
+pub(crate) struct Intermediate {
+    /// `f.width × f.height` premultiplied RGBA, row `v` along `b`, pixel `u` along `a`.
+    pub pixels: Vec<[f32; 4]>,
+    /// The intermediate pixels that took a sample lie within this rectangle (`x` along
+    /// `u`, `y` along `v`); `None` if none did. All others are transparent black.
+    pub drawn: Option<ScreenRect>,
+    /// The pass's counters.
+    pub counts: Counts,
+    /// `abort` stopped the pass.
+    pub aborted: bool,
+}
+
 /// Counters of one compositing pass (sums over all bands; deterministic).
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
 pub(crate) struct Counts {
@@ -36,63 +58,84 @@ pub(crate) struct Counts {
     pub pixels_hit: u64,
     /// Intermediate pixels stopped by the Opacity Limit.
     pub pixels_terminated: u64,
-    /// Voxels shaded (a voxel scanline is shaded once per band that needs it).
+    /// Stored voxels shaded (each at most once per band that needs it).
     pub voxels_shaded: u64,
     /// Samples composited into a pixel.
     pub samples: u64,
 }
 
-/// One shaded voxel scanline: premultiplied samples at `1 + i` for voxel `i` (zero
-/// elsewhere, one zero of padding at each end) and the runs written.
-struct Row {
-    /// Which scanline it holds: `(slice position, scanline)`.
+/// One voxel scanline of a slice, shaded lazily: slot `1 + i` holds voxel `i` (slots 0
+/// and `n_a + 1` are padding, always transparent).
+struct Row<'e> {
+    /// Which scanline it holds: `(slice position, scanline)`; `None` when none.
     tag: Option<(usize, usize)>,
-    data: Vec<[f32; 4]>,
-    /// Written runs `[start, end)` of voxel indices.
+    /// The scanline's stored voxels.
+    voxels: &'e [EncodedVoxel],
+    /// Its runs `[start, end)` of voxel indices.
     runs: Vec<(u32, u32)>,
+    /// Per slot, `1 +` the index of its voxel in `voxels`; 0 for a transparent voxel.
+    slot: Vec<u32>,
+    /// Per slot, the `epoch` in which `data` was computed for it.
+    shaded: Vec<u32>,
+    /// Per slot, the premultiplied sample of its voxel (valid where `shaded == epoch`).
+    data: Vec<[f32; 4]>,
+    /// Changes with every scanline held, so that stale samples are recomputed.
+    epoch: u32,
 }
 
-impl Row {
+impl<'e> Row<'e> {
     fn new(na: usize) -> Self {
         Row {
             tag: None,
-            data: vec![[0.0; 4]; na + 2],
+            voxels: &[],
             runs: Vec::new(),
+            slot: vec![0; na + 2],
+            shaded: vec![0; na + 2],
+            data: vec![[0.0; 4]; na + 2],
+            epoch: 0,
         }
     }
 
-    /// Zeroes what was written.
-    fn clear(&mut self) {
+    /// Makes the row hold scanline `j` of slice `k`, nothing shaded yet.
+    fn hold(&mut self, enc: &'e Encoding, k: usize, j: usize, tag: (usize, usize)) {
         for &(s, e) in &self.runs {
-            self.data[s as usize + 1..e as usize + 1].fill([0.0; 4]);
+            self.slot[s as usize + 1..e as usize + 1].fill(0);
         }
         self.runs.clear();
-        self.tag = None;
-    }
-
-    /// Shades scanline `j` of slice `k` into the row.
-    fn fill(
-        &mut self,
-        enc: &Encoding,
-        shader: &Shader,
-        k: usize,
-        j: usize,
-        tag: (usize, usize),
-    ) -> u64 {
-        self.clear();
         self.tag = Some(tag);
+        self.epoch += 1;
         let (spans, voxels) = enc.scanline(k, j);
-        let mut at = 0usize;
+        self.voxels = voxels;
+        let mut at = 0u32;
         for s in spans {
             let (s0, n) = (s.start as usize, s.len as usize);
-            let out = &mut self.data[s0 + 1..s0 + 1 + n];
-            for (o, v) in out.iter_mut().zip(&voxels[at..at + n]) {
-                *o = shader.shade(v);
+            for (o, v) in self.slot[s0 + 1..s0 + 1 + n].iter_mut().zip(at + 1..) {
+                *o = v;
             }
-            at += n;
+            at += n as u32;
             self.runs.push((s0 as u32, (s0 + n) as u32));
         }
-        at as u64
+    }
+
+    /// Shades the voxels of slots `lo ..= hi` not shaded yet; returns how many stored
+    /// voxels it shaded.
+    #[inline(always)]
+    fn ensure(&mut self, shader: &Shader, lo: usize, hi: usize) -> u64 {
+        let mut n = 0;
+        let epoch = self.epoch;
+        for s in lo..=hi {
+            if self.shaded[s] != epoch {
+                self.shaded[s] = epoch;
+                let v = self.slot[s];
+                self.data[s] = if v == 0 {
+                    [0.0; 4]
+                } else {
+                    n += 1;
+                    shader.shade(&self.voxels[v as usize - 1])
+                };
+            }
+        }
+        n
     }
 }
 
@@ -116,33 +159,37 @@ fn find(next: &mut [u32], u: usize) -> usize {
 /// Composites every slice of `f` into a `f.width × f.height` intermediate image of
 /// premultiplied RGBA (row `v` along `b`, pixel `u` along `a`): pixels stopped by the
 /// Opacity Limit (`opacity_limit`, a byte) are divided by their opacity and made opaque,
-/// as the ray caster does. `abort` is checked before each band; returns whether it
-/// stopped the pass. The counters' `voxels_shaded` depends on the band size, so on the
-/// thread count; the image does not.
+/// as the ray caster does. `abort` is checked before each band. The counters'
+/// `voxels_shaded` depends on the band size, so on the thread count; the image does not.
 pub(crate) fn composite(
     enc: &Encoding,
     f: &Factorization,
     shader: &Shader,
     opacity_limit: u8,
     abort: &AtomicBool,
-) -> (Vec<[f32; 4]>, Counts, bool) {
+) -> Intermediate {
     let (w, h) = (f.width, f.height);
-    let mut image = vec![[0.0f32; 4]; w * h];
+    let mut pixels = vec![[0.0f32; 4]; w * h];
     if w == 0 || h == 0 || f.slices.is_empty() {
-        return (image, Counts::default(), false);
+        return Intermediate {
+            pixels,
+            drawn: None,
+            counts: Counts::default(),
+            aborted: false,
+        };
     }
     let aborted = AtomicBool::new(false);
     let v3 = crate::render::raycaster::has_x86_64_v3();
     let band = h
         .div_ceil(BANDS_PER_THREAD * rayon::current_num_threads())
         .max(BAND_ROWS);
-    let counts = image
+    let (counts, drawn) = pixels
         .par_chunks_mut(band * w)
         .enumerate()
         .map(|(b, px)| {
             if abort.load(Ordering::Relaxed) {
                 aborted.store(true, Ordering::Relaxed);
-                return Counts::default();
+                return (Counts::default(), None);
             }
             let limit = opacity_limit as f32;
             #[cfg(target_arch = "x86_64")]
@@ -153,13 +200,26 @@ pub(crate) fn composite(
             }
             composite_band(enc, f, shader, limit, b * band, px)
         })
-        .reduce(Counts::default, |a, b| Counts {
-            pixels_hit: a.pixels_hit + b.pixels_hit,
-            pixels_terminated: a.pixels_terminated + b.pixels_terminated,
-            voxels_shaded: a.voxels_shaded + b.voxels_shaded,
-            samples: a.samples + b.samples,
-        });
-    (image, counts, aborted.load(Ordering::Relaxed))
+        .reduce(
+            || (Counts::default(), None),
+            |(a, ra), (b, rb)| {
+                (
+                    Counts {
+                        pixels_hit: a.pixels_hit + b.pixels_hit,
+                        pixels_terminated: a.pixels_terminated + b.pixels_terminated,
+                        voxels_shaded: a.voxels_shaded + b.voxels_shaded,
+                        samples: a.samples + b.samples,
+                    },
+                    ScreenRect::union(ra, rb),
+                )
+            },
+        );
+    Intermediate {
+        pixels,
+        drawn,
+        counts,
+        aborted: aborted.load(Ordering::Relaxed),
+    }
 }
 
 /// [`composite_band`] compiled for the x86-64-v3 instruction set, as the ray caster's
@@ -177,11 +237,113 @@ unsafe fn composite_band_v3(
     opacity_limit: f32,
     v0: usize,
     px: &mut [[f32; 4]],
-) -> Counts {
+) -> (Counts, Option<ScreenRect>) {
     composite_band(enc, f, shader, opacity_limit, v0, px)
 }
 
-/// Composites scanlines `v0 ..` (as many as `px` holds) through all slices.
+/// What the pixels of one intermediate scanline need to composite one slice.
+struct Line<'a> {
+    /// The slice.
+    s: &'a SliceMap,
+    /// `1 / s.scale`, and `x` of pixel 0's centre: pixel `u` samples the slice at
+    /// `x = u·inv + xb` (voxel centres at integers).
+    inv: f32,
+    xb: f32,
+    /// `y` of the scanline in the slice, its `c`, and the weights of the two voxel
+    /// scanlines (`1 − wy`, `wy`).
+    y: f32,
+    z: f32,
+    w0: Vec4,
+    w1: Vec4,
+    /// Voxels along `a`.
+    na: usize,
+}
+
+impl Line<'_> {
+    /// The slot of the left tap and the weight of the right one for pixel `u`, or `None`
+    /// when the pixel lies outside the slice's box. Within its outer half voxels the edge
+    /// voxels are extended (constant extrapolation, as the ray caster's trilinear
+    /// corners).
+    #[inline(always)]
+    fn tap(&self, u: usize) -> Option<(usize, f32)> {
+        let x = u as f32 * self.inv + self.xb;
+        if x >= -0.5 && x <= self.na as f32 - 0.5 {
+            // `xc ≥ 0`: truncation is its floor.
+            let xc = x.clamp(0.0, self.na as f32 - 1.0);
+            let xt = xc as usize;
+            Some((xt + 1, xc - xt as f32))
+        } else {
+            None
+        }
+    }
+}
+
+/// Composites pixels `a .. b` (none of them opaque when the segment began) of one
+/// scanline with the samples of the voxel rows `ra` and `rb`, already shaded where the
+/// segment's taps fall; returns the samples taken.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn composite_segment(
+    f: &Factorization,
+    l: &Line,
+    da: &[[f32; 4]],
+    db: &[[f32; 4]],
+    out: &mut [[f32; 4]],
+    links: &mut [u32],
+    opacity_limit: f32,
+    a: usize,
+    b: usize,
+) -> u64 {
+    let mut samples = 0;
+    let mut take = |u: usize, i: usize, wx: f32, x: f32| {
+        let (a0, a1, b0, b1) = (
+            Vec4::from_array(da[i]),
+            Vec4::from_array(da[i + 1]),
+            Vec4::from_array(db[i]),
+            Vec4::from_array(db[i + 1]),
+        );
+        // Four channels at once, each the same arithmetic as one at a time.
+        let (vx, ux) = (Vec4::splat(wx), Vec4::splat(1.0 - wx));
+        let smp = l.w0 * (ux * a0 + vx * a1) + l.w1 * (ux * b0 + vx * b1);
+        let keep = smp.w > 0.0
+            && (!l.s.clipped || f.in_range(f.distance(Vec3::new(x + 0.5, l.y + 0.5, l.z))));
+        if keep {
+            let acc = Vec4::from_array(out[u]);
+            let acc = acc + Vec4::splat(1.0 - acc.w) * smp;
+            out[u] = acc.to_array();
+            samples += 1;
+            if 255.0 * acc.w + 0.5 >= opacity_limit {
+                links[u] = u as u32 + 1;
+            }
+        }
+    };
+    // The slice's interior pixels at one pixel per voxel: constant weights.
+    let (c, d) = if l.s.scale == 1.0 && !l.s.clipped {
+        let off = crate::render::shearwarp::warp::floor(l.xb);
+        let wx = l.xb - off.0;
+        // Pixel u's left tap is voxel u + off, inside the box for x in [0, na − 1].
+        let c = (-l.xb).ceil().max(a as f32) as usize;
+        let d = ((l.na as f32 - 1.0 - l.xb).floor() + 1.0).clamp(c as f32, b as f32) as usize;
+        let c = c.min(d);
+        for u in c..d {
+            let i = (u as isize + off.1 + 1) as usize;
+            take(u, i, wx, 0.0);
+        }
+        (c, d)
+    } else {
+        (a, a)
+    };
+    for u in (a..c).chain(d..b) {
+        if let Some((i, wx)) = l.tap(u) {
+            let x = u as f32 * l.inv + l.xb;
+            take(u, i, wx, x);
+        }
+    }
+    samples
+}
+
+/// Composites scanlines `v0 ..` (as many as `px` holds) through all slices; returns the
+/// counters and the rectangle of the pixels that took a sample.
 #[inline(always)]
 fn composite_band(
     enc: &Encoding,
@@ -190,25 +352,34 @@ fn composite_band(
     opacity_limit: f32,
     v0: usize,
     px: &mut [[f32; 4]],
-) -> Counts {
+) -> (Counts, Option<ScreenRect>) {
     let w = f.width;
     let rows = px.len() / w;
     let [na, nb, _] = f.n;
     let mut next: Vec<u32> = (0..rows).flat_map(|_| 0..=w as u32).collect();
     let mut bufs = [Row::new(na), Row::new(na)];
-    let zero = Row::new(na);
+    // The taps of a voxel scanline outside the slice.
+    let zero = vec![[0.0f32; 4]; na + 2];
     let mut spans: Vec<(usize, usize)> = Vec::new();
     let mut counts = Counts::default();
-    let mut hit = vec![false; rows * w];
     for (si, s) in f.slices.iter().enumerate() {
         let inv = 1.0 / s.scale;
         let xb = (0.5 - s.ta) * inv - 0.5;
         let z = s.k as f32 + 0.5;
-        for r in 0..rows {
+        // Only the scanlines that meet the slice's scanlines holding runs: `y` within
+        // `[first − 1, last + 1)` (a margin of a pixel each side).
+        let Some((first, last)) = enc.lines[s.k] else {
+            continue;
+        };
+        let v_at = |y: f32| (y + 0.5) * s.scale + s.tb - 0.5;
+        let r_lo = (v_at(first as f32 - 1.0).floor() - 1.0 - v0 as f32).max(0.0) as usize;
+        let r_hi =
+            (v_at(last as f32 + 1.0).ceil() + 2.0 - v0 as f32).clamp(0.0, rows as f32) as usize;
+        for r in r_lo..r_hi {
             let v = v0 + r;
             // Samples outside the slice's box are not taken (the ray caster's rays do not
             // meet the volume there); within its outer half voxels the edge voxels are
-            // extended (constant extrapolation, as the ray caster's trilinear corners).
+            // extended.
             let y = (v as f32 + 0.5 - s.tb) * inv - 0.5;
             if !(y >= -0.5 && y <= nb as f32 - 0.5) {
                 continue;
@@ -217,7 +388,7 @@ fn composite_band(
             let yf = (yc as usize) as f32; // `yc ≥ 0`: truncation is its floor
             let j0 = yf as isize;
             let wy = yc - yf;
-            // The two voxel scanlines, shaded (kept from the previous scanline if shared).
+            // The two voxel scanlines (kept from the previous scanline if shared); 2: none.
             let mut pick = [2usize; 2];
             for (m, j) in [j0, j0 + 1].into_iter().enumerate() {
                 if j < 0 || j >= nb as isize {
@@ -234,13 +405,11 @@ fn composite_band(
                 }
                 let other = pick[1 - m];
                 let b = if other == 0 { 1 } else { 0 };
-                counts.voxels_shaded +=
-                    bufs[b].fill(enc, shader, s.k, j as usize, (si, j as usize));
+                bufs[b].hold(enc, s.k, j as usize, (si, j as usize));
                 pick[m] = b;
             }
-            let row = |p: usize| if p == 2 { &zero } else { &bufs[p] };
-            let (ra, rb) = (row(pick[0]), row(pick[1]));
-            if ra.runs.is_empty() && rb.runs.is_empty() {
+            let no_runs = |p: usize| p == 2 || bufs[p].runs.is_empty();
+            if no_runs(pick[0]) && no_runs(pick[1]) {
                 continue;
             }
             // The pixels the runs reach, merged.
@@ -253,7 +422,12 @@ fn composite_band(
                     hi.clamp(0.0, w as f32) as usize,
                 )
             };
-            let (mut ia, mut ib) = (ra.runs.iter().peekable(), rb.runs.iter().peekable());
+            let empty: &[(u32, u32)] = &[];
+            let runs_of = |p: usize| if p == 2 { empty } else { &bufs[p].runs[..] };
+            let (mut ia, mut ib) = (
+                runs_of(pick[0]).iter().peekable(),
+                runs_of(pick[1]).iter().peekable(),
+            );
             loop {
                 let next_run = match (ia.peek(), ib.peek()) {
                     (Some(a), Some(b)) => {
@@ -276,57 +450,72 @@ fn composite_band(
                     _ => spans.push((lo, hi)),
                 }
             }
-            let (da, db) = (&ra.data, &rb.data);
+            let line = Line {
+                s,
+                inv,
+                xb,
+                y,
+                z,
+                w0: Vec4::splat(1.0 - wy),
+                w1: Vec4::splat(wy),
+                na,
+            };
             let links = &mut next[r * (w + 1)..(r + 1) * (w + 1)];
             let out = &mut px[r * w..(r + 1) * w];
-            let hits = &mut hit[r * w..(r + 1) * w];
-            let (w0, w1) = (Vec4::splat(1.0 - wy), Vec4::splat(wy));
             for &(lo, hi) in &spans {
-                let mut u = find(links, lo);
-                while u < hi {
-                    let x = u as f32 * inv + xb;
-                    if x >= -0.5 && x <= na as f32 - 0.5 {
-                        // `xc ≥ 0`: truncation is its floor.
-                        let xc = x.clamp(0.0, na as f32 - 1.0);
-                        let xt = xc as usize;
-                        let i = xt + 1;
-                        let wx = xc - xt as f32;
-                        let (a0, a1, b0, b1) = (
-                            Vec4::from_array(da[i]),
-                            Vec4::from_array(da[i + 1]),
-                            Vec4::from_array(db[i]),
-                            Vec4::from_array(db[i + 1]),
-                        );
-                        // Four channels at once, each the same arithmetic as one at a time.
-                        let (vx, ux) = (Vec4::splat(wx), Vec4::splat(1.0 - wx));
-                        let smp = w0 * (ux * a0 + vx * a1) + w1 * (ux * b0 + vx * b1);
-                        let keep = smp.w > 0.0
-                            && (!s.clipped
-                                || f.in_range(f.distance(Vec3::new(x + 0.5, y + 0.5, z))));
-                        if keep {
-                            let acc = Vec4::from_array(out[u]);
-                            let acc = acc + Vec4::splat(1.0 - acc.w) * smp;
-                            out[u] = acc.to_array();
-                            counts.samples += 1;
-                            hits[u] = true;
-                            if 255.0 * acc.w + 0.5 >= opacity_limit {
-                                links[u] = u as u32 + 1;
+                let mut a = find(links, lo);
+                while a < hi {
+                    // A segment of pixels that are not opaque.
+                    let mut b = a + 1;
+                    while b < hi && links[b] as usize == b {
+                        b += 1;
+                    }
+                    // Its taps: from the first pixel's left one to the last pixel's right
+                    // one (the slots grow with the pixel).
+                    let first = (a..b).find_map(|u| line.tap(u));
+                    let last = (a..b).rev().find_map(|u| line.tap(u));
+                    if let (Some((lo_slot, _)), Some((hi_slot, _))) = (first, last) {
+                        // One slot more on each side: the interior's constant weights may
+                        // round a pixel's taps one voxel over from `tap`'s.
+                        let (lo_slot, hi_slot) =
+                            (lo_slot.saturating_sub(1), (hi_slot + 2).min(na + 1));
+                        for p in pick {
+                            if p != 2 {
+                                counts.voxels_shaded += bufs[p].ensure(shader, lo_slot, hi_slot);
                             }
                         }
+                        let data = |p: usize| if p == 2 { &zero[..] } else { &bufs[p].data[..] };
+                        counts.samples += composite_segment(
+                            f,
+                            &line,
+                            data(pick[0]),
+                            data(pick[1]),
+                            out,
+                            links,
+                            opacity_limit,
+                            a,
+                            b,
+                        );
                     }
-                    u = find(links, u + 1);
+                    a = if b < hi { find(links, b) } else { hi };
                 }
             }
         }
     }
     // Pixels stopped by the Opacity Limit: rescaled to full opacity.
+    let mut drawn: Option<ScreenRect> = None;
     for r in 0..rows {
+        let (mut x0, mut x1) = (usize::MAX, 0);
         for u in 0..w {
             let n = r * w + u;
-            counts.pixels_hit += hit[n] as u64;
+            let p = &mut px[n];
+            if p[3] > 0.0 {
+                counts.pixels_hit += 1;
+                x0 = x0.min(u);
+                x1 = u + 1;
+            }
             if next[r * (w + 1) + u] as usize != u {
                 counts.pixels_terminated += 1;
-                let p = &mut px[n];
                 let inv = 1.0 / p[3];
                 for c in p.iter_mut().take(3) {
                     *c = (*c * inv).clamp(0.0, 1.0);
@@ -334,6 +523,15 @@ fn composite_band(
                 p[3] = 1.0;
             }
         }
+        if x0 < x1 {
+            let row = ScreenRect {
+                x0,
+                y0: v0 + r,
+                x1,
+                y1: v0 + r + 1,
+            };
+            drawn = ScreenRect::union(drawn, Some(row));
+        }
     }
-    counts
+    (counts, drawn)
 }

@@ -5,23 +5,30 @@
 //! below the Opacity Minimum are *transparent*: they are not stored, only the runs of
 //! the others are ([`Span`]s), with their voxels one after another.
 //!
-//! Cost, for a grid of `N` voxels of which `N'` are not transparent and `S` scanlines
-//! hold `R` runs: `8·N'` bytes of voxels ([`EncodedVoxel`]), `4·R` bytes of runs and
-//! `16·S` bytes of scanline offsets. A dense volume thus costs about 8 bytes per voxel per
-//! encoding, against its sample volume's 9.2; a mostly transparent one costs far less.
+//! Each stored voxel names its opacity gradient by an index into the encoding's table of
+//! the distinct gradients it holds ([`Encoding::gradients`]), so that a render lights
+//! each distinct gradient once ([`super::shade::Shader`]) instead of every voxel: the demo
+//! volumes hold a few hundred to a thousand distinct gradients over hundreds of thousands
+//! to millions of stored voxels, a smooth float volume tens of thousands.
+//!
+//! Cost, for a grid of `N` voxels of which `N'` are not transparent, `S` scanlines
+//! holding `R` runs and `G` distinct gradients: `8·N'` bytes of voxels
+//! ([`EncodedVoxel`]), `4·R` bytes of runs, `16·S` bytes of scanline offsets and `3·G`
+//! bytes of gradients. A dense volume thus costs about 8 bytes per voxel per encoding,
+//! against its sample volume's 9.2; a mostly transparent one costs far less.
 
 use crate::sample::SampleVolume;
 use rayon::prelude::*;
 
 /// One stored (not transparent) voxel: the sample volume's straight colour and opacity
-/// and its opacity gradient (object axes, integer units): 8 bytes.
+/// and which of the encoding's distinct gradients is its opacity gradient: 8 bytes.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
 #[repr(C, align(8))]
 pub(crate) struct EncodedVoxel {
     /// Straight RGBA.
     pub rgba: [u8; 4],
-    /// Opacity gradient `(x, y, z)` of object space.
-    pub grad: [i8; 3],
+    /// Index of its opacity gradient in [`Encoding::gradients`].
+    pub gradient: u32,
 }
 
 /// A run of stored voxels in a scanline: `start .. start + len` along `a`.
@@ -51,6 +58,11 @@ pub(crate) struct Encoding {
     spans: Vec<Span>,
     /// The stored voxels, run after run.
     voxels: Vec<EncodedVoxel>,
+    /// Per slice, the first and last scanline holding a run (`None`: an empty slice).
+    pub lines: Vec<Option<(usize, usize)>>,
+    /// The distinct opacity gradients `(x, y, z)` of object space (integer units) of the
+    /// stored voxels, in the order of their first voxel.
+    pub gradients: Vec<[i8; 3]>,
 }
 
 /// One slice's runs, voxels and per-scanline `(runs, voxels)` counts.
@@ -93,7 +105,7 @@ impl Encoding {
                         if c.rgba.a() >= threshold {
                             voxels.push(EncodedVoxel {
                                 rgba: c.rgba.0,
-                                grad: c.grad,
+                                gradient: gradient_key(c.grad),
                             });
                             run.get_or_insert(i);
                         } else if let Some(s) = run.take() {
@@ -125,9 +137,15 @@ impl Encoding {
             voxel_at: Vec::with_capacity(lines + 1),
             spans: Vec::with_capacity(total_spans),
             voxels: Vec::with_capacity(total_voxels),
+            lines: Vec::with_capacity(n[2]),
+            gradients: Vec::new(),
         };
         let (mut s_at, mut v_at) = (0u32, 0u64);
         for (spans, voxels, counts) in slices {
+            let held = |c: &&(u32, u32)| c.0 > 0;
+            let first = counts.iter().position(|c| held(&c));
+            let last = counts.iter().rposition(|c| held(&c));
+            enc.lines.push(first.zip(last));
             for (ns, nv) in counts {
                 enc.span_at.push(s_at);
                 enc.voxel_at.push(v_at);
@@ -139,7 +157,25 @@ impl Encoding {
         }
         enc.span_at.push(s_at);
         enc.voxel_at.push(v_at);
+        enc.number_gradients();
         Ok(enc)
+    }
+
+    /// Replaces each voxel's gradient key ([`gradient_key`]) by its index in the table of
+    /// distinct gradients, which it fills in the order of first use (so the encoding does
+    /// not depend on the thread count).
+    fn number_gradients(&mut self) {
+        // Index + 1 per key (0: not seen yet); zeroed pages cost nothing until touched, and
+        // a volume's gradients touch few of them.
+        let mut index = vec![0u32; 1 << 24];
+        for v in &mut self.voxels {
+            let key = v.gradient as usize;
+            if index[key] == 0 {
+                self.gradients.push(key_gradient(v.gradient));
+                index[key] = self.gradients.len() as u32;
+            }
+            v.gradient = index[key] - 1;
+        }
     }
 
     /// The runs of scanline `j` of slice `k`, and its voxels (the runs' voxels one after
@@ -152,9 +188,11 @@ impl Encoding {
         (&self.spans[a..b], &self.voxels[c..d])
     }
 
-    /// Bytes held: voxels, runs and the scanline offsets.
+    /// Bytes held: voxels, runs, the scanline offsets and the gradients.
     pub(crate) fn bytes(&self) -> usize {
         std::mem::size_of_val(&self.voxels[..])
+            + std::mem::size_of_val(&self.lines[..])
+            + std::mem::size_of_val(&self.gradients[..])
             + std::mem::size_of_val(&self.spans[..])
             + std::mem::size_of_val(&self.span_at[..])
             + std::mem::size_of_val(&self.voxel_at[..])
@@ -165,6 +203,17 @@ impl Encoding {
     pub(crate) fn stored(&self) -> usize {
         self.voxels.len()
     }
+}
+
+/// A gradient's three bytes as one 24-bit key.
+#[inline]
+fn gradient_key(g: [i8; 3]) -> u32 {
+    (g[0] as u8 as u32) << 16 | (g[1] as u8 as u32) << 8 | g[2] as u8 as u32
+}
+
+/// The gradient of a [`gradient_key`].
+fn key_gradient(k: u32) -> [i8; 3] {
+    [(k >> 16) as u8 as i8, (k >> 8) as u8 as i8, k as u8 as i8]
 }
 
 #[cfg(test)]
@@ -200,7 +249,8 @@ mod tests {
                         let c = leaves.get(p[0], p[1], p[2]).unwrap();
                         if c.rgba.a() >= 20 {
                             let v = d.expect("stored");
-                            assert_eq!((v.rgba, v.grad), (c.rgba.0, c.grad));
+                            let grad = enc.gradients[v.gradient as usize];
+                            assert_eq!((v.rgba, grad), (c.rgba.0, c.grad));
                             stored += 1;
                         } else {
                             assert!(d.is_none());
@@ -209,6 +259,19 @@ mod tests {
                 }
             }
             assert_eq!(stored, enc.stored());
+            for k in 0..enc.n[2] {
+                let held: Vec<usize> = (0..enc.n[1])
+                    .filter(|&j| !enc.scanline(k, j).0.is_empty())
+                    .collect();
+                assert_eq!(
+                    enc.lines[k],
+                    held.first().copied().zip(held.last().copied())
+                );
+            }
+            let mut distinct = enc.gradients.clone();
+            distinct.sort_unstable();
+            distinct.dedup();
+            assert_eq!(distinct.len(), enc.gradients.len(), "each gradient once");
             assert!(stored > 0 && stored < leaves.dims().iter().product::<usize>());
         }
     }

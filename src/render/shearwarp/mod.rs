@@ -146,7 +146,7 @@ impl ShearWarp {
         })?;
         let mut image = Image::new(view.width, view.height);
         if f.slices.is_empty() || f.width == 0 {
-            let rect = warp::warp(&f, &[], &mut image);
+            let rect = warp::warp(&f, &[], None, &mut image);
             return Ok(RenderOutput {
                 image,
                 rect,
@@ -155,10 +155,10 @@ impl ShearWarp {
             });
         }
         let enc = self.encoding(sv, f.axis, settings.quality.opacity_min.max(1))?;
-        let shader = shader(view, settings, spacing, f.step_len);
-        let (inter, counts, aborted) =
-            composite::composite(&enc, &f, &shader, settings.quality.opacity_limit, abort);
-        let rect = warp::warp(&f, &inter, &mut image);
+        let shader = shader(view, settings, spacing, f.step_len, &enc.gradients);
+        let inter = composite::composite(&enc, &f, &shader, settings.quality.opacity_limit, abort);
+        let (counts, aborted) = (inter.counts, inter.aborted);
+        let rect = warp::warp(&f, &inter.pixels, inter.drawn, &mut image);
         Ok(RenderOutput {
             image,
             rect,
@@ -213,8 +213,14 @@ impl ShearWarp {
 
 /// The shading of a render: the ray caster's lighting for the view's model rotation, its
 /// `size_scale` (opacity scale per leaf voxel of the largest inverse spacing) over one
-/// slice step of `step_len` world units.
-fn shader(view: &View, settings: &RenderSettings, spacing: glam::Vec3, step_len: f32) -> Shader {
+/// slice step of `step_len` world units, for voxels whose gradients index `gradients`.
+fn shader(
+    view: &View,
+    settings: &RenderSettings,
+    spacing: glam::Vec3,
+    step_len: f32,
+    gradients: &[[i8; 3]],
+) -> Shader {
     let opts = settings.options;
     let view_dir = (view.model.transpose() * view.camera.basis().map_or(glam::Vec3::Z, |b| b.look))
         .normalize_or_zero();
@@ -231,7 +237,13 @@ fn shader(view: &View, settings: &RenderSettings, spacing: glam::Vec3, step_len:
         }
     };
     let size_scale = settings.opacity_scale * (glam::Vec3::ONE / spacing).max_element();
-    Shader::new(lighting, opts.specular, view_dir, size_scale * step_len)
+    Shader::new(
+        lighting,
+        opts.specular,
+        view_dir,
+        size_scale * step_len,
+        gradients,
+    )
 }
 
 /// Renders with a fresh [`ShearWarp`] (no encodings kept); see [`ShearWarp::render`].

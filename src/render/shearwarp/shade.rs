@@ -6,6 +6,7 @@ use super::encode::EncodedVoxel;
 use crate::color::{b2f, clamp01, min1, trn8};
 use crate::render::light::{fast_bin, FastLight, Light};
 use glam::Vec3;
+use rayon::prelude::*;
 
 /// How voxels are lit in one render (as the ray caster's lighting modes).
 pub(crate) enum Lighting {
@@ -23,32 +24,76 @@ pub(crate) enum Lighting {
 
 /// The shading of one render.
 pub(crate) struct Shader {
-    /// Lighting mode.
-    pub lighting: Lighting,
+    /// Whether voxels are lit (not [`Lighting::Off`]).
+    lit: bool,
     /// Specular highlights (they add opacity too, as in the ray caster: quirk C-6).
     pub specular: bool,
-    /// The viewing direction in object space (unit), for specular.
-    pub view: Vec3,
     /// Optical depth of one slice step per unit of opacity: the ray caster's
     /// `size_scale` (per world unit) times the world length of the step.
     pub tau: f32,
     /// `1 − exp(−(a/255)·tau)` per alpha byte `a`.
     corr: [f32; 256],
+    /// Per distinct gradient of the encoding ([`EncodedVoxel::gradient`]): the diffuse
+    /// factor and the specular term of the lighting mode (empty when unlit).
+    factors: Vec<(f32, f32)>,
 }
 
 impl Shader {
-    /// A shader for `lighting`, with optical depth `tau` per unit opacity and slice step.
-    pub(crate) fn new(lighting: Lighting, specular: bool, view: Vec3, tau: f32) -> Self {
+    /// A shader for `lighting` (the viewing direction `view` in object space, unit, for
+    /// specular), with optical depth `tau` per unit opacity and slice step, for voxels
+    /// whose gradients index `gradients`: each distinct gradient is lit once here, with
+    /// the same arithmetic the ray caster uses per cell, so every voxel's light is the one
+    /// it would get on its own.
+    pub(crate) fn new(
+        lighting: Lighting,
+        specular: bool,
+        view: Vec3,
+        tau: f32,
+        gradients: &[[i8; 3]],
+    ) -> Self {
         let mut corr = [0.0f32; 256];
         for (a, c) in corr.iter_mut().enumerate() {
             *c = clamp01(1.0 - (-b2f(a as u8) * tau).exp());
         }
+        let factor = |&grad: &[i8; 3]| -> (f32, f32) {
+            let n = || Vec3::new(grad[0] as f32, grad[1] as f32, grad[2] as f32);
+            match &lighting {
+                Lighting::Off => (1.0, 0.0),
+                Lighting::Exact(light) => {
+                    let s = if specular {
+                        light.specular(n(), view)
+                    } else {
+                        0.0
+                    };
+                    (light.diffuse_grad(grad), s)
+                }
+                Lighting::FastPerGradient(light) => {
+                    let s = if specular {
+                        b2f(trn8(light.specular(n(), view)))
+                    } else {
+                        0.0
+                    };
+                    (b2f(trn8(light.diffuse_grad(grad))), s)
+                }
+                Lighting::FastBins(fast) => {
+                    let bin = fast_bin(grad);
+                    let s = if specular { fast.specular[bin] } else { 0.0 };
+                    (fast.diffuse[bin], s)
+                }
+            }
+        };
+        let lit = !matches!(lighting, Lighting::Off);
+        let factors = if lit {
+            gradients.par_iter().map(factor).collect()
+        } else {
+            Vec::new()
+        };
         Shader {
-            lighting,
+            lit,
             specular,
-            view,
             tau,
             corr,
+            factors,
         }
     }
 
@@ -59,39 +104,11 @@ impl Shader {
     pub(crate) fn shade(&self, v: &EncodedVoxel) -> [f32; 4] {
         let [r, g, b, a] = v.rgba;
         let (fr, fg, fb) = (b2f(r), b2f(g), b2f(b));
-        let grad = v.grad;
-        let n = || Vec3::new(grad[0] as f32, grad[1] as f32, grad[2] as f32);
-        let (f, s) = match &self.lighting {
-            Lighting::Off => {
-                let o = self.corr[a as usize];
-                return [min1(fr) * o, min1(fg) * o, min1(fb) * o, o];
-            }
-            Lighting::Exact(light) => {
-                let s = if self.specular {
-                    light.specular(n(), self.view)
-                } else {
-                    0.0
-                };
-                (light.diffuse_grad(grad), s)
-            }
-            Lighting::FastPerGradient(light) => {
-                let s = if self.specular {
-                    b2f(trn8(light.specular(n(), self.view)))
-                } else {
-                    0.0
-                };
-                (b2f(trn8(light.diffuse_grad(grad))), s)
-            }
-            Lighting::FastBins(fast) => {
-                let bin = fast_bin(grad);
-                let s = if self.specular {
-                    fast.specular[bin]
-                } else {
-                    0.0
-                };
-                (fast.diffuse[bin], s)
-            }
-        };
+        if !self.lit {
+            let o = self.corr[a as usize];
+            return [min1(fr) * o, min1(fg) * o, min1(fb) * o, o];
+        }
+        let (f, s) = self.factors[v.gradient as usize];
         let c = [min1(fr * f), min1(fg * f), min1(fb * f)];
         if self.specular && s > 0.0 {
             let alpha = min1(b2f(a) + s);

@@ -3,7 +3,9 @@
 //! map is affine, in perspective projective; both come from the pixel's own ray.
 
 use super::factor::Factorization;
-use crate::color::{trn8, Rgba8};
+#[cfg(not(target_arch = "x86_64"))]
+use crate::color::trn8;
+use crate::color::Rgba8;
 use crate::image::Image;
 use crate::render::ScreenRect;
 use glam::Vec4;
@@ -23,9 +25,16 @@ pub(crate) fn floor(x: f32) -> (f32, isize) {
 }
 
 /// Writes the final `rays.width × rays.height` image (premultiplied, row 0 at the top)
-/// from the intermediate image `inter` of `f`; returns the rectangle of the pixels it
-/// drew (not transparent black), or `None` if none: everything outside it is clear.
-pub(crate) fn warp(f: &Factorization, inter: &[[f32; 4]], out: &mut Image) -> Option<ScreenRect> {
+/// from the intermediate image `inter` of `f`, whose pixels outside `drawn` (intermediate
+/// pixel coordinates; `None`: all) are transparent black; returns the rectangle of the
+/// pixels it drew (not transparent black), or `None` if none: everything outside it is
+/// clear. Only the final pixels whose taps can reach `drawn` are resampled.
+pub(crate) fn warp(
+    f: &Factorization,
+    inter: &[[f32; 4]],
+    drawn: Option<ScreenRect>,
+    out: &mut Image,
+) -> Option<ScreenRect> {
     let (w, h) = (out.width, out.height);
     let v3 = crate::render::raycaster::has_x86_64_v3();
     let rows: Vec<Option<(usize, usize)>> = out
@@ -36,9 +45,9 @@ pub(crate) fn warp(f: &Factorization, inter: &[[f32; 4]], out: &mut Image) -> Op
             #[cfg(target_arch = "x86_64")]
             if v3 {
                 // SAFETY: the processor has the instructions `row_v3` is compiled for.
-                return unsafe { row_v3(f, inter, y, h, line) };
+                return unsafe { row_v3(f, inter, drawn, y, h, line) };
             }
-            row(f, inter, y, h, line)
+            row(f, inter, drawn, y, h, line)
         })
         .collect();
     let mut rect: Option<ScreenRect> = None;
@@ -66,19 +75,22 @@ pub(crate) fn warp(f: &Factorization, inter: &[[f32; 4]], out: &mut Image) -> Op
 unsafe fn row_v3(
     f: &Factorization,
     inter: &[[f32; 4]],
+    drawn: Option<ScreenRect>,
     y: usize,
     h: usize,
     line: &mut [Rgba8],
 ) -> Option<(usize, usize)> {
-    row(f, inter, y, h, line)
+    row(f, inter, drawn, y, h, line)
 }
 
-/// Row `y` (0 at the top) of the final `line.len() × h` image, `line`, from the intermediate image `inter`
-/// of `f`; returns the columns `[x0, x1)` it drew (not transparent black), if any.
+/// Row `y` (0 at the top) of the final `line.len() × h` image, `line`, from the
+/// intermediate image `inter` of `f`, transparent outside `drawn`; returns the columns
+/// `[x0, x1)` it drew (not transparent black), if any.
 #[inline(always)]
 fn row(
     f: &Factorization,
     inter: &[[f32; 4]],
+    drawn: Option<ScreenRect>,
     y: usize,
     h: usize,
     line: &mut [Rgba8],
@@ -97,11 +109,11 @@ fn row(
     let (o0, d0) = f.ray(0.0, j);
     let (o1, d1) = f.ray(1.0, j);
     let (od, dd) = (o1 - o0, d1 - d0);
-    let mut span: Option<(usize, usize)> = None;
     line.fill(Rgba8::CLEAR);
-    if inter.is_empty() {
-        return None;
-    }
+    let drawn = drawn.filter(|_| !inter.is_empty())?;
+    // The taps that can be other than transparent: pixels `rx0 .. rx1`, `ry0 .. ry1`.
+    let (rx0, rx1) = (drawn.x0 as f32, drawn.x1.min(f.width) as f32);
+    let (ry0, ry1) = (drawn.y0 as f32, drawn.y1.min(f.height) as f32);
     // In parallel projection the row's points on the base plane are affine in the
     // column: only the columns that land on the intermediate image are visited,
     // and without a division each.
@@ -114,25 +126,70 @@ fn row(
         None
     };
     let (mut x0, mut x1) = (0usize, w);
+    // Columns `xi0 .. xi1` whose four taps all lie inside the intermediate image (a
+    // pixel's margin left on each side for rounding): no bounds tests there.
+    let (mut xi0, mut xi1) = (0usize, 0usize);
     if let Some(((u, v), (du, dv))) = affine {
         let mut lo = 0.0f32;
         let mut hi = w as f32;
-        for (p, dp, n) in [(u, du, iw as f32), (v, dv, ih as f32)] {
-            // −0.5 < p + x·dp < n + 0.5
+        for (p, dp, n0, n) in [(u, du, rx0, rx1), (v, dv, ry0, ry1)] {
+            // n0 − 0.5 < p + x·dp < n + 0.5
             if dp.abs() < 1e-12 {
-                if !(p > -0.5 && p < n + 0.5) {
+                if !(p > n0 - 0.5 && p < n + 0.5) {
                     hi = lo;
                 }
             } else {
-                let (a, b) = ((-0.5 - p) / dp, (n + 0.5 - p) / dp);
+                let (a, b) = ((n0 - 0.5 - p) / dp, (n + 0.5 - p) / dp);
                 lo = lo.max(a.min(b).floor() - 1.0);
                 hi = hi.min(a.max(b).ceil() + 1.0);
             }
         }
         x0 = lo.clamp(0.0, w as f32) as usize;
         x1 = hi.clamp(0.0, w as f32) as usize;
+        let (mut ilo, mut ihi) = (x0 as f32, x1 as f32);
+        for (p, dp, n) in [(u, du, iw as f32), (v, dv, ih as f32)] {
+            // 0.5 ≤ p + x·dp < n − 0.5
+            if dp.abs() < 1e-12 {
+                if !(p > 1.0 && p < n - 1.0) {
+                    ihi = ilo;
+                }
+            } else {
+                let (a, b) = ((0.5 - p) / dp, (n - 0.5 - p) / dp);
+                ilo = ilo.max(a.min(b).ceil() + 1.0);
+                ihi = ihi.min(a.max(b).floor() - 1.0);
+            }
+        }
+        if ilo < ihi {
+            xi0 = ilo as usize;
+            xi1 = ihi as usize;
+        }
     }
-    for (x, p) in line.iter_mut().enumerate().take(x1).skip(x0) {
+    let mut span: Option<(usize, usize)> = None;
+    let mut mark = |x: usize, px: Rgba8| {
+        if px != Rgba8::CLEAR {
+            span = Some(span.map_or((x, x + 1), |(a, _)| (a, x + 1)));
+        }
+    };
+    if let (Some(((u, v), (du, dv))), true) = (affine, xi0 < xi1) {
+        let iw = iw as usize;
+        for (x, p) in line.iter_mut().enumerate().take(xi1).skip(xi0) {
+            let xf = x as f32;
+            let (xu, yv) = (u + du * xf - 0.5, v + dv * xf - 0.5);
+            // Both ≥ 0 here: truncation is the floor.
+            let (u0, v0) = (xu as usize, yv as usize);
+            let (wu, wv) = (xu - u0 as f32, yv - v0 as f32);
+            let at = v0 * iw + u0;
+            let q = bilinear(
+                [inter[at], inter[at + 1], inter[at + iw], inter[at + iw + 1]],
+                wu,
+                wv,
+            );
+            *p = to_bytes(q);
+            mark(x, *p);
+        }
+    }
+    let general = (x0..x1.min(xi0.max(x0))).chain(xi1.max(x0)..x1);
+    for x in general {
         let xf = x as f32;
         let uv = match affine {
             Some(((u, v), (du, dv))) => Some((u + du * xf, v + dv * xf)),
@@ -142,7 +199,7 @@ fn row(
             continue;
         };
         let (xu, yv) = (uc - 0.5, vc - 0.5);
-        if !(xu > -1.0 && yv > -1.0 && xu < iw as f32 && yv < ih as f32) {
+        if !(xu > rx0 - 1.0 && yv > ry0 - 1.0 && xu < rx1 && yv < ry1) {
             continue;
         }
         let (fu, u0) = floor(xu);
@@ -150,39 +207,62 @@ fn row(
         let (wu, wv) = (xu - fu, yv - fv);
         // Inside the image all four taps are two pairs of neighbours; at its
         // border the taps outside are transparent.
-        let (a, b, c, e) = if u0 >= 0 && v0 >= 0 && u0 + 1 < iw && v0 + 1 < ih {
+        let taps = if u0 >= 0 && v0 >= 0 && u0 + 1 < iw && v0 + 1 < ih {
             let at = (v0 * iw + u0) as usize;
             let (r0, r1) = (
                 &inter[at..at + 2],
                 &inter[at + iw as usize..at + iw as usize + 2],
             );
-            (r0[0], r0[1], r1[0], r1[1])
+            [r0[0], r0[1], r1[0], r1[1]]
         } else {
-            (
+            [
                 fetch(u0, v0),
                 fetch(u0 + 1, v0),
                 fetch(u0, v0 + 1),
                 fetch(u0 + 1, v0 + 1),
-            )
+            ]
         };
-        // Four channels at once, each the same arithmetic as one at a time.
-        let (a, b, c, e) = (
-            Vec4::from_array(a),
-            Vec4::from_array(b),
-            Vec4::from_array(c),
-            Vec4::from_array(e),
-        );
-        let (wu, wv) = (Vec4::splat(wu), Vec4::splat(wv));
-        let top = (Vec4::ONE - wu) * a + wu * b;
-        let bot = (Vec4::ONE - wu) * c + wu * e;
-        let q = ((Vec4::ONE - wv) * top + wv * bot).to_array();
-        let px = q.map(trn8);
-        if px != [0; 4] {
-            span = Some(span.map_or((x, x + 1), |(a, _)| (a, x + 1)));
-        }
-        *p = Rgba8(px);
+        line[x] = to_bytes(bilinear(taps, wu, wv));
+        mark(x, line[x]);
     }
     span
+}
+
+/// The bilinear blend of taps `[(0, 0), (1, 0), (0, 1), (1, 1)]` at weights `wu` (along
+/// `u`) and `wv`: four channels at once, each the same arithmetic as one at a time.
+#[inline(always)]
+fn bilinear(taps: [[f32; 4]; 4], wu: f32, wv: f32) -> Vec4 {
+    let [a, b, c, e] = taps.map(Vec4::from_array);
+    let (wu, wv) = (Vec4::splat(wu), Vec4::splat(wv));
+    let top = (Vec4::ONE - wu) * a + wu * b;
+    let bot = (Vec4::ONE - wu) * c + wu * e;
+    (Vec4::ONE - wv) * top + wv * bot
+}
+
+/// The bytes of a premultiplied pixel: [`trn8`] of each channel, the four at once where
+/// the processor allows (clamped to `[0, 1]` with NaN → 0, times 255, truncated: the
+/// same bytes).
+#[inline(always)]
+fn to_bytes(q: Vec4) -> Rgba8 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        let v: __m128 = q.into();
+        // SAFETY: SSE2 is part of every x86-64 processor.
+        #[allow(unused_unsafe)]
+        let bytes = unsafe {
+            // `max(v, 0)` gives 0 for a NaN `v`, as `clamp01` then `as u8` do.
+            let c = _mm_min_ps(_mm_max_ps(v, _mm_setzero_ps()), _mm_set1_ps(1.0));
+            let i = _mm_cvttps_epi32(_mm_mul_ps(_mm_set1_ps(255.0), c));
+            let w = _mm_packs_epi32(i, i);
+            _mm_cvtsi128_si32(_mm_packus_epi16(w, w)) as u32
+        };
+        Rgba8(bytes.to_le_bytes())
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        Rgba8(q.to_array().map(trn8))
+    }
 }
 
 #[cfg(test)]
