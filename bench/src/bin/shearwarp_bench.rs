@@ -20,8 +20,8 @@
 //! percentile of the per-pixel largest channel difference) and the encodings' bytes per
 //! voxel against the sample volume's.
 //!
-//! `--profile`: only our shear-warp renderer, one thread, `--frames` frames per case and
-//! no comparison (for `valgrind --tool=callgrind`, whose instruction counts are steady
+//! `--profile`: only our shear-warp renderer, one thread, `--frames` frames per case
+//! (`--projection parallel|perspective`: one projection only) and no comparison (for `valgrind --tool=callgrind`, whose instruction counts are steady
 //! on a shared machine, unlike its clocks).
 //!
 //! Run with `cargo run -p vfleet-bench --release [--features volpack] --bin
@@ -63,6 +63,10 @@ fn pool(threads: usize) -> anyhow::Result<rayon::ThreadPool> {
 /// `--profile`: `frames` frames of our shear-warp renderer on one thread, per projection.
 fn profile(label: &str, sv: &SampleVolume, size: usize, frames: usize) -> anyhow::Result<()> {
     for parallel in [true, false] {
+        let only = PROJECTION.load(std::sync::atomic::Ordering::Relaxed);
+        if (only == 1 && !parallel) || (only == 2 && parallel) {
+            continue;
+        }
         let mut cam = Camera::for_bbox(&sv.grid.bbox);
         cam.parallel = parallel;
         let view = View::new(cam, size, size);
@@ -223,6 +227,9 @@ fn case(label: &str, sv: &SampleVolume, size: usize, frames: usize) -> anyhow::R
 /// Set by `--profile`.
 static PROFILE: AtomicBool = AtomicBool::new(false);
 
+/// `--projection parallel|perspective` (with `--profile`): 1 or 2; 0 for both.
+static PROJECTION: std::sync::atomic::AtomicU8 = std::sync::atomic::AtomicU8::new(0);
+
 fn synth256(size: usize, frames: usize) -> anyhow::Result<()> {
     let Some(tfn) = vfleet::shared::shared_file("legacy/sample.tfn") else {
         println!("synth256: skipped (shared files missing; set VFLEET_SHARED)");
@@ -258,6 +265,14 @@ fn main() -> anyhow::Result<()> {
             "--image" => image = value("--image")?.parse()?,
             "--no-synth" => synth = false,
             "--profile" => PROFILE.store(true, std::sync::atomic::Ordering::Relaxed),
+            "--projection" => {
+                let p = match value("--projection")?.as_str() {
+                    "parallel" => 1,
+                    "perspective" => 2,
+                    other => anyhow::bail!("--projection parallel|perspective, not {other:?}"),
+                };
+                PROJECTION.store(p, std::sync::atomic::Ordering::Relaxed);
+            }
             "--sizes" => {
                 let v = value("--sizes")?;
                 sizes = if v == "none" {
@@ -267,7 +282,7 @@ fn main() -> anyhow::Result<()> {
                 };
             }
             other => anyhow::bail!(
-                "unknown argument {other:?} (--frames N, --image P, --sizes A,B, --no-synth, --profile)"
+                "unknown argument {other:?} (--frames N, --image P, --sizes A,B, --no-synth, --profile, --projection parallel|perspective)"
             ),
         }
     }

@@ -24,7 +24,9 @@
 //! does not depend on the band it is in nor on the thread, so the image is the same bits
 //! for any thread count.
 
-use super::encode::{EncodedVoxel, Encoding};
+#[cfg(doc)]
+use super::encode::EncodedVoxel;
+use super::encode::Encoding;
 use super::factor::{Factorization, SliceMap};
 use super::shade::Shader;
 use crate::render::ScreenRect;
@@ -64,30 +66,28 @@ pub(crate) struct Counts {
     pub samples: u64,
 }
 
-/// One voxel scanline of a slice, shaded lazily: slot `1 + i` holds voxel `i` (slots 0
-/// and `n_a + 1` are padding, always transparent).
-struct Row<'e> {
+/// One voxel scanline of a slice, its samples looked up lazily: slot `1 + i` holds voxel
+/// `i` (slots 0 and `n_a + 1` are padding, always transparent).
+struct Row {
     /// Which scanline it holds: `(slice position, scanline)`; `None` when none.
     tag: Option<(usize, usize)>,
-    /// The scanline's stored voxels.
-    voxels: &'e [EncodedVoxel],
     /// Its runs `[start, end)` of voxel indices.
     runs: Vec<(u32, u32)>,
-    /// Per slot, `1 +` the index of its voxel in `voxels`; 0 for a transparent voxel.
+    /// Per slot, `1 +` its voxel's classification ([`EncodedVoxel::class`]); 0 for a
+    /// transparent voxel.
     slot: Vec<u32>,
-    /// Per slot, the `epoch` in which `data` was computed for it.
+    /// Per slot, the `epoch` in which `data` was filled for it.
     shaded: Vec<u32>,
     /// Per slot, the premultiplied sample of its voxel (valid where `shaded == epoch`).
     data: Vec<[f32; 4]>,
-    /// Changes with every scanline held, so that stale samples are recomputed.
+    /// Changes with every scanline held, so that stale samples are looked up again.
     epoch: u32,
 }
 
-impl<'e> Row<'e> {
+impl Row {
     fn new(na: usize) -> Self {
         Row {
             tag: None,
-            voxels: &[],
             runs: Vec::new(),
             slot: vec![0; na + 2],
             shaded: vec![0; na + 2],
@@ -96,8 +96,8 @@ impl<'e> Row<'e> {
         }
     }
 
-    /// Makes the row hold scanline `j` of slice `k`, nothing shaded yet.
-    fn hold(&mut self, enc: &'e Encoding, k: usize, j: usize, tag: (usize, usize)) {
+    /// Makes the row hold scanline `j` of slice `k`, no sample looked up yet.
+    fn hold(&mut self, enc: &Encoding, k: usize, j: usize, tag: (usize, usize)) {
         for &(s, e) in &self.runs {
             self.slot[s as usize + 1..e as usize + 1].fill(0);
         }
@@ -105,20 +105,22 @@ impl<'e> Row<'e> {
         self.tag = Some(tag);
         self.epoch += 1;
         let (spans, voxels) = enc.scanline(k, j);
-        self.voxels = voxels;
-        let mut at = 0u32;
+        let mut at = 0usize;
         for s in spans {
             let (s0, n) = (s.start as usize, s.len as usize);
-            for (o, v) in self.slot[s0 + 1..s0 + 1 + n].iter_mut().zip(at + 1..) {
-                *o = v;
+            for (o, v) in self.slot[s0 + 1..s0 + 1 + n]
+                .iter_mut()
+                .zip(&voxels[at..at + n])
+            {
+                *o = v.class + 1;
             }
-            at += n as u32;
+            at += n;
             self.runs.push((s0 as u32, (s0 + n) as u32));
         }
     }
 
-    /// Shades the voxels of slots `lo ..= hi` not shaded yet; returns how many stored
-    /// voxels it shaded.
+    /// Looks up the samples of slots `lo ..= hi` not looked up yet; returns how many
+    /// stored voxels it looked up.
     #[inline(always)]
     fn ensure(&mut self, shader: &Shader, lo: usize, hi: usize) -> u64 {
         let mut n = 0;
@@ -131,7 +133,7 @@ impl<'e> Row<'e> {
                     [0.0; 4]
                 } else {
                     n += 1;
-                    shader.shade(&self.voxels[v as usize - 1])
+                    shader.sample(v - 1)
                 };
             }
         }
@@ -270,7 +272,7 @@ impl Line<'_> {
         if x >= -0.5 && x <= self.na as f32 - 0.5 {
             // `xc ≥ 0`: truncation is its floor.
             let xc = x.clamp(0.0, self.na as f32 - 1.0);
-            let xt = xc as usize;
+            let xt = xc as i32 as usize; // (`i32`: fewer instructions than `usize`)
             Some((xt + 1, xc - xt as f32))
         } else {
             None
@@ -295,6 +297,42 @@ fn composite_segment(
     b: usize,
 ) -> u64 {
     let mut samples = 0;
+    // The slice's interior pixels at one pixel per voxel: constant weights.
+    let (c, d) = if l.s.scale == 1.0 && !l.s.clipped {
+        let off = crate::render::shearwarp::warp::floor(l.xb);
+        let wx = l.xb - off.0;
+        // Pixel u's left tap is voxel u + off, inside the box for x in [0, na − 1].
+        let c = (-l.xb).ceil().max(a as f32) as usize;
+        let d = ((l.na as f32 - 1.0 - l.xb).floor() + 1.0).clamp(c as f32, b as f32) as usize;
+        let c = c.min(d);
+        if c < d {
+            // The same arithmetic as `take`, over slices walked together (no bounds tests).
+            let i0 = (c as isize + off.1 + 1) as usize;
+            let n = d - c;
+            let (ra, rb) = (&da[i0..i0 + n + 1], &db[i0..i0 + n + 1]);
+            let (vx, ux) = (Vec4::splat(wx), Vec4::splat(1.0 - wx));
+            let (w0, w1) = (l.w0, l.w1);
+            let pixels = out[c..d].iter_mut().zip(links[c..d].iter_mut());
+            let taps = ra.windows(2).zip(rb.windows(2));
+            for (u, ((o, link), (ta, tb))) in (c..d).zip(pixels.zip(taps)) {
+                let (a0, a1) = (Vec4::from_array(ta[0]), Vec4::from_array(ta[1]));
+                let (b0, b1) = (Vec4::from_array(tb[0]), Vec4::from_array(tb[1]));
+                let smp = w0 * (ux * a0 + vx * a1) + w1 * (ux * b0 + vx * b1);
+                if smp.w > 0.0 {
+                    let acc = Vec4::from_array(*o);
+                    let acc = acc + Vec4::splat(1.0 - acc.w) * smp;
+                    *o = acc.to_array();
+                    samples += 1;
+                    if 255.0 * acc.w + 0.5 >= opacity_limit {
+                        *link = u as u32 + 1;
+                    }
+                }
+            }
+        }
+        (c, d)
+    } else {
+        (a, a)
+    };
     let mut take = |u: usize, i: usize, wx: f32, x: f32| {
         let (a0, a1, b0, b1) = (
             Vec4::from_array(da[i]),
@@ -316,22 +354,6 @@ fn composite_segment(
                 links[u] = u as u32 + 1;
             }
         }
-    };
-    // The slice's interior pixels at one pixel per voxel: constant weights.
-    let (c, d) = if l.s.scale == 1.0 && !l.s.clipped {
-        let off = crate::render::shearwarp::warp::floor(l.xb);
-        let wx = l.xb - off.0;
-        // Pixel u's left tap is voxel u + off, inside the box for x in [0, na − 1].
-        let c = (-l.xb).ceil().max(a as f32) as usize;
-        let d = ((l.na as f32 - 1.0 - l.xb).floor() + 1.0).clamp(c as f32, b as f32) as usize;
-        let c = c.min(d);
-        for u in c..d {
-            let i = (u as isize + off.1 + 1) as usize;
-            take(u, i, wx, 0.0);
-        }
-        (c, d)
-    } else {
-        (a, a)
     };
     for u in (a..c).chain(d..b) {
         if let Some((i, wx)) = l.tap(u) {
@@ -385,7 +407,7 @@ fn composite_band(
                 continue;
             }
             let yc = y.clamp(0.0, nb as f32 - 1.0);
-            let yf = (yc as usize) as f32; // `yc ≥ 0`: truncation is its floor
+            let yf = (yc as i32) as f32; // `yc ≥ 0`: truncation is its floor
             let j0 = yf as isize;
             let wy = yc - yf;
             // The two voxel scanlines (kept from the previous scanline if shared); 2: none.
@@ -418,8 +440,8 @@ fn composite_band(
                 let lo = (s.scale * (s0 as f32 - 0.5) + s.ta - 0.5).floor();
                 let hi = (s.scale * (e0 as f32 + 0.5) + s.ta - 0.5).ceil() + 1.0;
                 (
-                    lo.clamp(0.0, w as f32) as usize,
-                    hi.clamp(0.0, w as f32) as usize,
+                    lo.clamp(0.0, w as f32) as i32 as usize,
+                    hi.clamp(0.0, w as f32) as i32 as usize,
                 )
             };
             let empty: &[(u32, u32)] = &[];

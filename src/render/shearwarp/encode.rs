@@ -5,30 +5,39 @@
 //! below the Opacity Minimum are *transparent*: they are not stored, only the runs of
 //! the others are ([`Span`]s), with their voxels one after another.
 //!
-//! Each stored voxel names its opacity gradient by an index into the encoding's table of
-//! the distinct gradients it holds ([`Encoding::gradients`]), so that a render lights
-//! each distinct gradient once ([`super::shade::Shader`]) instead of every voxel: the demo
-//! volumes hold a few hundred to a thousand distinct gradients over hundreds of thousands
-//! to millions of stored voxels, a smooth float volume tens of thousands.
+//! Each stored voxel names its classification — its straight colour, opacity and opacity
+//! gradient — by an index into the encoding's table of the distinct classifications it
+//! holds ([`Encoding::classes`]), so that a render shades each distinct classification
+//! once per frame ([`super::shade::Shader`]) and a voxel's sample is one table lookup: the
+//! demo volumes hold 6 742 (512³) and 39 198 (256³) distinct classifications over 5.2 M
+//! and 658 k stored voxels, a smooth float volume (synth256) 180 k over 307 k.
 //!
 //! Cost, for a grid of `N` voxels of which `N'` are not transparent, `S` scanlines
-//! holding `R` runs and `G` distinct gradients: `8·N'` bytes of voxels
-//! ([`EncodedVoxel`]), `4·R` bytes of runs, `16·S` bytes of scanline offsets and `3·G`
-//! bytes of gradients. A dense volume thus costs about 8 bytes per voxel per encoding,
-//! against its sample volume's 9.2; a mostly transparent one costs far less.
+//! holding `R` runs and `C` distinct classifications: `4·N'` bytes of voxels
+//! ([`EncodedVoxel`]), `4·R` bytes of runs, `16·S` bytes of scanline offsets and `8·C`
+//! bytes of classifications. A dense volume thus costs at most about 12 bytes per voxel
+//! per encoding (when no two voxels share a classification), against its sample
+//! volume's 9.2; a mostly transparent one costs far less.
 
 use crate::sample::SampleVolume;
 use rayon::prelude::*;
 
-/// One stored (not transparent) voxel: the sample volume's straight colour and opacity
-/// and which of the encoding's distinct gradients is its opacity gradient: 8 bytes.
+/// One stored (not transparent) voxel: which of the encoding's classifications it has
+/// (an index into [`Encoding::classes`]): 4 bytes.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
-#[repr(C, align(8))]
 pub(crate) struct EncodedVoxel {
+    /// Index of its classification.
+    pub class: u32,
+}
+
+/// A voxel's classification as the sample volume holds it: 8 bytes.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Hash)]
+#[repr(C, align(8))]
+pub(crate) struct Class {
     /// Straight RGBA.
     pub rgba: [u8; 4],
-    /// Index of its opacity gradient in [`Encoding::gradients`].
-    pub gradient: u32,
+    /// Opacity gradient `(x, y, z)` of object space (integer units).
+    pub grad: [i8; 3],
 }
 
 /// A run of stored voxels in a scanline: `start .. start + len` along `a`.
@@ -60,13 +69,13 @@ pub(crate) struct Encoding {
     voxels: Vec<EncodedVoxel>,
     /// Per slice, the first and last scanline holding a run (`None`: an empty slice).
     pub lines: Vec<Option<(usize, usize)>>,
-    /// The distinct opacity gradients `(x, y, z)` of object space (integer units) of the
-    /// stored voxels, in the order of their first voxel.
-    pub gradients: Vec<[i8; 3]>,
+    /// The distinct classifications of the stored voxels, in the order of their first
+    /// voxel.
+    pub classes: Vec<Class>,
 }
 
-/// One slice's runs, voxels and per-scanline `(runs, voxels)` counts.
-type SliceRuns = (Vec<Span>, Vec<EncodedVoxel>, Vec<(u32, u32)>);
+/// One slice's runs, voxels' classifications and per-scanline `(runs, voxels)` counts.
+type SliceRuns = (Vec<Span>, Vec<Class>, Vec<(u32, u32)>);
 
 /// Why a volume cannot be encoded.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -103,9 +112,9 @@ impl Encoding {
                         p[perm[0]] = i;
                         let c = &cells[leaves.index(p[0], p[1], p[2])];
                         if c.rgba.a() >= threshold {
-                            voxels.push(EncodedVoxel {
+                            voxels.push(Class {
                                 rgba: c.rgba.0,
-                                gradient: gradient_key(c.grad),
+                                grad: c.grad,
                             });
                             run.get_or_insert(i);
                         } else if let Some(s) = run.take() {
@@ -138,8 +147,12 @@ impl Encoding {
             spans: Vec::with_capacity(total_spans),
             voxels: Vec::with_capacity(total_voxels),
             lines: Vec::with_capacity(n[2]),
-            gradients: Vec::new(),
+            classes: Vec::new(),
         };
+        // Each distinct classification numbered in the order of its first voxel (so the
+        // encoding does not depend on the thread count).
+        let mut number: std::collections::HashMap<Class, u32, Fnv> =
+            std::collections::HashMap::default();
         let (mut s_at, mut v_at) = (0u32, 0u64);
         for (spans, voxels, counts) in slices {
             let held = |c: &&(u32, u32)| c.0 > 0;
@@ -153,29 +166,18 @@ impl Encoding {
                 v_at += nv as u64;
             }
             enc.spans.extend_from_slice(&spans);
-            enc.voxels.extend_from_slice(&voxels);
+            for c in voxels {
+                let next = enc.classes.len() as u32;
+                let class = *number.entry(c).or_insert(next);
+                if class == next {
+                    enc.classes.push(c);
+                }
+                enc.voxels.push(EncodedVoxel { class });
+            }
         }
         enc.span_at.push(s_at);
         enc.voxel_at.push(v_at);
-        enc.number_gradients();
         Ok(enc)
-    }
-
-    /// Replaces each voxel's gradient key ([`gradient_key`]) by its index in the table of
-    /// distinct gradients, which it fills in the order of first use (so the encoding does
-    /// not depend on the thread count).
-    fn number_gradients(&mut self) {
-        // Index + 1 per key (0: not seen yet); zeroed pages cost nothing until touched, and
-        // a volume's gradients touch few of them.
-        let mut index = vec![0u32; 1 << 24];
-        for v in &mut self.voxels {
-            let key = v.gradient as usize;
-            if index[key] == 0 {
-                self.gradients.push(key_gradient(v.gradient));
-                index[key] = self.gradients.len() as u32;
-            }
-            v.gradient = index[key] - 1;
-        }
     }
 
     /// The runs of scanline `j` of slice `k`, and its voxels (the runs' voxels one after
@@ -192,29 +194,42 @@ impl Encoding {
     pub(crate) fn bytes(&self) -> usize {
         std::mem::size_of_val(&self.voxels[..])
             + std::mem::size_of_val(&self.lines[..])
-            + std::mem::size_of_val(&self.gradients[..])
+            + std::mem::size_of_val(&self.classes[..])
             + std::mem::size_of_val(&self.spans[..])
             + std::mem::size_of_val(&self.span_at[..])
             + std::mem::size_of_val(&self.voxel_at[..])
     }
 
     /// Stored (not transparent) voxels.
-    #[cfg(test)]
     pub(crate) fn stored(&self) -> usize {
         self.voxels.len()
     }
 }
 
-/// A gradient's three bytes as one 24-bit key.
-#[inline]
-fn gradient_key(g: [i8; 3]) -> u32 {
-    (g[0] as u8 as u32) << 16 | (g[1] as u8 as u32) << 8 | g[2] as u8 as u32
+/// FNV-1a over the bytes hashed: a quick hash for the 8-byte classifications.
+#[derive(Default)]
+struct FnvHasher(u64);
+
+impl std::hash::Hasher for FnvHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        let mut h = if self.0 == 0 {
+            0xcbf2_9ce4_8422_2325
+        } else {
+            self.0
+        };
+        for &b in bytes {
+            h = (h ^ b as u64).wrapping_mul(0x100_0000_01b3);
+        }
+        self.0 = h;
+    }
 }
 
-/// The gradient of a [`gradient_key`].
-fn key_gradient(k: u32) -> [i8; 3] {
-    [(k >> 16) as u8 as i8, (k >> 8) as u8 as i8, k as u8 as i8]
-}
+/// The hasher of the classification numbering.
+type Fnv = std::hash::BuildHasherDefault<FnvHasher>;
 
 #[cfg(test)]
 mod tests {
@@ -249,8 +264,8 @@ mod tests {
                         let c = leaves.get(p[0], p[1], p[2]).unwrap();
                         if c.rgba.a() >= 20 {
                             let v = d.expect("stored");
-                            let grad = enc.gradients[v.gradient as usize];
-                            assert_eq!((v.rgba, grad), (c.rgba.0, c.grad));
+                            let class = enc.classes[v.class as usize];
+                            assert_eq!((class.rgba, class.grad), (c.rgba.0, c.grad));
                             stored += 1;
                         } else {
                             assert!(d.is_none());
@@ -268,10 +283,14 @@ mod tests {
                     held.first().copied().zip(held.last().copied())
                 );
             }
-            let mut distinct = enc.gradients.clone();
+            let mut distinct: Vec<_> = enc.classes.iter().map(|c| (c.rgba, c.grad)).collect();
             distinct.sort_unstable();
             distinct.dedup();
-            assert_eq!(distinct.len(), enc.gradients.len(), "each gradient once");
+            assert_eq!(
+                distinct.len(),
+                enc.classes.len(),
+                "each classification once"
+            );
             assert!(stored > 0 && stored < leaves.dims().iter().product::<usize>());
         }
     }

@@ -17,10 +17,12 @@
 //! the one a view needs when it first needs it and keeps it for later frames; it keeps
 //! the encodings of other axes too while their sum stays within **2× the sample volume's
 //! own cost** ([`SampleVolume::cell_bytes`]), dropping the least recently used first (the
-//! one in use is always kept). An encoding costs 8 bytes per stored voxel plus 4 per run
-//! and 16 per scanline ([`ShearWarp::encoding_bytes`]); for a dense volume that is about
-//! 8 bytes per voxel against the sample volume's 9.2, so two encodings fit; for a mostly
-//! transparent one all three do.
+//! one in use is always kept). An encoding costs 4 bytes per stored voxel, 8 per distinct
+//! classification (colour, opacity and gradient), 4 per run and 16 per scanline
+//! ([`ShearWarp::encoding_bytes`]); for a dense volume that is between about 4 and 12
+//! bytes per voxel (as many of its voxels share a classification) against the sample
+//! volume's 9.2, so at least one encoding fits, usually two; for a mostly transparent one
+//! all three do.
 //!
 //! # The quality settings
 //!
@@ -155,7 +157,7 @@ impl ShearWarp {
             });
         }
         let enc = self.encoding(sv, f.axis, settings.quality.opacity_min.max(1))?;
-        let shader = shader(view, settings, spacing, f.step_len, &enc.gradients);
+        let shader = shader(view, settings, spacing, f.step_len, &enc);
         let inter = composite::composite(&enc, &f, &shader, settings.quality.opacity_limit, abort);
         let (counts, aborted) = (inter.counts, inter.aborted);
         let rect = warp::warp(&f, &inter.pixels, inter.drawn, &mut image);
@@ -213,14 +215,14 @@ impl ShearWarp {
 
 /// The shading of a render: the ray caster's lighting for the view's model rotation, its
 /// `size_scale` (opacity scale per leaf voxel of the largest inverse spacing) over one
-/// slice step of `step_len` world units, for voxels whose gradients index `gradients`.
-fn shader(
+/// slice step of `step_len` world units, for the voxels of `enc`.
+fn shader<'e>(
     view: &View,
     settings: &RenderSettings,
     spacing: glam::Vec3,
     step_len: f32,
-    gradients: &[[i8; 3]],
-) -> Shader {
+    enc: &'e Encoding,
+) -> Shader<'e> {
     let opts = settings.options;
     let view_dir = (view.model.transpose() * view.camera.basis().map_or(glam::Vec3::Z, |b| b.look))
         .normalize_or_zero();
@@ -242,7 +244,8 @@ fn shader(
         opts.specular,
         view_dir,
         size_scale * step_len,
-        gradients,
+        &enc.classes,
+        enc.stored(),
     )
 }
 

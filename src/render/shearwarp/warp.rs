@@ -175,15 +175,13 @@ fn row(
         for (x, p) in line.iter_mut().enumerate().take(xi1).skip(xi0) {
             let xf = x as f32;
             let (xu, yv) = (u + du * xf - 0.5, v + dv * xf - 0.5);
-            // Both ≥ 0 here: truncation is the floor.
-            let (u0, v0) = (xu as usize, yv as usize);
-            let (wu, wv) = (xu - u0 as f32, yv - v0 as f32);
-            let at = v0 * iw + u0;
-            let q = bilinear(
-                [inter[at], inter[at + 1], inter[at + iw], inter[at + iw + 1]],
-                wu,
-                wv,
-            );
+            // Both ≥ 0 and below the image's edge here: truncation is the floor (through
+            // `i32`, whose conversion costs fewer instructions than `usize`'s).
+            let (ut, vt) = (xu as i32, yv as i32);
+            let (wu, wv) = (xu - ut as f32, yv - vt as f32);
+            let at = vt as usize * iw + ut as usize;
+            let (r0, r1) = (&inter[at..at + 2], &inter[at + iw..at + iw + 2]);
+            let q = bilinear([r0[0], r0[1], r1[0], r1[1]], wu, wv);
             *p = to_bytes(q);
             mark(x, *p);
         }
