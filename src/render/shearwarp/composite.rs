@@ -66,8 +66,10 @@ pub(crate) struct Counts {
     pub samples: u64,
 }
 
-/// One voxel scanline of a slice, its samples looked up lazily: slot `1 + i` holds voxel
-/// `i` (slots 0 and `n_a + 1` are padding, always transparent).
+/// One voxel scanline of a slice: slot `1 + i` holds voxel `i` (slots 0 and `n_a + 1` are
+/// padding, always transparent). Its samples are copied in when it is held if the shader
+/// has them in a table (a copy costs less than deciding which are needed), else computed
+/// lazily, for the slots the pixels that are not opaque need ([`Row::ensure`]).
 struct Row {
     /// Which scanline it holds: `(slice position, scanline)`; `None` when none.
     tag: Option<(usize, usize)>,
@@ -82,6 +84,8 @@ struct Row {
     data: Vec<[f32; 4]>,
     /// Changes with every scanline held, so that stale samples are looked up again.
     epoch: u32,
+    /// The samples were copied in when the scanline was held (`data` is valid throughout).
+    eager: bool,
 }
 
 impl Row {
@@ -93,36 +97,65 @@ impl Row {
             shaded: vec![0; na + 2],
             data: vec![[0.0; 4]; na + 2],
             epoch: 0,
+            eager: false,
         }
     }
 
-    /// Makes the row hold scanline `j` of slice `k`, no sample looked up yet.
-    fn hold(&mut self, enc: &Encoding, k: usize, j: usize, tag: (usize, usize)) {
+    /// Makes the row hold scanline `j` of slice `k`: its samples copied in if `shader`
+    /// has a table (returns how many), else none looked up yet (returns 0).
+    fn hold(
+        &mut self,
+        enc: &Encoding,
+        shader: &Shader,
+        k: usize,
+        j: usize,
+        tag: (usize, usize),
+    ) -> u64 {
+        let table = shader.table();
+        let eager = table.is_some();
         for &(s, e) in &self.runs {
-            self.slot[s as usize + 1..e as usize + 1].fill(0);
+            let r = s as usize + 1..e as usize + 1;
+            if self.eager {
+                self.data[r].fill([0.0; 4]);
+            } else {
+                self.slot[r].fill(0);
+            }
         }
         self.runs.clear();
         self.tag = Some(tag);
         self.epoch += 1;
+        self.eager = eager;
         let (spans, voxels) = enc.scanline(k, j);
         let mut at = 0usize;
         for s in spans {
             let (s0, n) = (s.start as usize, s.len as usize);
-            for (o, v) in self.slot[s0 + 1..s0 + 1 + n]
-                .iter_mut()
-                .zip(&voxels[at..at + n])
-            {
-                *o = v.class + 1;
+            let voxels = &voxels[at..at + n];
+            if let Some(table) = table {
+                for (o, v) in self.data[s0 + 1..s0 + 1 + n].iter_mut().zip(voxels) {
+                    *o = table[v.class as usize];
+                }
+            } else {
+                for (o, v) in self.slot[s0 + 1..s0 + 1 + n].iter_mut().zip(voxels) {
+                    *o = v.class + 1;
+                }
             }
             at += n;
             self.runs.push((s0 as u32, (s0 + n) as u32));
         }
+        if eager {
+            at as u64
+        } else {
+            0
+        }
     }
 
-    /// Looks up the samples of slots `lo ..= hi` not looked up yet; returns how many
-    /// stored voxels it looked up.
+    /// Looks up the samples of slots `lo ..= hi` not looked up yet (none when they were
+    /// copied in); returns how many stored voxels it looked up.
     #[inline(always)]
     fn ensure(&mut self, shader: &Shader, lo: usize, hi: usize) -> u64 {
+        if self.eager {
+            return 0;
+        }
         let mut n = 0;
         let epoch = self.epoch;
         for s in lo..=hi {
@@ -380,6 +413,7 @@ fn composite_band(
     let [na, nb, _] = f.n;
     let mut next: Vec<u32> = (0..rows).flat_map(|_| 0..=w as u32).collect();
     let mut bufs = [Row::new(na), Row::new(na)];
+    let eager = shader.table().is_some();
     // The taps of a voxel scanline outside the slice.
     let zero = vec![[0.0f32; 4]; na + 2];
     let mut spans: Vec<(usize, usize)> = Vec::new();
@@ -427,7 +461,8 @@ fn composite_band(
                 }
                 let other = pick[1 - m];
                 let b = if other == 0 { 1 } else { 0 };
-                bufs[b].hold(enc, s.k, j as usize, (si, j as usize));
+                counts.voxels_shaded +=
+                    bufs[b].hold(enc, shader, s.k, j as usize, (si, j as usize));
                 pick[m] = b;
             }
             let no_runs = |p: usize| p == 2 || bufs[p].runs.is_empty();
@@ -493,9 +528,15 @@ fn composite_band(
                         b += 1;
                     }
                     // Its taps: from the first pixel's left one to the last pixel's right
-                    // one (the slots grow with the pixel).
-                    let first = (a..b).find_map(|u| line.tap(u));
-                    let last = (a..b).rev().find_map(|u| line.tap(u));
+                    // one (the slots grow with the pixel); all of them when copied in.
+                    let (first, last) = if eager {
+                        (Some((0, 0.0)), Some((na, 0.0)))
+                    } else {
+                        (
+                            (a..b).find_map(|u| line.tap(u)),
+                            (a..b).rev().find_map(|u| line.tap(u)),
+                        )
+                    };
                     if let (Some((lo_slot, _)), Some((hi_slot, _))) = (first, last) {
                         // One slot more on each side: the interior's constant weights may
                         // round a pixel's taps one voxel over from `tap`'s.

@@ -80,6 +80,13 @@ impl<'e> Shader<'e> {
         shader
     }
 
+    /// The samples of all classifications, indexed by classification, when they were
+    /// computed up front.
+    #[inline(always)]
+    pub(crate) fn table(&self) -> Option<&[[f32; 4]]> {
+        (!self.samples.is_empty()).then_some(&self.samples[..])
+    }
+
     /// The sample of classification `class`.
     #[inline(always)]
     pub(crate) fn sample(&self, class: u32) -> [f32; 4] {

@@ -164,10 +164,12 @@ fn row(
             xi1 = ihi as usize;
         }
     }
-    let mut span: Option<(usize, usize)> = None;
+    // The columns drawn: `span_lo .. span_hi` (none while `span_lo == usize::MAX`).
+    let (mut span_lo, mut span_hi) = (usize::MAX, 0usize);
     let mut mark = |x: usize, px: Rgba8| {
         if px != Rgba8::CLEAR {
-            span = Some(span.map_or((x, x + 1), |(a, _)| (a, x + 1)));
+            span_lo = span_lo.min(x);
+            span_hi = span_hi.max(x + 1);
         }
     };
     if let (Some(((u, v), (du, dv))), true) = (affine, xi0 < xi1) {
@@ -223,7 +225,7 @@ fn row(
         line[x] = to_bytes(bilinear(taps, wu, wv));
         mark(x, line[x]);
     }
-    span
+    (span_lo < span_hi).then_some((span_lo, span_hi))
 }
 
 /// The bilinear blend of taps `[(0, 0), (1, 0), (0, 1), (1, 1)]` at weights `wu` (along
