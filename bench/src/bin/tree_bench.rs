@@ -14,6 +14,14 @@
 //! CPU time (all threads of the process) is printed beside the wall time: on a shared
 //! machine it is the steadier figure.
 //!
+//! `--profile local|chain|bands N [frames]`: no timing, one thread, `frames` frames (3
+//! unless given) of local mode (`local`), or of the N pieces continued front to back each
+//! over the whole view (`chain`) or band by band as the tree's leaves continue their tiles
+//! (`bands`, [`PROFILE_ROWS`] rows a band, each band through every piece before the next),
+//! all inside [`profiled_frames`], for `valgrind --tool=callgrind
+//! --toggle-collect='*profiled_frames*'`, whose instruction counts are steady on a shared
+//! machine, unlike its clocks.
+//!
 //! Run with `cargo run -p vfleet-bench --release --bin tree_bench [-- frames [T]]`.
 
 use std::sync::atomic::AtomicBool;
@@ -119,8 +127,144 @@ fn turned(view: &View, frame: usize) -> View {
 /// Degrees the view turns between frames.
 const TURN_DEG: f32 = 5.0;
 
+/// Rows per band of `--profile bands`: the tree's tile height (`PIPELINE_ROWS`).
+const PROFILE_ROWS: usize = vfleet_actors::compositor::PIPELINE_ROWS;
+
+/// What `--profile` renders.
+#[derive(Copy, Clone, PartialEq)]
+enum Profiled {
+    /// Local mode: the whole volume, one render a frame.
+    Local,
+    /// The pieces continued front to back, each over the whole view.
+    Chain,
+    /// The pieces continued band by band.
+    Bands,
+}
+
+/// `--profile`: builds the sample volumes (not collected), then renders `frames` turned
+/// frames inside [`profiled_frames`] on one thread.
+fn profile(
+    vol: &vfleet::volume::DataVolume,
+    what: Profiled,
+    procs: usize,
+    size: usize,
+    frames: usize,
+) -> anyhow::Result<()> {
+    let full = Grid::new(vol.dims(), BBox::UNIT);
+    let tf = synthetic_tfun();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+    pool.install(|| -> anyhow::Result<()> {
+        let mut leaves: Vec<(Brick, SampleVolume)> = Vec::new();
+        if what == Profiled::Local {
+            let region = vfleet::tfun::EvalRegion::whole(vol.dims());
+            let sv = SampleVolume::build(&tf, &[vol], &region)?;
+            leaves.push((Brick::whole(full.dims), sv));
+        } else {
+            let bricks = vfleet::partition::leaf_bricks(Brick::whole(full.dims), procs)?;
+            let mut svs = Vec::new();
+            for b in &bricks {
+                let data = b.grow(GHOST, full.dims);
+                let part = vol.crop(&data)?;
+                svs.push(SampleVolume::build_piece(&tf, &[&part], data, *b, full)?);
+            }
+            SampleVolume::share_straddling(&mut svs)?;
+            leaves = bricks.into_iter().zip(svs).collect();
+        }
+        let view = View::new(Camera::for_bbox(&BBox::UNIT), size, size);
+        let sum = profiled_frames(&leaves, what, procs, &full, &view, frames)?;
+        println!("profiled {frames} frames, checksum {sum}");
+        Ok(())
+    })
+}
+
+/// The frames `--profile` measures (kept out of line, so that callgrind can collect this
+/// function alone): returns a checksum of the pictures.
+#[inline(never)]
+fn profiled_frames(
+    leaves: &[(Brick, SampleVolume)],
+    what: Profiled,
+    procs: usize,
+    full: &Grid,
+    base: &View,
+    frames: usize,
+) -> anyhow::Result<u64> {
+    let settings = RenderSettings::default();
+    let abort = AtomicBool::new(false);
+    let mut casters: Vec<RayCaster> = leaves.iter().map(|_| RayCaster::new()).collect();
+    let mut sum = 0u64;
+    let mut stats = vfleet::render::RenderStats::default();
+    let mut add = |s: &vfleet::render::RenderStats| {
+        stats.rays_traced += s.rays_traced;
+        stats.cells_visited += s.cells_visited;
+        stats.cells_integrated += s.cells_integrated;
+    };
+    for f in 0..frames {
+        let view = turned(base, f + 1);
+        let image = if what == Profiled::Local {
+            let out = casters[0].render(&leaves[0].1, &view, &settings, &abort)?;
+            add(&out.stats);
+            out.image
+        } else {
+            let mut order = Vec::new();
+            front_to_back(Brick::whole(full.dims), procs, 0, &view, full, &mut order);
+            let at: Vec<usize> = order
+                .iter()
+                .map(|b| leaves.iter().position(|l| l.0 == *b).expect("a leaf"))
+                .collect();
+            let mut states = RayStates::new(view.width, view.height);
+            let band = if what == Profiled::Bands {
+                PROFILE_ROWS * view.width
+            } else {
+                states.states.len()
+            };
+            for (k, rows) in states.states.chunks_mut(band).enumerate() {
+                for &l in &at {
+                    let out = casters[l].render_continue_rows(
+                        &leaves[l].1,
+                        &view,
+                        &settings,
+                        &abort,
+                        k * PROFILE_ROWS,
+                        rows,
+                    )?;
+                    add(&out.stats);
+                }
+            }
+            states.to_image()
+        };
+        sum = image.pixels.iter().fold(sum, |s, p| {
+            s.wrapping_mul(31).wrapping_add(u32::from_le_bytes(p.0) as u64)
+        });
+    }
+    println!(
+        "walks {} (rays, once per piece), cells visited {}, integrated {}",
+        stats.rays_traced, stats.cells_visited, stats.cells_integrated
+    );
+    Ok(sum)
+}
+
 fn main() -> anyhow::Result<()> {
-    let mut args = std::env::args().skip(1);
+    let mut args = std::env::args().skip(1).peekable();
+    if args.peek().map(String::as_str) == Some("--profile") {
+        args.next();
+        let what = match args.next().as_deref() {
+            Some("local") => Profiled::Local,
+            Some("chain") => Profiled::Chain,
+            Some("bands") => Profiled::Bands,
+            other => anyhow::bail!("--profile {other:?}: should be local, chain N or bands N"),
+        };
+        let procs: usize = if what == Profiled::Local {
+            0
+        } else {
+            args.next()
+                .and_then(|a| a.parse().ok())
+                .ok_or_else(|| anyhow::anyhow!("--profile chain|bands needs N"))?
+        };
+        let frames: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(3);
+        let vol = vfleet::demo::volume(&DemoSpec::cube(256, Kind::Mixed), BBox::UNIT)
+            .map_err(anyhow::Error::msg)?;
+        return profile(&vol, what, procs, 512, frames);
+    }
     let frames: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(15);
     let threads: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(2);
     let n = 256;
