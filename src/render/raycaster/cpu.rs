@@ -8,7 +8,7 @@
 //! baseline code, and no build setting ties the binary to the machine that built it.
 
 #[cfg(target_arch = "x86_64")]
-use super::{RenderStats, ScreenRect, TracedPixel, Tracer};
+use super::{entry::Entry, Acc, RayResult, RayState, RenderStats, ScreenRect, TracedPixel, Tracer};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Cleared by [`use_wide_instructions`]`(false)`.
@@ -48,6 +48,21 @@ pub(super) unsafe fn tile_v3<T: TracedPixel>(
     px: &mut [T],
 ) -> (RenderStats, Option<ScreenRect>) {
     tracer.tile(tile, px)
+}
+
+/// [`Tracer::walk_basic`] without primitives, out of line, compiled for x86-64-v3.
+///
+/// # Safety
+/// Only where [`has_x86_64_v3`] is true.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx,avx2,bmi1,bmi2,fma,lzcnt,movbe,popcnt")]
+#[inline(never)]
+pub(super) unsafe fn walk_basic_v3(
+    tracer: &Tracer<'_>,
+    e: &Entry,
+    init: Acc,
+) -> (RayState, RayResult) {
+    tracer.walk_basic(e, init, &mut super::prims::NoHits)
 }
 
 /// Lets renders use the tracing loop compiled for the x86-64-v3 instruction set where the

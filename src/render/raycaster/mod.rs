@@ -275,6 +275,8 @@ struct Tracer<'a> {
     /// The geometric primitives, when there are any (and this is not a piece rendered on
     /// its own, which draws none).
     scene: Option<prims::Scene>,
+    /// Whether the x86-64-v3 code runs this render ([`cpu::has_x86_64_v3`]).
+    v3: bool,
     /// Offset in leaf cells from a leaf to the one the next ray of the same image row most
     /// likely meets at the same depth: one cell along the object axis closest to the
     /// image's column direction ([`prefetch_next_ray`]).
@@ -540,6 +542,7 @@ impl RayCaster {
             tri_tol: settings.quality.color_comp_error as f32 / 255.0 + 0.001,
             next_ray_stride: next_ray_stride(&rays, &to_object, inv_spacing),
             scene,
+            v3: cpu::has_x86_64_v3(),
         };
         Ok(tracer)
     }
@@ -683,12 +686,36 @@ impl<'a> Tracer<'a> {
             }
             Err(_) => return (init, RayResult::MISS),
         };
+        if !(self.trilinear || self.mipmap) {
+            return self.walk_basic_alone(&e, init.rgba);
+        }
         self.walk(&e, init.rgba, init.corners, &mut prims::NoHits)
+    }
+
+    /// The basic walk without primitives, compiled once, out of line (the x86-64-v3 copy
+    /// where [`Tracer::v3`] says so): the loop every ray of a default render runs, kept
+    /// out of the large per-pixel functions so that its registers are its own. Its code
+    /// is then the same whichever loop calls it (an image's pixels or a split volume's
+    /// ray states).
+    #[inline(always)]
+    fn walk_basic_alone(&self, e: &Entry, init: Acc) -> (RayState, RayResult) {
+        #[cfg(target_arch = "x86_64")]
+        if self.v3 {
+            // SAFETY: `v3` is set only where the processor has the instructions.
+            return unsafe { cpu::walk_basic_v3(self, e, init) };
+        }
+        self.walk_basic_baseline(e, init)
+    }
+
+    /// [`Tracer::walk_basic`] without primitives, out of line.
+    #[inline(never)]
+    fn walk_basic_baseline(&self, e: &Entry, init: Acc) -> (RayState, RayResult) {
+        self.walk_basic(e, init, &mut prims::NoHits)
     }
 
     /// The basic walk (§5.5: no mipmap, no trilinear).
     #[inline(always)]
-    fn walk_basic<H: prims::HitSink>(
+    pub(super) fn walk_basic<H: prims::HitSink>(
         &self,
         e: &Entry,
         init: Acc,
