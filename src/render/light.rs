@@ -78,6 +78,23 @@ pub struct Light {
     pub k_table: [f32; 256],
 }
 
+/// The specular table `K` of [`Light::k_table`], the same for every light: computed once
+/// (256 `powf`s, which every render's light, and every tile of a split tree's, repeated).
+fn specular_table() -> &'static [f32; 256] {
+    static TABLE: std::sync::OnceLock<[f32; 256]> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let mut k_table = [0.0f32; 256];
+        let mut x = 0.0f32;
+        for (i, k) in k_table.iter_mut().enumerate() {
+            if i > 0 {
+                x = (x + 1.0 / 255.0).min(1.0);
+            }
+            *k = 2.0 * x.powf(20.0);
+        }
+        k_table
+    })
+}
+
 impl Light {
     /// The program's light for model rotation `model` (object → world): the world
     /// direction is quantised as a byte vector, read back as `q/127`, rotated by `Mᵀ`,
@@ -96,15 +113,10 @@ impl Light {
             q[1] as f32 / 127.0,
             q[2] as f32 / 127.0,
         );
-        let mut k_table = [0.0f32; 256];
-        let mut x = 0.0f32;
-        for (i, k) in k_table.iter_mut().enumerate() {
-            if i > 0 {
-                x = (x + 1.0 / 255.0).min(1.0);
-            }
-            *k = 2.0 * x.powf(20.0);
+        Light {
+            dir,
+            k_table: *specular_table(),
         }
-        Light { dir, k_table }
     }
 
     /// The diffuse light factor for gradient `n` (integer units, may be fractional for bin
