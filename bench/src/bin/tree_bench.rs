@@ -2,10 +2,10 @@
 //! casters on the 256³ synthetic volume (the demo generator's mixed vortices) at 512²,
 //! default options, the tree's ray casters sharing one pool of T threads; local mode (one
 //! ray caster, no compositor, no ray states passed) with the same T, measured in the same
-//! run. The leaves of a tree trace their tiles at the same time (the pipeline of the
+//! run, the cases taking turns frame by frame. The leaves of a tree trace their tiles at the same time (the pipeline of the
 //! compositor module) on the one shared pool, so the same T is the same total threads
-//! busy. The overhead column is the tree's extra time over local mode; the line under
-//! each tree is the same pieces traced one after another, each over the whole view,
+//! busy. The overhead column is the tree's extra time over local mode; the lines at
+//! the end are each tree's pieces traced one after another, each over the whole view,
 //! without actors, so the difference between the two lines is what the tiles, messages
 //! and compositors cost, and the rest is the split itself (each ray's walk is handed from
 //! piece to piece where it pauses; see `vfleet::render::WalkPoint`). The view turns 5°
@@ -274,64 +274,68 @@ fn main() -> anyhow::Result<()> {
             .map_err(anyhow::Error::msg)?,
     );
     println!("tree_bench: synthetic {n}³ at {size}², {frames} frames per case (median), turning {TURN_DEG}° a frame, T = {threads} threads per ray caster");
-    let mut local_ms = None;
-    let mut local_image = None;
-    for procs in [0, 1, 2, 4, 8] {
+    // Every renderer is built first; then the frames take turns, renderer after
+    // renderer (the first of each round moving on by one), so that the drift of a shared
+    // machine hits every case alike.
+    let cases = [0usize, 1, 2, 4, 8];
+    let wait = Duration::from_secs(600);
+    let base = View::new(Camera::for_bbox(&BBox::UNIT), size, size);
+    let mut renderers = Vec::new();
+    let mut firsts = Vec::new();
+    for procs in cases {
         let mut r = synthetic_renderer(&vol, procs, threads, size)?;
-        let wait = Duration::from_secs(600);
         let t = Instant::now();
         let first = r.render(wait, || false)?; // builds the sample volumes
-        let build_ms = t.elapsed().as_secs_f64() * 1e3;
-        let mut times = Vec::with_capacity(frames);
-        let mut cpu = Vec::with_capacity(frames);
-        let base = View::new(Camera::for_bbox(&BBox::UNIT), size, size);
-        for f in 0..frames {
+        firsts.push((first.image, t.elapsed().as_secs_f64() * 1e3));
+        renderers.push(r);
+    }
+    let mut times = vec![Vec::with_capacity(frames); cases.len()];
+    let mut cpu = vec![Vec::with_capacity(frames); cases.len()];
+    for f in 0..frames {
+        for k in 0..cases.len() {
+            let c = (f + k) % cases.len();
+            let r = &mut renderers[c];
             r.set_view(turned(&base, f + 1));
             let t = Instant::now();
-            let c = cpu_seconds();
+            let c0 = cpu_seconds();
             r.render(wait, || false)?;
-            times.push(t.elapsed().as_secs_f64() * 1e3);
-            cpu.push((cpu_seconds() - c) * 1e3);
+            times[c].push(t.elapsed().as_secs_f64() * 1e3);
+            cpu[c].push((cpu_seconds() - c0) * 1e3);
         }
-        let ms = median(times);
-        let cpu_ms = median(cpu);
-        let label = if procs == 0 {
-            "local mode".to_string()
+    }
+    drop(renderers);
+    let local_ms = (median(times[0].clone()), median(cpu[0].clone()));
+    for (c, &procs) in cases.iter().enumerate() {
+        let ms = median(times[c].clone());
+        let cpu_ms = median(cpu[c].clone());
+        let build_ms = firsts[c].1;
+        let (label, overhead, same) = if procs == 0 {
+            ("local mode".to_string(), String::new(), String::new())
         } else {
-            format!("-n {procs}")
-        };
-        let same = match &local_image {
-            None => {
-                local_image = Some(first.image.clone());
-                String::new()
-            }
-            Some(img) => {
-                let worst = max_channel_difference(img, &first.image);
-                format!("  worst pixel difference from local mode {worst}")
-            }
-        };
-        let overhead = match local_ms {
-            None => {
-                local_ms = Some((ms, cpu_ms));
-                String::new()
-            }
-            Some((l, lc)) => format!(
-                "  overhead {:+5.1}% wall, {:+5.1}% cpu",
-                100.0 * (ms / l - 1.0),
-                100.0 * (cpu_ms / lc - 1.0)
-            ),
+            let (l, lc) = local_ms;
+            (
+                format!("-n {procs}"),
+                format!(
+                    "  overhead {:+5.1}% wall, {:+5.1}% cpu",
+                    100.0 * (ms / l - 1.0),
+                    100.0 * (cpu_ms / lc - 1.0)
+                ),
+                format!(
+                    "  worst pixel difference from local mode {}",
+                    max_channel_difference(&firsts[0].0, &firsts[c].0)
+                ),
+            )
         };
         println!(
             "{label:<11} median {ms:7.2} ms/frame, cpu {cpu_ms:7.2} ms  (first frame with sample-volume build {build_ms:7.1} ms){overhead}{same}"
         );
-        if procs > 0 {
-            let view = View::new(Camera::for_bbox(&BBox::UNIT), size, size);
-            let (w, c) = core_chain(&vol, procs, threads, &view, frames)?;
-            println!(
-                "{:<11} median {w:7.2} ms/frame, cpu {c:7.2} ms  (the same pieces without actors)",
-                ""
-            );
-        }
+    }
+    for procs in [1, 2, 4, 8] {
+        let (w, c) = core_chain(&vol, procs, threads, &base, frames)?;
+        println!(
+            "{:<11} median {w:7.2} ms/frame, cpu {c:7.2} ms  (-n {procs}: the same pieces without actors)",
+            ""
+        );
     }
     let skip = skip_ended(&vol, threads, size, frames)?;
     println!(
