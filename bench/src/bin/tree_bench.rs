@@ -233,7 +233,8 @@ fn profiled_frames(
             states.to_image()
         };
         sum = image.pixels.iter().fold(sum, |s, p| {
-            s.wrapping_mul(31).wrapping_add(u32::from_le_bytes(p.0) as u64)
+            s.wrapping_mul(31)
+                .wrapping_add(u32::from_le_bytes(p.0) as u64)
         });
     }
     println!(

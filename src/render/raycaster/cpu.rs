@@ -8,7 +8,10 @@
 //! baseline code, and no build setting ties the binary to the machine that built it.
 
 #[cfg(target_arch = "x86_64")]
-use super::{entry::Entry, Acc, RayResult, RayState, RenderStats, ScreenRect, TracedPixel, Tracer};
+use super::{
+    entry::{Entry, Miss},
+    Acc, RayResult, RayState, RenderStats, ScreenRect, TracedPixel, Tracer, WalkPoint,
+};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Cleared by [`use_wide_instructions`]`(false)`.
@@ -63,6 +66,22 @@ pub(super) unsafe fn walk_basic_v3(
     init: Acc,
 ) -> (RayState, RayResult) {
     tracer.walk_basic(e, init, &mut super::prims::NoHits)
+}
+
+/// [`Tracer::enter`] out of line, compiled for x86-64-v3.
+///
+/// # Safety
+/// Only where [`has_x86_64_v3`] is true.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx,avx2,bmi1,bmi2,fma,lzcnt,movbe,popcnt")]
+#[inline(never)]
+pub(super) unsafe fn enter_v3(
+    tracer: &Tracer<'_>,
+    i: usize,
+    j: usize,
+    walk: &WalkPoint,
+) -> Result<Entry, Miss> {
+    tracer.enter_in::<true>(i, j, walk)
 }
 
 /// Lets renders use the tracing loop compiled for the x86-64-v3 instruction set where the

@@ -53,6 +53,17 @@ pub(super) fn floor(x: f32) -> f32 {
     }
 }
 
+/// [`floor`], or `f32::floor` itself where the code is compiled for x86-64-v3 (`V3`),
+/// whose SSE4.1 rounding instruction gives it in one step: the same values.
+#[inline(always)]
+pub(super) fn floor_in<const V3: bool>(x: f32) -> f32 {
+    if V3 {
+        x.floor()
+    } else {
+        floor(x)
+    }
+}
+
 /// The pixels (columns `i0..i1`, rows-from-bottom `j0..j1`) that the projection of the
 /// object-space box `bbox` under the model rotation `model` can cover, two pixels wider on
 /// every side; `None` (every pixel) when part of the box is not in front of the eye.
@@ -105,8 +116,30 @@ impl Tracer<'_> {
     /// `[hither, yon]` (semantics §5.3) and places the walk's start; `None` if it misses,
     /// or, in a piece of a split volume, when the walk of `walk` is not this piece's to
     /// start or take up (see [`Tracer::claim`]).
-    #[inline]
+    #[inline(always)]
     pub(super) fn enter(&self, i: usize, j: usize, walk: &WalkPoint) -> Result<Entry, Miss> {
+        #[cfg(target_arch = "x86_64")]
+        if self.v3 {
+            // SAFETY: `v3` is set only where the processor has the instructions.
+            return unsafe { cpu::enter_v3(self, i, j, walk) };
+        }
+        self.enter_baseline(i, j, walk)
+    }
+
+    /// [`Tracer::enter`] in the baseline instruction set, out of line.
+    #[inline(never)]
+    fn enter_baseline(&self, i: usize, j: usize, walk: &WalkPoint) -> Result<Entry, Miss> {
+        self.enter_in::<false>(i, j, walk)
+    }
+
+    /// [`Tracer::enter`], for code compiled for x86-64-v3 or not (`V3`).
+    #[inline(always)]
+    pub(super) fn enter_in<const V3: bool>(
+        &self,
+        i: usize,
+        j: usize,
+        walk: &WalkPoint,
+    ) -> Result<Entry, Miss> {
         let (ow, dw) = self.rays.ray(i, j);
         let o = self.to_object * ow;
         let d = self.to_object * dw;
@@ -119,7 +152,7 @@ impl Tracer<'_> {
         // measurably better (see the module docs). Flooring moves the point by less than one
         // grid step (1/512 voxel for N = 64) towards the box's minimum corner.
         let start = ((o + d * t0 - self.lattice_min) * self.inv_spacing * self.fixed_scale)
-            .map(floor)
+            .map(floor_in::<V3>)
             / self.fixed_scale;
         let dv = d * self.inv_spacing;
         let mut e = Entry {
@@ -134,7 +167,7 @@ impl Tracer<'_> {
         };
         if self.brick.is_some() {
             let c = self
-                .claim(start.to_array(), dv.to_array(), walk)
+                .claim::<V3>(start.to_array(), dv.to_array(), walk)
                 .ok_or(Miss::Piece)?;
             e.resume = c.resume;
             e.start_t = c.start_t;

@@ -71,7 +71,7 @@ mod tiles;
 pub use corners::CornerCache;
 pub(crate) use cpu::has_x86_64_v3;
 pub use cpu::{tracing_instruction_set, use_wide_instructions};
-use entry::{floor, screen_window, Entry, Miss};
+use entry::{floor_in, screen_window, Entry, Miss};
 pub use state::{RayState, RayStates, WalkPhase, WalkPoint};
 
 /// Image rows per unit of parallel work (a "tile"); the abort flag is checked before each.

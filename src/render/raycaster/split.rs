@@ -26,13 +26,22 @@ impl Tracer<'_> {
     /// faces computed as the walker computes a cell's exit. Neighbouring pieces compute
     /// the same parameter for the face they share, so the stretches of all pieces tile the
     /// ray without gap or overlap.
-    #[inline]
-    pub(super) fn claim(&self, o: [f32; 3], d: [f32; 3], walk: &WalkPoint) -> Option<Claim> {
+    /// `V3`: the code is compiled for x86-64-v3 ([`floor_in`]).
+    #[inline(always)]
+    pub(super) fn claim<const V3: bool>(
+        &self,
+        o: [f32; 3],
+        d: [f32; 3],
+        walk: &WalkPoint,
+    ) -> Option<Claim> {
         let (lo, hi, full) = self.brick?;
         let (mut t_in, mut t_out) = (f32::NEG_INFINITY, f32::INFINITY);
         for a in 0..3 {
             if d[a] == 0.0 {
-                if !(o[a].is_finite() && floor(o[a]) >= lo[a] && floor(o[a]) < hi[a]) {
+                if !(o[a].is_finite()
+                    && floor_in::<V3>(o[a]) >= lo[a]
+                    && floor_in::<V3>(o[a]) < hi[a])
+                {
                     return None;
                 }
                 continue;
@@ -65,9 +74,9 @@ impl Tracer<'_> {
             WalkPhase::Fresh => {
                 for a in 0..3 {
                     let leaf = if d[a] >= 0.0 {
-                        floor(o[a])
+                        floor_in::<V3>(o[a])
                     } else {
-                        -floor(-o[a]) - 1.0
+                        -floor_in::<V3>(-o[a]) - 1.0
                     };
                     let leaf = leaf.clamp(0.0, full[a] - 1.0);
                     if !(leaf >= lo[a] && leaf < hi[a]) {
