@@ -1,5 +1,6 @@
 //! Unit tests of the ray caster.
 
+use super::entry::floor;
 use super::*;
 use crate::camera::{Camera, Orientation};
 use crate::grid::BBox;
@@ -10,8 +11,12 @@ fn inline_floor_matches_the_library() {
         0.0f32, -0.0, 0.5, -0.5, 1.0, -1.0, 1e-30, -1e-30, 32767.9, -3.2, 7e9, -7e9,
     ] {
         assert_eq!(floor(x).to_bits(), x.floor().to_bits(), "{x}");
+        // The entry's floor in either instruction set (the x86-64-v3 copy uses the
+        // library's).
+        assert_eq!(floor_in::<true>(x).to_bits(), floor_in::<false>(x).to_bits(), "{x}");
     }
     assert!(floor(f32::NAN).is_nan());
+    assert!(floor_in::<true>(f32::NAN).is_nan());
 }
 
 /// The x86-64-v3 loop and the baseline loop give the same pictures, bit for bit, in
