@@ -13,7 +13,11 @@ fn inline_floor_matches_the_library() {
         assert_eq!(floor(x).to_bits(), x.floor().to_bits(), "{x}");
         // The entry's floor in either instruction set (the x86-64-v3 copy uses the
         // library's).
-        assert_eq!(floor_in::<true>(x).to_bits(), floor_in::<false>(x).to_bits(), "{x}");
+        assert_eq!(
+            floor_in::<true>(x).to_bits(),
+            floor_in::<false>(x).to_bits(),
+            "{x}"
+        );
     }
     assert!(floor(f32::NAN).is_nan());
     assert!(floor_in::<true>(f32::NAN).is_nan());
