@@ -2,10 +2,10 @@
 //! casters on the 256³ synthetic volume (the demo generator's mixed vortices) at 512²,
 //! default options, the tree's ray casters sharing one pool of T threads; local mode (one
 //! ray caster, no compositor, no ray states passed) with the same T, measured in the same
-//! run. The leaves of a tree trace their tiles at the same time (the pipeline of the
+//! run, the cases taking turns frame by frame. The leaves of a tree trace their tiles at the same time (the pipeline of the
 //! compositor module) on the one shared pool, so the same T is the same total threads
-//! busy. The overhead column is the tree's extra time over local mode; the line under
-//! each tree is the same pieces traced one after another, each over the whole view,
+//! busy. The overhead column is the tree's extra time over local mode; the lines at
+//! the end are each tree's pieces traced one after another, each over the whole view,
 //! without actors, so the difference between the two lines is what the tiles, messages
 //! and compositors cost, and the rest is the split itself (each ray's walk is handed from
 //! piece to piece where it pauses; see `vfleet::render::WalkPoint`). The view turns 5°
@@ -13,6 +13,14 @@
 //!
 //! CPU time (all threads of the process) is printed beside the wall time: on a shared
 //! machine it is the steadier figure.
+//!
+//! `--profile local|chain|bands N [frames]`: no timing, one thread, `frames` frames (3
+//! unless given) of local mode (`local`), or of the N pieces continued front to back each
+//! over the whole view (`chain`) or band by band as the tree's leaves continue their tiles
+//! (`bands`, [`PROFILE_ROWS`] rows a band, each band through every piece before the next),
+//! all inside [`profiled_frames`], for `valgrind --tool=callgrind
+//! --toggle-collect='*profiled_frames*'`, whose instruction counts are steady on a shared
+//! machine, unlike its clocks.
 //!
 //! Run with `cargo run -p vfleet-bench --release --bin tree_bench [-- frames [T]]`.
 
@@ -119,8 +127,145 @@ fn turned(view: &View, frame: usize) -> View {
 /// Degrees the view turns between frames.
 const TURN_DEG: f32 = 5.0;
 
+/// Rows per band of `--profile bands`: the tree's tile height (`PIPELINE_ROWS`).
+const PROFILE_ROWS: usize = vfleet_actors::compositor::PIPELINE_ROWS;
+
+/// What `--profile` renders.
+#[derive(Copy, Clone, PartialEq)]
+enum Profiled {
+    /// Local mode: the whole volume, one render a frame.
+    Local,
+    /// The pieces continued front to back, each over the whole view.
+    Chain,
+    /// The pieces continued band by band.
+    Bands,
+}
+
+/// `--profile`: builds the sample volumes (not collected), then renders `frames` turned
+/// frames inside [`profiled_frames`] on one thread.
+fn profile(
+    vol: &vfleet::volume::DataVolume,
+    what: Profiled,
+    procs: usize,
+    size: usize,
+    frames: usize,
+) -> anyhow::Result<()> {
+    let full = Grid::new(vol.dims(), BBox::UNIT);
+    let tf = synthetic_tfun();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+    pool.install(|| -> anyhow::Result<()> {
+        let mut leaves: Vec<(Brick, SampleVolume)> = Vec::new();
+        if what == Profiled::Local {
+            let region = vfleet::tfun::EvalRegion::whole(vol.dims());
+            let sv = SampleVolume::build(&tf, &[vol], &region)?;
+            leaves.push((Brick::whole(full.dims), sv));
+        } else {
+            let bricks = vfleet::partition::leaf_bricks(Brick::whole(full.dims), procs)?;
+            let mut svs = Vec::new();
+            for b in &bricks {
+                let data = b.grow(GHOST, full.dims);
+                let part = vol.crop(&data)?;
+                svs.push(SampleVolume::build_piece(&tf, &[&part], data, *b, full)?);
+            }
+            SampleVolume::share_straddling(&mut svs)?;
+            leaves = bricks.into_iter().zip(svs).collect();
+        }
+        let view = View::new(Camera::for_bbox(&BBox::UNIT), size, size);
+        let sum = profiled_frames(&leaves, what, procs, &full, &view, frames)?;
+        println!("profiled {frames} frames, checksum {sum}");
+        Ok(())
+    })
+}
+
+/// The frames `--profile` measures (kept out of line, so that callgrind can collect this
+/// function alone): returns a checksum of the pictures.
+#[inline(never)]
+fn profiled_frames(
+    leaves: &[(Brick, SampleVolume)],
+    what: Profiled,
+    procs: usize,
+    full: &Grid,
+    base: &View,
+    frames: usize,
+) -> anyhow::Result<u64> {
+    let settings = RenderSettings::default();
+    let abort = AtomicBool::new(false);
+    let mut casters: Vec<RayCaster> = leaves.iter().map(|_| RayCaster::new()).collect();
+    let mut sum = 0u64;
+    let mut stats = vfleet::render::RenderStats::default();
+    let mut add = |s: &vfleet::render::RenderStats| {
+        stats.rays_traced += s.rays_traced;
+        stats.cells_visited += s.cells_visited;
+        stats.cells_integrated += s.cells_integrated;
+    };
+    for f in 0..frames {
+        let view = turned(base, f + 1);
+        let image = if what == Profiled::Local {
+            let out = casters[0].render(&leaves[0].1, &view, &settings, &abort)?;
+            add(&out.stats);
+            out.image
+        } else {
+            let mut order = Vec::new();
+            front_to_back(Brick::whole(full.dims), procs, 0, &view, full, &mut order);
+            let at: Vec<usize> = order
+                .iter()
+                .map(|b| leaves.iter().position(|l| l.0 == *b).expect("a leaf"))
+                .collect();
+            let mut states = RayStates::new(view.width, view.height);
+            let band = if what == Profiled::Bands {
+                PROFILE_ROWS * view.width
+            } else {
+                states.states.len()
+            };
+            for (k, rows) in states.states.chunks_mut(band).enumerate() {
+                for &l in &at {
+                    let out = casters[l].render_continue_rows(
+                        &leaves[l].1,
+                        &view,
+                        &settings,
+                        &abort,
+                        k * PROFILE_ROWS,
+                        rows,
+                    )?;
+                    add(&out.stats);
+                }
+            }
+            states.to_image()
+        };
+        sum = image.pixels.iter().fold(sum, |s, p| {
+            s.wrapping_mul(31)
+                .wrapping_add(u32::from_le_bytes(p.0) as u64)
+        });
+    }
+    println!(
+        "walks {} (rays, once per piece), cells visited {}, integrated {}",
+        stats.rays_traced, stats.cells_visited, stats.cells_integrated
+    );
+    Ok(sum)
+}
+
 fn main() -> anyhow::Result<()> {
-    let mut args = std::env::args().skip(1);
+    let mut args = std::env::args().skip(1).peekable();
+    if args.peek().map(String::as_str) == Some("--profile") {
+        args.next();
+        let what = match args.next().as_deref() {
+            Some("local") => Profiled::Local,
+            Some("chain") => Profiled::Chain,
+            Some("bands") => Profiled::Bands,
+            other => anyhow::bail!("--profile {other:?}: should be local, chain N or bands N"),
+        };
+        let procs: usize = if what == Profiled::Local {
+            0
+        } else {
+            args.next()
+                .and_then(|a| a.parse().ok())
+                .ok_or_else(|| anyhow::anyhow!("--profile chain|bands needs N"))?
+        };
+        let frames: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(3);
+        let vol = vfleet::demo::volume(&DemoSpec::cube(256, Kind::Mixed), BBox::UNIT)
+            .map_err(anyhow::Error::msg)?;
+        return profile(&vol, what, procs, 512, frames);
+    }
     let frames: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(15);
     let threads: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(2);
     let n = 256;
@@ -130,64 +275,68 @@ fn main() -> anyhow::Result<()> {
             .map_err(anyhow::Error::msg)?,
     );
     println!("tree_bench: synthetic {n}³ at {size}², {frames} frames per case (median), turning {TURN_DEG}° a frame, T = {threads} threads per ray caster");
-    let mut local_ms = None;
-    let mut local_image = None;
-    for procs in [0, 1, 2, 4, 8] {
+    // Every renderer is built first; then the frames take turns, renderer after
+    // renderer (the first of each round moving on by one), so that the drift of a shared
+    // machine hits every case alike.
+    let cases = [0usize, 1, 2, 4, 8];
+    let wait = Duration::from_secs(600);
+    let base = View::new(Camera::for_bbox(&BBox::UNIT), size, size);
+    let mut renderers = Vec::new();
+    let mut firsts = Vec::new();
+    for procs in cases {
         let mut r = synthetic_renderer(&vol, procs, threads, size)?;
-        let wait = Duration::from_secs(600);
         let t = Instant::now();
         let first = r.render(wait, || false)?; // builds the sample volumes
-        let build_ms = t.elapsed().as_secs_f64() * 1e3;
-        let mut times = Vec::with_capacity(frames);
-        let mut cpu = Vec::with_capacity(frames);
-        let base = View::new(Camera::for_bbox(&BBox::UNIT), size, size);
-        for f in 0..frames {
+        firsts.push((first.image, t.elapsed().as_secs_f64() * 1e3));
+        renderers.push(r);
+    }
+    let mut times = vec![Vec::with_capacity(frames); cases.len()];
+    let mut cpu = vec![Vec::with_capacity(frames); cases.len()];
+    for f in 0..frames {
+        for k in 0..cases.len() {
+            let c = (f + k) % cases.len();
+            let r = &mut renderers[c];
             r.set_view(turned(&base, f + 1));
             let t = Instant::now();
-            let c = cpu_seconds();
+            let c0 = cpu_seconds();
             r.render(wait, || false)?;
-            times.push(t.elapsed().as_secs_f64() * 1e3);
-            cpu.push((cpu_seconds() - c) * 1e3);
+            times[c].push(t.elapsed().as_secs_f64() * 1e3);
+            cpu[c].push((cpu_seconds() - c0) * 1e3);
         }
-        let ms = median(times);
-        let cpu_ms = median(cpu);
-        let label = if procs == 0 {
-            "local mode".to_string()
+    }
+    drop(renderers);
+    let local_ms = (median(times[0].clone()), median(cpu[0].clone()));
+    for (c, &procs) in cases.iter().enumerate() {
+        let ms = median(times[c].clone());
+        let cpu_ms = median(cpu[c].clone());
+        let build_ms = firsts[c].1;
+        let (label, overhead, same) = if procs == 0 {
+            ("local mode".to_string(), String::new(), String::new())
         } else {
-            format!("-n {procs}")
-        };
-        let same = match &local_image {
-            None => {
-                local_image = Some(first.image.clone());
-                String::new()
-            }
-            Some(img) => {
-                let worst = max_channel_difference(img, &first.image);
-                format!("  worst pixel difference from local mode {worst}")
-            }
-        };
-        let overhead = match local_ms {
-            None => {
-                local_ms = Some((ms, cpu_ms));
-                String::new()
-            }
-            Some((l, lc)) => format!(
-                "  overhead {:+5.1}% wall, {:+5.1}% cpu",
-                100.0 * (ms / l - 1.0),
-                100.0 * (cpu_ms / lc - 1.0)
-            ),
+            let (l, lc) = local_ms;
+            (
+                format!("-n {procs}"),
+                format!(
+                    "  overhead {:+5.1}% wall, {:+5.1}% cpu",
+                    100.0 * (ms / l - 1.0),
+                    100.0 * (cpu_ms / lc - 1.0)
+                ),
+                format!(
+                    "  worst pixel difference from local mode {}",
+                    max_channel_difference(&firsts[0].0, &firsts[c].0)
+                ),
+            )
         };
         println!(
             "{label:<11} median {ms:7.2} ms/frame, cpu {cpu_ms:7.2} ms  (first frame with sample-volume build {build_ms:7.1} ms){overhead}{same}"
         );
-        if procs > 0 {
-            let view = View::new(Camera::for_bbox(&BBox::UNIT), size, size);
-            let (w, c) = core_chain(&vol, procs, threads, &view, frames)?;
-            println!(
-                "{:<11} median {w:7.2} ms/frame, cpu {c:7.2} ms  (the same pieces without actors)",
-                ""
-            );
-        }
+    }
+    for procs in [1, 2, 4, 8] {
+        let (w, c) = core_chain(&vol, procs, threads, &base, frames)?;
+        println!(
+            "{:<11} median {w:7.2} ms/frame, cpu {c:7.2} ms  (-n {procs}: the same pieces without actors)",
+            ""
+        );
     }
     let skip = skip_ended(&vol, threads, size, frames)?;
     println!(
