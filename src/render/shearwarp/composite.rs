@@ -37,7 +37,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 /// The fewest intermediate scanlines per unit of parallel work.
 pub(crate) const BAND_ROWS: usize = 8;
 
-/// Bands per thread (a few, for balance).
+/// Bands per thread (a few, for balance; 3 measured against 8 and 16 on synth256 and the
+/// 256³ demo with two threads: no better with more, each band holding its own scanlines).
 const BANDS_PER_THREAD: usize = 3;
 
 /// The intermediate image a compositing pass made.
@@ -351,14 +352,16 @@ fn composite_segment(
                 let (a0, a1) = (Vec4::from_array(ta[0]), Vec4::from_array(ta[1]));
                 let (b0, b1) = (Vec4::from_array(tb[0]), Vec4::from_array(tb[1]));
                 let smp = w0 * (ux * a0 + vx * a1) + w1 * (ux * b0 + vx * b1);
-                if smp.w > 0.0 {
-                    let acc = Vec4::from_array(*o);
-                    let acc = acc + Vec4::splat(1.0 - acc.w) * smp;
-                    *o = acc.to_array();
-                    samples += 1;
-                    if 255.0 * acc.w + 0.5 >= opacity_limit {
-                        *link = u as u32 + 1;
-                    }
+                // Without a branch on the sample: a transparent sample is all zeros (its
+                // colour is premultiplied), and adding it leaves the pixel's bits as they
+                // are; a pixel that took none is never made opaque.
+                let taken = smp.w > 0.0;
+                let acc = Vec4::from_array(*o);
+                let acc = acc + Vec4::splat(1.0 - acc.w) * smp;
+                *o = acc.to_array();
+                samples += taken as u64;
+                if taken & (255.0 * acc.w + 0.5 >= opacity_limit) {
+                    *link = u as u32 + 1;
                 }
             }
         }
