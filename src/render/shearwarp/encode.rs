@@ -9,8 +9,9 @@
 //! gradient — by an index into the encoding's table of the distinct classifications it
 //! holds ([`Encoding::classes`]), so that a render shades each distinct classification
 //! once per frame ([`super::shade::Shader`]) and a voxel's sample is one table lookup: the
-//! demo volumes hold 6 742 (512³) and 39 198 (256³) distinct classifications over 5.2 M
-//! and 658 k stored voxels, a smooth float volume (synth256) 180 k over 307 k.
+//! demo volumes hold fewer than 7 000 (512³) and 40 000 (256³) distinct classifications
+//! over 5.2 M and 660 k stored voxels, a smooth float volume (synth256) about 180 000 over
+//! 300 000 (counted with every voxel of alpha ≥ 1 stored).
 //!
 //! Cost, for a grid of `N` voxels of which `N'` are not transparent, `S` scanlines
 //! holding `R` runs and `C` distinct classifications: `4·N'` bytes of voxels
