@@ -8,9 +8,10 @@
 //!   scanlines reach are visited;
 //! * **opaque pixels**: a pixel whose opacity reaches the Opacity Limit is linked to the
 //!   next pixel of its scanline (links followed with path compression), so later slices
-//!   pass over runs of opaque pixels in one step; and voxels are shaded lazily, when a
-//!   segment of pixels that are not opaque first needs them, so the voxels hidden behind
-//!   opaque pixels are never shaded.
+//!   pass over runs of opaque pixels in one step. When the shader has no table of samples
+//!   (many distinct classifications, see [`super::shade::Shader`]), voxels are also shaded
+//!   lazily, when a segment of pixels that are not opaque first needs them, so the voxels
+//!   hidden behind opaque pixels are never shaded; with a table, a voxel's sample is a copy.
 //!
 //! A slice mapped onto the intermediate image at one pixel per voxel (parallel projection,
 //! [`SliceMap::scale`] 1) has the same pair of bilinear weights at every pixel: its
@@ -448,8 +449,11 @@ fn composite_band(
             let j0 = yf as isize;
             let wy = yc - yf;
             // The two voxel scanlines (kept from the previous scanline if shared); 2: none.
+            // At a whole-voxel offset (`wy` 0: a view along an axis) the second has no
+            // weight and is left out: its zero weight would add exact zeros.
+            let js = [j0, if wy > 0.0 { j0 + 1 } else { -1 }];
             let mut pick = [2usize; 2];
-            for (m, j) in [j0, j0 + 1].into_iter().enumerate() {
+            for (m, j) in js.into_iter().enumerate() {
                 if j < 0 || j >= nb as isize {
                     continue;
                 }
@@ -458,7 +462,7 @@ fn composite_band(
                     pick[m] = b;
                 }
             }
-            for (m, j) in [j0, j0 + 1].into_iter().enumerate() {
+            for (m, j) in js.into_iter().enumerate() {
                 if pick[m] != 2 || j < 0 || j >= nb as isize {
                     continue;
                 }
