@@ -164,6 +164,12 @@ fn row(
             xi1 = ihi as usize;
         }
     }
+    if !f.parallel && od == glam::Vec3::ZERO {
+        // Perspective: the same restriction, from the row's projective map.
+        if let Some((lo, hi)) = projective_columns(f, o0, d0, dd, w, [rx0, rx1, ry0, ry1]) {
+            (x0, x1) = (lo, hi);
+        }
+    }
     // The columns drawn: `span_lo .. span_hi` (none while `span_lo == usize::MAX`).
     let (mut span_lo, mut span_hi) = (usize::MAX, 0usize);
     let mut mark = |x: usize, px: Rgba8| {
@@ -226,6 +232,72 @@ fn row(
         mark(x, line[x]);
     }
     (span_lo < span_hi).then_some((span_lo, span_hi))
+}
+
+/// The columns `x0 .. x1` of a perspective row that can draw: every ray of the row starts at
+/// the eye `o` (permuted voxel space) and travels along `d0 + dd·x` for column `x`, so its
+/// point on the base plane, `(U(x), V(x))`, is a ratio of linear functions of `x`, monotonic
+/// on the row when every ray travels forward to the base plane (no pole between its ends).
+/// A column can draw only where `U` lies within `(rx0 − ½, rx1 + ½)` and `V` within
+/// `(ry0 − ½, ry1 + ½)` (`bounds = [rx0, rx1, ry0, ry1]`): that is one interval per
+/// coordinate, ended by the row's ends or by the crossings of the bounds, widened here by
+/// two columns for rounding (the columns outside it are tested again anyway). `None`
+/// when the row does not allow the argument (the caller then visits every column).
+fn projective_columns(
+    f: &Factorization,
+    o: glam::Vec3,
+    d0: glam::Vec3,
+    dd: glam::Vec3,
+    w: usize,
+    bounds: [f32; 4],
+) -> Option<(usize, usize)> {
+    if w == 0 {
+        return None;
+    }
+    let last = (w - 1) as f32;
+    let d1 = d0 + dd * last;
+    if !(d0.z * f.forward > 0.0 && d1.z * f.forward > 0.0) {
+        return None;
+    }
+    let (p0, p1) = (f.to_intermediate(o, d0)?, f.to_intermediate(o, d1)?);
+    let z = f.z_base - o.z;
+    let (mut lo, mut hi) = (0.0f32, last);
+    for (axis, (b0, b1), (e0, e1), off) in [
+        (0, (bounds[0], bounds[1]), (p0.0, p1.0), f.u0),
+        (1, (bounds[2], bounds[3]), (p0.1, p1.1), f.v0),
+    ] {
+        let (blo, bhi) = (b0 - 0.5, b1 + 0.5);
+        let inside = |p: f32| p > blo && p < bhi;
+        // Where the coordinate crosses bound `b`: o_a + z·d_a(x)/d_z(x) = (b + off)/g.
+        let (oa, ca, cd) = (o[axis], d0[axis], dd[axis]);
+        let cross = |b: f32| -> Option<f32> {
+            let k = (b + off) / f.g - oa;
+            let x = (k * d0.z - z * ca) / (z * cd - k * dd.z);
+            (x.is_finite() && (0.0..=last).contains(&x)).then_some(x)
+        };
+        let crossings: Vec<f32> = [cross(blo), cross(bhi)].into_iter().flatten().collect();
+        // Neither end inside and no crossing: the row misses the drawn pixels.
+        let none = Some((0, 0));
+        let Some(start) = (if inside(e0) {
+            Some(0.0)
+        } else {
+            crossings.iter().copied().reduce(f32::min)
+        }) else {
+            return none;
+        };
+        let Some(end) = (if inside(e1) {
+            Some(last)
+        } else {
+            crossings.iter().copied().reduce(f32::max)
+        }) else {
+            return none;
+        };
+        lo = lo.max(start);
+        hi = hi.min(end);
+    }
+    let x0 = (lo.floor() - 2.0).clamp(0.0, w as f32) as usize;
+    let x1 = (hi.ceil() + 3.0).clamp(0.0, w as f32) as usize;
+    Some((x0, x1.max(x0)))
 }
 
 /// The bilinear blend of taps `[(0, 0), (1, 0), (0, 1), (1, 1)]` at weights `wu` (along
