@@ -23,23 +23,9 @@
 use std::sync::atomic::AtomicBool;
 use vfleet::camera::Camera;
 use vfleet::grid::BBox;
-use vfleet::image::Image;
 use vfleet::render::{render, RenderOptions, RenderSettings, ShearWarp, ShearWarpError, View};
 use vfleet::sample::SampleVolume;
 use vfleet::tfun::{read_tfn, EvalRegion, TransferFunction};
-
-/// Mean and 99th percentile of the per-pixel difference (largest channel, levels).
-fn difference(a: &Image, b: &Image) -> (f64, u8) {
-    let mut d: Vec<u8> = a
-        .pixels
-        .iter()
-        .zip(&b.pixels)
-        .map(|(p, q)| (0..4).map(|c| p.0[c].abs_diff(q.0[c])).max().unwrap())
-        .collect();
-    let mean = d.iter().map(|&x| x as f64).sum::<f64>() / d.len() as f64;
-    d.sort_unstable();
-    (mean, d[(d.len() * 99) / 100])
-}
 
 /// The bounds of the module documentation.
 const MEAN_BOUND: f64 = 6.0;
@@ -67,7 +53,7 @@ fn compare(label: &str, sv: &SampleVolume, view: &View, settings: &RenderSetting
         covered * 20 > rc.image.pixels.len(),
         "{label}: the volume covers too little of the image to mean something"
     );
-    let (mean, p99) = difference(&rc.image, &sw.image);
+    let (mean, p99) = rc.image.difference_mean_p99(&sw.image);
     if let Ok(dir) = std::env::var("SW_DUMP") {
         let f = label.replace(' ', "_");
         rc.image
@@ -212,7 +198,7 @@ fn hither_and_yon_cut_the_volume_as_the_ray_caster_does() {
         let cut = ShearWarp::new().render(&sv, &view, &s, &abort).unwrap();
         assert_ne!(whole.image, cut.image, "the clip planes change the picture");
         let rc = render(&sv, &view, &s, &abort).unwrap();
-        let (mean, p99) = difference(&rc.image, &cut.image);
+        let (mean, p99) = rc.image.difference_mean_p99(&cut.image);
         println!("clipped, parallel {parallel}: mean {mean:.3}, 99th percentile {p99}");
         assert!(mean <= MEAN_BOUND && p99 <= P99_BOUND);
         // Everything beyond yon or before hither: nothing.
@@ -243,7 +229,7 @@ fn views_from_inside_render_or_say_why_not() {
     let sw = ShearWarp::new().render(&sv, &view, &s, &abort).unwrap();
     let rc = render(&sv, &view, &s, &abort).unwrap();
     assert!(sw.image.pixels.iter().any(|p| p.a() > 0));
-    let (mean, p99) = difference(&rc.image, &sw.image);
+    let (mean, p99) = rc.image.difference_mean_p99(&sw.image);
     println!("inside view: mean {mean:.3}, 99th percentile {p99}");
     assert!(mean <= MEAN_BOUND, "inside view: mean {mean:.3}");
     // Inside, looking along a diagonal with a wide field: no axis works.

@@ -7,23 +7,10 @@
 use std::sync::atomic::AtomicBool;
 use vfleet::camera::Camera;
 use vfleet::grid::BBox;
-use vfleet::image::Image;
 use vfleet::render::{render, RenderOptions, RenderSettings, ShearWarp, View};
 use vfleet::sample::SampleVolume;
 use vfleet::tfun::{EvalRegion, TransferFunction};
 use vfleet_bench::volpack::Volpack;
-
-fn error(a: &Image, b: &Image) -> (f64, u8) {
-    let mut d: Vec<u8> = a
-        .pixels
-        .iter()
-        .zip(&b.pixels)
-        .map(|(p, q)| (0..4).map(|c| p.0[c].abs_diff(q.0[c])).max().unwrap())
-        .collect();
-    let mean = d.iter().map(|&x| x as f64).sum::<f64>() / d.len() as f64;
-    d.sort_unstable();
-    (mean, d[d.len() * 99 / 100])
-}
 
 fn compare(label: &str, sv: &SampleVolume, size: usize) {
     let settings = RenderSettings::default();
@@ -54,8 +41,8 @@ fn compare(label: &str, sv: &SampleVolume, size: usize) {
         let mut vp = Volpack::new(sv, &view, &settings).unwrap();
         vp.render().unwrap();
         let theirs = vp.image(true);
-        let (om, op) = error(&reference, &ours);
-        let (vm, vq) = error(&reference, &theirs);
+        let (om, op) = reference.difference_mean_p99(&ours);
+        let (vm, vq) = reference.difference_mean_p99(&theirs);
         println!("{label} {name}: ours mean {om:.3} p99 {op}; VolPack mean {vm:.3} p99 {vq}");
         assert!(
             om <= vm && op <= vq,

@@ -55,6 +55,24 @@ pub struct Image {
 }
 
 impl Image {
+    /// How far `other` (an image of the same size) is from this one: per pixel the largest
+    /// absolute difference of its four channels (levels, 0–255), summarised as the mean
+    /// and the 99th percentile of those over all pixels; `(0.0, 0)` for an empty image.
+    pub fn difference_mean_p99(&self, other: &Image) -> (f64, u8) {
+        let mut d: Vec<u8> = self
+            .pixels
+            .iter()
+            .zip(&other.pixels)
+            .map(|(p, q)| (0..4).map(|c| p.0[c].abs_diff(q.0[c])).max().unwrap_or(0))
+            .collect();
+        if d.is_empty() {
+            return (0.0, 0);
+        }
+        let mean = d.iter().map(|&x| x as f64).sum::<f64>() / d.len() as f64;
+        d.sort_unstable();
+        (mean, d[d.len() * 99 / 100])
+    }
+
     /// A `width × height` image cleared to transparent black.
     pub fn new(width: usize, height: usize) -> Self {
         Image {
@@ -222,6 +240,22 @@ impl Image {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
+
+    #[test]
+    fn the_difference_is_the_largest_channel_per_pixel_summarised() {
+        let a = Image::new(10, 10);
+        let mut b = Image::new(10, 10);
+        b.set(0, 0, Rgba8::new(3, 9, 1, 0));
+        b.set(1, 0, Rgba8::new(0, 0, 0, 200));
+        let (mean, p99) = a.difference_mean_p99(&b);
+        assert!((mean - 209.0 / 100.0).abs() < 1e-12, "{mean}");
+        // 99 of the 100 sorted differences are ≤ 9: the 99th percentile is the 100th value.
+        assert_eq!(p99, 200);
+        assert_eq!(
+            Image::new(0, 0).difference_mean_p99(&Image::new(0, 0)),
+            (0.0, 0)
+        );
+    }
 
     /// A 3 × 2 test image with two coloured pixels.
     pub(crate) fn sample() -> Image {

@@ -38,19 +38,6 @@ use vfleet::sample::SampleVolume;
 use vfleet::tfun::EvalRegion;
 use vfleet_bench::{cpu_seconds, median, synthetic_tfun};
 
-/// Mean and 99th percentile of the per-pixel largest channel difference (levels).
-fn error(a: &Image, b: &Image) -> (f64, u8) {
-    let mut d: Vec<u8> = a
-        .pixels
-        .iter()
-        .zip(&b.pixels)
-        .map(|(p, q)| (0..4).map(|c| p.0[c].abs_diff(q.0[c])).max().unwrap_or(0))
-        .collect();
-    let mean = d.iter().map(|&x| x as f64).sum::<f64>() / d.len().max(1) as f64;
-    d.sort_unstable();
-    (mean, d.get(d.len() * 99 / 100).copied().unwrap_or(0))
-}
-
 /// One timed renderer: a label and a frame function returning the picture.
 type Runner<'a> = (String, Box<dyn FnMut() -> anyhow::Result<Image> + 'a>);
 
@@ -201,7 +188,7 @@ fn case(label: &str, sv: &SampleVolume, size: usize, frames: usize) -> anyhow::R
         };
         let (ms, cpu_ms) = (med(times), med(cpu));
         for (r, (name, _)) in runners.iter().enumerate() {
-            let (mean, p99) = error(&reference, last[r].as_ref().expect("rendered"));
+            let (mean, p99) = reference.difference_mean_p99(last[r].as_ref().expect("rendered"));
             println!(
                 "  {name:<22} median {:8.2} ms/frame (cpu {:8.2} ms)   error vs trilinear ray cast: mean {mean:6.3}, p99 {p99:3}",
                 ms[r], cpu_ms[r]
