@@ -20,8 +20,8 @@
 //! percentile of the per-pixel largest channel difference) and the encodings' bytes per
 //! voxel against the sample volume's.
 //!
-//! `--profile`: only our shear-warp renderer, one thread, `--frames` frames per case
-//! (`--projection parallel|perspective`: one projection only) and no comparison (for `valgrind --tool=callgrind`, whose instruction counts are steady
+//! `--profile`: only our shear-warp renderer, one thread (`--threads T`: T), `--frames`
+//! frames per case (`--projection parallel|perspective`: one projection only) and no comparison (for `valgrind --tool=callgrind`, whose instruction counts are steady
 //! on a shared machine, unlike its clocks).
 //!
 //! Run with `cargo run -p vfleet-bench --release [--features volpack] --bin
@@ -59,7 +59,8 @@ fn profile(label: &str, sv: &SampleVolume, size: usize, frames: usize) -> anyhow
         let view = View::new(cam, size, size);
         let settings = RenderSettings::default();
         let abort = AtomicBool::new(false);
-        let p = pool(1)?;
+        let threads = THREADS.load(std::sync::atomic::Ordering::Relaxed);
+        let p = pool(threads)?;
         let mut sw = ShearWarp::new();
         p.install(|| sw.render(sv, &view, &settings, &abort))?;
         let mut ms = Vec::new();
@@ -78,8 +79,9 @@ fn profile(label: &str, sv: &SampleVolume, size: usize, frames: usize) -> anyhow
             }
         }
         println!(
-            "{label}, {size}², {}: shear-warp 1 thread median {:.2} ms/frame, picture hash {hash:016x}",
+            "{label}, {size}², {}: shear-warp {threads} thread{} median {:.2} ms/frame, picture hash {hash:016x}",
             if parallel { "parallel" } else { "perspective" },
+            if threads == 1 { "" } else { "s" },
             median(ms)
         );
         println!(
@@ -214,6 +216,9 @@ fn case(label: &str, sv: &SampleVolume, size: usize, frames: usize) -> anyhow::R
 /// Set by `--profile`.
 static PROFILE: AtomicBool = AtomicBool::new(false);
 
+/// `--threads T` (with `--profile`): the profiled renderer's threads.
+static THREADS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(1);
+
 /// `--projection parallel|perspective` (with `--profile`): 1 or 2; 0 for both.
 static PROJECTION: std::sync::atomic::AtomicU8 = std::sync::atomic::AtomicU8::new(0);
 
@@ -252,6 +257,11 @@ fn main() -> anyhow::Result<()> {
             "--image" => image = value("--image")?.parse()?,
             "--no-synth" => synth = false,
             "--profile" => PROFILE.store(true, std::sync::atomic::Ordering::Relaxed),
+            "--threads" => {
+                let t: usize = value("--threads")?.parse()?;
+                anyhow::ensure!(t >= 1, "--threads takes at least 1, not {t}");
+                THREADS.store(t, std::sync::atomic::Ordering::Relaxed);
+            }
             "--projection" => {
                 let p = match value("--projection")?.as_str() {
                     "parallel" => 1,
@@ -269,7 +279,7 @@ fn main() -> anyhow::Result<()> {
                 };
             }
             other => anyhow::bail!(
-                "unknown argument {other:?} (--frames N, --image P, --sizes A,B, --no-synth, --profile, --projection parallel|perspective)"
+                "unknown argument {other:?} (--frames N, --image P, --sizes A,B, --no-synth, --profile, --threads T, --projection parallel|perspective)"
             ),
         }
     }
