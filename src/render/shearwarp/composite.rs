@@ -5,13 +5,15 @@
 //! four voxels around `(x(u), y(v))`. Both skips of the method are taken:
 //!
 //! * **transparent voxels**: only the pixels the runs of stored voxels of the two
-//!   scanlines reach are visited;
+//!   scanlines reach are visited, and a scanline without runs is not even held;
 //! * **opaque pixels**: a pixel whose opacity reaches the Opacity Limit is linked to the
 //!   next pixel of its scanline (links followed with path compression), so later slices
-//!   pass over runs of opaque pixels in one step. When the shader has no table of samples
-//!   (many distinct classifications, see [`super::shade::Shader`]), voxels are also shaded
-//!   lazily, when a segment of pixels that are not opaque first needs them, so the voxels
-//!   hidden behind opaque pixels are never shaded; with a table, a voxel's sample is a copy.
+//!   pass over runs of opaque pixels in one step. A held scanline is only its voxels'
+//!   classification numbers ([`Row`]); with a table of samples (few distinct
+//!   classifications, see [`super::shade::Shader`]) a pixel looks its taps up as it is
+//!   composited, and without one voxels are shaded lazily, when a segment of pixels that
+//!   are not opaque first needs them: either way the voxels hidden behind opaque pixels
+//!   cost nothing but their number.
 //!
 //! A slice mapped onto the intermediate image at one pixel per voxel (parallel projection,
 //! [`SliceMap::scale`] 1) has the same pair of bilinear weights at every pixel: its
@@ -27,7 +29,7 @@
 
 #[cfg(doc)]
 use super::encode::EncodedVoxel;
-use super::encode::Encoding;
+use super::encode::{Class, Encoding};
 use super::factor::{Factorization, SliceMap};
 use super::shade::Shader;
 use crate::render::ScreenRect;
@@ -49,6 +51,9 @@ pub(crate) struct Intermediate {
     /// The intermediate pixels that took a sample lie within this rectangle (`x` along
     /// `u`, `y` along `v`); `None` if none did. All others are transparent black.
     pub drawn: Option<ScreenRect>,
+    /// Per intermediate row `v`, the pixels `x0 .. x1` (along `u`) within which those that
+    /// took a sample lie (`x0 == x1`: none did).
+    pub spans: Vec<(u32, u32)>,
     /// The pass's counters.
     pub counts: Counts,
     /// `abort` stopped the pass.
@@ -69,9 +74,12 @@ pub(crate) struct Counts {
 }
 
 /// One voxel scanline of a slice: slot `1 + i` holds voxel `i` (slots 0 and `n_a + 1` are
-/// padding, always transparent). Its samples are copied in when it is held if the shader
-/// has them in a table (a copy costs less than deciding which are needed), else computed
-/// lazily, for the slots the pixels that are not opaque need ([`Row::ensure`]).
+/// padding, always transparent) as its slot value, `1 +` its classification (0 for a
+/// transparent voxel). With a table of samples ([`Shader::table`]) the slot values are
+/// all a pixel needs: its taps are looked up in the table as it is composited, so the
+/// voxels hidden behind opaque pixels cost only their slot value. Without one, samples are
+/// computed lazily into `data`, for the slots the pixels that are not opaque need
+/// ([`Row::ensure`]).
 struct Row {
     /// Which scanline it holds: `(slice position, scanline)`; `None` when none.
     tag: Option<(usize, usize)>,
@@ -80,14 +88,15 @@ struct Row {
     /// Per slot, `1 +` its voxel's classification ([`EncodedVoxel::class`]); 0 for a
     /// transparent voxel.
     slot: Vec<u32>,
-    /// Per slot, the `epoch` in which `data` was filled for it.
+    /// Per slot, the `epoch` in which `data` was filled for it (no table).
     shaded: Vec<u32>,
-    /// Per slot, the premultiplied sample of its voxel (valid where `shaded == epoch`).
+    /// Per slot, the premultiplied sample of its voxel (valid where `shaded == epoch`; no
+    /// table).
     data: Vec<[f32; 4]>,
     /// Changes with every scanline held, so that stale samples are looked up again.
     epoch: u32,
-    /// The samples were copied in when the scanline was held (`data` is valid throughout).
-    eager: bool,
+    /// The slots [`Row::ensure`] is shading, with their classifications.
+    pending: Vec<(u32, Class)>,
 }
 
 impl Row {
@@ -99,80 +108,126 @@ impl Row {
             shaded: vec![0; na + 2],
             data: vec![[0.0; 4]; na + 2],
             epoch: 0,
-            eager: false,
+            pending: Vec::with_capacity(na + 2),
         }
     }
 
-    /// Makes the row hold scanline `j` of slice `k`: its samples copied in if `shader`
-    /// has a table (returns how many), else none looked up yet (returns 0).
+    /// Makes the row hold scanline `j` of slice `k`; returns how many stored voxels it
+    /// holds. With `classes` (shading without a table), their classifications are fetched
+    /// towards the cache for [`Row::ensure`]: many distinct ones do not fit in it, and the
+    /// compositing of the scanline soon needs them.
     fn hold(
         &mut self,
         enc: &Encoding,
-        shader: &Shader,
         k: usize,
         j: usize,
         tag: (usize, usize),
+        classes: Option<&[Class]>,
     ) -> u64 {
-        let table = shader.table();
-        let eager = table.is_some();
         for &(s, e) in &self.runs {
-            let r = s as usize + 1..e as usize + 1;
-            if self.eager {
-                self.data[r].fill([0.0; 4]);
-            } else {
-                self.slot[r].fill(0);
-            }
+            self.slot[s as usize + 1..e as usize + 1].fill(0);
         }
         self.runs.clear();
         self.tag = Some(tag);
         self.epoch += 1;
-        self.eager = eager;
         let (spans, voxels) = enc.scanline(k, j);
         let mut at = 0usize;
         for s in spans {
             let (s0, n) = (s.start as usize, s.len as usize);
             let voxels = &voxels[at..at + n];
-            if let Some(table) = table {
-                for (o, v) in self.data[s0 + 1..s0 + 1 + n].iter_mut().zip(voxels) {
-                    *o = table[v.class as usize];
-                }
-            } else {
-                for (o, v) in self.slot[s0 + 1..s0 + 1 + n].iter_mut().zip(voxels) {
-                    *o = v.class + 1;
-                }
+            for (o, v) in self.slot[s0 + 1..s0 + 1 + n].iter_mut().zip(voxels) {
+                *o = v.class + 1;
             }
             at += n;
             self.runs.push((s0 as u32, (s0 + n) as u32));
         }
-        if eager {
-            at as u64
-        } else {
-            0
-        }
-    }
-
-    /// Looks up the samples of slots `lo ..= hi` not looked up yet (none when they were
-    /// copied in); returns how many stored voxels it looked up.
-    #[inline(always)]
-    fn ensure(&mut self, shader: &Shader, lo: usize, hi: usize) -> u64 {
-        if self.eager {
-            return 0;
-        }
-        let mut n = 0;
-        let epoch = self.epoch;
-        for s in lo..=hi {
-            if self.shaded[s] != epoch {
-                self.shaded[s] = epoch;
-                let v = self.slot[s];
-                self.data[s] = if v == 0 {
-                    [0.0; 4]
-                } else {
-                    n += 1;
-                    shader.sample(v - 1)
-                };
+        #[cfg(target_arch = "x86_64")]
+        if let Some(classes) = classes {
+            use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+            for v in voxels {
+                if let Some(c) = classes.get(v.class as usize) {
+                    // SAFETY: prefetching reads nothing; the address is within `classes`.
+                    unsafe { _mm_prefetch::<_MM_HINT_T0>((c as *const Class).cast()) };
+                }
             }
         }
-        n
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = classes;
+        at as u64
+    }
+
+    /// Computes the samples of slots `lo ..= hi` not computed yet (no table); returns how
+    /// many stored voxels it shaded.
+    #[inline(always)]
+    fn ensure(&mut self, shader: &Shader, lo: usize, hi: usize) -> u64 {
+        let epoch = self.epoch;
+        let Row {
+            slot,
+            shaded,
+            data,
+            pending,
+            ..
+        } = self;
+        // First the classifications (independent loads, which the processor overlaps: a
+        // table of many classifications misses the cache), then their shading.
+        pending.clear();
+        for s in lo..=hi {
+            if shaded[s] != epoch {
+                shaded[s] = epoch;
+                match slot[s] {
+                    0 => data[s] = [0.0; 4],
+                    v => pending.push((s as u32, shader.class(v - 1))),
+                }
+            }
+        }
+        for (s, c) in pending.iter() {
+            data[*s as usize] = shader.shade(c);
+        }
+        pending.len() as u64
+    }
+}
+
+/// Where the samples of a voxel scanline's slots come from while a segment is composited.
+trait Taps: Copy {
+    /// The slots `i0 .. i0 + n` alone (slot `i0` becomes slot 0).
+    fn window(self, i0: usize, n: usize) -> Self;
+    /// The premultiplied sample of slot `i`.
+    fn at(self, i: usize) -> Vec4;
+}
+
+/// Samples computed into the scanline ([`Row::data`]).
+#[derive(Copy, Clone)]
+struct Computed<'a>(&'a [[f32; 4]]);
+
+impl Taps for Computed<'_> {
+    #[inline(always)]
+    fn window(self, i0: usize, n: usize) -> Self {
+        Computed(&self.0[i0..i0 + n])
+    }
+    #[inline(always)]
+    fn at(self, i: usize) -> Vec4 {
+        Vec4::from_array(self.0[i])
+    }
+}
+
+/// Slot values looked up in the shader's table of samples ([`Shader::table`]).
+#[derive(Copy, Clone)]
+struct Looked<'a> {
+    slot: &'a [u32],
+    table: &'a [[f32; 4]],
+}
+
+impl Taps for Looked<'_> {
+    #[inline(always)]
+    fn window(self, i0: usize, n: usize) -> Self {
+        Looked {
+            slot: &self.slot[i0..i0 + n],
+            table: self.table,
+        }
+    }
+    #[inline(always)]
+    fn at(self, i: usize) -> Vec4 {
+        Vec4::from_array(self.table[self.slot[i] as usize])
     }
 }
 
@@ -211,6 +266,7 @@ pub(crate) fn composite(
         return Intermediate {
             pixels,
             drawn: None,
+            spans: vec![(0, 0); h],
             counts: Counts::default(),
             aborted: false,
         };
@@ -220,10 +276,12 @@ pub(crate) fn composite(
     let band = h
         .div_ceil(BANDS_PER_THREAD * rayon::current_num_threads())
         .max(BAND_ROWS);
+    let mut spans = vec![(0u32, 0u32); h];
     let (counts, drawn) = pixels
         .par_chunks_mut(band * w)
+        .zip(spans.par_chunks_mut(band))
         .enumerate()
-        .map(|(b, px)| {
+        .map(|(b, (px, sp))| {
             if abort.load(Ordering::Relaxed) {
                 aborted.store(true, Ordering::Relaxed);
                 return (Counts::default(), None);
@@ -233,9 +291,9 @@ pub(crate) fn composite(
             if v3 {
                 // SAFETY: the processor has the instructions `composite_band_v3` is
                 // compiled for.
-                return unsafe { composite_band_v3(enc, f, shader, limit, b * band, px) };
+                return unsafe { composite_band_v3(enc, f, shader, limit, b * band, px, sp) };
             }
-            composite_band(enc, f, shader, limit, b * band, px)
+            composite_band(enc, f, shader, limit, b * band, px, sp)
         })
         .reduce(
             || (Counts::default(), None),
@@ -254,6 +312,7 @@ pub(crate) fn composite(
     Intermediate {
         pixels,
         drawn,
+        spans,
         counts,
         aborted: aborted.load(Ordering::Relaxed),
     }
@@ -274,8 +333,9 @@ unsafe fn composite_band_v3(
     opacity_limit: f32,
     v0: usize,
     px: &mut [[f32; 4]],
+    spans: &mut [(u32, u32)],
 ) -> (Counts, Option<ScreenRect>) {
-    composite_band(enc, f, shader, opacity_limit, v0, px)
+    composite_band(enc, f, shader, opacity_limit, v0, px, spans)
 }
 
 /// What the pixels of one intermediate scanline need to composite one slice.
@@ -315,16 +375,72 @@ impl Line<'_> {
     }
 }
 
+/// The voxel scanlines a scanline's samples blend: two (`1 − wy`, `wy`), or one where the
+/// scanline lies on a voxel scanline (`wy` 0: its weight is 1 and the other's 0, and the
+/// blend of one gives the same bits as that of two with those weights, the samples being
+/// finite and not negative).
+trait Scan: Copy {
+    /// The taps of one slot in every scanline blended.
+    type At: Copy;
+    /// The slots `i0 .. i0 + n` alone.
+    fn window(self, i0: usize, n: usize) -> Self;
+    /// The taps of slot `i`.
+    fn load(self, i: usize) -> Self::At;
+    /// The sample between taps `t0` (left) and `t1` (right) with horizontal weights `ux`
+    /// (left) and `vx` (right).
+    fn blend(l: &Line, t0: Self::At, t1: Self::At, ux: Vec4, vx: Vec4) -> Vec4;
+}
+
+/// One voxel scanline (`wy` 0).
+#[derive(Copy, Clone)]
+struct One<T>(T);
+
+impl<T: Taps> Scan for One<T> {
+    type At = Vec4;
+    #[inline(always)]
+    fn window(self, i0: usize, n: usize) -> Self {
+        One(self.0.window(i0, n))
+    }
+    #[inline(always)]
+    fn load(self, i: usize) -> Vec4 {
+        self.0.at(i)
+    }
+    #[inline(always)]
+    fn blend(_: &Line, t0: Vec4, t1: Vec4, ux: Vec4, vx: Vec4) -> Vec4 {
+        ux * t0 + vx * t1
+    }
+}
+
+/// Two voxel scanlines.
+#[derive(Copy, Clone)]
+struct Two<T>(T, T);
+
+impl<T: Taps> Scan for Two<T> {
+    type At = (Vec4, Vec4);
+    #[inline(always)]
+    fn window(self, i0: usize, n: usize) -> Self {
+        Two(self.0.window(i0, n), self.1.window(i0, n))
+    }
+    #[inline(always)]
+    fn load(self, i: usize) -> (Vec4, Vec4) {
+        (self.0.at(i), self.1.at(i))
+    }
+    #[inline(always)]
+    fn blend(l: &Line, t0: (Vec4, Vec4), t1: (Vec4, Vec4), ux: Vec4, vx: Vec4) -> Vec4 {
+        // Four channels at once, each the same arithmetic as one at a time.
+        l.w0 * (ux * t0.0 + vx * t1.0) + l.w1 * (ux * t0.1 + vx * t1.1)
+    }
+}
+
 /// Composites pixels `a .. b` (none of them opaque when the segment began) of one
-/// scanline with the samples of the voxel rows `ra` and `rb`, already shaded where the
-/// segment's taps fall; returns the samples taken.
+/// scanline with the taps of `sc` (computed where the segment's taps fall); returns the
+/// samples taken.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn composite_segment(
+fn composite_segment<S: Scan>(
     f: &Factorization,
     l: &Line,
-    da: &[[f32; 4]],
-    db: &[[f32; 4]],
+    sc: S,
     out: &mut [[f32; 4]],
     links: &mut [u32],
     opacity_limit: f32,
@@ -341,18 +457,18 @@ fn composite_segment(
         let d = ((l.na as f32 - 1.0 - l.xb).floor() + 1.0).clamp(c as f32, b as f32) as usize;
         let c = c.min(d);
         if c < d {
-            // The same arithmetic as `take`, over slices walked together (no bounds tests).
+            // The same arithmetic as `take`, over slices walked together (no bounds
+            // tests), each pixel's right tap the next one's left.
             let i0 = (c as isize + off.1 + 1) as usize;
             let n = d - c;
-            let (ra, rb) = (&da[i0..i0 + n + 1], &db[i0..i0 + n + 1]);
+            let sc = sc.window(i0, n + 1);
             let (vx, ux) = (Vec4::splat(wx), Vec4::splat(1.0 - wx));
-            let (w0, w1) = (l.w0, l.w1);
+            let mut t0 = sc.load(0);
             let pixels = out[c..d].iter_mut().zip(links[c..d].iter_mut());
-            let taps = ra.windows(2).zip(rb.windows(2));
-            for (u, ((o, link), (ta, tb))) in (c..d).zip(pixels.zip(taps)) {
-                let (a0, a1) = (Vec4::from_array(ta[0]), Vec4::from_array(ta[1]));
-                let (b0, b1) = (Vec4::from_array(tb[0]), Vec4::from_array(tb[1]));
-                let smp = w0 * (ux * a0 + vx * a1) + w1 * (ux * b0 + vx * b1);
+            for (k, (o, link)) in pixels.enumerate() {
+                let t1 = sc.load(k + 1);
+                let smp = S::blend(l, t0, t1, ux, vx);
+                t0 = t1;
                 // Without a branch on the sample: a transparent sample is all zeros (its
                 // colour is premultiplied), and adding it leaves the pixel's bits as they
                 // are; a pixel that took none is never made opaque.
@@ -362,8 +478,33 @@ fn composite_segment(
                 *o = acc.to_array();
                 samples += taken as u64;
                 if taken & (255.0 * acc.w + 0.5 >= opacity_limit) {
-                    *link = u as u32 + 1;
+                    *link = (c + k) as u32 + 1;
                 }
+            }
+        }
+        (c, d)
+    } else if !l.s.clipped {
+        // Any other scale: the interior pixels (`x` within `[0, na − 1]`, a pixel's margin
+        // each side, the edges left to `take`) with `take`'s arithmetic, without its bounds
+        // tests nor a branch on the sample.
+        let lo = (-l.xb / l.inv).ceil() + 1.0;
+        let hi = ((l.na as f32 - 1.0 - l.xb) / l.inv).floor();
+        let c = lo.clamp(a as f32, b as f32) as usize;
+        let d = hi.clamp(c as f32, b as f32) as usize;
+        for u in c..d {
+            let x = u as f32 * l.inv + l.xb;
+            // `x > 0`: truncation is its floor.
+            let xt = x as i32 as usize;
+            let wx = x - xt as f32;
+            let (vx, ux) = (Vec4::splat(wx), Vec4::splat(1.0 - wx));
+            let smp = S::blend(l, sc.load(xt + 1), sc.load(xt + 2), ux, vx);
+            let taken = smp.w > 0.0;
+            let acc = Vec4::from_array(out[u]);
+            let acc = acc + Vec4::splat(1.0 - acc.w) * smp;
+            out[u] = acc.to_array();
+            samples += taken as u64;
+            if taken & (255.0 * acc.w + 0.5 >= opacity_limit) {
+                links[u] = u as u32 + 1;
             }
         }
         (c, d)
@@ -371,15 +512,8 @@ fn composite_segment(
         (a, a)
     };
     let mut take = |u: usize, i: usize, wx: f32, x: f32| {
-        let (a0, a1, b0, b1) = (
-            Vec4::from_array(da[i]),
-            Vec4::from_array(da[i + 1]),
-            Vec4::from_array(db[i]),
-            Vec4::from_array(db[i + 1]),
-        );
-        // Four channels at once, each the same arithmetic as one at a time.
         let (vx, ux) = (Vec4::splat(wx), Vec4::splat(1.0 - wx));
-        let smp = l.w0 * (ux * a0 + vx * a1) + l.w1 * (ux * b0 + vx * b1);
+        let smp = S::blend(l, sc.load(i), sc.load(i + 1), ux, vx);
         let keep = smp.w > 0.0
             && (!l.s.clipped || f.in_range(f.distance(Vec3::new(x + 0.5, l.y + 0.5, l.z))));
         if keep {
@@ -402,7 +536,8 @@ fn composite_segment(
 }
 
 /// Composites scanlines `v0 ..` (as many as `px` holds) through all slices; returns the
-/// counters and the rectangle of the pixels that took a sample.
+/// counters and the rectangle of the pixels that took a sample, and writes each
+/// scanline's span of them into `row_spans` (see [`Intermediate::spans`]).
 #[inline(always)]
 fn composite_band(
     enc: &Encoding,
@@ -411,15 +546,20 @@ fn composite_band(
     opacity_limit: f32,
     v0: usize,
     px: &mut [[f32; 4]],
+    row_spans: &mut [(u32, u32)],
 ) -> (Counts, Option<ScreenRect>) {
     let w = f.width;
     let rows = px.len() / w;
     let [na, nb, _] = f.n;
-    let mut next: Vec<u32> = (0..rows).flat_map(|_| 0..=w as u32).collect();
+    let mut next: Vec<u32> = Vec::with_capacity(rows * (w + 1));
+    for _ in 0..rows {
+        next.extend(0..=w as u32);
+    }
     let mut bufs = [Row::new(na), Row::new(na)];
-    let eager = shader.table().is_some();
+    let table = shader.table();
     // The taps of a voxel scanline outside the slice.
     let zero = vec![[0.0f32; 4]; na + 2];
+    let zero_slots = vec![0u32; na + 2];
     let mut spans: Vec<(usize, usize)> = Vec::new();
     let mut counts = Counts::default();
     for (si, s) in f.slices.iter().enumerate() {
@@ -452,6 +592,7 @@ fn composite_band(
             // At a whole-voxel offset (`wy` 0: a view along an axis) the second has no
             // weight and is left out: its zero weight would add exact zeros.
             let js = [j0, if wy > 0.0 { j0 + 1 } else { -1 }];
+            let single = js[1] < 0;
             let mut pick = [2usize; 2];
             for (m, j) in js.into_iter().enumerate() {
                 if j < 0 || j >= nb as isize {
@@ -463,13 +604,17 @@ fn composite_band(
                 }
             }
             for (m, j) in js.into_iter().enumerate() {
-                if pick[m] != 2 || j < 0 || j >= nb as isize {
+                // (An empty scanline is not held: its taps are the transparent ones.)
+                if pick[m] != 2 || j < 0 || j >= nb as isize || !enc.holds_runs(s.k, j as usize) {
                     continue;
                 }
                 let other = pick[1 - m];
                 let b = if other == 0 { 1 } else { 0 };
-                counts.voxels_shaded +=
-                    bufs[b].hold(enc, shader, s.k, j as usize, (si, j as usize));
+                let classes = table.is_none().then_some(&enc.classes[..]);
+                let held = bufs[b].hold(enc, s.k, j as usize, (si, j as usize), classes);
+                if table.is_some() {
+                    counts.voxels_shaded += held;
+                }
                 pick[m] = b;
             }
             let no_runs = |p: usize| p == 2 || bufs[p].runs.is_empty();
@@ -531,12 +676,22 @@ fn composite_band(
                 while a < hi {
                     // A segment of pixels that are not opaque.
                     let mut b = a + 1;
+                    // Eight pixels at a time while none of them is opaque (a pixel that
+                    // is not links to itself), then one at a time.
+                    while b + 8 <= hi {
+                        let own = (links[b..b + 8].iter().zip(b as u32..))
+                            .fold(true, |own, (&l, i)| own & (l == i));
+                        if !own {
+                            break;
+                        }
+                        b += 8;
+                    }
                     while b < hi && links[b] as usize == b {
                         b += 1;
                     }
                     // Its taps: from the first pixel's left one to the last pixel's right
-                    // one (the slots grow with the pixel); all of them when copied in.
-                    let (first, last) = if eager {
+                    // one (the slots grow with the pixel); all of them with a table.
+                    let (first, last) = if table.is_some() {
                         (Some((0, 0.0)), Some((na, 0.0)))
                     } else {
                         (
@@ -545,27 +700,61 @@ fn composite_band(
                         )
                     };
                     if let (Some((lo_slot, _)), Some((hi_slot, _))) = (first, last) {
-                        // One slot more on each side: the interior's constant weights may
-                        // round a pixel's taps one voxel over from `tap`'s.
-                        let (lo_slot, hi_slot) =
-                            (lo_slot.saturating_sub(1), (hi_slot + 2).min(na + 1));
-                        for p in pick {
-                            if p != 2 {
-                                counts.voxels_shaded += bufs[p].ensure(shader, lo_slot, hi_slot);
+                        let (out, links) = (&mut *out, &mut *links);
+                        let limit = opacity_limit;
+                        counts.samples += match table {
+                            Some(table) => {
+                                let looked = |p: usize| Looked {
+                                    slot: if p == 2 { &zero_slots } else { &bufs[p].slot },
+                                    table,
+                                };
+                                let (ta, tb) = (looked(pick[0]), looked(pick[1]));
+                                if single {
+                                    composite_segment(f, &line, One(ta), out, links, limit, a, b)
+                                } else {
+                                    composite_segment(
+                                        f,
+                                        &line,
+                                        Two(ta, tb),
+                                        out,
+                                        links,
+                                        limit,
+                                        a,
+                                        b,
+                                    )
+                                }
                             }
-                        }
-                        let data = |p: usize| if p == 2 { &zero[..] } else { &bufs[p].data[..] };
-                        counts.samples += composite_segment(
-                            f,
-                            &line,
-                            data(pick[0]),
-                            data(pick[1]),
-                            out,
-                            links,
-                            opacity_limit,
-                            a,
-                            b,
-                        );
+                            None => {
+                                // One slot more on each side: the interior's constant
+                                // weights may round a pixel's taps one voxel over from
+                                // `tap`'s.
+                                let (lo_slot, hi_slot) =
+                                    (lo_slot.saturating_sub(1), (hi_slot + 2).min(na + 1));
+                                for p in pick {
+                                    if p != 2 {
+                                        counts.voxels_shaded +=
+                                            bufs[p].ensure(shader, lo_slot, hi_slot);
+                                    }
+                                }
+                                let computed =
+                                    |p: usize| Computed(if p == 2 { &zero } else { &bufs[p].data });
+                                let (ta, tb) = (computed(pick[0]), computed(pick[1]));
+                                if single {
+                                    composite_segment(f, &line, One(ta), out, links, limit, a, b)
+                                } else {
+                                    composite_segment(
+                                        f,
+                                        &line,
+                                        Two(ta, tb),
+                                        out,
+                                        links,
+                                        limit,
+                                        a,
+                                        b,
+                                    )
+                                }
+                            }
+                        };
                     }
                     a = if b < hi { find(links, b) } else { hi };
                 }
@@ -594,6 +783,7 @@ fn composite_band(
             }
         }
         if x0 < x1 {
+            row_spans[r] = (x0 as u32, x1 as u32);
             let row = ScreenRect {
                 x0,
                 y0: v0 + r,

@@ -191,6 +191,13 @@ impl Encoding {
         (&self.spans[a..b], &self.voxels[c..d])
     }
 
+    /// Whether scanline `j` of slice `k` holds a run.
+    #[inline]
+    pub(crate) fn holds_runs(&self, k: usize, j: usize) -> bool {
+        let s = k * self.n[1] + j;
+        self.span_at[s] != self.span_at[s + 1]
+    }
+
     /// Bytes held: voxels, runs, the scanline offsets and the gradients.
     pub(crate) fn bytes(&self) -> usize {
         std::mem::size_of_val(&self.voxels[..])

@@ -150,7 +150,7 @@ impl ShearWarp {
         })?;
         let mut image = Image::new(view.width, view.height);
         if f.slices.is_empty() || f.width == 0 {
-            let rect = warp::warp(&f, &[], None, &mut image);
+            let rect = warp::warp(&f, &[], None, &[], &mut image);
             return Ok(RenderOutput {
                 image,
                 rect,
@@ -162,7 +162,7 @@ impl ShearWarp {
         let shader = shader(view, settings, spacing, f.step_len, &enc);
         let inter = composite::composite(&enc, &f, &shader, settings.quality.opacity_limit, abort);
         let (counts, aborted) = (inter.counts, inter.aborted);
-        let rect = warp::warp(&f, &inter.pixels, inter.drawn, &mut image);
+        let rect = warp::warp(&f, &inter.pixels, inter.drawn, &inter.spans, &mut image);
         Ok(RenderOutput {
             image,
             rect,

@@ -26,8 +26,9 @@ pub(crate) enum Lighting {
 /// encoding over one slice step, either computed for all of them up front (when they are
 /// few against the voxels that hold them) or for each voxel as it is needed.
 pub(crate) struct Shader<'e> {
-    /// Per classification ([`Encoding::classes`](super::encode::Encoding::classes)), its
-    /// sample; empty when samples are computed as needed.
+    /// Per slot value — 0 for a transparent voxel, `1 + c` for classification `c`
+    /// ([`Encoding::classes`](super::encode::Encoding::classes)) — its sample; empty when
+    /// samples are computed as needed.
     samples: Vec<[f32; 4]>,
     /// What computing a sample needs.
     lighting: Lighting,
@@ -75,29 +76,31 @@ impl<'e> Shader<'e> {
             classes,
         };
         if classes.len() * TABLE_RATIO <= voxels {
-            shader.samples = classes.par_iter().map(|c| shader.shade(c)).collect();
+            let mut samples = Vec::with_capacity(classes.len() + 1);
+            samples.push([0.0; 4]);
+            samples.par_extend(classes.par_iter().map(|c| shader.shade(c)));
+            shader.samples = samples;
         }
         shader
     }
 
-    /// The samples of all classifications, indexed by classification, when they were
-    /// computed up front.
+    /// The samples of all classifications when they were computed up front, indexed by
+    /// slot value: entry 0 is the transparent sample (all zeros), entry `1 + c` the sample
+    /// of classification `c`.
     #[inline(always)]
     pub(crate) fn table(&self) -> Option<&[[f32; 4]]> {
         (!self.samples.is_empty()).then_some(&self.samples[..])
     }
 
-    /// The sample of classification `class`.
+    /// Classification `class`.
     #[inline(always)]
-    pub(crate) fn sample(&self, class: u32) -> [f32; 4] {
-        match self.samples.get(class as usize) {
-            Some(s) => *s,
-            None => self.shade(&self.classes[class as usize]),
-        }
+    pub(crate) fn class(&self, class: u32) -> Class {
+        self.classes[class as usize]
     }
 
+    /// The sample of a voxel of classification `c`.
     #[inline(always)]
-    fn shade(&self, c: &Class) -> [f32; 4] {
+    pub(crate) fn shade(&self, c: &Class) -> [f32; 4] {
         shade(
             &self.lighting,
             self.specular,

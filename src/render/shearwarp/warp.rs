@@ -26,13 +26,16 @@ pub(crate) fn floor(x: f32) -> (f32, isize) {
 
 /// Writes the final `rays.width × rays.height` image (premultiplied, row 0 at the top)
 /// from the intermediate image `inter` of `f`, whose pixels outside `drawn` (intermediate
-/// pixel coordinates; `None`: all) are transparent black; returns the rectangle of the
-/// pixels it drew (not transparent black), or `None` if none: everything outside it is
-/// clear. Only the final pixels whose taps can reach `drawn` are resampled.
+/// pixel coordinates; `None`: all) and outside each row's span of `spans` (one per
+/// intermediate row, as [`Intermediate::spans`](super::composite::Intermediate::spans); empty:
+/// no spans known) are transparent black; returns the rectangle of the pixels it drew (not
+/// transparent black), or `None` if none: everything outside it is clear. Only the final
+/// pixels whose taps can reach drawn pixels are resampled.
 pub(crate) fn warp(
     f: &Factorization,
     inter: &[[f32; 4]],
     drawn: Option<ScreenRect>,
+    spans: &[(u32, u32)],
     out: &mut Image,
 ) -> Option<ScreenRect> {
     let (w, h) = (out.width, out.height);
@@ -45,9 +48,9 @@ pub(crate) fn warp(
             #[cfg(target_arch = "x86_64")]
             if v3 {
                 // SAFETY: the processor has the instructions `row_v3` is compiled for.
-                return unsafe { row_v3(f, inter, drawn, y, h, line) };
+                return unsafe { row_v3(f, inter, drawn, spans, y, h, line) };
             }
-            row(f, inter, drawn, y, h, line)
+            row(f, inter, drawn, spans, y, h, line)
         })
         .collect();
     let mut rect: Option<ScreenRect> = None;
@@ -76,21 +79,23 @@ unsafe fn row_v3(
     f: &Factorization,
     inter: &[[f32; 4]],
     drawn: Option<ScreenRect>,
+    spans: &[(u32, u32)],
     y: usize,
     h: usize,
     line: &mut [Rgba8],
 ) -> Option<(usize, usize)> {
-    row(f, inter, drawn, y, h, line)
+    row(f, inter, drawn, spans, y, h, line)
 }
 
 /// Row `y` (0 at the top) of the final `line.len() × h` image, `line`, from the
-/// intermediate image `inter` of `f`, transparent outside `drawn`; returns the columns
-/// `[x0, x1)` it drew (not transparent black), if any.
+/// intermediate image `inter` of `f`, transparent outside `drawn` and `spans` (see
+/// [`warp`]); returns the columns `[x0, x1)` it drew (not transparent black), if any.
 #[inline(always)]
 fn row(
     f: &Factorization,
     inter: &[[f32; 4]],
     drawn: Option<ScreenRect>,
+    spans: &[(u32, u32)],
     y: usize,
     h: usize,
     line: &mut [Rgba8],
@@ -112,7 +117,7 @@ fn row(
     line.fill(Rgba8::CLEAR);
     let drawn = drawn.filter(|_| !inter.is_empty())?;
     // The taps that can be other than transparent: pixels `rx0 .. rx1`, `ry0 .. ry1`.
-    let (rx0, rx1) = (drawn.x0 as f32, drawn.x1.min(f.width) as f32);
+    let (mut rx0, mut rx1) = (drawn.x0 as f32, drawn.x1.min(f.width) as f32);
     let (ry0, ry1) = (drawn.y0 as f32, drawn.y1.min(f.height) as f32);
     // In parallel projection the row's points on the base plane are affine in the
     // column: only the columns that land on the intermediate image are visited,
@@ -146,6 +151,27 @@ fn row(
         }
         x0 = lo.clamp(0.0, w as f32) as usize;
         x1 = hi.clamp(0.0, w as f32) as usize;
+        // Narrower still: the drawn columns of the intermediate rows this row's taps fall in.
+        if x0 < x1 {
+            let (va, vb) = (v + dv * x0 as f32, v + dv * (x1 - 1) as f32);
+            match drawn_columns(spans, va, vb) {
+                Some(None) => x1 = x0,
+                Some(Some((c0, c1))) => {
+                    (rx0, rx1) = (rx0.max(c0), rx1.min(c1));
+                    if du.abs() < 1e-12 {
+                        if !(u > rx0 - 0.5 && u < rx1 + 0.5) {
+                            x1 = x0;
+                        }
+                    } else {
+                        let (a, b) = ((rx0 - 0.5 - u) / du, (rx1 + 0.5 - u) / du);
+                        let lo = (a.min(b).floor() - 1.0).clamp(0.0, w as f32) as usize;
+                        let hi = (a.max(b).ceil() + 1.0).clamp(0.0, w as f32) as usize;
+                        (x0, x1) = (x0.max(lo), x1.min(hi).max(x0.max(lo)));
+                    }
+                }
+                None => {}
+            }
+        }
         let (mut ilo, mut ihi) = (x0 as f32, x1 as f32);
         for (p, dp, n) in [(u, du, iw as f32), (v, dv, ih as f32)] {
             // 0.5 ≤ p + x·dp < n − 0.5
@@ -168,6 +194,25 @@ fn row(
         // Perspective: the same restriction, from the row's projective map.
         if let Some((lo, hi)) = projective_columns(f, o0, d0, dd, w, [rx0, rx1, ry0, ry1]) {
             (x0, x1) = (lo, hi);
+            // Narrower still, as in parallel projection: the row's base-plane points are
+            // monotonic between its ends.
+            if x0 < x1 {
+                let at = |x: usize| f.to_intermediate(o0, d0 + dd * x as f32).map(|p| p.1);
+                if let (Some(va), Some(vb)) = (at(x0), at(x1 - 1)) {
+                    match drawn_columns(spans, va, vb) {
+                        Some(None) => x1 = x0,
+                        Some(Some((c0, c1))) => {
+                            (rx0, rx1) = (rx0.max(c0), rx1.min(c1));
+                            if let Some((lo, hi)) =
+                                projective_columns(f, o0, d0, dd, w, [rx0, rx1, ry0, ry1])
+                            {
+                                (x0, x1) = (x0.max(lo), x1.min(hi).max(x0.max(lo)));
+                            }
+                        }
+                        None => {}
+                    }
+                }
+            }
         }
     }
     // The columns drawn: `span_lo .. span_hi` (none while `span_lo == usize::MAX`).
@@ -298,6 +343,29 @@ fn projective_columns(
     let x0 = (lo.floor() - 2.0).clamp(0.0, w as f32) as usize;
     let x1 = (hi.ceil() + 3.0).clamp(0.0, w as f32) as usize;
     Some((x0, x1.max(x0)))
+}
+
+/// The columns (intermediate pixels along `u`) `c0 .. c1` holding every drawn pixel of the
+/// intermediate rows that a final row's taps can fall in, when its points on the base plane
+/// have `v` between `va` and `vb` (either order; a row's margin each side for rounding):
+/// `Some(None)` when none of those rows holds a drawn pixel, `None` when no spans are known
+/// or `va`, `vb` are not finite (no narrowing).
+fn drawn_columns(spans: &[(u32, u32)], va: f32, vb: f32) -> Option<Option<(f32, f32)>> {
+    if spans.is_empty() || !va.is_finite() || !vb.is_finite() {
+        return None;
+    }
+    // A pixel at `v` takes rows `⌊v − ½⌋` and the one after.
+    let (lo, hi) = (va.min(vb) - 0.5, va.max(vb) - 0.5);
+    let n = spans.len() as f32;
+    let r0 = (lo.floor() - 1.0).clamp(0.0, n) as usize;
+    let r1 = (hi.floor() + 3.0).clamp(0.0, n) as usize;
+    let mut cols: Option<(u32, u32)> = None;
+    for &(a, b) in &spans[r0.min(r1)..r1] {
+        if a < b {
+            cols = Some(cols.map_or((a, b), |(c, d)| (c.min(a), d.max(b))));
+        }
+    }
+    Some(cols.map(|(a, b)| (a as f32, b as f32)))
 }
 
 /// The bilinear blend of taps `[(0, 0), (1, 0), (0, 1), (1, 1)]` at weights `wu` (along
