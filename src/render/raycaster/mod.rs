@@ -45,7 +45,7 @@ use super::light::{fast_bin, FastLight, Light};
 use super::settings::{
     AccuracyRule, FastLightCache, MipmapBlend, RenderSettings, TrilinearCorners, View,
 };
-use super::traverse::{Pyramid, WalkStack, Walker};
+use super::traverse::{AxisTables, Pyramid, WalkStack, Walker};
 use crate::camera::{CameraError, PixelRays};
 use crate::color::{b2f, clamp01, min1, trn8, Rgba8};
 use crate::image::Image;
@@ -209,6 +209,9 @@ pub struct RayCaster {
     cache: Option<(FastKey, Arc<FastLight>)>,
     /// The geometric primitives drawn with the volume ([`RayCaster::set_primitives`]).
     primitives: Arc<Primitives>,
+    /// The last render's pyramid axis tables, used again while the sample volume's levels
+    /// keep their shapes (a tree's piece renders each frame in many bands of rows).
+    axis_tables: Option<Arc<AxisTables>>,
 }
 
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -496,7 +499,7 @@ impl RayCaster {
             opts.specular,
         );
         let tracer = Tracer {
-            pyr: Pyramid::new(sv),
+            pyr: Pyramid::with_tables(sv, &mut self.axis_tables),
             sv,
             rays,
             to_object,

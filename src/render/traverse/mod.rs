@@ -26,8 +26,8 @@ mod pyramid;
 #[cfg(test)]
 mod tests;
 
-pub(crate) use pyramid::Pyramid;
 use pyramid::OUTSIDE;
+pub(crate) use pyramid::{AxisTables, Pyramid};
 
 /// Levels the walker's per-level stack holds (a pyramid of up to `2^31` leaves per axis).
 const MAX_LEVELS: usize = 32;

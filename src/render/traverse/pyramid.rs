@@ -3,6 +3,7 @@
 
 use super::MAX_LEVELS;
 use crate::sample::{Cell, SampleVolume, BRICK, BRICK_SHIFT};
+use std::sync::Arc;
 
 /// One level of the pyramid as the walker sees it.
 #[derive(Copy, Clone, Debug)]
@@ -101,11 +102,50 @@ pub(super) fn table_len(dims: usize, lo: usize, extent: usize) -> usize {
     extent.max(lo + dims)
 }
 
+/// The axis tables of every level of a pyramid ([`axis_tables`]), with what they were
+/// made from: they depend only on each level's shape and place in the full lattice, so a
+/// renderer keeps them from one render to the next ([`Pyramid::with_tables`]) while
+/// those stay the same (a tree's piece renders a frame in many bands of rows, each a
+/// render of its own).
+#[derive(Debug)]
+pub(crate) struct AxisTables {
+    /// Per level: its cells per axis, bricks per axis, full-lattice origin and extended
+    /// extent (`2^ℓ`), the arguments of [`axis_tables`].
+    shapes: Vec<LevelShape>,
+    /// Per level, its tables.
+    tables: Vec<Vec<u64>>,
+}
+
+/// What a level's axis tables are made from ([`axis_tables`]'s arguments).
+type LevelShape = ([usize; 3], [usize; 3], [usize; 3], usize);
+
+impl AxisTables {
+    /// The shapes of the first `depth + 1` levels of `sv`.
+    fn shapes_of(sv: &SampleVolume, depth: usize) -> Vec<LevelShape> {
+        sv.levels
+            .iter()
+            .take(depth + 1)
+            .enumerate()
+            .map(|(l, lv)| (lv.dims(), lv.bricks(), sv.level_origin(l), 1usize << l))
+            .collect()
+    }
+
+    /// The tables of the levels `shapes`.
+    fn build(shapes: Vec<LevelShape>) -> Self {
+        let tables = shapes
+            .iter()
+            .map(|&(dims, bricks, lo, extent)| axis_tables(dims, bricks, lo, extent))
+            .collect();
+        AxisTables { shapes, tables }
+    }
+}
+
 /// The levels of a sample volume, prepared once per render.
 pub(crate) struct Pyramid<'a> {
     pub(super) levels: Vec<LevelView<'a>>,
-    /// The levels' axis tables ([`LevelView::axis`] points into them).
-    pub(super) _axis: Vec<Vec<u64>>,
+    /// The levels' axis tables ([`LevelView::axis`] points into them; shared, never
+    /// changed while a pyramid exists).
+    pub(super) _axis: Arc<AxisTables>,
     /// `L`, the leaf level.
     pub(super) depth: usize,
     /// See [`Pyramid::is_empty`].
@@ -115,15 +155,25 @@ pub(crate) struct Pyramid<'a> {
 }
 
 impl<'a> Pyramid<'a> {
+    /// The pyramid of `sv`, its axis tables made afresh.
+    #[cfg(test)]
     pub(crate) fn new(sv: &'a SampleVolume) -> Self {
+        Pyramid::with_tables(sv, &mut None)
+    }
+
+    /// The pyramid of `sv`, taking its axis tables from `cache` where they were made for
+    /// levels of the same shapes, else making them and keeping them in `cache`.
+    pub(crate) fn with_tables(sv: &'a SampleVolume, cache: &mut Option<Arc<AxisTables>>) -> Self {
         let depth = sv.depth.min(sv.levels.len().saturating_sub(1));
-        let axis: Vec<Vec<u64>> = sv
-            .levels
-            .iter()
-            .take(depth + 1)
-            .enumerate()
-            .map(|(l, lv)| axis_tables(lv.dims(), lv.bricks(), sv.level_origin(l), 1 << l))
-            .collect();
+        let shapes = AxisTables::shapes_of(sv, depth);
+        let axis = match cache {
+            Some(t) if t.shapes == shapes => t.clone(),
+            _ => {
+                let t = Arc::new(AxisTables::build(shapes));
+                *cache = Some(t.clone());
+                t
+            }
+        };
         let levels = sv
             .levels
             .iter()
@@ -135,7 +185,7 @@ impl<'a> Pyramid<'a> {
                     let lo = sv.level_origin(l);
                     let nx = table_len(lv.dims()[0], lo[0], 1 << l);
                     let ny = table_len(lv.dims()[1], lo[1], 1 << l);
-                    let t = axis[l].as_ptr();
+                    let t = axis.tables[l].as_ptr();
                     [t, t.wrapping_add(nx), t.wrapping_add(nx + ny)]
                 },
                 table: lv.table(),
