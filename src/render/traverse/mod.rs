@@ -267,10 +267,12 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
     /// `(plane − o_exit)·inv` of the face the ray leaves by, as `step_to` computes them.
     #[inline]
     fn exits_of(&self, idx: [i32; 3], size: f32) -> [f32; 3] {
-        [0, 1, 2].map(|a| {
+        let mut t = [0.0; 3];
+        for (a, ta) in t.iter_mut().enumerate() {
             let plane = (idx[a] + self.up[a]) as f32 * size;
-            (plane - self.o_exit[a]) * self.inv[a]
-        })
+            *ta = (plane - self.o_exit[a]) * self.inv[a];
+        }
+        t
     }
 
     /// Pauses the walk where the ray reaches parameter `t_stop` (world units from the
