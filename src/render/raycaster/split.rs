@@ -34,7 +34,33 @@ impl Tracer<'_> {
         d: [f32; 3],
         walk: &WalkPoint,
     ) -> Option<Claim> {
-        let (lo, hi, full) = self.brick?;
+        // Borrowed, not copied: most rays read only a few of the nine bounds.
+        let (lo, hi, full) = match &self.brick {
+            Some((lo, hi, full)) => (lo, hi, full),
+            None => return None,
+        };
+        // Where the ray enters the piece matters to a paused walk and to a piece on its
+        // own; a fresh walk in a tree is decided by its start leaf.
+        let need_in = match walk.phase {
+            WalkPhase::Ended => return None,
+            WalkPhase::Paused => true,
+            WalkPhase::Fresh => self.alone,
+        };
+        if walk.phase == WalkPhase::Fresh && !self.alone {
+            // A fresh walk that starts in another piece is turned away before the faces'
+            // parameters are computed.
+            for a in 0..3 {
+                let leaf = if d[a] >= 0.0 {
+                    floor_in::<V3>(o[a])
+                } else {
+                    -floor_in::<V3>(-o[a]) - 1.0
+                };
+                let leaf = leaf.clamp(0.0, full[a] - 1.0);
+                if !(leaf >= lo[a] && leaf < hi[a]) {
+                    return None;
+                }
+            }
+        }
         let (mut t_in, mut t_out) = (f32::NEG_INFINITY, f32::INFINITY);
         for a in 0..3 {
             if d[a] == 0.0 {
@@ -53,12 +79,15 @@ impl Tracer<'_> {
             } else {
                 (hi[a], lo[a])
             };
-            let (tn, tf) = ((near - o[a]) * inv, (far - o[a]) * inv);
-            if tn > t_in {
-                t_in = tn;
-            }
+            let tf = (far - o[a]) * inv;
             if tf < t_out {
                 t_out = tf;
+            }
+            if need_in {
+                let tn = (near - o[a]) * inv;
+                if tn > t_in {
+                    t_in = tn;
+                }
             }
         }
         match walk.phase {
@@ -72,17 +101,7 @@ impl Tracer<'_> {
                 })
             }
             WalkPhase::Fresh => {
-                for a in 0..3 {
-                    let leaf = if d[a] >= 0.0 {
-                        floor_in::<V3>(o[a])
-                    } else {
-                        -floor_in::<V3>(-o[a]) - 1.0
-                    };
-                    let leaf = leaf.clamp(0.0, full[a] - 1.0);
-                    if !(leaf >= lo[a] && leaf < hi[a]) {
-                        return None;
-                    }
-                }
+                // Its start leaf is this piece's (checked above).
                 Some(Claim {
                     resume: None,
                     start_t: None,
