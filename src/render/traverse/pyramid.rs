@@ -113,7 +113,7 @@ pub(crate) struct AxisTables {
     /// extent (`2^ℓ`), the arguments of [`axis_tables`].
     shapes: Vec<LevelShape>,
     /// Per level, its tables.
-    tables: Vec<Vec<u64>>,
+    pub(super) tables: Vec<Vec<u64>>,
 }
 
 /// What a level's axis tables are made from ([`axis_tables`]'s arguments).

@@ -120,3 +120,39 @@ fn mid_cell_start_gives_partial_length() {
     assert_eq!(v[0].0, [1, 1, 2]);
     assert!((v[0].1 - 0.75).abs() < 1e-6);
 }
+
+#[test]
+fn axis_tables_are_kept_while_the_levels_keep_their_shapes() {
+    let a = pyramid_of([6, 6, 6]);
+    let b = pyramid_of([6, 6, 6]);
+    let c = pyramid_of([9, 5, 6]);
+    let mut cache = None;
+    let first = Pyramid::with_tables(&a, &mut cache)._axis.clone();
+    // The same shapes (another volume of them): the kept tables.
+    let again = Pyramid::with_tables(&b, &mut cache)._axis.clone();
+    assert!(std::sync::Arc::ptr_eq(&first, &again));
+    // Other shapes: made afresh and kept instead, and the same as a pyramid's own.
+    let other = Pyramid::with_tables(&c, &mut cache)._axis.clone();
+    assert!(!std::sync::Arc::ptr_eq(&first, &other));
+    assert!(std::sync::Arc::ptr_eq(
+        &other,
+        cache.as_ref().expect("kept")
+    ));
+    assert_eq!(other.tables, Pyramid::new(&c)._axis.tables);
+    assert_ne!(other.tables, first.tables);
+    // A walk through the kept tables is the walk through fresh ones.
+    let pyr = Pyramid::with_tables(&c, &mut cache);
+    let mut stack = WalkStack::new();
+    let mut w = Walker::new(&pyr, [0.5, 4.5, 0.0], [0.6, -0.3, 0.74], &mut stack);
+    let mut kept = Vec::new();
+    while let Some((_, len, leaf, _)) = w.current() {
+        if leaf {
+            kept.push((w.idx, len));
+            w.advance();
+        } else {
+            w.descend();
+        }
+    }
+    assert!(!kept.is_empty());
+    assert_eq!(kept, leaves_along(&c, [0.5, 4.5, 0.0], [0.6, -0.3, 0.74]));
+}
