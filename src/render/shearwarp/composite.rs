@@ -27,10 +27,9 @@
 //! does not depend on the band it is in nor on the thread, so the image is the same bits
 //! for any thread count.
 
-#[cfg(doc)]
-use super::encode::EncodedVoxel;
-use super::encode::{Class, Encoding};
+use super::encode::Encoding;
 use super::factor::{Factorization, SliceMap};
+use super::scanline::{Computed, Looked, One, Row, Scan, Two};
 use super::shade::Shader;
 use crate::render::ScreenRect;
 use glam::{Vec3, Vec4};
@@ -71,164 +70,6 @@ pub(crate) struct Counts {
     pub voxels_shaded: u64,
     /// Samples composited into a pixel.
     pub samples: u64,
-}
-
-/// One voxel scanline of a slice: slot `1 + i` holds voxel `i` (slots 0 and `n_a + 1` are
-/// padding, always transparent) as its slot value, `1 +` its classification (0 for a
-/// transparent voxel). With a table of samples ([`Shader::table`]) the slot values are
-/// all a pixel needs: its taps are looked up in the table as it is composited, so the
-/// voxels hidden behind opaque pixels cost only their slot value. Without one, samples are
-/// computed lazily into `data`, for the slots the pixels that are not opaque need
-/// ([`Row::ensure`]).
-struct Row {
-    /// Which scanline it holds: `(slice position, scanline)`; `None` when none.
-    tag: Option<(usize, usize)>,
-    /// Its runs `[start, end)` of voxel indices.
-    runs: Vec<(u32, u32)>,
-    /// Per slot, `1 +` its voxel's classification ([`EncodedVoxel::class`]); 0 for a
-    /// transparent voxel.
-    slot: Vec<u32>,
-    /// Per slot, the `epoch` in which `data` was filled for it (no table).
-    shaded: Vec<u32>,
-    /// Per slot, the premultiplied sample of its voxel (valid where `shaded == epoch`; no
-    /// table).
-    data: Vec<[f32; 4]>,
-    /// Changes with every scanline held, so that stale samples are looked up again.
-    epoch: u32,
-    /// The slots [`Row::ensure`] is shading, with their classifications.
-    pending: Vec<(u32, Class)>,
-}
-
-impl Row {
-    fn new(na: usize) -> Self {
-        Row {
-            tag: None,
-            runs: Vec::new(),
-            slot: vec![0; na + 2],
-            shaded: vec![0; na + 2],
-            data: vec![[0.0; 4]; na + 2],
-            epoch: 0,
-            pending: Vec::with_capacity(na + 2),
-        }
-    }
-
-    /// Makes the row hold scanline `j` of slice `k`; returns how many stored voxels it
-    /// holds. With `classes` (shading without a table), their classifications are fetched
-    /// towards the cache for [`Row::ensure`]: many distinct ones do not fit in it, and the
-    /// compositing of the scanline soon needs them.
-    fn hold(
-        &mut self,
-        enc: &Encoding,
-        k: usize,
-        j: usize,
-        tag: (usize, usize),
-        classes: Option<&[Class]>,
-    ) -> u64 {
-        for &(s, e) in &self.runs {
-            self.slot[s as usize + 1..e as usize + 1].fill(0);
-        }
-        self.runs.clear();
-        self.tag = Some(tag);
-        self.epoch += 1;
-        let (spans, voxels) = enc.scanline(k, j);
-        let mut at = 0usize;
-        for s in spans {
-            let (s0, n) = (s.start as usize, s.len as usize);
-            let voxels = &voxels[at..at + n];
-            for (o, v) in self.slot[s0 + 1..s0 + 1 + n].iter_mut().zip(voxels) {
-                *o = v.class + 1;
-            }
-            at += n;
-            self.runs.push((s0 as u32, (s0 + n) as u32));
-        }
-        #[cfg(target_arch = "x86_64")]
-        if let Some(classes) = classes {
-            use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
-            for v in voxels {
-                if let Some(c) = classes.get(v.class as usize) {
-                    // SAFETY: prefetching reads nothing; the address is within `classes`.
-                    unsafe { _mm_prefetch::<_MM_HINT_T0>((c as *const Class).cast()) };
-                }
-            }
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        let _ = classes;
-        at as u64
-    }
-
-    /// Computes the samples of slots `lo ..= hi` not computed yet (no table); returns how
-    /// many stored voxels it shaded.
-    #[inline(always)]
-    fn ensure(&mut self, shader: &Shader, lo: usize, hi: usize) -> u64 {
-        let epoch = self.epoch;
-        let Row {
-            slot,
-            shaded,
-            data,
-            pending,
-            ..
-        } = self;
-        // First the classifications (independent loads, which the processor overlaps: a
-        // table of many classifications misses the cache), then their shading.
-        pending.clear();
-        for s in lo..=hi {
-            if shaded[s] != epoch {
-                shaded[s] = epoch;
-                match slot[s] {
-                    0 => data[s] = [0.0; 4],
-                    v => pending.push((s as u32, shader.class(v - 1))),
-                }
-            }
-        }
-        for (s, c) in pending.iter() {
-            data[*s as usize] = shader.shade(c);
-        }
-        pending.len() as u64
-    }
-}
-
-/// Where the samples of a voxel scanline's slots come from while a segment is composited.
-trait Taps: Copy {
-    /// The slots `i0 .. i0 + n` alone (slot `i0` becomes slot 0).
-    fn window(self, i0: usize, n: usize) -> Self;
-    /// The premultiplied sample of slot `i`.
-    fn at(self, i: usize) -> Vec4;
-}
-
-/// Samples computed into the scanline ([`Row::data`]).
-#[derive(Copy, Clone)]
-struct Computed<'a>(&'a [[f32; 4]]);
-
-impl Taps for Computed<'_> {
-    #[inline(always)]
-    fn window(self, i0: usize, n: usize) -> Self {
-        Computed(&self.0[i0..i0 + n])
-    }
-    #[inline(always)]
-    fn at(self, i: usize) -> Vec4 {
-        Vec4::from_array(self.0[i])
-    }
-}
-
-/// Slot values looked up in the shader's table of samples ([`Shader::table`]).
-#[derive(Copy, Clone)]
-struct Looked<'a> {
-    slot: &'a [u32],
-    table: &'a [[f32; 4]],
-}
-
-impl Taps for Looked<'_> {
-    #[inline(always)]
-    fn window(self, i0: usize, n: usize) -> Self {
-        Looked {
-            slot: &self.slot[i0..i0 + n],
-            table: self.table,
-        }
-    }
-    #[inline(always)]
-    fn at(self, i: usize) -> Vec4 {
-        Vec4::from_array(self.table[self.slot[i] as usize])
-    }
 }
 
 /// The first pixel at or after `u` that is not opaque (`next[u] == u`), compressing the
@@ -375,63 +216,6 @@ impl Line<'_> {
     }
 }
 
-/// The voxel scanlines a scanline's samples blend: two (`1 − wy`, `wy`), or one where the
-/// scanline lies on a voxel scanline (`wy` 0: its weight is 1 and the other's 0, and the
-/// blend of one gives the same bits as that of two with those weights, the samples being
-/// finite and not negative).
-trait Scan: Copy {
-    /// The taps of one slot in every scanline blended.
-    type At: Copy;
-    /// The slots `i0 .. i0 + n` alone.
-    fn window(self, i0: usize, n: usize) -> Self;
-    /// The taps of slot `i`.
-    fn load(self, i: usize) -> Self::At;
-    /// The sample between taps `t0` (left) and `t1` (right) with horizontal weights `ux`
-    /// (left) and `vx` (right).
-    fn blend(l: &Line, t0: Self::At, t1: Self::At, ux: Vec4, vx: Vec4) -> Vec4;
-}
-
-/// One voxel scanline (`wy` 0).
-#[derive(Copy, Clone)]
-struct One<T>(T);
-
-impl<T: Taps> Scan for One<T> {
-    type At = Vec4;
-    #[inline(always)]
-    fn window(self, i0: usize, n: usize) -> Self {
-        One(self.0.window(i0, n))
-    }
-    #[inline(always)]
-    fn load(self, i: usize) -> Vec4 {
-        self.0.at(i)
-    }
-    #[inline(always)]
-    fn blend(_: &Line, t0: Vec4, t1: Vec4, ux: Vec4, vx: Vec4) -> Vec4 {
-        ux * t0 + vx * t1
-    }
-}
-
-/// Two voxel scanlines.
-#[derive(Copy, Clone)]
-struct Two<T>(T, T);
-
-impl<T: Taps> Scan for Two<T> {
-    type At = (Vec4, Vec4);
-    #[inline(always)]
-    fn window(self, i0: usize, n: usize) -> Self {
-        Two(self.0.window(i0, n), self.1.window(i0, n))
-    }
-    #[inline(always)]
-    fn load(self, i: usize) -> (Vec4, Vec4) {
-        (self.0.at(i), self.1.at(i))
-    }
-    #[inline(always)]
-    fn blend(l: &Line, t0: (Vec4, Vec4), t1: (Vec4, Vec4), ux: Vec4, vx: Vec4) -> Vec4 {
-        // Four channels at once, each the same arithmetic as one at a time.
-        l.w0 * (ux * t0.0 + vx * t1.0) + l.w1 * (ux * t0.1 + vx * t1.1)
-    }
-}
-
 /// Composites pixels `a .. b` (none of them opaque when the segment began) of one
 /// scanline with the taps of `sc` (computed where the segment's taps fall); returns the
 /// samples taken.
@@ -467,7 +251,7 @@ fn composite_segment<S: Scan>(
             let pixels = out[c..d].iter_mut().zip(links[c..d].iter_mut());
             for (k, (o, link)) in pixels.enumerate() {
                 let t1 = sc.load(k + 1);
-                let smp = S::blend(l, t0, t1, ux, vx);
+                let smp = S::blend((l.w0, l.w1), t0, t1, ux, vx);
                 t0 = t1;
                 // Without a branch on the sample: a transparent sample is all zeros (its
                 // colour is premultiplied), and adding it leaves the pixel's bits as they
@@ -497,7 +281,7 @@ fn composite_segment<S: Scan>(
             let xt = x as i32 as usize;
             let wx = x - xt as f32;
             let (vx, ux) = (Vec4::splat(wx), Vec4::splat(1.0 - wx));
-            let smp = S::blend(l, sc.load(xt + 1), sc.load(xt + 2), ux, vx);
+            let smp = S::blend((l.w0, l.w1), sc.load(xt + 1), sc.load(xt + 2), ux, vx);
             let taken = smp.w > 0.0;
             let acc = Vec4::from_array(out[u]);
             let acc = acc + Vec4::splat(1.0 - acc.w) * smp;
@@ -513,7 +297,7 @@ fn composite_segment<S: Scan>(
     };
     let mut take = |u: usize, i: usize, wx: f32, x: f32| {
         let (vx, ux) = (Vec4::splat(wx), Vec4::splat(1.0 - wx));
-        let smp = S::blend(l, sc.load(i), sc.load(i + 1), ux, vx);
+        let smp = S::blend((l.w0, l.w1), sc.load(i), sc.load(i + 1), ux, vx);
         let keep = smp.w > 0.0
             && (!l.s.clipped || f.in_range(f.distance(Vec3::new(x + 0.5, l.y + 0.5, l.z))));
         if keep {

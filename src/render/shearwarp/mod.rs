@@ -7,6 +7,7 @@
 //!   perspective) onto the base plane and a 2-D warp to the final image;
 //! * `encode` — the run-length encoding of the voxels along one principal axis;
 //! * `shade` — lighting and the opacity correction of one slice step;
+//! * `scanline` — a voxel scanline held for compositing, and where its taps come from;
 //! * `composite` — front-to-back compositing of the slices into the intermediate image,
 //!   skipping transparent voxels and opaque pixels, in parallel bands of scanlines;
 //! * `warp` — the intermediate image resampled into the final one.
@@ -49,6 +50,7 @@
 mod composite;
 mod encode;
 mod factor;
+mod scanline;
 mod shade;
 mod warp;
 
