@@ -5,7 +5,7 @@
 
 use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
 
-/// The bins of [`FastLightCache::FirstCome`], filled in the original's order.
+/// The bins of [`FastLightCache::FirstCome`](crate::render::FastLightCache::FirstCome), filled in the original's order.
 ///
 /// The original traced one ray at a time, rows from the bottom, and each bin kept the
 /// light of the first gradient shaded into it. Without specular lighting, which cells a

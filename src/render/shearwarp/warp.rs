@@ -379,7 +379,7 @@ fn bilinear(taps: [[f32; 4]; 4], wu: f32, wv: f32) -> Vec4 {
     (Vec4::ONE - wv) * top + wv * bot
 }
 
-/// The bytes of a premultiplied pixel: [`trn8`] of each channel, the four at once where
+/// The bytes of a premultiplied pixel: [`trn8`](crate::color::trn8) of each channel, the four at once where
 /// the processor allows (clamped to `[0, 1]` with NaN → 0, times 255, truncated: the
 /// same bytes).
 #[inline(always)]
