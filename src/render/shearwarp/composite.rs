@@ -29,7 +29,7 @@
 
 use super::encode::Encoding;
 use super::factor::{Factorization, SliceMap};
-use super::scanline::{Computed, Looked, One, Row, Scan, Two};
+use super::scanline::{Computed, Looked, One, Row, Scan, Taps, Two};
 use super::shade::Shader;
 use crate::render::ScreenRect;
 use glam::{Vec3, Vec4};
@@ -213,6 +213,29 @@ impl Line<'_> {
         } else {
             None
         }
+    }
+}
+
+/// [`composite_segment`] over the taps of one voxel scanline, `ta`, when `single` (`wy` 0),
+/// else over those of two, `ta` and `tb`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn composite_taps<T: Taps>(
+    f: &Factorization,
+    l: &Line,
+    single: bool,
+    ta: T,
+    tb: T,
+    out: &mut [[f32; 4]],
+    links: &mut [u32],
+    opacity_limit: f32,
+    a: usize,
+    b: usize,
+) -> u64 {
+    if single {
+        composite_segment(f, l, One(ta), out, links, opacity_limit, a, b)
+    } else {
+        composite_segment(f, l, Two(ta, tb), out, links, opacity_limit, a, b)
     }
 }
 
@@ -493,20 +516,7 @@ fn composite_band(
                                     table,
                                 };
                                 let (ta, tb) = (looked(pick[0]), looked(pick[1]));
-                                if single {
-                                    composite_segment(f, &line, One(ta), out, links, limit, a, b)
-                                } else {
-                                    composite_segment(
-                                        f,
-                                        &line,
-                                        Two(ta, tb),
-                                        out,
-                                        links,
-                                        limit,
-                                        a,
-                                        b,
-                                    )
-                                }
+                                composite_taps(f, &line, single, ta, tb, out, links, limit, a, b)
                             }
                             None => {
                                 // One slot more on each side: the interior's constant
@@ -523,20 +533,7 @@ fn composite_band(
                                 let computed =
                                     |p: usize| Computed(if p == 2 { &zero } else { &bufs[p].data });
                                 let (ta, tb) = (computed(pick[0]), computed(pick[1]));
-                                if single {
-                                    composite_segment(f, &line, One(ta), out, links, limit, a, b)
-                                } else {
-                                    composite_segment(
-                                        f,
-                                        &line,
-                                        Two(ta, tb),
-                                        out,
-                                        links,
-                                        limit,
-                                        a,
-                                        b,
-                                    )
-                                }
+                                composite_taps(f, &line, single, ta, tb, out, links, limit, a, b)
                             }
                         };
                     }
