@@ -50,13 +50,69 @@ pub(crate) struct Intermediate {
     /// The intermediate pixels that took a sample lie within this rectangle (`x` along
     /// `u`, `y` along `v`); `None` if none did. All others are transparent black.
     pub drawn: Option<ScreenRect>,
-    /// Per intermediate row `v`, the pixels `x0 .. x1` (along `u`) within which those that
-    /// took a sample lie (`x0 == x1`: none did).
-    pub spans: Vec<(u32, u32)>,
+    /// Per intermediate row, the runs of pixels that took a sample.
+    pub runs: DrawnRuns,
     /// The pass's counters.
     pub counts: Counts,
     /// `abort` stopped the pass.
     pub aborted: bool,
+}
+
+/// Pixels that took no sample between two that did, fewer than this many, are taken into
+/// their run of [`DrawnRuns`] (a run costs the warp a few divisions; a short gap saves it
+/// less).
+const RUN_GAP: u32 = 16;
+
+/// Per intermediate row `v`, the runs `x0 .. x1` of pixels (along `u`, increasing, apart)
+/// outside which every pixel of the row took no sample, so is transparent black: the
+/// pixels that did, with gaps shorter than [`RUN_GAP`] pixels taken in.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub(crate) struct DrawnRuns {
+    /// Row `v`'s runs are `runs[at[v] .. at[v + 1]]`; empty when none are known.
+    at: Vec<u32>,
+    /// The runs, row after row.
+    runs: Vec<(u32, u32)>,
+}
+
+impl DrawnRuns {
+    /// Rows known (0: none, and then no pixel is known to be transparent).
+    #[inline]
+    pub fn rows(&self) -> usize {
+        self.at.len().saturating_sub(1)
+    }
+
+    /// The runs of row `v` (< [`DrawnRuns::rows`]).
+    #[inline]
+    pub fn row(&self, v: usize) -> &[(u32, u32)] {
+        &self.runs[self.at[v] as usize..self.at[v + 1] as usize]
+    }
+
+    /// Adds the next row, from the opacities of its pixels.
+    fn push_row(&mut self, alpha: impl Iterator<Item = f32>) {
+        if self.at.is_empty() {
+            self.at.push(0);
+        }
+        let first = *self.at.last().expect("pushed") as usize;
+        for (u, a) in (0u32..).zip(alpha) {
+            if a > 0.0 {
+                match self.runs[first..].last_mut() {
+                    Some(r) if u < r.1 + RUN_GAP => r.1 = u + 1,
+                    _ => self.runs.push((u, u + 1)),
+                }
+            }
+        }
+        self.at.push(self.runs.len() as u32);
+    }
+
+    /// Appends the rows of `other`.
+    fn append(&mut self, other: &DrawnRuns) {
+        if self.at.is_empty() {
+            self.at.push(0);
+        }
+        let base = self.runs.len() as u32;
+        self.runs.extend_from_slice(&other.runs);
+        self.at.extend(other.at.iter().skip(1).map(|a| a + base));
+    }
 }
 
 /// Counters of one compositing pass (sums over all bands; deterministic).
@@ -107,7 +163,7 @@ pub(crate) fn composite(
         return Intermediate {
             pixels,
             drawn: None,
-            spans: vec![(0, 0); h],
+            runs: DrawnRuns::default(),
             counts: Counts::default(),
             aborted: false,
         };
@@ -117,45 +173,43 @@ pub(crate) fn composite(
     let band = h
         .div_ceil(BANDS_PER_THREAD * rayon::current_num_threads())
         .max(BAND_ROWS);
-    let mut spans = vec![(0u32, 0u32); h];
-    let (counts, drawn) = pixels
+    let bands: Vec<(Counts, Option<ScreenRect>, DrawnRuns)> = pixels
         .par_chunks_mut(band * w)
-        .zip(spans.par_chunks_mut(band))
         .enumerate()
-        .map(|(b, (px, sp))| {
+        .map(|(b, px)| {
             if abort.load(Ordering::Relaxed) {
                 aborted.store(true, Ordering::Relaxed);
-                return (Counts::default(), None);
+                return (Counts::default(), None, DrawnRuns::default());
             }
             let limit = opacity_limit as f32;
             #[cfg(target_arch = "x86_64")]
             if v3 {
                 // SAFETY: the processor has the instructions `composite_band_v3` is
                 // compiled for.
-                return unsafe { composite_band_v3(enc, f, shader, limit, b * band, px, sp) };
+                return unsafe { composite_band_v3(enc, f, shader, limit, b * band, px) };
             }
-            composite_band(enc, f, shader, limit, b * band, px, sp)
+            composite_band(enc, f, shader, limit, b * band, px)
         })
-        .reduce(
-            || (Counts::default(), None),
-            |(a, ra), (b, rb)| {
-                (
-                    Counts {
-                        pixels_hit: a.pixels_hit + b.pixels_hit,
-                        pixels_terminated: a.pixels_terminated + b.pixels_terminated,
-                        voxels_shaded: a.voxels_shaded + b.voxels_shaded,
-                        samples: a.samples + b.samples,
-                    },
-                    ScreenRect::union(ra, rb),
-                )
-            },
-        );
+        .collect();
+    let (mut counts, mut drawn, mut runs) = (Counts::default(), None, DrawnRuns::default());
+    let aborted = aborted.load(Ordering::Relaxed);
+    for (c, rect, band_runs) in &bands {
+        counts.pixels_hit += c.pixels_hit;
+        counts.pixels_terminated += c.pixels_terminated;
+        counts.voxels_shaded += c.voxels_shaded;
+        counts.samples += c.samples;
+        drawn = ScreenRect::union(drawn, *rect);
+        runs.append(band_runs);
+    }
+    if aborted {
+        runs = DrawnRuns::default();
+    }
     Intermediate {
         pixels,
         drawn,
-        spans,
+        runs,
         counts,
-        aborted: aborted.load(Ordering::Relaxed),
+        aborted,
     }
 }
 
@@ -174,9 +228,8 @@ unsafe fn composite_band_v3(
     opacity_limit: f32,
     v0: usize,
     px: &mut [[f32; 4]],
-    spans: &mut [(u32, u32)],
-) -> (Counts, Option<ScreenRect>) {
-    composite_band(enc, f, shader, opacity_limit, v0, px, spans)
+) -> (Counts, Option<ScreenRect>, DrawnRuns) {
+    composite_band(enc, f, shader, opacity_limit, v0, px)
 }
 
 /// What the pixels of one intermediate scanline need to composite one slice.
@@ -343,8 +396,8 @@ fn composite_segment<S: Scan>(
 }
 
 /// Composites scanlines `v0 ..` (as many as `px` holds) through all slices; returns the
-/// counters and the rectangle of the pixels that took a sample, and writes each
-/// scanline's span of them into `row_spans` (see [`Intermediate::spans`]).
+/// counters, the rectangle of the pixels that took a sample and each scanline's runs of
+/// them (see [`Intermediate::runs`]).
 #[inline(always)]
 fn composite_band(
     enc: &Encoding,
@@ -353,8 +406,7 @@ fn composite_band(
     opacity_limit: f32,
     v0: usize,
     px: &mut [[f32; 4]],
-    row_spans: &mut [(u32, u32)],
-) -> (Counts, Option<ScreenRect>) {
+) -> (Counts, Option<ScreenRect>, DrawnRuns) {
     let w = f.width;
     let rows = px.len() / w;
     let [na, nb, _] = f.n;
@@ -368,21 +420,28 @@ fn composite_band(
     let zero = vec![[0.0f32; 4]; na + 2];
     let zero_slots = vec![0u32; na + 2];
     let mut spans: Vec<(usize, usize)> = Vec::new();
+    let mut row_ranges: Vec<(usize, usize)> = Vec::new();
     let mut counts = Counts::default();
     for (si, s) in f.slices.iter().enumerate() {
         let inv = 1.0 / s.scale;
         let xb = (0.5 - s.ta) * inv - 0.5;
         let z = s.k as f32 + 0.5;
         // Only the scanlines that meet the slice's scanlines holding runs: `y` within
-        // `[first − 1, last + 1)` (a margin of a pixel each side).
-        let Some((first, last)) = enc.lines[s.k] else {
-            continue;
-        };
+        // `[first − 1, last + 1)` of a group of them (a margin of a pixel each side), each
+        // scanline once.
         let v_at = |y: f32| (y + 0.5) * s.scale + s.tb - 0.5;
-        let r_lo = (v_at(first as f32 - 1.0).floor() - 1.0 - v0 as f32).max(0.0) as usize;
-        let r_hi =
-            (v_at(last as f32 + 1.0).ceil() + 2.0 - v0 as f32).clamp(0.0, rows as f32) as usize;
-        for r in r_lo..r_hi {
+        row_ranges.clear();
+        for &(first, last) in enc.line_groups(s.k) {
+            let done = row_ranges.last().map_or(0, |r: &(usize, usize)| r.1);
+            let r_lo = (v_at(first as f32 - 1.0).floor() - 1.0 - v0 as f32).max(0.0) as usize;
+            let r_hi =
+                (v_at(last as f32 + 1.0).ceil() + 2.0 - v0 as f32).clamp(0.0, rows as f32) as usize;
+            let r_lo = r_lo.max(done);
+            if r_lo < r_hi {
+                row_ranges.push((r_lo, r_hi));
+            }
+        }
+        for r in row_ranges.iter().flat_map(|&(a, b)| a..b) {
             let v = v0 + r;
             // Samples outside the slice's box are not taken (the ray caster's rays do not
             // meet the volume there); within its outer half voxels the edge voxels are
@@ -544,6 +603,7 @@ fn composite_band(
     }
     // Pixels stopped by the Opacity Limit: rescaled to full opacity.
     let mut drawn: Option<ScreenRect> = None;
+    let mut runs = DrawnRuns::default();
     for r in 0..rows {
         let (mut x0, mut x1) = (usize::MAX, 0);
         for u in 0..w {
@@ -563,8 +623,8 @@ fn composite_band(
                 p[3] = 1.0;
             }
         }
+        runs.push_row(px[r * w..(r + 1) * w].iter().map(|p| p[3]));
         if x0 < x1 {
-            row_spans[r] = (x0 as u32, x1 as u32);
             let row = ScreenRect {
                 x0,
                 y0: v0 + r,
@@ -574,5 +634,5 @@ fn composite_band(
             drawn = ScreenRect::union(drawn, Some(row));
         }
     }
-    (counts, drawn)
+    (counts, drawn, runs)
 }

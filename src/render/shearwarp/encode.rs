@@ -15,8 +15,8 @@
 //!
 //! Cost, for a grid of `N` voxels of which `N'` are not transparent, `S` scanlines
 //! holding `R` runs and `C` distinct classifications: `4·N'` bytes of voxels
-//! ([`EncodedVoxel`]), `4·R` bytes of runs, `16·S` bytes of scanline offsets and `8·C`
-//! bytes of classifications. A dense volume thus costs at most about 12 bytes per voxel
+//! ([`EncodedVoxel`]), `4·R` bytes of runs, `16·S` bytes of scanline offsets, `8·C`
+//! bytes of classifications and 8 bytes per group of neighbouring scanlines holding runs. A dense volume thus costs at most about 12 bytes per voxel
 //! per encoding (when no two voxels share a classification), against its sample
 //! volume's 9.2; a mostly transparent one costs far less.
 
@@ -68,12 +68,20 @@ pub(crate) struct Encoding {
     spans: Vec<Span>,
     /// The stored voxels, run after run.
     voxels: Vec<EncodedVoxel>,
-    /// Per slice, the first and last scanline holding a run (`None`: an empty slice).
-    pub lines: Vec<Option<(usize, usize)>>,
+    /// Per slice `k`, its groups of scanlines holding runs are
+    /// `groups[group_at[k] .. group_at[k + 1]]` ([`Encoding::line_groups`]).
+    group_at: Vec<u32>,
+    /// The groups of scanlines holding runs, slice after slice.
+    groups: Vec<(u32, u32)>,
     /// The distinct classifications of the stored voxels, in the order of their first
     /// voxel.
     pub classes: Vec<Class>,
 }
+
+/// Scanlines holding runs with fewer than this many empty ones between them are one group
+/// of [`Encoding::line_groups`]: the compositing visits the intermediate scanlines near a
+/// group (a scanline's margin each side), so a smaller gap would save no visit.
+const GROUP_GAP: u32 = 4;
 
 /// One slice's runs, voxels' classifications and per-scanline `(runs, voxels)` counts.
 type SliceRuns = (Vec<Span>, Vec<Class>, Vec<(u32, u32)>);
@@ -147,7 +155,8 @@ impl Encoding {
             voxel_at: Vec::with_capacity(lines + 1),
             spans: Vec::with_capacity(total_spans),
             voxels: Vec::with_capacity(total_voxels),
-            lines: Vec::with_capacity(n[2]),
+            group_at: Vec::with_capacity(n[2] + 1),
+            groups: Vec::new(),
             classes: Vec::new(),
         };
         // Each distinct classification numbered in the order of its first voxel (so the
@@ -156,10 +165,14 @@ impl Encoding {
             std::collections::HashMap::default();
         let (mut s_at, mut v_at) = (0u32, 0u64);
         for (spans, voxels, counts) in slices {
-            let held = |c: &&(u32, u32)| c.0 > 0;
-            let first = counts.iter().position(|c| held(&c));
-            let last = counts.iter().rposition(|c| held(&c));
-            enc.lines.push(first.zip(last));
+            enc.group_at.push(enc.groups.len() as u32);
+            for (j, _) in counts.iter().enumerate().filter(|(_, c)| c.0 > 0) {
+                let j = j as u32;
+                match enc.groups[*enc.group_at.last().expect("pushed") as usize..].last_mut() {
+                    Some(g) if j <= g.1 + GROUP_GAP => g.1 = j,
+                    _ => enc.groups.push((j, j)),
+                }
+            }
             for (ns, nv) in counts {
                 enc.span_at.push(s_at);
                 enc.voxel_at.push(v_at);
@@ -178,7 +191,16 @@ impl Encoding {
         }
         enc.span_at.push(s_at);
         enc.voxel_at.push(v_at);
+        enc.group_at.push(enc.groups.len() as u32);
         Ok(enc)
+    }
+
+    /// The scanlines of slice `k` that hold runs, as groups `(first, last)` (inclusive,
+    /// increasing, `last + GROUP_GAP < ` the next group's `first`): every scanline holding
+    /// a run lies in one, and each group's first and last do (empty: an empty slice).
+    #[inline]
+    pub(crate) fn line_groups(&self, k: usize) -> &[(u32, u32)] {
+        &self.groups[self.group_at[k] as usize..self.group_at[k + 1] as usize]
     }
 
     /// The runs of scanline `j` of slice `k`, and its voxels (the runs' voxels one after
@@ -201,7 +223,8 @@ impl Encoding {
     /// Bytes held: voxels, runs, the scanline offsets and the gradients.
     pub(crate) fn bytes(&self) -> usize {
         std::mem::size_of_val(&self.voxels[..])
-            + std::mem::size_of_val(&self.lines[..])
+            + std::mem::size_of_val(&self.group_at[..])
+            + std::mem::size_of_val(&self.groups[..])
             + std::mem::size_of_val(&self.classes[..])
             + std::mem::size_of_val(&self.spans[..])
             + std::mem::size_of_val(&self.span_at[..])
@@ -286,10 +309,18 @@ mod tests {
                 let held: Vec<usize> = (0..enc.n[1])
                     .filter(|&j| !enc.scanline(k, j).0.is_empty())
                     .collect();
-                assert_eq!(
-                    enc.lines[k],
-                    held.first().copied().zip(held.last().copied())
-                );
+                let groups = enc.line_groups(k);
+                for &j in &held {
+                    assert!(groups
+                        .iter()
+                        .any(|g| (g.0 as usize..=g.1 as usize).contains(&j)));
+                }
+                for g in groups {
+                    assert!(held.contains(&(g.0 as usize)) && held.contains(&(g.1 as usize)));
+                }
+                for w in groups.windows(2) {
+                    assert!(w[0].1 + GROUP_GAP < w[1].0, "groups apart: {w:?}");
+                }
             }
             let mut distinct: Vec<_> = enc.classes.iter().map(|c| (c.rgba, c.grad)).collect();
             distinct.sort_unstable();

@@ -19,8 +19,8 @@
 //! the encodings of other axes too while their sum stays within **2× the sample volume's
 //! own cost** ([`SampleVolume::cell_bytes`]), dropping the least recently used first (the
 //! one in use is always kept). An encoding costs 4 bytes per stored voxel, 8 per distinct
-//! classification (colour, opacity and gradient), 4 per run and 16 per scanline
-//! ([`ShearWarp::encoding_bytes`]); for a dense volume that is between about 4 and 12
+//! classification (colour, opacity and gradient), 4 per run, 16 per scanline and 8 per
+//! group of neighbouring scanlines holding runs ([`ShearWarp::encoding_bytes`]); for a dense volume that is between about 4 and 12
 //! bytes per voxel (as many of its voxels share a classification) against the sample
 //! volume's 9.2, so at least one encoding fits, usually two; for a mostly transparent one
 //! all three do. Measured (`shearwarp_bench`): 0.21 bytes per voxel on synth256 against
@@ -135,6 +135,41 @@ impl ShearWarp {
         settings: &RenderSettings,
         abort: &AtomicBool,
     ) -> Result<RenderOutput, ShearWarpError> {
+        let (f, inter) = self.intermediate(sv, view, settings, abort)?;
+        let mut image = Image::new(view.width, view.height);
+        let Some(inter) = inter else {
+            let rect = warp::warp(&f, &[], None, &Default::default(), &mut image);
+            return Ok(RenderOutput {
+                image,
+                rect,
+                stats: RenderStats::default(),
+                aborted: false,
+            });
+        };
+        let (counts, aborted) = (inter.counts, inter.aborted);
+        let rect = warp::warp(&f, &inter.pixels, inter.drawn, &inter.runs, &mut image);
+        Ok(RenderOutput {
+            image,
+            rect,
+            stats: RenderStats {
+                rays_traced: counts.pixels_hit,
+                rays_terminated: counts.pixels_terminated,
+                cells_visited: counts.voxels_shaded,
+                cells_integrated: counts.samples,
+            },
+            aborted,
+        })
+    }
+
+    /// The view's factorization and its intermediate image (`None` when no slice or no
+    /// intermediate pixel is in view): the render up to the warp.
+    fn intermediate(
+        &mut self,
+        sv: &SampleVolume,
+        view: &View,
+        settings: &RenderSettings,
+        abort: &AtomicBool,
+    ) -> Result<(Factorization, Option<composite::Intermediate>), ShearWarpError> {
         let rays = crate::render::raycaster::check_inputs(sv, view, settings)?;
         // A piece of a split volume renders with the full volume's spacing.
         let spacing = sv.placement.full.spacing();
@@ -150,32 +185,13 @@ impl ShearWarp {
         .map_err(|e| match e {
             FactorError::InsideView => ShearWarpError::InsideView,
         })?;
-        let mut image = Image::new(view.width, view.height);
         if f.slices.is_empty() || f.width == 0 {
-            let rect = warp::warp(&f, &[], None, &[], &mut image);
-            return Ok(RenderOutput {
-                image,
-                rect,
-                stats: RenderStats::default(),
-                aborted: false,
-            });
+            return Ok((f, None));
         }
         let enc = self.encoding(sv, f.axis, settings.quality.opacity_min.max(1))?;
         let shader = shader(view, settings, spacing, f.step_len, &enc);
         let inter = composite::composite(&enc, &f, &shader, settings.quality.opacity_limit, abort);
-        let (counts, aborted) = (inter.counts, inter.aborted);
-        let rect = warp::warp(&f, &inter.pixels, inter.drawn, &inter.spans, &mut image);
-        Ok(RenderOutput {
-            image,
-            rect,
-            stats: RenderStats {
-                rays_traced: counts.pixels_hit,
-                rays_terminated: counts.pixels_terminated,
-                cells_visited: counts.voxels_shaded,
-                cells_integrated: counts.samples,
-            },
-            aborted,
-        })
+        Ok((f, Some(inter)))
     }
 
     /// The encoding of `sv` along `axis` with transparency threshold `threshold`: kept, or
@@ -261,4 +277,59 @@ pub fn render(
     abort: &AtomicBool,
 ) -> Result<RenderOutput, ShearWarpError> {
     ShearWarp::new().render(sv, view, settings, abort)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::camera::Camera;
+    use crate::render::{ScreenRect, View};
+
+    /// The warp visits only the final pixels whose taps can reach a drawn run of the
+    /// intermediate image; warping every pixel instead gives the same bits.
+    #[test]
+    fn the_warp_narrowed_to_the_drawn_runs_draws_the_same_picture() {
+        let sv = crate::sample::tests::sparse_demo([90, 76, 84]);
+        let settings = RenderSettings::default();
+        let abort = AtomicBool::new(false);
+        let mut sw = ShearWarp::new();
+        let mut several = false;
+        for parallel in [true, false] {
+            for model in [
+                glam::Mat3::IDENTITY,
+                glam::Mat3::from_rotation_z(0.3),
+                glam::Mat3::from_rotation_y(0.5) * glam::Mat3::from_rotation_x(0.35),
+            ] {
+                let mut cam = Camera::for_bbox(&sv.grid.bbox);
+                cam.parallel = parallel;
+                let mut view = View::new(cam, 181, 163);
+                view.model = model;
+                let (f, inter) = sw.intermediate(&sv, &view, &settings, &abort).unwrap();
+                let inter = inter.expect("in view");
+                several |= (0..inter.runs.rows()).any(|v| inter.runs.row(v).len() > 1);
+                let mut narrowed = Image::new(view.width, view.height);
+                let mut every = Image::new(view.width, view.height);
+                let r = warp::warp(&f, &inter.pixels, inter.drawn, &inter.runs, &mut narrowed);
+                let all = ScreenRect {
+                    x0: 0,
+                    y0: 0,
+                    x1: f.width,
+                    y1: f.height,
+                };
+                warp::warp(
+                    &f,
+                    &inter.pixels,
+                    Some(all),
+                    &Default::default(),
+                    &mut every,
+                );
+                assert!(r.is_some());
+                assert!(
+                    narrowed.pixels == every.pixels,
+                    "parallel {parallel}, {model}"
+                );
+            }
+        }
+        assert!(several, "some intermediate row holds more than one run");
+    }
 }

@@ -2,6 +2,7 @@
 //! intermediate image, which is resampled there bilinearly. In parallel projection that
 //! map is affine, in perspective projective; both come from the pixel's own ray.
 
+use super::composite::DrawnRuns;
 use super::factor::Factorization;
 #[cfg(not(target_arch = "x86_64"))]
 use crate::color::trn8;
@@ -26,16 +27,16 @@ pub(crate) fn floor(x: f32) -> (f32, isize) {
 
 /// Writes the final `rays.width × rays.height` image (premultiplied, row 0 at the top)
 /// from the intermediate image `inter` of `f`, whose pixels outside `drawn` (intermediate
-/// pixel coordinates; `None`: all) and outside each row's span of `spans` (one per
-/// intermediate row, as [`Intermediate::spans`](super::composite::Intermediate::spans); empty:
-/// no spans known) are transparent black; returns the rectangle of the pixels it drew (not
+/// pixel coordinates; `None`: every pixel) and outside each row's runs of `runs` (as
+/// [`Intermediate::runs`](super::composite::Intermediate::runs); no rows: none known) are
+/// transparent black; returns the rectangle of the pixels it drew (not
 /// transparent black), or `None` if none: everything outside it is clear. Only the final
 /// pixels whose taps can reach drawn pixels are resampled.
 pub(crate) fn warp(
     f: &Factorization,
     inter: &[[f32; 4]],
     drawn: Option<ScreenRect>,
-    spans: &[(u32, u32)],
+    runs: &DrawnRuns,
     out: &mut Image,
 ) -> Option<ScreenRect> {
     let (w, h) = (out.width, out.height);
@@ -44,13 +45,13 @@ pub(crate) fn warp(
         .pixels
         .par_chunks_mut(w.max(1))
         .enumerate()
-        .map(|(y, line)| {
+        .map_init(Scratch::default, |scratch, (y, line)| {
             #[cfg(target_arch = "x86_64")]
             if v3 {
                 // SAFETY: the processor has the instructions `row_v3` is compiled for.
-                return unsafe { row_v3(f, inter, drawn, spans, y, h, line) };
+                return unsafe { row_v3(f, inter, drawn, runs, h - 1 - y, line, scratch) };
             }
-            row(f, inter, drawn, spans, y, h, line)
+            row(f, inter, drawn, runs, h - 1 - y, line, scratch)
         })
         .collect();
     let mut rect: Option<ScreenRect> = None;
@@ -79,26 +80,26 @@ unsafe fn row_v3(
     f: &Factorization,
     inter: &[[f32; 4]],
     drawn: Option<ScreenRect>,
-    spans: &[(u32, u32)],
-    y: usize,
-    h: usize,
+    runs: &DrawnRuns,
+    j: usize,
     line: &mut [Rgba8],
+    scratch: &mut Scratch,
 ) -> Option<(usize, usize)> {
-    row(f, inter, drawn, spans, y, h, line)
+    row(f, inter, drawn, runs, j, line, scratch)
 }
 
-/// Row `y` (0 at the top) of the final `line.len() × h` image, `line`, from the
-/// intermediate image `inter` of `f`, transparent outside `drawn` and `spans` (see
+/// Row `j` (0 at the bottom) of the final image, `line` (`line.len()` pixels), from the
+/// intermediate image `inter` of `f`, transparent outside `drawn` and `runs` (see
 /// [`warp`]); returns the columns `[x0, x1)` it drew (not transparent black), if any.
 #[inline(always)]
 fn row(
     f: &Factorization,
     inter: &[[f32; 4]],
     drawn: Option<ScreenRect>,
-    spans: &[(u32, u32)],
-    y: usize,
-    h: usize,
+    runs: &DrawnRuns,
+    j: usize,
     line: &mut [Rgba8],
+    scratch: &mut Scratch,
 ) -> Option<(usize, usize)> {
     let w = line.len();
     let (iw, ih) = (f.width as isize, f.height as isize);
@@ -109,7 +110,7 @@ fn row(
             inter[(v * iw + u) as usize]
         }
     };
-    let j = (h - 1 - y) as f32;
+    let j = j as f32;
     // The rays of a row are linear in the column.
     let (o0, d0) = f.ray(0.0, j);
     let (o1, d1) = f.ray(1.0, j);
@@ -134,6 +135,10 @@ fn row(
     // Columns `xi0 .. xi1` whose four taps all lie inside the intermediate image (a
     // pixel's margin left on each side for rounding): no bounds tests there.
     let (mut xi0, mut xi1) = (0usize, 0usize);
+    let Scratch { cols, intervals } = scratch;
+    intervals.clear();
+    // Whether `intervals` holds the columns that can draw (else all of `x0 .. x1` can).
+    let mut narrowed = false;
     if let Some(((u, v), (du, dv))) = affine {
         let mut lo = 0.0f32;
         let mut hi = w as f32;
@@ -154,22 +159,25 @@ fn row(
         // Narrower still: the drawn columns of the intermediate rows this row's taps fall in.
         if x0 < x1 {
             let (va, vb) = (v + dv * x0 as f32, v + dv * (x1 - 1) as f32);
-            match drawn_columns(spans, va, vb) {
-                Some(None) => x1 = x0,
-                Some(Some((c0, c1))) => {
-                    (rx0, rx1) = (rx0.max(c0), rx1.min(c1));
+            if drawn_columns(runs, va, vb, cols) {
+                narrowed = true;
+                for &(c0, c1) in cols.iter() {
+                    let (c0, c1) = (rx0.max(c0), rx1.min(c1));
+                    if c0 >= c1 {
+                        continue;
+                    }
                     if du.abs() < 1e-12 {
-                        if !(u > rx0 - 0.5 && u < rx1 + 0.5) {
-                            x1 = x0;
+                        if u > c0 - 0.5 && u < c1 + 0.5 {
+                            intervals.push((x0, x1));
                         }
                     } else {
-                        let (a, b) = ((rx0 - 0.5 - u) / du, (rx1 + 0.5 - u) / du);
+                        let (a, b) = ((c0 - 0.5 - u) / du, (c1 + 0.5 - u) / du);
                         let lo = (a.min(b).floor() - 1.0).clamp(0.0, w as f32) as usize;
                         let hi = (a.max(b).ceil() + 1.0).clamp(0.0, w as f32) as usize;
-                        (x0, x1) = (x0.max(lo), x1.min(hi).max(x0.max(lo)));
+                        intervals.push((x0.max(lo), x1.min(hi)));
                     }
                 }
-                None => {}
+                narrow(&mut rx0, &mut rx1, cols);
             }
         }
         let (mut ilo, mut ihi) = (x0 as f32, x1 as f32);
@@ -199,21 +207,41 @@ fn row(
             if x0 < x1 {
                 let at = |x: usize| f.to_intermediate(o0, d0 + dd * x as f32).map(|p| p.1);
                 if let (Some(va), Some(vb)) = (at(x0), at(x1 - 1)) {
-                    match drawn_columns(spans, va, vb) {
-                        Some(None) => x1 = x0,
-                        Some(Some((c0, c1))) => {
-                            (rx0, rx1) = (rx0.max(c0), rx1.min(c1));
-                            if let Some((lo, hi)) =
-                                projective_columns(f, o0, d0, dd, w, [rx0, rx1, ry0, ry1])
-                            {
-                                (x0, x1) = (x0.max(lo), x1.min(hi).max(x0.max(lo)));
+                    if drawn_columns(runs, va, vb, cols) {
+                        narrowed = true;
+                        for &(c0, c1) in cols.iter() {
+                            let (c0, c1) = (rx0.max(c0), rx1.min(c1));
+                            if c0 >= c1 {
+                                continue;
+                            }
+                            match projective_columns(f, o0, d0, dd, w, [c0, c1, ry0, ry1]) {
+                                Some((lo, hi)) => intervals.push((x0.max(lo), x1.min(hi))),
+                                None => intervals.push((x0, x1)),
                             }
                         }
-                        None => {}
+                        narrow(&mut rx0, &mut rx1, cols);
                     }
                 }
             }
         }
+    }
+    if narrowed {
+        // Increasing and apart (a run's columns map to decreasing ones where `u`
+        // decreases along the row, and neighbouring runs' columns may overlap).
+        intervals.retain(|i| i.0 < i.1);
+        intervals.sort_unstable();
+        let mut merged = 0;
+        for i in 0..intervals.len() {
+            if merged > 0 && intervals[i].0 <= intervals[merged - 1].1 {
+                intervals[merged - 1].1 = intervals[merged - 1].1.max(intervals[i].1);
+            } else {
+                intervals[merged] = intervals[i];
+                merged += 1;
+            }
+        }
+        intervals.truncate(merged);
+    } else if x0 < x1 {
+        intervals.push((x0, x1));
     }
     // The columns drawn: `span_lo .. span_hi` (none while `span_lo == usize::MAX`).
     let (mut span_lo, mut span_hi) = (usize::MAX, 0usize);
@@ -223,58 +251,70 @@ fn row(
             span_hi = span_hi.max(x + 1);
         }
     };
-    if let (Some(((u, v), (du, dv))), true) = (affine, xi0 < xi1) {
-        let iw = iw as usize;
-        for (x, p) in line.iter_mut().enumerate().take(xi1).skip(xi0) {
-            let xf = x as f32;
-            let (xu, yv) = (u + du * xf - 0.5, v + dv * xf - 0.5);
-            // Both ≥ 0 and below the image's edge here: truncation is the floor (through
-            // `i32`, whose conversion costs fewer instructions than `usize`'s).
-            let (ut, vt) = (xu as i32, yv as i32);
-            let (wu, wv) = (xu - ut as f32, yv - vt as f32);
-            let at = vt as usize * iw + ut as usize;
-            let (r0, r1) = (&inter[at..at + 2], &inter[at + iw..at + iw + 2]);
-            let q = bilinear([r0[0], r0[1], r1[0], r1[1]], wu, wv);
-            *p = to_bytes(q);
-            mark(x, *p);
-        }
-    }
-    let general = (x0..x1.min(xi0.max(x0))).chain(xi1.max(x0)..x1);
-    for x in general {
-        let xf = x as f32;
-        let uv = match affine {
-            Some(((u, v), (du, dv))) => Some((u + du * xf, v + dv * xf)),
-            None => f.to_intermediate(o0 + od * xf, d0 + dd * xf),
-        };
-        let Some((uc, vc)) = uv else {
-            continue;
-        };
-        let (xu, yv) = (uc - 0.5, vc - 0.5);
-        if !(xu > rx0 - 1.0 && yv > ry0 - 1.0 && xu < rx1 && yv < ry1) {
-            continue;
-        }
-        let (fu, u0) = floor(xu);
-        let (fv, v0) = floor(yv);
-        let (wu, wv) = (xu - fu, yv - fv);
-        // Inside the image all four taps are two pairs of neighbours; at its
-        // border the taps outside are transparent.
-        let taps = if u0 >= 0 && v0 >= 0 && u0 + 1 < iw && v0 + 1 < ih {
-            let at = (v0 * iw + u0) as usize;
-            let (r0, r1) = (
-                &inter[at..at + 2],
-                &inter[at + iw as usize..at + iw as usize + 2],
-            );
-            [r0[0], r0[1], r1[0], r1[1]]
+    for &(a, b) in intervals.iter() {
+        // Its columns whose taps all lie inside the image (parallel projection).
+        let (ia, ib) = if affine.is_some() {
+            (a.max(xi0), b.min(xi1))
         } else {
-            [
-                fetch(u0, v0),
-                fetch(u0 + 1, v0),
-                fetch(u0, v0 + 1),
-                fetch(u0 + 1, v0 + 1),
-            ]
+            (a, a)
         };
-        line[x] = to_bytes(bilinear(taps, wu, wv));
-        mark(x, line[x]);
+        if let (Some(((u, v), (du, dv))), true) = (affine, ia < ib) {
+            let iw = iw as usize;
+            for (x, p) in line.iter_mut().enumerate().take(ib).skip(ia) {
+                let xf = x as f32;
+                let (xu, yv) = (u + du * xf - 0.5, v + dv * xf - 0.5);
+                // Both ≥ 0 and below the image's edge here: truncation is the floor
+                // (through `i32`, whose conversion costs fewer instructions than `usize`'s).
+                let (ut, vt) = (xu as i32, yv as i32);
+                let (wu, wv) = (xu - ut as f32, yv - vt as f32);
+                let at = vt as usize * iw + ut as usize;
+                let (r0, r1) = (&inter[at..at + 2], &inter[at + iw..at + iw + 2]);
+                let q = bilinear([r0[0], r0[1], r1[0], r1[1]], wu, wv);
+                *p = to_bytes(q);
+                mark(x, *p);
+            }
+        }
+        let general = if ia < ib {
+            (a..ia).chain(ib..b)
+        } else {
+            (a..b).chain(b..b)
+        };
+        for x in general {
+            let xf = x as f32;
+            let uv = match affine {
+                Some(((u, v), (du, dv))) => Some((u + du * xf, v + dv * xf)),
+                None => f.to_intermediate(o0 + od * xf, d0 + dd * xf),
+            };
+            let Some((uc, vc)) = uv else {
+                continue;
+            };
+            let (xu, yv) = (uc - 0.5, vc - 0.5);
+            if !(xu > rx0 - 1.0 && yv > ry0 - 1.0 && xu < rx1 && yv < ry1) {
+                continue;
+            }
+            let (fu, u0) = floor(xu);
+            let (fv, v0) = floor(yv);
+            let (wu, wv) = (xu - fu, yv - fv);
+            // Inside the image all four taps are two pairs of neighbours; at its
+            // border the taps outside are transparent.
+            let taps = if u0 >= 0 && v0 >= 0 && u0 + 1 < iw && v0 + 1 < ih {
+                let at = (v0 * iw + u0) as usize;
+                let (r0, r1) = (
+                    &inter[at..at + 2],
+                    &inter[at + iw as usize..at + iw as usize + 2],
+                );
+                [r0[0], r0[1], r1[0], r1[1]]
+            } else {
+                [
+                    fetch(u0, v0),
+                    fetch(u0 + 1, v0),
+                    fetch(u0, v0 + 1),
+                    fetch(u0 + 1, v0 + 1),
+                ]
+            };
+            line[x] = to_bytes(bilinear(taps, wu, wv));
+            mark(x, line[x]);
+        }
     }
     (span_lo < span_hi).then_some((span_lo, span_hi))
 }
@@ -345,27 +385,70 @@ fn projective_columns(
     Some((x0, x1.max(x0)))
 }
 
-/// The columns (intermediate pixels along `u`) `c0 .. c1` holding every drawn pixel of the
-/// intermediate rows that a final row's taps can fall in, when its points on the base plane
-/// have `v` between `va` and `vb` (either order; a row's margin each side for rounding):
-/// `Some(None)` when none of those rows holds a drawn pixel, `None` when no spans are known
-/// or `va`, `vb` are not finite (no narrowing).
-fn drawn_columns(spans: &[(u32, u32)], va: f32, vb: f32) -> Option<Option<(f32, f32)>> {
-    if spans.is_empty() || !va.is_finite() || !vb.is_finite() {
-        return None;
+/// The most intermediate rows whose runs [`drawn_columns`] merges; a final row whose taps
+/// fall in more (a view turned about the principal axis) is narrowed to their union.
+const MERGED_ROWS: usize = 12;
+
+/// Into `cols`, the runs of columns (intermediate pixels along `u`, increasing, apart)
+/// holding every drawn pixel of the intermediate rows that a final row's taps can fall in,
+/// when its points on the base plane have `v` between `va` and `vb` (either order; a row's
+/// margin each side for rounding): none when none of those rows holds a drawn pixel, their
+/// union when they are more than [`MERGED_ROWS`]. False (and `cols` untouched) when no runs
+/// are known or `va`, `vb` are not finite: no narrowing.
+fn drawn_columns(runs: &DrawnRuns, va: f32, vb: f32, cols: &mut Vec<(f32, f32)>) -> bool {
+    if runs.rows() == 0 || !va.is_finite() || !vb.is_finite() {
+        return false;
     }
     // A pixel at `v` takes rows `⌊v − ½⌋` and the one after.
     let (lo, hi) = (va.min(vb) - 0.5, va.max(vb) - 0.5);
-    let n = spans.len() as f32;
+    let n = runs.rows() as f32;
     let r0 = (lo.floor() - 1.0).clamp(0.0, n) as usize;
     let r1 = (hi.floor() + 3.0).clamp(0.0, n) as usize;
-    let mut cols: Option<(u32, u32)> = None;
-    for &(a, b) in &spans[r0.min(r1)..r1] {
-        if a < b {
-            cols = Some(cols.map_or((a, b), |(c, d)| (c.min(a), d.max(b))));
+    cols.clear();
+    let rows = r0.min(r1)..r1;
+    if rows.len() > MERGED_ROWS {
+        let mut union: Option<(u32, u32)> = None;
+        for r in rows {
+            if let (Some(a), Some(b)) = (runs.row(r).first(), runs.row(r).last()) {
+                union = Some(union.map_or((a.0, b.1), |(c, d)| (c.min(a.0), d.max(b.1))));
+            }
+        }
+        cols.extend(union.map(|(a, b)| (a as f32, b as f32)));
+        return true;
+    }
+    for r in rows {
+        cols.extend(runs.row(r).iter().map(|&(a, b)| (a as f32, b as f32)));
+    }
+    cols.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+    // Runs a pixel or two apart share the final columns between them: one run.
+    let mut merged = 0;
+    for i in 0..cols.len() {
+        if merged > 0 && cols[i].0 <= cols[merged - 1].1 + 2.0 {
+            cols[merged - 1].1 = cols[merged - 1].1.max(cols[i].1);
+        } else {
+            cols[merged] = cols[i];
+            merged += 1;
         }
     }
-    Some(cols.map(|(a, b)| (a as f32, b as f32)))
+    cols.truncate(merged);
+    true
+}
+
+/// Narrows the drawn columns `rx0 .. rx1` to those of `cols` (runs as [`drawn_columns`]
+/// gives them), when there are any.
+fn narrow(rx0: &mut f32, rx1: &mut f32, cols: &[(f32, f32)]) {
+    if let (Some(a), Some(b)) = (cols.first(), cols.last()) {
+        (*rx0, *rx1) = (rx0.max(a.0), rx1.min(b.1));
+    }
+}
+
+/// A warping thread's buffers, kept from row to row.
+#[derive(Default)]
+struct Scratch {
+    /// The drawn columns of the rows a final row's taps fall in ([`drawn_columns`]).
+    cols: Vec<(f32, f32)>,
+    /// The final row's intervals of columns that can draw.
+    intervals: Vec<(usize, usize)>,
 }
 
 /// The bilinear blend of taps `[(0, 0), (1, 0), (0, 1), (1, 1)]` at weights `wu` (along
