@@ -188,7 +188,7 @@ pub(crate) fn composite(
                 // compiled for.
                 return unsafe { composite_band_v3(enc, f, shader, limit, b * band, px) };
             }
-            composite_band(enc, f, shader, limit, b * band, px)
+            composite_band(enc, f, shader, limit, b * band, px, false)
         })
         .collect();
     let (mut counts, mut drawn, mut runs) = (Counts::default(), None, DrawnRuns::default());
@@ -229,7 +229,7 @@ unsafe fn composite_band_v3(
     v0: usize,
     px: &mut [[f32; 4]],
 ) -> (Counts, Option<ScreenRect>, DrawnRuns) {
-    composite_band(enc, f, shader, opacity_limit, v0, px)
+    composite_band(enc, f, shader, opacity_limit, v0, px, true)
 }
 
 /// What the pixels of one intermediate scanline need to composite one slice.
@@ -397,7 +397,8 @@ fn composite_segment<S: Scan>(
 
 /// Composites scanlines `v0 ..` (as many as `px` holds) through all slices; returns the
 /// counters, the rectangle of the pixels that took a sample and each scanline's runs of
-/// them (see [`Intermediate::runs`]).
+/// them (see [`Intermediate::runs`]). `wide`: the processor has the x86-64-v3
+/// instructions (and the caller is compiled for them).
 #[inline(always)]
 fn composite_band(
     enc: &Encoding,
@@ -406,6 +407,7 @@ fn composite_band(
     opacity_limit: f32,
     v0: usize,
     px: &mut [[f32; 4]],
+    wide: bool,
 ) -> (Counts, Option<ScreenRect>, DrawnRuns) {
     let w = f.width;
     let rows = px.len() / w;
@@ -586,7 +588,7 @@ fn composite_band(
                                 for p in pick {
                                     if p != 2 {
                                         counts.voxels_shaded +=
-                                            bufs[p].ensure(shader, lo_slot, hi_slot);
+                                            bufs[p].ensure(shader, lo_slot, hi_slot, wide);
                                     }
                                 }
                                 let computed =

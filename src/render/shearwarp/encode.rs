@@ -39,6 +39,8 @@ pub(crate) struct Class {
     pub rgba: [u8; 4],
     /// Opacity gradient `(x, y, z)` of object space (integer units).
     pub grad: [i8; 3],
+    /// Always 0 (so that every byte is initialised, and read 8 voxels at a time).
+    pub pad: u8,
 }
 
 /// A run of stored voxels in a scanline: `start .. start + len` along `a`.
@@ -124,6 +126,7 @@ impl Encoding {
                             voxels.push(Class {
                                 rgba: c.rgba.0,
                                 grad: c.grad,
+                                pad: 0,
                             });
                             run.get_or_insert(i);
                         } else if let Some(s) = run.take() {

@@ -5,7 +5,7 @@
 #[cfg(doc)]
 use super::encode::EncodedVoxel;
 use super::encode::{Class, Encoding};
-use super::shade::Shader;
+use super::shade::{Shader, LANES};
 use glam::Vec4;
 
 /// One voxel scanline of a slice: slot `1 + i` holds voxel `i` (slots 0 and `n_a + 1` are
@@ -30,8 +30,10 @@ pub(super) struct Row {
     pub data: Vec<[f32; 4]>,
     /// Changes with every scanline held, so that stale samples are looked up again.
     epoch: u32,
-    /// The slots [`Row::ensure`] is shading, with their classifications.
-    pending: Vec<(u32, Class)>,
+    /// The slots [`Row::ensure`] is shading, and their classifications (padded to a
+    /// multiple of [`LANES`] with transparent ones).
+    pending: Vec<u32>,
+    pending_classes: Vec<Class>,
 }
 
 impl Row {
@@ -45,6 +47,7 @@ impl Row {
             data: vec![[0.0; 4]; na + 2],
             epoch: 0,
             pending: Vec::with_capacity(na + 2),
+            pending_classes: Vec::with_capacity(na + 2 + LANES),
         }
     }
 
@@ -93,30 +96,55 @@ impl Row {
     }
 
     /// Computes the samples of slots `lo ..= hi` not computed yet (no table); returns how
-    /// many stored voxels it shaded.
+    /// many stored voxels it shaded. With `wide` (only where the processor has the
+    /// x86-64-v3 instructions), [`LANES`] voxels at a time where the shader can.
     #[inline(always)]
-    pub fn ensure(&mut self, shader: &Shader, lo: usize, hi: usize) -> u64 {
+    pub fn ensure(&mut self, shader: &Shader, lo: usize, hi: usize, wide: bool) -> u64 {
         let epoch = self.epoch;
         let Row {
             slot,
             shaded,
             data,
             pending,
+            pending_classes,
             ..
         } = self;
         // First the classifications (independent loads, which the processor overlaps: a
         // table of many classifications misses the cache), then their shading.
         pending.clear();
+        pending_classes.clear();
         for s in lo..=hi {
             if shaded[s] != epoch {
                 shaded[s] = epoch;
                 match slot[s] {
                     0 => data[s] = [0.0; 4],
-                    v => pending.push((s as u32, shader.class(v - 1))),
+                    v => {
+                        pending.push(s as u32);
+                        pending_classes.push(shader.class(v - 1));
+                    }
                 }
             }
         }
-        for (s, c) in pending.iter() {
+        #[cfg(target_arch = "x86_64")]
+        if wide && shader.lanes() {
+            pending_classes.resize(pending.len().next_multiple_of(LANES), Class::default());
+            let mut out = [[0.0f32; 4]; LANES];
+            for (slots, classes) in pending
+                .chunks(LANES)
+                .zip(pending_classes.chunks_exact(LANES))
+            {
+                // SAFETY: the caller runs where the processor has the instructions (`wide`),
+                // and the shader can (`lanes`).
+                unsafe { shader.shade_lanes(classes.try_into().expect("LANES"), &mut out) };
+                for (s, smp) in slots.iter().zip(out) {
+                    data[*s as usize] = smp;
+                }
+            }
+            return pending.len() as u64;
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = wide;
+        for (s, c) in pending.iter().zip(pending_classes.iter()) {
             data[*s as usize] = shader.shade(c);
         }
         pending.len() as u64

@@ -4,7 +4,7 @@
 
 use super::encode::Class;
 use crate::color::{b2f, clamp01, min1, trn8};
-use crate::render::light::{fast_bin, FastLight, Light};
+use crate::render::light::{fast_bin, FastLight, Light, AMBIENT};
 use glam::Vec3;
 use rayon::prelude::*;
 
@@ -40,6 +40,9 @@ pub(crate) struct Shader<'e> {
     /// The classifications.
     classes: &'e [Class],
 }
+
+/// Voxels shaded at once by [`Shader::shade_lanes`].
+pub(crate) const LANES: usize = 8;
 
 /// The classifications are shaded up front, into a table, when the stored voxels number at
 /// least this many times the classifications (`classes · TABLE_RATIO ≤ voxels`): then the
@@ -96,6 +99,106 @@ impl<'e> Shader<'e> {
     #[inline(always)]
     pub(crate) fn class(&self, class: u32) -> Class {
         self.classes[class as usize]
+    }
+
+    /// Whether [`Shader::shade_lanes`] can shade voxels: diffuse light, exact or fast per
+    /// gradient, without specular highlights, or no light (the bin-centre table and
+    /// specular highlights shade one voxel at a time).
+    #[inline(always)]
+    pub(crate) fn lanes(&self) -> bool {
+        !self.specular
+            && matches!(
+                self.lighting,
+                Lighting::Exact(_) | Lighting::FastPerGradient(_) | Lighting::Off
+            )
+    }
+
+    /// Into `out`, the samples of [`LANES`] voxels of classifications `c`, each the same
+    /// bits as [`Shader::shade`] gives it: the same IEEE operations in the same order, lane
+    /// by lane (the quotients that [`b2f`] and the light read from tables are computed).
+    ///
+    /// # Safety
+    /// Only where the processor has the x86-64-v3 instructions
+    /// ([`crate::render::raycaster::has_x86_64_v3`]), and only when [`Shader::lanes`].
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx,avx2,fma")]
+    #[inline]
+    pub(crate) unsafe fn shade_lanes(&self, c: &[Class; LANES], out: &mut [[f32; 4]; LANES]) {
+        use std::arch::x86_64::*;
+        let set = _mm256_set1_ps;
+        let p = c.as_ptr() as *const __m256i;
+        // SAFETY: `c` is 8 classifications of 8 bytes each, every byte initialised.
+        let (lo, hi) = unsafe { (_mm256_loadu_si256(p), _mm256_loadu_si256(p.add(1))) };
+        let (lo, hi) = (_mm256_castsi256_ps(lo), _mm256_castsi256_ps(hi));
+        // The colour words (bytes 0–3 of each) and gradient words (4–7), in voxel order:
+        // the shuffle takes voxels 0, 1, 4, 5 | 2, 3, 6, 7, the permutation reorders them.
+        let order = |v: __m256| {
+            _mm256_castpd_si256(_mm256_permute4x64_pd::<0b11_01_10_00>(_mm256_castps_pd(v)))
+        };
+        let rgba = order(_mm256_shuffle_ps::<0b10_00_10_00>(lo, hi));
+        let grad = order(_mm256_shuffle_ps::<0b11_01_11_01>(lo, hi));
+        let byte = _mm256_set1_epi32(0xff);
+        let over = |v: __m256i, d: f32| _mm256_div_ps(_mm256_cvtepi32_ps(v), set(d));
+        let fr = over(_mm256_and_si256(rgba, byte), 255.0);
+        let fg = over(_mm256_and_si256(_mm256_srli_epi32::<8>(rgba), byte), 255.0);
+        let fb = over(_mm256_and_si256(_mm256_srli_epi32::<16>(rgba), byte), 255.0);
+        let a = _mm256_srli_epi32::<24>(rgba);
+        let f = match &self.lighting {
+            Lighting::Exact(light) | Lighting::FastPerGradient(light) => {
+                // `Light::diffuse_grad`: `min1(AMBIENT + max0((g/127)·l / √3))`, the dot
+                // product as `Vec3::dot` orders it, `(x·x' + y·y') + z·z'`.
+                let nx = over(
+                    _mm256_srai_epi32::<24>(_mm256_slli_epi32::<24>(grad)),
+                    127.0,
+                );
+                let ny = over(
+                    _mm256_srai_epi32::<24>(_mm256_slli_epi32::<16>(grad)),
+                    127.0,
+                );
+                let nz = over(_mm256_srai_epi32::<24>(_mm256_slli_epi32::<8>(grad)), 127.0);
+                let d = light.dir;
+                let dot = _mm256_add_ps(
+                    _mm256_add_ps(_mm256_mul_ps(nx, set(d.x)), _mm256_mul_ps(ny, set(d.y))),
+                    _mm256_mul_ps(nz, set(d.z)),
+                );
+                // `max(x, 0)` is `max0` (0 for NaN), `min(x, 1)` is `min1` (1 for NaN).
+                let cos = _mm256_max_ps(_mm256_div_ps(dot, set(3f32.sqrt())), _mm256_setzero_ps());
+                let f = _mm256_min_ps(_mm256_add_ps(set(AMBIENT), cos), set(1.0));
+                if let Lighting::FastPerGradient(_) = self.lighting {
+                    // Stored as a byte: `b2f(trn8(f))`, `trn8` truncating `255·clamp01(f)`
+                    // (0 for NaN, which `max` gives).
+                    let c = _mm256_min_ps(_mm256_max_ps(f, _mm256_setzero_ps()), set(1.0));
+                    over(_mm256_cvttps_epi32(_mm256_mul_ps(set(255.0), c)), 255.0)
+                } else {
+                    f
+                }
+            }
+            // `x · 1` is `x`.
+            _ => set(1.0),
+        };
+        // SAFETY: every index is a byte, below the table's 256 entries.
+        let o = unsafe { _mm256_i32gather_ps::<4>(self.corr.as_ptr(), a) };
+        let lit = |c: __m256| _mm256_mul_ps(_mm256_min_ps(_mm256_mul_ps(c, f), set(1.0)), o);
+        let (r, g, b) = (lit(fr), lit(fg), lit(fb));
+        // Channels to samples: 4 × 8 transposed to 8 × 4.
+        let (t0, t1) = (_mm256_unpacklo_ps(r, g), _mm256_unpackhi_ps(r, g));
+        let (t2, t3) = (_mm256_unpacklo_ps(b, o), _mm256_unpackhi_ps(b, o));
+        let (u0, u1) = (
+            _mm256_shuffle_ps::<0x44>(t0, t2),
+            _mm256_shuffle_ps::<0xee>(t0, t2),
+        );
+        let (u2, u3) = (
+            _mm256_shuffle_ps::<0x44>(t1, t3),
+            _mm256_shuffle_ps::<0xee>(t1, t3),
+        );
+        let q = out.as_mut_ptr() as *mut __m256;
+        // SAFETY: `out` is 8 samples of 16 bytes, 4 × 32 bytes.
+        unsafe {
+            _mm256_storeu_ps(q as *mut f32, _mm256_permute2f128_ps::<0x20>(u0, u1));
+            _mm256_storeu_ps(q.add(1) as *mut f32, _mm256_permute2f128_ps::<0x20>(u2, u3));
+            _mm256_storeu_ps(q.add(2) as *mut f32, _mm256_permute2f128_ps::<0x31>(u0, u1));
+            _mm256_storeu_ps(q.add(3) as *mut f32, _mm256_permute2f128_ps::<0x31>(u2, u3));
+        }
     }
 
     /// The sample of a voxel of classification `c`.
@@ -169,5 +272,66 @@ fn shade(
     } else {
         let o = corr[a as usize];
         [col[0] * o, col[1] * o, col[2] * o, o]
+    }
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eight_at_a_time_shade_the_same_bits_as_one_at_a_time() {
+        if !crate::render::raycaster::has_x86_64_v3() {
+            eprintln!("skipped: this processor lacks the x86-64-v3 instructions");
+            return;
+        }
+        // Every byte value in every position (xorshift), and the extremes.
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        let mut classes: Vec<Class> = (0..40_000)
+            .map(|_| {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                let b = x.to_le_bytes();
+                Class {
+                    rgba: [b[0], b[1], b[2], b[3]],
+                    grad: [b[4] as i8, b[5] as i8, b[6] as i8],
+                    pad: 0,
+                }
+            })
+            .collect();
+        for v in [0u8, 1, 127, 128, 254, 255] {
+            classes.push(Class {
+                rgba: [v; 4],
+                grad: [v as i8; 3],
+                pad: 0,
+            });
+        }
+        classes.truncate(classes.len() / LANES * LANES);
+        let turned = glam::Mat3::from_rotation_y(0.5) * glam::Mat3::from_rotation_x(0.35);
+        for model in [glam::Mat3::IDENTITY, turned] {
+            let light = Light::for_model(&model);
+            for (name, lighting) in [
+                ("exact", Lighting::Exact(light.clone())),
+                ("fast", Lighting::FastPerGradient(light.clone())),
+                ("off", Lighting::Off),
+            ] {
+                let shader = Shader::new(lighting, false, Vec3::Z, 0.37, &classes, 0);
+                assert!(shader.lanes());
+                let mut out = [[0.0f32; 4]; LANES];
+                for c in classes.chunks_exact(LANES) {
+                    // SAFETY: checked above that the processor has the instructions.
+                    unsafe { shader.shade_lanes(c.try_into().unwrap(), &mut out) };
+                    for (c, got) in c.iter().zip(out) {
+                        let want = shader.shade(c);
+                        assert_eq!(
+                            got.map(f32::to_bits),
+                            want.map(f32::to_bits),
+                            "{name} {c:?}"
+                        );
+                    }
+                }
+            }
+        }
     }
 }
