@@ -79,9 +79,30 @@ impl<'e> Shader<'e> {
             classes,
         };
         if classes.len() * TABLE_RATIO <= voxels {
-            let mut samples = Vec::with_capacity(classes.len() + 1);
-            samples.push([0.0; 4]);
-            samples.par_extend(classes.par_iter().map(|c| shader.shade(c)));
+            let mut samples = vec![[0.0f32; 4]; classes.len() + 1];
+            #[cfg(target_arch = "x86_64")]
+            let wide = crate::render::raycaster::has_x86_64_v3() && shader.lanes();
+            #[cfg(not(target_arch = "x86_64"))]
+            let wide = false;
+            let sh = &shader;
+            samples[1..]
+                .par_chunks_mut(LANES)
+                .zip(classes.par_chunks(LANES))
+                .for_each(|(out, c)| {
+                    #[cfg(target_arch = "x86_64")]
+                    if wide {
+                        let mut lanes = [Class::default(); LANES];
+                        lanes[..c.len()].copy_from_slice(c);
+                        let mut o = [[0.0f32; 4]; LANES];
+                        // SAFETY: the processor has the instructions, the shader can.
+                        unsafe { sh.shade_lanes(&lanes, &mut o) };
+                        out.copy_from_slice(&o[..c.len()]);
+                        return;
+                    }
+                    for (o, c) in out.iter_mut().zip(c) {
+                        *o = sh.shade(c);
+                    }
+                });
             shader.samples = samples;
         }
         shader
