@@ -478,8 +478,7 @@ fn composite_band(
                 }
                 let other = pick[1 - m];
                 let b = if other == 0 { 1 } else { 0 };
-                let classes = table.is_none().then_some(&enc.classes[..]);
-                let held = bufs[b].hold(enc, s.k, j as usize, (si, j as usize), classes);
+                let held = bufs[b].hold(enc, s.k, j as usize, (si, j as usize));
                 if table.is_some() {
                     counts.voxels_shaded += held;
                 }

@@ -5,23 +5,34 @@
 //! below the Opacity Minimum are *transparent*: they are not stored, only the runs of
 //! the others are ([`Span`]s), with their voxels one after another.
 //!
-//! Each stored voxel names its classification — its straight colour, opacity and opacity
-//! gradient — by an index into the encoding's table of the distinct classifications it
-//! holds ([`Encoding::classes`]), so that a render shades each distinct classification
-//! once per frame ([`super::shade::Shader`]) and a voxel's sample is one table lookup: the
-//! demo volumes hold fewer than 7 000 (512³) and 40 000 (256³) distinct classifications
-//! over 5.2 M and 660 k stored voxels, a smooth float volume (synth256) about 180 000 over
-//! 300 000 (counted with every voxel of alpha ≥ 1 stored).
+//! Where many voxels share each classification — its straight colour, opacity and
+//! opacity gradient — a stored voxel names it by an index into the encoding's table of
+//! the distinct classifications it holds ([`Encoding::classes`]), so that a render
+//! shades each distinct classification once per frame ([`super::shade::Shader`]) and a
+//! voxel's sample is one table lookup: the demo volumes hold fewer than 7 000 (512³) and
+//! 40 000 (256³) distinct classifications over 5.2 M and 660 k stored voxels. Where few
+//! do (fewer than [`TABLE_RATIO`] voxels a classification on average: a smooth float
+//! volume such as synth256 holds about 180 000 over 300 000), each stored voxel holds its
+//! classification itself, read in order as the scanlines are composited, and voxels are
+//! shaded as they are needed ([`Encoding::tabled`]).
 //!
 //! Cost, for a grid of `N` voxels of which `N'` are not transparent, `S` scanlines
-//! holding `R` runs and `C` distinct classifications: `4·N'` bytes of voxels
-//! ([`EncodedVoxel`]), `4·R` bytes of runs, `16·S` bytes of scanline offsets, `8·C`
-//! bytes of classifications and 8 bytes per group of neighbouring scanlines holding runs. A dense volume thus costs at most about 12 bytes per voxel
-//! per encoding (when no two voxels share a classification), against its sample
-//! volume's 9.2; a mostly transparent one costs far less.
+//! holding `R` runs, `G` groups of neighbouring scanlines holding runs and `C` distinct
+//! classifications: with a table, `4·N'` bytes of voxels ([`EncodedVoxel`]) and `8·C`
+//! bytes of classifications, else `8·N'` bytes of voxels ([`Class`]); and `4·R` bytes of
+//! runs, `16·S` of scanline offsets and `8·G` of groups. A dense volume thus costs at
+//! most about 10 bytes per voxel per encoding, against its sample volume's 9.2; a mostly
+//! transparent one costs far less.
 
 use crate::sample::SampleVolume;
 use rayon::prelude::*;
+
+/// The classifications are kept in a table, each stored voxel naming one by its index,
+/// when the stored voxels number at least this many times the classifications
+/// (`classes · TABLE_RATIO ≤ voxels`): then shading the table costs less than shading
+/// each voxel a frame needs (about half of them, measured on the demo volumes and
+/// synth256, the others lying behind opaque pixels).
+pub(crate) const TABLE_RATIO: usize = 4;
 
 /// One stored (not transparent) voxel: which of the encoding's classifications it has
 /// (an index into [`Encoding::classes`]): 4 bytes.
@@ -41,6 +52,26 @@ pub(crate) struct Class {
     pub grad: [i8; 3],
     /// Always 0 (so that every byte is initialised, and read 8 voxels at a time).
     pub pad: u8,
+}
+
+/// The stored voxels of a scanline, as [`Encoding::scanline`] gives them.
+#[derive(Copy, Clone, Debug)]
+pub(crate) enum Voxels<'a> {
+    /// Indices into [`Encoding::classes`] (with a table).
+    Numbered(&'a [EncodedVoxel]),
+    /// Their classifications (without a table).
+    Inline(&'a [Class]),
+}
+
+impl Voxels<'_> {
+    /// How many.
+    #[cfg(test)]
+    pub(crate) fn len(&self) -> usize {
+        match self {
+            Voxels::Numbered(v) => v.len(),
+            Voxels::Inline(v) => v.len(),
+        }
+    }
 }
 
 /// A run of stored voxels in a scanline: `start .. start + len` along `a`.
@@ -68,15 +99,21 @@ pub(crate) struct Encoding {
     voxel_at: Vec<u64>,
     /// The runs, scanline after scanline.
     spans: Vec<Span>,
-    /// The stored voxels, run after run.
+    /// The stored voxels, run after run, as indices into `classes` (with a table; else
+    /// empty).
     voxels: Vec<EncodedVoxel>,
+    /// The stored voxels, run after run, as their classifications (without a table; else
+    /// empty).
+    inline: Vec<Class>,
+    /// Stored voxels.
+    stored: usize,
     /// Per slice `k`, its groups of scanlines holding runs are
     /// `groups[group_at[k] .. group_at[k + 1]]` ([`Encoding::line_groups`]).
     group_at: Vec<u32>,
     /// The groups of scanlines holding runs, slice after slice.
     groups: Vec<(u32, u32)>,
     /// The distinct classifications of the stored voxels, in the order of their first
-    /// voxel.
+    /// voxel (with a table; else empty).
     pub classes: Vec<Class>,
 }
 
@@ -158,6 +195,8 @@ impl Encoding {
             voxel_at: Vec::with_capacity(lines + 1),
             spans: Vec::with_capacity(total_spans),
             voxels: Vec::with_capacity(total_voxels),
+            inline: Vec::new(),
+            stored: total_voxels,
             group_at: Vec::with_capacity(n[2] + 1),
             groups: Vec::new(),
             classes: Vec::new(),
@@ -195,7 +234,24 @@ impl Encoding {
         enc.span_at.push(s_at);
         enc.voxel_at.push(v_at);
         enc.group_at.push(enc.groups.len() as u32);
+        if enc.classes.len() * TABLE_RATIO > enc.stored {
+            enc.inline = enc
+                .voxels
+                .iter()
+                .map(|v| enc.classes[v.class as usize])
+                .collect();
+            enc.voxels = Vec::new();
+            enc.classes = Vec::new();
+        }
         Ok(enc)
+    }
+
+    /// Whether the stored voxels name their classifications by index into
+    /// [`Encoding::classes`] (many voxels share each: see [`TABLE_RATIO`]) rather than hold
+    /// them.
+    #[inline]
+    pub(crate) fn tabled(&self) -> bool {
+        self.inline.is_empty()
     }
 
     /// The scanlines of slice `k` that hold runs, as groups `(first, last)` (inclusive,
@@ -209,11 +265,16 @@ impl Encoding {
     /// The runs of scanline `j` of slice `k`, and its voxels (the runs' voxels one after
     /// another).
     #[inline]
-    pub(crate) fn scanline(&self, k: usize, j: usize) -> (&[Span], &[EncodedVoxel]) {
+    pub(crate) fn scanline(&self, k: usize, j: usize) -> (&[Span], Voxels<'_>) {
         let s = k * self.n[1] + j;
         let (a, b) = (self.span_at[s] as usize, self.span_at[s + 1] as usize);
         let (c, d) = (self.voxel_at[s] as usize, self.voxel_at[s + 1] as usize);
-        (&self.spans[a..b], &self.voxels[c..d])
+        let voxels = if self.inline.is_empty() {
+            Voxels::Numbered(&self.voxels[c..d])
+        } else {
+            Voxels::Inline(&self.inline[c..d])
+        };
+        (&self.spans[a..b], voxels)
     }
 
     /// Whether scanline `j` of slice `k` holds a run.
@@ -226,6 +287,7 @@ impl Encoding {
     /// Bytes held: voxels, runs, the scanline offsets and the gradients.
     pub(crate) fn bytes(&self) -> usize {
         std::mem::size_of_val(&self.voxels[..])
+            + std::mem::size_of_val(&self.inline[..])
             + std::mem::size_of_val(&self.group_at[..])
             + std::mem::size_of_val(&self.groups[..])
             + std::mem::size_of_val(&self.classes[..])
@@ -235,8 +297,9 @@ impl Encoding {
     }
 
     /// Stored (not transparent) voxels.
+    #[cfg(test)]
     pub(crate) fn stored(&self) -> usize {
-        self.voxels.len()
+        self.stored
     }
 }
 
@@ -271,69 +334,104 @@ mod tests {
 
     #[test]
     fn the_runs_hold_exactly_the_voxels_above_the_threshold() {
-        let sv = crate::sample::tests::sparse_demo([19, 12, 23]);
-        let leaves = sv.leaves();
-        for axis in 0..3 {
-            let enc = Encoding::new(&sv, axis, 20).unwrap();
-            let perm = crate::render::shearwarp::factor::permutation(axis);
-            let mut stored = 0;
-            for k in 0..enc.n[2] {
-                for j in 0..enc.n[1] {
-                    let (spans, voxels) = enc.scanline(k, j);
-                    let mut dense = vec![None; enc.n[0]];
-                    let mut at = 0;
-                    for s in spans {
-                        let run = s.start as usize..(s.start + s.len) as usize;
-                        for d in &mut dense[run] {
-                            *d = Some(voxels[at]);
-                            at += 1;
+        // Smooth data (most voxels a classification of their own: held inline) and
+        // blocks of constant value (a table).
+        let mut modes = Vec::new();
+        for sv in [crate::sample::tests::sparse_demo([19, 12, 23]), blocks()] {
+            let leaves = sv.leaves();
+            for axis in 0..3 {
+                let enc = Encoding::new(&sv, axis, 20).unwrap();
+                modes.push(enc.tabled());
+                let perm = crate::render::shearwarp::factor::permutation(axis);
+                let mut stored = 0;
+                for k in 0..enc.n[2] {
+                    for j in 0..enc.n[1] {
+                        let (spans, voxels) = enc.scanline(k, j);
+                        let mut dense = vec![None; enc.n[0]];
+                        let mut at = 0;
+                        for s in spans {
+                            let run = s.start as usize..(s.start + s.len) as usize;
+                            for d in &mut dense[run] {
+                                *d = Some(match voxels {
+                                    Voxels::Numbered(v) => enc.classes[v[at].class as usize],
+                                    Voxels::Inline(c) => c[at],
+                                });
+                                at += 1;
+                            }
+                        }
+                        assert_eq!(at, voxels.len());
+                        for (i, d) in dense.iter().enumerate() {
+                            let mut p = [0; 3];
+                            p[perm[0]] = i;
+                            p[perm[1]] = j;
+                            p[perm[2]] = k;
+                            let c = leaves.get(p[0], p[1], p[2]).unwrap();
+                            if c.rgba.a() >= 20 {
+                                let class = d.expect("stored");
+                                assert_eq!((class.rgba, class.grad), (c.rgba.0, c.grad));
+                                stored += 1;
+                            } else {
+                                assert!(d.is_none());
+                            }
                         }
                     }
-                    assert_eq!(at, voxels.len());
-                    for (i, d) in dense.iter().enumerate() {
-                        let mut p = [0; 3];
-                        p[perm[0]] = i;
-                        p[perm[1]] = j;
-                        p[perm[2]] = k;
-                        let c = leaves.get(p[0], p[1], p[2]).unwrap();
-                        if c.rgba.a() >= 20 {
-                            let v = d.expect("stored");
-                            let class = enc.classes[v.class as usize];
-                            assert_eq!((class.rgba, class.grad), (c.rgba.0, c.grad));
-                            stored += 1;
-                        } else {
-                            assert!(d.is_none());
-                        }
+                }
+                assert_eq!(stored, enc.stored());
+                for k in 0..enc.n[2] {
+                    let held: Vec<usize> = (0..enc.n[1])
+                        .filter(|&j| !enc.scanline(k, j).0.is_empty())
+                        .collect();
+                    let groups = enc.line_groups(k);
+                    for &j in &held {
+                        assert!(groups
+                            .iter()
+                            .any(|g| (g.0 as usize..=g.1 as usize).contains(&j)));
+                    }
+                    for g in groups {
+                        assert!(held.contains(&(g.0 as usize)) && held.contains(&(g.1 as usize)));
+                    }
+                    for w in groups.windows(2) {
+                        assert!(w[0].1 + GROUP_GAP < w[1].0, "groups apart: {w:?}");
                     }
                 }
+                let mut distinct: Vec<_> = enc.classes.iter().map(|c| (c.rgba, c.grad)).collect();
+                distinct.sort_unstable();
+                distinct.dedup();
+                assert_eq!(
+                    distinct.len(),
+                    enc.classes.len(),
+                    "each classification once"
+                );
+                assert!(stored > 0 && stored < leaves.dims().iter().product::<usize>());
             }
-            assert_eq!(stored, enc.stored());
-            for k in 0..enc.n[2] {
-                let held: Vec<usize> = (0..enc.n[1])
-                    .filter(|&j| !enc.scanline(k, j).0.is_empty())
-                    .collect();
-                let groups = enc.line_groups(k);
-                for &j in &held {
-                    assert!(groups
-                        .iter()
-                        .any(|g| (g.0 as usize..=g.1 as usize).contains(&j)));
-                }
-                for g in groups {
-                    assert!(held.contains(&(g.0 as usize)) && held.contains(&(g.1 as usize)));
-                }
-                for w in groups.windows(2) {
-                    assert!(w[0].1 + GROUP_GAP < w[1].0, "groups apart: {w:?}");
-                }
-            }
-            let mut distinct: Vec<_> = enc.classes.iter().map(|c| (c.rgba, c.grad)).collect();
-            distinct.sort_unstable();
-            distinct.dedup();
-            assert_eq!(
-                distinct.len(),
-                enc.classes.len(),
-                "each classification once"
-            );
-            assert!(stored > 0 && stored < leaves.dims().iter().product::<usize>());
         }
+        assert_eq!(modes, [false, false, false, true, true, true]);
+    }
+
+    /// A volume of two boxes of constant value in empty space: few classifications.
+    fn blocks() -> SampleVolume {
+        use crate::tfun::{EvalRegion, TransferFunction};
+        let dims = [21, 14, 17];
+        let mut data = vec![0u8; dims.iter().product()];
+        for i in 0..dims[0] {
+            for j in 0..dims[1] {
+                for k in 0..dims[2] {
+                    let v = if (3..12).contains(&i) && (2..11).contains(&j) && (4..15).contains(&k)
+                    {
+                        200
+                    } else if (14..20).contains(&i) && (1..9).contains(&j) && (2..7).contains(&k) {
+                        140
+                    } else {
+                        0
+                    };
+                    data[(i * dims[1] + j) * dims[2] + k] = v;
+                }
+            }
+        }
+        let vol =
+            crate::volume::DataVolume::from_bytes("blocks", dims, crate::grid::BBox::UNIT, data)
+                .unwrap();
+        let tf = TransferFunction::Table(crate::demo::ramp_table(90, 90, 2));
+        SampleVolume::build(&tf, &[&vol], &EvalRegion::whole(vol.dims())).unwrap()
     }
 }

@@ -236,13 +236,13 @@ impl ShearWarp {
 /// The shading of a render: the ray caster's lighting for the view's model rotation, its
 /// `size_scale` (opacity scale per leaf voxel of the largest inverse spacing) over one
 /// slice step of `step_len` world units, for the voxels of `enc`.
-fn shader<'e>(
+fn shader(
     view: &View,
     settings: &RenderSettings,
     spacing: glam::Vec3,
     step_len: f32,
-    enc: &'e Encoding,
-) -> Shader<'e> {
+    enc: &Encoding,
+) -> Shader {
     let opts = settings.options;
     let view_dir = (view.model.transpose() * view.camera.basis().map_or(glam::Vec3::Z, |b| b.look))
         .normalize_or_zero();
@@ -264,8 +264,7 @@ fn shader<'e>(
         opts.specular,
         view_dir,
         size_scale * step_len,
-        &enc.classes,
-        enc.stored(),
+        enc.tabled().then_some(&enc.classes[..]),
     )
 }
 

@@ -4,25 +4,28 @@
 
 #[cfg(doc)]
 use super::encode::EncodedVoxel;
-use super::encode::{Class, Encoding};
+use super::encode::{Class, Encoding, Voxels};
 use super::shade::{Shader, LANES};
 use glam::Vec4;
 
 /// One voxel scanline of a slice: slot `1 + i` holds voxel `i` (slots 0 and `n_a + 1` are
-/// padding, always transparent) as its slot value, `1 +` its classification (0 for a
-/// transparent voxel). With a table of samples ([`Shader::table`]) the slot values are
-/// all a pixel needs: its taps are looked up in the table as it is composited, so the
-/// voxels hidden behind opaque pixels cost only their slot value. Without one, samples are
-/// computed lazily into `data`, for the slots the pixels that are not opaque need
+/// padding, always transparent). With a table of samples ([`Shader::table`]) a slot's
+/// value is `1 +` its voxel's classification number (0 for a transparent voxel), all a
+/// pixel needs: its taps are looked up in the table as it is composited, so the voxels
+/// hidden behind opaque pixels cost only their slot value. Without one, the row holds the
+/// voxels' classifications (slot value 1, 0 for a transparent voxel) and computes their
+/// samples lazily into `data`, for the slots the pixels that are not opaque need
 /// ([`Row::ensure`]).
 pub(super) struct Row {
     /// Which scanline it holds: `(slice position, scanline)`; `None` when none.
     pub tag: Option<(usize, usize)>,
     /// Its runs `[start, end)` of voxel indices.
     pub runs: Vec<(u32, u32)>,
-    /// Per slot, `1 +` its voxel's classification ([`EncodedVoxel::class`]); 0 for a
-    /// transparent voxel.
+    /// Per slot, `1 +` its voxel's classification ([`EncodedVoxel::class`]) with a table of
+    /// them ([`Encoding::tabled`]), else 1; 0 for a transparent voxel.
     pub slot: Vec<u32>,
+    /// Per slot, its voxel's classification where `slot` is not 0 (without a table).
+    class: Vec<Class>,
     /// Per slot, the `epoch` in which `data` was filled for it (no table).
     shaded: Vec<u32>,
     /// Per slot, the premultiplied sample of its voxel (valid where `shaded == epoch`; no
@@ -30,8 +33,8 @@ pub(super) struct Row {
     pub data: Vec<[f32; 4]>,
     /// Changes with every scanline held, so that stale samples are looked up again.
     epoch: u32,
-    /// The slots [`Row::ensure`] is shading, and their classifications (padded to a
-    /// multiple of [`LANES`] with transparent ones).
+    /// The slots [`Row::ensure`] is shading, and their classifications (room for padding
+    /// to a multiple of [`LANES`] with transparent ones).
     pending: Vec<u32>,
     pending_classes: Vec<Class>,
 }
@@ -43,26 +46,18 @@ impl Row {
             tag: None,
             runs: Vec::new(),
             slot: vec![0; na + 2],
+            class: vec![Class::default(); na + 2],
             shaded: vec![0; na + 2],
             data: vec![[0.0; 4]; na + 2],
             epoch: 0,
-            pending: Vec::with_capacity(na + 2),
-            pending_classes: Vec::with_capacity(na + 2 + LANES),
+            pending: vec![0; na + 2],
+            pending_classes: vec![Class::default(); na + 2 + LANES],
         }
     }
 
     /// Makes the row hold scanline `j` of slice `k`; returns how many stored voxels it
-    /// holds. With `classes` (shading without a table), their classifications are fetched
-    /// towards the cache for [`Row::ensure`]: many distinct ones do not fit in it, and the
-    /// compositing of the scanline soon needs them.
-    pub fn hold(
-        &mut self,
-        enc: &Encoding,
-        k: usize,
-        j: usize,
-        tag: (usize, usize),
-        classes: Option<&[Class]>,
-    ) -> u64 {
+    /// holds.
+    pub fn hold(&mut self, enc: &Encoding, k: usize, j: usize, tag: (usize, usize)) -> u64 {
         for &(s, e) in &self.runs {
             self.slot[s as usize + 1..e as usize + 1].fill(0);
         }
@@ -73,25 +68,21 @@ impl Row {
         let mut at = 0usize;
         for s in spans {
             let (s0, n) = (s.start as usize, s.len as usize);
-            let voxels = &voxels[at..at + n];
-            for (o, v) in self.slot[s0 + 1..s0 + 1 + n].iter_mut().zip(voxels) {
-                *o = v.class + 1;
+            let slots = s0 + 1..s0 + 1 + n;
+            match voxels {
+                Voxels::Numbered(v) => {
+                    for (o, v) in self.slot[slots].iter_mut().zip(&v[at..at + n]) {
+                        *o = v.class + 1;
+                    }
+                }
+                Voxels::Inline(c) => {
+                    self.slot[slots.clone()].fill(1);
+                    self.class[slots].copy_from_slice(&c[at..at + n]);
+                }
             }
             at += n;
             self.runs.push((s0 as u32, (s0 + n) as u32));
         }
-        #[cfg(target_arch = "x86_64")]
-        if let Some(classes) = classes {
-            use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
-            for v in voxels {
-                if let Some(c) = classes.get(v.class as usize) {
-                    // SAFETY: prefetching reads nothing; the address is within `classes`.
-                    unsafe { _mm_prefetch::<_MM_HINT_T0>((c as *const Class).cast()) };
-                }
-            }
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        let _ = classes;
         at as u64
     }
 
@@ -107,31 +98,32 @@ impl Row {
             data,
             pending,
             pending_classes,
+            class,
             ..
         } = self;
-        // First the classifications (independent loads, which the processor overlaps: a
-        // table of many classifications misses the cache), then their shading.
-        pending.clear();
-        pending_classes.clear();
+        // First the slots to shade and their classifications, then their shading.
+        let mut n = 0;
         for s in lo..=hi {
             if shaded[s] != epoch {
                 shaded[s] = epoch;
-                match slot[s] {
-                    0 => data[s] = [0.0; 4],
-                    v => {
-                        pending.push(s as u32);
-                        pending_classes.push(shader.class(v - 1));
-                    }
+                if slot[s] == 0 {
+                    data[s] = [0.0; 4];
+                } else {
+                    pending[n] = s as u32;
+                    pending_classes[n] = class[s];
+                    n += 1;
                 }
             }
         }
+        let pending = &pending[..n];
         #[cfg(target_arch = "x86_64")]
         if wide && shader.lanes() {
-            pending_classes.resize(pending.len().next_multiple_of(LANES), Class::default());
+            let padded = n.next_multiple_of(LANES);
+            pending_classes[n..padded].fill(Class::default());
             let mut out = [[0.0f32; 4]; LANES];
             for (slots, classes) in pending
                 .chunks(LANES)
-                .zip(pending_classes.chunks_exact(LANES))
+                .zip(pending_classes[..padded].chunks_exact(LANES))
             {
                 // SAFETY: the caller runs where the processor has the instructions (`wide`),
                 // and the shader can (`lanes`).
@@ -140,14 +132,14 @@ impl Row {
                     data[*s as usize] = smp;
                 }
             }
-            return pending.len() as u64;
+            return n as u64;
         }
         #[cfg(not(target_arch = "x86_64"))]
         let _ = wide;
         for (s, c) in pending.iter().zip(pending_classes.iter()) {
             data[*s as usize] = shader.shade(c);
         }
-        pending.len() as u64
+        n as u64
     }
 }
 

@@ -24,8 +24,9 @@ pub(crate) enum Lighting {
 
 /// The shading of one render: the premultiplied sample of every classification of an
 /// encoding over one slice step, either computed for all of them up front (when they are
-/// few against the voxels that hold them) or for each voxel as it is needed.
-pub(crate) struct Shader<'e> {
+/// few against the voxels that hold them, [`Encoding::tabled`]) or for each voxel as it
+/// is needed.
+pub(crate) struct Shader {
     /// Per slot value — 0 for a transparent voxel, `1 + c` for classification `c`
     /// ([`Encoding::classes`](super::encode::Encoding::classes)) — its sample; empty when
     /// samples are computed as needed.
@@ -37,33 +38,25 @@ pub(crate) struct Shader<'e> {
     tau: f32,
     /// `1 − exp(−(a/255)·tau)` per alpha byte `a`.
     corr: [f32; 256],
-    /// The classifications.
-    classes: &'e [Class],
 }
 
 /// Voxels shaded at once by [`Shader::shade_lanes`].
 pub(crate) const LANES: usize = 8;
 
-/// The classifications are shaded up front, into a table, when the stored voxels number at
-/// least this many times the classifications (`classes · TABLE_RATIO ≤ voxels`): then the
-/// table costs less than shading each voxel a frame needs (about half of them, measured on
-/// the demo volumes and synth256, the others lying behind opaque pixels).
-const TABLE_RATIO: usize = 4;
-
-impl<'e> Shader<'e> {
+impl Shader {
     /// A shader for `lighting` (with specular highlights if `specular`, seen along the
     /// viewing direction `view`, object space, unit), with optical depth `tau` per unit
     /// opacity and slice step (the ray caster's `size_scale` per world unit times the
-    /// world length of the step), for the classifications `classes` of `voxels` stored
-    /// voxels. Every voxel gets the sample the ray caster's arithmetic gives its cell, the
-    /// same whether it comes from the table or not.
+    /// world length of the step), with a table of the samples of `table`'s
+    /// classifications when it is `Some` (else samples are computed as needed). Every
+    /// voxel gets the sample the ray caster's arithmetic gives its cell, the same whether
+    /// it comes from the table or not.
     pub(crate) fn new(
         lighting: Lighting,
         specular: bool,
         view: Vec3,
         tau: f32,
-        classes: &'e [Class],
-        voxels: usize,
+        table: Option<&[Class]>,
     ) -> Self {
         let mut corr = [0.0f32; 256];
         for (a, c) in corr.iter_mut().enumerate() {
@@ -76,9 +69,8 @@ impl<'e> Shader<'e> {
             view,
             tau,
             corr,
-            classes,
         };
-        if classes.len() * TABLE_RATIO <= voxels {
+        if let Some(classes) = table {
             let mut samples = vec![[0.0f32; 4]; classes.len() + 1];
             #[cfg(target_arch = "x86_64")]
             let wide = crate::render::raycaster::has_x86_64_v3() && shader.lanes();
@@ -114,12 +106,6 @@ impl<'e> Shader<'e> {
     #[inline(always)]
     pub(crate) fn table(&self) -> Option<&[[f32; 4]]> {
         (!self.samples.is_empty()).then_some(&self.samples[..])
-    }
-
-    /// Classification `class`.
-    #[inline(always)]
-    pub(crate) fn class(&self, class: u32) -> Class {
-        self.classes[class as usize]
     }
 
     /// Whether [`Shader::shade_lanes`] can shade voxels: diffuse light, exact or fast per
@@ -337,7 +323,7 @@ mod tests {
                 ("fast", Lighting::FastPerGradient(light.clone())),
                 ("off", Lighting::Off),
             ] {
-                let shader = Shader::new(lighting, false, Vec3::Z, 0.37, &classes, 0);
+                let shader = Shader::new(lighting, false, Vec3::Z, 0.37, None);
                 assert!(shader.lanes());
                 let mut out = [[0.0f32; 4]; LANES];
                 for c in classes.chunks_exact(LANES) {
