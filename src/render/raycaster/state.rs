@@ -1,7 +1,7 @@
 //! The state of a ray between the pieces of a split volume, and of every ray of a view.
 
 use super::corners::CornerCache;
-use crate::color::{trn8, Rgba8};
+use crate::color::Rgba8;
 use crate::image::Image;
 
 /// The state of one ray where it leaves a piece of a split volume: the premultiplied
@@ -73,6 +73,7 @@ impl RayState {
 
     /// The pixel of a finished ray: a ray stopped by the Opacity Limit is divided by its
     /// opacity and made opaque (semantics §5.6), then every channel is truncated to a byte.
+    #[inline]
     pub fn to_pixel(self) -> Rgba8 {
         let [mut r, mut g, mut b, mut a] = self.rgba;
         if self.terminated {
@@ -82,8 +83,31 @@ impl RayState {
             b = (b * inv).clamp(0.0, 1.0);
             a = 1.0;
         }
-        Rgba8([trn8(r), trn8(g), trn8(b), trn8(a)])
+        bytes_of([r, g, b, a])
     }
+}
+
+/// [`trn8`](crate::color::trn8) of each channel, the four at once on x86-64 (SSE2): `max` with 0 first (which
+/// also turns a NaN into 0, as the cast in `trn8` does), then `min` with 1, ×255 and the
+/// truncating conversion; the same bytes as `trn8` for every input.
+#[inline(always)]
+fn bytes_of(c: [f32; 4]) -> Rgba8 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        // SAFETY: SSE2 is part of x86-64; the loads and stores are of local arrays.
+        unsafe {
+            let v = _mm_loadu_ps(c.as_ptr());
+            // `maxps` returns its second operand when either is NaN.
+            let v = _mm_min_ps(_mm_max_ps(v, _mm_setzero_ps()), _mm_set1_ps(1.0));
+            let i = _mm_cvttps_epi32(_mm_mul_ps(v, _mm_set1_ps(255.0)));
+            let w = _mm_packs_epi32(i, i);
+            let b = _mm_packus_epi16(w, w);
+            Rgba8((_mm_cvtsi128_si32(b) as u32).to_le_bytes())
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    Rgba8(c.map(crate::color::trn8))
 }
 
 /// The state of every ray of a view (row 0 at the top, as in [`Image`]), passed from each
@@ -130,6 +154,48 @@ impl RayStates {
         let at = (y0 * img.width).min(img.pixels.len());
         for (p, s) in img.pixels[at..].iter_mut().zip(&self.states) {
             *p = s.to_pixel();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The four-at-once conversion gives `trn8`'s byte for every kind of value: NaN,
+    /// infinities, both zeros, negatives, values above 1, and a sweep over `[0, 1]` that
+    /// meets every byte boundary.
+    #[test]
+    fn bytes_of_matches_trn8() {
+        let mut values = vec![
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            0.0,
+            -0.0,
+            -1e-30,
+            -2.5,
+            1.0,
+            1.0 + f32::EPSILON,
+            7.0,
+            f32::MIN_POSITIVE,
+        ];
+        for k in 0..=255u32 {
+            let x = k as f32 / 255.0;
+            values.extend([
+                x,
+                f32::from_bits(x.to_bits() - 1),
+                f32::from_bits(x.to_bits() + 1),
+            ]);
+        }
+        for (n, &x) in values.iter().enumerate() {
+            let c = [
+                x,
+                values[(n + 1) % values.len()],
+                0.5,
+                values[(n + 7) % values.len()],
+            ];
+            assert_eq!(bytes_of(c).0, c.map(crate::color::trn8), "{c:?}");
         }
     }
 }
