@@ -24,7 +24,7 @@ pub(crate) enum Lighting {
 
 /// The shading of one render: the premultiplied sample of every classification of an
 /// encoding over one slice step, either computed for all of them up front (when they are
-/// few against the voxels that hold them, [`Encoding::tabled`]) or for each voxel as it
+/// few against the voxels that hold them, [`Encoding::tabled`](super::encode::Encoding::tabled)) or for each voxel as it
 /// is needed.
 pub(crate) struct Shader {
     /// Per slot value — 0 for a transparent voxel, `1 + c` for classification `c`
