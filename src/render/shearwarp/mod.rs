@@ -18,14 +18,15 @@
 //! the one a view needs when it first needs it and keeps it for later frames; it keeps
 //! the encodings of other axes too while their sum stays within **2× the sample volume's
 //! own cost** ([`SampleVolume::cell_bytes`]), dropping the least recently used first (the
-//! one in use is always kept). An encoding costs 4 bytes per stored voxel, 8 per distinct
-//! classification (colour, opacity and gradient), 4 per run, 16 per scanline and 8 per
-//! group of neighbouring scanlines holding runs ([`ShearWarp::encoding_bytes`]); for a dense volume that is between about 4 and 12
-//! bytes per voxel (as many of its voxels share a classification) against the sample
-//! volume's 9.2, so at least one encoding fits, usually two; for a mostly transparent one
-//! all three do. Measured (`shearwarp_bench`): 0.21 bytes per voxel on synth256 against
-//! its sample volume's 1.45, 0.23 against 1.03 on the 256³ demo, 0.18 against 0.64 on the
-//! 512³ demo.
+//! one in use is always kept). An encoding costs 4 bytes per stored voxel and 8 per
+//! distinct classification (colour, opacity and gradient) where voxels share
+//! classifications (at least 4 voxels a classification on average), else 8 bytes per
+//! stored voxel and no table; and 4 per run, 16 per scanline and 8 per group of
+//! neighbouring scanlines holding runs ([`ShearWarp::encoding_bytes`]). For a dense volume
+//! that is between about 4 and 10 bytes per voxel against the sample volume's 9.2, so at
+//! least one encoding fits, usually two; for a mostly transparent one all three do.
+//! Measured (`shearwarp_bench`): 0.19 bytes per voxel on synth256 against its sample
+//! volume's 1.45, 0.23 against 1.03 on the 256³ demo, 0.18 against 0.64 on the 512³ demo.
 //!
 //! # The quality settings
 //!
