@@ -148,18 +148,23 @@ fn find(next: &mut [u32], u: usize) -> usize {
 /// Composites every slice of `f` into a `f.width × f.height` intermediate image of
 /// premultiplied RGBA (row `v` along `b`, pixel `u` along `a`): pixels stopped by the
 /// Opacity Limit (`opacity_limit`, a byte) are divided by their opacity and made opaque,
-/// as the ray caster does. `abort` is checked before each band. The counters'
-/// `voxels_shaded` depends on the band size, so on the thread count; the image does not.
+/// as the ray caster does. `abort` is checked before each band (a band it stops stays
+/// transparent). The counters' `voxels_shaded` depends on the band size, so on the thread
+/// count; the image does not. The image is made in `pixels`, a buffer of any size and
+/// content (an earlier render's, to reuse its memory).
 pub(crate) fn composite(
     enc: &Encoding,
     f: &Factorization,
     shader: &Shader,
     opacity_limit: u8,
     abort: &AtomicBool,
+    mut pixels: Vec<[f32; 4]>,
 ) -> Intermediate {
     let (w, h) = (f.width, f.height);
-    let mut pixels = vec![[0.0f32; 4]; w * h];
+    // (Each band clears its own part of the reused buffer.)
+    pixels.resize(w * h, [0.0; 4]);
     if w == 0 || h == 0 || f.slices.is_empty() {
+        pixels.fill([0.0; 4]);
         return Intermediate {
             pixels,
             drawn: None,
@@ -177,6 +182,7 @@ pub(crate) fn composite(
         .par_chunks_mut(band * w)
         .enumerate()
         .map(|(b, px)| {
+            px.fill([0.0; 4]);
             if abort.load(Ordering::Relaxed) {
                 aborted.store(true, Ordering::Relaxed);
                 return (Counts::default(), None, DrawnRuns::default());

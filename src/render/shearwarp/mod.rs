@@ -94,6 +94,9 @@ pub struct ShearWarp {
     encodings: Vec<Arc<Encoding>>,
     /// Which sample volume they encode: its leaves' address, cell count and dims.
     source: Option<(usize, usize, [usize; 3])>,
+    /// The last render's intermediate image, whose memory the next one reuses (16 bytes
+    /// per intermediate pixel: about 1.5 MB for a 256³ volume).
+    scratch: Vec<[f32; 4]>,
 }
 
 impl ShearWarp {
@@ -149,6 +152,7 @@ impl ShearWarp {
         };
         let (counts, aborted) = (inter.counts, inter.aborted);
         let rect = warp::warp(&f, &inter.pixels, inter.drawn, &inter.runs, &mut image);
+        self.scratch = inter.pixels;
         Ok(RenderOutput {
             image,
             rect,
@@ -191,7 +195,9 @@ impl ShearWarp {
         }
         let enc = self.encoding(sv, f.axis, settings.quality.opacity_min.max(1))?;
         let shader = shader(view, settings, spacing, f.step_len, &enc);
-        let inter = composite::composite(&enc, &f, &shader, settings.quality.opacity_limit, abort);
+        let limit = settings.quality.opacity_limit;
+        let scratch = std::mem::take(&mut self.scratch);
+        let inter = composite::composite(&enc, &f, &shader, limit, abort, scratch);
         Ok((f, Some(inter)))
     }
 

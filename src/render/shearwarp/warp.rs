@@ -25,13 +25,14 @@ pub(crate) fn floor(x: f32) -> (f32, isize) {
     }
 }
 
-/// Writes the final `rays.width × rays.height` image (premultiplied, row 0 at the top)
-/// from the intermediate image `inter` of `f`, whose pixels outside `drawn` (intermediate
-/// pixel coordinates; `None`: every pixel) and outside each row's runs of `runs` (as
+/// Draws the final `rays.width × rays.height` image (premultiplied, row 0 at the top),
+/// `out`, which comes transparent black (as [`Image::new`] makes it), from the
+/// intermediate image `inter` of `f`, whose pixels outside `drawn` (intermediate pixel
+/// coordinates; `None`: all of them) and outside each row's runs of `runs` (as
 /// [`Intermediate::runs`](super::composite::Intermediate::runs); no rows: none known) are
-/// transparent black; returns the rectangle of the pixels it drew (not
-/// transparent black), or `None` if none: everything outside it is clear. Only the final
-/// pixels whose taps can reach drawn pixels are resampled.
+/// transparent black; returns the rectangle of the pixels it drew (not transparent black),
+/// or `None` if none: everything outside it is clear. Only the final pixels whose taps can
+/// reach drawn pixels are resampled.
 pub(crate) fn warp(
     f: &Factorization,
     inter: &[[f32; 4]],
@@ -115,7 +116,8 @@ fn row(
     let (o0, d0) = f.ray(0.0, j);
     let (o1, d1) = f.ray(1.0, j);
     let (od, dd) = (o1 - o0, d1 - d0);
-    line.fill(Rgba8::CLEAR);
+    // (`out` comes transparent black: only the pixels drawn are written.)
+    debug_assert!(line.iter().all(|p| *p == Rgba8::CLEAR));
     let drawn = drawn.filter(|_| !inter.is_empty())?;
     // The taps that can be other than transparent: pixels `rx0 .. rx1`, `ry0 .. ry1`.
     let (mut rx0, mut rx1) = (drawn.x0 as f32, drawn.x1.min(f.width) as f32);
