@@ -184,7 +184,7 @@ mod tests {
             let x = k as f32 / 255.0;
             values.extend([
                 x,
-                f32::from_bits(x.to_bits() - 1),
+                f32::from_bits(x.to_bits().saturating_sub(1)),
                 f32::from_bits(x.to_bits() + 1),
             ]);
         }
