@@ -105,8 +105,6 @@ pub(crate) struct Encoding {
     /// The stored voxels, run after run, as their classifications (without a table; else
     /// empty).
     inline: Vec<Class>,
-    /// Stored voxels.
-    stored: usize,
     /// Per slice `k`, its groups of scanlines holding runs are
     /// `groups[group_at[k] .. group_at[k + 1]]` ([`Encoding::line_groups`]).
     group_at: Vec<u32>,
@@ -196,7 +194,6 @@ impl Encoding {
             spans: Vec::with_capacity(total_spans),
             voxels: Vec::with_capacity(total_voxels),
             inline: Vec::new(),
-            stored: total_voxels,
             group_at: Vec::with_capacity(n[2] + 1),
             groups: Vec::new(),
             classes: Vec::new(),
@@ -234,7 +231,7 @@ impl Encoding {
         enc.span_at.push(s_at);
         enc.voxel_at.push(v_at);
         enc.group_at.push(enc.groups.len() as u32);
-        if enc.classes.len() * TABLE_RATIO > enc.stored {
+        if enc.classes.len() * TABLE_RATIO > total_voxels {
             enc.inline = enc
                 .voxels
                 .iter()
@@ -299,7 +296,7 @@ impl Encoding {
     /// Stored (not transparent) voxels.
     #[cfg(test)]
     pub(crate) fn stored(&self) -> usize {
-        self.stored
+        self.voxels.len() + self.inline.len()
     }
 }
 

@@ -163,23 +163,16 @@ fn row(
             let (va, vb) = (v + dv * x0 as f32, v + dv * (x1 - 1) as f32);
             if drawn_columns(runs, va, vb, cols) {
                 narrowed = true;
-                for &(c0, c1) in cols.iter() {
-                    let (c0, c1) = (rx0.max(c0), rx1.min(c1));
-                    if c0 >= c1 {
-                        continue;
-                    }
+                run_intervals(cols, (&mut rx0, &mut rx1), intervals, |c0, c1| {
                     if du.abs() < 1e-12 {
-                        if u > c0 - 0.5 && u < c1 + 0.5 {
-                            intervals.push((x0, x1));
-                        }
+                        (u > c0 - 0.5 && u < c1 + 0.5).then_some((x0, x1))
                     } else {
                         let (a, b) = ((c0 - 0.5 - u) / du, (c1 + 0.5 - u) / du);
                         let lo = (a.min(b).floor() - 1.0).clamp(0.0, w as f32) as usize;
                         let hi = (a.max(b).ceil() + 1.0).clamp(0.0, w as f32) as usize;
-                        intervals.push((x0.max(lo), x1.min(hi)));
+                        Some((x0.max(lo), x1.min(hi)))
                     }
-                }
-                narrow(&mut rx0, &mut rx1, cols);
+                });
             }
         }
         let (mut ilo, mut ihi) = (x0 as f32, x1 as f32);
@@ -211,17 +204,14 @@ fn row(
                 if let (Some(va), Some(vb)) = (at(x0), at(x1 - 1)) {
                     if drawn_columns(runs, va, vb, cols) {
                         narrowed = true;
-                        for &(c0, c1) in cols.iter() {
-                            let (c0, c1) = (rx0.max(c0), rx1.min(c1));
-                            if c0 >= c1 {
-                                continue;
-                            }
-                            match projective_columns(f, o0, d0, dd, w, [c0, c1, ry0, ry1]) {
-                                Some((lo, hi)) => intervals.push((x0.max(lo), x1.min(hi))),
-                                None => intervals.push((x0, x1)),
-                            }
-                        }
-                        narrow(&mut rx0, &mut rx1, cols);
+                        run_intervals(cols, (&mut rx0, &mut rx1), intervals, |c0, c1| {
+                            Some(
+                                match projective_columns(f, o0, d0, dd, w, [c0, c1, ry0, ry1]) {
+                                    Some((lo, hi)) => (x0.max(lo), x1.min(hi)),
+                                    None => (x0, x1),
+                                },
+                            )
+                        });
                     }
                 }
             }
@@ -436,11 +426,24 @@ fn drawn_columns(runs: &DrawnRuns, va: f32, vb: f32, cols: &mut Vec<(f32, f32)>)
     true
 }
 
-/// Narrows the drawn columns `rx0 .. rx1` to those of `cols` (runs as [`drawn_columns`]
-/// gives them), when there are any.
-fn narrow(rx0: &mut f32, rx1: &mut f32, cols: &[(f32, f32)]) {
+/// Into `intervals`, for each run of drawn columns of `cols` (as [`drawn_columns`] gives
+/// them) within the drawn columns `rx.0 .. rx.1`, the final columns that can draw from it
+/// (`columns` of the run's first and end column; `None`: none); then narrows `rx` to
+/// `cols`, when there are any.
+fn run_intervals(
+    cols: &[(f32, f32)],
+    rx: (&mut f32, &mut f32),
+    intervals: &mut Vec<(usize, usize)>,
+    mut columns: impl FnMut(f32, f32) -> Option<(usize, usize)>,
+) {
+    for &(c0, c1) in cols {
+        let (c0, c1) = (rx.0.max(c0), rx.1.min(c1));
+        if c0 < c1 {
+            intervals.extend(columns(c0, c1));
+        }
+    }
     if let (Some(a), Some(b)) = (cols.first(), cols.last()) {
-        (*rx0, *rx1) = (rx0.max(a.0), rx1.min(b.1));
+        (*rx.0, *rx.1) = (rx.0.max(a.0), rx.1.min(b.1));
     }
 }
 
