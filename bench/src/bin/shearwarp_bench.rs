@@ -241,6 +241,9 @@ fn demo(n: usize, size: usize, frames: usize) -> anyhow::Result<()> {
     case(&format!("demo {n}³ + ramp/BoundBox"), &sv, size, frames)
 }
 
+/// The arguments `shearwarp_bench` takes.
+const USAGE: &str = "[--frames N] [--image P] [--sizes A,B|none] [--no-synth] [--profile] [--threads T] [--projection parallel|perspective]";
+
 fn main() -> anyhow::Result<()> {
     let mut frames = 7usize;
     let mut sizes = vec![256usize, 512];
@@ -278,9 +281,11 @@ fn main() -> anyhow::Result<()> {
                     v.split(',').map(|s| s.parse()).collect::<Result<_, _>>()?
                 };
             }
-            other => anyhow::bail!(
-                "unknown argument {other:?} (--frames N, --image P, --sizes A,B, --no-synth, --profile, --threads T, --projection parallel|perspective)"
-            ),
+            "--help" | "-h" => {
+                println!("usage: shearwarp_bench {USAGE}");
+                return Ok(());
+            }
+            other => anyhow::bail!("unknown argument {other:?} ({USAGE})"),
         }
     }
     if synth {
