@@ -149,6 +149,14 @@ pub(super) trait Taps: Copy {
     fn window(self, i0: usize, n: usize) -> Self;
     /// The premultiplied sample of slot `i`.
     fn at(self, i: usize) -> Vec4;
+    /// Slots held (`at` takes `i < len()`).
+    fn len(self) -> usize;
+    /// [`Taps::at`] without its bounds tests.
+    ///
+    /// # Safety
+    /// `i < self.len()`; for slots looked up in a table ([`Looked`]), every slot value
+    /// indexes the table.
+    unsafe fn at_unchecked(self, i: usize) -> Vec4;
 }
 
 /// Samples computed into the scanline ([`Row::data`]).
@@ -163,6 +171,16 @@ impl Taps for Computed<'_> {
     #[inline(always)]
     fn at(self, i: usize) -> Vec4 {
         Vec4::from_array(self.0[i])
+    }
+    #[inline(always)]
+    fn len(self) -> usize {
+        self.0.len()
+    }
+    #[inline(always)]
+    unsafe fn at_unchecked(self, i: usize) -> Vec4 {
+        debug_assert!(i < self.0.len());
+        // SAFETY: `i < len()` (the caller's promise).
+        Vec4::from_array(unsafe { *self.0.get_unchecked(i) })
     }
 }
 
@@ -187,6 +205,21 @@ impl Taps for Looked<'_> {
     fn at(self, i: usize) -> Vec4 {
         Vec4::from_array(self.table[self.slot[i] as usize])
     }
+    #[inline(always)]
+    fn len(self) -> usize {
+        self.slot.len()
+    }
+    #[inline(always)]
+    unsafe fn at_unchecked(self, i: usize) -> Vec4 {
+        debug_assert!(i < self.slot.len());
+        // SAFETY: `i < len()`, and the slot's value indexes the table (the caller's
+        // promise).
+        unsafe {
+            let s = *self.slot.get_unchecked(i) as usize;
+            debug_assert!(s < self.table.len());
+            Vec4::from_array(*self.table.get_unchecked(s))
+        }
+    }
 }
 
 /// The voxel scanlines a scanline's samples blend: two (`1 − wy`, `wy`), or one where the
@@ -200,6 +233,14 @@ pub(super) trait Scan: Copy {
     fn window(self, i0: usize, n: usize) -> Self;
     /// The taps of slot `i`.
     fn load(self, i: usize) -> Self::At;
+    /// Slots held by every scanline blended.
+    fn len(self) -> usize;
+    /// [`Scan::load`] without its bounds tests.
+    ///
+    /// # Safety
+    /// As [`Taps::at_unchecked`]: `i < self.len()`, and looked-up slot values index
+    /// their table.
+    unsafe fn load_unchecked(self, i: usize) -> Self::At;
     /// The sample between taps `t0` (left) and `t1` (right) with horizontal weights `ux`
     /// (left) and `vx` (right) and the scanlines' weights `w` (`1 − wy`, `wy`).
     fn blend(w: (Vec4, Vec4), t0: Self::At, t1: Self::At, ux: Vec4, vx: Vec4) -> Vec4;
@@ -220,6 +261,15 @@ impl<T: Taps> Scan for One<T> {
         self.0.at(i)
     }
     #[inline(always)]
+    fn len(self) -> usize {
+        self.0.len()
+    }
+    #[inline(always)]
+    unsafe fn load_unchecked(self, i: usize) -> Vec4 {
+        // SAFETY: the caller's promise.
+        unsafe { self.0.at_unchecked(i) }
+    }
+    #[inline(always)]
     fn blend(_: (Vec4, Vec4), t0: Vec4, t1: Vec4, ux: Vec4, vx: Vec4) -> Vec4 {
         ux * t0 + vx * t1
     }
@@ -238,6 +288,15 @@ impl<T: Taps> Scan for Two<T> {
     #[inline(always)]
     fn load(self, i: usize) -> (Vec4, Vec4) {
         (self.0.at(i), self.1.at(i))
+    }
+    #[inline(always)]
+    fn len(self) -> usize {
+        self.0.len().min(self.1.len())
+    }
+    #[inline(always)]
+    unsafe fn load_unchecked(self, i: usize) -> (Vec4, Vec4) {
+        // SAFETY: the caller's promise.
+        unsafe { (self.0.at_unchecked(i), self.1.at_unchecked(i)) }
     }
     #[inline(always)]
     fn blend(w: (Vec4, Vec4), t0: (Vec4, Vec4), t1: (Vec4, Vec4), ux: Vec4, vx: Vec4) -> Vec4 {
