@@ -52,6 +52,7 @@ mod composite;
 mod encode;
 mod factor;
 mod scanline;
+mod segment;
 mod shade;
 mod warp;
 
