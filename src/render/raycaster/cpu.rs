@@ -10,7 +10,7 @@
 #[cfg(target_arch = "x86_64")]
 use super::{
     entry::{Entry, Miss},
-    Acc, RayResult, RayState, RenderStats, ScreenRect, TracedPixel, Tracer, WalkPoint,
+    Acc, RayResult, RayState, RenderStats, ScreenRect, TracedPixel, Tracer, WalkPoint, WalkStack,
 };
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -64,8 +64,9 @@ pub(super) unsafe fn walk_basic_v3(
     tracer: &Tracer<'_>,
     e: &Entry,
     init: Acc,
+    stack: &mut WalkStack,
 ) -> (RayState, RayResult) {
-    tracer.walk_basic(e, init, &mut super::prims::NoHits)
+    tracer.walk_basic_on(e, init, &mut super::prims::NoHits, stack)
 }
 
 /// [`Tracer::enter`] out of line, compiled for x86-64-v3.

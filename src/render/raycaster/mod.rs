@@ -611,16 +611,29 @@ trait TracedPixel: Send {
     /// continuing from what the pixel holds (a ray state).
     const RESTARTABLE: bool;
 
-    /// Traces the ray of pixel column `i`, row-from-bottom `j` into `out`.
-    fn trace_into(tracer: &Tracer<'_>, i: usize, j: usize, out: &mut Self) -> RayResult;
+    /// Traces the ray of pixel column `i`, row-from-bottom `j` into `out`, lending the
+    /// walk `stack` (see [`Tracer::trace`]).
+    fn trace_into(
+        tracer: &Tracer<'_>,
+        i: usize,
+        j: usize,
+        out: &mut Self,
+        stack: &mut WalkStack,
+    ) -> RayResult;
 }
 
 impl TracedPixel for Rgba8 {
     const RESTARTABLE: bool = true;
 
     #[inline(always)]
-    fn trace_into(tracer: &Tracer<'_>, i: usize, j: usize, out: &mut Self) -> RayResult {
-        let (st, res) = tracer.trace(i, j, RayState::CLEAR);
+    fn trace_into(
+        tracer: &Tracer<'_>,
+        i: usize,
+        j: usize,
+        out: &mut Self,
+        stack: &mut WalkStack,
+    ) -> RayResult {
+        let (st, res) = tracer.trace(i, j, RayState::CLEAR, stack);
         *out = st.to_pixel();
         res
     }
@@ -632,11 +645,17 @@ impl TracedPixel for RayState {
     /// Rays already stopped by the Opacity Limit, or whose walk has ended, are left as
     /// they are.
     #[inline(always)]
-    fn trace_into(tracer: &Tracer<'_>, i: usize, j: usize, out: &mut Self) -> RayResult {
+    fn trace_into(
+        tracer: &Tracer<'_>,
+        i: usize,
+        j: usize,
+        out: &mut Self,
+        stack: &mut WalkStack,
+    ) -> RayResult {
         if out.terminated || out.walk.phase == WalkPhase::Ended {
             return RayResult::MISS;
         }
-        let (st, res) = tracer.trace(i, j, *out);
+        let (st, res) = tracer.trace(i, j, *out, stack);
         *out = st;
         res
     }

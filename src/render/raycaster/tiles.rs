@@ -242,8 +242,9 @@ impl<'a> Tracer<'a> {
             return (stats, None);
         }
         let mut xs: Option<(usize, usize)> = None;
+        let mut stack = WalkStack::new();
         for (i, p) in row.iter_mut().enumerate().take(i1).skip(i0) {
-            let res = T::trace_into(self, i, j, p);
+            let res = T::trace_into(self, i, j, p, &mut stack);
             if res.hit {
                 stats.rays_traced += 1;
                 stats.rays_terminated += res.terminated as u64;

@@ -78,9 +78,17 @@ impl<'a> Tracer<'a> {
     }
 
     /// Traces the ray of pixel column `i`, row-from-bottom `j`, continuing from `init`
-    /// (a ray that misses the box keeps `init`).
+    /// (a ray that misses the box keeps `init`). `stack` is lent to the basic walk (its
+    /// contents on entry do not matter): one stack serves a whole row of rays, instead of
+    /// one cleared per walk.
     #[inline(always)]
-    pub(super) fn trace(&self, i: usize, j: usize, init: RayState) -> (RayState, RayResult) {
+    pub(super) fn trace(
+        &self,
+        i: usize,
+        j: usize,
+        init: RayState,
+        stack: &mut WalkStack,
+    ) -> (RayState, RayResult) {
         if let Some(scene) = &self.scene {
             return self.trace_with(scene, i, j, init);
         }
@@ -95,7 +103,7 @@ impl<'a> Tracer<'a> {
             Err(_) => return (init, RayResult::MISS),
         };
         if !(self.trilinear || self.mipmap) {
-            return self.walk_basic_alone(&e, init.rgba);
+            return self.walk_basic_alone(&e, init.rgba, stack);
         }
         self.walk(&e, init.rgba, init.corners, &mut prims::NoHits)
     }
@@ -106,22 +114,32 @@ impl<'a> Tracer<'a> {
     /// is then the same whichever loop calls it (an image's pixels or a split volume's
     /// ray states).
     #[inline(always)]
-    pub(super) fn walk_basic_alone(&self, e: &Entry, init: Acc) -> (RayState, RayResult) {
+    pub(super) fn walk_basic_alone(
+        &self,
+        e: &Entry,
+        init: Acc,
+        stack: &mut WalkStack,
+    ) -> (RayState, RayResult) {
         #[cfg(target_arch = "x86_64")]
         if self.v3 {
             // SAFETY: `v3` is set only where the processor has the instructions.
-            return unsafe { cpu::walk_basic_v3(self, e, init) };
+            return unsafe { cpu::walk_basic_v3(self, e, init, stack) };
         }
-        self.walk_basic_baseline(e, init)
+        self.walk_basic_baseline(e, init, stack)
     }
 
     /// [`Tracer::walk_basic`] without primitives, out of line.
     #[inline(never)]
-    pub(super) fn walk_basic_baseline(&self, e: &Entry, init: Acc) -> (RayState, RayResult) {
-        self.walk_basic(e, init, &mut prims::NoHits)
+    pub(super) fn walk_basic_baseline(
+        &self,
+        e: &Entry,
+        init: Acc,
+        stack: &mut WalkStack,
+    ) -> (RayState, RayResult) {
+        self.walk_basic_on(e, init, &mut prims::NoHits, stack)
     }
 
-    /// The basic walk (§5.5: no mipmap, no trilinear).
+    /// The basic walk (§5.5: no mipmap, no trilinear), on a stack of its own.
     #[inline(always)]
     pub(super) fn walk_basic<H: prims::HitSink>(
         &self,
@@ -129,9 +147,20 @@ impl<'a> Tracer<'a> {
         init: Acc,
         hits: &mut H,
     ) -> (RayState, RayResult) {
+        self.walk_basic_on(e, init, hits, &mut WalkStack::new())
+    }
+
+    /// The basic walk on the lent `stack` (whatever it holds on entry).
+    #[inline(always)]
+    pub(super) fn walk_basic_on<H: prims::HitSink>(
+        &self,
+        e: &Entry,
+        init: Acc,
+        hits: &mut H,
+        stack: &mut WalkStack,
+    ) -> (RayState, RayResult) {
         let (d, t_base, yon) = (e.d, e.t_base, self.yon);
-        let mut stack = WalkStack::new();
-        let Some(mut walker) = self.walker(e, &mut stack) else {
+        let Some(mut walker) = self.walker(e, stack) else {
             return Self::unwalked(init);
         };
         if !self.loosen {
