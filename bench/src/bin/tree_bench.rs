@@ -22,6 +22,11 @@
 //! --toggle-collect='*profiled_frames*'`, whose instruction counts are steady on a shared
 //! machine, unlike its clocks.
 //!
+//! `--perf tree|chain N [frames] [T]`: no timing, `frames` frames (20 unless given) of the
+//! tree of N through the actors (`tree`) or of its pieces one after another without
+//! actors (`chain`), on T threads (2 unless given), after the sample volumes are built:
+//! one case alone in its process, for `perf record`.
+//!
 //! Run with `cargo run -p vfleet-bench --release --bin tree_bench [-- frames [T]]`.
 
 use std::sync::atomic::AtomicBool;
@@ -265,6 +270,45 @@ fn main() -> anyhow::Result<()> {
         let vol = vfleet::demo::volume(&DemoSpec::cube(256, Kind::Mixed), BBox::UNIT)
             .map_err(anyhow::Error::msg)?;
         return profile(&vol, what, procs, 512, frames);
+    }
+    if args.peek().map(String::as_str) == Some("--perf") {
+        args.next();
+        let tree = match args.next().as_deref() {
+            Some("tree") => true,
+            Some("chain") => false,
+            other => anyhow::bail!("--perf {other:?}: should be tree N or chain N"),
+        };
+        let procs: usize = args
+            .next()
+            .and_then(|a| a.parse().ok())
+            .ok_or_else(|| anyhow::anyhow!("--perf tree|chain needs N"))?;
+        let frames: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(20);
+        let threads: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(2);
+        let vol = Arc::new(
+            vfleet::demo::volume(&DemoSpec::cube(256, Kind::Mixed), BBox::UNIT)
+                .map_err(anyhow::Error::msg)?,
+        );
+        let base = View::new(Camera::for_bbox(&BBox::UNIT), 512, 512);
+        let t = Instant::now();
+        if tree {
+            let mut r = synthetic_renderer(&vol, procs, threads, 512)?;
+            let wait = Duration::from_secs(600);
+            r.render(wait, || false)?; // builds the sample volumes
+            let t = Instant::now();
+            for f in 0..frames {
+                r.set_view(turned(&base, f + 1));
+                r.render(wait, || false)?;
+            }
+            println!(
+                "{frames} frames in {:.1} ms",
+                t.elapsed().as_secs_f64() * 1e3
+            );
+        } else {
+            let (w, _) = core_chain(&vol, procs, threads, &base, frames)?;
+            println!("median {w:.2} ms/frame");
+        }
+        println!("{:.1} ms in all", t.elapsed().as_secs_f64() * 1e3);
+        return Ok(());
     }
     let frames: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(15);
     let threads: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(2);
