@@ -334,3 +334,50 @@ fn continuing_rows_band_by_band_equals_the_whole_view() {
             .is_err());
     }
 }
+
+/// [`vfleet::render::screen_rows`] bounds the rows a piece changes: at every view of
+/// [`views`], for each leaf of a tree of 8, continuing the rays of the pieces in front
+/// through it changes no ray outside the rows its brick's screen rows give (with its
+/// grid box, and with the box of its brick grown by the ghost layer, as a compositor
+/// computes it), and the rows of a box hold those of a box inside it.
+#[test]
+fn pieces_change_no_ray_outside_their_screen_rows() {
+    let s = demo_scene();
+    let pieces = pieces(&s, 8);
+    let mut narrowed = 0;
+    for (label, view, settings) in views(64) {
+        let mut order = Vec::new();
+        front_to_back(&s, Brick::whole(s.full.dims), 8, 0, &view, &mut order);
+        let mut states = RayStates::new(view.width, view.height);
+        for b in order {
+            let sv = &pieces.iter().find(|(p, _)| *p == b).expect("piece").1;
+            let before = states.clone();
+            RayCaster::new()
+                .render_continue(sv, &view, &settings, &AtomicBool::new(false), &mut states)
+                .expect("render");
+            let grown = b.grow(GHOST, s.full.dims).bbox(&s.full);
+            let own = vfleet::render::screen_rows(&view, &sv.grid.bbox, 0);
+            let theirs = vfleet::render::screen_rows(&view, &grown, 0);
+            let whole = vfleet::render::screen_rows(&view, &BBox::UNIT, 0);
+            for rows in [own, theirs] {
+                let Some((y0, y1)) = rows else { continue };
+                assert!(y0 <= y1 && y1 <= view.height, "{label}: {rows:?}");
+                if y1 - y0 < view.height {
+                    narrowed += 1;
+                }
+                for y in (0..y0).chain(y1..view.height) {
+                    let at = y * view.width..(y + 1) * view.width;
+                    assert!(
+                        states.states[at.clone()] == before.states[at],
+                        "{label}: piece {b:?} changed row {y} outside rows {y0}..{y1}"
+                    );
+                }
+            }
+            if let (Some(o), Some(w)) = (own, whole) {
+                assert!(w.0 <= o.0 && o.1 <= w.1, "{label}: {o:?} not inside {w:?}");
+            }
+        }
+    }
+    // The bound is not every row for most pieces (else the test shows nothing).
+    assert!(narrowed > 20, "{narrowed}");
+}

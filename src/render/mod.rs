@@ -22,8 +22,9 @@ pub mod shearwarp;
 mod traverse;
 
 pub use raycaster::{
-    render, tracing_instruction_set, use_wide_instructions, PassOutput, RayCaster, RayState,
-    RayStates, RenderError, RenderOutput, RenderStats, ScreenRect, WalkPhase, WalkPoint, TILE_ROWS,
+    render, screen_rows, tracing_instruction_set, use_wide_instructions, PassOutput, RayCaster,
+    RayState, RayStates, RenderError, RenderOutput, RenderStats, ScreenRect, WalkPhase, WalkPoint,
+    TILE_ROWS,
 };
 pub use settings::{
     AccuracyRule, FastLightCache, MipmapBlend, Quality, RenderOptions, RenderSettings, Renderer,

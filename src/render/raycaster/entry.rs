@@ -111,6 +111,23 @@ pub(super) fn screen_window(
     ])
 }
 
+/// The image rows (row 0 at the top, `y0..y1`) that the rays of `view` meeting the
+/// object-space box `bbox` can lie in: the rows of the screen window a piece of a split
+/// volume whose grid box is `bbox` traces (see [`RayCaster::render_continue_rows`]),
+/// widened by `margin` rows on each side and clipped to the image. A box holding that
+/// box has a window holding its window. `None` when any row can: part of the box is not
+/// in front of the eye, or the view gives no rays.
+pub fn screen_rows(view: &View, bbox: &crate::grid::BBox, margin: usize) -> Option<(usize, usize)> {
+    let rays = view.camera.rays(view.width, view.height).ok()?;
+    let [_, _, j0, j1] = screen_window(&rays, &view.model, bbox)?;
+    let h = view.height;
+    // Rows from the bottom `j0..j1` are image rows `h − j1 .. h − j0`.
+    Some((
+        (h - j1).saturating_sub(margin),
+        (h - j0).saturating_add(margin).min(h),
+    ))
+}
+
 impl Tracer<'_> {
     /// Clips the ray of pixel column `i`, row-from-bottom `j` to the box within
     /// `[hither, yon]` (semantics §5.3) and places the walk's start; `None` if it misses,

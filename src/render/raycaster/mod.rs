@@ -72,6 +72,7 @@ mod walk;
 pub use corners::CornerCache;
 pub(crate) use cpu::has_x86_64_v3;
 pub use cpu::{tracing_instruction_set, use_wide_instructions};
+pub use entry::screen_rows;
 use entry::{floor_in, screen_window, Entry, Miss};
 pub use state::{RayState, RayStates, WalkPhase, WalkPoint};
 
