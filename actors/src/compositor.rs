@@ -31,7 +31,12 @@
 //! get each as soon as the part in front is done with it. Each compositor keeps, per
 //! tile, how many of its two children the tile has been through: a tile back from the
 //! first child goes on to the second, one back from the second goes up (at the root:
-//! into the image). A tile whose rays have all
+//! into the image). A tile whose rows lie outside every row a child's leaves can change
+//! this frame (the screen window of the child's brick with the ghost layer, see
+//! `Compositor::child_rows`) passes that child by, as if it had come back unchanged:
+//! at −n 8 on the 256³ demo volume at 512², the view turning, that spares the leaves half
+//! their tile visits (464 → 228 a frame), each a message there and back, a wake-up and a
+//! tracer's set-up. A tile whose rays have all
 //! ended (stopped by the Opacity Limit, or out of the volume) goes no further back: it is returned up
 //! at once and counted as stopped early. A child's end answer ([`Traced`] without a tile)
 //! comes after all its tiles; the first child's sends the end on to the second, the
@@ -116,6 +121,12 @@ struct Frame {
     tiles: usize,
     /// Tiles returned up before the second child, all their rays ended.
     stopped: usize,
+    /// Per child (low half, high half): the image rows its leaves can change this frame
+    /// ([`vfleet::render::screen_rows`] of its brick with the ghost layer), `None` for
+    /// every row. A tile outside them passes that child by (see [`Compositor::passes_by`]).
+    rows: [Option<(usize, usize)>; 2],
+    /// Tile visits of a child saved that way.
+    passed_by: usize,
     /// Which children (by position in `order`) answered the frame's end.
     ended: [bool; 2],
     /// The root's image being assembled from the returned tiles (each written as pixels
@@ -141,6 +152,8 @@ pub struct Compositor {
     view: Option<View>,
     /// The settings last set (the first-come lighting cache asks for one tile).
     settings: Option<RenderSettings>,
+    /// Whether primitives are set (every leaf then sees every ray).
+    primitives: bool,
     current: Option<Frame>,
     /// The last frame given up after a failure: its late messages are dropped.
     failed_upto: u64,
@@ -177,6 +190,7 @@ impl Compositor {
             volume_error: None,
             view: None,
             settings: None,
+            primitives: false,
             current: None,
             failed_upto: 0,
             dirty: true,
@@ -276,6 +290,7 @@ impl Compositor {
             "rendering by children at: {} {}",
             view.width, view.height
         ));
+        let rows = self.child_rows(&part, &view);
         self.current = Some(Frame {
             frame,
             asker,
@@ -283,6 +298,8 @@ impl Compositor {
             progress: Vec::new(),
             tiles: 0,
             stopped: 0,
+            rows,
+            passed_by: 0,
             ended: [false; 2],
             image,
             rect: None,
@@ -291,6 +308,37 @@ impl Compositor {
             cpu: cpu_times(),
         });
         true
+    }
+
+    /// Per child, the image rows of `view` its leaves can change ([`Frame::rows`]).
+    ///
+    /// A leaf of the ray caster continues only the rays of its screen window, that of its
+    /// sample volume's box (its brick with the ghost layer); a child's leaves' boxes lie
+    /// inside the child's brick with the ghost layer, whose window holds theirs. Two rows
+    /// more on each side cover the rounding of the boxes' corners, which the leaves
+    /// compute through their own grids. With primitives every leaf sees every ray, and
+    /// the shear-warp renderer composites its picture into every row: no bound then.
+    fn child_rows(&self, part: &Part, view: &View) -> [Option<(usize, usize)>; 2] {
+        let ray_caster = self
+            .settings
+            .is_none_or(|s| s.renderer != vfleet::render::Renderer::ShearWarp);
+        if self.primitives || !ray_caster {
+            return [None, None];
+        }
+        let (lo, hi) = part.owned.split(self.axis);
+        [lo, hi].map(|b| {
+            let data = b.grow(GHOST, part.full.dims);
+            vfleet::render::screen_rows(view, &data.bbox(&part.full), 2)
+        })
+    }
+
+    /// Whether `child` (low half 0, high half 1) would change no ray of `tile` (its rows
+    /// lie outside the child's [`Frame::rows`]): the tile then passes it by, as if it had
+    /// been sent there and back unchanged, and its leaves are spared the message, the
+    /// wake-up and the set-up.
+    fn passes_by(f: &Frame, child: usize, tile: &Tile) -> bool {
+        let (y0, y1) = (tile.y0, tile.y0 + tile.rays.height);
+        f.rows[child].is_some_and(|(r0, r1)| y1 <= r0 || y0 >= r1)
     }
 
     /// Whether a frame's message belongs to the frame in flight, starting it (for the
@@ -311,10 +359,33 @@ impl Compositor {
         f.progress[tile.index] = 0;
         f.tiles += 1;
         let first = f.order[0];
-        self.children[first].trace.do_send(Trace {
-            frame,
-            tile: Some(tile),
-        });
+        if !Self::passes_by(f, first, &tile) {
+            self.children[first].trace.do_send(Trace {
+                frame,
+                tile: Some(tile),
+            });
+            return;
+        }
+        f.passed_by += 1;
+        f.progress[tile.index] = 1;
+        self.to_second(frame, tile, None, false);
+    }
+
+    /// A tile through the first child (or past it): on to the second child, or past it
+    /// too and up.
+    fn to_second(&mut self, frame: u64, tile: Tile, rect: Option<ScreenRect>, aborted: bool) {
+        let f = self.current.as_mut().expect("frame in flight");
+        let second = f.order[1];
+        if !Self::passes_by(f, second, &tile) {
+            self.children[second].trace.do_send(Trace {
+                frame,
+                tile: Some(tile),
+            });
+            return;
+        }
+        f.passed_by += 1;
+        f.progress[tile.index] = 2;
+        self.leave(tile, rect, aborted);
     }
 
     /// The parent's end of the frame: passed to the first child, behind its tiles.
@@ -356,8 +427,8 @@ impl Compositor {
             f.wall.elapsed().as_secs_f64()
         ));
         self.log(format!(
-            "pipeline: {} tiles, {} stopped early",
-            f.tiles, f.stopped
+            "pipeline: {} tiles, {} stopped early, {} child visits passed by",
+            f.tiles, f.stopped, f.passed_by
         ));
         match f.asker {
             Asker::Root => {
@@ -487,7 +558,8 @@ fan_out!(SetTransferFunction, set_tfun, |s, _m| s.dirty = true);
 fan_out!(SetView, set_view, |s, m| s.view = Some(m.view));
 fan_out!(SetSettings, set_settings, |s, m| s.settings =
     Some(m.settings));
-fan_out!(SetPrimitives, set_primitives);
+fan_out!(SetPrimitives, set_primitives, |s, m| s.primitives =
+    !m.primitives.is_empty());
 fan_out!(Abort, abort);
 
 impl Handler<Render> for Compositor {
@@ -636,12 +708,7 @@ impl Handler<Traced> for Compositor {
         }
         if pos == 0 && !tile.all_ended() {
             f.progress[tile.index] = 1;
-            let second = f.order[1];
-            self.children[second].trace.do_send(Trace {
-                frame: msg.frame,
-                tile: Some(tile),
-            });
-            return;
+            return self.to_second(msg.frame, tile, msg.rect, msg.aborted);
         }
         if pos == 0 {
             f.stopped += 1;

@@ -134,17 +134,24 @@ fn differing_channels(a: &Image, b: &Image) -> usize {
 
 /// The numbers of a `[who] pipeline: …` line: the first two integers after the tag.
 fn pipeline_numbers(lines: &[String], who: &str) -> Vec<(usize, usize)> {
+    pipeline_integers(lines, who)
+        .into_iter()
+        .map(|nums| (nums[0], nums.get(1).copied().unwrap_or(0)))
+        .collect()
+}
+
+/// The integers of each `[who] pipeline: …` line, in order (a compositor's: tiles,
+/// stopped early, child visits passed by; a leaf's: tiles traced, then the busy time's).
+fn pipeline_integers(lines: &[String], who: &str) -> Vec<Vec<usize>> {
     let tag = format!("[{who}] pipeline: ");
     lines
         .iter()
         .filter_map(|l| l.strip_prefix(&tag))
         .map(|rest| {
-            let nums: Vec<usize> = rest
-                .split(|c: char| !c.is_ascii_digit())
+            rest.split(|c: char| !c.is_ascii_digit())
                 .filter(|s| !s.is_empty())
                 .filter_map(|s| s.parse().ok())
-                .collect();
-            (nums[0], nums.get(1).copied().unwrap_or(0))
+                .collect()
         })
         .collect()
 }
@@ -182,6 +189,32 @@ fn a_pipelined_tree_renders_local_modes_picture_bit_for_bit() {
             let root = pipeline_numbers(&lines, &format!("compositor 1/{}", n - 1));
             assert_eq!(root.len(), 2, "{lines:#?}");
             assert_eq!(root[0].0, 70usize.div_ceil(PIPELINE_ROWS), "{root:?}");
+            // Every tile a compositor received went to each child, stopped early
+            // (not to the second) or passed a child by (outside its rows); each leaf
+            // traced what its parent sent it.
+            let (mut sent, mut traced, mut passed) = (0, 0, 0);
+            for c in 1..n {
+                for nums in pipeline_integers(&lines, &format!("compositor {c}/{}", n - 1)) {
+                    let (tiles, stopped, by) = (nums[0], nums[1], nums[2]);
+                    sent += 2 * tiles - stopped - by;
+                    passed += by;
+                }
+            }
+            for l in 1..=n {
+                for nums in pipeline_integers(&lines, &format!("raycaster {l}/{n}")) {
+                    traced += nums[0];
+                }
+            }
+            // What went to compositor children came back as their own tiles.
+            let inner: usize = (2..n)
+                .flat_map(|c| pipeline_integers(&lines, &format!("compositor {c}/{}", n - 1)))
+                .map(|nums| nums[0])
+                .sum();
+            assert_eq!(sent, traced + inner, "-n {n}: {lines:#?}");
+            if n >= 3 {
+                // The parts split across y see only their rows of this view.
+                assert!(passed > 0, "-n {n}: no tile passed a child by");
+            }
         }
     }
 }
@@ -222,13 +255,14 @@ fn tiles_stopped_by_occlusion_are_not_sent_to_the_part_behind() {
     // 64 rows a frame, in tiles. The split is across y, the view along z: the rows of one
     // half of the image meet the front part only (they end there, opaque: stopped early),
     // the others go through it without meeting anything (on to the part behind).
-    let root = pipeline_numbers(&lines, "compositor 1/1");
+    // A tile outside a part's rows passes it by (it would change none of its rays).
+    let root = pipeline_integers(&lines, "compositor 1/1");
     assert_eq!(root.len(), 2, "{lines:#?}");
     assert_eq!(root[0], root[1]);
-    let (tiles, stopped) = root[0];
+    let (tiles, stopped, passed) = (root[0][0], root[0][1], root[0][2]);
     assert_eq!(tiles, 64usize.div_ceil(PIPELINE_ROWS));
     assert!(stopped >= 1, "{root:?}");
-    let mut traced: Vec<usize> = ["raycaster 1/2", "raycaster 2/2"]
+    let traced: Vec<usize> = ["raycaster 1/2", "raycaster 2/2"]
         .iter()
         .map(|who| {
             let per_frame = pipeline_numbers(&lines, who);
@@ -237,11 +271,10 @@ fn tiles_stopped_by_occlusion_are_not_sent_to_the_part_behind() {
             per_frame[0].0
         })
         .collect();
-    traced.sort();
     assert_eq!(
-        traced,
-        vec![tiles - stopped, tiles],
-        "front part: every tile; back part: only those not stopped"
+        traced.iter().sum::<usize>(),
+        2 * tiles - stopped - passed,
+        "each tile through both parts, less those stopped early and those passing a part by"
     );
     for who in ["raycaster 1/2", "raycaster 2/2"] {
         let tag = format!("[{who}] render complete: ");

@@ -85,6 +85,9 @@ pub struct PipelineLog {
     pub tiles: usize,
     /// Of those, the tiles stopped early (not sent to the part behind).
     pub stopped: usize,
+    /// Visits of a compositor's child that a tile outside the child's rows saved (over
+    /// all compositors and frames).
+    pub passed_by: usize,
 }
 
 impl PipelineLog {
@@ -120,9 +123,10 @@ impl PipelineLog {
                     None => out.busy.push((who, vec![busy])),
                 }
             } else {
-                // `T tiles, S stopped early`
+                // `T tiles, S stopped early, P child visits passed by`
                 out.tiles += word(0).and_then(|w| w.parse::<usize>().ok()).unwrap_or(0);
                 out.stopped += word(2).and_then(|w| w.parse::<usize>().ok()).unwrap_or(0);
+                out.passed_by += word(5).and_then(|w| w.parse::<usize>().ok()).unwrap_or(0);
             }
         }
         let leaf = |w: &String| {

@@ -291,7 +291,9 @@ fn main() -> anyhow::Result<()> {
         let base = View::new(Camera::for_bbox(&BBox::UNIT), 512, 512);
         let t = Instant::now();
         if tree {
-            let mut r = synthetic_renderer(&vol, procs, threads, 512)?;
+            let (tap, lines) = crossbeam_channel::unbounded();
+            let mut r =
+                vfleet_bench::synthetic_renderer_logged(&vol, procs, threads, 512, Some(tap))?;
             let wait = Duration::from_secs(600);
             r.render(wait, || false)?; // builds the sample volumes
             let t = Instant::now();
@@ -302,6 +304,22 @@ fn main() -> anyhow::Result<()> {
             println!(
                 "{frames} frames in {:.1} ms",
                 t.elapsed().as_secs_f64() * 1e3
+            );
+            let log: Vec<String> = lines.try_iter().collect();
+            let p = vfleet_bench::PipelineLog::read(log.iter().map(String::as_str));
+            // A leaf's line: `T tiles traced, busy 0.123WC`.
+            let traced: usize = log
+                .iter()
+                .filter_map(|l| l.split("] pipeline: ").nth(1))
+                .filter(|r| r.ends_with("WC"))
+                .filter_map(|r| r.split(' ').next()?.parse::<usize>().ok())
+                .sum();
+            println!(
+                "over {} frames: {} tiles entered compositors, {} stopped early, {} child visits passed by, {traced} tiles traced by leaves",
+                frames + 1,
+                p.tiles,
+                p.stopped,
+                p.passed_by
             );
         } else {
             let (w, _) = core_chain(&vol, procs, threads, &base, frames)?;
