@@ -368,12 +368,12 @@ impl Compositor {
         }
         f.passed_by += 1;
         f.progress[tile.index] = 1;
-        self.to_second(frame, tile, None, false);
+        self.on_to_second(frame, tile, None, false);
     }
 
     /// A tile through the first child (or past it): on to the second child, or past it
     /// too and up.
-    fn to_second(&mut self, frame: u64, tile: Tile, rect: Option<ScreenRect>, aborted: bool) {
+    fn on_to_second(&mut self, frame: u64, tile: Tile, rect: Option<ScreenRect>, aborted: bool) {
         let f = self.current.as_mut().expect("frame in flight");
         let second = f.order[1];
         if !Self::passes_by(f, second, &tile) {
@@ -708,7 +708,7 @@ impl Handler<Traced> for Compositor {
         }
         if pos == 0 && !tile.all_ended() {
             f.progress[tile.index] = 1;
-            return self.to_second(msg.frame, tile, msg.rect, msg.aborted);
+            return self.on_to_second(msg.frame, tile, msg.rect, msg.aborted);
         }
         if pos == 0 {
             f.stopped += 1;
