@@ -36,9 +36,11 @@ use std::sync::atomic::{AtomicBool, Ordering};
 /// The fewest intermediate scanlines per unit of parallel work.
 pub(crate) const BAND_ROWS: usize = 8;
 
-/// Bands per thread (a few, for balance; 3 measured against 8 and 16 on synth256 and the
-/// 256³ demo with two threads: no better with more, each band holding its own scanlines).
-const BANDS_PER_THREAD: usize = 3;
+/// Bands per thread. The bands' estimated work ([`band_starts`]) does not foresee opaque
+/// pixels: measured with callgrind on the 256³ demo in perspective, 6 bands of rows held
+/// 0.65–1.35× their mean instructions (uniform bands: 0.4–1.8×). A few per thread let a
+/// thread that ends early take another; 12 bands cost 2 % more instructions than 6.
+const BANDS_PER_THREAD: usize = 4;
 
 /// The intermediate image a compositing pass made.
 pub(crate) struct Intermediate {
@@ -172,13 +174,17 @@ pub(crate) fn composite(
     }
     let aborted = AtomicBool::new(false);
     let v3 = crate::render::raycaster::has_x86_64_v3();
-    let band = h
-        .div_ceil(BANDS_PER_THREAD * rayon::current_num_threads())
-        .max(BAND_ROWS);
-    let bands: Vec<(Counts, Option<ScreenRect>, DrawnRuns)> = pixels
-        .par_chunks_mut(band * w)
-        .enumerate()
-        .map(|(b, px)| {
+    let starts = band_starts(enc, f, BANDS_PER_THREAD * rayon::current_num_threads());
+    let mut parts = Vec::with_capacity(starts.len());
+    let mut rest = &mut pixels[..];
+    for band in starts.windows(2) {
+        let (px, more) = rest.split_at_mut((band[1] - band[0]) * w);
+        parts.push((band[0], px));
+        rest = more;
+    }
+    let bands: Vec<(Counts, Option<ScreenRect>, DrawnRuns)> = parts
+        .into_par_iter()
+        .map(|(v0, px)| {
             px.fill([0.0; 4]);
             if abort.load(Ordering::Relaxed) {
                 aborted.store(true, Ordering::Relaxed);
@@ -189,9 +195,9 @@ pub(crate) fn composite(
             if v3 {
                 // SAFETY: the processor has the instructions `composite_band_v3` is
                 // compiled for.
-                return unsafe { composite_band_v3(enc, f, shader, limit, b * band, px) };
+                return unsafe { composite_band_v3(enc, f, shader, limit, v0, px) };
             }
-            composite_band(enc, f, shader, limit, b * band, px, false)
+            composite_band(enc, f, shader, limit, v0, px, false)
         })
         .collect();
     let (mut counts, mut drawn, mut runs) = (Counts::default(), None, DrawnRuns::default());
@@ -214,6 +220,74 @@ pub(crate) fn composite(
         counts,
         aborted,
     }
+}
+
+/// Scanlines of a slice whose stored voxels [`band_starts`] counts together: a slice's
+/// voxels are taken as spread evenly over each eighth of its scanlines.
+const PIECES: usize = 8;
+
+/// Where the bands of intermediate scanlines start (the first at 0, then increasing, with
+/// `f.height` at the end): about `bands` of them, of about the same work, each at least
+/// [`BAND_ROWS`] scanlines. A slice's scanline of `n` stored voxels, at `scale`
+/// intermediate pixels per voxel, covers `scale` intermediate scanlines of `n·scale`
+/// pixels: `n·scale²` of work, spread over the scanlines it covers. Opaque pixels are not
+/// foreseen (the bands' work is then less even, and a thread that ends early takes
+/// another band). Uniform bands where nothing is stored.
+pub(super) fn band_starts(enc: &Encoding, f: &Factorization, bands: usize) -> Vec<usize> {
+    let h = f.height;
+    let nb = f.n[1];
+    // The work per intermediate scanline, as a difference array.
+    let mut diff = vec![0.0f64; h + 1];
+    for s in &f.slices {
+        for p in 0..PIECES {
+            let (j0, j1) = (p * nb / PIECES, (p + 1) * nb / PIECES);
+            let n = if j0 < j1 {
+                enc.voxels_between(s.k, j0, j1)
+            } else {
+                0
+            };
+            if n == 0 {
+                continue;
+            }
+            let row = |j: usize| j as f32 * s.scale + s.tb;
+            let r0 = row(j0).floor().clamp(0.0, h as f32) as usize;
+            let r1 = row(j1).ceil().clamp(0.0, h as f32) as usize;
+            if r0 < r1 {
+                let d = n as f64 * (s.scale * s.scale) as f64 / (r1 - r0) as f64;
+                diff[r0] += d;
+                diff[r1] -= d;
+            }
+        }
+    }
+    // `before[r]`: the work of scanlines `0 .. r`.
+    let mut before = Vec::with_capacity(h + 1);
+    let (mut rate, mut sum) = (0.0f64, 0.0f64);
+    before.push(0.0);
+    for d in &diff[..h] {
+        rate += d;
+        sum += rate.max(0.0);
+        before.push(sum);
+    }
+    let mut starts = vec![0];
+    if sum <= 0.0 {
+        let band = h.div_ceil(bands.max(1)).max(BAND_ROWS);
+        starts.extend((band..h).step_by(band));
+    } else {
+        let mut r = 0;
+        for i in 1..bands {
+            let target = sum * i as f64 / bands as f64;
+            while r < h && before[r] < target {
+                r += 1;
+            }
+            let at = r.max(starts.last().expect("0") + BAND_ROWS);
+            if at + BAND_ROWS > h {
+                break;
+            }
+            starts.push(at);
+        }
+    }
+    starts.push(h);
+    starts
 }
 
 /// [`composite_band`] compiled for the x86-64-v3 instruction set, as the ray caster's

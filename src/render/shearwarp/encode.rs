@@ -274,6 +274,13 @@ impl Encoding {
         (&self.spans[a..b], voxels)
     }
 
+    /// Stored voxels in scanlines `j0 .. j1` of slice `k`.
+    #[inline]
+    pub(crate) fn voxels_between(&self, k: usize, j0: usize, j1: usize) -> u64 {
+        let s = k * self.n[1];
+        self.voxel_at[s + j1] - self.voxel_at[s + j0]
+    }
+
     /// Whether scanline `j` of slice `k` holds a run.
     #[inline]
     pub(crate) fn holds_runs(&self, k: usize, j: usize) -> bool {

@@ -339,4 +339,34 @@ mod tests {
         }
         assert!(several, "some intermediate row holds more than one run");
     }
+
+    /// The bands of intermediate scanlines cover the image once, in order, at most as
+    /// many as asked, each of at least `BAND_ROWS` scanlines.
+    #[test]
+    fn the_bands_cover_the_intermediate_image_once() {
+        let sv = crate::sample::tests::sparse_demo([90, 76, 84]);
+        let settings = RenderSettings::default();
+        let abort = AtomicBool::new(false);
+        let mut sw = ShearWarp::new();
+        for parallel in [true, false] {
+            let mut cam = Camera::for_bbox(&sv.grid.bbox);
+            cam.parallel = parallel;
+            let mut view = View::new(cam, 181, 163);
+            view.model = glam::Mat3::from_rotation_y(0.5) * glam::Mat3::from_rotation_x(0.35);
+            let (f, _) = sw.intermediate(&sv, &view, &settings, &abort).unwrap();
+            let enc = sw.encoding(&sv, f.axis, 1).unwrap();
+            for n in 1..=24 {
+                let starts = composite::band_starts(&enc, &f, n);
+                assert_eq!(starts.first(), Some(&0));
+                assert_eq!(starts.last(), Some(&f.height));
+                assert!(starts.len() - 1 <= n, "{n} bands asked, {starts:?}");
+                assert!(
+                    starts
+                        .windows(2)
+                        .all(|b| b[1] >= b[0] + composite::BAND_ROWS),
+                    "{starts:?}"
+                );
+            }
+        }
+    }
 }
