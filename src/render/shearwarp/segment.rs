@@ -108,17 +108,7 @@ fn composite_segment<S: Scan>(
                 let t1 = sc.load(k + 1);
                 let smp = S::blend((l.w0, l.w1), t0, t1, ux, vx);
                 t0 = t1;
-                // Without a branch on the sample: a transparent sample is all zeros (its
-                // colour is premultiplied), and adding it leaves the pixel's bits as they
-                // are; a pixel that took none is never made opaque.
-                let taken = smp.w > 0.0;
-                let acc = Vec4::from_array(*o);
-                let acc = acc + Vec4::splat(1.0 - acc.w) * smp;
-                *o = acc.to_array();
-                samples += taken as u64;
-                if taken & (255.0 * acc.w + 0.5 >= opacity_limit) {
-                    *link = (c + k) as u32 + 1;
-                }
+                samples += over(o, link, smp, opacity_limit, c + k);
             }
         }
         (c, d)
@@ -175,6 +165,23 @@ fn trunc(x: f32) -> i32 {
     }
 }
 
+/// Composites the premultiplied sample `smp` over pixel `u`'s `o`, linking the pixel past
+/// itself (`link`) when its opacity reaches the Opacity Limit; returns 1 if it took the
+/// sample, else 0. Without a branch on the sample: a transparent sample is all zeros (its
+/// colour is premultiplied), and adding it leaves the pixel's bits as they are; a pixel
+/// that took none is never made opaque.
+#[inline(always)]
+fn over(o: &mut [f32; 4], link: &mut u32, smp: Vec4, opacity_limit: f32, u: usize) -> u64 {
+    let taken = smp.w > 0.0;
+    let acc = Vec4::from_array(*o);
+    let acc = acc + Vec4::splat(1.0 - acc.w) * smp;
+    *o = acc.to_array();
+    if taken & (255.0 * acc.w + 0.5 >= opacity_limit) {
+        *link = u as u32 + 1;
+    }
+    taken as u64
+}
+
 /// Composites the interior pixels `c .. d` of a scanline of a slice at a scale other
 /// than 1 (pixel `u` samples `x = u·inv + xb`, within `[0, na − 1]` give or take its
 /// rounding); returns the samples taken. The taps are read without bounds tests: `x`
@@ -217,14 +224,7 @@ fn composite_scaled<S: Scan>(
         // the table (`composite_band`'s assertion).
         let (t0, t1) = unsafe { (sc.load_unchecked(i + 1), sc.load_unchecked(i + 2)) };
         let smp = S::blend((l.w0, l.w1), t0, t1, ux, vx);
-        let taken = smp.w > 0.0;
-        let acc = Vec4::from_array(*o);
-        let acc = acc + Vec4::splat(1.0 - acc.w) * smp;
-        *o = acc.to_array();
-        samples += taken as u64;
-        if taken & (255.0 * acc.w + 0.5 >= opacity_limit) {
-            *link = (c + k) as u32 + 1;
-        }
+        samples += over(o, link, smp, opacity_limit, c + k);
     }
     samples
 }
