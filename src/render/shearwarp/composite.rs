@@ -11,9 +11,9 @@
 //!   pass over runs of opaque pixels in one step. A held scanline is only its voxels'
 //!   classification numbers ([`Row`]); with a table of samples (few distinct
 //!   classifications, see [`super::shade::Shader`]) a pixel looks its taps up as it is
-//!   composited, and without one voxels are shaded lazily, when a segment of pixels that
-//!   are not opaque first needs them: either way the voxels hidden behind opaque pixels
-//!   cost nothing but their number.
+//!   composited, and without one voxels are shaded lazily, eight slots at a time, when a
+//!   segment of pixels that are not opaque first needs them: either way the voxels hidden
+//!   behind opaque pixels cost little more than their number.
 //!
 //! Each segment of pixels that are not opaque is composited by [`super::segment`].
 //!
@@ -513,8 +513,9 @@ fn composite_band(
                                             bufs[p].ensure(shader, lo_slot, hi_slot, wide);
                                     }
                                 }
-                                let computed =
-                                    |p: usize| Computed(if p == 2 { &zero } else { &bufs[p].data });
+                                let computed = |p: usize| {
+                                    Computed(if p == 2 { &zero } else { bufs[p].samples() })
+                                };
                                 let (ta, tb) = (computed(pick[0]), computed(pick[1]));
                                 composite_taps(f, &line, single, ta, tb, out, links, limit, a, b)
                             }

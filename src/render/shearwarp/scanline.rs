@@ -14,45 +14,53 @@ use glam::Vec4;
 /// pixel needs: its taps are looked up in the table as it is composited, so the voxels
 /// hidden behind opaque pixels cost only their slot value. Without one, the row holds the
 /// voxels' classifications (slot value 1, 0 for a transparent voxel) and computes their
-/// samples lazily into `data`, for the slots the pixels that are not opaque need
-/// ([`Row::ensure`]).
+/// samples lazily into `data`, a block of [`LANES`] slots at a time, for the blocks the
+/// pixels that are not opaque need ([`Row::ensure`]).
 pub(super) struct Row {
     /// Which scanline it holds: `(slice position, scanline)`; `None` when none.
     pub tag: Option<(usize, usize)>,
     /// Its runs `[start, end)` of voxel indices.
     pub runs: Vec<(u32, u32)>,
     /// Per slot, `1 +` its voxel's classification ([`EncodedVoxel::class`]) with a table of
-    /// them ([`Encoding::tabled`]), else 1; 0 for a transparent voxel.
+    /// them ([`Encoding::tabled`]), else 1; 0 for a transparent voxel. (Padded with 0s to
+    /// whole blocks of [`LANES`] slots.)
     pub slot: Vec<u32>,
-    /// Per slot, its voxel's classification where `slot` is not 0 (without a table).
+    /// Per slot, its voxel's classification where `slot` is not 0 (without a table; stale
+    /// elsewhere).
     class: Vec<Class>,
-    /// Per slot, the `epoch` in which `data` was filled for it (no table).
-    shaded: Vec<u32>,
-    /// Per slot, the premultiplied sample of its voxel (valid where `shaded == epoch`; no
+    /// Per block of [`LANES`] slots, the `epoch` in which `data` was filled for it (no
     /// table).
-    pub data: Vec<[f32; 4]>,
-    /// Changes with every scanline held, so that stale samples are looked up again.
+    shaded: Vec<u32>,
+    /// Per slot, the premultiplied sample of its voxel (valid where its block's `shaded ==
+    /// epoch`; no table). Padded as `slot`.
+    data: Vec<[f32; 4]>,
+    /// Slots of the scanline, padding included: `n_a + 2`.
+    len: usize,
+    /// Changes with every scanline held, so that stale samples are computed again.
     epoch: u32,
-    /// The slots [`Row::ensure`] is shading, and their classifications (room for padding
-    /// to a multiple of [`LANES`] with transparent ones).
-    pending: Vec<u32>,
-    pending_classes: Vec<Class>,
 }
 
 impl Row {
     /// A row for scanlines of `na` voxels, holding none.
     pub fn new(na: usize) -> Self {
+        let padded = (na + 2).next_multiple_of(LANES);
         Row {
             tag: None,
             runs: Vec::new(),
-            slot: vec![0; na + 2],
-            class: vec![Class::default(); na + 2],
-            shaded: vec![0; na + 2],
-            data: vec![[0.0; 4]; na + 2],
+            slot: vec![0; padded],
+            class: vec![Class::default(); padded],
+            shaded: vec![0; padded / LANES],
+            data: vec![[0.0; 4]; padded],
+            len: na + 2,
             epoch: 0,
-            pending: vec![0; na + 2],
-            pending_classes: vec![Class::default(); na + 2 + LANES],
         }
+    }
+
+    /// The samples of the slots (`n_a + 2` of them), valid where [`Row::ensure`] computed
+    /// them in this scanline.
+    #[inline(always)]
+    pub fn samples(&self) -> &[[f32; 4]] {
+        &self.data[..self.len]
     }
 
     /// Makes the row hold scanline `j` of slice `k`; returns how many stored voxels it
@@ -77,7 +85,9 @@ impl Row {
                 }
                 Voxels::Inline(c) => {
                     self.slot[slots.clone()].fill(1);
-                    self.class[slots].copy_from_slice(&c[at..at + n]);
+                    for (o, c) in self.class[slots].iter_mut().zip(&c[at..at + n]) {
+                        *o = *c;
+                    }
                 }
             }
             at += n;
@@ -86,9 +96,10 @@ impl Row {
         at as u64
     }
 
-    /// Computes the samples of slots `lo ..= hi` not computed yet (no table); returns how
-    /// many stored voxels it shaded. With `wide` (only where the processor has the
-    /// x86-64-v3 instructions), [`LANES`] voxels at a time where the shader can.
+    /// Computes the samples of the blocks of [`LANES`] slots that hold slots `lo ..= hi`
+    /// and were not computed yet (no table); returns how many stored voxels it shaded.
+    /// With `wide` (only where the processor has the x86-64-v3 instructions), a block at
+    /// a time where the shader can. A transparent slot's sample is all zeros.
     #[inline(always)]
     pub fn ensure(&mut self, shader: &Shader, lo: usize, hi: usize, wide: bool) -> u64 {
         let epoch = self.epoch;
@@ -96,50 +107,36 @@ impl Row {
             slot,
             shaded,
             data,
-            pending,
-            pending_classes,
             class,
             ..
         } = self;
-        // First the slots to shade and their classifications, then their shading.
         let mut n = 0;
-        for s in lo..=hi {
-            if shaded[s] != epoch {
-                shaded[s] = epoch;
-                if slot[s] == 0 {
-                    data[s] = [0.0; 4];
-                } else {
-                    pending[n] = s as u32;
-                    pending_classes[n] = class[s];
-                    n += 1;
-                }
+        let (b0, b1) = (lo / LANES, hi / LANES);
+        for (b, done) in (b0..).zip(&mut shaded[b0..=b1]) {
+            if *done == epoch {
+                continue;
             }
-        }
-        let pending = &pending[..n];
-        #[cfg(target_arch = "x86_64")]
-        if wide && shader.lanes() {
-            let padded = n.next_multiple_of(LANES);
-            pending_classes[n..padded].fill(Class::default());
-            let mut out = [[0.0f32; 4]; LANES];
-            for (slots, classes) in pending
-                .chunks(LANES)
-                .zip(pending_classes[..padded].chunks_exact(LANES))
-            {
+            *done = epoch;
+            let at = b * LANES;
+            let slots: &[u32; LANES] = slot[at..at + LANES].try_into().expect("LANES");
+            let out: &mut [[f32; 4]; LANES] =
+                (&mut data[at..at + LANES]).try_into().expect("LANES");
+            n += slots.iter().filter(|&&s| s != 0).count() as u64;
+            #[cfg(target_arch = "x86_64")]
+            if wide && shader.lanes() {
+                let classes: &[Class; LANES] = class[at..at + LANES].try_into().expect("LANES");
                 // SAFETY: the caller runs where the processor has the instructions (`wide`),
                 // and the shader can (`lanes`).
-                unsafe { shader.shade_lanes(classes.try_into().expect("LANES"), &mut out) };
-                for (s, smp) in slots.iter().zip(out) {
-                    data[*s as usize] = smp;
-                }
+                unsafe { shader.shade_lanes_where(classes, slots, out) };
+                continue;
             }
-            return n as u64;
+            #[cfg(not(target_arch = "x86_64"))]
+            let _ = wide;
+            for ((o, &s), c) in out.iter_mut().zip(slots).zip(&class[at..at + LANES]) {
+                *o = if s == 0 { [0.0; 4] } else { shader.shade(c) };
+            }
         }
-        #[cfg(not(target_arch = "x86_64"))]
-        let _ = wide;
-        for (s, c) in pending.iter().zip(pending_classes.iter()) {
-            data[*s as usize] = shader.shade(c);
-        }
-        n as u64
+        n
     }
 }
 
@@ -302,5 +299,70 @@ impl<T: Taps> Scan for Two<T> {
     fn blend(w: (Vec4, Vec4), t0: (Vec4, Vec4), t1: (Vec4, Vec4), ux: Vec4, vx: Vec4) -> Vec4 {
         // Four channels at once, each the same arithmetic as one at a time.
         w.0 * (ux * t0.0 + vx * t1.0) + w.1 * (ux * t0.1 + vx * t1.1)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::light::Light;
+    use crate::render::shearwarp::shade::Lighting;
+
+    /// Samples computed lazily, a block of slots at a time, are the shader's sample of
+    /// each stored voxel of the scanline held and all zeros elsewhere, bit for bit,
+    /// whichever slots are asked for first, with the wide instructions or without, and
+    /// each stored voxel is counted once.
+    #[test]
+    fn ensured_slots_hold_each_voxels_sample_and_zeros_elsewhere() {
+        let sv = crate::sample::tests::sparse_demo([19, 12, 23]);
+        let enc = Encoding::new(&sv, 0, 20).unwrap();
+        assert!(!enc.tabled(), "classifications held inline");
+        let light = Light::for_model(&glam::Mat3::from_rotation_y(0.5));
+        let shader = Shader::new(
+            Lighting::FastPerGradient(light),
+            false,
+            glam::Vec3::Z,
+            0.37,
+            None,
+        );
+        let na = enc.n[0];
+        #[cfg(target_arch = "x86_64")]
+        let wide_too = crate::render::raycaster::has_x86_64_v3();
+        #[cfg(not(target_arch = "x86_64"))]
+        let wide_too = false;
+        let mut checked = 0;
+        for wide in [false, true] {
+            if wide && !wide_too {
+                eprintln!("wide lanes skipped: this processor lacks the x86-64-v3 instructions");
+                continue;
+            }
+            let mut row = Row::new(na);
+            for k in 0..enc.n[2] {
+                for j in 0..enc.n[1] {
+                    row.hold(&enc, k, j, (k, j));
+                    let mut want = vec![[0.0f32; 4]; na + 2];
+                    let (spans, voxels) = enc.scanline(k, j);
+                    let Voxels::Inline(classes) = voxels else {
+                        unreachable!("inline")
+                    };
+                    let mut at = 0;
+                    for s in spans {
+                        for i in s.start as usize..(s.start + s.len) as usize {
+                            want[i + 1] = shader.shade(&classes[at]);
+                            at += 1;
+                        }
+                    }
+                    let mid = (k + j) % (na + 2);
+                    let n = row.ensure(&shader, mid, (mid + 2).min(na + 1), wide)
+                        + row.ensure(&shader, 0, na + 1, wide);
+                    assert_eq!(n, at as u64, "slice {k}, scanline {j}");
+                    let got: Vec<_> = row.samples().iter().map(|p| p.map(f32::to_bits)).collect();
+                    let want: Vec<_> = want.iter().map(|p| p.map(f32::to_bits)).collect();
+                    assert_eq!(got, want, "slice {k}, scanline {j}, wide {wide}");
+                    checked += at;
+                }
+            }
+        }
+        assert!(checked > 100, "{checked} voxels checked");
     }
 }

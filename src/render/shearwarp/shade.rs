@@ -131,6 +131,24 @@ impl Shader {
     #[target_feature(enable = "avx,avx2,fma")]
     #[inline]
     pub(crate) unsafe fn shade_lanes(&self, c: &[Class; LANES], out: &mut [[f32; 4]; LANES]) {
+        // SAFETY: the caller's promise.
+        unsafe { self.shade_lanes_where(c, &[1; LANES], out) }
+    }
+
+    /// As [`Shader::shade_lanes`], but lane `i`'s sample is all zeros (`+0.0`) where
+    /// `slots[i]` is 0 (a transparent voxel, whose classification is ignored).
+    ///
+    /// # Safety
+    /// As [`Shader::shade_lanes`].
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx,avx2,fma")]
+    #[inline]
+    pub(crate) unsafe fn shade_lanes_where(
+        &self,
+        c: &[Class; LANES],
+        slots: &[u32; LANES],
+        out: &mut [[f32; 4]; LANES],
+    ) {
         use std::arch::x86_64::*;
         let set = _mm256_set1_ps;
         let p = c.as_ptr() as *const __m256i;
@@ -185,6 +203,12 @@ impl Shader {
         };
         // SAFETY: every index is a byte, below the table's 256 entries.
         let o = unsafe { _mm256_i32gather_ps::<4>(self.corr.as_ptr(), a) };
+        // A transparent lane's opacity is +0, so its colours are too (`min(c·f, 1)` is
+        // finite and not negative).
+        // SAFETY: `slots` is 8 `u32`s, 32 bytes.
+        let held = unsafe { _mm256_loadu_si256(slots.as_ptr() as *const __m256i) };
+        let clear = _mm256_castsi256_ps(_mm256_cmpeq_epi32(held, _mm256_setzero_si256()));
+        let o = _mm256_andnot_ps(clear, o);
         let lit = |c: __m256| _mm256_mul_ps(_mm256_min_ps(_mm256_mul_ps(c, f), set(1.0)), o);
         let (r, g, b) = (lit(fr), lit(fg), lit(fb));
         // Channels to samples: 4 × 8 transposed to 8 × 4.
@@ -336,6 +360,14 @@ mod tests {
                             want.map(f32::to_bits),
                             "{name} {c:?}"
                         );
+                    }
+                    // Lanes whose slot is 0 are all zeros (+0.0), the others as before.
+                    let slots = [0, 1, 7, 0, 0, 3, 9, 0];
+                    // SAFETY: as above.
+                    unsafe { shader.shade_lanes_where(c.try_into().unwrap(), &slots, &mut out) };
+                    for ((c, got), s) in c.iter().zip(out).zip(slots) {
+                        let want = if s == 0 { [0.0; 4] } else { shader.shade(c) };
+                        assert_eq!(got.map(f32::to_bits), want.map(f32::to_bits), "{name}");
                     }
                 }
             }
