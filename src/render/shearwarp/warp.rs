@@ -137,7 +137,12 @@ fn row(
     // Columns `xi0 .. xi1` whose four taps all lie inside the intermediate image (a
     // pixel's margin left on each side for rounding): no bounds tests there.
     let (mut xi0, mut xi1) = (0usize, 0usize);
-    let Scratch { cols, intervals } = scratch;
+    let Scratch {
+        cols,
+        intervals,
+        general,
+    } = scratch;
+    let general_only = *general;
     intervals.clear();
     // Whether `intervals` holds the columns that can draw (else all of `x0 .. x1` can).
     let mut narrowed = false;
@@ -217,6 +222,16 @@ fn row(
             }
         }
     }
+    // Perspective: the columns whose four taps all lie inside the intermediate image (a
+    // pixel's margin left on each side), from the row's projective map, checked at both
+    // ends (the map is monotonic between them).
+    let mut projective_interior = false;
+    if !f.parallel && od == glam::Vec3::ZERO && !general_only {
+        if let Some((lo, hi)) = projective_interior_columns(f, o0, d0, dd, w) {
+            (xi0, xi1) = (lo, hi);
+            projective_interior = true;
+        }
+    }
     if narrowed {
         // Increasing and apart (a run's columns map to decreasing ones where `u`
         // decreases along the row, and neighbouring runs' columns may overlap).
@@ -245,7 +260,7 @@ fn row(
     };
     for &(a, b) in intervals.iter() {
         // Its columns whose taps all lie inside the image (parallel projection).
-        let (ia, ib) = if affine.is_some() {
+        let (ia, ib) = if (affine.is_some() || projective_interior) && !general_only {
             (a.max(xi0), b.min(xi1))
         } else {
             (a, a)
@@ -257,6 +272,26 @@ fn row(
                 let (xu, yv) = (u + du * xf - 0.5, v + dv * xf - 0.5);
                 // Both ≥ 0 and below the image's edge here: truncation is the floor
                 // (through `i32`, whose conversion costs fewer instructions than `usize`'s).
+                let (ut, vt) = (xu as i32, yv as i32);
+                let (wu, wv) = (xu - ut as f32, yv - vt as f32);
+                let at = vt as usize * iw + ut as usize;
+                let (r0, r1) = (&inter[at..at + 2], &inter[at + iw..at + iw + 2]);
+                let q = bilinear([r0[0], r0[1], r1[0], r1[1]], wu, wv);
+                *p = to_bytes(q);
+                mark(x, *p);
+            }
+        } else if projective_interior && ia < ib {
+            // The same arithmetic as the general columns' below, without their tests: the
+            // four taps lie inside the image, and `xu`, `yv` are at least 1, so truncation
+            // is their floor. (Outside the drawn pixels the taps are transparent black,
+            // which draws nothing, as the test it saves.)
+            let iw = iw as usize;
+            for (x, p) in line.iter_mut().enumerate().take(ib).skip(ia) {
+                let xf = x as f32;
+                let Some((uc, vc)) = f.to_intermediate(o0 + od * xf, d0 + dd * xf) else {
+                    continue;
+                };
+                let (xu, yv) = (uc - 0.5, vc - 0.5);
                 let (ut, vt) = (xu as i32, yv as i32);
                 let (wu, wv) = (xu - ut as f32, yv - vt as f32);
                 let at = vt as usize * iw + ut as usize;
@@ -377,6 +412,32 @@ fn projective_columns(
     Some((x0, x1.max(x0)))
 }
 
+/// The columns `x0 .. x1` (not empty) of a perspective row (rays from the eye `o` along
+/// `d0 + dd·x`, as [`projective_columns`]) whose four taps all lie inside the intermediate
+/// image with a pixel's margin on each side: from the row's projective map, checked at
+/// both ends with the per-column arithmetic (the map is monotonic between them). `None`
+/// when there are none or the row does not allow the argument.
+fn projective_interior_columns(
+    f: &Factorization,
+    o: glam::Vec3,
+    d0: glam::Vec3,
+    dd: glam::Vec3,
+    w: usize,
+) -> Option<(usize, usize)> {
+    let (wf, hf) = (f.width as f32, f.height as f32);
+    let inside = |x: usize| {
+        f.to_intermediate(o, d0 + dd * x as f32)
+            .is_some_and(|(uc, vc)| {
+                let (xu, yv) = (uc - 0.5, vc - 0.5);
+                xu >= 1.0 && yv >= 1.0 && xu < wf - 2.0 && yv < hf - 2.0
+            })
+    };
+    let (lo, hi) = projective_columns(f, o, d0, dd, w, [2.0, wf - 2.0, 2.0, hf - 2.0])?;
+    // (Widened by two or three columns each side: narrowed back.)
+    let (lo, hi) = (lo + 3, hi.saturating_sub(4));
+    (lo < hi && inside(lo) && inside(hi - 1)).then_some((lo, hi))
+}
+
 /// The most intermediate rows whose runs [`drawn_columns`] merges; a final row whose taps
 /// fall in more (a view turned about the principal axis) is narrowed to their union.
 const MERGED_ROWS: usize = 12;
@@ -454,6 +515,9 @@ struct Scratch {
     cols: Vec<(f32, f32)>,
     /// The final row's intervals of columns that can draw.
     intervals: Vec<(usize, usize)>,
+    /// Every column by the general arithmetic, with all its tests (no interior fast
+    /// paths): what the tests compare the fast paths with.
+    general: bool,
 }
 
 /// The bilinear blend of taps `[(0, 0), (1, 0), (0, 1), (1, 1)]` at weights `wu` (along
@@ -495,7 +559,69 @@ fn to_bytes(q: Vec4) -> Rgba8 {
 
 #[cfg(test)]
 mod tests {
-    use super::floor;
+    use super::*;
+    use crate::camera::Camera;
+    use crate::render::shearwarp::ShearWarp;
+    use crate::render::{RenderSettings, View};
+    use std::sync::atomic::AtomicBool;
+
+    /// The interior columns' fast paths (parallel and perspective) draw the bits the
+    /// general per-column arithmetic draws, and the perspective one serves most rows.
+    #[test]
+    fn the_interior_fast_paths_draw_what_the_general_columns_draw() {
+        let sv = crate::sample::tests::sparse_demo([90, 76, 84]);
+        let settings = RenderSettings::default();
+        let abort = AtomicBool::new(false);
+        let mut sw = ShearWarp::new();
+        for parallel in [true, false] {
+            for model in [
+                glam::Mat3::IDENTITY,
+                glam::Mat3::from_rotation_z(0.3),
+                glam::Mat3::from_rotation_y(0.5) * glam::Mat3::from_rotation_x(0.35),
+            ] {
+                let mut cam = Camera::for_bbox(&sv.grid.bbox);
+                cam.parallel = parallel;
+                let mut view = View::new(cam, 181, 163);
+                view.model = model;
+                let (f, inter) = sw.intermediate(&sv, &view, &settings, &abort).unwrap();
+                let inter = inter.expect("in view");
+                let mut fast = Image::new(view.width, view.height);
+                warp(&f, &inter.pixels, inter.drawn, &inter.runs, &mut fast);
+                let (w, h) = (view.width, view.height);
+                let mut general = Image::new(w, h);
+                let mut scratch = Scratch {
+                    general: true,
+                    ..Scratch::default()
+                };
+                let mut interior_rows = 0;
+                for (y, line) in general.pixels.chunks_mut(w).enumerate() {
+                    let j = h - 1 - y;
+                    row(
+                        &f,
+                        &inter.pixels,
+                        inter.drawn,
+                        &inter.runs,
+                        j,
+                        line,
+                        &mut scratch,
+                    );
+                    let (o0, d0) = f.ray(0.0, j as f32);
+                    let (_, d1) = f.ray(1.0, j as f32);
+                    if projective_interior_columns(&f, o0, d0, d1 - d0, w).is_some() {
+                        interior_rows += 1;
+                    }
+                }
+                assert!(
+                    fast.pixels == general.pixels,
+                    "parallel {parallel}, {model}"
+                );
+                assert!(fast.pixels.iter().any(|p| *p != Rgba8::CLEAR));
+                if !parallel {
+                    assert!(interior_rows > h / 2, "{interior_rows} of {h} rows");
+                }
+            }
+        }
+    }
 
     #[test]
     fn floor_is_the_library_floor() {
