@@ -292,15 +292,11 @@ mod tests {
     use crate::camera::Camera;
     use crate::render::{ScreenRect, View};
 
-    /// The warp visits only the final pixels whose taps can reach a drawn run of the
-    /// intermediate image; warping every pixel instead gives the same bits.
-    #[test]
-    fn the_warp_narrowed_to_the_drawn_runs_draws_the_same_picture() {
-        let sv = crate::sample::tests::sparse_demo([90, 76, 84]);
-        let settings = RenderSettings::default();
-        let abort = AtomicBool::new(false);
-        let mut sw = ShearWarp::new();
-        let mut several = false;
+    /// The views the warp's tests draw `sv` from (181 × 163 pixels, whether in parallel
+    /// projection first): the start-up camera in parallel projection and in perspective,
+    /// each with the model unturned, turned about `z`, and turned about `y` and `x`.
+    pub(super) fn test_views(sv: &SampleVolume) -> Vec<(bool, View)> {
+        let mut views = Vec::new();
         for parallel in [true, false] {
             for model in [
                 glam::Mat3::IDENTITY,
@@ -311,31 +307,47 @@ mod tests {
                 cam.parallel = parallel;
                 let mut view = View::new(cam, 181, 163);
                 view.model = model;
-                let (f, inter) = sw.intermediate(&sv, &view, &settings, &abort).unwrap();
-                let inter = inter.expect("in view");
-                several |= (0..inter.runs.rows()).any(|v| inter.runs.row(v).len() > 1);
-                let mut narrowed = Image::new(view.width, view.height);
-                let mut every = Image::new(view.width, view.height);
-                let r = warp::warp(&f, &inter.pixels, inter.drawn, &inter.runs, &mut narrowed);
-                let all = ScreenRect {
-                    x0: 0,
-                    y0: 0,
-                    x1: f.width,
-                    y1: f.height,
-                };
-                warp::warp(
-                    &f,
-                    &inter.pixels,
-                    Some(all),
-                    &Default::default(),
-                    &mut every,
-                );
-                assert!(r.is_some());
-                assert!(
-                    narrowed.pixels == every.pixels,
-                    "parallel {parallel}, {model}"
-                );
+                views.push((parallel, view));
             }
+        }
+        views
+    }
+
+    /// The warp visits only the final pixels whose taps can reach a drawn run of the
+    /// intermediate image; warping every pixel instead gives the same bits.
+    #[test]
+    fn the_warp_narrowed_to_the_drawn_runs_draws_the_same_picture() {
+        let sv = crate::sample::tests::sparse_demo([90, 76, 84]);
+        let settings = RenderSettings::default();
+        let abort = AtomicBool::new(false);
+        let mut sw = ShearWarp::new();
+        let mut several = false;
+        for (parallel, view) in test_views(&sv) {
+            let model = view.model;
+            let (f, inter) = sw.intermediate(&sv, &view, &settings, &abort).unwrap();
+            let inter = inter.expect("in view");
+            several |= (0..inter.runs.rows()).any(|v| inter.runs.row(v).len() > 1);
+            let mut narrowed = Image::new(view.width, view.height);
+            let mut every = Image::new(view.width, view.height);
+            let r = warp::warp(&f, &inter.pixels, inter.drawn, &inter.runs, &mut narrowed);
+            let all = ScreenRect {
+                x0: 0,
+                y0: 0,
+                x1: f.width,
+                y1: f.height,
+            };
+            warp::warp(
+                &f,
+                &inter.pixels,
+                Some(all),
+                &Default::default(),
+                &mut every,
+            );
+            assert!(r.is_some());
+            assert!(
+                narrowed.pixels == every.pixels,
+                "parallel {parallel}, {model}"
+            );
         }
         assert!(several, "some intermediate row holds more than one run");
     }

@@ -269,35 +269,20 @@ fn row(
             let iw = iw as usize;
             for (x, p) in line.iter_mut().enumerate().take(ib).skip(ia) {
                 let xf = x as f32;
-                let (xu, yv) = (u + du * xf - 0.5, v + dv * xf - 0.5);
-                // Both ≥ 0 and below the image's edge here: truncation is the floor
-                // (through `i32`, whose conversion costs fewer instructions than `usize`'s).
-                let (ut, vt) = (xu as i32, yv as i32);
-                let (wu, wv) = (xu - ut as f32, yv - vt as f32);
-                let at = vt as usize * iw + ut as usize;
-                let (r0, r1) = (&inter[at..at + 2], &inter[at + iw..at + iw + 2]);
-                let q = bilinear([r0[0], r0[1], r1[0], r1[1]], wu, wv);
-                *p = to_bytes(q);
+                *p = interior_pixel(inter, iw, u + du * xf - 0.5, v + dv * xf - 0.5);
                 mark(x, *p);
             }
         } else if projective_interior && ia < ib {
-            // The same arithmetic as the general columns' below, without their tests: the
-            // four taps lie inside the image, and `xu`, `yv` are at least 1, so truncation
-            // is their floor. (Outside the drawn pixels the taps are transparent black,
-            // which draws nothing, as the test it saves.)
+            // The same arithmetic as the general columns' below, without their tests (outside
+            // the drawn pixels the taps are transparent black, which draws nothing, as the
+            // test it saves).
             let iw = iw as usize;
             for (x, p) in line.iter_mut().enumerate().take(ib).skip(ia) {
                 let xf = x as f32;
                 let Some((uc, vc)) = f.to_intermediate(o0 + od * xf, d0 + dd * xf) else {
                     continue;
                 };
-                let (xu, yv) = (uc - 0.5, vc - 0.5);
-                let (ut, vt) = (xu as i32, yv as i32);
-                let (wu, wv) = (xu - ut as f32, yv - vt as f32);
-                let at = vt as usize * iw + ut as usize;
-                let (r0, r1) = (&inter[at..at + 2], &inter[at + iw..at + iw + 2]);
-                let q = bilinear([r0[0], r0[1], r1[0], r1[1]], wu, wv);
-                *p = to_bytes(q);
+                *p = interior_pixel(inter, iw, uc - 0.5, vc - 0.5);
                 mark(x, *p);
             }
         }
@@ -520,6 +505,19 @@ struct Scratch {
     general: bool,
 }
 
+/// The final pixel at intermediate point `(xu, yv)` (pixel centres at integers) of an
+/// intermediate image `iw` pixels wide, where its four taps lie inside the image: `xu`, `yv`
+/// at least 0, so truncation (through `i32`, whose conversion costs fewer instructions
+/// than `usize`'s) is their floor.
+#[inline(always)]
+fn interior_pixel(inter: &[[f32; 4]], iw: usize, xu: f32, yv: f32) -> Rgba8 {
+    let (ut, vt) = (xu as i32, yv as i32);
+    let (wu, wv) = (xu - ut as f32, yv - vt as f32);
+    let at = vt as usize * iw + ut as usize;
+    let (r0, r1) = (&inter[at..at + 2], &inter[at + iw..at + iw + 2]);
+    to_bytes(bilinear([r0[0], r0[1], r1[0], r1[1]], wu, wv))
+}
+
 /// The bilinear blend of taps `[(0, 0), (1, 0), (0, 1), (1, 1)]` at weights `wu` (along
 /// `u`) and `wv`: four channels at once, each the same arithmetic as one at a time.
 #[inline(always)]
@@ -560,9 +558,9 @@ fn to_bytes(q: Vec4) -> Rgba8 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::camera::Camera;
+    use crate::render::shearwarp::tests::test_views;
     use crate::render::shearwarp::ShearWarp;
-    use crate::render::{RenderSettings, View};
+    use crate::render::RenderSettings;
     use std::sync::atomic::AtomicBool;
 
     /// The interior columns' fast paths (parallel and perspective) draw the bits the
@@ -573,52 +571,43 @@ mod tests {
         let settings = RenderSettings::default();
         let abort = AtomicBool::new(false);
         let mut sw = ShearWarp::new();
-        for parallel in [true, false] {
-            for model in [
-                glam::Mat3::IDENTITY,
-                glam::Mat3::from_rotation_z(0.3),
-                glam::Mat3::from_rotation_y(0.5) * glam::Mat3::from_rotation_x(0.35),
-            ] {
-                let mut cam = Camera::for_bbox(&sv.grid.bbox);
-                cam.parallel = parallel;
-                let mut view = View::new(cam, 181, 163);
-                view.model = model;
-                let (f, inter) = sw.intermediate(&sv, &view, &settings, &abort).unwrap();
-                let inter = inter.expect("in view");
-                let mut fast = Image::new(view.width, view.height);
-                warp(&f, &inter.pixels, inter.drawn, &inter.runs, &mut fast);
-                let (w, h) = (view.width, view.height);
-                let mut general = Image::new(w, h);
-                let mut scratch = Scratch {
-                    general: true,
-                    ..Scratch::default()
-                };
-                let mut interior_rows = 0;
-                for (y, line) in general.pixels.chunks_mut(w).enumerate() {
-                    let j = h - 1 - y;
-                    row(
-                        &f,
-                        &inter.pixels,
-                        inter.drawn,
-                        &inter.runs,
-                        j,
-                        line,
-                        &mut scratch,
-                    );
-                    let (o0, d0) = f.ray(0.0, j as f32);
-                    let (_, d1) = f.ray(1.0, j as f32);
-                    if projective_interior_columns(&f, o0, d0, d1 - d0, w).is_some() {
-                        interior_rows += 1;
-                    }
-                }
-                assert!(
-                    fast.pixels == general.pixels,
-                    "parallel {parallel}, {model}"
+        for (parallel, view) in test_views(&sv) {
+            let model = view.model;
+            let (f, inter) = sw.intermediate(&sv, &view, &settings, &abort).unwrap();
+            let inter = inter.expect("in view");
+            let mut fast = Image::new(view.width, view.height);
+            warp(&f, &inter.pixels, inter.drawn, &inter.runs, &mut fast);
+            let (w, h) = (view.width, view.height);
+            let mut general = Image::new(w, h);
+            let mut scratch = Scratch {
+                general: true,
+                ..Scratch::default()
+            };
+            let mut interior_rows = 0;
+            for (y, line) in general.pixels.chunks_mut(w).enumerate() {
+                let j = h - 1 - y;
+                row(
+                    &f,
+                    &inter.pixels,
+                    inter.drawn,
+                    &inter.runs,
+                    j,
+                    line,
+                    &mut scratch,
                 );
-                assert!(fast.pixels.iter().any(|p| *p != Rgba8::CLEAR));
-                if !parallel {
-                    assert!(interior_rows > h / 2, "{interior_rows} of {h} rows");
+                let (o0, d0) = f.ray(0.0, j as f32);
+                let (_, d1) = f.ray(1.0, j as f32);
+                if projective_interior_columns(&f, o0, d0, d1 - d0, w).is_some() {
+                    interior_rows += 1;
                 }
+            }
+            assert!(
+                fast.pixels == general.pixels,
+                "parallel {parallel}, {model}"
+            );
+            assert!(fast.pixels.iter().any(|p| *p != Rgba8::CLEAR));
+            if !parallel {
+                assert!(interior_rows > h / 2, "{interior_rows} of {h} rows");
             }
         }
     }
