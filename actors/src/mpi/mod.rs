@@ -24,6 +24,7 @@
 //!   [`liveness_timeout`]; shutting down waits at most [`QUIT_TIMEOUT`] for every rank.
 
 pub mod chunk;
+pub mod codec;
 pub mod proxy;
 pub mod server;
 pub mod wire;

@@ -295,6 +295,7 @@ pub struct Patch {
     /// The rectangle (`None`: nothing differs).
     pub rect: Option<ScreenRect>,
     /// The rays inside it, row-major.
+    #[serde(with = "super::codec::rays")]
     pub states: Vec<RayState>,
 }
 
@@ -430,6 +431,7 @@ pub struct ImagePatch {
     /// The rectangle (`None`: all transparent).
     pub rect: Option<ScreenRect>,
     /// The pixels inside it, row-major.
+    #[serde(with = "super::codec::pixels")]
     pub pixels: Vec<Rgba8>,
 }
 
