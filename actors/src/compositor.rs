@@ -101,6 +101,31 @@ fn tile_order(n: usize) -> impl Iterator<Item = usize> {
         .filter(move |&i| i < n)
 }
 
+/// The order the root sends the tiles of a `height`-row view in, `rows` rows a tile, when
+/// its two children can change the image rows `child_rows` (`None`: any row): first the
+/// tiles both children can change, then the others, each group in [`tile_order`].
+///
+/// The tiles both halves change are the pipeline's longest paths: their rays need the
+/// front half's part before the back half's. Sent in plain [`tile_order`], the last of
+/// them left the front half only once it had done all its other tiles, while the back
+/// half, done with its own, waited idle for them: measured at `-n 2` over three ranks
+/// (`bench/mpi_bench.sh 2 9`, 256³ demo volume at 512², the split seen edge-on, four
+/// such tiles), the back half sat idle for the last quarter of the frame, and the frame
+/// took 1.22–1.26× its busier half's tracing time; sent first, 1.12–1.16×.
+fn root_order(height: usize, rows: usize, child_rows: [Option<(usize, usize)>; 2]) -> Vec<usize> {
+    let rows = rows.max(1);
+    let both = |index: usize| {
+        let (y0, y1) = (index * rows, ((index + 1) * rows).min(height));
+        child_rows
+            .iter()
+            .all(|r| r.is_none_or(|(r0, r1)| y1 > r0 && y0 < r1))
+    };
+    let (mut order, rest): (Vec<usize>, Vec<usize>) =
+        tile_order(height.div_ceil(rows)).partition(|&i| both(i));
+    order.extend(rest);
+    order
+}
+
 /// Who asked for the frame in flight.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 enum Asker {
@@ -162,6 +187,11 @@ pub struct Compositor {
     dirty: bool,
     /// The exchange in progress, if any.
     exchange: Option<Exchange>,
+    /// At the root: the states of tiles come back, cleared, for the next frame's tiles
+    /// (a tile's states are a few hundred kB: allocated afresh every frame, their pages
+    /// were faulted in and zeroed again each time). At most one frame's tiles: those a
+    /// frame does not take are dropped when it starts.
+    spare: Vec<RayStates>,
 }
 
 /// A straddling-cell exchange in progress (`vfleet::sample::Straddling`): every leaf makes
@@ -195,6 +225,7 @@ impl Compositor {
             failed_upto: 0,
             dirty: true,
             exchange: None,
+            spare: Vec::new(),
         }
     }
 
@@ -405,6 +436,10 @@ impl Compositor {
                 if let Some(img) = f.image.as_mut() {
                     tile.rays.write_rows(img, tile.y0);
                 }
+                // Kept, clear again while it is in cache, for the next frame's tiles.
+                let mut rays = tile.rays;
+                rays.clear();
+                self.spare.push(rays);
             }
             Asker::Parent => self.out.traced.do_send(Traced {
                 frame: f.frame,
@@ -589,15 +624,23 @@ impl Compositor {
             return;
         }
         let rows = self.tile_rows(w, h);
-        for index in tile_order(h.div_ceil(rows)) {
+        let child_rows = self.current.as_ref().expect("frame in flight").rows;
+        let order = root_order(h, rows, child_rows);
+        for index in order {
             let y0 = index * rows;
-            let tile = Tile {
-                index,
-                y0,
-                rays: RayStates::new(w, rows.min(h - y0)),
+            let n = rows.min(h - y0);
+            let rays = match self
+                .spare
+                .iter()
+                .rposition(|r| r.width == w && r.height == n)
+            {
+                Some(k) => self.spare.swap_remove(k),
+                None => RayStates::new(w, n),
             };
+            let tile = Tile { index, y0, rays };
             self.enter(frame, tile);
         }
+        self.spare.clear();
         self.end_of_tiles(frame);
     }
 }
@@ -741,7 +784,24 @@ impl Handler<Rendered> for Compositor {
 
 #[cfg(test)]
 mod tests {
-    use super::tile_order;
+    use super::{root_order, tile_order};
+
+    /// The tiles both children can change lead, each group in the spread order, every
+    /// tile once; with no bound on a child's rows every tile is one both can change.
+    #[test]
+    fn the_root_sends_the_tiles_both_halves_change_first() {
+        // 8 tiles of 8 rows; child 0 changes rows 0..36, child 1 rows 28..64: tiles 3
+        // (rows 24..32) and 4 (32..40) meet both.
+        let order = root_order(64, 8, [Some((0, 36)), Some((28, 64))]);
+        assert_eq!(order, [4, 3, 0, 2, 6, 1, 5, 7]);
+        assert_eq!(
+            root_order(64, 8, [None, Some((0, 64))]),
+            tile_order(8).collect::<Vec<_>>()
+        );
+        let mut all = root_order(61, 8, [Some((10, 20)), None]);
+        all.sort();
+        assert_eq!(all, (0..8).collect::<Vec<_>>());
+    }
 
     #[test]
     fn tiles_go_in_bit_reversed_order_each_once() {
