@@ -121,13 +121,14 @@ fn pieces(s: &Scene, n: usize) -> Vec<(Brick, SampleVolume)> {
 }
 
 /// Front to back through the tree: each piece continues the rays where the pieces in
-/// front of it left them.
+/// front of it left them; also the walks the pieces made (one per piece a ray's walk was
+/// started or taken up in).
 fn continue_pieces(
     s: &Scene,
     pieces: &[(Brick, SampleVolume)],
     view: &View,
     settings: &RenderSettings,
-) -> RayStates {
+) -> (RayStates, u64) {
     let mut order = Vec::new();
     front_to_back(
         s,
@@ -138,13 +139,16 @@ fn continue_pieces(
         &mut order,
     );
     let mut states = RayStates::new(view.width, view.height);
+    let mut walks = 0;
     for b in order {
         let sv = &pieces.iter().find(|(p, _)| *p == b).expect("piece").1;
-        RayCaster::new()
+        walks += RayCaster::new()
             .render_continue(sv, view, settings, &AtomicBool::new(false), &mut states)
-            .expect("render");
+            .expect("render")
+            .stats
+            .rays_traced;
     }
-    states
+    (states, walks)
 }
 
 /// The largest channel difference, the pixels off by more than one level, and how many of
@@ -210,7 +214,7 @@ fn check_exact(s: &Scene, label: &str, size: usize) {
     for n in [1, 2, 3, 5, 8, 16] {
         let ps = pieces(s, n);
         for ((name, view, st), whole) in views.iter().zip(&wholes) {
-            let img = continue_pieces(s, &ps, view, st).to_image();
+            let img = continue_pieces(s, &ps, view, st).0.to_image();
             let differing = img
                 .pixels
                 .iter()
@@ -221,6 +225,36 @@ fn check_exact(s: &Scene, label: &str, size: usize) {
             assert_eq!(
                 differing, 0,
                 "{label} {name} N={n}: {differing} pixels differ (by up to {worst} levels)"
+            );
+        }
+    }
+}
+
+/// A piece's walk passes the cells behind its brick that the unsplit walk passes by
+/// itself (the whole volume's coarse cells, shared with the straddling ones), so far
+/// fewer walks are taken up in the pieces behind, and the picture is the same as without
+/// that (and as the whole volume's, [`check_exact`]). Fails when the pieces' walks pause
+/// where they leave their bricks, as they did before.
+#[test]
+fn pieces_pass_the_empty_cells_behind_them_themselves() {
+    let s = demo_scene();
+    for n in [3, 8] {
+        let with = pieces(&s, n);
+        let mut without = pieces(&s, n);
+        for (_, sv) in &mut without {
+            assert!(sv.coarse.is_some(), "every piece holds the coarse cells");
+            sv.coarse = None;
+        }
+        for (name, view, st) in views(96) {
+            let (a, walks_with) = continue_pieces(&s, &with, &view, &st);
+            let (b, walks_without) = continue_pieces(&s, &without, &view, &st);
+            assert_eq!(a.to_image(), b.to_image(), "{name} N={n}");
+            if st.options.trilinear {
+                continue; // the trilinear walk takes every walk up, as before
+            }
+            assert!(
+                (walks_with as f64) < 0.9 * walks_without as f64,
+                "{name} N={n}: {walks_with} walks, {walks_without} without the coarse cells"
             );
         }
     }

@@ -187,6 +187,7 @@ impl SampleVolume {
             placement,
             halo: None,
             straddling_known: true,
+            coarse: None,
         };
         sv.update_max_alpha();
         sv

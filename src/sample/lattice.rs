@@ -49,6 +49,10 @@ pub struct Border {
     pub full_dims: [usize; 3],
     /// Cells inside the piece whose parent straddles, in no particular order.
     pub cells: Vec<LatticeCell>,
+    /// The piece's own cells of the coarse levels a [`CoarseSummary`] holds (levels
+    /// `1 ..= `[`coarse_levels`]), in no particular order.
+    #[serde(default)]
+    pub coarse: Vec<LatticeCell>,
 }
 
 /// Every straddling cell of a split, computed from all pieces' borders.
@@ -58,6 +62,73 @@ pub struct Straddling {
     pub full_dims: [usize; 3],
     /// The straddling cells, coarse levels 1 and below, sorted by level and index.
     pub cells: Vec<LatticeCell>,
+    /// The whole volume's coarse cells, from every piece's own and the straddling ones
+    /// (`None` when a piece's were missing).
+    #[serde(default)]
+    pub coarse: Option<std::sync::Arc<CoarseSummary>>,
+}
+
+/// The whole volume's cells of levels `1 ..= levels.len()` as the walk's empty-space test
+/// reads them: per cell its alpha, its error byte and the largest leaf alpha below it.
+///
+/// Every piece of a split volume holds it, for the cells of the other pieces too: a walk
+/// that leaves its piece's brick (and would pause there, to be taken up by the piece
+/// behind) goes on by itself through the cells behind that the unsplit walk would pass
+/// as empty, exactly as that walk passes them, and pauses only at the first cell it
+/// would not pass (one that is not empty, or below these levels). Most rays of a sparse
+/// volume cross the other pieces' parts in empty space: measured at `-n 8` on the 256³
+/// demo volume at 512², 82 % of the walks taken up in a piece behind gathered nothing,
+/// and three in four of those went no deeper than level 6. Such a walk is then never
+/// taken up there (`vfleet::render::WalkPoint`).
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct CoarseSummary {
+    /// Per level `ℓ = 1, 2, …`: the full level's cells per axis and, per cell (x
+    /// slowest, z fastest), `[alpha, error, largest leaf alpha below]`.
+    pub levels: Vec<([usize; 3], Vec<[u8; 3]>)>,
+}
+
+/// How many coarse levels below the root a [`CoarseSummary`] of a pyramid of `depth`
+/// levels holds: down to level 6 (64³ cells, 0.8 MB), and never the last two levels
+/// above the leaves (which keep no largest-alpha summary).
+pub fn coarse_levels(depth: usize) -> usize {
+    depth.saturating_sub(2).min(6)
+}
+
+impl CoarseSummary {
+    /// The summary from `cells` (each cell of the levels once, in any order); `None`
+    /// when one is missing.
+    fn from_cells<'c>(
+        depth: usize,
+        full_dims: [usize; 3],
+        cells: impl Iterator<Item = &'c LatticeCell>,
+    ) -> Option<Self> {
+        let n = coarse_levels(depth);
+        if n == 0 {
+            return None;
+        }
+        let dims = SampleVolume::level_dims(full_dims).1;
+        // Per level: its dims and each cell once found.
+        type Filling = ([usize; 3], Vec<Option<[u8; 3]>>);
+        let mut levels: Vec<Filling> = (1..=n)
+            .map(|l| (dims[l], vec![None; dims[l].iter().product()]))
+            .collect();
+        for c in cells {
+            let l = c.level as usize;
+            if l == 0 || l > n {
+                continue;
+            }
+            let (d, v) = &mut levels[l - 1];
+            let [i, j, k] = c.idx.map(|x| x as usize);
+            if i < d[0] && j < d[1] && k < d[2] {
+                v[(i * d[1] + j) * d[2] + k] = Some([c.cell.rgba.a(), c.cell.err, c.max_alpha]);
+            }
+        }
+        let levels = levels
+            .into_iter()
+            .map(|(d, v)| Some((d, v.into_iter().collect::<Option<Vec<_>>>()?)))
+            .collect::<Option<Vec<_>>>()?;
+        Some(CoarseSummary { levels })
+    }
 }
 
 /// Why straddling cells could not be computed.
@@ -128,6 +199,7 @@ impl SampleVolume {
             placement,
             halo: None,
             straddling_known: false,
+            coarse: None,
         };
         let end = [0, 1, 2].map(|a| placement.origin[a] + grid.dims[a]);
         let mut levels = vec![leaves];
@@ -309,9 +381,33 @@ impl SampleVolume {
                 });
             }
         }
+        let mut coarse = Vec::new();
+        if !self.placement.is_whole(self.grid.dims) {
+            for l in 1..=coarse_levels(self.depth).min(self.depth) {
+                let lo = self.level_origin(l);
+                let lv = &self.levels[l];
+                let d = lv.dims();
+                for i in 0..d[0] {
+                    for j in 0..d[1] {
+                        for k in 0..d[2] {
+                            let p = [lo[0] + i, lo[1] + j, lo[2] + k];
+                            if self.owns(l, p) {
+                                coarse.push(LatticeCell {
+                                    level: l as u8,
+                                    idx: p.map(|x| x as u32),
+                                    cell: lv.cells[lv.index(i, j, k)],
+                                    max_alpha: self.max_below(l, [i, j, k]),
+                                });
+                            }
+                        }
+                    }
+                }
+            }
+        }
         Border {
             full_dims: self.placement.full.dims,
             cells,
+            coarse,
         }
     }
 
@@ -349,6 +445,7 @@ impl SampleVolume {
             }
         }
         self.straddling_known = missing == 0;
+        self.coarse = s.coarse.clone();
         set
     }
 
@@ -436,9 +533,16 @@ impl Straddling {
             }
         }
         out.sort_unstable_by_key(|c| (c.level, c.idx));
+        let coarse = CoarseSummary::from_cells(
+            depth,
+            full_dims,
+            borders.iter().flat_map(|b| &b.coarse).chain(&out),
+        )
+        .map(std::sync::Arc::new);
         Ok(Straddling {
             full_dims,
             cells: out,
+            coarse,
         })
     }
 }

@@ -28,7 +28,7 @@ mod lattice;
 mod leaf;
 mod piece;
 pub use build::{gradient_scale, SampleError};
-pub use lattice::{Border, LatticeCell, LatticeError, Straddling};
+pub use lattice::{coarse_levels, Border, CoarseSummary, LatticeCell, LatticeError, Straddling};
 pub use piece::{Halo, Placement};
 
 /// One cell of the oct-pyramid: 8 bytes.
@@ -504,6 +504,10 @@ pub struct SampleVolume {
     /// For a piece: whether its straddling cells have been installed
     /// ([`SampleVolume::install_straddling`]); unused for a whole volume.
     straddling_known: bool,
+    /// For a piece: the whole volume's coarse cells as the walk's empty-space test reads
+    /// them, installed with the straddling cells ([`CoarseSummary`]); `None` for a whole
+    /// volume or until installed.
+    pub coarse: Option<std::sync::Arc<CoarseSummary>>,
 }
 
 impl SampleVolume {
@@ -518,6 +522,7 @@ impl SampleVolume {
             placement: Placement::whole(grid),
             halo: None,
             straddling_known: true,
+            coarse: None,
         }
     }
 

@@ -362,6 +362,30 @@ mod tests {
                         }
                     }
                 }
+                // And every piece holds the whole volume's coarse cells as the walk's
+                // empty-space test reads them, every piece's included.
+                let summary = sv.coarse.as_ref().expect("the coarse cells");
+                assert_eq!(summary.levels.len(), crate::sample::coarse_levels(sv.depth));
+                assert!(!summary.levels.is_empty());
+                for (n, (d, cells)) in summary.levels.iter().enumerate() {
+                    let l = n + 1;
+                    let wl = &whole.levels[l];
+                    assert_eq!(*d, wl.dims());
+                    let wm = wl.max_alpha().expect("coarse levels keep a summary");
+                    for i in 0..d[0] {
+                        for j in 0..d[1] {
+                            for k in 0..d[2] {
+                                let w = wl.get(i, j, k).unwrap();
+                                assert_eq!(
+                                    cells[(i * d[1] + j) * d[2] + k],
+                                    [w.rgba.a(), w.err, wm[wl.index(i, j, k)]],
+                                    "procs {procs} level {l} cell {:?}",
+                                    [i, j, k]
+                                );
+                            }
+                        }
+                    }
+                }
             }
         }
     }

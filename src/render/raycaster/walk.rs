@@ -103,9 +103,66 @@ impl<'a> Tracer<'a> {
             Err(_) => return (init, RayResult::MISS),
         };
         if !(self.trilinear || self.mipmap) {
-            return self.walk_basic_alone(&e, init.rgba, stack);
+            let (mut st, mut res) = self.walk_basic_alone(&e, init.rgba, stack);
+            if st.walk.phase == WalkPhase::Paused && self.pyr.has_coarse() {
+                self.walk_beyond(&e, &mut st, &mut res, stack);
+            }
+            return (st, res);
         }
         self.walk(&e, init.rgba, init.corners, &mut prims::NoHits)
+    }
+
+    /// Takes a ray of a piece of a split volume whose basic walk (no primitives, the
+    /// original's accuracy rule) has just paused where the ray leaves the piece's brick on
+    /// through the cells behind it that the unsplit walk passes by itself
+    /// ([`Walker::pass_beyond`]), so that it pauses only at a cell that walk yields, for
+    /// the piece holding it, or ends. Out of the basic walk itself, whose loop keeps its
+    /// walker in registers only as long as nothing else touches it (measured: the same
+    /// work done at the end of that walk cost local mode 5–12 % more instructions).
+    #[inline(never)]
+    fn walk_beyond(
+        &self,
+        e: &Entry,
+        st: &mut RayState,
+        res: &mut RayResult,
+        stack: &mut WalkStack,
+    ) {
+        if self.loosen || self.alone || st.terminated {
+            return;
+        }
+        let (o, d) = (e.start.to_array(), e.dv.to_array());
+        let p = st.walk;
+        let idx = p.idx.map(|x| x.min(i32::MAX as u32) as i32);
+        let Some(mut w) = Walker::resume(&self.pyr, o, d, p.t, p.level as usize, idx, stack) else {
+            return;
+        };
+        w.force_descent(self.tolerance as u8, self.opacity_min);
+        let ended = w.pass_beyond();
+        res.visited += w.skipped();
+        if ended {
+            st.walk = WalkPoint {
+                phase: WalkPhase::Ended,
+                ..WalkPoint::FRESH
+            };
+        } else {
+            st.walk = WalkPoint {
+                phase: WalkPhase::Paused,
+                level: w.level() as u8,
+                idx: w.index().map(|x| x as u32),
+                t: w.t(),
+            };
+        }
+        // The cells passed are cells the ray entered: as at the end of the basic walk, the
+        // Opacity Limit check they owe is made now (the piece behind would make it at its
+        // first cell: the same decision).
+        if w.forced_pending() && 255.0 * st.rgba[3] + 0.5 >= self.opacity_limit {
+            st.terminated = true;
+            st.walk = WalkPoint {
+                phase: WalkPhase::Ended,
+                ..WalkPoint::FRESH
+            };
+            res.terminated = true;
+        }
     }
 
     /// The basic walk without primitives, compiled once, out of line (the x86-64-v3 copy

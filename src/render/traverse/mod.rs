@@ -357,7 +357,8 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
                 return None;
             }
             if self.t >= self.t_stop {
-                // The cell entered here belongs to the piece behind this one.
+                // The cell entered here belongs to the piece behind this one (but see
+                // `Walker::pass_beyond`).
                 self.paused = true;
                 self.done = true;
                 return None;
@@ -432,6 +433,80 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
                 return Some((cell, max0(exit - self.t), leaf, max));
             }
             // Padding: skip without length.
+            self.advance();
+        }
+    }
+
+    /// Sets the current cell's exit parameter and axis ([`Walker::advance`] steps
+    /// through that face) as [`Walker::current`] does, and returns the parameter.
+    #[inline(always)]
+    fn set_exit(&mut self) -> f32 {
+        let [tx, ty, tz] = self.texit;
+        let (mut exit, mut axis) = (tx, 0);
+        if ty < exit {
+            exit = ty;
+            axis = 1;
+        }
+        if tz < exit {
+            exit = tz;
+            axis = 2;
+        }
+        self.exit = exit;
+        self.exit_axis = axis;
+        exit
+    }
+
+    /// Takes a walk in a piece of a split volume on from a cell past its pause point
+    /// ([`Walker::stop_at`]; the walker resumed there, [`Walker::resume`]) through the
+    /// cells the unsplit walk passes by itself: the empty ones, and down through the
+    /// forced ones ([`Walker::force_descent`], which must be set, with an Opacity Minimum
+    /// above 0), read from the whole volume's coarse cells the pyramid holds
+    /// ([`crate::sample::CoarseSummary`]), cell after cell, exactly as
+    /// [`Walker::current`] passes them. Returns true once the walk has ended or left the
+    /// real voxels, false at the first cell that walk would yield, or one of a level the
+    /// summary does not hold: the walk pauses there ([`Walker::level`], [`Walker::index`],
+    /// [`Walker::t`]), for the piece holding it. The caller must make no use of the cells
+    /// passed (no primitives' hits between them).
+    #[inline(always)]
+    pub(crate) fn pass_beyond(&mut self) -> bool {
+        loop {
+            if self.done || self.t >= self.t_end {
+                return true;
+            }
+            let Some(&(dims, cells)) = self
+                .level
+                .checked_sub(1)
+                .and_then(|l| self.pyr.coarse.get(l))
+            else {
+                return false;
+            };
+            let [i, j, k] = self.idx;
+            if i < dims[0] && j < dims[1] && k < dims[2] {
+                let [a, err, max] = cells[((i * dims[1] + j) * dims[2] + k) as usize];
+                let om = self.force_om;
+                // `current`'s tests, in its order (the summary holds no leaf: it stops
+                // two levels above them). A forced cell: on with its child.
+                if err > self.force_err && max >= om && a as u16 + err as u16 >= om as u16 {
+                    self.forced_pending = true;
+                    if self.level < self.target_level {
+                        self.descend_toward();
+                    } else {
+                        self.descend_at();
+                    }
+                    continue;
+                }
+                // A cell the walk yields: the piece it lies in takes the walk up there.
+                if !(max < om || (a as u16 + err as u16) < om as u16) {
+                    return false;
+                }
+                // Empty: passed.
+                self.set_exit();
+                self.forced_pending = true;
+                self.skipped += 1;
+            } else {
+                // The padding beyond the real voxels: passed without length, as there.
+                self.set_exit();
+            }
             self.advance();
         }
     }

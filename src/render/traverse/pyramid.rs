@@ -152,6 +152,10 @@ pub(crate) struct Pyramid<'a> {
     pub(super) empty: bool,
     /// Leaves of the full volume per axis (the box of real voxels every walk ends at).
     pub(super) full_dims: [i32; 3],
+    /// A piece's view of the whole volume's coarse cells, levels `1 ..= coarse.len()`
+    /// (`coarse[ℓ − 1]`: the level's cells per axis and `[alpha, error, largest alpha]`
+    /// per cell; [`crate::sample::CoarseSummary`]); empty for a whole volume.
+    pub(super) coarse: Vec<([i32; 3], &'a [[u8; 3]])>,
 }
 
 impl<'a> Pyramid<'a> {
@@ -201,12 +205,22 @@ impl<'a> Pyramid<'a> {
         let empty = levels.is_empty()
             || levels.len() > MAX_LEVELS
             || levels.iter().any(|l| l.dims.contains(&0));
+        let coarse = match &sv.coarse {
+            Some(c) if !sv.placement.is_whole(sv.grid.dims) => c
+                .levels
+                .iter()
+                .take(depth.saturating_sub(1))
+                .map(|(d, cells)| (d.map(|x| x as i32), cells.as_slice()))
+                .collect(),
+            _ => Vec::new(),
+        };
         Pyramid {
             levels,
             _axis: axis,
             depth,
             empty,
             full_dims: sv.placement.full.dims.map(|d| d as i32),
+            coarse,
         }
     }
 
@@ -215,6 +229,13 @@ impl<'a> Pyramid<'a> {
     #[inline]
     pub(crate) fn start_level(&self) -> usize {
         self.depth.min(1)
+    }
+
+    /// Whether the pyramid holds the whole volume's coarse cells
+    /// ([`super::Walker::pass_beyond`]).
+    #[inline]
+    pub(crate) fn has_coarse(&self) -> bool {
+        !self.coarse.is_empty()
     }
 
     /// Whether the pyramid has no cell to walk: no level, or a level without cells.
