@@ -25,8 +25,9 @@
 //! The rays do not travel as one image but as [`Tile`]s, bands of [`PIPELINE_ROWS`] image
 //! rows, so that the parts of a frame work at the same time: while the back part continues
 //! tile t − 1, the front part continues tile t. The root cuts the view into tiles, sends
-//! them all to its first child at once, in an order spread over the image (see
-//! `tile_order`), then the frame's end ([`Trace`] without a tile): the first part
+//! them all to its first child at once, those both halves can change first, each group in
+//! an order spread over the image (see `root_order` and `tile_order`), then the frame's
+//! end ([`Trace`] without a tile): the first part
 //! queues them for its engine and works through them at its pace, the parts behind
 //! get each as soon as the part in front is done with it. Each compositor keeps, per
 //! tile, how many of its two children the tile has been through: a tile back from the
