@@ -149,7 +149,7 @@ impl RayCaster {
     /// A ray caster whose tracing and sample-volume builds run on `pool` (shared, for
     /// instance, by every ray caster of a tree in one process, which trace their tiles at
     /// the same time), or on the global rayon pool when `None`. Its engine — state and
-    /// message order — is run there too, one job after another ([`EngineQueue`]).
+    /// message order — is run there too, one job after another (`EngineQueue`).
     pub fn with_pool(
         id: RendererId,
         pool: Option<Arc<rayon::ThreadPool>>,
