@@ -387,41 +387,16 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
                     // SAFETY: a non-empty summary has one byte per stored cell (a `Level` invariant).
                     unsafe { *lv.max.get_unchecked(n) }
                 };
-                if !leaf
-                    && cell.err > self.force_err
-                    && max >= self.force_om
-                    && cell.rgba.a() as u16 + cell.err as u16 >= self.force_om as u16
-                {
+                if !leaf && self.is_forced(cell.rgba.a(), cell.err, max) {
                     // A forced cell: go on with its child (the loop checks that one).
-                    self.forced_pending = true;
-                    if self.level < self.target_level {
-                        self.descend_toward();
-                    } else {
-                        self.descend_at();
-                    }
+                    self.descend_forced();
                     continue;
                 }
                 found = Some((cell, leaf, max));
             }
-            // The first axis of the smallest exit parameter. None is NaN for a finite start
-            // and a direction without subnormal components (a subnormal one could give
-            // 0·∞ on a plane through the start; the walk assumes none).
-            let [tx, ty, tz] = self.texit;
-            let (mut exit, mut axis) = (tx, 0);
-            if ty < exit {
-                exit = ty;
-                axis = 1;
-            }
-            if tz < exit {
-                exit = tz;
-                axis = 2;
-            }
-            self.exit = exit;
-            self.exit_axis = axis;
+            let exit = self.set_exit();
             if let Some((cell, leaf, max)) = found {
-                if max < self.force_om
-                    || (cell.rgba.a() as u16 + cell.err as u16) < self.force_om as u16
-                {
+                if self.is_empty_cell(cell.rgba.a(), cell.err, max) {
                     // Empty (see `force_descent`): passed here, as the ray caster would
                     // pass it.
                     self.forced_pending = true;
@@ -437,10 +412,41 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
         }
     }
 
+    /// Whether a coarse cell of alpha `a`, error byte `err` and largest leaf alpha `max`
+    /// below is one the walker descends by itself ([`Walker::force_descent`]).
+    #[inline(always)]
+    fn is_forced(&self, a: u8, err: u8, max: u8) -> bool {
+        err > self.force_err
+            && max >= self.force_om
+            && a as u16 + err as u16 >= self.force_om as u16
+    }
+
+    /// Whether a cell (alpha `a`, error `err`, largest leaf alpha `max` below) is one the
+    /// walker passes as empty ([`Walker::force_descent`]).
+    #[inline(always)]
+    fn is_empty_cell(&self, a: u8, err: u8, max: u8) -> bool {
+        max < self.force_om || (a as u16 + err as u16) < self.force_om as u16
+    }
+
+    /// Enters the child of a forced cell: toward the aimed target ([`Walker::aim`]) while
+    /// above its level, else by the mid planes.
+    #[inline(always)]
+    fn descend_forced(&mut self) {
+        self.forced_pending = true;
+        if self.level < self.target_level {
+            self.descend_toward();
+        } else {
+            self.descend_at();
+        }
+    }
+
     /// Sets the current cell's exit parameter and axis ([`Walker::advance`] steps
-    /// through that face) as [`Walker::current`] does, and returns the parameter.
+    /// through that face) and returns the parameter.
     #[inline(always)]
     fn set_exit(&mut self) -> f32 {
+        // The first axis of the smallest exit parameter. None is NaN for a finite start
+        // and a direction without subnormal components (a subnormal one could give
+        // 0·∞ on a plane through the start; the walk assumes none).
         let [tx, ty, tz] = self.texit;
         let (mut exit, mut axis) = (tx, 0);
         if ty < exit {
@@ -483,20 +489,14 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
             let [i, j, k] = self.idx;
             if i < dims[0] && j < dims[1] && k < dims[2] {
                 let [a, err, max] = cells[((i * dims[1] + j) * dims[2] + k) as usize];
-                let om = self.force_om;
                 // `current`'s tests, in its order (the summary holds no leaf: it stops
                 // two levels above them). A forced cell: on with its child.
-                if err > self.force_err && max >= om && a as u16 + err as u16 >= om as u16 {
-                    self.forced_pending = true;
-                    if self.level < self.target_level {
-                        self.descend_toward();
-                    } else {
-                        self.descend_at();
-                    }
+                if self.is_forced(a, err, max) {
+                    self.descend_forced();
                     continue;
                 }
                 // A cell the walk yields: the piece it lies in takes the walk up there.
-                if !(max < om || (a as u16 + err as u16) < om as u16) {
+                if !self.is_empty_cell(a, err, max) {
                     return false;
                 }
                 // Empty: passed.
