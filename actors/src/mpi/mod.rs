@@ -126,6 +126,9 @@ pub struct Transport {
     inbox: Receiver<(i32, Packet)>,
     /// Rank 0's logger.
     log_sink: Mutex<Option<Addr<Logger>>>,
+    /// On ranks ≥ 1: the server's host actor, which the communication thread hands the
+    /// renderer packets to itself (see [`Transport::set_host`]).
+    host: Mutex<Option<Recipient<Incoming>>>,
     /// Volumes read on the top renderer's rank, known here by shape only.
     remote_shapes: Mutex<Vec<(Weak<DataVolume>, OpenRequest)>>,
     /// Tree generations (rank 0) and `Open` tickets.
@@ -199,6 +202,7 @@ pub fn start(quiet: bool) -> Result<Role, MpiError> {
         routes: Mutex::new(HashMap::new()),
         inbox: inbox_rx,
         log_sink: Mutex::new(None),
+        host: Mutex::new(None),
         remote_shapes: Mutex::new(Vec::new()),
         counter: AtomicU64::new(0),
         counts,
@@ -394,6 +398,15 @@ fn deliver(from: i32, packet: Packet, inbox: &Sender<(i32, Packet)>) {
                 None => {}
             }
         }
+        Packet::Build(_) | Packet::Down { .. } | Packet::Open(_) => {
+            let host = t.host.lock().expect("host").clone();
+            match host {
+                Some(h) => h.do_send(Incoming { from, packet }),
+                None => {
+                    let _ = inbox.send((from, packet));
+                }
+            }
+        }
         other => {
             let _ = inbox.send((from, other));
         }
@@ -436,6 +449,32 @@ impl Transport {
     /// Routes the answers of the subtree on `rank` to `to`.
     pub(crate) fn route(&self, rank: i32, to: Recipient<Incoming>) {
         self.routes.lock().expect("routes").insert(rank, to);
+    }
+
+    /// Makes `host` the destination of the renderer packets (`Build`, `Down`, `Open`)
+    /// that reach this rank: the communication thread hands each to it at once, in the
+    /// order received, rather than through the server's main thread. On a machine whose
+    /// cores are all busy tracing, every hand-off to a sleeping thread waits for a
+    /// scheduler tick (measured on the 2-core VM, HZ = 250: a 200 µs nap of the
+    /// communication thread took 4.3 ms in the median), so a hop less for every tile
+    /// matters. Pings and `Quit` still go to the inbox, whose reader watches rank 0's
+    /// liveness. The packets already in the inbox are taken out first, under the lock the
+    /// communication thread takes to deliver: the renderer ones go to `host` before any
+    /// later packet can, and the others are returned, in order, for the caller to handle
+    /// before it reads the inbox again.
+    pub(crate) fn set_host(&self, host: Recipient<Incoming>) -> Vec<(i32, Packet)> {
+        let mut slot = self.host.lock().expect("host");
+        let mut rest = Vec::new();
+        while let Ok((from, packet)) = self.inbox.try_recv() {
+            match packet {
+                Packet::Build(_) | Packet::Down { .. } | Packet::Open(_) => {
+                    host.do_send(Incoming { from, packet })
+                }
+                other => rest.push((from, other)),
+            }
+        }
+        *slot = Some(host);
+        rest
     }
 
     /// Makes `logger` rank 0's destination for the other ranks' log lines.

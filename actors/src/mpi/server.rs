@@ -63,9 +63,20 @@ pub(crate) fn serve(t: &'static Transport, _quiet: bool) -> i32 {
         eprintln!("[rank {rank}] vfleet: cannot start the actor system");
         return 1;
     };
+    // Renderer packets go from here on straight from the communication thread to the
+    // host; those received before are handed over first, in order.
+    let early = t.set_host(host.clone().recipient());
     let patience = liveness_timeout();
     let mut heard = Instant::now();
-    loop {
+    let mut quit = false;
+    for (from, packet) in early {
+        match packet {
+            Packet::Quit => quit = true,
+            _ if from == 0 => heard = Instant::now(),
+            _ => {}
+        }
+    }
+    while !quit {
         match t.inbox.recv_timeout(Duration::from_millis(200)) {
             Ok((_, Packet::Quit)) => break,
             Ok((from, packet)) => {
