@@ -119,6 +119,8 @@ impl<'a> Tracer<'a> {
     /// the piece holding it, or ends. Out of the basic walk itself, whose loop keeps its
     /// walker in registers only as long as nothing else touches it (measured: the same
     /// work done at the end of that walk cost local mode 5–12 % more instructions).
+    /// `stack` must be the one that basic walk ran on: the exit parameters it saved for
+    /// the cells above the pause point are taken up, not computed again.
     #[inline(never)]
     fn walk_beyond(
         &self,
@@ -133,7 +135,11 @@ impl<'a> Tracer<'a> {
         let (o, d) = (e.start.to_array(), e.dv.to_array());
         let p = st.walk;
         let idx = p.idx.map(|x| x.min(i32::MAX as u32) as i32);
-        let Some(mut w) = Walker::resume(&self.pyr, o, d, p.t, p.level as usize, idx, stack) else {
+        // The basic walk that has just paused here ran on `stack`: the exit parameters
+        // of the cells above the pause point are still there.
+        let Some(mut w) =
+            Walker::resume_on_stack(&self.pyr, o, d, p.t, p.level as usize, idx, stack)
+        else {
             return;
         };
         w.force_descent(self.tolerance as u8, self.opacity_min);

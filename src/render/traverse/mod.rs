@@ -263,6 +263,36 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
         Some(w)
     }
 
+    /// [`Walker::resume`] on the stack of a walk of the same ray (same `o` and `d`) that
+    /// has just paused at exactly this point (`t`, `level`, `idx`), and whose stack this
+    /// is: the exit parameters of the cells above were saved there by that walk's
+    /// descents, the same values [`Walker::resume`] would compute again, so only the
+    /// current cell's are. `None` as for [`Walker::resume`].
+    #[inline]
+    pub(crate) fn resume_on_stack(
+        pyr: &'p Pyramid<'a>,
+        o: [f32; 3],
+        d: [f32; 3],
+        t: f32,
+        level: usize,
+        idx: [i32; 3],
+        stack: &'s mut WalkStack,
+    ) -> Option<Self> {
+        let mut w = Walker::new_at(pyr, o, d, stack);
+        if w.done {
+            return Some(w);
+        }
+        if level < w.start || level > pyr.depth || idx.iter().any(|&i| i < 0) || !t.is_finite() {
+            return None;
+        }
+        w.level = level;
+        w.idx = idx;
+        w.size = pyr.levels[level].size;
+        w.texit = w.exits_of(idx, w.size);
+        w.t = t;
+        Some(w)
+    }
+
     /// The exit parameters of cell `idx` of edge `size` (leaf-voxel units): per axis
     /// `(plane − o_exit)·inv` of the face the ray leaves by, as `step_to` computes them.
     #[inline]

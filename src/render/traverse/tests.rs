@@ -156,3 +156,59 @@ fn axis_tables_are_kept_while_the_levels_keep_their_shapes() {
     assert!(!kept.is_empty());
     assert_eq!(kept, leaves_along(&c, [0.5, 4.5, 0.0], [0.6, -0.3, 0.74]));
 }
+
+/// A walk paused at a point and taken up on its own stack ([`Walker::resume_on_stack`])
+/// goes on exactly as one taken up afresh ([`Walker::resume`]) and as the walk that
+/// never paused: the same cells, levels and exit parameters, for rays in several
+/// directions paused at several points.
+#[test]
+fn a_walk_resumed_on_its_stack_goes_on_as_the_unpaused_walk() {
+    let sv = pyramid_of([16, 12, 10]);
+    let pyr = Pyramid::new(&sv);
+    // Every cell visited (level, index, entry t, length), descending to the leaves.
+    let rest = |w: &mut Walker| {
+        let mut out = Vec::new();
+        while let Some((_, len, leaf, _)) = w.current() {
+            out.push((w.level, w.idx, w.t.to_bits(), len.to_bits()));
+            if leaf {
+                w.advance();
+            } else {
+                w.descend();
+            }
+        }
+        out
+    };
+    let rays = [
+        ([0.0, 3.3, 2.1], [0.9, 0.3, 0.2]),
+        ([15.9, 0.2, 9.7], [-0.5, 0.6, -0.4]),
+        ([7.1, 11.9, 0.0], [0.1, -0.8, 0.55]),
+    ];
+    let mut paused = 0;
+    for (o, d) in rays {
+        let mut stack = WalkStack::new();
+        let whole = rest(&mut Walker::new(&pyr, o, d, &mut stack));
+        for stop in [1.5f32, 4.0, 7.25] {
+            let mut stack = WalkStack::new();
+            let mut w = Walker::new(&pyr, o, d, &mut stack);
+            w.stop_at(stop);
+            let front = rest(&mut w);
+            if !w.paused() {
+                continue;
+            }
+            paused += 1;
+            let (t, level, idx) = (w.t(), w.level(), w.index());
+            drop(w);
+            let mut fresh_stack = WalkStack::new();
+            let mut fresh =
+                Walker::resume(&pyr, o, d, t, level, idx, &mut fresh_stack).expect("resumed");
+            let fresh = rest(&mut fresh);
+            let mut again =
+                Walker::resume_on_stack(&pyr, o, d, t, level, idx, &mut stack).expect("resumed");
+            let again = rest(&mut again);
+            assert_eq!(again, fresh, "ray {o:?} {d:?} paused at {stop}");
+            let joined: Vec<_> = front.iter().chain(&again).copied().collect();
+            assert_eq!(joined, whole, "ray {o:?} {d:?} paused at {stop}");
+        }
+    }
+    assert_eq!(paused, 9, "every walk pauses");
+}
