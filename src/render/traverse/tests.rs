@@ -197,7 +197,6 @@ fn a_walk_resumed_on_its_stack_goes_on_as_the_unpaused_walk() {
             }
             paused += 1;
             let (t, level, idx) = (w.t(), w.level(), w.index());
-            drop(w);
             let mut fresh_stack = WalkStack::new();
             let mut fresh =
                 Walker::resume(&pyr, o, d, t, level, idx, &mut fresh_stack).expect("resumed");
