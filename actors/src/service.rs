@@ -125,13 +125,14 @@ impl Builder<'_> {
                 prepared: me.recipient(),
                 logger,
             };
+            let spans_ranks = !ranks.is_empty();
             let share = crate::placement::share(&ranks, pl, ph);
             let lo = match share.low {
                 Some((rank, below)) => self.remote(rank, pl, depth + 1, child_out.clone(), below),
                 None => self.build(pl, depth + 1, child_out.clone(), Vec::new()),
             };
             let hi = self.build(ph, depth + 1, child_out, share.high);
-            Compositor::new(comp_id, axis, [lo, hi], outputs)
+            Compositor::new(comp_id, axis, [lo, hi], outputs, spans_ranks)
         });
         RendererHandle::of(id, &addr)
     }

@@ -24,7 +24,7 @@ use vfleet::render::{RayCaster, RayStates, RenderSettings, View};
 use vfleet::sample::SampleVolume;
 use vfleet::tfun::{read_tfn, Block, TransferFunction};
 use vfleet::volume::DataVolume;
-use vfleet_actors::compositor::PIPELINE_ROWS;
+use vfleet_actors::compositor::{IN_PROCESS_TILES, PIPELINE_ROWS};
 use vfleet_actors::{LocalRenderer, RendererConfig};
 
 const WAIT: Duration = Duration::from_secs(120);
@@ -188,7 +188,7 @@ fn a_pipelined_tree_renders_local_modes_picture_bit_for_bit() {
             // The root cut the 70 rows into tiles each frame.
             let root = pipeline_numbers(&lines, &format!("compositor 1/{}", n - 1));
             assert_eq!(root.len(), 2, "{lines:#?}");
-            assert_eq!(root[0].0, 70usize.div_ceil(PIPELINE_ROWS), "{root:?}");
+            assert_eq!(root[0].0, in_process_tiles(70), "{root:?}");
             // Every tile a compositor received went to each child, stopped early
             // (not to the second) or passed a child by (outside its rows); each leaf
             // traced what its parent sent it.
@@ -260,7 +260,7 @@ fn tiles_stopped_by_occlusion_are_not_sent_to_the_part_behind() {
     assert_eq!(root.len(), 2, "{lines:#?}");
     assert_eq!(root[0], root[1]);
     let (tiles, stopped, passed) = (root[0][0], root[0][1], root[0][2]);
-    assert_eq!(tiles, 64usize.div_ceil(PIPELINE_ROWS));
+    assert_eq!(tiles, in_process_tiles(64));
     assert!(stopped >= 1, "{root:?}");
     let traced: Vec<usize> = ["raycaster 1/2", "raycaster 2/2"]
         .iter()
@@ -286,4 +286,10 @@ fn tiles_stopped_by_occlusion_are_not_sent_to_the_part_behind() {
     let root = pipeline_numbers(&lines, "compositor 1/1");
     assert_eq!(root.len(), 1);
     assert!(root[0].1 < root[0].0, "{root:?}");
+}
+
+/// The tiles a tree in one process cuts a view of `height` rows into: an
+/// [`IN_PROCESS_TILES`]th of the view each, at least [`PIPELINE_ROWS`] rows.
+fn in_process_tiles(height: usize) -> usize {
+    height.div_ceil(height.div_ceil(IN_PROCESS_TILES).max(PIPELINE_ROWS))
 }

@@ -22,9 +22,11 @@
 //!
 //! # Pipelined tiles
 //!
-//! The rays do not travel as one image but as [`Tile`]s, bands of [`PIPELINE_ROWS`] image
-//! rows, so that the parts of a frame work at the same time: while the back part continues
-//! tile t − 1, the front part continues tile t. The root cuts the view into tiles, sends
+//! The rays do not travel as one image but as [`Tile`]s, bands of image rows
+//! ([`PIPELINE_ROWS`] of them in a tree across ranks, an [`IN_PROCESS_TILES`]th of the
+//! view in one process), so that the parts of a frame work at the same time: while the
+//! back part continues tile t − 1, the front part continues tile t. The root cuts the
+//! view into tiles, sends
 //! them all to its first child at once, those both halves can change first, each group in
 //! an order spread over the image (see `root_order` and `tile_order`), then the frame's
 //! end ([`Trace`] without a tile): the first part
@@ -67,10 +69,10 @@ use vfleet::render::{FastLightCache, RayState, RayStates, RenderSettings, Screen
 mod order;
 use order::root_order;
 
-/// Image rows per tile of the pipeline (see the module docs), chosen by measurement
-/// (`bench/mpi_bench.sh`, `-n 2` over `-np 3`, 256³ demo volume at 512², `-T 1`, on this
-/// 2-core VM while other builds loaded it; `VFLEET_TILE_ROWS` overrides the choice, for
-/// such measurements): frame times 227 / 163 / 192 / 298 / 227 ms for tiles of 4 / 8 /
+/// Image rows per tile of the pipeline of a tree across ranks (see the module docs),
+/// chosen by measurement (`bench/mpi_bench.sh`, `-n 2` over `-np 3`, 256³ demo volume at
+/// 512², `-T 1`, on this 2-core VM while other builds loaded it; `VFLEET_TILE_ROWS`
+/// overrides the choice, for such measurements): frame times 227 / 163 / 192 / 298 / 227 ms for tiles of 4 / 8 /
 /// 16 / 32 / 64 rows in one series, the parts' CPU while tracing about the same (≈ 100 ms)
 /// throughout. Small tiles pay per tile a message each way (260 messages a frame at 4
 /// rows), a hop through the communication threads and a `Tracer` set-up; large ones
@@ -79,6 +81,21 @@ use order::root_order;
 /// an eighth of the frame). 8 rows (64 tiles at 512²) was the fastest; the machine's noise
 /// (±30 %) makes 8 and 16 hard to tell apart, 4 and ≥ 32 were clearly slower.
 pub const PIPELINE_ROWS: usize = 8;
+
+/// Tiles a view is cut into when the whole tree runs in one process (no part on another
+/// rank; [`PIPELINE_ROWS`] rows a tile at the least, `VFLEET_TILE_ROWS` overriding both):
+/// its ray casters then share one pool of threads, and every thread traces whatever tile
+/// any part has queued, so the pipeline needs only a few tiles to keep the parts busy,
+/// while every tile visit costs a message each way through the actor thread (which takes
+/// a core from the tracers on a machine whose cores all trace), a tracer's set-up and the
+/// move of the tile's ray states between cores. Measured with `tree_bench` (256³ demo
+/// volume at 512², `-n 8`, two threads, the view turning; each tile size a tree of its
+/// own, all of them and local mode taking turns frame by frame in one run, on this noisy
+/// 2-core VM): over local mode, wall +10.7 / +20.5 / +6.7 / +24.6 % with 8-row tiles
+/// against +4.6 / +15.8 / −1.3 / +28.5 % with 64-row tiles (8 tiles), CPU +18.8 / +19.6 /
+/// +14.9 / +22.1 % against +13.8 / +14.5 / +6.6 / +20.2 %, in four runs; 16 and 32 rows lay
+/// between. Small views keep [`PIPELINE_ROWS`]-row tiles (a 64-row view: 8 of them).
+pub const IN_PROCESS_TILES: usize = 8;
 
 /// The most bytes of ray states one tile may carry, so that it travels well under MPI's
 /// 32-bit message count (2³¹ − 1) whatever the view's width.
@@ -150,6 +167,10 @@ pub struct Compositor {
     /// were faulted in and zeroed again each time). At most one frame's tiles: those a
     /// frame does not take are dropped when it starts.
     spare: Vec<RayStates>,
+    /// Whether part of this compositor's subtree runs on another rank: the tiles it cuts
+    /// as the root are then [`PIPELINE_ROWS`] rows high, else the view is cut into
+    /// [`IN_PROCESS_TILES`] tiles.
+    spans_ranks: bool,
 }
 
 /// A straddling-cell exchange in progress (`vfleet::sample::Straddling`): every leaf makes
@@ -167,8 +188,16 @@ struct Exchange {
 
 impl Compositor {
     /// A compositor named `id` splitting along `axis` (0 = x, 1 = y, 2 = z) between
-    /// `children` (low half first), answering to `out`.
-    pub fn new(id: RendererId, axis: usize, children: [RendererHandle; 2], out: Outputs) -> Self {
+    /// `children` (low half first), answering to `out`; `spans_ranks` says whether part of
+    /// its subtree runs on another rank (it chooses the tile size, see
+    /// [`IN_PROCESS_TILES`]).
+    pub fn new(
+        id: RendererId,
+        axis: usize,
+        children: [RendererHandle; 2],
+        out: Outputs,
+        spans_ranks: bool,
+    ) -> Self {
         Compositor {
             id,
             axis,
@@ -184,6 +213,7 @@ impl Compositor {
             dirty: true,
             exchange: None,
             spare: Vec::new(),
+            spans_ranks,
         }
     }
 
@@ -444,9 +474,11 @@ impl Compositor {
         }
     }
 
-    /// Rows per tile for a `width`-pixel view: [`PIPELINE_ROWS`] (or `VFLEET_TILE_ROWS`),
-    /// the whole view with the first-come lighting cache, and never more than
-    /// [`MAX_TILE_BYTES`] of states.
+    /// Rows per tile for a `width` × `height`-pixel view: [`PIPELINE_ROWS`] for a tree
+    /// across ranks, a [`IN_PROCESS_TILES`]th of the view (at least [`PIPELINE_ROWS`])
+    /// for a tree in one process (either overridden by `VFLEET_TILE_ROWS`), the whole view
+    /// with the first-come lighting cache, and never more than [`MAX_TILE_BYTES`] of
+    /// states.
     fn tile_rows(&self, width: usize, height: usize) -> usize {
         let first_come = self.settings.is_some_and(|s| {
             s.options.use_light
@@ -459,7 +491,11 @@ impl Compositor {
             std::env::var("VFLEET_TILE_ROWS")
                 .ok()
                 .and_then(|v| v.parse().ok())
-                .unwrap_or(PIPELINE_ROWS)
+                .unwrap_or(if self.spans_ranks {
+                    PIPELINE_ROWS
+                } else {
+                    height.div_ceil(IN_PROCESS_TILES).max(PIPELINE_ROWS)
+                })
         };
         let most = MAX_TILE_BYTES / (width.max(1) * std::mem::size_of::<RayState>().max(1));
         wanted.min(most).max(1)

@@ -132,8 +132,17 @@ fn turned(view: &View, frame: usize) -> View {
 /// Degrees the view turns between frames.
 const TURN_DEG: f32 = 5.0;
 
-/// Rows per band of `--profile bands`: the tree's tile height (`PIPELINE_ROWS`).
-const PROFILE_ROWS: usize = vfleet_actors::compositor::PIPELINE_ROWS;
+/// Rows per band of `--profile bands` at 512²: the tile height of a tree in one process
+/// (an `IN_PROCESS_TILES`th of the view, at least `PIPELINE_ROWS` rows).
+const PROFILE_ROWS: usize = {
+    use vfleet_actors::compositor::{IN_PROCESS_TILES, PIPELINE_ROWS};
+    let rows = 512usize.div_ceil(IN_PROCESS_TILES);
+    if rows > PIPELINE_ROWS {
+        rows
+    } else {
+        PIPELINE_ROWS
+    }
+};
 
 /// What `--profile` renders.
 #[derive(Copy, Clone, PartialEq)]
