@@ -38,7 +38,7 @@
 //! this frame (the screen window of the child's brick with the ghost layer, see
 //! `Compositor::child_rows`) passes that child by, as if it had come back unchanged:
 //! at −n 8 on the 256³ demo volume at 512², the view turning, that spares the leaves half
-//! their tile visits (464 → 228 a frame), each a message there and back, a wake-up and a
+//! their tile visits (464 → 228 a frame, with 8-row tiles), each a message there and back, a wake-up and a
 //! tracer's set-up. A tile whose rays have all
 //! ended (stopped by the Opacity Limit, or out of the volume) goes no further back: it is returned up
 //! at once and counted as stopped early. A child's end answer ([`Traced`] without a tile)

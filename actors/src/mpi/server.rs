@@ -78,7 +78,7 @@ pub(crate) fn serve(t: &'static Transport, _quiet: bool) -> i32 {
     }
     while !quit {
         match t.inbox.recv_timeout(Duration::from_millis(200)) {
-            Ok((_, Packet::Quit)) => break,
+            Ok((_, Packet::Quit)) => quit = true,
             Ok((from, packet)) => {
                 if from == 0 {
                     heard = Instant::now();
@@ -88,9 +88,9 @@ pub(crate) fn serve(t: &'static Transport, _quiet: bool) -> i32 {
                 }
             }
             Err(RecvTimeoutError::Timeout) => {}
-            Err(RecvTimeoutError::Disconnected) => break,
+            Err(RecvTimeoutError::Disconnected) => quit = true,
         }
-        if heard.elapsed() > patience {
+        if !quit && heard.elapsed() > patience {
             eprintln!(
                 "[rank {rank}] vfleet: no word from rank 0 for {patience:?}; ending the MPI job"
             );
