@@ -242,25 +242,7 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
         idx: [i32; 3],
         stack: &'s mut WalkStack,
     ) -> Option<Self> {
-        let mut w = Walker::new_at(pyr, o, d, stack);
-        if w.done {
-            return Some(w);
-        }
-        if level < w.start || level > pyr.depth || idx.iter().any(|&i| i < 0) || !t.is_finite() {
-            return None;
-        }
-        for l in w.start..level {
-            let size = pyr.levels[l].size;
-            let at = idx.map(|i| i >> (level - l));
-            let texit = w.exits_of(at, size);
-            w.stack[l] = texit;
-        }
-        w.level = level;
-        w.idx = idx;
-        w.size = pyr.levels[level].size;
-        w.texit = w.exits_of(idx, w.size);
-        w.t = t;
-        Some(w)
+        Walker::resume_with::<true>(pyr, o, d, t, level, idx, stack)
     }
 
     /// [`Walker::resume`] on the stack of a walk of the same ray (same `o` and `d`) that
@@ -278,12 +260,33 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
         idx: [i32; 3],
         stack: &'s mut WalkStack,
     ) -> Option<Self> {
+        Walker::resume_with::<false>(pyr, o, d, t, level, idx, stack)
+    }
+
+    /// [`Walker::resume`] (`FILL`: the exit parameters of the cells above are computed
+    /// onto the stack) or [`Walker::resume_on_stack`] (they are already there).
+    #[inline]
+    fn resume_with<const FILL: bool>(
+        pyr: &'p Pyramid<'a>,
+        o: [f32; 3],
+        d: [f32; 3],
+        t: f32,
+        level: usize,
+        idx: [i32; 3],
+        stack: &'s mut WalkStack,
+    ) -> Option<Self> {
         let mut w = Walker::new_at(pyr, o, d, stack);
         if w.done {
             return Some(w);
         }
         if level < w.start || level > pyr.depth || idx.iter().any(|&i| i < 0) || !t.is_finite() {
             return None;
+        }
+        if FILL {
+            for l in w.start..level {
+                let at = idx.map(|i| i >> (level - l));
+                w.stack[l] = w.exits_of(at, pyr.levels[l].size);
+            }
         }
         w.level = level;
         w.idx = idx;
