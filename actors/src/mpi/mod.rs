@@ -372,6 +372,14 @@ fn comm_loop(
     }
 }
 
+/// Whether a packet is for a server rank's host actor (see [`Transport::set_host`]).
+fn for_host(packet: &Packet) -> bool {
+    matches!(
+        packet,
+        Packet::Build(_) | Packet::Down { .. } | Packet::Open(_)
+    )
+}
+
 /// Hands a received packet to its actor or to the inbox.
 fn deliver(from: i32, packet: Packet, inbox: &Sender<(i32, Packet)>) {
     let Some(t) = transport() else {
@@ -398,9 +406,11 @@ fn deliver(from: i32, packet: Packet, inbox: &Sender<(i32, Packet)>) {
                 None => {}
             }
         }
-        Packet::Build(_) | Packet::Down { .. } | Packet::Open(_) => {
-            let host = t.host.lock().expect("host").clone();
-            match host {
+        packet if for_host(&packet) => {
+            // Under the lock, so that a packet queued here before `set_host` is in the
+            // inbox when `set_host` drains it, ahead of every later one.
+            let host = t.host.lock().expect("host");
+            match host.as_ref() {
                 Some(h) => h.do_send(Incoming { from, packet }),
                 None => {
                     let _ = inbox.send((from, packet));
@@ -466,11 +476,10 @@ impl Transport {
         let mut slot = self.host.lock().expect("host");
         let mut rest = Vec::new();
         while let Ok((from, packet)) = self.inbox.try_recv() {
-            match packet {
-                Packet::Build(_) | Packet::Down { .. } | Packet::Open(_) => {
-                    host.do_send(Incoming { from, packet })
-                }
-                other => rest.push((from, other)),
+            if for_host(&packet) {
+                host.do_send(Incoming { from, packet });
+            } else {
+                rest.push((from, packet));
             }
         }
         *slot = Some(host);
