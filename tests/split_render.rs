@@ -280,6 +280,24 @@ fn uniform_scene() -> Scene {
     Scene { vol, tf, full }
 }
 
+/// The pieces' walks (the basic walk, the pass behind the brick, the resumed walk) give
+/// the same ray states in the baseline instruction set as in the x86-64-v3 copy (on a
+/// processor without that set both runs take the baseline code).
+#[test]
+fn split_walks_agree_in_both_instruction_sets() {
+    let s = demo_scene();
+    let ps = pieces(&s, 8);
+    for (name, view, st) in views(96) {
+        vfleet::render::use_wide_instructions(true);
+        let (wide, walks_wide) = continue_pieces(&s, &ps, &view, &st);
+        vfleet::render::use_wide_instructions(false);
+        let (base, walks_base) = continue_pieces(&s, &ps, &view, &st);
+        vfleet::render::use_wide_instructions(true);
+        assert_eq!(walks_wide, walks_base, "{name}");
+        assert!(wide.states == base.states, "{name}: the ray states differ");
+    }
+}
+
 #[test]
 fn split_uniform_volume_is_exact() {
     check_exact(&uniform_scene(), "uniform", 120);

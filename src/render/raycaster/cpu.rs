@@ -69,6 +69,23 @@ pub(super) unsafe fn walk_basic_v3(
     tracer.walk_basic_on(e, init, &mut super::prims::NoHits, stack)
 }
 
+/// [`Tracer::walk_beyond`] out of line, compiled for x86-64-v3.
+///
+/// # Safety
+/// Only where [`has_x86_64_v3`] is true.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx,avx2,bmi1,bmi2,fma,lzcnt,movbe,popcnt")]
+#[inline(never)]
+pub(super) unsafe fn walk_beyond_v3(
+    tracer: &Tracer<'_>,
+    e: &Entry,
+    st: &mut RayState,
+    res: &mut RayResult,
+    stack: &mut WalkStack,
+) {
+    tracer.walk_beyond_on(e, st, res, stack)
+}
+
 /// [`Tracer::enter`] out of line, compiled for x86-64-v3.
 ///
 /// # Safety

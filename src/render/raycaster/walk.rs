@@ -120,9 +120,39 @@ impl<'a> Tracer<'a> {
     /// walker in registers only as long as nothing else touches it (measured: the same
     /// work done at the end of that walk cost local mode 5–12 % more instructions).
     /// `stack` must be the one that basic walk ran on: the exit parameters it saved for
-    /// the cells above the pause point are taken up, not computed again.
-    #[inline(never)]
+    /// the cells above the pause point are taken up, not computed again. Compiled once,
+    /// out of line, for x86-64-v3 where [`Tracer::v3`] says so, as the basic walk is.
+    #[inline(always)]
     fn walk_beyond(
+        &self,
+        e: &Entry,
+        st: &mut RayState,
+        res: &mut RayResult,
+        stack: &mut WalkStack,
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if self.v3 {
+            // SAFETY: `v3` is set only where the processor has the instructions.
+            return unsafe { cpu::walk_beyond_v3(self, e, st, res, stack) };
+        }
+        self.walk_beyond_baseline(e, st, res, stack)
+    }
+
+    /// [`Tracer::walk_beyond`] in the baseline instruction set, out of line.
+    #[inline(never)]
+    fn walk_beyond_baseline(
+        &self,
+        e: &Entry,
+        st: &mut RayState,
+        res: &mut RayResult,
+        stack: &mut WalkStack,
+    ) {
+        self.walk_beyond_on(e, st, res, stack)
+    }
+
+    /// The body of [`Tracer::walk_beyond`].
+    #[inline(always)]
+    pub(super) fn walk_beyond_on(
         &self,
         e: &Entry,
         st: &mut RayState,
