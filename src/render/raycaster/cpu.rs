@@ -10,7 +10,8 @@
 #[cfg(target_arch = "x86_64")]
 use super::{
     entry::{Entry, Miss},
-    Acc, RayResult, RayState, RenderStats, ScreenRect, TracedPixel, Tracer, WalkPoint, WalkStack,
+    Acc, Pyramid, RayResult, RayState, RenderStats, ScreenRect, TracedPixel, Tracer, WalkPoint,
+    WalkStack, Walker,
 };
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -78,12 +79,30 @@ pub(super) unsafe fn walk_basic_v3(
 #[inline(never)]
 pub(super) unsafe fn walk_beyond_v3(
     tracer: &Tracer<'_>,
-    e: &Entry,
     st: &mut RayState,
     res: &mut RayResult,
     stack: &mut WalkStack,
 ) {
-    tracer.walk_beyond_on(e, st, res, stack)
+    tracer.walk_beyond_on(st, res, stack)
+}
+
+/// [`Walker::resume`] out of line, compiled for x86-64-v3.
+///
+/// # Safety
+/// Only where [`has_x86_64_v3`] is true.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx,avx2,bmi1,bmi2,fma,lzcnt,movbe,popcnt")]
+#[inline(never)]
+pub(super) unsafe fn resume_v3<'p, 'a, 's>(
+    pyr: &'p Pyramid<'a>,
+    o: [f32; 3],
+    d: [f32; 3],
+    t: f32,
+    level: usize,
+    idx: [i32; 3],
+    stack: &'s mut WalkStack,
+) -> Option<Walker<'p, 'a, 's>> {
+    Walker::resume(pyr, o, d, t, level, idx, stack)
 }
 
 /// [`Tracer::enter`] out of line, compiled for x86-64-v3.

@@ -14,12 +14,48 @@ impl<'a> Tracer<'a> {
     ) -> Option<Walker<'_, 'a, 's>> {
         let (o, d) = (e.start.to_array(), e.dv.to_array());
         let mut w = match (e.resume, e.start_t) {
-            (Some((t, level, idx)), _) => Walker::resume(&self.pyr, o, d, t, level, idx, stack)?,
+            (Some((t, level, idx)), _) => self.resume(o, d, t, level, idx, stack)?,
             (None, Some(t)) => Walker::starting_at(&self.pyr, o, d, t, stack),
             (None, None) => Walker::new(&self.pyr, o, d, stack),
         };
         w.stop_at(e.t_stop);
         Some(w)
+    }
+
+    /// [`Walker::resume`] on this tracer's pyramid, out of line (the x86-64-v3 copy where
+    /// [`Tracer::v3`] says so): kept out of the walks that call it, whose loops keep their
+    /// walkers in registers (measured: inlined, it cost the split walk 40 M instructions
+    /// more in two frames of `tree_bench --profile bands 8 2`).
+    #[inline(always)]
+    fn resume<'s>(
+        &self,
+        o: [f32; 3],
+        d: [f32; 3],
+        t: f32,
+        level: usize,
+        idx: [i32; 3],
+        stack: &'s mut WalkStack,
+    ) -> Option<Walker<'_, 'a, 's>> {
+        #[cfg(target_arch = "x86_64")]
+        if self.v3 {
+            // SAFETY: `v3` is set only where the processor has the instructions.
+            return unsafe { cpu::resume_v3(&self.pyr, o, d, t, level, idx, stack) };
+        }
+        self.resume_baseline(o, d, t, level, idx, stack)
+    }
+
+    /// [`Tracer::resume`] in the baseline instruction set.
+    #[inline(never)]
+    fn resume_baseline<'s>(
+        &self,
+        o: [f32; 3],
+        d: [f32; 3],
+        t: f32,
+        level: usize,
+        idx: [i32; 3],
+        stack: &'s mut WalkStack,
+    ) -> Option<Walker<'_, 'a, 's>> {
+        Walker::resume(&self.pyr, o, d, t, level, idx, stack)
     }
 
     /// The state of a ray whose paused walk could not be taken up (a state that no walk
@@ -105,7 +141,7 @@ impl<'a> Tracer<'a> {
         if !(self.trilinear || self.mipmap) {
             let (mut st, mut res) = self.walk_basic_alone(&e, init.rgba, stack);
             if st.walk.phase == WalkPhase::Paused && self.pyr.has_coarse() {
-                self.walk_beyond(&e, &mut st, &mut res, stack);
+                self.walk_beyond(&mut st, &mut res, stack);
             }
             return (st, res);
         }
@@ -123,38 +159,25 @@ impl<'a> Tracer<'a> {
     /// the cells above the pause point are taken up, not computed again. Compiled once,
     /// out of line, for x86-64-v3 where [`Tracer::v3`] says so, as the basic walk is.
     #[inline(always)]
-    fn walk_beyond(
-        &self,
-        e: &Entry,
-        st: &mut RayState,
-        res: &mut RayResult,
-        stack: &mut WalkStack,
-    ) {
+    fn walk_beyond(&self, st: &mut RayState, res: &mut RayResult, stack: &mut WalkStack) {
         #[cfg(target_arch = "x86_64")]
         if self.v3 {
             // SAFETY: `v3` is set only where the processor has the instructions.
-            return unsafe { cpu::walk_beyond_v3(self, e, st, res, stack) };
+            return unsafe { cpu::walk_beyond_v3(self, st, res, stack) };
         }
-        self.walk_beyond_baseline(e, st, res, stack)
+        self.walk_beyond_baseline(st, res, stack)
     }
 
     /// [`Tracer::walk_beyond`] in the baseline instruction set, out of line.
     #[inline(never)]
-    fn walk_beyond_baseline(
-        &self,
-        e: &Entry,
-        st: &mut RayState,
-        res: &mut RayResult,
-        stack: &mut WalkStack,
-    ) {
-        self.walk_beyond_on(e, st, res, stack)
+    fn walk_beyond_baseline(&self, st: &mut RayState, res: &mut RayResult, stack: &mut WalkStack) {
+        self.walk_beyond_on(st, res, stack)
     }
 
     /// The body of [`Tracer::walk_beyond`].
     #[inline(always)]
     pub(super) fn walk_beyond_on(
         &self,
-        e: &Entry,
         st: &mut RayState,
         res: &mut RayResult,
         stack: &mut WalkStack,
@@ -162,13 +185,11 @@ impl<'a> Tracer<'a> {
         if self.loosen || self.alone || st.terminated {
             return;
         }
-        let (o, d) = (e.start.to_array(), e.dv.to_array());
         let p = st.walk;
         let idx = p.idx.map(|x| x.min(i32::MAX as u32) as i32);
-        // The basic walk that has just paused here ran on `stack`: the exit parameters
-        // of the cells above the pause point are still there.
-        let Some(mut w) =
-            Walker::resume_on_stack(&self.pyr, o, d, p.t, p.level as usize, idx, stack)
+        // The basic walk that has just paused here ran on `stack`: the ray's part of its
+        // walker and the exit parameters of the cells above the pause point are there.
+        let Some(mut w) = Walker::resume_on_stack(&self.pyr, p.t, p.level as usize, idx, stack)
         else {
             return;
         };

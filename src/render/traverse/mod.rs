@@ -37,14 +37,38 @@ const MAX_LEVELS: usize = 32;
 ///
 /// Kept apart from [`Walker`] and lent to it: indexed by level, it has to live in memory,
 /// while the walker's own few fields can then stay in registers.
-pub(crate) struct WalkStack([[f32; 3]; MAX_LEVELS]);
+pub(crate) struct WalkStack {
+    /// Entry `ℓ`: the exit parameters of the level-`ℓ` cell above the current one.
+    exits: [[f32; 3]; MAX_LEVELS],
+    /// The ray's part of the walker of the last walk that paused on this stack
+    /// ([`Walker::keep_head`]), for [`Walker::resume_on_stack`].
+    head: WalkHead,
+}
 
 impl WalkStack {
     /// A stack for one walk at a time.
     #[inline(always)]
     pub(crate) fn new() -> Self {
-        WalkStack([[0.0; 3]; MAX_LEVELS])
+        WalkStack {
+            exits: [[0.0; 3]; MAX_LEVELS],
+            head: WalkHead::default(),
+        }
     }
+}
+
+/// What [`Walker::new`] derives from the ray alone (its start point and direction, and
+/// the pyramid), the same wherever the walk stands: kept by a walk that pauses, so that
+/// the walk resumed on its stack at once ([`Walker::resume_on_stack`]) takes it up
+/// instead of computing it again. Units as in [`Walker`].
+#[derive(Copy, Clone, Default)]
+struct WalkHead {
+    o: [f32; 3],
+    inv: [f32; 3],
+    o_exit: [f32; 3],
+    t_end: f32,
+    step: [i32; 3],
+    up: [i32; 3],
+    start: usize,
 }
 
 /// The state of one ray's walk. Protocol: call [`Walker::current`] to get the current
@@ -77,8 +101,8 @@ pub(crate) struct Walker<'p, 'a, 's> {
     /// Per axis, the parameter at which the ray crosses the exit face of the current cell,
     /// `(plane − o_exit)·inv` (+∞ for a zero direction component).
     texit: [f32; 3],
-    /// `texit` of the cells above the current one.
-    stack: &'s mut [[f32; 3]; MAX_LEVELS],
+    /// `texit` of the cells above the current one (and the head a pause keeps).
+    stack: &'s mut WalkStack,
     /// Current level.
     level: usize,
     /// Current cell index at `level`.
@@ -131,6 +155,26 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
     /// The walker at the root, before its first descent.
     #[inline(always)]
     fn new_at(pyr: &'p Pyramid<'a>, o: [f32; 3], d: [f32; 3], stack: &'s mut WalkStack) -> Self {
+        // A NaN or infinite start or direction could make no progress (a NaN component has
+        // no sign to step by): such a walk ends before it begins. With both finite, every
+        // step crosses a face of a cell in the box, so the walk ends after at most the
+        // cells the ray can cross.
+        let done = pyr.is_empty() || !(o.iter().chain(d.iter()).all(|x| x.is_finite()));
+        let head = Walker::head_of(pyr, o, d);
+        let size = pyr.levels.first().map_or(1.0, |l| l.size);
+        let mut texit = [f32::INFINITY; 3];
+        for a in 0..3 {
+            texit[a] = (head.up[a] as f32 * size - head.o_exit[a]) * head.inv[a];
+        }
+        let mut w = Walker::from_head(pyr, &head, stack, done);
+        w.size = size;
+        w.texit = texit;
+        w
+    }
+
+    /// The ray's part of the walker ([`WalkHead`]).
+    #[inline(always)]
+    fn head_of(pyr: &Pyramid<'_>, o: [f32; 3], d: [f32; 3]) -> WalkHead {
         let mut inv = [f32::INFINITY; 3];
         let mut step = [0i32; 3];
         let mut o_exit = [-1e30f32; 3];
@@ -146,7 +190,6 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
                 inv[a] = 1.0 / d[a];
             }
         }
-        let start = pyr.start_level();
         // Where the ray leaves the box of real voxels `[0, dims]` (the same arithmetic as a
         // cell's exit through that face, so a walk leaving by it ends bit-exactly there).
         let mut t_end = f32::INFINITY;
@@ -166,36 +209,46 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
                 }
             }
         }
-        let up = step.map(|s| (s > 0) as i32);
-        let size = pyr.levels.first().map_or(1.0, |l| l.size);
-        let mut texit = [f32::INFINITY; 3];
-        for a in 0..3 {
-            texit[a] = (up[a] as f32 * size - o_exit[a]) * inv[a];
-        }
-        Walker {
-            pyr,
+        WalkHead {
             o,
-            t_end,
-            t_stop: f32::INFINITY,
-            paused: false,
             inv,
             o_exit,
+            t_end,
             step,
-            up,
-            size,
-            texit,
-            stack: &mut stack.0,
+            up: step.map(|s| (s > 0) as i32),
+            start: pyr.start_level(),
+        }
+    }
+
+    /// A walker of the ray `head` at the root, its current cell's edge and exit
+    /// parameters still to be set.
+    #[inline(always)]
+    fn from_head(
+        pyr: &'p Pyramid<'a>,
+        head: &WalkHead,
+        stack: &'s mut WalkStack,
+        done: bool,
+    ) -> Self {
+        Walker {
+            pyr,
+            o: head.o,
+            t_end: head.t_end,
+            t_stop: f32::INFINITY,
+            paused: false,
+            inv: head.inv,
+            o_exit: head.o_exit,
+            step: head.step,
+            up: head.up,
+            size: 1.0,
+            texit: [f32::INFINITY; 3],
+            stack,
             level: 0,
             idx: [0; 3],
             t: 0.0,
             exit: 0.0,
             exit_axis: 0,
-            // A NaN or infinite start or direction could make no progress (a NaN
-            // component has no sign to step by): such a walk ends before it begins. With
-            // both finite, every step crosses a face of a cell in the box, so the walk
-            // ends after at most the cells the ray can cross.
-            done: pyr.is_empty() || !(o.iter().chain(d.iter()).all(|x| x.is_finite())),
-            start,
+            done,
+            start: head.start,
             force_err: 255,
             force_om: 0,
             forced_pending: false,
@@ -205,6 +258,21 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
             target_keep: [0.0; 3],
             target_axis: 0,
         }
+    }
+
+    /// Keeps the ray's part of this walker on its stack ([`WalkStack`]), for a walk
+    /// resumed there ([`Walker::resume_on_stack`]).
+    #[inline(always)]
+    fn keep_head(&mut self) {
+        self.stack.head = WalkHead {
+            o: self.o,
+            inv: self.inv,
+            o_exit: self.o_exit,
+            t_end: self.t_end,
+            step: self.step,
+            up: self.up,
+            start: self.start,
+        };
     }
 
     /// The walk of a ray from `o` along `d` (as for [`Walker::new`]) started at parameter
@@ -245,27 +313,28 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
         Walker::resume_with::<true>(pyr, o, d, t, level, idx, stack)
     }
 
-    /// [`Walker::resume`] on the stack of a walk of the same ray (same `o` and `d`) that
+    /// [`Walker::resume`] on the stack of a walk of the same ray on the same pyramid that
     /// has just paused at exactly this point (`t`, `level`, `idx`), and whose stack this
-    /// is: the exit parameters of the cells above were saved there by that walk's
-    /// descents, the same values [`Walker::resume`] would compute again, so only the
-    /// current cell's are. `None` as for [`Walker::resume`].
+    /// is: the ray's part of the walker ([`WalkHead`]) and the exit parameters of the
+    /// cells above were kept there by that walk, the same values [`Walker::resume`] would
+    /// compute again, so only the current cell's are. `None` as for [`Walker::resume`].
     #[inline]
     pub(crate) fn resume_on_stack(
         pyr: &'p Pyramid<'a>,
-        o: [f32; 3],
-        d: [f32; 3],
         t: f32,
         level: usize,
         idx: [i32; 3],
         stack: &'s mut WalkStack,
     ) -> Option<Self> {
-        Walker::resume_with::<false>(pyr, o, d, t, level, idx, stack)
+        let head = stack.head;
+        // A walk that paused had a finite ray (`new_at`'s `done`).
+        let w = Walker::from_head(pyr, &head, stack, false);
+        w.taken_up::<false>(t, level, idx)
     }
 
     /// [`Walker::resume`] (`FILL`: the exit parameters of the cells above are computed
-    /// onto the stack) or [`Walker::resume_on_stack`] (they are already there).
-    #[inline]
+    /// onto the stack).
+    #[inline(always)]
     fn resume_with<const FILL: bool>(
         pyr: &'p Pyramid<'a>,
         o: [f32; 3],
@@ -275,25 +344,34 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
         idx: [i32; 3],
         stack: &'s mut WalkStack,
     ) -> Option<Self> {
-        let mut w = Walker::new_at(pyr, o, d, stack);
+        let w = Walker::new_at(pyr, o, d, stack);
         if w.done {
             return Some(w);
         }
-        if level < w.start || level > pyr.depth || idx.iter().any(|&i| i < 0) || !t.is_finite() {
+        w.taken_up::<FILL>(t, level, idx)
+    }
+
+    /// This walker at the root moved to cell `idx` of `level` at parameter `t` (`FILL`:
+    /// the exit parameters of the cells above are computed onto the stack, else they
+    /// are there already); `None` when that is not a walk's point.
+    #[inline(always)]
+    fn taken_up<const FILL: bool>(mut self, t: f32, level: usize, idx: [i32; 3]) -> Option<Self> {
+        let pyr = self.pyr;
+        if level < self.start || level > pyr.depth || idx.iter().any(|&i| i < 0) || !t.is_finite() {
             return None;
         }
         if FILL {
-            for l in w.start..level {
+            for l in self.start..level {
                 let at = idx.map(|i| i >> (level - l));
-                w.stack[l] = w.exits_of(at, pyr.levels[l].size);
+                self.stack.exits[l] = self.exits_of(at, pyr.levels[l].size);
             }
         }
-        w.level = level;
-        w.idx = idx;
-        w.size = pyr.levels[level].size;
-        w.texit = w.exits_of(idx, w.size);
-        w.t = t;
-        Some(w)
+        self.level = level;
+        self.idx = idx;
+        self.size = pyr.levels[level].size;
+        self.texit = self.exits_of(idx, self.size);
+        self.t = t;
+        Some(self)
     }
 
     /// The exit parameters of cell `idx` of edge `size` (leaf-voxel units): per axis
@@ -394,6 +472,7 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
                 // `Walker::pass_beyond`).
                 self.paused = true;
                 self.done = true;
+                self.keep_head();
                 return None;
             }
             debug_assert!(self.level <= self.pyr.depth && self.pyr.depth < self.pyr.levels.len());
@@ -684,7 +763,7 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
     fn push(&mut self) {
         debug_assert!(self.level < MAX_LEVELS);
         // SAFETY: `level ≤ depth < MAX_LEVELS` (`Pyramid::new`).
-        *unsafe { self.stack.get_unchecked_mut(self.level) } = self.texit;
+        *unsafe { self.stack.exits.get_unchecked_mut(self.level) } = self.texit;
     }
 
     /// The exit parameters saved for the level-`level` cell above the current one.
@@ -692,7 +771,7 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
     fn stacked(&self, level: usize) -> [f32; 3] {
         debug_assert!(level < MAX_LEVELS);
         // SAFETY: as in `push`.
-        *unsafe { self.stack.get_unchecked(level) }
+        *unsafe { self.stack.exits.get_unchecked(level) }
     }
 
     /// Moves to the sibling at index `new` along axis `a` (the direction of the ray on
