@@ -162,13 +162,9 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
         let done = pyr.is_empty() || !(o.iter().chain(d.iter()).all(|x| x.is_finite()));
         let head = Walker::head_of(pyr, o, d);
         let size = pyr.levels.first().map_or(1.0, |l| l.size);
-        let mut texit = [f32::INFINITY; 3];
-        for a in 0..3 {
-            texit[a] = (head.up[a] as f32 * size - head.o_exit[a]) * head.inv[a];
-        }
         let mut w = Walker::from_head(pyr, &head, stack, done);
         w.size = size;
-        w.texit = texit;
+        w.texit = w.exits_of([0; 3], size);
         w
     }
 
