@@ -129,6 +129,19 @@ fn continue_pieces(
     view: &View,
     settings: &RenderSettings,
 ) -> (RayStates, u64) {
+    let mut casters: Vec<RayCaster> = pieces.iter().map(|_| RayCaster::new()).collect();
+    continue_pieces_with(s, pieces, &mut casters, view, settings)
+}
+
+/// [`continue_pieces`] with a ray caster of its own for each piece (`casters[k]` for
+/// `pieces[k]`), kept by the caller from one render to the next.
+fn continue_pieces_with(
+    s: &Scene,
+    pieces: &[(Brick, SampleVolume)],
+    casters: &mut [RayCaster],
+    view: &View,
+    settings: &RenderSettings,
+) -> (RayStates, u64) {
     let mut order = Vec::new();
     front_to_back(
         s,
@@ -141,8 +154,9 @@ fn continue_pieces(
     let mut states = RayStates::new(view.width, view.height);
     let mut walks = 0;
     for b in order {
-        let sv = &pieces.iter().find(|(p, _)| *p == b).expect("piece").1;
-        walks += RayCaster::new()
+        let k = pieces.iter().position(|(p, _)| *p == b).expect("piece");
+        let sv = &pieces[k].1;
+        walks += casters[k]
             .render_continue(sv, view, settings, &AtomicBool::new(false), &mut states)
             .expect("render")
             .stats
@@ -296,6 +310,38 @@ fn split_walks_agree_in_both_instruction_sets() {
         assert_eq!(walks_wide, walks_base, "{name}");
         assert!(wide.states == base.states, "{name}: the ray states differ");
     }
+}
+
+/// A ray caster keeps the classes of the whole volume's coarse cells the beyond pass reads
+/// from one render to the next only while the settings they depend on (the accuracy and
+/// the Opacity Minimum) stay the same: renders with other settings after it give the
+/// states fresh ray casters give.
+#[test]
+fn kept_coarse_classes_follow_the_settings() {
+    let s = demo_scene();
+    let ps = pieces(&s, 8);
+    let (_, view, _) = views(96).into_iter().nth(1).expect("a rotated view");
+    let mut casters: Vec<RayCaster> = ps.iter().map(|_| RayCaster::new()).collect();
+    let mut settings = vec![RenderSettings::default()];
+    for (om, err) in [(40, 8), (1, 0), (120, 30)] {
+        let mut st = RenderSettings::default();
+        st.quality.opacity_min = om;
+        st.quality.color_comp_error = err;
+        settings.push(st);
+    }
+    settings.push(RenderSettings::default());
+    let mut pictures = Vec::new();
+    for st in &settings {
+        let (kept, walks_kept) = continue_pieces_with(&s, &ps, &mut casters, &view, st);
+        let (fresh, walks_fresh) = continue_pieces(&s, &ps, &view, st);
+        assert_eq!(walks_kept, walks_fresh);
+        assert!(kept.states == fresh.states, "{:?}", st.quality);
+        pictures.push(kept.to_image());
+    }
+    // The settings change the picture (else the test would not tell kept classes apart).
+    assert_ne!(pictures[0], pictures[1]);
+    assert_ne!(pictures[0], pictures[3]);
+    assert_eq!(pictures[0], pictures[4]);
 }
 
 #[test]

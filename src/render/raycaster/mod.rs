@@ -45,7 +45,7 @@ use super::light::{fast_bin, FastLight, Light};
 use super::settings::{
     AccuracyRule, FastLightCache, MipmapBlend, RenderSettings, TrilinearCorners, View,
 };
-use super::traverse::{AxisTables, Pyramid, WalkStack, Walker};
+use super::traverse::{AxisTables, CoarseClasses, Pyramid, WalkStack, Walker};
 use crate::camera::{CameraError, PixelRays};
 use crate::color::{b2f, clamp01, min1, trn8, Rgba8};
 use crate::image::Image;
@@ -213,6 +213,9 @@ pub struct RayCaster {
     /// The last render's pyramid axis tables, used again while the sample volume's levels
     /// keep their shapes (a tree's piece renders each frame in many bands of rows).
     axis_tables: Option<Arc<AxisTables>>,
+    /// The last render's classes of the whole volume's coarse cells, used again while the
+    /// summary and the settings they depend on stay the same.
+    coarse_classes: Option<Arc<CoarseClasses>>,
 }
 
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -500,7 +503,16 @@ impl RayCaster {
             opts.specular,
         );
         let tracer = Tracer {
-            pyr: Pyramid::with_tables(sv, &mut self.axis_tables),
+            // The beyond pass's forced descent (`Tracer::walk_beyond`).
+            pyr: Pyramid::with_tables(
+                sv,
+                &mut self.axis_tables,
+                &mut self.coarse_classes,
+                (
+                    settings.quality.color_comp_error as f32 as u8,
+                    settings.quality.opacity_min.max(1),
+                ),
+            ),
             sv,
             rays,
             to_object,

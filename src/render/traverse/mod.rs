@@ -27,7 +27,8 @@ mod pyramid;
 mod tests;
 
 use pyramid::OUTSIDE;
-pub(crate) use pyramid::{AxisTables, Pyramid};
+pub(crate) use pyramid::{AxisTables, CoarseClasses, Pyramid};
+use pyramid::{CLASS_EMPTY, CLASS_FORCED};
 
 /// Levels the walker's per-level stack holds (a pyramid of up to `2^31` leaves per axis).
 const MAX_LEVELS: usize = 32;
@@ -132,6 +133,21 @@ pub(crate) struct Walker<'p, 'a, 's> {
     target_keep: [f32; 3],
     /// The axis of the face crossed.
     target_axis: usize,
+}
+
+/// Whether a coarse cell (alpha `a`, error `err`, largest leaf alpha `max` below) is one
+/// a walk forced above error `force_err` with the Opacity Minimum `force_om` descends into
+/// at once ([`Walker::force_descent`]): not empty, and its error above `force_err`.
+#[inline(always)]
+pub(crate) fn forced_cell(a: u8, err: u8, max: u8, force_err: u8, force_om: u8) -> bool {
+    err > force_err && max >= force_om && a as u16 + err as u16 >= force_om as u16
+}
+
+/// Whether a cell (as for [`forced_cell`]) is one the walker passes as empty under the
+/// Opacity Minimum `force_om`.
+#[inline(always)]
+pub(crate) fn empty_cell(a: u8, err: u8, max: u8, force_om: u8) -> bool {
+    max < force_om || (a as u16 + err as u16) < force_om as u16
 }
 
 impl<'p, 'a, 's> Walker<'p, 'a, 's> {
@@ -524,16 +540,14 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
     /// below is one the walker descends by itself ([`Walker::force_descent`]).
     #[inline(always)]
     fn is_forced(&self, a: u8, err: u8, max: u8) -> bool {
-        err > self.force_err
-            && max >= self.force_om
-            && a as u16 + err as u16 >= self.force_om as u16
+        forced_cell(a, err, max, self.force_err, self.force_om)
     }
 
     /// Whether a cell (alpha `a`, error `err`, largest leaf alpha `max` below) is one the
     /// walker passes as empty ([`Walker::force_descent`]).
     #[inline(always)]
     fn is_empty_cell(&self, a: u8, err: u8, max: u8) -> bool {
-        max < self.force_om || (a as u16 + err as u16) < self.force_om as u16
+        empty_cell(a, err, max, self.force_om)
     }
 
     /// Enters the child of a forced cell: toward the aimed target ([`Walker::aim`]) while
@@ -576,13 +590,16 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
     /// forced ones ([`Walker::force_descent`], which must be set, with an Opacity Minimum
     /// above 0), read from the whole volume's coarse cells the pyramid holds
     /// ([`crate::sample::CoarseSummary`]), cell after cell, exactly as
-    /// [`Walker::current`] passes them. Returns true once the walk has ended or left the
+    /// [`Walker::current`] passes them; the pyramid's classes of those cells must have been
+    /// made for this walk's `force_descent` ([`Pyramid::with_tables`]'s `force`).
+    /// Returns true once the walk has ended or left the
     /// real voxels, false at the first cell that walk would yield, or one of a level the
     /// summary does not hold: the walk pauses there ([`Walker::level`], [`Walker::index`],
     /// [`Walker::t`]), for the piece holding it. The caller must make no use of the cells
     /// passed (no primitives' hits between them).
     #[inline(always)]
     pub(crate) fn pass_beyond(&mut self) -> bool {
+        debug_assert_eq!(self.pyr.force, (self.force_err, self.force_om));
         loop {
             if self.done || self.t >= self.t_end {
                 return true;
@@ -596,15 +613,19 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
             };
             let [i, j, k] = self.idx;
             if i < dims[0] && j < dims[1] && k < dims[2] {
-                let [a, err, max] = cells[((i * dims[1] + j) * dims[2] + k) as usize];
-                // `current`'s tests, in its order (the summary holds no leaf: it stops
-                // two levels above them). A forced cell: on with its child.
-                if self.is_forced(a, err, max) {
+                // `current`'s tests, in its order, decided beforehand (`CoarseClasses`,
+                // made for this walk's `force_descent`; the summary holds no leaf: it
+                // stops two levels above them).
+                let Some(class) = cells.get(((i * dims[1] + j) * dims[2] + k) as usize) else {
+                    return false;
+                };
+                // A forced cell: on with its child.
+                if class == CLASS_FORCED {
                     self.descend_forced();
                     continue;
                 }
                 // A cell the walk yields: the piece it lies in takes the walk up there.
-                if !self.is_empty_cell(a, err, max) {
+                if class != CLASS_EMPTY {
                     return false;
                 }
                 // Empty: passed.

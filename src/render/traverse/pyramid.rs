@@ -140,6 +140,66 @@ impl AxisTables {
     }
 }
 
+/// How the walk past a piece's brick ([`super::Walker::pass_beyond`]) treats each of the
+/// whole volume's coarse cells ([`crate::sample::CoarseSummary`]) under one render's
+/// accuracy and Opacity Minimum: one byte a cell instead of the summary's three, decided
+/// once by the walker's own tests ([`super::forced_cell`], [`super::empty_cell`]), so the
+/// walk reads a third of the memory and makes one test a cell. A renderer keeps the table
+/// while the summary and those two settings stay the same ([`Pyramid::with_tables`]).
+#[derive(Debug)]
+pub(crate) struct CoarseClasses {
+    /// The summary it was made from (compared by address) and the two settings.
+    key: (usize, u8, u8),
+    /// The summary, kept alive while the key names it.
+    _summary: Arc<crate::sample::CoarseSummary>,
+    /// Per level `ℓ = 1, 2, …`: its cells per axis and per cell (x slowest, z fastest)
+    /// [`CLASS_EMPTY`], [`CLASS_FORCED`] or [`CLASS_YIELDS`].
+    pub(super) levels: Vec<([i32; 3], Vec<u8>)>,
+}
+
+/// A coarse cell the walk passes as empty.
+pub(super) const CLASS_EMPTY: u8 = 0;
+/// A coarse cell the walk descends into at once (forced).
+pub(super) const CLASS_FORCED: u8 = 1;
+/// A coarse cell the walk yields to the ray caster.
+pub(super) const CLASS_YIELDS: u8 = 2;
+
+impl CoarseClasses {
+    /// The classes of `summary`'s cells for cells forced above error `force_err` and the
+    /// Opacity Minimum `force_om` ([`super::Walker::force_descent`]'s arguments).
+    fn of(summary: &Arc<crate::sample::CoarseSummary>, force_err: u8, force_om: u8) -> Self {
+        let levels = summary
+            .levels
+            .iter()
+            .map(|(d, cells)| {
+                let classes = cells
+                    .iter()
+                    .map(|&[a, err, max]| {
+                        if super::forced_cell(a, err, max, force_err, force_om) {
+                            CLASS_FORCED
+                        } else if super::empty_cell(a, err, max, force_om) {
+                            CLASS_EMPTY
+                        } else {
+                            CLASS_YIELDS
+                        }
+                    })
+                    .collect();
+                (d.map(|x| x as i32), classes)
+            })
+            .collect();
+        CoarseClasses {
+            key: Self::key_of(summary, force_err, force_om),
+            _summary: summary.clone(),
+            levels,
+        }
+    }
+
+    /// What a table made from `summary` for `(err, om)` is known by.
+    fn key_of(summary: &Arc<crate::sample::CoarseSummary>, err: u8, om: u8) -> (usize, u8, u8) {
+        (Arc::as_ptr(summary) as usize, err, om)
+    }
+}
+
 /// The levels of a sample volume, prepared once per render.
 pub(crate) struct Pyramid<'a> {
     pub(super) levels: Vec<LevelView<'a>>,
@@ -153,21 +213,57 @@ pub(crate) struct Pyramid<'a> {
     /// Leaves of the full volume per axis (the box of real voxels every walk ends at).
     pub(super) full_dims: [i32; 3],
     /// A piece's view of the whole volume's coarse cells, levels `1 ..= coarse.len()`
-    /// (`coarse[ℓ − 1]`: the level's cells per axis and `[alpha, error, largest alpha]`
-    /// per cell; [`crate::sample::CoarseSummary`]); empty for a whole volume.
-    pub(super) coarse: Vec<([i32; 3], &'a [[u8; 3]])>,
+    /// (`coarse[ℓ − 1]`: the level's cells per axis and each cell's class,
+    /// [`CoarseClasses`]); empty for a whole volume.
+    pub(super) coarse: Vec<([i32; 3], ClassLevel)>,
+    /// The classes `coarse` points into (shared, never changed while a pyramid exists).
+    _classes: Option<Arc<CoarseClasses>>,
+    /// The forced descent (error above, Opacity Minimum) the classes were made for.
+    pub(super) force: (u8, u8),
+}
+
+/// One level of a [`CoarseClasses`] as the walk reads it: the classes' address and count
+/// (the table is kept alive by the [`Pyramid`] that holds this).
+#[derive(Copy, Clone)]
+pub(super) struct ClassLevel {
+    ptr: *const u8,
+    len: usize,
+}
+
+// SAFETY: a `ClassLevel` only reads an immutable table the pyramid keeps alive (as a
+// `&[u8]` would).
+unsafe impl Send for ClassLevel {}
+// SAFETY: as for `Send`.
+unsafe impl Sync for ClassLevel {}
+
+impl ClassLevel {
+    /// The class of cell `n`, `None` beyond the level.
+    #[inline(always)]
+    pub(super) fn get(&self, n: usize) -> Option<u8> {
+        // SAFETY: `ptr` and `len` are those of a `Vec` of the `CoarseClasses` the pyramid
+        // holding this keeps alive and never changes.
+        (n < self.len).then(|| unsafe { *self.ptr.add(n) })
+    }
 }
 
 impl<'a> Pyramid<'a> {
-    /// The pyramid of `sv`, its axis tables made afresh.
+    /// The pyramid of `sv`, its axis tables made afresh (coarse cells forced above error
+    /// 255: none).
     #[cfg(test)]
     pub(crate) fn new(sv: &'a SampleVolume) -> Self {
-        Pyramid::with_tables(sv, &mut None)
+        Pyramid::with_tables(sv, &mut None, &mut None, (255, 1))
     }
 
     /// The pyramid of `sv`, taking its axis tables from `cache` where they were made for
-    /// levels of the same shapes, else making them and keeping them in `cache`.
-    pub(crate) fn with_tables(sv: &'a SampleVolume, cache: &mut Option<Arc<AxisTables>>) -> Self {
+    /// levels of the same shapes, else making them and keeping them in `cache`; the same
+    /// for the classes of the whole volume's coarse cells (`classes`), for a walk forced
+    /// by `force` (error above, Opacity Minimum: [`super::Walker::force_descent`]).
+    pub(crate) fn with_tables(
+        sv: &'a SampleVolume,
+        cache: &mut Option<Arc<AxisTables>>,
+        classes: &mut Option<Arc<CoarseClasses>>,
+        force: (u8, u8),
+    ) -> Self {
         let depth = sv.depth.min(sv.levels.len().saturating_sub(1));
         let shapes = AxisTables::shapes_of(sv, depth);
         let axis = match cache {
@@ -205,15 +301,33 @@ impl<'a> Pyramid<'a> {
         let empty = levels.is_empty()
             || levels.len() > MAX_LEVELS
             || levels.iter().any(|l| l.dims.contains(&0));
-        let coarse = match &sv.coarse {
-            Some(c) if !sv.placement.is_whole(sv.grid.dims) => c
-                .levels
+        let table = match &sv.coarse {
+            Some(c) if !sv.placement.is_whole(sv.grid.dims) => {
+                let key = CoarseClasses::key_of(c, force.0, force.1);
+                Some(match classes {
+                    Some(t) if t.key == key => t.clone(),
+                    _ => {
+                        let t = Arc::new(CoarseClasses::of(c, force.0, force.1));
+                        *classes = Some(t.clone());
+                        t
+                    }
+                })
+            }
+            _ => None,
+        };
+        let coarse = table.as_ref().map_or(Vec::new(), |t| {
+            t.levels
                 .iter()
                 .take(depth.saturating_sub(1))
-                .map(|(d, cells)| (d.map(|x| x as i32), cells.as_slice()))
-                .collect(),
-            _ => Vec::new(),
-        };
+                .map(|(d, c)| {
+                    let level = ClassLevel {
+                        ptr: c.as_ptr(),
+                        len: c.len(),
+                    };
+                    (*d, level)
+                })
+                .collect()
+        });
         Pyramid {
             levels,
             _axis: axis,
@@ -221,6 +335,8 @@ impl<'a> Pyramid<'a> {
             empty,
             full_dims: sv.placement.full.dims.map(|d| d as i32),
             coarse,
+            _classes: table,
+            force,
         }
     }
 

@@ -127,12 +127,18 @@ fn axis_tables_are_kept_while_the_levels_keep_their_shapes() {
     let b = pyramid_of([6, 6, 6]);
     let c = pyramid_of([9, 5, 6]);
     let mut cache = None;
-    let first = Pyramid::with_tables(&a, &mut cache)._axis.clone();
+    let first = Pyramid::with_tables(&a, &mut cache, &mut None, (255, 1))
+        ._axis
+        .clone();
     // The same shapes (another volume of them): the kept tables.
-    let again = Pyramid::with_tables(&b, &mut cache)._axis.clone();
+    let again = Pyramid::with_tables(&b, &mut cache, &mut None, (255, 1))
+        ._axis
+        .clone();
     assert!(std::sync::Arc::ptr_eq(&first, &again));
     // Other shapes: made afresh and kept instead, and the same as a pyramid's own.
-    let other = Pyramid::with_tables(&c, &mut cache)._axis.clone();
+    let other = Pyramid::with_tables(&c, &mut cache, &mut None, (255, 1))
+        ._axis
+        .clone();
     assert!(!std::sync::Arc::ptr_eq(&first, &other));
     assert!(std::sync::Arc::ptr_eq(
         &other,
@@ -141,7 +147,7 @@ fn axis_tables_are_kept_while_the_levels_keep_their_shapes() {
     assert_eq!(other.tables, Pyramid::new(&c)._axis.tables);
     assert_ne!(other.tables, first.tables);
     // A walk through the kept tables is the walk through fresh ones.
-    let pyr = Pyramid::with_tables(&c, &mut cache);
+    let pyr = Pyramid::with_tables(&c, &mut cache, &mut None, (255, 1));
     let mut stack = WalkStack::new();
     let mut w = Walker::new(&pyr, [0.5, 4.5, 0.0], [0.6, -0.3, 0.74], &mut stack);
     let mut kept = Vec::new();
