@@ -23,12 +23,13 @@ use crate::sample::Cell;
 use std::cmp::Ordering;
 
 mod pyramid;
+mod split;
 #[cfg(test)]
 mod tests;
 
 use pyramid::OUTSIDE;
 pub(crate) use pyramid::{AxisTables, CoarseClasses, Pyramid};
-use pyramid::{CLASS_EMPTY, CLASS_FORCED};
+use split::WalkHead;
 
 /// Levels the walker's per-level stack holds (a pyramid of up to `2^31` leaves per axis).
 const MAX_LEVELS: usize = 32;
@@ -55,21 +56,6 @@ impl WalkStack {
             head: WalkHead::default(),
         }
     }
-}
-
-/// What [`Walker::new`] derives from the ray alone (its start point and direction, and
-/// the pyramid), the same wherever the walk stands: kept by a walk that pauses, so that
-/// the walk resumed on its stack at once ([`Walker::resume_on_stack`]) takes it up
-/// instead of computing it again. Units as in [`Walker`].
-#[derive(Copy, Clone, Default)]
-struct WalkHead {
-    o: [f32; 3],
-    inv: [f32; 3],
-    o_exit: [f32; 3],
-    t_end: f32,
-    step: [i32; 3],
-    up: [i32; 3],
-    start: usize,
 }
 
 /// The state of one ray's walk. Protocol: call [`Walker::current`] to get the current
@@ -272,21 +258,6 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
         }
     }
 
-    /// Keeps the ray's part of this walker on its stack ([`WalkStack`]), for a walk
-    /// resumed there ([`Walker::resume_on_stack`]).
-    #[inline(always)]
-    fn keep_head(&mut self) {
-        self.stack.head = WalkHead {
-            o: self.o,
-            inv: self.inv,
-            o_exit: self.o_exit,
-            t_end: self.t_end,
-            step: self.step,
-            up: self.up,
-            start: self.start,
-        };
-    }
-
     /// The walk of a ray from `o` along `d` (as for [`Walker::new`]) started at parameter
     /// `t` instead of 0, descending from the root there: a piece of a split volume rendered
     /// on its own, from where the ray enters it.
@@ -306,86 +277,6 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
         w
     }
 
-    /// The walk of a ray from `o` along `d` (as for [`Walker::new`]) taken up where another
-    /// walk of the same ray paused ([`Walker::paused`]): at parameter `t`, on cell `idx`
-    /// (full-lattice index) of `level`. Every exit parameter is recomputed from the cell
-    /// indices with the same expressions the walk itself uses, so the resumed walk goes on
-    /// bit for bit as the paused one would have. `None` when the point is not a walk's
-    /// (a level below the start level or beyond the pyramid, a negative index).
-    #[inline]
-    pub(crate) fn resume(
-        pyr: &'p Pyramid<'a>,
-        o: [f32; 3],
-        d: [f32; 3],
-        t: f32,
-        level: usize,
-        idx: [i32; 3],
-        stack: &'s mut WalkStack,
-    ) -> Option<Self> {
-        Walker::resume_with::<true>(pyr, o, d, t, level, idx, stack)
-    }
-
-    /// [`Walker::resume`] on the stack of a walk of the same ray on the same pyramid that
-    /// has just paused at exactly this point (`t`, `level`, `idx`), and whose stack this
-    /// is: the ray's part of the walker ([`WalkHead`]) and the exit parameters of the
-    /// cells above were kept there by that walk, the same values [`Walker::resume`] would
-    /// compute again, so only the current cell's are. `None` as for [`Walker::resume`].
-    #[inline]
-    pub(crate) fn resume_on_stack(
-        pyr: &'p Pyramid<'a>,
-        t: f32,
-        level: usize,
-        idx: [i32; 3],
-        stack: &'s mut WalkStack,
-    ) -> Option<Self> {
-        let head = stack.head;
-        // A walk that paused had a finite ray (`new_at`'s `done`).
-        let w = Walker::from_head(pyr, &head, stack, false);
-        w.taken_up::<false>(t, level, idx)
-    }
-
-    /// [`Walker::resume`] (`FILL`: the exit parameters of the cells above are computed
-    /// onto the stack).
-    #[inline(always)]
-    fn resume_with<const FILL: bool>(
-        pyr: &'p Pyramid<'a>,
-        o: [f32; 3],
-        d: [f32; 3],
-        t: f32,
-        level: usize,
-        idx: [i32; 3],
-        stack: &'s mut WalkStack,
-    ) -> Option<Self> {
-        let w = Walker::new_at(pyr, o, d, stack);
-        if w.done {
-            return Some(w);
-        }
-        w.taken_up::<FILL>(t, level, idx)
-    }
-
-    /// This walker at the root moved to cell `idx` of `level` at parameter `t` (`FILL`:
-    /// the exit parameters of the cells above are computed onto the stack, else they
-    /// are there already); `None` when that is not a walk's point.
-    #[inline(always)]
-    fn taken_up<const FILL: bool>(mut self, t: f32, level: usize, idx: [i32; 3]) -> Option<Self> {
-        let pyr = self.pyr;
-        if level < self.start || level > pyr.depth || idx.iter().any(|&i| i < 0) || !t.is_finite() {
-            return None;
-        }
-        if FILL {
-            for l in self.start..level {
-                let at = idx.map(|i| i >> (level - l));
-                self.stack.exits[l] = self.exits_of(at, pyr.levels[l].size);
-            }
-        }
-        self.level = level;
-        self.idx = idx;
-        self.size = pyr.levels[level].size;
-        self.texit = self.exits_of(idx, self.size);
-        self.t = t;
-        Some(self)
-    }
-
     /// The exit parameters of cell `idx` of edge `size` (leaf-voxel units): per axis
     /// `(plane − o_exit)·inv` of the face the ray leaves by, as `step_to` computes them.
     #[inline]
@@ -396,22 +287,6 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
             *ta = (plane - self.o_exit[a]) * self.inv[a];
         }
         t
-    }
-
-    /// Pauses the walk where the ray reaches parameter `t_stop` (world units from the
-    /// start): [`Walker::current`] then returns `None` at the first cell entered at or
-    /// beyond it, and [`Walker::paused`] says so.
-    #[inline]
-    pub(crate) fn stop_at(&mut self, t_stop: f32) {
-        self.t_stop = t_stop;
-    }
-
-    /// Whether the walk ended by pausing ([`Walker::stop_at`]) rather than by leaving the
-    /// volume: [`Walker::level`], [`Walker::index`] and [`Walker::t`] are then where
-    /// [`Walker::resume`] takes it up.
-    #[inline]
-    pub(crate) fn paused(&self) -> bool {
-        self.paused
     }
 
     /// Lets the walker itself descend into every coarse cell that the ray caster would
@@ -582,62 +457,6 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
         self.exit = exit;
         self.exit_axis = axis;
         exit
-    }
-
-    /// Takes a walk in a piece of a split volume on from a cell past its pause point
-    /// ([`Walker::stop_at`]; the walker resumed there, [`Walker::resume`]) through the
-    /// cells the unsplit walk passes by itself: the empty ones, and down through the
-    /// forced ones ([`Walker::force_descent`], which must be set, with an Opacity Minimum
-    /// above 0), read from the whole volume's coarse cells the pyramid holds
-    /// ([`crate::sample::CoarseSummary`]), cell after cell, exactly as
-    /// [`Walker::current`] passes them; the pyramid's classes of those cells must have been
-    /// made for this walk's `force_descent` ([`Pyramid::with_tables`]'s `force`).
-    /// Returns true once the walk has ended or left the
-    /// real voxels, false at the first cell that walk would yield, or one of a level the
-    /// summary does not hold: the walk pauses there ([`Walker::level`], [`Walker::index`],
-    /// [`Walker::t`]), for the piece holding it. The caller must make no use of the cells
-    /// passed (no primitives' hits between them).
-    #[inline(always)]
-    pub(crate) fn pass_beyond(&mut self) -> bool {
-        debug_assert_eq!(self.pyr.force, (self.force_err, self.force_om));
-        loop {
-            if self.done || self.t >= self.t_end {
-                return true;
-            }
-            let Some(&(dims, cells)) = self
-                .level
-                .checked_sub(1)
-                .and_then(|l| self.pyr.coarse.get(l))
-            else {
-                return false;
-            };
-            let [i, j, k] = self.idx;
-            if i < dims[0] && j < dims[1] && k < dims[2] {
-                // `current`'s tests, in its order, decided beforehand (`CoarseClasses`,
-                // made for this walk's `force_descent`; the summary holds no leaf: it
-                // stops two levels above them).
-                let Some(class) = cells.get(((i * dims[1] + j) * dims[2] + k) as usize) else {
-                    return false;
-                };
-                // A forced cell: on with its child.
-                if class == CLASS_FORCED {
-                    self.descend_forced();
-                    continue;
-                }
-                // A cell the walk yields: the piece it lies in takes the walk up there.
-                if class != CLASS_EMPTY {
-                    return false;
-                }
-                // Empty: passed.
-                self.set_exit();
-                self.forced_pending = true;
-                self.skipped += 1;
-            } else {
-                // The padding beyond the real voxels: passed without length, as there.
-                self.set_exit();
-            }
-            self.advance();
-        }
     }
 
     /// Moves past the current cell to the next one along the ray, returning to coarser
