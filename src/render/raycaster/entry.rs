@@ -21,7 +21,7 @@ pub(super) struct Entry {
     /// enters the (full) volume's box.
     pub(super) t_base: f32,
     /// Where a walk paused in the piece in front is taken up: `(t, level, index)`.
-    pub(super) resume: Option<(f32, usize, [i32; 3])>,
+    pub(super) resume: Option<PausePoint>,
     /// Where a piece rendered on its own starts the walk (`None`: at 0).
     pub(super) start_t: Option<f32>,
     /// Where the walk pauses: the ray leaves this piece (+∞ for a whole volume).

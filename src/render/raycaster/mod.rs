@@ -45,7 +45,7 @@ use super::light::{fast_bin, FastLight, Light};
 use super::settings::{
     AccuracyRule, FastLightCache, MipmapBlend, RenderSettings, TrilinearCorners, View,
 };
-use super::traverse::{AxisTables, CoarseClasses, Pyramid, WalkStack, Walker};
+use super::traverse::{AxisTables, CoarseClasses, PausePoint, Pyramid, WalkStack, Walker};
 use crate::camera::{CameraError, PixelRays};
 use crate::color::{b2f, clamp01, min1, trn8, Rgba8};
 use crate::image::Image;

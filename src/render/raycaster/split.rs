@@ -6,7 +6,7 @@ use super::*;
 /// Where a piece's walk of one ray starts and stops ([`Tracer::claim`]).
 pub(super) struct Claim {
     /// A paused walk taken up: `(t, level, index)`.
-    pub(super) resume: Option<(f32, usize, [i32; 3])>,
+    pub(super) resume: Option<PausePoint>,
     /// A piece rendered on its own starts the walk here, descending from the root.
     pub(super) start_t: Option<f32>,
     /// Where the walk leaves the piece.

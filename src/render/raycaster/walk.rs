@@ -55,7 +55,7 @@ impl<'a> Tracer<'a> {
         idx: [i32; 3],
         stack: &'s mut WalkStack,
     ) -> Option<Walker<'_, 'a, 's>> {
-        Walker::resume(&self.pyr, o, d, t, level, idx, stack)
+        Walker::resume(&self.pyr, o, d, (t, level, idx), stack)
     }
 
     /// The state of a ray whose paused walk could not be taken up (a state that no walk
@@ -189,7 +189,7 @@ impl<'a> Tracer<'a> {
         let idx = p.idx.map(|x| x.min(i32::MAX as u32) as i32);
         // The basic walk that has just paused here ran on `stack`: the ray's part of its
         // walker and the exit parameters of the cells above the pause point are there.
-        let Some(mut w) = Walker::resume_on_stack(&self.pyr, p.t, p.level as usize, idx, stack)
+        let Some(mut w) = Walker::resume_on_stack(&self.pyr, (p.t, p.level as usize, idx), stack)
         else {
             return;
         };

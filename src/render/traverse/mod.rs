@@ -29,6 +29,7 @@ mod tests;
 
 use pyramid::OUTSIDE;
 pub(crate) use pyramid::{AxisTables, CoarseClasses, Pyramid};
+pub(crate) use split::PausePoint;
 use split::WalkHead;
 
 /// Levels the walker's per-level stack holds (a pyramid of up to `2^31` leaves per axis).

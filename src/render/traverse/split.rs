@@ -6,6 +6,11 @@
 use super::pyramid::{CLASS_EMPTY, CLASS_FORCED};
 use super::{Pyramid, WalkStack, Walker};
 
+/// Where a paused walk stands, as a piece takes it up: the ray parameter `t` (world units
+/// from the walk's start), the level, and the cell's index at that level in the full
+/// volume's lattice (see [`crate::render::WalkPoint`]).
+pub(crate) type PausePoint = (f32, usize, [i32; 3]);
+
 /// What [`Walker::new`] derives from the ray alone (its start point and direction, and
 /// the pyramid), the same wherever the walk stands: kept by a walk that pauses, so that
 /// the walk resumed on its stack at once ([`Walker::resume_on_stack`]) takes it up
@@ -38,67 +43,48 @@ impl<'p, 'a, 's> Walker<'p, 'a, 's> {
     }
 
     /// The walk of a ray from `o` along `d` (as for [`Walker::new`]) taken up where another
-    /// walk of the same ray paused ([`Walker::paused`]): at parameter `t`, on cell `idx`
-    /// (full-lattice index) of `level`. Every exit parameter is recomputed from the cell
-    /// indices with the same expressions the walk itself uses, so the resumed walk goes on
-    /// bit for bit as the paused one would have. `None` when the point is not a walk's
-    /// (a level below the start level or beyond the pyramid, a negative index).
-    #[inline]
+    /// walk of the same ray paused ([`Walker::paused`]): at `at` ([`PausePoint`]). Every
+    /// exit parameter is recomputed from the cell indices with the same expressions the
+    /// walk itself uses, so the resumed walk goes on bit for bit as the paused one would
+    /// have. `None` when the point is not a walk's (a level below the start level or
+    /// beyond the pyramid, a negative index).
+    #[inline(always)]
     pub(crate) fn resume(
         pyr: &'p Pyramid<'a>,
         o: [f32; 3],
         d: [f32; 3],
-        t: f32,
-        level: usize,
-        idx: [i32; 3],
-        stack: &'s mut WalkStack,
-    ) -> Option<Self> {
-        Walker::resume_with::<true>(pyr, o, d, t, level, idx, stack)
-    }
-
-    /// [`Walker::resume`] on the stack of a walk of the same ray on the same pyramid that
-    /// has just paused at exactly this point (`t`, `level`, `idx`), and whose stack this
-    /// is: the ray's part of the walker ([`WalkHead`]) and the exit parameters of the
-    /// cells above were kept there by that walk, the same values [`Walker::resume`] would
-    /// compute again, so only the current cell's are. `None` as for [`Walker::resume`].
-    #[inline]
-    pub(crate) fn resume_on_stack(
-        pyr: &'p Pyramid<'a>,
-        t: f32,
-        level: usize,
-        idx: [i32; 3],
-        stack: &'s mut WalkStack,
-    ) -> Option<Self> {
-        let head = stack.head;
-        // A walk that paused had a finite ray (`new_at`'s `done`).
-        let w = Walker::from_head(pyr, &head, stack, false);
-        w.taken_up::<false>(t, level, idx)
-    }
-
-    /// [`Walker::resume`] (`FILL`: the exit parameters of the cells above are computed
-    /// onto the stack).
-    #[inline(always)]
-    fn resume_with<const FILL: bool>(
-        pyr: &'p Pyramid<'a>,
-        o: [f32; 3],
-        d: [f32; 3],
-        t: f32,
-        level: usize,
-        idx: [i32; 3],
+        at: PausePoint,
         stack: &'s mut WalkStack,
     ) -> Option<Self> {
         let w = Walker::new_at(pyr, o, d, stack);
         if w.done {
             return Some(w);
         }
-        w.taken_up::<FILL>(t, level, idx)
+        w.taken_up::<true>(at)
+    }
+
+    /// [`Walker::resume`] on the stack of a walk of the same ray on the same pyramid that
+    /// has just paused at exactly `at`, and whose stack this is: the ray's part of the
+    /// walker ([`WalkHead`]) and the exit parameters of the cells above were kept there by
+    /// that walk, the same values [`Walker::resume`] would compute again, so only the
+    /// current cell's are. `None` as for [`Walker::resume`].
+    #[inline]
+    pub(crate) fn resume_on_stack(
+        pyr: &'p Pyramid<'a>,
+        at: PausePoint,
+        stack: &'s mut WalkStack,
+    ) -> Option<Self> {
+        let head = stack.head;
+        // A walk that paused had a finite ray (`new_at`'s `done`).
+        let w = Walker::from_head(pyr, &head, stack, false);
+        w.taken_up::<false>(at)
     }
 
     /// This walker at the root moved to cell `idx` of `level` at parameter `t` (`FILL`:
     /// the exit parameters of the cells above are computed onto the stack, else they
     /// are there already); `None` when that is not a walk's point.
     #[inline(always)]
-    fn taken_up<const FILL: bool>(mut self, t: f32, level: usize, idx: [i32; 3]) -> Option<Self> {
+    fn taken_up<const FILL: bool>(mut self, (t, level, idx): PausePoint) -> Option<Self> {
         let pyr = self.pyr;
         if level < self.start || level > pyr.depth || idx.iter().any(|&i| i < 0) || !t.is_finite() {
             return None;

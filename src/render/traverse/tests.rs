@@ -205,10 +205,10 @@ fn a_walk_resumed_on_its_stack_goes_on_as_the_unpaused_walk() {
             let (t, level, idx) = (w.t(), w.level(), w.index());
             let mut fresh_stack = WalkStack::new();
             let mut fresh =
-                Walker::resume(&pyr, o, d, t, level, idx, &mut fresh_stack).expect("resumed");
+                Walker::resume(&pyr, o, d, (t, level, idx), &mut fresh_stack).expect("resumed");
             let fresh = rest(&mut fresh);
             let mut again =
-                Walker::resume_on_stack(&pyr, t, level, idx, &mut stack).expect("resumed");
+                Walker::resume_on_stack(&pyr, (t, level, idx), &mut stack).expect("resumed");
             let again = rest(&mut again);
             assert_eq!(again, fresh, "ray {o:?} {d:?} paused at {stop}");
             let joined: Vec<_> = front.iter().chain(&again).copied().collect();
