@@ -194,6 +194,37 @@ impl CoarseClasses {
         }
     }
 
+    /// The table of `summary` for `(force_err, force_om)`: the one another ray caster of
+    /// this process already made, where one is alive, else a new one. The pieces of a
+    /// tree in one process get the same summary (one `Arc`, from the root's straddling
+    /// exchange), so they share one table instead of holding one each: at `-n 8` on the
+    /// 256³ demo volume that is 0.3 MB read by every piece's walks instead of 2.4 MB,
+    /// more than a core's L2 cache on the machines we measure on.
+    pub(super) fn shared(
+        summary: &Arc<crate::sample::CoarseSummary>,
+        force_err: u8,
+        force_om: u8,
+    ) -> Arc<Self> {
+        use std::sync::{Mutex, Weak};
+        /// Tables alive somewhere in the process. A table keeps its summary alive, so a
+        /// key (the summary's address) names the same summary for as long as the table
+        /// can be upgraded.
+        static SHARED: Mutex<Vec<Weak<CoarseClasses>>> = Mutex::new(Vec::new());
+        let key = Self::key_of(summary, force_err, force_om);
+        let mut shared = SHARED.lock().unwrap_or_else(|e| e.into_inner());
+        shared.retain(|w| w.strong_count() > 0);
+        if let Some(t) = shared
+            .iter()
+            .filter_map(Weak::upgrade)
+            .find(|t| t.key == key)
+        {
+            return t;
+        }
+        let t = Arc::new(Self::of(summary, force_err, force_om));
+        shared.push(Arc::downgrade(&t));
+        t
+    }
+
     /// What a table made from `summary` for `(err, om)` is known by.
     fn key_of(summary: &Arc<crate::sample::CoarseSummary>, err: u8, om: u8) -> (usize, u8, u8) {
         (Arc::as_ptr(summary) as usize, err, om)
@@ -307,7 +338,7 @@ impl<'a> Pyramid<'a> {
                 Some(match classes {
                     Some(t) if t.key == key => t.clone(),
                     _ => {
-                        let t = Arc::new(CoarseClasses::of(c, force.0, force.1));
+                        let t = CoarseClasses::shared(c, force.0, force.1);
                         *classes = Some(t.clone());
                         t
                     }

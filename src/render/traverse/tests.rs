@@ -217,3 +217,32 @@ fn a_walk_resumed_on_its_stack_goes_on_as_the_unpaused_walk() {
     }
     assert_eq!(paused, 9, "every walk pauses");
 }
+
+/// Ray casters of one process whose pieces hold the same coarse summary share one class
+/// table per setting (`CoarseClasses::shared`), a table for other settings is another,
+/// and a table no caster keeps any more is made again.
+#[test]
+fn coarse_class_tables_are_shared_by_summary_and_settings() {
+    use crate::sample::CoarseSummary;
+    use std::sync::Arc;
+    let cells = vec![[0u8, 0, 0], [100, 20, 200], [10, 200, 255], [30, 5, 40]];
+    let summary = Arc::new(CoarseSummary {
+        levels: vec![([2, 1, 2], cells)],
+    });
+    let a = pyramid::CoarseClasses::shared(&summary, 8, 1);
+    let b = pyramid::CoarseClasses::shared(&summary, 8, 1);
+    assert!(Arc::ptr_eq(&a, &b));
+    let c = pyramid::CoarseClasses::shared(&summary, 30, 1);
+    assert!(!Arc::ptr_eq(&a, &c));
+    assert_ne!(a.levels, c.levels, "the settings change the classes");
+    // Another summary with the same cells is another table.
+    let other = Arc::new((*summary).clone());
+    let d = pyramid::CoarseClasses::shared(&other, 8, 1);
+    assert!(!Arc::ptr_eq(&a, &d));
+    assert_eq!(a.levels, d.levels);
+    let weak = Arc::downgrade(&a);
+    drop((a, b));
+    assert!(weak.upgrade().is_none(), "the registry keeps no table alive");
+    let e = pyramid::CoarseClasses::shared(&summary, 8, 1);
+    assert_eq!(e.levels, d.levels);
+}
