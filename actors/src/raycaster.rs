@@ -10,6 +10,7 @@ use crate::logger::Logger;
 use crate::messages::*;
 use actix::{Actor, Addr, Context, Handler, Recipient};
 use crossbeam_channel::{unbounded, Receiver, Sender};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -79,6 +80,11 @@ impl EngineQueue {
         if self.scheduled.swap(true, Ordering::AcqRel) {
             return;
         }
+        self.spawn_drain();
+    }
+
+    /// Queues a drain task on the pool.
+    fn spawn_drain(self: &Arc<Self>) {
         let me = self.clone();
         match &self.pool {
             Some(p) => p.spawn(move || me.drain()),
@@ -91,7 +97,25 @@ impl EngineQueue {
     /// while the task is finishing is taken by this task or by one it starts, never
     /// dropped. A panic in a job is caught here (the renderer reports it and goes on),
     /// not left to abort the pool.
+    ///
+    /// A drain task that a pool thread has taken up while it waits inside another
+    /// engine's job (rayon lets a thread blocked in a parallel loop run queued tasks) is
+    /// put back instead ([`DEFERRED`]): run there, it would hold that thread, and so the
+    /// other job's end and the tile it sends on, for as long as all its own jobs take.
+    /// Timed per visit in `tree_bench --perf tree 8` (256³ demo volume at 512², two
+    /// threads), a front part's visit of a tile took 112 ms that way, most of it other
+    /// parts' visits run inside it, while the part behind waited for that tile; with the
+    /// tasks put back, the longest visit took 20–33 ms and a frame 78–85 ms (from
+    /// 162–169 ms).
     fn drain(self: Arc<Self>) {
+        if IN_DRAIN.with(Cell::get) {
+            let mut deferred = DEFERRED.lock().unwrap_or_else(|e| e.into_inner());
+            deferred.push(self);
+            HAS_DEFERRED.store(true, Ordering::Release);
+            return;
+        }
+        IN_DRAIN.with(|d| d.set(true));
+        let _reset = DrainMark;
         loop {
             {
                 let mut engine = self.engine.lock().unwrap_or_else(|e| e.into_inner());
@@ -100,6 +124,7 @@ impl EngineQueue {
                     if let Err(p) = std::panic::catch_unwind(run) {
                         engine.crashed(p);
                     }
+                    respawn_deferred();
                 }
                 engine.prepare_ahead();
             }
@@ -110,6 +135,41 @@ impl EngineQueue {
                 return;
             }
         }
+    }
+}
+
+thread_local! {
+    /// Whether this thread is running an engine's drain task ([`EngineQueue::drain`]).
+    static IN_DRAIN: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Drain tasks put back by [`EngineQueue::drain`] because the thread that took them up
+/// was inside another one; queued again on their pools after every job of a drain task
+/// and when one ends ([`respawn_deferred`]), so that a thread not inside a job takes them.
+static DEFERRED: Mutex<Vec<Arc<EngineQueue>>> = Mutex::new(Vec::new());
+
+/// Whether [`DEFERRED`] may hold tasks (read without its lock after every job).
+static HAS_DEFERRED: AtomicBool = AtomicBool::new(false);
+
+/// Queues the [`DEFERRED`] drain tasks on their pools again.
+fn respawn_deferred() {
+    if !HAS_DEFERRED.swap(false, Ordering::AcqRel) {
+        return;
+    }
+    let tasks = std::mem::take(&mut *DEFERRED.lock().unwrap_or_else(|e| e.into_inner()));
+    for q in tasks {
+        q.spawn_drain();
+    }
+}
+
+/// Ends a drain task, however it ends: clears [`IN_DRAIN`], then queues the tasks put
+/// back meanwhile.
+struct DrainMark;
+
+impl Drop for DrainMark {
+    fn drop(&mut self) {
+        IN_DRAIN.with(|d| d.set(false));
+        respawn_deferred();
     }
 }
 

@@ -58,6 +58,20 @@ pub(super) unsafe fn tile_v3<T: TracedPixel>(
 ///
 /// # Safety
 /// Only where [`has_x86_64_v3`] is true.
+/// [`Tracer::tile_row`] compiled for x86-64-v3: one row of a split tree's tile.
+///
+/// # Safety
+/// The processor must have the x86-64-v3 instructions ([`has_x86_64_v3`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx,avx2,bmi1,bmi2,fma,lzcnt,movbe,popcnt")]
+pub(super) unsafe fn row_v3<T: TracedPixel>(
+    tracer: &Tracer<'_>,
+    y: usize,
+    row: &mut [T],
+) -> (RenderStats, Option<ScreenRect>) {
+    tracer.tile_row(y, row)
+}
+
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx,avx2,bmi1,bmi2,fma,lzcnt,movbe,popcnt")]
 #[inline(never)]

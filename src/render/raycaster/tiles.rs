@@ -60,9 +60,8 @@ impl<'a> Tracer<'a> {
     }
 
     /// [`RayCaster::render_continue_rows`]: rows `y0 ..` of the view, whose states are
-    /// `out`, over units of [`TILE_ROWS`] rows in parallel (the same per-tile code as
-    /// [`Tracer::render_tiles`] when `y0` is a multiple of [`TILE_ROWS`], row by row
-    /// otherwise). The whole view goes to [`Tracer::render_tiles`] itself.
+    /// `out`, row by row in parallel ([`Tracer::rows_from`]). The whole view goes to
+    /// [`Tracer::render_tiles`] itself.
     pub(super) fn render_rows(
         &self,
         y0: usize,
@@ -86,15 +85,37 @@ impl<'a> Tracer<'a> {
             }
             return (stats, rect, false);
         }
-        if y0 % TILE_ROWS == 0 {
-            return self.tiles_from(y0 / TILE_ROWS, out, abort);
-        }
+        self.rows_from(y0, out, abort)
+    }
+
+    /// Rows `y0 ..` of the view, whose outputs are `out`, one row an item in parallel: a
+    /// split tree's tile is a band of rows that one of its pieces continues while the
+    /// pieces behind wait for it, so the threads should finish it together. With items of
+    /// [`TILE_ROWS`] rows the thread done first waited on average half such an item (about
+    /// 150 µs at `-n 8` on the 256³ demo volume at 512²) at the end of every tile visit,
+    /// some thirty a frame; a row is a quarter of that.
+    fn rows_from(
+        &self,
+        y0: usize,
+        out: &mut [RayState],
+        abort: &AtomicBool,
+    ) -> (RenderStats, Option<ScreenRect>, bool) {
+        let w = self.rays.width;
+        let v3 = cpu::has_x86_64_v3();
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = v3; // always false there
         let results: Vec<(RenderStats, Option<ScreenRect>, bool)> = out
             .par_chunks_mut(w)
             .enumerate()
             .map(|(k, px)| {
                 if abort.load(Ordering::Relaxed) {
                     return (RenderStats::default(), None, true);
+                }
+                #[cfg(target_arch = "x86_64")]
+                if v3 {
+                    // SAFETY: the processor has the instructions `row_v3` is compiled for.
+                    let (stats, rect) = unsafe { cpu::row_v3(self, y0 + k, px) };
+                    return (stats, rect, false);
                 }
                 let (stats, rect) = self.tile_row(y0 + k, px);
                 (stats, rect, false)

@@ -242,7 +242,10 @@ fn coarse_class_tables_are_shared_by_summary_and_settings() {
     assert_eq!(a.levels, d.levels);
     let weak = Arc::downgrade(&a);
     drop((a, b));
-    assert!(weak.upgrade().is_none(), "the registry keeps no table alive");
+    assert!(
+        weak.upgrade().is_none(),
+        "the registry keeps no table alive"
+    );
     let e = pyramid::CoarseClasses::shared(&summary, 8, 1);
     assert_eq!(e.levels, d.levels);
 }
