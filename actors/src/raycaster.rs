@@ -105,8 +105,8 @@ impl EngineQueue {
     /// Timed per visit in `tree_bench --perf tree 8` (256³ demo volume at 512², two
     /// threads), a front part's visit of a tile took 112 ms that way, most of it other
     /// parts' visits run inside it, while the part behind waited for that tile; with the
-    /// tasks put back, the longest visit took 20–33 ms and a frame 78–85 ms (from
-    /// 162–169 ms).
+    /// tasks put back, the longest visit took 20–33 ms, and the pool threads slept 4.4–5.0 %
+    /// of their running time instead of 6.5–8.1 % (`perf sched timehist`).
     fn drain(self: Arc<Self>) {
         if IN_DRAIN.with(Cell::get) {
             let mut deferred = DEFERRED.lock().unwrap_or_else(|e| e.into_inner());
