@@ -421,12 +421,12 @@ impl Compositor {
         let f = self.current.as_mut().expect("frame in flight");
         match f.asker {
             Asker::Root => {
-                if let Some(img) = f.image.as_mut() {
-                    tile.rays.write_rows(img, tile.y0);
-                }
-                // Kept, clear again while it is in cache, for the next frame's tiles.
+                // Kept, clear again, for the next frame's tiles.
                 let mut rays = tile.rays;
-                rays.clear();
+                match f.image.as_mut() {
+                    Some(img) => rays.write_rows_and_clear(img, tile.y0),
+                    None => rays.clear(),
+                }
                 self.spare.push(rays);
             }
             Asker::Parent => self.out.traced.do_send(Traced {

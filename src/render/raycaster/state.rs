@@ -156,11 +156,50 @@ impl RayStates {
             *p = s.to_pixel();
         }
     }
+
+    /// [`RayStates::write_rows`], then [`RayStates::clear`], in one pass over the states
+    /// (a tree's root keeps a tile's states for the next frame's tiles once it has its
+    /// pixels: at 512² a tile of 64 rows is 2.4 MB of states, more than a core's cache,
+    /// so a second pass read them all from memory again).
+    pub fn write_rows_and_clear(&mut self, img: &mut Image, y0: usize) {
+        if img.width != self.width {
+            return self.clear();
+        }
+        let at = (y0 * img.width).min(img.pixels.len());
+        let n = (img.pixels.len() - at).min(self.states.len());
+        for (p, s) in img.pixels[at..].iter_mut().zip(&mut self.states) {
+            *p = s.to_pixel();
+            *s = RayState::CLEAR;
+        }
+        self.states[n..].fill(RayState::CLEAR);
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Writing a band's pixels and clearing its states in one pass gives the pixels
+    /// `write_rows` gives and the states `clear` gives, also for a band that runs past
+    /// the image's last row.
+    #[test]
+    fn write_rows_and_clear_is_write_rows_then_clear() {
+        let mut band = RayStates::new(3, 2);
+        for (k, s) in band.states.iter_mut().enumerate() {
+            s.rgba = [0.1 * k as f32, 0.2, 0.05 * k as f32, 0.5];
+            s.terminated = k % 2 == 0;
+            s.walk.phase = WalkPhase::Paused;
+        }
+        for y0 in [0, 1, 2] {
+            let (mut a, mut b) = (Image::new(3, 3), Image::new(3, 3));
+            let mut kept = band.clone();
+            band.write_rows(&mut a, y0);
+            kept.write_rows_and_clear(&mut b, y0);
+            assert_eq!(a, b, "y0 = {y0}");
+            assert!(kept.states.iter().all(|s| *s == RayState::CLEAR));
+            assert_ne!(a, Image::new(3, 3));
+        }
+    }
 
     /// The four-at-once conversion gives `trn8`'s byte for every kind of value: NaN,
     /// infinities, both zeros, negatives, values above 1, and a sweep over `[0, 1]` that
