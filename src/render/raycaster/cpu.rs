@@ -40,38 +40,24 @@ pub(crate) fn has_x86_64_v3() -> bool {
     }
 }
 
-/// [`Tracer::tile`] compiled for x86-64-v3.
+/// [`Tracer::rows`] compiled for x86-64-v3.
 ///
 /// # Safety
 /// Only where [`has_x86_64_v3`] is true.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx,avx2,bmi1,bmi2,fma,lzcnt,movbe,popcnt")]
-pub(super) unsafe fn tile_v3<T: TracedPixel>(
+pub(super) unsafe fn rows_v3<T: TracedPixel>(
     tracer: &Tracer<'_>,
-    tile: usize,
+    y0: usize,
     px: &mut [T],
 ) -> (RenderStats, Option<ScreenRect>) {
-    tracer.tile(tile, px)
+    tracer.rows(y0, px)
 }
 
 /// [`Tracer::walk_basic`] without primitives, out of line, compiled for x86-64-v3.
 ///
 /// # Safety
 /// Only where [`has_x86_64_v3`] is true.
-/// [`Tracer::tile_row`] compiled for x86-64-v3: one row of a split tree's tile.
-///
-/// # Safety
-/// The processor must have the x86-64-v3 instructions ([`has_x86_64_v3`]).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx,avx2,bmi1,bmi2,fma,lzcnt,movbe,popcnt")]
-pub(super) unsafe fn row_v3<T: TracedPixel>(
-    tracer: &Tracer<'_>,
-    y: usize,
-    row: &mut [T],
-) -> (RenderStats, Option<ScreenRect>) {
-    tracer.tile_row(y, row)
-}
-
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx,avx2,bmi1,bmi2,fma,lzcnt,movbe,popcnt")]
 #[inline(never)]

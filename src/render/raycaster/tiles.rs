@@ -22,15 +22,16 @@ impl<'a> Tracer<'a> {
             }
             return self.render_bands_first_come(table, out, abort);
         }
-        self.tiles_from(0, out, abort)
+        self.bands_in_parallel(0, TILE_ROWS, out, abort)
     }
 
-    /// The tiles of [`TILE_ROWS`] rows whose outputs are `out`, the first being tile
-    /// `first` of the view, in parallel; the summed counters, the rectangle of the rays
-    /// that met the box and whether the abort flag stopped it.
-    fn tiles_from<T: TracedPixel>(
+    /// Rows `y0 ..` of the view, whose outputs are `out`, in bands of `rows` rows in
+    /// parallel; the summed counters, the rectangle of the rays that met the box and
+    /// whether the abort flag stopped it.
+    fn bands_in_parallel<T: TracedPixel>(
         &self,
-        first: usize,
+        y0: usize,
+        rows: usize,
         out: &mut [T],
         abort: &AtomicBool,
     ) -> (RenderStats, Option<ScreenRect>, bool) {
@@ -39,20 +40,20 @@ impl<'a> Tracer<'a> {
         #[cfg(not(target_arch = "x86_64"))]
         let _ = v3; // always false there
         let results: Vec<(RenderStats, Option<ScreenRect>, bool)> = out
-            .par_chunks_mut(w * TILE_ROWS)
+            .par_chunks_mut(w * rows)
             .enumerate()
             .map(|(k, px)| {
                 if abort.load(Ordering::Relaxed) {
                     return (RenderStats::default(), None, true);
                 }
-                let tile = first + k;
+                let y = y0 + k * rows;
                 #[cfg(target_arch = "x86_64")]
                 if v3 {
-                    // SAFETY: the processor has the instructions `tile_v3` is compiled for.
-                    let (stats, rect) = unsafe { cpu::tile_v3(self, tile, px) };
+                    // SAFETY: the processor has the instructions `rows_v3` is compiled for.
+                    let (stats, rect) = unsafe { cpu::rows_v3(self, y, px) };
                     return (stats, rect, false);
                 }
-                let (stats, rect) = self.tile(tile, px);
+                let (stats, rect) = self.rows(y, px);
                 (stats, rect, false)
             })
             .collect();
@@ -60,7 +61,7 @@ impl<'a> Tracer<'a> {
     }
 
     /// [`RayCaster::render_continue_rows`]: rows `y0 ..` of the view, whose states are
-    /// `out`, row by row in parallel ([`Tracer::rows_from`]). The whole view goes to
+    /// `out`, row by row in parallel ([`Tracer::bands_in_parallel`]). The whole view goes to
     /// [`Tracer::render_tiles`] itself.
     pub(super) fn render_rows(
         &self,
@@ -85,43 +86,11 @@ impl<'a> Tracer<'a> {
             }
             return (stats, rect, false);
         }
-        self.rows_from(y0, out, abort)
-    }
-
-    /// Rows `y0 ..` of the view, whose outputs are `out`, one row an item in parallel: a
-    /// split tree's tile is a band of rows that one of its pieces continues while the
-    /// pieces behind wait for it, so the threads should finish it together. With items of
-    /// [`TILE_ROWS`] rows the thread done first waited on average half such an item (about
-    /// 150 µs at `-n 8` on the 256³ demo volume at 512²) at the end of every tile visit,
-    /// some thirty a frame; a row is a quarter of that.
-    fn rows_from(
-        &self,
-        y0: usize,
-        out: &mut [RayState],
-        abort: &AtomicBool,
-    ) -> (RenderStats, Option<ScreenRect>, bool) {
-        let w = self.rays.width;
-        let v3 = cpu::has_x86_64_v3();
-        #[cfg(not(target_arch = "x86_64"))]
-        let _ = v3; // always false there
-        let results: Vec<(RenderStats, Option<ScreenRect>, bool)> = out
-            .par_chunks_mut(w)
-            .enumerate()
-            .map(|(k, px)| {
-                if abort.load(Ordering::Relaxed) {
-                    return (RenderStats::default(), None, true);
-                }
-                #[cfg(target_arch = "x86_64")]
-                if v3 {
-                    // SAFETY: the processor has the instructions `row_v3` is compiled for.
-                    let (stats, rect) = unsafe { cpu::row_v3(self, y0 + k, px) };
-                    return (stats, rect, false);
-                }
-                let (stats, rect) = self.tile_row(y0 + k, px);
-                (stats, rect, false)
-            })
-            .collect();
-        summed(&results)
+        // One row a parallel item: a split tree's tile is a band of rows that one piece
+        // continues while the pieces behind wait for it, so the threads should finish it
+        // together (with items of `TILE_ROWS` rows, the thread done first could wait for
+        // the other's last item at the end of every visit).
+        self.bands_in_parallel(y0, 1, out, abort)
     }
 
     /// [`FastLightCache::FirstCome`] without specular: bands of [`TILE_ROWS`] rows in
@@ -227,20 +196,20 @@ impl<'a> Tracer<'a> {
         (stats, rect, false)
     }
 
-    /// Traces the pixels of tile `tile` (rows `tile·TILE_ROWS ..`, whose outputs are `px`)
-    /// that lie in the screen window; returns their counters and the rectangle of the rays
-    /// that met the box.
+    /// Traces the pixels of image rows `y0 ..` (whose outputs are `px`) that lie in the
+    /// screen window; returns their counters and the rectangle of the rays that met the
+    /// box.
     #[inline(always)]
-    pub(super) fn tile<T: TracedPixel>(
+    pub(super) fn rows<T: TracedPixel>(
         &self,
-        tile: usize,
+        y0: usize,
         px: &mut [T],
     ) -> (RenderStats, Option<ScreenRect>) {
         let w = self.rays.width;
         let mut stats = RenderStats::default();
         let mut rect: Option<ScreenRect> = None;
         for (r, row) in px.chunks_mut(w).enumerate() {
-            let (s, rr) = self.tile_row(tile * TILE_ROWS + r, row);
+            let (s, rr) = self.tile_row(y0 + r, row);
             stats.add(&s);
             rect = ScreenRect::union(rect, rr);
         }
