@@ -116,7 +116,6 @@ impl Builder<'_> {
         let axis = split_axis(depth);
         let logger = self.logger.clone();
         let comp_id = id.clone();
-        let pool = self.pool.clone();
         let addr = Compositor::create(|ctx| {
             let me = ctx.address();
             let child_out = Outputs {
@@ -133,7 +132,7 @@ impl Builder<'_> {
                 None => self.build(pl, depth + 1, child_out.clone(), Vec::new()),
             };
             let hi = self.build(ph, depth + 1, child_out, share.high);
-            Compositor::new(comp_id, axis, [lo, hi], outputs, spans_ranks, pool)
+            Compositor::new(comp_id, axis, [lo, hi], outputs, spans_ranks)
         });
         RendererHandle::of(id, &addr)
     }

@@ -59,18 +59,14 @@
 use crate::handle::RendererHandle;
 use crate::messages::*;
 use crate::raycaster::{cpu_times, seconds_text, Outputs};
-use actix::{Actor, AsyncContext, Context, Handler, WeakAddr};
+use actix::{Actor, Context, Handler};
 use std::sync::Arc;
 use std::time::Instant;
 use vfleet::composite::low_half_first;
 use vfleet::partition::{Brick, GHOST};
 use vfleet::render::{FastLightCache, RayState, RayStates, RenderSettings, ScreenRect, View};
 
-mod assembly;
-mod exchange;
 mod order;
-use assembly::Assembly;
-use exchange::Exchange;
 use order::root_order;
 
 /// Image rows per tile of the pipeline of a tree across ranks (see the module docs),
@@ -134,8 +130,8 @@ struct Frame {
     /// Which children (by position in `order`) answered the frame's end.
     ended: [bool; 2],
     /// The root's image being assembled from the returned tiles (each written as pixels
-    /// on the tree's pool when it comes back).
-    image: Option<Assembly>,
+    /// when it comes back).
+    image: Option<vfleet::image::Image>,
     rect: Option<ScreenRect>,
     aborted: bool,
     wall: Instant,
@@ -175,27 +171,32 @@ pub struct Compositor {
     /// as the root are then [`PIPELINE_ROWS`] rows high, else the view is cut into
     /// [`IN_PROCESS_TILES`] tiles.
     spans_ranks: bool,
-    /// The pool the tree's ray casters in this process trace on, where the root writes
-    /// the returned tiles' pixels ([`Assembly`]); `None`: on the actor thread.
-    pool: Option<Arc<rayon::ThreadPool>>,
-    /// This compositor's own address (weak: it must not keep itself alive), set when it
-    /// starts; tiles written on the pool are answered there.
-    me: Option<WeakAddr<Compositor>>,
+}
+
+/// A straddling-cell exchange in progress (`vfleet::sample::Straddling`): every leaf makes
+/// its sample volume current and sends its border up ([`Prepare`] / [`Prepared`]); the
+/// root computes every straddling cell from all borders and sends them down
+/// ([`Straddle`]), then starts the frame that waited. Without it a split tree's picture is
+/// close to, not equal to, local mode's.
+struct Exchange {
+    frame: u64,
+    /// Whether this compositor is the root (it computes the cells and then renders).
+    root: bool,
+    /// The borders from each child (low half, high half), once answered.
+    borders: [Option<Vec<vfleet::sample::Border>>; 2],
 }
 
 impl Compositor {
     /// A compositor named `id` splitting along `axis` (0 = x, 1 = y, 2 = z) between
     /// `children` (low half first), answering to `out`; `spans_ranks` says whether part of
     /// its subtree runs on another rank (it chooses the tile size, see
-    /// [`IN_PROCESS_TILES`]); as the root it writes the returned tiles' pixels on `pool`
-    /// (`None`: on the actor thread).
+    /// [`IN_PROCESS_TILES`]).
     pub fn new(
         id: RendererId,
         axis: usize,
         children: [RendererHandle; 2],
         out: Outputs,
         spans_ranks: bool,
-        pool: Option<Arc<rayon::ThreadPool>>,
     ) -> Self {
         Compositor {
             id,
@@ -213,8 +214,18 @@ impl Compositor {
             exchange: None,
             spare: Vec::new(),
             spans_ranks,
-            pool,
-            me: None,
+        }
+    }
+
+    /// Starts an exchange for `frame` ([`Exchange`]): asks both children to prepare.
+    fn begin_exchange(&mut self, frame: u64, root: bool) {
+        self.exchange = Some(Exchange {
+            frame,
+            root,
+            borders: [None, None],
+        });
+        for c in &self.children {
+            c.prepare.do_send(Prepare { frame });
         }
     }
 
@@ -273,7 +284,7 @@ impl Compositor {
 
     /// Starts frame `frame` for `asker` (the root assembles into `image`); false when it
     /// cannot be rendered (the failure is reported).
-    fn start(&mut self, frame: u64, asker: Asker, image: Option<Assembly>) -> bool {
+    fn start(&mut self, frame: u64, asker: Asker, image: Option<vfleet::image::Image>) -> bool {
         if let Some(e) = self.volume_error.clone() {
             self.fail(frame, self.id.clone(), e, false);
             return false;
@@ -410,17 +421,13 @@ impl Compositor {
         let f = self.current.as_mut().expect("frame in flight");
         match f.asker {
             Asker::Root => {
-                // Kept, clear again, for the next frame's tiles (those written on the
-                // pool come back when written).
+                // Kept, clear again, for the next frame's tiles.
                 let mut rays = tile.rays;
-                let kept = match f.image.as_mut() {
-                    Some(a) => a.add(f.frame, tile.y0, rays),
-                    None => {
-                        rays.clear();
-                        Some(rays)
-                    }
-                };
-                self.spare.extend(kept);
+                match f.image.as_mut() {
+                    Some(img) => rays.write_rows_and_clear(img, tile.y0),
+                    None => rays.clear(),
+                }
+                self.spare.push(rays);
             }
             Asker::Parent => self.out.traced.do_send(Traced {
                 frame: f.frame,
@@ -429,17 +436,6 @@ impl Compositor {
                 rect,
                 aborted,
             }),
-        }
-    }
-
-    /// Finishes the frame in flight once both children have answered its end (every tile
-    /// is done) and, at the root, every returned tile is written into the image.
-    fn finish_if_done(&mut self) {
-        let Some(f) = self.current.as_ref() else {
-            return;
-        };
-        if f.ended == [true, true] && f.image.as_ref().is_none_or(Assembly::done) {
-            self.finish();
         }
     }
 
@@ -459,7 +455,7 @@ impl Compositor {
         ));
         match f.asker {
             Asker::Root => {
-                let image = f.image.expect("the root assembles an image").into_image();
+                let image = f.image.expect("the root assembles an image");
                 self.out.rendered.do_send(Rendered {
                     frame: f.frame,
                     from: self.id.clone(),
@@ -508,10 +504,6 @@ impl Compositor {
 
 impl Actor for Compositor {
     type Context = Context<Self>;
-
-    fn started(&mut self, ctx: &mut Context<Self>) {
-        self.me = Some(ctx.address().downgrade());
-    }
 }
 
 impl Handler<SetVolume> for Compositor {
@@ -621,8 +613,7 @@ impl Compositor {
         let (w, h) = (view.width, view.height);
         // Rays that meet nothing stay clear: a pixel of a tile never written is the
         // clear state's pixel, transparent black, as the image starts.
-        let writer = self.pool.clone().zip(self.me.clone());
-        let image = Assembly::new(w, h, writer);
+        let image = vfleet::image::Image::new(w, h);
         if !self.start(frame, Asker::Root, Some(image)) {
             return;
         }
@@ -645,6 +636,67 @@ impl Compositor {
         }
         self.spare.clear();
         self.end_of_tiles(frame);
+    }
+}
+
+impl Handler<Prepare> for Compositor {
+    type Result = ();
+    fn handle(&mut self, msg: Prepare, _: &mut Context<Self>) {
+        self.begin_exchange(msg.frame, false);
+    }
+}
+
+impl Handler<Prepared> for Compositor {
+    type Result = ();
+    fn handle(&mut self, msg: Prepared, _: &mut Context<Self>) {
+        let Some(x) = self.exchange.as_mut() else {
+            return;
+        };
+        let Some(i) = self.children.iter().position(|c| c.id == msg.from) else {
+            return;
+        };
+        if x.frame != msg.frame {
+            return;
+        }
+        x.borders[i] = Some(msg.borders);
+        if x.borders.iter().any(Option::is_none) {
+            return;
+        }
+        let x = self.exchange.take().expect("an exchange");
+        let borders: Vec<vfleet::sample::Border> =
+            x.borders.into_iter().flatten().flatten().collect();
+        if !x.root {
+            self.out.prepared.do_send(Prepared {
+                frame: x.frame,
+                from: self.id.clone(),
+                borders,
+            });
+            return;
+        }
+        match vfleet::sample::Straddling::resolve(&borders) {
+            Ok(cells) => {
+                let cells = Arc::new(cells);
+                for c in &self.children {
+                    c.straddle.do_send(Straddle {
+                        frame: x.frame,
+                        cells: cells.clone(),
+                    });
+                }
+                self.dirty = false;
+            }
+            // The frame still renders, as the pieces know their cells (close, not exact).
+            Err(e) => self.log(format!("straddling cells not shared: {e}")),
+        }
+        self.start_root(x.frame);
+    }
+}
+
+impl Handler<Straddle> for Compositor {
+    type Result = ();
+    fn handle(&mut self, msg: Straddle, _: &mut Context<Self>) {
+        for c in &self.children {
+            c.straddle.do_send(msg.clone());
+        }
     }
 }
 
@@ -683,8 +735,8 @@ impl Handler<Traced> for Compositor {
                     frame: msg.frame,
                     tile: None,
                 });
-            } else {
-                self.finish_if_done();
+            } else if f.ended[0] {
+                self.finish();
             }
             return;
         };

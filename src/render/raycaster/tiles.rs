@@ -39,19 +39,9 @@ impl<'a> Tracer<'a> {
         let v3 = cpu::has_x86_64_v3();
         #[cfg(not(target_arch = "x86_64"))]
         let _ = v3; // always false there
-
-        // Every band is a task of its own (`with_max_len(1)`): rayon otherwise stops
-        // splitting a stolen range after a few halvings and runs the rest in one go, so at
-        // the end of a loop one thread could be left with several bands while the other,
-        // finding nothing to steal, waited for it. A split tree's piece ends such a loop at
-        // every tile it continues (dozens a frame), and the wait was measured: in
-        // `tree_bench` at `-n 8` the pool's threads spent 93.0 / 93.3 % of the frame inside
-        // bands with the default splitting and 95.9 / 95.6 % with this (local mode 98–99 %
-        // either way).
         let results: Vec<(RenderStats, Option<ScreenRect>, bool)> = out
             .par_chunks_mut(w * rows)
             .enumerate()
-            .with_max_len(1)
             .map(|(k, px)| {
                 if abort.load(Ordering::Relaxed) {
                     return (RenderStats::default(), None, true);
