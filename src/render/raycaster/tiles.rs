@@ -158,9 +158,6 @@ impl<'a> Tracer<'a> {
                 .filter(|(tile, _)| table.is_stale(bands - 1 - tile))
                 .map(|(tile, px)| (tile, pass(tile, px).0))
                 .collect();
-            if std::env::var("VF_DBG").is_ok() {
-                eprintln!("stale {} of {}", again.len(), bands);
-            }
             let mut results = results;
             let n = results.len();
             for (tile, s) in again {
