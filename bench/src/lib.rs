@@ -11,6 +11,45 @@ pub fn cpu_seconds() -> f64 {
     tv(u.ru_utime) + tv(u.ru_stime)
 }
 
+/// CPU seconds the machine's hypervisor has taken from this machine's processors so far
+/// (the `steal` column of `/proc/stat`'s total line), and the number of processors that
+/// total is over; `None` where that is not known (not Linux, or no such column). On a
+/// shared virtual machine a benchmark whose run saw much steal timed the host's other
+/// tenants as much as itself.
+pub fn steal_seconds() -> Option<(f64, usize)> {
+    let stat = std::fs::read_to_string("/proc/stat").ok()?;
+    let line = stat.lines().find(|l| l.starts_with("cpu "))?;
+    let cpus = stat
+        .lines()
+        .filter(|l| {
+            l.strip_prefix("cpu")
+                .is_some_and(|r| r.starts_with(|c: char| c.is_ascii_digit()))
+        })
+        .count();
+    // cpu user nice system idle iowait irq softirq steal …, in clock ticks.
+    let ticks: f64 = line.split_whitespace().nth(8)?.parse().ok()?;
+    // SAFETY: sysconf only reads a configuration value.
+    let hz = unsafe { libc::sysconf(libc::_SC_CLK_TCK) };
+    (hz > 0 && cpus > 0).then(|| (ticks / hz as f64, cpus))
+}
+
+/// A line saying how much CPU the hypervisor took during a run that began when
+/// [`steal_seconds`] read `before` and lasted `wall` seconds, as a share of the
+/// processors' time; with a warning from 5 % on, since the times printed then measure the
+/// host's load as much as the code. Empty where steal is not known.
+pub fn steal_line(before: Option<(f64, usize)>, wall: f64) -> String {
+    let (Some((b, cpus)), Some((a, _))) = (before, steal_seconds()) else {
+        return String::new();
+    };
+    let share = 100.0 * (a - b) / (wall * cpus as f64).max(1e-9);
+    let warn = if share >= 5.0 {
+        ": the host was busy, these times are not worth comparing"
+    } else {
+        ""
+    };
+    format!("host steal during the run: {share:.1} % of the processors' time{warn}")
+}
+
 /// The median of `v` (the upper one for an even count); `v` must not be empty.
 pub fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));

@@ -346,6 +346,7 @@ fn main() -> anyhow::Result<()> {
             .map_err(anyhow::Error::msg)?,
     );
     println!("tree_bench: synthetic {n}³ at {size}², {frames} frames per case (median), turning {TURN_DEG}° a frame, T = {threads} threads per ray caster");
+    let (steal0, run0) = (vfleet_bench::steal_seconds(), Instant::now());
     // Every renderer is built first; then the frames take turns, renderer after
     // renderer (the first of each round moving on by one), so that the drift of a shared
     // machine hits every case alike.
@@ -413,6 +414,10 @@ fn main() -> anyhow::Result<()> {
     println!(
         "skipping ended rays: a piece continues {size}² rays that have all ended in {skip:6.3} ms (median)"
     );
+    let steal = vfleet_bench::steal_line(steal0, run0.elapsed().as_secs_f64());
+    if !steal.is_empty() {
+        println!("{steal}");
+    }
     Ok(())
 }
 
