@@ -13,6 +13,11 @@ cargo build --release -p vfleet-bench --features mpi --bin mpi_bench
 args=("${1:-2}" "${2:-7}" "${3:-1}" "${4:-256}" "${5:-512}")
 out="$(mktemp)"
 trap 'rm -f "$out"' EXIT
+# The hypervisor's steal (`/proc/stat`, clock ticks summed over the processors) around the
+# runs: on a shared virtual machine a busy host makes the times below worthless.
+steal() { awk '/^cpu / { print $9 }' /proc/stat 2>/dev/null || echo 0; }
+steal0="$(steal)"
+start="$(date +%s.%N)"
 for k in ${MPI_BENCH_K:-2 3}; do
     mpirun $VFLEET_MPIRUN_FLAGS -np "$k" "$CARGO_TARGET_DIR/release/mpi_bench" "${args[@]}" | tee -a "$out"
 done
@@ -22,3 +27,7 @@ awk '/ms\/frame/ { for (i = 1; i <= NF; i++) if ($i == "median") { k = $4; sub("
      END { if ((2 in m) && (3 in m))
                printf "mpi_bench: K = 3 frame time / K = 2 frame time = %.2f (target <= 0.6); K = 3 frame time / its busiest part = %.2f (target <= 1.1)\n",
                       m[3] / m[2], (3 in b) ? m[3] / b[3] : 0 }' "$out"
+awk -v s0="$steal0" -v s1="$(steal)" -v t0="$start" -v t1="$(date +%s.%N)" -v hz="$(getconf CLK_TCK)" -v n="$(nproc --all)" \
+    'BEGIN { share = 100 * (s1 - s0) / hz / ((t1 - t0) * n)
+             printf "mpi_bench: host steal during the runs %.1f %% of the processors'"'"' time%s\n", share,
+                    (share >= 5 ? " (the host was busy: these times are not worth comparing)" : "") }'
