@@ -251,9 +251,12 @@ struct Tracer<'a> {
     lattice_min: Vec3,
     /// The full volume's box when this sample volume is a piece of it (object space).
     full_box: Option<(Vec3, Vec3)>,
-    /// For a piece: its brick `[lo, hi)` in the full volume's leaf-voxel units, and the
-    /// full volume's leaf counts (the walk runs in the full volume's lattice).
-    brick: Option<([f32; 3], [f32; 3], [f32; 3])>,
+    /// For a piece: its brick `[lo, hi)` in the full volume's leaf-voxel units (the walk
+    /// runs in the full volume's lattice).
+    brick: Option<([f32; 3], [f32; 3])>,
+    /// For a piece in a tree: the bounds a fresh walk's start must lie in, per axis, for
+    /// its start leaf to be this piece's ([`split::FreshBounds`]).
+    fresh: split::FreshBounds,
     /// Full-volume voxel index of this sample volume's leaf `(0, 0, 0)`.
     origin: [i32; 3],
     /// A piece rendered on its own ([`RayCaster::render`]): rays start where they enter
@@ -535,9 +538,9 @@ impl RayCaster {
                 (
                     o.map(|x| x as f32),
                     [0, 1, 2].map(|a| (o[a] + sv.grid.dims[a]) as f32),
-                    full.dims.map(|x| x as f32),
                 )
             }),
+            fresh: split::FreshBounds::of_brick(sv.placement.origin, sv.grid.dims, full.dims),
             origin: sv.placement.origin.map(|x| x as i32),
             alone: false,
             // With primitives every piece sees every ray: a ray that misses the volume
