@@ -39,9 +39,22 @@ impl<'a> Tracer<'a> {
         let v3 = cpu::has_x86_64_v3();
         #[cfg(not(target_arch = "x86_64"))]
         let _ = v3; // always false there
+
+        // Every band is a task of its own (`with_max_len(1)`). Rayon's splitting cuts a
+        // range into about twice as many pieces as there are threads and runs each piece
+        // as one loop unless another thread steals half of it first, and a loop already
+        // running cannot be stolen from: at the end of a split tree's tile visit (a
+        // 64-row tile, pieces of 16 rows) one thread ran the last rows of its piece alone
+        // while the other, finding nothing to steal, waited. A timeline of every row in
+        // `tree_bench` at `-n 8` showed a visit's last 11 rows on one thread and the other
+        // idle for those 4 ms (the host slow); the pool's threads spent 93.0 / 94.5 % of
+        // the frame inside rows with the default splitting and 96.1 / 95.4 % with this, in
+        // pairs of runs (local mode 99 % either way). A task costs a push and a pop of
+        // rayon's queue, against tens of microseconds a row.
         let results: Vec<(RenderStats, Option<ScreenRect>, bool)> = out
             .par_chunks_mut(w * rows)
             .enumerate()
+            .with_max_len(1)
             .map(|(k, px)| {
                 if abort.load(Ordering::Relaxed) {
                     return (RenderStats::default(), None, true);
