@@ -59,14 +59,18 @@
 use crate::handle::RendererHandle;
 use crate::messages::*;
 use crate::raycaster::{cpu_times, seconds_text, Outputs};
-use actix::{Actor, Context, Handler};
+use actix::{Actor, AsyncContext, Context, Handler};
 use std::sync::Arc;
 use std::time::Instant;
 use vfleet::composite::low_half_first;
 use vfleet::partition::{Brick, GHOST};
 use vfleet::render::{FastLightCache, RayState, RayStates, RenderSettings, ScreenRect, View};
 
+mod assembly;
+mod exchange;
 mod order;
+use assembly::{Assembly, WriteRows};
+use exchange::Exchange;
 use order::root_order;
 
 /// Image rows per tile of the pipeline of a tree across ranks (see the module docs),
@@ -130,8 +134,10 @@ struct Frame {
     /// Which children (by position in `order`) answered the frame's end.
     ended: [bool; 2],
     /// The root's image being assembled from the returned tiles (each written as pixels
-    /// when it comes back).
+    /// when it comes back, a few rows a step: [`Assembly`]).
     image: Option<vfleet::image::Image>,
+    /// The returned tiles whose pixels are still to be written.
+    assembly: Assembly,
     rect: Option<ScreenRect>,
     aborted: bool,
     wall: Instant,
@@ -171,19 +177,8 @@ pub struct Compositor {
     /// as the root are then [`PIPELINE_ROWS`] rows high, else the view is cut into
     /// [`IN_PROCESS_TILES`] tiles.
     spans_ranks: bool,
-}
-
-/// A straddling-cell exchange in progress (`vfleet::sample::Straddling`): every leaf makes
-/// its sample volume current and sends its border up ([`Prepare`] / [`Prepared`]); the
-/// root computes every straddling cell from all borders and sends them down
-/// ([`Straddle`]), then starts the frame that waited. Without it a split tree's picture is
-/// close to, not equal to, local mode's.
-struct Exchange {
-    frame: u64,
-    /// Whether this compositor is the root (it computes the cells and then renders).
-    root: bool,
-    /// The borders from each child (low half, high half), once answered.
-    borders: [Option<Vec<vfleet::sample::Border>>; 2],
+    /// This actor's own address (set when it starts), for the steps of its assembly.
+    me: Option<actix::Addr<Compositor>>,
 }
 
 impl Compositor {
@@ -214,18 +209,7 @@ impl Compositor {
             exchange: None,
             spare: Vec::new(),
             spans_ranks,
-        }
-    }
-
-    /// Starts an exchange for `frame` ([`Exchange`]): asks both children to prepare.
-    fn begin_exchange(&mut self, frame: u64, root: bool) {
-        self.exchange = Some(Exchange {
-            frame,
-            root,
-            borders: [None, None],
-        });
-        for c in &self.children {
-            c.prepare.do_send(Prepare { frame });
+            me: None,
         }
     }
 
@@ -321,6 +305,7 @@ impl Compositor {
             passed_by: 0,
             ended: [false; 2],
             image,
+            assembly: Assembly::default(),
             rect: None,
             aborted: false,
             wall: Instant::now(),
@@ -421,13 +406,12 @@ impl Compositor {
         let f = self.current.as_mut().expect("frame in flight");
         match f.asker {
             Asker::Root => {
-                // Kept, clear again, for the next frame's tiles.
-                let mut rays = tile.rays;
-                match f.image.as_mut() {
-                    Some(img) => rays.write_rows_and_clear(img, tile.y0),
-                    None => rays.clear(),
+                // Its pixels are written a few rows a step; its states are then kept,
+                // clear again, for the next frame's tiles.
+                if f.assembly.push(tile.rays, tile.y0) {
+                    let frame = f.frame;
+                    self.write_step_later(frame);
                 }
-                self.spare.push(rays);
             }
             Asker::Parent => self.out.traced.do_send(Traced {
                 frame: f.frame,
@@ -439,8 +423,21 @@ impl Compositor {
         }
     }
 
-    /// Both children answered the frame's end: every tile is done.
+    /// Queues the next step of the root's assembly of `frame` ([`WriteRows`]) behind the
+    /// messages already waiting.
+    fn write_step_later(&self, frame: u64) {
+        if let Some(me) = &self.me {
+            me.do_send(WriteRows { frame });
+        }
+    }
+
+    /// Both children answered the frame's end: every tile is done (at the root, the frame
+    /// completes once its image is written too: [`WriteRows`]).
     fn finish(&mut self) {
+        if let Some(f) = self.current.as_mut().filter(|f| !f.assembly.is_empty()) {
+            f.assembly.ended = true;
+            return;
+        }
         let f = self.current.take().expect("frame in flight");
         let cpu = cpu_times();
         self.log(format!(
@@ -504,6 +501,29 @@ impl Compositor {
 
 impl Actor for Compositor {
     type Context = Context<Self>;
+
+    fn started(&mut self, ctx: &mut Context<Self>) {
+        self.me = Some(ctx.address());
+    }
+}
+
+impl Handler<WriteRows> for Compositor {
+    type Result = ();
+    fn handle(&mut self, msg: WriteRows, _: &mut Context<Self>) {
+        let Some(f) = self.current.as_mut().filter(|f| f.frame == msg.frame) else {
+            return; // a frame given up: its tiles are dropped
+        };
+        let (done, more) = f.assembly.step(f.image.as_mut());
+        let ended = f.assembly.ended;
+        if let Some(rays) = done {
+            self.spare.push(rays);
+        }
+        if more {
+            self.write_step_later(msg.frame);
+        } else if ended {
+            self.finish();
+        }
+    }
 }
 
 impl Handler<SetVolume> for Compositor {
@@ -636,67 +656,6 @@ impl Compositor {
         }
         self.spare.clear();
         self.end_of_tiles(frame);
-    }
-}
-
-impl Handler<Prepare> for Compositor {
-    type Result = ();
-    fn handle(&mut self, msg: Prepare, _: &mut Context<Self>) {
-        self.begin_exchange(msg.frame, false);
-    }
-}
-
-impl Handler<Prepared> for Compositor {
-    type Result = ();
-    fn handle(&mut self, msg: Prepared, _: &mut Context<Self>) {
-        let Some(x) = self.exchange.as_mut() else {
-            return;
-        };
-        let Some(i) = self.children.iter().position(|c| c.id == msg.from) else {
-            return;
-        };
-        if x.frame != msg.frame {
-            return;
-        }
-        x.borders[i] = Some(msg.borders);
-        if x.borders.iter().any(Option::is_none) {
-            return;
-        }
-        let x = self.exchange.take().expect("an exchange");
-        let borders: Vec<vfleet::sample::Border> =
-            x.borders.into_iter().flatten().flatten().collect();
-        if !x.root {
-            self.out.prepared.do_send(Prepared {
-                frame: x.frame,
-                from: self.id.clone(),
-                borders,
-            });
-            return;
-        }
-        match vfleet::sample::Straddling::resolve(&borders) {
-            Ok(cells) => {
-                let cells = Arc::new(cells);
-                for c in &self.children {
-                    c.straddle.do_send(Straddle {
-                        frame: x.frame,
-                        cells: cells.clone(),
-                    });
-                }
-                self.dirty = false;
-            }
-            // The frame still renders, as the pieces know their cells (close, not exact).
-            Err(e) => self.log(format!("straddling cells not shared: {e}")),
-        }
-        self.start_root(x.frame);
-    }
-}
-
-impl Handler<Straddle> for Compositor {
-    type Result = ();
-    fn handle(&mut self, msg: Straddle, _: &mut Context<Self>) {
-        for c in &self.children {
-            c.straddle.do_send(msg.clone());
-        }
     }
 }
 

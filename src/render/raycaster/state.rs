@@ -162,16 +162,34 @@ impl RayStates {
     /// pixels: at 512² a tile of 64 rows is 2.4 MB of states, more than a core's cache,
     /// so a second pass read them all from memory again).
     pub fn write_rows_and_clear(&mut self, img: &mut Image, y0: usize) {
-        if img.width != self.width {
-            return self.clear();
+        let rows = self.states.len().div_ceil(self.width.max(1));
+        self.write_rows_and_clear_part(img, y0, 0..rows);
+    }
+
+    /// [`RayStates::write_rows_and_clear`] for rows `rows` of this band only (its row 0
+    /// being image row `y0`): their pixels written where they lie in the image, their
+    /// states cleared, the other rows left as they are. A band's rows written part after
+    /// part give what one call gives.
+    pub fn write_rows_and_clear_part(
+        &mut self,
+        img: &mut Image,
+        y0: usize,
+        rows: std::ops::Range<usize>,
+    ) {
+        let w = self.width;
+        let s0 = (rows.start * w).min(self.states.len());
+        let s1 = (rows.end * w).clamp(s0, self.states.len());
+        let part = &mut self.states[s0..s1];
+        if img.width != w {
+            return part.fill(RayState::CLEAR);
         }
-        let at = (y0 * img.width).min(img.pixels.len());
-        let n = (img.pixels.len() - at).min(self.states.len());
-        for (p, s) in img.pixels[at..].iter_mut().zip(&mut self.states) {
+        let at = ((y0 + rows.start) * w).min(img.pixels.len());
+        let n = (img.pixels.len() - at).min(part.len());
+        for (p, s) in img.pixels[at..].iter_mut().zip(part.iter_mut()) {
             *p = s.to_pixel();
             *s = RayState::CLEAR;
         }
-        self.states[n..].fill(RayState::CLEAR);
+        part[n..].fill(RayState::CLEAR);
     }
 }
 
@@ -198,6 +216,28 @@ mod tests {
             assert_eq!(a, b, "y0 = {y0}");
             assert!(kept.states.iter().all(|s| *s == RayState::CLEAR));
             assert_ne!(a, Image::new(3, 3));
+        }
+    }
+
+    /// A band written and cleared a few rows at a time gives the pixels and states one
+    /// pass gives, also past the image's last row.
+    #[test]
+    fn a_band_written_in_parts_is_written_whole() {
+        let mut band = RayStates::new(3, 5);
+        for (k, s) in band.states.iter_mut().enumerate() {
+            s.rgba = [0.05 * k as f32, 0.2, 0.01 * k as f32, 0.6];
+            s.terminated = k % 3 == 0;
+        }
+        for y0 in [0, 2, 4] {
+            let (mut a, mut b) = (Image::new(3, 6), Image::new(3, 6));
+            let mut whole = band.clone();
+            whole.write_rows_and_clear(&mut a, y0);
+            let mut parts = band.clone();
+            for r in (0..5).step_by(2) {
+                parts.write_rows_and_clear_part(&mut b, y0, r..r + 2);
+            }
+            assert_eq!(a, b, "y0 = {y0}");
+            assert_eq!(whole, parts);
         }
     }
 
