@@ -98,7 +98,13 @@ pub const PIPELINE_ROWS: usize = 8;
 /// 2-core VM): over local mode, wall +10.7 / +20.5 / +6.7 / +24.6 % with 8-row tiles
 /// against +4.6 / +15.8 / −1.3 / +28.5 % with 64-row tiles (8 tiles), CPU +18.8 / +19.6 /
 /// +14.9 / +22.1 % against +13.8 / +14.5 / +6.6 / +20.2 %, in four runs; 16 and 32 rows lay
-/// between. Small views keep [`PIPELINE_ROWS`]-row tiles (a 64-row view: 8 of them).
+/// between. Measured again once every row of a visit was a task of its own and the root
+/// wrote returned tiles in steps (`VFLEET_TILE_ROWS`, interleaved runs of 16 frames, `-n 8`
+/// over local mode): 32-row tiles +14.5 to +20.4 % against +4.7 to +15.6 % for 64 rows in
+/// one series of four pairs; in two more, 128 rows +3.9 to +19.5 %, 256 +4.9 to +13.7 %, 512
+/// (one tile) +9.6 to +12.9 %, 64 +7.4 to +21.1 %: nothing above 32 rows could be told
+/// apart, and 8 tiles stay. Small views keep [`PIPELINE_ROWS`]-row tiles (a 64-row view:
+/// 8 of them).
 pub const IN_PROCESS_TILES: usize = 8;
 
 /// The most bytes of ray states one tile may carry, so that it travels well under MPI's
