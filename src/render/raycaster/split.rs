@@ -279,10 +279,11 @@ impl Tracer<'_> {
 mod tests {
     use super::*;
 
-    /// The start leaf [`Tracer::claim`] gave a fresh walk before [`FreshBounds`]: per axis
-    /// the leaf below the start, or above it on a plane when the ray heads down, clamped
-    /// to the volume's leaves; a ray parallel to the axis also needs its unclamped leaf
-    /// in the brick.
+    /// Whether the start leaf [`Tracer::claim`] gave a fresh walk before [`FreshBounds`]
+    /// is the brick's: per axis the leaf holding the start (on a plane between two
+    /// leaves, the upper one, or the lower one when the ray heads down), clamped to the
+    /// volume's leaves; a ray parallel to the axis also needs its unclamped leaf in the
+    /// brick.
     fn leaf_is_the_bricks(o: f32, d: f32, lo: f32, hi: f32, full: f32) -> bool {
         let leaf = if d >= 0.0 {
             o.floor()
