@@ -53,11 +53,7 @@ impl Assembly {
         let next = (*done + WRITE_ROWS).min(rows);
         match img {
             Some(img) => rays.write_rows_and_clear_part(img, *y0, *done..next),
-            None => {
-                let (w, n) = (rays.width, rays.states.len());
-                rays.states[(*done * w).min(n)..(next * w).min(n)]
-                    .fill(vfleet::render::RayState::CLEAR);
-            }
+            None => rays.clear_rows(*done..next),
         }
         *done = next;
         let finished = (next >= rows).then(|| self.pending.pop_front().map(|p| p.0));

@@ -177,12 +177,10 @@ impl RayStates {
         rows: std::ops::Range<usize>,
     ) {
         let w = self.width;
-        let s0 = (rows.start * w).min(self.states.len());
-        let s1 = (rows.end * w).clamp(s0, self.states.len());
-        let part = &mut self.states[s0..s1];
         if img.width != w {
-            return part.fill(RayState::CLEAR);
+            return self.clear_rows(rows);
         }
+        let part = self.rows_mut(rows.clone());
         let at = ((y0 + rows.start) * w).min(img.pixels.len());
         let n = (img.pixels.len() - at).min(part.len());
         for (p, s) in img.pixels[at..].iter_mut().zip(part.iter_mut()) {
@@ -190,6 +188,19 @@ impl RayStates {
             *s = RayState::CLEAR;
         }
         part[n..].fill(RayState::CLEAR);
+    }
+
+    /// Makes the rays of rows `rows` of this band ones that have met nothing yet.
+    pub fn clear_rows(&mut self, rows: std::ops::Range<usize>) {
+        self.rows_mut(rows).fill(RayState::CLEAR);
+    }
+
+    /// The states of rows `rows` of this band (clipped to the band).
+    fn rows_mut(&mut self, rows: std::ops::Range<usize>) -> &mut [RayState] {
+        let n = self.states.len();
+        let s0 = (rows.start * self.width).min(n);
+        let s1 = (rows.end * self.width).clamp(s0, n);
+        &mut self.states[s0..s1]
     }
 }
 
